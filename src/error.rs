@@ -1,0 +1,159 @@
+//! The library's error type. Every error a user can cause names what to change; errors that
+//! come from a script carry the file, line and column, and print the offending source line
+//! with a caret under the column.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// A place in a source file: 1-based line and column. `line == 0` means "the whole file"
+/// (for errors that belong to a file but to no line in it).
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct SourceLoc {
+    pub file: Arc<Path>,
+    pub line: usize,
+    pub column: usize,
+}
+
+impl SourceLoc {
+    pub fn new(file: impl Into<Arc<Path>>, line: usize, column: usize) -> Self {
+        Self { file: file.into(), line, column }
+    }
+
+    pub fn file_only(file: impl Into<Arc<Path>>) -> Self {
+        Self::new(file, 0, 0)
+    }
+}
+
+impl fmt::Display for SourceLoc {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match (self.line, self.column) {
+            (0, _) => write!(f, "{}", self.file.display()),
+            (line, 0) => write!(f, "{}:{line}", self.file.display()),
+            (line, column) => write!(f, "{}:{line}:{column}", self.file.display()),
+        }
+    }
+}
+
+/// An error located in a source file (a script, a shader, a mesh), printed as
+/// `file:line:col: message`, then the source line and a caret when the line is known.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LocatedError {
+    pub loc: SourceLoc,
+    pub message: String,
+    /// The text of line `loc.line`, when it could be read.
+    pub source_line: Option<String>,
+}
+
+impl LocatedError {
+    pub fn new(loc: SourceLoc, message: impl Into<String>) -> Self {
+        let source_line = read_line(&loc.file, loc.line);
+        Self { loc, message: message.into(), source_line }
+    }
+
+    /// Like [`LocatedError::new`], with the source text already in hand.
+    pub fn with_source(loc: SourceLoc, message: impl Into<String>, source: &str) -> Self {
+        let source_line = (loc.line > 0).then(|| source.lines().nth(loc.line - 1)).flatten();
+        Self { loc, message: message.into(), source_line: source_line.map(str::to_owned) }
+    }
+}
+
+fn read_line(file: &Path, line: usize) -> Option<String> {
+    if line == 0 {
+        return None;
+    }
+    let text = std::fs::read_to_string(file).ok()?;
+    text.lines().nth(line - 1).map(str::to_owned)
+}
+
+impl fmt::Display for LocatedError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.loc, self.message)?;
+        if let Some(text) = &self.source_line {
+            let gutter = self.loc.line.to_string();
+            write!(f, "\n {gutter} | {text}")?;
+            if self.loc.column > 0 {
+                // Tabs keep their width so the caret lines up under the column.
+                let pad: String = text
+                    .chars()
+                    .take(self.loc.column - 1)
+                    .map(|c| if c == '\t' { '\t' } else { ' ' })
+                    .collect();
+                write!(f, "\n {} | {pad}^", " ".repeat(gutter.len()))?;
+            }
+        }
+        Ok(())
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A script, shader or asset error with its position.
+    #[error("{0}")]
+    Located(LocatedError),
+    /// The GPU could not be used or reported a failure.
+    #[error("{0}")]
+    Gpu(String),
+    /// A file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// Anything else the user can fix, with the message saying how.
+    #[error("{0}")]
+    Other(String),
+}
+
+impl Error {
+    pub fn located(loc: SourceLoc, message: impl Into<String>) -> Self {
+        Error::Located(LocatedError::new(loc, message))
+    }
+
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Io { path: path.into(), source }
+    }
+
+    /// The position of the error in a source file, if it has one.
+    pub fn location(&self) -> Option<&SourceLoc> {
+        match self {
+            Error::Located(e) => Some(&e.loc),
+            _ => None,
+        }
+    }
+}
+
+impl From<LocatedError> for Error {
+    fn from(e: LocatedError) -> Self {
+        Error::Located(e)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn located_error_prints_position_source_line_and_caret() {
+        let err = LocatedError::with_source(
+            SourceLoc::new(Path::new("s.rhai"), 2, 5),
+            "spot_light: inner (30) is larger than outer (25)",
+            "let a = 1;\nlet spot = spot_light(#{});\n",
+        );
+        let text = err.to_string();
+        assert_eq!(
+            text,
+            "s.rhai:2:5: spot_light: inner (30) is larger than outer (25)\n \
+             2 | let spot = spot_light(#{});\n   |     ^"
+        );
+    }
+
+    #[test]
+    fn whole_file_location_prints_only_the_path() {
+        let loc = SourceLoc::file_only(Path::new("m.obj"));
+        assert_eq!(loc.to_string(), "m.obj");
+    }
+}

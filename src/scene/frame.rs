@@ -1,0 +1,217 @@
+//! A scene evaluated at one time: world transforms, the camera, and lights in world space.
+//! This is everything a renderer needs for one frame, and two frames that compare equal
+//! (ignoring their index and time) are the same picture.
+
+use glam::{DMat4, DQuat, DVec3};
+
+use super::{LightKind, MaterialId, MeshId, NodeId, NodeKind, Scene};
+use crate::{Error, Result};
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct CameraState {
+    /// World position of the eye.
+    pub position: DVec3,
+    /// World orientation: the camera looks down its local -Z.
+    pub rotation: DQuat,
+    /// Vertical field of view, radians.
+    pub fov_y: f64,
+    pub near: f64,
+    pub far: f64,
+}
+
+impl CameraState {
+    /// World to camera: the inverse of the camera's world matrix (rotation and translation).
+    pub fn view(&self) -> DMat4 {
+        DMat4::from_rotation_translation(self.rotation, self.position).inverse()
+    }
+
+    /// Perspective projection, depth range [0, 1] (glam `perspective_rh`).
+    pub fn projection(&self, aspect: f64) -> DMat4 {
+        DMat4::perspective_rh(self.fov_y, aspect, self.near, self.far)
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjectState {
+    pub node: NodeId,
+    pub mesh: MeshId,
+    pub material: MaterialId,
+    /// Object to world.
+    pub model: DMat4,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LightType {
+    Directional,
+    Point,
+    Spot,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct LightState {
+    pub node: NodeId,
+    pub kind: LightType,
+    /// World position (unused by directional lights).
+    pub position: DVec3,
+    /// Unit world direction the light travels (unused by point lights).
+    pub direction: DVec3,
+    pub ambient: DVec3,
+    pub diffuse: DVec3,
+    pub specular: DVec3,
+    /// `(kc, kl, kq)`; `(1, 0, 0)` for directional lights.
+    pub attenuation: DVec3,
+    /// Half-angles in degrees (spot lights; 90 otherwise).
+    pub inner: f64,
+    pub outer: f64,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct FrameState {
+    pub index: u32,
+    pub time: f64,
+    pub camera: CameraState,
+    pub objects: Vec<ObjectState>,
+    pub lights: Vec<LightState>,
+    pub ambient: DVec3,
+    pub background: DVec3,
+}
+
+impl FrameState {
+    /// Whether two frames show the same picture (everything but their index and time).
+    pub fn same_picture(&self, other: &FrameState) -> bool {
+        self.camera == other.camera
+            && self.objects == other.objects
+            && self.lights == other.lights
+            && self.ambient == other.ambient
+            && self.background == other.background
+    }
+}
+
+impl Scene {
+    /// Evaluates the scene at frame `index` (time `index / fps`).
+    pub fn frame(&self, index: u32) -> Result<FrameState> {
+        let time = self.frame_time(index);
+        let world = self.world_matrices(time);
+        let camera = self.camera_state(time, &world)?;
+        let mut objects = Vec::new();
+        let mut lights = Vec::new();
+        for (id, node) in self.nodes.iter().enumerate() {
+            match &node.kind {
+                NodeKind::Object { mesh, material } => objects.push(ObjectState {
+                    node: id,
+                    mesh: *mesh,
+                    material: *material,
+                    model: world[id],
+                }),
+                NodeKind::Light(light) => {
+                    let (_, rotation, position) = world[id].to_scale_rotation_translation();
+                    // The world direction is the world matrix applied to local -Z; with a
+                    // scaled parent the rotation alone would be wrong, so transform a vector.
+                    let direction = world[id]
+                        .transform_vector3(DVec3::NEG_Z)
+                        .try_normalize()
+                        .unwrap_or_else(|| (rotation * DVec3::NEG_Z).normalize());
+                    let (kind, attenuation, inner, outer) = match &light.kind {
+                        LightKind::Directional => {
+                            (LightType::Directional, DVec3::new(1.0, 0.0, 0.0), 90.0, 90.0)
+                        }
+                        LightKind::Point { attenuation } => {
+                            (LightType::Point, attenuation.at(time), 90.0, 90.0)
+                        }
+                        LightKind::Spot { attenuation, inner, outer } => {
+                            let (inner, outer) = (inner.at(time), outer.at(time));
+                            if inner > outer {
+                                return Err(Error::located(
+                                    node.loc.clone(),
+                                    format!(
+                                        "spot_light: at t = {time} s its keys give inner \
+                                         ({inner}) larger than outer ({outer}); key them so \
+                                         inner <= outer at every time"
+                                    ),
+                                ));
+                            }
+                            (LightType::Spot, attenuation.at(time), inner, outer)
+                        }
+                    };
+                    lights.push(LightState {
+                        node: id,
+                        kind,
+                        position,
+                        direction,
+                        ambient: light.ambient.at(time),
+                        diffuse: light.diffuse.at(time),
+                        specular: light.specular.at(time),
+                        attenuation,
+                        inner,
+                        outer,
+                    });
+                }
+                NodeKind::Group | NodeKind::Camera(_) => {}
+            }
+        }
+        Ok(FrameState {
+            index,
+            time,
+            camera,
+            objects,
+            lights,
+            ambient: self.settings.ambient,
+            background: self.settings.background,
+        })
+    }
+
+    /// World matrix of every node at `time`: parent world * local. Parent links never form
+    /// a cycle (the script layer refuses those).
+    pub fn world_matrices(&self, time: f64) -> Vec<DMat4> {
+        let mut world: Vec<Option<DMat4>> = vec![None; self.nodes.len()];
+        for id in 0..self.nodes.len() {
+            self.world_of(id, time, &mut world);
+        }
+        world.into_iter().map(|m| m.unwrap_or(DMat4::IDENTITY)).collect()
+    }
+
+    fn world_of(&self, id: NodeId, time: f64, memo: &mut [Option<DMat4>]) -> DMat4 {
+        if let Some(m) = memo[id] {
+            return m;
+        }
+        let local = self.nodes[id].transform.matrix_at(time);
+        let m = match self.nodes[id].parent {
+            Some(parent) => self.world_of(parent, time, memo) * local,
+            None => local,
+        };
+        memo[id] = Some(m);
+        m
+    }
+
+    fn camera_state(&self, time: f64, world: &[DMat4]) -> Result<CameraState> {
+        let node = &self.nodes[self.camera];
+        let NodeKind::Camera(camera) = &node.kind else {
+            return Err(Error::Other("internal: the camera node is not a camera".into()));
+        };
+        let (_, node_rotation, position) = world[self.camera].to_scale_rotation_translation();
+        let rotation = match &camera.target {
+            Some(target) => {
+                let target = target.at(time);
+                super::transform::look_at_rotation(position, target, camera.up).ok_or_else(
+                    || {
+                        Error::located(
+                            node.loc.clone(),
+                            format!(
+                                "camera: at t = {time} s the camera is at its target \
+                                 {target}, so it looks nowhere; move it or the target"
+                            ),
+                        )
+                    },
+                )?
+            }
+            None => node_rotation,
+        };
+        Ok(CameraState {
+            position,
+            rotation,
+            fov_y: camera.fov.at(time).to_radians(),
+            near: camera.near,
+            far: camera.far,
+        })
+    }
+}

@@ -1,0 +1,320 @@
+//! Triangle meshes: the primitives scripts make, and OBJ/MTL files loaded through tobj.
+
+use std::f64::consts::PI;
+use std::path::Path;
+
+use glam::DVec3;
+
+use super::material::Material;
+
+/// An indexed triangle mesh in object space. Normals are unit length or zero (a zero normal
+/// makes the renderers fall back to the face normal, shading.md "Geometry").
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Mesh {
+    pub name: String,
+    pub positions: Vec<[f32; 3]>,
+    pub normals: Vec<[f32; 3]>,
+    pub indices: Vec<u32>,
+}
+
+impl Mesh {
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+
+    fn push(&mut self, position: DVec3, normal: DVec3) -> u32 {
+        let index = self.positions.len() as u32;
+        self.positions.push(position.as_vec3().to_array());
+        self.normals.push(normal.normalize_or_zero().as_vec3().to_array());
+        index
+    }
+
+    /// A square of side `size` in the XZ plane, centred on the origin, normal +Y,
+    /// two counter-clockwise triangles seen from above.
+    pub fn plane(size: f64) -> Mesh {
+        let h = size / 2.0;
+        let mut m = Mesh { name: "plane".into(), ..Default::default() };
+        for (x, z) in [(-h, -h), (-h, h), (h, h), (h, -h)] {
+            m.push(DVec3::new(x, 0.0, z), DVec3::Y);
+        }
+        m.indices = vec![0, 1, 2, 0, 2, 3];
+        m
+    }
+
+    /// A cube of edge `size` centred on the origin, flat faces (4 vertices each).
+    pub fn cube(size: f64) -> Mesh {
+        let h = size / 2.0;
+        let mut m = Mesh { name: "cube".into(), ..Default::default() };
+        for normal in [DVec3::X, DVec3::NEG_X, DVec3::Y, DVec3::NEG_Y, DVec3::Z, DVec3::NEG_Z] {
+            // Two axes spanning the face, with u x v = normal (counter-clockwise from outside).
+            let u = if normal.y.abs() > 0.5 { DVec3::Z } else { DVec3::Y }.cross(normal);
+            let v = normal.cross(u);
+            let base = m.positions.len() as u32;
+            for (su, sv) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+                m.push((normal + u * su + v * sv) * h, normal);
+            }
+            m.indices.extend([base, base + 1, base + 2, base, base + 2, base + 3]);
+        }
+        m
+    }
+
+    /// A UV sphere with `segments` around +Y and `rings` from pole to pole, smooth normals.
+    /// The vertex grid and winding are those of bench-scene.md (three.js SphereGeometry):
+    /// `position = r * (-cos(phi) sin(theta), cos(theta), sin(phi) sin(theta))`, with the
+    /// degenerate triangle at each pole left out.
+    pub fn sphere(radius: f64, segments: u32, rings: u32) -> Mesh {
+        let mut m = Mesh { name: "sphere".into(), ..Default::default() };
+        for iy in 0..=rings {
+            let theta = PI * iy as f64 / rings as f64;
+            for ix in 0..=segments {
+                let phi = 2.0 * PI * ix as f64 / segments as f64;
+                let n = DVec3::new(-phi.cos() * theta.sin(), theta.cos(), phi.sin() * theta.sin());
+                m.push(n * radius, n);
+            }
+        }
+        let row = segments + 1;
+        for iy in 0..rings {
+            for ix in 0..segments {
+                let a = iy * row + ix + 1;
+                let b = iy * row + ix;
+                let c = (iy + 1) * row + ix;
+                let d = (iy + 1) * row + ix + 1;
+                if iy != 0 {
+                    m.indices.extend([a, b, d]);
+                }
+                if iy != rings - 1 {
+                    m.indices.extend([b, c, d]);
+                }
+            }
+        }
+        m
+    }
+
+    /// A cylinder of `radius` and `height` along +Y, centred on the origin: a smooth side
+    /// and two flat caps.
+    pub fn cylinder(radius: f64, height: f64, segments: u32) -> Mesh {
+        let mut m = Mesh { name: "cylinder".into(), ..Default::default() };
+        let h = height / 2.0;
+        let around = |i: u32| {
+            let phi = 2.0 * PI * i as f64 / segments as f64;
+            DVec3::new(phi.sin(), 0.0, phi.cos())
+        };
+        // Side: a column of two vertices per segment boundary.
+        for i in 0..=segments {
+            let n = around(i);
+            m.push(n * radius + DVec3::Y * h, n);
+            m.push(n * radius - DVec3::Y * h, n);
+        }
+        for i in 0..segments {
+            let (top0, bottom0, top1, bottom1) = (2 * i, 2 * i + 1, 2 * i + 2, 2 * i + 3);
+            m.indices.extend([top0, bottom0, bottom1, top0, bottom1, top1]);
+        }
+        // Caps: a centre and a ring each.
+        for (y, normal) in [(h, DVec3::Y), (-h, DVec3::NEG_Y)] {
+            let centre = m.push(DVec3::Y * y, normal);
+            for i in 0..=segments {
+                m.push(around(i) * radius + DVec3::Y * y, normal);
+            }
+            for i in 0..segments {
+                let (p, q) = (centre + 1 + i, centre + 2 + i);
+                if normal.y > 0.0 {
+                    m.indices.extend([centre, p, q]);
+                } else {
+                    m.indices.extend([centre, q, p]);
+                }
+            }
+        }
+        m
+    }
+}
+
+/// One part of an OBJ file: a model and the material its MTL gives it, if any.
+#[derive(Clone, Debug)]
+pub struct ObjPart {
+    pub mesh: Mesh,
+    pub material: Option<Material>,
+}
+
+/// What loading an OBJ found, besides its parts.
+#[derive(Clone, Debug, Default)]
+pub struct ObjLoad {
+    pub parts: Vec<ObjPart>,
+    /// Material libraries that were read.
+    pub material_files: Vec<std::path::PathBuf>,
+    /// Things that did not stop loading but that the user should know.
+    pub warnings: Vec<String>,
+}
+
+/// Loads an OBJ file with its MTL materials (Ka, Kd, Ks, Ns become the Phong material;
+/// textures are ignored). Faces are triangulated. A model without normals gets flat face
+/// normals (its vertices are split per face), since OBJ files without `vn` are mostly
+/// faceted models such as boxes. The error says what is wrong with the file.
+pub fn load_obj(path: &Path) -> Result<ObjLoad, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read it: {e}"))?;
+    let options = tobj::LoadOptions {
+        single_index: true,
+        triangulate: true,
+        ignore_points: true,
+        ignore_lines: true,
+    };
+    let folder = path.parent().unwrap_or(Path::new("."));
+    let material_files = std::cell::RefCell::new(Vec::new());
+    let material_errors = std::cell::RefCell::new(Vec::new());
+    let (models, materials) =
+        tobj::load_obj_buf(&mut text.as_bytes(), &options, |mtl_path| {
+            let full = folder.join(mtl_path);
+            match std::fs::read_to_string(&full) {
+                Ok(mtl) => {
+                    material_files.borrow_mut().push(full);
+                    tobj::load_mtl_buf(&mut mtl.as_bytes())
+                }
+                Err(e) => {
+                    material_errors.borrow_mut().push(format!("{}: {e}", full.display()));
+                    Err(tobj::LoadError::OpenFileFailed)
+                }
+            }
+        })
+        .map_err(|e| obj_error_message(&e))?;
+
+    let mut warnings: Vec<String> = material_errors
+        .into_inner()
+        .into_iter()
+        .map(|e| format!("material library not loaded ({e}); using the default material"))
+        .collect();
+    let materials = materials.unwrap_or_default();
+
+    let mut parts = Vec::new();
+    for model in models {
+        let m = &model.mesh;
+        if m.indices.is_empty() {
+            warnings.push(format!("object `{}` has no faces; it is left out", model.name));
+            continue;
+        }
+        if let Some(i) = m.positions.iter().position(|c| !c.is_finite()) {
+            let vertex = i / 3;
+            return Err(match vertex_line(&text, vertex) {
+                Some(line) => format!(
+                    "line {line}: vertex {} has a coordinate that is not a finite number",
+                    vertex + 1
+                ),
+                None => format!("vertex {} has a coordinate that is not a finite number", vertex + 1),
+            });
+        }
+        let position = |i: u32| {
+            let i = i as usize * 3;
+            DVec3::new(m.positions[i] as f64, m.positions[i + 1] as f64, m.positions[i + 2] as f64)
+        };
+        let mut mesh = Mesh { name: model.name.clone(), ..Default::default() };
+        if m.normals.len() == m.positions.len() {
+            for i in 0..m.positions.len() / 3 {
+                let n = DVec3::new(
+                    m.normals[3 * i] as f64,
+                    m.normals[3 * i + 1] as f64,
+                    m.normals[3 * i + 2] as f64,
+                );
+                let n = if n.is_finite() { n } else { DVec3::ZERO };
+                mesh.push(position(i as u32), n);
+            }
+            mesh.indices = m.indices.clone();
+        } else {
+            for tri in m.indices.chunks_exact(3) {
+                let [a, b, c] = [position(tri[0]), position(tri[1]), position(tri[2])];
+                let n = (b - a).cross(c - a);
+                let base = mesh.positions.len() as u32;
+                for p in [a, b, c] {
+                    mesh.push(p, n);
+                }
+                mesh.indices.extend([base, base + 1, base + 2]);
+            }
+        }
+        let material = m.material_id.and_then(|id| materials.get(id)).map(material_from_mtl);
+        parts.push(ObjPart { mesh, material });
+    }
+    if parts.is_empty() {
+        return Err("it has no triangles (no `f` lines, or only points and lines)".into());
+    }
+    Ok(ObjLoad { parts, material_files: material_files.into_inner(), warnings })
+}
+
+fn material_from_mtl(m: &tobj::Material) -> Material {
+    let default = Material::default();
+    let colour = |c: Option<[f32; 3]>, d: DVec3| {
+        c.map(|c| DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64))
+            .filter(|c| c.is_finite() && c.min_element() >= 0.0)
+            .unwrap_or(d)
+    };
+    Material {
+        ambient: colour(m.ambient, default.ambient),
+        diffuse: colour(m.diffuse, default.diffuse),
+        specular: colour(m.specular, default.specular),
+        shininess: m
+            .shininess
+            .map(f64::from)
+            .filter(|s| s.is_finite() && *s >= 0.0)
+            .unwrap_or(default.shininess),
+        shading: Default::default(),
+    }
+}
+
+/// The 1-based line of the `vertex`-th (0-based) `v` line.
+fn vertex_line(text: &str, vertex: usize) -> Option<usize> {
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| l.trim_start().starts_with("v ") || l.trim_start().starts_with("v\t"))
+        .nth(vertex)
+        .map(|(i, _)| i + 1)
+}
+
+fn obj_error_message(e: &tobj::LoadError) -> String {
+    use tobj::LoadError::*;
+    match e {
+        OpenFileFailed | ReadError => "it could not be read".into(),
+        UnrecognizedCharacter => "it has a character that is not valid OBJ".into(),
+        PositionParseError => "a `v` line has a coordinate that is not a number".into(),
+        NormalParseError => "a `vn` line has a component that is not a number".into(),
+        TexcoordParseError => "a `vt` line has a component that is not a number".into(),
+        FaceParseError => "an `f` line could not be parsed".into(),
+        FaceVertexOutOfBounds | FaceTexCoordOutOfBounds | FaceNormalOutOfBounds => {
+            "a face refers to a vertex, normal or texture coordinate that does not exist".into()
+        }
+        ScalingByZeroError => "a vertex has w = 0 (homogeneous coordinate), so it is at infinity".into(),
+        ColorParseError => "a `v` line has a number of values that is neither x y z [w] nor x y z r g b".into(),
+        other => format!("it is not a valid OBJ file ({other})"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every triangle's winding agrees with its vertex normals (counter-clockwise seen
+    /// from the side the normals point to).
+    fn assert_outward_winding(m: &Mesh) {
+        for tri in m.indices.chunks_exact(3) {
+            let p = |i: u32| DVec3::from(m.positions[i as usize].map(f64::from));
+            let n = |i: u32| DVec3::from(m.normals[i as usize].map(f64::from));
+            let face = (p(tri[1]) - p(tri[0])).cross(p(tri[2]) - p(tri[0]));
+            let normal = n(tri[0]) + n(tri[1]) + n(tri[2]);
+            assert!(face.dot(normal) > 0.0, "{} triangle {tri:?} winds inward", m.name);
+        }
+    }
+
+    #[test]
+    fn sphere_matches_the_bench_scene_counts() {
+        let m = Mesh::sphere(0.4, 64, 32);
+        assert_eq!(m.positions.len(), 2145);
+        assert_eq!(m.triangle_count(), 3968);
+        assert_outward_winding(&m);
+        for p in &m.positions {
+            assert!((DVec3::from(p.map(f64::from)).length() - 0.4).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn primitives_wind_counter_clockwise_seen_from_outside() {
+        assert_outward_winding(&Mesh::plane(2.0));
+        assert_outward_winding(&Mesh::cube(1.0));
+        assert_outward_winding(&Mesh::cylinder(0.5, 2.0, 12));
+        assert_eq!(Mesh::cube(1.0).triangle_count(), 12);
+    }
+}

@@ -1,0 +1,202 @@
+//! The scene: plain data built by a script, with no GPU types. [`frame`] evaluates it at a
+//! time into the state a renderer draws.
+
+pub mod frame;
+pub mod keys;
+pub mod light;
+pub mod material;
+pub mod mesh;
+pub mod transform;
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use glam::DVec3;
+
+pub use frame::{CameraState, FrameState, LightState, ObjectState};
+pub use keys::{Animated, Interpolation, Track};
+pub use light::{Light, LightKind};
+pub use material::{Material, Shading};
+pub use mesh::Mesh;
+pub use transform::Transform;
+
+use crate::SourceLoc;
+
+/// How linear colours become 8-bit values (shading.md, "Output encoding").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Encoding {
+    /// IEC 61966-2-1 transfer function, then quantization.
+    #[default]
+    Srgb,
+    /// Quantization of the clamped linear value, as a classic OpenGL program shows it.
+    Linear,
+}
+
+/// Scene-wide settings, from `settings(#{..})`. Defaults are documented in docs/scripting.md.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    pub width: u32,
+    pub height: u32,
+    pub fps: f64,
+    /// The frame count the script asked for (`frames`, or `duration * fps` rounded).
+    pub frames: Option<u32>,
+    pub background: DVec3,
+    pub ambient: DVec3,
+    pub encoding: Encoding,
+    /// Samples per pixel: 1, or 4 for 4x MSAA.
+    pub samples: u32,
+    /// Where `settings` was called, for errors about sizes found later.
+    pub loc: Option<SourceLoc>,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self {
+            width: 640,
+            height: 360,
+            fps: 24.0,
+            frames: None,
+            background: DVec3::ZERO,
+            ambient: DVec3::ZERO,
+            encoding: Encoding::Srgb,
+            samples: 1,
+            loc: None,
+        }
+    }
+}
+
+pub type NodeId = usize;
+pub type MeshId = usize;
+pub type MaterialId = usize;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Camera {
+    /// Vertical field of view, degrees.
+    pub fov: Animated<f64>,
+    pub near: f64,
+    pub far: f64,
+    /// A world-space point to look at; when set it decides the camera's orientation.
+    pub target: Option<Animated<DVec3>>,
+    pub up: DVec3,
+}
+
+impl Default for Camera {
+    fn default() -> Self {
+        Self { fov: Animated::new(45.0), near: 0.1, far: 100.0, target: None, up: DVec3::Y }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum NodeKind {
+    Group,
+    Object { mesh: MeshId, material: MaterialId },
+    Light(Light),
+    Camera(Camera),
+}
+
+/// A node of the hierarchy: every object, group, light and the camera is one.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Node {
+    /// What made it, for messages: "sphere", "spot_light", ...
+    pub name: String,
+    /// Where the script made it.
+    pub loc: SourceLoc,
+    pub parent: Option<NodeId>,
+    pub transform: Transform,
+    pub kind: NodeKind,
+}
+
+/// A scene as a script built it.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub script: PathBuf,
+    pub settings: Settings,
+    pub nodes: Vec<Node>,
+    pub meshes: Vec<Arc<Mesh>>,
+    pub materials: Vec<Material>,
+    pub camera: NodeId,
+    /// Every file the scene read besides the script (meshes, material libraries).
+    pub assets: Vec<PathBuf>,
+}
+
+impl Scene {
+    /// An empty scene with the default camera, at (0, 0, 5) looking down -Z.
+    pub fn new(script: PathBuf) -> Self {
+        let loc = SourceLoc::file_only(script.as_path());
+        let mut transform = Transform::default();
+        transform.position.base = DVec3::new(0.0, 0.0, 5.0);
+        let camera = Node {
+            name: "camera".into(),
+            loc,
+            parent: None,
+            transform,
+            kind: NodeKind::Camera(Camera::default()),
+        };
+        Self {
+            script,
+            settings: Settings::default(),
+            nodes: vec![camera],
+            meshes: Vec::new(),
+            materials: Vec::new(),
+            camera: 0,
+            assets: Vec::new(),
+        }
+    }
+
+    /// Whether anything changes over time. A static scene is one frame.
+    pub fn is_animated(&self) -> bool {
+        self.nodes.iter().any(|n| n.transform.is_animated() || node_kind_is_animated(&n.kind))
+    }
+
+    /// The time of the last key anywhere in the scene.
+    pub fn last_key_time(&self) -> f64 {
+        let mut end: f64 = 0.0;
+        for node in &self.nodes {
+            let t = &node.transform;
+            for e in [t.position.track.end_time(), t.scale.track.end_time()] {
+                end = end.max(e.unwrap_or(0.0));
+            }
+            end = end.max(t.rotation.track.end_time().unwrap_or(0.0));
+            match &node.kind {
+                NodeKind::Light(l) => end = end.max(l.last_key_time()),
+                NodeKind::Camera(c) => {
+                    end = end.max(c.fov.track.end_time().unwrap_or(0.0));
+                    if let Some(target) = &c.target {
+                        end = end.max(target.track.end_time().unwrap_or(0.0));
+                    }
+                }
+                _ => {}
+            }
+        }
+        end
+    }
+
+    /// How many frames the scene has: one when static (however many `frames` say, so
+    /// identical frames are never rendered twice), else the `frames` / `duration` setting,
+    /// else enough frames to reach the last key.
+    pub fn frame_count(&self) -> u32 {
+        if !self.is_animated() {
+            return 1;
+        }
+        match self.settings.frames {
+            Some(n) => n.max(1),
+            None => (self.last_key_time() * self.settings.fps).floor() as u32 + 1,
+        }
+    }
+
+    /// The time of frame `index`, in seconds: `index / fps`.
+    pub fn frame_time(&self, index: u32) -> f64 {
+        index as f64 / self.settings.fps
+    }
+}
+
+fn node_kind_is_animated(kind: &NodeKind) -> bool {
+    match kind {
+        NodeKind::Light(l) => l.is_animated(),
+        NodeKind::Camera(c) => {
+            c.fov.is_animated() || c.target.as_ref().is_some_and(|t| t.is_animated())
+        }
+        _ => false,
+    }
+}

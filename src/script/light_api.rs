@@ -1,0 +1,61 @@
+//! `directional_light`, `point_light`, `spot_light`.
+
+use glam::DVec3;
+use rhai::{Engine, Map, NativeCallContext, Position};
+
+use super::options::{Fallible, Options};
+use super::properties::TRANSFORM;
+use super::scene_api::apply_remaining;
+use super::{Builder, NodeHandle, Shared};
+use crate::scene::keys::Animated;
+use crate::scene::transform::quat_from_direction;
+use crate::scene::{Light, LightKind, NodeKind};
+
+/// Defaults: white diffuse and specular, no ambient, pointing straight down, attenuation
+/// (1, 0, 0) (none), a spot cone of 20 to 30 degrees.
+fn light(b: &mut Builder, func: &'static str, map: Map, pos: Position) -> Fallible<NodeHandle> {
+    let (kind, own): (LightKind, &[&str]) = match func {
+        "directional_light" => (LightKind::Directional, &["direction"]),
+        "point_light" => (
+            LightKind::Point { attenuation: Animated::new(DVec3::new(1.0, 0.0, 0.0)) },
+            &["attenuation"],
+        ),
+        _ => (
+            LightKind::Spot {
+                attenuation: Animated::new(DVec3::new(1.0, 0.0, 0.0)),
+                inner: Animated::new(20.0),
+                outer: Animated::new(30.0),
+            },
+            &["direction", "attenuation", "inner", "outer"],
+        ),
+    };
+    let allowed: Vec<&str> = own
+        .iter()
+        .chain(&["ambient", "diffuse", "specular", "color"])
+        .chain(TRANSFORM)
+        .copied()
+        .collect();
+    let o = Options::new(func, map, &allowed, pos)?;
+    if o.has("direction") && o.has("rotation") {
+        return Err(o.error("give `direction` or `rotation`, not both (both set the orientation)"));
+    }
+    if o.has("color") && (o.has("diffuse") || o.has("specular")) {
+        return Err(o.error("`color` sets diffuse and specular; give it or them, not both"));
+    }
+    let directed = !matches!(kind, LightKind::Point { .. });
+    let id = b.add_node(func, pos, NodeKind::Light(Light::new(kind)));
+    if directed {
+        b.scene.nodes[id].transform.rotation.base = quat_from_direction(DVec3::NEG_Y);
+    }
+    apply_remaining(b, id, o)?;
+    Ok(NodeHandle { id })
+}
+
+pub fn register(engine: &mut Engine, builder: &Shared) {
+    for func in ["directional_light", "point_light", "spot_light"] {
+        let b = builder.clone();
+        engine.register_fn(func, move |ctx: NativeCallContext, map: Map| {
+            light(&mut b.borrow_mut(), func, map, ctx.call_position())
+        });
+    }
+}

@@ -1,0 +1,101 @@
+//! `material(#{..})` and material properties.
+
+use rhai::{Dynamic, Engine, Map, NativeCallContext, Position};
+
+use super::options::{runtime_error, value_to_colour, value_to_number, Fallible, Options, MAX_SHININESS};
+use super::{Builder, MaterialHandle, Shared};
+use crate::scene::Material;
+
+const OPTIONS: &[&str] = &[
+    "ambient", "diffuse", "specular", "shininess", "shading", "bands", "edge", "edge_color",
+    "vertex_colors", "shader",
+];
+/// Options of the scripting API that this version does not implement yet.
+const NOT_YET: &[&str] = &["bands", "edge", "edge_color", "vertex_colors", "shader"];
+
+fn set(m: &mut Material, prop: &str, value: &Dynamic) -> Result<(), String> {
+    let what = |e: String| format!("`{prop}` {e}");
+    match prop {
+        "ambient" => m.ambient = value_to_colour(value).map_err(what)?,
+        "diffuse" => m.diffuse = value_to_colour(value).map_err(what)?,
+        "specular" => m.specular = value_to_colour(value).map_err(what)?,
+        "shininess" => {
+            let s = value_to_number(value).map_err(what)?;
+            if !(0.0..=MAX_SHININESS).contains(&s) {
+                return Err(format!(
+                    "`shininess` ({s}) must be between 0 and {MAX_SHININESS:e} (0 is a flat \
+                     highlight: pow(0, 0) = 1)"
+                ));
+            }
+            m.shininess = s;
+        }
+        "shading" => match value.clone().into_string().as_deref() {
+            Ok("phong") => {}
+            Ok("toon") => {
+                return Err("`shading: \"toon\"` is not available in this version yet; use \
+                            \"phong\""
+                    .into())
+            }
+            _ => return Err("`shading` must be \"phong\" or \"toon\"".into()),
+        },
+        p if NOT_YET.contains(&p) => {
+            return Err(format!("`{p}` is not available in this version of footlight yet"))
+        }
+        other => {
+            return Err(format!(
+                "a material has no property `{other}`; its properties are: {}",
+                OPTIONS.join(", ")
+            ))
+        }
+    }
+    Ok(())
+}
+
+fn material(b: &mut Builder, map: Map, pos: Position) -> Fallible<MaterialHandle> {
+    let o = Options::new("material", map, OPTIONS, pos)?;
+    let mut m = Material::default();
+    for (key, value) in o.remaining() {
+        set(&mut m, &key, &value).map_err(|e| runtime_error(pos, format!("material: {e}")))?;
+    }
+    b.scene.materials.push(m);
+    Ok(MaterialHandle { id: b.scene.materials.len() - 1 })
+}
+
+pub fn register(engine: &mut Engine, builder: &Shared) {
+    engine.register_type_with_name::<MaterialHandle>("Material");
+    let b = builder.clone();
+    engine.register_fn("material", move |ctx: NativeCallContext, map: Map| {
+        material(&mut b.borrow_mut(), map, ctx.call_position())
+    });
+    let b = builder.clone();
+    engine.register_fn("material", move |ctx: NativeCallContext| {
+        material(&mut b.borrow_mut(), Map::new(), ctx.call_position())
+    });
+    for prop in ["ambient", "diffuse", "specular", "shininess", "shading"] {
+        let b = builder.clone();
+        engine.register_fn(
+            format!("set${prop}"),
+            move |ctx: NativeCallContext, h: &mut MaterialHandle, value: Dynamic| -> Fallible<()> {
+                let mut b = b.borrow_mut();
+                set(&mut b.scene.materials[h.id], prop, &value)
+                    .map_err(|e| runtime_error(ctx.call_position(), format!("material: {e}")))
+            },
+        );
+    }
+    let b = builder.clone();
+    engine.register_get("diffuse", move |h: &mut MaterialHandle| {
+        super::values::Rgb(b.borrow().scene.materials[h.id].diffuse)
+    });
+    let b = builder.clone();
+    engine.register_get("ambient", move |h: &mut MaterialHandle| {
+        super::values::Rgb(b.borrow().scene.materials[h.id].ambient)
+    });
+    let b = builder.clone();
+    engine.register_get("specular", move |h: &mut MaterialHandle| {
+        super::values::Rgb(b.borrow().scene.materials[h.id].specular)
+    });
+    let b = builder.clone();
+    engine.register_get("shininess", move |h: &mut MaterialHandle| {
+        b.borrow().scene.materials[h.id].shininess
+    });
+}

@@ -1,0 +1,247 @@
+//! Reading option maps (`sphere(#{ radius: 1.0 })`) and arguments, with the checks every
+//! value must pass. Errors name the function, the key and what to change.
+
+use glam::DVec3;
+use rhai::{Dynamic, EvalAltResult, Map, NativeCallContext, Position};
+
+use super::values::{Rgb, Vec3};
+
+/// Colours and light terms above this are refused, so that sums of products of them stay
+/// finite in 32-bit floats (shading.md only asks that values above 10^4 work).
+pub const MAX_COLOUR: f64 = 1e6;
+/// Largest accepted specular exponent.
+pub const MAX_SHININESS: f64 = 1e6;
+
+pub fn runtime_error(pos: Position, message: impl Into<String>) -> Box<EvalAltResult> {
+    EvalAltResult::ErrorRuntime(Dynamic::from(message.into()), pos).into()
+}
+
+pub type Fallible<T> = Result<T, Box<EvalAltResult>>;
+
+/// A number argument: a Rhai integer or float.
+pub fn number_arg(ctx: &NativeCallContext, what: &str, value: &Dynamic) -> Fallible<f64> {
+    as_number(value).ok_or_else(|| {
+        runtime_error(
+            ctx.call_position(),
+            format!("{what}: expected a number, found {}", describe(value)),
+        )
+    })
+}
+
+pub fn as_number(value: &Dynamic) -> Option<f64> {
+    value.as_float().ok().or_else(|| value.as_int().ok().map(|i| i as f64))
+}
+
+/// The type of a value in words, for messages.
+pub fn describe(value: &Dynamic) -> String {
+    if value.is::<Vec3>() {
+        "a vec3".into()
+    } else if value.is::<Rgb>() {
+        "an rgb colour".into()
+    } else if value.is_string() {
+        format!("the string {value:?}")
+    } else if value.is_unit() {
+        "nothing (unit)".into()
+    } else {
+        format!("a value of type {}", value.type_name())
+    }
+}
+
+/// The edit distance between two short strings (for "did you mean").
+fn distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let next = (prev + usize::from(ca != *cb)).min(row[j] + 1).min(row[j + 1] + 1);
+            prev = row[j + 1];
+            row[j + 1] = next;
+        }
+    }
+    row[b.len()]
+}
+
+/// The allowed name closest to `name`, if it is close enough to be a typo.
+pub fn suggestion<'a>(name: &str, allowed: &[&'a str]) -> Option<&'a str> {
+    allowed
+        .iter()
+        .map(|a| (distance(name, a), *a))
+        .filter(|(d, a)| *d <= 2.max(a.len() / 3))
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, a)| a)
+}
+
+/// An option map being read. Unknown keys are refused when it is made.
+pub struct Options {
+    func: &'static str,
+    map: Map,
+    pos: Position,
+}
+
+impl Options {
+    pub fn new(func: &'static str, map: Map, allowed: &[&str], pos: Position) -> Fallible<Self> {
+        for key in map.keys() {
+            if !allowed.contains(&key.as_str()) {
+                let hint = suggestion(key, allowed)
+                    .map(|s| format!(" (did you mean `{s}`?)"))
+                    .unwrap_or_default();
+                return Err(runtime_error(
+                    pos,
+                    format!(
+                        "{func}: unknown option `{key}`{hint}; the options are: {}",
+                        allowed.join(", ")
+                    ),
+                ));
+            }
+        }
+        Ok(Self { func, map, pos })
+    }
+
+    pub fn func(&self) -> &'static str {
+        self.func
+    }
+
+    pub fn pos(&self) -> Position {
+        self.pos
+    }
+
+    pub fn error(&self, message: impl std::fmt::Display) -> Box<EvalAltResult> {
+        runtime_error(self.pos, format!("{}: {message}", self.func))
+    }
+
+    /// The keys not read yet, with their values.
+    pub fn remaining(self) -> Map {
+        self.map
+    }
+
+    pub fn has(&self, key: &str) -> bool {
+        self.map.contains_key(key)
+    }
+
+    pub fn take(&mut self, key: &str) -> Option<Dynamic> {
+        self.map.remove(key)
+    }
+
+    fn expected(&self, key: &str, what: &str, value: &Dynamic) -> Box<EvalAltResult> {
+        self.error(format!("`{key}` must be {what}, not {}", describe(value)))
+    }
+
+    pub fn number(&mut self, key: &str) -> Fallible<Option<f64>> {
+        let Some(value) = self.take(key) else { return Ok(None) };
+        let n = as_number(&value).ok_or_else(|| self.expected(key, "a number", &value))?;
+        check_finite(n).map_err(|m| self.error(format!("`{key}` {m}")))?;
+        Ok(Some(n))
+    }
+
+    /// A whole number in `min ..= max`.
+    pub fn count(&mut self, key: &str, min: u32, max: u32) -> Fallible<Option<u32>> {
+        let Some(value) = self.take(key) else { return Ok(None) };
+        let n = match value.as_int() {
+            Ok(n) => n as f64,
+            Err(_) => match value.as_float() {
+                Ok(f) if f.fract() == 0.0 => f,
+                _ => return Err(self.expected(key, "a whole number", &value)),
+            },
+        };
+        if n < min as f64 || n > max as f64 {
+            return Err(self.error(format!("`{key}` ({n}) must be between {min} and {max}")));
+        }
+        Ok(Some(n as u32))
+    }
+
+    pub fn colour(&mut self, key: &str) -> Fallible<Option<DVec3>> {
+        let Some(value) = self.take(key) else { return Ok(None) };
+        let c = value_to_colour(&value).map_err(|m| self.error(format!("`{key}` {m}")))?;
+        Ok(Some(c))
+    }
+
+    pub fn string(&mut self, key: &str) -> Fallible<Option<String>> {
+        let Some(value) = self.take(key) else { return Ok(None) };
+        if !value.is_string() {
+            return Err(self.expected(key, "a string", &value));
+        }
+        Ok(Some(value.to_string()))
+    }
+
+    pub fn custom<T: Clone + 'static>(&mut self, key: &str, what: &str) -> Fallible<Option<T>> {
+        let Some(value) = self.take(key) else { return Ok(None) };
+        match value.clone().try_cast::<T>() {
+            Some(v) => Ok(Some(v)),
+            None => Err(self.expected(key, what, &value)),
+        }
+    }
+}
+
+pub fn check_finite(n: f64) -> Result<(), String> {
+    if n.is_finite() {
+        Ok(())
+    } else {
+        Err(format!("is {n}; every number must be finite (a division by zero?)"))
+    }
+}
+
+/// A colour value: `rgb(..)`; each component finite, `>= 0` and at most [`MAX_COLOUR`].
+pub fn value_to_colour(value: &Dynamic) -> Result<DVec3, String> {
+    let Some(c) = value.clone().try_cast::<Rgb>() else {
+        return Err(format!("must be a colour rgb(r, g, b), not {}", describe(value)));
+    };
+    check_colour(c.0)?;
+    Ok(c.0)
+}
+
+pub fn check_colour(c: DVec3) -> Result<(), String> {
+    let shown = format!("rgb({}, {}, {})", c.x, c.y, c.z);
+    if !c.is_finite() {
+        return Err(format!("{shown} is not finite"));
+    }
+    if c.min_element() < 0.0 {
+        return Err(format!(
+            "{shown} has a negative component; colours are linear RGB, each >= 0"
+        ));
+    }
+    if c.max_element() > MAX_COLOUR {
+        return Err(format!("{shown} has a component above the largest allowed, {MAX_COLOUR:e}"));
+    }
+    Ok(())
+}
+
+pub fn value_to_vec3(value: &Dynamic) -> Result<DVec3, String> {
+    value
+        .clone()
+        .try_cast::<Vec3>()
+        .map(|v| v.0)
+        .ok_or_else(|| format!("must be a vec3(x, y, z), not {}", describe(value)))
+}
+
+pub fn value_to_scale(value: &Dynamic) -> Result<DVec3, String> {
+    if let Some(n) = as_number(value) {
+        check_finite(n)?;
+        return Ok(DVec3::splat(n));
+    }
+    value
+        .clone()
+        .try_cast::<Vec3>()
+        .map(|v| v.0)
+        .ok_or_else(|| format!("must be a vec3 or a number, not {}", describe(value)))
+}
+
+pub fn value_to_number(value: &Dynamic) -> Result<f64, String> {
+    let n = as_number(value).ok_or_else(|| format!("must be a number, not {}", describe(value)))?;
+    check_finite(n)?;
+    Ok(n)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn suggestions_catch_typos_but_not_unrelated_words() {
+        let allowed = ["radius", "segments", "rings", "material"];
+        assert_eq!(suggestion("radus", &allowed), Some("radius"));
+        assert_eq!(suggestion("materail", &allowed), Some("material"));
+        assert_eq!(suggestion("colour", &allowed), None);
+    }
+}

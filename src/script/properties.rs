@@ -1,0 +1,434 @@
+//! Node properties: what `h.prop = value`, `h.prop`, constructor options and `h.key(..)`
+//! all go through, so a value is checked the same way wherever it is given.
+
+use glam::{DQuat, DVec3};
+use rhai::{Dynamic, Engine, NativeCallContext};
+
+use super::options::{
+    runtime_error, value_to_colour, value_to_number, value_to_scale, value_to_vec3, Fallible,
+};
+use super::{Builder, MaterialHandle, NodeHandle, Shared};
+use crate::scene::keys::{Animated, Interpolation};
+use crate::scene::transform::{euler_degrees_from_quat, quat_from_direction, quat_from_euler_degrees};
+use crate::scene::{Light, LightKind, NodeId, NodeKind};
+
+pub const TRANSFORM: &[&str] = &["position", "rotation", "scale", "parent"];
+const LIGHT_COLOURS: &[&str] = &["ambient", "diffuse", "specular", "color"];
+/// Every settable node property, for registering `h.prop = value`.
+const ALL: &[&str] = &[
+    "position", "rotation", "scale", "parent", "material", "ambient", "diffuse", "specular",
+    "color", "direction", "attenuation", "inner", "outer", "target", "up", "fov", "near", "far",
+];
+
+/// The properties a node can be given (as options or by assignment).
+pub fn settable(kind: &NodeKind) -> Vec<&'static str> {
+    let mut props = TRANSFORM.to_vec();
+    match kind {
+        NodeKind::Group => {}
+        NodeKind::Object { .. } => props.push("material"),
+        NodeKind::Light(light) => {
+            props.extend(LIGHT_COLOURS);
+            match light.kind {
+                LightKind::Directional => props.push("direction"),
+                LightKind::Point { .. } => props.push("attenuation"),
+                LightKind::Spot { .. } => {
+                    props.extend(["direction", "attenuation", "inner", "outer"])
+                }
+            }
+        }
+        NodeKind::Camera(_) => props.extend(["target", "up", "fov", "near", "far"]),
+    }
+    props
+}
+
+/// The properties of a node that can be keyed.
+pub fn keyable(kind: &NodeKind) -> Vec<&'static str> {
+    let mut props = vec!["position", "rotation", "scale"];
+    match kind {
+        NodeKind::Light(light) => {
+            props.extend(LIGHT_COLOURS);
+            match light.kind {
+                LightKind::Directional => props.push("direction"),
+                LightKind::Point { .. } => props.push("attenuation"),
+                LightKind::Spot { .. } => {
+                    props.extend(["direction", "attenuation", "inner", "outer"])
+                }
+            }
+        }
+        NodeKind::Camera(_) => props.extend(["fov", "target"]),
+        _ => {}
+    }
+    props
+}
+
+fn kind_name(kind: &NodeKind) -> &'static str {
+    match kind {
+        NodeKind::Group => "group",
+        NodeKind::Object { .. } => "object",
+        NodeKind::Light(l) => l.type_name(),
+        NodeKind::Camera(_) => "camera",
+    }
+}
+
+/// A property value, checked.
+enum Value {
+    Vector(DVec3),
+    Rotation(DQuat),
+    Number(f64),
+}
+
+/// Checks `value` for property `prop` of a node of `kind`.
+fn parse(kind: &NodeKind, prop: &str, value: &Dynamic) -> Result<Value, String> {
+    let what = |m: String| format!("`{prop}` {m}");
+    Ok(match prop {
+        "position" => Value::Vector(value_to_vec3(value).map_err(what)?),
+        "rotation" => Value::Rotation(quat_from_euler_degrees(value_to_vec3(value).map_err(what)?)),
+        "scale" => Value::Vector(value_to_scale(value).map_err(what)?),
+        "ambient" | "diffuse" | "specular" | "color" => {
+            Value::Vector(value_to_colour(value).map_err(what)?)
+        }
+        "direction" => {
+            let d = value_to_vec3(value).map_err(what)?;
+            if d.length_squared() == 0.0 || !d.normalize().is_finite() {
+                return Err("`direction` is the zero vector; a light must point somewhere".into());
+            }
+            Value::Rotation(quat_from_direction(d))
+        }
+        "up" => {
+            let d = value_to_vec3(value).map_err(what)?;
+            if d.length_squared() == 0.0 {
+                return Err("`up` is the zero vector".into());
+            }
+            Value::Vector(d)
+        }
+        "target" => Value::Vector(value_to_vec3(value).map_err(what)?),
+        "attenuation" => {
+            let a = value_to_vec3(value).map_err(what)?;
+            check_attenuation(a)?;
+            Value::Vector(a)
+        }
+        "inner" | "outer" => {
+            let n = value_to_number(value).map_err(what)?;
+            if !(0.0..=90.0).contains(&n) {
+                return Err(format!(
+                    "`{prop}` ({n}) must be between 0 and 90 degrees (a half-angle of the cone)"
+                ));
+            }
+            Value::Number(n)
+        }
+        "fov" => {
+            let n = value_to_number(value).map_err(what)?;
+            if !(n > 0.0 && n < 180.0) {
+                return Err(format!("`fov` ({n}) must be between 0 and 180 degrees"));
+            }
+            Value::Number(n)
+        }
+        "near" | "far" => {
+            let n = value_to_number(value).map_err(what)?;
+            if n <= 0.0 {
+                return Err(format!("`{prop}` ({n}) must be greater than 0"));
+            }
+            Value::Number(n)
+        }
+        other => {
+            return Err(format!(
+                "a {} has no property `{other}`; its properties are: {}",
+                kind_name(kind),
+                settable(kind).join(", ")
+            ))
+        }
+    })
+}
+
+/// `(kc, kl, kq)`: each finite and `>= 0`, and `kc > 0` so that `a = 1 / (kc + kl d + kq d^2)`
+/// is finite everywhere, at the light's position too.
+pub fn check_attenuation(a: DVec3) -> Result<(), String> {
+    let shown = format!("vec3({}, {}, {})", a.x, a.y, a.z);
+    if a.min_element() < 0.0 {
+        return Err(format!(
+            "attenuation {shown} has a negative term; kc, kl and kq must each be >= 0"
+        ));
+    }
+    if a.x <= 0.0 || (a.x as f32) <= 0.0 {
+        return Err(format!(
+            "attenuation {shown} has kc = 0, so the light would be infinitely bright at its \
+             position; use kc > 0 (1 is usual)"
+        ));
+    }
+    Ok(())
+}
+
+fn light_mut(kind: &mut NodeKind) -> Option<&mut Light> {
+    match kind {
+        NodeKind::Light(l) => Some(l),
+        _ => None,
+    }
+}
+
+/// Sets property `prop` of node `id` (no cross-property checks; see [`validate`]).
+pub fn apply(b: &mut Builder, id: NodeId, prop: &str, value: &Dynamic) -> Result<(), String> {
+    let kind = &b.scene.nodes[id].kind;
+    if !settable(kind).contains(&prop) {
+        return Err(format!(
+            "a {} has no property `{prop}`; its properties are: {}",
+            kind_name(kind),
+            settable(kind).join(", ")
+        ));
+    }
+    match prop {
+        "parent" => {
+            let parent = if value.is_unit() {
+                None
+            } else {
+                let h = value.clone().try_cast::<NodeHandle>().ok_or(
+                    "`parent` must be a handle returned by an object, group, light or camera \
+                     function",
+                )?;
+                Some(h.id)
+            };
+            return b.set_parent(id, parent);
+        }
+        "material" => {
+            let m = value
+                .clone()
+                .try_cast::<MaterialHandle>()
+                .ok_or("`material` must be a handle returned by material(#{..})")?;
+            if let NodeKind::Object { material, .. } = &mut b.scene.nodes[id].kind {
+                *material = m.id;
+            }
+            return Ok(());
+        }
+        _ => {}
+    }
+    let parsed = parse(&b.scene.nodes[id].kind, prop, value)?;
+    let node = &mut b.scene.nodes[id];
+    match (prop, parsed) {
+        ("position", Value::Vector(v)) => node.transform.position.base = v,
+        ("scale", Value::Vector(v)) => node.transform.scale.base = v,
+        ("rotation" | "direction", Value::Rotation(q)) => node.transform.rotation.base = q,
+        (colour @ ("ambient" | "diffuse" | "specular" | "color"), Value::Vector(c)) => {
+            let light = light_mut(&mut node.kind).ok_or("not a light")?;
+            match colour {
+                "ambient" => light.ambient.base = c,
+                "diffuse" => light.diffuse.base = c,
+                "specular" => light.specular.base = c,
+                _ => {
+                    light.diffuse.base = c;
+                    light.specular.base = c;
+                }
+            }
+        }
+        ("attenuation", Value::Vector(a)) => match &mut node.kind {
+            NodeKind::Light(Light {
+                kind: LightKind::Point { attenuation } | LightKind::Spot { attenuation, .. },
+                ..
+            }) => attenuation.base = a,
+            _ => return Err("only point and spot lights have attenuation".into()),
+        },
+        (angle @ ("inner" | "outer"), Value::Number(n)) => match &mut node.kind {
+            NodeKind::Light(Light { kind: LightKind::Spot { inner, outer, .. }, .. }) => {
+                if angle == "inner" {
+                    inner.base = n
+                } else {
+                    outer.base = n
+                }
+            }
+            _ => return Err("only spot lights have a cone".into()),
+        },
+        (camera_prop, value) => {
+            let NodeKind::Camera(camera) = &mut node.kind else {
+                return Err(format!("`{camera_prop}` belongs to the camera"));
+            };
+            match (camera_prop, value) {
+                ("target", Value::Vector(t)) => match &mut camera.target {
+                    Some(target) => target.base = t,
+                    None => camera.target = Some(Animated::new(t)),
+                },
+                ("up", Value::Vector(u)) => camera.up = u,
+                ("fov", Value::Number(n)) => camera.fov.base = n,
+                ("near", Value::Number(n)) => camera.near = n,
+                ("far", Value::Number(n)) => camera.far = n,
+                _ => return Err(format!("internal: unexpected value for `{camera_prop}`")),
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Checks that hold between properties: a spot's inner angle within its outer one, the
+/// camera's near plane before its far plane.
+pub fn validate(b: &Builder, id: NodeId) -> Result<(), String> {
+    match &b.scene.nodes[id].kind {
+        NodeKind::Light(Light { kind: LightKind::Spot { inner, outer, .. }, .. }) => {
+            if inner.base > outer.base {
+                return Err(format!(
+                    "inner ({}) is larger than outer ({}); the inner cone must lie within the \
+                     outer one",
+                    inner.base, outer.base
+                ));
+            }
+        }
+        NodeKind::Camera(camera) => {
+            if camera.near >= camera.far {
+                return Err(format!(
+                    "near ({}) must be less than far ({})",
+                    camera.near, camera.far
+                ));
+            }
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+/// The current (base) value of a property.
+pub fn get(b: &Builder, id: NodeId, prop: &str) -> Result<Dynamic, String> {
+    use super::values::{Rgb, Vec3};
+    let node = &b.scene.nodes[id];
+    let t = &node.transform;
+    let light = match &node.kind {
+        NodeKind::Light(l) => Some(l),
+        _ => None,
+    };
+    Ok(match (prop, light, &node.kind) {
+        ("position", ..) => Dynamic::from(Vec3(t.position.base)),
+        ("rotation", ..) => Dynamic::from(Vec3(euler_degrees_from_quat(t.rotation.base))),
+        ("scale", ..) => Dynamic::from(Vec3(t.scale.base)),
+        ("parent", ..) => match node.parent {
+            Some(p) => Dynamic::from(NodeHandle { id: p }),
+            None => Dynamic::UNIT,
+        },
+        ("material", _, NodeKind::Object { material, .. }) => {
+            Dynamic::from(MaterialHandle { id: *material })
+        }
+        ("ambient", Some(l), _) => Dynamic::from(Rgb(l.ambient.base)),
+        ("diffuse" | "color", Some(l), _) => Dynamic::from(Rgb(l.diffuse.base)),
+        ("specular", Some(l), _) => Dynamic::from(Rgb(l.specular.base)),
+        ("direction", Some(_), _) => Dynamic::from(Vec3(t.rotation.base * DVec3::NEG_Z)),
+        ("attenuation", Some(l), _) => match &l.kind {
+            LightKind::Point { attenuation } | LightKind::Spot { attenuation, .. } => {
+                Dynamic::from(Vec3(attenuation.base))
+            }
+            LightKind::Directional => return Err("a directional light has no attenuation".into()),
+        },
+        ("inner" | "outer", Some(l), _) => match &l.kind {
+            LightKind::Spot { inner, outer, .. } => {
+                Dynamic::from(if prop == "inner" { inner.base } else { outer.base })
+            }
+            _ => return Err(format!("only spot lights have `{prop}`")),
+        },
+        (_, _, NodeKind::Camera(c)) => match prop {
+            "fov" => Dynamic::from(c.fov.base),
+            "near" => Dynamic::from(c.near),
+            "far" => Dynamic::from(c.far),
+            "up" => Dynamic::from(Vec3(c.up)),
+            "target" => c.target.as_ref().map_or(Dynamic::UNIT, |t| Dynamic::from(Vec3(t.base))),
+            _ => return Err(format!("the camera has no property `{prop}`")),
+        },
+        _ => {
+            return Err(format!(
+                "a {} has no property `{prop}`; its properties are: {}",
+                kind_name(&node.kind),
+                settable(&node.kind).join(", ")
+            ))
+        }
+    })
+}
+
+/// Adds a key: property `prop` takes `value` at `time` (seconds).
+pub fn key(
+    b: &mut Builder,
+    id: NodeId,
+    prop: &str,
+    time: f64,
+    value: &Dynamic,
+    interpolation: Interpolation,
+) -> Result<(), String> {
+    let kind = &b.scene.nodes[id].kind;
+    if !keyable(kind).contains(&prop) {
+        return Err(format!(
+            "`{prop}` of a {} cannot be keyed; its keyable properties are: {}",
+            kind_name(kind),
+            keyable(kind).join(", ")
+        ));
+    }
+    if !time.is_finite() {
+        return Err(format!("the key time ({time}) must be a finite number of seconds"));
+    }
+    let parsed = parse(kind, prop, value)?;
+    let node = &mut b.scene.nodes[id];
+    let t = &mut node.transform;
+    match (prop, parsed) {
+        ("position", Value::Vector(v)) => t.position.track.insert(time, v, interpolation),
+        ("scale", Value::Vector(v)) => t.scale.track.insert(time, v, interpolation),
+        ("rotation" | "direction", Value::Rotation(q)) => {
+            t.rotation.track.insert(time, q, interpolation)
+        }
+        (_, value) => match (&mut node.kind, value) {
+            (NodeKind::Light(light), Value::Vector(v)) => match prop {
+                "ambient" => light.ambient.track.insert(time, v, interpolation),
+                "diffuse" => light.diffuse.track.insert(time, v, interpolation),
+                "specular" => light.specular.track.insert(time, v, interpolation),
+                "color" => {
+                    light.diffuse.track.insert(time, v, interpolation);
+                    light.specular.track.insert(time, v, interpolation);
+                }
+                _ => match &mut light.kind {
+                    LightKind::Point { attenuation } | LightKind::Spot { attenuation, .. } => {
+                        attenuation.track.insert(time, v, interpolation)
+                    }
+                    LightKind::Directional => {}
+                },
+            },
+            (NodeKind::Light(light), Value::Number(n)) => {
+                if let LightKind::Spot { inner, outer, .. } = &mut light.kind {
+                    let angle = if prop == "inner" { inner } else { outer };
+                    angle.track.insert(time, n, interpolation);
+                }
+            }
+            (NodeKind::Camera(camera), Value::Number(n)) => {
+                camera.fov.track.insert(time, n, interpolation)
+            }
+            (NodeKind::Camera(camera), Value::Vector(v)) => camera
+                .target
+                .get_or_insert_with(|| Animated::new(v))
+                .track
+                .insert(time, v, interpolation),
+            _ => return Err(format!("internal: unexpected key value for `{prop}`")),
+        },
+    }
+    Ok(())
+}
+
+/// Registers `h.prop = value` and `h.prop` for every node property, and the same for
+/// materials (in material_api).
+pub fn register(engine: &mut Engine, builder: &Shared) {
+    engine.register_type_with_name::<NodeHandle>("Node");
+    for &prop in ALL {
+        let b = builder.clone();
+        engine.register_fn(
+            format!("set${prop}"),
+            move |ctx: NativeCallContext, h: &mut NodeHandle, value: Dynamic| -> Fallible<()> {
+                let mut b = b.borrow_mut();
+                let name = b.scene.nodes[h.id].name.clone();
+                apply(&mut b, h.id, prop, &value)
+                    .and_then(|()| validate(&b, h.id))
+                    .map_err(|m| runtime_error(ctx.call_position(), format!("{name}: {m}")))
+            },
+        );
+        let b = builder.clone();
+        engine.register_fn(
+            format!("get${prop}"),
+            move |ctx: NativeCallContext, h: &mut NodeHandle| -> Fallible<Dynamic> {
+                let b = b.borrow();
+                let name = b.scene.nodes[h.id].name.clone();
+                get(&b, h.id, prop).map_err(|m| runtime_error(ctx.call_position(), format!("{name}: {m}")))
+            },
+        );
+    }
+    let b = builder.clone();
+    engine.register_fn("to_string", move |h: &mut NodeHandle| b.borrow().describe(h.id));
+    let b = builder.clone();
+    engine.register_fn("to_debug", move |h: &mut NodeHandle| b.borrow().describe(h.id));
+    engine.register_fn("==", |a: NodeHandle, b: NodeHandle| a == b);
+}

@@ -1,0 +1,294 @@
+//! `settings`, `camera`, the primitives, `mesh`, `group`, and the hierarchy methods
+//! `add` and `look_at`.
+
+use std::sync::Arc;
+
+use glam::DVec3;
+use rhai::{Engine, Map, NativeCallContext, Position};
+
+use super::options::{runtime_error, Fallible, Options};
+use super::properties::{self, TRANSFORM};
+use super::values::Vec3;
+use super::{Builder, MaterialHandle, NodeHandle, Shared};
+use crate::scene::mesh::{load_obj, Mesh};
+use crate::scene::transform::look_at_rotation;
+use crate::scene::{Encoding, MaterialId, NodeId, NodeKind};
+
+/// Largest image side a script may ask for; the device's own limit is checked at render.
+pub const MAX_IMAGE_SIDE: u32 = 16384;
+/// Most segments or rings of a tessellated primitive.
+const MAX_TESSELLATION: u32 = 4096;
+
+/// Applies the options left after a constructor read its own: transform keys, `material`,
+/// light and camera properties. Then checks the node as a whole.
+pub fn apply_remaining(b: &mut Builder, id: NodeId, options: Options) -> Fallible<()> {
+    let (func, pos) = (options.func(), options.pos());
+    for (key, value) in options.remaining() {
+        properties::apply(b, id, &key, &value)
+            .map_err(|m| runtime_error(pos, format!("{func}: {m}")))?;
+    }
+    properties::validate(b, id).map_err(|m| runtime_error(pos, format!("{func}: {m}")))
+}
+
+fn positive(o: &mut Options, key: &str, default: f64) -> Fallible<f64> {
+    let v = o.number(key)?.unwrap_or(default);
+    if v <= 0.0 {
+        return Err(o.error(format!("`{key}` ({v}) must be greater than 0")));
+    }
+    Ok(v)
+}
+
+fn object_material(b: &mut Builder, o: &mut Options) -> Fallible<MaterialId> {
+    match o.custom::<MaterialHandle>("material", "a handle returned by material(#{..})")? {
+        Some(m) => Ok(m.id),
+        None => Ok(b.default_material()),
+    }
+}
+
+/// Makes an object node for a primitive mesh, then applies the remaining options.
+fn primitive(
+    b: &mut Builder,
+    mut o: Options,
+    key: String,
+    make: impl FnOnce() -> Mesh,
+) -> Fallible<NodeHandle> {
+    let material = object_material(b, &mut o)?;
+    let mesh = b.primitive_mesh(key, make);
+    let id = b.add_node(o.func(), o.pos(), NodeKind::Object { mesh, material });
+    apply_remaining(b, id, o)?;
+    Ok(NodeHandle { id })
+}
+
+fn with_transform<'a>(own: &[&'a str]) -> Vec<&'a str> {
+    own.iter().copied().chain(TRANSFORM.iter().copied()).collect()
+}
+
+fn settings(b: &mut Builder, map: Map, pos: Position) -> Fallible<()> {
+    let allowed = [
+        "width", "height", "fps", "frames", "duration", "background", "ambient", "encoding",
+        "samples",
+    ];
+    let mut o = Options::new("settings", map, &allowed, pos)?;
+    let mut s = b.scene.settings.clone();
+    if let Some(w) = o.count("width", 1, MAX_IMAGE_SIDE)? {
+        s.width = w;
+    }
+    if let Some(h) = o.count("height", 1, MAX_IMAGE_SIDE)? {
+        s.height = h;
+    }
+    if o.has("fps") {
+        s.fps = positive(&mut o, "fps", 24.0)?;
+    }
+    if o.has("frames") && o.has("duration") {
+        return Err(o.error("give `frames` or `duration`, not both"));
+    }
+    if let Some(n) = o.count("frames", 1, 10_000_000)? {
+        s.frames = Some(n);
+    }
+    if o.has("duration") {
+        let d = positive(&mut o, "duration", 1.0)?;
+        s.frames = Some(((d * s.fps).round() as u32).max(1));
+    }
+    if let Some(c) = o.colour("background")? {
+        s.background = c;
+    }
+    if let Some(c) = o.colour("ambient")? {
+        s.ambient = c;
+    }
+    if let Some(e) = o.string("encoding")? {
+        s.encoding = match e.as_str() {
+            "srgb" => Encoding::Srgb,
+            "linear" => Encoding::Linear,
+            other => {
+                return Err(o.error(format!(
+                    "`encoding` is \"{other}\"; it must be \"srgb\" or \"linear\""
+                )))
+            }
+        };
+    }
+    if let Some(n) = o.count("samples", 1, 64)? {
+        if n != 1 && n != 4 {
+            return Err(o.error(format!("`samples` is {n}; it must be 1 or 4 (4x MSAA)")));
+        }
+        s.samples = n;
+    }
+    s.loc = Some(b.loc(pos));
+    b.scene.settings = s;
+    Ok(())
+}
+
+fn camera(b: &mut Builder, map: Map, pos: Position) -> Fallible<NodeHandle> {
+    let allowed = with_transform(&["target", "up", "fov", "near", "far"]);
+    let o = Options::new("camera", map, &allowed, pos)?;
+    if let Some(first) = &b.camera_made_at {
+        return Err(o.error(format!(
+            "the scene already has a camera (made at {first}); set its properties on that \
+             handle instead"
+        )));
+    }
+    let id = b.scene.camera;
+    let loc = b.loc(pos);
+    b.scene.nodes[id].loc = loc.clone();
+    b.camera_made_at = Some(loc);
+    apply_remaining(b, id, o)?;
+    Ok(NodeHandle { id })
+}
+
+fn mesh(b: &mut Builder, path: &str, map: Map, pos: Position) -> Fallible<NodeHandle> {
+    let allowed = with_transform(&["material"]);
+    let mut o = Options::new("mesh", map, &allowed, pos)?;
+    let file = b.resolve_path(path).map_err(|m| o.error(m))?;
+    let parts = match b.obj_files.get(&file) {
+        Some(parts) => parts.clone(),
+        None => {
+            let loaded =
+                load_obj(&file).map_err(|m| o.error(format!("{}: {m}", file.display())))?;
+            for w in &loaded.warnings {
+                b.warnings.push(format!("{}: {w}", file.display()));
+            }
+            let mut parts = Vec::new();
+            for part in loaded.parts {
+                b.scene.meshes.push(Arc::new(part.mesh));
+                let material = part.material.map(|m| {
+                    b.scene.materials.push(m);
+                    b.scene.materials.len() - 1
+                });
+                parts.push((b.scene.meshes.len() - 1, material));
+            }
+            b.scene.assets.push(file.clone());
+            b.scene.assets.extend(loaded.material_files);
+            b.obj_files.insert(file.clone(), parts.clone());
+            parts
+        }
+    };
+    let chosen = o.custom::<MaterialHandle>("material", "a handle returned by material(#{..})")?;
+    let material_of = |b: &mut Builder, mtl: Option<MaterialId>| match (chosen, mtl) {
+        (Some(m), _) => m.id,
+        (None, Some(m)) => m,
+        (None, None) => b.default_material(),
+    };
+    let id = if let [(mesh, mtl)] = parts[..] {
+        let material = material_of(b, mtl);
+        b.add_node("mesh", pos, NodeKind::Object { mesh, material })
+    } else {
+        let group = b.add_node("mesh", pos, NodeKind::Group);
+        for (mesh, mtl) in parts {
+            let material = material_of(b, mtl);
+            let child = b.add_node("mesh part", pos, NodeKind::Object { mesh, material });
+            b.scene.nodes[child].parent = Some(group);
+        }
+        group
+    };
+    apply_remaining(b, id, o)?;
+    Ok(NodeHandle { id })
+}
+
+fn look_at(b: &mut Builder, id: NodeId, target: DVec3, up: DVec3) -> Result<(), String> {
+    if let NodeKind::Camera(camera) = &mut b.scene.nodes[id].kind {
+        camera.target = Some(crate::scene::Animated::new(target));
+        camera.up = up;
+        return Ok(());
+    }
+    let world = b.scene.world_matrices(0.0);
+    let eye = world[id].w_axis.truncate();
+    let world_rotation = look_at_rotation(eye, target, up)
+        .ok_or_else(|| format!("look_at: the target {target} is where the node is"))?;
+    let parent_rotation = match b.scene.nodes[id].parent {
+        Some(p) => world[p].to_scale_rotation_translation().1,
+        None => glam::DQuat::IDENTITY,
+    };
+    b.scene.nodes[id].transform.rotation.base = (parent_rotation.inverse() * world_rotation).normalize();
+    Ok(())
+}
+
+pub fn register(engine: &mut Engine, builder: &Shared) {
+    let b = builder.clone();
+    engine.register_fn("settings", move |ctx: NativeCallContext, map: Map| {
+        settings(&mut b.borrow_mut(), map, ctx.call_position())
+    });
+    let b = builder.clone();
+    engine.register_fn("camera", move |ctx: NativeCallContext, map: Map| {
+        camera(&mut b.borrow_mut(), map, ctx.call_position())
+    });
+
+    let b = builder.clone();
+    engine.register_fn("plane", move |ctx: NativeCallContext, map: Map| {
+        let o = Options::new("plane", map, &with_transform(&["size", "material"]), ctx.call_position())?;
+        let mut o = o;
+        let size = positive(&mut o, "size", 10.0)?;
+        primitive(&mut b.borrow_mut(), o, format!("plane:{size}"), || Mesh::plane(size))
+    });
+    let b = builder.clone();
+    engine.register_fn("cube", move |ctx: NativeCallContext, map: Map| {
+        let mut o = Options::new("cube", map, &with_transform(&["size", "material"]), ctx.call_position())?;
+        let size = positive(&mut o, "size", 1.0)?;
+        primitive(&mut b.borrow_mut(), o, format!("cube:{size}"), || Mesh::cube(size))
+    });
+    let b = builder.clone();
+    engine.register_fn("sphere", move |ctx: NativeCallContext, map: Map| {
+        let allowed = with_transform(&["radius", "segments", "rings", "material"]);
+        let mut o = Options::new("sphere", map, &allowed, ctx.call_position())?;
+        let radius = positive(&mut o, "radius", 0.5)?;
+        let segments = o.count("segments", 3, MAX_TESSELLATION)?.unwrap_or(32);
+        let rings = o.count("rings", 2, MAX_TESSELLATION)?.unwrap_or(16);
+        let key = format!("sphere:{radius}:{segments}:{rings}");
+        primitive(&mut b.borrow_mut(), o, key, || Mesh::sphere(radius, segments, rings))
+    });
+    let b = builder.clone();
+    engine.register_fn("cylinder", move |ctx: NativeCallContext, map: Map| {
+        let allowed = with_transform(&["radius", "height", "segments", "material"]);
+        let mut o = Options::new("cylinder", map, &allowed, ctx.call_position())?;
+        let radius = positive(&mut o, "radius", 0.5)?;
+        let height = positive(&mut o, "height", 1.0)?;
+        let segments = o.count("segments", 3, MAX_TESSELLATION)?.unwrap_or(32);
+        let key = format!("cylinder:{radius}:{height}:{segments}");
+        primitive(&mut b.borrow_mut(), o, key, || Mesh::cylinder(radius, height, segments))
+    });
+    let b = builder.clone();
+    engine.register_fn("mesh", move |ctx: NativeCallContext, path: &str, map: Map| {
+        mesh(&mut b.borrow_mut(), path, map, ctx.call_position())
+    });
+    let b = builder.clone();
+    engine.register_fn("mesh", move |ctx: NativeCallContext, path: &str| {
+        mesh(&mut b.borrow_mut(), path, Map::new(), ctx.call_position())
+    });
+    let b = builder.clone();
+    engine.register_fn("group", move |ctx: NativeCallContext, map: Map| -> Fallible<NodeHandle> {
+        let o = Options::new("group", map, TRANSFORM, ctx.call_position())?;
+        let mut b = b.borrow_mut();
+        let id = b.add_node("group", ctx.call_position(), NodeKind::Group);
+        apply_remaining(&mut b, id, o)?;
+        Ok(NodeHandle { id })
+    });
+    let b = builder.clone();
+    engine.register_fn("group", move |ctx: NativeCallContext| {
+        let id = b.borrow_mut().add_node("group", ctx.call_position(), NodeKind::Group);
+        NodeHandle { id }
+    });
+
+    let b = builder.clone();
+    engine.register_fn(
+        "add",
+        move |ctx: NativeCallContext, parent: &mut NodeHandle, child: NodeHandle| -> Fallible<()> {
+            b.borrow_mut()
+                .set_parent(child.id, Some(parent.id))
+                .map_err(|m| runtime_error(ctx.call_position(), format!("add: {m}")))
+        },
+    );
+    let b = builder.clone();
+    engine.register_fn(
+        "look_at",
+        move |ctx: NativeCallContext, h: &mut NodeHandle, target: Vec3| -> Fallible<()> {
+            look_at(&mut b.borrow_mut(), h.id, target.0, DVec3::Y)
+                .map_err(|m| runtime_error(ctx.call_position(), m))
+        },
+    );
+    let b = builder.clone();
+    engine.register_fn(
+        "look_at",
+        move |ctx: NativeCallContext, h: &mut NodeHandle, target: Vec3, up: Vec3| -> Fallible<()> {
+            look_at(&mut b.borrow_mut(), h.id, target.0, up.0)
+                .map_err(|m| runtime_error(ctx.call_position(), m))
+        },
+    );
+}

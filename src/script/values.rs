@@ -1,0 +1,105 @@
+//! `vec3` and `rgb`: the script's vector and colour types, with their operators.
+
+use glam::DVec3;
+use rhai::{Dynamic, Engine, EvalAltResult, NativeCallContext, FLOAT, INT};
+
+use super::options::{number_arg, runtime_error};
+
+/// A script vector (positions, directions, Euler angles, attenuation terms).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Vec3(pub DVec3);
+
+/// A script colour, linear RGB.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rgb(pub DVec3);
+
+fn finite3(
+    ctx: &NativeCallContext,
+    what: &str,
+    x: Dynamic,
+    y: Dynamic,
+    z: Dynamic,
+) -> Result<DVec3, Box<EvalAltResult>> {
+    let v = DVec3::new(
+        number_arg(ctx, what, &x)?,
+        number_arg(ctx, what, &y)?,
+        number_arg(ctx, what, &z)?,
+    );
+    if !v.is_finite() {
+        return Err(runtime_error(
+            ctx.call_position(),
+            format!(
+                "{what}: ({}, {}, {}) has a component that is NaN or infinite (a division by \
+                 zero?); every number must be finite",
+                v.x, v.y, v.z
+            ),
+        ));
+    }
+    Ok(v)
+}
+
+fn show(v: DVec3) -> String {
+    format!("({}, {}, {})", v.x, v.y, v.z)
+}
+
+pub fn register(engine: &mut Engine) {
+    engine.register_type_with_name::<Vec3>("Vec3");
+    engine.register_type_with_name::<Rgb>("Rgb");
+
+    engine.register_fn(
+        "vec3",
+        |ctx: NativeCallContext, x: Dynamic, y: Dynamic, z: Dynamic| {
+            finite3(&ctx, "vec3", x, y, z).map(Vec3)
+        },
+    );
+    engine.register_fn(
+        "rgb",
+        |ctx: NativeCallContext, r: Dynamic, g: Dynamic, b: Dynamic| {
+            finite3(&ctx, "rgb", r, g, b).map(Rgb)
+        },
+    );
+
+    // Vectors.
+    engine.register_get_set("x", |v: &mut Vec3| v.0.x, |v: &mut Vec3, x: FLOAT| v.0.x = x);
+    engine.register_get_set("y", |v: &mut Vec3| v.0.y, |v: &mut Vec3, y: FLOAT| v.0.y = y);
+    engine.register_get_set("z", |v: &mut Vec3| v.0.z, |v: &mut Vec3, z: FLOAT| v.0.z = z);
+    engine.register_fn("+", |a: Vec3, b: Vec3| Vec3(a.0 + b.0));
+    engine.register_fn("-", |a: Vec3, b: Vec3| Vec3(a.0 - b.0));
+    engine.register_fn("-", |a: Vec3| Vec3(-a.0));
+    engine.register_fn("*", |a: Vec3, s: FLOAT| Vec3(a.0 * s));
+    engine.register_fn("*", |a: Vec3, s: INT| Vec3(a.0 * s as f64));
+    engine.register_fn("*", |s: FLOAT, a: Vec3| Vec3(a.0 * s));
+    engine.register_fn("*", |s: INT, a: Vec3| Vec3(a.0 * s as f64));
+    engine.register_fn("/", |a: Vec3, s: FLOAT| Vec3(a.0 / s));
+    engine.register_fn("/", |a: Vec3, s: INT| Vec3(a.0 / s as f64));
+    engine.register_fn("==", |a: Vec3, b: Vec3| a == b);
+    engine.register_fn("!=", |a: Vec3, b: Vec3| a != b);
+    engine.register_fn("length", |a: &mut Vec3| a.0.length());
+    engine.register_fn("normalize", |ctx: NativeCallContext, a: &mut Vec3| {
+        a.0.try_normalize().map(Vec3).ok_or_else(|| {
+            runtime_error(ctx.call_position(), "normalize: the vector is zero and has no direction")
+        })
+    });
+    engine.register_fn("dot", |a: Vec3, b: Vec3| a.0.dot(b.0));
+    engine.register_fn("cross", |a: Vec3, b: Vec3| Vec3(a.0.cross(b.0)));
+    engine.register_fn("to_string", |a: &mut Vec3| format!("vec3{}", show(a.0)));
+    engine.register_fn("to_debug", |a: &mut Vec3| format!("vec3{}", show(a.0)));
+
+    // Colours.
+    engine.register_get_set("r", |c: &mut Rgb| c.0.x, |c: &mut Rgb, v: FLOAT| c.0.x = v);
+    engine.register_get_set("g", |c: &mut Rgb| c.0.y, |c: &mut Rgb, v: FLOAT| c.0.y = v);
+    engine.register_get_set("b", |c: &mut Rgb| c.0.z, |c: &mut Rgb, v: FLOAT| c.0.z = v);
+    engine.register_fn("+", |a: Rgb, b: Rgb| Rgb(a.0 + b.0));
+    engine.register_fn("-", |a: Rgb, b: Rgb| Rgb(a.0 - b.0));
+    engine.register_fn("*", |a: Rgb, b: Rgb| Rgb(a.0 * b.0));
+    engine.register_fn("*", |a: Rgb, s: FLOAT| Rgb(a.0 * s));
+    engine.register_fn("*", |a: Rgb, s: INT| Rgb(a.0 * s as f64));
+    engine.register_fn("*", |s: FLOAT, a: Rgb| Rgb(a.0 * s));
+    engine.register_fn("*", |s: INT, a: Rgb| Rgb(a.0 * s as f64));
+    engine.register_fn("/", |a: Rgb, s: FLOAT| Rgb(a.0 / s));
+    engine.register_fn("/", |a: Rgb, s: INT| Rgb(a.0 / s as f64));
+    engine.register_fn("==", |a: Rgb, b: Rgb| a == b);
+    engine.register_fn("!=", |a: Rgb, b: Rgb| a != b);
+    engine.register_fn("to_string", |a: &mut Rgb| format!("rgb{}", show(a.0)));
+    engine.register_fn("to_debug", |a: &mut Rgb| format!("rgb{}", show(a.0)));
+}
