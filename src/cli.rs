@@ -1,1 +1,152 @@
+//! The command line (../shared/spec/cli.md). Doc comments are the `--help` text.
 
+use std::ops::Range;
+use std::path::PathBuf;
+use std::time::Duration;
+
+use clap::{Args, Parser, Subcommand};
+
+use crate::render::gpu::BackendChoice;
+use crate::script::ScriptLimits;
+
+/// Render lit, animated Rhai scenes offscreen through a wgpu Phong pipeline.
+#[derive(Debug, Parser)]
+#[command(name = "footlight", version, propagate_version = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run a script, render its frames offscreen and write them as PNG files.
+    Render(RenderArgs),
+    /// List the adapters and backends found, the one that would be used and why.
+    Info(InfoArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct RenderArgs {
+    /// The scene script; without one, the bundled demo scripts/demo.rhai.
+    pub script: Option<PathBuf>,
+    /// Where frames go [default: out/<script name>/].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Frames to render, half-open like a Rust range: 0..48, 10..12.
+    #[arg(long, value_name = "A..B", value_parser = parse_range, conflicts_with = "frame")]
+    pub frames: Option<Range<u32>>,
+    /// Render only frame N.
+    #[arg(long, value_name = "N")]
+    pub frame: Option<u32>,
+    /// Render only the frames whose index is I mod N (0 <= I < N), to split an animation
+    /// across machines; frames are identical however they are split.
+    #[arg(long, value_name = "I/N", value_parser = parse_shard)]
+    pub shard: Option<(u32, u32)>,
+    /// Image width, overriding the script's settings.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    pub width: Option<u32>,
+    /// Image height, overriding the script's settings.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    pub height: Option<u32>,
+    #[command(flatten)]
+    pub backend: BackendArgs,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    pub quiet: bool,
+    #[command(flatten)]
+    pub limits: LimitArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct BackendArgs {
+    /// Graphics backend: the best adapter found (auto), or only Vulkan or only GL.
+    #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
+    pub backend: BackendChoice,
+}
+
+#[derive(Debug, Args)]
+pub struct InfoArgs {
+    #[command(flatten)]
+    pub backend: BackendArgs,
+}
+
+/// Sandbox limits for scripts.
+#[derive(Debug, Args)]
+pub struct LimitArgs {
+    /// Most operations a script may run before it is stopped.
+    #[arg(long, value_name = "N", default_value_t = ScriptLimits::default().max_operations)]
+    pub script_max_operations: u64,
+    /// Most seconds a script may run before it is stopped.
+    #[arg(long, value_name = "SECONDS", default_value_t = ScriptLimits::default().timeout.as_secs_f64())]
+    pub script_timeout: f64,
+    /// Deepest nesting of function calls.
+    #[arg(long, value_name = "N", default_value_t = ScriptLimits::default().max_call_levels)]
+    pub script_max_call_depth: usize,
+    /// Largest string (bytes), array (items) or map (entries) a script may build.
+    #[arg(long, value_name = "N", default_value_t = ScriptLimits::default().max_array_size)]
+    pub script_max_size: usize,
+}
+
+impl LimitArgs {
+    pub fn limits(&self) -> ScriptLimits {
+        let defaults = ScriptLimits::default();
+        ScriptLimits {
+            max_operations: self.script_max_operations,
+            timeout: Duration::from_secs_f64(self.script_timeout.clamp(0.0, 1e9)),
+            max_call_levels: self.script_max_call_depth,
+            max_string_size: self.script_max_size,
+            max_array_size: self.script_max_size,
+            max_map_size: self.script_max_size,
+            ..defaults
+        }
+    }
+}
+
+fn parse_range(text: &str) -> Result<Range<u32>, String> {
+    let (a, b) = text
+        .split_once("..")
+        .ok_or_else(|| format!("`{text}` is not a range; write A..B, for example 0..48"))?;
+    let a: u32 = a.trim().parse().map_err(|_| format!("`{a}` is not a frame number"))?;
+    let b: u32 = b.trim().parse().map_err(|_| format!("`{b}` is not a frame number"))?;
+    if a >= b {
+        return Err(format!("{a}..{b} is empty; the end is excluded, so use {a}..{}", a + 1));
+    }
+    Ok(a..b)
+}
+
+fn parse_shard(text: &str) -> Result<(u32, u32), String> {
+    let (i, n) = text
+        .split_once('/')
+        .ok_or_else(|| format!("`{text}` is not a shard; write I/N, for example 0/3"))?;
+    let i: u32 = i.trim().parse().map_err(|_| format!("`{i}` is not a shard index"))?;
+    let n: u32 = n.trim().parse().map_err(|_| format!("`{n}` is not a shard count"))?;
+    if n == 0 || i >= n {
+        return Err(format!("shard {i}/{n}: the index must be below the count (0 <= I < N)"));
+    }
+    Ok((i, n))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_ranges_are_half_open_and_never_empty() {
+        assert_eq!(parse_range("0..48"), Ok(0..48));
+        assert!(parse_range("5..5").unwrap_err().contains("5..6"));
+        assert!(parse_range("3").is_err());
+    }
+
+    #[test]
+    fn shards_need_an_index_below_the_count() {
+        assert_eq!(parse_shard("1/3"), Ok((1, 3)));
+        assert!(parse_shard("3/3").is_err());
+        assert!(parse_shard("0/0").is_err());
+    }
+
+    #[test]
+    fn the_command_line_definition_is_consistent() {
+        use clap::CommandFactory;
+        Cli::command().debug_assert();
+    }
+}

@@ -1,1 +1,157 @@
+//! Writing frames: names, encoders, atomic writes, and the manifest.
 
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use image::ImageEncoder;
+
+use crate::image::ImageF32;
+use crate::scene::Encoding;
+use crate::{Error, Result};
+
+/// `frame_0000.png`, ...: the pattern ffmpeg reads as `frame_%04d.png`.
+pub fn frame_file_name(index: u32) -> String {
+    format!("frame_{index:04}.png")
+}
+
+/// The default output folder of a script: `out/<script name>/`.
+pub fn default_out_dir(script: &Path) -> PathBuf {
+    let stem = script.file_stem().map(|s| s.to_string_lossy().into_owned());
+    Path::new("out").join(stem.unwrap_or_else(|| "scene".into()))
+}
+
+/// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so a
+/// reader sees the old file or the new one, never half of one. On error the temporary file
+/// is removed and `path` is untouched.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let temp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    let result = (|| {
+        let mut file = std::fs::File::create(&temp)?;
+        file.write_all(bytes)?;
+        file.flush()?;
+        drop(file);
+        std::fs::rename(&temp, path)
+    })();
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&temp);
+        Error::io(path, e)
+    })
+}
+
+/// An 8-bit RGB PNG of `image` in `encoding`. The encoder settings are fixed, so the same
+/// pixels always give the same bytes.
+pub fn encode_png(image: &ImageF32, encoding: Encoding) -> Result<Vec<u8>> {
+    let rgb = image.to_rgb8(encoding);
+    let mut out = Vec::new();
+    let encoder = image::codecs::png::PngEncoder::new_with_quality(
+        &mut out,
+        image::codecs::png::CompressionType::Default,
+        image::codecs::png::FilterType::Adaptive,
+    );
+    encoder
+        .write_image(&rgb, image.width, image.height, image::ExtendedColorType::Rgb8)
+        .map_err(|e| Error::Other(format!("encoding a PNG failed: {e}")))?;
+    Ok(out)
+}
+
+/// One frame in the manifest.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct FrameRecord {
+    pub index: u32,
+    /// Seconds.
+    pub time: f64,
+    pub file: String,
+    /// Wall time to render, read back and encode it; 0 when it was a copy.
+    pub render_ms: f64,
+    /// The frame it is a byte-for-byte copy of, when the scene did not change between them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub copy_of: Option<u32>,
+}
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct AdapterRecord {
+    pub name: String,
+    pub backend: String,
+    pub device_type: String,
+    pub driver: String,
+    pub driver_info: String,
+}
+
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct SettingsRecord {
+    pub width: u32,
+    pub height: u32,
+    pub fps: f64,
+    pub frame_count: u32,
+    pub background: [f64; 3],
+    pub ambient: [f64; 3],
+    pub encoding: Encoding,
+    pub samples: u32,
+}
+
+/// `manifest.json`: what was rendered, how, and how long it took.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Manifest {
+    pub footlight_version: String,
+    pub script: String,
+    pub adapter: AdapterRecord,
+    pub settings: SettingsRecord,
+    pub frames: Vec<FrameRecord>,
+    pub total_ms: f64,
+}
+
+impl Manifest {
+    pub fn write(&self, dir: &Path) -> Result<()> {
+        let text = serde_json::to_string_pretty(self)
+            .map_err(|e| Error::Other(format!("writing the manifest failed: {e}")))?;
+        write_atomic(&dir.join("manifest.json"), format!("{text}\n").as_bytes())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_names_follow_the_ffmpeg_pattern() {
+        assert_eq!(frame_file_name(0), "frame_0000.png");
+        assert_eq!(frame_file_name(47), "frame_0047.png");
+        assert_eq!(frame_file_name(12345), "frame_12345.png");
+    }
+
+    #[test]
+    fn atomic_write_replaces_the_file_and_leaves_no_temporary() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("frame_0000.png");
+        write_atomic(&path, b"old").unwrap();
+        write_atomic(&path, b"new").unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"new");
+        let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+        assert_eq!(names.len(), 1, "{names:?}");
+    }
+
+    #[test]
+    fn failed_atomic_write_leaves_the_old_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("frame_0000.png");
+        write_atomic(&path, b"old").unwrap();
+        // A folder where the temporary file should go makes the write fail.
+        let blocked = dir.path().join("missing").join("frame_0000.png");
+        assert!(write_atomic(&blocked, b"new").is_err());
+        assert_eq!(std::fs::read(&path).unwrap(), b"old");
+    }
+
+    #[test]
+    fn png_encoding_is_deterministic_and_round_trips() {
+        let mut img = ImageF32::new(3, 2);
+        img.pixels[4] = [0.5, 0.25, 1.0];
+        let a = encode_png(&img, Encoding::Srgb).unwrap();
+        let b = encode_png(&img, Encoding::Srgb).unwrap();
+        assert_eq!(a, b);
+        let decoded = image::load_from_memory(&a).unwrap().to_rgb8();
+        assert_eq!(decoded.dimensions(), (3, 2));
+        assert_eq!(decoded.get_pixel(1, 1).0, [188, 137, 255]);
+    }
+}

@@ -1,1 +1,3 @@
-//! Renderers.
+//! Renderers: the wgpu pipeline (gpu).
+
+pub mod gpu;

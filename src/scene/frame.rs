@@ -25,9 +25,15 @@ impl CameraState {
         DMat4::from_rotation_translation(self.rotation, self.position).inverse()
     }
 
-    /// Perspective projection, depth range [0, 1] (glam `perspective_rh`).
+    /// Perspective projection, depth range [0, 1] (glam `perspective_rh`): near -> 0.
     pub fn projection(&self, aspect: f64) -> DMat4 {
         DMat4::perspective_rh(self.fov_y, aspect, self.near, self.far)
+    }
+
+    /// The same projection with reversed depth (near -> 1, far -> 0), which the GPU uses
+    /// for its even precision; it clips and places pixels exactly as [`Self::projection`].
+    pub fn projection_reverse_z(&self, aspect: f64) -> DMat4 {
+        DMat4::perspective_rh(self.fov_y, aspect, self.far, self.near)
     }
 }
 

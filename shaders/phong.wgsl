@@ -1,0 +1,212 @@
+// footlight's Phong shader: per-fragment lighting exactly as ../spec/shading.md (in the
+// footlight docs: docs/shading-notes.md) defines it, one function per light type, like the
+// local-illumination practical it comes from.
+//
+// Positions are camera-relative (the host subtracts the camera position in f64 before
+// upload), so `frame.camera_position` is the origin and objects far from the world origin
+// keep their precision.
+//
+// Bind groups: 0 frame + lights, 1 material, 2 object.
+
+struct Frame {
+    view_proj: mat4x4<f32>,
+    camera_position: vec3<f32>,
+    directional_count: u32,
+    scene_ambient: vec3<f32>,
+    point_count: u32,
+    spot_count: u32,
+    time: f32,
+    _pad: vec2<u32>,
+};
+
+// Lights are stored directional first, then point, then spot.
+struct Light {
+    position: vec3<f32>,
+    cos_inner: f32,
+    // Unit vector the light travels along.
+    direction: vec3<f32>,
+    cos_outer: f32,
+    ambient: vec3<f32>,
+    kc: f32,
+    diffuse: vec3<f32>,
+    kl: f32,
+    specular: vec3<f32>,
+    kq: f32,
+};
+
+struct Material {
+    ambient: vec3<f32>,
+    shininess: f32,
+    diffuse: vec3<f32>,
+    _pad0: f32,
+    specular: vec3<f32>,
+    _pad1: f32,
+};
+
+struct Object {
+    model: mat4x4<f32>,
+    // Cofactor of the model's upper 3x3 times sign(det), scaled to unit size on the host.
+    normal_matrix: mat3x3<f32>,
+};
+
+@group(0) @binding(0) var<uniform> frame: Frame;
+@group(0) @binding(1) var<storage, read> lights: array<Light>;
+@group(1) @binding(0) var<uniform> material: Material;
+@group(2) @binding(0) var<uniform> object: Object;
+
+// Squared lengths below this count as zero: normalize() of such a vector is undefined.
+const MIN_LENGTH2: f32 = 1e-30;
+// A surfel closer than 1e-12 scene units to a point or spot light is "at the light".
+const MIN_DISTANCE2: f32 = 1e-24;
+// Attenuation denominators are at least this (only kc < 1e-12 is affected), so a <= 1e12.
+const MIN_DENOMINATOR: f32 = 1e-12;
+
+struct VertexIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+};
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+};
+
+fn safe_normalize(v: vec3<f32>, fallback: vec3<f32>) -> vec3<f32> {
+    let length2 = dot(v, v);
+    if (length2 > MIN_LENGTH2) {
+        return v * inverseSqrt(length2);
+    }
+    return fallback;
+}
+
+@vertex
+fn vs_main(v: VertexIn) -> VertexOut {
+    let world = object.model * vec4<f32>(v.position, 1.0);
+    var out: VertexOut;
+    out.clip = frame.view_proj * world;
+    out.position = world.xyz;
+    // Unit length after the normal matrix (a zero normal stays zero), re-normalized per
+    // fragment after interpolation.
+    out.normal = safe_normalize(object.normal_matrix * v.normal, vec3<f32>(0.0));
+    return out;
+}
+
+// One point of a surface being shaded.
+struct Surfel {
+    position: vec3<f32>,
+    // Unit normal.
+    normal: vec3<f32>,
+    // Unit vector from the surfel to the camera.
+    view: vec3<f32>,
+};
+
+// The ambient and direct (diffuse + specular) terms of one light.
+struct Terms {
+    ambient: vec3<f32>,
+    direct: vec3<f32>,
+};
+
+// pow(x, s) for x in [0, 1] and s >= 0, with pow(0, 0) = 1. WGSL leaves pow(0, y)
+// undefined (drivers give 0, 1 or NaN), so zero is handled here.
+fn phong_pow(x: f32, s: f32) -> f32 {
+    if (x <= 0.0) {
+        return select(0.0, 1.0, s == 0.0);
+    }
+    return pow(x, s);
+}
+
+// Phong terms for the unit surfel-to-light direction `l`:
+//   diffuse_factor  = max(N.L, 0)
+//   R               = 2 (N.L) N - L
+//   specular_factor = clamp(V.R, 0, 1)^shininess, only where N.L > 0
+fn phong_terms(light: Light, s: Surfel, l: vec3<f32>) -> Terms {
+    let n_dot_l = dot(s.normal, l);
+    let diffuse_factor = max(n_dot_l, 0.0);
+    var specular_factor = 0.0;
+    if (n_dot_l > 0.0) {
+        let r = 2.0 * n_dot_l * s.normal - l;
+        specular_factor = phong_pow(clamp(dot(s.view, r), 0.0, 1.0), material.shininess);
+    }
+    var t: Terms;
+    t.ambient = light.ambient * material.ambient;
+    t.direct = diffuse_factor * light.diffuse * material.diffuse
+        + specular_factor * light.specular * material.specular;
+    return t;
+}
+
+// a = 1 / (kc + kl d + kq d^2), d in scene units.
+fn attenuation(light: Light, d: f32) -> f32 {
+    return 1.0 / max(light.kc + light.kl * d + light.kq * d * d, MIN_DENOMINATOR);
+}
+
+// Directional: L = -direction, no attenuation.
+fn directional_light(light: Light, s: Surfel) -> vec3<f32> {
+    let t = phong_terms(light, s, -light.direction);
+    return t.ambient + t.direct;
+}
+
+// Point: L = normalize(position - P), contribution = a * (ambient + diffuse + specular).
+// At the light's position L is undefined: only the ambient term, with a = 1 / kc.
+fn point_light(light: Light, s: Surfel) -> vec3<f32> {
+    let to_light = light.position - s.position;
+    let d2 = dot(to_light, to_light);
+    if (d2 < MIN_DISTANCE2) {
+        return light.ambient * material.ambient / max(light.kc, MIN_DENOMINATOR);
+    }
+    let d = sqrt(d2);
+    let t = phong_terms(light, s, to_light / d);
+    return attenuation(light, d) * (t.ambient + t.direct);
+}
+
+// The cone: clamp((cos_phi - cos_outer) / (cos_inner - cos_outer), 0, 1), and a hard
+// edge (a step at the outer angle) when inner == outer.
+fn spot_factor(light: Light, l: vec3<f32>) -> f32 {
+    let cos_phi = dot(l, -light.direction);
+    let width = light.cos_inner - light.cos_outer;
+    if (width > 0.0) {
+        return clamp((cos_phi - light.cos_outer) / width, 0.0, 1.0);
+    }
+    return select(0.0, 1.0, cos_phi >= light.cos_outer);
+}
+
+// Spot: like a point light, with the cone scaling the direct terms only:
+// contribution = a * (ambient + spot * (diffuse + specular)).
+fn spot_light(light: Light, s: Surfel) -> vec3<f32> {
+    let to_light = light.position - s.position;
+    let d2 = dot(to_light, to_light);
+    if (d2 < MIN_DISTANCE2) {
+        return light.ambient * material.ambient / max(light.kc, MIN_DENOMINATOR);
+    }
+    let d = sqrt(d2);
+    let l = to_light / d;
+    let t = phong_terms(light, s, l);
+    return attenuation(light, d) * (t.ambient + spot_factor(light, l) * t.direct);
+}
+
+@fragment
+fn fs_main(in: VertexOut, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
+    // The face normal, for where the interpolated normal vanishes (normals n and -n on one
+    // triangle, zero normals): it points to the viewer on front (counter-clockwise) faces.
+    let face = cross(safe_normalize(dpdy(in.position), vec3<f32>(0.0)),
+                     safe_normalize(dpdx(in.position), vec3<f32>(0.0)));
+    let face_normal = safe_normalize(face * select(-1.0, 1.0, front_facing), vec3<f32>(0.0, 1.0, 0.0));
+    var s: Surfel;
+    s.position = in.position;
+    s.normal = safe_normalize(in.normal, face_normal);
+    s.view = safe_normalize(frame.camera_position - in.position, s.normal);
+
+    var color = material.ambient * frame.scene_ambient;
+    let point_end = frame.directional_count + frame.point_count;
+    let spot_end = point_end + frame.spot_count;
+    for (var i = 0u; i < frame.directional_count; i++) {
+        color += directional_light(lights[i], s);
+    }
+    for (var i = frame.directional_count; i < point_end; i++) {
+        color += point_light(lights[i], s);
+    }
+    for (var i = point_end; i < spot_end; i++) {
+        color += spot_light(lights[i], s);
+    }
+    return vec4<f32>(color, 1.0);
+}

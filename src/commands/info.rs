@@ -1,0 +1,33 @@
+//! `footlight info`: adapters and backends, the one that would be used and why.
+
+use crate::cli::InfoArgs;
+use crate::render::gpu::context::{describe_adapter, enumerate_adapters};
+use crate::render::gpu::GpuContext;
+
+pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
+    let choice = args.backend.backend;
+    println!("footlight {}", env!("CARGO_PKG_VERSION"));
+    for (name, backends) in [("Vulkan", wgpu::Backends::VULKAN), ("GL", wgpu::Backends::GL)] {
+        let adapters = enumerate_adapters(backends);
+        println!("{name}: {} adapter(s)", adapters.len());
+        for a in &adapters {
+            println!("  - {}", describe_adapter(a));
+        }
+    }
+    if let Ok(value) = std::env::var("WGPU_BACKEND") {
+        println!("WGPU_BACKEND={value} narrows --backend auto to those backends");
+    }
+    println!(
+        "--backend {} searches {:?} and takes the highest-performance adapter \
+         (WGPU_POWER_PREF changes the preference):",
+        choice.name(),
+        choice.backends()
+    );
+    match GpuContext::new(choice) {
+        Ok(ctx) => {
+            println!("  would use {}", ctx.describe());
+            Ok(())
+        }
+        Err(e) => Err(e.into()),
+    }
+}

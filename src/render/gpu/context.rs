@@ -1,0 +1,144 @@
+//! Finding an adapter and opening a device. GPU errors are collected instead of panicking
+//! (wgpu's default handler panics), so every failure reaches the user as an error.
+
+use std::sync::{Arc, Mutex};
+
+use crate::{Error, Result};
+
+/// Which graphics API to render through.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum BackendChoice {
+    /// The best adapter found on Vulkan or GL (`WGPU_BACKEND` narrows the search).
+    #[default]
+    Auto,
+    /// Vulkan only (lavapipe on a machine without a GPU).
+    Vulkan,
+    /// OpenGL / GLES through EGL only (llvmpipe on a machine without a GPU).
+    Gl,
+}
+
+impl BackendChoice {
+    pub fn name(self) -> &'static str {
+        match self {
+            BackendChoice::Auto => "auto",
+            BackendChoice::Vulkan => "vulkan",
+            BackendChoice::Gl => "gl",
+        }
+    }
+
+    pub fn backends(self) -> wgpu::Backends {
+        match self {
+            BackendChoice::Auto => {
+                wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN | wgpu::Backends::GL)
+            }
+            BackendChoice::Vulkan => wgpu::Backends::VULKAN,
+            BackendChoice::Gl => wgpu::Backends::GL,
+        }
+    }
+}
+
+fn instance(backends: wgpu::Backends) -> wgpu::Instance {
+    let mut desc = wgpu::InstanceDescriptor::new_without_display_handle().with_env();
+    desc.backends = backends;
+    wgpu::Instance::new(desc)
+}
+
+/// Every adapter wgpu finds on `backends`.
+pub fn enumerate_adapters(backends: wgpu::Backends) -> Vec<wgpu::AdapterInfo> {
+    let instance = instance(backends);
+    pollster::block_on(instance.enumerate_adapters(backends))
+        .iter()
+        .map(|a| a.get_info())
+        .collect()
+}
+
+/// One line about an adapter: name, backend, type, driver.
+pub fn describe_adapter(info: &wgpu::AdapterInfo) -> String {
+    let driver = [info.driver.as_str(), info.driver_info.as_str()]
+        .iter()
+        .filter(|s| !s.is_empty())
+        .copied()
+        .collect::<Vec<_>>()
+        .join(" ");
+    let driver = if driver.is_empty() { String::new() } else { format!(", driver {driver}") };
+    format!("{} ({:?}, {:?}{driver})", info.name, info.backend, info.device_type)
+}
+
+/// What to tell a user whose machine offers no adapter.
+pub fn no_adapter_message(choice: BackendChoice) -> String {
+    let found = enumerate_adapters(wgpu::Backends::all());
+    let list = if found.is_empty() {
+        "  (none)".to_string()
+    } else {
+        found.iter().map(|a| format!("  - {}", describe_adapter(a))).collect::<Vec<_>>().join("\n")
+    };
+    format!(
+        "no GPU adapter found for --backend {} (backends {:?}).\nAdapters found on any \
+         backend:\n{list}\nOn a machine without a GPU, install a software rasterizer: Mesa's \
+         lavapipe for Vulkan (Debian/Ubuntu: apt-get install mesa-vulkan-drivers) or llvmpipe \
+         for GL (libegl-mesa0); then check with `footlight info`.",
+        choice.name(),
+        choice.backends()
+    )
+}
+
+/// An open device and where errors it reports go.
+pub struct GpuContext {
+    pub adapter: wgpu::Adapter,
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub info: wgpu::AdapterInfo,
+    errors: Arc<Mutex<Vec<String>>>,
+}
+
+impl GpuContext {
+    pub fn new(choice: BackendChoice) -> Result<Self> {
+        let backends = choice.backends();
+        let instance = instance(backends);
+        let options = wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::from_env()
+                .unwrap_or(wgpu::PowerPreference::HighPerformance),
+            force_fallback_adapter: false,
+            compatible_surface: None,
+            ..Default::default()
+        };
+        let adapter = pollster::block_on(instance.request_adapter(&options))
+            .map_err(|_| Error::Gpu(no_adapter_message(choice)))?;
+        let info = adapter.get_info();
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("footlight device"),
+            required_features: wgpu::Features::empty(),
+            // The adapter's own limits, so large scenes work wherever the hardware allows.
+            required_limits: adapter.limits(),
+            ..Default::default()
+        }))
+        .map_err(|e| {
+            Error::Gpu(format!("cannot open a device on {}: {e}", describe_adapter(&info)))
+        })?;
+        let errors = Arc::new(Mutex::new(Vec::new()));
+        let sink = errors.clone();
+        device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
+            if let Ok(mut errors) = sink.lock() {
+                errors.push(e.to_string());
+            }
+        }));
+        Ok(Self { adapter, device, queue, info, errors })
+    }
+
+    /// Errors the device reported since the last call; an error when there were any.
+    pub fn check_errors(&self, what: &str) -> Result<()> {
+        let errors = match self.errors.lock() {
+            Ok(mut e) => std::mem::take(&mut *e),
+            Err(_) => return Err(Error::Gpu("internal: the GPU error log is poisoned".into())),
+        };
+        if errors.is_empty() {
+            Ok(())
+        } else {
+            Err(Error::Gpu(format!("{what} failed on the GPU: {}", errors.join("; "))))
+        }
+    }
+
+    pub fn describe(&self) -> String {
+        describe_adapter(&self.info)
+    }
+}

@@ -1,0 +1,247 @@
+//! The GPU-side layouts of the shader's structs: the only `Pod` types in footlight. Each
+//! mirrors a struct of shaders/phong.wgsl field for field, with explicit padding; a test
+//! checks every size and offset against naga's layout of the shader itself.
+
+use bytemuck::{Pod, Zeroable};
+use glam::{DMat3, DMat4, DVec3};
+
+use crate::scene::frame::{LightState, LightType};
+use crate::scene::transform::normal_matrix;
+use crate::scene::Material;
+
+fn v3(v: DVec3) -> [f32; 3] {
+    v.as_vec3().to_array()
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct FrameRaw {
+    pub view_proj: [[f32; 4]; 4],
+    pub camera_position: [f32; 3],
+    pub directional_count: u32,
+    pub scene_ambient: [f32; 3],
+    pub point_count: u32,
+    pub spot_count: u32,
+    pub time: f32,
+    pub _pad: [u32; 2],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct LightRaw {
+    pub position: [f32; 3],
+    pub cos_inner: f32,
+    pub direction: [f32; 3],
+    pub cos_outer: f32,
+    pub ambient: [f32; 3],
+    pub kc: f32,
+    pub diffuse: [f32; 3],
+    pub kl: f32,
+    pub specular: [f32; 3],
+    pub kq: f32,
+}
+
+impl LightRaw {
+    /// The light relative to the camera at `eye` (positions are camera-relative on the GPU).
+    pub fn from_state(light: &LightState, eye: DVec3) -> Self {
+        let (cos_inner, cos_outer) = match light.kind {
+            LightType::Spot => (light.inner.to_radians().cos(), light.outer.to_radians().cos()),
+            _ => (0.0, 0.0),
+        };
+        LightRaw {
+            position: v3(light.position - eye),
+            cos_inner: cos_inner as f32,
+            direction: v3(light.direction.normalize()),
+            cos_outer: cos_outer as f32,
+            ambient: v3(light.ambient),
+            kc: light.attenuation.x as f32,
+            diffuse: v3(light.diffuse),
+            kl: light.attenuation.y as f32,
+            specular: v3(light.specular),
+            kq: light.attenuation.z as f32,
+        }
+    }
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct MaterialRaw {
+    pub ambient: [f32; 3],
+    pub shininess: f32,
+    pub diffuse: [f32; 3],
+    pub _pad0: f32,
+    pub specular: [f32; 3],
+    pub _pad1: f32,
+}
+
+impl MaterialRaw {
+    pub fn from_material(m: &Material) -> Self {
+        MaterialRaw {
+            ambient: v3(m.ambient),
+            shininess: m.shininess as f32,
+            diffuse: v3(m.diffuse),
+            _pad0: 0.0,
+            specular: v3(m.specular),
+            _pad1: 0.0,
+        }
+    }
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct ObjectRaw {
+    pub model: [[f32; 4]; 4],
+    /// WGSL `mat3x3<f32>`: three columns, each padded to 16 bytes.
+    pub normal_matrix: [[f32; 4]; 3],
+}
+
+impl ObjectRaw {
+    /// `model` made camera-relative: the eye's translation is removed in f64, so large world
+    /// coordinates never meet the GPU's f32.
+    pub fn from_model(model: &DMat4, eye: DVec3) -> Self {
+        let relative = DMat4::from_translation(-eye) * *model;
+        let n = normal_matrix(model);
+        // Normals are normalized in the shader; scaling the matrix to unit size keeps the
+        // products well inside f32 range for tiny or huge objects.
+        let largest = n.to_cols_array().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let n = if largest > 0.0 { n * (1.0 / largest) } else { DMat3::ZERO };
+        let col = |c: DVec3| [c.x as f32, c.y as f32, c.z as f32, 0.0];
+        ObjectRaw {
+            model: relative.as_mat4().to_cols_array_2d(),
+            normal_matrix: [col(n.x_axis), col(n.y_axis), col(n.z_axis)],
+        }
+    }
+}
+
+/// One interleaved vertex: position then normal.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct VertexRaw {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::mem::{offset_of, size_of};
+
+    /// naga's layout of the shader's structs: (name -> (size, [(member, offset)])).
+    fn wgsl_layouts() -> Vec<(String, u32, Vec<(String, u32)>)> {
+        let source = include_str!("../../../shaders/phong.wgsl");
+        let module = naga::front::wgsl::parse_str(source).expect("phong.wgsl parses");
+        let mut layouter = naga::proc::Layouter::default();
+        layouter.update(module.to_ctx()).expect("layout");
+        let mut out = Vec::new();
+        for (handle, ty) in module.types.iter() {
+            if let naga::TypeInner::Struct { members, .. } = &ty.inner {
+                let members = members
+                    .iter()
+                    .map(|m| (m.name.clone().unwrap_or_default(), m.offset))
+                    .collect();
+                out.push((ty.name.clone().unwrap_or_default(), layouter[handle].size, members));
+            }
+        }
+        out
+    }
+
+    fn check(name: &str, size: usize, offsets: &[(&str, usize)]) {
+        let layouts = wgsl_layouts();
+        let (_, wgsl_size, members) = layouts
+            .iter()
+            .find(|(n, ..)| n == name)
+            .unwrap_or_else(|| panic!("struct {name} not in phong.wgsl"));
+        assert_eq!(*wgsl_size as usize, size, "size of {name}");
+        assert_eq!(members.len(), offsets.len(), "member count of {name}");
+        for ((wgsl_name, wgsl_offset), (rust_name, rust_offset)) in members.iter().zip(offsets) {
+            assert_eq!(wgsl_name, rust_name, "member order of {name}");
+            assert_eq!(*wgsl_offset as usize, *rust_offset, "offset of {name}.{rust_name}");
+        }
+    }
+
+    #[test]
+    fn frame_layout_matches_wgsl() {
+        check(
+            "Frame",
+            size_of::<FrameRaw>(),
+            &[
+                ("view_proj", offset_of!(FrameRaw, view_proj)),
+                ("camera_position", offset_of!(FrameRaw, camera_position)),
+                ("directional_count", offset_of!(FrameRaw, directional_count)),
+                ("scene_ambient", offset_of!(FrameRaw, scene_ambient)),
+                ("point_count", offset_of!(FrameRaw, point_count)),
+                ("spot_count", offset_of!(FrameRaw, spot_count)),
+                ("time", offset_of!(FrameRaw, time)),
+                ("_pad", offset_of!(FrameRaw, _pad)),
+            ],
+        );
+    }
+
+    #[test]
+    fn light_layout_matches_wgsl() {
+        check(
+            "Light",
+            size_of::<LightRaw>(),
+            &[
+                ("position", offset_of!(LightRaw, position)),
+                ("cos_inner", offset_of!(LightRaw, cos_inner)),
+                ("direction", offset_of!(LightRaw, direction)),
+                ("cos_outer", offset_of!(LightRaw, cos_outer)),
+                ("ambient", offset_of!(LightRaw, ambient)),
+                ("kc", offset_of!(LightRaw, kc)),
+                ("diffuse", offset_of!(LightRaw, diffuse)),
+                ("kl", offset_of!(LightRaw, kl)),
+                ("specular", offset_of!(LightRaw, specular)),
+                ("kq", offset_of!(LightRaw, kq)),
+            ],
+        );
+    }
+
+    #[test]
+    fn material_layout_matches_wgsl() {
+        check(
+            "Material",
+            size_of::<MaterialRaw>(),
+            &[
+                ("ambient", offset_of!(MaterialRaw, ambient)),
+                ("shininess", offset_of!(MaterialRaw, shininess)),
+                ("diffuse", offset_of!(MaterialRaw, diffuse)),
+                ("_pad0", offset_of!(MaterialRaw, _pad0)),
+                ("specular", offset_of!(MaterialRaw, specular)),
+                ("_pad1", offset_of!(MaterialRaw, _pad1)),
+            ],
+        );
+    }
+
+    #[test]
+    fn object_layout_matches_wgsl() {
+        check(
+            "Object",
+            size_of::<ObjectRaw>(),
+            &[
+                ("model", offset_of!(ObjectRaw, model)),
+                ("normal_matrix", offset_of!(ObjectRaw, normal_matrix)),
+            ],
+        );
+    }
+
+    #[test]
+    fn vertex_input_layout_matches_wgsl() {
+        check(
+            "VertexIn",
+            size_of::<VertexRaw>(),
+            &[
+                ("position", offset_of!(VertexRaw, position)),
+                ("normal", offset_of!(VertexRaw, normal)),
+            ],
+        );
+    }
+
+    #[test]
+    fn camera_relative_models_keep_precision_far_from_the_origin() {
+        let model = DMat4::from_translation(DVec3::new(1e7 + 0.25, 0.0, 0.0));
+        let raw = ObjectRaw::from_model(&model, DVec3::new(1e7, 0.0, 0.0));
+        // 1e7 + 0.25 is not representable in f32 (spacing 1.0); the relative offset is.
+        assert_eq!(raw.model[3][0], 0.25);
+    }
+}

@@ -1,0 +1,518 @@
+//! The wgpu renderer: uploads a scene's meshes and materials once, then renders frames
+//! offscreen into a float target and reads them back. Nothing is created per frame:
+//! pipeline, buffers, bind groups and textures are made once and reused.
+
+pub mod context;
+pub mod gpu_types;
+pub mod pipeline;
+pub mod readback;
+
+use std::path::{Path, PathBuf};
+use std::sync::mpsc;
+
+use glam::DMat4;
+use wgpu::util::DeviceExt;
+
+pub use context::{BackendChoice, GpuContext};
+use gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexRaw};
+use pipeline::{color_format, Layouts, DEPTH_FORMAT};
+
+use crate::image::ImageF32;
+use crate::scene::frame::{FrameState, LightType};
+use crate::scene::{NodeKind, Scene};
+use crate::{Error, Result};
+
+/// The WGSL the pipeline is built from, and the file it came from (for errors).
+#[derive(Clone, Debug)]
+pub struct ShaderSource {
+    pub text: String,
+    pub path: PathBuf,
+}
+
+impl ShaderSource {
+    /// The shader compiled into footlight (a copy of shaders/phong.wgsl).
+    pub fn builtin() -> Self {
+        Self { text: pipeline::BUILTIN_SHADER.into(), path: pipeline::BUILTIN_SHADER_PATH.into() }
+    }
+
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        Ok(Self { text, path: path.to_path_buf() })
+    }
+}
+
+struct GpuMesh {
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    index_count: u32,
+}
+
+/// The render targets of one image size.
+struct Targets {
+    width: u32,
+    height: u32,
+    /// Multisampled colour, when `samples > 1`.
+    msaa: Option<wgpu::TextureView>,
+    /// Single-sampled colour: rendered into, or resolved into. Read back from.
+    color: wgpu::Texture,
+    color_view: wgpu::TextureView,
+    depth: wgpu::TextureView,
+    readback: wgpu::Buffer,
+    bytes_per_pixel: u32,
+}
+
+fn align_to(size: u64, alignment: u64) -> u64 {
+    size.div_ceil(alignment) * alignment
+}
+
+pub struct GpuRenderer {
+    ctx: GpuContext,
+    layouts: Layouts,
+    pipeline: wgpu::RenderPipeline,
+    samples: u32,
+    meshes: Vec<GpuMesh>,
+    material_bind_group: wgpu::BindGroup,
+    material_stride: u64,
+    object_buffer: wgpu::Buffer,
+    object_bind_group: wgpu::BindGroup,
+    object_stride: u64,
+    frame_buffer: wgpu::Buffer,
+    light_buffer: wgpu::Buffer,
+    frame_bind_group: wgpu::BindGroup,
+    targets: Option<Targets>,
+    /// What was last written to the object and light buffers, so unchanged data is not
+    /// uploaded again.
+    uploaded_objects: Vec<u8>,
+    uploaded_lights: Vec<u8>,
+}
+
+impl GpuRenderer {
+    /// Uploads `scene` (meshes, materials) and builds the pipeline from `shader`.
+    pub fn new(ctx: GpuContext, scene: &Scene, shader: &ShaderSource) -> Result<Self> {
+        let device = &ctx.device;
+        let limits = device.limits();
+        let settings = &scene.settings;
+        check_image_size(&ctx, scene)?;
+        let samples = settings.samples;
+        if samples > 1 {
+            let features = ctx.adapter.get_texture_format_features(color_format(samples));
+            let flags = features.flags;
+            if !flags.sample_count_supported(samples)
+                || !flags.contains(wgpu::TextureFormatFeatureFlags::MULTISAMPLE_RESOLVE)
+            {
+                return Err(size_error(
+                    scene,
+                    format!("settings: samples: {samples} (MSAA) is not supported by {}", ctx.describe()),
+                ));
+            }
+        }
+        let layouts = Layouts::new(device);
+        let pipeline =
+            pipeline::create_pipeline(device, &layouts, &shader.text, &shader.path, samples)?;
+
+        let scope = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let meshes = scene
+            .meshes
+            .iter()
+            .map(|mesh| {
+                let vertices: Vec<VertexRaw> = mesh
+                    .positions
+                    .iter()
+                    .zip(&mesh.normals)
+                    .map(|(&position, &normal)| VertexRaw { position, normal })
+                    .collect();
+                GpuMesh {
+                    vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                        label: Some(&format!("{} vertices", mesh.name)),
+                        contents: bytemuck::cast_slice(&vertices),
+                        usage: wgpu::BufferUsages::VERTEX,
+                    }),
+                    indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                        label: Some(&format!("{} indices", mesh.name)),
+                        contents: bytemuck::cast_slice(&mesh.indices),
+                        usage: wgpu::BufferUsages::INDEX,
+                    }),
+                    index_count: mesh.indices.len() as u32,
+                }
+            })
+            .collect();
+
+        let uniform_align = limits.min_uniform_buffer_offset_alignment as u64;
+        let material_stride = align_to(size_of::<MaterialRaw>() as u64, uniform_align);
+        let mut material_bytes = vec![0u8; (material_stride as usize) * scene.materials.len().max(1)];
+        for (i, m) in scene.materials.iter().enumerate() {
+            let raw = MaterialRaw::from_material(m);
+            let at = i * material_stride as usize;
+            material_bytes[at..at + size_of::<MaterialRaw>()].copy_from_slice(bytemuck::bytes_of(&raw));
+        }
+        let material_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("materials"),
+            contents: &material_bytes,
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let material_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("materials bind group"),
+            layout: &layouts.material,
+            entries: &[buffer_entry(0, &material_buffer, size_of::<MaterialRaw>())],
+        });
+
+        let object_count =
+            scene.nodes.iter().filter(|n| matches!(n.kind, NodeKind::Object { .. })).count();
+        let object_stride = align_to(size_of::<ObjectRaw>() as u64, uniform_align);
+        let object_size = object_stride * object_count.max(1) as u64;
+        if object_size > limits.max_buffer_size {
+            return Err(size_error(
+                scene,
+                format!(
+                    "the scene has {object_count} objects, more than {} fits in one buffer",
+                    limits.max_buffer_size / object_stride
+                ),
+            ));
+        }
+        let object_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("objects"),
+            size: object_size,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let object_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("objects bind group"),
+            layout: &layouts.object,
+            entries: &[buffer_entry(0, &object_buffer, size_of::<ObjectRaw>())],
+        });
+
+        let light_count =
+            scene.nodes.iter().filter(|n| matches!(n.kind, NodeKind::Light(_))).count();
+        let light_size = (size_of::<LightRaw>() * light_count.max(1)) as u64;
+        if light_size > limits.max_storage_buffer_binding_size as u64 {
+            return Err(size_error(
+                scene,
+                format!(
+                    "the scene has {light_count} lights; {} allows at most {}",
+                    ctx.describe(),
+                    limits.max_storage_buffer_binding_size as usize / size_of::<LightRaw>()
+                ),
+            ));
+        }
+        let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("frame"),
+            size: size_of::<FrameRaw>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let light_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("lights"),
+            size: light_size,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("frame bind group"),
+            layout: &layouts.frame,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: light_buffer.as_entire_binding() },
+            ],
+        });
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(Error::Gpu(format!("uploading the scene failed: {e}")));
+        }
+        ctx.check_errors("uploading the scene")?;
+        Ok(Self {
+            ctx,
+            layouts,
+            pipeline,
+            samples,
+            meshes,
+            material_bind_group,
+            material_stride,
+            object_buffer,
+            object_bind_group,
+            object_stride,
+            frame_buffer,
+            light_buffer,
+            frame_bind_group,
+            targets: None,
+            uploaded_objects: Vec::new(),
+            uploaded_lights: Vec::new(),
+        })
+    }
+
+    pub fn context(&self) -> &GpuContext {
+        &self.ctx
+    }
+
+    /// Rebuilds the pipeline from new shader text; on error the old pipeline stays.
+    pub fn set_shader(&mut self, shader: &ShaderSource) -> Result<()> {
+        let pipeline = pipeline::create_pipeline(
+            &self.ctx.device,
+            &self.layouts,
+            &shader.text,
+            &shader.path,
+            self.samples,
+        )?;
+        self.pipeline = pipeline;
+        Ok(())
+    }
+
+    /// Makes the render targets for `width` x `height`, unless they exist already.
+    fn ensure_targets(&mut self, width: u32, height: u32) {
+        if self.targets.as_ref().is_some_and(|t| t.width == width && t.height == height) {
+            return;
+        }
+        let device = &self.ctx.device;
+        let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
+        let format = color_format(self.samples);
+        let texture = |label, samples, format, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        let color = texture("colour target", 1, format, attachment | wgpu::TextureUsages::COPY_SRC);
+        let msaa = (self.samples > 1)
+            .then(|| texture("msaa colour target", self.samples, format, attachment))
+            .map(|t| t.create_view(&Default::default()));
+        let depth = texture("depth target", self.samples, DEPTH_FORMAT, attachment)
+            .create_view(&Default::default());
+        let bytes_per_pixel = format.block_copy_size(None).unwrap_or(16);
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: readback::padded_bytes_per_row(width, bytes_per_pixel) as u64 * height as u64,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let color_view = color.create_view(&Default::default());
+        self.targets = Some(Targets {
+            width,
+            height,
+            msaa,
+            color,
+            color_view,
+            depth,
+            readback,
+            bytes_per_pixel,
+        });
+    }
+
+    /// Renders one frame at `width` x `height` and returns its linear float pixels.
+    pub fn render(&mut self, scene: &Scene, frame: &FrameState) -> Result<ImageF32> {
+        let (width, height) = (scene.settings.width, scene.settings.height);
+        self.ensure_targets(width, height);
+        let eye = frame.camera.position;
+        let aspect = width as f64 / height as f64;
+        // The view without its translation: positions are already camera-relative.
+        let view = DMat4::from_quat(frame.camera.rotation.inverse());
+        let view_proj = frame.camera.projection_reverse_z(aspect) * view;
+
+        let mut lights: Vec<LightRaw> = Vec::with_capacity(frame.lights.len());
+        let mut counts = [0u32; 3];
+        for (slot, kind) in [LightType::Directional, LightType::Point, LightType::Spot].iter().enumerate() {
+            for light in frame.lights.iter().filter(|l| l.kind == *kind) {
+                lights.push(LightRaw::from_state(light, eye));
+                counts[slot] += 1;
+            }
+        }
+        let frame_raw = FrameRaw {
+            view_proj: view_proj.as_mat4().to_cols_array_2d(),
+            camera_position: [0.0; 3],
+            directional_count: counts[0],
+            scene_ambient: frame.ambient.as_vec3().to_array(),
+            point_count: counts[1],
+            spot_count: counts[2],
+            time: frame.time as f32,
+            _pad: [0; 2],
+        };
+        let mut object_bytes = vec![0u8; self.object_stride as usize * frame.objects.len()];
+        for (i, object) in frame.objects.iter().enumerate() {
+            let raw = ObjectRaw::from_model(&object.model, eye);
+            let at = i * self.object_stride as usize;
+            object_bytes[at..at + size_of::<ObjectRaw>()].copy_from_slice(bytemuck::bytes_of(&raw));
+        }
+        let queue = &self.ctx.queue;
+        queue.write_buffer(&self.frame_buffer, 0, bytemuck::bytes_of(&frame_raw));
+        let light_bytes: &[u8] = bytemuck::cast_slice(&lights);
+        if !light_bytes.is_empty() && light_bytes != self.uploaded_lights {
+            queue.write_buffer(&self.light_buffer, 0, light_bytes);
+            self.uploaded_lights = light_bytes.to_vec();
+        }
+        if !object_bytes.is_empty() && object_bytes != self.uploaded_objects {
+            queue.write_buffer(&self.object_buffer, 0, &object_bytes);
+            self.uploaded_objects = object_bytes;
+        }
+
+        let background = frame.background;
+        let targets = self.targets.as_ref().ok_or_else(|| Error::Gpu("no render target".into()))?;
+        let device = &self.ctx.device;
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("frame encoder"),
+        });
+        {
+            let (view, resolve_target) = match &targets.msaa {
+                Some(msaa) => (msaa, Some(&targets.color_view)),
+                None => (&targets.color_view, None),
+            };
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("phong pass"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color {
+                            r: background.x,
+                            g: background.y,
+                            b: background.z,
+                            a: 1.0,
+                        }),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &targets.depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(0.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, &self.frame_bind_group, &[]);
+            for (i, object) in frame.objects.iter().enumerate() {
+                let mesh = &self.meshes[object.mesh];
+                let material_offset = (object.material as u64 * self.material_stride) as u32;
+                let object_offset = (i as u64 * self.object_stride) as u32;
+                pass.set_bind_group(1, &self.material_bind_group, &[material_offset]);
+                pass.set_bind_group(2, &self.object_bind_group, &[object_offset]);
+                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+            }
+        }
+        let bytes_per_row = readback::padded_bytes_per_row(width, targets.bytes_per_pixel);
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &targets.color,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &targets.readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(bytes_per_row),
+                    rows_per_image: Some(height),
+                },
+            },
+            wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+        );
+        queue.submit(Some(encoder.finish()));
+
+        let (sender, receiver) = mpsc::channel();
+        let slice = targets.readback.slice(..);
+        slice.map_async(wgpu::MapMode::Read, move |result| {
+            let _ = sender.send(result);
+        });
+        device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| Error::Gpu(format!("waiting for the frame failed: {e}")))?;
+        self.ctx.check_errors("rendering the frame")?;
+        receiver
+            .recv()
+            .map_err(|_| Error::Gpu("the frame's readback never finished".into()))?
+            .map_err(|e| Error::Gpu(format!("reading the frame back failed: {e}")))?;
+        let pixels = {
+            let view = slice
+                .get_mapped_range()
+                .map_err(|e| Error::Gpu(format!("reading the frame back failed: {e}")))?;
+            let rows = readback::unpad_rows(&view, width, height, targets.bytes_per_pixel);
+            decode_pixels(&rows, targets.bytes_per_pixel)
+        };
+        targets.readback.unmap();
+        Ok(ImageF32 { width, height, pixels })
+    }
+}
+
+/// RGBA float rows (32- or 16-bit) to RGB f32 pixels.
+fn decode_pixels(rows: &[u8], bytes_per_pixel: u32) -> Vec<[f32; 3]> {
+    if bytes_per_pixel == 16 {
+        rows.chunks_exact(16)
+            .map(|p| {
+                let c: [f32; 4] = bytemuck::pod_read_unaligned(p);
+                [c[0], c[1], c[2]]
+            })
+            .collect()
+    } else {
+        rows.chunks_exact(8)
+            .map(|p| {
+                let c: [u16; 4] = bytemuck::pod_read_unaligned(p);
+                [0, 1, 2].map(|i| half::f16::from_bits(c[i]).to_f32())
+            })
+            .collect()
+    }
+}
+
+fn buffer_entry(binding: u32, buffer: &wgpu::Buffer, size: usize) -> wgpu::BindGroupEntry<'_> {
+    wgpu::BindGroupEntry {
+        binding,
+        resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+            buffer,
+            offset: 0,
+            size: wgpu::BufferSize::new(size as u64),
+        }),
+    }
+}
+
+/// An error about the scene's size, at the `settings` call when there is one.
+fn size_error(scene: &Scene, message: String) -> Error {
+    match &scene.settings.loc {
+        Some(loc) => Error::located(loc.clone(), message),
+        None => Error::Other(format!("{}: {message}", scene.script.display())),
+    }
+}
+
+fn check_image_size(ctx: &GpuContext, scene: &Scene) -> Result<()> {
+    let limits = ctx.device.limits();
+    let s = &scene.settings;
+    let max = limits.max_texture_dimension_2d;
+    if s.width > max || s.height > max {
+        return Err(size_error(
+            scene,
+            format!(
+                "settings: {}x{} is larger than {} allows ({max} pixels a side); use a smaller \
+                 width and height",
+                s.width,
+                s.height,
+                ctx.describe()
+            ),
+        ));
+    }
+    let bytes_per_pixel = color_format(s.samples).block_copy_size(None).unwrap_or(16);
+    let readback = readback::padded_bytes_per_row(s.width, bytes_per_pixel) as u64 * s.height as u64;
+    if readback > limits.max_buffer_size {
+        return Err(size_error(
+            scene,
+            format!(
+                "settings: a {}x{} frame needs a {readback}-byte readback buffer, more than {} \
+                 allows ({} bytes)",
+                s.width,
+                s.height,
+                ctx.describe(),
+                limits.max_buffer_size
+            ),
+        ));
+    }
+    Ok(())
+}
