@@ -184,8 +184,8 @@ fn spot_light(light: Light, s: Surfel) -> vec3<f32> {
     return attenuation(light, d) * (t.ambient + spot_factor(light, l) * t.direct);
 }
 
-@fragment
-fn fs_main(in: VertexOut, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
+// The linear colour of a fragment.
+fn shade(in: VertexOut, front_facing: bool) -> vec3<f32> {
     // The face normal, for where the interpolated normal vanishes (normals n and -n on one
     // triangle, zero normals): it points to the viewer on front (counter-clockwise) faces.
     let face = cross(safe_normalize(dpdy(in.position), vec3<f32>(0.0)),
@@ -208,5 +208,17 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front_facing: bool) -> @locatio
     for (var i = point_end; i < spot_end; i++) {
         color += spot_light(lights[i], s);
     }
-    return vec4<f32>(color, 1.0);
+    return color;
+}
+
+@fragment
+fn fs_main(in: VertexOut, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
+    return vec4<f32>(shade(in, front_facing), 1.0);
+}
+
+// For adapters that cannot render to 32-bit float targets (wgpu's GL backend): the same
+// colour with its bits stored in an integer target, so the host still reads exact f32.
+@fragment
+fn fs_main_bits(in: VertexOut, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<u32> {
+    return bitcast<vec4<u32>>(vec4<f32>(shade(in, front_facing), 1.0));
 }

@@ -15,7 +15,7 @@ use wgpu::util::DeviceExt;
 
 pub use context::{BackendChoice, GpuContext};
 use gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexRaw};
-use pipeline::{color_format, Layouts, DEPTH_FORMAT};
+use pipeline::{ColorTarget, Layouts, DEPTH_FORMAT};
 
 use crate::image::ImageF32;
 use crate::scene::frame::{FrameState, LightType};
@@ -70,6 +70,7 @@ pub struct GpuRenderer {
     layouts: Layouts,
     pipeline: wgpu::RenderPipeline,
     samples: u32,
+    target: ColorTarget,
     meshes: Vec<GpuMesh>,
     material_bind_group: wgpu::BindGroup,
     material_stride: u64,
@@ -94,8 +95,9 @@ impl GpuRenderer {
         let settings = &scene.settings;
         check_image_size(&ctx, scene)?;
         let samples = settings.samples;
+        let target = ColorTarget::choose(&ctx.adapter, samples);
         if samples > 1 {
-            let features = ctx.adapter.get_texture_format_features(color_format(samples));
+            let features = ctx.adapter.get_texture_format_features(target.format());
             let flags = features.flags;
             if !flags.sample_count_supported(samples)
                 || !flags.contains(wgpu::TextureFormatFeatureFlags::MULTISAMPLE_RESOLVE)
@@ -108,7 +110,7 @@ impl GpuRenderer {
         }
         let layouts = Layouts::new(device);
         let pipeline =
-            pipeline::create_pipeline(device, &layouts, &shader.text, &shader.path, samples)?;
+            pipeline::create_pipeline(device, &layouts, &shader.text, &shader.path, samples, target)?;
 
         let scope = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let meshes = scene
@@ -223,6 +225,7 @@ impl GpuRenderer {
             layouts,
             pipeline,
             samples,
+            target,
             meshes,
             material_bind_group,
             material_stride,
@@ -250,6 +253,7 @@ impl GpuRenderer {
             &shader.text,
             &shader.path,
             self.samples,
+            self.target,
         )?;
         self.pipeline = pipeline;
         Ok(())
@@ -262,7 +266,7 @@ impl GpuRenderer {
         }
         let device = &self.ctx.device;
         let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
-        let format = color_format(self.samples);
+        let format = self.target.format();
         let texture = |label, samples, format, usage| {
             device.create_texture(&wgpu::TextureDescriptor {
                 label: Some(label),
@@ -282,7 +286,7 @@ impl GpuRenderer {
             .map(|t| t.create_view(&Default::default()));
         let depth = texture("depth target", self.samples, DEPTH_FORMAT, attachment)
             .create_view(&Default::default());
-        let bytes_per_pixel = format.block_copy_size(None).unwrap_or(16);
+        let bytes_per_pixel = self.target.bytes_per_pixel();
         let readback = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("readback"),
             size: readback::padded_bytes_per_row(width, bytes_per_pixel) as u64 * height as u64,
@@ -366,12 +370,7 @@ impl GpuRenderer {
                     depth_slice: None,
                     resolve_target,
                     ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color {
-                            r: background.x,
-                            g: background.y,
-                            b: background.z,
-                            a: 1.0,
-                        }),
+                        load: wgpu::LoadOp::Clear(clear_color(self.target, background)),
                         store: wgpu::StoreOp::Store,
                     },
                 })],
@@ -445,7 +444,20 @@ impl GpuRenderer {
     }
 }
 
-/// RGBA float rows (32- or 16-bit) to RGB f32 pixels.
+/// The clear value of the colour target: the background, or its f32 bits for the integer
+/// target (integer clear values are taken as integers; f64 holds every u32 exactly).
+fn clear_color(target: ColorTarget, background: glam::DVec3) -> wgpu::Color {
+    let c = background.as_vec3();
+    match target {
+        ColorTarget::Float32Bits => {
+            let bits = |v: f32| v.to_bits() as f64;
+            wgpu::Color { r: bits(c.x), g: bits(c.y), b: bits(c.z), a: bits(1.0) }
+        }
+        _ => wgpu::Color { r: c.x as f64, g: c.y as f64, b: c.z as f64, a: 1.0 },
+    }
+}
+
+/// RGBA float rows (32-bit, or its bits in u32, or 16-bit) to RGB f32 pixels.
 fn decode_pixels(rows: &[u8], bytes_per_pixel: u32) -> Vec<[f32; 3]> {
     if bytes_per_pixel == 16 {
         rows.chunks_exact(16)
@@ -499,7 +511,7 @@ fn check_image_size(ctx: &GpuContext, scene: &Scene) -> Result<()> {
             ),
         ));
     }
-    let bytes_per_pixel = color_format(s.samples).block_copy_size(None).unwrap_or(16);
+    let bytes_per_pixel = if s.samples > 1 { 8 } else { 16 };
     let readback = readback::padded_bytes_per_row(s.width, bytes_per_pixel) as u64 * s.height as u64;
     if readback > limits.max_buffer_size {
         return Err(size_error(

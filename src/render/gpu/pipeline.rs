@@ -12,13 +12,53 @@ use crate::{Error, Result, SourceLoc};
 pub const BUILTIN_SHADER: &str = include_str!("../../../shaders/phong.wgsl");
 pub const BUILTIN_SHADER_PATH: &str = "shaders/phong.wgsl";
 
-/// The colour target: 32-bit float for one sample (what accuracy is measured on), 16-bit
-/// float for 4x MSAA (multisampled `Rgba32Float` is optional in WebGPU; `Rgba16Float` is not).
-pub fn color_format(samples: u32) -> wgpu::TextureFormat {
-    if samples > 1 {
-        wgpu::TextureFormat::Rgba16Float
-    } else {
-        wgpu::TextureFormat::Rgba32Float
+/// The colour target a frame is rendered into.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ColorTarget {
+    /// `Rgba32Float`: one sample, exact f32 (what accuracy is measured on).
+    Float32,
+    /// `Rgba32Uint` holding the bits of the f32 colour, where the adapter cannot render to
+    /// `Rgba32Float` (wgpu's GL backend): one sample, the same exact values.
+    Float32Bits,
+    /// `Rgba16Float`, multisampled and resolved (multisampled `Rgba32Float` is optional in
+    /// WebGPU; `Rgba16Float` is not).
+    Float16Msaa,
+}
+
+impl ColorTarget {
+    /// The target for `samples` samples on `adapter`.
+    pub fn choose(adapter: &wgpu::Adapter, samples: u32) -> Self {
+        if samples > 1 {
+            return ColorTarget::Float16Msaa;
+        }
+        let features = adapter.get_texture_format_features(wgpu::TextureFormat::Rgba32Float);
+        if features.allowed_usages.contains(wgpu::TextureUsages::RENDER_ATTACHMENT) {
+            ColorTarget::Float32
+        } else {
+            ColorTarget::Float32Bits
+        }
+    }
+
+    pub fn format(self) -> wgpu::TextureFormat {
+        match self {
+            ColorTarget::Float32 => wgpu::TextureFormat::Rgba32Float,
+            ColorTarget::Float32Bits => wgpu::TextureFormat::Rgba32Uint,
+            ColorTarget::Float16Msaa => wgpu::TextureFormat::Rgba16Float,
+        }
+    }
+
+    fn fragment_entry(self) -> &'static str {
+        match self {
+            ColorTarget::Float32Bits => "fs_main_bits",
+            _ => "fs_main",
+        }
+    }
+
+    pub fn bytes_per_pixel(self) -> u32 {
+        match self {
+            ColorTarget::Float16Msaa => 8,
+            _ => 16,
+        }
     }
 }
 
@@ -115,6 +155,7 @@ pub fn create_pipeline(
     source: &str,
     path: &Path,
     samples: u32,
+    target: ColorTarget,
 ) -> Result<wgpu::RenderPipeline> {
     check_wgsl(source, path)?;
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
@@ -160,10 +201,10 @@ pub fn create_pipeline(
         multisample: wgpu::MultisampleState { count: samples, ..Default::default() },
         fragment: Some(wgpu::FragmentState {
             module: &module,
-            entry_point: Some("fs_main"),
+            entry_point: Some(target.fragment_entry()),
             compilation_options: Default::default(),
             targets: &[Some(wgpu::ColorTargetState {
-                format: color_format(samples),
+                format: target.format(),
                 blend: None,
                 write_mask: wgpu::ColorWrites::ALL,
             })],

@@ -1,0 +1,99 @@
+//! Shared fixtures for the integration tests: a temporary project folder, and the GPU.
+#![allow(dead_code)]
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use footlight::image::ImageF32;
+use footlight::render::gpu::{BackendChoice, GpuContext, GpuRenderer, ShaderSource};
+use footlight::scene::Scene;
+use footlight::script::{load_scene_from_source, ScriptLimits};
+
+/// A temporary project folder (it holds a `footlight.toml`, so paths are confined to it).
+pub struct TestProject {
+    dir: tempfile::TempDir,
+}
+
+impl TestProject {
+    pub fn new() -> Self {
+        let dir = tempfile::tempdir().expect("temporary folder");
+        std::fs::write(dir.path().join("footlight.toml"), "").unwrap();
+        Self { dir }
+    }
+
+    pub fn path(&self, name: &str) -> PathBuf {
+        self.dir.path().join(name)
+    }
+
+    pub fn root(&self) -> &Path {
+        self.dir.path()
+    }
+
+    /// Writes `text` to `name` (folders are made) and returns its path.
+    pub fn write(&self, name: &str, text: &str) -> PathBuf {
+        let path = self.path(name);
+        if let Some(parent) = path.parent() {
+            std::fs::create_dir_all(parent).unwrap();
+        }
+        std::fs::write(&path, text).unwrap();
+        path
+    }
+
+    pub fn load(&self, name: &str, text: &str) -> footlight::Result<Scene> {
+        let path = self.write(name, text);
+        load_scene_from_source(&path, text, &ScriptLimits::default()).map(|l| l.scene)
+    }
+}
+
+/// The backend GPU tests use: `FOOTLIGHT_TEST_BACKEND` = vulkan | gl | auto (default).
+pub fn test_backend() -> BackendChoice {
+    match std::env::var("FOOTLIGHT_TEST_BACKEND").as_deref() {
+        Ok("vulkan") => BackendChoice::Vulkan,
+        Ok("gl") => BackendChoice::Gl,
+        _ => BackendChoice::Auto,
+    }
+}
+
+/// A GPU context for a test. Without an adapter: in CI (`CI` set) the test fails; on a
+/// developer's machine it says loudly that it was not run and returns `None`.
+pub fn gpu(test: &str) -> Option<GpuContext> {
+    match GpuContext::new(test_backend()) {
+        Ok(ctx) => Some(ctx),
+        Err(e) => {
+            if std::env::var_os("CI").is_some() {
+                panic!("{test}: no GPU adapter in CI, which is a failure:\n{e}");
+            }
+            // Written to the real stderr, which the test harness does not capture.
+            let _ = writeln!(
+                std::io::stderr(),
+                "\n*** GPU TEST NOT RUN: {test}: no adapter ({e}) ***\n"
+            );
+            None
+        }
+    }
+}
+
+/// Renders frame `index` of a scene on the GPU, in linear float.
+pub fn render_frame(ctx: GpuContext, scene: &Scene, index: u32) -> ImageF32 {
+    let mut renderer =
+        GpuRenderer::new(ctx, scene, &ShaderSource::builtin()).expect("renderer for the scene");
+    let frame = scene.frame(index).expect("frame state");
+    renderer.render(scene, &frame).expect("rendered frame")
+}
+
+/// Where the third-party test models live (../shared/assets/ext from the repository).
+/// `None`, with a loud note, when that folder is absent (a user's clone has none).
+pub fn external_assets(test: &str) -> Option<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/assets/ext");
+    if dir.is_dir() {
+        return Some(dir);
+    }
+    if std::env::var_os("CI").is_some() {
+        panic!("{test}: ../shared/assets/ext is missing in CI");
+    }
+    let _ = writeln!(
+        std::io::stderr(),
+        "\n*** TEST NOT RUN: {test}: ../shared/assets/ext (third-party OBJ models) is absent ***\n"
+    );
+    None
+}
