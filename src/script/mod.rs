@@ -44,8 +44,10 @@ impl Default for ScriptLimits {
             timeout: Duration::from_secs(10),
             max_call_levels: 64,
             max_expr_depth: 64,
-            max_string_size: 1 << 20,
-            max_array_size: 1 << 20,
+            // Rhai checks sizes by walking the value, so a loop that grows an array costs
+            // quadratic time; 65536 keeps such a runaway loop to a few seconds.
+            max_string_size: 1 << 16,
+            max_array_size: 1 << 16,
             max_map_size: 1 << 16,
         }
     }
@@ -299,8 +301,8 @@ fn runtime_message(e: &EvalAltResult, limits: &ScriptLimits) -> (Position, Strin
             limits.max_call_levels
         ),
         EvalAltResult::ErrorDataTooLarge(what, _) => format!(
-            "{what} grew beyond the sandbox's limit (strings {} bytes, arrays {} items, \
-             maps {} entries)",
+            "{what} went beyond the sandbox's limit (strings {} bytes, arrays {} items, \
+             maps {} entries; raise it with --script-max-size)",
             limits.max_string_size, limits.max_array_size, limits.max_map_size
         ),
         EvalAltResult::ErrorFunctionNotFound(sig, _) if sig.starts_with("eval") => {
