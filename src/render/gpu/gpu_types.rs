@@ -121,6 +121,12 @@ pub struct VertexRaw {
     pub normal: [f32; 3],
 }
 
+impl VertexRaw {
+    /// `@location(0) position`, `@location(1) normal` of the shader's `VertexIn`.
+    pub const ATTRIBUTES: [wgpu::VertexAttribute; 2] =
+        wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -225,16 +231,15 @@ mod tests {
         );
     }
 
+    /// Vertex inputs are not host-shareable memory (WGSL would pad `VertexIn`); what must
+    /// agree is the attribute layout with the Rust vertex.
     #[test]
-    fn vertex_input_layout_matches_wgsl() {
-        check(
-            "VertexIn",
-            size_of::<VertexRaw>(),
-            &[
-                ("position", offset_of!(VertexRaw, position)),
-                ("normal", offset_of!(VertexRaw, normal)),
-            ],
-        );
+    fn vertex_attributes_match_the_vertex_struct() {
+        let a = VertexRaw::ATTRIBUTES;
+        assert_eq!(a[0].offset as usize, offset_of!(VertexRaw, position));
+        assert_eq!(a[1].offset as usize, offset_of!(VertexRaw, normal));
+        assert_eq!((a[0].shader_location, a[1].shader_location), (0, 1));
+        assert_eq!(size_of::<VertexRaw>(), 24);
     }
 
     #[test]

@@ -168,7 +168,6 @@ pub fn create_pipeline(
         bind_group_layouts: &[Some(&layouts.frame), Some(&layouts.material), Some(&layouts.object)],
         immediate_size: 0,
     });
-    let vertex_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
     let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some("phong pipeline"),
         layout: Some(&layout),
@@ -179,7 +178,7 @@ pub fn create_pipeline(
             buffers: &[Some(wgpu::VertexBufferLayout {
                 array_stride: size_of::<VertexRaw>() as u64,
                 step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &vertex_attributes,
+                attributes: &VertexRaw::ATTRIBUTES,
             })],
         },
         primitive: wgpu::PrimitiveState {

@@ -1,0 +1,185 @@
+//! The `footlight` binary as a user runs it: exit codes, messages, files written.
+
+mod common;
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+use common::TestProject;
+
+fn footlight(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_footlight"))
+        .args(args)
+        .current_dir(dir)
+        .env("FOOTLIGHT_TEST", "1")
+        .output()
+        .expect("footlight runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn backend() -> &'static str {
+    common::test_backend().name()
+}
+
+#[test]
+fn a_bad_command_line_exits_2() {
+    let project = TestProject::new();
+    let o = footlight(&["render", "--frames", "5..2"], project.root());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let o = footlight(&["render", "--shard", "3/3"], project.root());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let o = footlight(&["frobnicate"], project.root());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
+
+#[test]
+fn a_script_error_exits_1_with_file_line_column_and_writes_nothing() {
+    let project = TestProject::new();
+    project.write("bad.rhai", "settings(#{ width: 32, height: 32 });\ncube(#{ sise: 1 });\n");
+    let o = footlight(&["render", "bad.rhai", "--out", "frames"], project.root());
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(err.contains("error: bad.rhai:2:1: cube: unknown option `sise` (did you mean `size`?)"), "{err}");
+    assert!(err.contains(" 2 | cube(#{ sise: 1 });"), "{err}");
+    assert!(!project.path("frames").exists(), "nothing is written for a bad script");
+}
+
+#[test]
+fn no_script_and_no_demo_says_what_to_do() {
+    let project = TestProject::new();
+    let o = footlight(&["render"], project.root());
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("scripts/demo.rhai is not in the current folder"), "{}", stderr(&o));
+}
+
+#[test]
+fn render_writes_frames_and_a_manifest_and_keeps_earlier_frames_on_error() {
+    if common::gpu("cli render").is_none() {
+        return;
+    }
+    let project = TestProject::new();
+    let script = "settings(#{ width: 40, height: 30, fps: 4, frames: 4 });
+                  let c = cube(#{});
+                  c.key(\"rotation\", 0, vec3(0, 0, 0));
+                  c.key(\"rotation\", 1, vec3(0, 90, 0));
+                  directional_light(#{ direction: vec3(-1, -1, -1) });";
+    project.write("spin.rhai", script);
+    let o = footlight(&["render", "spin.rhai", "--backend", backend()], project.root());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = project.path("out/spin");
+    for i in 0..4 {
+        assert!(out.join(format!("frame_{i:04}.png")).is_file());
+    }
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(manifest["frames"].as_array().unwrap().len(), 4);
+    assert_eq!(manifest["frames"][2]["time"], 0.5);
+    assert_eq!(manifest["settings"]["width"], 40);
+    assert!(manifest["adapter"]["name"].as_str().is_some_and(|n| !n.is_empty()));
+    // No temporary files are left behind.
+    for entry in std::fs::read_dir(&out).unwrap() {
+        let name = entry.unwrap().file_name().to_string_lossy().into_owned();
+        assert!(!name.ends_with(".tmp"), "{name}");
+    }
+    // Breaking the script fails the next render and leaves the frames alone.
+    let before = std::fs::read(out.join("frame_0001.png")).unwrap();
+    project.write("spin.rhai", &script.replace("vec3(0, 90, 0)", "vec3(0, 1.0 / 0.0, 0)"));
+    let o = footlight(&["render", "spin.rhai", "--backend", backend()], project.root());
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("spin.rhai:4:"), "{}", stderr(&o));
+    assert_eq!(std::fs::read(out.join("frame_0001.png")).unwrap(), before);
+}
+
+#[test]
+fn frames_frame_and_shard_choose_what_is_rendered() {
+    if common::gpu("cli frames").is_none() {
+        return;
+    }
+    let project = TestProject::new();
+    project.write(
+        "s.rhai",
+        "settings(#{ width: 16, height: 16, fps: 1, frames: 10 });
+         let c = cube(#{}); c.key(\"position\", 9, vec3(1, 0, 0));
+         point_light(#{ position: vec3(0, 2, 2) });",
+    );
+    let names = |dir: &str| {
+        let mut n: Vec<String> = std::fs::read_dir(project.path(dir))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.ends_with(".png"))
+            .collect();
+        n.sort();
+        n
+    };
+    let b = backend();
+    let run = |args: &[&str]| {
+        let o = footlight(args, project.root());
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    };
+    run(&["render", "s.rhai", "--frames", "3..5", "--out", "a", "--backend", b]);
+    assert_eq!(names("a"), ["frame_0003.png", "frame_0004.png"]);
+    run(&["render", "s.rhai", "--frame", "7", "--out", "b", "--backend", b]);
+    assert_eq!(names("b"), ["frame_0007.png"]);
+    run(&["render", "s.rhai", "--shard", "1/3", "--out", "c", "--backend", b]);
+    assert_eq!(names("c"), ["frame_0001.png", "frame_0004.png", "frame_0007.png"]);
+    // A shard's frames are the same bytes as the whole render's.
+    run(&["render", "s.rhai", "--out", "all", "--backend", b]);
+    for name in names("c") {
+        let shard = std::fs::read(project.path("c").join(&name)).unwrap();
+        assert_eq!(shard, std::fs::read(project.path("all").join(&name)).unwrap(), "{name}");
+    }
+}
+
+#[test]
+fn a_static_scene_asked_for_many_frames_renders_once_and_copies() {
+    if common::gpu("cli static").is_none() {
+        return;
+    }
+    let project = TestProject::new();
+    project.write("still.rhai", "settings(#{ width: 16, height: 16 }); sphere(#{}); point_light(#{ position: vec3(1, 2, 3) });");
+    let o = footlight(&["render", "still.rhai", "--frames", "0..3", "--backend", backend()], project.root());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = std::fs::read_to_string(project.path("out/still/manifest.json")).unwrap();
+    let manifest: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let frames = manifest["frames"].as_array().unwrap();
+    assert_eq!(frames.len(), 3);
+    assert!(frames[0].get("copy_of").is_none());
+    assert_eq!(frames[1]["copy_of"], 0);
+    assert_eq!(frames[2]["copy_of"], 0);
+    let a = std::fs::read(project.path("out/still/frame_0000.png")).unwrap();
+    assert_eq!(a, std::fs::read(project.path("out/still/frame_0002.png")).unwrap());
+    // Without --frames a static scene is one frame.
+    let o = footlight(&["render", "still.rhai", "--out", "one", "--backend", backend()], project.root());
+    assert_eq!(o.status.code(), Some(0));
+    assert!(!project.path("one/frame_0001.png").exists());
+}
+
+#[test]
+fn an_image_larger_than_the_device_allows_is_an_error_not_a_panic() {
+    if common::gpu("cli too large").is_none() {
+        return;
+    }
+    let project = TestProject::new();
+    project.write("big.rhai", "settings(#{ width: 16384, height: 16384 }); cube(#{});");
+    let o = footlight(&["render", "big.rhai", "--backend", backend()], project.root());
+    let err = stderr(&o);
+    // Either the texture or its readback buffer is beyond the software rasterizers' limits.
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("big.rhai:1:1: settings:") && err.contains("allows"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn info_lists_adapters_and_the_choice() {
+    if common::gpu("cli info").is_none() {
+        return;
+    }
+    let project = TestProject::new();
+    let o = footlight(&["info", "--backend", backend()], project.root());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("Vulkan:") && text.contains("GL:") && text.contains("would use"), "{text}");
+}

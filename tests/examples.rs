@@ -1,0 +1,75 @@
+//! Every example script renders without error, on the GPU, into real PNG files.
+
+mod common;
+
+use std::path::Path;
+
+use footlight::commands::render::{render, RenderJob};
+
+fn example_scripts() -> Vec<std::path::PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts");
+    let mut scripts: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "rhai"))
+        .collect();
+    scripts.sort();
+    scripts
+}
+
+fn renders(name: &str) {
+    let Some(ctx) = common::gpu(name) else { return };
+    drop(ctx);
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts").join(format!("{name}.rhai"));
+    let out = tempfile::tempdir().unwrap();
+    let mut job = RenderJob::new(&script, out.path());
+    job.backend = common::test_backend();
+    // Small and two frames: this checks that the script works, not how fast it renders.
+    job.width = Some(160);
+    job.height = Some(90);
+    job.frames = Some(0..2);
+    let report = render(&job).unwrap_or_else(|e| panic!("{name}: {e}"));
+    assert_eq!(report.manifest.frames.len(), 2);
+    for frame in &report.manifest.frames {
+        let png = image::open(out.path().join(&frame.file)).unwrap().to_rgb8();
+        assert_eq!(png.dimensions(), (160, 90));
+        // Something is lit: not every pixel is the background.
+        let first = *png.get_pixel(0, 0);
+        assert!(png.pixels().any(|p| *p != first), "{name}: {} is one flat colour", frame.file);
+    }
+    assert!(out.path().join("manifest.json").is_file());
+}
+
+#[test]
+fn every_example_script_has_a_test_here() {
+    let names: Vec<String> = example_scripts()
+        .iter()
+        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, ["attenuation", "bench_scene", "demo", "moving_lights", "spot_cones"]);
+}
+
+#[test]
+fn demo_renders() {
+    renders("demo");
+}
+
+#[test]
+fn moving_lights_renders() {
+    renders("moving_lights");
+}
+
+#[test]
+fn spot_cones_renders() {
+    renders("spot_cones");
+}
+
+#[test]
+fn attenuation_renders() {
+    renders("attenuation");
+}
+
+#[test]
+fn bench_scene_renders() {
+    renders("bench_scene");
+}
