@@ -32,6 +32,11 @@ sphere(#{ radius: 1.4, segments: 64, rings: 32, scale: vec3(1, 0.8, 1),
 cylinder(#{ radius: 0.45, height: 0.9, rotation: vec3(90, 0, 0),
             position: vec3(3.0, 0.3, -0.5), material: snow });
 
+// Pine trees from an OBJ file; its MTL gives the needles and the bark their colours.
+for p in [vec3(-5.5, 0, -4.5), vec3(-3.6, 0, -5.2), vec3(5.6, 0, -4.2), vec3(1.4, 0, -5.5)] {
+    mesh("../assets/models/pine.obj", #{ position: p, scale: 1.0 + 0.1 * p.x.abs() / 5.5 });
+}
+
 // The snowman, built as a hierarchy so it can be moved as one.
 let snowman = group(#{ position: vec3(0, 0, 0.3) });
 snowman.add(sphere(#{ radius: 0.7, segments: 48, rings: 24, position: vec3(0, 0.62, 0), material: snow }));

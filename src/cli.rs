@@ -106,10 +106,19 @@ fn parse_range(text: &str) -> Result<Range<u32>, String> {
     let (a, b) = text
         .split_once("..")
         .ok_or_else(|| format!("`{text}` is not a range; write A..B, for example 0..48"))?;
-    let a: u32 = a.trim().parse().map_err(|_| format!("`{a}` is not a frame number"))?;
-    let b: u32 = b.trim().parse().map_err(|_| format!("`{b}` is not a frame number"))?;
+    let a: u32 = a
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{a}` is not a frame number"))?;
+    let b: u32 = b
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{b}` is not a frame number"))?;
     if a >= b {
-        return Err(format!("{a}..{b} is empty; the end is excluded, so use {a}..{}", a + 1));
+        return Err(format!(
+            "{a}..{b} is empty; the end is excluded, so use {a}..{}",
+            a + 1
+        ));
     }
     Ok(a..b)
 }
@@ -118,10 +127,18 @@ fn parse_shard(text: &str) -> Result<(u32, u32), String> {
     let (i, n) = text
         .split_once('/')
         .ok_or_else(|| format!("`{text}` is not a shard; write I/N, for example 0/3"))?;
-    let i: u32 = i.trim().parse().map_err(|_| format!("`{i}` is not a shard index"))?;
-    let n: u32 = n.trim().parse().map_err(|_| format!("`{n}` is not a shard count"))?;
+    let i: u32 = i
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{i}` is not a shard index"))?;
+    let n: u32 = n
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{n}` is not a shard count"))?;
     if n == 0 || i >= n {
-        return Err(format!("shard {i}/{n}: the index must be below the count (0 <= I < N)"));
+        return Err(format!(
+            "shard {i}/{n}: the index must be below the count (0 <= I < N)"
+        ));
     }
     Ok((i, n))
 }

@@ -38,13 +38,22 @@ fn a_bad_command_line_exits_2() {
 #[test]
 fn a_script_error_exits_1_with_file_line_column_and_writes_nothing() {
     let project = TestProject::new();
-    project.write("bad.rhai", "settings(#{ width: 32, height: 32 });\ncube(#{ sise: 1 });\n");
+    project.write(
+        "bad.rhai",
+        "settings(#{ width: 32, height: 32 });\ncube(#{ sise: 1 });\n",
+    );
     let o = footlight(&["render", "bad.rhai", "--out", "frames"], project.root());
     assert_eq!(o.status.code(), Some(1));
     let err = stderr(&o);
-    assert!(err.contains("error: bad.rhai:2:1: cube: unknown option `sise` (did you mean `size`?)"), "{err}");
+    assert!(
+        err.contains("error: bad.rhai:2:1: cube: unknown option `sise` (did you mean `size`?)"),
+        "{err}"
+    );
     assert!(err.contains(" 2 | cube(#{ sise: 1 });"), "{err}");
-    assert!(!project.path("frames").exists(), "nothing is written for a bad script");
+    assert!(
+        !project.path("frames").exists(),
+        "nothing is written for a bad script"
+    );
 }
 
 #[test]
@@ -52,7 +61,11 @@ fn no_script_and_no_demo_says_what_to_do() {
     let project = TestProject::new();
     let o = footlight(&["render"], project.root());
     assert_eq!(o.status.code(), Some(1));
-    assert!(stderr(&o).contains("scripts/demo.rhai is not in the current folder"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("scripts/demo.rhai is not in the current folder"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]
@@ -67,7 +80,10 @@ fn render_writes_frames_and_a_manifest_and_keeps_earlier_frames_on_error() {
                   c.key(\"rotation\", 1, vec3(0, 90, 0));
                   directional_light(#{ direction: vec3(-1, -1, -1) });";
     project.write("spin.rhai", script);
-    let o = footlight(&["render", "spin.rhai", "--backend", backend()], project.root());
+    let o = footlight(
+        &["render", "spin.rhai", "--backend", backend()],
+        project.root(),
+    );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = project.path("out/spin");
     for i in 0..4 {
@@ -78,7 +94,9 @@ fn render_writes_frames_and_a_manifest_and_keeps_earlier_frames_on_error() {
     assert_eq!(manifest["frames"].as_array().unwrap().len(), 4);
     assert_eq!(manifest["frames"][2]["time"], 0.5);
     assert_eq!(manifest["settings"]["width"], 40);
-    assert!(manifest["adapter"]["name"].as_str().is_some_and(|n| !n.is_empty()));
+    assert!(manifest["adapter"]["name"]
+        .as_str()
+        .is_some_and(|n| !n.is_empty()));
     // No temporary files are left behind.
     for entry in std::fs::read_dir(&out).unwrap() {
         let name = entry.unwrap().file_name().to_string_lossy().into_owned();
@@ -86,8 +104,14 @@ fn render_writes_frames_and_a_manifest_and_keeps_earlier_frames_on_error() {
     }
     // Breaking the script fails the next render and leaves the frames alone.
     let before = std::fs::read(out.join("frame_0001.png")).unwrap();
-    project.write("spin.rhai", &script.replace("vec3(0, 90, 0)", "vec3(0, 1.0 / 0.0, 0)"));
-    let o = footlight(&["render", "spin.rhai", "--backend", backend()], project.root());
+    project.write(
+        "spin.rhai",
+        &script.replace("vec3(0, 90, 0)", "vec3(0, 1.0 / 0.0, 0)"),
+    );
+    let o = footlight(
+        &["render", "spin.rhai", "--backend", backend()],
+        project.root(),
+    );
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("spin.rhai:4:"), "{}", stderr(&o));
     assert_eq!(std::fs::read(out.join("frame_0001.png")).unwrap(), before);
@@ -119,17 +143,51 @@ fn frames_frame_and_shard_choose_what_is_rendered() {
         let o = footlight(args, project.root());
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     };
-    run(&["render", "s.rhai", "--frames", "3..5", "--out", "a", "--backend", b]);
+    run(&[
+        "render",
+        "s.rhai",
+        "--frames",
+        "3..5",
+        "--out",
+        "a",
+        "--backend",
+        b,
+    ]);
     assert_eq!(names("a"), ["frame_0003.png", "frame_0004.png"]);
-    run(&["render", "s.rhai", "--frame", "7", "--out", "b", "--backend", b]);
+    run(&[
+        "render",
+        "s.rhai",
+        "--frame",
+        "7",
+        "--out",
+        "b",
+        "--backend",
+        b,
+    ]);
     assert_eq!(names("b"), ["frame_0007.png"]);
-    run(&["render", "s.rhai", "--shard", "1/3", "--out", "c", "--backend", b]);
-    assert_eq!(names("c"), ["frame_0001.png", "frame_0004.png", "frame_0007.png"]);
+    run(&[
+        "render",
+        "s.rhai",
+        "--shard",
+        "1/3",
+        "--out",
+        "c",
+        "--backend",
+        b,
+    ]);
+    assert_eq!(
+        names("c"),
+        ["frame_0001.png", "frame_0004.png", "frame_0007.png"]
+    );
     // A shard's frames are the same bytes as the whole render's.
     run(&["render", "s.rhai", "--out", "all", "--backend", b]);
     for name in names("c") {
         let shard = std::fs::read(project.path("c").join(&name)).unwrap();
-        assert_eq!(shard, std::fs::read(project.path("all").join(&name)).unwrap(), "{name}");
+        assert_eq!(
+            shard,
+            std::fs::read(project.path("all").join(&name)).unwrap(),
+            "{name}"
+        );
     }
 }
 
@@ -140,7 +198,17 @@ fn a_static_scene_asked_for_many_frames_renders_once_and_copies() {
     }
     let project = TestProject::new();
     project.write("still.rhai", "settings(#{ width: 16, height: 16 }); sphere(#{}); point_light(#{ position: vec3(1, 2, 3) });");
-    let o = footlight(&["render", "still.rhai", "--frames", "0..3", "--backend", backend()], project.root());
+    let o = footlight(
+        &[
+            "render",
+            "still.rhai",
+            "--frames",
+            "0..3",
+            "--backend",
+            backend(),
+        ],
+        project.root(),
+    );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let text = std::fs::read_to_string(project.path("out/still/manifest.json")).unwrap();
     let manifest: serde_json::Value = serde_json::from_str(&text).unwrap();
@@ -150,9 +218,22 @@ fn a_static_scene_asked_for_many_frames_renders_once_and_copies() {
     assert_eq!(frames[1]["copy_of"], 0);
     assert_eq!(frames[2]["copy_of"], 0);
     let a = std::fs::read(project.path("out/still/frame_0000.png")).unwrap();
-    assert_eq!(a, std::fs::read(project.path("out/still/frame_0002.png")).unwrap());
+    assert_eq!(
+        a,
+        std::fs::read(project.path("out/still/frame_0002.png")).unwrap()
+    );
     // Without --frames a static scene is one frame.
-    let o = footlight(&["render", "still.rhai", "--out", "one", "--backend", backend()], project.root());
+    let o = footlight(
+        &[
+            "render",
+            "still.rhai",
+            "--out",
+            "one",
+            "--backend",
+            backend(),
+        ],
+        project.root(),
+    );
     assert_eq!(o.status.code(), Some(0));
     assert!(!project.path("one/frame_0001.png").exists());
 }
@@ -163,12 +244,21 @@ fn an_image_larger_than_the_device_allows_is_an_error_not_a_panic() {
         return;
     }
     let project = TestProject::new();
-    project.write("big.rhai", "settings(#{ width: 16384, height: 16384 }); cube(#{});");
-    let o = footlight(&["render", "big.rhai", "--backend", backend()], project.root());
+    project.write(
+        "big.rhai",
+        "settings(#{ width: 16384, height: 16384 }); cube(#{});",
+    );
+    let o = footlight(
+        &["render", "big.rhai", "--backend", backend()],
+        project.root(),
+    );
     let err = stderr(&o);
     // Either the texture or its readback buffer is beyond the software rasterizers' limits.
     assert_eq!(o.status.code(), Some(1), "{err}");
-    assert!(err.contains("big.rhai:1:1: settings:") && err.contains("allows"), "{err}");
+    assert!(
+        err.contains("big.rhai:1:1: settings:") && err.contains("allows"),
+        "{err}"
+    );
     assert!(!err.contains("panicked"), "{err}");
 }
 
@@ -181,5 +271,8 @@ fn info_lists_adapters_and_the_choice() {
     let o = footlight(&["info", "--backend", backend()], project.root());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let text = String::from_utf8_lossy(&o.stdout);
-    assert!(text.contains("Vulkan:") && text.contains("GL:") && text.contains("would use"), "{text}");
+    assert!(
+        text.contains("Vulkan:") && text.contains("GL:") && text.contains("would use"),
+        "{text}"
+    );
 }

@@ -43,9 +43,20 @@ struct Mat {
 }
 
 enum Light {
-    Directional { direction: DVec3 },
-    Point { position: DVec3, att: DVec3 },
-    Spot { position: DVec3, direction: DVec3, inner: f64, outer: f64, att: DVec3 },
+    Directional {
+        direction: DVec3,
+    },
+    Point {
+        position: DVec3,
+        att: DVec3,
+    },
+    Spot {
+        position: DVec3,
+        direction: DVec3,
+        inner: f64,
+        outer: f64,
+        att: DVec3,
+    },
 }
 
 struct Lit {
@@ -63,9 +74,15 @@ fn phong(p: DVec3, m: &Mat, lights: &[Lit]) -> DVec3 {
         let n_dot_l = n.dot(l);
         let diffuse_factor = n_dot_l.max(0.0);
         let r = 2.0 * n_dot_l * n - l;
-        let specular_factor =
-            if n_dot_l > 0.0 { v.dot(r).clamp(0.0, 1.0).powf(m.shininess) } else { 0.0 };
-        (lit.la * m.ka, diffuse_factor * lit.ld * m.kd + specular_factor * lit.ls * m.ks)
+        let specular_factor = if n_dot_l > 0.0 {
+            v.dot(r).clamp(0.0, 1.0).powf(m.shininess)
+        } else {
+            0.0
+        };
+        (
+            lit.la * m.ka,
+            diffuse_factor * lit.ld * m.kd + specular_factor * lit.ls * m.ks,
+        )
     };
     let mut colour = DVec3::ZERO;
     for lit in lights {
@@ -80,14 +97,24 @@ fn phong(p: DVec3, m: &Mat, lights: &[Lit]) -> DVec3 {
                 let (ambient, direct) = terms((*position - p) / d, lit);
                 a * (ambient + direct)
             }
-            Light::Spot { position, direction, inner, outer, att } => {
+            Light::Spot {
+                position,
+                direction,
+                inner,
+                outer,
+                att,
+            } => {
                 let d = (*position - p).length();
                 let l = (*position - p) / d;
                 let a = 1.0 / (att.x + att.y * d + att.z * d * d);
                 let cos_phi = l.dot(-direction.normalize());
                 let (ci, co) = (inner.to_radians().cos(), outer.to_radians().cos());
                 let spot = if inner == outer {
-                    if cos_phi >= co { 1.0 } else { 0.0 }
+                    if cos_phi >= co {
+                        1.0
+                    } else {
+                        0.0
+                    }
                 } else {
                     ((cos_phi - co) / (ci - co)).clamp(0.0, 1.0)
                 };
@@ -144,9 +171,13 @@ fn grey() -> Mat {
 fn plane_under_one_directional_light_matches_the_formula() {
     let lights = "directional_light(#{ direction: vec3(1, -2, 0.5), ambient: rgb(0.1, 0.1, 0.1), \
                   diffuse: rgb(0.9, 0.8, 0.7), specular: rgb(1, 1, 1) });";
-    let Some(image) = render(&scene(GREY, lights, ""), "directional") else { return };
+    let Some(image) = render(&scene(GREY, lights, ""), "directional") else {
+        return;
+    };
     let lit = [Lit {
-        light: Light::Directional { direction: DVec3::new(1.0, -2.0, 0.5) },
+        light: Light::Directional {
+            direction: DVec3::new(1.0, -2.0, 0.5),
+        },
         la: DVec3::splat(0.1),
         ld: DVec3::new(0.9, 0.8, 0.7),
         ls: DVec3::ONE,
@@ -160,9 +191,14 @@ fn point_light_attenuation_at_known_distances() {
     // Light 3 above the origin: d = 3 under it, d = 5 at 4 units away on the plane.
     let lights = "point_light(#{ position: vec3(0, 3, 0), attenuation: vec3(1, 0.2, 0.05), \
                   ambient: rgb(0.2, 0.2, 0.2), diffuse: rgb(1, 1, 1), specular: rgb(0, 0, 0) });";
-    let Some(image) = render(&scene(GREY, lights, ""), "point attenuation") else { return };
+    let Some(image) = render(&scene(GREY, lights, ""), "point attenuation") else {
+        return;
+    };
     let lit = [Lit {
-        light: Light::Point { position: DVec3::new(0.0, 3.0, 0.0), att: DVec3::new(1.0, 0.2, 0.05) },
+        light: Light::Point {
+            position: DVec3::new(0.0, 3.0, 0.0),
+            att: DVec3::new(1.0, 0.2, 0.05),
+        },
         la: DVec3::splat(0.2),
         ld: DVec3::ONE,
         ls: DVec3::ZERO,
@@ -176,7 +212,10 @@ fn point_light_attenuation_at_known_distances() {
     let d = l.length();
     let by_hand = (0.04 + 0.6 * l.y / d) / (1.0 + 0.2 * d + 0.05 * d * d);
     assert!((pixel(&image, SIZE / 2, SIZE / 2).x - by_hand).abs() < 1e-4);
-    assert!((by_hand - 0.64 / 2.05).abs() < 2e-3, "the centre pixel is almost under the light");
+    assert!(
+        (by_hand - 0.64 / 2.05).abs() < 2e-3,
+        "the centre pixel is almost under the light"
+    );
 }
 
 fn spot_scene(inner: f64, outer: f64) -> (String, [Lit; 1]) {
@@ -202,18 +241,25 @@ fn spot_scene(inner: f64, outer: f64) -> (String, [Lit; 1]) {
 
 /// The angle between the spot's axis and the direction from it to `p`, in degrees.
 fn spot_angle(p: DVec3) -> f64 {
-    (DVec3::new(0.0, 4.0, 0.0) - p).normalize().dot(DVec3::Y).acos().to_degrees()
+    (DVec3::new(0.0, 4.0, 0.0) - p)
+        .normalize()
+        .dot(DVec3::Y)
+        .acos()
+        .to_degrees()
 }
 
 #[test]
 fn smooth_spot_cone_inside_penumbra_and_outside() {
     let (source, lit) = spot_scene(15.0, 30.0);
-    let Some(image) = render(&source, "smooth spot") else { return };
+    let Some(image) = render(&source, "smooth spot") else {
+        return;
+    };
     let err = max_error(&image, &grey(), &lit, |_| false);
     assert!(err < 1e-4, "max error {err}");
     // The image must show all three regions (so the test covers them).
-    let angles: Vec<f64> =
-        (0..SIZE).flat_map(|y| (0..SIZE).map(move |x| spot_angle(surfel(x, y)))).collect();
+    let angles: Vec<f64> = (0..SIZE)
+        .flat_map(|y| (0..SIZE).map(move |x| spot_angle(surfel(x, y))))
+        .collect();
     assert!(angles.iter().any(|&a| a < 15.0));
     assert!(angles.iter().any(|&a| a > 15.0 && a < 30.0));
     assert!(angles.iter().any(|&a| a > 30.0));
@@ -225,9 +271,13 @@ fn smooth_spot_cone_inside_penumbra_and_outside() {
 #[test]
 fn hard_spot_cone_is_a_step_at_the_outer_angle() {
     let (source, lit) = spot_scene(25.0, 25.0);
-    let Some(image) = render(&source, "hard spot") else { return };
+    let Some(image) = render(&source, "hard spot") else {
+        return;
+    };
     // Pixels whose angle is within 0.05 degrees of the edge may fall either side in f32.
-    let err = max_error(&image, &grey(), &lit, |p| (spot_angle(p) - 25.0).abs() < 0.05);
+    let err = max_error(&image, &grey(), &lit, |p| {
+        (spot_angle(p) - 25.0).abs() < 0.05
+    });
     assert!(err < 1e-4, "max error {err}");
     let (mut inside, mut outside) = (0, 0);
     for y in 0..SIZE {
@@ -239,11 +289,17 @@ fn hard_spot_cone_is_a_step_at_the_outer_angle() {
                 assert!(red > 0.5, "lit inside the cone at {x},{y}: {red}");
             } else if angle > 25.1 {
                 outside += 1;
-                assert!((red - 0.1).abs() < 1e-6, "only ambient outside at {x},{y}: {red}");
+                assert!(
+                    (red - 0.1).abs() < 1e-6,
+                    "only ambient outside at {x},{y}: {red}"
+                );
             }
         }
     }
-    assert!(inside > 100 && outside > 100, "{inside} inside, {outside} outside");
+    assert!(
+        inside > 100 && outside > 100,
+        "{inside} inside, {outside} outside"
+    );
 }
 
 #[test]
@@ -252,16 +308,23 @@ fn two_lights_add_up() {
                   specular: rgb(0, 0, 0) });
                   point_light(#{ position: vec3(2, 2, 1), attenuation: vec3(1, 0, 0.1), \
                   diffuse: rgb(0.5, 0.2, 0.1), specular: rgb(0.4, 0.4, 0.4) });";
-    let Some(image) = render(&scene(GREY, lights, ""), "two lights") else { return };
+    let Some(image) = render(&scene(GREY, lights, ""), "two lights") else {
+        return;
+    };
     let lit = [
         Lit {
-            light: Light::Directional { direction: DVec3::NEG_Y },
+            light: Light::Directional {
+                direction: DVec3::NEG_Y,
+            },
             la: DVec3::ZERO,
             ld: DVec3::splat(0.3),
             ls: DVec3::ZERO,
         },
         Lit {
-            light: Light::Point { position: DVec3::new(2.0, 2.0, 1.0), att: DVec3::new(1.0, 0.0, 0.1) },
+            light: Light::Point {
+                position: DVec3::new(2.0, 2.0, 1.0),
+                att: DVec3::new(1.0, 0.0, 0.1),
+            },
             la: DVec3::ZERO,
             ld: DVec3::new(0.5, 0.2, 0.1),
             ls: DVec3::splat(0.4),
@@ -278,19 +341,29 @@ fn scene_ambient_and_background() {
          camera(#{{ position: vec3(0, 10, 0), target: vec3(0, 0, 0), up: vec3(0, 0, -1), fov: {FOV} }});
          plane(#{{ size: 4, material: material(#{{ ambient: rgb(0.4, 0.4, 0.4) }}) }});"
     );
-    let Some(image) = render(&source, "scene ambient") else { return };
+    let Some(image) = render(&source, "scene ambient") else {
+        return;
+    };
     // No lights: the plane is Ka * scene_ambient; outside it, the background.
     let centre = pixel(&image, SIZE / 2, SIZE / 2);
-    assert!((centre - DVec3::new(0.2, 0.1, 0.4)).abs().max_element() < 1e-6, "{centre}");
+    assert!(
+        (centre - DVec3::new(0.2, 0.1, 0.4)).abs().max_element() < 1e-6,
+        "{centre}"
+    );
     let corner = pixel(&image, 0, 0);
-    assert!((corner - DVec3::new(0.1, 0.2, 0.3)).abs().max_element() < 1e-6, "{corner}");
+    assert!(
+        (corner - DVec3::new(0.1, 0.2, 0.3)).abs().max_element() < 1e-6,
+        "{corner}"
+    );
 }
 
 #[test]
 fn srgb_and_linear_encodings_of_the_same_pixels() {
     let lights = "directional_light(#{ direction: vec3(1, -2, 0.5), ambient: rgb(0.1, 0.1, 0.1), \
                   diffuse: rgb(0.9, 0.8, 0.7), specular: rgb(1, 1, 1) });";
-    let Some(ctx) = common::gpu("encodings") else { return };
+    let Some(ctx) = common::gpu("encodings") else {
+        return;
+    };
     drop(ctx);
     let project = common::TestProject::new();
     let mut decoded = Vec::new();
@@ -300,11 +373,15 @@ fn srgb_and_linear_encodings_of_the_same_pixels() {
         let mut job = footlight::commands::render::RenderJob::new(&script, project.path(encoding));
         job.backend = common::test_backend();
         footlight::commands::render::render(&job).expect("render");
-        let png = image::open(project.path(encoding).join("frame_0000.png")).unwrap().to_rgb8();
+        let png = image::open(project.path(encoding).join("frame_0000.png"))
+            .unwrap()
+            .to_rgb8();
         decoded.push(png);
     }
     let lit = [Lit {
-        light: Light::Directional { direction: DVec3::new(1.0, -2.0, 0.5) },
+        light: Light::Directional {
+            direction: DVec3::new(1.0, -2.0, 0.5),
+        },
         la: DVec3::splat(0.1),
         ld: DVec3::new(0.9, 0.8, 0.7),
         ls: DVec3::ONE,
@@ -317,12 +394,18 @@ fn srgb_and_linear_encodings_of_the_same_pixels() {
                 for c in 0..3 {
                     let want = encode_channel(expected[c] as f32, encoding) as i32;
                     // One code value of slack: f32 shading may round the other way.
-                    assert!((got[c] as i32 - want).abs() <= 1, "{encoding:?} at {x},{y}: {got:?}");
+                    assert!(
+                        (got[c] as i32 - want).abs() <= 1,
+                        "{encoding:?} at {x},{y}: {got:?}"
+                    );
                 }
             }
         }
     }
     // The two encodings differ where it matters: sRGB brightens mid-tones.
-    let (s, l) = (decoded[0].get_pixel(32, 32).0, decoded[1].get_pixel(32, 32).0);
+    let (s, l) = (
+        decoded[0].get_pixel(32, 32).0,
+        decoded[1].get_pixel(32, 32).0,
+    );
     assert!(s[0] > l[0] + 20, "srgb {s:?} vs linear {l:?}");
 }

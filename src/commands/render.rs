@@ -117,7 +117,10 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
     }
     let indices = frame_indices(&scene, job);
     // Evaluate every frame first: a bad key shows before any GPU work or file is written.
-    let states = indices.iter().map(|&i| scene.frame(i)).collect::<Result<Vec<_>>>()?;
+    let states = indices
+        .iter()
+        .map(|&i| scene.frame(i))
+        .collect::<Result<Vec<_>>>()?;
 
     let ctx = GpuContext::new(job.backend)?;
     let adapter = AdapterRecord {
@@ -144,10 +147,19 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
         };
         let file = frame_file_name(state.index);
         write_atomic(&job.out.join(&file), &bytes)?;
-        let render_ms =
-            if copy_of.is_some() { 0.0 } else { frame_started.elapsed().as_secs_f64() * 1e3 };
+        let render_ms = if copy_of.is_some() {
+            0.0
+        } else {
+            frame_started.elapsed().as_secs_f64() * 1e3
+        };
         progress.frame(&job.out.join(&file), state, render_ms, copy_of);
-        records.push(FrameRecord { index: state.index, time: state.time, file, render_ms, copy_of });
+        records.push(FrameRecord {
+            index: state.index,
+            time: state.time,
+            file,
+            render_ms,
+            copy_of,
+        });
         if copy_of.is_none() {
             previous = Some((state.clone(), bytes));
         }
@@ -182,7 +194,11 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
             renderer.context().describe()
         );
     }
-    Ok(RenderReport { manifest, out: job.out.clone(), warnings: loaded.warnings })
+    Ok(RenderReport {
+        manifest,
+        out: job.out.clone(),
+        warnings: loaded.warnings,
+    })
 }
 
 /// A progress bar on a terminal, one line per frame otherwise, nothing when quiet.
@@ -195,7 +211,10 @@ impl Progress {
     fn new(quiet: bool, frames: usize) -> Self {
         let terminal = std::io::stderr().is_terminal();
         if quiet {
-            return Self { bar: None, lines: false };
+            return Self {
+                bar: None,
+                lines: false,
+            };
         }
         if terminal && frames > 1 {
             let bar = ProgressBar::new(frames as u64);
@@ -204,9 +223,15 @@ impl Progress {
             ) {
                 bar.set_style(style.progress_chars("=> "));
             }
-            return Self { bar: Some(bar), lines: false };
+            return Self {
+                bar: Some(bar),
+                lines: false,
+            };
         }
-        Self { bar: None, lines: true }
+        Self {
+            bar: None,
+            lines: true,
+        }
     }
 
     fn frame(&self, path: &Path, state: &FrameState, ms: f64, copy_of: Option<u32>) {
@@ -217,7 +242,12 @@ impl Progress {
                 Some(i) => format!("copy of frame {i}"),
                 None => format!("{ms:.1} ms"),
             };
-            eprintln!("frame {} (t = {:.3} s): {} ({how})", state.index, state.time, path.display());
+            eprintln!(
+                "frame {} (t = {:.3} s): {} ({how})",
+                state.index,
+                state.time,
+                path.display()
+            );
         }
     }
 

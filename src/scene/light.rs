@@ -9,9 +9,15 @@ use super::keys::Animated;
 pub enum LightKind {
     Directional,
     /// `attenuation` is `(kc, kl, kq)`: `a = 1 / (kc + kl*d + kq*d^2)`, `d` in scene units.
-    Point { attenuation: Animated<DVec3> },
+    Point {
+        attenuation: Animated<DVec3>,
+    },
     /// `inner` and `outer` are half-angles in degrees, `0 <= inner <= outer <= 90`.
-    Spot { attenuation: Animated<DVec3>, inner: Animated<f64>, outer: Animated<f64> },
+    Spot {
+        attenuation: Animated<DVec3>,
+        inner: Animated<f64>,
+        outer: Animated<f64>,
+    },
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -41,16 +47,17 @@ impl Light {
     }
 
     pub fn is_animated(&self) -> bool {
-        let colours = self.ambient.is_animated()
-            || self.diffuse.is_animated()
-            || self.specular.is_animated();
+        let colours =
+            self.ambient.is_animated() || self.diffuse.is_animated() || self.specular.is_animated();
         colours
             || match &self.kind {
                 LightKind::Directional => false,
                 LightKind::Point { attenuation } => attenuation.is_animated(),
-                LightKind::Spot { attenuation, inner, outer } => {
-                    attenuation.is_animated() || inner.is_animated() || outer.is_animated()
-                }
+                LightKind::Spot {
+                    attenuation,
+                    inner,
+                    outer,
+                } => attenuation.is_animated() || inner.is_animated() || outer.is_animated(),
             }
     }
 
@@ -64,7 +71,11 @@ impl Light {
             LightKind::Point { attenuation } => {
                 end = end.max(attenuation.track.end_time().unwrap_or(0.0))
             }
-            LightKind::Spot { attenuation, inner, outer } => {
+            LightKind::Spot {
+                attenuation,
+                inner,
+                outer,
+            } => {
                 end = end.max(attenuation.track.end_time().unwrap_or(0.0));
                 end = end.max(inner.track.end_time().unwrap_or(0.0));
                 end = end.max(outer.track.end_time().unwrap_or(0.0));

@@ -36,9 +36,11 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
     let f = add_key.clone();
     engine.register_fn(
         "key",
-        move |ctx: NativeCallContext, h: &mut NodeHandle, prop: &str, time: Dynamic, value: Dynamic| {
-            f(&ctx, h, prop, time, value, "linear")
-        },
+        move |ctx: NativeCallContext,
+              h: &mut NodeHandle,
+              prop: &str,
+              time: Dynamic,
+              value: Dynamic| { f(&ctx, h, prop, time, value, "linear") },
     );
     engine.register_fn(
         "key",

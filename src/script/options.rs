@@ -29,7 +29,10 @@ pub fn number_arg(ctx: &NativeCallContext, what: &str, value: &Dynamic) -> Falli
 }
 
 pub fn as_number(value: &Dynamic) -> Option<f64> {
-    value.as_float().ok().or_else(|| value.as_int().ok().map(|i| i as f64))
+    value
+        .as_float()
+        .ok()
+        .or_else(|| value.as_int().ok().map(|i| i as f64))
 }
 
 /// The type of a value in words, for messages.
@@ -55,7 +58,9 @@ fn distance(a: &str, b: &str) -> usize {
         let mut prev = row[0];
         row[0] = i + 1;
         for (j, cb) in b.iter().enumerate() {
-            let next = (prev + usize::from(ca != *cb)).min(row[j] + 1).min(row[j + 1] + 1);
+            let next = (prev + usize::from(ca != *cb))
+                .min(row[j] + 1)
+                .min(row[j + 1] + 1);
             prev = row[j + 1];
             row[j + 1] = next;
         }
@@ -129,7 +134,9 @@ impl Options {
     }
 
     pub fn number(&mut self, key: &str) -> Fallible<Option<f64>> {
-        let Some(value) = self.take(key) else { return Ok(None) };
+        let Some(value) = self.take(key) else {
+            return Ok(None);
+        };
         let n = as_number(&value).ok_or_else(|| self.expected(key, "a number", &value))?;
         check_finite(n).map_err(|m| self.error(format!("`{key}` {m}")))?;
         Ok(Some(n))
@@ -137,7 +144,9 @@ impl Options {
 
     /// A whole number in `min ..= max`.
     pub fn count(&mut self, key: &str, min: u32, max: u32) -> Fallible<Option<u32>> {
-        let Some(value) = self.take(key) else { return Ok(None) };
+        let Some(value) = self.take(key) else {
+            return Ok(None);
+        };
         let n = match value.as_int() {
             Ok(n) => n as f64,
             Err(_) => match value.as_float() {
@@ -152,13 +161,17 @@ impl Options {
     }
 
     pub fn colour(&mut self, key: &str) -> Fallible<Option<DVec3>> {
-        let Some(value) = self.take(key) else { return Ok(None) };
+        let Some(value) = self.take(key) else {
+            return Ok(None);
+        };
         let c = value_to_colour(&value).map_err(|m| self.error(format!("`{key}` {m}")))?;
         Ok(Some(c))
     }
 
     pub fn string(&mut self, key: &str) -> Fallible<Option<String>> {
-        let Some(value) = self.take(key) else { return Ok(None) };
+        let Some(value) = self.take(key) else {
+            return Ok(None);
+        };
         if !value.is_string() {
             return Err(self.expected(key, "a string", &value));
         }
@@ -166,7 +179,9 @@ impl Options {
     }
 
     pub fn custom<T: Clone + 'static>(&mut self, key: &str, what: &str) -> Fallible<Option<T>> {
-        let Some(value) = self.take(key) else { return Ok(None) };
+        let Some(value) = self.take(key) else {
+            return Ok(None);
+        };
         match value.clone().try_cast::<T>() {
             Some(v) => Ok(Some(v)),
             None => Err(self.expected(key, what, &value)),
@@ -178,14 +193,19 @@ pub fn check_finite(n: f64) -> Result<(), String> {
     if n.is_finite() {
         Ok(())
     } else {
-        Err(format!("is {n}; every number must be finite (a division by zero?)"))
+        Err(format!(
+            "is {n}; every number must be finite (a division by zero?)"
+        ))
     }
 }
 
 /// A colour value: `rgb(..)`; each component finite, `>= 0` and at most [`MAX_COLOUR`].
 pub fn value_to_colour(value: &Dynamic) -> Result<DVec3, String> {
     let Some(c) = value.clone().try_cast::<Rgb>() else {
-        return Err(format!("must be a colour rgb(r, g, b), not {}", describe(value)));
+        return Err(format!(
+            "must be a colour rgb(r, g, b), not {}",
+            describe(value)
+        ));
     };
     check_colour(c.0)?;
     Ok(c.0)
@@ -202,7 +222,9 @@ pub fn check_colour(c: DVec3) -> Result<(), String> {
         ));
     }
     if c.max_element() > MAX_COLOUR {
-        return Err(format!("{shown} has a component above the largest allowed, {MAX_COLOUR:e}"));
+        return Err(format!(
+            "{shown} has a component above the largest allowed, {MAX_COLOUR:e}"
+        ));
     }
     Ok(())
 }

@@ -9,15 +9,33 @@ use super::options::{
 };
 use super::{Builder, MaterialHandle, NodeHandle, Shared};
 use crate::scene::keys::{Animated, Interpolation};
-use crate::scene::transform::{euler_degrees_from_quat, quat_from_direction, quat_from_euler_degrees};
+use crate::scene::transform::{
+    euler_degrees_from_quat, quat_from_direction, quat_from_euler_degrees,
+};
 use crate::scene::{Light, LightKind, NodeId, NodeKind};
 
 pub const TRANSFORM: &[&str] = &["position", "rotation", "scale", "parent"];
 const LIGHT_COLOURS: &[&str] = &["ambient", "diffuse", "specular", "color"];
 /// Every settable node property, for registering `h.prop = value`.
 const ALL: &[&str] = &[
-    "position", "rotation", "scale", "parent", "material", "ambient", "diffuse", "specular",
-    "color", "direction", "attenuation", "inner", "outer", "target", "up", "fov", "near", "far",
+    "position",
+    "rotation",
+    "scale",
+    "parent",
+    "material",
+    "ambient",
+    "diffuse",
+    "specular",
+    "color",
+    "direction",
+    "attenuation",
+    "inner",
+    "outer",
+    "target",
+    "up",
+    "fov",
+    "near",
+    "far",
 ];
 
 /// The properties a node can be given (as options or by assignment).
@@ -226,7 +244,10 @@ pub fn apply(b: &mut Builder, id: NodeId, prop: &str, value: &Dynamic) -> Result
             _ => return Err("only point and spot lights have attenuation".into()),
         },
         (angle @ ("inner" | "outer"), Value::Number(n)) => match &mut node.kind {
-            NodeKind::Light(Light { kind: LightKind::Spot { inner, outer, .. }, .. }) => {
+            NodeKind::Light(Light {
+                kind: LightKind::Spot { inner, outer, .. },
+                ..
+            }) => {
                 if angle == "inner" {
                     inner.base = n
                 } else {
@@ -259,7 +280,10 @@ pub fn apply(b: &mut Builder, id: NodeId, prop: &str, value: &Dynamic) -> Result
 /// camera's near plane before its far plane.
 pub fn validate(b: &Builder, id: NodeId) -> Result<(), String> {
     match &b.scene.nodes[id].kind {
-        NodeKind::Light(Light { kind: LightKind::Spot { inner, outer, .. }, .. }) => {
+        NodeKind::Light(Light {
+            kind: LightKind::Spot { inner, outer, .. },
+            ..
+        }) => {
             if inner.base > outer.base {
                 return Err(format!(
                     "inner ({}) is larger than outer ({}); the inner cone must lie within the \
@@ -312,9 +336,11 @@ pub fn get(b: &Builder, id: NodeId, prop: &str) -> Result<Dynamic, String> {
             LightKind::Directional => return Err("a directional light has no attenuation".into()),
         },
         ("inner" | "outer", Some(l), _) => match &l.kind {
-            LightKind::Spot { inner, outer, .. } => {
-                Dynamic::from(if prop == "inner" { inner.base } else { outer.base })
-            }
+            LightKind::Spot { inner, outer, .. } => Dynamic::from(if prop == "inner" {
+                inner.base
+            } else {
+                outer.base
+            }),
             _ => return Err(format!("only spot lights have `{prop}`")),
         },
         (_, _, NodeKind::Camera(c)) => match prop {
@@ -322,7 +348,10 @@ pub fn get(b: &Builder, id: NodeId, prop: &str) -> Result<Dynamic, String> {
             "near" => Dynamic::from(c.near),
             "far" => Dynamic::from(c.far),
             "up" => Dynamic::from(Vec3(c.up)),
-            "target" => c.target.as_ref().map_or(Dynamic::UNIT, |t| Dynamic::from(Vec3(t.base))),
+            "target" => c
+                .target
+                .as_ref()
+                .map_or(Dynamic::UNIT, |t| Dynamic::from(Vec3(t.base))),
             _ => return Err(format!("the camera has no property `{prop}`")),
         },
         _ => {
@@ -353,7 +382,9 @@ pub fn key(
         ));
     }
     if !time.is_finite() {
-        return Err(format!("the key time ({time}) must be a finite number of seconds"));
+        return Err(format!(
+            "the key time ({time}) must be a finite number of seconds"
+        ));
     }
     let parsed = parse(kind, prop, value)?;
     let node = &mut b.scene.nodes[id];
@@ -422,13 +453,18 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
             move |ctx: NativeCallContext, h: &mut NodeHandle| -> Fallible<Dynamic> {
                 let b = b.borrow();
                 let name = b.scene.nodes[h.id].name.clone();
-                get(&b, h.id, prop).map_err(|m| runtime_error(ctx.call_position(), format!("{name}: {m}")))
+                get(&b, h.id, prop)
+                    .map_err(|m| runtime_error(ctx.call_position(), format!("{name}: {m}")))
             },
         );
     }
     let b = builder.clone();
-    engine.register_fn("to_string", move |h: &mut NodeHandle| b.borrow().describe(h.id));
+    engine.register_fn("to_string", move |h: &mut NodeHandle| {
+        b.borrow().describe(h.id)
+    });
     let b = builder.clone();
-    engine.register_fn("to_debug", move |h: &mut NodeHandle| b.borrow().describe(h.id));
+    engine.register_fn("to_debug", move |h: &mut NodeHandle| {
+        b.borrow().describe(h.id)
+    });
     engine.register_fn("==", |a: NodeHandle, b: NodeHandle| a == b);
 }

@@ -32,7 +32,10 @@ impl ColorTarget {
             return ColorTarget::Float16Msaa;
         }
         let features = adapter.get_texture_format_features(wgpu::TextureFormat::Rgba32Float);
-        if features.allowed_usages.contains(wgpu::TextureUsages::RENDER_ATTACHMENT) {
+        if features
+            .allowed_usages
+            .contains(wgpu::TextureUsages::RENDER_ATTACHMENT)
+        {
             ColorTarget::Float32
         } else {
             ColorTarget::Float32Bits
@@ -70,7 +73,12 @@ pub fn check_wgsl(source: &str, path: &Path) -> Result<()> {
     let shown = path.display().to_string();
     let module = naga::front::wgsl::parse_str(source).map_err(|e| {
         let loc = e.location(source);
-        located(path, loc, e.message().to_string(), e.emit_to_string_with_path(source, &shown))
+        located(
+            path,
+            loc,
+            e.message().to_string(),
+            e.emit_to_string_with_path(source, &shown),
+        )
     })?;
     let mut validator = naga::valid::Validator::new(
         naga::valid::ValidationFlags::all(),
@@ -78,7 +86,12 @@ pub fn check_wgsl(source: &str, path: &Path) -> Result<()> {
     );
     validator.validate(&module).map_err(|e| {
         let loc = e.location(source);
-        located(path, loc, e.as_inner().to_string(), e.emit_to_string_with_path(source, &shown))
+        located(
+            path,
+            loc,
+            e.as_inner().to_string(),
+            e.emit_to_string_with_path(source, &shown),
+        )
     })?;
     Ok(())
 }
@@ -89,8 +102,9 @@ fn located(
     message: String,
     report: String,
 ) -> Error {
-    let (line, column) =
-        loc.map_or((0, 0), |l| (l.line_number as usize, l.line_position as usize));
+    let (line, column) = loc.map_or((0, 0), |l| {
+        (l.line_number as usize, l.line_position as usize)
+    });
     let mut e = LocatedError::new(SourceLoc::new(path, line, column), message);
     // naga's report already shows the source line with markers; keep it whole.
     e.source_line = None;
@@ -144,7 +158,11 @@ impl Layouts {
             label: Some("object layout"),
             entries: &[uniform_entry(0, size_of::<ObjectRaw>(), true)],
         });
-        Self { frame, material, object }
+        Self {
+            frame,
+            material,
+            object,
+        }
     }
 }
 
@@ -165,7 +183,11 @@ pub fn create_pipeline(
     });
     let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some("phong pipeline layout"),
-        bind_group_layouts: &[Some(&layouts.frame), Some(&layouts.material), Some(&layouts.object)],
+        bind_group_layouts: &[
+            Some(&layouts.frame),
+            Some(&layouts.material),
+            Some(&layouts.object),
+        ],
         immediate_size: 0,
     });
     let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -197,7 +219,10 @@ pub fn create_pipeline(
             stencil: Default::default(),
             bias: Default::default(),
         }),
-        multisample: wgpu::MultisampleState { count: samples, ..Default::default() },
+        multisample: wgpu::MultisampleState {
+            count: samples,
+            ..Default::default()
+        },
         fragment: Some(wgpu::FragmentState {
             module: &module,
             entry_point: Some(target.fragment_entry()),
@@ -212,7 +237,10 @@ pub fn create_pipeline(
         cache: None,
     });
     if let Some(e) = pollster::block_on(scope.pop()) {
-        return Err(Error::Gpu(format!("{}: the GPU refused the pipeline: {e}", path.display())));
+        return Err(Error::Gpu(format!(
+            "{}: the GPU refused the pipeline: {e}",
+            path.display()
+        )));
     }
     Ok(pipeline)
 }
