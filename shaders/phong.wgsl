@@ -146,17 +146,38 @@ fn directional_light(light: Light, s: Surfel) -> vec3<f32> {
     return t.ambient + t.direct;
 }
 
+// Unit direction and distance from a surfel to a point or spot light.
+struct ToLight {
+    l: vec3<f32>,
+    d: f32,
+    // The surfel is at the light's position, where L is undefined.
+    at_light: bool,
+};
+
+fn to_light(light: Light, s: Surfel) -> ToLight {
+    let v = light.position - s.position;
+    let d2 = dot(v, v);
+    var t: ToLight;
+    t.at_light = d2 < MIN_DISTANCE2;
+    t.d = sqrt(d2);
+    // max() keeps the division defined at the light; the caller does not use l there.
+    t.l = v * inverseSqrt(max(d2, MIN_DISTANCE2));
+    return t;
+}
+
+// At a light's position only its ambient term remains, with a = 1 / kc.
+fn ambient_at_light(light: Light) -> vec3<f32> {
+    return light.ambient * material.ambient / max(light.kc, MIN_DENOMINATOR);
+}
+
 // Point: L = normalize(position - P), contribution = a * (ambient + diffuse + specular).
-// At the light's position L is undefined: only the ambient term, with a = 1 / kc.
 fn point_light(light: Light, s: Surfel) -> vec3<f32> {
-    let to_light = light.position - s.position;
-    let d2 = dot(to_light, to_light);
-    if (d2 < MIN_DISTANCE2) {
-        return light.ambient * material.ambient / max(light.kc, MIN_DENOMINATOR);
+    let to = to_light(light, s);
+    if (to.at_light) {
+        return ambient_at_light(light);
     }
-    let d = sqrt(d2);
-    let t = phong_terms(light, s, to_light / d);
-    return attenuation(light, d) * (t.ambient + t.direct);
+    let t = phong_terms(light, s, to.l);
+    return attenuation(light, to.d) * (t.ambient + t.direct);
 }
 
 // The cone: clamp((cos_phi - cos_outer) / (cos_inner - cos_outer), 0, 1), and a hard
@@ -173,15 +194,12 @@ fn spot_factor(light: Light, l: vec3<f32>) -> f32 {
 // Spot: like a point light, with the cone scaling the direct terms only:
 // contribution = a * (ambient + spot * (diffuse + specular)).
 fn spot_light(light: Light, s: Surfel) -> vec3<f32> {
-    let to_light = light.position - s.position;
-    let d2 = dot(to_light, to_light);
-    if (d2 < MIN_DISTANCE2) {
-        return light.ambient * material.ambient / max(light.kc, MIN_DENOMINATOR);
+    let to = to_light(light, s);
+    if (to.at_light) {
+        return ambient_at_light(light);
     }
-    let d = sqrt(d2);
-    let l = to_light / d;
-    let t = phong_terms(light, s, l);
-    return attenuation(light, d) * (t.ambient + spot_factor(light, l) * t.direct);
+    let t = phong_terms(light, s, to.l);
+    return attenuation(light, to.d) * (t.ambient + spot_factor(light, to.l) * t.direct);
 }
 
 // The linear colour of a fragment.

@@ -276,3 +276,26 @@ fn info_lists_adapters_and_the_choice() {
         "{text}"
     );
 }
+
+#[test]
+fn a_missing_adapter_lists_what_was_found_and_how_to_get_one() {
+    let project = TestProject::new();
+    project.write("s.rhai", "cube(#{});");
+    // Point the Vulkan loader at a driver that does not exist: no Vulkan adapter remains.
+    let o = Command::new(env!("CARGO_BIN_EXE_footlight"))
+        .args(["render", "s.rhai", "--backend", "vulkan"])
+        .current_dir(project.root())
+        .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
+        .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
+        .output()
+        .unwrap();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("no GPU adapter found for --backend vulkan"),
+        "{err}"
+    );
+    assert!(err.contains("Adapters found on any backend:"), "{err}");
+    assert!(err.contains("apt-get install mesa-vulkan-drivers"), "{err}");
+    assert!(!project.path("out").exists());
+}

@@ -275,7 +275,22 @@ pub fn load_scene_from_source(
     let ast = engine
         .compile(source)
         .map_err(|e| locate(e.1, parse_message(&e.0)))?;
-    engine.run_ast(&ast).map_err(|e| {
+    // Defence in depth: a panic inside Rhai or a host function is a bug, but it must reach
+    // the user as an error about this script, not abort the process.
+    let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| engine.run_ast(&ast)));
+    let result = run.map_err(|panic| {
+        let what = panic
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| panic.downcast_ref::<String>().cloned())
+            .unwrap_or_default();
+        Error::Other(format!(
+            "{}: internal error while running the script (a bug in footlight; please report \
+             it with the script): {what}",
+            path.display()
+        ))
+    })?;
+    result.map_err(|e| {
         let (pos, message) = runtime_message(&e, limits);
         locate(pos, message)
     })?;

@@ -38,22 +38,24 @@ const ALL: &[&str] = &[
     "far",
 ];
 
+/// A light's own properties, every one of them settable and keyable.
+fn light_properties(light: &Light) -> Vec<&'static str> {
+    let mut props = LIGHT_COLOURS.to_vec();
+    props.extend_from_slice(match light.kind {
+        LightKind::Directional => &["direction"],
+        LightKind::Point { .. } => &["attenuation"],
+        LightKind::Spot { .. } => &["direction", "attenuation", "inner", "outer"],
+    });
+    props
+}
+
 /// The properties a node can be given (as options or by assignment).
 pub fn settable(kind: &NodeKind) -> Vec<&'static str> {
     let mut props = TRANSFORM.to_vec();
     match kind {
         NodeKind::Group => {}
         NodeKind::Object { .. } => props.push("material"),
-        NodeKind::Light(light) => {
-            props.extend(LIGHT_COLOURS);
-            match light.kind {
-                LightKind::Directional => props.push("direction"),
-                LightKind::Point { .. } => props.push("attenuation"),
-                LightKind::Spot { .. } => {
-                    props.extend(["direction", "attenuation", "inner", "outer"])
-                }
-            }
-        }
+        NodeKind::Light(light) => props.extend(light_properties(light)),
         NodeKind::Camera(_) => props.extend(["target", "up", "fov", "near", "far"]),
     }
     props
@@ -63,18 +65,9 @@ pub fn settable(kind: &NodeKind) -> Vec<&'static str> {
 pub fn keyable(kind: &NodeKind) -> Vec<&'static str> {
     let mut props = vec!["position", "rotation", "scale"];
     match kind {
-        NodeKind::Light(light) => {
-            props.extend(LIGHT_COLOURS);
-            match light.kind {
-                LightKind::Directional => props.push("direction"),
-                LightKind::Point { .. } => props.push("attenuation"),
-                LightKind::Spot { .. } => {
-                    props.extend(["direction", "attenuation", "inner", "outer"])
-                }
-            }
-        }
+        NodeKind::Light(light) => props.extend(light_properties(light)),
         NodeKind::Camera(_) => props.extend(["fov", "target"]),
-        _ => {}
+        NodeKind::Group | NodeKind::Object { .. } => {}
     }
     props
 }
