@@ -6,7 +6,10 @@ use std::time::Duration;
 
 use clap::{Args, Parser, Subcommand};
 
+use crate::accuracy::Tolerances;
+use crate::output::Format;
 use crate::render::gpu::BackendChoice;
+use crate::scene::Encoding;
 use crate::script::ScriptLimits;
 
 /// Render lit, animated Rhai scenes offscreen through a wgpu Phong pipeline.
@@ -21,6 +24,8 @@ pub struct Cli {
 pub enum Command {
     /// Run a script, render its frames offscreen and write them as PNG files.
     Render(RenderArgs),
+    /// Error figures between two images (PNG or EXR), and a difference picture.
+    Compare(CompareArgs),
     /// List the adapters and backends found, the one that would be used and why.
     Info(InfoArgs),
 }
@@ -50,6 +55,15 @@ pub struct RenderArgs {
     pub height: Option<u32>,
     #[command(flatten)]
     pub backend: BackendArgs,
+    /// File format: 8-bit PNG, 16-bit PNG, or linear float EXR.
+    #[arg(long, value_enum, default_value_t = Format::Png)]
+    pub format: Format,
+    /// Also render each frame with the CPU reference and print the error figures; exit 1
+    /// when they exceed the tolerances.
+    #[arg(long)]
+    pub verify: bool,
+    #[command(flatten)]
+    pub tolerances: ToleranceArgs,
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,
@@ -57,9 +71,64 @@ pub struct RenderArgs {
     pub limits: LimitArgs,
 }
 
+/// Accuracy tolerances (shading.md, "Accuracy").
+#[derive(Debug, Args)]
+pub struct ToleranceArgs {
+    /// Largest absolute difference allowed on interior pixels, in linear float.
+    #[arg(long, value_name = "E", default_value_t = Tolerances::default().max_error)]
+    pub max_error: f64,
+    /// Largest share of interior pixels allowed to be more than one 8-bit code off.
+    #[arg(long, value_name = "SHARE", default_value_t = Tolerances::default().max_code_share)]
+    pub max_code_share: f64,
+}
+
+impl ToleranceArgs {
+    pub fn tolerances(&self) -> Tolerances {
+        Tolerances {
+            max_error: self.max_error,
+            max_code_share: self.max_code_share,
+        }
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// The image under test.
+    pub a: PathBuf,
+    /// The image it should match.
+    pub b: PathBuf,
+    /// Where the difference picture goes [default: A's name with `.diff.png`].
+    #[arg(long, value_name = "PATH")]
+    pub diff: Option<PathBuf>,
+    /// How 8-bit and 16-bit PNGs encode linear values (EXR files are linear).
+    #[arg(long, value_enum, default_value_t = EncodingArg::Srgb)]
+    pub encoding: EncodingArg,
+    /// How much the difference picture amplifies differences.
+    #[arg(long, default_value_t = 16.0)]
+    pub gain: f64,
+    #[command(flatten)]
+    pub tolerances: ToleranceArgs,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum EncodingArg {
+    Srgb,
+    Linear,
+}
+
+impl EncodingArg {
+    pub fn encoding(self) -> Encoding {
+        match self {
+            EncodingArg::Srgb => Encoding::Srgb,
+            EncodingArg::Linear => Encoding::Linear,
+        }
+    }
+}
+
 #[derive(Debug, Args)]
 pub struct BackendArgs {
-    /// Graphics backend: the best adapter found (auto), or only Vulkan or only GL.
+    /// Renderer: the best GPU adapter found, falling back to the CPU reference with a
+    /// warning when there is none (auto); only Vulkan; only GL; or the CPU reference.
     #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
     pub backend: BackendChoice,
 }

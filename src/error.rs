@@ -110,6 +110,9 @@ pub enum Error {
     /// The GPU could not be used or reported a failure.
     #[error("{0}")]
     Gpu(String),
+    /// No adapter was found for the backend asked for (the message lists what was found).
+    #[error("{0}")]
+    NoAdapter(String),
     /// A file could not be read or written.
     #[error("{path}: {source}")]
     Io {

@@ -55,6 +55,29 @@ pub fn srgb_from_linear(c: f64) -> f64 {
     }
 }
 
+/// The inverse of [`srgb_from_linear`].
+pub fn linear_from_srgb(v: f64) -> f64 {
+    if v <= 0.04045 {
+        v / 12.92
+    } else {
+        ((v + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// A 16-bit code value: clamp, transfer function, round to nearest.
+pub fn encode_channel16(c: f32, encoding: Encoding) -> u16 {
+    let c = if c.is_finite() {
+        (c as f64).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let v = match encoding {
+        Encoding::Srgb => srgb_from_linear(c),
+        Encoding::Linear => c,
+    };
+    (v * 65535.0).round() as u16
+}
+
 pub fn encode_channel(c: f32, encoding: Encoding) -> u8 {
     let c = if c.is_finite() {
         (c as f64).clamp(0.0, 1.0)

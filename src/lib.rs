@@ -7,6 +7,7 @@
 //! script (Rhai) -> scene (plain data) -> frame (state at time t) -> render -> image -> output
 //! ```
 
+pub mod accuracy;
 pub mod cli;
 pub mod commands;
 pub mod error;

@@ -1,5 +1,6 @@
 //! The subcommands.
 
+pub mod compare;
 pub mod info;
 pub mod render;
 
@@ -8,6 +9,7 @@ use crate::cli::{Cli, Command};
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Render(args) => render::run(&args).map(|_| ()),
+        Command::Compare(args) => compare::run(&args),
         Command::Info(args) => info::run(&args),
     }
 }

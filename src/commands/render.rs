@@ -7,12 +7,15 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
+use crate::accuracy::{against_reference, Figures, Tolerances};
 use crate::cli::RenderArgs;
+use crate::image::ImageF32;
 use crate::output::{
-    default_out_dir, encode_png, frame_file_name, write_atomic, AdapterRecord, FrameRecord,
+    default_out_dir, encode, frame_file_name_as, write_atomic, AdapterRecord, Format, FrameRecord,
     Manifest, SettingsRecord,
 };
 use crate::render::gpu::{BackendChoice, GpuContext, GpuRenderer, ShaderSource};
+use crate::render::reference::ReferenceRenderer;
 use crate::scene::{FrameState, Scene};
 use crate::script::{load_scene, ScriptLimits};
 use crate::{Error, Result};
@@ -31,6 +34,9 @@ pub struct RenderJob {
     pub width: Option<u32>,
     pub height: Option<u32>,
     pub backend: BackendChoice,
+    pub format: Format,
+    /// Compare every rendered frame with the CPU reference, against these tolerances.
+    pub verify: Option<Tolerances>,
     pub limits: ScriptLimits,
     pub quiet: bool,
 }
@@ -45,6 +51,8 @@ impl RenderJob {
             width: None,
             height: None,
             backend: BackendChoice::Auto,
+            format: Format::Png,
+            verify: None,
             limits: ScriptLimits::default(),
             quiet: true,
         }
@@ -72,6 +80,8 @@ impl RenderJob {
             width: args.width,
             height: args.height,
             backend: args.backend.backend,
+            format: args.format,
+            verify: args.verify.then(|| args.tolerances.tolerances()),
             limits: args.limits.limits(),
             quiet: args.quiet,
         })
@@ -84,6 +94,68 @@ pub struct RenderReport {
     pub manifest: Manifest,
     pub out: PathBuf,
     pub warnings: Vec<String>,
+    /// With `verify`: the figures of every rendered frame (copies are not compared again).
+    pub verified: Vec<(u32, Figures)>,
+}
+
+/// What renders the frames: the GPU, or the CPU reference.
+enum FrameRenderer {
+    Gpu(Box<GpuRenderer>),
+    Cpu,
+}
+
+impl FrameRenderer {
+    /// The renderer `choice` asks for; `auto` falls back to the CPU reference, with one
+    /// warning line, when there is no adapter.
+    fn open(choice: BackendChoice, scene: &Scene) -> Result<(Self, AdapterRecord)> {
+        let ctx = match choice {
+            BackendChoice::Cpu => return Ok((FrameRenderer::Cpu, cpu_adapter())),
+            BackendChoice::Auto => match GpuContext::new(choice) {
+                Ok(ctx) => ctx,
+                Err(Error::NoAdapter(_)) => {
+                    eprintln!(
+                        "warning: no GPU adapter found; rendering with the CPU reference                          renderer (slow; `footlight info` says why)"
+                    );
+                    return Ok((FrameRenderer::Cpu, cpu_adapter()));
+                }
+                Err(e) => return Err(e),
+            },
+            _ => GpuContext::new(choice)?,
+        };
+        let adapter = AdapterRecord {
+            name: ctx.info.name.clone(),
+            backend: format!("{:?}", ctx.info.backend),
+            device_type: format!("{:?}", ctx.info.device_type),
+            driver: ctx.info.driver.clone(),
+            driver_info: ctx.info.driver_info.clone(),
+        };
+        let renderer = GpuRenderer::new(ctx, scene, &ShaderSource::builtin())?;
+        Ok((FrameRenderer::Gpu(Box::new(renderer)), adapter))
+    }
+
+    fn render(&mut self, scene: &Scene, frame: &FrameState) -> Result<ImageF32> {
+        match self {
+            FrameRenderer::Gpu(gpu) => gpu.render(scene, frame),
+            FrameRenderer::Cpu => Ok(ReferenceRenderer::render(scene, frame).to_f32()),
+        }
+    }
+
+    fn describe(&self) -> String {
+        match self {
+            FrameRenderer::Gpu(gpu) => gpu.context().describe(),
+            FrameRenderer::Cpu => "the CPU reference renderer".into(),
+        }
+    }
+}
+
+fn cpu_adapter() -> AdapterRecord {
+    AdapterRecord {
+        name: "footlight CPU reference renderer (f64)".into(),
+        backend: "cpu".into(),
+        device_type: "Cpu".into(),
+        driver: format!("footlight {}", env!("CARGO_PKG_VERSION")),
+        driver_info: format!("{} threads", rayon::current_num_threads()),
+    }
 }
 
 pub fn run(args: &RenderArgs) -> anyhow::Result<RenderReport> {
@@ -122,19 +194,24 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
         .map(|&i| scene.frame(i))
         .collect::<Result<Vec<_>>>()?;
 
-    let ctx = GpuContext::new(job.backend)?;
-    let adapter = AdapterRecord {
-        name: ctx.info.name.clone(),
-        backend: format!("{:?}", ctx.info.backend),
-        device_type: format!("{:?}", ctx.info.device_type),
-        driver: ctx.info.driver.clone(),
-        driver_info: ctx.info.driver_info.clone(),
-    };
-    let mut renderer = GpuRenderer::new(ctx, &scene, &ShaderSource::builtin())?;
+    if job.verify.is_some() && job.backend == BackendChoice::Cpu {
+        return Err(Error::Other(
+            "--verify compares the GPU with the CPU reference; with --backend cpu there is \
+             nothing to compare (use auto, vulkan or gl)"
+                .into(),
+        ));
+    }
+    let (mut renderer, adapter) = FrameRenderer::open(job.backend, &scene)?;
+    if job.verify.is_some() && matches!(renderer, FrameRenderer::Cpu) {
+        return Err(Error::Other(
+            "--verify needs a GPU adapter to compare with the reference, and none was found".into(),
+        ));
+    }
     std::fs::create_dir_all(&job.out).map_err(|e| Error::io(&job.out, e))?;
 
     let progress = Progress::new(job.quiet, states.len());
     let mut records = Vec::with_capacity(states.len());
+    let mut verified = Vec::new();
     let mut previous: Option<(FrameState, Vec<u8>)> = None;
     for state in &states {
         let frame_started = Instant::now();
@@ -142,10 +219,17 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
             Some((last, bytes)) if last.same_picture(state) => (bytes.clone(), Some(last.index)),
             _ => {
                 let image = renderer.render(&scene, state)?;
-                (encode_png(&image, scene.settings.encoding)?, None)
+                let bytes = encode(&image, scene.settings.encoding, job.format)?;
+                if job.verify.is_some() {
+                    let reference = ReferenceRenderer::render(&scene, state);
+                    let figures = against_reference(&image, &reference, &scene, state);
+                    progress.line(&format!("verify frame {}: {figures}", state.index));
+                    verified.push((state.index, figures));
+                }
+                (bytes, None)
             }
         };
-        let file = frame_file_name(state.index);
+        let file = frame_file_name_as(state.index, job.format);
         write_atomic(&job.out.join(&file), &bytes)?;
         let render_ms = if copy_of.is_some() {
             0.0
@@ -180,6 +264,7 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
             ambient: s.ambient.to_array(),
             encoding: s.encoding,
             samples: s.samples,
+            format: job.format,
         },
         frames: records,
         total_ms: started.elapsed().as_secs_f64() * 1e3,
@@ -191,13 +276,24 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
             manifest.frames.len(),
             job.out.display(),
             manifest.total_ms / 1e3,
-            renderer.context().describe()
+            renderer.describe()
         );
+    }
+    if let Some(tolerances) = &job.verify {
+        let mut total = Figures::default();
+        for (_, f) in &verified {
+            total.add(f);
+        }
+        eprintln!("verify, all {} frame(s): {total}", verified.len());
+        if let Err(why) = total.check(tolerances) {
+            return Err(Error::Other(format!("verification failed: {why}")));
+        }
     }
     Ok(RenderReport {
         manifest,
         out: job.out.clone(),
         warnings: loaded.warnings,
+        verified,
     })
 }
 
@@ -248,6 +344,14 @@ impl Progress {
                 state.time,
                 path.display()
             );
+        }
+    }
+
+    /// A line of text that must show even with a progress bar (verification figures).
+    fn line(&self, text: &str) {
+        match &self.bar {
+            Some(bar) => bar.println(text),
+            None => eprintln!("{text}"),
         }
     }
 

@@ -9,9 +9,120 @@ use crate::image::ImageF32;
 use crate::scene::Encoding;
 use crate::{Error, Result};
 
+/// How frames are written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Format {
+    /// 8-bit RGB PNG in the scene's encoding.
+    #[default]
+    Png,
+    /// 16-bit RGB PNG in the scene's encoding.
+    Png16,
+    /// OpenEXR, 32-bit float RGB, linear and unclamped (what accuracy is measured on).
+    Exr,
+}
+
+impl Format {
+    pub fn extension(self) -> &'static str {
+        match self {
+            Format::Png | Format::Png16 => "png",
+            Format::Exr => "exr",
+        }
+    }
+}
+
 /// `frame_0000.png`, ...: the pattern ffmpeg reads as `frame_%04d.png`.
 pub fn frame_file_name(index: u32) -> String {
-    format!("frame_{index:04}.png")
+    frame_file_name_as(index, Format::Png)
+}
+
+/// The name of frame `index` in `format`: `frame_0000.png` or `frame_0000.exr`.
+pub fn frame_file_name_as(index: u32, format: Format) -> String {
+    format!("frame_{index:04}.{}", format.extension())
+}
+
+/// The file bytes of `image` in `format`.
+pub fn encode(image: &ImageF32, encoding: Encoding, format: Format) -> Result<Vec<u8>> {
+    match format {
+        Format::Png => encode_png(image, encoding),
+        Format::Png16 => encode_png16(image, encoding),
+        Format::Exr => encode_exr(image),
+    }
+}
+
+fn png_encoder(out: &mut Vec<u8>) -> image::codecs::png::PngEncoder<&mut Vec<u8>> {
+    image::codecs::png::PngEncoder::new_with_quality(
+        out,
+        image::codecs::png::CompressionType::Default,
+        image::codecs::png::FilterType::Adaptive,
+    )
+}
+
+/// A 16-bit RGB PNG of `image` in `encoding`.
+pub fn encode_png16(image: &ImageF32, encoding: Encoding) -> Result<Vec<u8>> {
+    let codes: Vec<u16> = image
+        .pixels
+        .iter()
+        .flat_map(|p| p.map(|c| crate::image::encode_channel16(c, encoding)))
+        .collect();
+    let mut out = Vec::new();
+    png_encoder(&mut out)
+        .write_image(
+            bytemuck::cast_slice(&codes),
+            image.width,
+            image.height,
+            image::ExtendedColorType::Rgb16,
+        )
+        .map_err(|e| Error::Other(format!("encoding a 16-bit PNG failed: {e}")))?;
+    Ok(out)
+}
+
+/// An OpenEXR file of the linear, unclamped float pixels.
+pub fn encode_exr(image: &ImageF32) -> Result<Vec<u8>> {
+    let mut out = std::io::Cursor::new(Vec::new());
+    image::codecs::openexr::OpenExrEncoder::new(&mut out)
+        .write_image(
+            bytemuck::cast_slice(&image.pixels),
+            image.width,
+            image.height,
+            image::ExtendedColorType::Rgb32F,
+        )
+        .map_err(|e| Error::Other(format!("encoding an EXR file failed: {e}")))?;
+    Ok(out.into_inner())
+}
+
+/// Reads an image file (8- or 16-bit PNG in `encoding`, or EXR) as linear float RGB.
+pub fn read_image(path: &Path, encoding: Encoding) -> Result<ImageF32> {
+    let decoded = image::open(path)
+        .map_err(|e| Error::Other(format!("{}: cannot read the image: {e}", path.display())))?;
+    let (width, height) = (decoded.width(), decoded.height());
+    let to_linear = |v: f64| match encoding {
+        Encoding::Srgb => crate::image::linear_from_srgb(v),
+        Encoding::Linear => v,
+    };
+    let pixels = match &decoded {
+        image::DynamicImage::ImageRgb32F(_) | image::DynamicImage::ImageRgba32F(_) => {
+            decoded.to_rgb32f().pixels().map(|p| p.0).collect()
+        }
+        image::DynamicImage::ImageRgb16(_)
+        | image::DynamicImage::ImageRgba16(_)
+        | image::DynamicImage::ImageLuma16(_)
+        | image::DynamicImage::ImageLumaA16(_) => decoded
+            .to_rgb16()
+            .pixels()
+            .map(|p| p.0.map(|c| to_linear(c as f64 / 65535.0) as f32))
+            .collect(),
+        _ => decoded
+            .to_rgb8()
+            .pixels()
+            .map(|p| p.0.map(|c| to_linear(c as f64 / 255.0) as f32))
+            .collect(),
+    };
+    Ok(ImageF32 {
+        width,
+        height,
+        pixels,
+    })
 }
 
 /// The default output folder of a script: `out/<script name>/`.
@@ -51,12 +162,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 pub fn encode_png(image: &ImageF32, encoding: Encoding) -> Result<Vec<u8>> {
     let rgb = image.to_rgb8(encoding);
     let mut out = Vec::new();
-    let encoder = image::codecs::png::PngEncoder::new_with_quality(
-        &mut out,
-        image::codecs::png::CompressionType::Default,
-        image::codecs::png::FilterType::Adaptive,
-    );
-    encoder
+    png_encoder(&mut out)
         .write_image(
             &rgb,
             image.width,
@@ -100,6 +206,7 @@ pub struct SettingsRecord {
     pub ambient: [f64; 3],
     pub encoding: Encoding,
     pub samples: u32,
+    pub format: Format,
 }
 
 /// `manifest.json`: what was rendered, how, and how long it took.
@@ -155,6 +262,26 @@ mod tests {
         let blocked = dir.path().join("missing").join("frame_0000.png");
         assert!(write_atomic(&blocked, b"new").is_err());
         assert_eq!(std::fs::read(&path).unwrap(), b"old");
+    }
+
+    #[test]
+    fn float_and_16_bit_files_round_trip() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut img = ImageF32::new(5, 3);
+        img.pixels[7] = [0.5, 2.5, 1e-3];
+        let exr = dir.path().join("f.exr");
+        std::fs::write(&exr, encode_exr(&img).unwrap()).unwrap();
+        // EXR keeps the unclamped linear values exactly.
+        assert_eq!(read_image(&exr, Encoding::Srgb).unwrap(), img);
+        let png16 = dir.path().join("f.png");
+        std::fs::write(&png16, encode_png16(&img, Encoding::Srgb).unwrap()).unwrap();
+        let back = read_image(&png16, Encoding::Srgb).unwrap();
+        assert!(
+            (back.pixels[7][0] - 0.5).abs() < 2e-5,
+            "{:?}",
+            back.pixels[7]
+        );
+        assert_eq!(back.pixels[7][1], 1.0, "clamped");
     }
 
     #[test]

@@ -1,3 +1,4 @@
-//! Renderers: the wgpu pipeline (gpu).
+//! Renderers: the wgpu pipeline (gpu) and the f64 CPU reference (reference).
 
 pub mod gpu;
+pub mod reference;

@@ -15,6 +15,8 @@ pub enum BackendChoice {
     Vulkan,
     /// OpenGL / GLES through EGL only (llvmpipe on a machine without a GPU).
     Gl,
+    /// The CPU reference renderer (f64; exact, slow): no GPU at all.
+    Cpu,
 }
 
 impl BackendChoice {
@@ -23,6 +25,7 @@ impl BackendChoice {
             BackendChoice::Auto => "auto",
             BackendChoice::Vulkan => "vulkan",
             BackendChoice::Gl => "gl",
+            BackendChoice::Cpu => "cpu",
         }
     }
 
@@ -33,6 +36,7 @@ impl BackendChoice {
             }
             BackendChoice::Vulkan => wgpu::Backends::VULKAN,
             BackendChoice::Gl => wgpu::Backends::GL,
+            BackendChoice::Cpu => wgpu::Backends::empty(),
         }
     }
 }
@@ -113,8 +117,11 @@ impl GpuContext {
             compatible_surface: None,
             ..Default::default()
         };
+        if choice == BackendChoice::Cpu {
+            return Err(Error::NoAdapter("--backend cpu uses no GPU adapter".into()));
+        }
         let adapter = pollster::block_on(instance.request_adapter(&options))
-            .map_err(|_| Error::Gpu(no_adapter_message(choice)))?;
+            .map_err(|_| Error::NoAdapter(no_adapter_message(choice)))?;
         let info = adapter.get_info();
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("footlight device"),

@@ -1,0 +1,472 @@
+//! The CPU reference renderer: the same triangles, conventions and formulas as the GPU
+//! path, in f64, written from the spec with no GPU code shared. It is the `cpu` backend,
+//! the fallback when no adapter exists, and the oracle of every accuracy test.
+//!
+//! Conventions (shading.md): perspective projection with depth in [0, 1], pixel (x, y) has
+//! its centre at (x + 0.5, y + 0.5), row 0 at the top, the top-left fill rule, no culling,
+//! a strict less-than depth test (the first triangle drawn wins a tie), attributes
+//! interpolated perspective-correctly. Triangles are clipped against the near and far
+//! planes; the other planes need no clipping, since pixels outside the image are never
+//! visited.
+
+pub mod shading;
+
+use glam::{DVec2, DVec3, DVec4};
+use rayon::prelude::*;
+
+use crate::image::ImageF32;
+use crate::scene::frame::FrameState;
+use crate::scene::transform::normal_matrix;
+use crate::scene::Scene;
+use shading::{safe_normalize, Surfel};
+
+/// What the samples of a pixel see.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Coverage {
+    /// No triangle: the background.
+    Background,
+    /// One triangle of one object (the index in `FrameState::objects`).
+    Surface { object: u32, triangle: u32 },
+    /// Several surfaces, or a surface and the background (a silhouette within the pixel).
+    Mixed,
+}
+
+/// A reference render: linear colours in f64 and what each pixel shows.
+#[derive(Clone, Debug)]
+pub struct ReferenceImage {
+    pub width: u32,
+    pub height: u32,
+    pub pixels: Vec<DVec3>,
+    pub coverage: Vec<Coverage>,
+}
+
+impl ReferenceImage {
+    pub fn to_f32(&self) -> ImageF32 {
+        ImageF32 {
+            width: self.width,
+            height: self.height,
+            pixels: self.pixels.iter().map(|p| p.as_vec3().to_array()).collect(),
+        }
+    }
+}
+
+/// Sample positions within a pixel: its centre, or the standard 4x MSAA pattern
+/// (Vulkan / D3D), which is what the GPU uses for `samples: 4`.
+fn sample_offsets(samples: u32) -> &'static [(f64, f64)] {
+    if samples >= 4 {
+        &[
+            (0.375, 0.125),
+            (0.875, 0.375),
+            (0.125, 0.625),
+            (0.625, 0.875),
+        ]
+    } else {
+        &[(0.5, 0.5)]
+    }
+}
+
+/// A vertex after the vertex stage: clip position, and its barycentric coordinates in the
+/// original (unclipped) triangle.
+#[derive(Clone, Copy, Debug)]
+struct ClipVertex {
+    clip: DVec4,
+    bary: DVec3,
+}
+
+/// A triangle ready to rasterize.
+#[derive(Clone, Copy, Debug)]
+struct ScreenTriangle {
+    object: u32,
+    triangle: u32,
+    /// Screen positions (pixels, y down).
+    screen: [DVec2; 3],
+    /// NDC depth of each vertex.
+    depth: [f64; 3],
+    /// 1 / w of each vertex.
+    inv_w: [f64; 3],
+    bary: [DVec3; 3],
+}
+
+/// A world-space triangle, for shading.
+struct WorldTriangle {
+    position: [DVec3; 3],
+    normal: [DVec3; 3],
+}
+
+/// The fragment that won a sample: which triangle and where in it.
+#[derive(Clone, Copy, Debug)]
+struct Fragment {
+    depth: f64,
+    index: u32,
+}
+
+/// Clips a polygon against the plane `dot(plane, clip) >= 0`, interpolating linearly in
+/// clip space (where clipping is exact).
+fn clip_polygon(polygon: &[ClipVertex], plane: DVec4) -> Vec<ClipVertex> {
+    let mut out = Vec::with_capacity(polygon.len() + 1);
+    for i in 0..polygon.len() {
+        let a = polygon[i];
+        let b = polygon[(i + 1) % polygon.len()];
+        let (da, db) = (plane.dot(a.clip), plane.dot(b.clip));
+        if da >= 0.0 {
+            out.push(a);
+        }
+        if (da >= 0.0) != (db >= 0.0) {
+            let t = da / (da - db);
+            out.push(ClipVertex {
+                clip: a.clip + (b.clip - a.clip) * t,
+                bary: a.bary + (b.bary - a.bary) * t,
+            });
+        }
+    }
+    out
+}
+
+/// Whether a pixel centre exactly on edge `a -> b` belongs to the triangle: the top-left
+/// rule. `inward` is the edge's normal pointing into the triangle (y down): left edges have
+/// the interior to their right (`inward.x > 0`), top edges are horizontal with the interior
+/// below (`inward.y > 0`).
+fn owns_edge(inward: DVec2) -> bool {
+    inward.x > 0.0 || (inward.x == 0.0 && inward.y > 0.0)
+}
+
+fn edge(a: DVec2, b: DVec2, p: DVec2) -> f64 {
+    (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x)
+}
+
+/// The renderer. Stateless: everything comes from the scene and the frame.
+pub struct ReferenceRenderer;
+
+impl ReferenceRenderer {
+    /// Renders `frame` of `scene` at the scene's size and sample count.
+    pub fn render(scene: &Scene, frame: &FrameState) -> ReferenceImage {
+        let (width, height) = (scene.settings.width, scene.settings.height);
+        let aspect = width as f64 / height as f64;
+        let view_proj = frame.camera.projection(aspect) * frame.camera.view();
+        let eye = frame.camera.position;
+
+        // Vertex stage: world positions and normals, clip positions, clipping.
+        let mut world: Vec<WorldTriangle> = Vec::new();
+        let mut screen: Vec<ScreenTriangle> = Vec::new();
+        for (object_index, object) in frame.objects.iter().enumerate() {
+            let mesh = &scene.meshes[object.mesh];
+            let normals = normal_matrix(&object.model);
+            let position = |i: u32| {
+                object
+                    .model
+                    .transform_point3(DVec3::from(mesh.positions[i as usize].map(f64::from)))
+            };
+            let normal = |i: u32| {
+                let n = DVec3::from(mesh.normals[i as usize].map(f64::from));
+                safe_normalize(normals * n, DVec3::ZERO)
+            };
+            for (t, tri) in mesh.indices.chunks_exact(3).enumerate() {
+                let p = [position(tri[0]), position(tri[1]), position(tri[2])];
+                world.push(WorldTriangle {
+                    position: p,
+                    normal: [normal(tri[0]), normal(tri[1]), normal(tri[2])],
+                });
+                let corners = [DVec3::X, DVec3::Y, DVec3::Z];
+                let polygon: Vec<ClipVertex> = (0..3)
+                    .map(|k| ClipVertex {
+                        clip: view_proj * p[k].extend(1.0),
+                        bary: corners[k],
+                    })
+                    .collect();
+                // Near: z >= 0; far: z <= w.
+                let polygon = clip_polygon(&polygon, DVec4::new(0.0, 0.0, 1.0, 0.0));
+                let polygon = clip_polygon(&polygon, DVec4::new(0.0, 0.0, -1.0, 1.0));
+                if polygon.len() < 3 {
+                    continue;
+                }
+                let to_screen = |v: &ClipVertex| {
+                    let inv_w = 1.0 / v.clip.w;
+                    let ndc = v.clip.truncate() * inv_w;
+                    let s = DVec2::new(
+                        (ndc.x + 1.0) * 0.5 * width as f64,
+                        (1.0 - ndc.y) * 0.5 * height as f64,
+                    );
+                    (s, ndc.z, inv_w)
+                };
+                let first = to_screen(&polygon[0]);
+                for k in 1..polygon.len() - 1 {
+                    let (b, c) = (to_screen(&polygon[k]), to_screen(&polygon[k + 1]));
+                    screen.push(ScreenTriangle {
+                        object: object_index as u32,
+                        triangle: t as u32,
+                        screen: [first.0, b.0, c.0],
+                        depth: [first.1, b.1, c.1],
+                        inv_w: [first.2, b.2, c.2],
+                        bary: [polygon[0].bary, polygon[k].bary, polygon[k + 1].bary],
+                    });
+                }
+            }
+        }
+        // `world` holds every object's triangles in order; this finds an object's first.
+        let mut first_triangle = Vec::with_capacity(frame.objects.len());
+        let mut count = 0u32;
+        for object in &frame.objects {
+            first_triangle.push(count);
+            count += (scene.meshes[object.mesh].indices.len() / 3) as u32;
+        }
+
+        let offsets = sample_offsets(scene.settings.samples);
+        let samples = offsets.len();
+        let (w, h) = (width as usize, height as usize);
+        // Rasterize in bands of rows, one band per task: each band tests every triangle's
+        // bounding box against its rows.
+        let band_rows = (h / (rayon::current_num_threads() * 4)).max(1);
+        let mut fragments: Vec<Option<Fragment>> = vec![None; w * h * samples];
+        fragments
+            .par_chunks_mut(band_rows * w * samples)
+            .enumerate()
+            .for_each(|(band, out)| {
+                let y0 = band * band_rows;
+                let rows = out.len() / (w * samples);
+                for (i, tri) in screen.iter().enumerate() {
+                    rasterize(tri, i as u32, y0, rows, w, offsets, out);
+                }
+            });
+
+        // Shading: once per pixel and triangle seen, at the pixel centre (as MSAA does).
+        let lights = &frame.lights;
+        let mut pixels = vec![DVec3::ZERO; w * h];
+        let mut coverage = vec![Coverage::Background; w * h];
+        pixels
+            .par_iter_mut()
+            .zip(coverage.par_iter_mut())
+            .enumerate()
+            .for_each(|(p, (pixel, cover))| {
+                let (x, y) = ((p % w) as f64 + 0.5, (p / w) as f64 + 0.5);
+                let seen = &fragments[p * samples..(p + 1) * samples];
+                let mut sum = DVec3::ZERO;
+                let mut shaded: Vec<(u32, DVec3)> = Vec::new();
+                let mut first: Option<(u32, u32)> = None;
+                let mut mixed = false;
+                for fragment in seen {
+                    let colour = match fragment {
+                        None => {
+                            mixed |= first.is_some();
+                            first.get_or_insert((u32::MAX, u32::MAX));
+                            frame.background
+                        }
+                        Some(f) => {
+                            let tri = &screen[f.index as usize];
+                            let id = (tri.object, tri.triangle);
+                            match first {
+                                None => first = Some(id),
+                                Some(other) if other != id => mixed = true,
+                                _ => {}
+                            }
+                            let key = first_triangle[tri.object as usize] + tri.triangle;
+                            match shaded.iter().find(|(k, _)| *k == key) {
+                                Some((_, c)) => *c,
+                                None => {
+                                    let c = shade_at(
+                                        tri,
+                                        &world[key as usize],
+                                        DVec2::new(x, y),
+                                        &scene.materials
+                                            [frame.objects[tri.object as usize].material],
+                                        lights,
+                                        frame.ambient,
+                                        eye,
+                                    );
+                                    shaded.push((key, c));
+                                    c
+                                }
+                            }
+                        }
+                    };
+                    sum += colour;
+                }
+                *pixel = sum / samples as f64;
+                *cover = match (mixed, first) {
+                    (true, _) => Coverage::Mixed,
+                    (false, Some((u32::MAX, _))) | (false, None) => Coverage::Background,
+                    (false, Some((object, triangle))) => Coverage::Surface { object, triangle },
+                };
+            });
+        ReferenceImage {
+            width,
+            height,
+            pixels,
+            coverage,
+        }
+    }
+}
+
+/// Rasterizes one triangle into the samples of rows `y0 .. y0 + rows`.
+fn rasterize(
+    tri: &ScreenTriangle,
+    index: u32,
+    y0: usize,
+    rows: usize,
+    width: usize,
+    offsets: &[(f64, f64)],
+    out: &mut [Option<Fragment>],
+) {
+    let [a, b, c] = tri.screen;
+    let area = edge(a, b, c);
+    if area == 0.0 || !area.is_finite() {
+        return;
+    }
+    // Order the corners so the interior has positive edge functions.
+    let (b, c, order) = if area > 0.0 {
+        (b, c, [0, 1, 2])
+    } else {
+        (c, b, [0, 2, 1])
+    };
+    let area = area.abs();
+    let min = a.min(b).min(c);
+    let max = a.max(b).max(c);
+    let x_start = (min.x - 1.0).floor().max(0.0) as usize;
+    let x_end = ((max.x + 1.0).ceil().max(0.0) as usize).min(width);
+    let y_start = ((min.y - 1.0).floor().max(y0 as f64) as usize).max(y0);
+    let y_end = ((max.y + 1.0).ceil().max(0.0) as usize).min(y0 + rows);
+    if x_start >= x_end || y_start >= y_end {
+        return;
+    }
+    let inward = |p: DVec2, q: DVec2| DVec2::new(-(q.y - p.y), q.x - p.x);
+    let owns = [
+        owns_edge(inward(b, c)),
+        owns_edge(inward(c, a)),
+        owns_edge(inward(a, b)),
+    ];
+    let samples = offsets.len();
+    for y in y_start..y_end {
+        for x in x_start..x_end {
+            for (s, &(ox, oy)) in offsets.iter().enumerate() {
+                let p = DVec2::new(x as f64 + ox, y as f64 + oy);
+                // e0 is opposite corner a, e1 opposite b, e2 opposite c.
+                let e = [edge(b, c, p), edge(c, a, p), edge(a, b, p)];
+                if e.iter()
+                    .zip(owns)
+                    .any(|(&e, own)| e < 0.0 || (e == 0.0 && !own))
+                {
+                    continue;
+                }
+                let l = [e[0] / area, e[1] / area, e[2] / area];
+                // Back to the triangle's own corner order for its per-vertex data.
+                let mut lambda = [0.0; 3];
+                for k in 0..3 {
+                    lambda[order[k]] = l[k];
+                }
+                let depth: f64 = (0..3).map(|k| lambda[k] * tri.depth[k]).sum();
+                let slot = &mut out[((y - y0) * width + x) * samples + s];
+                if slot.is_none_or(|f| depth < f.depth) {
+                    *slot = Some(Fragment { depth, index });
+                }
+            }
+        }
+    }
+}
+
+/// Shades triangle `tri` at screen point `p` (perspective-correct attributes).
+fn shade_at(
+    tri: &ScreenTriangle,
+    world: &WorldTriangle,
+    p: DVec2,
+    material: &crate::scene::Material,
+    lights: &[crate::scene::LightState],
+    scene_ambient: DVec3,
+    eye: DVec3,
+) -> DVec3 {
+    let [a, b, c] = tri.screen;
+    let area = edge(a, b, c);
+    let l = [
+        edge(b, c, p) / area,
+        edge(c, a, p) / area,
+        edge(a, b, p) / area,
+    ];
+    // Perspective-correct barycentrics of the original triangle.
+    let weights = [
+        l[0] * tri.inv_w[0],
+        l[1] * tri.inv_w[1],
+        l[2] * tri.inv_w[2],
+    ];
+    let total = weights[0] + weights[1] + weights[2];
+    let bary =
+        (tri.bary[0] * weights[0] + tri.bary[1] * weights[1] + tri.bary[2] * weights[2]) / total;
+    let interpolate = |v: &[DVec3; 3]| v[0] * bary.x + v[1] * bary.y + v[2] * bary.z;
+    let position = interpolate(&world.position);
+    let [p0, p1, p2] = world.position;
+    let face = safe_normalize((p1 - p0).cross(p2 - p0), DVec3::Y);
+    let normal = safe_normalize(interpolate(&world.normal), face);
+    let view = safe_normalize(eye - position, normal);
+    shading::shade(
+        lights,
+        scene_ambient,
+        material,
+        &Surfel {
+            position,
+            normal,
+            view,
+        },
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tri(points: [(f64, f64); 3]) -> ScreenTriangle {
+        ScreenTriangle {
+            object: 0,
+            triangle: 0,
+            screen: points.map(|(x, y)| DVec2::new(x, y)),
+            depth: [0.5; 3],
+            inv_w: [1.0; 3],
+            bary: [DVec3::X, DVec3::Y, DVec3::Z],
+        }
+    }
+
+    fn coverage(t: &ScreenTriangle, w: usize, h: usize) -> Vec<bool> {
+        let mut out = vec![None; w * h];
+        rasterize(t, 0, 0, h, w, &[(0.5, 0.5)], &mut out);
+        out.iter().map(Option::is_some).collect()
+    }
+
+    #[test]
+    fn pixels_on_a_shared_edge_belong_to_exactly_one_triangle() {
+        // A 4x4 square split along its diagonal, which passes through pixel centres... and
+        // along its vertical and horizontal edges at pixel centres too.
+        let (w, h) = (6, 6);
+        for (first, second) in [
+            (
+                [(0.5, 0.5), (4.5, 0.5), (4.5, 4.5)],
+                [(0.5, 0.5), (4.5, 4.5), (0.5, 4.5)],
+            ),
+            (
+                [(0.5, 0.5), (4.5, 4.5), (4.5, 0.5)],
+                [(0.5, 0.5), (0.5, 4.5), (4.5, 4.5)],
+            ),
+        ] {
+            let a = coverage(&tri(first), w, h);
+            let b = coverage(&tri(second), w, h);
+            for i in 0..w * h {
+                assert!(!(a[i] && b[i]), "pixel {i} drawn twice");
+            }
+            // Inside the square's interior (away from its outer edges) every pixel is drawn.
+            for y in 1..4 {
+                for x in 1..4 {
+                    assert!(a[y * w + x] || b[y * w + x], "pixel {x},{y} missed");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn top_left_rule_keeps_the_top_and_left_edges() {
+        // A rectangle exactly on pixel centres: columns 1..=3 and rows 1..=3 centres lie on
+        // or inside; the right and bottom edges (x = 3.5, y = 3.5) are not owned.
+        let (w, h) = (6, 6);
+        let a = coverage(&tri([(1.5, 1.5), (3.5, 1.5), (3.5, 3.5)]), w, h);
+        let b = coverage(&tri([(1.5, 1.5), (3.5, 3.5), (1.5, 3.5)]), w, h);
+        let drawn: Vec<(usize, usize)> = (0..w * h)
+            .filter(|&i| a[i] || b[i])
+            .map(|i| (i % w, i / w))
+            .collect();
+        assert_eq!(drawn, [(1, 1), (2, 1), (1, 2), (2, 2)]);
+    }
+}

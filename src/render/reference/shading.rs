@@ -1,0 +1,154 @@
+//! shading.md's lighting model in f64, with the rules of docs/shading-notes.md. This is
+//! the oracle the GPU is measured against: written from the spec, sharing no code with
+//! the shader.
+
+use glam::DVec3;
+
+use crate::scene::frame::{LightState, LightType};
+use crate::scene::Material;
+
+/// Squared lengths below this count as zero (normalize is undefined there).
+pub const MIN_LENGTH2: f64 = 1e-30;
+/// A surfel closer than 1e-12 to a point or spot light is at the light.
+pub const MIN_DISTANCE2: f64 = 1e-24;
+/// Attenuation denominators are at least this.
+pub const MIN_DENOMINATOR: f64 = 1e-12;
+
+pub fn safe_normalize(v: DVec3, fallback: DVec3) -> DVec3 {
+    let length2 = v.length_squared();
+    if length2 > MIN_LENGTH2 {
+        v / length2.sqrt()
+    } else {
+        fallback
+    }
+}
+
+/// `pow(x, s)` for `x` in [0, 1], `s >= 0`, with `pow(0, 0) = 1`.
+pub fn phong_pow(x: f64, s: f64) -> f64 {
+    if x <= 0.0 {
+        if s == 0.0 {
+            1.0
+        } else {
+            0.0
+        }
+    } else {
+        x.powf(s)
+    }
+}
+
+/// A point being shaded: position, unit normal, unit direction to the eye.
+pub struct Surfel {
+    pub position: DVec3,
+    pub normal: DVec3,
+    pub view: DVec3,
+}
+
+/// The ambient and the direct (diffuse + specular) terms of one light for direction `l`.
+fn terms(light: &LightState, m: &Material, s: &Surfel, l: DVec3) -> (DVec3, DVec3) {
+    let n_dot_l = s.normal.dot(l);
+    let diffuse_factor = n_dot_l.max(0.0);
+    let specular_factor = if n_dot_l > 0.0 {
+        let r = 2.0 * n_dot_l * s.normal - l;
+        phong_pow(s.view.dot(r).clamp(0.0, 1.0), m.shininess)
+    } else {
+        0.0
+    };
+    let ambient = light.ambient * m.ambient;
+    let direct =
+        diffuse_factor * light.diffuse * m.diffuse + specular_factor * light.specular * m.specular;
+    (ambient, direct)
+}
+
+/// `a = 1 / (kc + kl d + kq d^2)`.
+fn attenuation(k: DVec3, d: f64) -> f64 {
+    1.0 / (k.x + k.y * d + k.z * d * d).max(MIN_DENOMINATOR)
+}
+
+/// The spot cone factor for a light whose direction is `direction` (unit).
+fn spot_factor(light: &LightState, l: DVec3) -> f64 {
+    let cos_phi = l.dot(-light.direction);
+    let cos_inner = light.inner.to_radians().cos();
+    let cos_outer = light.outer.to_radians().cos();
+    let width = cos_inner - cos_outer;
+    if light.inner == light.outer || width <= 0.0 {
+        if cos_phi >= cos_outer {
+            1.0
+        } else {
+            0.0
+        }
+    } else {
+        ((cos_phi - cos_outer) / width).clamp(0.0, 1.0)
+    }
+}
+
+/// One light's contribution at a surfel.
+pub fn light_contribution(light: &LightState, m: &Material, s: &Surfel) -> DVec3 {
+    match light.kind {
+        LightType::Directional => {
+            let (ambient, direct) = terms(light, m, s, -light.direction);
+            ambient + direct
+        }
+        LightType::Point | LightType::Spot => {
+            let to_light = light.position - s.position;
+            let d2 = to_light.length_squared();
+            if d2 < MIN_DISTANCE2 {
+                return light.ambient * m.ambient / light.attenuation.x.max(MIN_DENOMINATOR);
+            }
+            let d = d2.sqrt();
+            let l = to_light / d;
+            let (ambient, direct) = terms(light, m, s, l);
+            let cone = if light.kind == LightType::Spot {
+                spot_factor(light, l)
+            } else {
+                1.0
+            };
+            attenuation(light.attenuation, d) * (ambient + cone * direct)
+        }
+    }
+}
+
+/// The colour of a surfel: scene ambient plus every light.
+pub fn shade(lights: &[LightState], scene_ambient: DVec3, m: &Material, s: &Surfel) -> DVec3 {
+    let mut colour = m.ambient * scene_ambient;
+    for light in lights {
+        colour += light_contribution(light, m, s);
+    }
+    colour
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pow_of_zero_follows_the_spec() {
+        assert_eq!(phong_pow(0.0, 0.0), 1.0);
+        assert_eq!(phong_pow(0.0, 8.0), 0.0);
+        assert_eq!(phong_pow(0.5, 0.0), 1.0);
+        assert_eq!(phong_pow(0.5, 2.0), 0.25);
+    }
+
+    #[test]
+    fn a_surfel_at_a_point_light_gets_only_its_ambient_over_kc() {
+        let light = LightState {
+            node: 0,
+            kind: LightType::Point,
+            position: DVec3::ZERO,
+            direction: DVec3::NEG_Y,
+            ambient: DVec3::splat(0.5),
+            diffuse: DVec3::ONE,
+            specular: DVec3::ONE,
+            attenuation: DVec3::new(2.0, 1.0, 1.0),
+            inner: 90.0,
+            outer: 90.0,
+        };
+        let m = Material::default();
+        let s = Surfel {
+            position: DVec3::ZERO,
+            normal: DVec3::Y,
+            view: DVec3::Y,
+        };
+        let c = light_contribution(&light, &m, &s);
+        assert_eq!(c, 0.5 * m.ambient / 2.0);
+    }
+}
