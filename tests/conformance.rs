@@ -1,0 +1,153 @@
+//! The conformance scenes of tests/scenes/, each isolating one feature, rendered on the GPU
+//! and by the CPU reference: the GPU must match on interior pixels (shading.md, "Accuracy").
+//!
+//! The bar: max absolute error 1e-3 in linear float (a scene may set its own bound in a
+//! `// tolerance: max_error=E` comment, with the reason), more than one 8-bit code off on
+//! at most 0.1% of interior pixels, and no NaN or Inf anywhere.
+
+mod common;
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use footlight::accuracy::{against_reference, Figures, Tolerances};
+use footlight::render::gpu::{GpuRenderer, ShaderSource};
+use footlight::render::reference::ReferenceRenderer;
+use footlight::script::{load_scene, ScriptLimits};
+
+fn scenes() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes");
+    let mut scenes: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "rhai"))
+        .collect();
+    scenes.sort();
+    scenes
+}
+
+/// The scene's tolerances: the default, or its `// tolerance: max_error=E` line.
+fn tolerances(script: &Path) -> Tolerances {
+    let text = std::fs::read_to_string(script).unwrap();
+    let mut t = Tolerances::default();
+    for line in text.lines() {
+        if let Some(rest) = line.trim().strip_prefix("// tolerance:") {
+            for pair in rest.split_whitespace() {
+                if let Some(v) = pair.strip_prefix("max_error=") {
+                    t.max_error = v.parse().expect("a number after max_error=");
+                }
+            }
+        }
+    }
+    t
+}
+
+fn verify(script: &Path) -> Option<Figures> {
+    let name = script.file_name().unwrap().to_string_lossy().into_owned();
+    let ctx = common::gpu(&format!("conformance {name}"))?;
+    let scene = load_scene(script, &ScriptLimits::default()).unwrap().scene;
+    let mut gpu = GpuRenderer::new(ctx, &scene, &ShaderSource::builtin()).unwrap();
+    let mut total = Figures::default();
+    for index in 0..scene.frame_count() {
+        let frame = scene.frame(index).unwrap();
+        let image = gpu.render(&scene, &frame).unwrap();
+        let reference = ReferenceRenderer::render(&scene, &frame);
+        assert_eq!(
+            reference.to_f32().non_finite_count(),
+            0,
+            "{name}: reference NaN"
+        );
+        total.add(&against_reference(&image, &reference, &scene, &frame));
+    }
+    let backend = gpu.context().info.backend;
+    let _ = writeln!(std::io::stderr(), "{name} ({backend:?}): {total}");
+    if let Err(why) = total.check(&tolerances(script)) {
+        panic!("{name}: {why}\n{total}");
+    }
+    assert!(
+        total.interior > total.edge,
+        "{name}: most pixels should be interior: {total}"
+    );
+    Some(total)
+}
+
+#[test]
+fn the_scene_list_is_what_this_file_expects() {
+    let names: Vec<String> = scenes()
+        .iter()
+        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "attenuation",
+            "back_faces",
+            "bright_colours",
+            "directional",
+            "far_from_origin",
+            "hierarchy",
+            "linear_encoding",
+            "many_lights",
+            "msaa",
+            "non_uniform_scale",
+            "obj_mesh",
+            "point",
+            "shininess",
+            "spot_hard",
+            "spot_near",
+            "spot_smooth",
+        ]
+    );
+}
+
+macro_rules! conformance {
+    ($($name:ident),* $(,)?) => {$(
+        #[test]
+        fn $name() {
+            let script = Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("tests/scenes")
+                .join(concat!(stringify!($name), ".rhai"));
+            verify(&script);
+        }
+    )*};
+}
+
+conformance!(
+    attenuation,
+    back_faces,
+    bright_colours,
+    directional,
+    far_from_origin,
+    hierarchy,
+    linear_encoding,
+    many_lights,
+    msaa,
+    non_uniform_scale,
+    obj_mesh,
+    point,
+    shininess,
+    spot_hard,
+    spot_near,
+    spot_smooth,
+);
+
+#[test]
+fn the_reference_detects_a_wrong_gpu_image() {
+    // The comparison must be able to fail: a frame one 8-bit step too bright fails it.
+    let Some(ctx) = common::gpu("conformance self-check") else {
+        return;
+    };
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/point.rhai");
+    let scene = load_scene(&script, &ScriptLimits::default()).unwrap().scene;
+    let frame = scene.frame(0).unwrap();
+    let mut image = GpuRenderer::new(ctx, &scene, &ShaderSource::builtin())
+        .unwrap()
+        .render(&scene, &frame)
+        .unwrap();
+    for p in &mut image.pixels {
+        p[1] += 0.01;
+    }
+    let reference = ReferenceRenderer::render(&scene, &frame);
+    let figures = against_reference(&image, &reference, &scene, &frame);
+    assert!(figures.check(&Tolerances::default()).is_err(), "{figures}");
+}

@@ -1,0 +1,7 @@
+// Conformance: one point light alone, with attenuation.
+settings(#{ width: 160, height: 90, background: rgb(0.05, 0.05, 0.08) });
+camera(#{ position: vec3(0, 3, 6), target: vec3(0, 0.5, 0), fov: 45 });
+let m = material(#{ ambient: rgb(0.2, 0.2, 0.2), diffuse: rgb(0.7, 0.6, 0.5), specular: rgb(0.5, 0.5, 0.5), shininess: 32 });
+plane(#{ size: 12, material: m });
+sphere(#{ radius: 0.8, segments: 48, rings: 24, position: vec3(0, 0.8, 0), material: m });
+point_light(#{ position: vec3(1.2, 1.8, 1), attenuation: vec3(1, 0.1, 0.05), ambient: rgb(0.1, 0.1, 0.1), color: rgb(1, 0.9, 0.8) });
