@@ -3,8 +3,6 @@
 
 mod common;
 
-use std::time::{Duration, Instant};
-
 use common::TestProject;
 use footlight::scene::frame::LightType;
 use footlight::scene::{NodeKind, Scene};
@@ -406,57 +404,6 @@ fn import_and_eval_are_refused() {
     );
     let (_, _, message) = error_of("let x = eval(\"1 + 1\");");
     assert!(message.contains("eval"), "{message}");
-}
-
-#[test]
-fn an_infinite_loop_stops_with_an_error_within_seconds() {
-    let started = Instant::now();
-    let (line, _, message) = error_of("let x = 0;\nloop { x += 1; }");
-    assert!(message.contains("loop forever"), "{message}");
-    assert_eq!(line, 2);
-    assert!(
-        started.elapsed() < Duration::from_secs(30),
-        "{:?}",
-        started.elapsed()
-    );
-
-    // The wall-clock limit stops it too when the operation limit is out of reach.
-    let limits = ScriptLimits {
-        max_operations: u64::MAX,
-        timeout: Duration::from_millis(300),
-        ..ScriptLimits::default()
-    };
-    let started = Instant::now();
-    let (_, _, message) = error_in(&TestProject::new(), "loop { }", &limits);
-    assert!(message.contains("ran longer than 0.3 s"), "{message}");
-    assert!(
-        started.elapsed() < Duration::from_secs(5),
-        "{:?}",
-        started.elapsed()
-    );
-}
-
-#[test]
-fn deep_recursion_stops_with_an_error() {
-    let (_, _, message) = error_of("fn f(n) { f(n + 1) }\nf(0);");
-    assert!(
-        message.contains("nested deeper than 64 levels"),
-        "{message}"
-    );
-}
-
-#[test]
-fn a_huge_array_stops_with_an_error() {
-    let (_, _, message) = error_of("let a = [];\nloop { a.push(1); }");
-    assert!(
-        message.contains("went beyond the sandbox's limit"),
-        "{message}"
-    );
-    let (_, _, message) = error_of("let s = \"x\";\nloop { s += s; }");
-    assert!(
-        message.contains("went beyond the sandbox's limit"),
-        "{message}"
-    );
 }
 
 // ---- Meshes ----

@@ -229,12 +229,27 @@ pub fn check_colour(c: DVec3) -> Result<(), String> {
     Ok(())
 }
 
+/// A vector value, each component finite (arithmetic on vectors can make NaN or infinity:
+/// `vec3(1, 0, 0) * (1.0 / 0.0)`, so this is checked where the value is used).
 pub fn value_to_vec3(value: &Dynamic) -> Result<DVec3, String> {
-    value
+    let v = value
         .clone()
         .try_cast::<Vec3>()
         .map(|v| v.0)
-        .ok_or_else(|| format!("must be a vec3(x, y, z), not {}", describe(value)))
+        .ok_or_else(|| format!("must be a vec3(x, y, z), not {}", describe(value)))?;
+    check_finite_vec3(v)?;
+    Ok(v)
+}
+
+fn check_finite_vec3(v: DVec3) -> Result<(), String> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(format!(
+            "is vec3({}, {}, {}); every number must be finite (a division by zero?)",
+            v.x, v.y, v.z
+        ))
+    }
 }
 
 pub fn value_to_scale(value: &Dynamic) -> Result<DVec3, String> {
@@ -242,11 +257,13 @@ pub fn value_to_scale(value: &Dynamic) -> Result<DVec3, String> {
         check_finite(n)?;
         return Ok(DVec3::splat(n));
     }
-    value
+    let v = value
         .clone()
         .try_cast::<Vec3>()
         .map(|v| v.0)
-        .ok_or_else(|| format!("must be a vec3 or a number, not {}", describe(value)))
+        .ok_or_else(|| format!("must be a vec3 or a number, not {}", describe(value)))?;
+    check_finite_vec3(v)?;
+    Ok(v)
 }
 
 pub fn value_to_number(value: &Dynamic) -> Result<f64, String> {

@@ -194,6 +194,11 @@ fn mesh(b: &mut Builder, path: &str, map: Map, pos: Position) -> Fallible<NodeHa
 }
 
 fn look_at(b: &mut Builder, id: NodeId, target: DVec3, up: DVec3) -> Result<(), String> {
+    if !target.is_finite() || !up.is_finite() {
+        return Err(format!(
+            "look_at: the target {target} or up {up} is not finite (a division by zero?)"
+        ));
+    }
     if let NodeKind::Camera(camera) = &mut b.scene.nodes[id].kind {
         camera.target = Some(crate::scene::Animated::new(target));
         camera.up = up;
