@@ -54,6 +54,13 @@ struct Object {
 @group(1) @binding(0) var<uniform> material: Material;
 @group(2) @binding(0) var<uniform> object: Object;
 
+// How many lights of each type the scene has, fixed when the pipeline is built for it, so
+// the light loops have constant bounds (the compiler can unroll them, and a scene pays
+// only for the light types it uses). The frame's counts are the same numbers.
+override DIRECTIONAL_COUNT: u32 = 0u;
+override POINT_COUNT: u32 = 0u;
+override SPOT_COUNT: u32 = 0u;
+
 // Squared lengths below this count as zero: normalize() of such a vector is undefined.
 const MIN_LENGTH2: f32 = 1e-30;
 // A surfel closer than 1e-12 scene units to a point or spot light is "at the light".
@@ -215,16 +222,14 @@ fn shade(in: VertexOut, front_facing: bool) -> vec3<f32> {
     s.view = safe_normalize(frame.camera_position - in.position, s.normal);
 
     var color = material.ambient * frame.scene_ambient;
-    let point_end = frame.directional_count + frame.point_count;
-    let spot_end = point_end + frame.spot_count;
-    for (var i = 0u; i < frame.directional_count; i++) {
+    for (var i = 0u; i < DIRECTIONAL_COUNT; i++) {
         color += directional_light(lights[i], s);
     }
-    for (var i = frame.directional_count; i < point_end; i++) {
-        color += point_light(lights[i], s);
+    for (var i = 0u; i < POINT_COUNT; i++) {
+        color += point_light(lights[DIRECTIONAL_COUNT + i], s);
     }
-    for (var i = point_end; i < spot_end; i++) {
-        color += spot_light(lights[i], s);
+    for (var i = 0u; i < SPOT_COUNT; i++) {
+        color += spot_light(lights[DIRECTIONAL_COUNT + POINT_COUNT + i], s);
     }
     return color;
 }

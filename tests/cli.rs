@@ -299,3 +299,174 @@ fn a_missing_adapter_lists_what_was_found_and_how_to_get_one() {
     assert!(err.contains("apt-get install mesa-vulkan-drivers"), "{err}");
     assert!(!project.path("out").exists());
 }
+
+#[test]
+fn backend_cpu_renders_without_any_gpu_and_matches_the_gpu() {
+    let project = TestProject::new();
+    project.write(
+        "s.rhai",
+        "settings(#{ width: 48, height: 32 });
+         camera(#{ position: vec3(0, 2, 4), target: vec3(0, 0, 0) });
+         plane(#{ size: 4 }); sphere(#{ radius: 0.6, position: vec3(0, 0.6, 0) });
+         point_light(#{ position: vec3(1, 2, 1), attenuation: vec3(1, 0.1, 0.05) });",
+    );
+    // The Vulkan loader finds no driver: the CPU backend must not care.
+    let o = Command::new(env!("CARGO_BIN_EXE_footlight"))
+        .args([
+            "render",
+            "s.rhai",
+            "--backend",
+            "cpu",
+            "--out",
+            "cpu",
+            "--format",
+            "exr",
+        ])
+        .current_dir(project.root())
+        .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = std::fs::read_to_string(project.path("cpu/manifest.json")).unwrap();
+    assert!(text.contains("\"backend\": \"cpu\""), "{text}");
+    assert!(project.path("cpu/frame_0000.exr").is_file());
+    if common::gpu("cli cpu vs gpu").is_none() {
+        return;
+    }
+    let o = footlight(
+        &[
+            "render",
+            "s.rhai",
+            "--backend",
+            backend(),
+            "--out",
+            "gpu",
+            "--format",
+            "exr",
+        ],
+        project.root(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // compare: the same picture within the default tolerances (exit 0), with a diff image.
+    let o = footlight(
+        &[
+            "compare",
+            "gpu/frame_0000.exr",
+            "cpu/frame_0000.exr",
+            "--diff",
+            "d.png",
+            "--max-code-share",
+            "0.05",
+        ],
+        project.root(),
+    );
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("interior 1536 px"), "{out}");
+    assert!(project.path("d.png").is_file());
+    // Every pixel counts as interior in compare, silhouettes too, so allow their share.
+    assert_eq!(o.status.code(), Some(0), "{out}{}", stderr(&o));
+}
+
+#[test]
+fn compare_fails_on_different_images_and_on_different_sizes() {
+    let project = TestProject::new();
+    let write = |name: &str, w: u32, value: u8| {
+        let img = image::RgbImage::from_pixel(w, 4, image::Rgb([value, value, value]));
+        img.save(project.path(name)).unwrap();
+    };
+    write("a.png", 4, 100);
+    write("b.png", 4, 110);
+    write("c.png", 5, 100);
+    let o = footlight(&["compare", "a.png", "b.png"], project.root());
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("beyond the tolerances"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(
+        project.path("a.diff.png").is_file(),
+        "default difference picture next to A"
+    );
+    let o = footlight(&["compare", "a.png", "a.png"], project.root());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("max error 0.00e0"));
+    let o = footlight(&["compare", "a.png", "c.png"], project.root());
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("only images of one size"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn verify_prints_figures_per_frame_and_in_total() {
+    if common::gpu("cli verify").is_none() {
+        return;
+    }
+    let project = TestProject::new();
+    project.write(
+        "v.rhai",
+        "settings(#{ width: 64, height: 36, fps: 2, frames: 2 });
+         camera(#{ position: vec3(0, 2, 4), target: vec3(0, 0, 0) });
+         plane(#{ size: 4 }); let s = sphere(#{ radius: 0.6, position: vec3(0, 0.6, 0) });
+         s.key(\"position\", 0, vec3(-0.5, 0.6, 0)); s.key(\"position\", 0.5, vec3(0.5, 0.6, 0));
+         spot_light(#{ position: vec3(0, 3, 0), inner: 20, outer: 30 });",
+    );
+    let o = footlight(
+        &["render", "v.rhai", "--verify", "--backend", backend()],
+        project.root(),
+    );
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(
+        err.contains("verify frame 0: interior") && err.contains("verify frame 1: interior"),
+        "{err}"
+    );
+    assert!(err.contains("verify, all 2 frame(s): interior"), "{err}");
+    assert!(err.contains("NaN/Inf 0"), "{err}");
+    // An impossible tolerance fails the job with exit 1, naming what was exceeded.
+    let o = footlight(
+        &[
+            "render",
+            "v.rhai",
+            "--verify",
+            "--max-error",
+            "0",
+            "--backend",
+            backend(),
+        ],
+        project.root(),
+    );
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("verification failed: max error"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn auto_falls_back_to_the_cpu_reference_with_one_warning_line() {
+    let project = TestProject::new();
+    project.write("s.rhai", "settings(#{ width: 16, height: 16 }); sphere(#{}); point_light(#{ position: vec3(0, 2, 2) });");
+    // WGPU_BACKEND narrows auto to Vulkan, whose loader then finds no driver.
+    let o = Command::new(env!("CARGO_BIN_EXE_footlight"))
+        .args(["render", "s.rhai"])
+        .current_dir(project.root())
+        .env("WGPU_BACKEND", "vulkan")
+        .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
+        .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
+        .output()
+        .unwrap();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    let warnings: Vec<&str> = err.lines().filter(|l| l.starts_with("warning:")).collect();
+    assert_eq!(warnings.len(), 1, "{err}");
+    assert!(
+        warnings[0].contains("rendering with the CPU reference renderer"),
+        "{err}"
+    );
+    assert!(project.path("out/s/frame_0000.png").is_file());
+}

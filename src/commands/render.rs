@@ -114,7 +114,8 @@ impl FrameRenderer {
                 Ok(ctx) => ctx,
                 Err(Error::NoAdapter(_)) => {
                     eprintln!(
-                        "warning: no GPU adapter found; rendering with the CPU reference                          renderer (slow; `footlight info` says why)"
+                        "warning: no GPU adapter found; rendering with the CPU reference renderer \
+                         (slow; `footlight info` says why)"
                     );
                     return Ok((FrameRenderer::Cpu, cpu_adapter()));
                 }

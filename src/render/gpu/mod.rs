@@ -15,7 +15,7 @@ use wgpu::util::DeviceExt;
 
 pub use context::{BackendChoice, GpuContext};
 use gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexRaw};
-use pipeline::{ColorTarget, Layouts, DEPTH_FORMAT};
+use pipeline::{ColorTarget, Layouts, LightCounts, DEPTH_FORMAT};
 
 use crate::image::ImageF32;
 use crate::scene::frame::{FrameState, LightType};
@@ -77,6 +77,7 @@ pub struct GpuRenderer {
     pipeline: wgpu::RenderPipeline,
     samples: u32,
     target: ColorTarget,
+    light_counts: LightCounts,
     meshes: Vec<GpuMesh>,
     material_bind_group: wgpu::BindGroup,
     material_stride: u64,
@@ -118,6 +119,7 @@ impl GpuRenderer {
             }
         }
         let layouts = Layouts::new(device);
+        let light_counts = light_counts(scene);
         let pipeline = pipeline::create_pipeline(
             device,
             &layouts,
@@ -125,6 +127,7 @@ impl GpuRenderer {
             &shader.path,
             samples,
             target,
+            light_counts,
         )?;
 
         let scope = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
@@ -255,6 +258,7 @@ impl GpuRenderer {
             pipeline,
             samples,
             target,
+            light_counts,
             meshes,
             material_bind_group,
             material_stride,
@@ -283,6 +287,7 @@ impl GpuRenderer {
             &shader.path,
             self.samples,
             self.target,
+            self.light_counts,
         )?;
         self.pipeline = pipeline;
         Ok(())
@@ -551,6 +556,21 @@ fn buffer_entry(binding: u32, buffer: &wgpu::Buffer, size: usize) -> wgpu::BindG
             size: wgpu::BufferSize::new(size as u64),
         }),
     }
+}
+
+/// The scene's lights by type; fixed for a scene (lights are made by the script).
+fn light_counts(scene: &Scene) -> LightCounts {
+    let mut counts = LightCounts::default();
+    for node in &scene.nodes {
+        if let NodeKind::Light(light) = &node.kind {
+            match light.kind {
+                crate::scene::LightKind::Directional => counts.directional += 1,
+                crate::scene::LightKind::Point { .. } => counts.point += 1,
+                crate::scene::LightKind::Spot { .. } => counts.spot += 1,
+            }
+        }
+    }
+    counts
 }
 
 /// An error about the scene's size, at the `settings` call when there is one.

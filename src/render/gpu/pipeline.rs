@@ -112,6 +112,24 @@ fn located(
     Error::Located(e)
 }
 
+/// How many lights of each type a scene has: the shader's override constants.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LightCounts {
+    pub directional: u32,
+    pub point: u32,
+    pub spot: u32,
+}
+
+impl LightCounts {
+    fn constants(&self) -> [(&'static str, f64); 3] {
+        [
+            ("DIRECTIONAL_COUNT", self.directional as f64),
+            ("POINT_COUNT", self.point as f64),
+            ("SPOT_COUNT", self.spot as f64),
+        ]
+    }
+}
+
 /// Bind group layouts: 0 frame + lights, 1 material, 2 object (dynamic offsets).
 pub struct Layouts {
     pub frame: wgpu::BindGroupLayout,
@@ -174,6 +192,7 @@ pub fn create_pipeline(
     path: &Path,
     samples: u32,
     target: ColorTarget,
+    light_counts: LightCounts,
 ) -> Result<wgpu::RenderPipeline> {
     check_wgsl(source, path)?;
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
@@ -226,7 +245,10 @@ pub fn create_pipeline(
         fragment: Some(wgpu::FragmentState {
             module: &module,
             entry_point: Some(target.fragment_entry()),
-            compilation_options: Default::default(),
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants: &light_counts.constants(),
+                ..Default::default()
+            },
             targets: &[Some(wgpu::ColorTargetState {
                 format: target.format(),
                 blend: None,
