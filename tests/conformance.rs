@@ -96,6 +96,7 @@ fn the_scene_list_is_what_this_file_expects() {
             "spot_hard",
             "spot_near",
             "spot_smooth",
+            "thousand_lights",
         ]
     );
 }
@@ -129,6 +130,7 @@ conformance!(
     spot_hard,
     spot_near,
     spot_smooth,
+    thousand_lights,
 );
 
 #[test]

@@ -15,7 +15,7 @@ use wgpu::util::DeviceExt;
 
 pub use context::{BackendChoice, GpuContext};
 use gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexRaw};
-use pipeline::{ColorTarget, Layouts, LightCounts, DEPTH_FORMAT};
+use pipeline::{ColorTarget, Layouts, LightBinding, LightCounts, DEPTH_FORMAT};
 
 use crate::image::ImageF32;
 use crate::scene::frame::{FrameState, LightType};
@@ -78,6 +78,7 @@ pub struct GpuRenderer {
     samples: u32,
     target: ColorTarget,
     light_counts: LightCounts,
+    light_binding: LightBinding,
     meshes: Vec<GpuMesh>,
     material_bind_group: wgpu::BindGroup,
     material_stride: u64,
@@ -118,8 +119,11 @@ impl GpuRenderer {
                 ));
             }
         }
-        let layouts = Layouts::new(device);
         let light_counts = light_counts(scene);
+        let light_count =
+            (light_counts.directional + light_counts.point + light_counts.spot) as usize;
+        let light_binding = LightBinding::choose(light_count, &limits, &shader.text);
+        let layouts = Layouts::new(device, light_binding);
         let pipeline = pipeline::create_pipeline(
             device,
             &layouts,
@@ -128,6 +132,7 @@ impl GpuRenderer {
             samples,
             target,
             light_counts,
+            light_binding,
         )?;
 
         let scope = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
@@ -231,7 +236,7 @@ impl GpuRenderer {
         let light_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("lights"),
             size: light_size,
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+            usage: light_binding.buffer_usage() | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
         let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -259,6 +264,7 @@ impl GpuRenderer {
             samples,
             target,
             light_counts,
+            light_binding,
             meshes,
             material_bind_group,
             material_stride,
@@ -288,6 +294,7 @@ impl GpuRenderer {
             self.samples,
             self.target,
             self.light_counts,
+            self.light_binding,
         )?;
         self.pipeline = pipeline;
         Ok(())
