@@ -130,7 +130,8 @@ fn share_edge(indices: &[u32], a: u32, b: u32) -> bool {
 
 /// Interior pixels of a reference render: every in-image neighbour of the 3x3 window shows
 /// the background like the centre, or the same triangle, or a triangle of the same object
-/// sharing an edge with the centre's.
+/// sharing an edge with the centre's; and the pixel is not within a hair of a
+/// discontinuity of the lighting (those count as edge pixels too).
 pub fn interior_mask(reference: &ReferenceImage, scene: &Scene, frame: &FrameState) -> Vec<bool> {
     let (w, h) = (reference.width as i64, reference.height as i64);
     let continuous = |centre: Coverage, other: Coverage| match (centre, other) {
@@ -153,7 +154,8 @@ pub fn interior_mask(reference: &ReferenceImage, scene: &Scene, frame: &FrameSta
     for y in 0..h {
         for x in 0..w {
             let centre = reference.coverage[(y * w + x) as usize];
-            let mut ok = centre != Coverage::Mixed;
+            let mut ok =
+                centre != Coverage::Mixed && !reference.near_discontinuity[(y * w + x) as usize];
             for dy in -1..=1 {
                 for dx in -1..=1 {
                     let (nx, ny) = (x + dx, y + dy);

@@ -2,8 +2,9 @@
 //! valid range and its extremes, rendered on the GPU and by the reference. Every pixel of
 //! both must be finite and non-negative, and the GPU must agree with the reference.
 //!
-//! Agreement is relative (`|gpu - ref| <= 2e-3 * max(1, |ref|)`, since values reach 1e10
-//! here) on interior pixels. Up to 1% of interior pixels may exceed it: those on
+//! Agreement is relative (`|gpu - ref| <= tol * max(1, |ref|)`, since values reach 1e10
+//! here) on interior pixels, with `tol = 2e-3 + 4e-7 * s` for the scene's largest shininess
+//! `s`: f32's `pow(x, s) = exp2(s * log2(x))` carries an error of about 3.3e-7 * s. Up to 1% of interior pixels may exceed it: those on
 //! discontinuities that f32 and f64 may resolve to different sides (a hard cone's edge, the
 //! terminator where N.L changes sign and the specular term switches on, two surfaces that
 //! meet, where the depth test picks by a hair); shading.md's accuracy rules exclude such
@@ -191,6 +192,12 @@ fn check(source: &str, ctx: GpuContext) -> Result<(), TestCaseError> {
         }
     }
     let mask = interior_mask(&reference, &scene, &frame);
+    let shininess = scene
+        .materials
+        .iter()
+        .map(|m| m.shininess)
+        .fold(0.0, f64::max);
+    let tolerance = 2e-3 + 4e-7 * shininess;
     let (mut interior, mut beyond, mut worst) = (0usize, 0usize, 0.0f64);
     for ((g, r), inside) in image.pixels.iter().zip(&reference.pixels).zip(&mask) {
         if !inside {
@@ -201,17 +208,27 @@ fn check(source: &str, ctx: GpuContext) -> Result<(), TestCaseError> {
             .map(|c| (g[c] as f64 - r[c]).abs() / r[c].abs().max(1.0))
             .fold(0.0, f64::max);
         worst = worst.max(err);
-        beyond += usize::from(err > 2e-3);
+        beyond += usize::from(err > tolerance);
     }
     prop_assert!(
         beyond as f64 <= 1.0 + 0.01 * interior as f64,
-        "{beyond} of {interior} interior pixels beyond tolerance (worst {worst:.3e})"
+        "{beyond} of {interior} interior pixels beyond {tolerance:.1e} (worst {worst:.3e})"
     );
     Ok(())
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, failure_persistence: None, ..ProptestConfig::default() })]
+    // A fixed seed keeps CI deterministic; PROPTEST_RNG_SEED=random (or a number) explores.
+    #![proptest_config(ProptestConfig {
+        cases: 48,
+        failure_persistence: None,
+        rng_seed: match std::env::var("PROPTEST_RNG_SEED").as_deref() {
+            Ok("random") => proptest::test_runner::RngSeed::Random,
+            Ok(n) => proptest::test_runner::RngSeed::Fixed(n.parse().unwrap_or(2026)),
+            Err(_) => proptest::test_runner::RngSeed::Fixed(2026),
+        },
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn random_valid_scenes_stay_finite_and_match_the_reference(source in scene()) {

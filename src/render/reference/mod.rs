@@ -38,6 +38,9 @@ pub struct ReferenceImage {
     pub height: u32,
     pub pixels: Vec<DVec3>,
     pub coverage: Vec<Coverage>,
+    /// Pixels shaded within a hair of a discontinuity of the lighting model (the specular
+    /// gate at N.L = 0, a hard cone's edge), where f32 may land on the other side.
+    pub near_discontinuity: Vec<bool>,
 }
 
 impl ReferenceImage {
@@ -143,7 +146,6 @@ impl ReferenceRenderer {
         let (width, height) = (scene.settings.width, scene.settings.height);
         let aspect = width as f64 / height as f64;
         let view_proj = frame.camera.projection(aspect) * frame.camera.view();
-        let eye = frame.camera.position;
 
         // Vertex stage: world positions and normals, clip positions, clipping.
         let mut world: Vec<WorldTriangle> = Vec::new();
@@ -229,70 +231,100 @@ impl ReferenceRenderer {
             });
 
         // Shading: once per pixel and triangle seen, at the pixel centre (as MSAA does).
-        let lights = &frame.lights;
-        let mut pixels = vec![DVec3::ZERO; w * h];
-        let mut coverage = vec![Coverage::Background; w * h];
-        pixels
-            .par_iter_mut()
-            .zip(coverage.par_iter_mut())
-            .enumerate()
-            .for_each(|(p, (pixel, cover))| {
-                let (x, y) = ((p % w) as f64 + 0.5, (p / w) as f64 + 0.5);
-                let seen = &fragments[p * samples..(p + 1) * samples];
-                let mut sum = DVec3::ZERO;
-                let mut shaded: Vec<(u32, DVec3)> = Vec::new();
-                let mut first: Option<(u32, u32)> = None;
-                let mut mixed = false;
-                for fragment in seen {
-                    let colour = match fragment {
-                        None => {
-                            mixed |= first.is_some();
-                            first.get_or_insert((u32::MAX, u32::MAX));
-                            frame.background
-                        }
-                        Some(f) => {
-                            let tri = &screen[f.index as usize];
-                            let id = (tri.object, tri.triangle);
-                            match first {
-                                None => first = Some(id),
-                                Some(other) if other != id => mixed = true,
-                                _ => {}
-                            }
-                            let key = first_triangle[tri.object as usize] + tri.triangle;
-                            match shaded.iter().find(|(k, _)| *k == key) {
-                                Some((_, c)) => *c,
-                                None => {
-                                    let c = shade_at(
-                                        tri,
-                                        &world[key as usize],
-                                        DVec2::new(x, y),
-                                        &scene.materials
-                                            [frame.objects[tri.object as usize].material],
-                                        lights,
-                                        frame.ambient,
-                                        eye,
-                                    );
-                                    shaded.push((key, c));
-                                    c
-                                }
-                            }
-                        }
-                    };
-                    sum += colour;
-                }
-                *pixel = sum / samples as f64;
-                *cover = match (mixed, first) {
-                    (true, _) => Coverage::Mixed,
-                    (false, Some((u32::MAX, _))) | (false, None) => Coverage::Background,
-                    (false, Some((object, triangle))) => Coverage::Surface { object, triangle },
-                };
-            });
+        let shading = PixelShading {
+            scene,
+            frame,
+            screen: &screen,
+            world: &world,
+            first_triangle: &first_triangle,
+            fragments: &fragments,
+            samples,
+            width: w,
+        };
+        let resolved: Vec<(DVec3, Coverage, bool)> = (0..w * h)
+            .into_par_iter()
+            .map(|p| shading.pixel(p))
+            .collect();
         ReferenceImage {
             width,
             height,
-            pixels,
-            coverage,
+            pixels: resolved.iter().map(|r| r.0).collect(),
+            coverage: resolved.iter().map(|r| r.1).collect(),
+            near_discontinuity: resolved.iter().map(|r| r.2).collect(),
         }
+    }
+}
+
+/// What shading a pixel needs: the rasterized fragments and the triangles they came from.
+struct PixelShading<'a> {
+    scene: &'a Scene,
+    frame: &'a FrameState,
+    screen: &'a [ScreenTriangle],
+    world: &'a [WorldTriangle],
+    /// Index in `world` of each object's first triangle.
+    first_triangle: &'a [u32],
+    fragments: &'a [Option<Fragment>],
+    samples: usize,
+    width: usize,
+}
+
+impl PixelShading<'_> {
+    /// Pixel `p`'s colour (the mean of its samples), what it shows, and whether a surfel
+    /// it shades is near a discontinuity of the lighting.
+    fn pixel(&self, p: usize) -> (DVec3, Coverage, bool) {
+        let centre = DVec2::new((p % self.width) as f64 + 0.5, (p / self.width) as f64 + 0.5);
+        let mut sum = DVec3::ZERO;
+        let mut shaded: Vec<(u32, DVec3)> = Vec::new();
+        let mut first: Option<Coverage> = None;
+        let mut mixed = false;
+        let mut near = false;
+        for fragment in &self.fragments[p * self.samples..(p + 1) * self.samples] {
+            let (seen, colour) = match fragment {
+                None => (Coverage::Background, self.frame.background),
+                Some(f) => {
+                    let tri = &self.screen[f.index as usize];
+                    let key = self.first_triangle[tri.object as usize] + tri.triangle;
+                    let colour = match shaded.iter().find(|(k, _)| *k == key) {
+                        Some((_, c)) => *c,
+                        None => {
+                            let (c, n) = self.shade(tri, key, centre);
+                            near |= n;
+                            shaded.push((key, c));
+                            c
+                        }
+                    };
+                    (
+                        Coverage::Surface {
+                            object: tri.object,
+                            triangle: tri.triangle,
+                        },
+                        colour,
+                    )
+                }
+            };
+            mixed |= first.is_some_and(|f| f != seen);
+            first.get_or_insert(seen);
+            sum += colour;
+        }
+        let coverage = if mixed {
+            Coverage::Mixed
+        } else {
+            first.unwrap_or(Coverage::Background)
+        };
+        (sum / self.samples as f64, coverage, near)
+    }
+
+    fn shade(&self, tri: &ScreenTriangle, key: u32, centre: DVec2) -> (DVec3, bool) {
+        let object = &self.frame.objects[tri.object as usize];
+        shade_at(
+            tri,
+            &self.world[key as usize],
+            centre,
+            &self.scene.materials[object.material],
+            &self.frame.lights,
+            self.frame.ambient,
+            self.frame.camera.position,
+        )
     }
 }
 
@@ -362,7 +394,8 @@ fn rasterize(
     }
 }
 
-/// Shades triangle `tri` at screen point `p` (perspective-correct attributes).
+/// Shades triangle `tri` at screen point `p` (perspective-correct attributes); also says
+/// whether the surfel is near a discontinuity of the lighting.
 fn shade_at(
     tri: &ScreenTriangle,
     world: &WorldTriangle,
@@ -371,7 +404,7 @@ fn shade_at(
     lights: &[crate::scene::LightState],
     scene_ambient: DVec3,
     eye: DVec3,
-) -> DVec3 {
+) -> (DVec3, bool) {
     let [a, b, c] = tri.screen;
     let area = edge(a, b, c);
     let l = [
@@ -394,15 +427,17 @@ fn shade_at(
     let face = safe_normalize((p1 - p0).cross(p2 - p0), DVec3::Y);
     let normal = safe_normalize(interpolate(&world.normal), face);
     let view = safe_normalize(eye - position, normal);
-    shading::shade(
-        lights,
-        scene_ambient,
-        material,
-        &Surfel {
-            position,
-            normal,
-            view,
-        },
+    let surfel = Surfel {
+        position,
+        normal,
+        view,
+    };
+    let near = lights
+        .iter()
+        .any(|l| shading::near_discontinuity(l, material, &surfel));
+    (
+        shading::shade(lights, scene_ambient, material, &surfel),
+        near,
     )
 }
 

@@ -13,6 +13,10 @@ pub const MIN_LENGTH2: f64 = 1e-30;
 pub const MIN_DISTANCE2: f64 = 1e-24;
 /// Attenuation denominators are at least this.
 pub const MIN_DENOMINATOR: f64 = 1e-12;
+/// How close to a discontinuity of the model a surfel must be for f32 and f64 to be allowed
+/// to land on different sides of it: `|N.L|` below this where the specular term switches on,
+/// `|cos_phi - cos(outer)|` below this (plus the ramp's width) at a nearly hard cone edge.
+pub const DISCONTINUITY: f64 = 1e-4;
 
 pub fn safe_normalize(v: DVec3, fallback: DVec3) -> DVec3 {
     let length2 = v.length_squared();
@@ -79,6 +83,36 @@ fn spot_factor(light: &LightState, l: DVec3) -> f64 {
     } else {
         ((cos_phi - cos_outer) / width).clamp(0.0, 1.0)
     }
+}
+
+/// Whether the surfel lies within [`DISCONTINUITY`] of a place where this light's
+/// contribution jumps: the specular gate at `N.L = 0` (when the light has a specular term),
+/// or the edge of a hard or nearly hard spot cone.
+pub fn near_discontinuity(light: &LightState, m: &Material, s: &Surfel) -> bool {
+    let l = match light.kind {
+        LightType::Directional => -light.direction,
+        LightType::Point | LightType::Spot => {
+            let to_light = light.position - s.position;
+            if to_light.length_squared() < MIN_DISTANCE2 {
+                return false;
+            }
+            to_light.normalize()
+        }
+    };
+    let specular = (light.specular * m.specular).max_element() > 0.0;
+    if specular && s.normal.dot(l).abs() < DISCONTINUITY {
+        return true;
+    }
+    if light.kind == LightType::Spot {
+        let cos_inner = light.inner.to_radians().cos();
+        let cos_outer = light.outer.to_radians().cos();
+        let width = cos_inner - cos_outer;
+        if width < 1e-3 {
+            let cos_phi = l.dot(-light.direction);
+            return (cos_phi - cos_outer).abs() < DISCONTINUITY + width;
+        }
+    }
+    false
 }
 
 /// One light's contribution at a surfel.
