@@ -2,7 +2,8 @@
 
 use crate::cli::InfoArgs;
 use crate::render::gpu::context::{describe_adapter, enumerate_adapters};
-use crate::render::gpu::GpuContext;
+use crate::render::gpu::{BackendChoice, GpuContext};
+use crate::Error;
 
 pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
     let choice = args.backend.backend;
@@ -20,6 +21,10 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
     if let Ok(value) = std::env::var("WGPU_BACKEND") {
         println!("WGPU_BACKEND={value} narrows --backend auto to those backends");
     }
+    if choice == BackendChoice::Cpu {
+        println!("--backend cpu uses the CPU reference renderer (f64, no GPU)");
+        return Ok(());
+    }
     println!(
         "--backend {} searches {:?} and takes the highest-performance adapter \
          (WGPU_POWER_PREF changes the preference):",
@@ -27,10 +32,12 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
         choice.backends()
     );
     match GpuContext::new(choice) {
-        Ok(ctx) => {
-            println!("  would use {}", ctx.describe());
-            Ok(())
+        Ok(ctx) => println!("  would use {}", ctx.describe()),
+        Err(Error::NoAdapter(why)) if choice == BackendChoice::Auto => {
+            println!("  no adapter: {why}");
+            println!("  would fall back to the CPU reference renderer (f64, slow)");
         }
-        Err(e) => Err(e.into()),
+        Err(e) => return Err(e.into()),
     }
+    Ok(())
 }
