@@ -24,6 +24,8 @@ pub struct Cli {
 pub enum Command {
     /// Run a script, render its frames offscreen and write them as PNG files.
     Render(RenderArgs),
+    /// Render every scene of a folder and compare each frame with its golden image.
+    Check(CheckArgs),
     /// Error figures between two images (PNG or EXR), and a difference picture.
     Compare(CompareArgs),
     /// List the adapters and backends found, the one that would be used and why.
@@ -131,6 +133,47 @@ pub struct BackendArgs {
     /// warning when there is none (auto); only Vulkan; only GL; or the CPU reference.
     #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
     pub backend: BackendChoice,
+    /// Build the pipeline from this WGSL file instead of the built-in shaders/phong.wgsl.
+    #[arg(long, value_name = "FILE")]
+    pub shader: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// The scenes to render.
+    #[arg(long, value_name = "DIR", default_value = "tests/scenes")]
+    pub scenes: PathBuf,
+    /// The golden images, as <DIR>/<scene>/frame_NNNN.png.
+    #[arg(long, value_name = "DIR", default_value = "tests/golden")]
+    pub golden: PathBuf,
+    /// Write the rendered frame, the golden, a difference picture and an index.html for
+    /// every failing frame here.
+    #[arg(long, value_name = "DIR")]
+    pub report: Option<PathBuf>,
+    /// Write the results as JUnit XML, for CI systems that show test results.
+    #[arg(long, value_name = "FILE")]
+    pub junit: Option<PathBuf>,
+    /// Write the goldens from the current output (only those that changed).
+    #[arg(long)]
+    pub update: bool,
+    /// Check only every N-th (scene, frame) pair, starting at the I-th (0 <= I < N).
+    #[arg(long, value_name = "I/N", value_parser = parse_shard)]
+    pub shard: Option<(u32, u32)>,
+    /// Per-pixel tolerance: the largest channel difference, in 8-bit code values, that
+    /// still counts as equal (a scene's `// check: tolerance=N` overrides it).
+    #[arg(long, value_name = "CODES", default_value_t = 1)]
+    pub tolerance: u8,
+    /// How many pixels may be beyond the tolerance: a count (12) or a share (0.1%)
+    /// (a scene's `// check: max_pixels=...` overrides it).
+    #[arg(long, value_name = "N|P%", default_value = "0", value_parser = crate::check::Allowance::parse)]
+    pub max_pixels: crate::check::Allowance,
+    /// How much the difference picture amplifies differences.
+    #[arg(long, default_value_t = 32.0)]
+    pub gain: f64,
+    #[command(flatten)]
+    pub backend: BackendArgs,
+    #[command(flatten)]
+    pub limits: LimitArgs,
 }
 
 #[derive(Debug, Args)]

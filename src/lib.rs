@@ -8,6 +8,7 @@
 //! ```
 
 pub mod accuracy;
+pub mod check;
 pub mod cli;
 pub mod commands;
 pub mod error;

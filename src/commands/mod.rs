@@ -1,5 +1,6 @@
 //! The subcommands.
 
+pub mod check;
 pub mod compare;
 pub mod info;
 pub mod render;
@@ -9,6 +10,7 @@ use crate::cli::{Cli, Command};
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Render(args) => render::run(&args).map(|_| ()),
+        Command::Check(args) => check::run(&args),
         Command::Compare(args) => compare::run(&args),
         Command::Info(args) => info::run(&args),
     }

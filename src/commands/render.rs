@@ -34,6 +34,8 @@ pub struct RenderJob {
     pub width: Option<u32>,
     pub height: Option<u32>,
     pub backend: BackendChoice,
+    /// A WGSL file to build the pipeline from instead of the built-in shader.
+    pub shader: Option<PathBuf>,
     pub format: Format,
     /// Compare every rendered frame with the CPU reference, against these tolerances.
     pub verify: Option<Tolerances>,
@@ -51,6 +53,7 @@ impl RenderJob {
             width: None,
             height: None,
             backend: BackendChoice::Auto,
+            shader: None,
             format: Format::Png,
             verify: None,
             limits: ScriptLimits::default(),
@@ -80,6 +83,7 @@ impl RenderJob {
             width: args.width,
             height: args.height,
             backend: args.backend.backend,
+            shader: args.backend.shader.clone(),
             format: args.format,
             verify: args.verify.then(|| args.tolerances.tolerances()),
             limits: args.limits.limits(),
@@ -99,7 +103,7 @@ pub struct RenderReport {
 }
 
 /// What renders the frames: the GPU, or the CPU reference.
-enum FrameRenderer {
+pub enum FrameRenderer {
     Gpu(Box<GpuRenderer>),
     Cpu,
 }
@@ -107,7 +111,11 @@ enum FrameRenderer {
 impl FrameRenderer {
     /// The renderer `choice` asks for; `auto` falls back to the CPU reference, with one
     /// warning line, when there is no adapter.
-    fn open(choice: BackendChoice, scene: &Scene) -> Result<(Self, AdapterRecord)> {
+    pub fn open(
+        choice: BackendChoice,
+        scene: &Scene,
+        shader: &ShaderSource,
+    ) -> Result<(Self, AdapterRecord)> {
         let ctx = match choice {
             BackendChoice::Cpu => return Ok((FrameRenderer::Cpu, cpu_adapter())),
             BackendChoice::Auto => match GpuContext::new(choice) {
@@ -130,18 +138,18 @@ impl FrameRenderer {
             driver: ctx.info.driver.clone(),
             driver_info: ctx.info.driver_info.clone(),
         };
-        let renderer = GpuRenderer::new(ctx, scene, &ShaderSource::builtin())?;
+        let renderer = GpuRenderer::new(ctx, scene, shader)?;
         Ok((FrameRenderer::Gpu(Box::new(renderer)), adapter))
     }
 
-    fn render(&mut self, scene: &Scene, frame: &FrameState) -> Result<ImageF32> {
+    pub fn render(&mut self, scene: &Scene, frame: &FrameState) -> Result<ImageF32> {
         match self {
             FrameRenderer::Gpu(gpu) => gpu.render(scene, frame),
             FrameRenderer::Cpu => Ok(ReferenceRenderer::render(scene, frame).to_f32()),
         }
     }
 
-    fn describe(&self) -> String {
+    pub fn describe(&self) -> String {
         match self {
             FrameRenderer::Gpu(gpu) => gpu.context().describe(),
             FrameRenderer::Cpu => "the CPU reference renderer".into(),
@@ -202,7 +210,11 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
                 .into(),
         ));
     }
-    let (mut renderer, adapter) = FrameRenderer::open(job.backend, &scene)?;
+    let shader = match &job.shader {
+        Some(path) => ShaderSource::from_file(path)?,
+        None => ShaderSource::builtin(),
+    };
+    let (mut renderer, adapter) = FrameRenderer::open(job.backend, &scene, &shader)?;
     if job.verify.is_some() && matches!(renderer, FrameRenderer::Cpu) {
         return Err(Error::Other(
             "--verify needs a GPU adapter to compare with the reference, and none was found".into(),

@@ -1,0 +1,409 @@
+//! `footlight check`: scripted regression renders. Every scene of a folder is rendered and
+//! each frame compared with its golden image; mismatches are reported (one line each, and
+//! with `--report` an HTML page with the frame, the golden and a difference picture).
+
+pub mod junit;
+pub mod report;
+
+use std::path::{Path, PathBuf};
+
+use crate::commands::render::FrameRenderer;
+use crate::output::{encode_png, frame_file_name, write_atomic};
+use crate::render::gpu::{BackendChoice, ShaderSource};
+use crate::script::{load_scene, ScriptLimits};
+use crate::{Error, Result};
+
+/// How far a frame may be from its golden.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Thresholds {
+    /// Per-pixel tolerance: the largest channel difference, in 8-bit code values, that
+    /// still counts as equal.
+    pub tolerance: u8,
+    /// How many pixels may be beyond the tolerance.
+    pub allowed: Allowance,
+}
+
+/// A count of pixels, or a share of the image.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Allowance {
+    Pixels(usize),
+    Share(f64),
+}
+
+impl Allowance {
+    pub fn parse(text: &str) -> std::result::Result<Self, String> {
+        let bad = || format!("`{text}` is not a pixel count (12) or a share (0.1%)");
+        match text.strip_suffix('%') {
+            Some(p) => {
+                let p: f64 = p.trim().parse().map_err(|_| bad())?;
+                if !(0.0..=100.0).contains(&p) {
+                    return Err(bad());
+                }
+                Ok(Allowance::Share(p / 100.0))
+            }
+            None => text
+                .trim()
+                .parse()
+                .map(Allowance::Pixels)
+                .map_err(|_| bad()),
+        }
+    }
+
+    pub fn pixels(self, total: usize) -> usize {
+        match self {
+            Allowance::Pixels(n) => n,
+            Allowance::Share(s) => (s * total as f64).floor() as usize,
+        }
+    }
+}
+
+impl Default for Thresholds {
+    /// One code value (software rasterizers of different versions round differently) and
+    /// no pixel beyond it.
+    fn default() -> Self {
+        Self {
+            tolerance: 1,
+            allowed: Allowance::Pixels(0),
+        }
+    }
+}
+
+/// What a scene's header says: `// check: tolerance=2 max_pixels=0.5% frames=0,3`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SceneHeader {
+    pub tolerance: Option<u8>,
+    pub allowed: Option<Allowance>,
+    pub frames: Option<Vec<u32>>,
+}
+
+impl SceneHeader {
+    pub fn parse(script: &Path, text: &str) -> Result<Self> {
+        let mut h = SceneHeader::default();
+        for (n, line) in text.lines().enumerate() {
+            let Some(rest) = line.trim().strip_prefix("// check:") else {
+                continue;
+            };
+            let loc = crate::SourceLoc::new(script, n + 1, 1);
+            for pair in rest.split_whitespace() {
+                let (key, value) = pair.split_once('=').unwrap_or((pair, ""));
+                let bad = |what: &str| {
+                    Error::located(loc.clone(), format!("check header: `{pair}`: {what}"))
+                };
+                match key {
+                    "tolerance" => {
+                        h.tolerance = Some(value.parse().map_err(|_| bad("a code value 0..255"))?)
+                    }
+                    "max_pixels" => h.allowed = Some(Allowance::parse(value).map_err(|e| bad(&e))?),
+                    "frames" => {
+                        let frames: std::result::Result<Vec<u32>, _> =
+                            value.split(',').map(|f| f.trim().parse()).collect();
+                        h.frames = Some(frames.map_err(|_| bad("frame numbers, like 0,3,7"))?)
+                    }
+                    _ => {
+                        return Err(bad(
+                            "unknown key; the keys are tolerance, max_pixels, frames",
+                        ))
+                    }
+                }
+            }
+        }
+        Ok(h)
+    }
+}
+
+/// What to check and how.
+#[derive(Clone, Debug)]
+pub struct CheckJob {
+    pub scenes: PathBuf,
+    pub golden: PathBuf,
+    pub report: Option<PathBuf>,
+    pub junit: Option<PathBuf>,
+    pub update: bool,
+    pub shard: Option<(u32, u32)>,
+    /// Command-line thresholds; a scene's header overrides them.
+    pub thresholds: Thresholds,
+    pub backend: BackendChoice,
+    pub shader: ShaderSource,
+    pub limits: ScriptLimits,
+}
+
+/// The comparison of one frame with its golden.
+#[derive(Clone, Debug)]
+pub struct FrameResult {
+    pub scene: String,
+    pub frame: u32,
+    pub outcome: Outcome,
+    /// The rendered PNG.
+    pub actual: Vec<u8>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Outcome {
+    Pass {
+        beyond: usize,
+    },
+    Fail {
+        beyond: usize,
+        allowed: usize,
+        worst: Worst,
+        total: usize,
+    },
+    MissingGolden,
+    SizeMismatch {
+        golden: (u32, u32),
+        actual: (u32, u32),
+    },
+    Updated,
+    Unchanged,
+}
+
+/// The pixel that differs most.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Worst {
+    pub x: u32,
+    pub y: u32,
+    pub actual: [u8; 3],
+    pub golden: [u8; 3],
+}
+
+impl FrameResult {
+    pub fn failed(&self) -> bool {
+        matches!(
+            self.outcome,
+            Outcome::Fail { .. } | Outcome::MissingGolden | Outcome::SizeMismatch { .. }
+        )
+    }
+
+    /// One line for the log.
+    pub fn line(&self, golden: &Path) -> String {
+        let name = format!("{}/{}", self.scene, frame_file_name(self.frame));
+        match &self.outcome {
+            Outcome::Pass { beyond } => format!("ok    {name} ({beyond} px beyond the tolerance)"),
+            Outcome::Fail {
+                beyond,
+                allowed,
+                worst,
+                total,
+            } => format!(
+                "FAIL  {name}: {beyond} of {total} px beyond the tolerance (allowed {allowed}); \
+                 worst at ({}, {}): {:?} against golden {:?}",
+                worst.x, worst.y, worst.actual, worst.golden
+            ),
+            Outcome::MissingGolden => format!(
+                "FAIL  {name}: no golden image at {}; bless the current output with \
+                 `footlight check --update`",
+                golden
+                    .join(&self.scene)
+                    .join(frame_file_name(self.frame))
+                    .display()
+            ),
+            Outcome::SizeMismatch { golden, actual } => format!(
+                "FAIL  {name}: the frame is {}x{} but its golden is {}x{}",
+                actual.0, actual.1, golden.0, golden.1
+            ),
+            Outcome::Updated => format!("wrote {name} (it changed)"),
+            Outcome::Unchanged => format!("same  {name}"),
+        }
+    }
+}
+
+/// Compares a rendered frame with its golden, both 8-bit RGB.
+pub fn compare_frames(
+    actual: &image::RgbImage,
+    golden: &image::RgbImage,
+    t: &Thresholds,
+) -> Outcome {
+    if actual.dimensions() != golden.dimensions() {
+        return Outcome::SizeMismatch {
+            golden: golden.dimensions(),
+            actual: actual.dimensions(),
+        };
+    }
+    let mut beyond = 0;
+    let mut worst: Option<(u8, Worst)> = None;
+    for (x, y, a) in actual.enumerate_pixels() {
+        let g = golden.get_pixel(x, y);
+        let d = (0..3).map(|c| a.0[c].abs_diff(g.0[c])).max().unwrap_or(0);
+        if d > t.tolerance {
+            beyond += 1;
+        }
+        if worst.is_none_or(|(w, _)| d > w) {
+            worst = Some((
+                d,
+                Worst {
+                    x,
+                    y,
+                    actual: a.0,
+                    golden: g.0,
+                },
+            ));
+        }
+    }
+    let total = (actual.width() * actual.height()) as usize;
+    let allowed = t.allowed.pixels(total);
+    match worst {
+        Some((_, worst)) if beyond > allowed => Outcome::Fail {
+            beyond,
+            allowed,
+            worst,
+            total,
+        },
+        _ => Outcome::Pass { beyond },
+    }
+}
+
+/// The scenes of a folder, sorted.
+pub fn scene_files(dir: &Path) -> Result<Vec<PathBuf>> {
+    let entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
+    let mut scenes: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "rhai"))
+        .collect();
+    scenes.sort();
+    if scenes.is_empty() {
+        return Err(Error::Other(format!(
+            "{}: no scenes (*.rhai) to check",
+            dir.display()
+        )));
+    }
+    Ok(scenes)
+}
+
+/// Runs the check; the results of every frame checked.
+pub fn run(job: &CheckJob) -> Result<Vec<FrameResult>> {
+    let mut results = Vec::new();
+    let mut counter = 0u32;
+    for script in scene_files(&job.scenes)? {
+        let name = script
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let text = std::fs::read_to_string(&script).map_err(|e| Error::io(&script, e))?;
+        let header = SceneHeader::parse(&script, &text)?;
+        let thresholds = Thresholds {
+            tolerance: header.tolerance.unwrap_or(job.thresholds.tolerance),
+            allowed: header.allowed.unwrap_or(job.thresholds.allowed),
+        };
+        let scene = load_scene(&script, &job.limits)?.scene;
+        let frames = header
+            .frames
+            .clone()
+            .unwrap_or_else(|| (0..scene.frame_count()).collect());
+        // The shard's share of all (scene, frame) pairs, in order.
+        let mine: Vec<u32> = frames
+            .into_iter()
+            .filter(|_| {
+                let k = counter;
+                counter += 1;
+                job.shard.is_none_or(|(i, n)| k % n == i)
+            })
+            .collect();
+        if mine.is_empty() {
+            continue;
+        }
+        let (mut renderer, _) = FrameRenderer::open(job.backend, &scene, &job.shader)?;
+        for index in mine {
+            let state = scene.frame(index)?;
+            let image = renderer.render(&scene, &state)?;
+            let actual = encode_png(&image, scene.settings.encoding)?;
+            let golden_path = job.golden.join(&name).join(frame_file_name(index));
+            let outcome = check_frame(&actual, &golden_path, &thresholds, job.update)?;
+            results.push(FrameResult {
+                scene: name.clone(),
+                frame: index,
+                outcome,
+                actual,
+            });
+        }
+    }
+    Ok(results)
+}
+
+fn check_frame(actual: &[u8], golden_path: &Path, t: &Thresholds, update: bool) -> Result<Outcome> {
+    let existing = std::fs::read(golden_path).ok();
+    if update {
+        if existing.as_deref() == Some(actual) {
+            return Ok(Outcome::Unchanged);
+        }
+        if let Some(dir) = golden_path.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        }
+        write_atomic(golden_path, actual)?;
+        return Ok(Outcome::Updated);
+    }
+    let Some(golden) = existing else {
+        return Ok(Outcome::MissingGolden);
+    };
+    let decode = |bytes: &[u8], what: &Path| {
+        image::load_from_memory(bytes)
+            .map(|i| i.to_rgb8())
+            .map_err(|e| Error::Other(format!("{}: cannot read the PNG: {e}", what.display())))
+    };
+    let golden = decode(&golden, golden_path)?;
+    let actual = decode(actual, Path::new("the rendered frame"))?;
+    Ok(compare_frames(&actual, &golden, t))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn allowances_are_counts_or_shares() {
+        assert_eq!(Allowance::parse("12"), Ok(Allowance::Pixels(12)));
+        assert_eq!(Allowance::parse("0.5%"), Ok(Allowance::Share(0.005)));
+        assert_eq!(Allowance::Share(0.005).pixels(1000), 5);
+        assert!(Allowance::parse("lots").is_err());
+        assert!(Allowance::parse("150%").is_err());
+    }
+
+    #[test]
+    fn headers_set_thresholds_and_frames_and_refuse_typos() {
+        let h = SceneHeader::parse(
+            Path::new("s.rhai"),
+            "// a scene\n// check: tolerance=2 max_pixels=0.5% frames=0,3\ncube(#{});",
+        )
+        .unwrap();
+        assert_eq!(h.tolerance, Some(2));
+        assert_eq!(h.allowed, Some(Allowance::Share(0.005)));
+        assert_eq!(h.frames, Some(vec![0, 3]));
+        let e = SceneHeader::parse(Path::new("s.rhai"), "\n// check: tolerence=2").unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("s.rhai:2:1: check header: `tolerence=2`"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_difference_within_the_tolerance_passes_and_beyond_it_fails() {
+        let golden = image::RgbImage::from_pixel(4, 4, image::Rgb([100, 100, 100]));
+        let mut actual = golden.clone();
+        actual.put_pixel(1, 2, image::Rgb([101, 100, 100]));
+        let t = Thresholds::default();
+        assert_eq!(
+            compare_frames(&actual, &golden, &t),
+            Outcome::Pass { beyond: 0 }
+        );
+        actual.put_pixel(3, 0, image::Rgb([100, 97, 100]));
+        match compare_frames(&actual, &golden, &t) {
+            Outcome::Fail {
+                beyond: 1,
+                allowed: 0,
+                worst,
+                total: 16,
+            } => {
+                assert_eq!((worst.x, worst.y), (3, 0));
+            }
+            other => panic!("{other:?}"),
+        }
+        let lenient = Thresholds {
+            tolerance: 1,
+            allowed: Allowance::Pixels(1),
+        };
+        assert_eq!(
+            compare_frames(&actual, &golden, &lenient),
+            Outcome::Pass { beyond: 1 }
+        );
+    }
+}

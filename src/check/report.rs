@@ -1,0 +1,167 @@
+//! The mismatch report: for each failing frame, the rendered frame, its golden and a
+//! difference picture, and an `index.html` showing them side by side with the figures.
+//! The page is self-contained: it opens from the folder, with no server and no network.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use super::{FrameResult, Outcome};
+use crate::output::{frame_file_name, write_atomic};
+use crate::{Error, Result};
+
+/// A colour for a difference of `d` in [0, 1]: black, then blue, red, yellow and white
+/// (a heat scale, so small differences show and large ones stand out).
+pub fn heat(d: f64) -> [u8; 3] {
+    let stops: [(f64, [f64; 3]); 5] = [
+        (0.0, [0.0, 0.0, 0.0]),
+        (0.25, [0.0, 0.2, 1.0]),
+        (0.5, [1.0, 0.0, 0.2]),
+        (0.75, [1.0, 0.9, 0.0]),
+        (1.0, [1.0, 1.0, 1.0]),
+    ];
+    let d = d.clamp(0.0, 1.0);
+    for pair in stops.windows(2) {
+        let ((t0, c0), (t1, c1)) = (pair[0], pair[1]);
+        if d <= t1 {
+            let s = (d - t0) / (t1 - t0);
+            return [0, 1, 2].map(|i| ((c0[i] + (c1[i] - c0[i]) * s) * 255.0).round() as u8);
+        }
+    }
+    [255, 255, 255]
+}
+
+/// The difference picture: each pixel's largest channel difference, times `gain`, on the
+/// heat scale (a difference of 255 / gain code values or more is white).
+pub fn difference_picture(
+    actual: &image::RgbImage,
+    golden: &image::RgbImage,
+    gain: f64,
+) -> image::RgbImage {
+    image::RgbImage::from_fn(actual.width(), actual.height(), |x, y| {
+        let (a, g) = (actual.get_pixel(x, y).0, golden.get_pixel(x, y).0);
+        let d = (0..3).map(|c| a[c].abs_diff(g[c])).max().unwrap_or(0);
+        image::Rgb(heat(d as f64 * gain / 255.0))
+    })
+}
+
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+fn save(image: &image::RgbImage, path: &Path) -> Result<()> {
+    let mut bytes = Vec::new();
+    image
+        .write_to(
+            &mut std::io::Cursor::new(&mut bytes),
+            image::ImageFormat::Png,
+        )
+        .map_err(|e| Error::Other(format!("{}: {e}", path.display())))?;
+    write_atomic(path, &bytes)
+}
+
+/// Writes the report of the failing frames of `results` into `dir`.
+pub fn write(dir: &Path, results: &[FrameResult], golden_dir: &Path, gain: f64) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let mut rows = String::new();
+    let mut failures = 0;
+    for r in results.iter().filter(|r| r.failed()) {
+        failures += 1;
+        let stem = format!(
+            "{}_{}",
+            r.scene,
+            frame_file_name(r.frame).trim_end_matches(".png")
+        );
+        let actual_name = format!("{stem}.actual.png");
+        write_atomic(&dir.join(&actual_name), &r.actual)?;
+        let golden_path = golden_dir.join(&r.scene).join(frame_file_name(r.frame));
+        let mut cells = format!(
+            "<figure><img src=\"{}\" alt=\"rendered\"><figcaption>rendered</figcaption></figure>",
+            escape(&actual_name)
+        );
+        if let (Ok(golden), Ok(actual)) = (
+            image::open(&golden_path),
+            image::load_from_memory(&r.actual),
+        ) {
+            let (golden, actual) = (golden.to_rgb8(), actual.to_rgb8());
+            let golden_name = format!("{stem}.golden.png");
+            save(&golden, &dir.join(&golden_name))?;
+            let _ = write!(
+                cells,
+                "<figure><img src=\"{}\" alt=\"golden\"><figcaption>golden</figcaption></figure>",
+                escape(&golden_name)
+            );
+            if golden.dimensions() == actual.dimensions() {
+                let diff_name = format!("{stem}.diff.png");
+                save(
+                    &difference_picture(&actual, &golden, gain),
+                    &dir.join(&diff_name),
+                )?;
+                let _ = write!(
+                    cells,
+                    "<figure><img src=\"{}\" alt=\"difference\"><figcaption>difference \
+                     (x{gain}, heat scale)</figcaption></figure>",
+                    escape(&diff_name)
+                );
+            }
+        }
+        let figures = match &r.outcome {
+            Outcome::Fail {
+                beyond,
+                allowed,
+                worst,
+                total,
+            } => format!(
+                "{beyond} of {total} px beyond the tolerance (allowed {allowed}); worst at \
+                 ({}, {}): {:?} against {:?}",
+                worst.x, worst.y, worst.actual, worst.golden
+            ),
+            _ => r.line(golden_dir),
+        };
+        let _ = write!(
+            rows,
+            "<section class=\"frame\"><h2>{} frame {}</h2><p>{}</p><div class=\"images\">{cells}</div></section>\n",
+            escape(&r.scene),
+            r.frame,
+            escape(&figures)
+        );
+    }
+    let html = format!(
+        r#"<!doctype html>
+<html lang="en"><head><meta charset="utf-8"><title>footlight check: {failures} failing frame(s)</title>
+<style>
+body {{ font-family: sans-serif; background: #202124; color: #e8eaed; margin: 2em; }}
+.images {{ display: flex; gap: 1em; flex-wrap: wrap; }}
+figure {{ margin: 0; }}
+img {{ image-rendering: pixelated; width: 320px; border: 1px solid #5f6368; }}
+figcaption {{ text-align: center; font-size: 0.9em; }}
+</style></head>
+<body data-images-loaded="0">
+<h1>footlight check: {failures} failing frame(s)</h1>
+{rows}<script>
+// Marks how many pictures loaded, for tools that read the page (tests use it).
+window.addEventListener("load", () => {{
+  const loaded = [...document.images].filter((i) => i.complete && i.naturalWidth > 0).length;
+  document.body.dataset.imagesLoaded = String(loaded);
+}});
+</script>
+</body></html>
+"#
+    );
+    write_atomic(&dir.join("index.html"), html.as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_heat_scale_runs_from_black_to_white() {
+        assert_eq!(heat(0.0), [0, 0, 0]);
+        assert_eq!(heat(1.0), [255, 255, 255]);
+        assert_eq!(heat(0.5), [255, 0, 51]);
+        assert_eq!(heat(7.0), [255, 255, 255]);
+    }
+}
