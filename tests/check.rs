@@ -1,0 +1,314 @@
+//! `footlight check` as a CI job uses it: goldens, thresholds, reports, blessing, sharding.
+
+mod common;
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+use common::TestProject;
+
+fn footlight(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_footlight"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+const SCENE: &str = "settings(#{ width: 32, height: 24, fps: 2, frames: 2 });
+camera(#{ position: vec3(0, 2, 4), target: vec3(0, 0.4, 0) });
+plane(#{ size: 6 });
+let s = sphere(#{ radius: 0.5, position: vec3(0, 0.5, 0) });
+s.key(\"position\", 0, vec3(-0.5, 0.5, 0)); s.key(\"position\", 0.5, vec3(0.5, 0.5, 0));
+point_light(#{ position: vec3(1, 2, 1), attenuation: vec3(1, 0.1, 0.05) });
+";
+
+/// A project with two scenes (the second static) and no goldens yet.
+fn project() -> TestProject {
+    let p = TestProject::new();
+    p.write("tests/scenes/moving.rhai", SCENE);
+    p.write(
+        "tests/scenes/still.rhai",
+        "settings(#{ width: 16, height: 16 }); cube(#{}); directional_light(#{ direction: vec3(-1, -1, -1) });",
+    );
+    p
+}
+
+fn check(p: &TestProject, extra: &[&str]) -> Output {
+    let backend = common::test_backend().name();
+    let mut args = vec!["check", "--backend", backend];
+    args.extend_from_slice(extra);
+    footlight(&args, p.root())
+}
+
+#[test]
+fn missing_goldens_fail_and_say_how_to_bless_then_update_makes_it_pass() {
+    if common::gpu("check bless").is_none() {
+        return;
+    }
+    let p = project();
+    let o = check(&p, &[]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains("no golden image at tests/golden/moving/frame_0000.png"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(
+        stderr(&o).contains("footlight check --update"),
+        "{}",
+        stderr(&o)
+    );
+
+    let o = check(&p, &["--update"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("wrote moving/frame_0000.png") && err.contains("wrote still/frame_0000.png"),
+        "{err}"
+    );
+    assert!(p.path("tests/golden/moving/frame_0001.png").is_file());
+
+    // Unchanged output passes; a second --update writes nothing.
+    let o = check(&p, &[]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("all 3 frame(s) match their goldens"),
+        "{}",
+        stderr(&o)
+    );
+    let o = check(&p, &["--update"]);
+    assert!(!stderr(&o).contains("wrote"), "{}", stderr(&o));
+}
+
+fn bless(p: &TestProject) {
+    let o = check(p, &["--update"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
+/// Changes one pixel of a golden by `delta` code values in its red channel.
+fn nudge_golden(p: &TestProject, name: &str, delta: i16) {
+    let path = p.path(name);
+    let mut img = image::open(&path).unwrap().to_rgb8();
+    let px = img.get_pixel_mut(10, 10);
+    px.0[0] = (px.0[0] as i16 + delta).clamp(0, 255) as u8;
+    img.save(&path).unwrap();
+}
+
+#[test]
+fn a_one_code_change_passes_under_the_default_threshold_and_a_bigger_one_fails() {
+    if common::gpu("check thresholds").is_none() {
+        return;
+    }
+    let p = project();
+    bless(&p);
+    nudge_golden(&p, "tests/golden/moving/frame_0001.png", 1);
+    assert_eq!(check(&p, &[]).status.code(), Some(0));
+    nudge_golden(&p, "tests/golden/moving/frame_0001.png", 5);
+    let o = check(&p, &[]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(err.contains("FAIL  moving/frame_0001.png: 1 of 768 px beyond the tolerance (allowed 0); worst at (10, 10)"), "{err}");
+    // Thresholds on the command line and in the scene's header let it through.
+    assert_eq!(check(&p, &["--max-pixels", "1"]).status.code(), Some(0));
+    assert_eq!(check(&p, &["--tolerance", "8"]).status.code(), Some(0));
+    p.write(
+        "tests/scenes/moving.rhai",
+        &format!("// check: max_pixels=0.5%\n{SCENE}"),
+    );
+    assert_eq!(
+        check(&p, &[]).status.code(),
+        Some(0),
+        "768 * 0.5% = 3 pixels allowed"
+    );
+}
+
+#[test]
+fn a_changed_shader_constant_fails_and_writes_a_report_and_junit() {
+    if common::gpu("check shader change").is_none() {
+        return;
+    }
+    let p = project();
+    bless(&p);
+    let shader =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders/phong.wgsl"))
+            .unwrap()
+            .replace(
+                "let r = 2.0 * n_dot_l * s.normal - l;",
+                "let r = 2.2 * n_dot_l * s.normal - l;",
+            );
+    p.write("changed.wgsl", &shader);
+    let o = check(
+        &p,
+        &[
+            "--shader",
+            "changed.wgsl",
+            "--report",
+            "report",
+            "--junit",
+            "junit.xml",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("FAIL  moving/frame_0000.png"),
+        "{}",
+        stderr(&o)
+    );
+    for f in [
+        "moving_frame_0000.actual.png",
+        "moving_frame_0000.golden.png",
+        "moving_frame_0000.diff.png",
+    ] {
+        assert!(p.path("report").join(f).is_file(), "{f}");
+    }
+    let html = std::fs::read_to_string(p.path("report/index.html")).unwrap();
+    assert!(
+        html.contains("moving_frame_0000.diff.png") && html.contains("failing frame"),
+        "{html}"
+    );
+    let junit = std::fs::read_to_string(p.path("junit.xml")).unwrap();
+    assert!(
+        junit.contains("<testcase classname=\"moving\" name=\"frame_0000.png\">"),
+        "{junit}"
+    );
+    assert!(
+        junit.contains("<failure message=\"FAIL  moving/frame_0000.png"),
+        "{junit}"
+    );
+    assert!(junit.contains("tests=\"3\""), "{junit}");
+}
+
+#[test]
+fn shards_split_the_frames_and_cover_them_all_once() {
+    if common::gpu("check shards").is_none() {
+        return;
+    }
+    let p = project();
+    bless(&p);
+    let mut seen = 0;
+    for i in 0..3 {
+        let shard = format!("{i}/3");
+        let o = check(&p, &["--shard", &shard, "--junit", "j.xml"]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let junit = std::fs::read_to_string(p.path("j.xml")).unwrap();
+        seen += junit.matches("<testcase").count();
+    }
+    assert_eq!(seen, 3);
+}
+
+#[test]
+fn frames_render_byte_identical_whole_and_in_three_shards() {
+    if common::gpu("shard bytes").is_none() {
+        return;
+    }
+    let p = project();
+    let backend = common::test_backend().name();
+    let s = "tests/scenes/moving.rhai";
+    let o = footlight(
+        &[
+            "render",
+            s,
+            "--frames",
+            "0..6",
+            "--out",
+            "whole",
+            "--backend",
+            backend,
+        ],
+        p.root(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    for i in 0..3 {
+        let shard = format!("{i}/3");
+        let o = footlight(
+            &[
+                "render",
+                s,
+                "--frames",
+                "0..6",
+                "--shard",
+                &shard,
+                "--out",
+                "parts",
+                "--backend",
+                backend,
+            ],
+            p.root(),
+        );
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    }
+    for f in 0..6 {
+        let name = format!("frame_{f:04}.png");
+        let whole = std::fs::read(p.path("whole").join(&name)).unwrap();
+        let part = std::fs::read(p.path("parts").join(&name)).unwrap();
+        assert_eq!(whole, part, "{name}");
+    }
+}
+
+/// Chromium for the report test: /usr/bin/chromium (Debian package chromium).
+fn chromium() -> Option<&'static str> {
+    let path = "/usr/bin/chromium";
+    if Path::new(path).exists() {
+        return Some(path);
+    }
+    if std::env::var_os("CI").is_some() {
+        panic!("chromium is not installed in CI (.ci/run installs the Debian package chromium)");
+    }
+    eprintln!("\n*** TEST NOT RUN: the report's browser test needs /usr/bin/chromium ***\n");
+    None
+}
+
+#[test]
+fn the_html_report_opens_in_a_browser_and_shows_three_images_per_failing_frame() {
+    if common::gpu("report in chromium").is_none() {
+        return;
+    }
+    let Some(browser) = chromium() else { return };
+    let p = project();
+    bless(&p);
+    for golden in [
+        "tests/golden/moving/frame_0000.png",
+        "tests/golden/still/frame_0000.png",
+    ] {
+        // Invert one pixel: a difference of at least one code value, whatever it was.
+        let path = p.path(golden);
+        let mut img = image::open(&path).unwrap().to_rgb8();
+        let px = img.get_pixel_mut(3, 3);
+        px.0 = px.0.map(|c| 255 - c);
+        img.save(&path).unwrap();
+    }
+    let o = check(&p, &["--report", "report"]);
+    assert_eq!(o.status.code(), Some(1));
+    let page = format!("file://{}", p.path("report/index.html").display());
+    let profile = tempfile::tempdir().unwrap();
+    let out = Command::new(browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--no-first-run",
+            "--allow-file-access-from-files",
+            "--virtual-time-budget=5000",
+        ])
+        .arg(format!("--user-data-dir={}", profile.path().display()))
+        .arg("--dump-dom")
+        .arg(&page)
+        .output()
+        .unwrap();
+    let dom = String::from_utf8_lossy(&out.stdout);
+    // Two failing frames, three pictures each, all decoded by the browser.
+    assert!(
+        dom.contains("data-images-loaded=\"6\""),
+        "{dom}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(dom.matches("<section class=\"frame\">").count(), 2);
+}
