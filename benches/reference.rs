@@ -25,20 +25,13 @@ fn reference(c: &mut Criterion) {
     println!("machine: {}", machine());
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     for script in ["scripts/bench_scene.rhai", "scripts/demo.rhai"] {
-        let mut scene = load_scene(&root.join(script), &ScriptLimits::default())
-            .unwrap()
-            .scene;
+        let mut scene = load_scene(&root.join(script), &ScriptLimits::default()).unwrap().scene;
         for (w, h) in [(160, 90), (640, 360)] {
             scene.settings.width = w;
             scene.settings.height = h;
             let frame = scene.frame(0).unwrap();
-            let name = format!(
-                "reference {} {w}x{h}",
-                script.trim_start_matches("scripts/")
-            );
-            c.bench_function(&name, |b| {
-                b.iter(|| ReferenceRenderer::render(&scene, &frame))
-            });
+            let name = format!("reference {} {w}x{h}", script.trim_start_matches("scripts/"));
+            c.bench_function(&name, |b| b.iter(|| ReferenceRenderer::render(&scene, &frame)));
         }
     }
 }

@@ -21,10 +21,7 @@ pub struct Tolerances {
 
 impl Default for Tolerances {
     fn default() -> Self {
-        Self {
-            max_error: 1e-3,
-            max_code_share: 0.001,
-        }
+        Self { max_error: 1e-3, max_code_share: 0.001 }
     }
 }
 
@@ -138,10 +135,7 @@ pub fn interior_mask(reference: &ReferenceImage, scene: &Scene, frame: &FrameSta
         (Coverage::Background, Coverage::Background) => true,
         (
             Coverage::Surface { object, triangle },
-            Coverage::Surface {
-                object: o2,
-                triangle: t2,
-            },
+            Coverage::Surface { object: o2, triangle: t2 },
         ) => {
             object == o2 && {
                 let mesh = &scene.meshes[frame.objects[object as usize].mesh];
@@ -178,21 +172,14 @@ pub fn compare(
     interior: &[bool],
     encoding: Encoding,
 ) -> Figures {
-    let mut f = Figures {
-        non_finite: image.non_finite_count(),
-        ..Default::default()
-    };
+    let mut f = Figures { non_finite: image.non_finite_count(), ..Default::default() };
     for ((got, want), &inside) in image.pixels.iter().zip(expected).zip(interior) {
         let mut max_code = 0;
         let mut err: f64 = 0.0;
         let mut squared = 0.0;
         for c in 0..3 {
             let g = got[c] as f64;
-            let d = if g.is_finite() {
-                (g - want[c]).abs()
-            } else {
-                f64::INFINITY
-            };
+            let d = if g.is_finite() { (g - want[c]).abs() } else { f64::INFINITY };
             err = err.max(d);
             squared += d * d;
             let code = |v: f64| encode_channel(v as f32, encoding) as i32;
@@ -258,27 +245,15 @@ mod tests {
         assert!((f.max_error - 0.0004).abs() < 1e-6);
         assert_eq!(f.codes_differ_by_more_than_one, 0);
         assert!(f.check(&Tolerances::default()).is_ok());
-        let strict = Tolerances {
-            max_error: 1e-4,
-            ..Default::default()
-        };
+        let strict = Tolerances { max_error: 1e-4, ..Default::default() };
         assert!(f.check(&strict).unwrap_err().contains("max error"));
     }
 
     #[test]
     fn non_finite_pixels_always_fail() {
-        let image = ImageF32 {
-            width: 1,
-            height: 1,
-            pixels: vec![[f32::NAN, 0.0, 0.0]],
-        };
+        let image = ImageF32 { width: 1, height: 1, pixels: vec![[f32::NAN, 0.0, 0.0]] };
         let f = compare(&image, &[DVec3::ZERO], &[true], Encoding::Srgb);
         assert_eq!(f.non_finite, 1);
-        assert!(f
-            .check(&Tolerances {
-                max_error: 1e9,
-                max_code_share: 1.0
-            })
-            .is_err());
+        assert!(f.check(&Tolerances { max_error: 1e9, max_code_share: 1.0 }).is_err());
     }
 }

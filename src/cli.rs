@@ -86,10 +86,7 @@ pub struct ToleranceArgs {
 
 impl ToleranceArgs {
     pub fn tolerances(&self) -> Tolerances {
-        Tolerances {
-            max_error: self.max_error,
-            max_code_share: self.max_code_share,
-        }
+        Tolerances { max_error: self.max_error, max_code_share: self.max_code_share }
     }
 }
 
@@ -167,6 +164,13 @@ pub struct CheckArgs {
     /// (a scene's `// check: max_pixels=...` overrides it).
     #[arg(long, value_name = "N|P%", default_value = "0", value_parser = crate::check::Allowance::parse)]
     pub max_pixels: crate::check::Allowance,
+    /// Optional perceptual gate: fail a frame whose NVIDIA FLIP mean error is above this
+    /// (0 = identical, 1 = maximal; a scene's `// check: flip_mean=...` overrides it).
+    #[arg(long, value_name = "MEAN")]
+    pub flip_mean: Option<f32>,
+    /// ... or whose FLIP 99th percentile is above this (`// check: flip_p99=...`).
+    #[arg(long, value_name = "P99")]
+    pub flip_p99: Option<f32>,
     /// How much the difference picture amplifies differences.
     #[arg(long, default_value_t = 32.0)]
     pub gain: f64,
@@ -218,19 +222,10 @@ fn parse_range(text: &str) -> Result<Range<u32>, String> {
     let (a, b) = text
         .split_once("..")
         .ok_or_else(|| format!("`{text}` is not a range; write A..B, for example 0..48"))?;
-    let a: u32 = a
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{a}` is not a frame number"))?;
-    let b: u32 = b
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{b}` is not a frame number"))?;
+    let a: u32 = a.trim().parse().map_err(|_| format!("`{a}` is not a frame number"))?;
+    let b: u32 = b.trim().parse().map_err(|_| format!("`{b}` is not a frame number"))?;
     if a >= b {
-        return Err(format!(
-            "{a}..{b} is empty; the end is excluded, so use {a}..{}",
-            a + 1
-        ));
+        return Err(format!("{a}..{b} is empty; the end is excluded, so use {a}..{}", a + 1));
     }
     Ok(a..b)
 }
@@ -239,18 +234,10 @@ fn parse_shard(text: &str) -> Result<(u32, u32), String> {
     let (i, n) = text
         .split_once('/')
         .ok_or_else(|| format!("`{text}` is not a shard; write I/N, for example 0/3"))?;
-    let i: u32 = i
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{i}` is not a shard index"))?;
-    let n: u32 = n
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{n}` is not a shard count"))?;
+    let i: u32 = i.trim().parse().map_err(|_| format!("`{i}` is not a shard index"))?;
+    let n: u32 = n.trim().parse().map_err(|_| format!("`{n}` is not a shard count"))?;
     if n == 0 || i >= n {
-        return Err(format!(
-            "shard {i}/{n}: the index must be below the count (0 <= I < N)"
-        ));
+        return Err(format!("shard {i}/{n}: the index must be below the count (0 <= I < N)"));
     }
     Ok((i, n))
 }

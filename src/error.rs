@@ -19,11 +19,7 @@ pub struct SourceLoc {
 
 impl SourceLoc {
     pub fn new(file: impl Into<Arc<Path>>, line: usize, column: usize) -> Self {
-        Self {
-            file: file.into(),
-            line,
-            column,
-        }
+        Self { file: file.into(), line, column }
     }
 
     pub fn file_only(file: impl Into<Arc<Path>>) -> Self {
@@ -54,23 +50,13 @@ pub struct LocatedError {
 impl LocatedError {
     pub fn new(loc: SourceLoc, message: impl Into<String>) -> Self {
         let source_line = read_line(&loc.file, loc.line);
-        Self {
-            loc,
-            message: message.into(),
-            source_line,
-        }
+        Self { loc, message: message.into(), source_line }
     }
 
     /// Like [`LocatedError::new`], with the source text already in hand.
     pub fn with_source(loc: SourceLoc, message: impl Into<String>, source: &str) -> Self {
-        let source_line = (loc.line > 0)
-            .then(|| source.lines().nth(loc.line - 1))
-            .flatten();
-        Self {
-            loc,
-            message: message.into(),
-            source_line: source_line.map(str::to_owned),
-        }
+        let source_line = (loc.line > 0).then(|| source.lines().nth(loc.line - 1)).flatten();
+        Self { loc, message: message.into(), source_line: source_line.map(str::to_owned) }
     }
 }
 
@@ -131,10 +117,7 @@ impl Error {
     }
 
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
-        Error::Io {
-            path: path.into(),
-            source,
-        }
+        Error::Io { path: path.into(), source }
     }
 
     /// The position of the error in a source file, if it has one.

@@ -13,11 +13,7 @@ pub struct ImageF32 {
 
 impl ImageF32 {
     pub fn new(width: u32, height: u32) -> Self {
-        Self {
-            width,
-            height,
-            pixels: vec![[0.0; 3]; width as usize * height as usize],
-        }
+        Self { width, height, pixels: vec![[0.0; 3]; width as usize * height as usize] }
     }
 
     pub fn pixel(&self, x: u32, y: u32) -> [f32; 3] {
@@ -26,10 +22,7 @@ impl ImageF32 {
 
     /// How many pixels have a NaN or infinite channel.
     pub fn non_finite_count(&self) -> usize {
-        self.pixels
-            .iter()
-            .filter(|p| p.iter().any(|c| !c.is_finite()))
-            .count()
+        self.pixels.iter().filter(|p| p.iter().any(|c| !c.is_finite())).count()
     }
 
     /// The 8-bit RGB encoding: clamp to [0, 1], apply the transfer function, round to
@@ -66,11 +59,7 @@ pub fn linear_from_srgb(v: f64) -> f64 {
 
 /// A 16-bit code value: clamp, transfer function, round to nearest.
 pub fn encode_channel16(c: f32, encoding: Encoding) -> u16 {
-    let c = if c.is_finite() {
-        (c as f64).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
+    let c = if c.is_finite() { (c as f64).clamp(0.0, 1.0) } else { 0.0 };
     let v = match encoding {
         Encoding::Srgb => srgb_from_linear(c),
         Encoding::Linear => c,
@@ -79,11 +68,7 @@ pub fn encode_channel16(c: f32, encoding: Encoding) -> u16 {
 }
 
 pub fn encode_channel(c: f32, encoding: Encoding) -> u8 {
-    let c = if c.is_finite() {
-        (c as f64).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
+    let c = if c.is_finite() { (c as f64).clamp(0.0, 1.0) } else { 0.0 };
     let v = match encoding {
         Encoding::Srgb => srgb_from_linear(c),
         Encoding::Linear => c,

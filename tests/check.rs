@@ -8,11 +8,7 @@ use std::process::{Command, Output};
 use common::TestProject;
 
 fn footlight(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_footlight"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap()
+    Command::new(env!("CARGO_BIN_EXE_footlight")).args(args).current_dir(dir).output().unwrap()
 }
 
 fn stderr(o: &Output) -> String {
@@ -58,11 +54,7 @@ fn missing_goldens_fail_and_say_how_to_bless_then_update_makes_it_pass() {
         "{}",
         stderr(&o)
     );
-    assert!(
-        stderr(&o).contains("footlight check --update"),
-        "{}",
-        stderr(&o)
-    );
+    assert!(stderr(&o).contains("footlight check --update"), "{}", stderr(&o));
 
     let o = check(&p, &["--update"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
@@ -76,11 +68,7 @@ fn missing_goldens_fail_and_say_how_to_bless_then_update_makes_it_pass() {
     // Unchanged output passes; a second --update writes nothing.
     let o = check(&p, &[]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("all 3 frame(s) match their goldens"),
-        "{}",
-        stderr(&o)
-    );
+    assert!(stderr(&o).contains("all 3 frame(s) match their goldens"), "{}", stderr(&o));
     let o = check(&p, &["--update"]);
     assert!(!stderr(&o).contains("wrote"), "{}", stderr(&o));
 }
@@ -116,15 +104,8 @@ fn a_one_code_change_passes_under_the_default_threshold_and_a_bigger_one_fails()
     // Thresholds on the command line and in the scene's header let it through.
     assert_eq!(check(&p, &["--max-pixels", "1"]).status.code(), Some(0));
     assert_eq!(check(&p, &["--tolerance", "8"]).status.code(), Some(0));
-    p.write(
-        "tests/scenes/moving.rhai",
-        &format!("// check: max_pixels=0.5%\n{SCENE}"),
-    );
-    assert_eq!(
-        check(&p, &[]).status.code(),
-        Some(0),
-        "768 * 0.5% = 3 pixels allowed"
-    );
+    p.write("tests/scenes/moving.rhai", &format!("// check: max_pixels=0.5%\n{SCENE}"));
+    assert_eq!(check(&p, &[]).status.code(), Some(0), "768 * 0.5% = 3 pixels allowed");
 }
 
 #[test]
@@ -142,23 +123,9 @@ fn a_changed_shader_constant_fails_and_writes_a_report_and_junit() {
                 "let r = 2.2 * n_dot_l * s.normal - l;",
             );
     p.write("changed.wgsl", &shader);
-    let o = check(
-        &p,
-        &[
-            "--shader",
-            "changed.wgsl",
-            "--report",
-            "report",
-            "--junit",
-            "junit.xml",
-        ],
-    );
+    let o = check(&p, &["--shader", "changed.wgsl", "--report", "report", "--junit", "junit.xml"]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("FAIL  moving/frame_0000.png"),
-        "{}",
-        stderr(&o)
-    );
+    assert!(stderr(&o).contains("FAIL  moving/frame_0000.png"), "{}", stderr(&o));
     for f in [
         "moving_frame_0000.actual.png",
         "moving_frame_0000.golden.png",
@@ -172,14 +139,8 @@ fn a_changed_shader_constant_fails_and_writes_a_report_and_junit() {
         "{html}"
     );
     let junit = std::fs::read_to_string(p.path("junit.xml")).unwrap();
-    assert!(
-        junit.contains("<testcase classname=\"moving\" name=\"frame_0000.png\">"),
-        "{junit}"
-    );
-    assert!(
-        junit.contains("<failure message=\"FAIL  moving/frame_0000.png"),
-        "{junit}"
-    );
+    assert!(junit.contains("<testcase classname=\"moving\" name=\"frame_0000.png\">"), "{junit}");
+    assert!(junit.contains("<failure message=\"FAIL  moving/frame_0000.png"), "{junit}");
     assert!(junit.contains("tests=\"3\""), "{junit}");
 }
 
@@ -210,16 +171,7 @@ fn frames_render_byte_identical_whole_and_in_three_shards() {
     let backend = common::test_backend().name();
     let s = "tests/scenes/moving.rhai";
     let o = footlight(
-        &[
-            "render",
-            s,
-            "--frames",
-            "0..6",
-            "--out",
-            "whole",
-            "--backend",
-            backend,
-        ],
+        &["render", s, "--frames", "0..6", "--out", "whole", "--backend", backend],
         p.root(),
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
@@ -271,10 +223,7 @@ fn the_html_report_opens_in_a_browser_and_shows_three_images_per_failing_frame()
     let Some(browser) = chromium() else { return };
     let p = project();
     bless(&p);
-    for golden in [
-        "tests/golden/moving/frame_0000.png",
-        "tests/golden/still/frame_0000.png",
-    ] {
+    for golden in ["tests/golden/moving/frame_0000.png", "tests/golden/still/frame_0000.png"] {
         // Invert one pixel: a difference of at least one code value, whatever it was.
         let path = p.path(golden);
         let mut img = image::open(&path).unwrap().to_rgb8();

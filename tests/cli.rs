@@ -38,10 +38,7 @@ fn a_bad_command_line_exits_2() {
 #[test]
 fn a_script_error_exits_1_with_file_line_column_and_writes_nothing() {
     let project = TestProject::new();
-    project.write(
-        "bad.rhai",
-        "settings(#{ width: 32, height: 32 });\ncube(#{ sise: 1 });\n",
-    );
+    project.write("bad.rhai", "settings(#{ width: 32, height: 32 });\ncube(#{ sise: 1 });\n");
     let o = footlight(&["render", "bad.rhai", "--out", "frames"], project.root());
     assert_eq!(o.status.code(), Some(1));
     let err = stderr(&o);
@@ -50,10 +47,7 @@ fn a_script_error_exits_1_with_file_line_column_and_writes_nothing() {
         "{err}"
     );
     assert!(err.contains(" 2 | cube(#{ sise: 1 });"), "{err}");
-    assert!(
-        !project.path("frames").exists(),
-        "nothing is written for a bad script"
-    );
+    assert!(!project.path("frames").exists(), "nothing is written for a bad script");
 }
 
 #[test]
@@ -80,10 +74,7 @@ fn render_writes_frames_and_a_manifest_and_keeps_earlier_frames_on_error() {
                   c.key(\"rotation\", 1, vec3(0, 90, 0));
                   directional_light(#{ direction: vec3(-1, -1, -1) });";
     project.write("spin.rhai", script);
-    let o = footlight(
-        &["render", "spin.rhai", "--backend", backend()],
-        project.root(),
-    );
+    let o = footlight(&["render", "spin.rhai", "--backend", backend()], project.root());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = project.path("out/spin");
     for i in 0..4 {
@@ -94,9 +85,7 @@ fn render_writes_frames_and_a_manifest_and_keeps_earlier_frames_on_error() {
     assert_eq!(manifest["frames"].as_array().unwrap().len(), 4);
     assert_eq!(manifest["frames"][2]["time"], 0.5);
     assert_eq!(manifest["settings"]["width"], 40);
-    assert!(manifest["adapter"]["name"]
-        .as_str()
-        .is_some_and(|n| !n.is_empty()));
+    assert!(manifest["adapter"]["name"].as_str().is_some_and(|n| !n.is_empty()));
     // No temporary files are left behind.
     for entry in std::fs::read_dir(&out).unwrap() {
         let name = entry.unwrap().file_name().to_string_lossy().into_owned();
@@ -104,14 +93,8 @@ fn render_writes_frames_and_a_manifest_and_keeps_earlier_frames_on_error() {
     }
     // Breaking the script fails the next render and leaves the frames alone.
     let before = std::fs::read(out.join("frame_0001.png")).unwrap();
-    project.write(
-        "spin.rhai",
-        &script.replace("vec3(0, 90, 0)", "vec3(0, 1.0 / 0.0, 0)"),
-    );
-    let o = footlight(
-        &["render", "spin.rhai", "--backend", backend()],
-        project.root(),
-    );
+    project.write("spin.rhai", &script.replace("vec3(0, 90, 0)", "vec3(0, 1.0 / 0.0, 0)"));
+    let o = footlight(&["render", "spin.rhai", "--backend", backend()], project.root());
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("spin.rhai:4:"), "{}", stderr(&o));
     assert_eq!(std::fs::read(out.join("frame_0001.png")).unwrap(), before);
@@ -143,51 +126,17 @@ fn frames_frame_and_shard_choose_what_is_rendered() {
         let o = footlight(args, project.root());
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     };
-    run(&[
-        "render",
-        "s.rhai",
-        "--frames",
-        "3..5",
-        "--out",
-        "a",
-        "--backend",
-        b,
-    ]);
+    run(&["render", "s.rhai", "--frames", "3..5", "--out", "a", "--backend", b]);
     assert_eq!(names("a"), ["frame_0003.png", "frame_0004.png"]);
-    run(&[
-        "render",
-        "s.rhai",
-        "--frame",
-        "7",
-        "--out",
-        "b",
-        "--backend",
-        b,
-    ]);
+    run(&["render", "s.rhai", "--frame", "7", "--out", "b", "--backend", b]);
     assert_eq!(names("b"), ["frame_0007.png"]);
-    run(&[
-        "render",
-        "s.rhai",
-        "--shard",
-        "1/3",
-        "--out",
-        "c",
-        "--backend",
-        b,
-    ]);
-    assert_eq!(
-        names("c"),
-        ["frame_0001.png", "frame_0004.png", "frame_0007.png"]
-    );
+    run(&["render", "s.rhai", "--shard", "1/3", "--out", "c", "--backend", b]);
+    assert_eq!(names("c"), ["frame_0001.png", "frame_0004.png", "frame_0007.png"]);
     // A shard's frames are the same bytes as the whole render's.
     run(&["render", "s.rhai", "--out", "all", "--backend", b]);
     for name in names("c") {
         let shard = std::fs::read(project.path("c").join(&name)).unwrap();
-        assert_eq!(
-            shard,
-            std::fs::read(project.path("all").join(&name)).unwrap(),
-            "{name}"
-        );
+        assert_eq!(shard, std::fs::read(project.path("all").join(&name)).unwrap(), "{name}");
     }
 }
 
@@ -199,14 +148,7 @@ fn a_static_scene_asked_for_many_frames_renders_once_and_copies() {
     let project = TestProject::new();
     project.write("still.rhai", "settings(#{ width: 16, height: 16 }); sphere(#{}); point_light(#{ position: vec3(1, 2, 3) });");
     let o = footlight(
-        &[
-            "render",
-            "still.rhai",
-            "--frames",
-            "0..3",
-            "--backend",
-            backend(),
-        ],
+        &["render", "still.rhai", "--frames", "0..3", "--backend", backend()],
         project.root(),
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
@@ -218,20 +160,10 @@ fn a_static_scene_asked_for_many_frames_renders_once_and_copies() {
     assert_eq!(frames[1]["copy_of"], 0);
     assert_eq!(frames[2]["copy_of"], 0);
     let a = std::fs::read(project.path("out/still/frame_0000.png")).unwrap();
-    assert_eq!(
-        a,
-        std::fs::read(project.path("out/still/frame_0002.png")).unwrap()
-    );
+    assert_eq!(a, std::fs::read(project.path("out/still/frame_0002.png")).unwrap());
     // Without --frames a static scene is one frame.
     let o = footlight(
-        &[
-            "render",
-            "still.rhai",
-            "--out",
-            "one",
-            "--backend",
-            backend(),
-        ],
+        &["render", "still.rhai", "--out", "one", "--backend", backend()],
         project.root(),
     );
     assert_eq!(o.status.code(), Some(0));
@@ -244,21 +176,12 @@ fn an_image_larger_than_the_device_allows_is_an_error_not_a_panic() {
         return;
     }
     let project = TestProject::new();
-    project.write(
-        "big.rhai",
-        "settings(#{ width: 16384, height: 16384 }); cube(#{});",
-    );
-    let o = footlight(
-        &["render", "big.rhai", "--backend", backend()],
-        project.root(),
-    );
+    project.write("big.rhai", "settings(#{ width: 16384, height: 16384 }); cube(#{});");
+    let o = footlight(&["render", "big.rhai", "--backend", backend()], project.root());
     let err = stderr(&o);
     // Either the texture or its readback buffer is beyond the software rasterizers' limits.
     assert_eq!(o.status.code(), Some(1), "{err}");
-    assert!(
-        err.contains("big.rhai:1:1: settings:") && err.contains("allows"),
-        "{err}"
-    );
+    assert!(err.contains("big.rhai:1:1: settings:") && err.contains("allows"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
 }
 
@@ -291,10 +214,7 @@ fn a_missing_adapter_lists_what_was_found_and_how_to_get_one() {
         .unwrap();
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(1), "{err}");
-    assert!(
-        err.contains("no GPU adapter found for --backend vulkan"),
-        "{err}"
-    );
+    assert!(err.contains("no GPU adapter found for --backend vulkan"), "{err}");
     assert!(err.contains("Adapters found on any backend:"), "{err}");
     assert!(err.contains("apt-get install mesa-vulkan-drivers"), "{err}");
     assert!(!project.path("out").exists());
@@ -312,16 +232,7 @@ fn backend_cpu_renders_without_any_gpu_and_matches_the_gpu() {
     );
     // The Vulkan loader finds no driver: the CPU backend must not care.
     let o = Command::new(env!("CARGO_BIN_EXE_footlight"))
-        .args([
-            "render",
-            "s.rhai",
-            "--backend",
-            "cpu",
-            "--out",
-            "cpu",
-            "--format",
-            "exr",
-        ])
+        .args(["render", "s.rhai", "--backend", "cpu", "--out", "cpu", "--format", "exr"])
         .current_dir(project.root())
         .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
         .output()
@@ -334,16 +245,7 @@ fn backend_cpu_renders_without_any_gpu_and_matches_the_gpu() {
         return;
     }
     let o = footlight(
-        &[
-            "render",
-            "s.rhai",
-            "--backend",
-            backend(),
-            "--out",
-            "gpu",
-            "--format",
-            "exr",
-        ],
+        &["render", "s.rhai", "--backend", backend(), "--out", "gpu", "--format", "exr"],
         project.root(),
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
@@ -379,25 +281,14 @@ fn compare_fails_on_different_images_and_on_different_sizes() {
     write("c.png", 5, 100);
     let o = footlight(&["compare", "a.png", "b.png"], project.root());
     assert_eq!(o.status.code(), Some(1));
-    assert!(
-        stderr(&o).contains("beyond the tolerances"),
-        "{}",
-        stderr(&o)
-    );
-    assert!(
-        project.path("a.diff.png").is_file(),
-        "default difference picture next to A"
-    );
+    assert!(stderr(&o).contains("beyond the tolerances"), "{}", stderr(&o));
+    assert!(project.path("a.diff.png").is_file(), "default difference picture next to A");
     let o = footlight(&["compare", "a.png", "a.png"], project.root());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(String::from_utf8_lossy(&o.stdout).contains("max error 0.00e0"));
     let o = footlight(&["compare", "a.png", "c.png"], project.root());
     assert_eq!(o.status.code(), Some(1));
-    assert!(
-        stderr(&o).contains("only images of one size"),
-        "{}",
-        stderr(&o)
-    );
+    assert!(stderr(&o).contains("only images of one size"), "{}", stderr(&o));
 }
 
 #[test]
@@ -414,10 +305,7 @@ fn verify_prints_figures_per_frame_and_in_total() {
          s.key(\"position\", 0, vec3(-0.5, 0.6, 0)); s.key(\"position\", 0.5, vec3(0.5, 0.6, 0));
          spot_light(#{ position: vec3(0, 3, 0), inner: 20, outer: 30 });",
     );
-    let o = footlight(
-        &["render", "v.rhai", "--verify", "--backend", backend()],
-        project.root(),
-    );
+    let o = footlight(&["render", "v.rhai", "--verify", "--backend", backend()], project.root());
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(0), "{err}");
     assert!(
@@ -428,23 +316,11 @@ fn verify_prints_figures_per_frame_and_in_total() {
     assert!(err.contains("NaN/Inf 0"), "{err}");
     // An impossible tolerance fails the job with exit 1, naming what was exceeded.
     let o = footlight(
-        &[
-            "render",
-            "v.rhai",
-            "--verify",
-            "--max-error",
-            "0",
-            "--backend",
-            backend(),
-        ],
+        &["render", "v.rhai", "--verify", "--max-error", "0", "--backend", backend()],
         project.root(),
     );
     assert_eq!(o.status.code(), Some(1));
-    assert!(
-        stderr(&o).contains("verification failed: max error"),
-        "{}",
-        stderr(&o)
-    );
+    assert!(stderr(&o).contains("verification failed: max error"), "{}", stderr(&o));
 }
 
 #[test]
@@ -464,9 +340,6 @@ fn auto_falls_back_to_the_cpu_reference_with_one_warning_line() {
     assert_eq!(o.status.code(), Some(0), "{err}");
     let warnings: Vec<&str> = err.lines().filter(|l| l.starts_with("warning:")).collect();
     assert_eq!(warnings.len(), 1, "{err}");
-    assert!(
-        warnings[0].contains("rendering with the CPU reference renderer"),
-        "{err}"
-    );
+    assert!(warnings[0].contains("rendering with the CPU reference renderer"), "{err}");
     assert!(project.path("out/s/frame_0000.png").is_file());
 }

@@ -52,11 +52,7 @@ fn verify(script: &Path) -> Option<Figures> {
         let frame = scene.frame(index).unwrap();
         let image = gpu.render(&scene, &frame).unwrap();
         let reference = ReferenceRenderer::render(&scene, &frame);
-        assert_eq!(
-            reference.to_f32().non_finite_count(),
-            0,
-            "{name}: reference NaN"
-        );
+        assert_eq!(reference.to_f32().non_finite_count(), 0, "{name}: reference NaN");
         total.add(&against_reference(&image, &reference, &scene, &frame));
     }
     let backend = gpu.context().info.backend;
@@ -64,19 +60,14 @@ fn verify(script: &Path) -> Option<Figures> {
     if let Err(why) = total.check(&tolerances(script)) {
         panic!("{name}: {why}\n{total}");
     }
-    assert!(
-        total.interior > total.edge,
-        "{name}: most pixels should be interior: {total}"
-    );
+    assert!(total.interior > total.edge, "{name}: most pixels should be interior: {total}");
     Some(total)
 }
 
 #[test]
 fn the_scene_list_is_what_this_file_expects() {
-    let names: Vec<String> = scenes()
-        .iter()
-        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
-        .collect();
+    let names: Vec<String> =
+        scenes().iter().map(|p| p.file_stem().unwrap().to_string_lossy().into_owned()).collect();
     assert_eq!(
         names,
         [

@@ -20,9 +20,7 @@ fn example_scripts() -> Vec<std::path::PathBuf> {
 fn renders(name: &str) {
     let Some(ctx) = common::gpu(name) else { return };
     drop(ctx);
-    let script = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scripts")
-        .join(format!("{name}.rhai"));
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts").join(format!("{name}.rhai"));
     let out = tempfile::tempdir().unwrap();
     let mut job = RenderJob::new(&script, out.path());
     job.backend = common::test_backend();
@@ -37,11 +35,7 @@ fn renders(name: &str) {
         assert_eq!(png.dimensions(), (160, 90));
         // Something is lit: not every pixel is the background.
         let first = *png.get_pixel(0, 0);
-        assert!(
-            png.pixels().any(|p| *p != first),
-            "{name}: {} is one flat colour",
-            frame.file
-        );
+        assert!(png.pixels().any(|p| *p != first), "{name}: {} is one flat colour", frame.file);
     }
     assert!(out.path().join("manifest.json").is_file());
 }
@@ -52,16 +46,7 @@ fn every_example_script_has_a_test_here() {
         .iter()
         .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
         .collect();
-    assert_eq!(
-        names,
-        [
-            "attenuation",
-            "bench_scene",
-            "demo",
-            "moving_lights",
-            "spot_cones"
-        ]
-    );
+    assert_eq!(names, ["attenuation", "bench_scene", "demo", "moving_lights", "spot_cones"]);
 }
 
 #[test]

@@ -10,9 +10,7 @@ use footlight::script::{load_scene_from_source, ScriptLimits};
 use glam::{DQuat, DVec3};
 
 fn load(source: &str) -> Scene {
-    TestProject::new()
-        .load("scene.rhai", source)
-        .unwrap_or_else(|e| panic!("{e}"))
+    TestProject::new().load("scene.rhai", source).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// The error a script gets: (line, column, whole message).
@@ -26,10 +24,7 @@ fn error_in(project: &TestProject, source: &str, limits: &ScriptLimits) -> (usiz
     match load_scene_from_source(&path, source, limits) {
         Ok(_) => panic!("the script should fail:\n{source}"),
         Err(e) => {
-            let loc = e
-                .location()
-                .cloned()
-                .unwrap_or_else(|| panic!("no location: {e}"));
+            let loc = e.location().cloned().unwrap_or_else(|| panic!("no location: {e}"));
             assert!(loc.file.ends_with("scene.rhai"), "{loc}");
             (loc.line, loc.column, e.to_string())
         }
@@ -42,34 +37,23 @@ fn close(a: DVec3, b: DVec3) -> bool {
 
 /// World position of the first object at frame `index`.
 fn object_position(scene: &Scene, index: u32) -> DVec3 {
-    scene.frame(index).unwrap().objects[0]
-        .model
-        .w_axis
-        .truncate()
+    scene.frame(index).unwrap().objects[0].model.w_axis.truncate()
 }
 
 const TEN_FPS: &str = "settings(#{ fps: 10, frames: 30 });\n";
 
 #[test]
 fn linear_step_and_smooth_keys_through_a_script() {
-    for (interpolation, at_half, at_fifth) in [
-        ("linear", 5.0, 2.0),
-        ("step", 0.0, 0.0),
-        ("smooth", 5.0, 1.04),
-    ] {
+    for (interpolation, at_half, at_fifth) in
+        [("linear", 5.0, 2.0), ("step", 0.0, 0.0), ("smooth", 5.0, 1.04)]
+    {
         let scene = load(&format!(
             "{TEN_FPS} let c = cube(#{{}});
              c.key(\"position\", 0, vec3(0, 0, 0), \"{interpolation}\");
              c.key(\"position\", 1, vec3(10, 0, 0), \"{interpolation}\");"
         ));
-        assert!(
-            (object_position(&scene, 5).x - at_half).abs() < 1e-9,
-            "{interpolation}"
-        );
-        assert!(
-            (object_position(&scene, 2).x - at_fifth).abs() < 1e-9,
-            "{interpolation}"
-        );
+        assert!((object_position(&scene, 5).x - at_half).abs() < 1e-9, "{interpolation}");
+        assert!((object_position(&scene, 2).x - at_fifth).abs() < 1e-9, "{interpolation}");
         // Outside the keyed range the last value holds.
         assert!((object_position(&scene, 25).x - 10.0).abs() < 1e-12);
     }
@@ -84,10 +68,7 @@ fn keys_at_the_same_time_keep_the_later_one_and_the_first_key_holds_before() {
          c.key(\"position\", 1.5, vec3(3, 0, 0));"
     ));
     assert!(close(object_position(&scene, 0), DVec3::X));
-    assert!(close(
-        object_position(&scene, 15),
-        DVec3::new(3.0, 0.0, 0.0)
-    ));
+    assert!(close(object_position(&scene, 15), DVec3::new(3.0, 0.0, 0.0)));
 }
 
 #[test]
@@ -98,9 +79,7 @@ fn rotation_keys_slerp_along_the_shortest_arc() {
          c.key(\"rotation\", 0, vec3(0, 0, 0));
          c.key(\"rotation\", 1, vec3(0, 350, 0));"
     ));
-    let (_, rotation, _) = scene.frame(5).unwrap().objects[0]
-        .model
-        .to_scale_rotation_translation();
+    let (_, rotation, _) = scene.frame(5).unwrap().objects[0].model.to_scale_rotation_translation();
     let expected = DQuat::from_rotation_y((-5.0f64).to_radians());
     assert!(rotation.dot(expected).abs() > 1.0 - 1e-12, "{rotation:?}");
 }
@@ -124,14 +103,8 @@ fn a_child_world_transform_is_parent_world_times_child_local() {
          g.add(c);",
     );
     // R_y(90) turns local -Z into world -X; scale 2 doubles the offset: 1 + 2 * (-1) = -1.
-    assert!(close(
-        object_position(&scene, 0),
-        DVec3::new(-1.0, 0.0, 0.0)
-    ));
-    let scale = scene.frame(0).unwrap().objects[0]
-        .model
-        .to_scale_rotation_translation()
-        .0;
+    assert!(close(object_position(&scene, 0), DVec3::new(-1.0, 0.0, 0.0)));
+    let scale = scene.frame(0).unwrap().objects[0].model.to_scale_rotation_translation().0;
     assert!(close(scale, DVec3::splat(2.0)));
 }
 
@@ -151,11 +124,7 @@ fn a_light_parented_to_a_moving_group_follows_it() {
     assert!(close(start.position, DVec3::new(0.0, 2.0, 0.0)));
     assert!(close(start.direction, DVec3::NEG_Y));
     // At t = 1 the group is at (4, 0, 0) turned 90 degrees about Z: local +Y -> world -X.
-    assert!(
-        close(end.position, DVec3::new(2.0, 0.0, 0.0)),
-        "{}",
-        end.position
-    );
+    assert!(close(end.position, DVec3::new(2.0, 0.0, 0.0)), "{}", end.position);
     assert!(close(end.direction, DVec3::X), "{}", end.direction);
 }
 
@@ -197,20 +166,11 @@ fn light_color_sets_diffuse_and_specular_but_not_ambient() {
 
 #[test]
 fn a_static_scene_is_one_frame_however_many_frames_it_asks_for() {
-    assert_eq!(
-        load("settings(#{ frames: 48 }); cube(#{});").frame_count(),
-        1
-    );
-    let animated = load(&format!(
-        "{TEN_FPS} let c = cube(#{{}}); c.key(\"scale\", 1, 2);"
-    ));
+    assert_eq!(load("settings(#{ frames: 48 }); cube(#{});").frame_count(), 1);
+    let animated = load(&format!("{TEN_FPS} let c = cube(#{{}}); c.key(\"scale\", 1, 2);"));
     assert_eq!(animated.frame_count(), 30);
     let by_keys = load("settings(#{ fps: 10 }); let c = cube(#{}); c.key(\"scale\", 2, 3);");
-    assert_eq!(
-        by_keys.frame_count(),
-        21,
-        "frames 0..=20 reach the last key at t = 2"
-    );
+    assert_eq!(by_keys.frame_count(), 21, "frames 0..=20 reach the last key at t = 2");
 }
 
 #[test]
@@ -237,9 +197,7 @@ fn handles_change_their_object_after_it_is_made() {
          let l = spot_light(#{});
          l.outer = 40; l.inner = 35;",
     );
-    let NodeKind::Object { material, .. } = scene.nodes[1].kind else {
-        panic!("a sphere")
-    };
+    let NodeKind::Object { material, .. } = scene.nodes[1].kind else { panic!("a sphere") };
     assert!(close(scene.materials[material].diffuse, DVec3::Y));
     assert!(close(object_position(&scene, 0), DVec3::new(0.0, 3.0, 0.0)));
     let light = &scene.frame(0).unwrap().lights[0];
@@ -265,80 +223,32 @@ fn spot_with_inner_larger_than_outer_is_refused_with_file_line_and_column() {
 #[test]
 fn bad_values_are_refused_with_a_message_that_says_what_to_change() {
     let cases: &[(&str, &str)] = &[
-        (
-            "sphere(#{ radius: 0.0 / 0.0 });",
-            "every number must be finite",
-        ),
+        ("sphere(#{ radius: 0.0 / 0.0 });", "every number must be finite"),
         ("let v = vec3(1.0 / 0.0, 0, 0);", "NaN or infinite"),
-        (
-            "material(#{ diffuse: rgb(-0.1, 0, 0) });",
-            "negative component",
-        ),
-        (
-            "material(#{ shininess: -1 });",
-            "`shininess` (-1) must be between 0",
-        ),
-        (
-            "spot_light(#{ outer: 95 });",
-            "`outer` (95) must be between 0 and 90",
-        ),
-        (
-            "spot_light(#{ inner: -5 });",
-            "`inner` (-5) must be between 0 and 90",
-        ),
-        (
-            "point_light(#{ attenuation: vec3(1, -0.1, 0) });",
-            "negative term",
-        ),
+        ("material(#{ diffuse: rgb(-0.1, 0, 0) });", "negative component"),
+        ("material(#{ shininess: -1 });", "`shininess` (-1) must be between 0"),
+        ("spot_light(#{ outer: 95 });", "`outer` (95) must be between 0 and 90"),
+        ("spot_light(#{ inner: -5 });", "`inner` (-5) must be between 0 and 90"),
+        ("point_light(#{ attenuation: vec3(1, -0.1, 0) });", "negative term"),
         ("point_light(#{ attenuation: vec3(0, 1, 0) });", "kc = 0"),
-        (
-            "directional_light(#{ direction: vec3(0, 0, 0) });",
-            "zero vector",
-        ),
+        ("directional_light(#{ direction: vec3(0, 0, 0) });", "zero vector"),
         ("spot_light(#{ direction: vec3(0, 0, 0) });", "zero vector"),
-        (
-            "settings(#{ width: 0 });",
-            "`width` (0) must be between 1 and 16384",
-        ),
-        (
-            "settings(#{ height: 100000 });",
-            "`height` (100000) must be between 1 and 16384",
-        ),
+        ("settings(#{ width: 0 });", "`width` (0) must be between 1 and 16384"),
+        ("settings(#{ height: 100000 });", "`height` (100000) must be between 1 and 16384"),
         ("settings(#{ fps: 0 });", "`fps` (0) must be greater than 0"),
         ("settings(#{ samples: 2 });", "must be 1 or 4"),
-        (
-            "settings(#{ encoding: \"gamma\" });",
-            "\"srgb\" or \"linear\"",
-        ),
-        (
-            "sphere(#{ radus: 1 });",
-            "unknown option `radus` (did you mean `radius`?)",
-        ),
-        (
-            "camera(#{ near: 10, far: 1 });",
-            "near (10) must be less than far (1)",
-        ),
-        (
-            "let c = cube(#{}); c.key(\"inner\", 0, 10);",
-            "cannot be keyed",
-        ),
+        ("settings(#{ encoding: \"gamma\" });", "\"srgb\" or \"linear\""),
+        ("sphere(#{ radus: 1 });", "unknown option `radus` (did you mean `radius`?)"),
+        ("camera(#{ near: 10, far: 1 });", "near (10) must be less than far (1)"),
+        ("let c = cube(#{}); c.key(\"inner\", 0, 10);", "cannot be keyed"),
         (
             "let c = cube(#{}); c.key(\"position\", 0, vec3(0,0,0), \"cubic\");",
             "\"cubic\" is not one of",
         ),
-        (
-            "let l = point_light(#{}); l.inner = 3;",
-            "has no property `inner`",
-        ),
-        (
-            "let g = group(#{}); let h = group(#{}); g.add(h); h.add(g);",
-            "loop in the hierarchy",
-        ),
+        ("let l = point_light(#{}); l.inner = 3;", "has no property `inner`"),
+        ("let g = group(#{}); let h = group(#{}); g.add(h); h.add(g);", "loop in the hierarchy"),
         ("cube(#{ material: 3 });", "`material` must be a handle"),
-        (
-            "material(#{ shading: \"toon\" });",
-            "not available in this version",
-        ),
+        ("material(#{ shading: \"toon\" });", "not available in this version"),
     ];
     for (source, expected) in cases {
         let source = format!("let pad = 1;\n  {source}\n");
@@ -352,10 +262,7 @@ fn bad_values_are_refused_with_a_message_that_says_what_to_change() {
 #[test]
 fn unknown_keys_name_the_keys_allowed() {
     let (_, _, message) = error_of("point_light(#{ colour: rgb(1, 1, 1) });");
-    assert!(
-        message.contains("unknown option `colour` (did you mean `color`?)"),
-        "{message}"
-    );
+    assert!(message.contains("unknown option `colour` (did you mean `color`?)"), "{message}");
     assert!(
         message
             .contains("the options are: attenuation, ambient, diffuse, specular, color, position"),
@@ -398,10 +305,7 @@ fn syntax_errors_have_positions() {
 #[test]
 fn import_and_eval_are_refused() {
     let (_, _, message) = error_of("import \"other\" as o;");
-    assert!(
-        message.contains("cannot load other script files"),
-        "{message}"
-    );
+    assert!(message.contains("cannot load other script files"), "{message}");
     let (_, _, message) = error_of("let x = eval(\"1 + 1\");");
     assert!(message.contains("eval"), "{message}");
 }
@@ -423,10 +327,7 @@ fn mesh_paths_may_not_leave_the_project_folder() {
 #[test]
 fn a_missing_mesh_file_is_an_error_naming_it() {
     let (_, _, message) = error_of("mesh(\"models/nope.obj\");");
-    assert!(
-        message.contains("cannot open `models/nope.obj`"),
-        "{message}"
-    );
+    assert!(message.contains("cannot open `models/nope.obj`"), "{message}");
 }
 
 #[test]
@@ -467,10 +368,7 @@ fn obj_with_mtl_materials_loads_every_part_with_its_material() {
         return;
     }
     let scene = project
-        .load(
-            "scene.rhai",
-            "let box = mesh(\"cornell_box.obj\", #{ scale: 0.01 });",
-        )
+        .load("scene.rhai", "let box = mesh(\"cornell_box.obj\", #{ scale: 0.01 });")
         .unwrap();
     let parts: Vec<_> = scene
         .nodes
@@ -482,17 +380,12 @@ fn obj_with_mtl_materials_loads_every_part_with_its_material() {
         .collect();
     // tobj: 8 models with faces (front_wall has none), 36 triangles in all.
     assert_eq!(parts.len(), 8);
-    let triangles: usize = parts
-        .iter()
-        .map(|(m, _)| scene.meshes[*m].triangle_count())
-        .sum();
+    let triangles: usize = parts.iter().map(|(m, _)| scene.meshes[*m].triangle_count()).sum();
     assert_eq!(triangles, 36);
     // The "light" material has Ka 20 20 20; "red" has Kd 1 0 0 (cornell_box.mtl).
     let materials: Vec<_> = parts.iter().map(|(_, m)| &scene.materials[*m]).collect();
     assert!(materials.iter().any(|m| m.ambient == DVec3::splat(20.0)));
-    assert!(materials
-        .iter()
-        .any(|m| m.diffuse.x > 0.5 && m.diffuse.y < 0.1));
+    assert!(materials.iter().any(|m| m.diffuse.x > 0.5 && m.diffuse.y < 0.1));
     // Flat normals (the file has no vn): unit length.
     let mesh = &scene.meshes[parts[0].0];
     for n in &mesh.normals {
@@ -509,15 +402,10 @@ fn obj_without_mtl_gets_the_default_material_and_keeps_its_normals() {
         return;
     }
     let scene = project.load("scene.rhai", "mesh(\"teapot.obj\");").unwrap();
-    let NodeKind::Object { mesh, material } = scene.nodes[1].kind else {
-        panic!("one object")
-    };
+    let NodeKind::Object { mesh, material } = scene.nodes[1].kind else { panic!("one object") };
     assert_eq!(scene.meshes[mesh].triangle_count(), 15704);
     assert_eq!(scene.meshes[mesh].positions.len(), 8671);
-    assert_eq!(
-        scene.materials[material],
-        footlight::scene::Material::default()
-    );
+    assert_eq!(scene.materials[material], footlight::scene::Material::default());
 }
 
 #[test]
@@ -532,19 +420,11 @@ fn malformed_third_party_objs_are_errors_not_panics() {
     if !with_external(&project, &files, "malformed objs") {
         return;
     }
-    let expected = [
-        "does not exist",
-        "w = 0",
-        "number of values",
-        "no triangles",
-    ];
+    let expected = ["does not exist", "w = 0", "number of values", "no triangles"];
     for (file, expected) in files.iter().zip(expected) {
         let source = format!("mesh(\"{file}\");");
         let (line, _, message) = error_in(&project, &source, &ScriptLimits::default());
         assert_eq!(line, 1);
-        assert!(
-            message.contains(file) && message.contains(expected),
-            "{file}: {message}"
-        );
+        assert!(message.contains(file) && message.contains(expected), "{file}: {message}");
     }
 }

@@ -43,20 +43,9 @@ struct Mat {
 }
 
 enum Light {
-    Directional {
-        direction: DVec3,
-    },
-    Point {
-        position: DVec3,
-        att: DVec3,
-    },
-    Spot {
-        position: DVec3,
-        direction: DVec3,
-        inner: f64,
-        outer: f64,
-        att: DVec3,
-    },
+    Directional { direction: DVec3 },
+    Point { position: DVec3, att: DVec3 },
+    Spot { position: DVec3, direction: DVec3, inner: f64, outer: f64, att: DVec3 },
 }
 
 struct Lit {
@@ -74,15 +63,9 @@ fn phong(p: DVec3, m: &Mat, lights: &[Lit]) -> DVec3 {
         let n_dot_l = n.dot(l);
         let diffuse_factor = n_dot_l.max(0.0);
         let r = 2.0 * n_dot_l * n - l;
-        let specular_factor = if n_dot_l > 0.0 {
-            v.dot(r).clamp(0.0, 1.0).powf(m.shininess)
-        } else {
-            0.0
-        };
-        (
-            lit.la * m.ka,
-            diffuse_factor * lit.ld * m.kd + specular_factor * lit.ls * m.ks,
-        )
+        let specular_factor =
+            if n_dot_l > 0.0 { v.dot(r).clamp(0.0, 1.0).powf(m.shininess) } else { 0.0 };
+        (lit.la * m.ka, diffuse_factor * lit.ld * m.kd + specular_factor * lit.ls * m.ks)
     };
     let mut colour = DVec3::ZERO;
     for lit in lights {
@@ -97,13 +80,7 @@ fn phong(p: DVec3, m: &Mat, lights: &[Lit]) -> DVec3 {
                 let (ambient, direct) = terms((*position - p) / d, lit);
                 a * (ambient + direct)
             }
-            Light::Spot {
-                position,
-                direction,
-                inner,
-                outer,
-                att,
-            } => {
+            Light::Spot { position, direction, inner, outer, att } => {
                 let d = (*position - p).length();
                 let l = (*position - p) / d;
                 let a = 1.0 / (att.x + att.y * d + att.z * d * d);
@@ -175,9 +152,7 @@ fn plane_under_one_directional_light_matches_the_formula() {
         return;
     };
     let lit = [Lit {
-        light: Light::Directional {
-            direction: DVec3::new(1.0, -2.0, 0.5),
-        },
+        light: Light::Directional { direction: DVec3::new(1.0, -2.0, 0.5) },
         la: DVec3::splat(0.1),
         ld: DVec3::new(0.9, 0.8, 0.7),
         ls: DVec3::ONE,
@@ -212,10 +187,7 @@ fn point_light_attenuation_at_known_distances() {
     let d = l.length();
     let by_hand = (0.04 + 0.6 * l.y / d) / (1.0 + 0.2 * d + 0.05 * d * d);
     assert!((pixel(&image, SIZE / 2, SIZE / 2).x - by_hand).abs() < 1e-4);
-    assert!(
-        (by_hand - 0.64 / 2.05).abs() < 2e-3,
-        "the centre pixel is almost under the light"
-    );
+    assert!((by_hand - 0.64 / 2.05).abs() < 2e-3, "the centre pixel is almost under the light");
 }
 
 fn spot_scene(inner: f64, outer: f64) -> (String, [Lit; 1]) {
@@ -241,11 +213,7 @@ fn spot_scene(inner: f64, outer: f64) -> (String, [Lit; 1]) {
 
 /// The angle between the spot's axis and the direction from it to `p`, in degrees.
 fn spot_angle(p: DVec3) -> f64 {
-    (DVec3::new(0.0, 4.0, 0.0) - p)
-        .normalize()
-        .dot(DVec3::Y)
-        .acos()
-        .to_degrees()
+    (DVec3::new(0.0, 4.0, 0.0) - p).normalize().dot(DVec3::Y).acos().to_degrees()
 }
 
 #[test]
@@ -257,9 +225,8 @@ fn smooth_spot_cone_inside_penumbra_and_outside() {
     let err = max_error(&image, &grey(), &lit, |_| false);
     assert!(err < 1e-4, "max error {err}");
     // The image must show all three regions (so the test covers them).
-    let angles: Vec<f64> = (0..SIZE)
-        .flat_map(|y| (0..SIZE).map(move |x| spot_angle(surfel(x, y))))
-        .collect();
+    let angles: Vec<f64> =
+        (0..SIZE).flat_map(|y| (0..SIZE).map(move |x| spot_angle(surfel(x, y)))).collect();
     assert!(angles.iter().any(|&a| a < 15.0));
     assert!(angles.iter().any(|&a| a > 15.0 && a < 30.0));
     assert!(angles.iter().any(|&a| a > 30.0));
@@ -275,9 +242,7 @@ fn hard_spot_cone_is_a_step_at_the_outer_angle() {
         return;
     };
     // Pixels whose angle is within 0.05 degrees of the edge may fall either side in f32.
-    let err = max_error(&image, &grey(), &lit, |p| {
-        (spot_angle(p) - 25.0).abs() < 0.05
-    });
+    let err = max_error(&image, &grey(), &lit, |p| (spot_angle(p) - 25.0).abs() < 0.05);
     assert!(err < 1e-4, "max error {err}");
     let (mut inside, mut outside) = (0, 0);
     for y in 0..SIZE {
@@ -289,17 +254,11 @@ fn hard_spot_cone_is_a_step_at_the_outer_angle() {
                 assert!(red > 0.5, "lit inside the cone at {x},{y}: {red}");
             } else if angle > 25.1 {
                 outside += 1;
-                assert!(
-                    (red - 0.1).abs() < 1e-6,
-                    "only ambient outside at {x},{y}: {red}"
-                );
+                assert!((red - 0.1).abs() < 1e-6, "only ambient outside at {x},{y}: {red}");
             }
         }
     }
-    assert!(
-        inside > 100 && outside > 100,
-        "{inside} inside, {outside} outside"
-    );
+    assert!(inside > 100 && outside > 100, "{inside} inside, {outside} outside");
 }
 
 #[test]
@@ -313,9 +272,7 @@ fn two_lights_add_up() {
     };
     let lit = [
         Lit {
-            light: Light::Directional {
-                direction: DVec3::NEG_Y,
-            },
+            light: Light::Directional { direction: DVec3::NEG_Y },
             la: DVec3::ZERO,
             ld: DVec3::splat(0.3),
             ls: DVec3::ZERO,
@@ -346,15 +303,9 @@ fn scene_ambient_and_background() {
     };
     // No lights: the plane is Ka * scene_ambient; outside it, the background.
     let centre = pixel(&image, SIZE / 2, SIZE / 2);
-    assert!(
-        (centre - DVec3::new(0.2, 0.1, 0.4)).abs().max_element() < 1e-6,
-        "{centre}"
-    );
+    assert!((centre - DVec3::new(0.2, 0.1, 0.4)).abs().max_element() < 1e-6, "{centre}");
     let corner = pixel(&image, 0, 0);
-    assert!(
-        (corner - DVec3::new(0.1, 0.2, 0.3)).abs().max_element() < 1e-6,
-        "{corner}"
-    );
+    assert!((corner - DVec3::new(0.1, 0.2, 0.3)).abs().max_element() < 1e-6, "{corner}");
 }
 
 #[test]
@@ -373,15 +324,11 @@ fn srgb_and_linear_encodings_of_the_same_pixels() {
         let mut job = footlight::commands::render::RenderJob::new(&script, project.path(encoding));
         job.backend = common::test_backend();
         footlight::commands::render::render(&job).expect("render");
-        let png = image::open(project.path(encoding).join("frame_0000.png"))
-            .unwrap()
-            .to_rgb8();
+        let png = image::open(project.path(encoding).join("frame_0000.png")).unwrap().to_rgb8();
         decoded.push(png);
     }
     let lit = [Lit {
-        light: Light::Directional {
-            direction: DVec3::new(1.0, -2.0, 0.5),
-        },
+        light: Light::Directional { direction: DVec3::new(1.0, -2.0, 0.5) },
         la: DVec3::splat(0.1),
         ld: DVec3::new(0.9, 0.8, 0.7),
         ls: DVec3::ONE,
@@ -394,18 +341,12 @@ fn srgb_and_linear_encodings_of_the_same_pixels() {
                 for c in 0..3 {
                     let want = encode_channel(expected[c] as f32, encoding) as i32;
                     // One code value of slack: f32 shading may round the other way.
-                    assert!(
-                        (got[c] as i32 - want).abs() <= 1,
-                        "{encoding:?} at {x},{y}: {got:?}"
-                    );
+                    assert!((got[c] as i32 - want).abs() <= 1, "{encoding:?} at {x},{y}: {got:?}");
                 }
             }
         }
     }
     // The two encodings differ where it matters: sRGB brightens mid-tones.
-    let (s, l) = (
-        decoded[0].get_pixel(32, 32).0,
-        decoded[1].get_pixel(32, 32).0,
-    );
+    let (s, l) = (decoded[0].get_pixel(32, 32).0, decoded[1].get_pixel(32, 32).0);
     assert!(s[0] > l[0] + 20, "srgb {s:?} vs linear {l:?}");
 }

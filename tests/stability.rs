@@ -51,11 +51,7 @@ fn scale() -> impl Strategy<Value = String> {
         Just("1".to_string()),
         Just("vec3(1, 0, 1)".to_string()),
         Just("vec3(0, 1, 1)".to_string()),
-        (
-            log_uniform(-3.0, 1.0),
-            log_uniform(-3.0, 1.0),
-            log_uniform(-3.0, 1.0)
-        )
+        (log_uniform(-3.0, 1.0), log_uniform(-3.0, 1.0), log_uniform(-3.0, 1.0))
             .prop_map(|(x, y, z)| v3(x, y, z)),
         Just("vec3(-1, 1, 1)".to_string()),
     ]
@@ -171,32 +167,19 @@ fn check(source: &str, ctx: GpuContext) -> Result<(), TestCaseError> {
     let scene = project
         .load("scene.rhai", source)
         .map_err(|e| TestCaseError::fail(format!("a valid scene was refused: {e}")))?;
-    let frame = scene
-        .frame(0)
-        .map_err(|e| TestCaseError::fail(e.to_string()))?;
+    let frame = scene.frame(0).map_err(|e| TestCaseError::fail(e.to_string()))?;
     let mut gpu = GpuRenderer::new(ctx, &scene, &ShaderSource::builtin())
         .map_err(|e| TestCaseError::fail(e.to_string()))?;
-    let image = gpu
-        .render(&scene, &frame)
-        .map_err(|e| TestCaseError::fail(e.to_string()))?;
+    let image = gpu.render(&scene, &frame).map_err(|e| TestCaseError::fail(e.to_string()))?;
     let reference = ReferenceRenderer::render(&scene, &frame);
-    for (name, pixels) in [
-        ("gpu", image.pixels.clone()),
-        ("reference", reference.to_f32().pixels),
-    ] {
+    for (name, pixels) in [("gpu", image.pixels.clone()), ("reference", reference.to_f32().pixels)]
+    {
         for p in pixels {
-            prop_assert!(
-                p.iter().all(|c| c.is_finite() && *c >= 0.0),
-                "{name} pixel {p:?}"
-            );
+            prop_assert!(p.iter().all(|c| c.is_finite() && *c >= 0.0), "{name} pixel {p:?}");
         }
     }
     let mask = interior_mask(&reference, &scene, &frame);
-    let shininess = scene
-        .materials
-        .iter()
-        .map(|m| m.shininess)
-        .fold(0.0, f64::max);
+    let shininess = scene.materials.iter().map(|m| m.shininess).fold(0.0, f64::max);
     let tolerance = 2e-3 + 4e-7 * shininess;
     let (mut interior, mut beyond, mut worst) = (0usize, 0usize, 0.0f64);
     for ((g, r), inside) in image.pixels.iter().zip(&reference.pixels).zip(&mask) {
@@ -204,9 +187,8 @@ fn check(source: &str, ctx: GpuContext) -> Result<(), TestCaseError> {
             continue;
         }
         interior += 1;
-        let err = (0..3)
-            .map(|c| (g[c] as f64 - r[c]).abs() / r[c].abs().max(1.0))
-            .fold(0.0, f64::max);
+        let err =
+            (0..3).map(|c| (g[c] as f64 - r[c]).abs() / r[c].abs().max(1.0)).fold(0.0, f64::max);
         worst = worst.max(err);
         beyond += usize::from(err > tolerance);
     }

@@ -21,6 +21,33 @@ pub struct Thresholds {
     pub tolerance: u8,
     /// How many pixels may be beyond the tolerance.
     pub allowed: Allowance,
+    /// The optional perceptual gate: NVIDIA FLIP's mean error at most this.
+    pub flip_mean: Option<f32>,
+    /// ... and FLIP's 99th percentile at most this.
+    pub flip_p99: Option<f32>,
+}
+
+/// NVIDIA FLIP figures of a frame against its golden (0 = identical, 1 = maximal).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FlipFigures {
+    pub mean: f32,
+    pub p99: f32,
+}
+
+impl FlipFigures {
+    /// FLIP (through the nv-flip crate) of `actual` against `golden`, both 8-bit sRGB.
+    pub fn of(actual: &image::RgbImage, golden: &image::RgbImage) -> Self {
+        let (w, h) = actual.dimensions();
+        let reference = nv_flip::FlipImageRgb8::with_data(w, h, golden.as_raw());
+        let test = nv_flip::FlipImageRgb8::with_data(w, h, actual.as_raw());
+        let map = nv_flip::flip(reference, test, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
+        let mut pool = nv_flip::FlipPool::from_image(&map);
+        FlipFigures { mean: pool.mean(), p99: pool.get_percentile(0.99, false) }
+    }
+
+    fn exceeds(&self, t: &Thresholds) -> bool {
+        t.flip_mean.is_some_and(|m| self.mean > m) || t.flip_p99.is_some_and(|p| self.p99 > p)
+    }
 }
 
 /// A count of pixels, or a share of the image.
@@ -41,11 +68,7 @@ impl Allowance {
                 }
                 Ok(Allowance::Share(p / 100.0))
             }
-            None => text
-                .trim()
-                .parse()
-                .map(Allowance::Pixels)
-                .map_err(|_| bad()),
+            None => text.trim().parse().map(Allowance::Pixels).map_err(|_| bad()),
         }
     }
 
@@ -61,10 +84,7 @@ impl Default for Thresholds {
     /// One code value (software rasterizers of different versions round differently) and
     /// no pixel beyond it.
     fn default() -> Self {
-        Self {
-            tolerance: 1,
-            allowed: Allowance::Pixels(0),
-        }
+        Self { tolerance: 1, allowed: Allowance::Pixels(0), flip_mean: None, flip_p99: None }
     }
 }
 
@@ -74,6 +94,8 @@ pub struct SceneHeader {
     pub tolerance: Option<u8>,
     pub allowed: Option<Allowance>,
     pub frames: Option<Vec<u32>>,
+    pub flip_mean: Option<f32>,
+    pub flip_p99: Option<f32>,
 }
 
 impl SceneHeader {
@@ -94,15 +116,19 @@ impl SceneHeader {
                         h.tolerance = Some(value.parse().map_err(|_| bad("a code value 0..255"))?)
                     }
                     "max_pixels" => h.allowed = Some(Allowance::parse(value).map_err(|e| bad(&e))?),
+                    "flip_mean" => {
+                        h.flip_mean = Some(value.parse().map_err(|_| bad("a number in [0, 1]"))?)
+                    }
+                    "flip_p99" => {
+                        h.flip_p99 = Some(value.parse().map_err(|_| bad("a number in [0, 1]"))?)
+                    }
                     "frames" => {
                         let frames: std::result::Result<Vec<u32>, _> =
                             value.split(',').map(|f| f.trim().parse()).collect();
                         h.frames = Some(frames.map_err(|_| bad("frame numbers, like 0,3,7"))?)
                     }
                     _ => {
-                        return Err(bad(
-                            "unknown key; the keys are tolerance, max_pixels, frames",
-                        ))
+                        return Err(bad("unknown key; the keys are tolerance, max_pixels, frames"))
                     }
                 }
             }
@@ -139,20 +165,10 @@ pub struct FrameResult {
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Outcome {
-    Pass {
-        beyond: usize,
-    },
-    Fail {
-        beyond: usize,
-        allowed: usize,
-        worst: Worst,
-        total: usize,
-    },
+    Pass { beyond: usize, flip: Option<FlipFigures> },
+    Fail { beyond: usize, allowed: usize, worst: Worst, total: usize, flip: Option<FlipFigures> },
     MissingGolden,
-    SizeMismatch {
-        golden: (u32, u32),
-        actual: (u32, u32),
-    },
+    SizeMismatch { golden: (u32, u32), actual: (u32, u32) },
     Updated,
     Unchanged,
 }
@@ -178,24 +194,22 @@ impl FrameResult {
     pub fn line(&self, golden: &Path) -> String {
         let name = format!("{}/{}", self.scene, frame_file_name(self.frame));
         match &self.outcome {
-            Outcome::Pass { beyond } => format!("ok    {name} ({beyond} px beyond the tolerance)"),
-            Outcome::Fail {
-                beyond,
-                allowed,
-                worst,
-                total,
-            } => format!(
+            Outcome::Pass { beyond, flip } => {
+                format!("ok    {name} ({beyond} px beyond the tolerance{})", flip_text(flip))
+            }
+            Outcome::Fail { beyond, allowed, worst, total, flip } => format!(
                 "FAIL  {name}: {beyond} of {total} px beyond the tolerance (allowed {allowed}); \
-                 worst at ({}, {}): {:?} against golden {:?}",
-                worst.x, worst.y, worst.actual, worst.golden
+                 worst at ({}, {}): {:?} against golden {:?}{}",
+                worst.x,
+                worst.y,
+                worst.actual,
+                worst.golden,
+                flip_text(flip)
             ),
             Outcome::MissingGolden => format!(
                 "FAIL  {name}: no golden image at {}; bless the current output with \
                  `footlight check --update`",
-                golden
-                    .join(&self.scene)
-                    .join(frame_file_name(self.frame))
-                    .display()
+                golden.join(&self.scene).join(frame_file_name(self.frame)).display()
             ),
             Outcome::SizeMismatch { golden, actual } => format!(
                 "FAIL  {name}: the frame is {}x{} but its golden is {}x{}",
@@ -207,17 +221,20 @@ impl FrameResult {
     }
 }
 
-/// Compares a rendered frame with its golden, both 8-bit RGB.
+fn flip_text(flip: &Option<FlipFigures>) -> String {
+    flip.map(|f| format!("; FLIP mean {:.4}, 99th percentile {:.4}", f.mean, f.p99))
+        .unwrap_or_default()
+}
+
+/// Compares a rendered frame with its golden, both 8-bit RGB: the pixel gate, then FLIP
+/// when the thresholds ask for it.
 pub fn compare_frames(
     actual: &image::RgbImage,
     golden: &image::RgbImage,
     t: &Thresholds,
 ) -> Outcome {
     if actual.dimensions() != golden.dimensions() {
-        return Outcome::SizeMismatch {
-            golden: golden.dimensions(),
-            actual: actual.dimensions(),
-        };
+        return Outcome::SizeMismatch { golden: golden.dimensions(), actual: actual.dimensions() };
     }
     let mut beyond = 0;
     let mut worst: Option<(u8, Worst)> = None;
@@ -228,27 +245,19 @@ pub fn compare_frames(
             beyond += 1;
         }
         if worst.is_none_or(|(w, _)| d > w) {
-            worst = Some((
-                d,
-                Worst {
-                    x,
-                    y,
-                    actual: a.0,
-                    golden: g.0,
-                },
-            ));
+            worst = Some((d, Worst { x, y, actual: a.0, golden: g.0 }));
         }
     }
     let total = (actual.width() * actual.height()) as usize;
     let allowed = t.allowed.pixels(total);
+    let flip =
+        (t.flip_mean.is_some() || t.flip_p99.is_some()).then(|| FlipFigures::of(actual, golden));
+    let flip_fails = flip.is_some_and(|f| f.exceeds(t));
     match worst {
-        Some((_, worst)) if beyond > allowed => Outcome::Fail {
-            beyond,
-            allowed,
-            worst,
-            total,
-        },
-        _ => Outcome::Pass { beyond },
+        Some((_, worst)) if beyond > allowed || flip_fails => {
+            Outcome::Fail { beyond, allowed, worst, total, flip }
+        }
+        _ => Outcome::Pass { beyond, flip },
     }
 }
 
@@ -261,10 +270,7 @@ pub fn scene_files(dir: &Path) -> Result<Vec<PathBuf>> {
         .collect();
     scenes.sort();
     if scenes.is_empty() {
-        return Err(Error::Other(format!(
-            "{}: no scenes (*.rhai) to check",
-            dir.display()
-        )));
+        return Err(Error::Other(format!("{}: no scenes (*.rhai) to check", dir.display())));
     }
     Ok(scenes)
 }
@@ -274,21 +280,17 @@ pub fn run(job: &CheckJob) -> Result<Vec<FrameResult>> {
     let mut results = Vec::new();
     let mut counter = 0u32;
     for script in scene_files(&job.scenes)? {
-        let name = script
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
+        let name = script.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
         let text = std::fs::read_to_string(&script).map_err(|e| Error::io(&script, e))?;
         let header = SceneHeader::parse(&script, &text)?;
         let thresholds = Thresholds {
             tolerance: header.tolerance.unwrap_or(job.thresholds.tolerance),
             allowed: header.allowed.unwrap_or(job.thresholds.allowed),
+            flip_mean: header.flip_mean.or(job.thresholds.flip_mean),
+            flip_p99: header.flip_p99.or(job.thresholds.flip_p99),
         };
         let scene = load_scene(&script, &job.limits)?.scene;
-        let frames = header
-            .frames
-            .clone()
-            .unwrap_or_else(|| (0..scene.frame_count()).collect());
+        let frames = header.frames.clone().unwrap_or_else(|| (0..scene.frame_count()).collect());
         // The shard's share of all (scene, frame) pairs, in order.
         let mine: Vec<u32> = frames
             .into_iter()
@@ -308,12 +310,7 @@ pub fn run(job: &CheckJob) -> Result<Vec<FrameResult>> {
             let actual = encode_png(&image, scene.settings.encoding)?;
             let golden_path = job.golden.join(&name).join(frame_file_name(index));
             let outcome = check_frame(&actual, &golden_path, &thresholds, job.update)?;
-            results.push(FrameResult {
-                scene: name.clone(),
-                frame: index,
-                outcome,
-                actual,
-            });
+            results.push(FrameResult { scene: name.clone(), frame: index, outcome, actual });
         }
     }
     Ok(results)
@@ -368,11 +365,7 @@ mod tests {
         assert_eq!(h.allowed, Some(Allowance::Share(0.005)));
         assert_eq!(h.frames, Some(vec![0, 3]));
         let e = SceneHeader::parse(Path::new("s.rhai"), "\n// check: tolerence=2").unwrap_err();
-        assert!(
-            e.to_string()
-                .starts_with("s.rhai:2:1: check header: `tolerence=2`"),
-            "{e}"
-        );
+        assert!(e.to_string().starts_with("s.rhai:2:1: check header: `tolerence=2`"), "{e}");
     }
 
     #[test]
@@ -381,29 +374,34 @@ mod tests {
         let mut actual = golden.clone();
         actual.put_pixel(1, 2, image::Rgb([101, 100, 100]));
         let t = Thresholds::default();
-        assert_eq!(
-            compare_frames(&actual, &golden, &t),
-            Outcome::Pass { beyond: 0 }
-        );
+        assert_eq!(compare_frames(&actual, &golden, &t), Outcome::Pass { beyond: 0, flip: None });
         actual.put_pixel(3, 0, image::Rgb([100, 97, 100]));
         match compare_frames(&actual, &golden, &t) {
-            Outcome::Fail {
-                beyond: 1,
-                allowed: 0,
-                worst,
-                total: 16,
-            } => {
+            Outcome::Fail { beyond: 1, allowed: 0, worst, total: 16, flip: None } => {
                 assert_eq!((worst.x, worst.y), (3, 0));
             }
             other => panic!("{other:?}"),
         }
-        let lenient = Thresholds {
-            tolerance: 1,
-            allowed: Allowance::Pixels(1),
-        };
+        let lenient = Thresholds { allowed: Allowance::Pixels(1), ..Thresholds::default() };
         assert_eq!(
             compare_frames(&actual, &golden, &lenient),
-            Outcome::Pass { beyond: 1 }
+            Outcome::Pass { beyond: 1, flip: None }
         );
+    }
+
+    #[test]
+    fn the_flip_gate_fails_a_frame_the_pixel_gate_lets_through() {
+        let golden = image::RgbImage::from_fn(32, 32, |x, _| image::Rgb([(x * 8) as u8, 80, 80]));
+        let same = FlipFigures::of(&golden, &golden);
+        assert_eq!(same.mean, 0.0);
+        // A uniform shift of 6 codes: within a tolerance of 8, but FLIP sees it.
+        let shifted = image::RgbImage::from_fn(32, 32, |x, _| image::Rgb([(x * 8) as u8, 86, 80]));
+        let pixels_only = Thresholds { tolerance: 8, ..Thresholds::default() };
+        assert!(matches!(compare_frames(&shifted, &golden, &pixels_only), Outcome::Pass { .. }));
+        let with_flip = Thresholds { flip_mean: Some(1e-4), ..pixels_only };
+        match compare_frames(&shifted, &golden, &with_flip) {
+            Outcome::Fail { beyond: 0, flip: Some(f), .. } => assert!(f.mean > 1e-4, "{f:?}"),
+            other => panic!("{other:?}"),
+        }
     }
 }

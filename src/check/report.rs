@@ -45,19 +45,13 @@ pub fn difference_picture(
 }
 
 fn escape(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
+    text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
 fn save(image: &image::RgbImage, path: &Path) -> Result<()> {
     let mut bytes = Vec::new();
     image
-        .write_to(
-            &mut std::io::Cursor::new(&mut bytes),
-            image::ImageFormat::Png,
-        )
+        .write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)
         .map_err(|e| Error::Other(format!("{}: {e}", path.display())))?;
     write_atomic(path, &bytes)
 }
@@ -69,11 +63,7 @@ pub fn write(dir: &Path, results: &[FrameResult], golden_dir: &Path, gain: f64) 
     let mut failures = 0;
     for r in results.iter().filter(|r| r.failed()) {
         failures += 1;
-        let stem = format!(
-            "{}_{}",
-            r.scene,
-            frame_file_name(r.frame).trim_end_matches(".png")
-        );
+        let stem = format!("{}_{}", r.scene, frame_file_name(r.frame).trim_end_matches(".png"));
         let actual_name = format!("{stem}.actual.png");
         write_atomic(&dir.join(&actual_name), &r.actual)?;
         let golden_path = golden_dir.join(&r.scene).join(frame_file_name(r.frame));
@@ -81,10 +71,9 @@ pub fn write(dir: &Path, results: &[FrameResult], golden_dir: &Path, gain: f64) 
             "<figure><img src=\"{}\" alt=\"rendered\"><figcaption>rendered</figcaption></figure>",
             escape(&actual_name)
         );
-        if let (Ok(golden), Ok(actual)) = (
-            image::open(&golden_path),
-            image::load_from_memory(&r.actual),
-        ) {
+        if let (Ok(golden), Ok(actual)) =
+            (image::open(&golden_path), image::load_from_memory(&r.actual))
+        {
             let (golden, actual) = (golden.to_rgb8(), actual.to_rgb8());
             let golden_name = format!("{stem}.golden.png");
             save(&golden, &dir.join(&golden_name))?;
@@ -95,10 +84,7 @@ pub fn write(dir: &Path, results: &[FrameResult], golden_dir: &Path, gain: f64) 
             );
             if golden.dimensions() == actual.dimensions() {
                 let diff_name = format!("{stem}.diff.png");
-                save(
-                    &difference_picture(&actual, &golden, gain),
-                    &dir.join(&diff_name),
-                )?;
+                save(&difference_picture(&actual, &golden, gain), &dir.join(&diff_name))?;
                 let _ = write!(
                     cells,
                     "<figure><img src=\"{}\" alt=\"difference\"><figcaption>difference \
@@ -108,15 +94,15 @@ pub fn write(dir: &Path, results: &[FrameResult], golden_dir: &Path, gain: f64) 
             }
         }
         let figures = match &r.outcome {
-            Outcome::Fail {
-                beyond,
-                allowed,
-                worst,
-                total,
-            } => format!(
+            Outcome::Fail { beyond, allowed, worst, total, flip } => format!(
                 "{beyond} of {total} px beyond the tolerance (allowed {allowed}); worst at \
-                 ({}, {}): {:?} against {:?}",
-                worst.x, worst.y, worst.actual, worst.golden
+                 ({}, {}): {:?} against {:?}{}",
+                worst.x,
+                worst.y,
+                worst.actual,
+                worst.golden,
+                flip.map(|f| format!("; FLIP mean {:.4}, 99th percentile {:.4}", f.mean, f.p99))
+                    .unwrap_or_default()
             ),
             _ => r.line(golden_dir),
         };

@@ -15,6 +15,8 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
         thresholds: Thresholds {
             tolerance: args.tolerance,
             allowed: args.max_pixels,
+            flip_mean: args.flip_mean,
+            flip_p99: args.flip_p99,
         },
         backend: args.backend.backend,
         shader: match &args.backend.shader {
@@ -33,15 +35,14 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
         check::junit::write(path, &results, &job.golden)?;
     }
     let failed = results.iter().filter(|r| r.failed()).count();
+    // The summary line CI systems and log readers look for.
+    eprintln!("check: {} passed, {failed} failed", results.len() - failed);
     if failed > 0 {
         if let Some(dir) = &job.report {
             check::report::write(dir, &results, &job.golden, args.gain)?;
             eprintln!("report: {}", dir.join("index.html").display());
         }
-        anyhow::bail!(
-            "{failed} of {} frame(s) differ from their goldens",
-            results.len()
-        );
+        anyhow::bail!("{failed} of {} frame(s) differ from their goldens", results.len());
     }
     if !job.update {
         eprintln!("all {} frame(s) match their goldens", results.len());

@@ -25,11 +25,7 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
             b.height
         );
     }
-    let expected: Vec<DVec3> = b
-        .pixels
-        .iter()
-        .map(|p| DVec3::from(p.map(f64::from)))
-        .collect();
+    let expected: Vec<DVec3> = b.pixels.iter().map(|p| DVec3::from(p.map(f64::from))).collect();
     let figures = compare(&a, &expected, &vec![true; a.pixels.len()], encoding);
     let diff_path = args.diff.clone().unwrap_or_else(|| {
         let mut p = PathBuf::from(&args.a);
@@ -39,11 +35,7 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
     let diff = difference_image(&a, &expected, args.gain);
     write_atomic(&diff_path, &encode_png(&diff, Encoding::Srgb)?)?;
     println!("{figures}");
-    println!(
-        "difference picture (x{}): {}",
-        args.gain,
-        diff_path.display()
-    );
+    println!("difference picture (x{}): {}", args.gain, diff_path.display());
     if let Err(why) = figures.check(&args.tolerances.tolerances()) {
         anyhow::bail!("the images differ beyond the tolerances: {why}");
     }

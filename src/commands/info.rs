@@ -8,10 +8,7 @@ use crate::Error;
 pub fn run(args: &InfoArgs) -> anyhow::Result<()> {
     let choice = args.backend.backend;
     println!("footlight {}", env!("CARGO_PKG_VERSION"));
-    for (name, backends) in [
-        ("Vulkan", wgpu::Backends::VULKAN),
-        ("GL", wgpu::Backends::GL),
-    ] {
+    for (name, backends) in [("Vulkan", wgpu::Backends::VULKAN), ("GL", wgpu::Backends::GL)] {
         let adapters = enumerate_adapters(backends);
         println!("{name}: {} adapter(s)", adapters.len());
         for a in &adapters {

@@ -198,10 +198,7 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
     }
     let indices = frame_indices(&scene, job);
     // Evaluate every frame first: a bad key shows before any GPU work or file is written.
-    let states = indices
-        .iter()
-        .map(|&i| scene.frame(i))
-        .collect::<Result<Vec<_>>>()?;
+    let states = indices.iter().map(|&i| scene.frame(i)).collect::<Result<Vec<_>>>()?;
 
     if job.verify.is_some() && job.backend == BackendChoice::Cpu {
         return Err(Error::Other(
@@ -244,11 +241,8 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
         };
         let file = frame_file_name_as(state.index, job.format);
         write_atomic(&job.out.join(&file), &bytes)?;
-        let render_ms = if copy_of.is_some() {
-            0.0
-        } else {
-            frame_started.elapsed().as_secs_f64() * 1e3
-        };
+        let render_ms =
+            if copy_of.is_some() { 0.0 } else { frame_started.elapsed().as_secs_f64() * 1e3 };
         progress.frame(&job.out.join(&file), state, render_ms, copy_of);
         records.push(FrameRecord {
             index: state.index,
@@ -302,12 +296,7 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
             return Err(Error::Other(format!("verification failed: {why}")));
         }
     }
-    Ok(RenderReport {
-        manifest,
-        out: job.out.clone(),
-        warnings: loaded.warnings,
-        verified,
-    })
+    Ok(RenderReport { manifest, out: job.out.clone(), warnings: loaded.warnings, verified })
 }
 
 /// A progress bar on a terminal, one line per frame otherwise, nothing when quiet.
@@ -320,10 +309,7 @@ impl Progress {
     fn new(quiet: bool, frames: usize) -> Self {
         let terminal = std::io::stderr().is_terminal();
         if quiet {
-            return Self {
-                bar: None,
-                lines: false,
-            };
+            return Self { bar: None, lines: false };
         }
         if terminal && frames > 1 {
             let bar = ProgressBar::new(frames as u64);
@@ -332,15 +318,9 @@ impl Progress {
             ) {
                 bar.set_style(style.progress_chars("=> "));
             }
-            return Self {
-                bar: Some(bar),
-                lines: false,
-            };
+            return Self { bar: Some(bar), lines: false };
         }
-        Self {
-            bar: None,
-            lines: true,
-        }
+        Self { bar: None, lines: true }
     }
 
     fn frame(&self, path: &Path, state: &FrameState, ms: f64, copy_of: Option<u32>) {

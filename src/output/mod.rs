@@ -118,11 +118,7 @@ pub fn read_image(path: &Path, encoding: Encoding) -> Result<ImageF32> {
             .map(|p| p.0.map(|c| to_linear(c as f64 / 255.0) as f32))
             .collect(),
     };
-    Ok(ImageF32 {
-        width,
-        height,
-        pixels,
-    })
+    Ok(ImageF32 { width, height, pixels })
 }
 
 /// The default output folder of a script: `out/<script name>/`.
@@ -135,14 +131,8 @@ pub fn default_out_dir(script: &Path) -> PathBuf {
 /// reader sees the old file or the new one, never half of one. On error the temporary file
 /// is removed and `path` is untouched.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let temp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
     let result = (|| {
         let mut file = std::fs::File::create(&temp)?;
@@ -163,12 +153,7 @@ pub fn encode_png(image: &ImageF32, encoding: Encoding) -> Result<Vec<u8>> {
     let rgb = image.to_rgb8(encoding);
     let mut out = Vec::new();
     png_encoder(&mut out)
-        .write_image(
-            &rgb,
-            image.width,
-            image.height,
-            image::ExtendedColorType::Rgb8,
-        )
+        .write_image(&rgb, image.width, image.height, image::ExtendedColorType::Rgb8)
         .map_err(|e| Error::Other(format!("encoding a PNG failed: {e}")))?;
     Ok(out)
 }
@@ -246,10 +231,8 @@ mod tests {
         write_atomic(&path, b"old").unwrap();
         write_atomic(&path, b"new").unwrap();
         assert_eq!(std::fs::read(&path).unwrap(), b"new");
-        let names: Vec<_> = std::fs::read_dir(dir.path())
-            .unwrap()
-            .map(|e| e.unwrap().file_name())
-            .collect();
+        let names: Vec<_> =
+            std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
         assert_eq!(names.len(), 1, "{names:?}");
     }
 
@@ -276,11 +259,7 @@ mod tests {
         let png16 = dir.path().join("f.png");
         std::fs::write(&png16, encode_png16(&img, Encoding::Srgb).unwrap()).unwrap();
         let back = read_image(&png16, Encoding::Srgb).unwrap();
-        assert!(
-            (back.pixels[7][0] - 0.5).abs() < 2e-5,
-            "{:?}",
-            back.pixels[7]
-        );
+        assert!((back.pixels[7][0] - 0.5).abs() < 2e-5, "{:?}", back.pixels[7]);
         assert_eq!(back.pixels[7][1], 1.0, "clamped");
     }
 

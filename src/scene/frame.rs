@@ -118,20 +118,13 @@ impl Scene {
                         .try_normalize()
                         .unwrap_or_else(|| (rotation * DVec3::NEG_Z).normalize());
                     let (kind, attenuation, inner, outer) = match &light.kind {
-                        LightKind::Directional => (
-                            LightType::Directional,
-                            DVec3::new(1.0, 0.0, 0.0),
-                            90.0,
-                            90.0,
-                        ),
+                        LightKind::Directional => {
+                            (LightType::Directional, DVec3::new(1.0, 0.0, 0.0), 90.0, 90.0)
+                        }
                         LightKind::Point { attenuation } => {
                             (LightType::Point, attenuation.at(time), 90.0, 90.0)
                         }
-                        LightKind::Spot {
-                            attenuation,
-                            inner,
-                            outer,
-                        } => {
+                        LightKind::Spot { attenuation, inner, outer } => {
                             let (inner, outer) = (inner.at(time), outer.at(time));
                             if inner > outer {
                                 return Err(Error::located(
@@ -180,10 +173,7 @@ impl Scene {
         for id in 0..self.nodes.len() {
             self.world_of(id, time, &mut world);
         }
-        world
-            .into_iter()
-            .map(|m| m.unwrap_or(DMat4::IDENTITY))
-            .collect()
+        world.into_iter().map(|m| m.unwrap_or(DMat4::IDENTITY)).collect()
     }
 
     fn world_of(&self, id: NodeId, time: f64, memo: &mut [Option<DMat4>]) -> DMat4 {
@@ -202,9 +192,7 @@ impl Scene {
     fn camera_state(&self, time: f64, world: &[DMat4]) -> Result<CameraState> {
         let node = &self.nodes[self.camera];
         let NodeKind::Camera(camera) = &node.kind else {
-            return Err(Error::Other(
-                "internal: the camera node is not a camera".into(),
-            ));
+            return Err(Error::Other("internal: the camera node is not a camera".into()));
         };
         let (_, node_rotation, position) = world[self.camera].to_scale_rotation_translation();
         let rotation = match &camera.target {

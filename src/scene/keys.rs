@@ -151,11 +151,7 @@ impl<T> Default for Track<T> {
 impl<T: Keyable> Track<T> {
     /// Adds a key; a key already at exactly `time` is replaced (the later-added one wins).
     pub fn insert(&mut self, time: f64, value: T, interpolation: Interpolation) {
-        let key = Key {
-            time,
-            value,
-            interpolation,
-        };
+        let key = Key { time, value, interpolation };
         match self.keys.binary_search_by(|k| k.time.total_cmp(&time)) {
             Ok(i) => self.keys[i] = key,
             Err(i) => self.keys.insert(i, key),
@@ -208,10 +204,7 @@ pub struct Animated<T> {
 
 impl<T: Keyable> Animated<T> {
     pub fn new(base: T) -> Self {
-        Self {
-            base,
-            track: Track::default(),
-        }
+        Self { base, track: Track::default() }
     }
 
     pub fn at(&self, time: f64) -> T {
@@ -238,36 +231,24 @@ mod tests {
 
     #[test]
     fn linear_keys_interpolate_linearly() {
-        let t = track(&[
-            (0.0, 0.0, Interpolation::Linear),
-            (2.0, 10.0, Interpolation::Linear),
-        ]);
+        let t = track(&[(0.0, 0.0, Interpolation::Linear), (2.0, 10.0, Interpolation::Linear)]);
         assert_eq!(t.sample(0.5), Some(2.5));
         assert_eq!(t.sample(1.0), Some(5.0));
     }
 
     #[test]
     fn step_keys_hold_until_the_next_key() {
-        let t = track(&[
-            (0.0, 1.0, Interpolation::Step),
-            (1.0, 3.0, Interpolation::Step),
-        ]);
+        let t = track(&[(0.0, 1.0, Interpolation::Step), (1.0, 3.0, Interpolation::Step)]);
         assert_eq!(t.sample(0.999), Some(1.0));
         assert_eq!(t.sample(1.0), Some(3.0));
     }
 
     #[test]
     fn outside_the_keyed_range_the_first_and_last_values_hold() {
-        let t = track(&[
-            (1.0, 4.0, Interpolation::Linear),
-            (2.0, 8.0, Interpolation::Linear),
-        ]);
+        let t = track(&[(1.0, 4.0, Interpolation::Linear), (2.0, 8.0, Interpolation::Linear)]);
         assert_eq!(t.sample(-5.0), Some(4.0));
         assert_eq!(t.sample(99.0), Some(8.0));
-        assert_eq!(
-            track(&[(3.0, 7.0, Interpolation::Smooth)]).sample(0.0),
-            Some(7.0)
-        );
+        assert_eq!(track(&[(3.0, 7.0, Interpolation::Smooth)]).sample(0.0), Some(7.0));
         assert_eq!(Track::<f64>::default().sample(0.0), None);
     }
 
@@ -284,10 +265,7 @@ mod tests {
 
     #[test]
     fn keys_added_out_of_order_are_sorted() {
-        let t = track(&[
-            (2.0, 20.0, Interpolation::Linear),
-            (0.0, 0.0, Interpolation::Linear),
-        ]);
+        let t = track(&[(2.0, 20.0, Interpolation::Linear), (0.0, 0.0, Interpolation::Linear)]);
         assert_eq!(t.sample(1.0), Some(10.0));
     }
 
@@ -304,10 +282,7 @@ mod tests {
         for time in [0.0, 1.0, 3.0, 4.0] {
             let left = (t.sample(time).unwrap() - t.sample(time - h).unwrap()) / h;
             let right = (t.sample(time + h).unwrap() - t.sample(time).unwrap()) / h;
-            assert!(
-                (left - right).abs() < 1e-4,
-                "slope jumps at {time}: {left} vs {right}"
-            );
+            assert!((left - right).abs() < 1e-4, "slope jumps at {time}: {left} vs {right}");
         }
     }
 
@@ -318,11 +293,7 @@ mod tests {
         let t = track(&[(0.0, 0.0, s), (1.0, 1.0, s), (2.0, 1.0, s), (3.0, 0.0, s)]);
         for i in 0..=300 {
             let v = t.sample(i as f64 / 100.0).unwrap();
-            assert!(
-                (0.0..=1.0).contains(&v),
-                "overshoot {v} at {}",
-                i as f64 / 100.0
-            );
+            assert!((0.0..=1.0).contains(&v), "overshoot {v} at {}", i as f64 / 100.0);
         }
     }
 

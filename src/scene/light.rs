@@ -53,11 +53,9 @@ impl Light {
             || match &self.kind {
                 LightKind::Directional => false,
                 LightKind::Point { attenuation } => attenuation.is_animated(),
-                LightKind::Spot {
-                    attenuation,
-                    inner,
-                    outer,
-                } => attenuation.is_animated() || inner.is_animated() || outer.is_animated(),
+                LightKind::Spot { attenuation, inner, outer } => {
+                    attenuation.is_animated() || inner.is_animated() || outer.is_animated()
+                }
             }
     }
 
@@ -71,11 +69,7 @@ impl Light {
             LightKind::Point { attenuation } => {
                 end = end.max(attenuation.track.end_time().unwrap_or(0.0))
             }
-            LightKind::Spot {
-                attenuation,
-                inner,
-                outer,
-            } => {
+            LightKind::Spot { attenuation, inner, outer } => {
                 end = end.max(attenuation.track.end_time().unwrap_or(0.0));
                 end = end.max(inner.track.end_time().unwrap_or(0.0));
                 end = end.max(outer.track.end_time().unwrap_or(0.0));

@@ -25,8 +25,7 @@ impl Mesh {
     fn push(&mut self, position: DVec3, normal: DVec3) -> u32 {
         let index = self.positions.len() as u32;
         self.positions.push(position.as_vec3().to_array());
-        self.normals
-            .push(normal.normalize_or_zero().as_vec3().to_array());
+        self.normals.push(normal.normalize_or_zero().as_vec3().to_array());
         index
     }
 
@@ -34,10 +33,7 @@ impl Mesh {
     /// two counter-clockwise triangles seen from above.
     pub fn plane(size: f64) -> Mesh {
         let h = size / 2.0;
-        let mut m = Mesh {
-            name: "plane".into(),
-            ..Default::default()
-        };
+        let mut m = Mesh { name: "plane".into(), ..Default::default() };
         for (x, z) in [(-h, -h), (-h, h), (h, h), (h, -h)] {
             m.push(DVec3::new(x, 0.0, z), DVec3::Y);
         }
@@ -48,32 +44,16 @@ impl Mesh {
     /// A cube of edge `size` centred on the origin, flat faces (4 vertices each).
     pub fn cube(size: f64) -> Mesh {
         let h = size / 2.0;
-        let mut m = Mesh {
-            name: "cube".into(),
-            ..Default::default()
-        };
-        for normal in [
-            DVec3::X,
-            DVec3::NEG_X,
-            DVec3::Y,
-            DVec3::NEG_Y,
-            DVec3::Z,
-            DVec3::NEG_Z,
-        ] {
+        let mut m = Mesh { name: "cube".into(), ..Default::default() };
+        for normal in [DVec3::X, DVec3::NEG_X, DVec3::Y, DVec3::NEG_Y, DVec3::Z, DVec3::NEG_Z] {
             // Two axes spanning the face, with u x v = normal (counter-clockwise from outside).
-            let u = if normal.y.abs() > 0.5 {
-                DVec3::Z
-            } else {
-                DVec3::Y
-            }
-            .cross(normal);
+            let u = if normal.y.abs() > 0.5 { DVec3::Z } else { DVec3::Y }.cross(normal);
             let v = normal.cross(u);
             let base = m.positions.len() as u32;
             for (su, sv) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
                 m.push((normal + u * su + v * sv) * h, normal);
             }
-            m.indices
-                .extend([base, base + 1, base + 2, base, base + 2, base + 3]);
+            m.indices.extend([base, base + 1, base + 2, base, base + 2, base + 3]);
         }
         m
     }
@@ -83,19 +63,12 @@ impl Mesh {
     /// `position = r * (-cos(phi) sin(theta), cos(theta), sin(phi) sin(theta))`, with the
     /// degenerate triangle at each pole left out.
     pub fn sphere(radius: f64, segments: u32, rings: u32) -> Mesh {
-        let mut m = Mesh {
-            name: "sphere".into(),
-            ..Default::default()
-        };
+        let mut m = Mesh { name: "sphere".into(), ..Default::default() };
         for iy in 0..=rings {
             let theta = PI * iy as f64 / rings as f64;
             for ix in 0..=segments {
                 let phi = 2.0 * PI * ix as f64 / segments as f64;
-                let n = DVec3::new(
-                    -phi.cos() * theta.sin(),
-                    theta.cos(),
-                    phi.sin() * theta.sin(),
-                );
+                let n = DVec3::new(-phi.cos() * theta.sin(), theta.cos(), phi.sin() * theta.sin());
                 m.push(n * radius, n);
             }
         }
@@ -120,10 +93,7 @@ impl Mesh {
     /// A cylinder of `radius` and `height` along +Y, centred on the origin: a smooth side
     /// and two flat caps.
     pub fn cylinder(radius: f64, height: f64, segments: u32) -> Mesh {
-        let mut m = Mesh {
-            name: "cylinder".into(),
-            ..Default::default()
-        };
+        let mut m = Mesh { name: "cylinder".into(), ..Default::default() };
         let h = height / 2.0;
         let around = |i: u32| {
             let phi = 2.0 * PI * i as f64 / segments as f64;
@@ -137,8 +107,7 @@ impl Mesh {
         }
         for i in 0..segments {
             let (top0, bottom0, top1, bottom1) = (2 * i, 2 * i + 1, 2 * i + 2, 2 * i + 3);
-            m.indices
-                .extend([top0, bottom0, bottom1, top0, bottom1, top1]);
+            m.indices.extend([top0, bottom0, bottom1, top0, bottom1, top1]);
         }
         // Caps: a centre and a ring each.
         for (y, normal) in [(h, DVec3::Y), (-h, DVec3::NEG_Y)] {
@@ -199,9 +168,7 @@ pub fn load_obj(path: &Path) -> Result<ObjLoad, String> {
                 tobj::load_mtl_buf(&mut mtl.as_bytes())
             }
             Err(e) => {
-                material_errors
-                    .borrow_mut()
-                    .push(format!("{}: {e}", full.display()));
+                material_errors.borrow_mut().push(format!("{}: {e}", full.display()));
                 Err(tobj::LoadError::OpenFileFailed)
             }
         }
@@ -219,10 +186,7 @@ pub fn load_obj(path: &Path) -> Result<ObjLoad, String> {
     for model in models {
         let m = &model.mesh;
         if m.indices.is_empty() {
-            warnings.push(format!(
-                "object `{}` has no faces; it is left out",
-                model.name
-            ));
+            warnings.push(format!("object `{}` has no faces; it is left out", model.name));
             continue;
         }
         if let Some(i) = m.positions.iter().position(|c| !c.is_finite()) {
@@ -232,24 +196,16 @@ pub fn load_obj(path: &Path) -> Result<ObjLoad, String> {
                     "line {line}: vertex {} has a coordinate that is not a finite number",
                     vertex + 1
                 ),
-                None => format!(
-                    "vertex {} has a coordinate that is not a finite number",
-                    vertex + 1
-                ),
+                None => {
+                    format!("vertex {} has a coordinate that is not a finite number", vertex + 1)
+                }
             });
         }
         let position = |i: u32| {
             let i = i as usize * 3;
-            DVec3::new(
-                m.positions[i] as f64,
-                m.positions[i + 1] as f64,
-                m.positions[i + 2] as f64,
-            )
+            DVec3::new(m.positions[i] as f64, m.positions[i + 1] as f64, m.positions[i + 2] as f64)
         };
-        let mut mesh = Mesh {
-            name: model.name.clone(),
-            ..Default::default()
-        };
+        let mut mesh = Mesh { name: model.name.clone(), ..Default::default() };
         if m.normals.len() == m.positions.len() {
             for i in 0..m.positions.len() / 3 {
                 let n = DVec3::new(
@@ -272,20 +228,13 @@ pub fn load_obj(path: &Path) -> Result<ObjLoad, String> {
                 mesh.indices.extend([base, base + 1, base + 2]);
             }
         }
-        let material = m
-            .material_id
-            .and_then(|id| materials.get(id))
-            .map(material_from_mtl);
+        let material = m.material_id.and_then(|id| materials.get(id)).map(material_from_mtl);
         parts.push(ObjPart { mesh, material });
     }
     if parts.is_empty() {
         return Err("it has no triangles (no `f` lines, or only points and lines)".into());
     }
-    Ok(ObjLoad {
-        parts,
-        material_files: material_files.into_inner(),
-        warnings,
-    })
+    Ok(ObjLoad { parts, material_files: material_files.into_inner(), warnings })
 }
 
 fn material_from_mtl(m: &tobj::Material) -> Material {
@@ -351,11 +300,7 @@ mod tests {
             let n = |i: u32| DVec3::from(m.normals[i as usize].map(f64::from));
             let face = (p(tri[1]) - p(tri[0])).cross(p(tri[2]) - p(tri[0]));
             let normal = n(tri[0]) + n(tri[1]) + n(tri[2]);
-            assert!(
-                face.dot(normal) > 0.0,
-                "{} triangle {tri:?} winds inward",
-                m.name
-            );
+            assert!(face.dot(normal) > 0.0, "{} triangle {tri:?} winds inward", m.name);
         }
     }
 

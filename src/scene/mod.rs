@@ -83,13 +83,7 @@ pub struct Camera {
 
 impl Default for Camera {
     fn default() -> Self {
-        Self {
-            fov: Animated::new(45.0),
-            near: 0.1,
-            far: 100.0,
-            target: None,
-            up: DVec3::Y,
-        }
+        Self { fov: Animated::new(45.0), near: 0.1, far: 100.0, target: None, up: DVec3::Y }
     }
 }
 
@@ -152,9 +146,7 @@ impl Scene {
 
     /// Whether anything changes over time. A static scene is one frame.
     pub fn is_animated(&self) -> bool {
-        self.nodes
-            .iter()
-            .any(|n| n.transform.is_animated() || node_kind_is_animated(&n.kind))
+        self.nodes.iter().any(|n| n.transform.is_animated() || node_kind_is_animated(&n.kind))
     }
 
     /// The time of the last key anywhere in the scene.

@@ -113,12 +113,7 @@ mod tests {
 
     #[test]
     fn direction_rotation_points_local_minus_z_along_the_direction() {
-        for d in [
-            DVec3::new(1.0, -2.0, 0.5),
-            DVec3::Z,
-            DVec3::NEG_Z,
-            DVec3::NEG_Y,
-        ] {
+        for d in [DVec3::new(1.0, -2.0, 0.5), DVec3::Z, DVec3::NEG_Z, DVec3::NEG_Y] {
             let q = quat_from_direction(d);
             assert!(close(q * DVec3::NEG_Z, d.normalize()), "{d}");
         }
@@ -127,12 +122,7 @@ mod tests {
     #[test]
     fn look_at_with_up_parallel_to_the_view_direction_is_finite_and_correct() {
         let eye = DVec3::new(0.0, 10.0, 0.0);
-        for up in [
-            DVec3::Y,
-            DVec3::NEG_Y,
-            DVec3::ZERO,
-            DVec3::new(0.0, 1.0, 1e-12),
-        ] {
+        for up in [DVec3::Y, DVec3::NEG_Y, DVec3::ZERO, DVec3::new(0.0, 1.0, 1e-12)] {
             let q = look_at_rotation(eye, DVec3::ZERO, up).unwrap();
             assert!(q.is_finite());
             assert!(close(q * DVec3::NEG_Z, DVec3::NEG_Y), "up {up}");
@@ -170,10 +160,7 @@ mod tests {
         let model = DMat4::from_scale(DVec3::new(-1.0, 2.0, 1.0));
         let p = DVec3::new(1.0, 1.0, 0.0);
         let inv_t = DMat3::from_mat4(model).inverse().transpose() * p;
-        assert!(close(
-            (normal_matrix(&model) * p).normalize(),
-            inv_t.normalize()
-        ));
+        assert!(close((normal_matrix(&model) * p).normalize(), inv_t.normalize()));
     }
 
     #[test]

@@ -17,9 +17,7 @@ fn light(b: &mut Builder, func: &'static str, map: Map, pos: Position) -> Fallib
     let (kind, own): (LightKind, &[&str]) = match func {
         "directional_light" => (LightKind::Directional, &["direction"]),
         "point_light" => (
-            LightKind::Point {
-                attenuation: Animated::new(DVec3::new(1.0, 0.0, 0.0)),
-            },
+            LightKind::Point { attenuation: Animated::new(DVec3::new(1.0, 0.0, 0.0)) },
             &["attenuation"],
         ),
         _ => (

@@ -42,18 +42,14 @@ fn set(m: &mut Material, prop: &str, value: &Dynamic) -> Result<(), String> {
         "shading" => match value.clone().into_string().as_deref() {
             Ok("phong") => {}
             Ok("toon") => {
-                return Err(
-                    "`shading: \"toon\"` is not available in this version yet; use \
+                return Err("`shading: \"toon\"` is not available in this version yet; use \
                             \"phong\""
-                        .into(),
-                )
+                    .into())
             }
             _ => return Err("`shading` must be \"phong\" or \"toon\"".into()),
         },
         p if NOT_YET.contains(&p) => {
-            return Err(format!(
-                "`{p}` is not available in this version of footlight yet"
-            ))
+            return Err(format!("`{p}` is not available in this version of footlight yet"))
         }
         other => {
             return Err(format!(
@@ -72,9 +68,7 @@ fn material(b: &mut Builder, map: Map, pos: Position) -> Fallible<MaterialHandle
         set(&mut m, &key, &value).map_err(|e| runtime_error(pos, format!("material: {e}")))?;
     }
     b.scene.materials.push(m);
-    Ok(MaterialHandle {
-        id: b.scene.materials.len() - 1,
-    })
+    Ok(MaterialHandle { id: b.scene.materials.len() - 1 })
 }
 
 pub fn register(engine: &mut Engine, builder: &Shared) {

@@ -83,11 +83,7 @@ pub type Shared = Rc<RefCell<Builder>>;
 
 impl Builder {
     pub fn loc(&self, pos: Position) -> SourceLoc {
-        SourceLoc::new(
-            self.file.clone(),
-            pos.line().unwrap_or(0),
-            pos.position().unwrap_or(0),
-        )
+        SourceLoc::new(self.file.clone(), pos.line().unwrap_or(0), pos.position().unwrap_or(0))
     }
 
     pub fn add_node(&mut self, name: &str, pos: Position, kind: NodeKind) -> NodeId {
@@ -156,12 +152,9 @@ impl Builder {
     /// project folder. Returns the canonical path of an existing file.
     pub fn resolve_path(&self, path: &str) -> Result<PathBuf, String> {
         let joined = self.script_dir.join(path);
-        let canonical = joined.canonicalize().map_err(|e| {
-            format!(
-                "cannot open `{path}` (looked for {}): {e}",
-                joined.display()
-            )
-        })?;
+        let canonical = joined
+            .canonicalize()
+            .map_err(|e| format!("cannot open `{path}` (looked for {}): {e}", joined.display()))?;
         if !canonical.starts_with(&self.project_root) {
             return Err(format!(
                 "`{path}` is outside the project folder {}; scripts may only read files \
@@ -176,14 +169,9 @@ impl Builder {
 /// The folder a script's files must stay in: the nearest folder above the script that
 /// holds `footlight.toml`, `Cargo.toml` or `.git`, else the script's own folder.
 pub fn project_root(script_dir: &Path) -> PathBuf {
-    let start = script_dir
-        .canonicalize()
-        .unwrap_or_else(|_| script_dir.to_path_buf());
+    let start = script_dir.canonicalize().unwrap_or_else(|_| script_dir.to_path_buf());
     for dir in start.ancestors() {
-        if ["footlight.toml", "Cargo.toml", ".git"]
-            .iter()
-            .any(|m| dir.join(m).exists())
-        {
+        if ["footlight.toml", "Cargo.toml", ".git"].iter().any(|m| dir.join(m).exists()) {
             return dir.to_path_buf();
         }
     }
@@ -212,11 +200,7 @@ pub fn build_engine(limits: &ScriptLimits, builder: Shared) -> Engine {
     engine.on_print(move |text| eprintln!("{}: print: {text}", file.display()));
     let file = builder.borrow().file.clone();
     engine.on_debug(move |text, _, pos| {
-        eprintln!(
-            "{}:{}: debug: {text}",
-            file.display(),
-            pos.line().unwrap_or(0)
-        )
+        eprintln!("{}:{}: debug: {text}", file.display(), pos.line().unwrap_or(0))
     });
 
     values::register(&mut engine);
@@ -265,16 +249,11 @@ pub fn load_scene_from_source(
     }));
     let engine = build_engine(limits, builder.clone());
     let locate = |pos: Position, message: String| {
-        let loc = SourceLoc::new(
-            file.clone(),
-            pos.line().unwrap_or(0),
-            pos.position().unwrap_or(0),
-        );
+        let loc =
+            SourceLoc::new(file.clone(), pos.line().unwrap_or(0), pos.position().unwrap_or(0));
         Error::Located(LocatedError::with_source(loc, message, source))
     };
-    let ast = engine
-        .compile(source)
-        .map_err(|e| locate(e.1, parse_message(&e.0)))?;
+    let ast = engine.compile(source).map_err(|e| locate(e.1, parse_message(&e.0)))?;
     // Defence in depth: a panic inside Rhai or a host function is a bug, but it must reach
     // the user as an error about this script, not abort the process.
     let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| engine.run_ast(&ast)));
@@ -298,10 +277,7 @@ pub fn load_scene_from_source(
     let builder = Rc::try_unwrap(builder)
         .map_err(|_| Error::Other("internal: the script engine outlived the script".into()))?
         .into_inner();
-    Ok(LoadedScene {
-        scene: builder.scene,
-        warnings: builder.warnings,
-    })
+    Ok(LoadedScene { scene: builder.scene, warnings: builder.warnings })
 }
 
 fn parse_message(e: &rhai::ParseErrorType) -> String {
@@ -320,11 +296,7 @@ fn parse_message(e: &rhai::ParseErrorType) -> String {
 /// The innermost error's position and a message for it.
 fn runtime_message(e: &EvalAltResult, limits: &ScriptLimits) -> (Position, String) {
     let inner = e.unwrap_inner();
-    let pos = if inner.position().is_none() {
-        e.position()
-    } else {
-        inner.position()
-    };
+    let pos = if inner.position().is_none() { e.position() } else { inner.position() };
     let message = match inner {
         EvalAltResult::ErrorRuntime(value, _) => value.to_string(),
         EvalAltResult::ErrorTooManyOperations(_) => format!(

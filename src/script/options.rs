@@ -29,10 +29,7 @@ pub fn number_arg(ctx: &NativeCallContext, what: &str, value: &Dynamic) -> Falli
 }
 
 pub fn as_number(value: &Dynamic) -> Option<f64> {
-    value
-        .as_float()
-        .ok()
-        .or_else(|| value.as_int().ok().map(|i| i as f64))
+    value.as_float().ok().or_else(|| value.as_int().ok().map(|i| i as f64))
 }
 
 /// The type of a value in words, for messages.
@@ -58,9 +55,7 @@ fn distance(a: &str, b: &str) -> usize {
         let mut prev = row[0];
         row[0] = i + 1;
         for (j, cb) in b.iter().enumerate() {
-            let next = (prev + usize::from(ca != *cb))
-                .min(row[j] + 1)
-                .min(row[j + 1] + 1);
+            let next = (prev + usize::from(ca != *cb)).min(row[j] + 1).min(row[j + 1] + 1);
             prev = row[j + 1];
             row[j + 1] = next;
         }
@@ -193,19 +188,14 @@ pub fn check_finite(n: f64) -> Result<(), String> {
     if n.is_finite() {
         Ok(())
     } else {
-        Err(format!(
-            "is {n}; every number must be finite (a division by zero?)"
-        ))
+        Err(format!("is {n}; every number must be finite (a division by zero?)"))
     }
 }
 
 /// A colour value: `rgb(..)`; each component finite, `>= 0` and at most [`MAX_COLOUR`].
 pub fn value_to_colour(value: &Dynamic) -> Result<DVec3, String> {
     let Some(c) = value.clone().try_cast::<Rgb>() else {
-        return Err(format!(
-            "must be a colour rgb(r, g, b), not {}",
-            describe(value)
-        ));
+        return Err(format!("must be a colour rgb(r, g, b), not {}", describe(value)));
     };
     check_colour(c.0)?;
     Ok(c.0)
@@ -217,14 +207,10 @@ pub fn check_colour(c: DVec3) -> Result<(), String> {
         return Err(format!("{shown} is not finite"));
     }
     if c.min_element() < 0.0 {
-        return Err(format!(
-            "{shown} has a negative component; colours are linear RGB, each >= 0"
-        ));
+        return Err(format!("{shown} has a negative component; colours are linear RGB, each >= 0"));
     }
     if c.max_element() > MAX_COLOUR {
-        return Err(format!(
-            "{shown} has a component above the largest allowed, {MAX_COLOUR:e}"
-        ));
+        return Err(format!("{shown} has a component above the largest allowed, {MAX_COLOUR:e}"));
     }
     Ok(())
 }

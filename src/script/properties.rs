@@ -237,10 +237,7 @@ pub fn apply(b: &mut Builder, id: NodeId, prop: &str, value: &Dynamic) -> Result
             _ => return Err("only point and spot lights have attenuation".into()),
         },
         (angle @ ("inner" | "outer"), Value::Number(n)) => match &mut node.kind {
-            NodeKind::Light(Light {
-                kind: LightKind::Spot { inner, outer, .. },
-                ..
-            }) => {
+            NodeKind::Light(Light { kind: LightKind::Spot { inner, outer, .. }, .. }) => {
                 if angle == "inner" {
                     inner.base = n
                 } else {
@@ -273,10 +270,7 @@ pub fn apply(b: &mut Builder, id: NodeId, prop: &str, value: &Dynamic) -> Result
 /// camera's near plane before its far plane.
 pub fn validate(b: &Builder, id: NodeId) -> Result<(), String> {
     match &b.scene.nodes[id].kind {
-        NodeKind::Light(Light {
-            kind: LightKind::Spot { inner, outer, .. },
-            ..
-        }) => {
+        NodeKind::Light(Light { kind: LightKind::Spot { inner, outer, .. }, .. }) => {
             if inner.base > outer.base {
                 return Err(format!(
                     "inner ({}) is larger than outer ({}); the inner cone must lie within the \
@@ -329,11 +323,9 @@ pub fn get(b: &Builder, id: NodeId, prop: &str) -> Result<Dynamic, String> {
             LightKind::Directional => return Err("a directional light has no attenuation".into()),
         },
         ("inner" | "outer", Some(l), _) => match &l.kind {
-            LightKind::Spot { inner, outer, .. } => Dynamic::from(if prop == "inner" {
-                inner.base
-            } else {
-                outer.base
-            }),
+            LightKind::Spot { inner, outer, .. } => {
+                Dynamic::from(if prop == "inner" { inner.base } else { outer.base })
+            }
             _ => return Err(format!("only spot lights have `{prop}`")),
         },
         (_, _, NodeKind::Camera(c)) => match prop {
@@ -341,10 +333,7 @@ pub fn get(b: &Builder, id: NodeId, prop: &str) -> Result<Dynamic, String> {
             "near" => Dynamic::from(c.near),
             "far" => Dynamic::from(c.far),
             "up" => Dynamic::from(Vec3(c.up)),
-            "target" => c
-                .target
-                .as_ref()
-                .map_or(Dynamic::UNIT, |t| Dynamic::from(Vec3(t.base))),
+            "target" => c.target.as_ref().map_or(Dynamic::UNIT, |t| Dynamic::from(Vec3(t.base))),
             _ => return Err(format!("the camera has no property `{prop}`")),
         },
         _ => {
@@ -375,9 +364,7 @@ pub fn key(
         ));
     }
     if !time.is_finite() {
-        return Err(format!(
-            "the key time ({time}) must be a finite number of seconds"
-        ));
+        return Err(format!("the key time ({time}) must be a finite number of seconds"));
     }
     let parsed = parse(kind, prop, value)?;
     let node = &mut b.scene.nodes[id];
@@ -452,12 +439,8 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
         );
     }
     let b = builder.clone();
-    engine.register_fn("to_string", move |h: &mut NodeHandle| {
-        b.borrow().describe(h.id)
-    });
+    engine.register_fn("to_string", move |h: &mut NodeHandle| b.borrow().describe(h.id));
     let b = builder.clone();
-    engine.register_fn("to_debug", move |h: &mut NodeHandle| {
-        b.borrow().describe(h.id)
-    });
+    engine.register_fn("to_debug", move |h: &mut NodeHandle| b.borrow().describe(h.id));
     engine.register_fn("==", |a: NodeHandle, b: NodeHandle| a == b);
 }

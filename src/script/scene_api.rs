@@ -60,10 +60,7 @@ fn primitive(
 }
 
 fn with_transform<'a>(own: &[&'a str]) -> Vec<&'a str> {
-    own.iter()
-        .copied()
-        .chain(TRANSFORM.iter().copied())
-        .collect()
+    own.iter().copied().chain(TRANSFORM.iter().copied()).collect()
 }
 
 fn settings(b: &mut Builder, map: Map, pos: Position) -> Fallible<()> {
@@ -237,22 +234,14 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
         )?;
         let mut o = o;
         let size = positive(&mut o, "size", 10.0)?;
-        primitive(&mut b.borrow_mut(), o, format!("plane:{size}"), || {
-            Mesh::plane(size)
-        })
+        primitive(&mut b.borrow_mut(), o, format!("plane:{size}"), || Mesh::plane(size))
     });
     let b = builder.clone();
     engine.register_fn("cube", move |ctx: NativeCallContext, map: Map| {
-        let mut o = Options::new(
-            "cube",
-            map,
-            &with_transform(&["size", "material"]),
-            ctx.call_position(),
-        )?;
+        let mut o =
+            Options::new("cube", map, &with_transform(&["size", "material"]), ctx.call_position())?;
         let size = positive(&mut o, "size", 1.0)?;
-        primitive(&mut b.borrow_mut(), o, format!("cube:{size}"), || {
-            Mesh::cube(size)
-        })
+        primitive(&mut b.borrow_mut(), o, format!("cube:{size}"), || Mesh::cube(size))
     });
     let b = builder.clone();
     engine.register_fn("sphere", move |ctx: NativeCallContext, map: Map| {
@@ -262,9 +251,7 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
         let segments = o.count("segments", 3, MAX_TESSELLATION)?.unwrap_or(32);
         let rings = o.count("rings", 2, MAX_TESSELLATION)?.unwrap_or(16);
         let key = format!("sphere:{radius}:{segments}:{rings}");
-        primitive(&mut b.borrow_mut(), o, key, || {
-            Mesh::sphere(radius, segments, rings)
-        })
+        primitive(&mut b.borrow_mut(), o, key, || Mesh::sphere(radius, segments, rings))
     });
     let b = builder.clone();
     engine.register_fn("cylinder", move |ctx: NativeCallContext, map: Map| {
@@ -274,37 +261,27 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
         let height = positive(&mut o, "height", 1.0)?;
         let segments = o.count("segments", 3, MAX_TESSELLATION)?.unwrap_or(32);
         let key = format!("cylinder:{radius}:{height}:{segments}");
-        primitive(&mut b.borrow_mut(), o, key, || {
-            Mesh::cylinder(radius, height, segments)
-        })
+        primitive(&mut b.borrow_mut(), o, key, || Mesh::cylinder(radius, height, segments))
     });
     let b = builder.clone();
-    engine.register_fn(
-        "mesh",
-        move |ctx: NativeCallContext, path: &str, map: Map| {
-            mesh(&mut b.borrow_mut(), path, map, ctx.call_position())
-        },
-    );
+    engine.register_fn("mesh", move |ctx: NativeCallContext, path: &str, map: Map| {
+        mesh(&mut b.borrow_mut(), path, map, ctx.call_position())
+    });
     let b = builder.clone();
     engine.register_fn("mesh", move |ctx: NativeCallContext, path: &str| {
         mesh(&mut b.borrow_mut(), path, Map::new(), ctx.call_position())
     });
     let b = builder.clone();
-    engine.register_fn(
-        "group",
-        move |ctx: NativeCallContext, map: Map| -> Fallible<NodeHandle> {
-            let o = Options::new("group", map, TRANSFORM, ctx.call_position())?;
-            let mut b = b.borrow_mut();
-            let id = b.add_node("group", ctx.call_position(), NodeKind::Group);
-            apply_remaining(&mut b, id, o)?;
-            Ok(NodeHandle { id })
-        },
-    );
+    engine.register_fn("group", move |ctx: NativeCallContext, map: Map| -> Fallible<NodeHandle> {
+        let o = Options::new("group", map, TRANSFORM, ctx.call_position())?;
+        let mut b = b.borrow_mut();
+        let id = b.add_node("group", ctx.call_position(), NodeKind::Group);
+        apply_remaining(&mut b, id, o)?;
+        Ok(NodeHandle { id })
+    });
     let b = builder.clone();
     engine.register_fn("group", move |ctx: NativeCallContext| {
-        let id = b
-            .borrow_mut()
-            .add_node("group", ctx.call_position(), NodeKind::Group);
+        let id = b.borrow_mut().add_node("group", ctx.call_position(), NodeKind::Group);
         NodeHandle { id }
     });
 

@@ -46,35 +46,17 @@ pub fn register(engine: &mut Engine) {
     engine.register_type_with_name::<Vec3>("Vec3");
     engine.register_type_with_name::<Rgb>("Rgb");
 
-    engine.register_fn(
-        "vec3",
-        |ctx: NativeCallContext, x: Dynamic, y: Dynamic, z: Dynamic| {
-            finite3(&ctx, "vec3", x, y, z).map(Vec3)
-        },
-    );
-    engine.register_fn(
-        "rgb",
-        |ctx: NativeCallContext, r: Dynamic, g: Dynamic, b: Dynamic| {
-            finite3(&ctx, "rgb", r, g, b).map(Rgb)
-        },
-    );
+    engine.register_fn("vec3", |ctx: NativeCallContext, x: Dynamic, y: Dynamic, z: Dynamic| {
+        finite3(&ctx, "vec3", x, y, z).map(Vec3)
+    });
+    engine.register_fn("rgb", |ctx: NativeCallContext, r: Dynamic, g: Dynamic, b: Dynamic| {
+        finite3(&ctx, "rgb", r, g, b).map(Rgb)
+    });
 
     // Vectors.
-    engine.register_get_set(
-        "x",
-        |v: &mut Vec3| v.0.x,
-        |v: &mut Vec3, x: FLOAT| v.0.x = x,
-    );
-    engine.register_get_set(
-        "y",
-        |v: &mut Vec3| v.0.y,
-        |v: &mut Vec3, y: FLOAT| v.0.y = y,
-    );
-    engine.register_get_set(
-        "z",
-        |v: &mut Vec3| v.0.z,
-        |v: &mut Vec3, z: FLOAT| v.0.z = z,
-    );
+    engine.register_get_set("x", |v: &mut Vec3| v.0.x, |v: &mut Vec3, x: FLOAT| v.0.x = x);
+    engine.register_get_set("y", |v: &mut Vec3| v.0.y, |v: &mut Vec3, y: FLOAT| v.0.y = y);
+    engine.register_get_set("z", |v: &mut Vec3| v.0.z, |v: &mut Vec3, z: FLOAT| v.0.z = z);
     engine.register_fn("+", |a: Vec3, b: Vec3| Vec3(a.0 + b.0));
     engine.register_fn("-", |a: Vec3, b: Vec3| Vec3(a.0 - b.0));
     engine.register_fn("-", |a: Vec3| Vec3(-a.0));
@@ -89,10 +71,7 @@ pub fn register(engine: &mut Engine) {
     engine.register_fn("length", |a: &mut Vec3| a.0.length());
     engine.register_fn("normalize", |ctx: NativeCallContext, a: &mut Vec3| {
         a.0.try_normalize().map(Vec3).ok_or_else(|| {
-            runtime_error(
-                ctx.call_position(),
-                "normalize: the vector is zero and has no direction",
-            )
+            runtime_error(ctx.call_position(), "normalize: the vector is zero and has no direction")
         })
     });
     engine.register_fn("dot", |a: Vec3, b: Vec3| a.0.dot(b.0));

@@ -50,10 +50,7 @@ fn instance(backends: wgpu::Backends) -> wgpu::Instance {
 /// Every adapter wgpu finds on `backends`.
 pub fn enumerate_adapters(backends: wgpu::Backends) -> Vec<wgpu::AdapterInfo> {
     let instance = instance(backends);
-    pollster::block_on(instance.enumerate_adapters(backends))
-        .iter()
-        .map(|a| a.get_info())
-        .collect()
+    pollster::block_on(instance.enumerate_adapters(backends)).iter().map(|a| a.get_info()).collect()
 }
 
 /// One line about an adapter: name, backend, type, driver.
@@ -64,15 +61,8 @@ pub fn describe_adapter(info: &wgpu::AdapterInfo) -> String {
         .copied()
         .collect::<Vec<_>>()
         .join(" ");
-    let driver = if driver.is_empty() {
-        String::new()
-    } else {
-        format!(", driver {driver}")
-    };
-    format!(
-        "{} ({:?}, {:?}{driver})",
-        info.name, info.backend, info.device_type
-    )
+    let driver = if driver.is_empty() { String::new() } else { format!(", driver {driver}") };
+    format!("{} ({:?}, {:?}{driver})", info.name, info.backend, info.device_type)
 }
 
 /// What to tell a user whose machine offers no adapter.
@@ -81,11 +71,7 @@ pub fn no_adapter_message(choice: BackendChoice) -> String {
     let list = if found.is_empty() {
         "  (none)".to_string()
     } else {
-        found
-            .iter()
-            .map(|a| format!("  - {}", describe_adapter(a)))
-            .collect::<Vec<_>>()
-            .join("\n")
+        found.iter().map(|a| format!("  - {}", describe_adapter(a))).collect::<Vec<_>>().join("\n")
     };
     format!(
         "no GPU adapter found for --backend {} (backends {:?}).\nAdapters found on any \
@@ -131,10 +117,7 @@ impl GpuContext {
             ..Default::default()
         }))
         .map_err(|e| {
-            Error::Gpu(format!(
-                "cannot open a device on {}: {e}",
-                describe_adapter(&info)
-            ))
+            Error::Gpu(format!("cannot open a device on {}: {e}", describe_adapter(&info)))
         })?;
         let errors = Arc::new(Mutex::new(Vec::new()));
         let sink = errors.clone();
@@ -143,13 +126,7 @@ impl GpuContext {
                 errors.push(e.to_string());
             }
         }));
-        Ok(Self {
-            adapter,
-            device,
-            queue,
-            info,
-            errors,
-        })
+        Ok(Self { adapter, device, queue, info, errors })
     }
 
     /// Errors the device reported since the last call; an error when there were any.
@@ -161,10 +138,7 @@ impl GpuContext {
         if errors.is_empty() {
             Ok(())
         } else {
-            Err(Error::Gpu(format!(
-                "{what} failed on the GPU: {}",
-                errors.join("; ")
-            )))
+            Err(Error::Gpu(format!("{what} failed on the GPU: {}", errors.join("; "))))
         }
     }
 

@@ -45,10 +45,7 @@ impl LightRaw {
     /// The light relative to the camera at `eye` (positions are camera-relative on the GPU).
     pub fn from_state(light: &LightState, eye: DVec3) -> Self {
         let (cos_inner, cos_outer) = match light.kind {
-            LightType::Spot => (
-                light.inner.to_radians().cos(),
-                light.outer.to_radians().cos(),
-            ),
+            LightType::Spot => (light.inner.to_radians().cos(), light.outer.to_radians().cos()),
             _ => (0.0, 0.0),
         };
         LightRaw {
@@ -107,11 +104,7 @@ impl ObjectRaw {
         // Normals are normalized in the shader; scaling the matrix to unit size keeps the
         // products well inside f32 range for tiny or huge objects.
         let largest = n.to_cols_array().iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let n = if largest > 0.0 {
-            n * (1.0 / largest)
-        } else {
-            DMat3::ZERO
-        };
+        let n = if largest > 0.0 { n * (1.0 / largest) } else { DMat3::ZERO };
         let col = |c: DVec3| [c.x as f32, c.y as f32, c.z as f32, 0.0];
         ObjectRaw {
             model: relative.as_mat4().to_cols_array_2d(),
@@ -152,11 +145,7 @@ mod tests {
                     .iter()
                     .map(|m| (m.name.clone().unwrap_or_default(), m.offset))
                     .collect();
-                out.push((
-                    ty.name.clone().unwrap_or_default(),
-                    layouter[handle].size,
-                    members,
-                ));
+                out.push((ty.name.clone().unwrap_or_default(), layouter[handle].size, members));
             }
         }
         out
@@ -172,10 +161,7 @@ mod tests {
         assert_eq!(members.len(), offsets.len(), "member count of {name}");
         for ((wgsl_name, wgsl_offset), (rust_name, rust_offset)) in members.iter().zip(offsets) {
             assert_eq!(wgsl_name, rust_name, "member order of {name}");
-            assert_eq!(
-                *wgsl_offset as usize, *rust_offset,
-                "offset of {name}.{rust_name}"
-            );
+            assert_eq!(*wgsl_offset as usize, *rust_offset, "offset of {name}.{rust_name}");
         }
     }
 

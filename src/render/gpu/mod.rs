@@ -32,18 +32,12 @@ pub struct ShaderSource {
 impl ShaderSource {
     /// The shader compiled into footlight (a copy of shaders/phong.wgsl).
     pub fn builtin() -> Self {
-        Self {
-            text: pipeline::BUILTIN_SHADER.into(),
-            path: pipeline::BUILTIN_SHADER_PATH.into(),
-        }
+        Self { text: pipeline::BUILTIN_SHADER.into(), path: pipeline::BUILTIN_SHADER_PATH.into() }
     }
 
     pub fn from_file(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        Ok(Self {
-            text,
-            path: path.to_path_buf(),
-        })
+        Ok(Self { text, path: path.to_path_buf() })
     }
 }
 
@@ -183,11 +177,8 @@ impl GpuRenderer {
             entries: &[buffer_entry(0, &material_buffer, size_of::<MaterialRaw>())],
         });
 
-        let object_count = scene
-            .nodes
-            .iter()
-            .filter(|n| matches!(n.kind, NodeKind::Object { .. }))
-            .count();
+        let object_count =
+            scene.nodes.iter().filter(|n| matches!(n.kind, NodeKind::Object { .. })).count();
         let object_stride = align_to(size_of::<ObjectRaw>() as u64, uniform_align);
         let object_size = object_stride * object_count.max(1) as u64;
         if object_size > limits.max_buffer_size {
@@ -211,11 +202,8 @@ impl GpuRenderer {
             entries: &[buffer_entry(0, &object_buffer, size_of::<ObjectRaw>())],
         });
 
-        let light_count = scene
-            .nodes
-            .iter()
-            .filter(|n| matches!(n.kind, NodeKind::Light(_)))
-            .count();
+        let light_count =
+            scene.nodes.iter().filter(|n| matches!(n.kind, NodeKind::Light(_))).count();
         let light_size = (size_of::<LightRaw>() * light_count.max(1)) as u64;
         if light_size > limits.max_storage_buffer_binding_size as u64 {
             return Err(size_error(
@@ -243,14 +231,8 @@ impl GpuRenderer {
             label: Some("frame bind group"),
             layout: &layouts.frame,
             entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: frame_buffer.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: light_buffer.as_entire_binding(),
-                },
+                wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: light_buffer.as_entire_binding() },
             ],
         });
         if let Some(e) = pollster::block_on(scope.pop()) {
@@ -302,19 +284,11 @@ impl GpuRenderer {
 
     /// Makes the render targets for `width` x `height`, unless they exist already.
     fn ensure_targets(&mut self, width: u32, height: u32) {
-        if self
-            .targets
-            .as_ref()
-            .is_some_and(|t| t.width == width && t.height == height)
-        {
+        if self.targets.as_ref().is_some_and(|t| t.width == width && t.height == height) {
             return;
         }
         let device = &self.ctx.device;
-        let size = wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
-        };
+        let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
         let format = self.target.format();
         let texture = |label, samples, format, usage| {
             device.create_texture(&wgpu::TextureDescriptor {
@@ -329,12 +303,7 @@ impl GpuRenderer {
             })
         };
         let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT;
-        let color = texture(
-            "colour target",
-            1,
-            format,
-            attachment | wgpu::TextureUsages::COPY_SRC,
-        );
+        let color = texture("colour target", 1, format, attachment | wgpu::TextureUsages::COPY_SRC);
         let msaa = (self.samples > 1)
             .then(|| texture("msaa colour target", self.samples, format, attachment))
             .map(|t| t.create_view(&Default::default()));
@@ -372,9 +341,8 @@ impl GpuRenderer {
 
         let mut lights: Vec<LightRaw> = Vec::with_capacity(frame.lights.len());
         let mut counts = [0u32; 3];
-        for (slot, kind) in [LightType::Directional, LightType::Point, LightType::Spot]
-            .iter()
-            .enumerate()
+        for (slot, kind) in
+            [LightType::Directional, LightType::Point, LightType::Spot].iter().enumerate()
         {
             for light in frame.lights.iter().filter(|l| l.kind == *kind) {
                 lights.push(LightRaw::from_state(light, eye));
@@ -410,10 +378,7 @@ impl GpuRenderer {
         }
 
         let background = frame.background;
-        let targets = self
-            .targets
-            .as_ref()
-            .ok_or_else(|| Error::Gpu("no render target".into()))?;
+        let targets = self.targets.as_ref().ok_or_else(|| Error::Gpu("no render target".into()))?;
         let device = &self.ctx.device;
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("frame encoder"),
@@ -475,11 +440,7 @@ impl GpuRenderer {
                     rows_per_image: Some(height),
                 },
             },
-            wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            },
+            wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
         );
         queue.submit(Some(encoder.finish()));
 
@@ -504,11 +465,7 @@ impl GpuRenderer {
             decode_pixels(&rows, targets.bytes_per_pixel)
         };
         targets.readback.unmap();
-        Ok(ImageF32 {
-            width,
-            height,
-            pixels,
-        })
+        Ok(ImageF32 { width, height, pixels })
     }
 }
 
@@ -519,19 +476,9 @@ fn clear_color(target: ColorTarget, background: glam::DVec3) -> wgpu::Color {
     match target {
         ColorTarget::Float32Bits => {
             let bits = |v: f32| v.to_bits() as f64;
-            wgpu::Color {
-                r: bits(c.x),
-                g: bits(c.y),
-                b: bits(c.z),
-                a: bits(1.0),
-            }
+            wgpu::Color { r: bits(c.x), g: bits(c.y), b: bits(c.z), a: bits(1.0) }
         }
-        _ => wgpu::Color {
-            r: c.x as f64,
-            g: c.y as f64,
-            b: c.z as f64,
-            a: 1.0,
-        },
+        _ => wgpu::Color { r: c.x as f64, g: c.y as f64, b: c.z as f64, a: 1.0 },
     }
 }
 

@@ -32,10 +32,7 @@ impl ColorTarget {
             return ColorTarget::Float16Msaa;
         }
         let features = adapter.get_texture_format_features(wgpu::TextureFormat::Rgba32Float);
-        if features
-            .allowed_usages
-            .contains(wgpu::TextureUsages::RENDER_ATTACHMENT)
-        {
+        if features.allowed_usages.contains(wgpu::TextureUsages::RENDER_ATTACHMENT) {
             ColorTarget::Float32
         } else {
             ColorTarget::Float32Bits
@@ -73,12 +70,7 @@ pub fn check_wgsl(source: &str, path: &Path) -> Result<()> {
     let shown = path.display().to_string();
     let module = naga::front::wgsl::parse_str(source).map_err(|e| {
         let loc = e.location(source);
-        located(
-            path,
-            loc,
-            e.message().to_string(),
-            e.emit_to_string_with_path(source, &shown),
-        )
+        located(path, loc, e.message().to_string(), e.emit_to_string_with_path(source, &shown))
     })?;
     let mut validator = naga::valid::Validator::new(
         naga::valid::ValidationFlags::all(),
@@ -86,12 +78,7 @@ pub fn check_wgsl(source: &str, path: &Path) -> Result<()> {
     );
     validator.validate(&module).map_err(|e| {
         let loc = e.location(source);
-        located(
-            path,
-            loc,
-            e.as_inner().to_string(),
-            e.emit_to_string_with_path(source, &shown),
-        )
+        located(path, loc, e.as_inner().to_string(), e.emit_to_string_with_path(source, &shown))
     })?;
     Ok(())
 }
@@ -102,9 +89,7 @@ fn located(
     message: String,
     report: String,
 ) -> Error {
-    let (line, column) = loc.map_or((0, 0), |l| {
-        (l.line_number as usize, l.line_position as usize)
-    });
+    let (line, column) = loc.map_or((0, 0), |l| (l.line_number as usize, l.line_position as usize));
     let mut e = LocatedError::new(SourceLoc::new(path, line, column), message);
     // naga's report already shows the source line with markers; keep it whole.
     e.source_line = None;
@@ -231,11 +216,7 @@ impl Layouts {
             label: Some("object layout"),
             entries: &[uniform_entry(0, size_of::<ObjectRaw>(), true)],
         });
-        Self {
-            frame,
-            material,
-            object,
-        }
+        Self { frame, material, object }
     }
 }
 
@@ -259,11 +240,7 @@ pub fn create_pipeline(
     });
     let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some("phong pipeline layout"),
-        bind_group_layouts: &[
-            Some(&layouts.frame),
-            Some(&layouts.material),
-            Some(&layouts.object),
-        ],
+        bind_group_layouts: &[Some(&layouts.frame), Some(&layouts.material), Some(&layouts.object)],
         immediate_size: 0,
     });
     let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -295,10 +272,7 @@ pub fn create_pipeline(
             stencil: Default::default(),
             bias: Default::default(),
         }),
-        multisample: wgpu::MultisampleState {
-            count: samples,
-            ..Default::default()
-        },
+        multisample: wgpu::MultisampleState { count: samples, ..Default::default() },
         fragment: Some(wgpu::FragmentState {
             module: &module,
             entry_point: Some(target.fragment_entry()),
@@ -316,10 +290,7 @@ pub fn create_pipeline(
         cache: None,
     });
     if let Some(e) = pollster::block_on(scope.pop()) {
-        return Err(Error::Gpu(format!(
-            "{}: the GPU refused the pipeline: {e}",
-            path.display()
-        )));
+        return Err(Error::Gpu(format!("{}: the GPU refused the pipeline: {e}", path.display())));
     }
     Ok(pipeline)
 }
@@ -330,28 +301,13 @@ mod tests {
 
     #[test]
     fn lights_use_a_uniform_array_while_it_fits_and_storage_beyond() {
-        let limits = wgpu::Limits {
-            max_uniform_buffer_binding_size: 8000,
-            ..Default::default()
-        };
+        let limits = wgpu::Limits { max_uniform_buffer_binding_size: 8000, ..Default::default() };
         // 100 lights of 80 bytes fill 8000 bytes exactly.
-        assert_eq!(
-            LightBinding::choose(100, &limits, BUILTIN_SHADER),
-            LightBinding::Uniform(100)
-        );
-        assert_eq!(
-            LightBinding::choose(101, &limits, BUILTIN_SHADER),
-            LightBinding::Storage
-        );
-        assert_eq!(
-            LightBinding::choose(0, &limits, BUILTIN_SHADER),
-            LightBinding::Uniform(1)
-        );
+        assert_eq!(LightBinding::choose(100, &limits, BUILTIN_SHADER), LightBinding::Uniform(100));
+        assert_eq!(LightBinding::choose(101, &limits, BUILTIN_SHADER), LightBinding::Storage);
+        assert_eq!(LightBinding::choose(0, &limits, BUILTIN_SHADER), LightBinding::Uniform(1));
         // A shader without the standard declaration keeps its storage buffer.
-        assert_eq!(
-            LightBinding::choose(3, &limits, "fn f() {}"),
-            LightBinding::Storage
-        );
+        assert_eq!(LightBinding::choose(3, &limits, "fn f() {}"), LightBinding::Storage);
     }
 
     #[test]
@@ -361,17 +317,13 @@ mod tests {
             assert_eq!(source.lines().count(), BUILTIN_SHADER.lines().count());
             check_wgsl(&source, Path::new(BUILTIN_SHADER_PATH)).unwrap();
         }
-        assert!(LightBinding::Uniform(7)
-            .specialize(BUILTIN_SHADER)
-            .contains("array<Light, 7>"));
+        assert!(LightBinding::Uniform(7).specialize(BUILTIN_SHADER).contains("array<Light, 7>"));
     }
 
     #[test]
     fn a_broken_shader_reports_file_line_and_column() {
         let source = "fn f() -> f32 {\n    return 1.0 +;\n}\n";
-        let err = check_wgsl(source, Path::new("shaders/bad.wgsl"))
-            .unwrap_err()
-            .to_string();
+        let err = check_wgsl(source, Path::new("shaders/bad.wgsl")).unwrap_err().to_string();
         assert!(err.starts_with("shaders/bad.wgsl:2:"), "{err}");
     }
 }

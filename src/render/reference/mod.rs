@@ -57,12 +57,7 @@ impl ReferenceImage {
 /// (Vulkan / D3D), which is what the GPU uses for `samples: 4`.
 fn sample_offsets(samples: u32) -> &'static [(f64, f64)] {
     if samples >= 4 {
-        &[
-            (0.375, 0.125),
-            (0.875, 0.375),
-            (0.125, 0.625),
-            (0.625, 0.875),
-        ]
+        &[(0.375, 0.125), (0.875, 0.375), (0.125, 0.625), (0.625, 0.875)]
     } else {
         &[(0.5, 0.5)]
     }
@@ -170,10 +165,7 @@ impl ReferenceRenderer {
                 });
                 let corners = [DVec3::X, DVec3::Y, DVec3::Z];
                 let polygon: Vec<ClipVertex> = (0..3)
-                    .map(|k| ClipVertex {
-                        clip: view_proj * p[k].extend(1.0),
-                        bary: corners[k],
-                    })
+                    .map(|k| ClipVertex { clip: view_proj * p[k].extend(1.0), bary: corners[k] })
                     .collect();
                 // Near: z >= 0; far: z <= w.
                 let polygon = clip_polygon(&polygon, DVec4::new(0.0, 0.0, 1.0, 0.0));
@@ -219,16 +211,13 @@ impl ReferenceRenderer {
         // bounding box against its rows.
         let band_rows = (h / (rayon::current_num_threads() * 4)).max(1);
         let mut fragments: Vec<Option<Fragment>> = vec![None; w * h * samples];
-        fragments
-            .par_chunks_mut(band_rows * w * samples)
-            .enumerate()
-            .for_each(|(band, out)| {
-                let y0 = band * band_rows;
-                let rows = out.len() / (w * samples);
-                for (i, tri) in screen.iter().enumerate() {
-                    rasterize(tri, i as u32, y0, rows, w, offsets, out);
-                }
-            });
+        fragments.par_chunks_mut(band_rows * w * samples).enumerate().for_each(|(band, out)| {
+            let y0 = band * band_rows;
+            let rows = out.len() / (w * samples);
+            for (i, tri) in screen.iter().enumerate() {
+                rasterize(tri, i as u32, y0, rows, w, offsets, out);
+            }
+        });
 
         // Shading: once per pixel and triangle seen, at the pixel centre (as MSAA does).
         let shading = PixelShading {
@@ -241,10 +230,8 @@ impl ReferenceRenderer {
             samples,
             width: w,
         };
-        let resolved: Vec<(DVec3, Coverage, bool)> = (0..w * h)
-            .into_par_iter()
-            .map(|p| shading.pixel(p))
-            .collect();
+        let resolved: Vec<(DVec3, Coverage, bool)> =
+            (0..w * h).into_par_iter().map(|p| shading.pixel(p)).collect();
         ReferenceImage {
             width,
             height,
@@ -293,24 +280,14 @@ impl PixelShading<'_> {
                             c
                         }
                     };
-                    (
-                        Coverage::Surface {
-                            object: tri.object,
-                            triangle: tri.triangle,
-                        },
-                        colour,
-                    )
+                    (Coverage::Surface { object: tri.object, triangle: tri.triangle }, colour)
                 }
             };
             mixed |= first.is_some_and(|f| f != seen);
             first.get_or_insert(seen);
             sum += colour;
         }
-        let coverage = if mixed {
-            Coverage::Mixed
-        } else {
-            first.unwrap_or(Coverage::Background)
-        };
+        let coverage = if mixed { Coverage::Mixed } else { first.unwrap_or(Coverage::Background) };
         (sum / self.samples as f64, coverage, near)
     }
 
@@ -344,11 +321,7 @@ fn rasterize(
         return;
     }
     // Order the corners so the interior has positive edge functions.
-    let (b, c, order) = if area > 0.0 {
-        (b, c, [0, 1, 2])
-    } else {
-        (c, b, [0, 2, 1])
-    };
+    let (b, c, order) = if area > 0.0 { (b, c, [0, 1, 2]) } else { (c, b, [0, 2, 1]) };
     let area = area.abs();
     let min = a.min(b).min(c);
     let max = a.max(b).max(c);
@@ -360,11 +333,7 @@ fn rasterize(
         return;
     }
     let inward = |p: DVec2, q: DVec2| DVec2::new(-(q.y - p.y), q.x - p.x);
-    let owns = [
-        owns_edge(inward(b, c)),
-        owns_edge(inward(c, a)),
-        owns_edge(inward(a, b)),
-    ];
+    let owns = [owns_edge(inward(b, c)), owns_edge(inward(c, a)), owns_edge(inward(a, b))];
     let samples = offsets.len();
     for y in y_start..y_end {
         for x in x_start..x_end {
@@ -372,10 +341,7 @@ fn rasterize(
                 let p = DVec2::new(x as f64 + ox, y as f64 + oy);
                 // e0 is opposite corner a, e1 opposite b, e2 opposite c.
                 let e = [edge(b, c, p), edge(c, a, p), edge(a, b, p)];
-                if e.iter()
-                    .zip(owns)
-                    .any(|(&e, own)| e < 0.0 || (e == 0.0 && !own))
-                {
+                if e.iter().zip(owns).any(|(&e, own)| e < 0.0 || (e == 0.0 && !own)) {
                     continue;
                 }
                 let l = [e[0] / area, e[1] / area, e[2] / area];
@@ -407,17 +373,9 @@ fn shade_at(
 ) -> (DVec3, bool) {
     let [a, b, c] = tri.screen;
     let area = edge(a, b, c);
-    let l = [
-        edge(b, c, p) / area,
-        edge(c, a, p) / area,
-        edge(a, b, p) / area,
-    ];
+    let l = [edge(b, c, p) / area, edge(c, a, p) / area, edge(a, b, p) / area];
     // Perspective-correct barycentrics of the original triangle.
-    let weights = [
-        l[0] * tri.inv_w[0],
-        l[1] * tri.inv_w[1],
-        l[2] * tri.inv_w[2],
-    ];
+    let weights = [l[0] * tri.inv_w[0], l[1] * tri.inv_w[1], l[2] * tri.inv_w[2]];
     let total = weights[0] + weights[1] + weights[2];
     let bary =
         (tri.bary[0] * weights[0] + tri.bary[1] * weights[1] + tri.bary[2] * weights[2]) / total;
@@ -427,18 +385,9 @@ fn shade_at(
     let face = safe_normalize((p1 - p0).cross(p2 - p0), DVec3::Y);
     let normal = safe_normalize(interpolate(&world.normal), face);
     let view = safe_normalize(eye - position, normal);
-    let surfel = Surfel {
-        position,
-        normal,
-        view,
-    };
-    let near = lights
-        .iter()
-        .any(|l| shading::near_discontinuity(l, material, &surfel));
-    (
-        shading::shade(lights, scene_ambient, material, &surfel),
-        near,
-    )
+    let surfel = Surfel { position, normal, view };
+    let near = lights.iter().any(|l| shading::near_discontinuity(l, material, &surfel));
+    (shading::shade(lights, scene_ambient, material, &surfel), near)
 }
 
 #[cfg(test)]
@@ -468,14 +417,8 @@ mod tests {
         // along its vertical and horizontal edges at pixel centres too.
         let (w, h) = (6, 6);
         for (first, second) in [
-            (
-                [(0.5, 0.5), (4.5, 0.5), (4.5, 4.5)],
-                [(0.5, 0.5), (4.5, 4.5), (0.5, 4.5)],
-            ),
-            (
-                [(0.5, 0.5), (4.5, 4.5), (4.5, 0.5)],
-                [(0.5, 0.5), (0.5, 4.5), (4.5, 4.5)],
-            ),
+            ([(0.5, 0.5), (4.5, 0.5), (4.5, 4.5)], [(0.5, 0.5), (4.5, 4.5), (0.5, 4.5)]),
+            ([(0.5, 0.5), (4.5, 4.5), (4.5, 0.5)], [(0.5, 0.5), (0.5, 4.5), (4.5, 4.5)]),
         ] {
             let a = coverage(&tri(first), w, h);
             let b = coverage(&tri(second), w, h);
@@ -498,10 +441,8 @@ mod tests {
         let (w, h) = (6, 6);
         let a = coverage(&tri([(1.5, 1.5), (3.5, 1.5), (3.5, 3.5)]), w, h);
         let b = coverage(&tri([(1.5, 1.5), (3.5, 3.5), (1.5, 3.5)]), w, h);
-        let drawn: Vec<(usize, usize)> = (0..w * h)
-            .filter(|&i| a[i] || b[i])
-            .map(|i| (i % w, i / w))
-            .collect();
+        let drawn: Vec<(usize, usize)> =
+            (0..w * h).filter(|&i| a[i] || b[i]).map(|i| (i % w, i / w)).collect();
         assert_eq!(drawn, [(1, 1), (2, 1), (1, 2), (2, 2)]);
     }
 }

@@ -131,11 +131,7 @@ pub fn light_contribution(light: &LightState, m: &Material, s: &Surfel) -> DVec3
             let d = d2.sqrt();
             let l = to_light / d;
             let (ambient, direct) = terms(light, m, s, l);
-            let cone = if light.kind == LightType::Spot {
-                spot_factor(light, l)
-            } else {
-                1.0
-            };
+            let cone = if light.kind == LightType::Spot { spot_factor(light, l) } else { 1.0 };
             attenuation(light.attenuation, d) * (ambient + cone * direct)
         }
     }
@@ -177,11 +173,7 @@ mod tests {
             outer: 90.0,
         };
         let m = Material::default();
-        let s = Surfel {
-            position: DVec3::ZERO,
-            normal: DVec3::Y,
-            view: DVec3::Y,
-        };
+        let s = Surfel { position: DVec3::ZERO, normal: DVec3::Y, view: DVec3::Y };
         let c = light_contribution(&light, &m, &s);
         assert_eq!(c, 0.5 * m.ambient / 2.0);
     }
