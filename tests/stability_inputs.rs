@@ -124,3 +124,9 @@ fn a_huge_array_stops_with_an_error() {
     let (_, _, message) = error_of("let s = \"x\";\nloop { s += s; }");
     assert!(message.contains("went beyond the sandbox's limit"), "{message}");
 }
+
+#[test]
+fn scripts_have_no_clock_so_frames_are_deterministic() {
+    let (_, _, message) = error_of("let t = timestamp();");
+    assert!(message.contains("timestamp"), "{message}");
+}
