@@ -57,23 +57,24 @@ pub fn linear_from_srgb(v: f64) -> f64 {
     }
 }
 
-/// A 16-bit code value: clamp, transfer function, round to nearest.
-pub fn encode_channel16(c: f32, encoding: Encoding) -> u16 {
+/// A linear value clamped to [0, 1] and put through the encoding's transfer function
+/// (a non-finite value, which the renderers never produce, becomes 0).
+fn encoded(c: f32, encoding: Encoding) -> f64 {
     let c = if c.is_finite() { (c as f64).clamp(0.0, 1.0) } else { 0.0 };
-    let v = match encoding {
+    match encoding {
         Encoding::Srgb => srgb_from_linear(c),
         Encoding::Linear => c,
-    };
-    (v * 65535.0).round() as u16
+    }
 }
 
+/// A 16-bit code value: clamp, transfer function, round to nearest.
+pub fn encode_channel16(c: f32, encoding: Encoding) -> u16 {
+    (encoded(c, encoding) * 65535.0).round() as u16
+}
+
+/// An 8-bit code value: clamp, transfer function, round to nearest.
 pub fn encode_channel(c: f32, encoding: Encoding) -> u8 {
-    let c = if c.is_finite() { (c as f64).clamp(0.0, 1.0) } else { 0.0 };
-    let v = match encoding {
-        Encoding::Srgb => srgb_from_linear(c),
-        Encoding::Linear => c,
-    };
-    (v * 255.0).round() as u8
+    (encoded(c, encoding) * 255.0).round() as u8
 }
 
 #[cfg(test)]

@@ -4,17 +4,9 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::FrameResult;
+use super::{escape_xml as escape, FrameResult};
 use crate::output::{frame_file_name, write_atomic};
 use crate::Result;
-
-fn escape(text: &str) -> String {
-    text.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-        .replace('\'', "&apos;")
-}
 
 /// The JUnit XML of `results`.
 pub fn to_xml(results: &[FrameResult], golden: &Path) -> String {

@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::{FrameResult, Outcome};
+use super::{escape_xml as escape, FrameResult, Outcome};
 use crate::output::{frame_file_name, write_atomic};
 use crate::{Error, Result};
 
@@ -42,10 +42,6 @@ pub fn difference_picture(
         let d = (0..3).map(|c| a[c].abs_diff(g[c])).max().unwrap_or(0);
         image::Rgb(heat(d as f64 * gain / 255.0))
     })
-}
-
-fn escape(text: &str) -> String {
-    text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
 fn save(image: &image::RgbImage, path: &Path) -> Result<()> {
