@@ -343,3 +343,21 @@ fn auto_falls_back_to_the_cpu_reference_with_one_warning_line() {
     assert!(warnings[0].contains("rendering with the CPU reference renderer"), "{err}");
     assert!(project.path("out/s/frame_0000.png").is_file());
 }
+
+#[test]
+fn a_frame_too_large_for_the_cpu_reference_is_an_error_not_an_abort() {
+    let project = TestProject::new();
+    project.write("big.rhai", "settings(#{ width: 16384, height: 16384 }); cube(#{});");
+    let o = footlight(&["render", "big.rhai", "--backend", "cpu"], project.root());
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("big.rhai:1:1: settings: 16384x16384 with 1 sample(s) a pixel is too large for the CPU reference"), "{err}");
+}
+
+#[test]
+fn check_without_a_scenes_folder_says_what_to_do() {
+    let project = TestProject::new();
+    let o = footlight(&["check"], project.root());
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("pass --scenes DIR"), "{}", stderr(&o));
+}

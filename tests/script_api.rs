@@ -6,7 +6,7 @@ mod common;
 use common::TestProject;
 use footlight::scene::frame::LightType;
 use footlight::scene::{NodeKind, Scene};
-use footlight::script::{load_scene_from_source, ScriptLimits};
+use footlight::script::ScriptLimits;
 use glam::{DQuat, DVec3};
 
 fn load(source: &str) -> Scene {
@@ -20,15 +20,7 @@ fn error_of(source: &str) -> (usize, usize, String) {
 }
 
 fn error_in(project: &TestProject, source: &str, limits: &ScriptLimits) -> (usize, usize, String) {
-    let path = project.write("scene.rhai", source);
-    match load_scene_from_source(&path, source, limits) {
-        Ok(_) => panic!("the script should fail:\n{source}"),
-        Err(e) => {
-            let loc = e.location().cloned().unwrap_or_else(|| panic!("no location: {e}"));
-            assert!(loc.file.ends_with("scene.rhai"), "{loc}");
-            (loc.line, loc.column, e.to_string())
-        }
-    }
+    project.script_error(source, limits)
 }
 
 fn close(a: DVec3, b: DVec3) -> bool {

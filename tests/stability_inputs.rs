@@ -7,19 +7,10 @@ mod common;
 use std::time::{Duration, Instant};
 
 use common::TestProject;
-use footlight::script::{load_scene_from_source, ScriptLimits};
+use footlight::script::ScriptLimits;
 
 fn error_in(project: &TestProject, source: &str, limits: &ScriptLimits) -> (usize, usize, String) {
-    let path = project.write("scene.rhai", source);
-    let result = std::panic::catch_unwind(|| load_scene_from_source(&path, source, limits));
-    match result {
-        Err(_) => panic!("loading panicked:\n{source}"),
-        Ok(Ok(_)) => panic!("the script should fail:\n{source}"),
-        Ok(Err(e)) => {
-            let loc = e.location().cloned().unwrap_or_else(|| panic!("no location: {e}"));
-            (loc.line, loc.column, e.to_string())
-        }
-    }
+    project.script_error(source, limits)
 }
 
 fn error_of(source: &str) -> (usize, usize, String) {

@@ -272,7 +272,13 @@ pub fn escape_xml(text: &str) -> String {
 
 /// The scenes of a folder, sorted.
 pub fn scene_files(dir: &Path) -> Result<Vec<PathBuf>> {
-    let entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
+    let entries = std::fs::read_dir(dir).map_err(|e| {
+        Error::Other(format!(
+            "{}: cannot read the scenes folder ({e}); run from the project folder or pass \
+             --scenes DIR",
+            dir.display()
+        ))
+    })?;
     let mut scenes: Vec<PathBuf> = entries
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|e| e == "rhai"))

@@ -116,8 +116,12 @@ impl FrameRenderer {
         scene: &Scene,
         shader: &ShaderSource,
     ) -> Result<(Self, AdapterRecord)> {
+        let cpu = || -> Result<(Self, AdapterRecord)> {
+            ReferenceRenderer::check_size(scene)?;
+            Ok((FrameRenderer::Cpu, cpu_adapter()))
+        };
         let ctx = match choice {
-            BackendChoice::Cpu => return Ok((FrameRenderer::Cpu, cpu_adapter())),
+            BackendChoice::Cpu => return cpu(),
             BackendChoice::Auto => match GpuContext::new(choice) {
                 Ok(ctx) => ctx,
                 Err(Error::NoAdapter(_)) => {
@@ -125,7 +129,7 @@ impl FrameRenderer {
                         "warning: no GPU adapter found; rendering with the CPU reference renderer \
                          (slow; `footlight info` says why)"
                     );
-                    return Ok((FrameRenderer::Cpu, cpu_adapter()));
+                    return cpu();
                 }
                 Err(e) => return Err(e),
             },
@@ -212,6 +216,9 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
         None => ShaderSource::builtin(),
     };
     let (mut renderer, adapter) = FrameRenderer::open(job.backend, &scene, &shader)?;
+    if job.verify.is_some() {
+        ReferenceRenderer::check_size(&scene)?;
+    }
     if job.verify.is_some() && matches!(renderer, FrameRenderer::Cpu) {
         return Err(Error::Other(
             "--verify needs a GPU adapter to compare with the reference, and none was found".into(),

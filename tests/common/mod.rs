@@ -39,6 +39,22 @@ impl TestProject {
         path
     }
 
+    /// The error a script gets, as (line, column, whole message); fails the test if the
+    /// script loads, has no position, or panics.
+    pub fn script_error(&self, source: &str, limits: &ScriptLimits) -> (usize, usize, String) {
+        let path = self.write("scene.rhai", source);
+        let result = std::panic::catch_unwind(|| load_scene_from_source(&path, source, limits));
+        match result {
+            Err(_) => panic!("loading panicked:\n{source}"),
+            Ok(Ok(_)) => panic!("the script should fail:\n{source}"),
+            Ok(Err(e)) => {
+                let loc = e.location().cloned().unwrap_or_else(|| panic!("no location: {e}"));
+                assert!(loc.file.ends_with("scene.rhai"), "{loc}");
+                (loc.line, loc.column, e.to_string())
+            }
+        }
+    }
+
     pub fn load(&self, name: &str, text: &str) -> footlight::Result<Scene> {
         let path = self.write(name, text);
         load_scene_from_source(&path, text, &ScriptLimits::default()).map(|l| l.scene)

@@ -132,10 +132,32 @@ fn edge(a: DVec2, b: DVec2, p: DVec2) -> f64 {
     (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x)
 }
 
+/// Most samples (pixels times samples per pixel) the reference renders: its buffers take
+/// about 40 bytes a sample, so this keeps a frame near 2.5 GiB at most.
+pub const MAX_SAMPLES: u64 = 64 << 20;
+
 /// The renderer. Stateless: everything comes from the scene and the frame.
 pub struct ReferenceRenderer;
 
 impl ReferenceRenderer {
+    /// An error when the scene's frames are too large for the reference.
+    pub fn check_size(scene: &Scene) -> crate::Result<()> {
+        let s = &scene.settings;
+        let samples = s.width as u64 * s.height as u64 * sample_offsets(s.samples).len() as u64;
+        if samples > MAX_SAMPLES {
+            let message = format!(
+                "{}x{} with {} sample(s) a pixel is too large for the CPU reference renderer \
+                 (at most {MAX_SAMPLES} samples a frame); render smaller or on a GPU backend",
+                s.width, s.height, s.samples
+            );
+            return Err(match &s.loc {
+                Some(loc) => crate::Error::located(loc.clone(), format!("settings: {message}")),
+                None => crate::Error::Other(message),
+            });
+        }
+        Ok(())
+    }
+
     /// Renders `frame` of `scene` at the scene's size and sample count.
     pub fn render(scene: &Scene, frame: &FrameState) -> ReferenceImage {
         let (width, height) = (scene.settings.width, scene.settings.height);
