@@ -227,41 +227,47 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
     std::fs::create_dir_all(&job.out).map_err(|e| Error::io(&job.out, e))?;
 
     let progress = Progress::new(job.quiet, states.len());
-    let mut records = Vec::with_capacity(states.len());
     let mut verified = Vec::new();
-    let mut previous: Option<(FrameState, Vec<u8>)> = None;
-    for state in &states {
-        let frame_started = Instant::now();
-        let (bytes, copy_of) = match &previous {
-            Some((last, bytes)) if last.same_picture(state) => (bytes.clone(), Some(last.index)),
-            _ => {
-                let image = renderer.render(&scene, state)?;
-                let bytes = encode(&image, scene.settings.encoding, job.format)?;
-                if job.verify.is_some() {
-                    let reference = ReferenceRenderer::render(&scene, state);
-                    let figures = against_reference(&image, &reference, &scene, state);
-                    progress.line(&format!("verify frame {}: {figures}", state.index));
-                    verified.push((state.index, figures));
+    // Frames are encoded and written on a second thread while the next one renders; the
+    // queue holds at most two frames, so memory stays flat however many frames there are.
+    let (sender, receiver) = std::sync::mpsc::sync_channel::<Work>(2);
+    let (rendered, written) = std::thread::scope(|scope| {
+        let writer =
+            scope.spawn(|| write_frames(receiver, job, scene.settings.encoding, &progress));
+        let rendered = (|| -> Result<()> {
+            let mut previous: Option<&FrameState> = None;
+            for state in &states {
+                let started = Instant::now();
+                let work = match previous {
+                    Some(last) if last.same_picture(state) => {
+                        Work::Copy { index: state.index, time: state.time, of: last.index }
+                    }
+                    _ => {
+                        let image = renderer.render(&scene, state)?;
+                        if job.verify.is_some() {
+                            let reference = ReferenceRenderer::render(&scene, state);
+                            let figures = against_reference(&image, &reference, &scene, state);
+                            progress.line(&format!("verify frame {}: {figures}", state.index));
+                            verified.push((state.index, figures));
+                        }
+                        previous = Some(state);
+                        Work::Frame { index: state.index, time: state.time, image, started }
+                    }
+                };
+                if sender.send(work).is_err() {
+                    break; // The writer stopped on an error; it reports it.
                 }
-                (bytes, None)
             }
-        };
-        let file = frame_file_name_as(state.index, job.format);
-        write_atomic(&job.out.join(&file), &bytes)?;
-        let render_ms =
-            if copy_of.is_some() { 0.0 } else { frame_started.elapsed().as_secs_f64() * 1e3 };
-        progress.frame(&job.out.join(&file), state, render_ms, copy_of);
-        records.push(FrameRecord {
-            index: state.index,
-            time: state.time,
-            file,
-            render_ms,
-            copy_of,
+            Ok(())
+        })();
+        drop(sender);
+        let written = writer.join().unwrap_or_else(|_| {
+            Err(Error::Other("internal: the frame writer thread panicked".into()))
         });
-        if copy_of.is_none() {
-            previous = Some((state.clone(), bytes));
-        }
-    }
+        (rendered, written)
+    });
+    let records = written?;
+    rendered?;
     progress.finish();
 
     let s = &scene.settings;
@@ -306,6 +312,40 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
     Ok(RenderReport { manifest, out: job.out.clone(), warnings: loaded.warnings, verified })
 }
 
+/// A frame for the writer thread.
+enum Work {
+    /// A rendered frame to encode and write.
+    Frame { index: u32, time: f64, image: ImageF32, started: Instant },
+    /// A frame identical to frame `of`, the last one written: the same bytes again.
+    Copy { index: u32, time: f64, of: u32 },
+}
+
+/// The writer thread: encodes and writes frames as they arrive, in order.
+fn write_frames(
+    receiver: std::sync::mpsc::Receiver<Work>,
+    job: &RenderJob,
+    encoding: crate::scene::Encoding,
+    progress: &Progress,
+) -> Result<Vec<FrameRecord>> {
+    let mut records = Vec::new();
+    let mut last: Vec<u8> = Vec::new();
+    for work in receiver {
+        let (index, time, copy_of, render_ms) = match work {
+            Work::Frame { index, time, image, started } => {
+                last = encode(&image, encoding, job.format)?;
+                (index, time, None, Some(started))
+            }
+            Work::Copy { index, time, of } => (index, time, Some(of), None),
+        };
+        let file = frame_file_name_as(index, job.format);
+        write_atomic(&job.out.join(&file), &last)?;
+        let render_ms = render_ms.map_or(0.0, |s| s.elapsed().as_secs_f64() * 1e3);
+        progress.frame(&job.out.join(&file), index, time, render_ms, copy_of);
+        records.push(FrameRecord { index, time, file, render_ms, copy_of });
+    }
+    Ok(records)
+}
+
 /// A progress bar on a terminal, one line per frame otherwise, nothing when quiet.
 struct Progress {
     bar: Option<ProgressBar>,
@@ -330,7 +370,7 @@ impl Progress {
         Self { bar: None, lines: true }
     }
 
-    fn frame(&self, path: &Path, state: &FrameState, ms: f64, copy_of: Option<u32>) {
+    fn frame(&self, path: &Path, index: u32, time: f64, ms: f64, copy_of: Option<u32>) {
         if let Some(bar) = &self.bar {
             bar.inc(1);
         } else if self.lines {
@@ -338,12 +378,7 @@ impl Progress {
                 Some(i) => format!("copy of frame {i}"),
                 None => format!("{ms:.1} ms"),
             };
-            eprintln!(
-                "frame {} (t = {:.3} s): {} ({how})",
-                state.index,
-                state.time,
-                path.display()
-            );
+            eprintln!("frame {} (t = {:.3} s): {} ({how})", index, time, path.display());
         }
     }
 
