@@ -165,7 +165,9 @@ pub struct FrameRecord {
     /// Seconds.
     pub time: f64,
     pub file: String,
-    /// Wall time to render, read back and encode it; 0 when it was a copy.
+    /// Wall time from the start of its render to its file on disk, in ms; 0 for a copy.
+    /// Frames overlap (the next one renders while this one is encoded), so these add up to
+    /// more than the total.
     pub render_ms: f64,
     /// The frame it is a byte-for-byte copy of, when the scene did not change between them.
     #[serde(skip_serializing_if = "Option::is_none")]
