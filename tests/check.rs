@@ -208,11 +208,7 @@ fn chromium() -> Option<&'static str> {
     if Path::new(path).exists() {
         return Some(path);
     }
-    if std::env::var_os("CI").is_some() {
-        panic!("chromium is not installed in CI (.ci/run installs the Debian package chromium)");
-    }
-    eprintln!("\n*** TEST NOT RUN: the report's browser test needs /usr/bin/chromium ***\n");
-    None
+    common::not_run("report in chromium", "/usr/bin/chromium (Debian package chromium) is absent")
 }
 
 #[test]

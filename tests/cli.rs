@@ -8,13 +8,22 @@ use std::process::{Command, Output};
 use common::TestProject;
 
 fn footlight(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_footlight"))
-        .args(args)
-        .current_dir(dir)
-        .env("FOOTLIGHT_TEST", "1")
-        .output()
-        .expect("footlight runs")
+    footlight_with(args, dir, &[])
 }
+
+/// Runs the binary with extra environment variables.
+fn footlight_with(args: &[&str], dir: &Path, env: &[(&str, &str)]) -> Output {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_footlight"));
+    command.args(args).current_dir(dir);
+    for (key, value) in env {
+        command.env(key, value);
+    }
+    command.output().expect("footlight runs")
+}
+
+/// The Vulkan loader pointed at a driver that does not exist: no Vulkan adapter remains.
+const NO_VULKAN: [(&str, &str); 2] =
+    [("VK_DRIVER_FILES", "/nonexistent/icd.json"), ("VK_ICD_FILENAMES", "/nonexistent/icd.json")];
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
@@ -204,14 +213,8 @@ fn info_lists_adapters_and_the_choice() {
 fn a_missing_adapter_lists_what_was_found_and_how_to_get_one() {
     let project = TestProject::new();
     project.write("s.rhai", "cube(#{});");
-    // Point the Vulkan loader at a driver that does not exist: no Vulkan adapter remains.
-    let o = Command::new(env!("CARGO_BIN_EXE_footlight"))
-        .args(["render", "s.rhai", "--backend", "vulkan"])
-        .current_dir(project.root())
-        .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
-        .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
-        .output()
-        .unwrap();
+    let o =
+        footlight_with(&["render", "s.rhai", "--backend", "vulkan"], project.root(), &NO_VULKAN);
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(err.contains("no GPU adapter found for --backend vulkan"), "{err}");
@@ -230,13 +233,9 @@ fn backend_cpu_renders_without_any_gpu_and_matches_the_gpu() {
          plane(#{ size: 4 }); sphere(#{ radius: 0.6, position: vec3(0, 0.6, 0) });
          point_light(#{ position: vec3(1, 2, 1), attenuation: vec3(1, 0.1, 0.05) });",
     );
-    // The Vulkan loader finds no driver: the CPU backend must not care.
-    let o = Command::new(env!("CARGO_BIN_EXE_footlight"))
-        .args(["render", "s.rhai", "--backend", "cpu", "--out", "cpu", "--format", "exr"])
-        .current_dir(project.root())
-        .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
-        .output()
-        .unwrap();
+    // No Vulkan driver: the CPU backend must not care.
+    let args = ["render", "s.rhai", "--backend", "cpu", "--out", "cpu", "--format", "exr"];
+    let o = footlight_with(&args, project.root(), &NO_VULKAN);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let text = std::fs::read_to_string(project.path("cpu/manifest.json")).unwrap();
     assert!(text.contains("\"backend\": \"cpu\""), "{text}");
@@ -327,15 +326,9 @@ fn verify_prints_figures_per_frame_and_in_total() {
 fn auto_falls_back_to_the_cpu_reference_with_one_warning_line() {
     let project = TestProject::new();
     project.write("s.rhai", "settings(#{ width: 16, height: 16 }); sphere(#{}); point_light(#{ position: vec3(0, 2, 2) });");
-    // WGPU_BACKEND narrows auto to Vulkan, whose loader then finds no driver.
-    let o = Command::new(env!("CARGO_BIN_EXE_footlight"))
-        .args(["render", "s.rhai"])
-        .current_dir(project.root())
-        .env("WGPU_BACKEND", "vulkan")
-        .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
-        .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
-        .output()
-        .unwrap();
+    // WGPU_BACKEND narrows auto to Vulkan, which then finds no driver.
+    let env = [("WGPU_BACKEND", "vulkan"), NO_VULKAN[0], NO_VULKAN[1]];
+    let o = footlight_with(&["render", "s.rhai"], project.root(), &env);
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(0), "{err}");
     let warnings: Vec<&str> = err.lines().filter(|l| l.starts_with("warning:")).collect();

@@ -2,7 +2,7 @@
 //! and by the CPU reference: the GPU must match on interior pixels (shading.md, "Accuracy").
 //!
 //! The bar: max absolute error 1e-3 in linear float (a scene may set its own bound in a
-//! `// tolerance: max_error=E` comment, with the reason), more than one 8-bit code off on
+//! `// check: max_error=E` comment, with the reason), more than one 8-bit code off on
 //! at most 0.1% of interior pixels, and no NaN or Inf anywhere.
 
 mod common;
@@ -11,6 +11,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use footlight::accuracy::{against_reference, Figures, Tolerances};
+use footlight::check::SceneHeader;
 use footlight::render::gpu::{GpuRenderer, ShaderSource};
 use footlight::render::reference::ReferenceRenderer;
 use footlight::script::{load_scene, ScriptLimits};
@@ -26,20 +27,12 @@ fn scenes() -> Vec<PathBuf> {
     scenes
 }
 
-/// The scene's tolerances: the default, or its `// tolerance: max_error=E` line.
+/// The scene's tolerances: the default, or the bound of its `// check: max_error=E` line.
 fn tolerances(script: &Path) -> Tolerances {
     let text = std::fs::read_to_string(script).unwrap();
-    let mut t = Tolerances::default();
-    for line in text.lines() {
-        if let Some(rest) = line.trim().strip_prefix("// tolerance:") {
-            for pair in rest.split_whitespace() {
-                if let Some(v) = pair.strip_prefix("max_error=") {
-                    t.max_error = v.parse().expect("a number after max_error=");
-                }
-            }
-        }
-    }
-    t
+    let header = SceneHeader::parse(script, &text).unwrap_or_else(|e| panic!("{e}"));
+    let default = Tolerances::default();
+    Tolerances { max_error: header.max_error.unwrap_or(default.max_error), ..default }
 }
 
 fn verify(script: &Path) -> Option<Figures> {

@@ -96,6 +96,9 @@ pub struct SceneHeader {
     pub frames: Option<Vec<u32>>,
     pub flip_mean: Option<f32>,
     pub flip_p99: Option<f32>,
+    /// The GPU-against-reference bound on interior pixels (linear float) for this scene,
+    /// when the default of `--verify` does not fit it (the conformance test reads it).
+    pub max_error: Option<f64>,
 }
 
 impl SceneHeader {
@@ -121,6 +124,9 @@ impl SceneHeader {
                     }
                     "flip_p99" => {
                         h.flip_p99 = Some(value.parse().map_err(|_| bad("a number in [0, 1]"))?)
+                    }
+                    "max_error" => {
+                        h.max_error = Some(value.parse().map_err(|_| bad("a number, like 5e-3"))?)
                     }
                     "frames" => {
                         let frames: std::result::Result<Vec<u32>, _> =
@@ -373,12 +379,13 @@ mod tests {
     fn headers_set_thresholds_and_frames_and_refuse_typos() {
         let h = SceneHeader::parse(
             Path::new("s.rhai"),
-            "// a scene\n// check: tolerance=2 max_pixels=0.5% frames=0,3\ncube(#{});",
+            "// a scene\n// check: tolerance=2 max_pixels=0.5% frames=0,3 max_error=5e-3\ncube(#{});",
         )
         .unwrap();
         assert_eq!(h.tolerance, Some(2));
         assert_eq!(h.allowed, Some(Allowance::Share(0.005)));
         assert_eq!(h.frames, Some(vec![0, 3]));
+        assert_eq!(h.max_error, Some(5e-3));
         let e = SceneHeader::parse(Path::new("s.rhai"), "\n// check: tolerence=2").unwrap_err();
         assert!(e.to_string().starts_with("s.rhai:2:1: check header: `tolerence=2`"), "{e}");
     }

@@ -75,17 +75,7 @@ pub fn test_backend() -> BackendChoice {
 pub fn gpu(test: &str) -> Option<GpuContext> {
     match GpuContext::new(test_backend()) {
         Ok(ctx) => Some(ctx),
-        Err(e) => {
-            if std::env::var_os("CI").is_some() {
-                panic!("{test}: no GPU adapter in CI, which is a failure:\n{e}");
-            }
-            // Written to the real stderr, which the test harness does not capture.
-            let _ = writeln!(
-                std::io::stderr(),
-                "\n*** GPU TEST NOT RUN: {test}: no adapter ({e}) ***\n"
-            );
-            None
-        }
+        Err(e) => not_run(test, &format!("no GPU adapter ({e})")),
     }
 }
 
@@ -104,12 +94,15 @@ pub fn external_assets(test: &str) -> Option<PathBuf> {
     if dir.is_dir() {
         return Some(dir);
     }
+    not_run(test, "../shared/assets/ext (third-party OBJ models) is absent")
+}
+
+/// A test that cannot run here: a failure in CI (`CI` set); elsewhere a loud note on the
+/// real stderr (which the test harness does not capture), and `None`.
+pub fn not_run<T>(test: &str, why: &str) -> Option<T> {
     if std::env::var_os("CI").is_some() {
-        panic!("{test}: ../shared/assets/ext is missing in CI");
+        panic!("{test}: {why}; in CI that is a failure");
     }
-    let _ = writeln!(
-        std::io::stderr(),
-        "\n*** TEST NOT RUN: {test}: ../shared/assets/ext (third-party OBJ models) is absent ***\n"
-    );
+    let _ = writeln!(std::io::stderr(), "\n*** TEST NOT RUN: {test}: {why} ***\n");
     None
 }

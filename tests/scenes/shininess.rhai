@@ -1,5 +1,5 @@
 // Conformance: shininess 0 (pow(0, 0) = 1), 1, 128 and 1e4 on four spheres.
-// tolerance: max_error=5e-3
+// check: max_error=5e-3
 // (shininess 1e4: pow(x, s) = exp2(s log2 x) in f32 carries an error of about 3.3e-7 s,
 //  3.3e-3 at s = 1e4, on the highlight; the other spheres stay far below 1e-3.)
 settings(#{ width: 160, height: 90, background: rgb(0.05, 0.05, 0.08) });

@@ -90,11 +90,13 @@ fn located(
     report: String,
 ) -> Error {
     let (line, column) = loc.map_or((0, 0), |l| (l.line_number as usize, l.line_position as usize));
-    let mut e = LocatedError::new(SourceLoc::new(path, line, column), message);
-    // naga's report already shows the source line with markers; keep it whole.
-    e.source_line = None;
-    e.message = format!("{}\n{}", e.message, report.trim_end());
-    Error::Located(e)
+    // naga's report already shows the source line with markers; it follows the message
+    // whole, so no source line of our own.
+    Error::Located(LocatedError {
+        loc: SourceLoc::new(path, line, column),
+        message: format!("{message}\n{}", report.trim_end()),
+        source_line: None,
+    })
 }
 
 /// How many lights of each type a scene has: the shader's override constants.
