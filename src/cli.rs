@@ -7,7 +7,7 @@ use std::time::Duration;
 use clap::{Args, Parser, Subcommand};
 
 use crate::accuracy::Tolerances;
-use crate::output::Format;
+use crate::output::{Compression, Format};
 use crate::render::gpu::BackendChoice;
 use crate::scene::Encoding;
 use crate::script::ScriptLimits;
@@ -60,6 +60,9 @@ pub struct RenderArgs {
     /// File format: 8-bit PNG, 16-bit PNG, or linear float EXR.
     #[arg(long, value_enum, default_value_t = Format::Png)]
     pub format: Format,
+    /// How hard the PNG encoder works (the pixels are the same at every level).
+    #[arg(long, value_enum, value_name = "LEVEL", default_value_t = Compression::Default)]
+    pub png_compression: Compression,
     /// Also render each frame with the CPU reference and print the error figures; exit 1
     /// when they exceed the tolerances.
     #[arg(long)]

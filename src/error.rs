@@ -60,7 +60,8 @@ impl LocatedError {
     }
 }
 
-fn read_line(file: &Path, line: usize) -> Option<String> {
+/// Line `line` (1-based) of `file`, if it can be read.
+pub fn read_line(file: &Path, line: usize) -> Option<String> {
     if line == 0 {
         return None;
     }

@@ -1,5 +1,6 @@
 //! `footlight render`: run a script, render its frames, write them and the manifest.
 
+use std::collections::HashMap;
 use std::io::IsTerminal;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -11,8 +12,8 @@ use crate::accuracy::{against_reference, Figures, Tolerances};
 use crate::cli::RenderArgs;
 use crate::image::ImageF32;
 use crate::output::{
-    default_out_dir, encode, frame_file_name_as, write_atomic, AdapterRecord, Format, FrameRecord,
-    Manifest, SettingsRecord,
+    content_hash, default_out_dir, encode, frame_file_name_as, write_atomic, AdapterRecord,
+    Compression, Format, FrameRecord, Manifest, SettingsRecord,
 };
 use crate::render::gpu::{BackendChoice, GpuContext, GpuRenderer, ShaderSource};
 use crate::render::reference::ReferenceRenderer;
@@ -37,6 +38,7 @@ pub struct RenderJob {
     /// A WGSL file to build the pipeline from instead of the built-in shader.
     pub shader: Option<PathBuf>,
     pub format: Format,
+    pub compression: Compression,
     /// Compare every rendered frame with the CPU reference, against these tolerances.
     pub verify: Option<Tolerances>,
     pub limits: ScriptLimits,
@@ -55,6 +57,7 @@ impl RenderJob {
             backend: BackendChoice::Auto,
             shader: None,
             format: Format::Png,
+            compression: Compression::Default,
             verify: None,
             limits: ScriptLimits::default(),
             quiet: true,
@@ -85,6 +88,7 @@ impl RenderJob {
             backend: args.backend.backend,
             shader: args.backend.shader.clone(),
             format: args.format,
+            compression: args.png_compression,
             verify: args.verify.then(|| args.tolerances.tolerances()),
             limits: args.limits.limits(),
             quiet: args.quiet,
@@ -144,6 +148,20 @@ impl FrameRenderer {
         };
         let renderer = GpuRenderer::new(ctx, scene, shader)?;
         Ok((FrameRenderer::Gpu(Box::new(renderer)), adapter))
+    }
+
+    /// A renderer for a changed scene or shader, on the same device, keeping what did not
+    /// change (see [`GpuRenderer::rebuild`]); `self` is untouched on error.
+    pub fn rebuild(&self, scene: &Scene, shader: &ShaderSource) -> Result<Self> {
+        match self {
+            FrameRenderer::Gpu(gpu) => {
+                Ok(FrameRenderer::Gpu(Box::new(gpu.rebuild(scene, shader)?)))
+            }
+            FrameRenderer::Cpu => {
+                ReferenceRenderer::check_size(scene)?;
+                Ok(FrameRenderer::Cpu)
+            }
+        }
     }
 
     pub fn render(&mut self, scene: &Scene, frame: &FrameState) -> Result<ImageF32> {
@@ -228,46 +246,22 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
 
     let progress = Progress::new(job.quiet, states.len());
     let mut verified = Vec::new();
-    // Frames are encoded and written on a second thread while the next one renders; the
-    // queue holds at most two frames, so memory stays flat however many frames there are.
-    let (sender, receiver) = std::sync::mpsc::sync_channel::<Work>(2);
-    let (rendered, written) = std::thread::scope(|scope| {
-        let writer =
-            scope.spawn(|| write_frames(receiver, job, scene.settings.encoding, &progress));
-        let rendered = (|| -> Result<()> {
-            let mut previous: Option<&FrameState> = None;
-            for state in &states {
-                let started = Instant::now();
-                let work = match previous {
-                    Some(last) if last.same_picture(state) => {
-                        Work::Copy { index: state.index, time: state.time, of: last.index }
-                    }
-                    _ => {
-                        let image = renderer.render(&scene, state)?;
-                        if job.verify.is_some() {
-                            let reference = ReferenceRenderer::render(&scene, state);
-                            let figures = against_reference(&image, &reference, &scene, state);
-                            progress.line(&format!("verify frame {}: {figures}", state.index));
-                            verified.push((state.index, figures));
-                        }
-                        previous = Some(state);
-                        Work::Frame { index: state.index, time: state.time, image, started }
-                    }
-                };
-                if sender.send(work).is_err() {
-                    break; // The writer stopped on an error; it reports it.
-                }
-            }
-            Ok(())
-        })();
-        drop(sender);
-        let written = writer.join().unwrap_or_else(|_| {
-            Err(Error::Other("internal: the frame writer thread panicked".into()))
-        });
-        (rendered, written)
-    });
-    let records = written?;
-    rendered?;
+    let pass = FramePass {
+        out: &job.out,
+        format: job.format,
+        compression: job.compression,
+        on_disk: None,
+        stop: &|| false,
+    };
+    let done = pass.run(&mut renderer, &scene, &states, &progress, |state, image| {
+        if job.verify.is_some() {
+            let reference = ReferenceRenderer::render(&scene, state);
+            let figures = against_reference(image, &reference, &scene, state);
+            progress.line(&format!("verify frame {}: {figures}", state.index));
+            verified.push((state.index, figures));
+        }
+    })?;
+    let records = done.frames.into_iter().map(|f| f.record).collect();
     progress.finish();
 
     let s = &scene.settings;
@@ -312,6 +306,128 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
     Ok(RenderReport { manifest, out: job.out.clone(), warnings: loaded.warnings, verified })
 }
 
+/// One pass of frames through a renderer and a writer thread: the GPU renders frame N+1
+/// while frame N is encoded and written. The queue between them holds at most two frames,
+/// so memory stays flat however many frames there are.
+pub(crate) struct FramePass<'a> {
+    pub out: &'a Path,
+    pub format: Format,
+    pub compression: Compression,
+    /// The hash of each frame file already on disk (watch): a frame whose new bytes hash
+    /// the same is not written again.
+    pub on_disk: Option<&'a HashMap<u32, u64>>,
+    /// Asked before each frame; `true` ends the pass early (watch: a newer change came, or
+    /// Ctrl-C).
+    pub stop: &'a (dyn Fn() -> bool + Sync),
+}
+
+/// A frame a pass finished.
+pub(crate) struct PassFrame {
+    pub record: FrameRecord,
+    /// The hash of the file's bytes.
+    pub hash: u64,
+    /// Whether the file was written (false: the same bytes were on disk already).
+    pub written: bool,
+    /// When the frame was on disk (or found to be there already).
+    pub done: Instant,
+}
+
+pub(crate) struct PassDone {
+    /// The frames finished, in order.
+    pub frames: Vec<PassFrame>,
+    /// Whether `stop` ended the pass before its last frame.
+    pub stopped: bool,
+}
+
+impl FramePass<'_> {
+    /// Renders `states` in order and writes each frame; a frame showing the same picture
+    /// as the last one rendered is written from the same bytes without rendering. Each
+    /// rendered image goes to `inspect` first (verification).
+    pub fn run(
+        &self,
+        renderer: &mut FrameRenderer,
+        scene: &Scene,
+        states: &[FrameState],
+        progress: &Progress,
+        mut inspect: impl FnMut(&FrameState, &ImageF32),
+    ) -> Result<PassDone> {
+        let encoding = scene.settings.encoding;
+        let (sender, receiver) = std::sync::mpsc::sync_channel::<Work>(2);
+        let (rendered, written) = std::thread::scope(|scope| {
+            let writer = scope.spawn(|| self.write_frames(receiver, encoding, progress));
+            let rendered = (|| -> Result<bool> {
+                let mut previous: Option<&FrameState> = None;
+                for state in states {
+                    if (self.stop)() {
+                        return Ok(true);
+                    }
+                    let started = Instant::now();
+                    let work = match previous {
+                        Some(last) if last.same_picture(state) => {
+                            Work::Copy { index: state.index, time: state.time, of: last.index }
+                        }
+                        _ => {
+                            let image = renderer.render(scene, state)?;
+                            inspect(state, &image);
+                            previous = Some(state);
+                            Work::Frame { index: state.index, time: state.time, image, started }
+                        }
+                    };
+                    if sender.send(work).is_err() {
+                        break; // The writer stopped on an error; it reports it.
+                    }
+                }
+                Ok(false)
+            })();
+            drop(sender);
+            let written = writer.join().unwrap_or_else(|_| {
+                Err(Error::Other("internal: the frame writer thread panicked".into()))
+            });
+            (rendered, written)
+        });
+        let frames = written?;
+        let stopped = rendered?;
+        Ok(PassDone { frames, stopped })
+    }
+
+    /// The writer thread: encodes and writes frames as they arrive, in order.
+    fn write_frames(
+        &self,
+        receiver: std::sync::mpsc::Receiver<Work>,
+        encoding: crate::scene::Encoding,
+        progress: &Progress,
+    ) -> Result<Vec<PassFrame>> {
+        let mut frames = Vec::new();
+        let mut last: Vec<u8> = Vec::new();
+        let mut last_hash = 0;
+        for work in receiver {
+            let (index, time, copy_of, render_ms) = match work {
+                Work::Frame { index, time, image, started } => {
+                    last = encode(&image, encoding, self.format, self.compression)?;
+                    last_hash = content_hash(&last);
+                    (index, time, None, Some(started))
+                }
+                Work::Copy { index, time, of } => (index, time, Some(of), None),
+            };
+            let file = frame_file_name_as(index, self.format);
+            let path = self.out.join(&file);
+            let same = self.on_disk.and_then(|d| d.get(&index)) == Some(&last_hash);
+            if !same {
+                write_atomic(&path, &last)?;
+            }
+            let render_ms = render_ms.map_or(0.0, |s| s.elapsed().as_secs_f64() * 1e3);
+            progress.frame(&path, index, time, render_ms, copy_of);
+            frames.push(PassFrame {
+                record: FrameRecord { index, time, file, render_ms, copy_of },
+                hash: last_hash,
+                written: !same,
+                done: Instant::now(),
+            });
+        }
+        Ok(frames)
+    }
+}
+
 /// A frame for the writer thread.
 enum Work {
     /// A rendered frame to encode and write.
@@ -320,40 +436,14 @@ enum Work {
     Copy { index: u32, time: f64, of: u32 },
 }
 
-/// The writer thread: encodes and writes frames as they arrive, in order.
-fn write_frames(
-    receiver: std::sync::mpsc::Receiver<Work>,
-    job: &RenderJob,
-    encoding: crate::scene::Encoding,
-    progress: &Progress,
-) -> Result<Vec<FrameRecord>> {
-    let mut records = Vec::new();
-    let mut last: Vec<u8> = Vec::new();
-    for work in receiver {
-        let (index, time, copy_of, render_ms) = match work {
-            Work::Frame { index, time, image, started } => {
-                last = encode(&image, encoding, job.format)?;
-                (index, time, None, Some(started))
-            }
-            Work::Copy { index, time, of } => (index, time, Some(of), None),
-        };
-        let file = frame_file_name_as(index, job.format);
-        write_atomic(&job.out.join(&file), &last)?;
-        let render_ms = render_ms.map_or(0.0, |s| s.elapsed().as_secs_f64() * 1e3);
-        progress.frame(&job.out.join(&file), index, time, render_ms, copy_of);
-        records.push(FrameRecord { index, time, file, render_ms, copy_of });
-    }
-    Ok(records)
-}
-
 /// A progress bar on a terminal, one line per frame otherwise, nothing when quiet.
-struct Progress {
+pub(crate) struct Progress {
     bar: Option<ProgressBar>,
     lines: bool,
 }
 
 impl Progress {
-    fn new(quiet: bool, frames: usize) -> Self {
+    pub fn new(quiet: bool, frames: usize) -> Self {
         let terminal = std::io::stderr().is_terminal();
         if quiet {
             return Self { bar: None, lines: false };
@@ -370,7 +460,7 @@ impl Progress {
         Self { bar: None, lines: true }
     }
 
-    fn frame(&self, path: &Path, index: u32, time: f64, ms: f64, copy_of: Option<u32>) {
+    pub fn frame(&self, path: &Path, index: u32, time: f64, ms: f64, copy_of: Option<u32>) {
         if let Some(bar) = &self.bar {
             bar.inc(1);
         } else if self.lines {
@@ -383,14 +473,14 @@ impl Progress {
     }
 
     /// A line of text that must show even with a progress bar (verification figures).
-    fn line(&self, text: &str) {
+    pub fn line(&self, text: &str) {
         match &self.bar {
             Some(bar) => bar.println(text),
             None => eprintln!("{text}"),
         }
     }
 
-    fn finish(&self) {
+    pub fn finish(&self) {
         if let Some(bar) = &self.bar {
             bar.finish_and_clear();
         }

@@ -31,6 +31,31 @@ impl Format {
     }
 }
 
+/// How hard the PNG encoder works: a trade of encoding time against file size. The pixels
+/// are the same whatever the level.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Compression {
+    /// Fastest encoding, larger files (`watch`'s default).
+    Fast,
+    /// The encoder's default (`render`'s default).
+    #[default]
+    Default,
+    /// Smallest files, slowest.
+    Best,
+}
+
+impl Compression {
+    fn png(self) -> image::codecs::png::CompressionType {
+        use image::codecs::png::CompressionType;
+        match self {
+            Compression::Fast => CompressionType::Fast,
+            Compression::Default => CompressionType::Default,
+            Compression::Best => CompressionType::Best,
+        }
+    }
+}
+
 /// `frame_0000.png`, ...: the pattern ffmpeg reads as `frame_%04d.png`.
 pub fn frame_file_name(index: u32) -> String {
     frame_file_name_as(index, Format::Png)
@@ -41,32 +66,48 @@ pub fn frame_file_name_as(index: u32, format: Format) -> String {
     format!("frame_{index:04}.{}", format.extension())
 }
 
-/// The file bytes of `image` in `format`.
-pub fn encode(image: &ImageF32, encoding: Encoding, format: Format) -> Result<Vec<u8>> {
+/// The file bytes of `image` in `format`; PNGs at `compression`.
+pub fn encode(
+    image: &ImageF32,
+    encoding: Encoding,
+    format: Format,
+    compression: Compression,
+) -> Result<Vec<u8>> {
     match format {
-        Format::Png => encode_png(image, encoding),
-        Format::Png16 => encode_png16(image, encoding),
+        Format::Png => encode_png_as(image, encoding, compression),
+        Format::Png16 => encode_png16_as(image, encoding, compression),
         Format::Exr => encode_exr(image),
     }
 }
 
-fn png_encoder(out: &mut Vec<u8>) -> image::codecs::png::PngEncoder<&mut Vec<u8>> {
+fn png_encoder(
+    out: &mut Vec<u8>,
+    compression: Compression,
+) -> image::codecs::png::PngEncoder<&mut Vec<u8>> {
     image::codecs::png::PngEncoder::new_with_quality(
         out,
-        image::codecs::png::CompressionType::Default,
+        compression.png(),
         image::codecs::png::FilterType::Adaptive,
     )
 }
 
-/// A 16-bit RGB PNG of `image` in `encoding`.
+/// A 16-bit RGB PNG of `image` in `encoding`, at the default compression.
 pub fn encode_png16(image: &ImageF32, encoding: Encoding) -> Result<Vec<u8>> {
+    encode_png16_as(image, encoding, Compression::Default)
+}
+
+fn encode_png16_as(
+    image: &ImageF32,
+    encoding: Encoding,
+    compression: Compression,
+) -> Result<Vec<u8>> {
     let codes: Vec<u16> = image
         .pixels
         .iter()
         .flat_map(|p| p.map(|c| crate::image::encode_channel16(c, encoding)))
         .collect();
     let mut out = Vec::new();
-    png_encoder(&mut out)
+    png_encoder(&mut out, compression)
         .write_image(
             bytemuck::cast_slice(&codes),
             image.width,
@@ -127,6 +168,14 @@ pub fn default_out_dir(script: &Path) -> PathBuf {
     Path::new("out").join(stem.unwrap_or_else(|| "scene".into()))
 }
 
+/// A hash of a file's bytes, to tell whether a file changed without keeping its bytes.
+pub fn content_hash(bytes: &[u8]) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut hasher = std::collections::hash_map::DefaultHasher::new();
+    bytes.hash(&mut hasher);
+    hasher.finish()
+}
+
 /// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so a
 /// reader sees the old file or the new one, never half of one. On error the temporary file
 /// is removed and `path` is untouched.
@@ -150,9 +199,17 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 /// An 8-bit RGB PNG of `image` in `encoding`. The encoder settings are fixed, so the same
 /// pixels always give the same bytes.
 pub fn encode_png(image: &ImageF32, encoding: Encoding) -> Result<Vec<u8>> {
+    encode_png_as(image, encoding, Compression::Default)
+}
+
+fn encode_png_as(
+    image: &ImageF32,
+    encoding: Encoding,
+    compression: Compression,
+) -> Result<Vec<u8>> {
     let rgb = image.to_rgb8(encoding);
     let mut out = Vec::new();
-    png_encoder(&mut out)
+    png_encoder(&mut out, compression)
         .write_image(&rgb, image.width, image.height, image::ExtendedColorType::Rgb8)
         .map_err(|e| Error::Other(format!("encoding a PNG failed: {e}")))?;
     Ok(out)
@@ -275,5 +332,24 @@ mod tests {
         let decoded = image::load_from_memory(&a).unwrap().to_rgb8();
         assert_eq!(decoded.dimensions(), (3, 2));
         assert_eq!(decoded.get_pixel(1, 1).0, [188, 137, 255]);
+    }
+
+    #[test]
+    fn every_compression_level_decodes_to_the_same_pixels() {
+        let mut img = ImageF32::new(64, 16);
+        for (i, p) in img.pixels.iter_mut().enumerate() {
+            *p = [(i % 64) as f32 / 63.0, (i / 64) as f32 / 15.0, 0.5];
+        }
+        for format in [Format::Png, Format::Png16] {
+            let decoded: Vec<_> = [Compression::Fast, Compression::Default, Compression::Best]
+                .map(|c| {
+                    let bytes = encode(&img, Encoding::Srgb, format, c).unwrap();
+                    image::load_from_memory(&bytes).unwrap().to_rgb16().into_raw()
+                })
+                .into_iter()
+                .collect();
+            assert_eq!(decoded[0], decoded[1], "{format:?}");
+            assert_eq!(decoded[1], decoded[2], "{format:?}");
+        }
     }
 }

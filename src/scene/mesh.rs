@@ -135,6 +135,29 @@ pub struct ObjPart {
     pub material: Option<Material>,
 }
 
+/// Why an OBJ file could not be loaded: the message, and the 1-based line it is about
+/// (0 when it is about the whole file).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjError {
+    pub line: usize,
+    pub message: String,
+}
+
+impl ObjError {
+    fn file(message: impl Into<String>) -> Self {
+        Self { line: 0, message: message.into() }
+    }
+}
+
+impl std::fmt::Display for ObjError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.line {
+            0 => write!(f, "{}", self.message),
+            line => write!(f, "line {line}: {}", self.message),
+        }
+    }
+}
+
 /// What loading an OBJ found, besides its parts.
 #[derive(Clone, Debug, Default)]
 pub struct ObjLoad {
@@ -149,8 +172,9 @@ pub struct ObjLoad {
 /// textures are ignored). Faces are triangulated. A model without normals gets flat face
 /// normals (its vertices are split per face), since OBJ files without `vn` are mostly
 /// faceted models such as boxes. The error says what is wrong with the file.
-pub fn load_obj(path: &Path) -> Result<ObjLoad, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read it: {e}"))?;
+pub fn load_obj(path: &Path) -> Result<ObjLoad, ObjError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| ObjError::file(format!("cannot read it: {e}")))?;
     let options = tobj::LoadOptions {
         single_index: true,
         triangulate: true,
@@ -173,7 +197,7 @@ pub fn load_obj(path: &Path) -> Result<ObjLoad, String> {
             }
         }
     })
-    .map_err(|e| obj_error_message(&e))?;
+    .map_err(|e| ObjError::file(obj_error_message(&e)))?;
 
     let mut warnings: Vec<String> = material_errors
         .into_inner()
@@ -191,14 +215,12 @@ pub fn load_obj(path: &Path) -> Result<ObjLoad, String> {
         }
         if let Some(i) = m.positions.iter().position(|c| !c.is_finite()) {
             let vertex = i / 3;
-            return Err(match vertex_line(&text, vertex) {
-                Some(line) => format!(
-                    "line {line}: vertex {} has a coordinate that is not a finite number",
+            return Err(ObjError {
+                line: vertex_line(&text, vertex).unwrap_or(0),
+                message: format!(
+                    "vertex {} has a coordinate that is not a finite number",
                     vertex + 1
                 ),
-                None => {
-                    format!("vertex {} has a coordinate that is not a finite number", vertex + 1)
-                }
             });
         }
         let position = |i: u32| {
@@ -232,7 +254,7 @@ pub fn load_obj(path: &Path) -> Result<ObjLoad, String> {
         parts.push(ObjPart { mesh, material });
     }
     if parts.is_empty() {
-        return Err("it has no triangles (no `f` lines, or only points and lines)".into());
+        return Err(ObjError::file("it has no triangles (no `f` lines, or only points and lines)"));
     }
     Ok(ObjLoad { parts, material_files: material_files.into_inner(), warnings })
 }

@@ -118,6 +118,28 @@ pub struct Scene {
     pub camera: NodeId,
     /// Every file the scene read besides the script (meshes, material libraries).
     pub assets: Vec<PathBuf>,
+    /// The OBJ files among them and what the script made of each, so a changed OBJ can be
+    /// reloaded without running the script again.
+    pub obj_assets: Vec<ObjAsset>,
+}
+
+/// An OBJ file a scene loaded: the meshes its parts became and the material each part's
+/// MTL gave it.
+#[derive(Clone, Debug)]
+pub struct ObjAsset {
+    pub path: PathBuf,
+    pub meshes: Vec<MeshId>,
+    pub materials: Vec<Option<Material>>,
+}
+
+/// What [`Scene::reload_obj`] did.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ObjReload {
+    /// The new geometry replaced the old; nothing else in the scene changed.
+    Replaced { meshes: usize },
+    /// The file's parts or their materials changed, which the script decides about: run
+    /// the script again. The text says what changed.
+    NeedsScript(String),
 }
 
 impl Scene {
@@ -141,6 +163,7 @@ impl Scene {
             materials: Vec::new(),
             camera: 0,
             assets: Vec::new(),
+            obj_assets: Vec::new(),
         }
     }
 
@@ -183,6 +206,36 @@ impl Scene {
             Some(n) => n.max(1),
             None => (self.last_key_time() * self.settings.fps).floor() as u32 + 1,
         }
+    }
+
+    /// Loads the OBJ file `path` again and puts its new geometry in place of the old, when
+    /// the file still has the same parts with the same materials. The error is located in
+    /// the OBJ file.
+    pub fn reload_obj(&mut self, path: &std::path::Path) -> crate::Result<ObjReload> {
+        let Some(asset) = self.obj_assets.iter().find(|a| a.path == path) else {
+            return Ok(ObjReload::NeedsScript(format!(
+                "{} is not an OBJ of this scene",
+                path.display()
+            )));
+        };
+        let loaded = mesh::load_obj(path).map_err(|e| {
+            crate::Error::located(crate::error::SourceLoc::new(path, e.line, 0), e.message)
+        })?;
+        if loaded.parts.len() != asset.meshes.len() {
+            return Ok(ObjReload::NeedsScript(format!(
+                "it has {} part(s) now, {} before",
+                loaded.parts.len(),
+                asset.meshes.len()
+            )));
+        }
+        if loaded.parts.iter().zip(&asset.materials).any(|(p, m)| p.material != *m) {
+            return Ok(ObjReload::NeedsScript("its parts' materials changed".into()));
+        }
+        let ids = asset.meshes.clone();
+        for (id, part) in ids.iter().zip(loaded.parts) {
+            self.meshes[*id] = Arc::new(part.mesh);
+        }
+        Ok(ObjReload::Replaced { meshes: ids.len() })
     }
 
     /// The time of frame `index`, in seconds: `index / fps`.

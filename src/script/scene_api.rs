@@ -12,7 +12,7 @@ use super::values::Vec3;
 use super::{Builder, MaterialHandle, NodeHandle, Shared};
 use crate::scene::mesh::{load_obj, Mesh};
 use crate::scene::transform::look_at_rotation;
-use crate::scene::{Encoding, MaterialId, NodeId, NodeKind};
+use crate::scene::{Encoding, MaterialId, NodeId, NodeKind, ObjAsset};
 
 /// Largest image side a script may ask for; the device's own limit is checked at render.
 pub const MAX_IMAGE_SIDE: u32 = 16384;
@@ -154,14 +154,19 @@ fn mesh(b: &mut Builder, path: &str, map: Map, pos: Position) -> Fallible<NodeHa
                 b.warnings.push(format!("{}: {w}", file.display()));
             }
             let mut parts = Vec::new();
+            let mut asset =
+                ObjAsset { path: file.clone(), meshes: Vec::new(), materials: Vec::new() };
             for part in loaded.parts {
+                asset.materials.push(part.material.clone());
                 b.scene.meshes.push(Arc::new(part.mesh));
+                asset.meshes.push(b.scene.meshes.len() - 1);
                 let material = part.material.map(|m| {
                     b.scene.materials.push(m);
                     b.scene.materials.len() - 1
                 });
                 parts.push((b.scene.meshes.len() - 1, material));
             }
+            b.scene.obj_assets.push(asset);
             b.scene.assets.push(file.clone());
             b.scene.assets.extend(loaded.material_files);
             b.obj_files.insert(file.clone(), parts.clone());

@@ -83,7 +83,9 @@ pub fn no_adapter_message(choice: BackendChoice) -> String {
     )
 }
 
-/// An open device and where errors it reports go.
+/// An open device and where errors it reports go. Clones share the device (wgpu handles
+/// are reference-counted), so a rebuilt renderer keeps the device of the one it replaces.
+#[derive(Clone)]
 pub struct GpuContext {
     pub adapter: wgpu::Adapter,
     pub device: wgpu::Device,

@@ -8,7 +8,7 @@ pub mod pipeline;
 pub mod readback;
 
 use std::path::{Path, PathBuf};
-use std::sync::mpsc;
+use std::sync::{mpsc, Arc};
 
 use glam::DMat4;
 use wgpu::util::DeviceExt;
@@ -19,11 +19,12 @@ use pipeline::{ColorTarget, Layouts, LightBinding, LightCounts, DEPTH_FORMAT};
 
 use crate::image::ImageF32;
 use crate::scene::frame::{FrameState, LightType};
+use crate::scene::mesh::Mesh;
 use crate::scene::{NodeKind, Scene};
 use crate::{Error, Result};
 
 /// The WGSL the pipeline is built from, and the file it came from (for errors).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct ShaderSource {
     pub text: String,
     pub path: PathBuf,
@@ -41,10 +42,25 @@ impl ShaderSource {
     }
 }
 
+#[derive(Clone)]
 struct GpuMesh {
+    /// The mesh these buffers hold, so a rebuilt renderer can keep buffers whose mesh did
+    /// not change.
+    source: Arc<Mesh>,
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     index_count: u32,
+}
+
+/// Everything a pipeline is built from: equal keys give the same pipeline, so a rebuilt
+/// renderer keeps it instead of compiling again.
+#[derive(Clone, Debug, PartialEq)]
+struct PipelineKey {
+    shader: ShaderSource,
+    samples: u32,
+    target: ColorTarget,
+    light_counts: LightCounts,
+    light_binding: LightBinding,
 }
 
 /// The render targets of one image size.
@@ -69,10 +85,9 @@ pub struct GpuRenderer {
     ctx: GpuContext,
     layouts: Layouts,
     pipeline: wgpu::RenderPipeline,
-    samples: u32,
-    target: ColorTarget,
-    light_counts: LightCounts,
-    light_binding: LightBinding,
+    pipeline_key: PipelineKey,
+    /// Whether this renderer compiled its pipeline (false: it kept its predecessor's).
+    compiled: bool,
     meshes: Vec<GpuMesh>,
     material_bind_group: wgpu::BindGroup,
     material_stride: u64,
@@ -92,6 +107,23 @@ pub struct GpuRenderer {
 impl GpuRenderer {
     /// Uploads `scene` (meshes, materials) and builds the pipeline from `shader`.
     pub fn new(ctx: GpuContext, scene: &Scene, shader: &ShaderSource) -> Result<Self> {
+        Self::build(ctx, scene, shader, None)
+    }
+
+    /// A renderer for a changed scene or shader on the same device, keeping what did not
+    /// change: the pipeline when the shader and the features it is specialized for are the
+    /// same, and the buffers of every mesh whose data is the same. `self` is untouched, so
+    /// on error the caller still has a working renderer.
+    pub fn rebuild(&self, scene: &Scene, shader: &ShaderSource) -> Result<Self> {
+        Self::build(self.ctx.clone(), scene, shader, Some(self))
+    }
+
+    fn build(
+        ctx: GpuContext,
+        scene: &Scene,
+        shader: &ShaderSource,
+        previous: Option<&GpuRenderer>,
+    ) -> Result<Self> {
         let device = &ctx.device;
         let limits = device.limits();
         let settings = &scene.settings;
@@ -117,23 +149,33 @@ impl GpuRenderer {
         let light_count =
             (light_counts.directional + light_counts.point + light_counts.spot) as usize;
         let light_binding = LightBinding::choose(light_count, &limits, &shader.text);
-        let layouts = Layouts::new(device, light_binding);
-        let pipeline = pipeline::create_pipeline(
-            device,
-            &layouts,
-            &shader.text,
-            &shader.path,
-            samples,
-            target,
-            light_counts,
-            light_binding,
-        )?;
+        let pipeline_key =
+            PipelineKey { shader: shader.clone(), samples, target, light_counts, light_binding };
+        let compiled = !previous.is_some_and(|p| p.pipeline_key == pipeline_key);
+        let (layouts, pipeline) = match previous {
+            Some(p) if p.pipeline_key == pipeline_key => (p.layouts.clone(), p.pipeline.clone()),
+            _ => {
+                let layouts = match previous {
+                    Some(p) if p.pipeline_key.light_binding == light_binding => p.layouts.clone(),
+                    _ => Layouts::new(device, light_binding),
+                };
+                let pipeline = pipeline::create_pipeline(device, &layouts, &pipeline_key)?;
+                (layouts, pipeline)
+            }
+        };
 
         let scope = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let kept = |mesh: &Arc<Mesh>| {
+            let previous = previous?;
+            previous.meshes.iter().find(|m| Arc::ptr_eq(&m.source, mesh) || m.source == *mesh)
+        };
         let meshes = scene
             .meshes
             .iter()
             .map(|mesh| {
+                if let Some(kept) = kept(mesh) {
+                    return kept.clone();
+                }
                 let vertices: Vec<VertexRaw> = mesh
                     .positions
                     .iter()
@@ -141,6 +183,7 @@ impl GpuRenderer {
                     .map(|(&position, &normal)| VertexRaw { position, normal })
                     .collect();
                 GpuMesh {
+                    source: mesh.clone(),
                     vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                         label: Some(&format!("{} vertices", mesh.name)),
                         contents: bytemuck::cast_slice(&vertices),
@@ -243,10 +286,8 @@ impl GpuRenderer {
             ctx,
             layouts,
             pipeline,
-            samples,
-            target,
-            light_counts,
-            light_binding,
+            pipeline_key,
+            compiled,
             meshes,
             material_bind_group,
             material_stride,
@@ -266,19 +307,20 @@ impl GpuRenderer {
         &self.ctx
     }
 
+    /// Whether building this renderer (or its last `set_shader`) compiled a pipeline,
+    /// rather than keeping the one it had.
+    pub fn compiled_pipeline(&self) -> bool {
+        self.compiled
+    }
+
     /// Rebuilds the pipeline from new shader text; on error the old pipeline stays.
     pub fn set_shader(&mut self, shader: &ShaderSource) -> Result<()> {
-        let pipeline = pipeline::create_pipeline(
-            &self.ctx.device,
-            &self.layouts,
-            &shader.text,
-            &shader.path,
-            self.samples,
-            self.target,
-            self.light_counts,
-            self.light_binding,
-        )?;
-        self.pipeline = pipeline;
+        let key = PipelineKey { shader: shader.clone(), ..self.pipeline_key.clone() };
+        self.compiled = key != self.pipeline_key;
+        if self.compiled {
+            self.pipeline = pipeline::create_pipeline(&self.ctx.device, &self.layouts, &key)?;
+            self.pipeline_key = key;
+        }
         Ok(())
     }
 
@@ -289,7 +331,7 @@ impl GpuRenderer {
         }
         let device = &self.ctx.device;
         let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
-        let format = self.target.format();
+        let format = self.pipeline_key.target.format();
         let texture = |label, samples, format, usage| {
             device.create_texture(&wgpu::TextureDescriptor {
                 label: Some(label),
@@ -304,12 +346,12 @@ impl GpuRenderer {
         };
         let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT;
         let color = texture("colour target", 1, format, attachment | wgpu::TextureUsages::COPY_SRC);
-        let msaa = (self.samples > 1)
-            .then(|| texture("msaa colour target", self.samples, format, attachment))
+        let msaa = (self.pipeline_key.samples > 1)
+            .then(|| texture("msaa colour target", self.pipeline_key.samples, format, attachment))
             .map(|t| t.create_view(&Default::default()));
-        let depth = texture("depth target", self.samples, DEPTH_FORMAT, attachment)
+        let depth = texture("depth target", self.pipeline_key.samples, DEPTH_FORMAT, attachment)
             .create_view(&Default::default());
-        let bytes_per_pixel = self.target.bytes_per_pixel();
+        let bytes_per_pixel = self.pipeline_key.target.bytes_per_pixel();
         let readback = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("readback"),
             size: readback::padded_bytes_per_row(width, bytes_per_pixel) as u64 * height as u64,
@@ -395,7 +437,10 @@ impl GpuRenderer {
                     depth_slice: None,
                     resolve_target,
                     ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(clear_color(self.target, background)),
+                        load: wgpu::LoadOp::Clear(clear_color(
+                            self.pipeline_key.target,
+                            background,
+                        )),
                         store: wgpu::StoreOp::Store,
                     },
                 })],

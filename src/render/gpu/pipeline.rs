@@ -177,6 +177,7 @@ impl LightBinding {
 }
 
 /// Bind group layouts: 0 frame + lights, 1 material, 2 object (dynamic offsets).
+#[derive(Clone)]
 pub struct Layouts {
     pub frame: wgpu::BindGroupLayout,
     pub material: wgpu::BindGroupLayout,
@@ -223,17 +224,14 @@ impl Layouts {
 }
 
 /// Builds the pipeline from WGSL `source` (named `path` in errors), for `samples` samples.
-pub fn create_pipeline(
+pub(super) fn create_pipeline(
     device: &wgpu::Device,
     layouts: &Layouts,
-    source: &str,
-    path: &Path,
-    samples: u32,
-    target: ColorTarget,
-    light_counts: LightCounts,
-    lights: LightBinding,
+    key: &super::PipelineKey,
 ) -> Result<wgpu::RenderPipeline> {
-    let source = &lights.specialize(source);
+    let path = &key.shader.path;
+    let (samples, target, light_counts) = (key.samples, key.target, key.light_counts);
+    let source = &key.light_binding.specialize(&key.shader.text);
     check_wgsl(source, path)?;
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
