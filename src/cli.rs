@@ -24,6 +24,10 @@ pub struct Cli {
 pub enum Command {
     /// Run a script, render its frames offscreen and write them as PNG files.
     Render(RenderArgs),
+    /// Render, then watch the script, the shader and every asset the scene loads, and
+    /// render again on each change, redoing only what the change touches. A broken file
+    /// keeps the last good frames; fixing it resumes. Ctrl-C stops.
+    Watch(WatchArgs),
     /// Render every scene of a folder and compare each frame with its golden image.
     Check(CheckArgs),
     /// Error figures between two images (PNG or EXR), and a difference picture.
@@ -69,6 +73,48 @@ pub struct RenderArgs {
     pub verify: bool,
     #[command(flatten)]
     pub tolerances: ToleranceArgs,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    pub quiet: bool,
+    #[command(flatten)]
+    pub limits: LimitArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct WatchArgs {
+    /// The scene script; without one, the bundled demo scripts/demo.rhai.
+    pub script: Option<PathBuf>,
+    /// Where frames go [default: out/<script name>/]; status.json is written there too.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Frames to render, half-open like a Rust range: 0..48, 10..12.
+    #[arg(long, value_name = "A..B", value_parser = parse_range, conflicts_with = "frame")]
+    pub frames: Option<Range<u32>>,
+    /// Render only frame N (the fastest loop while editing).
+    #[arg(long, value_name = "N")]
+    pub frame: Option<u32>,
+    /// Image width, overriding the script's settings.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    pub width: Option<u32>,
+    /// Image height, overriding the script's settings.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    pub height: Option<u32>,
+    #[command(flatten)]
+    pub backend: BackendArgs,
+    /// File format: 8-bit PNG, 16-bit PNG, or linear float EXR.
+    #[arg(long, value_enum, default_value_t = Format::Png)]
+    pub format: Format,
+    /// How hard the PNG encoder works (the pixels are the same at every level).
+    #[arg(long, value_enum, value_name = "LEVEL", default_value_t = Compression::Fast)]
+    pub png_compression: Compression,
+    /// How long a burst of file events must be quiet before it counts as one change, in
+    /// milliseconds: the delay every reload pays.
+    #[arg(long, value_name = "MS", default_value_t = 25, value_parser = clap::value_parser!(u64).range(1..=10_000))]
+    pub debounce: u64,
+    /// Poll the files instead of using the OS's file events (network drives, some
+    /// containers and VMs where file events do not arrive).
+    #[arg(long)]
+    pub poll: bool,
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,

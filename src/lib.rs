@@ -17,5 +17,6 @@ pub mod output;
 pub mod render;
 pub mod scene;
 pub mod script;
+pub mod watch;
 
 pub use error::{Error, Result, SourceLoc};

@@ -65,19 +65,7 @@ impl RenderJob {
     }
 
     fn from_args(args: &RenderArgs) -> Result<Self> {
-        let script = match &args.script {
-            Some(s) => s.clone(),
-            None => {
-                let demo = PathBuf::from(DEMO_SCRIPT);
-                if !demo.exists() {
-                    return Err(Error::Other(format!(
-                        "no SCRIPT given and the demo {DEMO_SCRIPT} is not in the current \
-                         folder; run from the footlight repository or name a script"
-                    )));
-                }
-                demo
-            }
-        };
+        let script = script_or_demo(args.script.as_ref())?;
         Ok(Self {
             out: args.out.clone().unwrap_or_else(|| default_out_dir(&script)),
             script,
@@ -93,6 +81,23 @@ impl RenderJob {
             limits: args.limits.limits(),
             quiet: args.quiet,
         })
+    }
+}
+
+/// The script named on the command line, or the bundled demo when there is none.
+pub fn script_or_demo(script: Option<&PathBuf>) -> Result<PathBuf> {
+    match script {
+        Some(s) => Ok(s.clone()),
+        None => {
+            let demo = PathBuf::from(DEMO_SCRIPT);
+            if !demo.exists() {
+                return Err(Error::Other(format!(
+                    "no SCRIPT given and the demo {DEMO_SCRIPT} is not in the current folder; \
+                     run from the footlight repository or name a script"
+                )));
+            }
+            Ok(demo)
+        }
     }
 }
 
@@ -161,6 +166,25 @@ impl FrameRenderer {
                 ReferenceRenderer::check_size(scene)?;
                 Ok(FrameRenderer::Cpu)
             }
+        }
+    }
+
+    /// Rebuilds the pipeline from new shader text (the CPU reference only checks it); on
+    /// error the old pipeline stays.
+    pub fn set_shader(&mut self, shader: &ShaderSource) -> Result<()> {
+        match self {
+            FrameRenderer::Gpu(gpu) => gpu.set_shader(shader),
+            FrameRenderer::Cpu => {
+                crate::render::gpu::pipeline::check_wgsl(&shader.text, &shader.path)
+            }
+        }
+    }
+
+    /// Whether the last build or `set_shader` compiled a GPU pipeline.
+    pub fn compiled_pipeline(&self) -> bool {
+        match self {
+            FrameRenderer::Gpu(gpu) => gpu.compiled_pipeline(),
+            FrameRenderer::Cpu => false,
         }
     }
 

@@ -1,0 +1,42 @@
+//! `footlight watch`: the command-line side of [`crate::watch`]: arguments and Ctrl-C.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Duration;
+
+use crate::cli::WatchArgs;
+use crate::commands::render::{script_or_demo, RenderJob};
+use crate::output::default_out_dir;
+use crate::watch::files::Message;
+use crate::watch::{self, WatchJob};
+
+pub fn run(args: &WatchArgs) -> anyhow::Result<()> {
+    let script = script_or_demo(args.script.as_ref())?;
+    let mut render =
+        RenderJob::new(&script, args.out.clone().unwrap_or_else(|| default_out_dir(&script)));
+    render.frames = args.frames.clone().or(args.frame.map(|n| n..n + 1));
+    render.width = args.width;
+    render.height = args.height;
+    render.backend = args.backend.backend;
+    render.shader = args.backend.shader.clone();
+    render.format = args.format;
+    render.compression = args.png_compression;
+    render.limits = args.limits.limits();
+    render.quiet = args.quiet;
+    let job = WatchJob { render, debounce: Duration::from_millis(args.debounce), poll: args.poll };
+
+    let (sender, receiver) = std::sync::mpsc::channel();
+    let stop = Arc::new(AtomicBool::new(false));
+    let (flag, on_stop) = (stop.clone(), sender.clone());
+    // The first Ctrl-C ends the watch after the frame being rendered; a second one ends
+    // the process at once.
+    ctrlc::set_handler(move || {
+        if flag.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+        let _ = on_stop.send(Message::Stop);
+    })
+    .map_err(|e| anyhow::anyhow!("cannot handle Ctrl-C: {e}"))?;
+    watch::run(&job, stop, sender, receiver)?;
+    Ok(())
+}

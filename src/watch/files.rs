@@ -1,0 +1,402 @@
+//! The files a watch depends on, and the file watcher that tells when they change.
+//!
+//! Editors save in three ways: in place, by truncating and writing again (so the file is
+//! empty for a moment), and by writing a temporary file and renaming it over the original
+//! (vim, many IDEs; the original inode disappears). A watch on the file itself goes silent
+//! after the first rename, so footlight watches each file's *folder* (not recursively) and
+//! keeps the events whose path is one of its inputs. Whether a file really changed is
+//! decided by a hash of its content, never by an event or a modification time alone.
+
+use std::collections::{BTreeMap, BTreeSet, HashSet};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::Sender;
+use std::sync::{Arc, RwLock};
+use std::time::Duration;
+
+use notify_debouncer_full::notify::{
+    self, EventKind, PollWatcher, RecommendedWatcher, RecursiveMode,
+};
+use notify_debouncer_full::{
+    new_debouncer_opt, DebounceEventResult, Debouncer, FileIdMap, RecommendedCache,
+};
+
+use crate::output::content_hash;
+use crate::{Error, Result};
+
+/// What an input is to the scene, which decides what a change to it redoes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum InputKind {
+    Script,
+    Shader,
+    /// An OBJ mesh: reloaded on its own when its parts stay the same.
+    Obj,
+    /// Anything else the script read (MTL libraries): the script runs again.
+    Other,
+}
+
+/// One input file and what its content was when last read.
+#[derive(Clone, Debug)]
+struct Input {
+    /// The path as footlight was given it (for messages).
+    shown: PathBuf,
+    kind: InputKind,
+    /// The content's hash; `None` when the file could not be read (missing).
+    hash: Option<u64>,
+    empty: bool,
+}
+
+/// How an input looks now.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Looks {
+    Present,
+    /// Empty: maybe an editor's truncate-then-write, half done.
+    Empty,
+    /// Gone: maybe an editor's delete-then-create, half done.
+    Missing,
+}
+
+/// The key of a file for matching events: its folder made absolute and canonical (events
+/// carry canonical paths) and its name. The file itself need not exist.
+pub fn watch_key(path: &Path) -> PathBuf {
+    let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    match (absolute.parent(), absolute.file_name()) {
+        (Some(dir), Some(name)) => {
+            dir.canonicalize().unwrap_or_else(|_| dir.to_path_buf()).join(name)
+        }
+        _ => absolute,
+    }
+}
+
+/// The set of input files and their last seen contents.
+#[derive(Default)]
+pub struct Inputs {
+    files: BTreeMap<PathBuf, Input>,
+    /// The keys, shared with the watcher's thread so it forwards only events about inputs.
+    keys: Arc<RwLock<HashSet<PathBuf>>>,
+}
+
+impl Inputs {
+    /// Makes `wanted` the inputs. Files already known keep their last seen content; new
+    /// ones are read now, so a change is measured from this moment.
+    pub fn set(&mut self, wanted: &[(PathBuf, InputKind)]) {
+        let mut files = BTreeMap::new();
+        for (path, kind) in wanted {
+            let key = watch_key(path);
+            let input = match self.files.remove(&key) {
+                Some(known) => Input { kind: (*kind).min(known.kind), ..known },
+                None => {
+                    let (hash, empty) = read_hash(&key);
+                    Input { shown: path.clone(), kind: *kind, hash, empty }
+                }
+            };
+            files
+                .entry(key)
+                .and_modify(|i: &mut Input| i.kind = i.kind.min(*kind))
+                .or_insert(input);
+        }
+        self.files = files;
+        if let Ok(mut keys) = self.keys.write() {
+            *keys = self.files.keys().cloned().collect();
+        }
+    }
+
+    /// The folders to watch.
+    pub fn folders(&self) -> BTreeSet<PathBuf> {
+        self.files.keys().filter_map(|k| k.parent().map(Path::to_path_buf)).collect()
+    }
+
+    pub fn shown(&self) -> Vec<PathBuf> {
+        self.files.values().map(|i| i.shown.clone()).collect()
+    }
+
+    pub fn is_input(&self, path: &Path) -> bool {
+        self.files.contains_key(path)
+    }
+
+    /// The current hashes of the inputs at `keys`, without remembering them.
+    pub fn snapshot(&self, keys: &BTreeSet<PathBuf>) -> BTreeMap<PathBuf, Option<u64>> {
+        keys.iter().filter_map(|k| Some((k.clone(), self.files.get(k)?.hash))).collect()
+    }
+
+    /// Reads the inputs at `keys` again and remembers what they hold now; says how each
+    /// looks.
+    pub fn reread(&mut self, keys: &BTreeSet<PathBuf>) -> Vec<(PathBuf, Looks)> {
+        let mut looks = Vec::new();
+        for key in keys {
+            if let Some(input) = self.files.get_mut(key) {
+                let (hash, empty) = read_hash(key);
+                input.hash = hash;
+                input.empty = empty;
+                let now = match (hash, empty) {
+                    (None, _) => Looks::Missing,
+                    (Some(_), true) => Looks::Empty,
+                    _ => Looks::Present,
+                };
+                looks.push((key.clone(), now));
+            }
+        }
+        looks
+    }
+
+    /// The inputs whose content differs from `before`, with their kind and shown path.
+    pub fn changed_since(
+        &self,
+        before: &BTreeMap<PathBuf, Option<u64>>,
+    ) -> Vec<(PathBuf, InputKind, PathBuf)> {
+        before
+            .iter()
+            .filter_map(|(key, old)| {
+                let input = self.files.get(key)?;
+                (input.hash != *old).then(|| (key.clone(), input.kind, input.shown.clone()))
+            })
+            .collect()
+    }
+
+    pub fn shared_keys(&self) -> Arc<RwLock<HashSet<PathBuf>>> {
+        self.keys.clone()
+    }
+}
+
+fn read_hash(path: &Path) -> (Option<u64>, bool) {
+    match std::fs::read(path) {
+        Ok(bytes) => (Some(content_hash(&bytes)), bytes.is_empty()),
+        Err(_) => (None, false),
+    }
+}
+
+/// What the watcher's thread tells the watch loop.
+#[derive(Debug)]
+pub enum Message {
+    /// These inputs were touched (created, written, renamed, removed).
+    Touched(Vec<PathBuf>),
+    /// The watcher reported a problem.
+    WatchError(String),
+    /// Ctrl-C.
+    Stop,
+}
+
+enum Backend {
+    Native(Debouncer<RecommendedWatcher, RecommendedCache>),
+    Poll(Debouncer<PollWatcher, FileIdMap>),
+}
+
+/// A debounced watch on the inputs' folders.
+pub struct FileWatcher {
+    backend: Backend,
+    watched: BTreeSet<PathBuf>,
+    debounce: Duration,
+    sender: Sender<Message>,
+    keys: Arc<RwLock<HashSet<PathBuf>>>,
+    /// Set as soon as an input is touched, so a long render can stop early for it.
+    touched: Arc<AtomicBool>,
+}
+
+/// How often the polling watcher looks at the files.
+const POLL_INTERVAL: Duration = Duration::from_millis(100);
+
+impl FileWatcher {
+    /// A watcher sending [`Message`]s to `sender`; `poll` uses polling instead of the OS's
+    /// file events (network file systems, some containers and VMs).
+    pub fn new(
+        debounce: Duration,
+        poll: bool,
+        sender: Sender<Message>,
+        keys: Arc<RwLock<HashSet<PathBuf>>>,
+        touched: Arc<AtomicBool>,
+    ) -> Result<Self> {
+        let handler = handler(sender.clone(), keys.clone(), touched.clone());
+        let backend = if poll {
+            Backend::Poll(poll_debouncer(debounce, handler)?)
+        } else {
+            match new_debouncer_opt::<_, RecommendedWatcher, _>(
+                debounce,
+                Some(tick(debounce)),
+                handler,
+                RecommendedCache::new(),
+                notify::Config::default(),
+            ) {
+                Ok(d) => Backend::Native(d),
+                Err(e) => {
+                    eprintln!(
+                        "warning: the OS file watcher could not start ({}); polling the files \
+                         every {} ms instead",
+                        describe_notify_error(&e),
+                        POLL_INTERVAL.as_millis()
+                    );
+                    let handler = self::handler(sender.clone(), keys.clone(), touched.clone());
+                    Backend::Poll(poll_debouncer(debounce, handler)?)
+                }
+            }
+        };
+        Ok(Self { backend, watched: BTreeSet::new(), debounce, sender, keys, touched })
+    }
+
+    pub fn is_polling(&self) -> bool {
+        matches!(self.backend, Backend::Poll(_))
+    }
+
+    /// Watches exactly `folders`: starts on new ones, stops on ones no longer needed. When
+    /// the OS runs out of watches, says which setting to raise and falls back to polling.
+    pub fn watch(&mut self, folders: &BTreeSet<PathBuf>) -> Result<()> {
+        for gone in self.watched.difference(folders).cloned().collect::<Vec<_>>() {
+            let _ = match &mut self.backend {
+                Backend::Native(d) => d.unwatch(&gone),
+                Backend::Poll(d) => d.unwatch(&gone),
+            };
+            self.watched.remove(&gone);
+        }
+        for folder in folders.difference(&self.watched.clone()) {
+            let result = match &mut self.backend {
+                Backend::Native(d) => d.watch(folder, RecursiveMode::NonRecursive),
+                Backend::Poll(d) => d.watch(folder, RecursiveMode::NonRecursive),
+            };
+            match result {
+                Ok(()) => {
+                    self.watched.insert(folder.clone());
+                }
+                Err(e)
+                    if matches!(e.kind, notify::ErrorKind::MaxFilesWatch) && !self.is_polling() =>
+                {
+                    eprintln!(
+                        "warning: {}; polling the files every {} ms instead",
+                        describe_notify_error(&e),
+                        POLL_INTERVAL.as_millis()
+                    );
+                    self.fall_back_to_polling()?;
+                    return self.watch(folders);
+                }
+                Err(e) => {
+                    return Err(Error::Other(format!(
+                        "cannot watch {}: {}",
+                        folder.display(),
+                        describe_notify_error(&e)
+                    )))
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn fall_back_to_polling(&mut self) -> Result<()> {
+        let handler = handler(self.sender.clone(), self.keys.clone(), self.touched.clone());
+        self.backend = Backend::Poll(poll_debouncer(self.debounce, handler)?);
+        self.watched.clear();
+        Ok(())
+    }
+}
+
+/// The debouncer's tick: how often it looks for bursts that have ended. A fifth of the
+/// window, so an event is delivered at most 1.2 windows after the last write.
+fn tick(debounce: Duration) -> Duration {
+    (debounce / 5).max(Duration::from_millis(1))
+}
+
+fn poll_debouncer(
+    debounce: Duration,
+    handler: impl notify_debouncer_full::DebounceEventHandler,
+) -> Result<Debouncer<PollWatcher, FileIdMap>> {
+    let config =
+        notify::Config::default().with_poll_interval(POLL_INTERVAL).with_compare_contents(true);
+    new_debouncer_opt::<_, PollWatcher, _>(
+        debounce,
+        Some(tick(debounce)),
+        handler,
+        FileIdMap::new(),
+        config,
+    )
+    .map_err(|e| Error::Other(format!("cannot start the polling file watcher: {e}")))
+}
+
+/// The watcher thread's handler: keeps events that touch an input (reading a file is an
+/// event too, so access events are dropped, or footlight would wake itself up).
+fn handler(
+    sender: Sender<Message>,
+    keys: Arc<RwLock<HashSet<PathBuf>>>,
+    touched: Arc<AtomicBool>,
+) -> impl FnMut(DebounceEventResult) + Send + 'static {
+    move |result: DebounceEventResult| match result {
+        Ok(events) => {
+            let Ok(keys) = keys.read() else { return };
+            let paths: BTreeSet<PathBuf> = events
+                .iter()
+                .filter(|e| !matches!(e.event.kind, EventKind::Access(_)))
+                .flat_map(|e| e.event.paths.iter())
+                .filter(|p| keys.contains(*p))
+                .cloned()
+                .collect();
+            if !paths.is_empty() {
+                touched.store(true, Ordering::SeqCst);
+                let _ = sender.send(Message::Touched(paths.into_iter().collect()));
+            }
+        }
+        Err(errors) => {
+            let text: Vec<String> = errors.iter().map(describe_notify_error).collect();
+            let _ = sender.send(Message::WatchError(text.join("; ")));
+        }
+    }
+}
+
+fn describe_notify_error(e: &notify::Error) -> String {
+    match &e.kind {
+        notify::ErrorKind::MaxFilesWatch => "the OS limit on watched folders is reached; raise \
+             it with `sudo sysctl fs.inotify.max_user_watches=524288` (and \
+             fs.inotify.max_user_instances), or use --poll"
+            .into(),
+        _ => e.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_file_is_known_by_its_canonical_folder_and_name_even_when_missing() {
+        let dir = tempfile::tempdir().unwrap();
+        let canonical = dir.path().canonicalize().unwrap();
+        std::fs::create_dir(dir.path().join("sub")).unwrap();
+        let odd = dir.path().join("sub").join("..").join("scene.rhai");
+        assert_eq!(watch_key(&odd), canonical.join("scene.rhai"));
+    }
+
+    #[test]
+    fn changes_are_content_changes_not_writes() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("s.rhai");
+        std::fs::write(&path, "plane(#{});").unwrap();
+        let mut inputs = Inputs::default();
+        inputs.set(&[(path.clone(), InputKind::Script)]);
+        let keys: BTreeSet<_> = [watch_key(&path)].into();
+
+        let before = inputs.snapshot(&keys);
+        std::fs::write(&path, "plane(#{});").unwrap();
+        assert_eq!(inputs.reread(&keys), vec![(watch_key(&path), Looks::Present)]);
+        assert!(inputs.changed_since(&before).is_empty(), "same bytes rewritten");
+
+        std::fs::write(&path, "").unwrap();
+        assert_eq!(inputs.reread(&keys)[0].1, Looks::Empty);
+        std::fs::write(&path, "cube(#{});").unwrap();
+        inputs.reread(&keys);
+        let changed = inputs.changed_since(&before);
+        assert_eq!(changed.len(), 1);
+        assert_eq!(changed[0].1, InputKind::Script);
+
+        std::fs::remove_file(&path).unwrap();
+        assert_eq!(inputs.reread(&keys)[0].1, Looks::Missing);
+    }
+
+    #[test]
+    fn a_file_used_two_ways_keeps_the_kind_that_redoes_most() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("m.obj");
+        std::fs::write(&path, "").unwrap();
+        let mut inputs = Inputs::default();
+        inputs.set(&[(path.clone(), InputKind::Obj), (path.clone(), InputKind::Script)]);
+        let before = inputs.snapshot(&[watch_key(&path)].into());
+        std::fs::write(&path, "x").unwrap();
+        inputs.reread(&[watch_key(&path)].into());
+        assert_eq!(inputs.changed_since(&before)[0].1, InputKind::Script);
+        assert_eq!(inputs.folders().len(), 1);
+    }
+}

@@ -1,0 +1,627 @@
+//! `footlight watch`: render, then re-render on every change of the script, the shader or
+//! an asset, redoing only what the change touches, and never losing the last good state.
+//!
+//! A reload goes through the steps below, each only when something it depends on changed,
+//! and commits nothing until all of them succeeded; on an error the last good shader,
+//! scene, renderer (pipeline) and frames stay, and the change stays pending until the file
+//! is fixed:
+//! 1. read the shader file (a shader edit);
+//! 2. run the script (a script or material-library edit), or reload a changed OBJ in
+//!    place (an OBJ edit whose parts stay the same);
+//! 3. rebuild the renderer on the same device, keeping the pipeline and every mesh buffer
+//!    that did not change, or only rebuild the pipeline (a shader edit);
+//! 4. render the frames whose picture may have changed (their evaluated state, or anything
+//!    they are drawn with, differs from what made the file on disk), encode them, and write
+//!    those whose bytes differ from the file's.
+
+pub mod files;
+pub mod status;
+
+use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::panic::AssertUnwindSafe;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use files::{FileWatcher, InputKind, Inputs, Looks, Message};
+use status::{LastGood, Stage, State, Status, StatusError};
+
+use crate::commands::render::{frame_indices, FramePass, FrameRenderer, Progress, RenderJob};
+use crate::output::{AdapterRecord, FrameRecord, Manifest, SettingsRecord};
+use crate::render::gpu::ShaderSource;
+use crate::scene::{FrameState, ObjReload, Scene, Settings};
+use crate::script::load_scene;
+use crate::{Error, Result};
+
+/// A watch: the render it repeats, and how files are watched.
+#[derive(Clone, Debug)]
+pub struct WatchJob {
+    pub render: RenderJob,
+    /// How long a burst of file events must be quiet before it counts as one change.
+    pub debounce: Duration,
+    /// Poll the files instead of using the OS's file events.
+    pub poll: bool,
+}
+
+/// How long a file that became empty or disappeared is given to come back before that
+/// counts as the change: an editor that truncates then writes, or deletes then creates,
+/// is not reported as an error in between.
+const SETTLE: Duration = Duration::from_millis(300);
+
+/// A frame file on disk and what made it.
+struct DiskFrame {
+    /// The renderer generation that drew it: a new one means anything besides the frame's
+    /// own state (shader, meshes, materials, settings) may look different.
+    generation: u64,
+    state: FrameState,
+    hash: u64,
+    record: FrameRecord,
+}
+
+/// Changes seen but not applied yet (applying failed, or has not run).
+#[derive(Default)]
+struct Pending {
+    script: bool,
+    shader: bool,
+    objs: BTreeSet<PathBuf>,
+}
+
+/// What a successful reload did.
+struct Applied {
+    redone: Vec<String>,
+    frames: usize,
+    rendered: usize,
+    written: usize,
+    removed: usize,
+    first_done: Option<Instant>,
+    last_done: Option<Instant>,
+    /// Ended early for a newer change or Ctrl-C.
+    stopped: bool,
+}
+
+struct Session<'a> {
+    job: &'a WatchJob,
+    shader: ShaderSource,
+    scene: Option<Scene>,
+    renderer: Option<FrameRenderer>,
+    adapter: Option<AdapterRecord>,
+    generation: u64,
+    disk: BTreeMap<u32, DiskFrame>,
+    pending: Pending,
+    /// The last reload stopped before all frames were on disk.
+    needs_frames: bool,
+    status: Status,
+    reload: u64,
+    inputs: Inputs,
+    watcher: FileWatcher,
+    stop: Arc<AtomicBool>,
+    touched: Arc<AtomicBool>,
+}
+
+/// Runs the watch until `stop` is set (Ctrl-C) or a [`Message::Stop`] arrives. Returns an
+/// error only for what no file edit can fix: an output folder that cannot be written, a
+/// folder that cannot be watched, no GPU adapter.
+pub fn run(
+    job: &WatchJob,
+    stop: Arc<AtomicBool>,
+    sender: Sender<Message>,
+    receiver: Receiver<Message>,
+) -> Result<()> {
+    let out = &job.render.out;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let touched = Arc::new(AtomicBool::new(false));
+    let inputs = Inputs::default();
+    let watcher =
+        FileWatcher::new(job.debounce, job.poll, sender, inputs.shared_keys(), touched.clone())?;
+    let shader = match &job.render.shader {
+        Some(path) => ShaderSource { text: String::new(), path: path.clone() },
+        None => ShaderSource::builtin(),
+    };
+    let mut session = Session {
+        job,
+        shader,
+        scene: None,
+        renderer: None,
+        adapter: None,
+        generation: 0,
+        disk: BTreeMap::new(),
+        pending: Pending {
+            script: true,
+            shader: job.render.shader.is_some(),
+            ..Default::default()
+        },
+        needs_frames: false,
+        status: Status::new(&job.render.script),
+        reload: 0,
+        inputs,
+        watcher,
+        stop: stop.clone(),
+        touched: touched.clone(),
+    };
+    session.watch_inputs(&[])?;
+    if !job.render.quiet {
+        let names: Vec<String> =
+            session.inputs.shown().iter().map(|p| p.display().to_string()).collect();
+        eprintln!(
+            "watching {} ({}, debounce {} ms); frames go to {}; Ctrl-C stops",
+            names.join(", "),
+            if session.watcher.is_polling() { "polling" } else { "file events" },
+            job.debounce.as_millis(),
+            out.display()
+        );
+    }
+    session.reload("start".into(), Instant::now())?;
+
+    while !stop.load(Ordering::SeqCst) {
+        let Ok(message) = receiver.recv() else { break };
+        let mut keys: BTreeSet<PathBuf> = match message {
+            Message::Stop => break,
+            Message::WatchError(text) => {
+                eprintln!("warning: the file watcher: {text}");
+                continue;
+            }
+            Message::Touched(paths) => paths.into_iter().collect(),
+        };
+        touched.store(false, Ordering::SeqCst);
+        while let Ok(more) = receiver.try_recv() {
+            match more {
+                Message::Touched(paths) => keys.extend(paths),
+                Message::Stop => stop.store(true, Ordering::SeqCst),
+                Message::WatchError(text) => eprintln!("warning: the file watcher: {text}"),
+            }
+        }
+        let seen = Instant::now();
+        let mut before = session.inputs.snapshot(&keys);
+        let mut looks = session.inputs.reread(&keys);
+        let deadline = seen + SETTLE;
+        while looks.iter().any(|(_, l)| *l != Looks::Present) && !stop.load(Ordering::SeqCst) {
+            let now = Instant::now();
+            if now >= deadline {
+                break;
+            }
+            match receiver.recv_timeout(deadline - now) {
+                Ok(Message::Touched(paths)) => {
+                    touched.store(false, Ordering::SeqCst);
+                    let new: BTreeSet<PathBuf> =
+                        paths.into_iter().filter(|p| !keys.contains(p)).collect();
+                    before.extend(session.inputs.snapshot(&new));
+                    keys.extend(new);
+                    looks = session.inputs.reread(&keys);
+                }
+                Ok(Message::Stop) => stop.store(true, Ordering::SeqCst),
+                Ok(Message::WatchError(text)) => eprintln!("warning: the file watcher: {text}"),
+                Err(RecvTimeoutError::Timeout) => break,
+                Err(RecvTimeoutError::Disconnected) => break,
+            }
+        }
+        if stop.load(Ordering::SeqCst) {
+            break;
+        }
+        let changed = session.inputs.changed_since(&before);
+        if changed.is_empty() {
+            if !job.render.quiet {
+                eprintln!("{}: saved with the same content; nothing to redo", names(&keys));
+            }
+            if session.needs_frames {
+                session.reload("resume".into(), seen)?;
+            }
+            continue;
+        }
+        for (key, kind, _) in &changed {
+            match kind {
+                InputKind::Script | InputKind::Other => session.pending.script = true,
+                InputKind::Shader => session.pending.shader = true,
+                InputKind::Obj => {
+                    session.pending.objs.insert(key.clone());
+                }
+            }
+        }
+        let shown: BTreeSet<PathBuf> = changed.into_iter().map(|(_, _, p)| p).collect();
+        session.reload(format!("{} changed", names(&shown)), seen)?;
+    }
+    if !job.render.quiet {
+        eprintln!("stopped watching; {} holds the frames of the last good reload", out.display());
+    }
+    Ok(())
+}
+
+/// The file names of `paths`, for a reload line.
+fn names(paths: &BTreeSet<PathBuf>) -> String {
+    let names: Vec<String> = paths
+        .iter()
+        .map(|p| {
+            p.file_name().map_or_else(|| p.display().to_string(), |n| n.to_string_lossy().into())
+        })
+        .collect();
+    names.join(", ")
+}
+
+fn ms(since: Instant) -> String {
+    millis(since.elapsed())
+}
+
+fn millis(d: Duration) -> String {
+    let ms = d.as_secs_f64() * 1e3;
+    if ms < 10.0 {
+        format!("{ms:.1} ms")
+    } else if ms < 10_000.0 {
+        format!("{ms:.0} ms")
+    } else {
+        format!("{:.1} s", ms / 1e3)
+    }
+}
+
+/// Whether two scenes draw their objects the same way: everything besides the per-frame
+/// state (which the frames compare themselves).
+fn same_look(a: &Scene, b: &Scene) -> bool {
+    let settings = |s: &Settings| Settings { loc: None, ..s.clone() };
+    settings(&a.settings) == settings(&b.settings)
+        && a.materials == b.materials
+        && a.meshes.len() == b.meshes.len()
+        && a.meshes.iter().zip(&b.meshes).all(|(x, y)| Arc::ptr_eq(x, y) || x == y)
+}
+
+/// The step an error belongs to, from the file it is in.
+fn stage_of(error: &Error, script: &Path, shader: Option<&Path>) -> Stage {
+    match error.location() {
+        Some(loc) if files::watch_key(&loc.file) == files::watch_key(script) => Stage::Script,
+        Some(loc) if shader.is_some_and(|s| files::watch_key(&loc.file) == files::watch_key(s)) => {
+            Stage::Shader
+        }
+        Some(_) => Stage::Asset,
+        None => Stage::Render,
+    }
+}
+
+impl Session<'_> {
+    /// Sets the inputs from the last good scene (or the script and shader alone) and
+    /// watches their folders.
+    fn watch_inputs(&mut self, assets: &[(PathBuf, InputKind)]) -> Result<()> {
+        let mut wanted = vec![(self.job.render.script.clone(), InputKind::Script)];
+        if let Some(shader) = &self.job.render.shader {
+            wanted.push((shader.clone(), InputKind::Shader));
+        }
+        wanted.extend_from_slice(assets);
+        self.inputs.set(&wanted);
+        self.watcher.watch(&self.inputs.folders())?;
+        self.status.watching =
+            self.inputs.shown().iter().map(|p| p.display().to_string()).collect();
+        Ok(())
+    }
+
+    fn write_status(&mut self) {
+        if let Err(e) = self.status.write(&self.job.render.out) {
+            eprintln!("warning: {e}");
+        }
+    }
+
+    /// One reload: applies the pending changes, prints its line and updates status.json.
+    /// Returns an error only when the watch cannot go on (no GPU adapter).
+    fn reload(&mut self, trigger: String, seen: Instant) -> Result<()> {
+        self.status.state = State::Rendering;
+        self.status.reload = self.reload;
+        self.write_status();
+        let mut redone = Vec::new();
+        let result = std::panic::catch_unwind(AssertUnwindSafe(|| self.apply(&mut redone)))
+            .unwrap_or_else(|panic| {
+                // Defence in depth: a panic is a bug, but it must not end the watch. The
+                // renderer may be inconsistent, so a new one is made on the next change.
+                self.renderer = None;
+                self.pending.script = true;
+                let what = panic
+                    .downcast_ref::<String>()
+                    .cloned()
+                    .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                    .unwrap_or_default();
+                Err((
+                    Stage::Render,
+                    Error::Other(format!(
+                        "internal error (a bug in footlight, please report it): {what}; the \
+                         renderer is made again on the next change"
+                    )),
+                ))
+            });
+        let quiet = self.job.render.quiet;
+        let label = match self.reload {
+            0 => "start".to_string(),
+            n => format!("reload {n}"),
+        };
+        let heading = if self.reload == 0 { label.clone() } else { format!("{label} ({trigger})") };
+        match result {
+            Ok(applied) => {
+                let frames = match applied.frames {
+                    1 => "1 frame".to_string(),
+                    n => format!("{n} frames"),
+                };
+                let mut line = format!("{heading}: ");
+                if !applied.redone.is_empty() {
+                    line += &format!("{}; ", applied.redone.join(", "));
+                }
+                let unchanged = applied.frames - applied.rendered;
+                line += &format!(
+                    "{frames}: {} rendered, {} written, {unchanged} unchanged",
+                    applied.rendered, applied.written
+                );
+                if applied.removed > 0 {
+                    line += &format!(", {} removed past the new end", applied.removed);
+                }
+                let total = applied.last_done.unwrap_or_else(Instant::now) - seen;
+                if applied.stopped {
+                    line +=
+                        &format!("; stopped after {} for a newer change", millis(seen.elapsed()));
+                } else {
+                    match applied.first_done {
+                        Some(first) if applied.written > 1 => {
+                            line += &format!(
+                                "; first new frame {}, last {} after the change was seen",
+                                millis(first - seen),
+                                millis(total)
+                            )
+                        }
+                        Some(_) => {
+                            line += &format!("; {} after the change was seen", millis(total))
+                        }
+                        None => line += &format!("; done {} after the change", millis(total)),
+                    }
+                }
+                if !quiet {
+                    eprintln!("{line}");
+                }
+                if !applied.stopped {
+                    self.status.state = State::Ok;
+                    self.status.error = None;
+                    self.status.last_good = Some(LastGood {
+                        time: status::now(),
+                        reload: self.reload,
+                        redone: applied.redone,
+                        total_ms: total.as_secs_f64() * 1e3,
+                        first_frame_ms: applied.first_done.map(|f| (f - seen).as_secs_f64() * 1e3),
+                        frames: applied.frames,
+                        rendered: applied.rendered,
+                        written: applied.written,
+                    });
+                }
+            }
+            Err((stage, error)) => {
+                if self.reload == 0 && matches!(error, Error::NoAdapter(_)) {
+                    return Err(error);
+                }
+                let kept = match (&self.scene, self.disk.is_empty()) {
+                    (Some(_), false) => "keeping the last good frames",
+                    _ => "no good frames yet",
+                };
+                eprintln!("{heading}: {} error ({kept}; fix the file to go on):", stage.name());
+                eprintln!("{error}");
+                self.status.state = State::Error;
+                self.status.error = Some(StatusError::new(stage, &error));
+            }
+        }
+        self.write_status();
+        self.reload += 1;
+        Ok(())
+    }
+
+    fn run_script(&self, redone: &mut Vec<String>) -> Result<Scene, (Stage, Error)> {
+        let started = Instant::now();
+        let job = &self.job.render;
+        let loaded = load_scene(&job.script, &job.limits).map_err(|e| (Stage::Script, e))?;
+        for w in &loaded.warnings {
+            eprintln!("warning: {w}");
+        }
+        let mut scene = loaded.scene;
+        if let Some(w) = job.width {
+            scene.settings.width = w;
+        }
+        if let Some(h) = job.height {
+            scene.settings.height = h;
+        }
+        redone.push(format!("ran the script ({})", ms(started)));
+        Ok(scene)
+    }
+
+    fn apply(&mut self, redone: &mut Vec<String>) -> Result<Applied, (Stage, Error)> {
+        let watch_job = self.job;
+        let job = &watch_job.render;
+        let stage = |e: Error| (stage_of(&e, &job.script, job.shader.as_deref()), e);
+
+        // 1. The shader's text.
+        let mut shader = self.shader.clone();
+        if self.pending.shader {
+            if let Some(path) = &job.shader {
+                shader = ShaderSource::from_file(path).map_err(|e| (Stage::Shader, e))?;
+            }
+        }
+        let shader_changed = shader != self.shader;
+
+        // 2. The scene.
+        let mut new_scene = None;
+        let mut script_ran = false;
+        if self.pending.script || self.scene.is_none() {
+            new_scene = Some(self.run_script(redone)?);
+            script_ran = true;
+        } else if let Some(last) = self.scene.as_ref().filter(|_| !self.pending.objs.is_empty()) {
+            let mut scene = last.clone();
+            for path in &self.pending.objs {
+                let started = Instant::now();
+                let name = names(&BTreeSet::from([path.clone()]));
+                match scene.reload_obj(path).map_err(|e| (Stage::Asset, e))? {
+                    ObjReload::Replaced { meshes } => {
+                        redone.push(format!("reloaded {name} ({meshes} mesh(es), {})", ms(started)))
+                    }
+                    ObjReload::NeedsScript(why) => {
+                        redone.push(format!("{name}: {why}"));
+                        scene = self.run_script(redone)?;
+                        script_ran = true;
+                        break;
+                    }
+                }
+            }
+            new_scene = Some(scene);
+        }
+        let scene = match (&new_scene, &self.scene) {
+            (Some(s), _) | (None, Some(s)) => s,
+            (None, None) => unreachable!("the script runs when there is no scene"),
+        };
+        let indices = frame_indices(scene, job);
+        let states = indices.iter().map(|&i| scene.frame(i)).collect::<Result<Vec<_>>>();
+        let states = states.map_err(|e| (Stage::Script, e))?;
+
+        // 3. The renderer.
+        let started = Instant::now();
+        let (rebuilt, compiled) = match &mut self.renderer {
+            None => {
+                let (renderer, adapter) =
+                    FrameRenderer::open(job.backend, scene, &shader).map_err(stage)?;
+                redone.push(format!("opened {} ({})", renderer.describe(), ms(started)));
+                self.adapter = Some(adapter);
+                (Some(renderer), true)
+            }
+            Some(renderer) if new_scene.is_some() => {
+                let renderer = renderer.rebuild(scene, &shader).map_err(stage)?;
+                let compiled = renderer.compiled_pipeline();
+                if compiled {
+                    redone.push(format!("built the pipeline ({})", ms(started)));
+                }
+                (Some(renderer), compiled)
+            }
+            Some(renderer) if shader_changed => {
+                renderer.set_shader(&shader).map_err(stage)?;
+                match renderer {
+                    FrameRenderer::Gpu(_) => {
+                        redone.push(format!("built the pipeline ({})", ms(started)))
+                    }
+                    FrameRenderer::Cpu => redone.push(
+                        "checked the shader (the CPU reference renderer does not use it)".into(),
+                    ),
+                }
+                (None, renderer.compiled_pipeline())
+            }
+            Some(_) => (None, false),
+        };
+
+        // Everything succeeded: commit.
+        let look_changed = match (&new_scene, &self.scene) {
+            (Some(new), Some(old)) => !same_look(new, old),
+            (Some(_), None) => true,
+            (None, _) => false,
+        };
+        if look_changed || compiled {
+            self.generation += 1;
+        }
+        self.shader = shader;
+        if let Some(scene) = new_scene {
+            self.scene = Some(scene);
+        }
+        if let Some(renderer) = rebuilt {
+            self.renderer = Some(renderer);
+        }
+        self.pending = Pending::default();
+        let scene = self.scene.as_ref().expect("committed above");
+        if script_ran {
+            let assets: Vec<(PathBuf, InputKind)> = scene
+                .assets
+                .iter()
+                .map(|a| {
+                    let obj = scene.obj_assets.iter().any(|o| o.path == *a);
+                    (a.clone(), if obj { InputKind::Obj } else { InputKind::Other })
+                })
+                .collect();
+            // A folder that cannot be watched is reported; the render still goes on.
+            if let Err(e) = self.watch_inputs(&assets) {
+                eprintln!("warning: {e}");
+            }
+        }
+
+        // 4. The frames.
+        let scene = self.scene.as_ref().expect("committed above");
+        let out = &job.out;
+        let current = |d: &DiskFrame, s: &FrameState| {
+            d.generation == self.generation && d.state == *s && out.join(&d.record.file).exists()
+        };
+        let to_render: Vec<FrameState> = states
+            .iter()
+            .filter(|s| !self.disk.get(&s.index).is_some_and(|d| current(d, s)))
+            .cloned()
+            .collect();
+        let on_disk: HashMap<u32, u64> = self.disk.iter().map(|(i, d)| (*i, d.hash)).collect();
+        let (stop, touched) = (&self.stop, &self.touched);
+        let stop_now = || stop.load(Ordering::SeqCst) || touched.load(Ordering::SeqCst);
+        let pass = FramePass {
+            out,
+            format: job.format,
+            compression: job.compression,
+            on_disk: Some(&on_disk),
+            stop: &stop_now,
+        };
+        let renderer = self.renderer.as_mut().expect("opened above");
+        let progress = Progress::new(true, to_render.len());
+        let done = pass
+            .run(renderer, scene, &to_render, &progress, |_, _| {})
+            .map_err(|e| (Stage::Render, e))?;
+        let mut applied = Applied {
+            redone: redone.clone(),
+            frames: states.len(),
+            rendered: done.frames.len(),
+            written: done.frames.iter().filter(|f| f.written).count(),
+            removed: 0,
+            first_done: done.frames.iter().find(|f| f.written).map(|f| f.done),
+            last_done: done.frames.iter().rev().find(|f| f.written).map(|f| f.done),
+            stopped: done.stopped,
+        };
+        let by_index: HashMap<u32, &FrameState> = states.iter().map(|s| (s.index, s)).collect();
+        for frame in done.frames {
+            let index = frame.record.index;
+            let state = by_index[&index].clone();
+            let record = frame.record;
+            self.disk.insert(
+                index,
+                DiskFrame { generation: self.generation, state, hash: frame.hash, record },
+            );
+        }
+        self.needs_frames = done.stopped;
+        if done.stopped {
+            return Ok(applied);
+        }
+        if job.frames.is_none() {
+            let wanted: BTreeSet<u32> = indices.iter().copied().collect();
+            let past: Vec<u32> =
+                self.disk.keys().filter(|i| !wanted.contains(i)).copied().collect();
+            for index in past {
+                if let Some(d) = self.disk.remove(&index) {
+                    if std::fs::remove_file(out.join(&d.record.file)).is_ok() {
+                        applied.removed += 1;
+                    }
+                }
+            }
+        }
+        self.write_manifest(scene, &indices).map_err(|e| (Stage::Render, e))?;
+        Ok(applied)
+    }
+
+    fn write_manifest(&self, scene: &Scene, indices: &[u32]) -> Result<()> {
+        let job = &self.job.render;
+        let s = &scene.settings;
+        let Some(adapter) = self.adapter.clone() else { return Ok(()) };
+        let manifest = Manifest {
+            footlight_version: env!("CARGO_PKG_VERSION").into(),
+            script: job.script.display().to_string(),
+            adapter,
+            settings: SettingsRecord {
+                width: s.width,
+                height: s.height,
+                fps: s.fps,
+                frame_count: scene.frame_count(),
+                background: s.background.to_array(),
+                ambient: s.ambient.to_array(),
+                encoding: s.encoding,
+                samples: s.samples,
+                format: job.format,
+            },
+            frames: indices.iter().filter_map(|i| Some(self.disk.get(i)?.record.clone())).collect(),
+            total_ms: 0.0,
+        };
+        manifest.write(&job.out)
+    }
+}

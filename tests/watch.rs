@@ -1,0 +1,435 @@
+//! `footlight watch` as a user runs it: a real child process in a temporary project, real
+//! file edits the way editors make them, and what it prints, writes and keeps. Every wait
+//! is bounded by a deadline, and the child is killed when a test ends.
+
+mod common;
+
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant, SystemTime};
+
+use common::TestProject;
+
+/// How long any one thing may take before the test fails (a debug build on a loaded
+/// two-core machine renders a small frame in well under a second).
+const DEADLINE: Duration = Duration::from_secs(60);
+
+const SCENE: &str = r#"
+settings(#{ width: 64, height: 48, background: rgb(0.1, 0.1, 0.1) });
+camera(#{ position: vec3(0, 0, 4), target: vec3(0, 0, 0), fov: 50 });
+sphere(#{ radius: 1, material: material(#{ diffuse: rgb(0.8, 0.3, 0.2) }) });
+point_light(#{ position: vec3(2, 2, 3) });
+"#;
+
+/// The built-in shader, which the tests edit as a user would edit their copy.
+fn builtin_shader() -> String {
+    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders/phong.wgsl"))
+        .expect("shaders/phong.wgsl")
+}
+
+/// The built-in shader, darker: a visible change.
+fn darker_shader() -> String {
+    let shader = builtin_shader();
+    assert_eq!(shader.matches("return color;").count(), 1);
+    shader.replace("return color;", "return color * 0.5;")
+}
+
+/// A `footlight watch` child process and everything it printed on stderr.
+struct Watch {
+    child: Child,
+    lines: Arc<Mutex<Vec<String>>>,
+    project: TestProject,
+    out: PathBuf,
+}
+
+impl Watch {
+    /// Starts `footlight watch <args>` in `project` and waits for its first render. `None`
+    /// when there is no GPU adapter here (in CI that fails the test).
+    fn start(test: &str, project: TestProject, args: &[&str]) -> Option<Self> {
+        common::gpu(test)?;
+        let mut child = Command::new(env!("CARGO_BIN_EXE_footlight"))
+            .arg("watch")
+            .args(args)
+            .args(["--backend", common::test_backend().name(), "--out", "out"])
+            .current_dir(project.root())
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("footlight starts");
+        let lines = Arc::new(Mutex::new(Vec::new()));
+        let stderr = child.stderr.take().expect("piped stderr");
+        let sink = lines.clone();
+        std::thread::spawn(move || {
+            for line in BufReader::new(stderr).lines().map_while(Result::ok) {
+                sink.lock().unwrap().push(line);
+            }
+        });
+        let out = project.path("out");
+        let watch = Watch { child, lines, project, out };
+        watch.wait_for("the first render", |text| text.lines().any(|l| l.starts_with("start")));
+        Some(watch)
+    }
+
+    fn text(&self) -> String {
+        self.lines.lock().unwrap().join("\n")
+    }
+
+    /// Waits until `done` holds for everything printed so far; returns that text.
+    fn wait_for(&self, what: &str, done: impl Fn(&str) -> bool) -> String {
+        let start = Instant::now();
+        loop {
+            let text = self.text();
+            if done(&text) {
+                return text;
+            }
+            assert!(start.elapsed() < DEADLINE, "timed out waiting for {what}; stderr:\n{text}");
+            std::thread::sleep(Duration::from_millis(20));
+        }
+    }
+
+    /// The lines that start a reload (or its error).
+    fn reload_lines(&self) -> Vec<String> {
+        let lines = self.lines.lock().unwrap();
+        lines.iter().filter(|l| l.starts_with("reload ")).cloned().collect()
+    }
+
+    /// Waits for reload number `n` (1-based) and returns its line.
+    fn reload(&self, n: usize) -> String {
+        self.wait_for(&format!("reload {n}"), |_| self.reload_lines().len() >= n);
+        self.reload_lines()[n - 1].clone()
+    }
+
+    fn status(&self) -> serde_json::Value {
+        let text = std::fs::read_to_string(self.out.join("status.json")).expect("status.json");
+        serde_json::from_str(&text).expect("status.json is JSON")
+    }
+
+    fn frame(&self, index: u32) -> Vec<u8> {
+        std::fs::read(self.frame_path(index)).expect("the frame file")
+    }
+
+    fn frame_path(&self, index: u32) -> PathBuf {
+        self.out.join(format!("frame_{index:04}.png"))
+    }
+
+    fn modified(&self, index: u32) -> SystemTime {
+        std::fs::metadata(self.frame_path(index)).and_then(|m| m.modified()).expect("mtime")
+    }
+
+    /// The process is still running.
+    fn assert_alive(&mut self) {
+        let exited = self.child.try_wait().expect("try_wait");
+        assert!(exited.is_none(), "footlight watch exited: {exited:?}\n{}", self.text());
+    }
+
+    /// Saves `text` to `name` the way vim and many IDEs do: a temporary file renamed over
+    /// the original (the original inode goes away).
+    fn save_by_rename(&self, name: &str, text: &str) {
+        let temp = self.project.path(&format!(".{name}.swp"));
+        std::fs::write(&temp, text).unwrap();
+        std::fs::rename(&temp, self.project.path(name)).unwrap();
+    }
+}
+
+impl Drop for Watch {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn project_with_shader() -> TestProject {
+    let project = TestProject::new();
+    project.write("scene.rhai", SCENE);
+    project.write("phong.wgsl", &builtin_shader());
+    project
+}
+
+#[test]
+fn a_shader_edit_in_place_rebuilds_the_pipeline_without_running_the_script() {
+    let test = "a_shader_edit_in_place_rebuilds_the_pipeline_without_running_the_script";
+    let Some(mut watch) =
+        Watch::start(test, project_with_shader(), &["scene.rhai", "--shader", "phong.wgsl"])
+    else {
+        return;
+    };
+    let before = watch.frame(0);
+    let status = watch.status();
+    assert_eq!(status["state"], "ok", "{status}");
+
+    // std::fs::write truncates the file and writes it again: an in-place save.
+    watch.project.write("phong.wgsl", &darker_shader());
+    let line = watch.reload(1);
+    assert!(line.contains("phong.wgsl changed"), "{line}");
+    assert!(line.contains("built the pipeline"), "{line}");
+    assert!(!line.contains("ran the script"), "a shader edit must not run the script: {line}");
+    assert!(line.contains("1 written"), "{line}");
+    assert_ne!(watch.frame(0), before, "the darker shader changes the frame");
+
+    let status = watch.status();
+    assert_eq!(status["state"], "ok", "{status}");
+    assert_eq!(status["reload"], 1, "{status}");
+    assert_eq!(status["last_good"]["reload"], 1, "{status}");
+    assert!(status["last_good"]["total_ms"].as_f64().unwrap() > 0.0, "{status}");
+    watch.assert_alive();
+}
+
+#[test]
+fn a_shader_saved_by_rename_is_picked_up_on_every_save() {
+    let test = "a_shader_saved_by_rename_is_picked_up_on_every_save";
+    let Some(mut watch) =
+        Watch::start(test, project_with_shader(), &["scene.rhai", "--shader", "phong.wgsl"])
+    else {
+        return;
+    };
+    let original = watch.frame(0);
+    watch.save_by_rename("phong.wgsl", &darker_shader());
+    let line = watch.reload(1);
+    assert!(line.contains("built the pipeline") && line.contains("1 written"), "{line}");
+    let darker = watch.frame(0);
+    assert_ne!(darker, original);
+    // A watch that followed the first file's inode would go silent now.
+    watch.save_by_rename("phong.wgsl", &builtin_shader());
+    let line = watch.reload(2);
+    assert!(line.contains("1 written"), "{line}");
+    assert_eq!(watch.frame(0), original, "back to the original shader, back to its frame");
+    watch.assert_alive();
+}
+
+#[test]
+fn a_broken_shader_keeps_the_last_good_frames_and_pipeline_and_resumes_when_fixed() {
+    let test = "a_broken_shader_keeps_the_last_good_frames_and_pipeline_and_resumes_when_fixed";
+    let Some(mut watch) =
+        Watch::start(test, project_with_shader(), &["scene.rhai", "--shader", "phong.wgsl"])
+    else {
+        return;
+    };
+    let good = watch.frame(0);
+    let good_time = watch.modified(0);
+    let broken = builtin_shader().replace("return color;", "return color +;");
+    let line_number = broken.lines().position(|l| l.contains("return color +;")).unwrap() + 1;
+    watch.project.write("phong.wgsl", &broken);
+
+    let line = watch.reload(1);
+    assert!(line.contains("shader error"), "{line}");
+    let text = watch.wait_for("naga's report", |t| t.contains("return color +;"));
+    assert!(text.contains(&format!("phong.wgsl:{line_number}:")), "{text}");
+    let status = watch.status();
+    assert_eq!(status["state"], "error", "{status}");
+    assert_eq!(status["error"]["stage"], "shader", "{status}");
+    assert!(status["error"]["file"].as_str().unwrap().ends_with("phong.wgsl"), "{status}");
+    assert_eq!(status["error"]["line"], line_number, "{status}");
+    assert!(status["error"]["column"].as_u64().unwrap() > 0, "{status}");
+    assert_eq!(status["error"]["source_line"].as_str().unwrap().trim(), "return color +;");
+    assert_eq!(status["last_good"]["reload"], 0, "{status}");
+    assert_eq!(watch.frame(0), good, "the last good frame stays");
+    assert_eq!(watch.modified(0), good_time, "the last good frame is not even rewritten");
+    watch.assert_alive();
+
+    // A script edit while the shader is broken still reports the shader, and the frame
+    // stays; fixing the shader applies both.
+    watch.project.write("scene.rhai", &SCENE.replace("rgb(0.8, 0.3, 0.2)", "rgb(0.2, 0.3, 0.8)"));
+    let line = watch.reload(2);
+    assert!(line.contains("shader error"), "{line}");
+    assert_eq!(watch.modified(0), good_time);
+    watch.project.write("phong.wgsl", &darker_shader());
+    let line = watch.reload(3);
+    assert!(line.contains("ran the script") && line.contains("built the pipeline"), "{line}");
+    assert!(line.contains("1 written"), "{line}");
+    assert_ne!(watch.frame(0), good);
+    assert_eq!(watch.status()["state"], "ok");
+    watch.assert_alive();
+}
+
+#[test]
+fn script_errors_and_runaway_scripts_keep_the_last_good_frames() {
+    let test = "script_errors_and_runaway_scripts_keep_the_last_good_frames";
+    let project = TestProject::new();
+    project.write("scene.rhai", SCENE);
+    let Some(mut watch) =
+        Watch::start(test, project, &["scene.rhai", "--script-max-operations", "100000"])
+    else {
+        return;
+    };
+    let good = watch.frame(0);
+
+    watch.project.write("scene.rhai", &format!("{SCENE}\nlet x = ;\n"));
+    let line = watch.reload(1);
+    assert!(line.contains("script error"), "{line}");
+    let status = watch.status();
+    assert_eq!(status["state"], "error", "{status}");
+    assert_eq!(status["error"]["stage"], "script", "{status}");
+    assert_eq!(status["error"]["line"], SCENE.lines().count() + 2, "{status}");
+    assert_eq!(watch.frame(0), good);
+    watch.assert_alive();
+
+    watch.project.write("scene.rhai", &format!("{SCENE}\nloop {{ }}\n"));
+    let line = watch.reload(2);
+    assert!(line.contains("script error"), "{line}");
+    let status = watch.status();
+    assert!(status["error"]["message"].as_str().unwrap().contains("operations"), "{status}");
+    assert_eq!(watch.frame(0), good);
+    watch.assert_alive();
+
+    watch.project.write("scene.rhai", &SCENE.replace("rgb(0.8, 0.3, 0.2)", "rgb(0.2, 0.3, 0.8)"));
+    let line = watch.reload(3);
+    assert!(line.contains("ran the script") && line.contains("1 written"), "{line}");
+    assert_ne!(watch.frame(0), good);
+    assert_eq!(watch.status()["state"], "ok");
+}
+
+#[test]
+fn a_save_that_empties_the_file_first_is_not_reported_as_an_error() {
+    let test = "a_save_that_empties_the_file_first_is_not_reported_as_an_error";
+    let project = TestProject::new();
+    project.write("scene.rhai", SCENE);
+    let Some(watch) = Watch::start(test, project, &["scene.rhai"]) else { return };
+    // Some editors truncate the file, then write the content a moment later.
+    watch.project.write("scene.rhai", "");
+    std::thread::sleep(Duration::from_millis(60));
+    watch.project.write("scene.rhai", &SCENE.replace("rgb(0.1, 0.1, 0.1)", "rgb(0, 0, 0.3)"));
+    let line = watch.reload(1);
+    assert!(line.contains("ran the script") && line.contains("1 written"), "{line}");
+    assert!(!watch.text().contains("error"), "{}", watch.text());
+}
+
+#[test]
+fn a_deleted_and_recreated_script_is_picked_up_again() {
+    let test = "a_deleted_and_recreated_script_is_picked_up_again";
+    let project = TestProject::new();
+    project.write("scene.rhai", SCENE);
+    let Some(mut watch) = Watch::start(test, project, &["scene.rhai"]) else { return };
+    let good = watch.frame(0);
+    std::fs::remove_file(watch.project.path("scene.rhai")).unwrap();
+    // Gone for longer than an editor's delete-then-create: reported, frames kept.
+    let line = watch.reload(1);
+    assert!(line.contains("script error"), "{line}");
+    assert_eq!(watch.status()["state"], "error");
+    assert_eq!(watch.frame(0), good);
+    watch.assert_alive();
+
+    watch.project.write("scene.rhai", &SCENE.replace("rgb(0.1, 0.1, 0.1)", "rgb(0.3, 0, 0)"));
+    let line = watch.reload(2);
+    assert!(line.contains("1 written"), "{line}");
+    assert_ne!(watch.frame(0), good);
+    // And it keeps watching the new file.
+    watch.project.write("scene.rhai", SCENE);
+    let line = watch.reload(3);
+    assert!(line.contains("1 written"), "{line}");
+    assert_eq!(watch.frame(0), good);
+}
+
+const TRIANGLE_OBJ: &str = "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\n";
+
+#[test]
+fn an_obj_edit_reloads_that_asset_without_running_the_script() {
+    let test = "an_obj_edit_reloads_that_asset_without_running_the_script";
+    let project = TestProject::new();
+    project.write("models/tri.obj", TRIANGLE_OBJ);
+    let scene = SCENE
+        .replace("sphere(#{ radius: 1,", "mesh(\"models/tri.obj\", #{ position: vec3(0, 0, 0),");
+    project.write("scene.rhai", &scene);
+    let Some(mut watch) = Watch::start(test, project, &["scene.rhai"]) else { return };
+    let good = watch.frame(0);
+
+    watch.project.write("models/tri.obj", &TRIANGLE_OBJ.replace("v 0 1 0", "v 0 1.5 0"));
+    let line = watch.reload(1);
+    assert!(line.contains("tri.obj changed") && line.contains("reloaded tri.obj"), "{line}");
+    assert!(!line.contains("ran the script"), "an OBJ edit must not run the script: {line}");
+    assert!(line.contains("1 written"), "{line}");
+    let taller = watch.frame(0);
+    assert_ne!(taller, good);
+
+    watch.project.write("models/tri.obj", "v -1 -1 0\nv 1 -1\nf 1 2 7\n");
+    let line = watch.reload(2);
+    assert!(line.contains("asset error"), "{line}");
+    let status = watch.status();
+    assert_eq!(status["error"]["stage"], "asset", "{status}");
+    assert!(status["error"]["file"].as_str().unwrap().ends_with("tri.obj"), "{status}");
+    assert_eq!(watch.frame(0), taller);
+    watch.assert_alive();
+
+    watch.project.write("models/tri.obj", TRIANGLE_OBJ);
+    let line = watch.reload(3);
+    assert!(line.contains("reloaded tri.obj") && line.contains("1 written"), "{line}");
+    assert_eq!(watch.frame(0), good);
+    assert_eq!(watch.status()["state"], "ok");
+}
+
+#[test]
+fn a_save_with_the_same_content_renders_nothing() {
+    let test = "a_save_with_the_same_content_renders_nothing";
+    let Some(watch) =
+        Watch::start(test, project_with_shader(), &["scene.rhai", "--shader", "phong.wgsl"])
+    else {
+        return;
+    };
+    let written = watch.modified(0);
+    watch.project.write("scene.rhai", SCENE);
+    watch.save_by_rename("phong.wgsl", &builtin_shader());
+    watch.wait_for("the no-op save", |t| t.matches("saved with the same content").count() >= 1);
+    // Give a wrongly triggered reload the time to show.
+    std::thread::sleep(Duration::from_millis(500));
+    assert!(watch.reload_lines().is_empty(), "{}", watch.text());
+    assert_eq!(watch.modified(0), written);
+    assert_eq!(watch.status()["reload"], 0);
+}
+
+#[test]
+fn a_script_edit_rewrites_only_the_frames_it_changes() {
+    let test = "a_script_edit_rewrites_only_the_frames_it_changes";
+    let project = TestProject::new();
+    // Three frames; the light moves only between frames 1 and 2.
+    let scene = format!(
+        "{SCENE}\nlet moving = point_light(#{{ position: vec3(-2, 0, 3) }});\n\
+         moving.key(\"position\", 0.0, vec3(-2, 0, 3));\n\
+         moving.key(\"position\", 1.0, vec3(-2, 0, 3));\n\
+         moving.key(\"position\", 2.0, vec3(-2, 1, 3));\n\
+         settings(#{{ fps: 1 }});\n"
+    );
+    project.write("scene.rhai", &scene);
+    let Some(watch) = Watch::start(test, project, &["scene.rhai"]) else { return };
+    assert!(watch.text().contains("3 frames: 3 rendered, 3 written"), "{}", watch.text());
+    let times: Vec<_> = (0..3).map(|i| watch.modified(i)).collect();
+    let frames: Vec<_> = (0..3).map(|i| watch.frame(i)).collect();
+
+    // Only the last key changes: frames 0 and 1 are not even rendered again.
+    watch.project.write("scene.rhai", &scene.replace("vec3(-2, 1, 3)", "vec3(-2, -1, 3)"));
+    let line = watch.reload(1);
+    assert!(line.contains("3 frames: 1 rendered, 1 written, 2 unchanged"), "{line}");
+    assert_eq!(watch.modified(0), times[0]);
+    assert_eq!(watch.modified(1), times[1]);
+    assert_ne!(watch.frame(2), frames[2]);
+
+    // A comment changes no picture: the script runs, nothing is rendered or written.
+    let commented = format!("// a comment\n{}", scene.replace("vec3(-2, 1, 3)", "vec3(-2, -1, 3)"));
+    watch.project.write("scene.rhai", &commented);
+    let line = watch.reload(2);
+    assert!(line.contains("ran the script"), "{line}");
+    assert!(line.contains("0 rendered, 0 written, 3 unchanged"), "{line}");
+}
+
+#[test]
+fn ctrl_c_ends_the_watch_cleanly() {
+    let test = "ctrl_c_ends_the_watch_cleanly";
+    let project = TestProject::new();
+    project.write("scene.rhai", SCENE);
+    let Some(mut watch) = Watch::start(test, project, &["scene.rhai"]) else { return };
+    let pid = watch.child.id().to_string();
+    let sent = Command::new("kill").args(["-INT", &pid]).status().expect("kill runs");
+    assert!(sent.success());
+    let start = Instant::now();
+    let status = loop {
+        if let Some(status) = watch.child.try_wait().unwrap() {
+            break status;
+        }
+        assert!(start.elapsed() < DEADLINE, "still running after Ctrl-C");
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    assert!(status.success(), "{status:?}\n{}", watch.text());
+    watch.wait_for("the goodbye line", |t| t.contains("stopped watching"));
+    assert!(watch.frame_path(0).exists(), "the frames stay");
+}
