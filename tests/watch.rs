@@ -293,7 +293,11 @@ fn a_save_that_empties_the_file_first_is_not_reported_as_an_error() {
     watch.project.write("scene.rhai", &SCENE.replace("rgb(0.1, 0.1, 0.1)", "rgb(0, 0, 0.3)"));
     let line = watch.reload(1);
     assert!(line.contains("ran the script") && line.contains("1 written"), "{line}");
-    assert!(!watch.text().contains("error"), "{}", watch.text());
+    // One reload, of the whole file: the empty moment was neither rendered (an empty
+    // script is a valid, empty scene) nor reported.
+    std::thread::sleep(Duration::from_millis(500));
+    assert_eq!(watch.reload_lines().len(), 1, "{}", watch.text());
+    assert!(!watch.text().contains("script error"), "{}", watch.text());
 }
 
 #[test]
@@ -410,6 +414,17 @@ fn a_script_edit_rewrites_only_the_frames_it_changes() {
     let line = watch.reload(2);
     assert!(line.contains("ran the script"), "{line}");
     assert!(line.contains("0 rendered, 0 written, 3 unchanged"), "{line}");
+
+    // A shorter animation: the frames past its new end go, the others stay.
+    watch.project.write("scene.rhai", &commented.replace("fps: 1", "fps: 1, frames: 2"));
+    let line = watch.reload(3);
+    assert!(line.contains("2 frames: 0 rendered, 0 written, 2 unchanged, 1 removed"), "{line}");
+    assert!(!watch.frame_path(2).exists());
+    assert_eq!(watch.modified(1), times[1]);
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(watch.out.join("manifest.json")).unwrap())
+            .unwrap();
+    assert_eq!(manifest["frames"].as_array().unwrap().len(), 2, "{manifest}");
 }
 
 #[test]

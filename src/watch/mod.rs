@@ -256,7 +256,8 @@ fn millis(d: Duration) -> String {
 /// Whether two scenes draw their objects the same way: everything besides the per-frame
 /// state (which the frames compare themselves).
 fn same_look(a: &Scene, b: &Scene) -> bool {
-    let settings = |s: &Settings| Settings { loc: None, ..s.clone() };
+    // The frame count and rate change which states there are, which the frames compare.
+    let settings = |s: &Settings| Settings { loc: None, frames: None, fps: 0.0, ..s.clone() };
     settings(&a.settings) == settings(&b.settings)
         && a.materials == b.materials
         && a.meshes.len() == b.meshes.len()
@@ -341,16 +342,23 @@ impl Session<'_> {
                 }
                 let unchanged = applied.frames - applied.rendered;
                 line += &format!(
-                    "{frames}: {} rendered, {} written, {unchanged} unchanged",
+                    "{frames}: {} rendered, {} written",
                     applied.rendered, applied.written
                 );
+                if !applied.stopped {
+                    line += &format!(", {unchanged} unchanged");
+                }
                 if applied.removed > 0 {
                     line += &format!(", {} removed past the new end", applied.removed);
                 }
                 let total = applied.last_done.unwrap_or_else(Instant::now) - seen;
-                if applied.stopped {
-                    line +=
-                        &format!("; stopped after {} for a newer change", millis(seen.elapsed()));
+                if self.reload == 0 {
+                    line += &format!("; in {}", millis(total));
+                } else if applied.stopped {
+                    line += &format!(
+                        "; stopped after {} for a newer change (the rest follow)",
+                        millis(seen.elapsed())
+                    );
                 } else {
                     match applied.first_done {
                         Some(first) if applied.written > 1 => {

@@ -1,0 +1,224 @@
+//! Reload latency of `footlight watch`: from a file saved to the new frame on disk, for a
+//! shader edit and a script edit on the demo scene at 640x360.
+//!
+//!     cargo bench --bench watch_latency
+//!
+//! It runs the release binary as a user would, in a copy of the demo project, saves each
+//! file alternately in two versions that render differently, and times from just before
+//! the write to the frame file being replaced (polled every 0.2 ms) and to status.json
+//! reporting the reload done. It prints p50/p95 per case, the machine and the adapter.
+//! `FOOTLIGHT_BENCH_BACKEND` picks the backend (default vulkan: lavapipe here);
+//! `FOOTLIGHT_BENCH_ROUNDS` the saves per case (default 15).
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant, SystemTime};
+
+const TIMEOUT: Duration = Duration::from_secs(120);
+
+struct Project {
+    dir: tempfile::TempDir,
+}
+
+impl Project {
+    /// A copy of the demo: its script, model and the built-in shader.
+    fn demo() -> Self {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let dir = tempfile::tempdir().expect("temporary folder");
+        for file in ["scripts/demo.rhai", "assets/models/pine.obj", "assets/models/pine.mtl"] {
+            let to = dir.path().join(file);
+            std::fs::create_dir_all(to.parent().unwrap()).unwrap();
+            std::fs::copy(root.join(file), &to).expect(file);
+        }
+        std::fs::copy(root.join("shaders/phong.wgsl"), dir.path().join("phong.wgsl")).unwrap();
+        std::fs::write(dir.path().join("footlight.toml"), "").unwrap();
+        Self { dir }
+    }
+
+    fn path(&self, name: &str) -> PathBuf {
+        self.dir.path().join(name)
+    }
+}
+
+struct Watch {
+    child: Child,
+    out: PathBuf,
+}
+
+impl Drop for Watch {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn status(out: &Path) -> Option<serde_json::Value> {
+    serde_json::from_str(&std::fs::read_to_string(out.join("status.json")).ok()?).ok()
+}
+
+/// Waits until status.json says reload `n` finished well; returns its status.
+fn wait_reload(out: &Path, n: u64) -> serde_json::Value {
+    let start = Instant::now();
+    loop {
+        if let Some(s) = status(out) {
+            if s["state"] == "ok" && s["last_good"]["reload"] == n {
+                return s;
+            }
+            if s["state"] == "error" {
+                panic!("reload {n} failed: {}", s["error"]["text"]);
+            }
+        }
+        assert!(start.elapsed() < TIMEOUT, "reload {n} did not finish");
+        std::thread::sleep(Duration::from_micros(200));
+    }
+}
+
+fn modified(path: &Path) -> Option<SystemTime> {
+    std::fs::metadata(path).and_then(|m| m.modified()).ok()
+}
+
+fn start(project: &Project, extra: &[&str], debounce: u64) -> Watch {
+    let backend = std::env::var("FOOTLIGHT_BENCH_BACKEND").unwrap_or_else(|_| "vulkan".into());
+    let out = project.path("out");
+    let _ = std::fs::remove_dir_all(&out);
+    let child = Command::new(env!("CARGO_BIN_EXE_footlight"))
+        .args(["watch", "scripts/demo.rhai", "--shader", "phong.wgsl", "--out", "out", "-q"])
+        .args(["--backend", &backend, "--debounce", &debounce.to_string()])
+        .args(extra)
+        .current_dir(project.dir.path())
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::inherit())
+        .spawn()
+        .expect("footlight starts");
+    wait_reload(&out, 0);
+    Watch { child, out }
+}
+
+struct Sample {
+    first: f64,
+    last: f64,
+    /// What footlight itself measured, from the change being seen (after the debounce).
+    inside_first: f64,
+}
+
+/// Saves `file` alternately as `a` and `b`, `rounds` times, timing each reload.
+fn run_case(
+    watch: &Watch,
+    project: &Project,
+    file: &str,
+    a: &str,
+    b: &str,
+    rounds: u32,
+) -> Vec<Sample> {
+    let path = project.path(file);
+    let frame = watch.out.join("frame_0000.png");
+    let mut samples = Vec::new();
+    for round in 1..=rounds {
+        let before = modified(&frame);
+        let text = if round % 2 == 1 { b } else { a };
+        let saved = Instant::now();
+        std::fs::write(&path, text).unwrap();
+        let first = loop {
+            if modified(&frame) != before {
+                break saved.elapsed();
+            }
+            assert!(saved.elapsed() < TIMEOUT, "no new frame");
+            std::thread::sleep(Duration::from_micros(200));
+        };
+        let s = wait_reload(&watch.out, round as u64);
+        let last = saved.elapsed();
+        samples.push(Sample {
+            first: first.as_secs_f64() * 1e3,
+            last: last.as_secs_f64() * 1e3,
+            inside_first: s["last_good"]["first_frame_ms"].as_f64().unwrap_or(f64::NAN),
+        });
+        // Let the machine settle between saves, as between a user's saves.
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    // Leave the file as it started.
+    std::fs::write(&path, a).unwrap();
+    samples
+}
+
+fn percentile(values: &mut [f64], p: f64) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let rank = (p * (values.len() - 1) as f64).round() as usize;
+    values[rank]
+}
+
+fn report(case: &str, samples: &[Sample]) {
+    let pick = |f: fn(&Sample) -> f64| samples.iter().map(f).collect::<Vec<_>>();
+    let (mut first, mut last, mut inside) =
+        (pick(|s| s.first), pick(|s| s.last), pick(|s| s.inside_first));
+    println!(
+        "{case:<44} n={:<3} save->first frame p50 {:>7.1} ms p95 {:>7.1} ms | save->last frame \
+         p50 {:>7.1} ms p95 {:>7.1} ms | seen->first (inside) p50 {:>6.1} ms",
+        samples.len(),
+        percentile(&mut first, 0.5),
+        percentile(&mut first, 0.95),
+        percentile(&mut last, 0.5),
+        percentile(&mut last, 0.95),
+        percentile(&mut inside, 0.5),
+    );
+}
+
+fn machine() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|s| s.trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    format!("{cpu}, {cores} cores")
+}
+
+fn main() {
+    // `cargo bench` passes --bench; `cargo test --benches` passes nothing: only run when
+    // benchmarking.
+    if !std::env::args().any(|a| a == "--bench") {
+        println!("watch_latency: run it with `cargo bench --bench watch_latency`");
+        return;
+    }
+    let rounds: u32 =
+        std::env::var("FOOTLIGHT_BENCH_ROUNDS").ok().and_then(|r| r.parse().ok()).unwrap_or(15);
+    let project = Project::demo();
+    let shader_a = std::fs::read_to_string(project.path("phong.wgsl")).unwrap();
+    assert_eq!(shader_a.matches("return color;").count(), 1);
+    let shader_b = shader_a.replace("return color;", "return color * 0.97;");
+    let script_a = std::fs::read_to_string(project.path("scripts/demo.rhai")).unwrap();
+    let snow = "diffuse: rgb(0.82, 0.86, 0.95)";
+    assert!(script_a.contains(snow));
+    let script_b = script_a.replace(snow, "diffuse: rgb(0.78, 0.86, 0.95)");
+
+    println!("machine: {}", machine());
+    let mut adapter_shown = false;
+    let cases: [(&str, &[&str], u64); 4] = [
+        ("demo 640x360, frame 0 only, debounce 25 ms", &["--frame", "0"], 25),
+        ("demo 640x360, frame 0 only, debounce 5 ms", &["--frame", "0"], 5),
+        ("demo 640x360, frame 0 only, debounce 100 ms", &["--frame", "0"], 100),
+        ("demo 640x360, all 48 frames, debounce 25 ms", &[], 25),
+    ];
+    for (name, extra, debounce) in cases {
+        let watch = start(&project, extra, debounce);
+        if !adapter_shown {
+            let manifest: serde_json::Value = serde_json::from_str(
+                &std::fs::read_to_string(watch.out.join("manifest.json")).unwrap(),
+            )
+            .unwrap();
+            let a = &manifest["adapter"];
+            println!("adapter: {} ({}, {})", a["name"], a["backend"], a["driver_info"]);
+            adapter_shown = true;
+        }
+        let shader = run_case(&watch, &project, "phong.wgsl", &shader_a, &shader_b, rounds);
+        report(&format!("{name}: shader edit"), &shader);
+        drop(watch);
+        let watch = start(&project, extra, debounce);
+        let script = run_case(&watch, &project, "scripts/demo.rhai", &script_a, &script_b, rounds);
+        report(&format!("{name}: script edit"), &script);
+    }
+}
