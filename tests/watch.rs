@@ -282,6 +282,29 @@ fn script_errors_and_runaway_scripts_keep_the_last_good_frames() {
 }
 
 #[test]
+fn a_script_broken_at_start_is_reported_and_rendered_once_fixed() {
+    let test = "a_script_broken_at_start_is_reported_and_rendered_once_fixed";
+    let project = TestProject::new();
+    project.write("scene.rhai", "sphere(#{ radius: -1 });\n");
+    let Some(mut watch) = Watch::start(test, project, &["scene.rhai"]) else { return };
+    let text = watch.text();
+    assert!(text.contains("start: script error (no good frames yet"), "{text}");
+    assert!(text.contains("scene.rhai:1:"), "{text}");
+    let status = watch.status();
+    assert_eq!(status["state"], "error", "{status}");
+    assert!(status["last_good"].is_null(), "{status}");
+    assert!(!watch.frame_path(0).exists());
+    watch.assert_alive();
+
+    watch.project.write("scene.rhai", SCENE);
+    let line = watch.reload(1);
+    assert!(line.contains("ran the script") && line.contains("opened"), "{line}");
+    assert!(line.contains("1 written"), "{line}");
+    assert!(watch.frame_path(0).exists());
+    assert_eq!(watch.status()["state"], "ok");
+}
+
+#[test]
 fn a_save_that_empties_the_file_first_is_not_reported_as_an_error() {
     let test = "a_save_that_empties_the_file_first_is_not_reported_as_an_error";
     let project = TestProject::new();

@@ -432,7 +432,14 @@ impl Session<'_> {
     fn apply(&mut self, redone: &mut Vec<String>) -> Result<Applied, (Stage, Error)> {
         let watch_job = self.job;
         let job = &watch_job.render;
-        let stage = |e: Error| (stage_of(&e, &job.script, job.shader.as_deref()), e);
+        // A pipeline the GPU refuses is not located in the file; when only the shader
+        // changed, it is still the shader's error.
+        let only_shader =
+            self.pending.shader && !self.pending.script && self.pending.objs.is_empty();
+        let stage = |e: Error| match stage_of(&e, &job.script, job.shader.as_deref()) {
+            Stage::Render if only_shader => (Stage::Shader, e),
+            stage => (stage, e),
+        };
 
         // 1. The shader's text.
         let mut shader = self.shader.clone();
