@@ -305,6 +305,24 @@ fn a_script_broken_at_start_is_reported_and_rendered_once_fixed() {
 }
 
 #[test]
+fn polling_picks_up_saves_where_file_events_do_not_arrive() {
+    let test = "polling_picks_up_saves_where_file_events_do_not_arrive";
+    let Some(watch) = Watch::start(
+        test,
+        project_with_shader(),
+        &["scene.rhai", "--shader", "phong.wgsl", "--poll"],
+    ) else {
+        return;
+    };
+    assert!(watch.text().contains("(polling, debounce"), "{}", watch.text());
+    let before = watch.frame(0);
+    watch.save_by_rename("phong.wgsl", &darker_shader());
+    let line = watch.reload(1);
+    assert!(line.contains("built the pipeline") && line.contains("1 written"), "{line}");
+    assert_ne!(watch.frame(0), before);
+}
+
+#[test]
 fn a_save_that_empties_the_file_first_is_not_reported_as_an_error() {
     let test = "a_save_that_empties_the_file_first_is_not_reported_as_an_error";
     let project = TestProject::new();
