@@ -60,6 +60,12 @@ struct Object {
 override DIRECTIONAL_COUNT: u32 = 0u;
 override POINT_COUNT: u32 = 0u;
 override SPOT_COUNT: u32 = 0u;
+// Whether the loops use those constants (the default), or the frame's counts: the generic
+// pipeline that `--no-skip` measures specialization against.
+override SPECIALIZED: bool = true;
+// Whether any material of the scene has a specular colour; when none has, the specular
+// term (and its pow) is not computed.
+override HAS_SPECULAR: bool = true;
 
 // Squared lengths below this count as zero: normalize() of such a vector is undefined.
 const MIN_LENGTH2: f32 = 1e-30;
@@ -74,7 +80,8 @@ struct VertexIn {
 };
 
 struct VertexOut {
-    @builtin(position) clip: vec4<f32>,
+    // Invariant: the depth pre-pass and the shading pass compute the same depth.
+    @builtin(position) @invariant clip: vec4<f32>,
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
 };
@@ -130,15 +137,14 @@ fn phong_pow(x: f32, s: f32) -> f32 {
 fn phong_terms(light: Light, s: Surfel, l: vec3<f32>) -> Terms {
     let n_dot_l = dot(s.normal, l);
     let diffuse_factor = max(n_dot_l, 0.0);
-    var specular_factor = 0.0;
-    if (n_dot_l > 0.0) {
-        let r = 2.0 * n_dot_l * s.normal - l;
-        specular_factor = phong_pow(clamp(dot(s.view, r), 0.0, 1.0), material.shininess);
-    }
     var t: Terms;
     t.ambient = light.ambient * material.ambient;
-    t.direct = diffuse_factor * light.diffuse * material.diffuse
-        + specular_factor * light.specular * material.specular;
+    t.direct = diffuse_factor * light.diffuse * material.diffuse;
+    if (HAS_SPECULAR && n_dot_l > 0.0) {
+        let r = 2.0 * n_dot_l * s.normal - l;
+        let specular_factor = phong_pow(clamp(dot(s.view, r), 0.0, 1.0), material.shininess);
+        t.direct += specular_factor * light.specular * material.specular;
+    }
     return t;
 }
 
@@ -222,14 +228,17 @@ fn shade(in: VertexOut, front_facing: bool) -> vec3<f32> {
     s.view = safe_normalize(frame.camera_position - in.position, s.normal);
 
     var color = material.ambient * frame.scene_ambient;
-    for (var i = 0u; i < DIRECTIONAL_COUNT; i++) {
+    let directional_count = select(frame.directional_count, DIRECTIONAL_COUNT, SPECIALIZED);
+    let point_count = select(frame.point_count, POINT_COUNT, SPECIALIZED);
+    let spot_count = select(frame.spot_count, SPOT_COUNT, SPECIALIZED);
+    for (var i = 0u; i < directional_count; i++) {
         color += directional_light(lights[i], s);
     }
-    for (var i = 0u; i < POINT_COUNT; i++) {
-        color += point_light(lights[DIRECTIONAL_COUNT + i], s);
+    for (var i = 0u; i < point_count; i++) {
+        color += point_light(lights[directional_count + i], s);
     }
-    for (var i = 0u; i < SPOT_COUNT; i++) {
-        color += spot_light(lights[DIRECTIONAL_COUNT + POINT_COUNT + i], s);
+    for (var i = 0u; i < spot_count; i++) {
+        color += spot_light(lights[directional_count + point_count + i], s);
     }
     return color;
 }

@@ -8,7 +8,7 @@ use clap::{Args, Parser, Subcommand};
 
 use crate::accuracy::Tolerances;
 use crate::output::{Compression, Format};
-use crate::render::gpu::BackendChoice;
+use crate::render::gpu::{BackendChoice, Hidden, Skips};
 use crate::scene::Encoding;
 use crate::script::ScriptLimits;
 
@@ -67,6 +67,8 @@ pub struct RenderArgs {
     /// How hard the PNG encoder works (the pixels are the same at every level).
     #[arg(long, value_enum, value_name = "LEVEL", default_value_t = Compression::Default)]
     pub png_compression: Compression,
+    #[command(flatten)]
+    pub skips: SkipArgs,
     /// Also render each frame with the CPU reference and print the error figures; exit 1
     /// when they exceed the tolerances.
     #[arg(long)]
@@ -120,6 +122,46 @@ pub struct WatchArgs {
     pub quiet: bool,
     #[command(flatten)]
     pub limits: LimitArgs,
+}
+
+/// The work the renderer leaves out (docs/performance.md).
+#[derive(Debug, Args)]
+pub struct SkipArgs {
+    /// Turn every skip off (shader specialization, frustum culling, front-to-back order,
+    /// identical frames rendered once), to measure what each gains; the frames are the
+    /// same within one 8-bit code.
+    #[arg(long)]
+    pub no_skip: bool,
+    /// How fragments hidden behind others are kept from being shaded.
+    #[arg(long, value_enum, value_name = "HOW", conflicts_with = "no_skip")]
+    pub hidden: Option<HiddenArg>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum HiddenArg {
+    /// Draw in the script's order.
+    Unsorted,
+    /// Draw whole objects nearest first (the default).
+    FrontToBack,
+    /// A depth-only pass first, then shade only the visible fragments.
+    DepthPrepass,
+}
+
+impl SkipArgs {
+    pub fn skips(&self) -> Skips {
+        if self.no_skip {
+            return Skips::none();
+        }
+        let mut skips = Skips::default();
+        if let Some(hidden) = self.hidden {
+            skips.hidden = match hidden {
+                HiddenArg::Unsorted => Hidden::Unsorted,
+                HiddenArg::FrontToBack => Hidden::FrontToBack,
+                HiddenArg::DepthPrepass => Hidden::DepthPrepass,
+            };
+        }
+        skips
+    }
 }
 
 /// Accuracy tolerances (shading.md, "Accuracy").

@@ -15,7 +15,7 @@ use crate::output::{
     content_hash, default_out_dir, encode, frame_file_name_as, write_atomic, AdapterRecord,
     Compression, Format, FrameRecord, Manifest, SettingsRecord,
 };
-use crate::render::gpu::{BackendChoice, GpuContext, GpuRenderer, ShaderSource};
+use crate::render::gpu::{BackendChoice, GpuContext, GpuRenderer, ShaderSource, Skips};
 use crate::render::reference::ReferenceRenderer;
 use crate::scene::{FrameState, Scene};
 use crate::script::{load_scene, ScriptLimits};
@@ -39,6 +39,11 @@ pub struct RenderJob {
     pub shader: Option<PathBuf>,
     pub format: Format,
     pub compression: Compression,
+    /// The work the renderer leaves out (`--no-skip`: none).
+    pub skips: Skips,
+    /// Render a frame that shows the same picture as the one before it only once, and
+    /// write it again by copy (off with `--no-skip`).
+    pub copy_identical: bool,
     /// Compare every rendered frame with the CPU reference, against these tolerances.
     pub verify: Option<Tolerances>,
     pub limits: ScriptLimits,
@@ -58,6 +63,8 @@ impl RenderJob {
             shader: None,
             format: Format::Png,
             compression: Compression::Default,
+            skips: Skips::default(),
+            copy_identical: true,
             verify: None,
             limits: ScriptLimits::default(),
             quiet: true,
@@ -77,6 +84,8 @@ impl RenderJob {
             shader: args.backend.shader.clone(),
             format: args.format,
             compression: args.png_compression,
+            skips: args.skips.skips(),
+            copy_identical: !args.skips.no_skip,
             verify: args.verify.then(|| args.tolerances.tolerances()),
             limits: args.limits.limits(),
             quiet: args.quiet,
@@ -125,6 +134,16 @@ impl FrameRenderer {
         scene: &Scene,
         shader: &ShaderSource,
     ) -> Result<(Self, AdapterRecord)> {
+        Self::open_with(choice, scene, shader, Skips::default())
+    }
+
+    /// [`FrameRenderer::open`] with the skips chosen.
+    pub fn open_with(
+        choice: BackendChoice,
+        scene: &Scene,
+        shader: &ShaderSource,
+        skips: Skips,
+    ) -> Result<(Self, AdapterRecord)> {
         let cpu = || -> Result<(Self, AdapterRecord)> {
             ReferenceRenderer::check_size(scene)?;
             Ok((FrameRenderer::Cpu, cpu_adapter()))
@@ -151,7 +170,7 @@ impl FrameRenderer {
             driver: ctx.info.driver.clone(),
             driver_info: ctx.info.driver_info.clone(),
         };
-        let renderer = GpuRenderer::new(ctx, scene, shader)?;
+        let renderer = GpuRenderer::with_skips(ctx, scene, shader, skips)?;
         Ok((FrameRenderer::Gpu(Box::new(renderer)), adapter))
     }
 
@@ -257,7 +276,8 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
         Some(path) => ShaderSource::from_file(path)?,
         None => ShaderSource::builtin(),
     };
-    let (mut renderer, adapter) = FrameRenderer::open(job.backend, &scene, &shader)?;
+    let (mut renderer, adapter) =
+        FrameRenderer::open_with(job.backend, &scene, &shader, job.skips)?;
     if job.verify.is_some() {
         ReferenceRenderer::check_size(&scene)?;
     }
@@ -275,6 +295,7 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
         format: job.format,
         compression: job.compression,
         on_disk: None,
+        copy_identical: job.copy_identical,
         stop: &|| false,
     };
     let done = pass.run(&mut renderer, &scene, &states, &progress, |state, image| {
@@ -340,6 +361,8 @@ pub(crate) struct FramePass<'a> {
     /// The hash of each frame file already on disk (watch): a frame whose new bytes hash
     /// the same is not written again.
     pub on_disk: Option<&'a HashMap<u32, u64>>,
+    /// Write a frame showing the same picture as the last one rendered by copy.
+    pub copy_identical: bool,
     /// Asked before each frame; `true` ends the pass early (watch: a newer change came, or
     /// Ctrl-C).
     pub stop: &'a (dyn Fn() -> bool + Sync),
@@ -387,7 +410,7 @@ impl FramePass<'_> {
                     }
                     let started = Instant::now();
                     let work = match previous {
-                        Some(last) if last.same_picture(state) => {
+                        Some(last) if self.copy_identical && last.same_picture(state) => {
                             Work::Copy { index: state.index, time: state.time, of: last.index }
                         }
                         _ => {

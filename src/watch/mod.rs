@@ -568,6 +568,7 @@ impl Session<'_> {
             format: job.format,
             compression: job.compression,
             on_disk: Some(&on_disk),
+            copy_identical: true,
             stop: &stop_now,
         };
         let renderer = self.renderer.as_mut().expect("opened above");

@@ -15,7 +15,9 @@ use wgpu::util::DeviceExt;
 
 pub use context::{BackendChoice, GpuContext};
 use gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexRaw};
-use pipeline::{ColorTarget, Layouts, LightBinding, LightCounts, DEPTH_FORMAT};
+use pipeline::{
+    ColorTarget, Layouts, LightBinding, LightCounts, Pipelines, ShaderFeatures, DEPTH_FORMAT,
+};
 
 use crate::image::ImageF32;
 use crate::scene::frame::{FrameState, LightType};
@@ -47,9 +49,50 @@ struct GpuMesh {
     /// The mesh these buffers hold, so a rebuilt renderer can keep buffers whose mesh did
     /// not change.
     source: Arc<Mesh>,
+    /// A sphere holding every vertex, in the mesh's own coordinates: (centre, radius).
+    bounds: (glam::DVec3, f64),
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     index_count: u32,
+}
+
+/// How fragments that end up hidden behind others are kept from being shaded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Hidden {
+    /// Draw in the scene's order; the depth test discards hidden fragments only after
+    /// nearer ones were drawn, so far objects drawn first are shaded for nothing.
+    Unsorted,
+    /// Draw whole objects nearest first, so the early depth test rejects most hidden
+    /// fragments before shading.
+    FrontToBack,
+    /// Draw depth alone first, then shade only the fragment that won each pixel.
+    DepthPrepass,
+}
+
+/// The work the renderer leaves out because the frame does not need it. Each is exact: it
+/// changes no pixel (or, where the order of floating-point operations differs, at most an
+/// 8-bit code; docs/performance.md says which). [`Skips::none`] is `--no-skip`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Skips {
+    /// Build the pipeline for the scene's light counts and for whether any material has
+    /// a specular colour (override constants), instead of a generic pipeline.
+    pub specialize: bool,
+    /// Leave out objects whose bounding sphere lies outside the view frustum.
+    pub cull: bool,
+    pub hidden: Hidden,
+}
+
+impl Default for Skips {
+    fn default() -> Self {
+        Self { specialize: true, cull: true, hidden: Hidden::FrontToBack }
+    }
+}
+
+impl Skips {
+    /// No skip at all: the baseline each skip's gain is measured against.
+    pub fn none() -> Self {
+        Self { specialize: false, cull: false, hidden: Hidden::Unsorted }
+    }
 }
 
 /// Everything a pipeline is built from: equal keys give the same pipeline, so a rebuilt
@@ -61,6 +104,8 @@ struct PipelineKey {
     target: ColorTarget,
     light_counts: LightCounts,
     light_binding: LightBinding,
+    features: ShaderFeatures,
+    hidden: Hidden,
 }
 
 /// The render targets of one image size.
@@ -84,10 +129,13 @@ fn align_to(size: u64, alignment: u64) -> u64 {
 pub struct GpuRenderer {
     ctx: GpuContext,
     layouts: Layouts,
-    pipeline: wgpu::RenderPipeline,
+    pipeline: Pipelines,
     pipeline_key: PipelineKey,
+    skips: Skips,
     /// Whether this renderer compiled its pipeline (false: it kept its predecessor's).
     compiled: bool,
+    /// How many objects the last frame drew (after culling).
+    drawn: usize,
     meshes: Vec<GpuMesh>,
     material_bind_group: wgpu::BindGroup,
     material_stride: u64,
@@ -107,7 +155,17 @@ pub struct GpuRenderer {
 impl GpuRenderer {
     /// Uploads `scene` (meshes, materials) and builds the pipeline from `shader`.
     pub fn new(ctx: GpuContext, scene: &Scene, shader: &ShaderSource) -> Result<Self> {
-        Self::build(ctx, scene, shader, None)
+        Self::build(ctx, scene, shader, Skips::default(), None)
+    }
+
+    /// [`GpuRenderer::new`] with the skips chosen (`--no-skip` measures without them).
+    pub fn with_skips(
+        ctx: GpuContext,
+        scene: &Scene,
+        shader: &ShaderSource,
+        skips: Skips,
+    ) -> Result<Self> {
+        Self::build(ctx, scene, shader, skips, None)
     }
 
     /// A renderer for a changed scene or shader on the same device, keeping what did not
@@ -115,13 +173,14 @@ impl GpuRenderer {
     /// same, and the buffers of every mesh whose data is the same. `self` is untouched, so
     /// on error the caller still has a working renderer.
     pub fn rebuild(&self, scene: &Scene, shader: &ShaderSource) -> Result<Self> {
-        Self::build(self.ctx.clone(), scene, shader, Some(self))
+        Self::build(self.ctx.clone(), scene, shader, self.skips, Some(self))
     }
 
     fn build(
         ctx: GpuContext,
         scene: &Scene,
         shader: &ShaderSource,
+        skips: Skips,
         previous: Option<&GpuRenderer>,
     ) -> Result<Self> {
         let device = &ctx.device;
@@ -149,8 +208,21 @@ impl GpuRenderer {
         let light_count =
             (light_counts.directional + light_counts.point + light_counts.spot) as usize;
         let light_binding = LightBinding::choose(light_count, &limits, &shader.text);
-        let pipeline_key =
-            PipelineKey { shader: shader.clone(), samples, target, light_counts, light_binding };
+        let features = ShaderFeatures {
+            specialized: skips.specialize,
+            has_specular: scene.materials.iter().any(|m| m.specular != glam::DVec3::ZERO)
+                // An object with no material of its own gets the default, which has one.
+                || scene.materials.is_empty(),
+        };
+        let pipeline_key = PipelineKey {
+            shader: shader.clone(),
+            samples,
+            target,
+            light_counts,
+            light_binding,
+            features,
+            hidden: skips.hidden,
+        };
         let compiled = !previous.is_some_and(|p| p.pipeline_key == pipeline_key);
         let (layouts, pipeline) = match previous {
             Some(p) if p.pipeline_key == pipeline_key => (p.layouts.clone(), p.pipeline.clone()),
@@ -184,6 +256,7 @@ impl GpuRenderer {
                     .collect();
                 GpuMesh {
                     source: mesh.clone(),
+                    bounds: bounding_sphere(mesh),
                     vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                         label: Some(&format!("{} vertices", mesh.name)),
                         contents: bytemuck::cast_slice(&vertices),
@@ -287,7 +360,9 @@ impl GpuRenderer {
             layouts,
             pipeline,
             pipeline_key,
+            skips,
             compiled,
+            drawn: 0,
             meshes,
             material_bind_group,
             material_stride,
@@ -305,6 +380,11 @@ impl GpuRenderer {
 
     pub fn context(&self) -> &GpuContext {
         &self.ctx
+    }
+
+    /// How many objects the last frame drew: those the frustum culling kept.
+    pub fn drawn_objects(&self) -> usize {
+        self.drawn
     }
 
     /// Whether building this renderer (or its last `set_shader`) compiled a pipeline,
@@ -419,12 +499,47 @@ impl GpuRenderer {
             self.uploaded_objects = object_bytes;
         }
 
+        let draws = self.draw_list(frame, &view_proj);
+        self.drawn = draws.len();
         let background = frame.background;
         let targets = self.targets.as_ref().ok_or_else(|| Error::Gpu("no render target".into()))?;
         let device = &self.ctx.device;
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("frame encoder"),
         });
+        let draw = |pass: &mut wgpu::RenderPass<'_>, pipeline: &wgpu::RenderPipeline| {
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, &self.frame_bind_group, &[]);
+            for &i in &draws {
+                let object = &frame.objects[i];
+                let mesh = &self.meshes[object.mesh];
+                let material_offset = (object.material as u64 * self.material_stride) as u32;
+                let object_offset = (i as u64 * self.object_stride) as u32;
+                pass.set_bind_group(1, &self.material_bind_group, &[material_offset]);
+                pass.set_bind_group(2, &self.object_bind_group, &[object_offset]);
+                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+            }
+        };
+        if let Some(prepass) = &self.pipeline.prepass {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("depth pre-pass"),
+                color_attachments: &[],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &targets.depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(0.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            draw(&mut pass, prepass);
+        }
         {
             let (view, resolve_target) = match &targets.msaa {
                 Some(msaa) => (msaa, Some(&targets.color_view)),
@@ -447,7 +562,10 @@ impl GpuRenderer {
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &targets.depth,
                     depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(0.0),
+                        load: match self.pipeline.prepass {
+                            Some(_) => wgpu::LoadOp::Load,
+                            None => wgpu::LoadOp::Clear(0.0),
+                        },
                         store: wgpu::StoreOp::Discard,
                     }),
                     stencil_ops: None,
@@ -456,18 +574,7 @@ impl GpuRenderer {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(0, &self.frame_bind_group, &[]);
-            for (i, object) in frame.objects.iter().enumerate() {
-                let mesh = &self.meshes[object.mesh];
-                let material_offset = (object.material as u64 * self.material_stride) as u32;
-                let object_offset = (i as u64 * self.object_stride) as u32;
-                pass.set_bind_group(1, &self.material_bind_group, &[material_offset]);
-                pass.set_bind_group(2, &self.object_bind_group, &[object_offset]);
-                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..mesh.index_count, 0, 0..1);
-            }
+            draw(&mut pass, &self.pipeline.shade);
         }
         let bytes_per_row = readback::padded_bytes_per_row(width, targets.bytes_per_pixel);
         encoder.copy_texture_to_buffer(
@@ -511,6 +618,121 @@ impl GpuRenderer {
         };
         targets.readback.unmap();
         Ok(ImageF32 { width, height, pixels })
+    }
+}
+
+impl GpuRenderer {
+    /// The objects to draw, in the order to draw them: all, in the scene's order, without
+    /// skips; else those whose bounding sphere reaches into the view frustum (`cull`),
+    /// nearest first (`FrontToBack`). `view_proj` is camera-relative.
+    fn draw_list(&self, frame: &FrameState, view_proj: &DMat4) -> Vec<usize> {
+        let eye = frame.camera.position;
+        let forward = frame.camera.rotation * glam::DVec3::NEG_Z;
+        let planes = frustum_planes(view_proj);
+        let mut draws: Vec<(usize, f64)> = Vec::with_capacity(frame.objects.len());
+        for (i, object) in frame.objects.iter().enumerate() {
+            let (centre, radius) = self.meshes[object.mesh].bounds;
+            let m = &object.model;
+            let centre = m.transform_point3(centre) - eye;
+            let scale = [m.x_axis, m.y_axis, m.z_axis]
+                .iter()
+                .map(|c| c.truncate().length())
+                .fold(0.0, f64::max);
+            let radius = radius * scale;
+            if self.skips.cull && !sphere_in_frustum(&planes, centre, radius) {
+                continue;
+            }
+            draws.push((i, centre.dot(forward) - radius));
+        }
+        if self.skips.hidden == Hidden::FrontToBack {
+            // Stable: objects at equal depth keep the scene's order.
+            draws.sort_by(|a, b| a.1.total_cmp(&b.1));
+        }
+        draws.into_iter().map(|(i, _)| i).collect()
+    }
+}
+
+/// A sphere holding every vertex of `mesh`: the centre of its bounding box, and the
+/// distance to the farthest vertex (slightly widened so f32 rounding cannot cut a vertex).
+fn bounding_sphere(mesh: &Mesh) -> (glam::DVec3, f64) {
+    let points = mesh.positions.iter().map(|p| glam::DVec3::from(p.map(f64::from)));
+    let (lo, hi) = points.clone().fold(
+        (glam::DVec3::splat(f64::INFINITY), glam::DVec3::splat(f64::NEG_INFINITY)),
+        |(lo, hi), p| (lo.min(p), hi.max(p)),
+    );
+    if !lo.is_finite() {
+        return (glam::DVec3::ZERO, 0.0);
+    }
+    let centre = (lo + hi) * 0.5;
+    let radius = points.map(|p| p.distance(centre)).fold(0.0, f64::max);
+    (centre, radius * (1.0 + 1e-6) + 1e-9)
+}
+
+/// The six planes of a frustum, from its view-projection matrix (Gribb and Hartmann), for
+/// reverse-Z clip space: inside means `-w <= x, y <= w` and `0 <= z <= w`. Each plane is
+/// `(n, d)` with `n . p + d >= 0` inside, `n` of unit length.
+fn frustum_planes(view_proj: &DMat4) -> [glam::DVec4; 6] {
+    let m = view_proj.transpose();
+    let (r0, r1, r2, r3) = (m.x_axis, m.y_axis, m.z_axis, m.w_axis);
+    [r3 + r0, r3 - r0, r3 + r1, r3 - r1, r2, r3 - r2].map(|p| {
+        let length = p.truncate().length();
+        if length > 0.0 {
+            p / length
+        } else {
+            p
+        }
+    })
+}
+
+/// Whether a sphere reaches into the frustum (conservative: a sphere near a corner can be
+/// kept although it is outside, never the other way round).
+fn sphere_in_frustum(planes: &[glam::DVec4; 6], centre: glam::DVec3, radius: f64) -> bool {
+    planes.iter().all(|p| p.truncate().dot(centre) + p.w >= -radius)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec3;
+
+    fn camera_at_origin_looking_down_z() -> DMat4 {
+        // Reverse-Z perspective, 90 degrees vertically, square.
+        let camera = crate::scene::frame::CameraState {
+            position: DVec3::ZERO,
+            rotation: glam::DQuat::IDENTITY,
+            fov_y: std::f64::consts::FRAC_PI_2,
+            near: 0.1,
+            far: 100.0,
+        };
+        camera.projection_reverse_z(1.0)
+    }
+
+    #[test]
+    fn frustum_culling_keeps_what_reaches_into_the_view_and_only_that() {
+        let planes = frustum_planes(&camera_at_origin_looking_down_z());
+        let inside = |c: DVec3, r: f64| sphere_in_frustum(&planes, c, r);
+        assert!(inside(DVec3::new(0.0, 0.0, -5.0), 0.5), "straight ahead");
+        assert!(!inside(DVec3::new(0.0, 0.0, 5.0), 0.5), "behind the camera");
+        assert!(!inside(DVec3::new(0.0, 0.0, -200.0), 0.5), "beyond the far plane");
+        // The side planes are at 45 degrees: x = -z at the edge.
+        assert!(!inside(DVec3::new(7.0, 0.0, -5.0), 1.0), "beside the view");
+        assert!(inside(DVec3::new(5.5, 0.0, -5.0), 1.0), "straddling the edge");
+        assert!(inside(DVec3::new(0.0, 0.0, 0.5), 1.0), "around the camera");
+    }
+
+    #[test]
+    fn the_bounding_sphere_holds_every_vertex() {
+        let mut mesh = Mesh::sphere(0.7, 12, 6);
+        for p in &mut mesh.positions {
+            p[0] += 3.0;
+        }
+        let (centre, radius) = bounding_sphere(&mesh);
+        assert!((centre - DVec3::new(3.0, 0.0, 0.0)).length() < 1e-6);
+        assert!(radius >= 0.7 && radius < 0.71);
+        for p in &mesh.positions {
+            assert!(DVec3::from(p.map(f64::from)).distance(centre) <= radius);
+        }
+        assert_eq!(bounding_sphere(&Mesh::default()), (DVec3::ZERO, 0.0));
     }
 }
 

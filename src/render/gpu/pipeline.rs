@@ -67,6 +67,11 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// Parses and validates WGSL with naga, turning its diagnostics into a located error that
 /// carries naga's own report (with the offending line) as its message.
 pub fn check_wgsl(source: &str, path: &Path) -> Result<()> {
+    parse_wgsl(source, path).map(|_| ())
+}
+
+/// [`check_wgsl`], returning naga's module.
+fn parse_wgsl(source: &str, path: &Path) -> Result<naga::Module> {
     let shown = path.display().to_string();
     let module = naga::front::wgsl::parse_str(source).map_err(|e| {
         let loc = e.location(source);
@@ -80,7 +85,7 @@ pub fn check_wgsl(source: &str, path: &Path) -> Result<()> {
         let loc = e.location(source);
         located(path, loc, e.as_inner().to_string(), e.emit_to_string_with_path(source, &shown))
     })?;
-    Ok(())
+    Ok(module)
 }
 
 fn located(
@@ -107,14 +112,26 @@ pub struct LightCounts {
     pub spot: u32,
 }
 
-impl LightCounts {
-    fn constants(&self) -> [(&'static str, f64); 3] {
-        [
-            ("DIRECTIONAL_COUNT", self.directional as f64),
-            ("POINT_COUNT", self.point as f64),
-            ("SPOT_COUNT", self.spot as f64),
-        ]
-    }
+/// What the pipeline is specialized for besides the light counts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ShaderFeatures {
+    /// Loop over exactly the scene's light counts (false: the generic pipeline, which
+    /// loops to the counts in the frame uniform; `--no-skip`).
+    pub specialized: bool,
+    /// Some material has a specular colour (always true when not specialized).
+    pub has_specular: bool,
+}
+
+/// The override constants of a pipeline: the light counts and the features.
+fn constants(counts: LightCounts, features: ShaderFeatures) -> [(&'static str, f64); 5] {
+    let flag = |b: bool| if b { 1.0 } else { 0.0 };
+    [
+        ("DIRECTIONAL_COUNT", counts.directional as f64),
+        ("POINT_COUNT", counts.point as f64),
+        ("SPOT_COUNT", counts.spot as f64),
+        ("SPECIALIZED", flag(features.specialized)),
+        ("HAS_SPECULAR", flag(features.has_specular || !features.specialized)),
+    ]
 }
 
 /// The declaration of the light array in the shader source, which footlight specializes.
@@ -223,16 +240,30 @@ impl Layouts {
     }
 }
 
-/// Builds the pipeline from WGSL `source` (named `path` in errors), for `samples` samples.
+/// The pipelines of one key: the shading pipeline, and the depth-only pipeline of the
+/// pre-pass when hidden fragments are kept from shading that way.
+#[derive(Clone)]
+pub(super) struct Pipelines {
+    pub shade: wgpu::RenderPipeline,
+    pub prepass: Option<wgpu::RenderPipeline>,
+}
+
+/// Builds the pipelines from the key's WGSL (named by its path in errors).
 pub(super) fn create_pipeline(
     device: &wgpu::Device,
     layouts: &Layouts,
     key: &super::PipelineKey,
-) -> Result<wgpu::RenderPipeline> {
+) -> Result<Pipelines> {
     let path = &key.shader.path;
-    let (samples, target, light_counts) = (key.samples, key.target, key.light_counts);
     let source = &key.light_binding.specialize(&key.shader.text);
-    check_wgsl(source, path)?;
+    let module = parse_wgsl(source, path)?;
+    // Only the constants the shader declares: a user's shader need not have them all.
+    let declared: Vec<String> =
+        module.overrides.iter().filter_map(|(_, o)| o.name.clone()).collect();
+    let constants: Vec<(&str, f64)> = constants(key.light_counts, key.features)
+        .into_iter()
+        .filter(|(name, _)| declared.iter().any(|d| d == name))
+        .collect();
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("phong shader"),
@@ -243,56 +274,66 @@ pub(super) fn create_pipeline(
         bind_group_layouts: &[Some(&layouts.frame), Some(&layouts.material), Some(&layouts.object)],
         immediate_size: 0,
     });
-    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("phong pipeline"),
-        layout: Some(&layout),
-        vertex: wgpu::VertexState {
-            module: &module,
-            entry_point: Some("vs_main"),
-            compilation_options: Default::default(),
-            buffers: &[Some(wgpu::VertexBufferLayout {
-                array_stride: size_of::<VertexRaw>() as u64,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &VertexRaw::ATTRIBUTES,
-            })],
-        },
-        primitive: wgpu::PrimitiveState {
-            topology: wgpu::PrimitiveTopology::TriangleList,
-            front_face: wgpu::FrontFace::Ccw,
-            // No back-face culling (shading.md).
-            cull_mode: None,
-            ..Default::default()
-        },
+    let prepass = key.hidden == super::Hidden::DepthPrepass;
+    let build = |depth_only: bool| {
         // Reverse Z: depth 1 at the near plane, 0 at the far plane, cleared to 0 and tested
-        // with Greater, which spreads f32 depth precision evenly over distance.
-        depth_stencil: Some(wgpu::DepthStencilState {
-            format: DEPTH_FORMAT,
-            depth_write_enabled: Some(true),
-            depth_compare: Some(wgpu::CompareFunction::Greater),
-            stencil: Default::default(),
-            bias: Default::default(),
-        }),
-        multisample: wgpu::MultisampleState { count: samples, ..Default::default() },
-        fragment: Some(wgpu::FragmentState {
-            module: &module,
-            entry_point: Some(target.fragment_entry()),
-            compilation_options: wgpu::PipelineCompilationOptions {
-                constants: &light_counts.constants(),
+        // with Greater, which spreads f32 depth precision evenly over distance. After a
+        // pre-pass, the shading pass shades only the fragment that won it (Equal).
+        let (depth_write, compare) = match (prepass, depth_only) {
+            (true, false) => (false, wgpu::CompareFunction::Equal),
+            _ => (true, wgpu::CompareFunction::Greater),
+        };
+        let targets = [Some(wgpu::ColorTargetState {
+            format: key.target.format(),
+            blend: None,
+            write_mask: wgpu::ColorWrites::ALL,
+        })];
+        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(if depth_only { "depth pre-pass pipeline" } else { "phong pipeline" }),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: size_of::<VertexRaw>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &VertexRaw::ATTRIBUTES,
+                })],
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleList,
+                front_face: wgpu::FrontFace::Ccw,
+                // No back-face culling (shading.md).
+                cull_mode: None,
                 ..Default::default()
             },
-            targets: &[Some(wgpu::ColorTargetState {
-                format: target.format(),
-                blend: None,
-                write_mask: wgpu::ColorWrites::ALL,
-            })],
-        }),
-        multiview_mask: None,
-        cache: None,
-    });
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(depth_write),
+                depth_compare: Some(compare),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: wgpu::MultisampleState { count: key.samples, ..Default::default() },
+            fragment: (!depth_only).then(|| wgpu::FragmentState {
+                module: &module,
+                entry_point: Some(key.target.fragment_entry()),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants: &constants,
+                    ..Default::default()
+                },
+                targets: &targets,
+            }),
+            multiview_mask: None,
+            cache: None,
+        })
+    };
+    let pipelines = Pipelines { shade: build(false), prepass: prepass.then(|| build(true)) };
     if let Some(e) = pollster::block_on(scope.pop()) {
         return Err(Error::Gpu(format!("{}: the GPU refused the pipeline: {e}", path.display())));
     }
-    Ok(pipeline)
+    Ok(pipelines)
 }
 
 #[cfg(test)]
