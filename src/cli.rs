@@ -30,6 +30,10 @@ pub enum Command {
     Watch(WatchArgs),
     /// Render every scene of a folder and compare each frame with its golden image.
     Check(CheckArgs),
+    /// Time against error: render a fixed set of scenes at every combination of the
+    /// quality settings (supersampling, MSAA, tessellation), compare each with a
+    /// high-quality CPU reference, and write bench.csv and bench.png (Pareto front marked).
+    Bench(BenchArgs),
     /// Error figures between two images (PNG or EXR), and a difference picture.
     Compare(CompareArgs),
     /// List the adapters and backends found, the one that would be used and why.
@@ -122,6 +126,30 @@ pub struct WatchArgs {
     pub quiet: bool,
     #[command(flatten)]
     pub limits: LimitArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// The scenes [default: scripts/bench_scene.rhai scripts/demo.rhai].
+    #[arg(long, value_name = "SCRIPT", num_args = 1..)]
+    pub scenes: Vec<PathBuf>,
+    /// Where bench.csv and bench.png go.
+    #[arg(long, value_name = "DIR", default_value = "out/bench")]
+    pub out: PathBuf,
+    /// The base image size (supersampling renders at a multiple of it).
+    #[arg(long, default_value_t = 320, value_parser = clap::value_parser!(u32).range(8..=4096))]
+    pub width: u32,
+    #[arg(long, default_value_t = 180, value_parser = clap::value_parser!(u32).range(8..=4096))]
+    pub height: u32,
+    /// Frames of each scene, spread over its animation.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub frames: u32,
+    /// Renderer: auto, vulkan or gl (the CPU reference is what the GPU is compared with).
+    #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
+    pub backend: BackendChoice,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// The work the renderer leaves out (docs/performance.md).

@@ -354,3 +354,51 @@ fn check_without_a_scenes_folder_says_what_to_do() {
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("pass --scenes DIR"), "{}", stderr(&o));
 }
+
+#[test]
+fn bench_writes_a_csv_and_a_plot_and_more_quality_costs_time_and_buys_accuracy() {
+    let test = "bench_writes_a_csv_and_a_plot_and_more_quality_costs_time_and_buys_accuracy";
+    if common::gpu(test).is_none() {
+        return;
+    }
+    let project = TestProject::new();
+    project.write(
+        "ball.rhai",
+        "settings(#{ width: 64, height: 36 });\n\
+         camera(#{ position: vec3(0, 0, 3), target: vec3(0, 0, 0) });\n\
+         sphere(#{ radius: 0.8, segments: 16, rings: 8 });\n\
+         point_light(#{ position: vec3(1, 2, 3) });\n",
+    );
+    let o = footlight(
+        &[
+            "bench",
+            "--scenes",
+            "ball.rhai",
+            "--width",
+            "48",
+            "--height",
+            "27",
+            "--frames",
+            "1",
+            "--out",
+            "b",
+            "--backend",
+            backend(),
+        ],
+        project.root(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(project.path("b/bench.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 16, "{csv}");
+    assert!(rows.iter().any(|r| r[8] == "true"), "a Pareto front: {csv}");
+    let find = |ss: &str, msaa: &str, tess: &str| {
+        rows.iter().find(|r| r[1] == ss && r[2] == msaa && r[3] == tess).unwrap().clone()
+    };
+    let (low, high) = (find("1", "1", "0.25"), find("2", "4", "2"));
+    let rmse = |r: &Vec<&str>| r[6].parse::<f64>().unwrap();
+    assert!(rmse(&high) < rmse(&low), "more quality, less error: {csv}");
+    assert!(low[4].parse::<u64>().unwrap() < high[4].parse::<u64>().unwrap(), "{csv}");
+    let png = image::open(project.path("b/bench.png")).expect("the plot is a PNG");
+    assert_eq!((png.width(), png.height()), (1000, 700));
+}

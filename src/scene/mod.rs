@@ -121,6 +121,16 @@ pub struct Scene {
     /// The OBJ files among them and what the script made of each, so a changed OBJ can be
     /// reloaded without running the script again.
     pub obj_assets: Vec<ObjAsset>,
+    /// The meshes that tessellate a curved primitive, and which: `footlight bench` makes
+    /// them again finer or coarser.
+    pub curved: Vec<(MeshId, Curved)>,
+}
+
+/// A curved primitive and the tessellation a script asked for.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Curved {
+    Sphere { radius: f64, segments: u32, rings: u32 },
+    Cylinder { radius: f64, height: f64, segments: u32 },
 }
 
 /// An OBJ file a scene loaded: the meshes its parts became and the material each part's
@@ -164,6 +174,7 @@ impl Scene {
             camera: 0,
             assets: Vec::new(),
             obj_assets: Vec::new(),
+            curved: Vec::new(),
         }
     }
 
@@ -205,6 +216,23 @@ impl Scene {
         match self.settings.frames {
             Some(n) => n.max(1),
             None => (self.last_key_time() * self.settings.fps).floor() as u32 + 1,
+        }
+    }
+
+    /// Tessellates every curved primitive again with `factor` times its segments and rings
+    /// (at least 3 segments and 2 rings).
+    pub fn retessellate(&mut self, factor: f64) {
+        let scaled = |n: u32, min: u32| ((n as f64 * factor).round() as u32).clamp(min, 4096);
+        for (id, curved) in &self.curved {
+            let mesh = match *curved {
+                Curved::Sphere { radius, segments, rings } => {
+                    Mesh::sphere(radius, scaled(segments, 3), scaled(rings, 2))
+                }
+                Curved::Cylinder { radius, height, segments } => {
+                    Mesh::cylinder(radius, height, scaled(segments, 3))
+                }
+            };
+            self.meshes[*id] = Arc::new(mesh);
         }
     }
 
@@ -251,5 +279,23 @@ fn node_kind_is_animated(kind: &NodeKind) -> bool {
             c.fov.is_animated() || c.target.as_ref().is_some_and(|t| t.is_animated())
         }
         _ => false,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn retessellating_scales_the_segments_of_curved_primitives_only() {
+        let mut scene = Scene::new("s.rhai".into());
+        scene.meshes.push(Arc::new(Mesh::sphere(1.0, 16, 8)));
+        scene.meshes.push(Arc::new(Mesh::cube(1.0)));
+        scene.curved.push((0, Curved::Sphere { radius: 1.0, segments: 16, rings: 8 }));
+        scene.retessellate(2.0);
+        assert_eq!(*scene.meshes[0], Mesh::sphere(1.0, 32, 16));
+        assert_eq!(*scene.meshes[1], Mesh::cube(1.0));
+        scene.retessellate(0.01);
+        assert_eq!(*scene.meshes[0], Mesh::sphere(1.0, 3, 2), "never below 3 segments, 2 rings");
     }
 }

@@ -137,6 +137,7 @@ impl Builder {
     pub fn primitive_mesh(
         &mut self,
         key: String,
+        curved: Option<crate::scene::Curved>,
         make: impl FnOnce() -> crate::scene::Mesh,
     ) -> MeshId {
         if let Some(&id) = self.primitive_meshes.get(&key) {
@@ -145,6 +146,9 @@ impl Builder {
         self.scene.meshes.push(Arc::new(make()));
         let id = self.scene.meshes.len() - 1;
         self.primitive_meshes.insert(key, id);
+        if let Some(curved) = curved {
+            self.scene.curved.push((id, curved));
+        }
         id
     }
 

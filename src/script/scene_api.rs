@@ -12,7 +12,7 @@ use super::values::Vec3;
 use super::{Builder, MaterialHandle, NodeHandle, Shared};
 use crate::scene::mesh::{load_obj, Mesh};
 use crate::scene::transform::look_at_rotation;
-use crate::scene::{Encoding, MaterialId, NodeId, NodeKind, ObjAsset};
+use crate::scene::{Curved, Encoding, MaterialId, NodeId, NodeKind, ObjAsset};
 
 /// Largest image side a script may ask for; the device's own limit is checked at render.
 pub const MAX_IMAGE_SIDE: u32 = 16384;
@@ -50,10 +50,11 @@ fn primitive(
     b: &mut Builder,
     mut o: Options,
     key: String,
+    curved: Option<Curved>,
     make: impl FnOnce() -> Mesh,
 ) -> Fallible<NodeHandle> {
     let material = object_material(b, &mut o)?;
-    let mesh = b.primitive_mesh(key, make);
+    let mesh = b.primitive_mesh(key, curved, make);
     let id = b.add_node(o.func(), o.pos(), NodeKind::Object { mesh, material });
     apply_remaining(b, id, o)?;
     Ok(NodeHandle { id })
@@ -239,14 +240,14 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
         )?;
         let mut o = o;
         let size = positive(&mut o, "size", 10.0)?;
-        primitive(&mut b.borrow_mut(), o, format!("plane:{size}"), || Mesh::plane(size))
+        primitive(&mut b.borrow_mut(), o, format!("plane:{size}"), None, || Mesh::plane(size))
     });
     let b = builder.clone();
     engine.register_fn("cube", move |ctx: NativeCallContext, map: Map| {
         let mut o =
             Options::new("cube", map, &with_transform(&["size", "material"]), ctx.call_position())?;
         let size = positive(&mut o, "size", 1.0)?;
-        primitive(&mut b.borrow_mut(), o, format!("cube:{size}"), || Mesh::cube(size))
+        primitive(&mut b.borrow_mut(), o, format!("cube:{size}"), None, || Mesh::cube(size))
     });
     let b = builder.clone();
     engine.register_fn("sphere", move |ctx: NativeCallContext, map: Map| {
@@ -256,7 +257,10 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
         let segments = o.count("segments", 3, MAX_TESSELLATION)?.unwrap_or(32);
         let rings = o.count("rings", 2, MAX_TESSELLATION)?.unwrap_or(16);
         let key = format!("sphere:{radius}:{segments}:{rings}");
-        primitive(&mut b.borrow_mut(), o, key, || Mesh::sphere(radius, segments, rings))
+        let curved = Curved::Sphere { radius, segments, rings };
+        primitive(&mut b.borrow_mut(), o, key, Some(curved), || {
+            Mesh::sphere(radius, segments, rings)
+        })
     });
     let b = builder.clone();
     engine.register_fn("cylinder", move |ctx: NativeCallContext, map: Map| {
@@ -266,7 +270,10 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
         let height = positive(&mut o, "height", 1.0)?;
         let segments = o.count("segments", 3, MAX_TESSELLATION)?.unwrap_or(32);
         let key = format!("cylinder:{radius}:{height}:{segments}");
-        primitive(&mut b.borrow_mut(), o, key, || Mesh::cylinder(radius, height, segments))
+        let curved = Curved::Cylinder { radius, height, segments };
+        primitive(&mut b.borrow_mut(), o, key, Some(curved), || {
+            Mesh::cylinder(radius, height, segments)
+        })
     });
     let b = builder.clone();
     engine.register_fn("mesh", move |ctx: NativeCallContext, path: &str, map: Map| {
