@@ -46,7 +46,19 @@ fn every_example_script_has_a_test_here() {
         .iter()
         .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
         .collect();
-    assert_eq!(names, ["attenuation", "bench_scene", "demo", "moving_lights", "spot_cones"]);
+    assert_eq!(
+        names,
+        [
+            "attenuation",
+            "bench_heavy",
+            "bench_one_light",
+            "bench_overdraw",
+            "bench_scene",
+            "demo",
+            "moving_lights",
+            "spot_cones"
+        ]
+    );
 }
 
 #[test]
@@ -72,4 +84,19 @@ fn attenuation_renders() {
 #[test]
 fn bench_scene_renders() {
     renders("bench_scene");
+}
+
+#[test]
+fn bench_heavy_renders() {
+    renders("bench_heavy");
+}
+
+#[test]
+fn bench_overdraw_renders() {
+    renders("bench_overdraw");
+}
+
+#[test]
+fn bench_one_light_renders() {
+    renders("bench_one_light");
 }

@@ -44,6 +44,8 @@ pub struct RenderJob {
     /// Render a frame that shows the same picture as the one before it only once, and
     /// write it again by copy (off with `--no-skip`).
     pub copy_identical: bool,
+    /// Threads encoding frames while the next ones render.
+    pub encoders: usize,
     /// Compare every rendered frame with the CPU reference, against these tolerances.
     pub verify: Option<Tolerances>,
     pub limits: ScriptLimits,
@@ -65,6 +67,7 @@ impl RenderJob {
             compression: Compression::Default,
             skips: Skips::default(),
             copy_identical: true,
+            encoders: default_encoders(),
             verify: None,
             limits: ScriptLimits::default(),
             quiet: true,
@@ -86,12 +89,22 @@ impl RenderJob {
             compression: args.png_compression,
             skips: args.skips.skips(),
             copy_identical: !args.skips.no_skip,
+            encoders: args.encoders.map_or_else(default_encoders, |n| n as usize),
             verify: args.verify.then(|| args.tolerances.tolerances()),
             limits: args.limits.limits(),
             quiet: args.quiet,
         })
     }
 }
+
+/// How many threads encode frames by default: ENCODERS_DEFAULT (measured in
+/// docs/performance.md), fewer on a machine with fewer cores.
+pub fn default_encoders() -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    ENCODERS_DEFAULT.min(cores).max(1)
+}
+
+const ENCODERS_DEFAULT: usize = 2;
 
 /// The script named on the command line, or the bundled demo when there is none.
 pub fn script_or_demo(script: Option<&PathBuf>) -> Result<PathBuf> {
@@ -296,6 +309,7 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
         compression: job.compression,
         on_disk: None,
         copy_identical: job.copy_identical,
+        encoders: job.encoders,
         stop: &|| false,
     };
     let done = pass.run(&mut renderer, &scene, &states, &progress, |state, image| {
@@ -363,6 +377,8 @@ pub(crate) struct FramePass<'a> {
     pub on_disk: Option<&'a HashMap<u32, u64>>,
     /// Write a frame showing the same picture as the last one rendered by copy.
     pub copy_identical: bool,
+    /// Threads encoding frames in parallel.
+    pub encoders: usize,
     /// Asked before each frame; `true` ends the pass early (watch: a newer change came, or
     /// Ctrl-C).
     pub stop: &'a (dyn Fn() -> bool + Sync),
@@ -399,12 +415,42 @@ impl FramePass<'_> {
         mut inspect: impl FnMut(&FrameState, &ImageF32),
     ) -> Result<PassDone> {
         let encoding = scene.settings.encoding;
-        let (sender, receiver) = std::sync::mpsc::sync_channel::<Work>(2);
+        let encoders = self.encoders.max(1);
+        // Render thread -> encoder pool -> writer, each queue bounded: at most two frames
+        // wait for an encoder, and the writer holds at most a few encoded ones to put
+        // them back in order.
+        let (work_tx, work_rx) = std::sync::mpsc::sync_channel::<(usize, Work)>(2);
+        let (done_tx, done_rx) = std::sync::mpsc::sync_channel::<Encoded>(encoders + 2);
+        let work_rx = std::sync::Mutex::new(work_rx);
         let (rendered, written) = std::thread::scope(|scope| {
-            let writer = scope.spawn(|| self.write_frames(receiver, encoding, progress));
+            for _ in 0..encoders {
+                let (work_rx, done_tx) = (&work_rx, done_tx.clone());
+                scope.spawn(move || loop {
+                    let next =
+                        work_rx.lock().map_err(|_| ()).and_then(|r| r.recv().map_err(|_| ()));
+                    let Ok((seq, work)) = next else { break };
+                    let encoded = match work {
+                        Work::Frame { index, time, image, started } => {
+                            encode(&image, encoding, self.format, self.compression).map(|bytes| {
+                                let hash = content_hash(&bytes);
+                                Encoded::Frame { seq, index, time, bytes, hash, started }
+                            })
+                        }
+                        Work::Copy { index, time, of } => {
+                            Ok(Encoded::Copy { seq, index, time, of })
+                        }
+                    };
+                    let failed = encoded.is_err();
+                    if done_tx.send(encoded.unwrap_or_else(Encoded::Failed)).is_err() || failed {
+                        break;
+                    }
+                });
+            }
+            drop(done_tx);
+            let writer = scope.spawn(|| self.write_frames(done_rx, progress));
             let rendered = (|| -> Result<bool> {
                 let mut previous: Option<&FrameState> = None;
-                for state in states {
+                for (seq, state) in states.iter().enumerate() {
                     if (self.stop)() {
                         return Ok(true);
                     }
@@ -420,13 +466,13 @@ impl FramePass<'_> {
                             Work::Frame { index: state.index, time: state.time, image, started }
                         }
                     };
-                    if sender.send(work).is_err() {
+                    if work_tx.send((seq, work)).is_err() {
                         break; // The writer stopped on an error; it reports it.
                     }
                 }
                 Ok(false)
             })();
-            drop(sender);
+            drop(work_tx);
             let written = writer.join().unwrap_or_else(|_| {
                 Err(Error::Other("internal: the frame writer thread panicked".into()))
             });
@@ -437,50 +483,71 @@ impl FramePass<'_> {
         Ok(PassDone { frames, stopped })
     }
 
-    /// The writer thread: encodes and writes frames as they arrive, in order.
+    /// The writer: takes encoded frames as the pool finishes them and writes them in the
+    /// order they were rendered (a copy needs the bytes of the frame before it).
     fn write_frames(
         &self,
-        receiver: std::sync::mpsc::Receiver<Work>,
-        encoding: crate::scene::Encoding,
+        receiver: std::sync::mpsc::Receiver<Encoded>,
         progress: &Progress,
     ) -> Result<Vec<PassFrame>> {
         let mut frames = Vec::new();
         let mut last: Vec<u8> = Vec::new();
         let mut last_hash = 0;
-        for work in receiver {
-            let (index, time, copy_of, render_ms) = match work {
-                Work::Frame { index, time, image, started } => {
-                    last = encode(&image, encoding, self.format, self.compression)?;
-                    last_hash = content_hash(&last);
-                    (index, time, None, Some(started))
+        let mut waiting = std::collections::BTreeMap::new();
+        let mut next = 0;
+        for encoded in receiver {
+            let seq = match &encoded {
+                Encoded::Frame { seq, .. } | Encoded::Copy { seq, .. } => *seq,
+                Encoded::Failed(_) => {
+                    let Encoded::Failed(e) = encoded else { unreachable!() };
+                    return Err(e);
                 }
-                Work::Copy { index, time, of } => (index, time, Some(of), None),
             };
-            let file = frame_file_name_as(index, self.format);
-            let path = self.out.join(&file);
-            let same = self.on_disk.and_then(|d| d.get(&index)) == Some(&last_hash);
-            if !same {
-                write_atomic(&path, &last)?;
+            waiting.insert(seq, encoded);
+            while let Some(encoded) = waiting.remove(&next) {
+                next += 1;
+                let (index, time, copy_of, render_ms) = match encoded {
+                    Encoded::Frame { index, time, bytes, hash, started, .. } => {
+                        last = bytes;
+                        last_hash = hash;
+                        (index, time, None, Some(started))
+                    }
+                    Encoded::Copy { index, time, of, .. } => (index, time, Some(of), None),
+                    Encoded::Failed(e) => return Err(e),
+                };
+                let file = frame_file_name_as(index, self.format);
+                let path = self.out.join(&file);
+                let same = self.on_disk.and_then(|d| d.get(&index)) == Some(&last_hash);
+                if !same {
+                    write_atomic(&path, &last)?;
+                }
+                let render_ms = render_ms.map_or(0.0, |s| s.elapsed().as_secs_f64() * 1e3);
+                progress.frame(&path, index, time, render_ms, copy_of);
+                frames.push(PassFrame {
+                    record: FrameRecord { index, time, file, render_ms, copy_of },
+                    hash: last_hash,
+                    written: !same,
+                    done: Instant::now(),
+                });
             }
-            let render_ms = render_ms.map_or(0.0, |s| s.elapsed().as_secs_f64() * 1e3);
-            progress.frame(&path, index, time, render_ms, copy_of);
-            frames.push(PassFrame {
-                record: FrameRecord { index, time, file, render_ms, copy_of },
-                hash: last_hash,
-                written: !same,
-                done: Instant::now(),
-            });
         }
         Ok(frames)
     }
 }
 
-/// A frame for the writer thread.
+/// A frame for the encoder pool.
 enum Work {
     /// A rendered frame to encode and write.
     Frame { index: u32, time: f64, image: ImageF32, started: Instant },
-    /// A frame identical to frame `of`, the last one written: the same bytes again.
+    /// A frame identical to frame `of`, the last one rendered: the same bytes again.
     Copy { index: u32, time: f64, of: u32 },
+}
+
+/// A frame the encoder pool is done with, numbered in render order.
+enum Encoded {
+    Frame { seq: usize, index: u32, time: f64, bytes: Vec<u8>, hash: u64, started: Instant },
+    Copy { seq: usize, index: u32, time: f64, of: u32 },
+    Failed(Error),
 }
 
 /// A progress bar on a terminal, one line per frame otherwise, nothing when quiet.

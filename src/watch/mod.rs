@@ -569,6 +569,7 @@ impl Session<'_> {
             compression: job.compression,
             on_disk: Some(&on_disk),
             copy_identical: true,
+            encoders: job.encoders,
             stop: &stop_now,
         };
         let renderer = self.renderer.as_mut().expect("opened above");
