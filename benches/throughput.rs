@@ -65,8 +65,22 @@ fn baseline(scene: &Scene, states: &[FrameState], out: &Path) -> f64 {
     let layout = |entries: &[wgpu::BindGroupLayoutEntry]| {
         device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: None, entries })
     };
-    let frame_layout =
-        layout(&[uniform(false), wgpu::BindGroupLayoutEntry { binding: 1, ..uniform(false) }]);
+    // The shader declares the light-culling tile lists; unused here (TILED is off).
+    let tiles_entry = wgpu::BindGroupLayoutEntry {
+        binding: 2,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only: true },
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    };
+    let frame_layout = layout(&[
+        uniform(false),
+        wgpu::BindGroupLayoutEntry { binding: 1, ..uniform(false) },
+        tiles_entry,
+    ]);
     let material_layout = layout(&[uniform(true)]);
     let object_layout = layout(&[uniform(true)]);
     let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -162,6 +176,7 @@ fn baseline(scene: &Scene, states: &[FrameState], out: &Path) -> f64 {
     let objects = buffer(object_stride * first.objects.len().max(1), wgpu::BufferUsages::UNIFORM);
     let frame_buffer = buffer(size_of::<FrameRaw>(), wgpu::BufferUsages::UNIFORM);
     let light_buffer = buffer(size_of::<LightRaw>() * lights_total, wgpu::BufferUsages::UNIFORM);
+    let tiles = buffer(8, wgpu::BufferUsages::STORAGE);
     fn sized(buffer: &wgpu::Buffer, size: usize) -> wgpu::BindingResource<'_> {
         wgpu::BindingResource::Buffer(wgpu::BufferBinding {
             buffer,
@@ -177,6 +192,7 @@ fn baseline(scene: &Scene, states: &[FrameState], out: &Path) -> f64 {
         &[
             wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() },
             wgpu::BindGroupEntry { binding: 1, resource: light_buffer.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 2, resource: tiles.as_entire_binding() },
         ],
     );
     let material_group = group(
@@ -249,7 +265,8 @@ fn baseline(scene: &Scene, states: &[FrameState], out: &Path) -> f64 {
                 point_count: counts[1],
                 spot_count: counts[2],
                 time: state.time as f32,
-                _pad: [0; 2],
+                tiles_x: 0,
+                _pad: 0,
             };
             let mut object_bytes = vec![0u8; object_stride * state.objects.len()];
             for (i, o) in state.objects.iter().enumerate() {

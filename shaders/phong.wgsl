@@ -16,7 +16,9 @@ struct Frame {
     point_count: u32,
     spot_count: u32,
     time: f32,
-    _pad: vec2<u32>,
+    // Tiles across the image, for the light lists (TILED).
+    tiles_x: u32,
+    _pad: u32,
 };
 
 // Lights are stored directional first, then point, then spot.
@@ -51,6 +53,9 @@ struct Object {
 
 @group(0) @binding(0) var<uniform> frame: Frame;
 @group(0) @binding(1) var<storage, read> lights: array<Light>;
+// With light culling (TILED): for each 16x16-pixel tile, [offset, count], then at offset
+// the indices (into `lights`) of the point and spot lights that reach into the tile.
+@group(0) @binding(2) var<storage, read> tiles: array<u32>;
 @group(1) @binding(0) var<uniform> material: Material;
 @group(2) @binding(0) var<uniform> object: Object;
 
@@ -66,6 +71,10 @@ override SPECIALIZED: bool = true;
 // Whether any material of the scene has a specular colour; when none has, the specular
 // term (and its pow) is not computed.
 override HAS_SPECULAR: bool = true;
+// Whether point and spot lights come from the tile's light list (`--light-cutoff`): only
+// the lights whose reach, where they add less than the cutoff, touches the tile.
+override TILED: bool = false;
+const TILE_SIZE: f32 = 16.0;
 
 // Squared lengths below this count as zero: normalize() of such a vector is undefined.
 const MIN_LENGTH2: f32 = 1e-30;
@@ -233,6 +242,21 @@ fn shade(in: VertexOut, front_facing: bool) -> vec3<f32> {
     let spot_count = select(frame.spot_count, SPOT_COUNT, SPECIALIZED);
     for (var i = 0u; i < directional_count; i++) {
         color += directional_light(lights[i], s);
+    }
+    if (TILED) {
+        let tile = u32(in.clip.y / TILE_SIZE) * frame.tiles_x + u32(in.clip.x / TILE_SIZE);
+        let offset = tiles[2u * tile];
+        let count = tiles[2u * tile + 1u];
+        // Indices ascend, so the lights add up in the same order as without culling.
+        for (var k = 0u; k < count; k++) {
+            let i = tiles[offset + k];
+            if (i < directional_count + point_count) {
+                color += point_light(lights[i], s);
+            } else {
+                color += spot_light(lights[i], s);
+            }
+        }
+        return color;
     }
     for (var i = 0u; i < point_count; i++) {
         color += point_light(lights[directional_count + i], s);

@@ -6,7 +6,7 @@
 //!
 //! The settings swept: supersampling (render at 1x or 2x the size and average down), MSAA
 //! (1 or 4 samples), and the tessellation of curved primitives (0.25x to 2x the segments
-//! the script asked for). The reference is the CPU reference renderer (f64) with the
+//! the script asked for), and light culling at two cutoffs. The reference is the CPU reference renderer (f64) with the
 //! primitives tessellated at 4x and 4x4 supersampling. Error is the RMS difference, in
 //! 8-bit sRGB code values, over every pixel of the frame (edges included: that is where
 //! anti-aliasing and tessellation show).
@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::image::ImageF32;
-use crate::render::gpu::{BackendChoice, GpuContext, GpuRenderer, ShaderSource};
+use crate::render::gpu::{BackendChoice, GpuContext, GpuRenderer, ShaderSource, Skips};
 use crate::render::reference::ReferenceRenderer;
 use crate::scene::{Encoding, Scene};
 use crate::script::{load_scene, ScriptLimits};
@@ -29,23 +29,35 @@ pub struct Quality {
     pub msaa: u32,
     /// Times the segments (and rings) of every curved primitive.
     pub tessellation: f64,
+    /// Light culling's cutoff (`--light-cutoff`), or none.
+    pub light_cutoff: Option<f64>,
 }
 
 impl Quality {
     pub fn label(&self) -> String {
-        format!("ss{}x msaa{} tess{}", self.supersample, self.msaa, self.tessellation)
+        let cutoff = self.light_cutoff.map_or(String::new(), |c| format!(" cutoff{c}"));
+        format!("ss{}x msaa{} tess{}{cutoff}", self.supersample, self.msaa, self.tessellation)
     }
 }
 
-/// The sweep: every combination.
+/// The sweep: every combination of supersampling, MSAA and tessellation, and light
+/// culling at two cutoffs on the script's own quality.
 pub fn sweep() -> Vec<Quality> {
     let mut all = Vec::new();
     for supersample in [1, 2] {
         for msaa in [1, 4] {
             for tessellation in [0.25, 0.5, 1.0, 2.0] {
-                all.push(Quality { supersample, msaa, tessellation });
+                all.push(Quality { supersample, msaa, tessellation, light_cutoff: None });
             }
         }
+    }
+    for cutoff in [0.001, 0.01] {
+        all.push(Quality {
+            supersample: 1,
+            msaa: 1,
+            tessellation: 1.0,
+            light_cutoff: Some(cutoff),
+        });
     }
     all
 }
@@ -182,7 +194,9 @@ pub fn run(job: &BenchJob) -> Result<Vec<Point>> {
             s.settings.width = job.width * quality.supersample;
             s.settings.height = job.height * quality.supersample;
             s.settings.samples = quality.msaa;
-            let mut renderer = GpuRenderer::new(ctx.clone(), &s, &ShaderSource::builtin())?;
+            let skips = Skips { light_cutoff: quality.light_cutoff, ..Skips::default() };
+            let mut renderer =
+                GpuRenderer::with_skips(ctx.clone(), &s, &ShaderSource::builtin(), skips)?;
             // One frame first: the driver compiles shader variants on first use.
             renderer.render(&s, &s.frame(indices[0])?)?;
             let mut times = Vec::new();
@@ -230,15 +244,16 @@ pub fn run(job: &BenchJob) -> Result<Vec<Point>> {
 
 pub fn write_csv(points: &[Point], path: &Path) -> Result<()> {
     let mut text = String::from(
-        "scene,supersample,msaa,tessellation,triangles,ms_per_frame,rmse_codes,max_codes,pareto\n",
+        "scene,supersample,msaa,tessellation,light_cutoff,triangles,ms_per_frame,rmse_codes,max_codes,pareto\n",
     );
     for p in points {
         text += &format!(
-            "{},{},{},{},{},{:.3},{:.4},{},{}\n",
+            "{},{},{},{},{},{},{:.3},{:.4},{},{}\n",
             p.scene,
             p.quality.supersample,
             p.quality.msaa,
             p.quality.tessellation,
+            p.quality.light_cutoff.map_or(String::new(), |c| c.to_string()),
             p.triangles,
             p.ms_per_frame,
             p.rmse,
@@ -353,7 +368,7 @@ mod tests {
     fn point(scene: &str, ms: f64, rmse: f64) -> Point {
         Point {
             scene: scene.into(),
-            quality: Quality { supersample: 1, msaa: 1, tessellation: 1.0 },
+            quality: Quality { supersample: 1, msaa: 1, tessellation: 1.0, light_cutoff: None },
             ms_per_frame: ms,
             rmse,
             max: 0,

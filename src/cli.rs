@@ -166,6 +166,19 @@ pub struct SkipArgs {
     /// How fragments hidden behind others are kept from being shaded.
     #[arg(long, value_enum, value_name = "HOW", conflicts_with = "no_skip")]
     pub hidden: Option<HiddenArg>,
+    /// Light culling, an approximation: evaluate a point or spot light only where it adds
+    /// at least this much (linear, per channel, for material colours up to 1), per
+    /// 16x16-pixel tile. Off by default; 0.001 is well below an 8-bit code on most pixels.
+    #[arg(long, value_name = "C", conflicts_with = "no_skip", value_parser = parse_cutoff)]
+    pub light_cutoff: Option<f64>,
+}
+
+fn parse_cutoff(text: &str) -> Result<f64, String> {
+    let c: f64 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
+    if !(c > 0.0 && c < 1.0) {
+        return Err(format!("{c}: the cutoff is a linear intensity between 0 and 1, like 0.001"));
+    }
+    Ok(c)
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -183,7 +196,7 @@ impl SkipArgs {
         if self.no_skip {
             return Skips::none();
         }
-        let mut skips = Skips::default();
+        let mut skips = Skips { light_cutoff: self.light_cutoff, ..Skips::default() };
         if let Some(hidden) = self.hidden {
             skips.hidden = match hidden {
                 HiddenArg::Unsorted => Hidden::Unsorted,

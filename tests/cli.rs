@@ -390,15 +390,18 @@ fn bench_writes_a_csv_and_a_plot_and_more_quality_costs_time_and_buys_accuracy()
     assert!(o.status.success(), "{}", stderr(&o));
     let csv = std::fs::read_to_string(project.path("b/bench.csv")).unwrap();
     let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
-    assert_eq!(rows.len(), 16, "{csv}");
-    assert!(rows.iter().any(|r| r[8] == "true"), "a Pareto front: {csv}");
+    assert_eq!(rows.len(), 18, "{csv}");
+    assert!(rows.iter().any(|r| r[9] == "true"), "a Pareto front: {csv}");
     let find = |ss: &str, msaa: &str, tess: &str| {
-        rows.iter().find(|r| r[1] == ss && r[2] == msaa && r[3] == tess).unwrap().clone()
+        rows.iter()
+            .find(|r| r[1] == ss && r[2] == msaa && r[3] == tess && r[4].is_empty())
+            .unwrap()
+            .clone()
     };
     let (low, high) = (find("1", "1", "0.25"), find("2", "4", "2"));
-    let rmse = |r: &Vec<&str>| r[6].parse::<f64>().unwrap();
+    let rmse = |r: &Vec<&str>| r[7].parse::<f64>().unwrap();
     assert!(rmse(&high) < rmse(&low), "more quality, less error: {csv}");
-    assert!(low[4].parse::<u64>().unwrap() < high[4].parse::<u64>().unwrap(), "{csv}");
+    assert!(low[5].parse::<u64>().unwrap() < high[5].parse::<u64>().unwrap(), "{csv}");
     let png = image::open(project.path("b/bench.png")).expect("the plot is a PNG");
     assert_eq!((png.width(), png.height()), (1000, 700));
 }

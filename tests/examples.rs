@@ -51,6 +51,7 @@ fn every_example_script_has_a_test_here() {
         [
             "attenuation",
             "bench_heavy",
+            "bench_lights",
             "bench_one_light",
             "bench_overdraw",
             "bench_scene",
@@ -99,4 +100,9 @@ fn bench_overdraw_renders() {
 #[test]
 fn bench_one_light_renders() {
     renders("bench_one_light");
+}
+
+#[test]
+fn bench_lights_renders() {
+    renders("bench_lights");
 }

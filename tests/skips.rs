@@ -66,3 +66,49 @@ fn every_skip_leaves_the_frames_as_they_are_without_it() {
         }
     }
 }
+
+/// Light culling is the one approximate skip: each light it leaves out of a tile adds less
+/// than the cutoff there, so no pixel moves by more than lights x cutoff; at a cutoff no
+/// light falls under, nothing moves.
+#[test]
+fn light_culling_errs_by_less_than_the_cutoff_per_light() {
+    let test = "light_culling_errs_by_less_than_the_cutoff_per_light";
+    let Some(ctx) = common::gpu(test) else { return };
+    let project = common::TestProject::new();
+    let mut source = String::from(
+        "settings(#{ width: 96, height: 64 });\n\
+         camera(#{ position: vec3(0, 6, 8), target: vec3(0, 0, 0), fov: 60 });\n\
+         plane(#{ size: 30, material: material(#{ diffuse: rgb(1, 1, 1), specular: rgb(1, 1, 1) }) });\n",
+    );
+    let lights = 24;
+    for k in 0..lights {
+        let (x, z) = (-9.0 + 18.0 * (k % 6) as f64 / 5.0, -9.0 + 18.0 * (k / 6) as f64 / 3.0);
+        source += &format!(
+            "point_light(#{{ position: vec3({x}, 0.4, {z}), attenuation: vec3(1, 0.5, 3) }});\n"
+        );
+    }
+    source += "spot_light(#{ position: vec3(0, 3, 0), direction: vec3(0, -1, 0), attenuation: vec3(1, 0, 2) });\n";
+    let scene = project.load("lights.rhai", &source).unwrap();
+    let frame = scene.frame(0).unwrap();
+    let render = |cutoff: Option<f64>| {
+        let skips = Skips { light_cutoff: cutoff, ..Skips::default() };
+        GpuRenderer::with_skips(ctx.clone(), &scene, &ShaderSource::builtin(), skips)
+            .unwrap()
+            .render(&scene, &frame)
+            .unwrap()
+    };
+    let exact = render(None);
+    let worst = |image: &footlight::image::ImageF32| {
+        image
+            .pixels
+            .iter()
+            .zip(&exact.pixels)
+            .flat_map(|(p, q)| (0..3).map(move |c| (p[c] - q[c]).abs()))
+            .fold(0.0f32, f32::max)
+    };
+    let cutoff = 0.01;
+    let culled = worst(&render(Some(cutoff)));
+    assert!(culled > 0.0, "the cutoff leaves lights out somewhere");
+    assert!(culled < (lights + 1) as f32 * cutoff as f32, "error {culled}");
+    assert!(worst(&render(Some(1e-12))) <= 1e-5, "nothing is left out at a tiny cutoff");
+}

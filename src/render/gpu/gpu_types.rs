@@ -23,7 +23,8 @@ pub struct FrameRaw {
     pub point_count: u32,
     pub spot_count: u32,
     pub time: f32,
-    pub _pad: [u32; 2],
+    pub tiles_x: u32,
+    pub _pad: u32,
 }
 
 #[repr(C)]
@@ -178,6 +179,7 @@ mod tests {
                 ("point_count", offset_of!(FrameRaw, point_count)),
                 ("spot_count", offset_of!(FrameRaw, spot_count)),
                 ("time", offset_of!(FrameRaw, time)),
+                ("tiles_x", offset_of!(FrameRaw, tiles_x)),
                 ("_pad", offset_of!(FrameRaw, _pad)),
             ],
         );

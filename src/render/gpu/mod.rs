@@ -72,7 +72,7 @@ pub enum Hidden {
 /// The work the renderer leaves out because the frame does not need it. Each is exact: it
 /// changes no pixel (or, where the order of floating-point operations differs, at most an
 /// 8-bit code; docs/performance.md says which). [`Skips::none`] is `--no-skip`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Skips {
     /// Build the pipeline for the scene's light counts and for whether any material has
     /// a specular colour (override constants), instead of a generic pipeline.
@@ -80,19 +80,115 @@ pub struct Skips {
     /// Leave out objects whose bounding sphere lies outside the view frustum.
     pub cull: bool,
     pub hidden: Hidden,
+    /// Light culling, the one approximate skip: a point or spot light is evaluated only in
+    /// the 16x16-pixel tiles its reach touches, the reach being where it adds less than
+    /// this much to any channel (linear, for material colours up to 1). `None`: off, the
+    /// default (docs/performance.md measures its gain and its error).
+    pub light_cutoff: Option<f64>,
 }
 
 impl Default for Skips {
     fn default() -> Self {
-        Self { specialize: true, cull: true, hidden: Hidden::FrontToBack }
+        Self { specialize: true, cull: true, hidden: Hidden::FrontToBack, light_cutoff: None }
     }
 }
 
 impl Skips {
     /// No skip at all: the baseline each skip's gain is measured against.
     pub fn none() -> Self {
-        Self { specialize: false, cull: false, hidden: Hidden::Unsorted }
+        Self { specialize: false, cull: false, hidden: Hidden::Unsorted, light_cutoff: None }
     }
+}
+
+/// Side of a light-culling tile, in pixels (the shader's TILE_SIZE).
+const TILE: u32 = 16;
+
+/// The distance beyond which `light` adds less than `cutoff` to any channel of a surface
+/// whose material colours are at most 1: where `max(La + Ld + Ls) / (kc + kl d + kq d^2)`
+/// falls to `cutoff`. Zero when it never reaches the cutoff; infinite without attenuation.
+pub fn light_reach(light: &crate::scene::frame::LightState, cutoff: f64) -> f64 {
+    let intensity = (light.ambient + light.diffuse + light.specular).max_element();
+    let (kc, kl, kq) = (light.attenuation.x, light.attenuation.y, light.attenuation.z);
+    let q = intensity / cutoff.max(f64::MIN_POSITIVE);
+    if q <= kc {
+        return 0.0;
+    }
+    if kq > 0.0 {
+        (-kl + (kl * kl + 4.0 * kq * (q - kc)).sqrt()) / (2.0 * kq)
+    } else if kl > 0.0 {
+        (q - kc) / kl
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// The per-tile light lists of a frame, as the shader reads them: `[offset, count]` for
+/// each tile (row by row), then the lists. `local` holds the point and spot lights with
+/// their index in the light array, ascending. A light is in a tile's list when the screen
+/// rectangle of the box around its reach sphere covers the tile (conservative).
+pub fn tile_lists(
+    local: &[(u32, &crate::scene::frame::LightState)],
+    camera: &crate::scene::frame::CameraState,
+    (width, height): (u32, u32),
+    cutoff: f64,
+) -> (u32, Vec<u32>) {
+    let (tiles_x, tiles_y) = (width.div_ceil(TILE), height.div_ceil(TILE));
+    let mut lists: Vec<Vec<u32>> = vec![Vec::new(); (tiles_x * tiles_y) as usize];
+    let projection = camera.projection_reverse_z(width as f64 / height as f64);
+    let to_view = camera.rotation.inverse();
+    for &(index, light) in local {
+        let reach = light_reach(light, cutoff);
+        if reach <= 0.0 {
+            continue;
+        }
+        let full = (0, tiles_x - 1, 0, tiles_y - 1);
+        let rect = if reach.is_finite() {
+            let centre = to_view * (light.position - camera.position);
+            let corners: Vec<glam::DVec3> = (0..8)
+                .map(|k| {
+                    let sign = |bit: u32| if k & bit == 0 { -1.0 } else { 1.0 };
+                    centre + glam::DVec3::new(sign(1), sign(2), sign(4)) * reach
+                })
+                .collect();
+            if corners.iter().all(|c| c.z >= -camera.near) {
+                continue; // Wholly behind the near plane.
+            }
+            if corners.iter().any(|c| c.z > -camera.near) {
+                full
+            } else {
+                let (mut x0, mut x1, mut y0, mut y1) =
+                    (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+                for c in &corners {
+                    let clip = projection * c.extend(1.0);
+                    let x = (clip.x / clip.w * 0.5 + 0.5) * width as f64;
+                    let y = (0.5 - clip.y / clip.w * 0.5) * height as f64;
+                    (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+                }
+                if x1 < 0.0 || y1 < 0.0 || x0 >= width as f64 || y0 >= height as f64 {
+                    continue; // Off screen.
+                }
+                let tile = |v: f64, n: u32| ((v.max(0.0) / TILE as f64) as u32).min(n - 1);
+                (tile(x0, tiles_x), tile(x1, tiles_x), tile(y0, tiles_y), tile(y1, tiles_y))
+            }
+        } else {
+            full
+        };
+        for ty in rect.2..=rect.3 {
+            for tx in rect.0..=rect.1 {
+                lists[(ty * tiles_x + tx) as usize].push(index);
+            }
+        }
+    }
+    let mut flat = Vec::with_capacity(lists.len() * 2 + lists.iter().map(Vec::len).sum::<usize>());
+    let mut offset = (lists.len() * 2) as u32;
+    for list in &lists {
+        flat.extend([offset, list.len() as u32]);
+        offset += list.len() as u32;
+    }
+    for list in lists {
+        flat.extend(list);
+    }
+    (tiles_x, flat)
 }
 
 /// Everything a pipeline is built from: equal keys give the same pipeline, so a rebuilt
@@ -144,6 +240,8 @@ pub struct GpuRenderer {
     object_stride: u64,
     frame_buffer: wgpu::Buffer,
     light_buffer: wgpu::Buffer,
+    /// The per-tile light lists (light culling); a placeholder without it.
+    tile_buffer: wgpu::Buffer,
     frame_bind_group: wgpu::BindGroup,
     targets: Option<Targets>,
     /// What was last written to the object and light buffers, so unchanged data is not
@@ -208,7 +306,10 @@ impl GpuRenderer {
         let light_count =
             (light_counts.directional + light_counts.point + light_counts.spot) as usize;
         let light_binding = LightBinding::choose(light_count, &limits, &shader.text);
+        let local_lights = (light_counts.point + light_counts.spot) as usize;
+        let tiled = skips.light_cutoff.is_some() && local_lights > 0;
         let features = ShaderFeatures {
+            tiled,
             specialized: skips.specialize,
             has_specular: scene.materials.iter().any(|m| m.specular != glam::DVec3::ZERO)
                 // An object with no material of its own gets the default, which has one.
@@ -343,12 +444,34 @@ impl GpuRenderer {
             usage: light_binding.buffer_usage() | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
+        // The tile lists at their largest: every local light in every tile.
+        let tiles = (settings.width.div_ceil(TILE) * settings.height.div_ceil(TILE)) as u64;
+        let tile_words = if tiled { tiles * (2 + local_lights as u64) } else { 2 };
+        let tile_size = tile_words * 4;
+        if tile_size > limits.max_storage_buffer_binding_size as u64 {
+            return Err(size_error(
+                scene,
+                format!(
+                    "light culling: {local_lights} lights over {tiles} tiles need {tile_size} \
+                     bytes of light lists, more than {} allows; use fewer lights or no \
+                     --light-cutoff",
+                    ctx.describe()
+                ),
+            ));
+        }
+        let tile_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("light tiles"),
+            size: tile_size,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
         let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("frame bind group"),
             layout: &layouts.frame,
             entries: &[
                 wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 1, resource: light_buffer.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 2, resource: tile_buffer.as_entire_binding() },
             ],
         });
         if let Some(e) = pollster::block_on(scope.pop()) {
@@ -371,6 +494,7 @@ impl GpuRenderer {
             object_stride,
             frame_buffer,
             light_buffer,
+            tile_buffer,
             frame_bind_group,
             targets: None,
             uploaded_objects: Vec::new(),
@@ -479,8 +603,34 @@ impl GpuRenderer {
             point_count: counts[1],
             spot_count: counts[2],
             time: frame.time as f32,
-            _pad: [0; 2],
+            tiles_x: 0,
+            _pad: 0,
         };
+        let mut frame_raw = frame_raw;
+        if let (true, Some(cutoff)) = (self.pipeline_key.features.tiled, self.skips.light_cutoff) {
+            let first_local = counts[0];
+            let local: Vec<(u32, &crate::scene::frame::LightState)> =
+                [LightType::Point, LightType::Spot]
+                    .iter()
+                    .flat_map(|kind| frame.lights.iter().filter(move |l| l.kind == *kind))
+                    .enumerate()
+                    .map(|(k, l)| (first_local + k as u32, l))
+                    .collect();
+            let (tiles_x, lists) = tile_lists(&local, &frame.camera, (width, height), cutoff);
+            let bytes: &[u8] = bytemuck::cast_slice(&lists);
+            if bytes.len() as u64 > self.tile_buffer.size() {
+                return Err(Error::Gpu(format!(
+                    "light culling: {} bytes of light lists do not fit the {}-byte buffer made \
+                     for {}x{}",
+                    bytes.len(),
+                    self.tile_buffer.size(),
+                    width,
+                    height
+                )));
+            }
+            self.ctx.queue.write_buffer(&self.tile_buffer, 0, bytes);
+            frame_raw.tiles_x = tiles_x;
+        }
         let mut object_bytes = vec![0u8; self.object_stride as usize * frame.objects.len()];
         for (i, object) in frame.objects.iter().enumerate() {
             let raw = ObjectRaw::from_model(&object.model, eye);
@@ -718,6 +868,62 @@ mod tests {
         assert!(!inside(DVec3::new(7.0, 0.0, -5.0), 1.0), "beside the view");
         assert!(inside(DVec3::new(5.5, 0.0, -5.0), 1.0), "straddling the edge");
         assert!(inside(DVec3::new(0.0, 0.0, 0.5), 1.0), "around the camera");
+    }
+
+    fn point_light_at(position: DVec3) -> crate::scene::frame::LightState {
+        crate::scene::frame::LightState {
+            node: 0,
+            kind: LightType::Point,
+            position,
+            direction: DVec3::NEG_Y,
+            ambient: DVec3::ZERO,
+            diffuse: DVec3::splat(0.8),
+            specular: DVec3::splat(0.2),
+            attenuation: DVec3::new(1.0, 0.0, 4.0),
+            inner: 90.0,
+            outer: 90.0,
+        }
+    }
+
+    #[test]
+    fn a_light_reaches_as_far_as_it_adds_the_cutoff() {
+        let light = point_light_at(DVec3::ZERO);
+        let reach = light_reach(&light, 0.01);
+        // 1.0 / (1 + 4 d^2) = 0.01 at the reach.
+        assert!((1.0 / (1.0 + 4.0 * reach * reach) - 0.01).abs() < 1e-12, "{reach}");
+        assert_eq!(light_reach(&light, 2.0), 0.0, "never as bright as the cutoff");
+        let no_fade = crate::scene::frame::LightState {
+            attenuation: DVec3::new(1.0, 0.0, 0.0),
+            ..light.clone()
+        };
+        assert_eq!(light_reach(&no_fade, 0.01), f64::INFINITY);
+    }
+
+    #[test]
+    fn tile_lists_hold_a_light_only_where_its_reach_falls_on_screen() {
+        let camera = crate::scene::frame::CameraState {
+            position: DVec3::ZERO,
+            rotation: glam::DQuat::IDENTITY,
+            fov_y: std::f64::consts::FRAC_PI_2,
+            near: 0.1,
+            far: 100.0,
+        };
+        let ahead = point_light_at(DVec3::new(0.0, 0.0, -30.0));
+        let behind = point_light_at(DVec3::new(0.0, 0.0, 10.0));
+        let (tiles_x, lists) = tile_lists(&[(3, &ahead), (4, &behind)], &camera, (64, 64), 0.01);
+        assert_eq!(tiles_x, 4);
+        let count = |tx: u32, ty: u32| lists[2 * (ty * 4 + tx) as usize + 1];
+        let entries = |tx: u32, ty: u32| {
+            let at = 2 * (ty * 4 + tx) as usize;
+            let (offset, n) = (lists[at] as usize, lists[at + 1] as usize);
+            lists[offset..offset + n].to_vec()
+        };
+        // Reach about 5 at distance 30 with a 90-degree view: the middle tiles only.
+        assert_eq!(entries(1, 1), vec![3]);
+        assert_eq!(entries(2, 2), vec![3]);
+        assert_eq!(count(0, 0), 0);
+        assert_eq!(count(3, 3), 0);
+        assert!(!lists[32..].contains(&4), "the light behind the camera is in no list");
     }
 
     #[test]

@@ -120,10 +120,12 @@ pub struct ShaderFeatures {
     pub specialized: bool,
     /// Some material has a specular colour (always true when not specialized).
     pub has_specular: bool,
+    /// Point and spot lights come from per-tile light lists (light culling).
+    pub tiled: bool,
 }
 
 /// The override constants of a pipeline: the light counts and the features.
-fn constants(counts: LightCounts, features: ShaderFeatures) -> [(&'static str, f64); 5] {
+fn constants(counts: LightCounts, features: ShaderFeatures) -> [(&'static str, f64); 6] {
     let flag = |b: bool| if b { 1.0 } else { 0.0 };
     [
         ("DIRECTIONAL_COUNT", counts.directional as f64),
@@ -131,6 +133,7 @@ fn constants(counts: LightCounts, features: ShaderFeatures) -> [(&'static str, f
         ("SPOT_COUNT", counts.spot as f64),
         ("SPECIALIZED", flag(features.specialized)),
         ("HAS_SPECULAR", flag(features.has_specular || !features.specialized)),
+        ("TILED", flag(features.tiled)),
     ]
 }
 
@@ -224,6 +227,16 @@ impl Layouts {
                     binding: 1,
                     visibility: wgpu::ShaderStages::FRAGMENT,
                     ty: lights.binding_type(),
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Storage { read_only: true },
+                        has_dynamic_offset: false,
+                        min_binding_size: NonZeroU64::new(8),
+                    },
                     count: None,
                 },
             ],
