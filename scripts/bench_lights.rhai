@@ -1,5 +1,5 @@
 // bench_lights: a ground plane under 256 small point lights, what light culling
-// (`--light-cutoff`) is measured on (docs/performance.md). Each light fades fast (kq = 2),
+// (`--light-cutoff`) is measured on (docs/performance.md). Each light fades fast (kl = 2, kq = 20),
 // so it lights a small patch; without culling, every pixel evaluates all 256.
 
 settings(#{ width: 640, height: 360, fps: 24, frames: 24, background: rgb(0, 0, 0) });
@@ -15,7 +15,7 @@ for k in 0..256 {
     let x = -12.0 + 24.0 * ((k % 16).to_float() + 0.5) / 16.0;
     let z = -14.0 + 22.0 * ((k / 16).to_float() + 0.5) / 16.0;
     let hue = (k % 7).to_float() / 6.0;
-    let light = point_light(#{ attenuation: vec3(1.0, 0.5, 2.0),
+    let light = point_light(#{ attenuation: vec3(1.0, 2.0, 20.0),
                                diffuse: rgb(0.4 + 0.6 * hue, 0.5, 1.0 - 0.6 * hue),
                                specular: rgb(0.3, 0.3, 0.3) });
     light.key("position", 0.0, vec3(x, 0.5, z));
