@@ -320,6 +320,10 @@ pub fn plot(points: &[Point], path: &Path, adapter: &str) -> Result<()> {
     if text {
         chart
             .configure_mesh()
+            .x_labels(9)
+            .y_labels(20)
+            .x_label_formatter(&|v| format!("{v:.0}"))
+            .y_label_formatter(&|v| format!("{v:.1}"))
             .x_desc("time per frame (ms, log)")
             .y_desc("RMS error (8-bit codes, log)")
             .draw()
