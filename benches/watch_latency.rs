@@ -188,8 +188,9 @@ fn main() {
         std::env::var("FOOTLIGHT_BENCH_ROUNDS").ok().and_then(|r| r.parse().ok()).unwrap_or(15);
     let project = Project::demo();
     let shader_a = std::fs::read_to_string(project.path("phong.wgsl")).unwrap();
-    assert_eq!(shader_a.matches("return color;").count(), 1);
-    let shader_b = shader_a.replace("return color;", "return color * 0.97;");
+    // The end of shade(), which every pixel goes through.
+    let at = shader_a.rfind("return color;").expect("shade() ends with `return color;`");
+    let shader_b = format!("{}return color * 0.97;{}", &shader_a[..at], &shader_a[at + 13..]);
     let script_a = std::fs::read_to_string(project.path("scripts/demo.rhai")).unwrap();
     let snow = "diffuse: rgb(0.82, 0.86, 0.95)";
     assert!(script_a.contains(snow));

@@ -29,11 +29,16 @@ fn builtin_shader() -> String {
         .expect("shaders/phong.wgsl")
 }
 
+/// `shader` with its last `return color;` (the end of `shade`, which every frame of the
+/// test scenes goes through) made `with`.
+fn edit_shade_return(shader: &str, with: &str) -> String {
+    let at = shader.rfind("return color;").expect("shade() ends with `return color;`");
+    format!("{}{with}{}", &shader[..at], &shader[at + "return color;".len()..])
+}
+
 /// The built-in shader, darker: a visible change.
 fn darker_shader() -> String {
-    let shader = builtin_shader();
-    assert_eq!(shader.matches("return color;").count(), 1);
-    shader.replace("return color;", "return color * 0.5;")
+    edit_shade_return(&builtin_shader(), "return color * 0.5;")
 }
 
 /// A `footlight watch` child process and everything it printed on stderr.
@@ -209,7 +214,7 @@ fn a_broken_shader_keeps_the_last_good_frames_and_pipeline_and_resumes_when_fixe
     };
     let good = watch.frame(0);
     let good_time = watch.modified(0);
-    let broken = builtin_shader().replace("return color;", "return color +;");
+    let broken = edit_shade_return(&builtin_shader(), "return color +;");
     let line_number = broken.lines().position(|l| l.contains("return color +;")).unwrap() + 1;
     watch.project.write("phong.wgsl", &broken);
 

@@ -133,6 +133,12 @@ pub struct RenderReport {
     pub verified: Vec<(u32, Figures)>,
 }
 
+/// A frame started by [`FrameRenderer::submit`].
+pub enum Pending {
+    Gpu(crate::render::gpu::PendingFrame),
+    Ready(ImageF32),
+}
+
 /// What renders the frames: the GPU, or the CPU reference.
 pub enum FrameRenderer {
     Gpu(Box<GpuRenderer>),
@@ -221,9 +227,28 @@ impl FrameRenderer {
     }
 
     pub fn render(&mut self, scene: &Scene, frame: &FrameState) -> Result<ImageF32> {
+        let pending = self.submit(scene, frame)?;
+        self.finish(pending)
+    }
+
+    /// Starts a frame: on the GPU, submitted and not waited for (see
+    /// [`GpuRenderer::submit`]); the CPU reference renders it at once.
+    pub fn submit(&mut self, scene: &Scene, frame: &FrameState) -> Result<Pending> {
         match self {
-            FrameRenderer::Gpu(gpu) => gpu.render(scene, frame),
-            FrameRenderer::Cpu => Ok(ReferenceRenderer::render(scene, frame).to_f32()),
+            FrameRenderer::Gpu(gpu) => gpu.submit(scene, frame).map(Pending::Gpu),
+            FrameRenderer::Cpu => {
+                Ok(Pending::Ready(ReferenceRenderer::render(scene, frame).to_f32()))
+            }
+        }
+    }
+
+    pub fn finish(&mut self, pending: Pending) -> Result<ImageF32> {
+        match (self, pending) {
+            (FrameRenderer::Gpu(gpu), Pending::Gpu(p)) => gpu.finish(p),
+            (_, Pending::Ready(image)) => Ok(image),
+            (FrameRenderer::Cpu, Pending::Gpu(_)) => {
+                Err(Error::Other("internal: a GPU frame finished on the CPU renderer".into()))
+            }
         }
     }
 
@@ -449,27 +474,47 @@ impl FramePass<'_> {
             drop(done_tx);
             let writer = scope.spawn(|| self.write_frames(done_rx, progress));
             let rendered = (|| -> Result<bool> {
+                // One frame in flight: frame N+1 is submitted before frame N is read back.
+                let mut in_flight: Option<(usize, &FrameState, Instant, Pending)> = None;
+                let mut finish = |renderer: &mut FrameRenderer,
+                                  flight: Option<(usize, &FrameState, Instant, Pending)>|
+                 -> Result<bool> {
+                    let Some((seq, state, started, pending)) = flight else { return Ok(true) };
+                    let image = renderer.finish(pending)?;
+                    inspect(state, &image);
+                    let work = Work::Frame { index: state.index, time: state.time, image, started };
+                    // A closed queue: the writer stopped on an error, which it reports.
+                    Ok(work_tx.send((seq, work)).is_ok())
+                };
                 let mut previous: Option<&FrameState> = None;
                 for (seq, state) in states.iter().enumerate() {
                     if (self.stop)() {
+                        finish(renderer, in_flight.take())?;
                         return Ok(true);
                     }
                     let started = Instant::now();
-                    let work = match previous {
+                    match previous {
                         Some(last) if self.copy_identical && last.same_picture(state) => {
-                            Work::Copy { index: state.index, time: state.time, of: last.index }
+                            if !finish(renderer, in_flight.take())? {
+                                break;
+                            }
+                            let copy =
+                                Work::Copy { index: state.index, time: state.time, of: last.index };
+                            if work_tx.send((seq, copy)).is_err() {
+                                break;
+                            }
                         }
                         _ => {
-                            let image = renderer.render(scene, state)?;
-                            inspect(state, &image);
+                            let pending = renderer.submit(scene, state)?;
                             previous = Some(state);
-                            Work::Frame { index: state.index, time: state.time, image, started }
+                            if !finish(renderer, in_flight.replace((seq, state, started, pending)))?
+                            {
+                                break;
+                            }
                         }
-                    };
-                    if work_tx.send((seq, work)).is_err() {
-                        break; // The writer stopped on an error; it reports it.
                     }
                 }
+                finish(renderer, in_flight.take())?;
                 Ok(false)
             })();
             drop(work_tx);

@@ -204,6 +204,15 @@ struct PipelineKey {
     hidden: Hidden,
 }
 
+/// A frame submitted to the GPU whose pixels are still to be read back.
+pub struct PendingFrame {
+    slot: usize,
+    width: u32,
+    height: u32,
+    submission: wgpu::SubmissionIndex,
+    mapped: mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>,
+}
+
 /// The render targets of one image size.
 struct Targets {
     width: u32,
@@ -214,7 +223,8 @@ struct Targets {
     color: wgpu::Texture,
     color_view: wgpu::TextureView,
     depth: wgpu::TextureView,
-    readback: wgpu::Buffer,
+    /// Two, so one frame can be read back while the next renders into the other.
+    readback: [wgpu::Buffer; 2],
     bytes_per_pixel: u32,
 }
 
@@ -232,6 +242,8 @@ pub struct GpuRenderer {
     compiled: bool,
     /// How many objects the last frame drew (after culling).
     drawn: usize,
+    /// The readback buffer the next frame goes to.
+    next_slot: usize,
     meshes: Vec<GpuMesh>,
     material_bind_group: wgpu::BindGroup,
     material_stride: u64,
@@ -486,6 +498,7 @@ impl GpuRenderer {
             skips,
             compiled,
             drawn: 0,
+            next_slot: 0,
             meshes,
             material_bind_group,
             material_stride,
@@ -556,11 +569,13 @@ impl GpuRenderer {
         let depth = texture("depth target", self.pipeline_key.samples, DEPTH_FORMAT, attachment)
             .create_view(&Default::default());
         let bytes_per_pixel = self.pipeline_key.target.bytes_per_pixel();
-        let readback = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("readback"),
-            size: readback::padded_bytes_per_row(width, bytes_per_pixel) as u64 * height as u64,
-            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
+        let readback = [0, 1].map(|_| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("readback"),
+                size: readback::padded_bytes_per_row(width, bytes_per_pixel) as u64 * height as u64,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
         });
         let color_view = color.create_view(&Default::default());
         self.targets = Some(Targets {
@@ -577,8 +592,18 @@ impl GpuRenderer {
 
     /// Renders one frame at `width` x `height` and returns its linear float pixels.
     pub fn render(&mut self, scene: &Scene, frame: &FrameState) -> Result<ImageF32> {
+        let pending = self.submit(scene, frame)?;
+        self.finish(pending)
+    }
+
+    /// Records and submits one frame, and asks for its readback, without waiting: the
+    /// caller can prepare and submit the next frame (which reads back into the other
+    /// buffer) before [`GpuRenderer::finish`] waits for this one. At most one frame may be
+    /// pending when the next is submitted.
+    pub fn submit(&mut self, scene: &Scene, frame: &FrameState) -> Result<PendingFrame> {
         let (width, height) = (scene.settings.width, scene.settings.height);
         self.ensure_targets(width, height);
+        let slot = self.next_slot;
         let eye = frame.camera.position;
         let aspect = width as f64 / height as f64;
         // The view without its translation: positions are already camera-relative.
@@ -735,7 +760,7 @@ impl GpuRenderer {
                 aspect: wgpu::TextureAspect::All,
             },
             wgpu::TexelCopyBufferInfo {
-                buffer: &targets.readback,
+                buffer: &targets.readback[slot],
                 layout: wgpu::TexelCopyBufferLayout {
                     offset: 0,
                     bytes_per_row: Some(bytes_per_row),
@@ -744,29 +769,39 @@ impl GpuRenderer {
             },
             wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
         );
-        queue.submit(Some(encoder.finish()));
+        let submission = queue.submit(Some(encoder.finish()));
 
-        let (sender, receiver) = mpsc::channel();
-        let slice = targets.readback.slice(..);
-        slice.map_async(wgpu::MapMode::Read, move |result| {
+        let (sender, mapped) = mpsc::channel();
+        targets.readback[slot].slice(..).map_async(wgpu::MapMode::Read, move |result| {
             let _ = sender.send(result);
         });
-        device
-            .poll(wgpu::PollType::wait_indefinitely())
+        self.next_slot = 1 - slot;
+        Ok(PendingFrame { slot, width, height, submission, mapped })
+    }
+
+    /// Waits for a submitted frame and returns its linear float pixels.
+    pub fn finish(&mut self, pending: PendingFrame) -> Result<ImageF32> {
+        let PendingFrame { slot, width, height, submission, mapped } = pending;
+        self.ctx
+            .device
+            .poll(wgpu::PollType::Wait { submission_index: Some(submission), timeout: None })
             .map_err(|e| Error::Gpu(format!("waiting for the frame failed: {e}")))?;
         self.ctx.check_errors("rendering the frame")?;
-        receiver
+        mapped
             .recv()
             .map_err(|_| Error::Gpu("the frame's readback never finished".into()))?
             .map_err(|e| Error::Gpu(format!("reading the frame back failed: {e}")))?;
+        let targets = self.targets.as_ref().ok_or_else(|| Error::Gpu("no render target".into()))?;
+        let buffer = &targets.readback[slot];
         let pixels = {
-            let view = slice
+            let view = buffer
+                .slice(..)
                 .get_mapped_range()
                 .map_err(|e| Error::Gpu(format!("reading the frame back failed: {e}")))?;
             let rows = readback::unpad_rows(&view, width, height, targets.bytes_per_pixel);
             decode_pixels(&rows, targets.bytes_per_pixel)
         };
-        targets.readback.unmap();
+        buffer.unmap();
         Ok(ImageF32 { width, height, pixels })
     }
 }
