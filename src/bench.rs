@@ -6,7 +6,8 @@
 //!
 //! The settings swept: supersampling (render at 1x or 2x the size and average down), MSAA
 //! (1 or 4 samples), and the tessellation of curved primitives (0.25x to 2x the segments
-//! the script asked for), and light culling at two cutoffs. The reference is the CPU reference renderer (f64) with the
+//! the script asked for), float or 8-bit colour targets, and light culling at two cutoffs.
+//! The reference is the CPU reference renderer (f64) with the
 //! primitives tessellated at 4x and 4x4 supersampling. Error is the RMS difference, in
 //! 8-bit sRGB code values, over every pixel of the frame (edges included: that is where
 //! anti-aliasing and tessellation show).
@@ -15,7 +16,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::image::ImageF32;
-use crate::render::gpu::{BackendChoice, GpuContext, GpuRenderer, ShaderSource, Skips};
+use crate::render::gpu::{BackendChoice, GpuContext, GpuRenderer, Precision, ShaderSource, Skips};
 use crate::render::reference::ReferenceRenderer;
 use crate::scene::{Encoding, Scene};
 use crate::script::{load_scene, ScriptLimits};
@@ -31,12 +32,18 @@ pub struct Quality {
     pub tessellation: f64,
     /// Light culling's cutoff (`--light-cutoff`), or none.
     pub light_cutoff: Option<f64>,
+    /// Render into an 8-bit target instead of a float one.
+    pub eight_bit: bool,
 }
 
 impl Quality {
     pub fn label(&self) -> String {
         let cutoff = self.light_cutoff.map_or(String::new(), |c| format!(" cutoff{c}"));
-        format!("ss{}x msaa{} tess{}{cutoff}", self.supersample, self.msaa, self.tessellation)
+        let target = if self.eight_bit { " 8-bit" } else { "" };
+        format!(
+            "ss{}x msaa{} tess{}{cutoff}{target}",
+            self.supersample, self.msaa, self.tessellation
+        )
     }
 }
 
@@ -47,7 +54,15 @@ pub fn sweep() -> Vec<Quality> {
     for supersample in [1, 2] {
         for msaa in [1, 4] {
             for tessellation in [0.25, 0.5, 1.0, 2.0] {
-                all.push(Quality { supersample, msaa, tessellation, light_cutoff: None });
+                for eight_bit in [false, true] {
+                    all.push(Quality {
+                        supersample,
+                        msaa,
+                        tessellation,
+                        light_cutoff: None,
+                        eight_bit,
+                    });
+                }
             }
         }
     }
@@ -57,6 +72,7 @@ pub fn sweep() -> Vec<Quality> {
             msaa: 1,
             tessellation: 1.0,
             light_cutoff: Some(cutoff),
+            eight_bit: false,
         });
     }
     all
@@ -195,8 +211,17 @@ pub fn run(job: &BenchJob) -> Result<Vec<Point>> {
             s.settings.height = job.height * quality.supersample;
             s.settings.samples = quality.msaa;
             let skips = Skips { light_cutoff: quality.light_cutoff, ..Skips::default() };
-            let mut renderer =
-                GpuRenderer::with_skips(ctx.clone(), &s, &ShaderSource::builtin(), skips)?;
+            let precision = match quality.eight_bit {
+                true => Precision::Unorm8 { srgb: true },
+                false => Precision::Float,
+            };
+            let mut renderer = GpuRenderer::with_precision(
+                ctx.clone(),
+                &s,
+                &ShaderSource::builtin(),
+                skips,
+                precision,
+            )?;
             // One frame first: the driver compiles shader variants on first use.
             renderer.render(&s, &s.frame(indices[0])?)?;
             let mut times = Vec::new();
@@ -244,16 +269,17 @@ pub fn run(job: &BenchJob) -> Result<Vec<Point>> {
 
 pub fn write_csv(points: &[Point], path: &Path) -> Result<()> {
     let mut text = String::from(
-        "scene,supersample,msaa,tessellation,light_cutoff,triangles,ms_per_frame,rmse_codes,max_codes,pareto\n",
+        "scene,supersample,msaa,tessellation,light_cutoff,target,triangles,ms_per_frame,rmse_codes,max_codes,pareto\n",
     );
     for p in points {
         text += &format!(
-            "{},{},{},{},{},{},{:.3},{:.4},{},{}\n",
+            "{},{},{},{},{},{},{},{:.3},{:.4},{},{}\n",
             p.scene,
             p.quality.supersample,
             p.quality.msaa,
             p.quality.tessellation,
             p.quality.light_cutoff.map_or(String::new(), |c| c.to_string()),
+            if p.quality.eight_bit { "8bit" } else { "float" },
             p.triangles,
             p.ms_per_frame,
             p.rmse,
@@ -372,7 +398,13 @@ mod tests {
     fn point(scene: &str, ms: f64, rmse: f64) -> Point {
         Point {
             scene: scene.into(),
-            quality: Quality { supersample: 1, msaa: 1, tessellation: 1.0, light_cutoff: None },
+            quality: Quality {
+                supersample: 1,
+                msaa: 1,
+                tessellation: 1.0,
+                light_cutoff: None,
+                eight_bit: false,
+            },
             ms_per_frame: ms,
             rmse,
             max: 0,

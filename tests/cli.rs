@@ -390,18 +390,22 @@ fn bench_writes_a_csv_and_a_plot_and_more_quality_costs_time_and_buys_accuracy()
     assert!(o.status.success(), "{}", stderr(&o));
     let csv = std::fs::read_to_string(project.path("b/bench.csv")).unwrap();
     let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
-    assert_eq!(rows.len(), 18, "{csv}");
-    assert!(rows.iter().any(|r| r[9] == "true"), "a Pareto front: {csv}");
-    let find = |ss: &str, msaa: &str, tess: &str| {
-        rows.iter()
-            .find(|r| r[1] == ss && r[2] == msaa && r[3] == tess && r[4].is_empty())
-            .unwrap()
-            .clone()
+    assert_eq!(rows.len(), 34, "{csv}");
+    assert!(rows.iter().any(|r| r[10] == "true"), "a Pareto front: {csv}");
+    let find = |ss: &str, msaa: &str, tess: &str, target: &str| {
+        let row = |r: &&Vec<&str>| {
+            r[1] == ss && r[2] == msaa && r[3] == tess && r[4].is_empty() && r[5] == target
+        };
+        rows.iter().find(row).unwrap().clone()
     };
-    let (low, high) = (find("1", "1", "0.25"), find("2", "4", "2"));
-    let rmse = |r: &Vec<&str>| r[7].parse::<f64>().unwrap();
+    let (low, high) = (find("1", "1", "0.25", "float"), find("2", "4", "2", "float"));
+    let rmse = |r: &Vec<&str>| r[8].parse::<f64>().unwrap();
     assert!(rmse(&high) < rmse(&low), "more quality, less error: {csv}");
-    assert!(low[5].parse::<u64>().unwrap() < high[5].parse::<u64>().unwrap(), "{csv}");
+    assert!(low[6].parse::<u64>().unwrap() < high[6].parse::<u64>().unwrap(), "{csv}");
+    // Without supersampling or MSAA the 8-bit target holds the file's own codes: the same
+    // error as the float target, within the GPU's own rounding of the sRGB encoding.
+    let (float, eight) = (find("1", "1", "1", "float"), find("1", "1", "1", "8bit"));
+    assert!((rmse(&float) - rmse(&eight)).abs() < 0.1, "{csv}");
     let png = image::open(project.path("b/bench.png")).expect("the plot is a PNG");
     assert_eq!((png.width(), png.height()), (1000, 700));
 }

@@ -15,6 +15,7 @@ use wgpu::util::DeviceExt;
 
 pub use context::{BackendChoice, GpuContext};
 use gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexRaw};
+pub use pipeline::Precision;
 use pipeline::{
     ColorTarget, Layouts, LightBinding, LightCounts, Pipelines, ShaderFeatures, DEPTH_FORMAT,
 };
@@ -265,7 +266,7 @@ pub struct GpuRenderer {
 impl GpuRenderer {
     /// Uploads `scene` (meshes, materials) and builds the pipeline from `shader`.
     pub fn new(ctx: GpuContext, scene: &Scene, shader: &ShaderSource) -> Result<Self> {
-        Self::build(ctx, scene, shader, Skips::default(), None)
+        Self::build(ctx, scene, shader, Skips::default(), Precision::Float, None)
     }
 
     /// [`GpuRenderer::new`] with the skips chosen (`--no-skip` measures without them).
@@ -275,7 +276,19 @@ impl GpuRenderer {
         shader: &ShaderSource,
         skips: Skips,
     ) -> Result<Self> {
-        Self::build(ctx, scene, shader, skips, None)
+        Self::build(ctx, scene, shader, skips, Precision::Float, None)
+    }
+
+    /// [`GpuRenderer::with_skips`] rendering into an 8-bit target (`footlight bench`
+    /// measures what that costs in error and saves in time).
+    pub fn with_precision(
+        ctx: GpuContext,
+        scene: &Scene,
+        shader: &ShaderSource,
+        skips: Skips,
+        precision: Precision,
+    ) -> Result<Self> {
+        Self::build(ctx, scene, shader, skips, precision, None)
     }
 
     /// A renderer for a changed scene or shader on the same device, keeping what did not
@@ -283,7 +296,11 @@ impl GpuRenderer {
     /// same, and the buffers of every mesh whose data is the same. `self` is untouched, so
     /// on error the caller still has a working renderer.
     pub fn rebuild(&self, scene: &Scene, shader: &ShaderSource) -> Result<Self> {
-        Self::build(self.ctx.clone(), scene, shader, self.skips, Some(self))
+        let precision = match self.pipeline_key.target {
+            ColorTarget::Unorm8 { srgb } => Precision::Unorm8 { srgb },
+            _ => Precision::Float,
+        };
+        Self::build(self.ctx.clone(), scene, shader, self.skips, precision, Some(self))
     }
 
     fn build(
@@ -291,6 +308,7 @@ impl GpuRenderer {
         scene: &Scene,
         shader: &ShaderSource,
         skips: Skips,
+        precision: Precision,
         previous: Option<&GpuRenderer>,
     ) -> Result<Self> {
         let device = &ctx.device;
@@ -298,7 +316,14 @@ impl GpuRenderer {
         let settings = &scene.settings;
         check_image_size(&ctx, scene)?;
         let samples = settings.samples;
-        let target = ColorTarget::choose(&ctx.adapter, samples);
+        let precision = match precision {
+            // The codes of the scene's encoding.
+            Precision::Unorm8 { .. } => {
+                Precision::Unorm8 { srgb: settings.encoding == crate::scene::Encoding::Srgb }
+            }
+            p => p,
+        };
+        let target = ColorTarget::choose(&ctx.adapter, samples, precision);
         if samples > 1 {
             let features = ctx.adapter.get_texture_format_features(target.format());
             let flags = features.flags;
@@ -799,7 +824,7 @@ impl GpuRenderer {
                 .get_mapped_range()
                 .map_err(|e| Error::Gpu(format!("reading the frame back failed: {e}")))?;
             let rows = readback::unpad_rows(&view, width, height, targets.bytes_per_pixel);
-            decode_pixels(&rows, targets.bytes_per_pixel)
+            decode_pixels(&rows, self.pipeline_key.target)
         };
         buffer.unmap();
         Ok(ImageF32 { width, height, pixels })
@@ -962,6 +987,21 @@ mod tests {
     }
 
     #[test]
+    fn eight_bit_targets_decode_to_values_that_encode_to_the_same_codes() {
+        for (srgb, encoding) in
+            [(true, crate::scene::Encoding::Srgb), (false, crate::scene::Encoding::Linear)]
+        {
+            let rows: Vec<u8> = (0..=255u8).flat_map(|c| [c, c, c, 255]).collect();
+            let pixels = decode_pixels(&rows, ColorTarget::Unorm8 { srgb });
+            let image = ImageF32 { width: 256, height: 1, pixels };
+            let codes = image.to_rgb8(encoding);
+            for c in 0..=255u8 {
+                assert_eq!(codes[3 * c as usize], c, "srgb {srgb}, code {c}");
+            }
+        }
+    }
+
+    #[test]
     fn the_bounding_sphere_holds_every_vertex() {
         let mut mesh = Mesh::sphere(0.7, 12, 6);
         for p in &mut mesh.positions {
@@ -991,8 +1031,22 @@ fn clear_color(target: ColorTarget, background: glam::DVec3) -> wgpu::Color {
 }
 
 /// RGBA float rows (32-bit, or its bits in u32, or 16-bit) to RGB f32 pixels.
-fn decode_pixels(rows: &[u8], bytes_per_pixel: u32) -> Vec<[f32; 3]> {
-    if bytes_per_pixel == 16 {
+fn decode_pixels(rows: &[u8], target: ColorTarget) -> Vec<[f32; 3]> {
+    if let ColorTarget::Unorm8 { srgb } = target {
+        // Back to the linear values the codes stand for: encoding them again gives the
+        // same codes.
+        let table: Vec<f32> = (0..256)
+            .map(|c| {
+                let v = c as f64 / 255.0;
+                (if srgb { crate::image::linear_from_srgb(v) } else { v }) as f32
+            })
+            .collect();
+        return rows
+            .chunks_exact(4)
+            .map(|p| [table[p[0] as usize], table[p[1] as usize], table[p[2] as usize]])
+            .collect();
+    }
+    if target.bytes_per_pixel() == 16 {
         rows.chunks_exact(16)
             .map(|p| {
                 let c: [f32; 4] = bytemuck::pod_read_unaligned(p);

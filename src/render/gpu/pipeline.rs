@@ -12,6 +12,17 @@ use crate::{Error, Result, SourceLoc};
 pub const BUILTIN_SHADER: &str = include_str!("../../../shaders/phong.wgsl");
 pub const BUILTIN_SHADER_PATH: &str = "shaders/phong.wgsl";
 
+/// What the colour target holds: float (the default, exact), or the 8-bit codes of the
+/// file, encoded on the GPU.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Precision {
+    #[default]
+    Float,
+    Unorm8 {
+        srgb: bool,
+    },
+}
+
 /// The colour target a frame is rendered into.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ColorTarget {
@@ -23,11 +34,18 @@ pub enum ColorTarget {
     /// `Rgba16Float`, multisampled and resolved (multisampled `Rgba32Float` is optional in
     /// WebGPU; `Rgba16Float` is not).
     Float16Msaa,
+    /// 8 bits a channel, encoded by the GPU as the PNG will be (`Rgba8UnormSrgb` for sRGB,
+    /// `Rgba8Unorm` for linear): a quarter of the readback, at the cost of the float
+    /// values (`footlight bench` measures the trade; `--verify` and EXR need float).
+    Unorm8 { srgb: bool },
 }
 
 impl ColorTarget {
     /// The target for `samples` samples on `adapter`.
-    pub fn choose(adapter: &wgpu::Adapter, samples: u32) -> Self {
+    pub fn choose(adapter: &wgpu::Adapter, samples: u32, precision: Precision) -> Self {
+        if let Precision::Unorm8 { srgb } = precision {
+            return ColorTarget::Unorm8 { srgb };
+        }
         if samples > 1 {
             return ColorTarget::Float16Msaa;
         }
@@ -44,6 +62,8 @@ impl ColorTarget {
             ColorTarget::Float32 => wgpu::TextureFormat::Rgba32Float,
             ColorTarget::Float32Bits => wgpu::TextureFormat::Rgba32Uint,
             ColorTarget::Float16Msaa => wgpu::TextureFormat::Rgba16Float,
+            ColorTarget::Unorm8 { srgb: true } => wgpu::TextureFormat::Rgba8UnormSrgb,
+            ColorTarget::Unorm8 { srgb: false } => wgpu::TextureFormat::Rgba8Unorm,
         }
     }
 
@@ -57,6 +77,7 @@ impl ColorTarget {
     pub fn bytes_per_pixel(self) -> u32 {
         match self {
             ColorTarget::Float16Msaa => 8,
+            ColorTarget::Unorm8 { .. } => 4,
             _ => 16,
         }
     }
