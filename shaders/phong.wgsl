@@ -40,9 +40,13 @@ struct Material {
     ambient: vec3<f32>,
     shininess: f32,
     diffuse: vec3<f32>,
-    _pad0: f32,
+    // Toon shading's diffuse bands; 0 for Phong.
+    bands: f32,
     specular: vec3<f32>,
-    _pad1: f32,
+    // Toon: where N.V < edge the colour is multiplied by edge_color.
+    edge: f32,
+    edge_color: vec3<f32>,
+    _pad: f32,
 };
 
 struct Object {
@@ -146,12 +150,23 @@ fn phong_pow(x: f32, s: f32) -> f32 {
 fn phong_terms(light: Light, s: Surfel, l: vec3<f32>) -> Terms {
     let n_dot_l = dot(s.normal, l);
     let diffuse_factor = max(n_dot_l, 0.0);
+    let toon = material.bands > 0.0;
     var t: Terms;
     t.ambient = light.ambient * material.ambient;
-    t.direct = diffuse_factor * light.diffuse * material.diffuse;
+    if (toon) {
+        // floor(d n) / (n - 1), clamped: n bands, the lit side reaching full brightness.
+        let n = material.bands;
+        t.direct = clamp(floor(diffuse_factor * n) / (n - 1.0), 0.0, 1.0) * light.diffuse
+            * material.diffuse;
+    } else {
+        t.direct = diffuse_factor * light.diffuse * material.diffuse;
+    }
     if (HAS_SPECULAR && n_dot_l > 0.0) {
         let r = 2.0 * n_dot_l * s.normal - l;
-        let specular_factor = phong_pow(clamp(dot(s.view, r), 0.0, 1.0), material.shininess);
+        var specular_factor = phong_pow(clamp(dot(s.view, r), 0.0, 1.0), material.shininess);
+        if (toon) {
+            specular_factor = step(0.5, specular_factor);
+        }
         t.direct += specular_factor * light.specular * material.specular;
     }
     return t;
@@ -224,8 +239,19 @@ fn spot_light(light: Light, s: Surfel) -> vec3<f32> {
     return attenuation(light, to.d) * (t.ambient + spot_factor(light, to.l) * t.direct);
 }
 
-// The linear colour of a fragment.
+// The linear colour of a fragment: the lights, then toon shading's edge darkening where
+// N.V < edge.
 fn shade(in: VertexOut, front_facing: bool) -> vec3<f32> {
+    var s: Surfel;
+    let color = shade_lights(in, front_facing, &s);
+    if (material.bands > 0.0 && dot(s.normal, s.view) < material.edge) {
+        return color * material.edge_color;
+    }
+    return color;
+}
+
+// The lights' colour of a fragment; `surfel` gets the point shaded.
+fn shade_lights(in: VertexOut, front_facing: bool, surfel: ptr<function, Surfel>) -> vec3<f32> {
     // The face normal, for where the interpolated normal vanishes (normals n and -n on one
     // triangle, zero normals): it points to the viewer on front (counter-clockwise) faces.
     let face = cross(safe_normalize(dpdy(in.position), vec3<f32>(0.0)),
@@ -235,6 +261,7 @@ fn shade(in: VertexOut, front_facing: bool) -> vec3<f32> {
     s.position = in.position;
     s.normal = safe_normalize(in.normal, face_normal);
     s.view = safe_normalize(frame.camera_position - in.position, s.normal);
+    *surfel = s;
 
     var color = material.ambient * frame.scene_ambient;
     let directional_count = select(frame.directional_count, DIRECTIONAL_COUNT, SPECIALIZED);

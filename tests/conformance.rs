@@ -81,6 +81,7 @@ fn the_scene_list_is_what_this_file_expects() {
             "spot_near",
             "spot_smooth",
             "thousand_lights",
+            "toon",
         ]
     );
 }
@@ -115,6 +116,7 @@ conformance!(
     spot_near,
     spot_smooth,
     thousand_lights,
+    toon,
 );
 
 #[test]

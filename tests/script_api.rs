@@ -240,7 +240,14 @@ fn bad_values_are_refused_with_a_message_that_says_what_to_change() {
         ("let l = point_light(#{}); l.inner = 3;", "has no property `inner`"),
         ("let g = group(#{}); let h = group(#{}); g.add(h); h.add(g);", "loop in the hierarchy"),
         ("cube(#{ material: 3 });", "`material` must be a handle"),
-        ("material(#{ shading: \"toon\" });", "not available in this version"),
+        ("material(#{ shading: \"cel\" });", "`shading` must be \"phong\" or \"toon\""),
+        (
+            "material(#{ shading: \"toon\", bands: 1 });",
+            "`bands` (1) must be a whole number from 2",
+        ),
+        ("material(#{ bands: 2.5 });", "whole number"),
+        ("material(#{ edge: 1.5 });", "`edge` (1.5) must be between 0"),
+        ("material(#{ vertex_colors: true });", "not available in this version"),
     ];
     for (source, expected) in cases {
         let source = format!("let pad = 1;\n  {source}\n");

@@ -350,3 +350,45 @@ fn srgb_and_linear_encodings_of_the_same_pixels() {
     let (s, l) = (decoded[0].get_pixel(32, 32).0, decoded[1].get_pixel(32, 32).0);
     assert!(s[0] > l[0] + 20, "srgb {s:?} vs linear {l:?}");
 }
+
+/// Toon bands by hand (shading.md, "Toon shading"): with N.L = 0.6 everywhere on the plane,
+/// n bands give floor(0.6 n) / (n - 1): 2 bands 1, 3 bands 0.5, 4 bands 2/3.
+#[test]
+fn toon_bands_quantize_the_diffuse_factor_as_the_spec_says() {
+    let light = "directional_light(#{ direction: vec3(0.8, -0.6, 0), ambient: rgb(0, 0, 0), \
+                 diffuse: rgb(1, 1, 1), specular: rgb(0, 0, 0) });";
+    for (bands, factor) in [(2, 1.0), (3, 0.5), (4, 2.0 / 3.0)] {
+        let material = format!(
+            "shading: \"toon\", bands: {bands}, ambient: rgb(0, 0, 0), \
+             diffuse: rgb(0.9, 0.6, 0.3), specular: rgb(0, 0, 0)"
+        );
+        let Some(image) = render(&scene(&material, light, ""), "toon bands") else { return };
+        let want = DVec3::new(0.9, 0.6, 0.3) * factor;
+        for y in 0..SIZE {
+            for x in 0..SIZE {
+                let got = pixel(&image, x, y);
+                assert!(
+                    (got - want).abs().max_element() < 1e-5,
+                    "{bands} bands at ({x}, {y}): {got}"
+                );
+            }
+        }
+    }
+}
+
+/// Edge darkening by hand: with edge 0.99 the centre pixel (N.V = 1) keeps its colour and
+/// a corner pixel (N.V = 0.775 at a 60-degree view) is multiplied by the edge colour.
+#[test]
+fn toon_edges_multiply_the_colour_where_n_dot_v_is_below_the_edge() {
+    let light = "directional_light(#{ direction: vec3(0, -1, 0), ambient: rgb(0, 0, 0), \
+                 diffuse: rgb(1, 1, 1), specular: rgb(0, 0, 0) });";
+    let material = "shading: \"toon\", bands: 2, edge: 0.99, edge_color: rgb(0.5, 0.25, 1), \
+                    ambient: rgb(0, 0, 0), diffuse: rgb(0.8, 0.8, 0.8), specular: rgb(0, 0, 0)";
+    let Some(image) = render(&scene(material, light, ""), "toon edges") else { return };
+    let lit = DVec3::splat(0.8);
+    let centre = pixel(&image, SIZE / 2, SIZE / 2);
+    assert!((centre - lit).abs().max_element() < 1e-5, "centre {centre}");
+    let corner = pixel(&image, 0, 0);
+    let edged = lit * DVec3::new(0.5, 0.25, 1.0);
+    assert!((corner - edged).abs().max_element() < 1e-5, "corner {corner}");
+}

@@ -6,6 +6,9 @@ use glam::DVec3;
 pub enum Shading {
     #[default]
     Phong,
+    /// Cartoon shading (shading.md "Toon shading"): banded diffuse, stepped specular and
+    /// darkened silhouettes, with the material's `bands`, `edge` and `edge_color`.
+    Toon,
 }
 
 /// `Ka, Kd, Ks` in linear RGB and the specular exponent (shading.md).
@@ -17,6 +20,18 @@ pub struct Material {
     /// Phong exponent, `>= 0`; `pow(0, 0) = 1`.
     pub shininess: f64,
     pub shading: Shading,
+    /// Toon: how many diffuse bands (at least 2).
+    pub bands: u32,
+    /// Toon: where `N.V` is below this, the colour is multiplied by `edge_color`.
+    pub edge: f64,
+    pub edge_color: DVec3,
+}
+
+impl Material {
+    /// The toon parameters when the material is toon-shaded: (bands, edge, edge colour).
+    pub fn toon(&self) -> Option<(u32, f64, DVec3)> {
+        (self.shading == Shading::Toon).then_some((self.bands, self.edge, self.edge_color))
+    }
 }
 
 impl Default for Material {
@@ -28,6 +43,9 @@ impl Default for Material {
             specular: DVec3::splat(0.5),
             shininess: 32.0,
             shading: Shading::Phong,
+            bands: 4,
+            edge: 0.2,
+            edge_color: DVec3::ZERO,
         }
     }
 }

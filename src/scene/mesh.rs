@@ -275,7 +275,7 @@ fn material_from_mtl(m: &tobj::Material) -> Material {
             .map(f64::from)
             .filter(|s| s.is_finite() && *s >= 0.0)
             .unwrap_or(default.shininess),
-        shading: Default::default(),
+        ..default
     }
 }
 

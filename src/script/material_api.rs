@@ -6,7 +6,7 @@ use super::options::{
     runtime_error, value_to_colour, value_to_number, Fallible, Options, MAX_SHININESS,
 };
 use super::{Builder, MaterialHandle, Shared};
-use crate::scene::Material;
+use crate::scene::{Material, Shading};
 
 const OPTIONS: &[&str] = &[
     "ambient",
@@ -21,7 +21,10 @@ const OPTIONS: &[&str] = &[
     "shader",
 ];
 /// Options of the scripting API that this version does not implement yet.
-const NOT_YET: &[&str] = &["bands", "edge", "edge_color", "vertex_colors", "shader"];
+const NOT_YET: &[&str] = &["vertex_colors", "shader"];
+
+/// Most toon bands.
+const MAX_BANDS: f64 = 256.0;
 
 fn set(m: &mut Material, prop: &str, value: &Dynamic) -> Result<(), String> {
     let what = |e: String| format!("`{prop}` {e}");
@@ -40,14 +43,28 @@ fn set(m: &mut Material, prop: &str, value: &Dynamic) -> Result<(), String> {
             m.shininess = s;
         }
         "shading" => match value.clone().into_string().as_deref() {
-            Ok("phong") => {}
-            Ok("toon") => {
-                return Err("`shading: \"toon\"` is not available in this version yet; use \
-                            \"phong\""
-                    .into())
-            }
+            Ok("phong") => m.shading = Shading::Phong,
+            Ok("toon") => m.shading = Shading::Toon,
             _ => return Err("`shading` must be \"phong\" or \"toon\"".into()),
         },
+        "bands" => {
+            let n = value_to_number(value).map_err(what)?;
+            if n.fract() != 0.0 || !(2.0..=MAX_BANDS).contains(&n) {
+                return Err(format!("`bands` ({n}) must be a whole number from 2 to {MAX_BANDS}"));
+            }
+            m.bands = n as u32;
+        }
+        "edge" => {
+            let e = value_to_number(value).map_err(what)?;
+            if !(0.0..=1.0).contains(&e) {
+                return Err(format!(
+                    "`edge` ({e}) must be between 0 (no edge) and 1: it is the N.V below which \
+                     the colour is darkened"
+                ));
+            }
+            m.edge = e;
+        }
+        "edge_color" => m.edge_color = value_to_colour(value).map_err(what)?,
         p if NOT_YET.contains(&p) => {
             return Err(format!("`{p}` is not available in this version of footlight yet"))
         }
@@ -81,7 +98,9 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
     engine.register_fn("material", move |ctx: NativeCallContext| {
         material(&mut b.borrow_mut(), Map::new(), ctx.call_position())
     });
-    for prop in ["ambient", "diffuse", "specular", "shininess", "shading"] {
+    for prop in
+        ["ambient", "diffuse", "specular", "shininess", "shading", "bands", "edge", "edge_color"]
+    {
         let b = builder.clone();
         engine.register_fn(
             format!("set${prop}"),

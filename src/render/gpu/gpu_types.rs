@@ -70,20 +70,27 @@ pub struct MaterialRaw {
     pub ambient: [f32; 3],
     pub shininess: f32,
     pub diffuse: [f32; 3],
-    pub _pad0: f32,
+    /// Toon bands; 0 for Phong shading.
+    pub bands: f32,
     pub specular: [f32; 3],
-    pub _pad1: f32,
+    /// Toon: the N.V below which the colour is multiplied by `edge_color`.
+    pub edge: f32,
+    pub edge_color: [f32; 3],
+    pub _pad: f32,
 }
 
 impl MaterialRaw {
     pub fn from_material(m: &Material) -> Self {
+        let (bands, edge, edge_color) = m.toon().unwrap_or((0, 0.0, DVec3::ONE));
         MaterialRaw {
             ambient: v3(m.ambient),
             shininess: m.shininess as f32,
             diffuse: v3(m.diffuse),
-            _pad0: 0.0,
+            bands: bands as f32,
             specular: v3(m.specular),
-            _pad1: 0.0,
+            edge: edge as f32,
+            edge_color: v3(edge_color),
+            _pad: 0.0,
         }
     }
 }
@@ -214,9 +221,11 @@ mod tests {
                 ("ambient", offset_of!(MaterialRaw, ambient)),
                 ("shininess", offset_of!(MaterialRaw, shininess)),
                 ("diffuse", offset_of!(MaterialRaw, diffuse)),
-                ("_pad0", offset_of!(MaterialRaw, _pad0)),
+                ("bands", offset_of!(MaterialRaw, bands)),
                 ("specular", offset_of!(MaterialRaw, specular)),
-                ("_pad1", offset_of!(MaterialRaw, _pad1)),
+                ("edge", offset_of!(MaterialRaw, edge)),
+                ("edge_color", offset_of!(MaterialRaw, edge_color)),
+                ("_pad", offset_of!(MaterialRaw, _pad)),
             ],
         );
     }

@@ -408,7 +408,8 @@ fn shade_at(
     let normal = safe_normalize(interpolate(&world.normal), face);
     let view = safe_normalize(eye - position, normal);
     let surfel = Surfel { position, normal, view };
-    let near = lights.iter().any(|l| shading::near_discontinuity(l, material, &surfel));
+    let near = shading::near_edge(material, &surfel)
+        || lights.iter().any(|l| shading::near_discontinuity(l, material, &surfel));
     (shading::shade(lights, scene_ambient, material, &surfel), near)
 }
 

@@ -57,6 +57,14 @@ fn terms(light: &LightState, m: &Material, s: &Surfel, l: DVec3) -> (DVec3, DVec
     } else {
         0.0
     };
+    let (diffuse_factor, specular_factor) = match m.toon() {
+        Some((bands, _, _)) => {
+            let n = bands as f64;
+            let banded = ((diffuse_factor * n).floor() / (n - 1.0)).clamp(0.0, 1.0);
+            (banded, if specular_factor >= 0.5 { 1.0 } else { 0.0 })
+        }
+        None => (diffuse_factor, specular_factor),
+    };
     let ambient = light.ambient * m.ambient;
     let direct =
         diffuse_factor * light.diffuse * m.diffuse + specular_factor * light.specular * m.specular;
@@ -103,6 +111,21 @@ pub fn near_discontinuity(light: &LightState, m: &Material, s: &Surfel) -> bool 
     if specular && s.normal.dot(l).abs() < DISCONTINUITY {
         return true;
     }
+    if let Some((bands, _, _)) = m.toon() {
+        // The band boundaries of the diffuse factor, and the specular step at 0.5.
+        let scaled = s.normal.dot(l).max(0.0) * bands as f64;
+        if (scaled - scaled.round()).abs() < DISCONTINUITY * bands as f64 {
+            return true;
+        }
+        let n_dot_l = s.normal.dot(l);
+        if specular && n_dot_l > 0.0 {
+            let r = 2.0 * n_dot_l * s.normal - l;
+            let spec = phong_pow(s.view.dot(r).clamp(0.0, 1.0), m.shininess);
+            if (spec - 0.5).abs() < DISCONTINUITY * (1.0 + m.shininess) {
+                return true;
+            }
+        }
+    }
     if light.kind == LightType::Spot {
         let cos_inner = light.inner.to_radians().cos();
         let cos_outer = light.outer.to_radians().cos();
@@ -137,13 +160,23 @@ pub fn light_contribution(light: &LightState, m: &Material, s: &Surfel) -> DVec3
     }
 }
 
-/// The colour of a surfel: scene ambient plus every light.
+/// The colour of a surfel: scene ambient plus every light, then toon shading's edge
+/// darkening where `N.V < edge`.
 pub fn shade(lights: &[LightState], scene_ambient: DVec3, m: &Material, s: &Surfel) -> DVec3 {
     let mut colour = m.ambient * scene_ambient;
     for light in lights {
         colour += light_contribution(light, m, s);
     }
-    colour
+    match m.toon() {
+        Some((_, edge, edge_colour)) if s.normal.dot(s.view) < edge => colour * edge_colour,
+        _ => colour,
+    }
+}
+
+/// Whether the surfel lies within [`DISCONTINUITY`] of toon shading's edge threshold,
+/// where the colour jumps to the edge colour.
+pub fn near_edge(m: &Material, s: &Surfel) -> bool {
+    m.toon().is_some_and(|(_, edge, _)| (s.normal.dot(s.view) - edge).abs() < DISCONTINUITY)
 }
 
 #[cfg(test)]
