@@ -459,7 +459,7 @@ impl GpuRenderer {
         let light_count =
             scene.nodes.iter().filter(|n| matches!(n.kind, NodeKind::Light(_))).count();
         let light_size = (size_of::<LightRaw>() * light_count.max(1)) as u64;
-        if light_size > limits.max_storage_buffer_binding_size as u64 {
+        if light_size > limits.max_storage_buffer_binding_size {
             return Err(size_error(
                 scene,
                 format!(
@@ -485,7 +485,7 @@ impl GpuRenderer {
         let tiles = (settings.width.div_ceil(TILE) * settings.height.div_ceil(TILE)) as u64;
         let tile_words = if tiled { tiles * (2 + local_lights as u64) } else { 2 };
         let tile_size = tile_words * 4;
-        if tile_size > limits.max_storage_buffer_binding_size as u64 {
+        if tile_size > limits.max_storage_buffer_binding_size {
             return Err(size_error(
                 scene,
                 format!(
@@ -900,123 +900,6 @@ fn sphere_in_frustum(planes: &[glam::DVec4; 6], centre: glam::DVec3, radius: f64
     planes.iter().all(|p| p.truncate().dot(centre) + p.w >= -radius)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use glam::DVec3;
-
-    fn camera_at_origin_looking_down_z() -> DMat4 {
-        // Reverse-Z perspective, 90 degrees vertically, square.
-        let camera = crate::scene::frame::CameraState {
-            position: DVec3::ZERO,
-            rotation: glam::DQuat::IDENTITY,
-            fov_y: std::f64::consts::FRAC_PI_2,
-            near: 0.1,
-            far: 100.0,
-        };
-        camera.projection_reverse_z(1.0)
-    }
-
-    #[test]
-    fn frustum_culling_keeps_what_reaches_into_the_view_and_only_that() {
-        let planes = frustum_planes(&camera_at_origin_looking_down_z());
-        let inside = |c: DVec3, r: f64| sphere_in_frustum(&planes, c, r);
-        assert!(inside(DVec3::new(0.0, 0.0, -5.0), 0.5), "straight ahead");
-        assert!(!inside(DVec3::new(0.0, 0.0, 5.0), 0.5), "behind the camera");
-        assert!(!inside(DVec3::new(0.0, 0.0, -200.0), 0.5), "beyond the far plane");
-        // The side planes are at 45 degrees: x = -z at the edge.
-        assert!(!inside(DVec3::new(7.0, 0.0, -5.0), 1.0), "beside the view");
-        assert!(inside(DVec3::new(5.5, 0.0, -5.0), 1.0), "straddling the edge");
-        assert!(inside(DVec3::new(0.0, 0.0, 0.5), 1.0), "around the camera");
-    }
-
-    fn point_light_at(position: DVec3) -> crate::scene::frame::LightState {
-        crate::scene::frame::LightState {
-            node: 0,
-            kind: LightType::Point,
-            position,
-            direction: DVec3::NEG_Y,
-            ambient: DVec3::ZERO,
-            diffuse: DVec3::splat(0.8),
-            specular: DVec3::splat(0.2),
-            attenuation: DVec3::new(1.0, 0.0, 4.0),
-            inner: 90.0,
-            outer: 90.0,
-        }
-    }
-
-    #[test]
-    fn a_light_reaches_as_far_as_it_adds_the_cutoff() {
-        let light = point_light_at(DVec3::ZERO);
-        let reach = light_reach(&light, 0.01);
-        // 1.0 / (1 + 4 d^2) = 0.01 at the reach.
-        assert!((1.0 / (1.0 + 4.0 * reach * reach) - 0.01).abs() < 1e-12, "{reach}");
-        assert_eq!(light_reach(&light, 2.0), 0.0, "never as bright as the cutoff");
-        let no_fade = crate::scene::frame::LightState {
-            attenuation: DVec3::new(1.0, 0.0, 0.0),
-            ..light.clone()
-        };
-        assert_eq!(light_reach(&no_fade, 0.01), f64::INFINITY);
-    }
-
-    #[test]
-    fn tile_lists_hold_a_light_only_where_its_reach_falls_on_screen() {
-        let camera = crate::scene::frame::CameraState {
-            position: DVec3::ZERO,
-            rotation: glam::DQuat::IDENTITY,
-            fov_y: std::f64::consts::FRAC_PI_2,
-            near: 0.1,
-            far: 100.0,
-        };
-        let ahead = point_light_at(DVec3::new(0.0, 0.0, -30.0));
-        let behind = point_light_at(DVec3::new(0.0, 0.0, 10.0));
-        let (tiles_x, lists) = tile_lists(&[(3, &ahead), (4, &behind)], &camera, (64, 64), 0.01);
-        assert_eq!(tiles_x, 4);
-        let count = |tx: u32, ty: u32| lists[2 * (ty * 4 + tx) as usize + 1];
-        let entries = |tx: u32, ty: u32| {
-            let at = 2 * (ty * 4 + tx) as usize;
-            let (offset, n) = (lists[at] as usize, lists[at + 1] as usize);
-            lists[offset..offset + n].to_vec()
-        };
-        // Reach about 5 at distance 30 with a 90-degree view: the middle tiles only.
-        assert_eq!(entries(1, 1), vec![3]);
-        assert_eq!(entries(2, 2), vec![3]);
-        assert_eq!(count(0, 0), 0);
-        assert_eq!(count(3, 3), 0);
-        assert!(!lists[32..].contains(&4), "the light behind the camera is in no list");
-    }
-
-    #[test]
-    fn eight_bit_targets_decode_to_values_that_encode_to_the_same_codes() {
-        for (srgb, encoding) in
-            [(true, crate::scene::Encoding::Srgb), (false, crate::scene::Encoding::Linear)]
-        {
-            let rows: Vec<u8> = (0..=255u8).flat_map(|c| [c, c, c, 255]).collect();
-            let pixels = decode_pixels(&rows, ColorTarget::Unorm8 { srgb });
-            let image = ImageF32 { width: 256, height: 1, pixels };
-            let codes = image.to_rgb8(encoding);
-            for c in 0..=255u8 {
-                assert_eq!(codes[3 * c as usize], c, "srgb {srgb}, code {c}");
-            }
-        }
-    }
-
-    #[test]
-    fn the_bounding_sphere_holds_every_vertex() {
-        let mut mesh = Mesh::sphere(0.7, 12, 6);
-        for p in &mut mesh.positions {
-            p[0] += 3.0;
-        }
-        let (centre, radius) = bounding_sphere(&mesh);
-        assert!((centre - DVec3::new(3.0, 0.0, 0.0)).length() < 1e-6);
-        assert!(radius >= 0.7 && radius < 0.71);
-        for p in &mesh.positions {
-            assert!(DVec3::from(p.map(f64::from)).distance(centre) <= radius);
-        }
-        assert_eq!(bounding_sphere(&Mesh::default()), (DVec3::ZERO, 0.0));
-    }
-}
-
 /// The clear value of the colour target: the background, or its f32 bits for the integer
 /// target (integer clear values are taken as integers; f64 holds every u32 exactly).
 fn clear_color(target: ColorTarget, background: glam::DVec3) -> wgpu::Color {
@@ -1130,4 +1013,121 @@ fn check_image_size(ctx: &GpuContext, scene: &Scene) -> Result<()> {
         ));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec3;
+
+    fn camera_at_origin_looking_down_z() -> DMat4 {
+        // Reverse-Z perspective, 90 degrees vertically, square.
+        let camera = crate::scene::frame::CameraState {
+            position: DVec3::ZERO,
+            rotation: glam::DQuat::IDENTITY,
+            fov_y: std::f64::consts::FRAC_PI_2,
+            near: 0.1,
+            far: 100.0,
+        };
+        camera.projection_reverse_z(1.0)
+    }
+
+    #[test]
+    fn frustum_culling_keeps_what_reaches_into_the_view_and_only_that() {
+        let planes = frustum_planes(&camera_at_origin_looking_down_z());
+        let inside = |c: DVec3, r: f64| sphere_in_frustum(&planes, c, r);
+        assert!(inside(DVec3::new(0.0, 0.0, -5.0), 0.5), "straight ahead");
+        assert!(!inside(DVec3::new(0.0, 0.0, 5.0), 0.5), "behind the camera");
+        assert!(!inside(DVec3::new(0.0, 0.0, -200.0), 0.5), "beyond the far plane");
+        // The side planes are at 45 degrees: x = -z at the edge.
+        assert!(!inside(DVec3::new(7.0, 0.0, -5.0), 1.0), "beside the view");
+        assert!(inside(DVec3::new(5.5, 0.0, -5.0), 1.0), "straddling the edge");
+        assert!(inside(DVec3::new(0.0, 0.0, 0.5), 1.0), "around the camera");
+    }
+
+    fn point_light_at(position: DVec3) -> crate::scene::frame::LightState {
+        crate::scene::frame::LightState {
+            node: 0,
+            kind: LightType::Point,
+            position,
+            direction: DVec3::NEG_Y,
+            ambient: DVec3::ZERO,
+            diffuse: DVec3::splat(0.8),
+            specular: DVec3::splat(0.2),
+            attenuation: DVec3::new(1.0, 0.0, 4.0),
+            inner: 90.0,
+            outer: 90.0,
+        }
+    }
+
+    #[test]
+    fn a_light_reaches_as_far_as_it_adds_the_cutoff() {
+        let light = point_light_at(DVec3::ZERO);
+        let reach = light_reach(&light, 0.01);
+        // 1.0 / (1 + 4 d^2) = 0.01 at the reach.
+        assert!((1.0 / (1.0 + 4.0 * reach * reach) - 0.01).abs() < 1e-12, "{reach}");
+        assert_eq!(light_reach(&light, 2.0), 0.0, "never as bright as the cutoff");
+        let no_fade = crate::scene::frame::LightState {
+            attenuation: DVec3::new(1.0, 0.0, 0.0),
+            ..light.clone()
+        };
+        assert_eq!(light_reach(&no_fade, 0.01), f64::INFINITY);
+    }
+
+    #[test]
+    fn tile_lists_hold_a_light_only_where_its_reach_falls_on_screen() {
+        let camera = crate::scene::frame::CameraState {
+            position: DVec3::ZERO,
+            rotation: glam::DQuat::IDENTITY,
+            fov_y: std::f64::consts::FRAC_PI_2,
+            near: 0.1,
+            far: 100.0,
+        };
+        let ahead = point_light_at(DVec3::new(0.0, 0.0, -30.0));
+        let behind = point_light_at(DVec3::new(0.0, 0.0, 10.0));
+        let (tiles_x, lists) = tile_lists(&[(3, &ahead), (4, &behind)], &camera, (64, 64), 0.01);
+        assert_eq!(tiles_x, 4);
+        let count = |tx: u32, ty: u32| lists[2 * (ty * 4 + tx) as usize + 1];
+        let entries = |tx: u32, ty: u32| {
+            let at = 2 * (ty * 4 + tx) as usize;
+            let (offset, n) = (lists[at] as usize, lists[at + 1] as usize);
+            lists[offset..offset + n].to_vec()
+        };
+        // Reach about 5 at distance 30 with a 90-degree view: the middle tiles only.
+        assert_eq!(entries(1, 1), vec![3]);
+        assert_eq!(entries(2, 2), vec![3]);
+        assert_eq!(count(0, 0), 0);
+        assert_eq!(count(3, 3), 0);
+        assert!(!lists[32..].contains(&4), "the light behind the camera is in no list");
+    }
+
+    #[test]
+    fn eight_bit_targets_decode_to_values_that_encode_to_the_same_codes() {
+        for (srgb, encoding) in
+            [(true, crate::scene::Encoding::Srgb), (false, crate::scene::Encoding::Linear)]
+        {
+            let rows: Vec<u8> = (0..=255u8).flat_map(|c| [c, c, c, 255]).collect();
+            let pixels = decode_pixels(&rows, ColorTarget::Unorm8 { srgb });
+            let image = ImageF32 { width: 256, height: 1, pixels };
+            let codes = image.to_rgb8(encoding);
+            for c in 0..=255u8 {
+                assert_eq!(codes[3 * c as usize], c, "srgb {srgb}, code {c}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_bounding_sphere_holds_every_vertex() {
+        let mut mesh = Mesh::sphere(0.7, 12, 6);
+        for p in &mut mesh.positions {
+            p[0] += 3.0;
+        }
+        let (centre, radius) = bounding_sphere(&mesh);
+        assert!((centre - DVec3::new(3.0, 0.0, 0.0)).length() < 1e-6);
+        assert!((0.7..0.71).contains(&radius), "{radius}");
+        for p in &mesh.positions {
+            assert!(DVec3::from(p.map(f64::from)).distance(centre) <= radius);
+        }
+        assert_eq!(bounding_sphere(&Mesh::default()), (DVec3::ZERO, 0.0));
+    }
 }
