@@ -2,27 +2,16 @@
 //! equal error. `cargo bench --bench reference` prints the machine, then criterion's
 //! figures per frame for the bench scene and the demo at two sizes.
 
+mod common;
+
 use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use footlight::render::reference::ReferenceRenderer;
 use footlight::script::{load_scene, ScriptLimits};
 
-fn machine() -> String {
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|t| {
-            t.lines()
-                .find(|l| l.starts_with("model name"))
-                .and_then(|l| l.split(':').nth(1))
-                .map(|s| s.trim().to_string())
-        })
-        .unwrap_or_else(|| "unknown CPU".into());
-    format!("{cpu}, {} rayon threads", rayon::current_num_threads())
-}
-
 fn reference(c: &mut Criterion) {
-    println!("machine: {}", machine());
+    println!("machine: {}, {} rayon threads", common::machine(), rayon::current_num_threads());
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     for script in ["scripts/bench_scene.rhai", "scripts/demo.rhai"] {
         let mut scene = load_scene(&root.join(script), &ScriptLimits::default()).unwrap().scene;

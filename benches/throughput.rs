@@ -13,6 +13,8 @@
 //! Each case runs three times; the median is printed, as ms per frame and as the ratio
 //! footlight / baseline.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::sync_channel;
 use std::time::Instant;
@@ -21,6 +23,7 @@ use footlight::commands::render::{render, RenderJob};
 use footlight::image::ImageF32;
 use footlight::output::encode_png;
 use footlight::render::gpu::gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexRaw};
+use footlight::render::gpu::pipeline::LightBinding;
 use footlight::render::gpu::{BackendChoice, GpuContext, Skips};
 use footlight::scene::frame::{FrameState, LightType};
 use footlight::scene::Scene;
@@ -44,10 +47,8 @@ fn baseline(scene: &Scene, states: &[FrameState], out: &Path) -> f64 {
     let count = |t: LightType| first.lights.iter().filter(|l| l.kind == t).count() as u32;
     let counts = [count(LightType::Directional), count(LightType::Point), count(LightType::Spot)];
     let lights_total = first.lights.len().max(1);
-    let source = footlight::render::gpu::pipeline::BUILTIN_SHADER.replace(
-        footlight::render::gpu::pipeline::STORAGE_LIGHTS,
-        &format!("@group(0) @binding(1) var<uniform> lights: array<Light, {lights_total}>;"),
-    );
+    let binding = LightBinding::Uniform(lights_total as u32);
+    let source = binding.specialize(footlight::render::gpu::pipeline::BUILTIN_SHADER);
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: None,
         source: wgpu::ShaderSource::Wgsl(source.into()),
@@ -226,7 +227,7 @@ fn baseline(scene: &Scene, states: &[FrameState], out: &Path) -> f64 {
     let color_view = color.create_view(&Default::default());
     let depth = texture(wgpu::TextureFormat::Depth32Float, wgpu::TextureUsages::RENDER_ATTACHMENT)
         .create_view(&Default::default());
-    let row = (w * 16).div_ceil(256) * 256;
+    let row = footlight::render::gpu::readback::padded_bytes_per_row(w, 16);
     let readback = device.create_buffer(&wgpu::BufferDescriptor {
         label: None,
         size: (row * h) as u64,
@@ -448,19 +449,7 @@ fn main() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("footlight.toml"), "").unwrap();
     let ctx = GpuContext::new(BackendChoice::Vulkan).expect("a Vulkan adapter");
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|t| {
-            t.lines()
-                .find(|l| l.starts_with("model name"))
-                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
-        })
-        .unwrap_or_default();
-    println!(
-        "machine: {cpu}, {} cores; adapter: {}",
-        std::thread::available_parallelism().map_or(0, |n| n.get()),
-        ctx.describe()
-    );
+    println!("machine: {}; adapter: {}", common::machine(), ctx.describe());
     drop(ctx);
     let case = |name: &str, script: PathBuf, (width, height): (u32, u32), frames| Case {
         name: name.into(),

@@ -10,6 +10,8 @@
 //! `FOOTLIGHT_BENCH_BACKEND` picks the backend (default vulkan: lavapipe here);
 //! `FOOTLIGHT_BENCH_ROUNDS` the saves per case (default 15).
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant, SystemTime};
@@ -163,20 +165,6 @@ fn report(case: &str, samples: &[Sample]) {
     );
 }
 
-fn machine() -> String {
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|t| {
-            t.lines()
-                .find(|l| l.starts_with("model name"))
-                .and_then(|l| l.split(':').nth(1))
-                .map(|s| s.trim().to_string())
-        })
-        .unwrap_or_else(|| "unknown CPU".into());
-    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
-    format!("{cpu}, {cores} cores")
-}
-
 fn main() {
     // `cargo bench` passes --bench; `cargo test --benches` passes nothing: only run when
     // benchmarking.
@@ -196,7 +184,7 @@ fn main() {
     assert!(script_a.contains(snow));
     let script_b = script_a.replace(snow, "diffuse: rgb(0.78, 0.86, 0.95)");
 
-    println!("machine: {}", machine());
+    println!("machine: {}", common::machine());
     let mut adapter_shown = false;
     let cases: [(&str, &[&str], u64); 4] = [
         ("demo 640x360, frame 0 only, debounce 25 ms", &["--frame", "0"], 25),

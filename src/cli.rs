@@ -40,29 +40,43 @@ pub enum Command {
     Info(InfoArgs),
 }
 
+/// What to render: the script, where frames go, which frames, at what size.
 #[derive(Debug, Args)]
-pub struct RenderArgs {
+pub struct SceneArgs {
     /// The scene script; without one, the bundled demo scripts/demo.rhai.
     pub script: Option<PathBuf>,
-    /// Where frames go [default: out/<script name>/].
+    /// Where frames go [default: out/<script name>/] (and, for watch, status.json).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Frames to render, half-open like a Rust range: 0..48, 10..12.
     #[arg(long, value_name = "A..B", value_parser = parse_range, conflicts_with = "frame")]
     pub frames: Option<Range<u32>>,
-    /// Render only frame N.
+    /// Render only frame N (for watch, the fastest loop while editing).
     #[arg(long, value_name = "N")]
     pub frame: Option<u32>,
-    /// Render only the frames whose index is I mod N (0 <= I < N), to split an animation
-    /// across machines; frames are identical however they are split.
-    #[arg(long, value_name = "I/N", value_parser = parse_shard)]
-    pub shard: Option<(u32, u32)>,
     /// Image width, overriding the script's settings.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
     pub width: Option<u32>,
     /// Image height, overriding the script's settings.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
     pub height: Option<u32>,
+}
+
+impl SceneArgs {
+    /// The frames asked for by `--frames` or `--frame`; `None`: all of them.
+    pub fn frame_range(&self) -> Option<Range<u32>> {
+        self.frames.clone().or(self.frame.map(|n| n..n + 1))
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct RenderArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Render only the frames whose index is I mod N (0 <= I < N), to split an animation
+    /// across machines; frames are identical however they are split.
+    #[arg(long, value_name = "I/N", value_parser = parse_shard)]
+    pub shard: Option<(u32, u32)>,
     #[command(flatten)]
     pub backend: BackendArgs,
     /// File format: 8-bit PNG, 16-bit PNG, or linear float EXR.
@@ -91,23 +105,8 @@ pub struct RenderArgs {
 
 #[derive(Debug, Args)]
 pub struct WatchArgs {
-    /// The scene script; without one, the bundled demo scripts/demo.rhai.
-    pub script: Option<PathBuf>,
-    /// Where frames go [default: out/<script name>/]; status.json is written there too.
-    #[arg(long, value_name = "DIR")]
-    pub out: Option<PathBuf>,
-    /// Frames to render, half-open like a Rust range: 0..48, 10..12.
-    #[arg(long, value_name = "A..B", value_parser = parse_range, conflicts_with = "frame")]
-    pub frames: Option<Range<u32>>,
-    /// Render only frame N (the fastest loop while editing).
-    #[arg(long, value_name = "N")]
-    pub frame: Option<u32>,
-    /// Image width, overriding the script's settings.
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
-    pub width: Option<u32>,
-    /// Image height, overriding the script's settings.
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
-    pub height: Option<u32>,
+    #[command(flatten)]
+    pub scene: SceneArgs,
     #[command(flatten)]
     pub backend: BackendArgs,
     /// File format: 8-bit PNG, 16-bit PNG, or linear float EXR.

@@ -9,11 +9,11 @@ use std::time::Instant;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::accuracy::{against_reference, Figures, Tolerances};
-use crate::cli::RenderArgs;
+use crate::cli::{RenderArgs, SceneArgs};
 use crate::image::ImageF32;
 use crate::output::{
     content_hash, default_out_dir, encode, frame_file_name_as, write_atomic, AdapterRecord,
-    Compression, Format, FrameRecord, Manifest, SettingsRecord,
+    Compression, Format, FrameRecord, Manifest,
 };
 use crate::render::gpu::{BackendChoice, GpuContext, GpuRenderer, ShaderSource, Skips};
 use crate::render::reference::ReferenceRenderer;
@@ -74,15 +74,21 @@ impl RenderJob {
         }
     }
 
+    /// A job for the script, output folder, frames and size of `scene`, with the defaults
+    /// of [`RenderJob::new`] for the rest.
+    pub fn for_scene(scene: &SceneArgs) -> Result<Self> {
+        let script = script_or_demo(scene.script.as_ref())?;
+        let out = scene.out.clone().unwrap_or_else(|| default_out_dir(&script));
+        let mut job = Self::new(script, out);
+        job.frames = scene.frame_range();
+        job.width = scene.width;
+        job.height = scene.height;
+        Ok(job)
+    }
+
     fn from_args(args: &RenderArgs) -> Result<Self> {
-        let script = script_or_demo(args.script.as_ref())?;
         Ok(Self {
-            out: args.out.clone().unwrap_or_else(|| default_out_dir(&script)),
-            script,
-            frames: args.frames.clone().or(args.frame.map(|n| n..n + 1)),
             shard: args.shard,
-            width: args.width,
-            height: args.height,
             backend: args.backend.backend,
             shader: args.backend.shader.clone(),
             format: args.format,
@@ -93,6 +99,7 @@ impl RenderJob {
             verify: args.verify.then(|| args.tolerances.tolerances()),
             limits: args.limits.limits(),
             quiet: args.quiet,
+            ..Self::for_scene(&args.scene)?
         })
     }
 }
@@ -348,25 +355,8 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
     let records = done.frames.into_iter().map(|f| f.record).collect();
     progress.finish();
 
-    let s = &scene.settings;
-    let manifest = Manifest {
-        footlight_version: env!("CARGO_PKG_VERSION").into(),
-        script: job.script.display().to_string(),
-        adapter,
-        settings: SettingsRecord {
-            width: s.width,
-            height: s.height,
-            fps: s.fps,
-            frame_count: scene.frame_count(),
-            background: s.background.to_array(),
-            ambient: s.ambient.to_array(),
-            encoding: s.encoding,
-            samples: s.samples,
-            format: job.format,
-        },
-        frames: records,
-        total_ms: started.elapsed().as_secs_f64() * 1e3,
-    };
+    let total_ms = started.elapsed().as_secs_f64() * 1e3;
+    let manifest = Manifest::new(&scene, &job.script, adapter, job.format, records, total_ms);
     manifest.write(&job.out)?;
     if !job.quiet {
         eprintln!(
@@ -445,7 +435,7 @@ impl FramePass<'_> {
         // wait for an encoder, and the writer holds at most a few encoded ones to put
         // them back in order.
         let (work_tx, work_rx) = std::sync::mpsc::sync_channel::<(usize, Work)>(2);
-        let (done_tx, done_rx) = std::sync::mpsc::sync_channel::<Encoded>(encoders + 2);
+        let (done_tx, done_rx) = std::sync::mpsc::sync_channel::<Result<Encoded>>(encoders + 2);
         let work_rx = std::sync::Mutex::new(work_rx);
         let (rendered, written) = std::thread::scope(|scope| {
             for _ in 0..encoders {
@@ -466,7 +456,7 @@ impl FramePass<'_> {
                         }
                     };
                     let failed = encoded.is_err();
-                    if done_tx.send(encoded.unwrap_or_else(Encoded::Failed)).is_err() || failed {
+                    if done_tx.send(encoded).is_err() || failed {
                         break;
                     }
                 });
@@ -532,7 +522,7 @@ impl FramePass<'_> {
     /// order they were rendered (a copy needs the bytes of the frame before it).
     fn write_frames(
         &self,
-        receiver: std::sync::mpsc::Receiver<Encoded>,
+        receiver: std::sync::mpsc::Receiver<Result<Encoded>>,
         progress: &Progress,
     ) -> Result<Vec<PassFrame>> {
         let mut frames = Vec::new();
@@ -541,12 +531,9 @@ impl FramePass<'_> {
         let mut waiting = std::collections::BTreeMap::new();
         let mut next = 0;
         for encoded in receiver {
+            let encoded = encoded?;
             let seq = match &encoded {
                 Encoded::Frame { seq, .. } | Encoded::Copy { seq, .. } => *seq,
-                Encoded::Failed(_) => {
-                    let Encoded::Failed(e) = encoded else { unreachable!() };
-                    return Err(e);
-                }
             };
             waiting.insert(seq, encoded);
             while let Some(encoded) = waiting.remove(&next) {
@@ -558,7 +545,6 @@ impl FramePass<'_> {
                         (index, time, None, Some(started))
                     }
                     Encoded::Copy { index, time, of, .. } => (index, time, Some(of), None),
-                    Encoded::Failed(e) => return Err(e),
                 };
                 let file = frame_file_name_as(index, self.format);
                 let path = self.out.join(&file);
@@ -592,7 +578,6 @@ enum Work {
 enum Encoded {
     Frame { seq: usize, index: u32, time: f64, bytes: Vec<u8>, hash: u64, started: Instant },
     Copy { seq: usize, index: u32, time: f64, of: u32 },
-    Failed(Error),
 }
 
 /// A progress bar on a terminal, one line per frame otherwise, nothing when quiet.

@@ -5,18 +5,12 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use crate::cli::WatchArgs;
-use crate::commands::render::{script_or_demo, RenderJob};
-use crate::output::default_out_dir;
+use crate::commands::render::RenderJob;
 use crate::watch::files::Message;
 use crate::watch::{self, WatchJob};
 
 pub fn run(args: &WatchArgs) -> anyhow::Result<()> {
-    let script = script_or_demo(args.script.as_ref())?;
-    let mut render =
-        RenderJob::new(&script, args.out.clone().unwrap_or_else(|| default_out_dir(&script)));
-    render.frames = args.frames.clone().or(args.frame.map(|n| n..n + 1));
-    render.width = args.width;
-    render.height = args.height;
+    let mut render = RenderJob::for_scene(&args.scene)?;
     render.backend = args.backend.backend;
     render.shader = args.backend.shader.clone();
     render.format = args.format;

@@ -265,6 +265,36 @@ pub struct Manifest {
 }
 
 impl Manifest {
+    /// The manifest of `frames` of `scene`, rendered from `script` on `adapter` as `format`.
+    pub fn new(
+        scene: &crate::scene::Scene,
+        script: &Path,
+        adapter: AdapterRecord,
+        format: Format,
+        frames: Vec<FrameRecord>,
+        total_ms: f64,
+    ) -> Self {
+        let s = &scene.settings;
+        Manifest {
+            footlight_version: env!("CARGO_PKG_VERSION").into(),
+            script: script.display().to_string(),
+            adapter,
+            settings: SettingsRecord {
+                width: s.width,
+                height: s.height,
+                fps: s.fps,
+                frame_count: scene.frame_count(),
+                background: s.background.to_array(),
+                ambient: s.ambient.to_array(),
+                encoding: s.encoding,
+                samples: s.samples,
+                format,
+            },
+            frames,
+            total_ms,
+        }
+    }
+
     pub fn write(&self, dir: &Path) -> Result<()> {
         let text = serde_json::to_string_pretty(self)
             .map_err(|e| Error::Other(format!("writing the manifest failed: {e}")))?;

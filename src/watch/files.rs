@@ -110,10 +110,6 @@ impl Inputs {
         self.files.values().map(|i| i.shown.clone()).collect()
     }
 
-    pub fn is_input(&self, path: &Path) -> bool {
-        self.files.contains_key(path)
-    }
-
     /// The current hashes of the inputs at `keys`, without remembering them.
     pub fn snapshot(&self, keys: &BTreeSet<PathBuf>) -> BTreeMap<PathBuf, Option<u64>> {
         keys.iter().filter_map(|k| Some((k.clone(), self.files.get(k)?.hash))).collect()

@@ -29,7 +29,7 @@ use files::{FileWatcher, InputKind, Inputs, Looks, Message};
 use status::{LastGood, Stage, State, Status, StatusError};
 
 use crate::commands::render::{frame_indices, FramePass, FrameRenderer, Progress, RenderJob};
-use crate::output::{AdapterRecord, FrameRecord, Manifest, SettingsRecord};
+use crate::output::{AdapterRecord, FrameRecord, Manifest};
 use crate::render::gpu::ShaderSource;
 use crate::scene::{FrameState, ObjReload, Scene, Settings};
 use crate::script::load_scene;
@@ -265,12 +265,10 @@ fn same_look(a: &Scene, b: &Scene) -> bool {
 }
 
 /// The step an error belongs to, from the file it is in.
-fn stage_of(error: &Error, script: &Path, shader: Option<&Path>) -> Stage {
+fn stage_of(error: &Error, script: &Path, shader: &Path) -> Stage {
     match error.location() {
         Some(loc) if files::watch_key(&loc.file) == files::watch_key(script) => Stage::Script,
-        Some(loc) if shader.is_some_and(|s| files::watch_key(&loc.file) == files::watch_key(s)) => {
-            Stage::Shader
-        }
+        Some(loc) if files::watch_key(&loc.file) == files::watch_key(shader) => Stage::Shader,
         Some(_) => Stage::Asset,
         None => Stage::Render,
     }
@@ -430,16 +428,10 @@ impl Session<'_> {
     }
 
     fn apply(&mut self, redone: &mut Vec<String>) -> Result<Applied, (Stage, Error)> {
+        let reload_started = Instant::now();
         let watch_job = self.job;
         let job = &watch_job.render;
-        // A pipeline the GPU refuses is not located in the file; when only the shader
-        // changed, it is still the shader's error.
-        let only_shader =
-            self.pending.shader && !self.pending.script && self.pending.objs.is_empty();
-        let stage = |e: Error| match stage_of(&e, &job.script, job.shader.as_deref()) {
-            Stage::Render if only_shader => (Stage::Shader, e),
-            stage => (stage, e),
-        };
+        let stage = |e: Error| (stage_of(&e, &job.script, &self.shader.path), e);
 
         // 1. The shader's text.
         let mut shader = self.shader.clone();
@@ -613,32 +605,17 @@ impl Session<'_> {
                 }
             }
         }
-        self.write_manifest(scene, &indices).map_err(|e| (Stage::Render, e))?;
+        let total_ms = reload_started.elapsed().as_secs_f64() * 1e3;
+        self.write_manifest(scene, &indices, total_ms).map_err(|e| (Stage::Render, e))?;
         Ok(applied)
     }
 
-    fn write_manifest(&self, scene: &Scene, indices: &[u32]) -> Result<()> {
+    fn write_manifest(&self, scene: &Scene, indices: &[u32], total_ms: f64) -> Result<()> {
         let job = &self.job.render;
-        let s = &scene.settings;
         let Some(adapter) = self.adapter.clone() else { return Ok(()) };
-        let manifest = Manifest {
-            footlight_version: env!("CARGO_PKG_VERSION").into(),
-            script: job.script.display().to_string(),
-            adapter,
-            settings: SettingsRecord {
-                width: s.width,
-                height: s.height,
-                fps: s.fps,
-                frame_count: scene.frame_count(),
-                background: s.background.to_array(),
-                ambient: s.ambient.to_array(),
-                encoding: s.encoding,
-                samples: s.samples,
-                format: job.format,
-            },
-            frames: indices.iter().filter_map(|i| Some(self.disk.get(i)?.record.clone())).collect(),
-            total_ms: 0.0,
-        };
+        let frames =
+            indices.iter().filter_map(|i| Some(self.disk.get(i)?.record.clone())).collect();
+        let manifest = Manifest::new(scene, &job.script, adapter, job.format, frames, total_ms);
         manifest.write(&job.out)
     }
 }

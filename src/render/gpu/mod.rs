@@ -348,9 +348,8 @@ impl GpuRenderer {
         let features = ShaderFeatures {
             tiled,
             specialized: skips.specialize,
-            has_specular: scene.materials.iter().any(|m| m.specular != glam::DVec3::ZERO)
-                // An object with no material of its own gets the default, which has one.
-                || scene.materials.is_empty(),
+            has_specular: !skips.specialize
+                || scene.materials.iter().any(|m| m.specular != glam::DVec3::ZERO),
         };
         let pipeline_key = PipelineKey {
             shader: shader.clone(),
@@ -1020,16 +1019,20 @@ mod tests {
     use super::*;
     use glam::DVec3;
 
-    fn camera_at_origin_looking_down_z() -> DMat4 {
-        // Reverse-Z perspective, 90 degrees vertically, square.
-        let camera = crate::scene::frame::CameraState {
+    /// At the origin, looking down -Z, 90 degrees vertically.
+    fn camera_at_origin() -> crate::scene::frame::CameraState {
+        crate::scene::frame::CameraState {
             position: DVec3::ZERO,
             rotation: glam::DQuat::IDENTITY,
             fov_y: std::f64::consts::FRAC_PI_2,
             near: 0.1,
             far: 100.0,
-        };
-        camera.projection_reverse_z(1.0)
+        }
+    }
+
+    fn camera_at_origin_looking_down_z() -> DMat4 {
+        // Reverse-Z perspective, square.
+        camera_at_origin().projection_reverse_z(1.0)
     }
 
     #[test]
@@ -1076,13 +1079,7 @@ mod tests {
 
     #[test]
     fn tile_lists_hold_a_light_only_where_its_reach_falls_on_screen() {
-        let camera = crate::scene::frame::CameraState {
-            position: DVec3::ZERO,
-            rotation: glam::DQuat::IDENTITY,
-            fov_y: std::f64::consts::FRAC_PI_2,
-            near: 0.1,
-            far: 100.0,
-        };
+        let camera = camera_at_origin();
         let ahead = point_light_at(DVec3::new(0.0, 0.0, -30.0));
         let behind = point_light_at(DVec3::new(0.0, 0.0, 10.0));
         let (tiles_x, lists) = tile_lists(&[(3, &ahead), (4, &behind)], &camera, (64, 64), 0.01);

@@ -139,7 +139,8 @@ pub struct ShaderFeatures {
     /// Loop over exactly the scene's light counts (false: the generic pipeline, which
     /// loops to the counts in the frame uniform; `--no-skip`).
     pub specialized: bool,
-    /// Some material has a specular colour (always true when not specialized).
+    /// The specular term is compiled in: some material has a specular colour, or the
+    /// pipeline is not specialized.
     pub has_specular: bool,
     /// Point and spot lights come from per-tile light lists (light culling).
     pub tiled: bool,
@@ -153,7 +154,7 @@ fn constants(counts: LightCounts, features: ShaderFeatures) -> [(&'static str, f
         ("POINT_COUNT", counts.point as f64),
         ("SPOT_COUNT", counts.spot as f64),
         ("SPECIALIZED", flag(features.specialized)),
-        ("HAS_SPECULAR", flag(features.has_specular || !features.specialized)),
+        ("HAS_SPECULAR", flag(features.has_specular)),
         ("TILED", flag(features.tiled)),
     ]
 }
@@ -365,7 +366,12 @@ pub(super) fn create_pipeline(
     };
     let pipelines = Pipelines { shade: build(false), prepass: prepass.then(|| build(true)) };
     if let Some(e) = pollster::block_on(scope.pop()) {
-        return Err(Error::Gpu(format!("{}: the GPU refused the pipeline: {e}", path.display())));
+        // naga accepted the file, wgpu did not (a binding or entry point that does not
+        // match footlight's layout): still the shader file's error.
+        return Err(Error::located(
+            SourceLoc::file_only(path.as_path()),
+            format!("the GPU refused the pipeline built from this shader: {e}"),
+        ));
     }
     Ok(pipelines)
 }
