@@ -427,3 +427,130 @@ fn malformed_third_party_objs_are_errors_not_panics() {
         assert!(message.contains(file) && message.contains(expected), "{file}: {message}");
     }
 }
+
+/// The error frame `index` of a scene gets: (line, column, whole message).
+fn frame_error(scene: &Scene, index: u32) -> (usize, usize, String) {
+    let e = scene.frame(index).err().unwrap_or_else(|| panic!("frame {index} should fail"));
+    let loc = e.location().cloned().unwrap_or_else(|| panic!("no location: {e}"));
+    assert!(loc.file.ends_with("scene.rhai"), "{loc}");
+    (loc.line, loc.column, e.to_string())
+}
+
+#[test]
+fn update_moves_an_object_between_frames_with_the_frames_time_and_index() {
+    let scene = load(&format!(
+        "{TEN_FPS} let ball = sphere(#{{}});
+         fn update(t, frame) {{ ball.position = vec3(frame, t * 100, 0); }}"
+    ));
+    assert_eq!(scene.frame_count(), 30);
+    for index in [0, 7, 29] {
+        let p = object_position(&scene, index);
+        assert!(close(p, DVec3::new(index as f64, index as f64 * 10.0, 0.0)), "{index}: {p}");
+    }
+}
+
+#[test]
+fn update_starts_every_frame_from_the_scene_the_script_built() {
+    // `n += 1` and `ball.position +=` would accumulate if a frame saw the one before; asked
+    // in any order, every frame gives the same answer.
+    let scene = load(&format!(
+        "{TEN_FPS} let ball = sphere(#{{ position: vec3(1, 0, 0) }}); let n = 0;
+         fn update(t, frame) {{ n += 1; ball.position = ball.position + vec3(n, frame, 0); }}"
+    ));
+    for index in [3, 1, 3, 0] {
+        let p = object_position(&scene, index);
+        assert!(close(p, DVec3::new(2.0, index as f64, 0.0)), "{index}: {p}");
+    }
+}
+
+#[test]
+fn a_property_set_in_update_wins_over_its_keys_and_reads_give_the_keyed_value() {
+    // x is keyed 0 -> 10 over one second; update reads it (keyed value at t) and writes
+    // y from it; the scale keys nobody sets in update still apply.
+    let scene = load(&format!(
+        "{TEN_FPS} let c = cube(#{{}});
+         c.key(\"position\", 0, vec3(0, 0, 0)); c.key(\"position\", 1, vec3(10, 0, 0));
+         c.key(\"scale\", 0, 1); c.key(\"scale\", 1, 3);
+         fn update(t, frame) {{ let p = c.position; c.position = vec3(p.x, p.x * 2, 0); }}"
+    ));
+    let model = scene.frame(5).unwrap().objects[0].model;
+    assert!(close(model.w_axis.truncate(), DVec3::new(5.0, 10.0, 0.0)), "{model}");
+    assert!((model.x_axis.length() - 2.0).abs() < 1e-9, "the scale keys still apply: {model}");
+}
+
+#[test]
+fn update_can_move_lights_and_switch_materials() {
+    let scene = load(&format!(
+        "{TEN_FPS} let red = material(#{{ diffuse: rgb(1, 0, 0) }});
+         let blue = material(#{{ diffuse: rgb(0, 0, 1) }});
+         let c = cube(#{{ material: red }});
+         let l = point_light(#{{ position: vec3(0, 1, 0) }});
+         fn update(t, frame) {{
+             l.position = vec3(0, 1 + frame, 0);
+             if frame % 2 == 1 {{ c.material = blue; }}
+         }}"
+    ));
+    let (f0, f3) = (scene.frame(0).unwrap(), scene.frame(3).unwrap());
+    assert!(close(f3.lights[0].position, DVec3::new(0.0, 4.0, 0.0)));
+    assert_ne!(f0.objects[0].material, f3.objects[0].material);
+    assert!(!f0.same_picture(&f3));
+}
+
+#[test]
+fn update_without_frames_or_duration_is_one_second_with_a_warning() {
+    let project = TestProject::new();
+    let source = "let b = cube(#{}); fn update(t, frame) { b.position = vec3(t, 0, 0); }";
+    let path = project.write("scene.rhai", source);
+    let loaded = footlight::script::load_scene_from_source(&path, source, &ScriptLimits::default())
+        .unwrap();
+    assert_eq!(loaded.scene.frame_count(), 24);
+    assert!(
+        loaded.warnings.iter().any(|w| w.contains("update() is defined") && w.contains("24 frames")),
+        "{:?}",
+        loaded.warnings
+    );
+}
+
+#[test]
+fn errors_inside_update_name_the_line_and_the_frame() {
+    let scene = load(&format!(
+        "{TEN_FPS} let b = cube(#{{}});\nfn update(t, frame) {{\n  if frame == 4 {{ b.position = vec3(0, 0, 1/0); }}\n}}"
+    ));
+    assert!(scene.frame(3).is_ok());
+    let (line, _, message) = frame_error(&scene, 4);
+    assert_eq!(line, 4, "{message}");
+    assert!(message.contains("update(t = 0.4, frame 4)"), "{message}");
+}
+
+#[test]
+fn update_may_not_make_objects_materials_or_keys() {
+    for (body, expect) in [
+        ("sphere(#{});", "are made when the script runs"),
+        ("material(#{});", "materials cannot be made or changed inside update()"),
+        ("m.diffuse = rgb(1, 0, 0);", "materials cannot be made or changed inside update()"),
+        ("b.key(\"position\", 1, vec3(0, 0, 0));", "keys cannot be added inside update()"),
+    ] {
+        let scene = load(&format!(
+            "{TEN_FPS} let m = material(#{{}}); let b = cube(#{{ material: m }});\nfn update(t, frame) {{\n {body}\n}}"
+        ));
+        let (line, _, message) = frame_error(&scene, 0);
+        assert_eq!(line, 4, "{body}: {message}");
+        assert!(message.contains(expect), "{body}: {message}");
+    }
+}
+
+#[test]
+fn a_runaway_update_stops_at_the_sandbox_limit_for_each_frame() {
+    let limits = ScriptLimits { max_operations: 100_000, ..ScriptLimits::default() };
+    let project = TestProject::new();
+    let source = format!("{TEN_FPS} let b = cube(#{{}});\nfn update(t, frame) {{\n  loop {{}}\n}}");
+    let path = project.write("scene.rhai", &source);
+    let scene = footlight::script::load_scene_from_source(&path, &source, &limits).unwrap().scene;
+    for index in [0, 1] {
+        let started = std::time::Instant::now();
+        let (line, _, message) = frame_error(&scene, index);
+        assert_eq!(line, 3, "at `fn update`: {message}");
+        assert!(message.contains("more than 100000 operations"), "{message}");
+        assert!(started.elapsed().as_secs() < 5, "stopped within seconds");
+    }
+}

@@ -4,7 +4,7 @@
 
 use glam::{DMat4, DQuat, DVec3};
 
-use super::{LightKind, MaterialId, MeshId, NodeId, NodeKind, Scene};
+use super::{LightKind, MaterialId, MeshId, Node, NodeId, NodeKind, Scene};
 use crate::{Error, Result};
 
 #[derive(Clone, Debug, PartialEq)]
@@ -95,13 +95,23 @@ impl FrameState {
 
 impl Scene {
     /// Evaluates the scene at frame `index` (time `index / fps`).
+    /// With an `update` function, the nodes it gives for the frame are evaluated instead of
+    /// the script's.
     pub fn frame(&self, index: u32) -> Result<FrameState> {
         let time = self.frame_time(index);
-        let world = self.world_matrices(time);
-        let camera = self.camera_state(time, &world)?;
+        let updated;
+        let nodes = match &self.update {
+            Some(update) => {
+                updated = update.nodes_at(index, time)?;
+                &updated
+            }
+            None => &self.nodes,
+        };
+        let world = world_matrices(nodes, time);
+        let camera = self.camera_state(nodes, time, &world)?;
         let mut objects = Vec::new();
         let mut lights = Vec::new();
-        for (id, node) in self.nodes.iter().enumerate() {
+        for (id, node) in nodes.iter().enumerate() {
             match &node.kind {
                 NodeKind::Object { mesh, material } => objects.push(ObjectState {
                     node: id,
@@ -169,28 +179,11 @@ impl Scene {
     /// World matrix of every node at `time`: parent world * local. Parent links never form
     /// a cycle (the script layer refuses those).
     pub fn world_matrices(&self, time: f64) -> Vec<DMat4> {
-        let mut world: Vec<Option<DMat4>> = vec![None; self.nodes.len()];
-        for id in 0..self.nodes.len() {
-            self.world_of(id, time, &mut world);
-        }
-        world.into_iter().map(|m| m.unwrap_or(DMat4::IDENTITY)).collect()
+        world_matrices(&self.nodes, time)
     }
 
-    fn world_of(&self, id: NodeId, time: f64, memo: &mut [Option<DMat4>]) -> DMat4 {
-        if let Some(m) = memo[id] {
-            return m;
-        }
-        let local = self.nodes[id].transform.matrix_at(time);
-        let m = match self.nodes[id].parent {
-            Some(parent) => self.world_of(parent, time, memo) * local,
-            None => local,
-        };
-        memo[id] = Some(m);
-        m
-    }
-
-    fn camera_state(&self, time: f64, world: &[DMat4]) -> Result<CameraState> {
-        let node = &self.nodes[self.camera];
+    fn camera_state(&self, nodes: &[Node], time: f64, world: &[DMat4]) -> Result<CameraState> {
+        let node = &nodes[self.camera];
         let NodeKind::Camera(camera) = &node.kind else {
             return Err(Error::Other("internal: the camera node is not a camera".into()));
         };
@@ -220,4 +213,25 @@ impl Scene {
             far: camera.far,
         })
     }
+}
+
+fn world_matrices(nodes: &[Node], time: f64) -> Vec<DMat4> {
+    let mut world: Vec<Option<DMat4>> = vec![None; nodes.len()];
+    for id in 0..nodes.len() {
+        world_of(nodes, id, time, &mut world);
+    }
+    world.into_iter().map(|m| m.unwrap_or(DMat4::IDENTITY)).collect()
+}
+
+fn world_of(nodes: &[Node], id: NodeId, time: f64, memo: &mut [Option<DMat4>]) -> DMat4 {
+    if let Some(m) = memo[id] {
+        return m;
+    }
+    let local = nodes[id].transform.matrix_at(time);
+    let m = match nodes[id].parent {
+        Some(parent) => world_of(nodes, parent, time, memo) * local,
+        None => local,
+    };
+    memo[id] = Some(m);
+    m
 }

@@ -124,6 +124,16 @@ pub struct Scene {
     /// The meshes that tessellate a curved primitive, and which: `footlight bench` makes
     /// them again finer or coarser.
     pub curved: Vec<(MeshId, Curved)>,
+    /// The script's `fn update(t, frame)`, when it defines one: it gives the nodes of each
+    /// frame (see [`FrameUpdate`]).
+    pub update: Option<Arc<dyn FrameUpdate>>,
+}
+
+/// Per-frame procedural animation: the scene's nodes as they are for frame `index` at
+/// `time`, starting from the nodes the script built. Implemented by the script layer (the
+/// scene knows nothing of Rhai); frames are independent of each other and of their order.
+pub trait FrameUpdate: Send + Sync + std::fmt::Debug {
+    fn nodes_at(&self, index: u32, time: f64) -> crate::Result<Vec<Node>>;
 }
 
 /// A curved primitive and the tessellation a script asked for.
@@ -175,12 +185,14 @@ impl Scene {
             assets: Vec::new(),
             obj_assets: Vec::new(),
             curved: Vec::new(),
+            update: None,
         }
     }
 
     /// Whether anything changes over time. A static scene is one frame.
     pub fn is_animated(&self) -> bool {
-        self.nodes.iter().any(|n| n.transform.is_animated() || node_kind_is_animated(&n.kind))
+        self.update.is_some()
+            || self.nodes.iter().any(|n| n.transform.is_animated() || node_kind_is_animated(&n.kind))
     }
 
     /// The time of the last key anywhere in the scene.
@@ -208,13 +220,16 @@ impl Scene {
 
     /// How many frames the scene has: one when static (however many `frames` say, so
     /// identical frames are never rendered twice), else the `frames` / `duration` setting,
-    /// else enough frames to reach the last key.
+    /// else enough frames to reach the last key, and with `update` and no keys one second.
     pub fn frame_count(&self) -> u32 {
         if !self.is_animated() {
             return 1;
         }
         match self.settings.frames {
             Some(n) => n.max(1),
+            None if self.update.is_some() && self.last_key_time() == 0.0 => {
+                (self.settings.fps.round() as u32).max(1)
+            }
             None => (self.last_key_time() * self.settings.fps).floor() as u32 + 1,
         }
     }

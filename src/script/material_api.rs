@@ -78,7 +78,20 @@ fn set(m: &mut Material, prop: &str, value: &Dynamic) -> Result<(), String> {
     Ok(())
 }
 
+/// Materials are made and changed while the script runs, never per frame.
+fn not_in_update(b: &Builder, pos: Position) -> Fallible<()> {
+    match b.updating {
+        Some(_) => Err(runtime_error(
+            pos,
+            "materials cannot be made or changed inside update(); make one material per look \
+             when the script runs and switch objects between them (`h.material = m`)",
+        )),
+        None => Ok(()),
+    }
+}
+
 fn material(b: &mut Builder, map: Map, pos: Position) -> Fallible<MaterialHandle> {
+    not_in_update(b, pos)?;
     let o = Options::new("material", map, OPTIONS, pos)?;
     let mut m = Material::default();
     for (key, value) in o.remaining() {
@@ -106,6 +119,7 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
             format!("set${prop}"),
             move |ctx: NativeCallContext, h: &mut MaterialHandle, value: Dynamic| -> Fallible<()> {
                 let mut b = b.borrow_mut();
+                not_in_update(&b, ctx.call_position())?;
                 set(&mut b.scene.materials[h.id], prop, &value)
                     .map_err(|e| runtime_error(ctx.call_position(), format!("material: {e}")))
             },

@@ -7,9 +7,10 @@ mod material_api;
 mod options;
 mod properties;
 mod scene_api;
+mod update;
 pub mod values;
 
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
@@ -77,6 +78,10 @@ pub struct Builder {
     primitive_meshes: HashMap<String, MeshId>,
     obj_files: HashMap<PathBuf, Vec<(MeshId, Option<MaterialId>)>>,
     pub warnings: Vec<String>,
+    /// The frame's time while `update` runs; `None` while the script itself runs.
+    pub updating: Option<f64>,
+    /// When the current run (the script, or one frame's `update`) started, for the timeout.
+    clock: Rc<Cell<Instant>>,
 }
 
 pub type Shared = Rc<RefCell<Builder>>;
@@ -197,9 +202,11 @@ pub fn build_engine(limits: &ScriptLimits, builder: Shared) -> Engine {
     // No code from strings: `eval` would run text the sandbox never parsed up front.
     engine.disable_symbol("eval");
 
-    let started = Instant::now();
+    let clock = builder.borrow().clock.clone();
     let timeout = limits.timeout;
-    engine.on_progress(move |_| (started.elapsed() > timeout).then(|| Dynamic::from("timeout")));
+    engine.on_progress(move |_| {
+        (clock.get().elapsed() > timeout).then(|| Dynamic::from("timeout"))
+    });
     let file = builder.borrow().file.clone();
     engine.on_print(move |text| eprintln!("{}: print: {text}", file.display()));
     let file = builder.borrow().file.clone();
@@ -230,11 +237,66 @@ pub fn load_scene(path: &Path, limits: &ScriptLimits) -> Result<LoadedScene> {
 
 /// Like [`load_scene`], with the script's text already read (`path` names it in errors and
 /// decides where relative paths point).
+///
+/// A script that defines `fn update(t, frame)` keeps its engine: it runs on a thread of its
+/// own (Rhai's engine cannot move between threads) that then calls `update` for each frame
+/// the scene is asked for ([`update::UpdateScript`]).
 pub fn load_scene_from_source(
     path: &Path,
     source: &str,
     limits: &ScriptLimits,
 ) -> Result<LoadedScene> {
+    if !update::defines_update(source) {
+        let ran = run_script(path, source, limits, true)?;
+        return ran.finish(path);
+    }
+    update::load(path, source, limits)
+}
+
+/// A script that has run: its engine, compiled text and top-level variables, and what it
+/// built.
+struct Ran {
+    engine: Engine,
+    ast: rhai::AST,
+    scope: rhai::Scope<'static>,
+    builder: Shared,
+}
+
+impl Ran {
+    fn finish(self, path: &Path) -> Result<LoadedScene> {
+        let Ran { engine, ast, scope, builder } = self;
+        drop((engine, ast, scope));
+        let builder = Rc::try_unwrap(builder)
+            .map_err(|_| {
+                Error::Other(format!(
+                    "{}: internal: the script engine outlived the script",
+                    path.display()
+                ))
+            })?
+            .into_inner();
+        Ok(LoadedScene { scene: builder.scene, warnings: builder.warnings })
+    }
+}
+
+/// An error of the script at `pos`, with its source line.
+fn locate(path: &Path, source: &str, pos: Position, message: String) -> Error {
+    let loc = SourceLoc::new(path, pos.line().unwrap_or(0), pos.position().unwrap_or(0));
+    Error::Located(LocatedError::with_source(loc, message, source))
+}
+
+/// What a panic inside Rhai or a host function carried, for the "internal error" message.
+fn panic_text(panic: &(dyn std::any::Any + Send)) -> String {
+    panic
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| panic.downcast_ref::<String>().cloned())
+        .unwrap_or_default()
+}
+
+/// Compiles and runs the script. `strict` refuses undefined variables when compiling; a
+/// script with `update` is compiled without it, because `update` reads the script's
+/// top-level variables (its handles), which strict mode would call undefined.
+fn run_script(path: &Path, source: &str, limits: &ScriptLimits, strict: bool) -> Result<Ran> {
     let file: Arc<Path> = Arc::from(path);
     let script_dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
@@ -250,38 +312,32 @@ pub fn load_scene_from_source(
         primitive_meshes: HashMap::new(),
         obj_files: HashMap::new(),
         warnings: Vec::new(),
+        updating: None,
+        clock: Rc::new(Cell::new(Instant::now())),
     }));
-    let engine = build_engine(limits, builder.clone());
-    let locate = |pos: Position, message: String| {
-        let loc =
-            SourceLoc::new(file.clone(), pos.line().unwrap_or(0), pos.position().unwrap_or(0));
-        Error::Located(LocatedError::with_source(loc, message, source))
-    };
-    let ast = engine.compile(source).map_err(|e| locate(e.1, parse_message(&e.0)))?;
+    let mut engine = build_engine(limits, builder.clone());
+    engine.set_strict_variables(strict);
+    let ast = engine.compile(source).map_err(|e| locate(path, source, e.1, parse_message(&e.0)))?;
+    let mut scope = rhai::Scope::new();
+    builder.borrow().clock.set(Instant::now());
     // Defence in depth: a panic inside Rhai or a host function is a bug, but it must reach
     // the user as an error about this script, not abort the process.
-    let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| engine.run_ast(&ast)));
+    let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        engine.run_ast_with_scope(&mut scope, &ast)
+    }));
     let result = run.map_err(|panic| {
-        let what = panic
-            .downcast_ref::<&str>()
-            .map(|s| s.to_string())
-            .or_else(|| panic.downcast_ref::<String>().cloned())
-            .unwrap_or_default();
         Error::Other(format!(
             "{}: internal error while running the script (a bug in footlight; please report \
-             it with the script): {what}",
-            path.display()
+             it with the script): {}",
+            path.display(),
+            panic_text(&*panic)
         ))
     })?;
     result.map_err(|e| {
         let (pos, message) = runtime_message(&e, limits);
-        locate(pos, message)
+        locate(path, source, pos, message)
     })?;
-    drop(engine);
-    let builder = Rc::try_unwrap(builder)
-        .map_err(|_| Error::Other("internal: the script engine outlived the script".into()))?
-        .into_inner();
-    Ok(LoadedScene { scene: builder.scene, warnings: builder.warnings })
+    Ok(Ran { engine, ast, scope, builder })
 }
 
 fn parse_message(e: &rhai::ParseErrorType) -> String {

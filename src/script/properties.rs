@@ -212,7 +212,12 @@ pub fn apply(b: &mut Builder, id: NodeId, prop: &str, value: &Dynamic) -> Result
         _ => {}
     }
     let parsed = parse(&b.scene.nodes[id].kind, prop, value)?;
+    let in_update = b.updating.is_some();
     let node = &mut b.scene.nodes[id];
+    if in_update {
+        // Inside `update` a value set is the value of this frame, whatever the keys say.
+        drop_keys(node, prop);
+    }
     match (prop, parsed) {
         ("position", Value::Vector(v)) => node.transform.position.base = v,
         ("scale", Value::Vector(v)) => node.transform.scale.base = v,
@@ -266,6 +271,50 @@ pub fn apply(b: &mut Builder, id: NodeId, prop: &str, value: &Dynamic) -> Result
     Ok(())
 }
 
+/// Removes the keys of `prop` on `node` (the node is a copy made for one frame's `update`).
+fn drop_keys(node: &mut crate::scene::Node, prop: &str) {
+    let t = &mut node.transform;
+    match prop {
+        "position" => t.position.track = Default::default(),
+        "scale" => t.scale.track = Default::default(),
+        "rotation" | "direction" => t.rotation.track = Default::default(),
+        _ => {}
+    }
+    match &mut node.kind {
+        NodeKind::Light(light) => {
+            match prop {
+                "ambient" => light.ambient.track = Default::default(),
+                "diffuse" => light.diffuse.track = Default::default(),
+                "specular" => light.specular.track = Default::default(),
+                "color" => {
+                    light.diffuse.track = Default::default();
+                    light.specular.track = Default::default();
+                }
+                _ => {}
+            }
+            match (&mut light.kind, prop) {
+                (
+                    LightKind::Point { attenuation } | LightKind::Spot { attenuation, .. },
+                    "attenuation",
+                ) => attenuation.track = Default::default(),
+                (LightKind::Spot { inner, .. }, "inner") => inner.track = Default::default(),
+                (LightKind::Spot { outer, .. }, "outer") => outer.track = Default::default(),
+                _ => {}
+            }
+        }
+        NodeKind::Camera(camera) => match prop {
+            "fov" => camera.fov.track = Default::default(),
+            "target" => {
+                if let Some(target) = &mut camera.target {
+                    target.track = Default::default()
+                }
+            }
+            _ => {}
+        },
+        NodeKind::Group | NodeKind::Object { .. } => {}
+    }
+}
+
 /// Checks that hold between properties: a spot's inner angle within its outer one, the
 /// camera's near plane before its far plane.
 pub fn validate(b: &Builder, id: NodeId) -> Result<(), String> {
@@ -292,7 +341,8 @@ pub fn validate(b: &Builder, id: NodeId) -> Result<(), String> {
     Ok(())
 }
 
-/// The current (base) value of a property.
+/// The current value of a property: the value set, or inside `update` the value of the
+/// frame (keys included).
 pub fn get(b: &Builder, id: NodeId, prop: &str) -> Result<Dynamic, String> {
     use super::values::{Rgb, Vec3};
     let node = &b.scene.nodes[id];
@@ -301,10 +351,11 @@ pub fn get(b: &Builder, id: NodeId, prop: &str) -> Result<Dynamic, String> {
         NodeKind::Light(l) => Some(l),
         _ => None,
     };
+    let time = b.updating;
     Ok(match (prop, light, &node.kind) {
-        ("position", ..) => Dynamic::from(Vec3(t.position.base)),
-        ("rotation", ..) => Dynamic::from(Vec3(euler_degrees_from_quat(t.rotation.base))),
-        ("scale", ..) => Dynamic::from(Vec3(t.scale.base)),
+        ("position", ..) => Dynamic::from(Vec3(now(&t.position, time))),
+        ("rotation", ..) => Dynamic::from(Vec3(euler_degrees_from_quat(now(&t.rotation, time)))),
+        ("scale", ..) => Dynamic::from(Vec3(now(&t.scale, time))),
         ("parent", ..) => match node.parent {
             Some(p) => Dynamic::from(NodeHandle { id: p }),
             None => Dynamic::UNIT,
@@ -312,28 +363,28 @@ pub fn get(b: &Builder, id: NodeId, prop: &str) -> Result<Dynamic, String> {
         ("material", _, NodeKind::Object { material, .. }) => {
             Dynamic::from(MaterialHandle { id: *material })
         }
-        ("ambient", Some(l), _) => Dynamic::from(Rgb(l.ambient.base)),
-        ("diffuse" | "color", Some(l), _) => Dynamic::from(Rgb(l.diffuse.base)),
-        ("specular", Some(l), _) => Dynamic::from(Rgb(l.specular.base)),
-        ("direction", Some(_), _) => Dynamic::from(Vec3(t.rotation.base * DVec3::NEG_Z)),
+        ("ambient", Some(l), _) => Dynamic::from(Rgb(now(&l.ambient, time))),
+        ("diffuse" | "color", Some(l), _) => Dynamic::from(Rgb(now(&l.diffuse, time))),
+        ("specular", Some(l), _) => Dynamic::from(Rgb(now(&l.specular, time))),
+        ("direction", Some(_), _) => Dynamic::from(Vec3(now(&t.rotation, time) * DVec3::NEG_Z)),
         ("attenuation", Some(l), _) => match &l.kind {
             LightKind::Point { attenuation } | LightKind::Spot { attenuation, .. } => {
-                Dynamic::from(Vec3(attenuation.base))
+                Dynamic::from(Vec3(now(attenuation, time)))
             }
             LightKind::Directional => return Err("a directional light has no attenuation".into()),
         },
         ("inner" | "outer", Some(l), _) => match &l.kind {
             LightKind::Spot { inner, outer, .. } => {
-                Dynamic::from(if prop == "inner" { inner.base } else { outer.base })
+                Dynamic::from(now(if prop == "inner" { inner } else { outer }, time))
             }
             _ => return Err(format!("only spot lights have `{prop}`")),
         },
         (_, _, NodeKind::Camera(c)) => match prop {
-            "fov" => Dynamic::from(c.fov.base),
+            "fov" => Dynamic::from(now(&c.fov, time)),
             "near" => Dynamic::from(c.near),
             "far" => Dynamic::from(c.far),
             "up" => Dynamic::from(Vec3(c.up)),
-            "target" => c.target.as_ref().map_or(Dynamic::UNIT, |t| Dynamic::from(Vec3(t.base))),
+            "target" => c.target.as_ref().map_or(Dynamic::UNIT, |t| Dynamic::from(Vec3(now(t, time)))),
             _ => return Err(format!("the camera has no property `{prop}`")),
         },
         _ => {
@@ -346,6 +397,11 @@ pub fn get(b: &Builder, id: NodeId, prop: &str) -> Result<Dynamic, String> {
     })
 }
 
+/// A property's value at `time`, or the value set when there is no time.
+fn now<T: crate::scene::keys::Keyable>(a: &Animated<T>, time: Option<f64>) -> T {
+    time.map_or(a.base, |t| a.at(t))
+}
+
 /// Adds a key: property `prop` takes `value` at `time` (seconds).
 pub fn key(
     b: &mut Builder,
@@ -355,6 +411,11 @@ pub fn key(
     value: &Dynamic,
     interpolation: Interpolation,
 ) -> Result<(), String> {
+    if b.updating.is_some() {
+        return Err("keys cannot be added inside update(); key properties when the script \
+                    runs, or set their value for the frame (`h.position = ..`)"
+            .into());
+    }
     let kind = &b.scene.nodes[id].kind;
     if !keyable(kind).contains(&prop) {
         return Err(format!(
