@@ -46,8 +46,10 @@ struct Material {
     // Toon: where N.V < edge the colour is multiplied by edge_color.
     edge: f32,
     edge_color: vec3<f32>,
-    _pad: f32,
+    // Bit 0: the vertex colour replaces `diffuse` (vertex_colors).
+    flags: u32,
 };
+const VERTEX_COLORS: u32 = 1u;
 
 struct Object {
     model: mat4x4<f32>,
@@ -90,6 +92,9 @@ const MIN_DENOMINATOR: f32 = 1e-12;
 struct VertexIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
+    @location(2) uv: vec2<f32>,
+    // Linear RGB; white when the mesh has no vertex colours.
+    @location(3) color: vec3<f32>,
 };
 
 struct VertexOut {
@@ -97,6 +102,10 @@ struct VertexOut {
     @builtin(position) @invariant clip: vec4<f32>,
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
+    @location(2) uv: vec2<f32>,
+    @location(3) color: vec3<f32>,
+    // The position in the object's own coordinates.
+    @location(4) local: vec3<f32>,
 };
 
 fn safe_normalize(v: vec3<f32>, fallback: vec3<f32>) -> vec3<f32> {
@@ -116,16 +125,32 @@ fn vs_main(v: VertexIn) -> VertexOut {
     // Unit length after the normal matrix (a zero normal stays zero), re-normalized per
     // fragment after interpolation.
     out.normal = safe_normalize(object.normal_matrix * v.normal, vec3<f32>(0.0));
+    out.uv = v.uv;
+    out.color = v.color;
+    out.local = v.position;
     return out;
 }
 
-// One point of a surface being shaded.
-struct Surfel {
+// One point of a surface being shaded: what the lights need, and what a material's own
+// shader (docs/shaders.md) may use.
+struct Surface {
+    // Camera-relative world position (the camera is at the origin).
     position: vec3<f32>,
     // Unit normal.
     normal: vec3<f32>,
-    // Unit vector from the surfel to the camera.
+    // Unit vector from the surface to the camera.
     view: vec3<f32>,
+    // Position in the object's own coordinates.
+    local: vec3<f32>,
+    uv: vec2<f32>,
+    // The vertex colour (white when the mesh has none).
+    color: vec3<f32>,
+    // The diffuse colour the lights use: the material's, or the vertex colour.
+    diffuse: vec3<f32>,
+    // Framebuffer position of the fragment, in pixels.
+    pixel: vec2<f32>,
+    // The frame's time, in seconds.
+    time: f32,
 };
 
 // The ambient and direct (diffuse + specular) terms of one light.
@@ -147,7 +172,7 @@ fn phong_pow(x: f32, s: f32) -> f32 {
 //   diffuse_factor  = max(N.L, 0)
 //   R               = 2 (N.L) N - L
 //   specular_factor = clamp(V.R, 0, 1)^shininess, only where N.L > 0
-fn phong_terms(light: Light, s: Surfel, l: vec3<f32>) -> Terms {
+fn phong_terms(light: Light, s: Surface, l: vec3<f32>) -> Terms {
     let n_dot_l = dot(s.normal, l);
     let diffuse_factor = max(n_dot_l, 0.0);
     let toon = material.bands > 0.0;
@@ -157,9 +182,9 @@ fn phong_terms(light: Light, s: Surfel, l: vec3<f32>) -> Terms {
         // floor(d n) / (n - 1), clamped: n bands, the lit side reaching full brightness.
         let n = material.bands;
         t.direct = clamp(floor(diffuse_factor * n) / (n - 1.0), 0.0, 1.0) * light.diffuse
-            * material.diffuse;
+            * s.diffuse;
     } else {
-        t.direct = diffuse_factor * light.diffuse * material.diffuse;
+        t.direct = diffuse_factor * light.diffuse * s.diffuse;
     }
     if (HAS_SPECULAR && n_dot_l > 0.0) {
         let r = 2.0 * n_dot_l * s.normal - l;
@@ -178,7 +203,7 @@ fn attenuation(light: Light, d: f32) -> f32 {
 }
 
 // Directional: L = -direction, no attenuation.
-fn directional_light(light: Light, s: Surfel) -> vec3<f32> {
+fn directional_light(light: Light, s: Surface) -> vec3<f32> {
     let t = phong_terms(light, s, -light.direction);
     return t.ambient + t.direct;
 }
@@ -191,7 +216,7 @@ struct ToLight {
     at_light: bool,
 };
 
-fn to_light(light: Light, s: Surfel) -> ToLight {
+fn to_light(light: Light, s: Surface) -> ToLight {
     let v = light.position - s.position;
     let d2 = dot(v, v);
     var t: ToLight;
@@ -208,7 +233,7 @@ fn ambient_at_light(light: Light) -> vec3<f32> {
 }
 
 // Point: L = normalize(position - P), contribution = a * (ambient + diffuse + specular).
-fn point_light(light: Light, s: Surfel) -> vec3<f32> {
+fn point_light(light: Light, s: Surface) -> vec3<f32> {
     let to = to_light(light, s);
     if (to.at_light) {
         return ambient_at_light(light);
@@ -230,7 +255,7 @@ fn spot_factor(light: Light, l: vec3<f32>) -> f32 {
 
 // Spot: like a point light, with the cone scaling the direct terms only:
 // contribution = a * (ambient + spot * (diffuse + specular)).
-fn spot_light(light: Light, s: Surfel) -> vec3<f32> {
+fn spot_light(light: Light, s: Surface) -> vec3<f32> {
     let to = to_light(light, s);
     if (to.at_light) {
         return ambient_at_light(light);
@@ -242,27 +267,37 @@ fn spot_light(light: Light, s: Surfel) -> vec3<f32> {
 // The linear colour of a fragment: the lights, then toon shading's edge darkening where
 // N.V < edge.
 fn shade(in: VertexOut, front_facing: bool) -> vec3<f32> {
-    var s: Surfel;
-    let color = shade_lights(in, front_facing, &s);
+    let s = surface_of(in, front_facing);
+    let color = light_surface(s);
     if (material.bands > 0.0 && dot(s.normal, s.view) < material.edge) {
         return color * material.edge_color;
     }
     return color;
 }
 
-// The lights' colour of a fragment; `surfel` gets the point shaded.
-fn shade_lights(in: VertexOut, front_facing: bool, surfel: ptr<function, Surfel>) -> vec3<f32> {
+// The surface point a fragment shows.
+fn surface_of(in: VertexOut, front_facing: bool) -> Surface {
     // The face normal, for where the interpolated normal vanishes (normals n and -n on one
     // triangle, zero normals): it points to the viewer on front (counter-clockwise) faces.
     let face = cross(safe_normalize(dpdy(in.position), vec3<f32>(0.0)),
                      safe_normalize(dpdx(in.position), vec3<f32>(0.0)));
     let face_normal = safe_normalize(face * select(-1.0, 1.0, front_facing), vec3<f32>(0.0, 1.0, 0.0));
-    var s: Surfel;
+    var s: Surface;
     s.position = in.position;
     s.normal = safe_normalize(in.normal, face_normal);
     s.view = safe_normalize(frame.camera_position - in.position, s.normal);
-    *surfel = s;
+    s.local = in.local;
+    s.uv = in.uv;
+    s.color = in.color;
+    s.diffuse = select(material.diffuse, in.color, (material.flags & VERTEX_COLORS) != 0u);
+    s.pixel = in.clip.xy;
+    s.time = frame.time;
+    return s;
+}
 
+// The scene's ambient term and every light's contribution at `s`, with the material's
+// ambient, specular and shininess and the surface's diffuse colour.
+fn light_surface(s: Surface) -> vec3<f32> {
     var color = material.ambient * frame.scene_ambient;
     let directional_count = select(frame.directional_count, DIRECTIONAL_COUNT, SPECIALIZED);
     let point_count = select(frame.point_count, POINT_COUNT, SPECIALIZED);
@@ -271,7 +306,7 @@ fn shade_lights(in: VertexOut, front_facing: bool, surfel: ptr<function, Surfel>
         color += directional_light(lights[i], s);
     }
     if (TILED) {
-        let tile = u32(in.clip.y / TILE_SIZE) * frame.tiles_x + u32(in.clip.x / TILE_SIZE);
+        let tile = u32(s.pixel.y / TILE_SIZE) * frame.tiles_x + u32(s.pixel.x / TILE_SIZE);
         let offset = tiles[2u * tile];
         let count = tiles[2u * tile + 1u];
         // Indices ascend, so the lights add up in the same order as without culling.
@@ -292,6 +327,14 @@ fn shade_lights(in: VertexOut, front_facing: bool, surfel: ptr<function, Surfel>
         color += spot_light(lights[directional_count + point_count + i], s);
     }
     return color;
+}
+
+// `c` with every component that is NaN or infinite replaced by 0 (checked on the bits:
+// a compiler may assume floats are finite and drop a `c != c` test). A material's own
+// shader goes through this, so nothing undefined reaches a pixel.
+fn finite_or_zero(c: vec3<f32>) -> vec3<f32> {
+    let exponent = bitcast<vec3<u32>>(c) & vec3<u32>(0x7f800000u);
+    return select(c, vec3<f32>(0.0), exponent == vec3<u32>(0x7f800000u));
 }
 
 @fragment

@@ -247,7 +247,12 @@ fn bad_values_are_refused_with_a_message_that_says_what_to_change() {
         ),
         ("material(#{ bands: 2.5 });", "whole number"),
         ("material(#{ edge: 1.5 });", "`edge` (1.5) must be between 0"),
-        ("material(#{ vertex_colors: true });", "not available in this version"),
+        ("material(#{ vertex_colors: 1 });", "`vertex_colors` must be true or false"),
+        ("material(#{ shader: 3 });", "`shader` must be the path of a WGSL file"),
+        ("material(#{ shader: \"missing.wgsl\" });", "cannot open `missing.wgsl`"),
+        ("material(#{ shader: \"../../x.wgsl\" });", "cannot open"),
+        ("let c = cube(#{}); c.paint(|p, n| 3);", "must return a colour"),
+        ("let l = point_light(#{}); l.paint(|p, n| rgb(1, 1, 1));", "has no vertices to paint"),
     ];
     for (source, expected) in cases {
         let source = format!("let pad = 1;\n  {source}\n");
@@ -552,5 +557,23 @@ fn a_runaway_update_stops_at_the_sandbox_limit_for_each_frame() {
         assert_eq!(line, 3, "at `fn update`: {message}");
         assert!(message.contains("more than 100000 operations"), "{message}");
         assert!(started.elapsed().as_secs() < 5, "stopped within seconds");
+    }
+}
+
+#[test]
+fn paint_colours_the_vertices_of_one_object_from_position_and_normal() {
+    let scene = load(
+        "let m = material(#{ vertex_colors: true });
+         let a = cube(#{ material: m });
+         let b = cube(#{ material: m });
+         a.paint(|p, n| rgb(p.x + 0.5, n.y.abs(), 0.25));",
+    );
+    assert!(scene.materials.iter().any(|m| m.vertex_colors));
+    let frame = scene.frame(0).unwrap();
+    let (a, b) = (&scene.meshes[frame.objects[0].mesh], &scene.meshes[frame.objects[1].mesh]);
+    assert!(b.colors.is_empty(), "the other cube keeps the shared, unpainted mesh");
+    assert_eq!(a.colors.len(), a.positions.len());
+    for ((p, n), c) in a.positions.iter().zip(&a.normals).zip(&a.colors) {
+        assert_eq!(*c, [p[0] + 0.5, n[1].abs(), 0.25]);
     }
 }

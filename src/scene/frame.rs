@@ -80,12 +80,16 @@ pub struct FrameState {
     pub lights: Vec<LightState>,
     pub ambient: DVec3,
     pub background: DVec3,
+    /// Whether a shader of the scene reads the time, which then is part of the picture.
+    pub time_matters: bool,
 }
 
 impl FrameState {
-    /// Whether two frames show the same picture (everything but their index and time).
+    /// Whether two frames show the same picture (everything but their index, and their
+    /// time unless a shader reads it).
     pub fn same_picture(&self, other: &FrameState) -> bool {
-        self.camera == other.camera
+        (!(self.time_matters || other.time_matters) || self.time == other.time)
+            && self.camera == other.camera
             && self.objects == other.objects
             && self.lights == other.lights
             && self.ambient == other.ambient
@@ -173,6 +177,7 @@ impl Scene {
             lights,
             ambient: self.settings.ambient,
             background: self.settings.background,
+            time_matters: self.shaders.iter().any(|s| s.reads_time()),
         })
     }
 

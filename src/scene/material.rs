@@ -25,6 +25,10 @@ pub struct Material {
     /// Toon: where `N.V` is below this, the colour is multiplied by `edge_color`.
     pub edge: f64,
     pub edge_color: DVec3,
+    /// The mesh's vertex colours replace `diffuse` (white where a mesh has none).
+    pub vertex_colors: bool,
+    /// A custom WGSL shader for this material: an index into the scene's `shaders`.
+    pub shader: Option<usize>,
 }
 
 impl Material {
@@ -46,6 +50,8 @@ impl Default for Material {
             bands: 4,
             edge: 0.2,
             edge_color: DVec3::ZERO,
+            vertex_colors: false,
+            shader: None,
         }
     }
 }

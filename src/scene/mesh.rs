@@ -14,6 +14,11 @@ pub struct Mesh {
     pub name: String,
     pub positions: Vec<[f32; 3]>,
     pub normals: Vec<[f32; 3]>,
+    /// Texture coordinates, one per vertex (primitives make them; an OBJ's `vt`), or none.
+    pub uvs: Vec<[f32; 2]>,
+    /// Linear RGB vertex colours, one per vertex (an OBJ's `v x y z r g b`, or painted by a
+    /// script), or none: then the colour is white.
+    pub colors: Vec<[f32; 3]>,
     pub indices: Vec<u32>,
 }
 
@@ -22,11 +27,22 @@ impl Mesh {
         self.indices.len() / 3
     }
 
-    fn push(&mut self, position: DVec3, normal: DVec3) -> u32 {
+    fn push(&mut self, position: DVec3, normal: DVec3, uv: [f64; 2]) -> u32 {
         let index = self.positions.len() as u32;
         self.positions.push(position.as_vec3().to_array());
         self.normals.push(normal.normalize_or_zero().as_vec3().to_array());
+        self.uvs.push([uv[0] as f32, uv[1] as f32]);
         index
+    }
+
+    /// The texture coordinate of vertex `i`: (0, 0) when the mesh has none.
+    pub fn uv(&self, i: usize) -> [f32; 2] {
+        self.uvs.get(i).copied().unwrap_or([0.0, 0.0])
+    }
+
+    /// The colour of vertex `i`: white when the mesh has none.
+    pub fn color(&self, i: usize) -> [f32; 3] {
+        self.colors.get(i).copied().unwrap_or([1.0, 1.0, 1.0])
     }
 
     /// A square of side `size` in the XZ plane, centred on the origin, normal +Y,
@@ -35,7 +51,7 @@ impl Mesh {
         let h = size / 2.0;
         let mut m = Mesh { name: "plane".into(), ..Default::default() };
         for (x, z) in [(-h, -h), (-h, h), (h, h), (h, -h)] {
-            m.push(DVec3::new(x, 0.0, z), DVec3::Y);
+            m.push(DVec3::new(x, 0.0, z), DVec3::Y, [x / size + 0.5, z / size + 0.5]);
         }
         m.indices = vec![0, 1, 2, 0, 2, 3];
         m
@@ -51,7 +67,7 @@ impl Mesh {
             let v = normal.cross(u);
             let base = m.positions.len() as u32;
             for (su, sv) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
-                m.push((normal + u * su + v * sv) * h, normal);
+                m.push((normal + u * su + v * sv) * h, normal, [(su + 1.0) / 2.0, (sv + 1.0) / 2.0]);
             }
             m.indices.extend([base, base + 1, base + 2, base, base + 2, base + 3]);
         }
@@ -69,7 +85,7 @@ impl Mesh {
             for ix in 0..=segments {
                 let phi = 2.0 * PI * ix as f64 / segments as f64;
                 let n = DVec3::new(-phi.cos() * theta.sin(), theta.cos(), phi.sin() * theta.sin());
-                m.push(n * radius, n);
+                m.push(n * radius, n, [ix as f64 / segments as f64, iy as f64 / rings as f64]);
             }
         }
         let row = segments + 1;
@@ -102,8 +118,9 @@ impl Mesh {
         // Side: a column of two vertices per segment boundary.
         for i in 0..=segments {
             let n = around(i);
-            m.push(n * radius + DVec3::Y * h, n);
-            m.push(n * radius - DVec3::Y * h, n);
+            let u = i as f64 / segments as f64;
+            m.push(n * radius + DVec3::Y * h, n, [u, 0.0]);
+            m.push(n * radius - DVec3::Y * h, n, [u, 1.0]);
         }
         for i in 0..segments {
             let (top0, bottom0, top1, bottom1) = (2 * i, 2 * i + 1, 2 * i + 2, 2 * i + 3);
@@ -111,9 +128,10 @@ impl Mesh {
         }
         // Caps: a centre and a ring each.
         for (y, normal) in [(h, DVec3::Y), (-h, DVec3::NEG_Y)] {
-            let centre = m.push(DVec3::Y * y, normal);
+            let centre = m.push(DVec3::Y * y, normal, [0.5, 0.5]);
             for i in 0..=segments {
-                m.push(around(i) * radius + DVec3::Y * y, normal);
+                let a = around(i);
+                m.push(a * radius + DVec3::Y * y, normal, [0.5 + a.x / 2.0, 0.5 + a.z / 2.0]);
             }
             for i in 0..segments {
                 let (p, q) = (centre + 1 + i, centre + 2 + i);
@@ -228,15 +246,44 @@ pub fn load_obj(path: &Path) -> Result<ObjLoad, ObjError> {
             DVec3::new(m.positions[i] as f64, m.positions[i + 1] as f64, m.positions[i + 2] as f64)
         };
         let mut mesh = Mesh { name: model.name.clone(), ..Default::default() };
+        let vertices = m.positions.len() / 3;
+        let uv = |i: u32| {
+            let i = i as usize;
+            match m.texcoords.get(2 * i..2 * i + 2) {
+                Some(t) if t.iter().all(|c| c.is_finite()) => [t[0] as f64, t[1] as f64],
+                _ => [0.0, 0.0],
+            }
+        };
+        let has_colors = m.vertex_color.len() == m.positions.len();
+        if has_colors {
+            if let Some(i) =
+                m.vertex_color.iter().position(|c| !c.is_finite() || *c < 0.0)
+            {
+                return Err(ObjError {
+                    line: vertex_line(&text, i / 3).unwrap_or(0),
+                    message: format!(
+                        "vertex {} has a colour that is negative or not a finite number",
+                        i / 3 + 1
+                    ),
+                });
+            }
+        }
+        let color = |i: u32| {
+            let i = i as usize * 3;
+            [m.vertex_color[i], m.vertex_color[i + 1], m.vertex_color[i + 2]]
+        };
         if m.normals.len() == m.positions.len() {
-            for i in 0..m.positions.len() / 3 {
+            for i in 0..vertices {
                 let n = DVec3::new(
                     m.normals[3 * i] as f64,
                     m.normals[3 * i + 1] as f64,
                     m.normals[3 * i + 2] as f64,
                 );
                 let n = if n.is_finite() { n } else { DVec3::ZERO };
-                mesh.push(position(i as u32), n);
+                mesh.push(position(i as u32), n, uv(i as u32));
+                if has_colors {
+                    mesh.colors.push(color(i as u32));
+                }
             }
             mesh.indices = m.indices.clone();
         } else {
@@ -244,11 +291,17 @@ pub fn load_obj(path: &Path) -> Result<ObjLoad, ObjError> {
                 let [a, b, c] = [position(tri[0]), position(tri[1]), position(tri[2])];
                 let n = (b - a).cross(c - a);
                 let base = mesh.positions.len() as u32;
-                for p in [a, b, c] {
-                    mesh.push(p, n);
+                for (&i, p) in tri.iter().zip([a, b, c]) {
+                    mesh.push(p, n, uv(i));
+                    if has_colors {
+                        mesh.colors.push(color(i));
+                    }
                 }
                 mesh.indices.extend([base, base + 1, base + 2]);
             }
+        }
+        if m.texcoords.is_empty() {
+            mesh.uvs.clear();
         }
         let material = m.material_id.and_then(|id| materials.get(id)).map(material_from_mtl);
         parts.push(ObjPart { mesh, material });

@@ -124,6 +124,8 @@ pub struct Scene {
     /// The meshes that tessellate a curved primitive, and which: `footlight bench` makes
     /// them again finer or coarser.
     pub curved: Vec<(MeshId, Curved)>,
+    /// The custom WGSL shaders materials use (`material(#{ shader: .. })`), each once.
+    pub shaders: Vec<MaterialShader>,
     /// The script's `fn update(t, frame)`, when it defines one: it gives the nodes of each
     /// frame (see [`FrameUpdate`]).
     pub update: Option<Arc<dyn FrameUpdate>>,
@@ -134,6 +136,23 @@ pub struct Scene {
 /// scene knows nothing of Rhai); frames are independent of each other and of their order.
 pub trait FrameUpdate: Send + Sync + std::fmt::Debug {
     fn nodes_at(&self, index: u32, time: f64) -> crate::Result<Vec<Node>>;
+}
+
+/// A material's own WGSL file (docs/shaders.md): its text, read when the script ran (or
+/// again when watch sees it change).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MaterialShader {
+    pub path: PathBuf,
+    pub text: String,
+}
+
+impl MaterialShader {
+    /// Whether the shader can read the frame's time: its only way to it is the `time`
+    /// member of `Surface` (or of the frame), so a file without `.time` cannot, and frames
+    /// that differ only in time are the same picture.
+    pub fn reads_time(&self) -> bool {
+        self.text.contains(".time")
+    }
 }
 
 /// A curved primitive and the tessellation a script asked for.
@@ -185,6 +204,7 @@ impl Scene {
             assets: Vec::new(),
             obj_assets: Vec::new(),
             curved: Vec::new(),
+            shaders: Vec::new(),
             update: None,
         }
     }
@@ -192,6 +212,7 @@ impl Scene {
     /// Whether anything changes over time. A static scene is one frame.
     pub fn is_animated(&self) -> bool {
         self.update.is_some()
+            || self.shaders.iter().any(|s| s.reads_time())
             || self.nodes.iter().any(|n| n.transform.is_animated() || node_kind_is_animated(&n.kind))
     }
 

@@ -6,7 +6,8 @@ use super::options::{
     runtime_error, value_to_colour, value_to_number, Fallible, Options, MAX_SHININESS,
 };
 use super::{Builder, MaterialHandle, Shared};
-use crate::scene::{Material, Shading};
+use crate::render::gpu::ShaderSource;
+use crate::scene::{Material, MaterialShader, Shading};
 
 const OPTIONS: &[&str] = &[
     "ambient",
@@ -20,8 +21,6 @@ const OPTIONS: &[&str] = &[
     "vertex_colors",
     "shader",
 ];
-/// Options of the scripting API that this version does not implement yet.
-const NOT_YET: &[&str] = &["vertex_colors", "shader"];
 
 /// Most toon bands.
 const MAX_BANDS: f64 = 256.0;
@@ -65,8 +64,10 @@ fn set(m: &mut Material, prop: &str, value: &Dynamic) -> Result<(), String> {
             m.edge = e;
         }
         "edge_color" => m.edge_color = value_to_colour(value).map_err(what)?,
-        p if NOT_YET.contains(&p) => {
-            return Err(format!("`{p}` is not available in this version of footlight yet"))
+        "vertex_colors" => {
+            m.vertex_colors = value
+                .as_bool()
+                .map_err(|_| "`vertex_colors` must be true or false".to_string())?
         }
         other => {
             return Err(format!(
@@ -95,10 +96,38 @@ fn material(b: &mut Builder, map: Map, pos: Position) -> Fallible<MaterialHandle
     let o = Options::new("material", map, OPTIONS, pos)?;
     let mut m = Material::default();
     for (key, value) in o.remaining() {
-        set(&mut m, &key, &value).map_err(|e| runtime_error(pos, format!("material: {e}")))?;
+        let set = match key.as_str() {
+            "shader" => shader(b, &value).map(|index| m.shader = Some(index)),
+            _ => set(&mut m, &key, &value),
+        };
+        set.map_err(|e| runtime_error(pos, format!("material: {e}")))?;
     }
     b.scene.materials.push(m);
     Ok(MaterialHandle { id: b.scene.materials.len() - 1 })
+}
+
+/// Reads and checks the custom shader `value` names (relative to the script), once per
+/// file, and returns its index in the scene's shaders.
+fn shader(b: &mut Builder, value: &Dynamic) -> Result<usize, String> {
+    let path = value
+        .clone()
+        .into_string()
+        .map_err(|_| "`shader` must be the path of a WGSL file, as a string".to_string())?;
+    let resolved = b.resolve_path(&path)?;
+    if let Some(i) = b.scene.shaders.iter().position(|s| s.path == resolved) {
+        return Ok(i);
+    }
+    let text = std::fs::read_to_string(&resolved)
+        .map_err(|e| format!("cannot read the shader `{path}`: {e}"))?;
+    let shader = MaterialShader { path: resolved.clone(), text };
+    // Checked against the built-in shader now, so a mistake is reported where the script
+    // names the file as well as in the file; the pipeline checks it again against the
+    // shader in use.
+    crate::render::gpu::pipeline::check_material_shader(&shader, &ShaderSource::builtin())
+        .map_err(|e| format!("the shader `{path}` does not compile:\n{e}"))?;
+    b.scene.assets.push(resolved);
+    b.scene.shaders.push(shader);
+    Ok(b.scene.shaders.len() - 1)
 }
 
 pub fn register(engine: &mut Engine, builder: &Shared) {
@@ -111,9 +140,29 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
     engine.register_fn("material", move |ctx: NativeCallContext| {
         material(&mut b.borrow_mut(), Map::new(), ctx.call_position())
     });
-    for prop in
-        ["ambient", "diffuse", "specular", "shininess", "shading", "bands", "edge", "edge_color"]
-    {
+    let b = builder.clone();
+    engine.register_fn(
+        "set$shader",
+        move |ctx: NativeCallContext, h: &mut MaterialHandle, value: Dynamic| -> Fallible<()> {
+            let mut b = b.borrow_mut();
+            not_in_update(&b, ctx.call_position())?;
+            let index = shader(&mut b, &value)
+                .map_err(|e| runtime_error(ctx.call_position(), format!("material: {e}")))?;
+            b.scene.materials[h.id].shader = Some(index);
+            Ok(())
+        },
+    );
+    for prop in [
+        "ambient",
+        "diffuse",
+        "specular",
+        "shininess",
+        "shading",
+        "bands",
+        "edge",
+        "edge_color",
+        "vertex_colors",
+    ] {
         let b = builder.clone();
         engine.register_fn(
             format!("set${prop}"),

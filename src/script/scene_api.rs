@@ -4,9 +4,9 @@
 use std::sync::Arc;
 
 use glam::DVec3;
-use rhai::{Engine, Map, NativeCallContext, Position};
+use rhai::{Dynamic, Engine, FnPtr, Map, NativeCallContext, Position};
 
-use super::options::{runtime_error, Fallible, Options};
+use super::options::{runtime_error, value_to_colour, Fallible, Options};
 use super::properties::{self, TRANSFORM};
 use super::values::Vec3;
 use super::{Builder, MaterialHandle, NodeHandle, Shared};
@@ -196,6 +196,54 @@ fn mesh(b: &mut Builder, path: &str, map: Map, pos: Position) -> Fallible<NodeHa
     Ok(NodeHandle { id })
 }
 
+/// Most vertices `paint` colours (each is one call of the script's function).
+const MAX_PAINTED_VERTICES: usize = 1 << 20;
+
+/// `h.paint(|position, normal| rgb(..))`: gives the object a copy of its mesh whose vertex
+/// colours the function decides, from each vertex's position and normal in the object's own
+/// coordinates. A material with `vertex_colors: true` then shows them.
+fn paint(ctx: &NativeCallContext, b: &Shared, id: NodeId, f: &FnPtr) -> Fallible<()> {
+    let pos = ctx.call_position();
+    let error = |m: String| runtime_error(pos, format!("paint: {m}"));
+    let mesh = {
+        let b = b.borrow();
+        if b.updating.is_some() {
+            return Err(error(
+                "vertex colours cannot change inside update(); paint when the script runs".into(),
+            ));
+        }
+        match &b.scene.nodes[id].kind {
+            NodeKind::Object { mesh, .. } => b.scene.meshes[*mesh].clone(),
+            _ => return Err(error(format!("{} has no vertices to paint", b.describe(id)))),
+        }
+    };
+    let count = mesh.positions.len();
+    if count > MAX_PAINTED_VERTICES {
+        return Err(error(format!(
+            "the mesh has {count} vertices; paint colours at most {MAX_PAINTED_VERTICES}"
+        )));
+    }
+    // The builder is not borrowed while the script's function runs: it may call anything.
+    let mut colors = Vec::with_capacity(count);
+    for i in 0..count {
+        let p = Vec3(DVec3::from(mesh.positions[i].map(f64::from)));
+        let n = Vec3(DVec3::from(mesh.normals[i].map(f64::from)));
+        let value: Dynamic = f.call_within_context(ctx, (p, n))?;
+        let c = value_to_colour(&value).map_err(|m| {
+            error(format!("the function must return a colour (rgb(r, g, b)); for vertex {i} it gave {m}"))
+        })?;
+        colors.push(c.as_vec3().to_array());
+    }
+    let painted = Mesh { colors, ..(*mesh).clone() };
+    let mut b = b.borrow_mut();
+    b.scene.meshes.push(Arc::new(painted));
+    let new = b.scene.meshes.len() - 1;
+    if let NodeKind::Object { mesh, .. } = &mut b.scene.nodes[id].kind {
+        *mesh = new;
+    }
+    Ok(())
+}
+
 fn look_at(b: &mut Builder, id: NodeId, target: DVec3, up: DVec3) -> Result<(), String> {
     if !target.is_finite() || !up.is_finite() {
         return Err(format!(
@@ -221,6 +269,13 @@ fn look_at(b: &mut Builder, id: NodeId, target: DVec3, up: DVec3) -> Result<(), 
 }
 
 pub fn register(engine: &mut Engine, builder: &Shared) {
+    let b = builder.clone();
+    engine.register_fn(
+        "paint",
+        move |ctx: NativeCallContext, h: &mut NodeHandle, f: FnPtr| -> Fallible<()> {
+            paint(&ctx, &b, h.id, &f)
+        },
+    );
     let b = builder.clone();
     engine.register_fn("settings", move |ctx: NativeCallContext, map: Map| {
         settings(&mut b.borrow_mut(), map, ctx.call_position())

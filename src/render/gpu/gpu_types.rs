@@ -76,7 +76,8 @@ pub struct MaterialRaw {
     /// Toon: the N.V below which the colour is multiplied by `edge_color`.
     pub edge: f32,
     pub edge_color: [f32; 3],
-    pub _pad: f32,
+    /// Bit 0: vertex colours replace `diffuse`.
+    pub flags: u32,
 }
 
 impl MaterialRaw {
@@ -90,7 +91,7 @@ impl MaterialRaw {
             specular: v3(m.specular),
             edge: edge as f32,
             edge_color: v3(edge_color),
-            _pad: 0.0,
+            flags: u32::from(m.vertex_colors),
         }
     }
 }
@@ -121,18 +122,33 @@ impl ObjectRaw {
     }
 }
 
-/// One interleaved vertex: position then normal.
+/// One interleaved vertex: position, normal, texture coordinate, colour.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct VertexRaw {
     pub position: [f32; 3],
     pub normal: [f32; 3],
+    pub uv: [f32; 2],
+    pub color: [f32; 3],
 }
 
 impl VertexRaw {
-    /// `@location(0) position`, `@location(1) normal` of the shader's `VertexIn`.
-    pub const ATTRIBUTES: [wgpu::VertexAttribute; 2] =
-        wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+    /// `@location(0) position`, `(1) normal`, `(2) uv`, `(3) color` of the shader's
+    /// `VertexIn`.
+    pub const ATTRIBUTES: [wgpu::VertexAttribute; 4] =
+        wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32x3];
+
+    /// The vertices of `mesh`, with (0, 0) and white where it has no uvs or colours.
+    pub fn of_mesh(mesh: &crate::scene::Mesh) -> Vec<VertexRaw> {
+        (0..mesh.positions.len())
+            .map(|i| VertexRaw {
+                position: mesh.positions[i],
+                normal: mesh.normals[i],
+                uv: mesh.uv(i),
+                color: mesh.color(i),
+            })
+            .collect()
+    }
 }
 
 #[cfg(test)]
@@ -225,7 +241,7 @@ mod tests {
                 ("specular", offset_of!(MaterialRaw, specular)),
                 ("edge", offset_of!(MaterialRaw, edge)),
                 ("edge_color", offset_of!(MaterialRaw, edge_color)),
-                ("_pad", offset_of!(MaterialRaw, _pad)),
+                ("flags", offset_of!(MaterialRaw, flags)),
             ],
         );
     }
@@ -249,8 +265,11 @@ mod tests {
         let a = VertexRaw::ATTRIBUTES;
         assert_eq!(a[0].offset as usize, offset_of!(VertexRaw, position));
         assert_eq!(a[1].offset as usize, offset_of!(VertexRaw, normal));
-        assert_eq!((a[0].shader_location, a[1].shader_location), (0, 1));
-        assert_eq!(size_of::<VertexRaw>(), 24);
+        assert_eq!(a[2].offset as usize, offset_of!(VertexRaw, uv));
+        assert_eq!(a[3].offset as usize, offset_of!(VertexRaw, color));
+        let locations: Vec<u32> = a.iter().map(|a| a.shader_location).collect();
+        assert_eq!(locations, [0, 1, 2, 3]);
+        assert_eq!(size_of::<VertexRaw>(), 44);
     }
 
     #[test]

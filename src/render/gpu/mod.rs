@@ -197,6 +197,8 @@ pub fn tile_lists(
 #[derive(Clone, Debug, PartialEq)]
 struct PipelineKey {
     shader: ShaderSource,
+    /// A material's own shader, compiled with `shader` (docs/shaders.md).
+    material_shader: Option<crate::scene::MaterialShader>,
     samples: u32,
     target: ColorTarget,
     light_counts: LightCounts,
@@ -238,6 +240,10 @@ pub struct GpuRenderer {
     layouts: Layouts,
     pipeline: Pipelines,
     pipeline_key: PipelineKey,
+    /// One pipeline per custom material shader of the scene, in the scene's order.
+    material_pipelines: Vec<(PipelineKey, Pipelines)>,
+    /// For each material, the index of its own shader's pipeline.
+    material_shader: Vec<Option<usize>>,
     skips: Skips,
     /// Whether this renderer compiled its pipeline (false: it kept its predecessor's).
     compiled: bool,
@@ -353,6 +359,7 @@ impl GpuRenderer {
         };
         let pipeline_key = PipelineKey {
             shader: shader.clone(),
+            material_shader: None,
             samples,
             target,
             light_counts,
@@ -360,7 +367,7 @@ impl GpuRenderer {
             features,
             hidden: skips.hidden,
         };
-        let compiled = !previous.is_some_and(|p| p.pipeline_key == pipeline_key);
+        let mut compiled = !previous.is_some_and(|p| p.pipeline_key == pipeline_key);
         let (layouts, pipeline) = match previous {
             Some(p) if p.pipeline_key == pipeline_key => (p.layouts.clone(), p.pipeline.clone()),
             _ => {
@@ -372,6 +379,26 @@ impl GpuRenderer {
                 (layouts, pipeline)
             }
         };
+        let same_layouts = previous.is_some_and(|p| p.pipeline_key.light_binding == light_binding);
+        let mut material_pipelines = Vec::with_capacity(scene.shaders.len());
+        for material_shader in &scene.shaders {
+            let key = PipelineKey {
+                material_shader: Some(material_shader.clone()),
+                ..pipeline_key.clone()
+            };
+            let kept = previous
+                .filter(|_| same_layouts)
+                .and_then(|p| p.material_pipelines.iter().find(|(k, _)| *k == key));
+            let pipelines = match kept {
+                Some((_, pipelines)) => pipelines.clone(),
+                None => {
+                    compiled = true;
+                    pipeline::create_pipeline(device, &layouts, &key)?
+                }
+            };
+            material_pipelines.push((key, pipelines));
+        }
+        let material_shader = scene.materials.iter().map(|m| m.shader).collect();
 
         let scope = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let kept = |mesh: &Arc<Mesh>| {
@@ -385,12 +412,7 @@ impl GpuRenderer {
                 if let Some(kept) = kept(mesh) {
                     return kept.clone();
                 }
-                let vertices: Vec<VertexRaw> = mesh
-                    .positions
-                    .iter()
-                    .zip(&mesh.normals)
-                    .map(|(&position, &normal)| VertexRaw { position, normal })
-                    .collect();
+                let vertices = VertexRaw::of_mesh(mesh);
                 GpuMesh {
                     source: mesh.clone(),
                     bounds: bounding_sphere(mesh),
@@ -519,6 +541,8 @@ impl GpuRenderer {
             layouts,
             pipeline,
             pipeline_key,
+            material_pipelines,
+            material_shader,
             skips,
             compiled,
             drawn: 0,
@@ -559,8 +583,18 @@ impl GpuRenderer {
         let key = PipelineKey { shader: shader.clone(), ..self.pipeline_key.clone() };
         self.compiled = key != self.pipeline_key;
         if self.compiled {
-            self.pipeline = pipeline::create_pipeline(&self.ctx.device, &self.layouts, &key)?;
+            let device = &self.ctx.device;
+            let main = pipeline::create_pipeline(device, &self.layouts, &key)?;
+            // Every material shader is compiled with the main one.
+            let mut materials = Vec::with_capacity(self.material_pipelines.len());
+            for (old, _) in &self.material_pipelines {
+                let key = PipelineKey { material_shader: old.material_shader.clone(), ..key.clone() };
+                let pipelines = pipeline::create_pipeline(device, &self.layouts, &key)?;
+                materials.push((key, pipelines));
+            }
+            self.pipeline = main;
             self.pipeline_key = key;
+            self.material_pipelines = materials;
         }
         Ok(())
     }
@@ -706,11 +740,24 @@ impl GpuRenderer {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("frame encoder"),
         });
-        let draw = |pass: &mut wgpu::RenderPass<'_>, pipeline: &wgpu::RenderPipeline| {
+        // `shading`: each object with its material's pipeline; else (the pre-pass) all with
+        // `pipeline`, which only writes depth.
+        let draw = |pass: &mut wgpu::RenderPass<'_>, pipeline: &wgpu::RenderPipeline, shading| {
             pass.set_pipeline(pipeline);
             pass.set_bind_group(0, &self.frame_bind_group, &[]);
+            let mut current: Option<usize> = None;
             for &i in &draws {
                 let object = &frame.objects[i];
+                if shading {
+                    let own = self.material_shader.get(object.material).copied().flatten();
+                    if own != current {
+                        pass.set_pipeline(match own {
+                            Some(k) => &self.material_pipelines[k].1.shade,
+                            None => pipeline,
+                        });
+                        current = own;
+                    }
+                }
                 let mesh = &self.meshes[object.mesh];
                 let material_offset = (object.material as u64 * self.material_stride) as u32;
                 let object_offset = (i as u64 * self.object_stride) as u32;
@@ -737,7 +784,7 @@ impl GpuRenderer {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            draw(&mut pass, prepass);
+            draw(&mut pass, prepass, false);
         }
         {
             let (view, resolve_target) = match &targets.msaa {
@@ -773,7 +820,7 @@ impl GpuRenderer {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            draw(&mut pass, &self.pipeline.shade);
+            draw(&mut pass, &self.pipeline.shade, true);
         }
         let bytes_per_row = readback::padded_bytes_per_row(width, targets.bytes_per_pixel);
         encoder.copy_texture_to_buffer(

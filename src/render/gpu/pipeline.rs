@@ -5,7 +5,9 @@ use std::num::NonZeroU64;
 use std::path::Path;
 
 use super::gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexRaw};
+use super::ShaderSource;
 use crate::error::LocatedError;
+use crate::scene::MaterialShader;
 use crate::{Error, Result, SourceLoc};
 
 /// The shader that ships with footlight, and its name in messages.
@@ -67,10 +69,13 @@ impl ColorTarget {
         }
     }
 
-    fn fragment_entry(self) -> &'static str {
-        match self {
-            ColorTarget::Float32Bits => "fs_main_bits",
-            _ => "fs_main",
+    /// The fragment entry point: footlight's shading, or a material's own (`material`).
+    fn fragment_entry(self, material: bool) -> &'static str {
+        match (self, material) {
+            (ColorTarget::Float32Bits, false) => "fs_main_bits",
+            (_, false) => "fs_main",
+            (ColorTarget::Float32Bits, true) => "fs_material_bits",
+            (_, true) => "fs_material",
         }
     }
 
@@ -105,6 +110,88 @@ fn parse_wgsl(source: &str, path: &Path) -> Result<naga::Module> {
     validator.validate(&module).map_err(|e| {
         let loc = e.location(source);
         located(path, loc, e.as_inner().to_string(), e.emit_to_string_with_path(source, &shown))
+    })?;
+    Ok(module)
+}
+
+/// The fragment entry points of a material with its own shader: its `shade_material`,
+/// made finite, as a float colour or as the bits of one (see `fs_main_bits`).
+const MATERIAL_ENTRIES: &str = "
+@fragment
+fn fs_material(in: VertexOut, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
+    return vec4<f32>(finite_or_zero(shade_material(surface_of(in, front_facing))), 1.0);
+}
+
+@fragment
+fn fs_material_bits(in: VertexOut, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<u32> {
+    let color = finite_or_zero(shade_material(surface_of(in, front_facing)));
+    return bitcast<vec4<u32>>(vec4<f32>(color, 1.0));
+}
+";
+
+/// The module a material's own shader is compiled in: its file first (so naga's line
+/// numbers are the file's), then the main shader, then the entry points that call it.
+fn material_module(material: &MaterialShader, main: &str) -> String {
+    format!("{}\n{main}\n{MATERIAL_ENTRIES}", material.text)
+}
+
+/// Checks a material's own shader (docs/shaders.md) against the main shader: it defines
+/// `fn shade_material(s: Surface) -> vec3<f32>`, and the two compile together. Errors are
+/// located in the material's file.
+pub fn check_material_shader(material: &MaterialShader, main: &ShaderSource) -> Result<()> {
+    parse_material(material, &main.text, &main.path).map(|_| ())
+}
+
+fn parse_material(material: &MaterialShader, main: &str, main_path: &Path) -> Result<naga::Module> {
+    let path = material.path.as_path();
+    if !material.text.contains("fn shade_material") {
+        return Err(Error::located(
+            SourceLoc::file_only(path),
+            "a material's shader must define `fn shade_material(s: Surface) -> vec3<f32>`, \
+             which returns the linear colour of the surface point `s` (docs/shaders.md)",
+        ));
+    }
+    if !main.contains("fn surface_of") || !main.contains("fn finite_or_zero") {
+        return Err(Error::located(
+            SourceLoc::file_only(main_path),
+            format!(
+                "{} uses its own shader, which needs footlight's interface in the main \
+                 shader (`surface_of`, `finite_or_zero`, `Surface`; see shaders/phong.wgsl and \
+                 docs/shaders.md)",
+                path.display()
+            ),
+        ));
+    }
+    let source = material_module(material, main);
+    let own_lines = material.text.lines().count();
+    let shown = path.display().to_string();
+    // An error past the file's own lines is where it meets footlight's shader: a name both
+    // define, or a `shade_material` of the wrong type. It stays the file's error.
+    let place = |loc: Option<naga::SourceLocation>, message: String, report: String| {
+        match loc {
+            Some(l) if (l.line_number as usize) <= own_lines => located(path, loc, message, report),
+            _ => located(
+                path,
+                None,
+                format!(
+                    "{message} (where this shader meets footlight's: `shade_material` must be \
+                     `fn shade_material(s: Surface) -> vec3<f32>`, and the file must not \
+                     define a name the main shader defines; the report's lines past {own_lines} \
+                     are the main shader's)"
+                ),
+                report,
+            ),
+        }
+    };
+    let module = naga::front::wgsl::parse_str(&source).map_err(|e| {
+        place(e.location(&source), e.message().to_string(), e.emit_to_string_with_path(&source, &shown))
+    })?;
+    let mut validator = naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::default(),
+    );
+    validator.validate(&module).map_err(|e| {
+        place(e.location(&source), e.as_inner().to_string(), e.emit_to_string_with_path(&source, &shown))
     })?;
     Ok(module)
 }
@@ -290,8 +377,18 @@ pub(super) fn create_pipeline(
     key: &super::PipelineKey,
 ) -> Result<Pipelines> {
     let path = &key.shader.path;
-    let source = &key.light_binding.specialize(&key.shader.text);
-    let module = parse_wgsl(source, path)?;
+    let main = key.light_binding.specialize(&key.shader.text);
+    let (source, module) = match &key.material_shader {
+        None => {
+            let module = parse_wgsl(&main, path)?;
+            (main, module)
+        }
+        Some(material) => {
+            let module = parse_material(material, &main, path)?;
+            (material_module(material, &main), module)
+        }
+    };
+    let error_file = key.material_shader.as_ref().map_or(path.as_path(), |m| m.path.as_path());
     // Only the constants the shader declares: a user's shader need not have them all.
     let declared: Vec<String> =
         module.overrides.iter().filter_map(|(_, o)| o.name.clone()).collect();
@@ -302,7 +399,7 @@ pub(super) fn create_pipeline(
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("phong shader"),
-        source: wgpu::ShaderSource::Wgsl(source.into()),
+        source: wgpu::ShaderSource::Wgsl(source.as_str().into()),
     });
     let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some("phong pipeline layout"),
@@ -353,7 +450,7 @@ pub(super) fn create_pipeline(
             multisample: wgpu::MultisampleState { count: key.samples, ..Default::default() },
             fragment: (!depth_only).then(|| wgpu::FragmentState {
                 module: &module,
-                entry_point: Some(key.target.fragment_entry()),
+                entry_point: Some(key.target.fragment_entry(key.material_shader.is_some())),
                 compilation_options: wgpu::PipelineCompilationOptions {
                     constants: &constants,
                     ..Default::default()
@@ -364,12 +461,14 @@ pub(super) fn create_pipeline(
             cache: None,
         })
     };
-    let pipelines = Pipelines { shade: build(false), prepass: prepass.then(|| build(true)) };
+    // The pre-pass only writes depth, the same for every material: only the main key's.
+    let own_prepass = prepass && key.material_shader.is_none();
+    let pipelines = Pipelines { shade: build(false), prepass: own_prepass.then(|| build(true)) };
     if let Some(e) = pollster::block_on(scope.pop()) {
         // naga accepted the file, wgpu did not (a binding or entry point that does not
         // match footlight's layout): still the shader file's error.
         return Err(Error::located(
-            SourceLoc::file_only(path.as_path()),
+            SourceLoc::file_only(error_file),
             format!("the GPU refused the pipeline built from this shader: {e}"),
         ));
     }

@@ -89,6 +89,8 @@ struct ScreenTriangle {
 struct WorldTriangle {
     position: [DVec3; 3],
     normal: [DVec3; 3],
+    /// Vertex colours (white where the mesh has none).
+    color: [DVec3; 3],
 }
 
 /// The fragment that won a sample: which triangle and where in it.
@@ -140,8 +142,16 @@ pub const MAX_SAMPLES: u64 = 64 << 20;
 pub struct ReferenceRenderer;
 
 impl ReferenceRenderer {
-    /// An error when the scene's frames are too large for the reference.
+    /// An error when the reference cannot render the scene: frames too large, or a
+    /// material with its own WGSL shader (which only a GPU runs).
     pub fn check_size(scene: &Scene) -> crate::Result<()> {
+        if let Some(shader) = scene.shaders.first() {
+            return Err(crate::Error::located(
+                crate::SourceLoc::file_only(shader.path.as_path()),
+                "a material uses this WGSL shader, which the CPU reference renderer cannot \
+                 run; render on a GPU backend (--backend vulkan or gl)",
+            ));
+        }
         let s = &scene.settings;
         let samples = s.width as u64 * s.height as u64 * sample_offsets(s.samples).len() as u64;
         if samples > MAX_SAMPLES {
@@ -179,11 +189,13 @@ impl ReferenceRenderer {
                 let n = DVec3::from(mesh.normals[i as usize].map(f64::from));
                 safe_normalize(normals * n, DVec3::ZERO)
             };
+            let color = |i: u32| DVec3::from(mesh.color(i as usize).map(f64::from));
             for (t, tri) in mesh.indices.chunks_exact(3).enumerate() {
                 let p = [position(tri[0]), position(tri[1]), position(tri[2])];
                 world.push(WorldTriangle {
                     position: p,
                     normal: [normal(tri[0]), normal(tri[1]), normal(tri[2])],
+                    color: [color(tri[0]), color(tri[1]), color(tri[2])],
                 });
                 let corners = [DVec3::X, DVec3::Y, DVec3::Z];
                 let polygon: Vec<ClipVertex> = (0..3)
@@ -408,6 +420,17 @@ fn shade_at(
     let normal = safe_normalize(interpolate(&world.normal), face);
     let view = safe_normalize(eye - position, normal);
     let surfel = Surfel { position, normal, view };
+    // Vertex colours replace the diffuse colour, interpolated like the normal.
+    let vertex_colored;
+    let material = if material.vertex_colors {
+        vertex_colored = crate::scene::Material {
+            diffuse: interpolate(&world.color),
+            ..material.clone()
+        };
+        &vertex_colored
+    } else {
+        material
+    };
     let near = shading::near_edge(material, &surfel)
         || lights.iter().any(|l| shading::near_discontinuity(l, material, &surfel));
     (shading::shade(lights, scene_ambient, material, &surfel), near)
