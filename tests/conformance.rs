@@ -82,6 +82,7 @@ fn the_scene_list_is_what_this_file_expects() {
             "spot_smooth",
             "thousand_lights",
             "toon",
+            "vertex_colors",
         ]
     );
 }
@@ -117,6 +118,7 @@ conformance!(
     spot_smooth,
     thousand_lights,
     toon,
+    vertex_colors,
 );
 
 #[test]

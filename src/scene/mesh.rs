@@ -391,6 +391,28 @@ mod tests {
     }
 
     #[test]
+    fn obj_vertex_colours_and_texture_coordinates_are_read_per_vertex() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("tri.obj");
+        let obj = "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nvt 0 0\nvt 1 0\nvt 0 1\n\
+                   f 1/1 2/2 3/3\n";
+        std::fs::write(&path, obj).unwrap();
+        let mesh = &load_obj(&path).unwrap().parts[0].mesh;
+        // No normals: the vertices are split per face, in face order, keeping their colours.
+        assert_eq!(mesh.colors, [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
+        assert_eq!(mesh.uvs, [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]);
+        // Without colours or uvs, none are stored and the defaults apply.
+        std::fs::write(&path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+        let mesh = &load_obj(&path).unwrap().parts[0].mesh;
+        assert!(mesh.colors.is_empty() && mesh.uvs.is_empty());
+        assert_eq!((mesh.color(0), mesh.uv(0)), ([1.0, 1.0, 1.0], [0.0, 0.0]));
+        // A negative colour is an input error on its line.
+        std::fs::write(&path, "v 0 0 0 1 0 0\nv 1 0 0 0 -1 0\nv 0 1 0 0 0 1\nf 1 2 3\n").unwrap();
+        let e = load_obj(&path).unwrap_err();
+        assert_eq!(e.line, 2, "{e}");
+    }
+
+    #[test]
     fn primitives_wind_counter_clockwise_seen_from_outside() {
         assert_outward_winding(&Mesh::plane(2.0));
         assert_outward_winding(&Mesh::cube(1.0));

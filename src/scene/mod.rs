@@ -302,6 +302,24 @@ impl Scene {
         Ok(ObjReload::Replaced { meshes: ids.len() })
     }
 
+    /// Reads the material shader at `path` again and checks it against the main shader
+    /// `main`; says whether its text changed. The error is located in the shader file.
+    pub fn reload_shader(
+        &mut self,
+        path: &std::path::Path,
+        main: &crate::render::gpu::ShaderSource,
+    ) -> crate::Result<bool> {
+        let Some(shader) = self.shaders.iter_mut().find(|s| s.path == path) else {
+            return Ok(false);
+        };
+        let text = std::fs::read_to_string(path).map_err(|e| crate::Error::io(path, e))?;
+        let new = MaterialShader { path: path.to_path_buf(), text };
+        crate::render::gpu::pipeline::check_material_shader(&new, main)?;
+        let changed = *shader != new;
+        *shader = new;
+        Ok(changed)
+    }
+
     /// The time of frame `index`, in seconds: `index / fps`.
     pub fn frame_time(&self, index: u32) -> f64 {
         index as f64 / self.settings.fps

@@ -31,6 +31,8 @@ pub enum InputKind {
     Shader,
     /// An OBJ mesh: reloaded on its own when its parts stay the same.
     Obj,
+    /// A material's own WGSL shader: read again and its pipeline rebuilt; no script run.
+    MaterialShader,
     /// Anything else the script read (MTL libraries): the script runs again.
     Other,
 }

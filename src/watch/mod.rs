@@ -66,6 +66,7 @@ struct Pending {
     script: bool,
     shader: bool,
     objs: BTreeSet<PathBuf>,
+    material_shaders: BTreeSet<PathBuf>,
 }
 
 /// What a successful reload did.
@@ -216,6 +217,9 @@ pub fn run(
                 InputKind::Obj => {
                     session.pending.objs.insert(key.clone());
                 }
+                InputKind::MaterialShader => {
+                    session.pending.material_shaders.insert(key.clone());
+                }
             }
         }
         let shown: BTreeSet<PathBuf> = changed.into_iter().map(|(_, _, p)| p).collect();
@@ -260,6 +264,7 @@ fn same_look(a: &Scene, b: &Scene) -> bool {
     let settings = |s: &Settings| Settings { loc: None, frames: None, fps: 0.0, ..s.clone() };
     settings(&a.settings) == settings(&b.settings)
         && a.materials == b.materials
+        && a.shaders == b.shaders
         && a.meshes.len() == b.meshes.len()
         && a.meshes.iter().zip(&b.meshes).all(|(x, y)| Arc::ptr_eq(x, y) || x == y)
 }
@@ -269,6 +274,7 @@ fn stage_of(error: &Error, script: &Path, shader: &Path) -> Stage {
     match error.location() {
         Some(loc) if files::watch_key(&loc.file) == files::watch_key(script) => Stage::Script,
         Some(loc) if files::watch_key(&loc.file) == files::watch_key(shader) => Stage::Shader,
+        Some(loc) if loc.file.extension().is_some_and(|e| e == "wgsl") => Stage::Shader,
         Some(_) => Stage::Asset,
         None => Stage::Render,
     }
@@ -448,8 +454,17 @@ impl Session<'_> {
         if self.pending.script || self.scene.is_none() {
             new_scene = Some(self.run_script(redone)?);
             script_ran = true;
-        } else if let Some(last) = self.scene.as_ref().filter(|_| !self.pending.objs.is_empty()) {
+        } else if let Some(last) = self.scene.as_ref().filter(|_| {
+            !self.pending.objs.is_empty() || !self.pending.material_shaders.is_empty()
+        }) {
             let mut scene = last.clone();
+            for path in &self.pending.material_shaders {
+                let started = Instant::now();
+                if scene.reload_shader(path, &shader).map_err(|e| (Stage::Shader, e))? {
+                    let name = names(&BTreeSet::from([path.clone()]));
+                    redone.push(format!("read {name} again ({})", ms(started)));
+                }
+            }
             for path in &self.pending.objs {
                 let started = Instant::now();
                 let name = names(&BTreeSet::from([path.clone()]));
@@ -531,8 +546,14 @@ impl Session<'_> {
                 .assets
                 .iter()
                 .map(|a| {
-                    let obj = scene.obj_assets.iter().any(|o| o.path == *a);
-                    (a.clone(), if obj { InputKind::Obj } else { InputKind::Other })
+                    let kind = if scene.obj_assets.iter().any(|o| o.path == *a) {
+                        InputKind::Obj
+                    } else if scene.shaders.iter().any(|s| s.path == *a) {
+                        InputKind::MaterialShader
+                    } else {
+                        InputKind::Other
+                    };
+                    (a.clone(), kind)
                 })
                 .collect();
             // A folder that cannot be watched is reported; the render still goes on.
