@@ -410,6 +410,43 @@ fn an_obj_edit_reloads_that_asset_without_running_the_script() {
 }
 
 #[test]
+fn a_material_shader_edit_rebuilds_its_pipeline_without_running_the_script() {
+    let test = "a_material_shader_edit_rebuilds_its_pipeline_without_running_the_script";
+    let project = TestProject::new();
+    let red = "fn shade_material(s: Surface) -> vec3<f32> {\n  return vec3<f32>(1.0, 0.0, 0.0);\n}\n";
+    project.write("shaders/own.wgsl", red);
+    let scene = SCENE.replace("diffuse: rgb(0.8, 0.3, 0.2)", "shader: \"shaders/own.wgsl\"");
+    project.write("scene.rhai", &scene);
+    let Some(mut watch) = Watch::start(test, project, &["scene.rhai"]) else { return };
+    let good = watch.frame(0);
+
+    watch.project.write("shaders/own.wgsl", &red.replace("1.0, 0.0, 0.0", "0.0, 1.0, 0.0"));
+    let line = watch.reload(1);
+    assert!(line.contains("own.wgsl changed") && line.contains("read own.wgsl again"), "{line}");
+    assert!(!line.contains("ran the script"), "a shader edit must not run the script: {line}");
+    assert!(line.contains("built the pipeline") && line.contains("1 written"), "{line}");
+    let green = watch.frame(0);
+    assert_ne!(green, good);
+
+    let broken = red.replace("return vec3<f32>(1.0, 0.0, 0.0);", "return vec3<f32>(1.0 +);");
+    watch.project.write("shaders/own.wgsl", &broken);
+    let line = watch.reload(2);
+    assert!(line.contains("shader error"), "{line}");
+    let status = watch.status();
+    assert_eq!(status["error"]["stage"], "shader", "{status}");
+    assert!(status["error"]["file"].as_str().unwrap().ends_with("own.wgsl"), "{status}");
+    assert_eq!(status["error"]["line"], 2, "{status}");
+    assert_eq!(watch.frame(0), green, "the last good frame stays");
+    watch.assert_alive();
+
+    watch.project.write("shaders/own.wgsl", red);
+    let line = watch.reload(3);
+    assert!(line.contains("read own.wgsl again") && line.contains("1 written"), "{line}");
+    assert_eq!(watch.frame(0), good);
+    assert_eq!(watch.status()["state"], "ok");
+}
+
+#[test]
 fn a_save_with_the_same_content_renders_nothing() {
     let test = "a_save_with_the_same_content_renders_nothing";
     let Some(watch) =
