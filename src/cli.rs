@@ -60,6 +60,10 @@ pub struct SceneArgs {
     /// Image height, overriding the script's settings.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
     pub height: Option<u32>,
+    /// Draw every light as an unlit gizmo: point lights as markers, spot lights as their
+    /// inner and outer cones, directional lights as arrows (like `show_lights: true`).
+    #[arg(long)]
+    pub show_lights: bool,
 }
 
 impl SceneArgs {

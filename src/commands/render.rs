@@ -34,6 +34,8 @@ pub struct RenderJob {
     pub shard: Option<(u32, u32)>,
     pub width: Option<u32>,
     pub height: Option<u32>,
+    /// Draw the light gizmos whatever the script says.
+    pub show_lights: bool,
     pub backend: BackendChoice,
     /// A WGSL file to build the pipeline from instead of the built-in shader.
     pub shader: Option<PathBuf>,
@@ -61,6 +63,7 @@ impl RenderJob {
             shard: None,
             width: None,
             height: None,
+            show_lights: false,
             backend: BackendChoice::Auto,
             shader: None,
             format: Format::Png,
@@ -83,7 +86,19 @@ impl RenderJob {
         job.frames = scene.frame_range();
         job.width = scene.width;
         job.height = scene.height;
+        job.show_lights = scene.show_lights;
         Ok(job)
+    }
+
+    /// What the command line overrides in the script's settings: size, light gizmos.
+    pub fn override_settings(&self, scene: &mut crate::scene::Scene) {
+        if let Some(w) = self.width {
+            scene.settings.width = w;
+        }
+        if let Some(h) = self.height {
+            scene.settings.height = h;
+        }
+        scene.settings.show_lights |= self.show_lights;
     }
 
     fn from_args(args: &RenderArgs) -> Result<Self> {
@@ -172,6 +187,12 @@ impl FrameRenderer {
     ) -> Result<(Self, AdapterRecord)> {
         let cpu = || -> Result<(Self, AdapterRecord)> {
             ReferenceRenderer::check_size(scene)?;
+            if scene.settings.show_lights {
+                eprintln!(
+                    "warning: the CPU reference renderer draws no light gizmos (show_lights); \
+                     render on a GPU backend to see them"
+                );
+            }
             Ok((FrameRenderer::Cpu, cpu_adapter()))
         };
         let ctx = match choice {
@@ -300,12 +321,7 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
         eprintln!("warning: {w}");
     }
     let mut scene = loaded.scene;
-    if let Some(w) = job.width {
-        scene.settings.width = w;
-    }
-    if let Some(h) = job.height {
-        scene.settings.height = h;
-    }
+    job.override_settings(&mut scene);
     let indices = frame_indices(&scene, job);
     // Evaluate every frame first: a bad key shows before any GPU work or file is written.
     let states = indices.iter().map(|&i| scene.frame(i)).collect::<Result<Vec<_>>>()?;

@@ -1,4 +1,5 @@
 //! Renderers: the wgpu pipeline (gpu) and the f64 CPU reference (reference).
 
+pub mod gizmos;
 pub mod gpu;
 pub mod reference;

@@ -46,6 +46,8 @@ pub struct Settings {
     pub encoding: Encoding,
     /// Samples per pixel: 1, or 4 for 4x MSAA.
     pub samples: u32,
+    /// Draw the light gizmos (`show_lights`, `--show-lights`).
+    pub show_lights: bool,
     /// Where `settings` was called, for errors about sizes found later.
     pub loc: Option<SourceLoc>,
 }
@@ -61,6 +63,7 @@ impl Default for Settings {
             ambient: DVec3::ZERO,
             encoding: Encoding::Srgb,
             samples: 1,
+            show_lights: false,
             loc: None,
         }
     }

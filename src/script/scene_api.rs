@@ -75,6 +75,7 @@ fn settings(b: &mut Builder, map: Map, pos: Position) -> Fallible<()> {
         "ambient",
         "encoding",
         "samples",
+        "show_lights",
     ];
     let mut o = Options::new("settings", map, &allowed, pos)?;
     let mut s = b.scene.settings.clone();
@@ -119,6 +120,10 @@ fn settings(b: &mut Builder, map: Map, pos: Position) -> Fallible<()> {
             return Err(o.error(format!("`samples` is {n}; it must be 1 or 4 (4x MSAA)")));
         }
         s.samples = n;
+    }
+    if let Some(v) = o.take("show_lights") {
+        s.show_lights =
+            v.as_bool().map_err(|_| o.error("`show_lights` must be true or false"))?;
     }
     s.loc = Some(b.loc(pos));
     b.scene.settings = s;

@@ -423,12 +423,7 @@ impl Session<'_> {
             eprintln!("warning: {w}");
         }
         let mut scene = loaded.scene;
-        if let Some(w) = job.width {
-            scene.settings.width = w;
-        }
-        if let Some(h) = job.height {
-            scene.settings.height = h;
-        }
+        job.override_settings(&mut scene);
         redone.push(format!("ran the script ({})", ms(started)));
         Ok(scene)
     }

@@ -244,6 +244,10 @@ pub struct GpuRenderer {
     material_pipelines: Vec<(PipelineKey, Pipelines)>,
     /// For each material, the index of its own shader's pipeline.
     material_shader: Vec<Option<usize>>,
+    /// The light gizmos' pipelines, when the scene shows its lights.
+    gizmos: Option<Arc<pipeline::GizmoPipelines>>,
+    /// Their vertices, made per frame (grown when a frame needs more).
+    gizmo_buffer: Option<wgpu::Buffer>,
     skips: Skips,
     /// Whether this renderer compiled its pipeline (false: it kept its predecessor's).
     compiled: bool,
@@ -399,6 +403,17 @@ impl GpuRenderer {
             material_pipelines.push((key, pipelines));
         }
         let material_shader = scene.materials.iter().map(|m| m.shader).collect();
+        let gizmos = settings.show_lights.then(|| match previous {
+            Some(p) if p.pipeline_key.samples == samples && p.pipeline_key.target == target => {
+                p.gizmos.clone()
+            }
+            _ => None,
+        });
+        let gizmos = gizmos.map(|kept| {
+            kept.unwrap_or_else(|| {
+                Arc::new(pipeline::create_gizmo_pipelines(device, samples, target))
+            })
+        });
 
         let scope = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let kept = |mesh: &Arc<Mesh>| {
@@ -543,6 +558,8 @@ impl GpuRenderer {
             pipeline_key,
             material_pipelines,
             material_shader,
+            gizmos,
+            gizmo_buffer: None,
             skips,
             compiled,
             drawn: 0,
@@ -714,6 +731,7 @@ impl GpuRenderer {
             self.ctx.queue.write_buffer(&self.tile_buffer, 0, bytes);
             frame_raw.tiles_x = tiles_x;
         }
+        let gizmo_vertices = self.upload_gizmos(frame, &view_proj);
         let mut object_bytes = vec![0u8; self.object_stride as usize * frame.objects.len()];
         for (i, object) in frame.objects.iter().enumerate() {
             let raw = ObjectRaw::from_model(&object.model, eye);
@@ -821,6 +839,15 @@ impl GpuRenderer {
                 multiview_mask: None,
             });
             draw(&mut pass, &self.pipeline.shade, true);
+            if let (Some(gizmos), Some(buffer)) = (&self.gizmos, &self.gizmo_buffer) {
+                if gizmo_vertices > 0 {
+                    pass.set_vertex_buffer(0, buffer.slice(..));
+                    for pipeline in [&gizmos.hidden, &gizmos.visible] {
+                        pass.set_pipeline(pipeline);
+                        pass.draw(0..gizmo_vertices, 0..1);
+                    }
+                }
+            }
         }
         let bytes_per_row = readback::padded_bytes_per_row(width, targets.bytes_per_pixel);
         encoder.copy_texture_to_buffer(
@@ -878,6 +905,38 @@ impl GpuRenderer {
 }
 
 impl GpuRenderer {
+    /// Writes the frame's light gizmos (when the scene shows them) to the gizmo buffer, in
+    /// clip space; returns how many vertices.
+    fn upload_gizmos(&mut self, frame: &FrameState, view_proj: &DMat4) -> u32 {
+        if self.gizmos.is_none() {
+            return 0;
+        }
+        let eye = frame.camera.position;
+        let raw: Vec<pipeline::GizmoVertexRaw> = crate::render::gizmos::gizmo_lines(frame)
+            .iter()
+            .map(|v| pipeline::GizmoVertexRaw {
+                clip: (*view_proj * (v.position - eye).extend(1.0)).as_vec4().to_array(),
+                color: v.color.as_vec3().to_array(),
+            })
+            .collect();
+        let bytes: &[u8] = bytemuck::cast_slice(&raw);
+        if bytes.is_empty() {
+            return 0;
+        }
+        if self.gizmo_buffer.as_ref().is_none_or(|b| b.size() < bytes.len() as u64) {
+            self.gizmo_buffer = Some(self.ctx.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("light gizmos"),
+                size: bytes.len() as u64,
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }));
+        }
+        if let Some(buffer) = &self.gizmo_buffer {
+            self.ctx.queue.write_buffer(buffer, 0, bytes);
+        }
+        raw.len() as u32
+    }
+
     /// The objects to draw, in the order to draw them: all, in the scene's order, without
     /// skips; else those whose bounding sphere reaches into the view frustum (`cull`),
     /// nearest first (`FrontToBack`). `view_proj` is camera-relative.

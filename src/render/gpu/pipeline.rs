@@ -475,6 +475,95 @@ pub(super) fn create_pipeline(
     Ok(pipelines)
 }
 
+/// The light gizmos' shader (shaders/gizmo.wgsl); not user-editable.
+const GIZMO_SHADER: &str = include_str!("../../../shaders/gizmo.wgsl");
+
+/// One gizmo vertex: clip position (computed on the host, camera-relative, reverse Z like
+/// the scene) and colour.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct GizmoVertexRaw {
+    pub clip: [f32; 4],
+    pub color: [f32; 3],
+}
+
+/// The gizmo pipelines: lines where the scene's depth leaves them visible, and dimmed
+/// where it hides them. Neither writes depth, so gizmos change no other pixel.
+pub(super) struct GizmoPipelines {
+    pub visible: wgpu::RenderPipeline,
+    pub hidden: wgpu::RenderPipeline,
+}
+
+pub(super) fn create_gizmo_pipelines(
+    device: &wgpu::Device,
+    samples: u32,
+    target: ColorTarget,
+) -> GizmoPipelines {
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("gizmo shader"),
+        source: wgpu::ShaderSource::Wgsl(GIZMO_SHADER.into()),
+    });
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("gizmo pipeline layout"),
+        bind_group_layouts: &[],
+        immediate_size: 0,
+    });
+    let attributes = wgpu::vertex_attr_array![0 => Float32x4, 1 => Float32x3];
+    let bits = target == ColorTarget::Float32Bits;
+    let build = |visible: bool| {
+        let entry = match (visible, bits) {
+            (true, false) => "fs_visible",
+            (false, false) => "fs_hidden",
+            (true, true) => "fs_visible_bits",
+            (false, true) => "fs_hidden_bits",
+        };
+        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(if visible { "gizmo pipeline" } else { "hidden gizmo pipeline" }),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_gizmo"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: size_of::<GizmoVertexRaw>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &attributes,
+                })],
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::LineList,
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(false),
+                // Reverse Z: in front of (or at) the scene's depth is visible.
+                depth_compare: Some(if visible {
+                    wgpu::CompareFunction::GreaterEqual
+                } else {
+                    wgpu::CompareFunction::Less
+                }),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: wgpu::MultisampleState { count: samples, ..Default::default() },
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some(entry),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: target.format(),
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        })
+    };
+    GizmoPipelines { visible: build(true), hidden: build(false) }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -498,6 +587,11 @@ mod tests {
             check_wgsl(&source, Path::new(BUILTIN_SHADER_PATH)).unwrap();
         }
         assert!(LightBinding::Uniform(7).specialize(BUILTIN_SHADER).contains("array<Light, 7>"));
+    }
+
+    #[test]
+    fn the_gizmo_shader_is_valid_wgsl() {
+        check_wgsl(GIZMO_SHADER, Path::new("shaders/gizmo.wgsl")).unwrap();
     }
 
     #[test]
