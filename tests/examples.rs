@@ -56,8 +56,14 @@ fn every_example_script_has_a_test_here() {
             "bench_overdraw",
             "bench_scene",
             "demo",
+            "directional",
             "moving_lights",
-            "spot_cones"
+            "north_pole",
+            "spot_cones",
+            "spot_hard",
+            "spot_smooth",
+            "vertex_colors",
+            "water"
         ]
     );
 }
@@ -105,4 +111,34 @@ fn bench_one_light_renders() {
 #[test]
 fn bench_lights_renders() {
     renders("bench_lights");
+}
+
+#[test]
+fn directional_renders() {
+    renders("directional");
+}
+
+#[test]
+fn spot_hard_renders() {
+    renders("spot_hard");
+}
+
+#[test]
+fn spot_smooth_renders() {
+    renders("spot_smooth");
+}
+
+#[test]
+fn north_pole_renders() {
+    renders("north_pole");
+}
+
+#[test]
+fn vertex_colors_renders() {
+    renders("vertex_colors");
+}
+
+#[test]
+fn water_renders() {
+    renders("water");
 }

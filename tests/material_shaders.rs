@@ -134,3 +134,24 @@ fn a_shader_without_shade_material_or_of_the_wrong_type_is_an_error_that_says_so
     );
     assert!(message.contains("light_surface"), "a name the main shader defines: {message}");
 }
+
+#[test]
+fn a_render_draws_every_frame_of_a_shader_that_reads_the_time_and_copies_the_others() {
+    use footlight::commands::render::{render, RenderJob};
+    let Some(ctx) = common::gpu("material shader: frames") else { return };
+    drop(ctx);
+    let project = TestProject::new();
+    project.write("timed.wgsl", "fn shade_material(s: Surface) -> vec3<f32> { return vec3<f32>(s.time); }\n");
+    project.write("still.wgsl", "fn shade_material(s: Surface) -> vec3<f32> { return s.diffuse; }\n");
+    for (shader, frames_differ) in [("timed.wgsl", true), ("still.wgsl", false)] {
+        let script = project.write("scene.rhai", &scene_with(&format!("material(#{{ shader: \"{shader}\" }})")));
+        let out = project.path(&format!("out-{shader}"));
+        let mut job = RenderJob::new(&script, &out);
+        job.backend = common::test_backend();
+        job.frames = Some(0..2);
+        let report = render(&job).unwrap();
+        let bytes: Vec<Vec<u8>> =
+            report.manifest.frames.iter().map(|f| std::fs::read(out.join(&f.file)).unwrap()).collect();
+        assert_eq!(bytes[0] != bytes[1], frames_differ, "{shader}");
+    }
+}
