@@ -34,6 +34,9 @@ pub enum Command {
     /// quality settings (supersampling, MSAA, tessellation), compare each with a
     /// high-quality CPU reference, and write bench.csv and bench.png (Pareto front marked).
     Bench(BenchArgs),
+    /// Render one picture per example script, a contact sheet of each animated one, and
+    /// the page that shows them (docs/gallery.md, images in docs/gallery/).
+    Gallery(GalleryArgs),
     /// Error figures between two images (PNG or EXR), and a difference picture.
     Compare(CompareArgs),
     /// List the adapters and backends found, the one that would be used and why.
@@ -151,6 +154,25 @@ pub struct BenchArgs {
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=1000))]
     pub frames: u32,
     /// Renderer: auto, vulkan or gl (the CPU reference is what the GPU is compared with).
+    #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
+    pub backend: BackendChoice,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct GalleryArgs {
+    /// The folder of example scripts.
+    #[arg(long, value_name = "DIR", default_value = "scripts")]
+    pub scripts: PathBuf,
+    /// The page to write; its images go to the folder of the same name beside it.
+    #[arg(long, value_name = "FILE", default_value = "docs/gallery.md")]
+    pub page: PathBuf,
+    #[arg(long, default_value_t = 400, value_parser = clap::value_parser!(u32).range(8..=4096))]
+    pub width: u32,
+    #[arg(long, default_value_t = 225, value_parser = clap::value_parser!(u32).range(8..=4096))]
+    pub height: u32,
     #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
     pub backend: BackendChoice,
     /// Print nothing but errors.

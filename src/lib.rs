@@ -13,6 +13,7 @@ pub mod check;
 pub mod cli;
 pub mod commands;
 pub mod error;
+pub mod gallery;
 pub mod image;
 pub mod output;
 pub mod render;

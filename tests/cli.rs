@@ -409,3 +409,75 @@ fn bench_writes_a_csv_and_a_plot_and_more_quality_costs_time_and_buys_accuracy()
     let png = image::open(project.path("b/bench.png")).expect("the plot is a PNG");
     assert_eq!((png.width(), png.height()), (1000, 700));
 }
+
+#[test]
+fn gallery_writes_a_page_a_picture_per_script_and_a_contact_sheet_per_animation() {
+    let test = "gallery_writes_a_page_a_picture_per_script_and_a_contact_sheet_per_animation";
+    if common::gpu(test).is_none() {
+        return;
+    }
+    let project = TestProject::new();
+    project.write(
+        "examples/still.rhai",
+        "// A still ball.\n// Second line.\nsettings(#{ width: 640, height: 360 });\n\
+         sphere(#{});\npoint_light(#{ position: vec3(1, 2, 3) });\n",
+    );
+    project.write(
+        "examples/moving.rhai",
+        "// A ball that moves.\nsettings(#{ fps: 10, frames: 20 });\nlet b = sphere(#{});\n\
+         b.key(\"position\", 0, vec3(-1, 0, 0)); b.key(\"position\", 1.9, vec3(1, 0, 0));\n\
+         point_light(#{ position: vec3(1, 2, 3) });\n",
+    );
+    let o = footlight(
+        &[
+            "gallery",
+            "--scripts",
+            "examples",
+            "--page",
+            "site/gallery.md",
+            "--width",
+            "64",
+            "--height",
+            "36",
+            "--backend",
+            backend(),
+        ],
+        project.root(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let page = std::fs::read_to_string(project.path("site/gallery.md")).unwrap();
+    assert!(page.contains("## moving") && page.contains("## still"), "{page}");
+    assert!(page.contains("A still ball. Second line."), "the script's comment: {page}");
+    assert!(page.contains("![still](gallery/still.png)"), "{page}");
+    assert!(page.contains("A still scene: one frame."), "{page}");
+    // 20 frames, every 3rd: 0, 3, ..., 18, seven frames; the middle one shown large.
+    assert!(page.contains("frames 0, 3, 6, 9, 12, 15, 18"), "{page}");
+    assert!(page.contains("Frame 9 of 20"), "{page}");
+    let picture = image::open(project.path("site/gallery/still.png")).unwrap();
+    assert_eq!((picture.width(), picture.height()), (64, 36), "the gallery's size wins");
+    // Seven half-size tiles, four to a row: two rows.
+    let sheet = image::open(project.path("site/gallery/moving_sheet.png")).unwrap();
+    assert_eq!((sheet.width(), sheet.height()), (4 * 32, 2 * 18));
+    assert!(!project.path("site/gallery/still_sheet.png").exists());
+}
+
+#[test]
+fn the_committed_gallery_shows_every_example_script() {
+    // docs/gallery.md is generated (`footlight gallery`); this keeps it from going stale
+    // when a script is added or removed.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let page = std::fs::read_to_string(root.join("docs/gallery.md")).unwrap();
+    let mut names: Vec<String> = std::fs::read_dir(root.join("scripts"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "rhai"))
+        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    let sections: Vec<String> =
+        page.lines().filter_map(|l| l.strip_prefix("## ")).map(String::from).collect();
+    assert_eq!(sections, names, "run `footlight gallery` to bring docs/gallery.md up to date");
+    for name in &names {
+        assert!(root.join(format!("docs/gallery/{name}.png")).is_file(), "{name}.png");
+    }
+}

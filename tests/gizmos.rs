@@ -64,7 +64,8 @@ fn gizmos_are_drawn_at_the_lights_and_change_nothing_else() {
     let arrow = project(&with, DVec3::new(-2.5, -1.2, 0.0));
     // A marker's radius is 4% of the half-height of the view (2.4 px here); a spot's cones
     // reach 10 radii, an arrow 8: the gizmos must lie within these disks.
-    let allowed = [(red, 6.0), (hidden_blue, 6.0), (green, 0.3 * H as f64), (arrow, 0.25 * H as f64)];
+    let allowed =
+        [(red, 6.0), (hidden_blue, 6.0), (green, 0.3 * H as f64), (arrow, 0.25 * H as f64)];
     let mut changed = 0;
     for y in 0..H as usize {
         for x in 0..W as usize {

@@ -32,7 +32,10 @@ const PHONG: &str =
 #[test]
 fn a_shader_returning_light_surface_draws_what_the_builtin_shading_draws() {
     let project = TestProject::new();
-    project.write("lit.wgsl", "fn shade_material(s: Surface) -> vec3<f32> {\n  return light_surface(s);\n}\n");
+    project.write(
+        "lit.wgsl",
+        "fn shade_material(s: Surface) -> vec3<f32> {\n  return light_surface(s);\n}\n",
+    );
     let test = "material shader: light_surface";
     let Some(builtin) = render(&project, &scene_with(PHONG), 0, test) else { return };
     let custom = PHONG.replace("shininess: 30", "shininess: 30, shader: \"lit.wgsl\"");
@@ -82,8 +85,10 @@ fn shade_material_gets_the_uv_the_time_and_its_colour_reaches_the_pixel() {
 #[test]
 fn a_shader_without_time_keeps_identical_frames_identical() {
     let project = TestProject::new();
-    project.write("flat.wgsl", "fn shade_material(s: Surface) -> vec3<f32> { return s.diffuse; }\n");
-    let scene = project.load("scene.rhai", &scene_with("material(#{ shader: \"flat.wgsl\" })")).unwrap();
+    project
+        .write("flat.wgsl", "fn shade_material(s: Surface) -> vec3<f32> { return s.diffuse; }\n");
+    let scene =
+        project.load("scene.rhai", &scene_with("material(#{ shader: \"flat.wgsl\" })")).unwrap();
     assert!(!scene.is_animated());
     assert!(scene.frame(0).unwrap().same_picture(&scene.frame(1).unwrap()));
 }
@@ -117,7 +122,8 @@ fn shader_error(shader: &str) -> String {
 
 #[test]
 fn a_shader_that_does_not_compile_is_an_error_with_its_file_line_and_column() {
-    let message = shader_error("fn shade_material(s: Surface) -> vec3<f32> {\n  return s.normal +;\n}\n");
+    let message =
+        shader_error("fn shade_material(s: Surface) -> vec3<f32> {\n  return s.normal +;\n}\n");
     assert!(message.contains("the shader `bad.wgsl` does not compile"), "{message}");
     assert!(message.contains("bad.wgsl:2:"), "{message}");
     assert!(message.contains("return s.normal +;"), "the offending line is shown: {message}");
@@ -126,7 +132,10 @@ fn a_shader_that_does_not_compile_is_an_error_with_its_file_line_and_column() {
 #[test]
 fn a_shader_without_shade_material_or_of_the_wrong_type_is_an_error_that_says_so() {
     let message = shader_error("fn colour(s: Surface) -> vec3<f32> { return s.color; }\n");
-    assert!(message.contains("must define `fn shade_material(s: Surface) -> vec3<f32>`"), "{message}");
+    assert!(
+        message.contains("must define `fn shade_material(s: Surface) -> vec3<f32>`"),
+        "{message}"
+    );
     let message = shader_error("fn shade_material(s: Surface) -> f32 { return 1.0; }\n");
     assert!(message.contains("where this shader meets footlight's"), "{message}");
     let message = shader_error(
@@ -141,17 +150,26 @@ fn a_render_draws_every_frame_of_a_shader_that_reads_the_time_and_copies_the_oth
     let Some(ctx) = common::gpu("material shader: frames") else { return };
     drop(ctx);
     let project = TestProject::new();
-    project.write("timed.wgsl", "fn shade_material(s: Surface) -> vec3<f32> { return vec3<f32>(s.time); }\n");
-    project.write("still.wgsl", "fn shade_material(s: Surface) -> vec3<f32> { return s.diffuse; }\n");
+    project.write(
+        "timed.wgsl",
+        "fn shade_material(s: Surface) -> vec3<f32> { return vec3<f32>(s.time); }\n",
+    );
+    project
+        .write("still.wgsl", "fn shade_material(s: Surface) -> vec3<f32> { return s.diffuse; }\n");
     for (shader, frames_differ) in [("timed.wgsl", true), ("still.wgsl", false)] {
-        let script = project.write("scene.rhai", &scene_with(&format!("material(#{{ shader: \"{shader}\" }})")));
+        let script = project
+            .write("scene.rhai", &scene_with(&format!("material(#{{ shader: \"{shader}\" }})")));
         let out = project.path(&format!("out-{shader}"));
         let mut job = RenderJob::new(&script, &out);
         job.backend = common::test_backend();
         job.frames = Some(0..2);
         let report = render(&job).unwrap();
-        let bytes: Vec<Vec<u8>> =
-            report.manifest.frames.iter().map(|f| std::fs::read(out.join(&f.file)).unwrap()).collect();
+        let bytes: Vec<Vec<u8>> = report
+            .manifest
+            .frames
+            .iter()
+            .map(|f| std::fs::read(out.join(&f.file)).unwrap())
+            .collect();
         assert_eq!(bytes[0] != bytes[1], frames_differ, "{shader}");
     }
 }

@@ -506,11 +506,14 @@ fn update_without_frames_or_duration_is_one_second_with_a_warning() {
     let project = TestProject::new();
     let source = "let b = cube(#{}); fn update(t, frame) { b.position = vec3(t, 0, 0); }";
     let path = project.write("scene.rhai", source);
-    let loaded = footlight::script::load_scene_from_source(&path, source, &ScriptLimits::default())
-        .unwrap();
+    let loaded =
+        footlight::script::load_scene_from_source(&path, source, &ScriptLimits::default()).unwrap();
     assert_eq!(loaded.scene.frame_count(), 24);
     assert!(
-        loaded.warnings.iter().any(|w| w.contains("update() is defined") && w.contains("24 frames")),
+        loaded
+            .warnings
+            .iter()
+            .any(|w| w.contains("update() is defined") && w.contains("24 frames")),
         "{:?}",
         loaded.warnings
     );

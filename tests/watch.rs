@@ -413,7 +413,8 @@ fn an_obj_edit_reloads_that_asset_without_running_the_script() {
 fn a_material_shader_edit_rebuilds_its_pipeline_without_running_the_script() {
     let test = "a_material_shader_edit_rebuilds_its_pipeline_without_running_the_script";
     let project = TestProject::new();
-    let red = "fn shade_material(s: Surface) -> vec3<f32> {\n  return vec3<f32>(1.0, 0.0, 0.0);\n}\n";
+    let red =
+        "fn shade_material(s: Surface) -> vec3<f32> {\n  return vec3<f32>(1.0, 0.0, 0.0);\n}\n";
     project.write("shaders/own.wgsl", red);
     let scene = SCENE.replace("diffuse: rgb(0.8, 0.3, 0.2)", "shader: \"shaders/own.wgsl\"");
     project.write("scene.rhai", &scene);

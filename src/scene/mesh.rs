@@ -67,7 +67,11 @@ impl Mesh {
             let v = normal.cross(u);
             let base = m.positions.len() as u32;
             for (su, sv) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
-                m.push((normal + u * su + v * sv) * h, normal, [(su + 1.0) / 2.0, (sv + 1.0) / 2.0]);
+                m.push(
+                    (normal + u * su + v * sv) * h,
+                    normal,
+                    [(su + 1.0) / 2.0, (sv + 1.0) / 2.0],
+                );
             }
             m.indices.extend([base, base + 1, base + 2, base, base + 2, base + 3]);
         }
@@ -256,9 +260,7 @@ pub fn load_obj(path: &Path) -> Result<ObjLoad, ObjError> {
         };
         let has_colors = m.vertex_color.len() == m.positions.len();
         if has_colors {
-            if let Some(i) =
-                m.vertex_color.iter().position(|c| !c.is_finite() || *c < 0.0)
-            {
+            if let Some(i) = m.vertex_color.iter().position(|c| !c.is_finite() || *c < 0.0) {
                 return Err(ObjError {
                     line: vertex_line(&text, i / 3).unwrap_or(0),
                     message: format!(

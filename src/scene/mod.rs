@@ -216,7 +216,10 @@ impl Scene {
     pub fn is_animated(&self) -> bool {
         self.update.is_some()
             || self.shaders.iter().any(|s| s.reads_time())
-            || self.nodes.iter().any(|n| n.transform.is_animated() || node_kind_is_animated(&n.kind))
+            || self
+                .nodes
+                .iter()
+                .any(|n| n.transform.is_animated() || node_kind_is_animated(&n.kind))
     }
 
     /// The time of the last key anywhere in the scene.

@@ -65,9 +65,8 @@ fn set(m: &mut Material, prop: &str, value: &Dynamic) -> Result<(), String> {
         }
         "edge_color" => m.edge_color = value_to_colour(value).map_err(what)?,
         "vertex_colors" => {
-            m.vertex_colors = value
-                .as_bool()
-                .map_err(|_| "`vertex_colors` must be true or false".to_string())?
+            m.vertex_colors =
+                value.as_bool().map_err(|_| "`vertex_colors` must be true or false".to_string())?
         }
         other => {
             return Err(format!(

@@ -204,9 +204,8 @@ pub fn build_engine(limits: &ScriptLimits, builder: Shared) -> Engine {
 
     let clock = builder.borrow().clock.clone();
     let timeout = limits.timeout;
-    engine.on_progress(move |_| {
-        (clock.get().elapsed() > timeout).then(|| Dynamic::from("timeout"))
-    });
+    engine
+        .on_progress(move |_| (clock.get().elapsed() > timeout).then(|| Dynamic::from("timeout")));
     let file = builder.borrow().file.clone();
     engine.on_print(move |text| eprintln!("{}: print: {text}", file.display()));
     let file = builder.borrow().file.clone();

@@ -384,7 +384,9 @@ pub fn get(b: &Builder, id: NodeId, prop: &str) -> Result<Dynamic, String> {
             "near" => Dynamic::from(c.near),
             "far" => Dynamic::from(c.far),
             "up" => Dynamic::from(Vec3(c.up)),
-            "target" => c.target.as_ref().map_or(Dynamic::UNIT, |t| Dynamic::from(Vec3(now(t, time)))),
+            "target" => {
+                c.target.as_ref().map_or(Dynamic::UNIT, |t| Dynamic::from(Vec3(now(t, time))))
+            }
             _ => return Err(format!("the camera has no property `{prop}`")),
         },
         _ => {

@@ -122,8 +122,7 @@ fn settings(b: &mut Builder, map: Map, pos: Position) -> Fallible<()> {
         s.samples = n;
     }
     if let Some(v) = o.take("show_lights") {
-        s.show_lights =
-            v.as_bool().map_err(|_| o.error("`show_lights` must be true or false"))?;
+        s.show_lights = v.as_bool().map_err(|_| o.error("`show_lights` must be true or false"))?;
     }
     s.loc = Some(b.loc(pos));
     b.scene.settings = s;
@@ -235,7 +234,9 @@ fn paint(ctx: &NativeCallContext, b: &Shared, id: NodeId, f: &FnPtr) -> Fallible
         let n = Vec3(DVec3::from(mesh.normals[i].map(f64::from)));
         let value: Dynamic = f.call_within_context(ctx, (p, n))?;
         let c = value_to_colour(&value).map_err(|m| {
-            error(format!("the function must return a colour (rgb(r, g, b)); for vertex {i} it gave {m}"))
+            error(format!(
+                "the function must return a colour (rgb(r, g, b)); for vertex {i} it gave {m}"
+            ))
         })?;
         colors.push(c.as_vec3().to_array());
     }

@@ -81,10 +81,8 @@ pub fn load(path: &Path, source: &str, limits: &ScriptLimits) -> Result<LoadedSc
     let mut loaded = loaded_rx.recv().map_err(|_| {
         Error::Other(format!("{}: internal: the script's thread ended early", path.display()))
     })??;
-    loaded.scene.update = Some(Arc::new(UpdateScript {
-        script: path.to_path_buf(),
-        requests: Mutex::new(requests),
-    }));
+    loaded.scene.update =
+        Some(Arc::new(UpdateScript { script: path.to_path_buf(), requests: Mutex::new(requests) }));
     if loaded.scene.settings.frames.is_none() && loaded.scene.last_key_time() == 0.0 {
         loaded.warnings.push(format!(
             "{}: update() is defined but settings() gives neither `frames` nor `duration`: \

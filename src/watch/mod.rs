@@ -449,9 +449,11 @@ impl Session<'_> {
         if self.pending.script || self.scene.is_none() {
             new_scene = Some(self.run_script(redone)?);
             script_ran = true;
-        } else if let Some(last) = self.scene.as_ref().filter(|_| {
-            !self.pending.objs.is_empty() || !self.pending.material_shaders.is_empty()
-        }) {
+        } else if let Some(last) = self
+            .scene
+            .as_ref()
+            .filter(|_| !self.pending.objs.is_empty() || !self.pending.material_shaders.is_empty())
+        {
             let mut scene = last.clone();
             for path in &self.pending.material_shaders {
                 let started = Instant::now();

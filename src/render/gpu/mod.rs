@@ -605,7 +605,8 @@ impl GpuRenderer {
             // Every material shader is compiled with the main one.
             let mut materials = Vec::with_capacity(self.material_pipelines.len());
             for (old, _) in &self.material_pipelines {
-                let key = PipelineKey { material_shader: old.material_shader.clone(), ..key.clone() };
+                let key =
+                    PipelineKey { material_shader: old.material_shader.clone(), ..key.clone() };
                 let pipelines = pipeline::create_pipeline(device, &self.layouts, &key)?;
                 materials.push((key, pipelines));
             }

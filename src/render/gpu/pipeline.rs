@@ -167,31 +167,37 @@ fn parse_material(material: &MaterialShader, main: &str, main_path: &Path) -> Re
     let shown = path.display().to_string();
     // An error past the file's own lines is where it meets footlight's shader: a name both
     // define, or a `shade_material` of the wrong type. It stays the file's error.
-    let place = |loc: Option<naga::SourceLocation>, message: String, report: String| {
-        match loc {
-            Some(l) if (l.line_number as usize) <= own_lines => located(path, loc, message, report),
-            _ => located(
-                path,
-                None,
-                format!(
-                    "{message} (where this shader meets footlight's: `shade_material` must be \
+    let place = |loc: Option<naga::SourceLocation>, message: String, report: String| match loc {
+        Some(l) if (l.line_number as usize) <= own_lines => located(path, loc, message, report),
+        _ => located(
+            path,
+            None,
+            format!(
+                "{message} (where this shader meets footlight's: `shade_material` must be \
                      `fn shade_material(s: Surface) -> vec3<f32>`, and the file must not \
                      define a name the main shader defines; the report's lines past {own_lines} \
                      are the main shader's)"
-                ),
-                report,
             ),
-        }
+            report,
+        ),
     };
     let module = naga::front::wgsl::parse_str(&source).map_err(|e| {
-        place(e.location(&source), e.message().to_string(), e.emit_to_string_with_path(&source, &shown))
+        place(
+            e.location(&source),
+            e.message().to_string(),
+            e.emit_to_string_with_path(&source, &shown),
+        )
     })?;
     let mut validator = naga::valid::Validator::new(
         naga::valid::ValidationFlags::all(),
         naga::valid::Capabilities::default(),
     );
     validator.validate(&module).map_err(|e| {
-        place(e.location(&source), e.as_inner().to_string(), e.emit_to_string_with_path(&source, &shown))
+        place(
+            e.location(&source),
+            e.as_inner().to_string(),
+            e.emit_to_string_with_path(&source, &shown),
+        )
     })?;
     Ok(module)
 }

@@ -423,10 +423,8 @@ fn shade_at(
     // Vertex colours replace the diffuse colour, interpolated like the normal.
     let vertex_colored;
     let material = if material.vertex_colors {
-        vertex_colored = crate::scene::Material {
-            diffuse: interpolate(&world.color),
-            ..material.clone()
-        };
+        vertex_colored =
+            crate::scene::Material { diffuse: interpolate(&world.color), ..material.clone() };
         &vertex_colored
     } else {
         material
