@@ -537,6 +537,9 @@ fn update_may_not_make_objects_materials_or_keys() {
         ("material(#{});", "materials cannot be made or changed inside update()"),
         ("m.diffuse = rgb(1, 0, 0);", "materials cannot be made or changed inside update()"),
         ("b.key(\"position\", 1, vec3(0, 0, 0));", "keys cannot be added inside update()"),
+        ("settings(#{ fps: 30 });", "settings are fixed when the script runs"),
+        ("b.paint(|p, n| rgb(1, 1, 1));", "vertex colours cannot change inside update()"),
+        ("mesh(\"missing.obj\");", "cannot open `missing.obj`"),
     ] {
         let scene = load(&format!(
             "{TEN_FPS} let m = material(#{{}}); let b = cube(#{{ material: m }});\nfn update(t, frame) {{\n {body}\n}}"

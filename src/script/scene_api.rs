@@ -78,6 +78,9 @@ fn settings(b: &mut Builder, map: Map, pos: Position) -> Fallible<()> {
         "show_lights",
     ];
     let mut o = Options::new("settings", map, &allowed, pos)?;
+    if b.updating.is_some() {
+        return Err(o.error("settings are fixed when the script runs; call settings() there"));
+    }
     let mut s = b.scene.settings.clone();
     if let Some(w) = o.count("width", 1, MAX_IMAGE_SIDE)? {
         s.width = w;
