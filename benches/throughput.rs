@@ -132,12 +132,7 @@ fn baseline(scene: &Scene, states: &[FrameState], out: &Path) -> f64 {
         .meshes
         .iter()
         .map(|m| {
-            let vertices: Vec<VertexRaw> = m
-                .positions
-                .iter()
-                .zip(&m.normals)
-                .map(|(&position, &normal)| VertexRaw { position, normal })
-                .collect();
+            let vertices = VertexRaw::of_mesh(m);
             let init = |contents: &[u8], usage| {
                 device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                     label: None,
