@@ -99,7 +99,7 @@ fn baseline(scene: &Scene, states: &[FrameState], out: &Path) -> f64 {
         layout: Some(&pipeline_layout),
         vertex: wgpu::VertexState {
             module: &module,
-            entry_point: Some("vs_main"),
+            entry_point: Some("vs_plain"),
             compilation_options: Default::default(),
             buffers: &[Some(wgpu::VertexBufferLayout {
                 array_stride: size_of::<VertexRaw>() as u64,

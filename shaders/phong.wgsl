@@ -92,6 +92,11 @@ const MIN_DENOMINATOR: f32 = 1e-12;
 struct VertexIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
+};
+
+// What only some pipelines read (vertex colours, materials' own shaders): a second vertex
+// buffer, which scenes that need neither never upload (vs_plain stands in for it).
+struct VertexExtra {
     @location(2) uv: vec2<f32>,
     // Linear RGB; white when the mesh has no vertex colours.
     @location(3) color: vec3<f32>,
@@ -117,7 +122,21 @@ fn safe_normalize(v: vec3<f32>, fallback: vec3<f32>) -> vec3<f32> {
 }
 
 @vertex
-fn vs_main(v: VertexIn) -> VertexOut {
+fn vs_main(v: VertexIn, extra: VertexExtra) -> VertexOut {
+    return vertex(v, extra);
+}
+
+// The vertex stage of scenes without vertex colours or materials' own shaders: no second
+// buffer to fetch; uv (0, 0), colour white.
+@vertex
+fn vs_plain(v: VertexIn) -> VertexOut {
+    var extra: VertexExtra;
+    extra.uv = vec2<f32>(0.0);
+    extra.color = vec3<f32>(1.0);
+    return vertex(v, extra);
+}
+
+fn vertex(v: VertexIn, extra: VertexExtra) -> VertexOut {
     let world = object.model * vec4<f32>(v.position, 1.0);
     var out: VertexOut;
     out.clip = frame.view_proj * world;
@@ -125,8 +144,8 @@ fn vs_main(v: VertexIn) -> VertexOut {
     // Unit length after the normal matrix (a zero normal stays zero), re-normalized per
     // fragment after interpolation.
     out.normal = safe_normalize(object.normal_matrix * v.normal, vec3<f32>(0.0));
-    out.uv = v.uv;
-    out.color = v.color;
+    out.uv = extra.uv;
+    out.color = extra.color;
     out.local = v.position;
     return out;
 }

@@ -122,31 +122,47 @@ impl ObjectRaw {
     }
 }
 
-/// One interleaved vertex: position, normal, texture coordinate, colour.
+/// One interleaved vertex as every pipeline reads it: position, normal (vertex buffer 0).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct VertexRaw {
     pub position: [f32; 3],
     pub normal: [f32; 3],
+}
+
+impl VertexRaw {
+    /// `@location(0) position`, `@location(1) normal` of the shader's `VertexIn`.
+    pub const ATTRIBUTES: [wgpu::VertexAttribute; 2] =
+        wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+
+    pub fn of_mesh(mesh: &crate::scene::Mesh) -> Vec<VertexRaw> {
+        mesh.positions
+            .iter()
+            .zip(&mesh.normals)
+            .map(|(&position, &normal)| VertexRaw { position, normal })
+            .collect()
+    }
+}
+
+/// What only some pipelines read, in vertex buffer 1: texture coordinate and colour (for
+/// vertex colours and materials' own shaders). A scene that uses neither uploads none, so
+/// the common case fetches 24 bytes a vertex, not 44.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct VertexExtraRaw {
     pub uv: [f32; 2],
     pub color: [f32; 3],
 }
 
-impl VertexRaw {
-    /// `@location(0) position`, `(1) normal`, `(2) uv`, `(3) color` of the shader's
-    /// `VertexIn`.
-    pub const ATTRIBUTES: [wgpu::VertexAttribute; 4] =
-        wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32x3];
+impl VertexExtraRaw {
+    /// `@location(2) uv`, `@location(3) color` of the shader's `VertexExtra`.
+    pub const ATTRIBUTES: [wgpu::VertexAttribute; 2] =
+        wgpu::vertex_attr_array![2 => Float32x2, 3 => Float32x3];
 
-    /// The vertices of `mesh`, with (0, 0) and white where it has no uvs or colours.
-    pub fn of_mesh(mesh: &crate::scene::Mesh) -> Vec<VertexRaw> {
+    /// The extras of `mesh`, with (0, 0) and white where it has no uvs or colours.
+    pub fn of_mesh(mesh: &crate::scene::Mesh) -> Vec<VertexExtraRaw> {
         (0..mesh.positions.len())
-            .map(|i| VertexRaw {
-                position: mesh.positions[i],
-                normal: mesh.normals[i],
-                uv: mesh.uv(i),
-                color: mesh.color(i),
-            })
+            .map(|i| VertexExtraRaw { uv: mesh.uv(i), color: mesh.color(i) })
             .collect()
     }
 }
@@ -265,11 +281,13 @@ mod tests {
         let a = VertexRaw::ATTRIBUTES;
         assert_eq!(a[0].offset as usize, offset_of!(VertexRaw, position));
         assert_eq!(a[1].offset as usize, offset_of!(VertexRaw, normal));
-        assert_eq!(a[2].offset as usize, offset_of!(VertexRaw, uv));
-        assert_eq!(a[3].offset as usize, offset_of!(VertexRaw, color));
-        let locations: Vec<u32> = a.iter().map(|a| a.shader_location).collect();
-        assert_eq!(locations, [0, 1, 2, 3]);
-        assert_eq!(size_of::<VertexRaw>(), 44);
+        assert_eq!((a[0].shader_location, a[1].shader_location), (0, 1));
+        assert_eq!(size_of::<VertexRaw>(), 24);
+        let e = VertexExtraRaw::ATTRIBUTES;
+        assert_eq!(e[0].offset as usize, offset_of!(VertexExtraRaw, uv));
+        assert_eq!(e[1].offset as usize, offset_of!(VertexExtraRaw, color));
+        assert_eq!((e[0].shader_location, e[1].shader_location), (2, 3));
+        assert_eq!(size_of::<VertexExtraRaw>(), 20);
     }
 
     #[test]

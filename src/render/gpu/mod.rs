@@ -14,7 +14,7 @@ use glam::DMat4;
 use wgpu::util::DeviceExt;
 
 pub use context::{BackendChoice, GpuContext};
-use gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexRaw};
+use gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexExtraRaw, VertexRaw};
 pub use pipeline::Precision;
 use pipeline::{
     ColorTarget, Layouts, LightBinding, LightCounts, Pipelines, ShaderFeatures, DEPTH_FORMAT,
@@ -53,6 +53,8 @@ struct GpuMesh {
     /// A sphere holding every vertex, in the mesh's own coordinates: (centre, radius).
     bounds: (glam::DVec3, f64),
     vertices: wgpu::Buffer,
+    /// uv and colour, when the scene has a pipeline that reads them.
+    extras: Option<wgpu::Buffer>,
     indices: wgpu::Buffer,
     index_count: u32,
 }
@@ -357,6 +359,7 @@ impl GpuRenderer {
         let tiled = skips.light_cutoff.is_some() && local_lights > 0;
         let features = ShaderFeatures {
             tiled,
+            vertex_extras: scene.materials.iter().any(|m| m.vertex_colors),
             specialized: skips.specialize,
             has_specular: !skips.specialize
                 || scene.materials.iter().any(|m| m.specular != glam::DVec3::ZERO),
@@ -416,9 +419,13 @@ impl GpuRenderer {
         });
 
         let scope = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let needs_extras = features.vertex_extras || !scene.shaders.is_empty();
         let kept = |mesh: &Arc<Mesh>| {
             let previous = previous?;
-            previous.meshes.iter().find(|m| Arc::ptr_eq(&m.source, mesh) || m.source == *mesh)
+            previous.meshes.iter().find(|m| {
+                (Arc::ptr_eq(&m.source, mesh) || m.source == *mesh)
+                    && m.extras.is_some() == needs_extras
+            })
         };
         let meshes = scene
             .meshes
@@ -428,6 +435,13 @@ impl GpuRenderer {
                     return kept.clone();
                 }
                 let vertices = VertexRaw::of_mesh(mesh);
+                let extras = needs_extras.then(|| {
+                    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                        label: Some(&format!("{} uv and colours", mesh.name)),
+                        contents: bytemuck::cast_slice(&VertexExtraRaw::of_mesh(mesh)),
+                        usage: wgpu::BufferUsages::VERTEX,
+                    })
+                });
                 GpuMesh {
                     source: mesh.clone(),
                     bounds: bounding_sphere(mesh),
@@ -436,6 +450,7 @@ impl GpuRenderer {
                         contents: bytemuck::cast_slice(&vertices),
                         usage: wgpu::BufferUsages::VERTEX,
                     }),
+                    extras,
                     indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                         label: Some(&format!("{} indices", mesh.name)),
                         contents: bytemuck::cast_slice(&mesh.indices),
@@ -783,6 +798,9 @@ impl GpuRenderer {
                 pass.set_bind_group(1, &self.material_bind_group, &[material_offset]);
                 pass.set_bind_group(2, &self.object_bind_group, &[object_offset]);
                 pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                if let Some(extras) = &mesh.extras {
+                    pass.set_vertex_buffer(1, extras.slice(..));
+                }
                 pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
                 pass.draw_indexed(0..mesh.index_count, 0, 0..1);
             }

@@ -4,7 +4,7 @@
 use std::num::NonZeroU64;
 use std::path::Path;
 
-use super::gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexRaw};
+use super::gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexExtraRaw, VertexRaw};
 use super::ShaderSource;
 use crate::error::LocatedError;
 use crate::scene::MaterialShader;
@@ -237,6 +237,9 @@ pub struct ShaderFeatures {
     pub has_specular: bool,
     /// Point and spot lights come from per-tile light lists (light culling).
     pub tiled: bool,
+    /// The main pipeline reads the second vertex buffer (uv, colour): some material uses
+    /// vertex colours. Materials' own shaders always read it.
+    pub vertex_extras: bool,
 }
 
 /// The override constants of a pipeline: the light counts and the features.
@@ -395,6 +398,7 @@ pub(super) fn create_pipeline(
         }
     };
     let error_file = key.material_shader.as_ref().map_or(path.as_path(), |m| m.path.as_path());
+    let has_plain = module.entry_points.iter().any(|e| e.name == "vs_plain");
     // Only the constants the shader declares: a user's shader need not have them all.
     let declared: Vec<String> =
         module.overrides.iter().filter_map(|(_, o)| o.name.clone()).collect();
@@ -413,6 +417,23 @@ pub(super) fn create_pipeline(
         immediate_size: 0,
     });
     let prepass = key.hidden == super::Hidden::DepthPrepass;
+    // The second vertex buffer, when this pipeline reads it; a main shader without the
+    // plain entry point (an older user copy) always reads it.
+    let extras = key.features.vertex_extras || key.material_shader.is_some() || !has_plain;
+    let vertex_entry = if extras { "vs_main" } else { "vs_plain" };
+    let buffers = [
+        Some(wgpu::VertexBufferLayout {
+            array_stride: size_of::<VertexRaw>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &VertexRaw::ATTRIBUTES,
+        }),
+        Some(wgpu::VertexBufferLayout {
+            array_stride: size_of::<VertexExtraRaw>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &VertexExtraRaw::ATTRIBUTES,
+        }),
+    ];
+    let buffers = if extras { &buffers[..] } else { &buffers[..1] };
     let build = |depth_only: bool| {
         // Reverse Z: depth 1 at the near plane, 0 at the far plane, cleared to 0 and tested
         // with Greater, which spreads f32 depth precision evenly over distance. After a
@@ -431,13 +452,9 @@ pub(super) fn create_pipeline(
             layout: Some(&layout),
             vertex: wgpu::VertexState {
                 module: &module,
-                entry_point: Some("vs_main"),
+                entry_point: Some(vertex_entry),
                 compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: size_of::<VertexRaw>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &VertexRaw::ATTRIBUTES,
-                })],
+                buffers,
             },
             primitive: wgpu::PrimitiveState {
                 topology: wgpu::PrimitiveTopology::TriangleList,
