@@ -512,6 +512,41 @@ fn a_script_edit_rewrites_only_the_frames_it_changes() {
 }
 
 #[test]
+fn an_edit_of_update_rerenders_the_frames_it_moves_and_an_update_error_keeps_them() {
+    let test = "an_edit_of_update_rerenders_the_frames_it_moves_and_an_update_error_keeps_them";
+    let project = TestProject::new();
+    // Three frames; update() moves a light from frame 1 on.
+    let scene = format!(
+        "{SCENE}\nsettings(#{{ fps: 1, frames: 3 }});\n\
+         let moving = point_light(#{{ position: vec3(-2, 0, 3) }});\n\
+         fn update(t, frame) {{\n  if frame >= 1 {{ moving.position = vec3(-2, t, 3); }}\n}}\n"
+    );
+    project.write("scene.rhai", &scene);
+    let Some(mut watch) = Watch::start(test, project, &["scene.rhai"]) else { return };
+    assert!(watch.text().contains("3 frames: 3 rendered, 3 written"), "{}", watch.text());
+    let frames: Vec<_> = (0..3).map(|i| watch.frame(i)).collect();
+    assert_ne!(frames[1], frames[2], "update moved the light between frames 1 and 2");
+
+    // Now only frame 2 moves: frame 1 changes back, frame 0 is untouched.
+    watch.project.write("scene.rhai", &scene.replace("frame >= 1", "frame >= 2"));
+    let line = watch.reload(1);
+    assert!(line.contains("3 frames: 1 rendered, 1 written, 2 unchanged"), "{line}");
+    assert_ne!(watch.frame(1), frames[1]);
+    assert_eq!(watch.frame(2), frames[2]);
+
+    // An error inside update at frame 2: a script error naming the frame; frames kept.
+    let kept: Vec<_> = (0..3).map(|i| watch.frame(i)).collect();
+    watch.project.write("scene.rhai", &scene.replace("vec3(-2, t, 3)", "vec3(-2, t, 1 / 0)"));
+    let line = watch.reload(2);
+    assert!(line.contains("script error"), "{line}");
+    let text = watch.wait_for("the update error", |t| t.contains("in update(t = 1, frame 1)"));
+    assert!(text.contains("scene.rhai:"), "{text}");
+    assert_eq!(watch.status()["error"]["stage"], "script");
+    assert_eq!((0..3).map(|i| watch.frame(i)).collect::<Vec<_>>(), kept);
+    watch.assert_alive();
+}
+
+#[test]
 fn ctrl_c_ends_the_watch_cleanly() {
     let test = "ctrl_c_ends_the_watch_cleanly";
     let project = TestProject::new();
