@@ -102,9 +102,9 @@ pub fn write(dir: &Path, results: &[FrameResult], golden_dir: &Path, gain: f64) 
             ),
             _ => r.line(golden_dir),
         };
-        let _ = write!(
+        let _ = writeln!(
             rows,
-            "<section class=\"frame\"><h2>{} frame {}</h2><p>{}</p><div class=\"images\">{cells}</div></section>\n",
+            "<section class=\"frame\"><h2>{} frame {}</h2><p>{}</p><div class=\"images\">{cells}</div></section>",
             escape(&r.scene),
             r.frame,
             escape(&figures)

@@ -151,17 +151,8 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
             Ok(())
         },
     );
-    for prop in [
-        "ambient",
-        "diffuse",
-        "specular",
-        "shininess",
-        "shading",
-        "bands",
-        "edge",
-        "edge_color",
-        "vertex_colors",
-    ] {
+    // Every option but `shader` (registered above, since it reads a file) is set the same way.
+    for &prop in OPTIONS.iter().filter(|&&p| p != "shader") {
         let b = builder.clone();
         engine.register_fn(
             format!("set${prop}"),

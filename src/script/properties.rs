@@ -319,26 +319,20 @@ fn drop_keys(node: &mut crate::scene::Node, prop: &str) {
 /// camera's near plane before its far plane.
 pub fn validate(b: &Builder, id: NodeId) -> Result<(), String> {
     match &b.scene.nodes[id].kind {
-        NodeKind::Light(Light { kind: LightKind::Spot { inner, outer, .. }, .. }) => {
-            if inner.base > outer.base {
-                return Err(format!(
-                    "inner ({}) is larger than outer ({}); the inner cone must lie within the \
-                     outer one",
-                    inner.base, outer.base
-                ));
-            }
+        NodeKind::Light(Light { kind: LightKind::Spot { inner, outer, .. }, .. })
+            if inner.base > outer.base =>
+        {
+            Err(format!(
+                "inner ({}) is larger than outer ({}); the inner cone must lie within the outer \
+                 one",
+                inner.base, outer.base
+            ))
         }
-        NodeKind::Camera(camera) => {
-            if camera.near >= camera.far {
-                return Err(format!(
-                    "near ({}) must be less than far ({})",
-                    camera.near, camera.far
-                ));
-            }
+        NodeKind::Camera(camera) if camera.near >= camera.far => {
+            Err(format!("near ({}) must be less than far ({})", camera.near, camera.far))
         }
-        _ => {}
+        _ => Ok(()),
     }
-    Ok(())
 }
 
 /// The current value of a property: the value set, or inside `update` the value of the

@@ -172,8 +172,11 @@ mod tests {
     use super::*;
     use std::mem::{offset_of, size_of};
 
-    /// naga's layout of the shader's structs: (name -> (size, [(member, offset)])).
-    fn wgsl_layouts() -> Vec<(String, u32, Vec<(String, u32)>)> {
+    /// A struct's layout: (name, size, [(member, offset)]).
+    type Layout = (String, u32, Vec<(String, u32)>);
+
+    /// naga's layout of the shader's structs.
+    fn wgsl_layouts() -> Vec<Layout> {
         let source = include_str!("../../../shaders/phong.wgsl");
         let module = naga::front::wgsl::parse_str(source).expect("phong.wgsl parses");
         let mut layouter = naga::proc::Layouter::default();
