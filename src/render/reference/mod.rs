@@ -148,8 +148,9 @@ impl ReferenceRenderer {
         if let Some(shader) = scene.shaders.first() {
             return Err(crate::Error::located(
                 crate::SourceLoc::file_only(shader.path.as_path()),
-                "a material uses this WGSL shader, which the CPU reference renderer cannot \
-                 run; render on a GPU backend (--backend vulkan or gl)",
+                "a material uses this WGSL shader, which only a GPU runs: the CPU reference \
+                 renderer (--backend cpu, --verify, footlight bench) cannot; render the scene \
+                 on a GPU backend, without --verify",
             ));
         }
         let s = &scene.settings;
