@@ -37,6 +37,9 @@ pub enum Command {
     /// Render one picture per example script, a contact sheet of each animated one, and
     /// the page that shows them (docs/gallery.md, images in docs/gallery/).
     Gallery(GalleryArgs),
+    /// Serve the live preview page over a folder of frames already on disk (updates when
+    /// its manifest.json or status.json changes).
+    Serve(ServeArgs),
     /// Error figures between two images (PNG or EXR), and a difference picture.
     Compare(CompareArgs),
     /// List the adapters and backends found, the one that would be used and why.
@@ -130,11 +133,31 @@ pub struct WatchArgs {
     /// containers and VMs where file events do not arrive).
     #[arg(long)]
     pub poll: bool,
-    /// Print nothing but errors.
+    /// Serve a live preview page of the frames at ADDR while watching [default:
+    /// 127.0.0.1:7878; 127.0.0.1:0 picks a free port]. Give the script before it.
+    #[arg(
+        long,
+        value_name = "ADDR",
+        num_args = 0..=1,
+        default_missing_value = crate::serve::DEFAULT_ADDR
+    )]
+    pub serve: Option<std::net::SocketAddr>,
+    /// Print nothing but errors (and the preview's address).
     #[arg(long, short)]
     pub quiet: bool,
     #[command(flatten)]
     pub limits: LimitArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct ServeArgs {
+    /// The folder to show: a render's or watch's output folder, a CI artifact, a
+    /// `footlight check` report.
+    pub dir: PathBuf,
+    /// Where to listen; 127.0.0.1:0 picks a free port. Another address than loopback is
+    /// reachable from other machines (read-only).
+    #[arg(long, value_name = "ADDR", default_value = crate::serve::DEFAULT_ADDR)]
+    pub addr: std::net::SocketAddr,
 }
 
 #[derive(Debug, Args)]

@@ -19,6 +19,7 @@ pub mod output;
 pub mod render;
 pub mod scene;
 pub mod script;
+pub mod serve;
 pub mod watch;
 
 pub use error::{Error, Result, SourceLoc};

@@ -17,7 +17,12 @@ pub fn run(args: &WatchArgs) -> anyhow::Result<()> {
     render.compression = args.png_compression;
     render.limits = args.limits.limits();
     render.quiet = args.quiet;
-    let job = WatchJob { render, debounce: Duration::from_millis(args.debounce), poll: args.poll };
+    let job = WatchJob {
+        render,
+        debounce: Duration::from_millis(args.debounce),
+        poll: args.poll,
+        serve: args.serve,
+    };
 
     let (sender, receiver) = std::sync::mpsc::channel();
     let stop = Arc::new(AtomicBool::new(false));

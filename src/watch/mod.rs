@@ -33,6 +33,7 @@ use crate::output::{AdapterRecord, FrameRecord, Manifest};
 use crate::render::gpu::ShaderSource;
 use crate::scene::{FrameState, ObjReload, Scene, Settings};
 use crate::script::load_scene;
+use crate::serve::Preview;
 use crate::{Error, Result};
 
 /// A watch: the render it repeats, and how files are watched.
@@ -43,6 +44,8 @@ pub struct WatchJob {
     pub debounce: Duration,
     /// Poll the files instead of using the OS's file events.
     pub poll: bool,
+    /// Serve the preview page at this address (`--serve`).
+    pub serve: Option<std::net::SocketAddr>,
 }
 
 /// How long a file that became empty or disappeared is given to come back before that
@@ -76,6 +79,9 @@ struct Applied {
     rendered: usize,
     written: usize,
     removed: usize,
+    /// The frame files written and removed, for the preview's event.
+    written_files: Vec<String>,
+    removed_files: Vec<String>,
     first_done: Option<Instant>,
     last_done: Option<Instant>,
     /// Ended early for a newer change or Ctrl-C.
@@ -99,6 +105,8 @@ struct Session<'a> {
     watcher: FileWatcher,
     stop: Arc<AtomicBool>,
     touched: Arc<AtomicBool>,
+    /// The preview server, told after each reload (frames and status are on disk first).
+    preview: Option<Preview>,
 }
 
 /// Runs the watch until `stop` is set (Ctrl-C) or a [`Message::Stop`] arrives. Returns an
@@ -112,6 +120,11 @@ pub fn run(
 ) -> Result<()> {
     let out = &job.render.out;
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let preview = job.serve.map(|addr| Preview::start(addr, out)).transpose()?;
+    if let Some(preview) = &preview {
+        // Printed even with --quiet: with port 0 it is the only way to know the address.
+        eprintln!("{}", preview.announce());
+    }
     let touched = Arc::new(AtomicBool::new(false));
     let inputs = Inputs::default();
     let watcher =
@@ -140,6 +153,7 @@ pub fn run(
         watcher,
         stop: stop.clone(),
         touched: touched.clone(),
+        preview,
     };
     session.watch_inputs(&[])?;
     if !job.render.quiet {
@@ -334,8 +348,10 @@ impl Session<'_> {
             n => format!("reload {n}"),
         };
         let heading = if self.reload == 0 { label.clone() } else { format!("{label} ({trigger})") };
+        let mut changed: (Vec<String>, Vec<String>) = Default::default();
         match result {
             Ok(applied) => {
+                changed = (applied.written_files.clone(), applied.removed_files.clone());
                 let frames = match applied.frames {
                     1 => "1 frame".to_string(),
                     n => format!("{n} frames"),
@@ -411,6 +427,16 @@ impl Session<'_> {
             }
         }
         self.write_status();
+        if let Some(preview) = &self.preview {
+            // After the frames, the manifest and status.json are on disk: a page that
+            // reads them on this event sees this reload whole.
+            let state = match self.status.state {
+                State::Ok => "ok",
+                State::Error => "error",
+                State::Rendering => "rendering",
+            };
+            preview.publish_reload(self.reload, state, &changed.0, &changed.1);
+        }
         self.reload += 1;
         Ok(())
     }
@@ -593,6 +619,13 @@ impl Session<'_> {
             rendered: done.frames.len(),
             written: done.frames.iter().filter(|f| f.written).count(),
             removed: 0,
+            written_files: done
+                .frames
+                .iter()
+                .filter(|f| f.written)
+                .map(|f| f.record.file.clone())
+                .collect(),
+            removed_files: Vec::new(),
             first_done: done.frames.iter().find(|f| f.written).map(|f| f.done),
             last_done: done.frames.iter().rev().find(|f| f.written).map(|f| f.done),
             stopped: done.stopped,
@@ -619,6 +652,7 @@ impl Session<'_> {
                 if let Some(d) = self.disk.remove(&index) {
                     if std::fs::remove_file(out.join(&d.record.file)).is_ok() {
                         applied.removed += 1;
+                        applied.removed_files.push(d.record.file);
                     }
                 }
             }

@@ -1,0 +1,480 @@
+//! The browser preview (`footlight watch --serve`, `footlight serve DIR`) as a user meets
+//! it: real child processes on ephemeral ports, raw HTTP requests, a real event stream, and
+//! headless Chromium driven through the DevTools protocol. Every wait has a deadline and
+//! every child is killed when its test ends.
+
+mod common;
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::{TcpListener, TcpStream};
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use common::TestProject;
+
+const DEADLINE: Duration = Duration::from_secs(60);
+
+const SCENE: &str = r#"
+settings(#{ width: 64, height: 48, background: rgb(0.1, 0.1, 0.1) });
+camera(#{ position: vec3(0, 0, 4), target: vec3(0, 0, 0), fov: 50 });
+sphere(#{ radius: 1, material: material(#{ diffuse: rgb(0.8, 0.3, 0.2) }) });
+point_light(#{ position: vec3(2, 2, 3) });
+"#;
+
+/// A footlight child process, what it printed on stderr, and the preview's address.
+struct Served {
+    child: Child,
+    lines: Arc<Mutex<Vec<String>>>,
+    addr: String,
+}
+
+impl Served {
+    fn start(dir: &Path, args: &[&str]) -> Served {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_footlight"))
+            .args(args)
+            .current_dir(dir)
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("footlight starts");
+        let lines = Arc::new(Mutex::new(Vec::new()));
+        let stderr = child.stderr.take().unwrap();
+        let sink = lines.clone();
+        std::thread::spawn(move || {
+            for line in BufReader::new(stderr).lines().map_while(|l| l.ok()) {
+                sink.lock().unwrap().push(line);
+            }
+        });
+        let mut served = Served { child, lines, addr: String::new() };
+        let text = served.wait_for("the preview's address", |t| t.contains("preview: http://"));
+        let at = text.find("preview: http://").unwrap() + "preview: http://".len();
+        served.addr = text[at..].split('/').next().unwrap().to_string();
+        served
+    }
+
+    fn text(&self) -> String {
+        self.lines.lock().unwrap().join("\n")
+    }
+
+    fn wait_for(&mut self, what: &str, done: impl Fn(&str) -> bool) -> String {
+        let start = Instant::now();
+        loop {
+            let text = self.text();
+            if done(&text) {
+                return text;
+            }
+            if let Some(status) = self.child.try_wait().unwrap() {
+                panic!("footlight ended ({status}) before {what}:\n{text}");
+            }
+            assert!(start.elapsed() < DEADLINE, "no {what} within {DEADLINE:?}:\n{text}");
+            std::thread::sleep(Duration::from_millis(20));
+        }
+    }
+}
+
+impl Drop for Served {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// A raw HTTP/1.1 request: (status, headers in lower case, body).
+fn request(addr: &str, method: &str, path: &str) -> (u16, String, Vec<u8>) {
+    let mut stream = TcpStream::connect(addr).expect("connects");
+    stream.set_read_timeout(Some(DEADLINE)).unwrap();
+    write!(stream, "{method} {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n")
+        .unwrap();
+    // Read to the end of the body: Content-Length when given (a server may keep the
+    // connection open despite `Connection: close`), else to the end of the stream.
+    let mut bytes = Vec::new();
+    let mut chunk = [0u8; 8192];
+    loop {
+        if let Some(split) = bytes.windows(4).position(|w| w == b"\r\n\r\n") {
+            let head = String::from_utf8_lossy(&bytes[..split]).to_lowercase();
+            let length = head
+                .lines()
+                .find_map(|l| l.strip_prefix("content-length:"))
+                .and_then(|v| v.trim().parse::<usize>().ok());
+            if length.is_some_and(|n| bytes.len() >= split + 4 + n) {
+                break;
+            }
+        }
+        let n = stream.read(&mut chunk).unwrap();
+        if n == 0 {
+            break;
+        }
+        bytes.extend_from_slice(&chunk[..n]);
+    }
+    let split = bytes.windows(4).position(|w| w == b"\r\n\r\n").expect("a response head");
+    let head = String::from_utf8_lossy(&bytes[..split]).to_lowercase();
+    let status = head.split(' ').nth(1).and_then(|s| s.parse().ok()).expect("a status");
+    (status, head, bytes[split + 4..].to_vec())
+}
+
+fn get(addr: &str, path: &str) -> (u16, String, Vec<u8>) {
+    request(addr, "GET", path)
+}
+
+/// A project with SCENE rendered into out/.
+fn rendered_project() -> TestProject {
+    let project = TestProject::new();
+    project.write("scene.rhai", SCENE);
+    let o = Command::new(env!("CARGO_BIN_EXE_footlight"))
+        .args([
+            "render",
+            "scene.rhai",
+            "--out",
+            "out",
+            "-q",
+            "--backend",
+            common::test_backend().name(),
+        ])
+        .current_dir(project.root())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    project
+}
+
+#[test]
+fn serve_shows_a_rendered_folder_and_nothing_outside_it() {
+    if common::gpu("serve a folder").is_none() {
+        return;
+    }
+    let project = rendered_project();
+    project.write("secret.png", "not for the browser");
+    #[cfg(unix)]
+    std::os::unix::fs::symlink(project.path("secret.png"), project.path("out/link.png")).unwrap();
+    let served = Served::start(project.root(), &["serve", "out", "--addr", "127.0.0.1:0"]);
+    let addr = &served.addr;
+
+    let (status, head, page) = get(addr, "/");
+    assert_eq!(status, 200);
+    assert!(head.contains("content-type: text/html"), "{head}");
+    assert!(String::from_utf8_lossy(&page).contains("footlight preview"));
+    let (status, head, png) = get(addr, "/frames/frame_0000.png?v=1");
+    assert_eq!(status, 200);
+    assert!(head.contains("content-type: image/png"), "{head}");
+    assert_eq!(png, std::fs::read(project.path("out/frame_0000.png")).unwrap());
+    let (status, _, manifest) = get(addr, "/manifest.json");
+    assert_eq!(status, 200);
+    let manifest: serde_json::Value = serde_json::from_slice(&manifest).unwrap();
+    assert_eq!(manifest["frames"][0]["file"], "frame_0000.png");
+    let (status, _, list) = get(addr, "/frames.json");
+    assert_eq!(status, 200);
+    assert_eq!(
+        serde_json::from_slice::<serde_json::Value>(&list).unwrap()["frames"][0],
+        "frame_0000.png"
+    );
+    assert_eq!(get(addr, "/status.json").0, 404, "a render writes no status.json");
+
+    for outside in [
+        "/frames/../secret.png",
+        "/frames/..%2fsecret.png",
+        "/frames/%2e%2e%2fsecret.png",
+        "/frames/%2E%2E%2Fsecret.png",
+        "/frames/%2fetc%2fpasswd",
+        "/frames//etc/passwd",
+        "/../secret.png",
+        "/%2e%2e/secret.png",
+        "/secret.png",
+        "/frames/link.png",
+        "/frames/",
+        "/out/",
+        "/scene.rhai",
+    ] {
+        let (status, _, body) = get(addr, outside);
+        assert_eq!(status, 404, "{outside}");
+        assert!(!String::from_utf8_lossy(&body).contains("not for the browser"), "{outside}");
+    }
+    assert_eq!(request(addr, "POST", "/").0, 405, "read-only");
+    assert_eq!(request(addr, "DELETE", "/frames/frame_0000.png").0, 405, "read-only");
+    assert!(project.path("out/frame_0000.png").exists());
+}
+
+#[test]
+fn an_address_in_use_is_an_error_that_names_it() {
+    let project = TestProject::new();
+    std::fs::create_dir(project.path("out")).unwrap();
+    let taken = TcpListener::bind("127.0.0.1:0").unwrap();
+    let addr = taken.local_addr().unwrap().to_string();
+    let o = Command::new(env!("CARGO_BIN_EXE_footlight"))
+        .args(["serve", "out", "--addr", &addr])
+        .current_dir(project.root())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains(&addr) && stderr.contains("in use"), "{stderr}");
+    assert!(stderr.contains("127.0.0.1:0"), "says how to get a free port: {stderr}");
+}
+
+#[test]
+fn an_address_other_than_loopback_is_announced_as_reachable() {
+    let project = TestProject::new();
+    std::fs::create_dir(project.path("out")).unwrap();
+    let mut served = Served::start(project.root(), &["serve", "out", "--addr", "0.0.0.0:0"]);
+    let text = served.wait_for("the warning", |t| t.contains("other machines"));
+    assert!(text.contains("warning"), "{text}");
+}
+
+/// Reads one server-sent event (name, data) from an open `/events` stream.
+fn next_event(stream: &mut BufReader<TcpStream>) -> (String, serde_json::Value) {
+    let (mut name, mut data) = (String::new(), String::new());
+    loop {
+        let mut line = String::new();
+        assert!(stream.read_line(&mut line).unwrap() > 0, "the event stream closed");
+        let line = line.trim_end();
+        if let Some(n) = line.strip_prefix("event: ") {
+            name = n.to_string();
+        } else if let Some(d) = line.strip_prefix("data: ") {
+            data = d.to_string();
+        } else if line.is_empty() && !name.is_empty() {
+            return (name, serde_json::from_str(&data).unwrap());
+        }
+    }
+}
+
+fn open_events(addr: &str) -> BufReader<TcpStream> {
+    let mut stream = TcpStream::connect(addr).unwrap();
+    stream.set_read_timeout(Some(DEADLINE)).unwrap();
+    write!(stream, "GET /events HTTP/1.1\r\nHost: {addr}\r\n\r\n").unwrap();
+    let mut reader = BufReader::new(stream);
+    let mut status = String::new();
+    reader.read_line(&mut status).unwrap();
+    assert!(status.starts_with("HTTP/1.1 200"), "{status}");
+    let mut head = String::new();
+    while reader.read_line(&mut head).unwrap() > 2 && !head.ends_with("\r\n\r\n") {}
+    assert!(head.to_lowercase().contains("content-type: text/event-stream"), "{head}");
+    reader
+}
+
+#[test]
+fn watch_serve_sends_an_event_once_the_new_frames_are_on_disk() {
+    if common::gpu("watch --serve events").is_none() {
+        return;
+    }
+    let project = TestProject::new();
+    project.write("scene.rhai", SCENE);
+    let backend = common::test_backend().name();
+    let mut served = Served::start(
+        project.root(),
+        &["watch", "scene.rhai", "--serve", "127.0.0.1:0", "--out", "out", "--backend", backend],
+    );
+    served.wait_for("the first render", |t| t.contains("start: "));
+    let before = std::fs::read(project.path("out/frame_0000.png")).unwrap();
+    let mut events = open_events(&served.addr);
+
+    project.write("scene.rhai", &SCENE.replace("rgb(0.8, 0.3, 0.2)", "rgb(0.2, 0.3, 0.8)"));
+    let (name, data) = next_event(&mut events);
+    // The frame named is already the new one on disk when the event arrives.
+    let after = std::fs::read(project.path("out/frame_0000.png")).unwrap();
+    assert_eq!(name, "reload");
+    assert_eq!(data["state"], "ok", "{data}");
+    assert_eq!(data["reload"], 1, "{data}");
+    assert_eq!(data["frames"], serde_json::json!(["frame_0000.png"]), "{data}");
+    assert_ne!(after, before);
+
+    project.write("scene.rhai", &SCENE.replace("point_light(", "point_light(#{ oops"));
+    let (_, data) = next_event(&mut events);
+    assert_eq!(data["state"], "error", "{data}");
+    assert_eq!(data["frames"], serde_json::json!([]), "{data}");
+    let (_, _, status) = get(&served.addr, "/status.json");
+    let status: serde_json::Value = serde_json::from_slice(&status).unwrap();
+    assert_eq!(status["state"], "error");
+    assert_eq!(std::fs::read(project.path("out/frame_0000.png")).unwrap(), after, "kept");
+}
+
+/// Chromium for the browser test: /usr/bin/chromium (Debian package chromium).
+fn chromium() -> Option<&'static str> {
+    let path = "/usr/bin/chromium";
+    if Path::new(path).exists() {
+        return Some(path);
+    }
+    common::not_run("preview in chromium", "/usr/bin/chromium (Debian package chromium) is absent")
+}
+
+/// Headless Chromium with one page, driven through the DevTools protocol.
+struct Browser {
+    child: Child,
+    socket: tungstenite::WebSocket<tungstenite::stream::MaybeTlsStream<TcpStream>>,
+    next_id: u64,
+    _profile: tempfile::TempDir,
+}
+
+impl Browser {
+    fn start(path: &str) -> Browser {
+        let profile = tempfile::tempdir().unwrap();
+        let child = Command::new(path)
+            .args([
+                "--headless",
+                "--no-sandbox",
+                "--disable-gpu",
+                "--disable-background-networking",
+                "--disable-component-update",
+                "--disable-sync",
+                "--no-first-run",
+                "--remote-debugging-port=0",
+            ])
+            .arg(format!("--user-data-dir={}", profile.path().display()))
+            .arg("about:blank")
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("chromium starts");
+        // Chromium writes the port it chose into the profile.
+        let port_file = profile.path().join("DevToolsActivePort");
+        let start = Instant::now();
+        let port = loop {
+            if let Some(port) = std::fs::read_to_string(&port_file)
+                .ok()
+                .and_then(|t| t.lines().next().map(String::from))
+                .filter(|p| !p.is_empty())
+            {
+                break port;
+            }
+            assert!(start.elapsed() < DEADLINE, "chromium wrote no DevToolsActivePort");
+            std::thread::sleep(Duration::from_millis(50));
+        };
+        let (_, _, list) = get(&format!("127.0.0.1:{port}"), "/json/list");
+        let targets: serde_json::Value = serde_json::from_slice(&list).unwrap();
+        let page = targets
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|t| t["type"] == "page")
+            .expect("a page target");
+        let url = page["webSocketDebuggerUrl"].as_str().unwrap();
+        let (socket, _) = tungstenite::connect(url).expect("DevTools connects");
+        if let tungstenite::stream::MaybeTlsStream::Plain(s) = socket.get_ref() {
+            s.set_read_timeout(Some(DEADLINE)).unwrap();
+        }
+        Browser { child, socket, next_id: 0, _profile: profile }
+    }
+
+    /// Sends a DevTools command and returns its result.
+    fn call(&mut self, method: &str, params: serde_json::Value) -> serde_json::Value {
+        self.next_id += 1;
+        let id = self.next_id;
+        let message = serde_json::json!({ "id": id, "method": method, "params": params });
+        self.socket.send(tungstenite::Message::Text(message.to_string().into())).unwrap();
+        loop {
+            let reply = self.socket.read().expect("a DevTools reply");
+            let Ok(text) = reply.into_text() else { continue };
+            let value: serde_json::Value = serde_json::from_str(text.as_str()).unwrap();
+            if value["id"] == id {
+                assert!(value.get("error").is_none(), "{method}: {value}");
+                return value["result"].clone();
+            }
+        }
+    }
+
+    /// Evaluates a JavaScript expression in the page and returns its (JSON) value.
+    fn eval(&mut self, expression: &str) -> serde_json::Value {
+        let result = self.call(
+            "Runtime.evaluate",
+            serde_json::json!({ "expression": expression, "returnByValue": true, "awaitPromise": true }),
+        );
+        result["result"]["value"].clone()
+    }
+
+    /// Waits until `expression` is true in the page; returns the page's state then.
+    fn wait_until(&mut self, what: &str, expression: &str) -> serde_json::Value {
+        let start = Instant::now();
+        loop {
+            if self.eval(expression) == serde_json::Value::Bool(true) {
+                return self.eval(PAGE_STATE);
+            }
+            if start.elapsed() > DEADLINE {
+                panic!("the page never showed {what}: {}", self.eval(PAGE_STATE));
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+}
+
+impl Drop for Browser {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// What the page shows: its identity, updates, image and a hash of the image's pixels as
+/// the browser decoded them.
+const PAGE_STATE: &str = r#"(() => {
+  const f = window.footlight || {};
+  const img = document.getElementById("frame");
+  let hash = null;
+  if (img && img.complete && img.naturalWidth > 0) {
+    const c = document.createElement("canvas");
+    c.width = img.naturalWidth; c.height = img.naturalHeight;
+    const g = c.getContext("2d");
+    g.drawImage(img, 0, 0);
+    const d = g.getImageData(0, 0, c.width, c.height).data;
+    hash = 0;
+    for (let k = 0; k < d.length; k++) hash = (Math.imul(hash, 31) + d[k]) >>> 0;
+  }
+  return { loadId: f.loadId, updates: f.updates, loaded: f.loaded, shown: f.shown, error: f.error,
+           dimmed: img ? img.classList.contains("dimmed") : null, hash, width: img ? img.naturalWidth : 0 };
+})()"#;
+
+#[test]
+fn the_preview_page_updates_itself_after_an_edit_and_shows_an_error_over_the_last_frame() {
+    let test = "preview in chromium";
+    if common::gpu(test).is_none() {
+        return;
+    }
+    let Some(path) = chromium() else { return };
+    let project = TestProject::new();
+    project.write("scene.rhai", SCENE);
+    let backend = common::test_backend().name();
+    let mut served = Served::start(
+        project.root(),
+        &["watch", "scene.rhai", "--serve", "127.0.0.1:0", "--out", "out", "--backend", backend],
+    );
+    served.wait_for("the first render", |t| t.contains("start: "));
+    let mut browser = Browser::start(path);
+    browser.call("Page.navigate", serde_json::json!({ "url": format!("http://{}/", served.addr) }));
+    let first = browser.wait_until(
+        "the first frame",
+        &format!("(() => {{ const s = {PAGE_STATE}; return s.loaded >= 1 && s.width === 64; }})()"),
+    );
+    assert!(first["hash"].is_u64(), "{first}");
+
+    // A script edit: the image changes, with no page reload (same loadId).
+    project.write("scene.rhai", &SCENE.replace("rgb(0.8, 0.3, 0.2)", "rgb(0.2, 0.3, 0.8)"));
+    let hash = first["hash"].clone();
+    let updated = browser.wait_until(
+        "the new frame",
+        &format!(
+            "(() => {{ const s = {PAGE_STATE}; return s.updates >= 1 && s.hash !== null && s.hash !== {hash}; }})()"
+        ),
+    );
+    assert_eq!(updated["loadId"], first["loadId"], "the page was not reloaded: {updated}");
+    assert_ne!(updated["hash"], first["hash"], "{updated}");
+
+    // A broken script: the error text over the last good frame, dimmed.
+    project.write("scene.rhai", &SCENE.replace("point_light(", "point_light(#{ oops"));
+    let broken = browser.wait_until(
+        "the error",
+        "window.footlight.error.includes('scene.rhai:') && document.getElementById('frame').classList.contains('dimmed')",
+    );
+    let error = broken["error"].as_str().unwrap_or_default().to_string();
+    assert!(error.contains("script error at"), "{error}");
+    assert!(error.contains("point_light(#{ oops"), "the offending line: {error}");
+    assert_eq!(broken["loadId"], first["loadId"]);
+    assert_eq!(broken["hash"], updated["hash"], "the last good frame stays shown");
+
+    // Fixed: the error goes.
+    project.write("scene.rhai", SCENE);
+    browser.wait_until(
+        "the error cleared",
+        "window.footlight.error === '' && !document.getElementById('frame').classList.contains('dimmed')",
+    );
+}
