@@ -436,7 +436,7 @@ mod tests {
         assert_eq!(events.subscribers(), 1, "the stalled one was dropped, the reader kept");
         // The stalled client still gets what was queued, then sees it was dropped.
         assert_eq!(stalled.try_iter().count(), CLIENT_QUEUE);
-        assert!(matches!(stalled.recv(), Err(_)));
+        assert!(stalled.recv().is_err());
     }
 
     #[test]
