@@ -97,6 +97,28 @@ fn start(project: &Project, extra: &[&str], debounce: u64) -> Watch {
     Watch { child, out }
 }
 
+/// What an open preview tab does, on a thread: follow the event stream and fetch the
+/// frame after each event, so the cost of serving shows in the reload figures.
+fn follow_like_a_page(addr: &str) {
+    use std::io::{BufRead, BufReader, Read, Write};
+    let addr = addr.to_string();
+    std::thread::spawn(move || {
+        let Ok(mut stream) = std::net::TcpStream::connect(&addr) else { return };
+        let _ = write!(stream, "GET /events HTTP/1.1\r\nHost: {addr}\r\n\r\n");
+        for line in BufReader::new(stream).lines().map_while(|l| l.ok()) {
+            if line.starts_with("data:") {
+                if let Ok(mut frame) = std::net::TcpStream::connect(&addr) {
+                    let _ = write!(
+                        frame,
+                        "GET /frames/frame_0000.png HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n"
+                    );
+                    let _ = frame.read_to_end(&mut Vec::new());
+                }
+            }
+        }
+    });
+}
+
 struct Sample {
     first: f64,
     last: f64,
@@ -186,14 +208,24 @@ fn main() {
 
     println!("machine: {}", common::machine());
     let mut adapter_shown = false;
-    let cases: [(&str, &[&str], u64); 4] = [
+    let free = std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap();
+    let serve = free.to_string();
+    let cases: [(&str, &[&str], u64); 5] = [
         ("demo 640x360, frame 0 only, debounce 25 ms", &["--frame", "0"], 25),
+        (
+            "demo 640x360, frame 0, debounce 25, --serve + a page",
+            &["--frame", "0", "--serve", &serve],
+            25,
+        ),
         ("demo 640x360, frame 0 only, debounce 5 ms", &["--frame", "0"], 5),
         ("demo 640x360, frame 0 only, debounce 100 ms", &["--frame", "0"], 100),
         ("demo 640x360, all 48 frames, debounce 25 ms", &[], 25),
     ];
     for (name, extra, debounce) in cases {
         let watch = start(&project, extra, debounce);
+        if extra.contains(&"--serve") {
+            follow_like_a_page(&serve);
+        }
         if !adapter_shown {
             let manifest: serde_json::Value = serde_json::from_str(
                 &std::fs::read_to_string(watch.out.join("manifest.json")).unwrap(),
@@ -207,6 +239,9 @@ fn main() {
         report(&format!("{name}: shader edit"), &shader);
         drop(watch);
         let watch = start(&project, extra, debounce);
+        if extra.contains(&"--serve") {
+            follow_like_a_page(&serve);
+        }
         let script = run_case(&watch, &project, "scripts/demo.rhai", &script_a, &script_b, rounds);
         report(&format!("{name}: script edit"), &script);
     }

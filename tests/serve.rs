@@ -298,9 +298,19 @@ fn chromium() -> Option<&'static str> {
     common::not_run("preview in chromium", "/usr/bin/chromium (Debian package chromium) is absent")
 }
 
+/// A child process killed when dropped, so a test that fails half-way leaves none behind.
+struct KillOnDrop(Child);
+
+impl Drop for KillOnDrop {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
 /// Headless Chromium with one page, driven through the DevTools protocol.
 struct Browser {
-    child: Child,
+    _child: KillOnDrop,
     socket: tungstenite::WebSocket<tungstenite::stream::MaybeTlsStream<TcpStream>>,
     next_id: u64,
     _profile: tempfile::TempDir,
@@ -327,6 +337,7 @@ impl Browser {
             .stderr(Stdio::null())
             .spawn()
             .expect("chromium starts");
+        let child = KillOnDrop(child);
         // Chromium writes the port it chose into the profile.
         let port_file = profile.path().join("DevToolsActivePort");
         let start = Instant::now();
@@ -354,7 +365,7 @@ impl Browser {
         if let tungstenite::stream::MaybeTlsStream::Plain(s) = socket.get_ref() {
             s.set_read_timeout(Some(DEADLINE)).unwrap();
         }
-        Browser { child, socket, next_id: 0, _profile: profile }
+        Browser { _child: child, socket, next_id: 0, _profile: profile }
     }
 
     /// Sends a DevTools command and returns its result.
@@ -395,13 +406,6 @@ impl Browser {
             }
             std::thread::sleep(Duration::from_millis(50));
         }
-    }
-}
-
-impl Drop for Browser {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
     }
 }
 
