@@ -192,6 +192,16 @@ fn serve_shows_a_rendered_folder_and_nothing_outside_it() {
         assert!(!String::from_utf8_lossy(&body).contains("not for the browser"), "{outside}");
     }
     assert_eq!(request(addr, "POST", "/").0, 405, "read-only");
+    // A page elsewhere pointing its own name at 127.0.0.1 (DNS rebinding) gets nothing.
+    let mut stream = TcpStream::connect(addr.as_str()).unwrap();
+    write!(
+        stream,
+        "GET /manifest.json HTTP/1.1\r\nHost: evil.example:80\r\nConnection: close\r\n\r\n"
+    )
+    .unwrap();
+    let mut reply = String::new();
+    stream.read_to_string(&mut reply).unwrap();
+    assert!(reply.starts_with("HTTP/1.1 403"), "{reply}");
     assert_eq!(request(addr, "DELETE", "/frames/frame_0000.png").0, 405, "read-only");
     assert!(project.path("out/frame_0000.png").exists());
 }

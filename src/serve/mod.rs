@@ -220,7 +220,25 @@ fn bind_error(addr: SocketAddr, e: &(dyn std::error::Error + 'static)) -> Error 
     }
 }
 
+/// Whether a request's `Host` header may be answered by a server bound to `bound`. On
+/// loopback only a loopback name with the server's port is: a web page elsewhere that
+/// points its own domain name at 127.0.0.1 (DNS rebinding) gets nothing. On another
+/// address, which the user chose to expose, any host is.
+pub fn host_allowed(bound: SocketAddr, host: Option<&str>) -> bool {
+    if !bound.ip().is_loopback() {
+        return true;
+    }
+    let Some(host) = host else { return false };
+    let (name, port) = match host.rsplit_once(':') {
+        Some((name, port)) if !name.ends_with(':') => (name, port.parse::<u16>().ok()),
+        _ => (host, Some(80)),
+    };
+    ["127.0.0.1", "localhost", "[::1]"].contains(&name.to_ascii_lowercase().as_str())
+        && port == Some(bound.port())
+}
+
 fn accept(server: Arc<tiny_http::Server>, dir: Arc<PathBuf>, events: Arc<Events>) {
+    let bound = server.server_addr().to_ip();
     let busy = Arc::new(AtomicUsize::new(0));
     for request in server.incoming_requests() {
         if busy.fetch_add(1, Ordering::SeqCst) >= MAX_REQUESTS {
@@ -231,7 +249,7 @@ fn accept(server: Arc<tiny_http::Server>, dir: Arc<PathBuf>, events: Arc<Events>
         let (dir, events, busy) = (dir.clone(), events.clone(), busy.clone());
         let spawned =
             std::thread::Builder::new().name("footlight-request".into()).spawn(move || {
-                handle(request, &dir, &events);
+                handle(request, &dir, &events, bound);
                 busy.fetch_sub(1, Ordering::SeqCst);
             });
         if spawned.is_err() {
@@ -279,8 +297,16 @@ fn bytes_response(
     )
 }
 
-fn handle(request: tiny_http::Request, dir: &Path, events: &Events) {
+fn handle(request: tiny_http::Request, dir: &Path, events: &Events, bound: Option<SocketAddr>) {
     use tiny_http::Method;
+    let host = request.headers().iter().find(|h| h.field.equiv("Host")).map(|h| h.value.as_str());
+    if bound.is_some_and(|b| !host_allowed(b, host)) {
+        let _ = request.respond(text_response(
+            403,
+            "this preview answers only to the address it listens on (127.0.0.1 or localhost)",
+        ));
+        return;
+    }
     if !matches!(request.method(), Method::Get | Method::Head) {
         let _ = request.respond(text_response(405, "read-only: only GET and HEAD"));
         return;
@@ -437,6 +463,20 @@ mod tests {
         // The stalled client still gets what was queued, then sees it was dropped.
         assert_eq!(stalled.try_iter().count(), CLIENT_QUEUE);
         assert!(stalled.recv().is_err());
+    }
+
+    #[test]
+    fn on_loopback_only_loopback_hosts_with_the_port_are_answered() {
+        let bound: SocketAddr = "127.0.0.1:7878".parse().unwrap();
+        for ok in ["127.0.0.1:7878", "localhost:7878", "LOCALHOST:7878", "[::1]:7878"] {
+            assert!(host_allowed(bound, Some(ok)), "{ok}");
+        }
+        for bad in ["evil.example:7878", "127.0.0.1:80", "127.0.0.1", "localhost.evil:7878", ""] {
+            assert!(!host_allowed(bound, Some(bad)), "{bad}");
+        }
+        assert!(!host_allowed(bound, None));
+        let exposed: SocketAddr = "0.0.0.0:7878".parse().unwrap();
+        assert!(host_allowed(exposed, Some("my-machine.lan:7878")));
     }
 
     #[test]
