@@ -284,11 +284,13 @@ fn same_look(a: &Scene, b: &Scene) -> bool {
 }
 
 /// The step an error belongs to, from the file it is in.
-fn stage_of(error: &Error, script: &Path, shader: &Path) -> Stage {
+fn stage_of(error: &Error, script: &Path, shader: &Path, scene: &Scene) -> Stage {
+    let key = |p: &Path| files::watch_key(p);
     match error.location() {
-        Some(loc) if files::watch_key(&loc.file) == files::watch_key(script) => Stage::Script,
-        Some(loc) if files::watch_key(&loc.file) == files::watch_key(shader) => Stage::Shader,
-        Some(loc) if loc.file.extension().is_some_and(|e| e == "wgsl") => Stage::Shader,
+        Some(loc) if key(&loc.file) == key(script) => Stage::Script,
+        Some(loc) if key(&loc.file) == key(shader) => Stage::Shader,
+        // A material's own shader, which the pipeline build reports in its file.
+        Some(loc) if scene.shaders.iter().any(|m| key(&m.path) == key(&loc.file)) => Stage::Shader,
         Some(_) => Stage::Asset,
         None => Stage::Render,
     }
@@ -458,7 +460,8 @@ impl Session<'_> {
         let reload_started = Instant::now();
         let watch_job = self.job;
         let job = &watch_job.render;
-        let stage = |e: Error| (stage_of(&e, &job.script, &self.shader.path), e);
+        let stage =
+            |e: Error, scene: &Scene| (stage_of(&e, &job.script, &self.shader.path, scene), e);
 
         // 1. The shader's text.
         let mut shader = self.shader.clone();
@@ -517,14 +520,14 @@ impl Session<'_> {
         let started = Instant::now();
         let (rebuilt, compiled) = match &mut self.renderer {
             None => {
-                let (renderer, adapter) =
-                    FrameRenderer::open(job.backend, scene, &shader).map_err(stage)?;
+                let (renderer, adapter) = FrameRenderer::open(job.backend, scene, &shader)
+                    .map_err(|e| stage(e, scene))?;
                 redone.push(format!("opened {} ({})", renderer.describe(), ms(started)));
                 self.adapter = Some(adapter);
                 (Some(renderer), true)
             }
             Some(renderer) if new_scene.is_some() => {
-                let renderer = renderer.rebuild(scene, &shader).map_err(stage)?;
+                let renderer = renderer.rebuild(scene, &shader).map_err(|e| stage(e, scene))?;
                 let compiled = renderer.compiled_pipeline();
                 if compiled {
                     redone.push(format!("built the pipeline ({})", ms(started)));
@@ -532,7 +535,7 @@ impl Session<'_> {
                 (Some(renderer), compiled)
             }
             Some(renderer) if shader_changed => {
-                renderer.set_shader(&shader).map_err(stage)?;
+                renderer.set_shader(&shader).map_err(|e| stage(e, scene))?;
                 match renderer {
                     FrameRenderer::Gpu(_) => {
                         redone.push(format!("built the pipeline ({})", ms(started)))
