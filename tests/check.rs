@@ -202,21 +202,12 @@ fn frames_render_byte_identical_whole_and_in_three_shards() {
     }
 }
 
-/// Chromium for the report test: /usr/bin/chromium (Debian package chromium).
-fn chromium() -> Option<&'static str> {
-    let path = "/usr/bin/chromium";
-    if Path::new(path).exists() {
-        return Some(path);
-    }
-    common::not_run("report in chromium", "/usr/bin/chromium (Debian package chromium) is absent")
-}
-
 #[test]
 fn the_html_report_opens_in_a_browser_and_shows_three_images_per_failing_frame() {
     if common::gpu("report in chromium").is_none() {
         return;
     }
-    let Some(browser) = chromium() else { return };
+    let Some(browser) = common::chromium("report in chromium") else { return };
     let p = project();
     bless(&p);
     for golden in ["tests/golden/moving/frame_0000.png", "tests/golden/still/frame_0000.png"] {
@@ -231,19 +222,8 @@ fn the_html_report_opens_in_a_browser_and_shows_three_images_per_failing_frame()
     assert_eq!(o.status.code(), Some(1));
     let page = format!("file://{}", p.path("report/index.html").display());
     let profile = tempfile::tempdir().unwrap();
-    let out = Command::new(browser)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--no-first-run",
-            "--allow-file-access-from-files",
-            "--virtual-time-budget=5000",
-        ])
-        .arg(format!("--user-data-dir={}", profile.path().display()))
+    let out = common::headless_chromium(browser, profile.path())
+        .args(["--allow-file-access-from-files", "--virtual-time-budget=5000"])
         .arg("--dump-dom")
         .arg(&page)
         .output()

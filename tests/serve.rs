@@ -16,12 +16,7 @@ use common::TestProject;
 
 const DEADLINE: Duration = Duration::from_secs(60);
 
-const SCENE: &str = r#"
-settings(#{ width: 64, height: 48, background: rgb(0.1, 0.1, 0.1) });
-camera(#{ position: vec3(0, 0, 4), target: vec3(0, 0, 0), fov: 50 });
-sphere(#{ radius: 1, material: material(#{ diffuse: rgb(0.8, 0.3, 0.2) }) });
-point_light(#{ position: vec3(2, 2, 3) });
-"#;
+use common::SMALL_SCENE as SCENE;
 
 /// A footlight child process, what it printed on stderr, and the preview's address.
 struct Served {
@@ -232,6 +227,18 @@ fn an_address_other_than_loopback_is_announced_as_reachable() {
     assert!(text.contains("warning"), "{text}");
 }
 
+/// `footlight watch --serve` on a free port over SCENE in `project`, after its first render.
+fn watch_serving(project: &TestProject) -> Served {
+    project.write("scene.rhai", SCENE);
+    let backend = common::test_backend().name();
+    let mut served = Served::start(
+        project.root(),
+        &["watch", "scene.rhai", "--serve", "127.0.0.1:0", "--out", "out", "--backend", backend],
+    );
+    served.wait_for("the first render", |t| t.contains("start: "));
+    served
+}
+
 /// Reads one server-sent event (name, data) from an open `/events` stream.
 fn next_event(stream: &mut BufReader<TcpStream>) -> (String, serde_json::Value) {
     let (mut name, mut data) = (String::new(), String::new());
@@ -269,13 +276,7 @@ fn watch_serve_sends_an_event_once_the_new_frames_are_on_disk() {
         return;
     }
     let project = TestProject::new();
-    project.write("scene.rhai", SCENE);
-    let backend = common::test_backend().name();
-    let mut served = Served::start(
-        project.root(),
-        &["watch", "scene.rhai", "--serve", "127.0.0.1:0", "--out", "out", "--backend", backend],
-    );
-    served.wait_for("the first render", |t| t.contains("start: "));
+    let served = watch_serving(&project);
     let before = std::fs::read(project.path("out/frame_0000.png")).unwrap();
     let mut events = open_events(&served.addr);
 
@@ -299,15 +300,6 @@ fn watch_serve_sends_an_event_once_the_new_frames_are_on_disk() {
     assert_eq!(std::fs::read(project.path("out/frame_0000.png")).unwrap(), after, "kept");
 }
 
-/// Chromium for the browser test: /usr/bin/chromium (Debian package chromium).
-fn chromium() -> Option<&'static str> {
-    let path = "/usr/bin/chromium";
-    if Path::new(path).exists() {
-        return Some(path);
-    }
-    common::not_run("preview in chromium", "/usr/bin/chromium (Debian package chromium) is absent")
-}
-
 /// A child process killed when dropped, so a test that fails half-way leaves none behind.
 struct KillOnDrop(Child);
 
@@ -329,19 +321,8 @@ struct Browser {
 impl Browser {
     fn start(path: &str) -> Browser {
         let profile = tempfile::tempdir().unwrap();
-        let child = Command::new(path)
-            .args([
-                "--headless",
-                "--no-sandbox",
-                "--disable-gpu",
-                "--disable-background-networking",
-                "--disable-component-update",
-                "--disable-sync",
-                "--no-first-run",
-                "--remote-debugging-port=0",
-            ])
-            .arg(format!("--user-data-dir={}", profile.path().display()))
-            .arg("about:blank")
+        let child = common::headless_chromium(path, profile.path())
+            .args(["--remote-debugging-port=0", "about:blank"])
             .stdin(Stdio::null())
             .stdout(Stdio::null())
             .stderr(Stdio::null())
@@ -444,15 +425,9 @@ fn the_preview_page_updates_itself_after_an_edit_and_shows_an_error_over_the_las
     if common::gpu(test).is_none() {
         return;
     }
-    let Some(path) = chromium() else { return };
+    let Some(path) = common::chromium(test) else { return };
     let project = TestProject::new();
-    project.write("scene.rhai", SCENE);
-    let backend = common::test_backend().name();
-    let mut served = Served::start(
-        project.root(),
-        &["watch", "scene.rhai", "--serve", "127.0.0.1:0", "--out", "out", "--backend", backend],
-    );
-    served.wait_for("the first render", |t| t.contains("start: "));
+    let served = watch_serving(&project);
     let mut browser = Browser::start(path);
     browser.call("Page.navigate", serde_json::json!({ "url": format!("http://{}/", served.addr) }));
     let first = browser.wait_until(

@@ -16,12 +16,7 @@ use common::TestProject;
 /// two-core machine renders a small frame in well under a second).
 const DEADLINE: Duration = Duration::from_secs(60);
 
-const SCENE: &str = r#"
-settings(#{ width: 64, height: 48, background: rgb(0.1, 0.1, 0.1) });
-camera(#{ position: vec3(0, 0, 4), target: vec3(0, 0, 0), fov: 50 });
-sphere(#{ radius: 1, material: material(#{ diffuse: rgb(0.8, 0.3, 0.2) }) });
-point_light(#{ position: vec3(2, 2, 3) });
-"#;
+use common::SMALL_SCENE as SCENE;
 
 /// The built-in shader, which the tests edit as a user would edit their copy.
 fn builtin_shader() -> String {

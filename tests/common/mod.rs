@@ -106,3 +106,40 @@ pub fn not_run<T>(test: &str, why: &str) -> Option<T> {
     let _ = writeln!(std::io::stderr(), "\n*** TEST NOT RUN: {test}: {why} ***\n");
     None
 }
+
+/// The small lit scene the watch and preview tests edit: a red sphere under a point light.
+pub const SMALL_SCENE: &str = r#"
+settings(#{ width: 64, height: 48, background: rgb(0.1, 0.1, 0.1) });
+camera(#{ position: vec3(0, 0, 4), target: vec3(0, 0, 0), fov: 50 });
+sphere(#{ radius: 1, material: material(#{ diffuse: rgb(0.8, 0.3, 0.2) }) });
+point_light(#{ position: vec3(2, 2, 3) });
+"#;
+
+/// Chromium for the browser tests: /usr/bin/chromium (Debian package chromium). `None`,
+/// loudly (a failure in CI), when it is absent.
+pub fn chromium(test: &str) -> Option<&'static str> {
+    let path = "/usr/bin/chromium";
+    if Path::new(path).exists() {
+        return Some(path);
+    }
+    not_run(test, "/usr/bin/chromium (Debian package chromium) is absent")
+}
+
+/// Headless Chromium with a profile of its own in `profile` and nothing that reaches out
+/// to the network by itself; the caller adds what to do (`--dump-dom URL`, a debugging
+/// port).
+pub fn headless_chromium(path: &str, profile: &Path) -> std::process::Command {
+    let mut command = std::process::Command::new(path);
+    command
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--no-first-run",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()));
+    command
+}
