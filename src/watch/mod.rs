@@ -351,6 +351,9 @@ impl Session<'_> {
         };
         let heading = if self.reload == 0 { label.clone() } else { format!("{label} ({trigger})") };
         let mut changed: (Vec<String>, Vec<String>) = Default::default();
+        // Printed once status.json says the same: a reader that sees the line finds the
+        // state it reports there.
+        let mut report: Vec<String> = Vec::new();
         match result {
             Ok(applied) => {
                 changed = (applied.written_files.clone(), applied.removed_files.clone());
@@ -397,7 +400,7 @@ impl Session<'_> {
                     }
                 }
                 if !quiet {
-                    eprintln!("{line}");
+                    report.push(line);
                 }
                 if !applied.stopped {
                     self.status.state = State::Ok;
@@ -422,8 +425,11 @@ impl Session<'_> {
                     (Some(_), false) => "keeping the last good frames",
                     _ => "no good frames yet",
                 };
-                eprintln!("{heading}: {} error ({kept}; fix the file to go on):", stage.name());
-                eprintln!("{error}");
+                report.push(format!(
+                    "{heading}: {} error ({kept}; fix the file to go on):",
+                    stage.name()
+                ));
+                report.push(error.to_string());
                 self.status.state = State::Error;
                 self.status.error = Some(StatusError::new(stage, &error));
             }
@@ -438,6 +444,9 @@ impl Session<'_> {
                 State::Rendering => "rendering",
             };
             preview.publish_reload(self.reload, state, &changed.0, &changed.1);
+        }
+        for line in report {
+            eprintln!("{line}");
         }
         self.reload += 1;
         Ok(())
