@@ -40,12 +40,7 @@ fn a_shader_returning_light_surface_draws_what_the_builtin_shading_draws() {
     let Some(builtin) = render(&project, &scene_with(PHONG), 0, test) else { return };
     let custom = PHONG.replace("shininess: 30", "shininess: 30, shader: \"lit.wgsl\"");
     let Some(own) = render(&project, &scene_with(&custom), 0, test) else { return };
-    let largest = builtin
-        .pixels
-        .iter()
-        .zip(&own.pixels)
-        .flat_map(|(a, b)| (0..3).map(move |c| (a[c] - b[c]).abs()))
-        .fold(0.0f32, f32::max);
+    let largest = common::largest_difference(&builtin, &own);
     assert!(largest < 1e-6, "largest difference {largest}");
     // The sphere is lit: the comparison is not between two empty images.
     assert!(builtin.pixels[24 * 64 + 32][0] > 0.2);

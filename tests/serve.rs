@@ -9,10 +9,10 @@ use std::io::{BufRead, BufReader, Read, Write};
 use std::net::{TcpListener, TcpStream};
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
-use std::sync::{Arc, Mutex};
+
 use std::time::{Duration, Instant};
 
-use common::TestProject;
+use common::{ChildLog, TestProject};
 
 const DEADLINE: Duration = Duration::from_secs(60);
 
@@ -20,60 +20,22 @@ use common::SMALL_SCENE as SCENE;
 
 /// A footlight child process, what it printed on stderr, and the preview's address.
 struct Served {
-    child: Child,
-    lines: Arc<Mutex<Vec<String>>>,
+    log: ChildLog,
     addr: String,
 }
 
 impl Served {
     fn start(dir: &Path, args: &[&str]) -> Served {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_footlight"))
-            .args(args)
-            .current_dir(dir)
-            .stdin(Stdio::null())
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
-            .expect("footlight starts");
-        let lines = Arc::new(Mutex::new(Vec::new()));
-        let stderr = child.stderr.take().unwrap();
-        let sink = lines.clone();
-        std::thread::spawn(move || {
-            for line in BufReader::new(stderr).lines().map_while(|l| l.ok()) {
-                sink.lock().unwrap().push(line);
-            }
-        });
-        let mut served = Served { child, lines, addr: String::new() };
-        let text = served.wait_for("the preview's address", |t| t.contains("preview: http://"));
+        let mut log = ChildLog::footlight(dir, args);
+        let text =
+            log.wait_for("the preview's address", DEADLINE, |t| t.contains("preview: http://"));
         let at = text.find("preview: http://").unwrap() + "preview: http://".len();
-        served.addr = text[at..].split('/').next().unwrap().to_string();
-        served
-    }
-
-    fn text(&self) -> String {
-        self.lines.lock().unwrap().join("\n")
+        let addr = text[at..].split('/').next().unwrap().to_string();
+        Served { log, addr }
     }
 
     fn wait_for(&mut self, what: &str, done: impl Fn(&str) -> bool) -> String {
-        let start = Instant::now();
-        loop {
-            let text = self.text();
-            if done(&text) {
-                return text;
-            }
-            if let Some(status) = self.child.try_wait().unwrap() {
-                panic!("footlight ended ({status}) before {what}:\n{text}");
-            }
-            assert!(start.elapsed() < DEADLINE, "no {what} within {DEADLINE:?}:\n{text}");
-            std::thread::sleep(Duration::from_millis(20));
-        }
-    }
-}
-
-impl Drop for Served {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
+        self.log.wait_for(what, DEADLINE, done)
     }
 }
 

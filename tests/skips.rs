@@ -54,12 +54,7 @@ fn every_skip_leaves_the_frames_as_they_are_without_it() {
             assert_eq!(drawn, objects - 2, "{name}: the two objects outside the view are culled");
         }
         for (i, (a, b)) in frames.iter().zip(&none).enumerate() {
-            let worst = a
-                .pixels
-                .iter()
-                .zip(&b.pixels)
-                .flat_map(|(p, q)| (0..3).map(move |c| (p[c] - q[c]).abs()))
-                .fold(0.0f32, f32::max);
+            let worst = common::largest_difference(a, b);
             // Exact up to the reordering of floating-point operations a different
             // specialization allows (far below one 8-bit code, 1/255).
             assert!(worst <= 1e-5, "{name}, frame {i}: differs by {worst}");

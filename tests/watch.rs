@@ -4,13 +4,12 @@
 
 mod common;
 
-use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
-use std::sync::{Arc, Mutex};
+use std::process::Command;
+
 use std::time::{Duration, Instant, SystemTime};
 
-use common::TestProject;
+use common::{ChildLog, TestProject};
 
 /// How long any one thing may take before the test fails (a debug build on a loaded
 /// two-core machine renders a small frame in well under a second).
@@ -38,8 +37,7 @@ fn darker_shader() -> String {
 
 /// A `footlight watch` child process and everything it printed on stderr.
 struct Watch {
-    child: Child,
-    lines: Arc<Mutex<Vec<String>>>,
+    log: ChildLog,
     project: TestProject,
     out: PathBuf,
 }
@@ -49,57 +47,37 @@ impl Watch {
     /// when there is no GPU adapter here (in CI that fails the test).
     fn start(test: &str, project: TestProject, args: &[&str]) -> Option<Self> {
         common::gpu(test)?;
-        let mut child = Command::new(env!("CARGO_BIN_EXE_footlight"))
-            .arg("watch")
-            .args(args)
-            .args(["--backend", common::test_backend().name(), "--out", "out"])
-            .current_dir(project.root())
-            .stdin(Stdio::null())
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
-            .expect("footlight starts");
-        let lines = Arc::new(Mutex::new(Vec::new()));
-        let stderr = child.stderr.take().expect("piped stderr");
-        let sink = lines.clone();
-        std::thread::spawn(move || {
-            for line in BufReader::new(stderr).lines().map_while(Result::ok) {
-                sink.lock().unwrap().push(line);
-            }
-        });
+        let backend = common::test_backend().name();
+        let args: Vec<&str> = ["watch"]
+            .into_iter()
+            .chain(args.iter().copied())
+            .chain(["--backend", backend, "--out", "out"])
+            .collect();
+        let log = ChildLog::footlight(project.root(), &args);
         let out = project.path("out");
-        let watch = Watch { child, lines, project, out };
+        let mut watch = Watch { log, project, out };
         watch.wait_for("the first render", |text| text.lines().any(|l| l.starts_with("start")));
         Some(watch)
     }
 
     fn text(&self) -> String {
-        self.lines.lock().unwrap().join("\n")
+        self.log.text()
     }
 
     /// Waits until `done` holds for everything printed so far; returns that text.
-    fn wait_for(&self, what: &str, done: impl Fn(&str) -> bool) -> String {
-        let start = Instant::now();
-        loop {
-            let text = self.text();
-            if done(&text) {
-                return text;
-            }
-            assert!(start.elapsed() < DEADLINE, "timed out waiting for {what}; stderr:\n{text}");
-            std::thread::sleep(Duration::from_millis(20));
-        }
+    fn wait_for(&mut self, what: &str, done: impl Fn(&str) -> bool) -> String {
+        self.log.wait_for(what, DEADLINE, done)
     }
 
     /// The lines that start a reload (or its error).
     fn reload_lines(&self) -> Vec<String> {
-        let lines = self.lines.lock().unwrap();
-        lines.iter().filter(|l| l.starts_with("reload ")).cloned().collect()
+        reload_lines(&self.log.lines())
     }
 
     /// Waits for reload number `n` (1-based) and returns its line.
-    fn reload(&self, n: usize) -> String {
-        self.wait_for(&format!("reload {n}"), |_| self.reload_lines().len() >= n);
-        self.reload_lines()[n - 1].clone()
+    fn reload(&mut self, n: usize) -> String {
+        let text = self.wait_for(&format!("reload {n}"), |text| reload_lines_of(text).len() >= n);
+        reload_lines_of(&text)[n - 1].clone()
     }
 
     fn status(&self) -> serde_json::Value {
@@ -121,7 +99,7 @@ impl Watch {
 
     /// The process is still running.
     fn assert_alive(&mut self) {
-        let exited = self.child.try_wait().expect("try_wait");
+        let exited = self.log.child.try_wait().expect("try_wait");
         assert!(exited.is_none(), "footlight watch exited: {exited:?}\n{}", self.text());
     }
 
@@ -134,11 +112,13 @@ impl Watch {
     }
 }
 
-impl Drop for Watch {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
+/// The lines that start a reload (or its error), among `lines`.
+fn reload_lines(lines: &[String]) -> Vec<String> {
+    lines.iter().filter(|l| l.starts_with("reload ")).cloned().collect()
+}
+
+fn reload_lines_of(text: &str) -> Vec<String> {
+    reload_lines(&text.lines().map(String::from).collect::<Vec<_>>())
 }
 
 fn project_with_shader() -> TestProject {
@@ -307,7 +287,7 @@ fn a_script_broken_at_start_is_reported_and_rendered_once_fixed() {
 #[test]
 fn polling_picks_up_saves_where_file_events_do_not_arrive() {
     let test = "polling_picks_up_saves_where_file_events_do_not_arrive";
-    let Some(watch) = Watch::start(
+    let Some(mut watch) = Watch::start(
         test,
         project_with_shader(),
         &["scene.rhai", "--shader", "phong.wgsl", "--poll"],
@@ -327,7 +307,7 @@ fn a_save_that_empties_the_file_first_is_not_reported_as_an_error() {
     let test = "a_save_that_empties_the_file_first_is_not_reported_as_an_error";
     let project = TestProject::new();
     project.write("scene.rhai", SCENE);
-    let Some(watch) = Watch::start(test, project, &["scene.rhai"]) else { return };
+    let Some(mut watch) = Watch::start(test, project, &["scene.rhai"]) else { return };
     // Some editors truncate the file, then write the content a moment later.
     watch.project.write("scene.rhai", "");
     std::thread::sleep(Duration::from_millis(60));
@@ -445,7 +425,7 @@ fn a_material_shader_edit_rebuilds_its_pipeline_without_running_the_script() {
 #[test]
 fn a_save_with_the_same_content_renders_nothing() {
     let test = "a_save_with_the_same_content_renders_nothing";
-    let Some(watch) =
+    let Some(mut watch) =
         Watch::start(test, project_with_shader(), &["scene.rhai", "--shader", "phong.wgsl"])
     else {
         return;
@@ -474,7 +454,7 @@ fn a_script_edit_rewrites_only_the_frames_it_changes() {
          settings(#{{ fps: 1 }});\n"
     );
     project.write("scene.rhai", &scene);
-    let Some(watch) = Watch::start(test, project, &["scene.rhai"]) else { return };
+    let Some(mut watch) = Watch::start(test, project, &["scene.rhai"]) else { return };
     assert!(watch.text().contains("3 frames: 3 rendered, 3 written"), "{}", watch.text());
     let times: Vec<_> = (0..3).map(|i| watch.modified(i)).collect();
     let frames: Vec<_> = (0..3).map(|i| watch.frame(i)).collect();
@@ -547,12 +527,12 @@ fn ctrl_c_ends_the_watch_cleanly() {
     let project = TestProject::new();
     project.write("scene.rhai", SCENE);
     let Some(mut watch) = Watch::start(test, project, &["scene.rhai"]) else { return };
-    let pid = watch.child.id().to_string();
+    let pid = watch.log.child.id().to_string();
     let sent = Command::new("kill").args(["-INT", &pid]).status().expect("kill runs");
     assert!(sent.success());
     let start = Instant::now();
     let status = loop {
-        if let Some(status) = watch.child.try_wait().unwrap() {
+        if let Some(status) = watch.log.child.try_wait().unwrap() {
             break status;
         }
         assert!(start.elapsed() < DEADLINE, "still running after Ctrl-C");

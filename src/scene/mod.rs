@@ -147,14 +147,21 @@ pub trait FrameUpdate: Send + Sync + std::fmt::Debug {
 pub struct MaterialShader {
     pub path: PathBuf,
     pub text: String,
+    /// Decided once from the text, not on every frame: see [`MaterialShader::reads_time`].
+    reads_time: bool,
 }
 
 impl MaterialShader {
+    pub fn new(path: PathBuf, text: String) -> Self {
+        let reads_time = text.contains(".time");
+        Self { path, text, reads_time }
+    }
+
     /// Whether the shader can read the frame's time: its only way to it is the `time`
     /// member of `Surface` (or of the frame), so a file without `.time` cannot, and frames
     /// that differ only in time are the same picture.
     pub fn reads_time(&self) -> bool {
-        self.text.contains(".time")
+        self.reads_time
     }
 }
 
@@ -308,19 +315,15 @@ impl Scene {
         Ok(ObjReload::Replaced { meshes: ids.len() })
     }
 
-    /// Reads the material shader at `path` again and checks it against the main shader
-    /// `main`; says whether its text changed. The error is located in the shader file.
-    pub fn reload_shader(
-        &mut self,
-        path: &std::path::Path,
-        main: &crate::render::gpu::ShaderSource,
-    ) -> crate::Result<bool> {
+    /// Reads the material shader at `path` again; says whether its text changed. Whether
+    /// it compiles is the renderer's to find when it builds the shader's pipeline (the
+    /// error is located in the file there).
+    pub fn reload_shader(&mut self, path: &std::path::Path) -> crate::Result<bool> {
         let Some(shader) = self.shaders.iter_mut().find(|s| s.path == path) else {
             return Ok(false);
         };
         let text = std::fs::read_to_string(path).map_err(|e| crate::Error::io(path, e))?;
-        let new = MaterialShader { path: path.to_path_buf(), text };
-        crate::render::gpu::pipeline::check_material_shader(&new, main)?;
+        let new = MaterialShader::new(path.to_path_buf(), text);
         let changed = *shader != new;
         *shader = new;
         Ok(changed)

@@ -118,7 +118,7 @@ fn shader(b: &mut Builder, value: &Dynamic) -> Result<usize, String> {
     }
     let text = std::fs::read_to_string(&resolved)
         .map_err(|e| format!("cannot read the shader `{path}`: {e}"))?;
-    let shader = MaterialShader { path: resolved.clone(), text };
+    let shader = MaterialShader::new(resolved.clone(), text);
     // Checked against the built-in shader now, so a mistake is reported where the script
     // names the file as well as in the file; the pipeline checks it again against the
     // shader in use.

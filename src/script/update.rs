@@ -23,6 +23,10 @@ use crate::{Error, Result};
 /// Whether the script defines `update` with two parameters. A script that does not compile
 /// says no here and gets its syntax error from the normal path.
 pub fn defines_update(source: &str) -> bool {
+    // Most scripts never mention it: they are not compiled an extra time to find out.
+    if !source.contains("update") {
+        return false;
+    }
     Engine::new_raw()
         .compile(source)
         .is_ok_and(|ast| ast.iter_functions().any(|f| f.name == "update" && f.params.len() == 2))

@@ -495,7 +495,7 @@ impl Session<'_> {
             let mut scene = last.clone();
             for path in &self.pending.material_shaders {
                 let started = Instant::now();
-                if scene.reload_shader(path, &shader).map_err(|e| (Stage::Shader, e))? {
+                if scene.reload_shader(path).map_err(|e| (Stage::Shader, e))? {
                     let name = names(&BTreeSet::from([path.clone()]));
                     redone.push(format!("read {name} again ({})", ms(started)));
                 }

@@ -143,3 +143,82 @@ pub fn headless_chromium(path: &str, profile: &Path) -> std::process::Command {
         .arg(format!("--user-data-dir={}", profile.display()));
     command
 }
+
+/// A footlight child process whose stderr is collected line by line on a thread, killed
+/// when dropped (so a test that fails half-way leaves no process behind).
+pub struct ChildLog {
+    pub child: std::process::Child,
+    lines: std::sync::Arc<std::sync::Mutex<Vec<String>>>,
+}
+
+impl ChildLog {
+    /// Starts `footlight <args>` in `dir`, stdin and stdout closed.
+    pub fn footlight(dir: &Path, args: &[&str]) -> ChildLog {
+        use std::io::BufRead;
+        use std::process::Stdio;
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_footlight"))
+            .args(args)
+            .current_dir(dir)
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("footlight starts");
+        let lines = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+        let stderr = child.stderr.take().expect("piped stderr");
+        let sink = lines.clone();
+        std::thread::spawn(move || {
+            for line in std::io::BufReader::new(stderr).lines().map_while(Result::ok) {
+                sink.lock().unwrap().push(line);
+            }
+        });
+        ChildLog { child, lines }
+    }
+
+    /// Everything printed on stderr so far.
+    pub fn text(&self) -> String {
+        self.lines.lock().unwrap().join("\n")
+    }
+
+    pub fn lines(&self) -> Vec<String> {
+        self.lines.lock().unwrap().clone()
+    }
+
+    /// Waits until `done` holds for everything printed so far and returns that text; fails
+    /// the test after `deadline`, or at once if the process ends first.
+    pub fn wait_for(
+        &mut self,
+        what: &str,
+        deadline: std::time::Duration,
+        done: impl Fn(&str) -> bool,
+    ) -> String {
+        let start = std::time::Instant::now();
+        loop {
+            let text = self.text();
+            if done(&text) {
+                return text;
+            }
+            if let Some(status) = self.child.try_wait().expect("try_wait") {
+                panic!("footlight ended ({status}) before {what}; stderr:\n{text}");
+            }
+            assert!(start.elapsed() < deadline, "timed out waiting for {what}; stderr:\n{text}");
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+    }
+}
+
+impl Drop for ChildLog {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// The largest difference of any colour channel between two images of the same size.
+pub fn largest_difference(a: &ImageF32, b: &ImageF32) -> f32 {
+    a.pixels
+        .iter()
+        .zip(&b.pixels)
+        .flat_map(|(p, q)| (0..3).map(move |c| (p[c] - q[c]).abs()))
+        .fold(0.0f32, f32::max)
+}
