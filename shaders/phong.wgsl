@@ -77,10 +77,22 @@ override SPECIALIZED: bool = true;
 // Whether any material of the scene has a specular colour; when none has, the specular
 // term (and its pow) is not computed.
 override HAS_SPECULAR: bool = true;
+// Whether any material of the scene is toon-shaded (bands > 0); when none is, the bands and
+// the edge darkening are not computed.
+override HAS_TOON: bool = true;
 // Whether point and spot lights come from the tile's light list (`--light-cutoff`): only
 // the lights whose reach, where they add less than the cutoff, touches the tile.
 override TILED: bool = false;
 const TILE_SIZE: f32 = 16.0;
+
+// No uniform-only branches. Nothing here branches (`if`, `&&`, `||`) on a condition made of
+// material, light or frame values alone: such choices are `select` or an override constant.
+// Mesa 22's lavapipe "inlines" the uniforms an `if` depends on: when that halves the
+// shader, it compiles a new fragment shader for every draw whose uniform buffers changed
+// and never frees the old ones. A toon test on `material.bands` did that once the light
+// loops were unrolled: ~26 LLVM compiles and ~30 MB a frame on the bench scene
+// (docs/performance.md, "The Vulkan leak"). Loops with a count from the frame uniform are
+// the generic pipeline's (`--no-skip specialize`), where inlining does not pay and stops.
 
 // Squared lengths below this count as zero: normalize() of such a vector is undefined.
 const MIN_LENGTH2: f32 = 1e-30;
@@ -194,24 +206,20 @@ fn phong_pow(x: f32, s: f32) -> f32 {
 fn phong_terms(light: Light, s: Surface, l: vec3<f32>) -> Terms {
     let n_dot_l = dot(s.normal, l);
     let diffuse_factor = max(n_dot_l, 0.0);
-    let toon = material.bands > 0.0;
+    // No branch on a material or light value alone: see "No uniform-only branches" above.
+    let toon = HAS_TOON & (material.bands > 0.0);
     var t: Terms;
     t.ambient = light.ambient * material.ambient;
-    if (toon) {
-        // floor(d n) / (n - 1), clamped: n bands, the lit side reaching full brightness.
-        let n = material.bands;
-        t.direct = clamp(floor(diffuse_factor * n) / (n - 1.0), 0.0, 1.0) * light.diffuse
-            * s.diffuse;
-    } else {
-        t.direct = diffuse_factor * light.diffuse * s.diffuse;
-    }
+    // Toon: floor(d n) / (n - 1), clamped: n bands, the lit side reaching full brightness.
+    let n = material.bands;
+    // (bands >= 2 for toon materials; the divisor is kept finite for the others.)
+    let banded = clamp(floor(diffuse_factor * n) / select(1.0, n - 1.0, toon), 0.0, 1.0);
+    t.direct = select(diffuse_factor, banded, toon) * light.diffuse * s.diffuse;
     if (HAS_SPECULAR && n_dot_l > 0.0) {
         let r = 2.0 * n_dot_l * s.normal - l;
-        var specular_factor = phong_pow(clamp(dot(s.view, r), 0.0, 1.0), material.shininess);
-        if (toon) {
-            specular_factor = step(0.5, specular_factor);
-        }
-        t.direct += specular_factor * light.specular * material.specular;
+        let specular_factor = phong_pow(clamp(dot(s.view, r), 0.0, 1.0), material.shininess);
+        t.direct += select(specular_factor, step(0.5, specular_factor), toon) * light.specular
+            * material.specular;
     }
     return t;
 }
@@ -266,10 +274,9 @@ fn point_light(light: Light, s: Surface) -> vec3<f32> {
 fn spot_factor(light: Light, l: vec3<f32>) -> f32 {
     let cos_phi = dot(l, -light.direction);
     let width = light.cos_inner - light.cos_outer;
-    if (width > 0.0) {
-        return clamp((cos_phi - light.cos_outer) / width, 0.0, 1.0);
-    }
-    return select(0.0, 1.0, cos_phi >= light.cos_outer);
+    let smooth_edge = clamp((cos_phi - light.cos_outer) / select(1.0, width, width > 0.0), 0.0, 1.0);
+    let hard_edge = select(0.0, 1.0, cos_phi >= light.cos_outer);
+    return select(hard_edge, smooth_edge, width > 0.0);
 }
 
 // Spot: like a point light, with the cone scaling the direct terms only:
@@ -288,10 +295,9 @@ fn spot_light(light: Light, s: Surface) -> vec3<f32> {
 fn shade(in: VertexOut, front_facing: bool) -> vec3<f32> {
     let s = surface_of(in, front_facing);
     let color = light_surface(s);
-    if (material.bands > 0.0 && dot(s.normal, s.view) < material.edge) {
-        return color * material.edge_color;
-    }
-    return color;
+    // `&`, not `&&`: both sides evaluated, no branch on the material alone.
+    let edge = HAS_TOON & (material.bands > 0.0) & (dot(s.normal, s.view) < material.edge);
+    return select(color, color * material.edge_color, edge);
 }
 
 // The surface point a fragment shows.

@@ -363,6 +363,7 @@ impl GpuRenderer {
             specialized: skips.specialize,
             has_specular: !skips.specialize
                 || scene.materials.iter().any(|m| m.specular != glam::DVec3::ZERO),
+            has_toon: !skips.specialize || scene.materials.iter().any(|m| m.toon().is_some()),
         };
         let pipeline_key = PipelineKey {
             shader: shader.clone(),

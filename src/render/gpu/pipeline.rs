@@ -235,6 +235,9 @@ pub struct ShaderFeatures {
     /// The specular term is compiled in: some material has a specular colour, or the
     /// pipeline is not specialized.
     pub has_specular: bool,
+    /// Toon shading is compiled in: some material is toon-shaded, or the pipeline is not
+    /// specialized.
+    pub has_toon: bool,
     /// Point and spot lights come from per-tile light lists (light culling).
     pub tiled: bool,
     /// The main pipeline reads the second vertex buffer (uv, colour): some material uses
@@ -243,7 +246,7 @@ pub struct ShaderFeatures {
 }
 
 /// The override constants of a pipeline: the light counts and the features.
-fn constants(counts: LightCounts, features: ShaderFeatures) -> [(&'static str, f64); 6] {
+fn constants(counts: LightCounts, features: ShaderFeatures) -> [(&'static str, f64); 7] {
     let flag = |b: bool| if b { 1.0 } else { 0.0 };
     [
         ("DIRECTIONAL_COUNT", counts.directional as f64),
@@ -251,6 +254,7 @@ fn constants(counts: LightCounts, features: ShaderFeatures) -> [(&'static str, f
         ("SPOT_COUNT", counts.spot as f64),
         ("SPECIALIZED", flag(features.specialized)),
         ("HAS_SPECULAR", flag(features.has_specular)),
+        ("HAS_TOON", flag(features.has_toon)),
         ("TILED", flag(features.tiled)),
     ]
 }
