@@ -1,8 +1,15 @@
-//! Throughput of `footlight render` against a bare wgpu baseline, on Vulkan.
+//! Throughput of `footlight render` against two baselines.
 //!
-//!     cargo bench --bench throughput            (FOOTLIGHT_BENCH_QUICK=1: fewer cases)
+//!     cargo bench --bench throughput            (FOOTLIGHT_BENCH_QUICK=1: fewer cases;
+//!                                                FOOTLIGHT_BENCH_INDEPENDENT_ONLY=1: only
+//!                                                the first part)
 //!
-//! The baseline is the least a program can do to produce the same files: it opens the
+//! First, the independent baseline (benches/independent): the bench scene as an outsider
+//! would write it from scratch, with its own shader, an sRGB 8-bit target and fast PNG
+//! compression, against footlight's default `render`, on Vulkan and GL, 640x360 and
+//! 1280x720.
+//!
+//! Then the cases, on Vulkan, against the mirror baseline: it is the least a program can do to produce the same files: it opens the
 //! device, builds one pipeline from footlight's own shader specialized for the scene (the
 //! same triangles, the same Phong code, the same light counts), uploads the meshes, and
 //! per frame writes the uniforms, draws every object in the script's order, reads the
@@ -14,6 +21,7 @@
 //! footlight / baseline.
 
 mod common;
+mod independent;
 
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::sync_channel;
@@ -434,6 +442,114 @@ fn generated(dir: &Path, name: &str, segments: u32, lights: u32) -> PathBuf {
     path
 }
 
+/// footlight's default `render` of the bench scene against the independent baseline
+/// (benches/independent), side by side: the two alternate, three rounds each, on each
+/// backend and size; the frames of both are compared as a check that they draw the same.
+fn against_independent(root: &Path, dir: &Path) {
+    let script = root.join("scripts/bench_scene.rhai");
+    for (backend, backends) in
+        [(BackendChoice::Vulkan, wgpu::Backends::VULKAN), (BackendChoice::Gl, wgpu::Backends::GL)]
+    {
+        for (width, height) in [(640, 360), (1280, 720)] {
+            let (out, base_out) = (dir.join("fl"), dir.join("independent"));
+            let (mut ours, mut theirs, mut first) = (Vec::new(), Vec::new(), Vec::new());
+            let mut adapter = String::new();
+            for _ in 0..REPEATS {
+                for d in [&out, &base_out] {
+                    let _ = std::fs::remove_dir_all(d);
+                    std::fs::create_dir_all(d).unwrap();
+                }
+                let mut job = RenderJob::new(&script, &out);
+                job.width = Some(width);
+                job.height = Some(height);
+                job.backend = backend;
+                let started = Instant::now();
+                render(&job).expect("footlight renders the bench scene");
+                ours.push(started.elapsed().as_secs_f64());
+                let timing = independent::render(backends, width, height, &base_out);
+                theirs.push(timing.total_s);
+                first.push(timing.first_frame_s);
+                adapter = timing.adapter;
+            }
+            // The same scene drawn two ways: codes apart, over all 48 frames.
+            let (mut worst, mut off, mut total) = (0u8, 0usize, 0usize);
+            for f in 0..48 {
+                let name = format!("frame_{f:04}.png");
+                let a = image::open(out.join(&name)).unwrap().to_rgb8().into_raw();
+                let b = image::open(base_out.join(&name)).unwrap().to_rgb8().into_raw();
+                for (pa, pb) in a.chunks_exact(3).zip(b.chunks_exact(3)) {
+                    let d = pa.iter().zip(pb).map(|(x, y)| x.abs_diff(*y)).max().unwrap_or(0);
+                    worst = worst.max(d);
+                    off += usize::from(d > 1);
+                    total += 1;
+                }
+            }
+            let (ours, theirs) = (median(ours), median(theirs));
+            println!(
+                "independent baseline, bench scene, 48 frames at {width}x{height} on {adapter}: \
+                 footlight {ours:.2} s, baseline {theirs:.2} s (its first frame on disk after \
+                 {:.2} s), ratio {:.2}; frames: {:.2}% of pixels more than one code apart, \
+                 largest {worst}",
+                median(first),
+                ours / theirs,
+                100.0 * off as f64 / total.max(1) as f64,
+            );
+        }
+    }
+}
+
+/// Whether the GPU's 8-bit target gives the PNG the same codes as footlight's float target
+/// and exact encoder: every frame of every conformance scene, rendered both ways.
+fn eight_bit_target_codes(root: &Path) {
+    use footlight::render::gpu::{GpuRenderer, Precision, ShaderSource};
+    for backend in [BackendChoice::Vulkan, BackendChoice::Gl] {
+        let (mut differ, mut total, mut worst) = (0usize, 0usize, 0u8);
+        let mut scenes = 0;
+        let mut paths: Vec<PathBuf> = std::fs::read_dir(root.join("tests/scenes"))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "rhai"))
+            .collect();
+        paths.sort();
+        let mut adapter = String::new();
+        for path in paths {
+            let scene = load_scene(&path, &ScriptLimits::default()).unwrap().scene;
+            let shader = ShaderSource::builtin();
+            let ctx = GpuContext::new(backend).expect("an adapter");
+            adapter = ctx.describe();
+            let mut float =
+                GpuRenderer::with_skips(ctx.clone(), &scene, &shader, Skips::default()).unwrap();
+            let srgb = scene.settings.encoding == footlight::scene::Encoding::Srgb;
+            let mut eight = GpuRenderer::with_precision(
+                ctx,
+                &scene,
+                &shader,
+                Skips::default(),
+                Precision::Unorm8 { srgb },
+            )
+            .unwrap();
+            scenes += 1;
+            for i in 0..scene.frame_count().min(4) {
+                let state = scene.frame(i).unwrap();
+                let encoding = scene.settings.encoding;
+                let a = float.render(&scene, &state).unwrap().to_rgb8(encoding);
+                let b = eight.render(&scene, &state).unwrap().to_rgb8(encoding);
+                for (x, y) in a.iter().zip(&b) {
+                    differ += usize::from(x != y);
+                    worst = worst.max(x.abs_diff(*y));
+                    total += 1;
+                }
+            }
+        }
+        println!(
+            "8-bit target against the float target and exact encoder, {scenes} conformance \
+             scenes on {adapter}: {differ} of {total} channel codes differ ({:.3}%), largest \
+             difference {worst}",
+            100.0 * differ as f64 / total.max(1) as f64
+        );
+    }
+}
+
 fn main() {
     if !std::env::args().any(|a| a == "--bench") {
         println!("throughput: run it with `cargo bench --bench throughput`");
@@ -442,9 +558,15 @@ fn main() {
     let quick = std::env::var_os("FOOTLIGHT_BENCH_QUICK").is_some();
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let dir = tempfile::tempdir().unwrap();
+    println!("machine: {}", common::machine());
+    eight_bit_target_codes(root);
+    against_independent(root, dir.path());
+    if std::env::var_os("FOOTLIGHT_BENCH_INDEPENDENT_ONLY").is_some() {
+        return;
+    }
     std::fs::write(dir.path().join("footlight.toml"), "").unwrap();
     let ctx = GpuContext::new(BackendChoice::Vulkan).expect("a Vulkan adapter");
-    println!("machine: {}; adapter: {}", common::machine(), ctx.describe());
+    println!("adapter of the cases below: {}", ctx.describe());
     drop(ctx);
     let case = |name: &str, script: PathBuf, (width, height): (u32, u32), frames| Case {
         name: name.into(),

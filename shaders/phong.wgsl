@@ -138,14 +138,39 @@ fn vs_main(v: VertexIn, extra: VertexExtra) -> VertexOut {
     return vertex(v, extra);
 }
 
-// The vertex stage of scenes without vertex colours or materials' own shaders: no second
-// buffer to fetch; uv (0, 0), colour white.
+// The stages of scenes without vertex colours or materials' own shaders, which read no uv,
+// colour or object-space position: no second vertex buffer to fetch, and only the clip
+// position, position and normal passed between the stages (each varying costs triangle
+// setup and interpolation on a software rasterizer). uv (0, 0), colour white.
+struct PlainOut {
+    @builtin(position) @invariant clip: vec4<f32>,
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+};
+
 @vertex
-fn vs_plain(v: VertexIn) -> VertexOut {
+fn vs_plain(v: VertexIn) -> PlainOut {
     var extra: VertexExtra;
     extra.uv = vec2<f32>(0.0);
     extra.color = vec3<f32>(1.0);
-    return vertex(v, extra);
+    let full = vertex(v, extra);
+    var out: PlainOut;
+    out.clip = full.clip;
+    out.position = full.position;
+    out.normal = full.normal;
+    return out;
+}
+
+// A plain fragment as the full one, with the constant uv and colour of vs_plain.
+fn widened(in: PlainOut) -> VertexOut {
+    var full: VertexOut;
+    full.clip = in.clip;
+    full.position = in.position;
+    full.normal = in.normal;
+    full.uv = vec2<f32>(0.0);
+    full.color = vec3<f32>(1.0);
+    full.local = vec3<f32>(0.0);
+    return full;
 }
 
 fn vertex(v: VertexIn, extra: VertexExtra) -> VertexOut {
@@ -372,4 +397,15 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front_facing: bool) -> @locatio
 @fragment
 fn fs_main_bits(in: VertexOut, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<u32> {
     return bitcast<vec4<u32>>(vec4<f32>(shade(in, front_facing), 1.0));
+}
+
+// The same two for vs_plain's pipelines.
+@fragment
+fn fs_plain(in: PlainOut, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
+    return vec4<f32>(shade(widened(in), front_facing), 1.0);
+}
+
+@fragment
+fn fs_plain_bits(in: PlainOut, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<u32> {
+    return bitcast<vec4<u32>>(vec4<f32>(shade(widened(in), front_facing), 1.0));
 }

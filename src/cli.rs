@@ -206,11 +206,19 @@ pub struct GalleryArgs {
 /// The work the renderer leaves out (docs/performance.md).
 #[derive(Debug, Args)]
 pub struct SkipArgs {
-    /// Turn every skip off (shader specialization, frustum culling, front-to-back order,
-    /// identical frames rendered once), to measure what each gains; the frames are the
-    /// same within one 8-bit code.
-    #[arg(long)]
-    pub no_skip: bool,
+    /// Turn skips off, to measure what each gains: `--no-skip` turns off all of them,
+    /// `--no-skip=specialize,cull` those named (specialize: shader specialization; cull:
+    /// frustum culling; order: front-to-back drawing; copy: identical frames rendered once).
+    /// The frames stay the same within one 8-bit code.
+    #[arg(
+        long,
+        value_name = "SKIPS",
+        num_args = 0..=1,
+        require_equals = true,
+        default_missing_value = "all",
+        value_parser = parse_skip_list
+    )]
+    pub no_skip: Option<SkipList>,
     /// How fragments hidden behind others are kept from being shaded.
     #[arg(long, value_enum, value_name = "HOW", conflicts_with = "no_skip")]
     pub hidden: Option<HiddenArg>,
@@ -219,6 +227,41 @@ pub struct SkipArgs {
     /// 16x16-pixel tile. Off by default; 0.001 is well below an 8-bit code on most pixels.
     #[arg(long, value_name = "C", conflicts_with = "no_skip", value_parser = parse_cutoff)]
     pub light_cutoff: Option<f64>,
+}
+
+/// The exact skips `--no-skip` turns off.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SkipList {
+    pub specialize: bool,
+    pub cull: bool,
+    pub order: bool,
+    pub copy: bool,
+}
+
+impl SkipList {
+    /// The names `--no-skip=` takes, with what each turns off.
+    pub const NAMES: [&'static str; 5] = ["specialize", "cull", "order", "copy", "all"];
+}
+
+fn parse_skip_list(text: &str) -> Result<SkipList, String> {
+    let mut list = SkipList::default();
+    for name in text.split(',').map(str::trim) {
+        match name {
+            "specialize" => list.specialize = true,
+            "cull" => list.cull = true,
+            "order" => list.order = true,
+            "copy" => list.copy = true,
+            "all" => list = SkipList { specialize: true, cull: true, order: true, copy: true },
+            _ => {
+                return Err(format!(
+                    "`{name}` is not a skip; --no-skip takes a comma-separated list of {} \
+                     (or nothing, meaning all), e.g. --no-skip=specialize,cull",
+                    SkipList::NAMES.join(", ")
+                ))
+            }
+        }
+    }
+    Ok(list)
 }
 
 fn parse_cutoff(text: &str) -> Result<f64, String> {
@@ -240,10 +283,8 @@ pub enum HiddenArg {
 }
 
 impl SkipArgs {
+    /// The renderer's skips: the defaults, less those `--no-skip` names.
     pub fn skips(&self) -> Skips {
-        if self.no_skip {
-            return Skips::none();
-        }
         let mut skips = Skips { light_cutoff: self.light_cutoff, ..Skips::default() };
         if let Some(hidden) = self.hidden {
             skips.hidden = match hidden {
@@ -252,7 +293,24 @@ impl SkipArgs {
                 HiddenArg::DepthPrepass => Hidden::DepthPrepass,
             };
         }
+        if let Some(off) = self.no_skip {
+            let none = Skips::none();
+            if off.specialize {
+                skips.specialize = none.specialize;
+            }
+            if off.cull {
+                skips.cull = none.cull;
+            }
+            if off.order {
+                skips.hidden = none.hidden;
+            }
+        }
         skips
+    }
+
+    /// Whether a frame showing the same picture as the one before it is written by copy.
+    pub fn copy_identical(&self) -> bool {
+        !self.no_skip.is_some_and(|off| off.copy)
     }
 }
 

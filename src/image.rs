@@ -27,15 +27,97 @@ impl ImageF32 {
 
     /// The 8-bit RGB encoding: clamp to [0, 1], apply the transfer function, round to
     /// nearest (shading.md, "Output encoding"). A non-finite channel (which the renderers
-    /// never produce) encodes as 0.
+    /// never produce) encodes as 0. Table-driven ([`CodeTable`]), with the same codes as
+    /// [`encode_channel`] for every f32.
     pub fn to_rgb8(&self, encoding: Encoding) -> Vec<u8> {
+        let table = CodeTable::of(encoding);
         let mut out = Vec::with_capacity(self.pixels.len() * 3);
         for p in &self.pixels {
-            for &c in p {
-                out.push(encode_channel(c, encoding));
-            }
+            out.extend(p.map(|c| table.code(c)));
         }
         out
+    }
+}
+
+/// The exact 8-bit encoding of an f32 by table: for each code k, the smallest f32 that
+/// [`encode_channel`] maps to k or above. The encoding is monotonic in the value, so the
+/// code of c is the number of thresholds at or below it; positive floats order like their
+/// bits, so that is a search over 255 integers instead of an f64 `powf` per channel.
+pub struct CodeTable {
+    /// `thresholds[k - 1]`: the bits of the smallest f32 whose code is k (k = 1..=255).
+    thresholds: [u32; 255],
+    /// For each of the top bits of a value in (0, 1]: how many thresholds lie below that
+    /// bucket's first value, where the search starts.
+    start: Vec<u8>,
+}
+
+/// Bits of f32 below which no code is above 0 for either encoding (2^-20, far below the
+/// first threshold, ~1.5e-4 linear for sRGB), and the shift that makes buckets of them.
+const TABLE_FLOOR: u32 = 0x3580_0000;
+const TABLE_SHIFT: u32 = 14;
+
+impl CodeTable {
+    /// The table of `encoding`, built once.
+    pub fn of(encoding: Encoding) -> &'static CodeTable {
+        static SRGB: std::sync::OnceLock<CodeTable> = std::sync::OnceLock::new();
+        static LINEAR: std::sync::OnceLock<CodeTable> = std::sync::OnceLock::new();
+        match encoding {
+            Encoding::Srgb => SRGB.get_or_init(|| CodeTable::new(Encoding::Srgb)),
+            Encoding::Linear => LINEAR.get_or_init(|| CodeTable::new(Encoding::Linear)),
+        }
+    }
+
+    fn new(encoding: Encoding) -> Self {
+        let mut thresholds = [0u32; 255];
+        for (k, threshold) in (1..=255u8).zip(thresholds.iter_mut()) {
+            // The smallest bits in (0, 1.0] whose code is at least k: binary search, the
+            // encoding being monotonic on non-negative floats.
+            let (mut lo, mut hi) = (0u32, 1.0f32.to_bits());
+            while lo < hi {
+                let mid = lo + (hi - lo) / 2;
+                if encode_channel(f32::from_bits(mid), encoding) >= k {
+                    hi = mid;
+                } else {
+                    lo = mid + 1;
+                }
+            }
+            *threshold = lo;
+        }
+        debug_assert!(thresholds[0] > TABLE_FLOOR);
+        let buckets = ((1.0f32.to_bits() - TABLE_FLOOR) >> TABLE_SHIFT) as usize + 1;
+        let start = (0..buckets)
+            .map(|b| {
+                let first = TABLE_FLOOR + ((b as u32) << TABLE_SHIFT);
+                thresholds.partition_point(|&t| t <= first) as u8
+            })
+            .collect();
+        Self { thresholds, start }
+    }
+
+    /// The code of `c`: [`encode_channel`]'s, for every f32.
+    #[inline]
+    pub fn code(&self, c: f32) -> u8 {
+        // NaN, infinities, negative values and zero: 0; 1 and above: 255.
+        if !(c > 0.0 && c.is_finite()) {
+            return 0;
+        }
+        if c >= 1.0 {
+            return 255;
+        }
+        let bits = c.to_bits();
+        if bits < TABLE_FLOOR {
+            return 0;
+        }
+        let mut code = self.start[((bits - TABLE_FLOOR) >> TABLE_SHIFT) as usize] as usize;
+        while code < 255 && self.thresholds[code] <= bits {
+            code += 1;
+        }
+        code as u8
+    }
+
+    /// The smallest f32 whose code is `k` (1..=255), for tests.
+    pub fn threshold(&self, k: u8) -> f32 {
+        f32::from_bits(self.thresholds[k as usize - 1])
     }
 }
 
@@ -91,6 +173,53 @@ mod tests {
         assert_eq!(encode_channel(0.0031308, Encoding::Srgb), 10);
         assert_eq!(encode_channel(0.5, Encoding::Linear), 128);
         assert_eq!(encode_channel(0.2, Encoding::Linear), 51);
+    }
+
+    /// The table gives every f32 the code of the f64 formula: each threshold is the first
+    /// value of its code and the float just below it has the code before, and the formula is
+    /// monotonic, so between two thresholds every float has the same code in both; outside
+    /// (0, 1) and for non-finite values both clamp.
+    #[test]
+    fn the_code_table_gives_every_float_the_code_of_the_formula() {
+        for encoding in [Encoding::Srgb, Encoding::Linear] {
+            let table = CodeTable::of(encoding);
+            let mut previous = 0.0f32;
+            for k in 1..=255u8 {
+                let t = table.threshold(k);
+                assert!(t > previous, "{encoding:?}: thresholds ascend at code {k}");
+                assert_eq!(encode_channel(t, encoding), k, "{encoding:?} at {t:e}");
+                assert_eq!(table.code(t), k, "{encoding:?} at {t:e}");
+                let below = f32::from_bits(t.to_bits() - 1);
+                assert_eq!(encode_channel(below, encoding), k - 1, "{encoding:?} at {below:e}");
+                assert_eq!(table.code(below), k - 1, "{encoding:?} at {below:e}");
+                previous = t;
+            }
+            // The formula is monotonic: sampled densely (every 64th float in (0, 1]).
+            let mut last = 0;
+            for bits in (0..=1.0f32.to_bits()).step_by(64) {
+                let c = f32::from_bits(bits);
+                let code = encode_channel(c, encoding);
+                assert!(code >= last, "{encoding:?}: not monotonic at {c:e}");
+                assert_eq!(table.code(c), code, "{encoding:?} at {c:e}");
+                last = code;
+            }
+            for c in [
+                f32::NAN,
+                -f32::NAN,
+                f32::INFINITY,
+                f32::NEG_INFINITY,
+                -0.0,
+                0.0,
+                -1.0,
+                1.0,
+                1.5,
+                f32::MAX,
+                f32::MIN_POSITIVE,
+                1e-45,
+            ] {
+                assert_eq!(table.code(c), encode_channel(c, encoding), "{encoding:?} at {c:e}");
+            }
+        }
     }
 
     #[test]

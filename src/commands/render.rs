@@ -109,7 +109,7 @@ impl RenderJob {
             format: args.format,
             compression: args.png_compression,
             skips: args.skips.skips(),
-            copy_identical: !args.skips.no_skip,
+            copy_identical: args.skips.copy_identical(),
             encoders: args.encoders.map_or_else(default_encoders, |n| n as usize),
             verify: args.verify.then(|| args.tolerances.tolerances()),
             limits: args.limits.limits(),

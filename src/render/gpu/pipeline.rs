@@ -69,13 +69,17 @@ impl ColorTarget {
         }
     }
 
-    /// The fragment entry point: footlight's shading, or a material's own (`material`).
-    fn fragment_entry(self, material: bool) -> &'static str {
-        match (self, material) {
-            (ColorTarget::Float32Bits, false) => "fs_main_bits",
-            (_, false) => "fs_main",
-            (ColorTarget::Float32Bits, true) => "fs_material_bits",
-            (_, true) => "fs_material",
+    /// The fragment entry point: footlight's shading after `vs_main` or after `vs_plain`,
+    /// or a material's own.
+    fn fragment_entry(self, stages: Stages) -> &'static str {
+        let bits = self == ColorTarget::Float32Bits;
+        match (stages, bits) {
+            (Stages::Full, false) => "fs_main",
+            (Stages::Full, true) => "fs_main_bits",
+            (Stages::Plain, false) => "fs_plain",
+            (Stages::Plain, true) => "fs_plain_bits",
+            (Stages::Material, false) => "fs_material",
+            (Stages::Material, true) => "fs_material_bits",
         }
     }
 
@@ -89,6 +93,18 @@ impl ColorTarget {
 }
 
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// Which vertex and fragment entry points a pipeline uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Stages {
+    /// `vs_main` and `fs_main`: the built-in shading with uv and vertex colours (or a main
+    /// shader of the user's without the plain stages).
+    Full,
+    /// `vs_plain` and `fs_plain`: the built-in shading passing only position and normal.
+    Plain,
+    /// `vs_main` and a material's own `fs_material`.
+    Material,
+}
 
 /// Parses and validates WGSL with naga, turning its diagnostics into a located error that
 /// carries naga's own report (with the offending line) as its message.
@@ -402,7 +418,7 @@ pub(super) fn create_pipeline(
         }
     };
     let error_file = key.material_shader.as_ref().map_or(path.as_path(), |m| m.path.as_path());
-    let has_plain = module.entry_points.iter().any(|e| e.name == "vs_plain");
+    let has = |name: &str| module.entry_points.iter().any(|e| e.name == name);
     // Only the constants the shader declares: a user's shader need not have them all.
     let declared: Vec<String> =
         module.overrides.iter().filter_map(|(_, o)| o.name.clone()).collect();
@@ -422,8 +438,15 @@ pub(super) fn create_pipeline(
     });
     let prepass = key.hidden == super::Hidden::DepthPrepass;
     // The second vertex buffer, when this pipeline reads it; a main shader without the
-    // plain entry point (an older user copy) always reads it.
-    let extras = key.features.vertex_extras || key.material_shader.is_some() || !has_plain;
+    // plain stages (a user's copy of an older phong.wgsl) always reads it.
+    let stages = if key.material_shader.is_some() {
+        Stages::Material
+    } else if !key.features.vertex_extras && has("vs_plain") && has("fs_plain") {
+        Stages::Plain
+    } else {
+        Stages::Full
+    };
+    let extras = stages != Stages::Plain;
     let vertex_entry = if extras { "vs_main" } else { "vs_plain" };
     let buffers = [
         Some(wgpu::VertexBufferLayout {
@@ -477,7 +500,7 @@ pub(super) fn create_pipeline(
             multisample: wgpu::MultisampleState { count: key.samples, ..Default::default() },
             fragment: (!depth_only).then(|| wgpu::FragmentState {
                 module: &module,
-                entry_point: Some(key.target.fragment_entry(key.material_shader.is_some())),
+                entry_point: Some(key.target.fragment_entry(stages)),
                 compilation_options: wgpu::PipelineCompilationOptions {
                     constants: &constants,
                     ..Default::default()
