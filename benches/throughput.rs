@@ -442,34 +442,85 @@ fn generated(dir: &Path, name: &str, segments: u32, lights: u32) -> PathBuf {
     path
 }
 
+/// The process the independent baseline runs in: this bench, started again with
+/// `FOOTLIGHT_INDEPENDENT_CHILD=backend:width:height:out[:tuned]`. It prints its times.
+fn independent_child(spec: &str) {
+    let parts: Vec<&str> = spec.split(':').collect();
+    let backends = if parts[0] == "gl" { wgpu::Backends::GL } else { wgpu::Backends::VULKAN };
+    if parts.get(4) == Some(&"tuned") {
+        footlight::process::keep_freed_memory();
+    }
+    let (width, height) = (parts[1].parse().unwrap(), parts[2].parse().unwrap());
+    let timing = independent::render(backends, width, height, Path::new(parts[3]));
+    println!("{} {} {}", timing.total_s, timing.first_frame_s, timing.adapter);
+}
+
+/// Runs a command to its end; wall seconds, and the minor page faults of the children so
+/// far (getrusage, cumulative).
+fn timed(command: &mut std::process::Command) -> (f64, String, i64) {
+    let started = Instant::now();
+    let output = command.output().expect("the process starts");
+    let seconds = started.elapsed().as_secs_f64();
+    assert!(output.status.success(), "{command:?}: {}", String::from_utf8_lossy(&output.stderr));
+    // SAFETY: getrusage writes the struct it is given.
+    let faults = unsafe {
+        let mut usage: libc::rusage = std::mem::zeroed();
+        libc::getrusage(libc::RUSAGE_CHILDREN, &mut usage);
+        usage.ru_minflt
+    };
+    (seconds, String::from_utf8_lossy(&output.stdout).into_owned(), faults)
+}
+
 /// footlight's default `render` of the bench scene against the independent baseline
-/// (benches/independent), side by side: the two alternate, three rounds each, on each
-/// backend and size; the frames of both are compared as a check that they draw the same.
+/// (benches/independent), each a process of its own, whole-process wall time: the two
+/// alternate, three rounds each, on each backend and size. The baseline runs as written
+/// and again with footlight's allocator setting (`process::keep_freed_memory`), which
+/// shows what of the difference is that setting. The frames of both are compared as a
+/// check that they draw the same scene.
 fn against_independent(root: &Path, dir: &Path) {
     let script = root.join("scripts/bench_scene.rhai");
-    for (backend, backends) in
-        [(BackendChoice::Vulkan, wgpu::Backends::VULKAN), (BackendChoice::Gl, wgpu::Backends::GL)]
-    {
+    let exe = std::env::current_exe().unwrap();
+    for backend in ["vulkan", "gl"] {
         for (width, height) in [(640, 360), (1280, 720)] {
             let (out, base_out) = (dir.join("fl"), dir.join("independent"));
-            let (mut ours, mut theirs, mut first) = (Vec::new(), Vec::new(), Vec::new());
-            let mut adapter = String::new();
+            let mut times: [Vec<f64>; 3] = Default::default();
+            let mut faults = [0i64; 3];
+            let (mut first, mut adapter) = (Vec::new(), String::new());
             for _ in 0..REPEATS {
                 for d in [&out, &base_out] {
                     let _ = std::fs::remove_dir_all(d);
                     std::fs::create_dir_all(d).unwrap();
                 }
-                let mut job = RenderJob::new(&script, &out);
-                job.width = Some(width);
-                job.height = Some(height);
-                job.backend = backend;
-                let started = Instant::now();
-                render(&job).expect("footlight renders the bench scene");
-                ours.push(started.elapsed().as_secs_f64());
-                let timing = independent::render(backends, width, height, &base_out);
-                theirs.push(timing.total_s);
-                first.push(timing.first_frame_s);
-                adapter = timing.adapter;
+                let before = timed(&mut std::process::Command::new("true")).2;
+                let (s, _, after) = timed(
+                    std::process::Command::new(env!("CARGO_BIN_EXE_footlight"))
+                        .args(["render", "-q", "--backend", backend])
+                        .arg(&script)
+                        .args(["--width", &width.to_string(), "--height", &height.to_string()])
+                        .arg("--out")
+                        .arg(&out),
+                );
+                times[0].push(s);
+                faults[0] += after - before;
+                for (k, tuned) in [(1, ""), (2, ":tuned")] {
+                    let spec = format!("{backend}:{width}:{height}:{}{tuned}", base_out.display());
+                    let before = timed(&mut std::process::Command::new("true")).2;
+                    let (s, printed, after) = timed(
+                        std::process::Command::new(&exe)
+                            .env("FOOTLIGHT_INDEPENDENT_CHILD", spec)
+                            .arg("--bench"),
+                    );
+                    times[k].push(s);
+                    faults[k] += after - before;
+                    let mut words = printed.split_whitespace();
+                    let _total = words.next();
+                    if k == 1 {
+                        first.push(words.next().unwrap().parse::<f64>().unwrap());
+                    } else {
+                        words.next();
+                    }
+                    adapter = words.collect::<Vec<_>>().join(" ");
+                }
             }
             // The same scene drawn two ways: codes apart, over all 48 frames.
             let (mut worst, mut off, mut total) = (0u8, 0usize, 0usize);
@@ -484,14 +535,20 @@ fn against_independent(root: &Path, dir: &Path) {
                     total += 1;
                 }
             }
-            let (ours, theirs) = (median(ours), median(theirs));
+            let [ours, theirs, tuned] = times.map(median);
+            let per_run = |f: i64| f / REPEATS as i64;
             println!(
                 "independent baseline, bench scene, 48 frames at {width}x{height} on {adapter}: \
-                 footlight {ours:.2} s, baseline {theirs:.2} s (its first frame on disk after \
-                 {:.2} s), ratio {:.2}; frames: {:.2}% of pixels more than one code apart, \
-                 largest {worst}",
+                 footlight {ours:.2} s ({} page faults), baseline {theirs:.2} s ({} page \
+                 faults; first frame on disk after {:.2} s), ratio {:.2}; baseline with \
+                 footlight's allocator setting {tuned:.2} s ({} page faults), ratio {:.2}; \
+                 frames: {:.3}% of pixels more than one code apart, largest {worst}",
+                per_run(faults[0]),
+                per_run(faults[1]),
                 median(first),
                 ours / theirs,
+                per_run(faults[2]),
+                ours / tuned,
                 100.0 * off as f64 / total.max(1) as f64,
             );
         }
@@ -551,6 +608,10 @@ fn eight_bit_target_codes(root: &Path) {
 }
 
 fn main() {
+    if let Ok(spec) = std::env::var("FOOTLIGHT_INDEPENDENT_CHILD") {
+        independent_child(&spec);
+        return;
+    }
     if !std::env::args().any(|a| a == "--bench") {
         println!("throughput: run it with `cargo bench --bench throughput`");
         return;

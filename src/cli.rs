@@ -93,7 +93,7 @@ pub struct RenderArgs {
     #[arg(long, value_enum, default_value_t = Format::Png)]
     pub format: Format,
     /// How hard the PNG encoder works (the pixels are the same at every level).
-    #[arg(long, value_enum, value_name = "LEVEL", default_value_t = Compression::Default)]
+    #[arg(long, value_enum, value_name = "LEVEL", default_value_t = Compression::Fast)]
     pub png_compression: Compression,
     /// Threads encoding frames while the next ones render [default: 2, or 1 on one core].
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=64))]

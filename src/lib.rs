@@ -16,6 +16,7 @@ pub mod error;
 pub mod gallery;
 pub mod image;
 pub mod output;
+pub mod process;
 pub mod render;
 pub mod scene;
 pub mod script;

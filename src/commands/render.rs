@@ -67,7 +67,7 @@ impl RenderJob {
             backend: BackendChoice::Auto,
             shader: None,
             format: Format::Png,
-            compression: Compression::Default,
+            compression: Compression::Fast,
             skips: Skips::default(),
             copy_identical: true,
             encoders: default_encoders(),

@@ -36,10 +36,12 @@ impl Format {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Compression {
-    /// Fastest encoding, larger files (`watch`'s default).
-    Fast,
-    /// The encoder's default (`render`'s default).
+    /// Fastest encoding, larger files: the default of `render` and `watch` (on the bench
+    /// scene a quarter less time than `default` for a quarter larger files;
+    /// docs/performance.md).
     #[default]
+    Fast,
+    /// The encoder's default level.
     Default,
     /// Smallest files, slowest.
     Best,

@@ -1,0 +1,29 @@
+//! Settings of the footlight process itself, made once at start by the binary.
+
+/// Keeps memory that the driver frees between frames instead of handing it back to the
+/// system and faulting it in again on the next frame.
+///
+/// Mesa's lavapipe allocates and frees several megabytes on its queue thread for every
+/// frame. glibc returns the freed top of a thread's heap to the kernel (`madvise`
+/// `MADV_DONTNEED`) as soon as it exceeds the trim threshold, and serves large requests
+/// with fresh `mmap`s, so each frame touches those pages anew: on the bench scene ~7,000
+/// page faults a frame and a quarter of the CPU time in the kernel (docs/performance.md,
+/// "Page faults"). A fixed trim threshold of 512 MiB and the largest mmap threshold keep
+/// that memory in the process; peak memory does not grow, since the same pages are
+/// reused frame after frame. Left alone when `GLIBC_TUNABLES` is set (the user chose) and
+/// on systems without glibc.
+pub fn keep_freed_memory() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    {
+        if std::env::var_os("GLIBC_TUNABLES").is_some() {
+            return;
+        }
+        // SAFETY: mallopt only changes allocator parameters; it is called before any other
+        // thread exists.
+        unsafe {
+            libc::mallopt(libc::M_TRIM_THRESHOLD, 512 << 20);
+            // The largest glibc accepts on 64-bit systems (4 MiB * sizeof(long)).
+            libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20);
+        }
+    }
+}
