@@ -46,9 +46,11 @@ impl ImageF32 {
 pub struct CodeTable {
     /// `thresholds[k - 1]`: the bits of the smallest f32 whose code is k (k = 1..=255).
     thresholds: [u32; 255],
-    /// For each of the top bits of a value in (0, 1]: how many thresholds lie below that
-    /// bucket's first value, where the search starts.
-    start: Vec<u8>,
+    /// For each bucket of the top bits of a value in (0, 1): the code of the bucket's first
+    /// value, and the bits of the next threshold (u32::MAX past code 255). No bucket holds
+    /// two thresholds (the codes are far wider than a bucket; checked when it is built),
+    /// so a value's code is the first plus whether it reaches the next.
+    buckets: Vec<(u32, u8)>,
 }
 
 /// Bits of f32 below which no code is above 0 for either encoding (2^-20, far below the
@@ -83,15 +85,19 @@ impl CodeTable {
             }
             *threshold = lo;
         }
-        debug_assert!(thresholds[0] > TABLE_FLOOR);
-        let buckets = ((1.0f32.to_bits() - TABLE_FLOOR) >> TABLE_SHIFT) as usize + 1;
-        let start = (0..buckets)
+        assert!(thresholds[0] > TABLE_FLOOR, "the first code starts above the table's floor");
+        let count = ((1.0f32.to_bits() - TABLE_FLOOR) >> TABLE_SHIFT) as usize;
+        let buckets = (0..count as u32)
             .map(|b| {
-                let first = TABLE_FLOOR + ((b as u32) << TABLE_SHIFT);
-                thresholds.partition_point(|&t| t <= first) as u8
+                let first = TABLE_FLOOR + (b << TABLE_SHIFT);
+                let last = first + (1 << TABLE_SHIFT) - 1;
+                let code = thresholds.partition_point(|&t| t <= first);
+                let inside = thresholds.iter().filter(|&&t| t > first && t <= last).count();
+                assert!(inside <= 1, "a bucket of the code table holds {inside} thresholds");
+                (thresholds.get(code).copied().unwrap_or(u32::MAX), code as u8)
             })
             .collect();
-        Self { thresholds, start }
+        Self { thresholds, buckets }
     }
 
     /// The code of `c`: [`encode_channel`]'s, for every f32.
@@ -108,11 +114,8 @@ impl CodeTable {
         if bits < TABLE_FLOOR {
             return 0;
         }
-        let mut code = self.start[((bits - TABLE_FLOOR) >> TABLE_SHIFT) as usize] as usize;
-        while code < 255 && self.thresholds[code] <= bits {
-            code += 1;
-        }
-        code as u8
+        let (next, code) = self.buckets[((bits - TABLE_FLOOR) >> TABLE_SHIFT) as usize];
+        code + u8::from(bits >= next)
     }
 
     /// The smallest f32 whose code is `k` (1..=255), for tests.

@@ -916,8 +916,14 @@ impl GpuRenderer {
                 .slice(..)
                 .get_mapped_range()
                 .map_err(|e| Error::Gpu(format!("reading the frame back failed: {e}")))?;
-            let rows = readback::unpad_rows(&view, width, height, targets.bytes_per_pixel);
-            decode_pixels(&rows, self.pipeline_key.target)
+            let stride = readback::padded_bytes_per_row(width, targets.bytes_per_pixel) as usize;
+            let row = (width * targets.bytes_per_pixel) as usize;
+            // Straight from the padded rows, in one pass (no tightly packed copy first).
+            let mut pixels = Vec::with_capacity(width as usize * height as usize);
+            for line in view.chunks(stride).take(height as usize) {
+                decode_pixels_into(&line[..row], self.pipeline_key.target, &mut pixels);
+            }
+            pixels
         };
         buffer.unmap();
         Ok(ImageF32 { width, height, pixels })
@@ -1039,36 +1045,51 @@ fn clear_color(target: ColorTarget, background: glam::DVec3) -> wgpu::Color {
 }
 
 /// RGBA float rows (32-bit, or its bits in u32, or 16-bit) to RGB f32 pixels.
+#[cfg(test)]
 fn decode_pixels(rows: &[u8], target: ColorTarget) -> Vec<[f32; 3]> {
-    if let ColorTarget::Unorm8 { srgb } = target {
-        // Back to the linear values the codes stand for: encoding them again gives the
-        // same codes.
-        let table: Vec<f32> = (0..256)
-            .map(|c| {
+    let mut pixels = Vec::new();
+    decode_pixels_into(rows, target, &mut pixels);
+    pixels
+}
+
+/// [`decode_pixels`], appending to `pixels`.
+fn decode_pixels_into(rows: &[u8], target: ColorTarget, pixels: &mut Vec<[f32; 3]>) {
+    match target {
+        ColorTarget::Unorm8 { srgb } => {
+            // Back to the linear values the codes stand for: encoding them again gives the
+            // same codes.
+            let table = unorm8_table(srgb);
+            pixels.extend(
+                rows.chunks_exact(4)
+                    .map(|p| [table[p[0] as usize], table[p[1] as usize], table[p[2] as usize]]),
+            );
+        }
+        ColorTarget::Float16Msaa => pixels.extend(rows.chunks_exact(8).map(|p| {
+            let c: [u16; 4] = bytemuck::pod_read_unaligned(p);
+            [0, 1, 2].map(|i| half::f16::from_bits(c[i]).to_f32())
+        })),
+        // f32, or its bits in u32: the same bytes.
+        ColorTarget::Float32 | ColorTarget::Float32Bits => {
+            pixels.extend(rows.chunks_exact(16).map(|p| {
+                let c: [f32; 4] = bytemuck::pod_read_unaligned(p);
+                [c[0], c[1], c[2]]
+            }))
+        }
+    }
+}
+
+/// The linear value of each 8-bit code of a target.
+fn unorm8_table(srgb: bool) -> &'static [f32; 256] {
+    static TABLES: std::sync::OnceLock<[[f32; 256]; 2]> = std::sync::OnceLock::new();
+    let tables = TABLES.get_or_init(|| {
+        [false, true].map(|srgb| {
+            std::array::from_fn(|c| {
                 let v = c as f64 / 255.0;
                 (if srgb { crate::image::linear_from_srgb(v) } else { v }) as f32
             })
-            .collect();
-        return rows
-            .chunks_exact(4)
-            .map(|p| [table[p[0] as usize], table[p[1] as usize], table[p[2] as usize]])
-            .collect();
-    }
-    if target.bytes_per_pixel() == 16 {
-        rows.chunks_exact(16)
-            .map(|p| {
-                let c: [f32; 4] = bytemuck::pod_read_unaligned(p);
-                [c[0], c[1], c[2]]
-            })
-            .collect()
-    } else {
-        rows.chunks_exact(8)
-            .map(|p| {
-                let c: [u16; 4] = bytemuck::pod_read_unaligned(p);
-                [0, 1, 2].map(|i| half::f16::from_bits(c[i]).to_f32())
-            })
-            .collect()
-    }
+        })
+    });
+    &tables[usize::from(srgb)]
 }
 
 fn buffer_entry(binding: u32, buffer: &wgpu::Buffer, size: usize) -> wgpu::BindGroupEntry<'_> {

@@ -8,17 +8,6 @@ pub fn padded_bytes_per_row(width: u32, bytes_per_pixel: u32) -> u32 {
     unpadded.div_ceil(align) * align
 }
 
-/// The tightly packed rows of a padded buffer.
-pub fn unpad_rows(padded: &[u8], width: u32, height: u32, bytes_per_pixel: u32) -> Vec<u8> {
-    let row = (width * bytes_per_pixel) as usize;
-    let stride = padded_bytes_per_row(width, bytes_per_pixel) as usize;
-    let mut out = Vec::with_capacity(row * height as usize);
-    for y in 0..height as usize {
-        out.extend_from_slice(&padded[y * stride..y * stride + row]);
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -34,27 +23,5 @@ mod tests {
         assert_eq!(padded_bytes_per_row(63, 8), 512);
         assert_eq!(padded_bytes_per_row(64, 8), 512);
         assert_eq!(padded_bytes_per_row(100, 8), 1024);
-    }
-
-    #[test]
-    fn unpadding_keeps_each_row_and_drops_the_padding() {
-        for width in [1u32, 63, 64, 100] {
-            let (height, bpp) = (3u32, 16u32);
-            let stride = padded_bytes_per_row(width, bpp) as usize;
-            let mut padded = vec![0xEEu8; stride * height as usize];
-            for y in 0..height as usize {
-                for i in 0..(width * bpp) as usize {
-                    padded[y * stride + i] = (y * 7 + i) as u8;
-                }
-            }
-            let rows = unpad_rows(&padded, width, height, bpp);
-            assert_eq!(rows.len(), (width * bpp * height) as usize);
-            let row = (width * bpp) as usize;
-            for y in 0..height as usize {
-                for i in 0..row {
-                    assert_eq!(rows[y * row + i], (y * 7 + i) as u8, "width {width}");
-                }
-            }
-        }
     }
 }
