@@ -131,6 +131,8 @@ fn render_entry(
     render_job.height = Some(job.height);
     render_job.backend = job.backend;
     render_job.quiet = true;
+    // The pictures are committed: smallest files, encoding time does not matter here.
+    render_job.compression = crate::output::Compression::Best;
     let step = sheet_step(frame_count);
     if let Some(step) = step {
         render_job.shard = Some((0, step));

@@ -50,6 +50,7 @@ fn every_example_script_has_a_test_here() {
         names,
         [
             "attenuation",
+            "bench_geometry",
             "bench_heavy",
             "bench_lights",
             "bench_one_light",
@@ -96,6 +97,11 @@ fn bench_scene_renders() {
 #[test]
 fn bench_heavy_renders() {
     renders("bench_heavy");
+}
+
+#[test]
+fn bench_geometry_renders() {
+    renders("bench_geometry");
 }
 
 #[test]
