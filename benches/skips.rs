@@ -5,7 +5,8 @@
 //! Each case is a whole `footlight render` process (the release binary), timed wall to
 //! wall with its peak memory (`wait4`): the defaults, `--no-skip` (none), and each skip
 //! turned off alone (`--no-skip=specialize`, `cull`, `order`, `copy`). The runs of one
-//! scene and backend alternate, three rounds; the median is printed. Every run's frames
+//! scene and backend alternate, three rounds, each round starting at the next
+//! configuration; the median is printed. Every run's frames
 //! are compared byte for byte with the defaults' (the skips are exact). A skip gains on a
 //! scene where turning it off alone is slower than the defaults.
 
@@ -79,20 +80,24 @@ fn main() {
             let mut times = vec![Vec::new(); CONFIGS.len()];
             let mut peaks = vec![0i64; CONFIGS.len()];
             let mut same = vec![true; CONFIGS.len()];
-            for _ in 0..rounds {
-                let reference = dir.path().join("defaults");
-                for (k, (_, flag)) in CONFIGS.iter().enumerate() {
-                    let out = if k == 0 { reference.clone() } else { dir.path().join("other") };
-                    let (s, peak) = run(&script, backend, *flag, &out);
+            for round in 0..rounds {
+                // Each round starts at another configuration, so none is always first.
+                let outs: Vec<PathBuf> =
+                    (0..CONFIGS.len()).map(|k| dir.path().join(format!("config{k}"))).collect();
+                for step in 0..CONFIGS.len() {
+                    let k = (step + round) % CONFIGS.len();
+                    let (s, peak) = run(&script, backend, CONFIGS[k].1, &outs[k]);
                     times[k].push(s);
                     peaks[k] = peaks[k].max(peak);
-                    if k > 0 {
-                        let (a, b) = (frames(&reference), frames(&out));
-                        same[k] &= a.len() == b.len()
-                            && a.iter()
-                                .zip(&b)
-                                .all(|(x, y)| x.0.file_name() == y.0.file_name() && x.1 == y.1);
-                    }
+                }
+                let reference = frames(&outs[0]);
+                for k in 1..CONFIGS.len() {
+                    let other = frames(&outs[k]);
+                    same[k] &= reference.len() == other.len()
+                        && reference
+                            .iter()
+                            .zip(&other)
+                            .all(|(x, y)| x.0.file_name() == y.0.file_name() && x.1 == y.1);
                 }
             }
             let base = median(times[0].clone());
@@ -101,6 +106,8 @@ fn main() {
                 .enumerate()
                 .map(|(k, (name, _))| {
                     let t = median(times[k].clone());
+                    let lo = times[k].iter().copied().fold(f64::INFINITY, f64::min);
+                    let hi = times[k].iter().copied().fold(0.0, f64::max);
                     let frames = if k == 0 {
                         ""
                     } else if same[k] {
@@ -108,7 +115,11 @@ fn main() {
                     } else {
                         ", FRAMES DIFFER"
                     };
-                    format!("{name} {t:.2} s ({:.2}x, {} MiB{frames})", t / base, peaks[k] / 1024)
+                    format!(
+                        "{name} {t:.2} s [{lo:.2}-{hi:.2}] ({:.2}x, {} MiB{frames})",
+                        t / base,
+                        peaks[k] / 1024
+                    )
                 })
                 .collect();
             println!("{scene}: {}", cells.join(" | "));

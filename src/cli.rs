@@ -14,7 +14,13 @@ use crate::script::ScriptLimits;
 
 /// Render lit, animated Rhai scenes offscreen through a wgpu Phong pipeline.
 #[derive(Debug, Parser)]
-#[command(name = "footlight", version, propagate_version = true)]
+#[command(
+    name = "footlight",
+    version,
+    propagate_version = true,
+    after_help = "Start with `footlight render`: it renders the demo into out/demo/ \
+                  (`footlight render --demo-to DIR` writes the demo out to edit)."
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -47,9 +53,10 @@ pub enum Command {
 }
 
 /// What to render: the script, where frames go, which frames, at what size.
-#[derive(Debug, Args)]
+#[derive(Clone, Debug, Args)]
 pub struct SceneArgs {
-    /// The scene script; without one, the bundled demo scripts/demo.rhai.
+    /// The scene script; without one, the demo (scripts/demo.rhai in the current folder, or
+    /// footlight's built-in copy of it; `render` only).
     pub script: Option<PathBuf>,
     /// Where frames go [default: out/<script name>/] (and, for watch, status.json).
     #[arg(long, value_name = "DIR")]
@@ -111,6 +118,11 @@ pub struct RenderArgs {
     pub quiet: bool,
     #[command(flatten)]
     pub limits: LimitArgs,
+    /// Write the demo's script and assets under DIR (DIR/scripts/demo.rhai, DIR/assets/...)
+    /// to start from, and render nothing. An existing file that differs is never
+    /// overwritten.
+    #[arg(long, value_name = "DIR", conflicts_with = "script")]
+    pub demo_to: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]

@@ -9,6 +9,7 @@
 
 pub mod accuracy;
 pub mod bench;
+pub mod builtin;
 pub mod check;
 pub mod cli;
 pub mod commands;

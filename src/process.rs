@@ -27,3 +27,23 @@ pub fn keep_freed_memory() {
         }
     }
 }
+
+/// A private `XDG_RUNTIME_DIR` for the drivers when the environment has none.
+///
+/// On a headless machine Mesa looks for a Wayland display and prints `XDG_RUNTIME_DIR is
+/// invalid or not set` (twice a run) when that variable is unset or names no folder. The
+/// folder is only where a display server's sockets would be; footlight opens no display. So
+/// when it is missing, footlight points it at a new empty folder of its own (mode 0700,
+/// removed when the returned guard drops) before any driver is loaded, and the message is
+/// not printed. A variable that names a folder is left as it is. It is set before any other
+/// thread starts: child processes footlight starts (none, in normal use) would see it too.
+pub fn private_runtime_dir() -> Option<tempfile::TempDir> {
+    let set = std::env::var_os("XDG_RUNTIME_DIR").filter(|d| std::path::Path::new(d).is_dir());
+    if set.is_some() {
+        return None;
+    }
+    let dir = tempfile::Builder::new().prefix("footlight-runtime-").tempdir().ok()?;
+    // SAFETY (edition 2024 would ask): called first thing in main, with one thread.
+    std::env::set_var("XDG_RUNTIME_DIR", dir.path());
+    Some(dir)
+}

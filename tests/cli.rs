@@ -60,15 +60,89 @@ fn a_script_error_exits_1_with_file_line_column_and_writes_nothing() {
 }
 
 #[test]
-fn no_script_and_no_demo_says_what_to_do() {
-    let project = TestProject::new();
-    let o = footlight(&["render"], project.root());
+fn render_without_a_script_renders_the_built_in_demo_from_any_folder() {
+    let test = "render_without_a_script_renders_the_built_in_demo_from_any_folder";
+    if common::gpu(test).is_none() {
+        return;
+    }
+    // A folder with no scripts/ and no project marker: only the binary's own copy.
+    let dir = tempfile::tempdir().unwrap();
+    let o = footlight(&["render", "--frames", "0..2", "--backend", backend()], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stderr(&o).contains("rendering footlight's built-in demo"), "{}", stderr(&o));
+    for f in ["frame_0000.png", "frame_0001.png", "manifest.json"] {
+        assert!(dir.path().join("out/demo").join(f).is_file(), "out/demo/{f}");
+    }
+    let frame = image::open(dir.path().join("out/demo/frame_0000.png")).unwrap();
+    assert_eq!((frame.width(), frame.height()), (640, 360), "the demo's size");
+    // Nothing else is left in the folder (the copy was temporary).
+    let left: Vec<_> =
+        std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left, ["out"], "{left:?}");
+}
+
+#[test]
+fn demo_to_writes_the_demo_out_renders_it_and_never_overwrites() {
+    let test = "demo_to_writes_the_demo_out_renders_it_and_never_overwrites";
+    let dir = tempfile::tempdir().unwrap();
+    let o = footlight(&["render", "--demo-to", "mine"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for file in ["scripts/demo.rhai", "assets/models/pine.obj", "assets/models/pine.mtl"] {
+        let written = std::fs::read(dir.path().join("mine").join(file)).unwrap();
+        assert!(written == std::fs::read(root.join(file)).unwrap(), "{file} as in the repository");
+    }
+    assert!(dir.path().join("mine/footlight.toml").is_file(), "the project marker");
+    assert!(!dir.path().join("out").exists(), "--demo-to renders nothing");
+    assert!(stderr(&o).contains("footlight render mine/scripts/demo.rhai"), "{}", stderr(&o));
+    // An edited file is never overwritten, and nothing else is written then.
+    std::fs::write(dir.path().join("mine/scripts/demo.rhai"), "// my scene\n").unwrap();
+    let o = footlight(&["render", "--demo-to", "mine"], dir.path());
     assert_eq!(o.status.code(), Some(1));
-    assert!(
-        stderr(&o).contains("scripts/demo.rhai is not in the current folder"),
-        "{}",
-        stderr(&o)
+    assert!(stderr(&o).contains("exists and differs"), "{}", stderr(&o));
+    let kept = std::fs::read_to_string(dir.path().join("mine/scripts/demo.rhai")).unwrap();
+    assert_eq!(kept, "// my scene\n");
+    // The written demo renders from where it is.
+    std::fs::remove_dir_all(dir.path().join("mine")).unwrap();
+    footlight(&["render", "--demo-to", "mine", "-q"], dir.path());
+    if common::gpu(test).is_none() {
+        return;
+    }
+    let o = footlight(
+        &["render", "mine/scripts/demo.rhai", "--frame", "3", "--backend", backend(), "-q"],
+        dir.path(),
     );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(dir.path().join("out/demo/frame_0003.png").is_file());
+}
+
+#[test]
+fn watch_without_a_script_or_demo_says_what_to_do() {
+    let project = TestProject::new();
+    let o = footlight(&["watch"], project.root());
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("footlight render --demo-to DIR"), "{}", stderr(&o));
+}
+
+#[test]
+fn the_driver_is_given_a_runtime_folder_when_the_environment_has_none() {
+    let test = "the_driver_is_given_a_runtime_folder_when_the_environment_has_none";
+    if common::gpu(test).is_none() {
+        return;
+    }
+    let project = TestProject::new();
+    project.write("s.rhai", "settings(#{ width: 16, height: 16 });\nsphere(#{});\n");
+    let mut command = Command::new(env!("CARGO_BIN_EXE_footlight"));
+    command.args(["render", "s.rhai", "-q", "--backend", backend()]).current_dir(project.root());
+    command.env_remove("XDG_RUNTIME_DIR");
+    // Its own temporary folder, to see that the runtime folder is removed at the end.
+    let tmp = tempfile::tempdir().unwrap();
+    command.env("TMPDIR", tmp.path());
+    let o = command.output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("XDG_RUNTIME_DIR"), "{}", stderr(&o));
+    let left: Vec<_> = std::fs::read_dir(tmp.path()).unwrap().map(|e| e.unwrap().path()).collect();
+    assert!(left.is_empty(), "left behind: {left:?}");
 }
 
 #[test]

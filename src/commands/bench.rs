@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use crate::bench::{self, BenchJob};
+use crate::builtin::{BuiltinFile, Extracted, DEMO_SCRIPT};
 use crate::cli::BenchArgs;
 use crate::render::gpu::BackendChoice;
 
@@ -13,16 +14,21 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
              auto, vulkan or gl"
         );
     }
+    // The default scenes: the repository's when they are in the current folder, else
+    // footlight's built-in copies (kept until the bench ends).
+    let mut builtin = None;
     let scenes = if args.scenes.is_empty() {
-        let defaults =
-            [PathBuf::from("scripts/bench_scene.rhai"), PathBuf::from("scripts/demo.rhai")];
-        if let Some(missing) = defaults.iter().find(|p| !p.exists()) {
-            anyhow::bail!(
-                "{} is not here; run from the footlight repository or name scenes with --scenes",
-                missing.display()
-            );
+        let defaults = [PathBuf::from("scripts/bench_scene.rhai"), PathBuf::from(DEMO_SCRIPT)];
+        if defaults.iter().all(|p| p.exists()) {
+            defaults.to_vec()
+        } else {
+            let files: Vec<&BuiltinFile> =
+                crate::builtin::BENCH_SCENE.iter().chain(crate::builtin::DEMO).collect();
+            let extracted = Extracted::new(&files)?;
+            let scenes = defaults.iter().map(|p| extracted.path(&p.to_string_lossy())).collect();
+            builtin = Some(extracted);
+            scenes
         }
-        defaults.to_vec()
     } else {
         args.scenes.clone()
     };
@@ -36,6 +42,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         quiet: args.quiet,
     };
     let points = bench::run(&job)?;
+    drop(builtin);
     let front = points.iter().filter(|p| p.pareto).count();
     if !args.quiet {
         eprintln!(

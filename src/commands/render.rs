@@ -21,8 +21,9 @@ use crate::scene::{FrameState, Scene};
 use crate::script::{load_scene, ScriptLimits};
 use crate::{Error, Result};
 
-/// The bundled demo, rendered when no script is given.
-pub const DEMO_SCRIPT: &str = "scripts/demo.rhai";
+/// The demo, rendered when no script is given: this file when it is in the current folder
+/// (the repository), else footlight's built-in copy ([`crate::builtin`]).
+pub const DEMO_SCRIPT: &str = crate::builtin::DEMO_SCRIPT;
 
 /// Everything a render needs, from the command line or from a test.
 #[derive(Clone, Debug)]
@@ -52,6 +53,8 @@ pub struct RenderJob {
     pub verify: Option<Tolerances>,
     pub limits: ScriptLimits,
     pub quiet: bool,
+    /// The built-in scene `script` is in, kept until the job is dropped.
+    pub builtin: Option<std::sync::Arc<crate::builtin::Extracted>>,
 }
 
 impl RenderJob {
@@ -74,6 +77,7 @@ impl RenderJob {
             verify: None,
             limits: ScriptLimits::default(),
             quiet: true,
+            builtin: None,
         }
     }
 
@@ -102,20 +106,34 @@ impl RenderJob {
     }
 
     fn from_args(args: &RenderArgs) -> Result<Self> {
-        Ok(Self {
-            shard: args.shard,
-            backend: args.backend.backend,
-            shader: args.backend.shader.clone(),
-            format: args.format,
-            compression: args.png_compression,
-            skips: args.skips.skips(),
-            copy_identical: args.skips.copy_identical(),
-            encoders: args.encoders.map_or_else(default_encoders, |n| n as usize),
-            verify: args.verify.then(|| args.tolerances.tolerances()),
-            limits: args.limits.limits(),
-            quiet: args.quiet,
-            ..Self::for_scene(&args.scene)?
-        })
+        let mut job = Self::for_scene_or_builtin(&args.scene)?;
+        job.shard = args.shard;
+        job.backend = args.backend.backend;
+        job.shader = args.backend.shader.clone();
+        job.format = args.format;
+        job.compression = args.png_compression;
+        job.skips = args.skips.skips();
+        job.copy_identical = args.skips.copy_identical();
+        job.encoders = args.encoders.map_or_else(default_encoders, |n| n as usize);
+        job.verify = args.verify.then(|| args.tolerances.tolerances());
+        job.limits = args.limits.limits();
+        job.quiet = args.quiet;
+        Ok(job)
+    }
+
+    /// [`RenderJob::for_scene`], rendering footlight's built-in demo when no script is
+    /// given and the demo is not in the current folder.
+    fn for_scene_or_builtin(scene: &SceneArgs) -> Result<Self> {
+        if scene.script.is_some() || Path::new(DEMO_SCRIPT).exists() {
+            return Self::for_scene(scene);
+        }
+        let files: Vec<&crate::builtin::BuiltinFile> = crate::builtin::DEMO.iter().collect();
+        let extracted = crate::builtin::Extracted::new(&files)?;
+        let script = extracted.path(DEMO_SCRIPT);
+        let mut job = Self::for_scene(&SceneArgs { script: Some(script), ..scene.clone() })?;
+        job.out = scene.out.clone().unwrap_or_else(|| default_out_dir(Path::new(DEMO_SCRIPT)));
+        job.builtin = Some(std::sync::Arc::new(extracted));
+        Ok(job)
     }
 }
 
@@ -128,7 +146,8 @@ pub fn default_encoders() -> usize {
 
 const ENCODERS_DEFAULT: usize = 2;
 
-/// The script named on the command line, or the bundled demo when there is none.
+/// The script named on the command line, or the demo in the current folder when there is
+/// none (`watch` edits files, so it does not watch a built-in copy).
 pub fn script_or_demo(script: Option<&PathBuf>) -> Result<PathBuf> {
     match script {
         Some(s) => Ok(s.clone()),
@@ -136,13 +155,19 @@ pub fn script_or_demo(script: Option<&PathBuf>) -> Result<PathBuf> {
             let demo = PathBuf::from(DEMO_SCRIPT);
             if !demo.exists() {
                 return Err(Error::Other(format!(
-                    "no SCRIPT given and the demo {DEMO_SCRIPT} is not in the current folder; \
-                     run from the footlight repository or name a script"
+                    "no SCRIPT given and no {DEMO_SCRIPT} in the current folder; name a script, \
+                     or write footlight's demo out to edit it: footlight render --demo-to DIR"
                 )));
             }
             Ok(demo)
         }
     }
+}
+
+/// `footlight render --demo-to DIR`: writes the demo and its assets under `dir`.
+pub fn write_demo(dir: &Path) -> Result<Vec<PathBuf>> {
+    let files: Vec<&crate::builtin::BuiltinFile> = crate::builtin::DEMO.iter().collect();
+    crate::builtin::write_files(&files, dir)
 }
 
 /// What a render did.
@@ -298,9 +323,31 @@ fn cpu_adapter() -> AdapterRecord {
     }
 }
 
-pub fn run(args: &RenderArgs) -> anyhow::Result<RenderReport> {
+/// What `footlight render` did: frames rendered, or the demo written out.
+pub enum RenderOutcome {
+    Rendered(RenderReport),
+    DemoWritten(Vec<PathBuf>),
+}
+
+pub fn run(args: &RenderArgs) -> anyhow::Result<RenderOutcome> {
+    if let Some(dir) = &args.demo_to {
+        let written = write_demo(dir)?;
+        if !args.quiet {
+            for path in &written {
+                eprintln!("wrote {}", path.display());
+            }
+            eprintln!("render it with: footlight render {}", dir.join(DEMO_SCRIPT).display());
+        }
+        return Ok(RenderOutcome::DemoWritten(written));
+    }
     let job = RenderJob::from_args(args)?;
-    Ok(render(&job)?)
+    if job.builtin.is_some() && !job.quiet {
+        eprintln!(
+            "no {DEMO_SCRIPT} here: rendering footlight's built-in demo (footlight render \
+             --demo-to DIR writes it out to edit)"
+        );
+    }
+    Ok(RenderOutcome::Rendered(render(&job)?))
 }
 
 /// The frame indices a job renders: the range asked for (or all the scene's frames), then
