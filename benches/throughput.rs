@@ -29,7 +29,7 @@ use std::time::Instant;
 
 use footlight::commands::render::{render, RenderJob};
 use footlight::image::ImageF32;
-use footlight::output::encode_png;
+use footlight::output::{encode, Compression, Format};
 use footlight::render::gpu::gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexRaw};
 use footlight::render::gpu::pipeline::LightBinding;
 use footlight::render::gpu::{BackendChoice, GpuContext, Skips};
@@ -101,6 +101,7 @@ fn baseline(scene: &Scene, states: &[FrameState], out: &Path) -> f64 {
         ("DIRECTIONAL_COUNT", counts[0] as f64),
         ("POINT_COUNT", counts[1] as f64),
         ("SPOT_COUNT", counts[2] as f64),
+        ("HAS_TOON", if scene.materials.iter().any(|m| m.toon().is_some()) { 1.0 } else { 0.0 }),
     ];
     let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: None,
@@ -126,7 +127,7 @@ fn baseline(scene: &Scene, states: &[FrameState], out: &Path) -> f64 {
         multisample: Default::default(),
         fragment: Some(wgpu::FragmentState {
             module: &module,
-            entry_point: Some("fs_main"),
+            entry_point: Some("fs_plain"),
             compilation_options: wgpu::PipelineCompilationOptions {
                 constants: &constants,
                 ..Default::default()
@@ -243,7 +244,7 @@ fn baseline(scene: &Scene, states: &[FrameState], out: &Path) -> f64 {
         let encoding = scene.settings.encoding;
         scope.spawn(move || {
             for (index, image) in receive {
-                let bytes = encode_png(&image, encoding).unwrap();
+                let bytes = encode(&image, encoding, Format::Png, Compression::Fast).unwrap();
                 std::fs::write(out.join(format!("frame_{index:04}.png")), bytes).unwrap();
             }
         });

@@ -518,4 +518,29 @@ mod tests {
         use clap::CommandFactory;
         Cli::command().debug_assert();
     }
+
+    #[test]
+    fn no_skip_turns_off_all_skips_or_those_it_names() {
+        let parse = |args: &[&str]| {
+            let cli = Cli::try_parse_from(["footlight", "render", "s.rhai"].iter().chain(args))
+                .map_err(|e| e.to_string())?;
+            match cli.command {
+                Command::Render(r) => Ok((r.skips.skips(), r.skips.copy_identical())),
+                _ => unreachable!(),
+            }
+        };
+        assert_eq!(parse(&[]), Ok((Skips::default(), true)));
+        assert_eq!(parse(&["--no-skip"]), Ok((Skips::none(), false)));
+        assert_eq!(parse(&["--no-skip=all"]), Ok((Skips::none(), false)));
+        let cull = parse(&["--no-skip=cull"]).unwrap();
+        assert_eq!(cull, (Skips { cull: false, ..Skips::default() }, true));
+        let two = parse(&["--no-skip=specialize,copy"]).unwrap();
+        assert_eq!(two, (Skips { specialize: false, ..Skips::default() }, false));
+        let order = parse(&["--no-skip=order"]).unwrap();
+        assert_eq!(order, (Skips { hidden: Hidden::Unsorted, ..Skips::default() }, true));
+        let err = parse(&["--no-skip=cull,fast"]).unwrap_err();
+        assert!(err.contains("`fast` is not a skip") && err.contains("specialize, cull"), "{err}");
+        // The value needs `=`: a word after a bare --no-skip is the script.
+        assert!(parse(&["--no-skip", "cull"]).is_err());
+    }
 }

@@ -371,7 +371,11 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
     job.override_settings(&mut scene);
     let indices = frame_indices(&scene, job);
     // Evaluate every frame first: a bad key shows before any GPU work or file is written.
-    let states = indices.iter().map(|&i| scene.frame(i)).collect::<Result<Vec<_>>>()?;
+    // The states are made again as the frames render, so memory does not grow with the
+    // length of the animation.
+    for &i in &indices {
+        scene.frame(i)?;
+    }
 
     if job.verify.is_some() && job.backend == BackendChoice::Cpu {
         return Err(Error::Other(
@@ -396,7 +400,7 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
     }
     std::fs::create_dir_all(&job.out).map_err(|e| Error::io(&job.out, e))?;
 
-    let progress = Progress::new(job.quiet, states.len());
+    let progress = Progress::new(job.quiet, indices.len());
     let mut verified = Vec::new();
     let pass = FramePass {
         out: &job.out,
@@ -407,7 +411,8 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
         encoders: job.encoders,
         stop: &|| false,
     };
-    let done = pass.run(&mut renderer, &scene, &states, &progress, |state, image| {
+    let states = indices.iter().map(|&i| scene.frame(i));
+    let done = pass.run(&mut renderer, &scene, states, &progress, |state, image| {
         if job.verify.is_some() {
             let reference = ReferenceRenderer::render(&scene, state);
             let figures = against_reference(image, &reference, &scene, state);
@@ -484,11 +489,14 @@ impl FramePass<'_> {
     /// Renders `states` in order and writes each frame; a frame showing the same picture
     /// as the last one rendered is written from the same bytes without rendering. Each
     /// rendered image goes to `inspect` first (verification).
+    ///
+    /// The frames come from `states` one at a time, so a long animation holds only the
+    /// few frames in flight, not all of them.
     pub fn run(
         &self,
         renderer: &mut FrameRenderer,
         scene: &Scene,
-        states: &[FrameState],
+        states: impl Iterator<Item = Result<FrameState>>,
         progress: &Progress,
         mut inspect: impl FnMut(&FrameState, &ImageF32),
     ) -> Result<PassDone> {
@@ -528,26 +536,28 @@ impl FramePass<'_> {
             let writer = scope.spawn(|| self.write_frames(done_rx, progress));
             let rendered = (|| -> Result<bool> {
                 // One frame in flight: frame N+1 is submitted before frame N is read back.
-                let mut in_flight: Option<(usize, &FrameState, Instant, Pending)> = None;
+                let mut in_flight: Option<(usize, FrameState, Instant, Pending)> = None;
                 let mut finish = |renderer: &mut FrameRenderer,
-                                  flight: Option<(usize, &FrameState, Instant, Pending)>|
+                                  flight: Option<(usize, FrameState, Instant, Pending)>|
                  -> Result<bool> {
                     let Some((seq, state, started, pending)) = flight else { return Ok(true) };
                     let image = renderer.finish(pending)?;
-                    inspect(state, &image);
+                    inspect(&state, &image);
                     let work = Work::Frame { index: state.index, time: state.time, image, started };
                     // A closed queue: the writer stopped on an error, which it reports.
                     Ok(work_tx.send((seq, work)).is_ok())
                 };
-                let mut previous: Option<&FrameState> = None;
-                for (seq, state) in states.iter().enumerate() {
+                // The last frame rendered: a frame showing the same picture is its copy.
+                let mut previous: Option<FrameState> = None;
+                for (seq, state) in states.enumerate() {
                     if (self.stop)() {
                         finish(renderer, in_flight.take())?;
                         return Ok(true);
                     }
+                    let state = state?;
                     let started = Instant::now();
-                    match previous {
-                        Some(last) if self.copy_identical && last.same_picture(state) => {
+                    match &previous {
+                        Some(last) if self.copy_identical && last.same_picture(&state) => {
                             if !finish(renderer, in_flight.take())? {
                                 break;
                             }
@@ -558,8 +568,8 @@ impl FramePass<'_> {
                             }
                         }
                         _ => {
-                            let pending = renderer.submit(scene, state)?;
-                            previous = Some(state);
+                            let pending = renderer.submit(scene, &state)?;
+                            previous = Some(state.clone());
                             if !finish(renderer, in_flight.replace((seq, state, started, pending)))?
                             {
                                 break;

@@ -623,7 +623,7 @@ impl Session<'_> {
         let renderer = self.renderer.as_mut().expect("opened above");
         let progress = Progress::new(true, to_render.len());
         let done = pass
-            .run(renderer, scene, &to_render, &progress, |_, _| {})
+            .run(renderer, scene, to_render.iter().cloned().map(Ok), &progress, |_, _| {})
             .map_err(|e| (Stage::Render, e))?;
         let mut applied = Applied {
             redone: redone.clone(),
