@@ -102,7 +102,8 @@ pub struct RenderArgs {
     /// How hard the PNG encoder works (the pixels are the same at every level).
     #[arg(long, value_enum, value_name = "LEVEL", default_value_t = Compression::Fast)]
     pub png_compression: Compression,
-    /// Threads encoding frames while the next ones render [default: 2, or 1 on one core].
+    /// Threads encoding frames while the next ones render [default: 1 on two cores or
+    /// fewer, else 2].
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=64))]
     pub encoders: Option<u64>,
     #[command(flatten)]

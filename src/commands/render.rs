@@ -137,11 +137,18 @@ impl RenderJob {
     }
 }
 
-/// How many threads encode frames by default: ENCODERS_DEFAULT (measured in
-/// docs/performance.md), fewer on a machine with fewer cores.
+/// How many threads encode frames by default: one on a machine of two cores or fewer,
+/// two above. With fast PNG compression one thread keeps up on two cores, where a second
+/// one only competes with a software rasterizer's threads (docs/performance.md, "Frame
+/// pipelining": bench scene on GL at 640x360, 1.04 s with one against 1.13 s with two);
+/// with a GPU doing the rendering, the second helps at large sizes.
 pub fn default_encoders() -> usize {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    ENCODERS_DEFAULT.min(cores).max(1)
+    if cores <= 2 {
+        1
+    } else {
+        ENCODERS_DEFAULT
+    }
 }
 
 const ENCODERS_DEFAULT: usize = 2;
