@@ -539,7 +539,7 @@ mod tests {
         assert_eq!(two, (Skips { specialize: false, ..Skips::default() }, false));
         let order = parse(&["--no-skip=order"]).unwrap();
         assert_eq!(order, (Skips { hidden: Hidden::Unsorted, ..Skips::default() }, true));
-        let err = parse(&["--no-skip=cull,fast"]).unwrap_err();
+        let err: String = parse(&["--no-skip=cull,fast"]).unwrap_err();
         assert!(err.contains("`fast` is not a skip") && err.contains("specialize, cull"), "{err}");
         // The value needs `=`: a word after a bare --no-skip is the script.
         assert!(parse(&["--no-skip", "cull"]).is_err());
