@@ -117,6 +117,27 @@ fn demo_to_writes_the_demo_out_renders_it_and_never_overwrites() {
 }
 
 #[test]
+fn bench_runs_its_default_scenes_from_any_folder() {
+    let test = "bench_runs_its_default_scenes_from_any_folder";
+    if common::gpu(test).is_none() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let o = footlight(
+        &["bench", "--width", "32", "--height", "18", "--frames", "1", "--out", "b", "-q"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.path().join("b/bench.csv")).unwrap();
+    for scene in ["bench_scene", "demo"] {
+        assert!(csv.contains(scene), "bench.csv has no {scene} rows:\n{csv}");
+    }
+    let left: Vec<_> =
+        std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left, ["b"], "only the output folder is left: {left:?}");
+}
+
+#[test]
 fn watch_without_a_script_or_demo_says_what_to_do() {
     let project = TestProject::new();
     let o = footlight(&["watch"], project.root());
