@@ -138,6 +138,51 @@ fn bench_runs_its_default_scenes_from_any_folder() {
 }
 
 #[test]
+fn a_frame_that_cannot_be_written_stops_the_render_with_its_error() {
+    let test = "a_frame_that_cannot_be_written_stops_the_render_with_its_error";
+    if common::gpu(test).is_none() {
+        return;
+    }
+    let project = TestProject::new();
+    project.write(
+        "moving.rhai",
+        "settings(#{ width: 32, height: 32, frames: 40 });\n\
+         let s = sphere(#{});\n\
+         s.key(\"position\", 0, vec3(-1, 0, 0));\n\
+         s.key(\"position\", 1.6, vec3(1, 0, 0));\n\
+         point_light(#{ position: vec3(1, 2, 3) });\n",
+    );
+    // A folder where frame 3 should go: that frame cannot be written. The frames behind
+    // it must not pile up: the render stops with the error (it once waited forever).
+    std::fs::create_dir_all(project.path("out/frame_0003.png/in_the_way")).unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_footlight"))
+        .args(["render", "moving.rhai", "--out", "out", "-q", "--backend", backend()])
+        .current_dir(project.root())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if started.elapsed() > std::time::Duration::from_secs(120) {
+            child.kill().unwrap();
+            panic!("the render did not stop after a frame failed to write");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    };
+    let mut err = String::new();
+    std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+    assert_eq!(status.code(), Some(1), "{err}");
+    assert!(err.contains("frame_0003.png"), "{err}");
+    for f in 0..3 {
+        assert!(project.path(&format!("out/frame_{f:04}.png")).is_file(), "frame {f} kept");
+    }
+    assert!(project.path("out/frame_0003.png/in_the_way").is_dir(), "nothing deleted");
+}
+
+#[test]
 fn watch_without_a_script_or_demo_says_what_to_do() {
     let project = TestProject::new();
     let o = footlight(&["watch"], project.root());

@@ -538,14 +538,27 @@ impl FramePass<'_> {
         // them back in order.
         let (work_tx, work_rx) = std::sync::mpsc::sync_channel::<(usize, Work)>(2);
         let (done_tx, done_rx) = std::sync::mpsc::sync_channel::<Result<Encoded>>(encoders + 2);
-        let work_rx = std::sync::Mutex::new(work_rx);
+        // The encoders share the queue's receiver. The first one to stop (the writer gave
+        // up on an error, or encoding failed) drops it, so the render thread's next send
+        // fails and it stops too, instead of waiting forever on a full queue.
+        let work_rx = std::sync::Mutex::new(Some(work_rx));
+        let close_queue = || {
+            if let Ok(mut receiver) = work_rx.lock() {
+                receiver.take();
+            }
+        };
         let (rendered, written) = std::thread::scope(|scope| {
             for _ in 0..encoders {
-                let (work_rx, done_tx) = (&work_rx, done_tx.clone());
+                let (work_rx, done_tx, close_queue) = (&work_rx, done_tx.clone(), &close_queue);
                 scope.spawn(move || loop {
-                    let next =
-                        work_rx.lock().map_err(|_| ()).and_then(|r| r.recv().map_err(|_| ()));
-                    let Ok((seq, work)) = next else { break };
+                    let next = work_rx.lock().map_err(|_| ()).and_then(|r| match r.as_ref() {
+                        Some(r) => r.recv().map_err(|_| ()),
+                        None => Err(()),
+                    });
+                    let Ok((seq, work)) = next else {
+                        close_queue();
+                        break;
+                    };
                     let encoded = match work {
                         Work::Frame { index, time, image, started } => {
                             let bytes = match &image {
@@ -565,6 +578,7 @@ impl FramePass<'_> {
                     };
                     let failed = encoded.is_err();
                     if done_tx.send(encoded).is_err() || failed {
+                        close_queue();
                         break;
                     }
                 });

@@ -604,7 +604,8 @@ impl GpuRenderer {
     /// without the float image in between). Only for one-sample 32-bit float targets;
     /// returns whether it applies.
     pub fn encode_on_readback(&mut self, encoding: crate::scene::Encoding) -> bool {
-        let applies = matches!(self.pipeline_key.target, ColorTarget::Float32 | ColorTarget::Float32Bits);
+        let applies =
+            matches!(self.pipeline_key.target, ColorTarget::Float32 | ColorTarget::Float32Bits);
         if applies {
             self.codes = Some(encoding);
         }
@@ -951,7 +952,11 @@ impl GpuRenderer {
                     // f32, or its bits in u32: the same bytes.
                     for p in line[..width as usize * 16].chunks_exact(16) {
                         let c: [f32; 4] = bytemuck::pod_read_unaligned(p);
-                        rgb.extend_from_slice(&[table.code(c[0]), table.code(c[1]), table.code(c[2])]);
+                        rgb.extend_from_slice(&[
+                            table.code(c[0]),
+                            table.code(c[1]),
+                            table.code(c[2]),
+                        ]);
                     }
                 }
                 rgb
