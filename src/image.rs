@@ -124,22 +124,6 @@ impl CodeTable {
     }
 }
 
-/// 8-bit RGB codes, row 0 at the top: a frame encoded as it was read back.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ImageRgb8 {
-    pub width: u32,
-    pub height: u32,
-    /// `width * height * 3` codes, row by row.
-    pub rgb: Vec<u8>,
-}
-
-/// A rendered frame: linear floats, or the 8-bit codes of its encoding.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Frame {
-    Float(ImageF32),
-    Codes(ImageRgb8),
-}
-
 /// The sRGB transfer function (IEC 61966-2-1) of a linear value in [0, 1].
 pub fn srgb_from_linear(c: f64) -> f64 {
     if c <= 0.0031308 {

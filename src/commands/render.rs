@@ -10,10 +10,10 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::accuracy::{against_reference, Figures, Tolerances};
 use crate::cli::{RenderArgs, SceneArgs};
-use crate::image::{Frame, ImageF32};
+use crate::image::ImageF32;
 use crate::output::{
-    content_hash, default_out_dir, encode, encode_codes_png, frame_file_name_as, write_atomic,
-    AdapterRecord, Compression, Format, FrameRecord, Manifest,
+    content_hash, default_out_dir, encode, frame_file_name_as, write_atomic, AdapterRecord,
+    Compression, Format, FrameRecord, Manifest,
 };
 use crate::render::gpu::{BackendChoice, GpuContext, GpuRenderer, ShaderSource, Skips};
 use crate::render::reference::ReferenceRenderer;
@@ -303,31 +303,12 @@ impl FrameRenderer {
     }
 
     pub fn finish(&mut self, pending: Pending) -> Result<ImageF32> {
-        match self.finish_frame(pending)? {
-            Frame::Float(image) => Ok(image),
-            Frame::Codes(_) => {
-                Err(Error::Other("internal: an encoded frame was asked for as floats".into()))
-            }
-        }
-    }
-
-    /// Waits for a frame: floats, or 8-bit codes after [`FrameRenderer::encode_on_readback`].
-    pub fn finish_frame(&mut self, pending: Pending) -> Result<Frame> {
         match (self, pending) {
-            (FrameRenderer::Gpu(gpu), Pending::Gpu(p)) => gpu.finish_frame(p),
-            (_, Pending::Ready(image)) => Ok(Frame::Float(image)),
+            (FrameRenderer::Gpu(gpu), Pending::Gpu(p)) => gpu.finish(p),
+            (_, Pending::Ready(image)) => Ok(image),
             (FrameRenderer::Cpu, Pending::Gpu(_)) => {
                 Err(Error::Other("internal: a GPU frame finished on the CPU renderer".into()))
             }
-        }
-    }
-
-    /// GPU frames come back as the 8-bit codes of `encoding`, encoded as they are read
-    /// back (see [`GpuRenderer::encode_on_readback`]); returns whether that applies.
-    pub fn encode_on_readback(&mut self, encoding: crate::scene::Encoding) -> bool {
-        match self {
-            FrameRenderer::Gpu(gpu) => gpu.encode_on_readback(encoding),
-            FrameRenderer::Cpu => false,
         }
     }
 
@@ -418,11 +399,6 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
         FrameRenderer::open_with(job.backend, &scene, &shader, job.skips)?;
     if job.verify.is_some() {
         ReferenceRenderer::check_size(&scene)?;
-    }
-    // 8-bit PNGs without verification need only the codes: encoded as each frame is read
-    // back, without a float image in between (docs/performance.md).
-    if job.format == Format::Png && job.verify.is_none() {
-        renderer.encode_on_readback(scene.settings.encoding);
     }
     if job.verify.is_some() && matches!(renderer, FrameRenderer::Cpu) {
         return Err(Error::Other(
@@ -561,13 +537,7 @@ impl FramePass<'_> {
                     };
                     let encoded = match work {
                         Work::Frame { index, time, image, started } => {
-                            let bytes = match &image {
-                                Frame::Float(image) => {
-                                    encode(image, encoding, self.format, self.compression)
-                                }
-                                Frame::Codes(codes) => encode_codes_png(codes, self.compression),
-                            };
-                            bytes.map(|bytes| {
+                            encode(&image, encoding, self.format, self.compression).map(|bytes| {
                                 let hash = content_hash(&bytes);
                                 Encoded::Frame { seq, index, time, bytes, hash, started }
                             })
@@ -592,10 +562,8 @@ impl FramePass<'_> {
                                   flight: Option<(usize, FrameState, Instant, Pending)>|
                  -> Result<bool> {
                     let Some((seq, state, started, pending)) = flight else { return Ok(true) };
-                    let image = renderer.finish_frame(pending)?;
-                    if let Frame::Float(image) = &image {
-                        inspect(&state, image);
-                    }
+                    let image = renderer.finish(pending)?;
+                    inspect(&state, &image);
                     let work = Work::Frame { index: state.index, time: state.time, image, started };
                     // A closed queue: the writer stopped on an error, which it reports.
                     Ok(work_tx.send((seq, work)).is_ok())
@@ -695,7 +663,7 @@ impl FramePass<'_> {
 /// A frame for the encoder pool.
 enum Work {
     /// A rendered frame to encode and write.
-    Frame { index: u32, time: f64, image: Frame, started: Instant },
+    Frame { index: u32, time: f64, image: ImageF32, started: Instant },
     /// A frame identical to frame `of`, the last one rendered: the same bytes again.
     Copy { index: u32, time: f64, of: u32 },
 }

@@ -210,21 +210,9 @@ fn encode_png_as(
     compression: Compression,
 ) -> Result<Vec<u8>> {
     let rgb = image.to_rgb8(encoding);
-    encode_codes_png(
-        &crate::image::ImageRgb8 { width: image.width, height: image.height, rgb },
-        compression,
-    )
-}
-
-/// An 8-bit RGB PNG of codes already encoded: the same bytes as [`encode`] gives for the
-/// float image the codes come from.
-pub fn encode_codes_png(
-    codes: &crate::image::ImageRgb8,
-    compression: Compression,
-) -> Result<Vec<u8>> {
     let mut out = Vec::new();
     png_encoder(&mut out, compression)
-        .write_image(&codes.rgb, codes.width, codes.height, image::ExtendedColorType::Rgb8)
+        .write_image(&rgb, image.width, image.height, image::ExtendedColorType::Rgb8)
         .map_err(|e| Error::Other(format!("encoding a PNG failed: {e}")))?;
     Ok(out)
 }

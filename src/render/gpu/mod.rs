@@ -20,7 +20,7 @@ use pipeline::{
     ColorTarget, Layouts, LightBinding, LightCounts, Pipelines, ShaderFeatures, DEPTH_FORMAT,
 };
 
-use crate::image::{CodeTable, Frame, ImageF32, ImageRgb8};
+use crate::image::ImageF32;
 use crate::scene::frame::{FrameState, LightType};
 use crate::scene::mesh::Mesh;
 use crate::scene::{NodeKind, Scene};
@@ -273,8 +273,6 @@ pub struct GpuRenderer {
     /// uploaded again.
     uploaded_objects: Vec<u8>,
     uploaded_lights: Vec<u8>,
-    /// Frames come back as the 8-bit codes of this encoding, encoded as they are read.
-    codes: Option<crate::scene::Encoding>,
 }
 
 impl GpuRenderer {
@@ -595,21 +593,7 @@ impl GpuRenderer {
             targets: None,
             uploaded_objects: Vec::new(),
             uploaded_lights: Vec::new(),
-            codes: None,
         })
-    }
-
-    /// From now on, [`GpuRenderer::finish_frame`] returns the 8-bit codes of `encoding`,
-    /// encoded straight from the mapped readback (the codes of [`ImageF32::to_rgb8`],
-    /// without the float image in between). Only for one-sample 32-bit float targets;
-    /// returns whether it applies.
-    pub fn encode_on_readback(&mut self, encoding: crate::scene::Encoding) -> bool {
-        let applies =
-            matches!(self.pipeline_key.target, ColorTarget::Float32 | ColorTarget::Float32Bits);
-        if applies {
-            self.codes = Some(encoding);
-        }
-        applies
     }
 
     pub fn context(&self) -> &GpuContext {
@@ -913,20 +897,8 @@ impl GpuRenderer {
         Ok(PendingFrame { slot, width, height, submission, mapped })
     }
 
-    /// Waits for a submitted frame and returns its linear float pixels (an error after
-    /// [`GpuRenderer::encode_on_readback`]).
+    /// Waits for a submitted frame and returns its linear float pixels.
     pub fn finish(&mut self, pending: PendingFrame) -> Result<ImageF32> {
-        match self.finish_frame(pending)? {
-            Frame::Float(image) => Ok(image),
-            Frame::Codes(_) => {
-                Err(Error::Gpu("internal: an encoded frame was asked for as floats".into()))
-            }
-        }
-    }
-
-    /// Waits for a submitted frame and returns it: linear floats, or its 8-bit codes after
-    /// [`GpuRenderer::encode_on_readback`].
-    pub fn finish_frame(&mut self, pending: PendingFrame) -> Result<Frame> {
         let PendingFrame { slot, width, height, submission, mapped } = pending;
         self.ctx
             .device
@@ -939,31 +911,6 @@ impl GpuRenderer {
             .map_err(|e| Error::Gpu(format!("reading the frame back failed: {e}")))?;
         let targets = self.targets.as_ref().ok_or_else(|| Error::Gpu("no render target".into()))?;
         let buffer = &targets.readback[slot];
-        if let Some(encoding) = self.codes {
-            let table = CodeTable::of(encoding);
-            let rgb = {
-                let view = buffer
-                    .slice(..)
-                    .get_mapped_range()
-                    .map_err(|e| Error::Gpu(format!("reading the frame back failed: {e}")))?;
-                let stride = readback::padded_bytes_per_row(width, 16) as usize;
-                let mut rgb = Vec::with_capacity(width as usize * height as usize * 3);
-                for line in view.chunks(stride).take(height as usize) {
-                    // f32, or its bits in u32: the same bytes.
-                    for p in line[..width as usize * 16].chunks_exact(16) {
-                        let c: [f32; 4] = bytemuck::pod_read_unaligned(p);
-                        rgb.extend_from_slice(&[
-                            table.code(c[0]),
-                            table.code(c[1]),
-                            table.code(c[2]),
-                        ]);
-                    }
-                }
-                rgb
-            };
-            buffer.unmap();
-            return Ok(Frame::Codes(ImageRgb8 { width, height, rgb }));
-        }
         let pixels = {
             let view = buffer
                 .slice(..)
@@ -979,7 +926,7 @@ impl GpuRenderer {
             pixels
         };
         buffer.unmap();
-        Ok(Frame::Float(ImageF32 { width, height, pixels }))
+        Ok(ImageF32 { width, height, pixels })
     }
 }
 
