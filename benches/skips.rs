@@ -32,6 +32,8 @@ fn run(script: &Path, backend: &str, flag: Option<&str>, out: &Path) -> (f64, i6
     command.arg("render").arg(script).args(["--backend", backend, "-q", "--out"]).arg(out);
     command.args(flag);
     let started = Instant::now();
+    // Reaped by the wait4 below, which also gives its peak memory.
+    #[allow(clippy::zombie_processes)]
     let child = command.spawn().expect("footlight starts");
     let (mut status, mut usage) = (0, unsafe { std::mem::zeroed::<libc::rusage>() });
     // SAFETY: wait4 on our own child, with valid pointers to locals.

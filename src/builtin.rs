@@ -85,7 +85,7 @@ impl Extracted {
         let dir = tempfile::Builder::new()
             .prefix("footlight-builtin-")
             .tempdir()
-            .map_err(|e| Error::io(&std::env::temp_dir(), e))?;
+            .map_err(|e| Error::io(std::env::temp_dir(), e))?;
         write_files(files, dir.path())?;
         Ok(Self { dir })
     }

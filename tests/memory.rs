@@ -15,6 +15,8 @@ use footlight::render::gpu::{BackendChoice, GpuContext};
 /// Peak resident memory of `footlight render SCRIPT ...`, in KiB.
 fn peak_rss_kib(script: &Path, backend: &str, frames: u32, out: &Path) -> i64 {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    // Reaped by the wait4 below, which also gives its peak memory.
+    #[allow(clippy::zombie_processes)]
     let child = Command::new(env!("CARGO_BIN_EXE_footlight"))
         .current_dir(root)
         .arg("render")

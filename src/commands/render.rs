@@ -332,7 +332,7 @@ fn cpu_adapter() -> AdapterRecord {
 
 /// What `footlight render` did: frames rendered, or the demo written out.
 pub enum RenderOutcome {
-    Rendered(RenderReport),
+    Rendered(Box<RenderReport>),
     DemoWritten(Vec<PathBuf>),
 }
 
@@ -354,7 +354,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<RenderOutcome> {
              --demo-to DIR writes it out to edit)"
         );
     }
-    Ok(RenderOutcome::Rendered(render(&job)?))
+    Ok(RenderOutcome::Rendered(Box::new(render(&job)?)))
 }
 
 /// The frame indices a job renders: the range asked for (or all the scene's frames), then
