@@ -43,8 +43,12 @@ const PROJECT_MARKER: &str = "footlight.toml";
 /// Writes `files` under `dir`, in their repository layout, with a `footlight.toml` when
 /// `dir` has none. A file that is there already with other bytes is an error, and nothing
 /// is written then: nothing of the user's is overwritten. Returns the paths written.
-pub fn write_files(files: &[&BuiltinFile], dir: &Path) -> Result<Vec<PathBuf>> {
-    for file in files {
+pub fn write_files<'a>(
+    files: impl IntoIterator<Item = &'a BuiltinFile>,
+    dir: &Path,
+) -> Result<Vec<PathBuf>> {
+    let files: Vec<&BuiltinFile> = files.into_iter().collect();
+    for file in &files {
         let path = dir.join(file.path);
         if let Ok(existing) = std::fs::read(&path) {
             if existing != file.bytes {
@@ -81,7 +85,7 @@ pub struct Extracted {
 
 impl Extracted {
     /// Writes `files` to a new temporary folder.
-    pub fn new(files: &[&BuiltinFile]) -> Result<Self> {
+    pub fn new<'a>(files: impl IntoIterator<Item = &'a BuiltinFile>) -> Result<Self> {
         let dir = tempfile::Builder::new()
             .prefix("footlight-builtin-")
             .tempdir()
@@ -113,15 +117,14 @@ mod tests {
     #[test]
     fn writing_out_keeps_a_changed_file_and_writes_nothing() {
         let dir = tempfile::tempdir().unwrap();
-        let demo: Vec<&BuiltinFile> = DEMO.iter().collect();
-        let first = write_files(&demo, dir.path()).unwrap();
+        let first = write_files(DEMO, dir.path()).unwrap();
         assert_eq!(first.len(), DEMO.len() + 1, "the files and footlight.toml");
         // Writing the same files again is fine.
-        write_files(&demo, dir.path()).unwrap();
+        write_files(DEMO, dir.path()).unwrap();
         let script = dir.path().join(DEMO_SCRIPT);
         std::fs::write(&script, "// mine").unwrap();
         std::fs::remove_file(dir.path().join("assets/models/pine.mtl")).unwrap();
-        let err = write_files(&demo, dir.path()).unwrap_err().to_string();
+        let err = write_files(DEMO, dir.path()).unwrap_err().to_string();
         assert!(err.contains("exists and differs"), "{err}");
         assert_eq!(std::fs::read_to_string(&script).unwrap(), "// mine");
         assert!(!dir.path().join("assets/models/pine.mtl").exists(), "nothing written");

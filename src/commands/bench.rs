@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use crate::bench::{self, BenchJob};
-use crate::builtin::{BuiltinFile, Extracted, DEMO_SCRIPT};
+use crate::builtin::{Extracted, DEMO_SCRIPT};
 use crate::cli::BenchArgs;
 use crate::render::gpu::BackendChoice;
 
@@ -22,9 +22,8 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         if defaults.iter().all(|p| p.exists()) {
             defaults.to_vec()
         } else {
-            let files: Vec<&BuiltinFile> =
-                crate::builtin::BENCH_SCENE.iter().chain(crate::builtin::DEMO).collect();
-            let extracted = Extracted::new(&files)?;
+            let files = crate::builtin::BENCH_SCENE.iter().chain(crate::builtin::DEMO);
+            let extracted = Extracted::new(files)?;
             let scenes = defaults.iter().map(|p| extracted.path(&p.to_string_lossy())).collect();
             builtin = Some(extracted);
             scenes

@@ -127,8 +127,7 @@ impl RenderJob {
         if scene.script.is_some() || Path::new(DEMO_SCRIPT).exists() {
             return Self::for_scene(scene);
         }
-        let files: Vec<&crate::builtin::BuiltinFile> = crate::builtin::DEMO.iter().collect();
-        let extracted = crate::builtin::Extracted::new(&files)?;
+        let extracted = crate::builtin::Extracted::new(crate::builtin::DEMO)?;
         let script = extracted.path(DEMO_SCRIPT);
         let mut job = Self::for_scene(&SceneArgs { script: Some(script), ..scene.clone() })?;
         job.out = scene.out.clone().unwrap_or_else(|| default_out_dir(Path::new(DEMO_SCRIPT)));
@@ -173,8 +172,7 @@ pub fn script_or_demo(script: Option<&PathBuf>) -> Result<PathBuf> {
 
 /// `footlight render --demo-to DIR`: writes the demo and its assets under `dir`.
 pub fn write_demo(dir: &Path) -> Result<Vec<PathBuf>> {
-    let files: Vec<&crate::builtin::BuiltinFile> = crate::builtin::DEMO.iter().collect();
-    crate::builtin::write_files(&files, dir)
+    crate::builtin::write_files(crate::builtin::DEMO, dir)
 }
 
 /// What a render did.
@@ -330,13 +328,8 @@ fn cpu_adapter() -> AdapterRecord {
     }
 }
 
-/// What `footlight render` did: frames rendered, or the demo written out.
-pub enum RenderOutcome {
-    Rendered(Box<RenderReport>),
-    DemoWritten(Vec<PathBuf>),
-}
-
-pub fn run(args: &RenderArgs) -> anyhow::Result<RenderOutcome> {
+/// `footlight render`: renders the job, or writes the demo out (`--demo-to`).
+pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
     if let Some(dir) = &args.demo_to {
         let written = write_demo(dir)?;
         if !args.quiet {
@@ -345,7 +338,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<RenderOutcome> {
             }
             eprintln!("render it with: footlight render {}", dir.join(DEMO_SCRIPT).display());
         }
-        return Ok(RenderOutcome::DemoWritten(written));
+        return Ok(());
     }
     let job = RenderJob::from_args(args)?;
     if job.builtin.is_some() && !job.quiet {
@@ -354,7 +347,8 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<RenderOutcome> {
              --demo-to DIR writes it out to edit)"
         );
     }
-    Ok(RenderOutcome::Rendered(Box::new(render(&job)?)))
+    render(&job)?;
+    Ok(())
 }
 
 /// The frame indices a job renders: the range asked for (or all the scene's frames), then
