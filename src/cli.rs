@@ -7,6 +7,7 @@ use std::time::Duration;
 use clap::{Args, Parser, Subcommand};
 
 use crate::accuracy::Tolerances;
+use crate::numbers::{self, Decimal, Whole, MAX_IMAGE_SIDE};
 use crate::output::{Compression, Format};
 use crate::render::gpu::{BackendChoice, Hidden, Skips};
 use crate::scene::Encoding;
@@ -61,17 +62,18 @@ pub struct SceneArgs {
     /// Where frames go [default: out/<script name>/] (and, for watch, status.json).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Frames to render, half-open like a Rust range: 0..48, 10..12.
-    #[arg(long, value_name = "A..B", value_parser = parse_range, conflicts_with = "frame")]
+    /// Frames to render, half-open like a Rust range: 0..48, 10..12 (frame numbers from 0
+    /// to 10000000).
+    #[arg(long, value_name = "A..B", value_parser = numbers::frame_range, conflicts_with = "frame")]
     pub frames: Option<Range<u32>>,
-    /// Render only frame N (for watch, the fastest loop while editing).
-    #[arg(long, value_name = "N")]
+    /// Render only frame N, from 0 to 9999999 (for watch, the fastest loop while editing).
+    #[arg(long, value_name = "N", value_parser = numbers::FRAME.parser::<u32>())]
     pub frame: Option<u32>,
-    /// Image width, overriding the script's settings.
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    /// Image width, from 1 to 16384, overriding the script's settings.
+    #[arg(long, value_parser = Whole::new(1, MAX_IMAGE_SIDE as u64).parser::<u32>())]
     pub width: Option<u32>,
-    /// Image height, overriding the script's settings.
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=16384))]
+    /// Image height, from 1 to 16384, overriding the script's settings.
+    #[arg(long, value_parser = Whole::new(1, MAX_IMAGE_SIDE as u64).parser::<u32>())]
     pub height: Option<u32>,
     /// Draw every light as an unlit gizmo: point lights as markers, spot lights as their
     /// inner and outer cones, directional lights as arrows (like `show_lights: true`).
@@ -82,6 +84,7 @@ pub struct SceneArgs {
 impl SceneArgs {
     /// The frames asked for by `--frames` or `--frame`; `None`: all of them.
     pub fn frame_range(&self) -> Option<Range<u32>> {
+        // `--frame` is below MAX_FRAMES, so `n + 1` cannot overflow.
         self.frames.clone().or(self.frame.map(|n| n..n + 1))
     }
 }
@@ -90,9 +93,9 @@ impl SceneArgs {
 pub struct RenderArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
-    /// Render only the frames whose index is I mod N (0 <= I < N), to split an animation
-    /// across machines; frames are identical however they are split.
-    #[arg(long, value_name = "I/N", value_parser = parse_shard)]
+    /// Render only the frames whose index is I mod N (N from 1 to 10000000, 0 <= I < N),
+    /// to split an animation across machines; frames are identical however they are split.
+    #[arg(long, value_name = "I/N", value_parser = numbers::shard)]
     pub shard: Option<(u32, u32)>,
     #[command(flatten)]
     pub backend: BackendArgs,
@@ -102,9 +105,9 @@ pub struct RenderArgs {
     /// How hard the PNG encoder works (the pixels are the same at every level).
     #[arg(long, value_enum, value_name = "LEVEL", default_value_t = Compression::Fast)]
     pub png_compression: Compression,
-    /// Threads encoding frames while the next ones render [default: 1 on two cores or
-    /// fewer, else 2].
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=64))]
+    /// Threads encoding frames while the next ones render, from 1 to 64 [default: 1 on two
+    /// cores or fewer, else 2].
+    #[arg(long, value_name = "N", value_parser = Whole::new(1, 64).parser::<u64>())]
     pub encoders: Option<u64>,
     #[command(flatten)]
     pub skips: SkipArgs,
@@ -139,18 +142,20 @@ pub struct WatchArgs {
     #[arg(long, value_enum, value_name = "LEVEL", default_value_t = Compression::Fast)]
     pub png_compression: Compression,
     /// How long a burst of file events must be quiet before it counts as one change, in
-    /// milliseconds: the delay every reload pays.
-    #[arg(long, value_name = "MS", default_value_t = 25, value_parser = clap::value_parser!(u64).range(1..=10_000))]
+    /// milliseconds from 1 to 10000: the delay every reload pays.
+    #[arg(long, value_name = "MS", default_value_t = 25, value_parser = Whole::new(1, 10_000).parser::<u64>())]
     pub debounce: u64,
     /// Poll the files instead of using the OS's file events (network drives, some
     /// containers and VMs where file events do not arrive).
     #[arg(long)]
     pub poll: bool,
-    /// Serve a live preview page of the frames at ADDR while watching [default:
-    /// 127.0.0.1:7878; 127.0.0.1:0 picks a free port]. Give the script before it.
+    /// Serve a live preview page of the frames at ADDR, IP:PORT with a port from 0 to 65535,
+    /// while watching [default: 127.0.0.1:7878; port 0 picks a free one]. Give the script
+    /// before it.
     #[arg(
         long,
         value_name = "ADDR",
+        value_parser = numbers::address,
         num_args = 0..=1,
         default_missing_value = crate::serve::DEFAULT_ADDR
     )]
@@ -167,9 +172,9 @@ pub struct ServeArgs {
     /// The folder to show: a render's or watch's output folder, a CI artifact, a
     /// `footlight check` report.
     pub dir: PathBuf,
-    /// Where to listen; 127.0.0.1:0 picks a free port. Another address than loopback is
-    /// reachable from other machines (read-only).
-    #[arg(long, value_name = "ADDR", default_value = crate::serve::DEFAULT_ADDR)]
+    /// Where to listen, IP:PORT with a port from 0 to 65535; port 0 picks a free one.
+    /// Another address than loopback is reachable from other machines (read-only).
+    #[arg(long, value_name = "ADDR", value_parser = numbers::address, default_value = crate::serve::DEFAULT_ADDR)]
     pub addr: std::net::SocketAddr,
 }
 
@@ -181,13 +186,15 @@ pub struct BenchArgs {
     /// Where bench.csv and bench.png go.
     #[arg(long, value_name = "DIR", default_value = "out/bench")]
     pub out: PathBuf,
-    /// The base image size (supersampling renders at a multiple of it).
-    #[arg(long, default_value_t = 320, value_parser = clap::value_parser!(u32).range(8..=4096))]
+    /// The base image width, from 8 to 4096 (supersampling renders at a multiple of it).
+    #[arg(long, default_value_t = 320, value_parser = Whole::new(8, 4096).parser::<u32>())]
     pub width: u32,
-    #[arg(long, default_value_t = 180, value_parser = clap::value_parser!(u32).range(8..=4096))]
+    /// The base image height, from 8 to 4096.
+    #[arg(long, default_value_t = 180, value_parser = Whole::new(8, 4096).parser::<u32>())]
     pub height: u32,
-    /// Frames of each scene, spread over its animation.
-    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    /// Frames of each scene, from 1 to 1000, spread over its animation (a scene with fewer
+    /// frames gives each of its own once).
+    #[arg(long, default_value_t = 3, value_parser = Whole::new(1, 1000).parser::<u32>())]
     pub frames: u32,
     /// Renderer: auto, vulkan or gl (the CPU reference is what the GPU is compared with).
     #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
@@ -205,9 +212,11 @@ pub struct GalleryArgs {
     /// The page to write; its images go to the folder of the same name beside it.
     #[arg(long, value_name = "FILE", default_value = "docs/gallery.md")]
     pub page: PathBuf,
-    #[arg(long, default_value_t = 400, value_parser = clap::value_parser!(u32).range(8..=4096))]
+    /// Picture width, from 8 to 4096.
+    #[arg(long, default_value_t = 400, value_parser = Whole::new(8, 4096).parser::<u32>())]
     pub width: u32,
-    #[arg(long, default_value_t = 225, value_parser = clap::value_parser!(u32).range(8..=4096))]
+    /// Picture height, from 8 to 4096.
+    #[arg(long, default_value_t = 225, value_parser = Whole::new(8, 4096).parser::<u32>())]
     pub height: u32,
     #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
     pub backend: BackendChoice,
@@ -237,8 +246,9 @@ pub struct SkipArgs {
     pub hidden: Option<HiddenArg>,
     /// Light culling, an approximation: evaluate a point or spot light only where it adds
     /// at least this much (linear, per channel, for material colours up to 1), per
-    /// 16x16-pixel tile. Off by default; 0.001 is well below an 8-bit code on most pixels.
-    #[arg(long, value_name = "C", conflicts_with = "no_skip", value_parser = parse_cutoff)]
+    /// 16x16-pixel tile: a number above 0, up to 1. Off by default; 0.001 is well below an
+    /// 8-bit code on most pixels.
+    #[arg(long, value_name = "C", conflicts_with = "no_skip", value_parser = Decimal::above(0.0, 1.0).parser())]
     pub light_cutoff: Option<f64>,
 }
 
@@ -275,14 +285,6 @@ fn parse_skip_list(text: &str) -> Result<SkipList, String> {
         }
     }
     Ok(list)
-}
-
-fn parse_cutoff(text: &str) -> Result<f64, String> {
-    let c: f64 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
-    if !(c > 0.0 && c < 1.0) {
-        return Err(format!("{c}: the cutoff is a linear intensity between 0 and 1, like 0.001"));
-    }
-    Ok(c)
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -330,11 +332,13 @@ impl SkipArgs {
 /// Accuracy tolerances (shading.md, "Accuracy").
 #[derive(Debug, Args)]
 pub struct ToleranceArgs {
-    /// Largest absolute difference allowed on interior pixels, in linear float.
-    #[arg(long, value_name = "E", default_value_t = Tolerances::default().max_error)]
+    /// Largest absolute difference allowed on interior pixels, in linear float: a number
+    /// from 0 to 1000000.
+    #[arg(long, value_name = "E", default_value_t = Tolerances::default().max_error, value_parser = Decimal::new(0.0, 1e6).parser())]
     pub max_error: f64,
-    /// Largest share of interior pixels allowed to be more than one 8-bit code off.
-    #[arg(long, value_name = "SHARE", default_value_t = Tolerances::default().max_code_share)]
+    /// Largest share of interior pixels allowed to be more than one 8-bit code off: a
+    /// number from 0 to 1.
+    #[arg(long, value_name = "SHARE", default_value_t = Tolerances::default().max_code_share, value_parser = Decimal::new(0.0, 1.0).parser())]
     pub max_code_share: f64,
 }
 
@@ -356,8 +360,9 @@ pub struct CompareArgs {
     /// How 8-bit and 16-bit PNGs encode linear values (EXR files are linear).
     #[arg(long, value_enum, default_value_t = EncodingArg::Srgb)]
     pub encoding: EncodingArg,
-    /// How much the difference picture amplifies differences.
-    #[arg(long, default_value_t = 16.0)]
+    /// How much the difference picture amplifies differences: a number above 0, up to
+    /// 1000000.
+    #[arg(long, default_value_t = 16.0, value_parser = Decimal::above(0.0, 1e6).parser())]
     pub gain: f64,
     #[command(flatten)]
     pub tolerances: ToleranceArgs,
@@ -407,26 +412,30 @@ pub struct CheckArgs {
     /// Write the goldens from the current output (only those that changed).
     #[arg(long)]
     pub update: bool,
-    /// Check only every N-th (scene, frame) pair, starting at the I-th (0 <= I < N).
-    #[arg(long, value_name = "I/N", value_parser = parse_shard)]
+    /// Check only every N-th (scene, frame) pair, starting at the I-th (N from 1 to
+    /// 10000000, 0 <= I < N).
+    #[arg(long, value_name = "I/N", value_parser = numbers::shard)]
     pub shard: Option<(u32, u32)>,
-    /// Per-pixel tolerance: the largest channel difference, in 8-bit code values, that
-    /// still counts as equal (a scene's `// check: tolerance=N` overrides it).
-    #[arg(long, value_name = "CODES", default_value_t = 1)]
+    /// Per-pixel tolerance: the largest channel difference, in 8-bit code values from 0 to
+    /// 255, that still counts as equal (a scene's `// check: tolerance=N` overrides it).
+    #[arg(long, value_name = "CODES", default_value_t = 1, value_parser = crate::check::TOLERANCE.parser::<u8>())]
     pub tolerance: u8,
-    /// How many pixels may be beyond the tolerance: a count (12) or a share (0.1%)
-    /// (a scene's `// check: max_pixels=...` overrides it).
+    /// How many pixels may be beyond the tolerance: a count (12), from 0 to 268435456, or a
+    /// share (0.1%), from 0 to 100% (a scene's `// check: max_pixels=...` overrides it).
     #[arg(long, value_name = "N|P%", default_value = "0", value_parser = crate::check::Allowance::parse)]
     pub max_pixels: crate::check::Allowance,
-    /// Optional perceptual gate: fail a frame whose NVIDIA FLIP mean error is above this
-    /// (0 = identical, 1 = maximal; a scene's `// check: flip_mean=...` overrides it).
-    #[arg(long, value_name = "MEAN")]
+    /// Optional perceptual gate: fail a frame whose NVIDIA FLIP mean error is above this,
+    /// a number from 0 to 1 (0 = identical, 1 = maximal; a scene's `// check:
+    /// flip_mean=...` overrides it).
+    #[arg(long, value_name = "MEAN", value_parser = crate::check::FLIP.parser_f32())]
     pub flip_mean: Option<f32>,
-    /// ... or whose FLIP 99th percentile is above this (`// check: flip_p99=...`).
-    #[arg(long, value_name = "P99")]
+    /// ... or whose FLIP 99th percentile is above this, a number from 0 to 1 (`// check:
+    /// flip_p99=...`).
+    #[arg(long, value_name = "P99", value_parser = crate::check::FLIP.parser_f32())]
     pub flip_p99: Option<f32>,
-    /// How much the difference picture amplifies differences.
-    #[arg(long, default_value_t = 32.0)]
+    /// How much the difference picture amplifies differences: a number above 0, up to
+    /// 1000000.
+    #[arg(long, default_value_t = 32.0, value_parser = Decimal::above(0.0, 1e6).parser())]
     pub gain: f64,
     #[command(flatten)]
     pub backend: BackendArgs,
@@ -443,17 +452,18 @@ pub struct InfoArgs {
 /// Sandbox limits for scripts.
 #[derive(Debug, Args)]
 pub struct LimitArgs {
-    /// Most operations a script may run before it is stopped.
-    #[arg(long, value_name = "N", default_value_t = ScriptLimits::default().max_operations)]
+    /// Most operations a script may run before it is stopped, from 1 to 1000000000000.
+    #[arg(long, value_name = "N", default_value_t = ScriptLimits::default().max_operations, value_parser = ScriptLimits::OPERATIONS.parser::<u64>())]
     pub script_max_operations: u64,
-    /// Most seconds a script may run before it is stopped.
-    #[arg(long, value_name = "SECONDS", default_value_t = ScriptLimits::default().timeout.as_secs_f64())]
+    /// Most seconds a script may run before it is stopped: a number above 0, up to 86400.
+    #[arg(long, value_name = "SECONDS", default_value_t = ScriptLimits::default().timeout.as_secs_f64(), value_parser = ScriptLimits::TIMEOUT.parser())]
     pub script_timeout: f64,
-    /// Deepest nesting of function calls.
-    #[arg(long, value_name = "N", default_value_t = ScriptLimits::default().max_call_levels)]
+    /// Deepest nesting of function calls, from 1 to 1000.
+    #[arg(long, value_name = "N", default_value_t = ScriptLimits::default().max_call_levels, value_parser = ScriptLimits::CALL_DEPTH.parser::<usize>())]
     pub script_max_call_depth: usize,
-    /// Largest string (bytes), array (items) or map (entries) a script may build.
-    #[arg(long, value_name = "N", default_value_t = ScriptLimits::default().max_array_size)]
+    /// Largest string (bytes), array (items) or map (entries) a script may build, from 1
+    /// to 1000000000.
+    #[arg(long, value_name = "N", default_value_t = ScriptLimits::default().max_array_size, value_parser = ScriptLimits::SIZE.parser::<usize>())]
     pub script_max_size: usize,
 }
 
@@ -462,7 +472,8 @@ impl LimitArgs {
         let defaults = ScriptLimits::default();
         ScriptLimits {
             max_operations: self.script_max_operations,
-            timeout: Duration::from_secs_f64(self.script_timeout.clamp(0.0, 1e9)),
+            // The parser keeps the value finite and above 0, so this cannot panic.
+            timeout: Duration::from_secs_f64(self.script_timeout),
             max_call_levels: self.script_max_call_depth,
             max_string_size: self.script_max_size,
             max_array_size: self.script_max_size,
@@ -472,47 +483,9 @@ impl LimitArgs {
     }
 }
 
-fn parse_range(text: &str) -> Result<Range<u32>, String> {
-    let (a, b) = text
-        .split_once("..")
-        .ok_or_else(|| format!("`{text}` is not a range; write A..B, for example 0..48"))?;
-    let a: u32 = a.trim().parse().map_err(|_| format!("`{a}` is not a frame number"))?;
-    let b: u32 = b.trim().parse().map_err(|_| format!("`{b}` is not a frame number"))?;
-    if a >= b {
-        return Err(format!("{a}..{b} is empty; the end is excluded, so use {a}..{}", a + 1));
-    }
-    Ok(a..b)
-}
-
-fn parse_shard(text: &str) -> Result<(u32, u32), String> {
-    let (i, n) = text
-        .split_once('/')
-        .ok_or_else(|| format!("`{text}` is not a shard; write I/N, for example 0/3"))?;
-    let i: u32 = i.trim().parse().map_err(|_| format!("`{i}` is not a shard index"))?;
-    let n: u32 = n.trim().parse().map_err(|_| format!("`{n}` is not a shard count"))?;
-    if n == 0 || i >= n {
-        return Err(format!("shard {i}/{n}: the index must be below the count (0 <= I < N)"));
-    }
-    Ok((i, n))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn frame_ranges_are_half_open_and_never_empty() {
-        assert_eq!(parse_range("0..48"), Ok(0..48));
-        assert!(parse_range("5..5").unwrap_err().contains("5..6"));
-        assert!(parse_range("3").is_err());
-    }
-
-    #[test]
-    fn shards_need_an_index_below_the_count() {
-        assert_eq!(parse_shard("1/3"), Ok((1, 3)));
-        assert!(parse_shard("3/3").is_err());
-        assert!(parse_shard("0/0").is_err());
-    }
 
     #[test]
     fn the_command_line_definition_is_consistent() {

@@ -16,6 +16,7 @@ pub mod commands;
 pub mod error;
 pub mod gallery;
 pub mod image;
+pub mod numbers;
 pub mod output;
 pub mod process;
 pub mod render;

@@ -47,3 +47,38 @@ pub fn private_runtime_dir() -> Option<tempfile::TempDir> {
     std::env::set_var("XDG_RUNTIME_DIR", dir.path());
     Some(dir)
 }
+
+/// Reports a panic (always a bug in footlight) as one line: that it is an internal error,
+/// where it happened, and how to report it. The backtrace follows only when
+/// `RUST_BACKTRACE` asks for it. Only the first panic of the process is reported: a panic
+/// on a worker thread often makes the thread that waits for it panic too. The exit status
+/// stays 101, Rust's status for a panic.
+pub fn report_panics_as_bugs() {
+    static REPORTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+    std::panic::set_hook(Box::new(|info| {
+        if REPORTED.swap(true, std::sync::atomic::Ordering::SeqCst) {
+            return;
+        }
+        let message = info
+            .payload()
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| info.payload().downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "(no message)".into());
+        let place = info.location().map(|l| format!(" at {}:{}", l.file(), l.line()));
+        let backtrace = std::backtrace::Backtrace::capture();
+        let hint = match backtrace.status() {
+            std::backtrace::BacktraceStatus::Captured => String::new(),
+            _ => " (RUST_BACKTRACE=1 adds the backtrace)".into(),
+        };
+        eprintln!(
+            "footlight: internal error{}: {message}. This is a bug in footlight {}; please \
+             report it with the command line and the script that caused it{hint}.",
+            place.unwrap_or_default(),
+            env!("CARGO_PKG_VERSION"),
+        );
+        if backtrace.status() == std::backtrace::BacktraceStatus::Captured {
+            eprintln!("{backtrace}");
+        }
+    }));
+}

@@ -8,6 +8,7 @@ pub mod report;
 use std::path::{Path, PathBuf};
 
 use crate::commands::render::FrameRenderer;
+use crate::numbers::{self, Decimal, Whole, MAX_IMAGE_SIDE};
 use crate::output::{encode_png, frame_file_name, write_atomic};
 use crate::render::gpu::{BackendChoice, ShaderSource};
 use crate::script::{load_scene, ScriptLimits};
@@ -57,18 +58,28 @@ pub enum Allowance {
     Share(f64),
 }
 
+/// The per-pixel tolerance's range, in 8-bit code values.
+pub const TOLERANCE: Whole = Whole::new(0, 255);
+/// The range of the FLIP gates.
+pub const FLIP: Decimal = Decimal::new(0.0, 1.0);
+/// The range of a pixel count: no image has more than 16384 x 16384 pixels.
+const PIXELS: Whole = Whole::new(0, (MAX_IMAGE_SIDE as u64) * (MAX_IMAGE_SIDE as u64));
+/// The range of a share, in percent.
+const PERCENT: Decimal = Decimal::new(0.0, 100.0);
+/// The range of `max_error` in a header, as `--max-error` has it.
+const MAX_ERROR: Decimal = Decimal::new(0.0, 1e6);
+
 impl Allowance {
+    /// `12` (pixels, from 0 to 268435456) or `0.1%` (from 0 to 100%).
     pub fn parse(text: &str) -> std::result::Result<Self, String> {
-        let bad = || format!("`{text}` is not a pixel count (12) or a share (0.1%)");
-        match text.strip_suffix('%') {
-            Some(p) => {
-                let p: f64 = p.trim().parse().map_err(|_| bad())?;
-                if !(0.0..=100.0).contains(&p) {
-                    return Err(bad());
-                }
-                Ok(Allowance::Share(p / 100.0))
-            }
-            None => text.trim().parse().map(Allowance::Pixels).map_err(|_| bad()),
+        match text.trim().strip_suffix('%') {
+            Some(p) => Ok(Allowance::Share(
+                PERCENT.parse(p).map_err(|e| format!("the share {text}: {e} (and a %)"))? / 100.0,
+            )),
+            None => PIXELS
+                .parse(text)
+                .map(|n| Allowance::Pixels(n as usize))
+                .map_err(|e| format!("{e} pixels, or a share from 0 to 100% (like 0.1%)")),
         }
     }
 
@@ -114,27 +125,31 @@ impl SceneHeader {
                 let bad = |what: &str| {
                     Error::located(loc.clone(), format!("check header: `{pair}`: {what}"))
                 };
+                // The same rules, and words, as the command-line flags of the same names.
                 match key {
                     "tolerance" => {
-                        h.tolerance = Some(value.parse().map_err(|_| bad("a code value 0..255"))?)
+                        h.tolerance = Some(TOLERANCE.parse(value).map_err(|e| bad(&e))? as u8)
                     }
                     "max_pixels" => h.allowed = Some(Allowance::parse(value).map_err(|e| bad(&e))?),
                     "flip_mean" => {
-                        h.flip_mean = Some(value.parse().map_err(|_| bad("a number in [0, 1]"))?)
+                        h.flip_mean = Some(FLIP.parse(value).map_err(|e| bad(&e))? as f32)
                     }
-                    "flip_p99" => {
-                        h.flip_p99 = Some(value.parse().map_err(|_| bad("a number in [0, 1]"))?)
-                    }
-                    "max_error" => {
-                        h.max_error = Some(value.parse().map_err(|_| bad("a number, like 5e-3"))?)
-                    }
+                    "flip_p99" => h.flip_p99 = Some(FLIP.parse(value).map_err(|e| bad(&e))? as f32),
+                    "max_error" => h.max_error = Some(MAX_ERROR.parse(value).map_err(|e| bad(&e))?),
                     "frames" => {
-                        let frames: std::result::Result<Vec<u32>, _> =
-                            value.split(',').map(|f| f.trim().parse()).collect();
-                        h.frames = Some(frames.map_err(|_| bad("frame numbers, like 0,3,7"))?)
+                        let frames: std::result::Result<Vec<u32>, String> = value
+                            .split(',')
+                            .map(|f| numbers::FRAME.parse(f).map(|n| n as u32))
+                            .collect();
+                        h.frames = Some(
+                            frames.map_err(|e| bad(&format!("frame numbers, like 0,3,7: {e}")))?,
+                        )
                     }
                     _ => {
-                        return Err(bad("unknown key; the keys are tolerance, max_pixels, frames"))
+                        return Err(bad(
+                            "unknown key; the keys are tolerance, max_pixels, frames, flip_mean, \
+                             flip_p99, max_error",
+                        ))
                     }
                 }
             }
@@ -333,6 +348,15 @@ pub fn run(job: &CheckJob) -> Result<Vec<FrameResult>> {
             let outcome = check_frame(&actual, &golden_path, &thresholds, job.update)?;
             results.push(FrameResult { scene: name.clone(), frame: index, outcome, actual });
         }
+    }
+    if results.is_empty() {
+        // Only a shard can leave nothing: every scene has at least one frame.
+        let (i, n) = job.shard.unwrap_or((0, 1));
+        return Err(Error::Other(format!(
+            "nothing to check: --shard {i}/{n} takes every {n}th (scene, frame) pair from the \
+             {i}th, and {} has only {counter}; use fewer shards",
+            job.scenes.display()
+        )));
     }
     Ok(results)
 }

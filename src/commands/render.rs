@@ -352,13 +352,26 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
 }
 
 /// The frame indices a job renders: the range asked for (or all the scene's frames), then
-/// the shard's share of them.
-pub fn frame_indices(scene: &Scene, job: &RenderJob) -> Vec<u32> {
+/// the shard's share of them. Nothing to render is an error that says why: a render that
+/// writes no frame must not look like a success.
+pub fn frame_indices(scene: &Scene, job: &RenderJob) -> Result<Vec<u32>> {
     let range = job.frames.clone().unwrap_or(0..scene.frame_count());
-    match job.shard {
-        Some((i, n)) => range.filter(|f| f % n == i).collect(),
-        None => range.collect(),
+    let indices: Vec<u32> = match job.shard {
+        Some((i, n)) => range.clone().filter(|f| f % n == i).collect(),
+        None => range.clone().collect(),
+    };
+    if indices.is_empty() {
+        let what = match &job.frames {
+            Some(r) => format!("frames {}..{}", r.start, r.end),
+            None => format!("the scene's {} frame(s), {}..{}", range.end, range.start, range.end),
+        };
+        let (i, n) = job.shard.unwrap_or((0, 1));
+        return Err(Error::Other(format!(
+            "nothing to render: --shard {i}/{n} takes the frames whose index is {i} mod {n}, \
+             and none of {what} is; use fewer shards or more frames"
+        )));
     }
+    Ok(indices)
 }
 
 /// Loads the script and renders the job's frames on the GPU.
@@ -370,7 +383,7 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
     }
     let mut scene = loaded.scene;
     job.override_settings(&mut scene);
-    let indices = frame_indices(&scene, job);
+    let indices = frame_indices(&scene, job)?;
     // Evaluate every frame first: a bad key shows before any GPU work or file is written.
     // The states are made again as the frames render, so memory does not grow with the
     // length of the animation.
@@ -596,9 +609,9 @@ impl FramePass<'_> {
                 Ok(false)
             })();
             drop(work_tx);
-            let written = writer.join().unwrap_or_else(|_| {
-                Err(Error::Other("internal: the frame writer thread panicked".into()))
-            });
+            // A panic is a bug: it goes on up (exit 101, reported once by the panic hook)
+            // rather than becoming an ordinary error.
+            let written = writer.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic));
             (rendered, written)
         });
         let frames = written?;

@@ -4,7 +4,7 @@
 
 use glam::{DMat4, DQuat, DVec3};
 
-use super::{LightKind, MaterialId, MeshId, Node, NodeId, NodeKind, Scene};
+use super::{LightKind, MaterialId, MeshId, Node, NodeId, NodeKind, Scene, MAX_WORLD};
 use crate::{Error, Result};
 
 #[derive(Clone, Debug, PartialEq)]
@@ -112,6 +112,7 @@ impl Scene {
             None => &self.nodes,
         };
         let world = world_matrices(nodes, time);
+        check_world(nodes, &world, time)?;
         let camera = self.camera_state(nodes, time, &world)?;
         let mut objects = Vec::new();
         let mut lights = Vec::new();
@@ -124,13 +125,17 @@ impl Scene {
                     model: world[id],
                 }),
                 NodeKind::Light(light) => {
-                    let (_, rotation, position) = world[id].to_scale_rotation_translation();
+                    let position = world[id].w_axis.truncate();
                     // The world direction is the world matrix applied to local -Z; with a
                     // scaled parent the rotation alone would be wrong, so transform a vector.
-                    let direction = world[id]
-                        .transform_vector3(DVec3::NEG_Z)
+                    // When its length underflows (a scale of 1e-300) it is rescaled first; a
+                    // zero scale falls back to the rotations alone.
+                    let along = world[id].transform_vector3(DVec3::NEG_Z);
+                    let largest = along.abs().max_element();
+                    let direction = along
                         .try_normalize()
-                        .unwrap_or_else(|| (rotation * DVec3::NEG_Z).normalize());
+                        .or_else(|| (largest > 0.0).then(|| (along / largest).try_normalize())?)
+                        .unwrap_or_else(|| world_rotation(nodes, id, time) * DVec3::NEG_Z);
                     let (kind, attenuation, inner, outer) = match &light.kind {
                         LightKind::Directional => {
                             (LightType::Directional, DVec3::new(1.0, 0.0, 0.0), 90.0, 90.0)
@@ -192,7 +197,14 @@ impl Scene {
         let NodeKind::Camera(camera) = &node.kind else {
             return Err(Error::Other("internal: the camera node is not a camera".into()));
         };
-        let (_, node_rotation, position) = world[self.camera].to_scale_rotation_translation();
+        let (_, rotation, position) = world[self.camera].to_scale_rotation_translation();
+        // A zero or vanishing scale on the camera or a parent leaves no rotation to read
+        // from the matrix: then the rotations alone decide.
+        let node_rotation = if rotation.is_finite() && rotation.is_normalized() {
+            rotation
+        } else {
+            world_rotation(nodes, self.camera, time)
+        };
         let rotation = match &camera.target {
             Some(target) => {
                 let target = target.at(time);
@@ -218,6 +230,39 @@ impl Scene {
             far: camera.far,
         })
     }
+}
+
+/// Each node's world matrix within [`MAX_WORLD`]: every script value is bounded, but a
+/// hierarchy multiplies parent scales and offsets, so the product is checked where it is
+/// made, and the error names the node.
+fn check_world(nodes: &[Node], world: &[DMat4], time: f64) -> Result<()> {
+    for (node, m) in nodes.iter().zip(world) {
+        let largest = m.to_cols_array().iter().fold(0.0f64, |a, e| a.max(e.abs()));
+        if !(largest <= MAX_WORLD) {
+            return Err(Error::located(
+                node.loc.clone(),
+                format!(
+                    "{}: at t = {time} s its world transform (its own position and scale \
+                     times its parents') reaches {largest:e}, beyond the {MAX_WORLD:e} \
+                     footlight draws; make the parents' scales or the offsets smaller",
+                    node.name
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The product of the rotations of a node and its ancestors, scales left out: the world
+/// orientation when scales make the world matrix singular.
+fn world_rotation(nodes: &[Node], id: NodeId, time: f64) -> DQuat {
+    let mut rotation = DQuat::IDENTITY;
+    let mut at = Some(id);
+    while let Some(n) = at {
+        rotation = nodes[n].transform.rotation.at(time) * rotation;
+        at = nodes[n].parent;
+    }
+    rotation.normalize()
 }
 
 fn world_matrices(nodes: &[Node], time: f64) -> Vec<DMat4> {

@@ -192,6 +192,11 @@ impl<T: Keyable> Track<T> {
     pub fn end_time(&self) -> Option<f64> {
         self.keys.last().map(|k| k.time)
     }
+
+    /// The times of the first and the last key, if any.
+    pub fn span(&self) -> Option<(f64, f64)> {
+        Some((self.keys.first()?.time, self.keys.last()?.time))
+    }
 }
 
 /// A property with a base value (set when the scene is built) and an optional track that,

@@ -59,22 +59,17 @@ impl Light {
             }
     }
 
-    pub fn last_key_time(&self) -> f64 {
-        let mut end: f64 = [&self.ambient, &self.diffuse, &self.specular]
-            .iter()
-            .filter_map(|c| c.track.end_time())
-            .fold(0.0, f64::max);
+    /// The first and last key times of each of the light's keyed properties.
+    pub fn key_spans(&self) -> Vec<Option<(f64, f64)>> {
+        let mut spans: Vec<_> =
+            [&self.ambient, &self.diffuse, &self.specular].iter().map(|c| c.track.span()).collect();
         match &self.kind {
             LightKind::Directional => {}
-            LightKind::Point { attenuation } => {
-                end = end.max(attenuation.track.end_time().unwrap_or(0.0))
-            }
+            LightKind::Point { attenuation } => spans.push(attenuation.track.span()),
             LightKind::Spot { attenuation, inner, outer } => {
-                end = end.max(attenuation.track.end_time().unwrap_or(0.0));
-                end = end.max(inner.track.end_time().unwrap_or(0.0));
-                end = end.max(outer.track.end_time().unwrap_or(0.0));
+                spans.extend([attenuation.track.span(), inner.track.span(), outer.track.span()])
             }
         }
-        end
+        spans
     }
 }

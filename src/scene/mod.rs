@@ -20,6 +20,7 @@ pub use material::{Material, Shading};
 pub use mesh::Mesh;
 pub use transform::Transform;
 
+use crate::numbers::{Decimal, MAX_FRAMES};
 use crate::SourceLoc;
 
 /// How linear colours become 8-bit values (shading.md, "Output encoding").
@@ -98,6 +99,34 @@ pub enum NodeKind {
     Camera(Camera),
 }
 
+/// The frame rates a script may set: from one frame in 1000 s to 1000 frames a second.
+pub const FPS: Decimal = Decimal::new(0.001, 1000.0);
+/// The durations a script may set, in seconds (the frame cap bounds them further).
+pub const DURATION: Decimal = Decimal::above(0.0, MAX_FRAMES as f64 * 1000.0);
+
+/// Sizes of primitives (`size`, `radius`, `height`), in scene units.
+pub const SIZE: Decimal = Decimal::new(1e-6, 1e6);
+/// The largest magnitude of a coordinate a script may give (positions, targets,
+/// directions, scales, each component).
+pub const MAX_COORDINATE: f64 = 1e9;
+/// The largest magnitude of an element of a node's world matrix, where parent scales and
+/// offsets multiply: it keeps every distance, and its square, finite in 32-bit floats.
+pub const MAX_WORLD: f64 = 1e12;
+/// The camera's clip planes.
+pub const CLIP: Decimal = Decimal::new(1e-6, MAX_COORDINATE);
+/// Each attenuation term, kc, kl and kq.
+pub const ATTENUATION: Decimal = Decimal::new(0.0, 1e6);
+
+/// The frame count that reaches `time` seconds at `fps`: `round(time * fps)` frames for a
+/// duration (`rounded`), or up to and including the frame of a key at `time`
+/// (`floor(time * fps) + 1`); at least 1. `None` when that is more than [`MAX_FRAMES`].
+pub fn frames_to_reach(time: f64, fps: f64, rounded: bool) -> Option<u32> {
+    let frames = if rounded { (time * fps).round() } else { (time * fps).floor() + 1.0 };
+    let frames = frames.max(1.0);
+    // NaN fails the comparison and gives None too.
+    (frames <= MAX_FRAMES as f64).then_some(frames as u32)
+}
+
 /// A node of the hierarchy: every object, group, light and the camera is one.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Node {
@@ -108,6 +137,24 @@ pub struct Node {
     pub parent: Option<NodeId>,
     pub transform: Transform,
     pub kind: NodeKind,
+}
+
+impl Node {
+    /// The earliest and the latest key time over all the node's keyed properties.
+    pub fn key_span(&self) -> Option<(f64, f64)> {
+        let t = &self.transform;
+        let mut spans =
+            vec![t.position.track.span(), t.scale.track.span(), t.rotation.track.span()];
+        match &self.kind {
+            NodeKind::Light(l) => spans.extend(l.key_spans()),
+            NodeKind::Camera(c) => {
+                spans.push(c.fov.track.span());
+                spans.extend(c.target.as_ref().map(|target| target.track.span()));
+            }
+            NodeKind::Group | NodeKind::Object { .. } => {}
+        }
+        spans.into_iter().flatten().reduce(|a, b| (a.0.min(b.0), a.1.max(b.1)))
+    }
 }
 
 /// A scene as a script built it.
@@ -229,42 +276,38 @@ impl Scene {
                 .any(|n| n.transform.is_animated() || node_kind_is_animated(&n.kind))
     }
 
-    /// The time of the last key anywhere in the scene.
+    /// The time of the last key anywhere in the scene (0 without keys, or when every key
+    /// is at a negative time).
     pub fn last_key_time(&self) -> f64 {
-        let mut end: f64 = 0.0;
-        for node in &self.nodes {
-            let t = &node.transform;
-            for e in [t.position.track.end_time(), t.scale.track.end_time()] {
-                end = end.max(e.unwrap_or(0.0));
-            }
-            end = end.max(t.rotation.track.end_time().unwrap_or(0.0));
-            match &node.kind {
-                NodeKind::Light(l) => end = end.max(l.last_key_time()),
-                NodeKind::Camera(c) => {
-                    end = end.max(c.fov.track.end_time().unwrap_or(0.0));
-                    if let Some(target) = &c.target {
-                        end = end.max(target.track.end_time().unwrap_or(0.0));
-                    }
-                }
-                _ => {}
-            }
-        }
-        end
+        self.nodes.iter().filter_map(Node::key_span).map(|(_, last)| last).fold(0.0, f64::max)
+    }
+
+    /// A key whose time is beyond the frame cap at `fps` (frame index `floor(t * fps)` at
+    /// or past [`MAX_FRAMES`] either way), with the node it belongs to.
+    pub fn key_beyond_cap(&self, fps: f64) -> Option<(f64, SourceLoc)> {
+        let beyond = |t: f64| (t * fps).abs() >= MAX_FRAMES as f64;
+        self.nodes.iter().find_map(|node| {
+            let (first, last) = node.key_span()?;
+            let time = [first, last].into_iter().find(|&t| beyond(t))?;
+            Some((time, node.loc.clone()))
+        })
     }
 
     /// How many frames the scene has: one when static (however many `frames` say, so
     /// identical frames are never rendered twice), else the `frames` / `duration` setting,
     /// else enough frames to reach the last key, and with `update` and no keys one second.
+    /// Never more than [`MAX_FRAMES`]: the script API refuses settings and keys beyond it.
     pub fn frame_count(&self) -> u32 {
         if !self.is_animated() {
             return 1;
         }
         match self.settings.frames {
-            Some(n) => n.max(1),
+            Some(n) => n.clamp(1, MAX_FRAMES),
             None if self.update.is_some() && self.last_key_time() == 0.0 => {
-                (self.settings.fps.round() as u32).max(1)
+                frames_to_reach(1.0, self.settings.fps, true).unwrap_or(MAX_FRAMES)
             }
-            None => (self.last_key_time() * self.settings.fps).floor() as u32 + 1,
+            None => frames_to_reach(self.last_key_time(), self.settings.fps, false)
+                .unwrap_or(MAX_FRAMES),
         }
     }
 

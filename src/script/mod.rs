@@ -21,6 +21,7 @@ use rhai::packages::Package;
 use rhai::{Dynamic, Engine, EvalAltResult, Position};
 
 use crate::error::LocatedError;
+use crate::numbers::{Decimal, Whole};
 use crate::scene::{MaterialId, MeshId, Node, NodeId, NodeKind, Scene, Transform};
 use crate::{Error, Result, SourceLoc};
 
@@ -36,6 +37,15 @@ pub struct ScriptLimits {
     pub max_string_size: usize,
     pub max_array_size: usize,
     pub max_map_size: usize,
+}
+
+impl ScriptLimits {
+    /// The ranges the command line accepts (0 would mean "no limit" to Rhai, so it is
+    /// refused; the call depth stays well inside the script thread's stack).
+    pub const OPERATIONS: Whole = Whole::new(1, 1_000_000_000_000);
+    pub const TIMEOUT: Decimal = Decimal::above(0.0, 86_400.0);
+    pub const CALL_DEPTH: Whole = Whole::new(1, 1000);
+    pub const SIZE: Whole = Whole::new(1, 1_000_000_000);
 }
 
 impl Default for ScriptLimits {

@@ -5,6 +5,8 @@ use glam::DVec3;
 use rhai::{Dynamic, EvalAltResult, Map, NativeCallContext, Position};
 
 use super::values::{Rgb, Vec3};
+use crate::numbers::Decimal;
+use crate::scene::MAX_COORDINATE;
 
 /// Colours and light terms above this are refused, so that sums of products of them stay
 /// finite in 32-bit floats (shading.md only asks that values above 10^4 work).
@@ -137,6 +139,17 @@ impl Options {
         Ok(Some(n))
     }
 
+    /// A number in the range `range` allows (the error uses the range's own words).
+    pub fn decimal(&mut self, key: &str, range: Decimal) -> Fallible<Option<f64>> {
+        let Some(n) = self.number(key)? else {
+            return Ok(None);
+        };
+        range.check(n).map_err(|why| {
+            self.error(format!("`{key}` ({n}) {why}; expected {}", range.range()))
+        })?;
+        Ok(Some(n))
+    }
+
     /// A whole number in `min ..= max`.
     pub fn count(&mut self, key: &str, min: u32, max: u32) -> Fallible<Option<u32>> {
         let Some(value) = self.take(key) else {
@@ -227,21 +240,27 @@ pub fn value_to_vec3(value: &Dynamic) -> Result<DVec3, String> {
     Ok(v)
 }
 
+/// A vector a node takes: finite, each component within [`MAX_COORDINATE`].
 fn check_finite_vec3(v: DVec3) -> Result<(), String> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(format!(
+    if !v.is_finite() {
+        return Err(format!(
             "is vec3({}, {}, {}); every number must be finite (a division by zero?)",
             v.x, v.y, v.z
-        ))
+        ));
     }
+    if v.abs().max_element() > MAX_COORDINATE {
+        return Err(format!(
+            "is vec3({}, {}, {}); each component must be from -{MAX_COORDINATE:e} to \
+             {MAX_COORDINATE:e}",
+            v.x, v.y, v.z
+        ));
+    }
+    Ok(())
 }
 
 pub fn value_to_scale(value: &Dynamic) -> Result<DVec3, String> {
     if let Some(n) = as_number(value) {
-        check_finite(n)?;
-        return Ok(DVec3::splat(n));
+        return check_finite_vec3(DVec3::splat(n)).map(|_| DVec3::splat(n));
     }
     let v = value
         .clone()

@@ -8,11 +8,12 @@ use super::options::{
     runtime_error, value_to_colour, value_to_number, value_to_scale, value_to_vec3, Fallible,
 };
 use super::{Builder, MaterialHandle, NodeHandle, Shared};
+use crate::numbers::MAX_FRAMES;
 use crate::scene::keys::{Animated, Interpolation};
 use crate::scene::transform::{
     euler_degrees_from_quat, quat_from_direction, quat_from_euler_degrees,
 };
-use crate::scene::{Light, LightKind, NodeId, NodeKind};
+use crate::scene::{Light, LightKind, NodeId, NodeKind, ATTENUATION, CLIP};
 
 pub const TRANSFORM: &[&str] = &["position", "rotation", "scale", "parent"];
 const LIGHT_COLOURS: &[&str] = &["ambient", "diffuse", "specular", "color"];
@@ -136,9 +137,8 @@ fn parse(kind: &NodeKind, prop: &str, value: &Dynamic) -> Result<Value, String> 
         }
         "near" | "far" => {
             let n = value_to_number(value).map_err(what)?;
-            if n <= 0.0 {
-                return Err(format!("`{prop}` ({n}) must be greater than 0"));
-            }
+            CLIP.check(n)
+                .map_err(|why| format!("`{prop}` ({n}) {why}; expected {}", CLIP.range()))?;
             Value::Number(n)
         }
         other => {
@@ -158,6 +158,13 @@ pub fn check_attenuation(a: DVec3) -> Result<(), String> {
     if a.min_element() < 0.0 {
         return Err(format!(
             "attenuation {shown} has a negative term; kc, kl and kq must each be >= 0"
+        ));
+    }
+    if a.max_element() > ATTENUATION.max {
+        return Err(format!(
+            "attenuation {shown} has a term above {:e}; kc, kl and kq must each be {}",
+            ATTENUATION.max,
+            ATTENUATION.range()
         ));
     }
     if a.x <= 0.0 || (a.x as f32) <= 0.0 {
@@ -422,6 +429,15 @@ pub fn key(
     }
     if !time.is_finite() {
         return Err(format!("the key time ({time}) must be a finite number of seconds"));
+    }
+    let fps = b.scene.settings.fps;
+    let reach = MAX_FRAMES as f64 / fps;
+    if (time * fps).abs() >= MAX_FRAMES as f64 {
+        return Err(format!(
+            "the key time ({time} s) would be frame {} at {fps} fps, beyond the {MAX_FRAMES} \
+             frames a scene may have; at this rate key times lie within ±{reach} s",
+            (time * fps).floor()
+        ));
     }
     let parsed = parse(kind, prop, value)?;
     let node = &mut b.scene.nodes[id];

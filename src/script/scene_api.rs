@@ -10,12 +10,11 @@ use super::options::{runtime_error, value_to_colour, Fallible, Options};
 use super::properties::{self, TRANSFORM};
 use super::values::Vec3;
 use super::{Builder, MaterialHandle, NodeHandle, Shared};
+use crate::numbers::{MAX_FRAMES, MAX_IMAGE_SIDE};
 use crate::scene::mesh::{load_obj, Mesh};
 use crate::scene::transform::look_at_rotation;
-use crate::scene::{Curved, Encoding, MaterialId, NodeId, NodeKind, ObjAsset};
+use crate::scene::{self as scene_mod, Curved, Encoding, MaterialId, NodeId, NodeKind, ObjAsset};
 
-/// Largest image side a script may ask for; the device's own limit is checked at render.
-pub const MAX_IMAGE_SIDE: u32 = 16384;
 /// Most segments or rings of a tessellated primitive.
 const MAX_TESSELLATION: u32 = 4096;
 
@@ -30,12 +29,9 @@ pub fn apply_remaining(b: &mut Builder, id: NodeId, options: Options) -> Fallibl
     properties::validate(b, id).map_err(|m| runtime_error(pos, format!("{func}: {m}")))
 }
 
-fn positive(o: &mut Options, key: &str, default: f64) -> Fallible<f64> {
-    let v = o.number(key)?.unwrap_or(default);
-    if v <= 0.0 {
-        return Err(o.error(format!("`{key}` ({v}) must be greater than 0")));
-    }
-    Ok(v)
+/// A primitive's size option (`size`, `radius`, `height`).
+fn size(o: &mut Options, key: &str, default: f64) -> Fallible<f64> {
+    Ok(o.decimal(key, scene_mod::SIZE)?.unwrap_or(default))
 }
 
 fn object_material(b: &mut Builder, o: &mut Options) -> Fallible<MaterialId> {
@@ -88,18 +84,35 @@ fn settings(b: &mut Builder, map: Map, pos: Position) -> Fallible<()> {
     if let Some(h) = o.count("height", 1, MAX_IMAGE_SIDE)? {
         s.height = h;
     }
-    if o.has("fps") {
-        s.fps = positive(&mut o, "fps", 24.0)?;
+    if let Some(fps) = o.decimal("fps", scene_mod::FPS)? {
+        s.fps = fps;
     }
     if o.has("frames") && o.has("duration") {
         return Err(o.error("give `frames` or `duration`, not both"));
     }
-    if let Some(n) = o.count("frames", 1, 10_000_000)? {
+    if let Some(n) = o.count("frames", 1, MAX_FRAMES)? {
         s.frames = Some(n);
     }
-    if o.has("duration") {
-        let d = positive(&mut o, "duration", 1.0)?;
-        s.frames = Some(((d * s.fps).round() as u32).max(1));
+    if let Some(d) = o.decimal("duration", scene_mod::DURATION)? {
+        s.frames = Some(scene_mod::frames_to_reach(d, s.fps, true).ok_or_else(|| {
+            o.error(format!(
+                "`duration` {d} s at {} fps is more than {MAX_FRAMES} frames, the most a scene \
+                 may have; at {} fps `duration` goes up to {} s",
+                s.fps,
+                s.fps,
+                MAX_FRAMES as f64 / s.fps
+            ))
+        })?);
+    }
+    // Keys made before `settings` must still fit the frame cap at the new rate.
+    if let Some((time, loc)) = b.scene.key_beyond_cap(s.fps) {
+        return Err(o.error(format!(
+            "at {} fps the key at {time} s (made at {loc}) would be frame {}, beyond the \
+             {MAX_FRAMES} frames a scene may have; keys at this rate lie within ±{} s",
+            s.fps,
+            (time * s.fps).floor(),
+            MAX_FRAMES as f64 / s.fps
+        )));
     }
     if let Some(c) = o.colour("background")? {
         s.background = c;
@@ -303,21 +316,21 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
             ctx.call_position(),
         )?;
         let mut o = o;
-        let size = positive(&mut o, "size", 10.0)?;
+        let size = size(&mut o, "size", 10.0)?;
         primitive(&mut b.borrow_mut(), o, format!("plane:{size}"), None, || Mesh::plane(size))
     });
     let b = builder.clone();
     engine.register_fn("cube", move |ctx: NativeCallContext, map: Map| {
         let mut o =
             Options::new("cube", map, &with_transform(&["size", "material"]), ctx.call_position())?;
-        let size = positive(&mut o, "size", 1.0)?;
+        let size = size(&mut o, "size", 1.0)?;
         primitive(&mut b.borrow_mut(), o, format!("cube:{size}"), None, || Mesh::cube(size))
     });
     let b = builder.clone();
     engine.register_fn("sphere", move |ctx: NativeCallContext, map: Map| {
         let allowed = with_transform(&["radius", "segments", "rings", "material"]);
         let mut o = Options::new("sphere", map, &allowed, ctx.call_position())?;
-        let radius = positive(&mut o, "radius", 0.5)?;
+        let radius = size(&mut o, "radius", 0.5)?;
         let segments = o.count("segments", 3, MAX_TESSELLATION)?.unwrap_or(32);
         let rings = o.count("rings", 2, MAX_TESSELLATION)?.unwrap_or(16);
         let key = format!("sphere:{radius}:{segments}:{rings}");
@@ -330,8 +343,8 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
     engine.register_fn("cylinder", move |ctx: NativeCallContext, map: Map| {
         let allowed = with_transform(&["radius", "height", "segments", "material"]);
         let mut o = Options::new("cylinder", map, &allowed, ctx.call_position())?;
-        let radius = positive(&mut o, "radius", 0.5)?;
-        let height = positive(&mut o, "height", 1.0)?;
+        let radius = size(&mut o, "radius", 0.5)?;
+        let height = size(&mut o, "height", 1.0)?;
         let segments = o.count("segments", 3, MAX_TESSELLATION)?.unwrap_or(32);
         let key = format!("cylinder:{radius}:{height}:{segments}");
         let curved = Curved::Cylinder { radius, height, segments };

@@ -521,7 +521,7 @@ impl Session<'_> {
             (Some(s), _) | (None, Some(s)) => s,
             (None, None) => unreachable!("the script runs when there is no scene"),
         };
-        let indices = frame_indices(scene, job);
+        let indices = frame_indices(scene, job).map_err(|e| (Stage::Script, e))?;
         let states = indices.iter().map(|&i| scene.frame(i)).collect::<Result<Vec<_>>>();
         let states = states.map_err(|e| (Stage::Script, e))?;
 

@@ -1,0 +1,260 @@
+//! Numbers a user types as text (command-line values, `// check:` headers), read with one
+//! rule: decimal only, finite, inside a stated range. Each error says the range in the same
+//! words the `--help` text uses ("a whole number from 1 to 16384"), so a message and the
+//! documentation never disagree.
+//!
+//! The limits shared by every source of a number (the frame cap, the image size) live here
+//! too, so the script API, the command line and the scene agree on them.
+
+use std::net::SocketAddr;
+use std::ops::Range;
+
+/// The most frames one render may have, however they are counted: `frames`, `duration`,
+/// the last key, `--frames`, `--frame`. The last frame index is `MAX_FRAMES - 1`.
+pub const MAX_FRAMES: u32 = 10_000_000;
+
+/// The largest image side, in pixels (devices may allow less).
+pub const MAX_IMAGE_SIDE: u32 = 16384;
+
+/// A whole number in `min ..= max`.
+#[derive(Clone, Copy, Debug)]
+pub struct Whole {
+    pub min: u64,
+    pub max: u64,
+}
+
+impl Whole {
+    pub const fn new(min: u64, max: u64) -> Self {
+        Self { min, max }
+    }
+
+    /// "a whole number from 1 to 16384": the phrase errors and help texts share.
+    pub fn range(&self) -> String {
+        format!("a whole number from {} to {}", self.min, self.max)
+    }
+
+    pub fn parse(&self, text: &str) -> Result<u64, String> {
+        let t = text.trim();
+        let expected = self.range();
+        if t.is_empty() {
+            return Err(format!("expected {expected}, found nothing"));
+        }
+        let lower = t.to_ascii_lowercase();
+        if lower.starts_with("0x") || lower.starts_with("-0x") || lower.starts_with("+0x") {
+            return Err(format!("`{t}` is hexadecimal; expected {expected}, written in decimal"));
+        }
+        let (negative, digits) = match t.strip_prefix('-') {
+            Some(rest) => (true, rest),
+            None => (false, t.strip_prefix('+').unwrap_or(t)),
+        };
+        if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
+            return Err(format!("`{t}` is not a whole number; expected {expected}"));
+        }
+        if negative && digits.bytes().any(|b| b != b'0') {
+            return Err(format!("{t} is negative; expected {expected}"));
+        }
+        // More digits than u64 holds is "too large", not a parse failure.
+        let n = digits.parse::<u64>().unwrap_or(u64::MAX);
+        if n < self.min {
+            return Err(format!("{t} is below {}; expected {expected}", self.min));
+        }
+        if n > self.max {
+            return Err(format!("{t} is above {}; expected {expected}", self.max));
+        }
+        Ok(n)
+    }
+
+    /// A parser for clap that yields `T` (the range must fit in `T`).
+    pub fn parser<T>(self) -> impl Fn(&str) -> Result<T, String> + Clone + Send + Sync + 'static
+    where
+        T: TryFrom<u64>,
+    {
+        move |text| {
+            let n = self.parse(text)?;
+            T::try_from(n).map_err(|_| format!("{n} does not fit; expected {}", self.range()))
+        }
+    }
+}
+
+/// A finite decimal number between `min` and `max`, each end included or excluded.
+#[derive(Clone, Copy, Debug)]
+pub struct Decimal {
+    pub min: f64,
+    pub max: f64,
+    /// Whether `min` itself is refused ("greater than 0").
+    pub above_min: bool,
+}
+
+impl Decimal {
+    /// `min ..= max`.
+    pub const fn new(min: f64, max: f64) -> Self {
+        Self { min, max, above_min: false }
+    }
+
+    /// `min < x <= max`.
+    pub const fn above(min: f64, max: f64) -> Self {
+        Self { min, max, above_min: true }
+    }
+
+    /// "a number from 0 to 1", or "a number above 0, up to 1000000".
+    pub fn range(&self) -> String {
+        if self.above_min {
+            format!("a number above {}, up to {}", show(self.min), show(self.max))
+        } else {
+            format!("a number from {} to {}", show(self.min), show(self.max))
+        }
+    }
+
+    pub fn parse(&self, text: &str) -> Result<f64, String> {
+        let t = text.trim();
+        let expected = self.range();
+        if t.is_empty() {
+            return Err(format!("expected {expected}, found nothing"));
+        }
+        let x: f64 =
+            t.parse().map_err(|_| format!("`{t}` is not a number; expected {expected}"))?;
+        if x.is_nan() {
+            return Err(format!("`{t}` is not a number; expected {expected}"));
+        }
+        if x.is_infinite() {
+            return Err(format!("`{t}` is infinite; expected {expected}"));
+        }
+        self.check(x).map_err(|why| format!("{t} {why}; expected {expected}"))?;
+        Ok(x)
+    }
+
+    /// Whether `x` (finite) is in range; the reason when it is not.
+    pub fn check(&self, x: f64) -> Result<(), String> {
+        if x < self.min || (self.above_min && x == self.min) {
+            return Err(if self.above_min {
+                format!("is not above {}", show(self.min))
+            } else {
+                format!("is below {}", show(self.min))
+            });
+        }
+        if x > self.max {
+            return Err(format!("is above {}", show(self.max)));
+        }
+        Ok(())
+    }
+
+    /// A parser for clap.
+    pub fn parser(self) -> impl Fn(&str) -> Result<f64, String> + Clone + Send + Sync + 'static {
+        move |text| self.parse(text)
+    }
+
+    /// A parser for clap that yields an `f32` (the range must be one an `f32` holds).
+    pub fn parser_f32(
+        self,
+    ) -> impl Fn(&str) -> Result<f32, String> + Clone + Send + Sync + 'static {
+        move |text| self.parse(text).map(|x| x as f32)
+    }
+}
+
+/// A number as people write it: 1000000, 0.001, 1e-9.
+fn show(x: f64) -> String {
+    let plain = format!("{x}");
+    if plain.len() > 10 {
+        format!("{x:e}")
+    } else {
+        plain
+    }
+}
+
+/// A frame index, `0 ..= MAX_FRAMES - 1`.
+pub const FRAME: Whole = Whole::new(0, MAX_FRAMES as u64 - 1);
+
+/// `A..B`, half-open, inside the frame cap, never empty.
+pub fn frame_range(text: &str) -> Result<Range<u32>, String> {
+    let ends = Whole::new(0, MAX_FRAMES as u64);
+    let rule = format!("frame numbers are whole numbers from 0 to {MAX_FRAMES}");
+    let (a, b) = text
+        .split_once("..")
+        .ok_or_else(|| format!("`{text}` is not a range; write A..B, like 0..48 ({rule})"))?;
+    let a = ends.parse(a).map_err(|e| format!("the start of {text}: {e}"))? as u32;
+    let b = ends.parse(b).map_err(|e| format!("the end of {text}: {e}"))? as u32;
+    if a >= b {
+        let hint = if a < MAX_FRAMES { format!(", so use {a}..{}", a + 1) } else { String::new() };
+        return Err(format!("{a}..{b} is empty; the end is excluded{hint} ({rule})"));
+    }
+    Ok(a..b)
+}
+
+/// `I/N`: a shard index below a shard count from 1 to `MAX_FRAMES`.
+pub fn shard(text: &str) -> Result<(u32, u32), String> {
+    let rule = format!("N is a whole number from 1 to {MAX_FRAMES} and I one from 0 to N - 1");
+    let (i, n) = text
+        .split_once('/')
+        .ok_or_else(|| format!("`{text}` is not a shard; write I/N, like 0/3 ({rule})"))?;
+    let n = Whole::new(1, MAX_FRAMES as u64)
+        .parse(n)
+        .map_err(|e| format!("the count of {text}: {e}"))? as u32;
+    let i = Whole::new(0, n as u64 - 1)
+        .parse(i)
+        .map_err(|e| format!("the index of {text}: {e} ({rule})"))? as u32;
+    Ok((i, n))
+}
+
+/// `IP:PORT`, a port from 0 to 65535.
+pub fn address(text: &str) -> Result<SocketAddr, String> {
+    text.trim().parse().map_err(|_| {
+        format!(
+            "`{text}` is not an address; expected IP:PORT with a port from 0 to 65535, like \
+             127.0.0.1:7878 (port 0 picks a free one)"
+        )
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn whole_numbers_refuse_every_non_decimal_form_and_say_the_range() {
+        let w = Whole::new(1, 16384);
+        assert_eq!(w.parse("16384"), Ok(16384));
+        assert_eq!(w.parse(" 7 "), Ok(7));
+        assert_eq!(w.parse("+7"), Ok(7));
+        for bad in ["", "0", "-1", "16385", "0x10", "1.5", "1e3", "nan", "inf", "abc", "-", "+"] {
+            let e = w.parse(bad).unwrap_err();
+            assert!(e.contains("a whole number from 1 to 16384"), "{bad}: {e}");
+        }
+        assert!(w.parse("99999999999999999999999").unwrap_err().contains("above 16384"));
+        assert!(w.parse("-0").unwrap_err().contains("below 1"));
+        assert_eq!(Whole::new(0, 5).parse("-0"), Ok(0));
+    }
+
+    #[test]
+    fn decimals_refuse_nan_infinity_and_out_of_range_and_say_the_range() {
+        let d = Decimal::new(0.0, 1.0);
+        assert_eq!(d.parse("0"), Ok(0.0));
+        assert_eq!(d.parse("1"), Ok(1.0));
+        assert_eq!(d.parse("5e-1"), Ok(0.5));
+        for bad in ["", "nan", "NaN", "inf", "-inf", "infinity", "-0.1", "1.01", "0x1", "1e400"] {
+            let e = d.parse(bad).unwrap_err();
+            assert!(e.contains("a number from 0 to 1"), "{bad}: {e}");
+        }
+        let above = Decimal::above(0.0, 1e6);
+        assert!(above.parse("0").unwrap_err().contains("not above 0"));
+        assert!(above.range().contains("above 0, up to 1000000"), "{}", above.range());
+    }
+
+    #[test]
+    fn frame_ranges_are_half_open_capped_and_never_empty() {
+        assert_eq!(frame_range("0..48"), Ok(0..48));
+        assert!(frame_range("5..5").unwrap_err().contains("5..6"));
+        assert!(frame_range("3").is_err());
+        assert_eq!(frame_range(&format!("0..{MAX_FRAMES}")), Ok(0..MAX_FRAMES));
+        assert!(frame_range(&format!("0..{}", MAX_FRAMES + 1)).unwrap_err().contains("above"));
+        let e = frame_range(&format!("{MAX_FRAMES}..{MAX_FRAMES}")).unwrap_err();
+        assert!(e.contains("is empty"), "{e}");
+    }
+
+    #[test]
+    fn shards_need_an_index_below_the_count() {
+        assert_eq!(shard("1/3"), Ok((1, 3)));
+        assert!(shard("3/3").unwrap_err().contains("from 0 to 2"));
+        assert!(shard("0/0").unwrap_err().contains("from 1 to"));
+        assert!(shard("-1/3").is_err());
+    }
+}
