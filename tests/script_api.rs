@@ -227,7 +227,7 @@ fn bad_values_are_refused_with_a_message_that_says_what_to_change() {
         ("spot_light(#{ direction: vec3(0, 0, 0) });", "zero vector"),
         ("settings(#{ width: 0 });", "`width` (0) must be between 1 and 16384"),
         ("settings(#{ height: 100000 });", "`height` (100000) must be between 1 and 16384"),
-        ("settings(#{ fps: 0 });", "`fps` (0) must be greater than 0"),
+        ("settings(#{ fps: 0 });", "`fps` (0) is below 0.001; expected a number from 0.001 to 1000"),
         ("settings(#{ samples: 2 });", "must be 1 or 4"),
         ("settings(#{ encoding: \"gamma\" });", "\"srgb\" or \"linear\""),
         ("sphere(#{ radus: 1 });", "unknown option `radus` (did you mean `radius`?)"),
