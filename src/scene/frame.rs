@@ -238,7 +238,8 @@ impl Scene {
 fn check_world(nodes: &[Node], world: &[DMat4], time: f64) -> Result<()> {
     for (node, m) in nodes.iter().zip(world) {
         let largest = m.to_cols_array().iter().fold(0.0f64, |a, e| a.max(e.abs()));
-        if !(largest <= MAX_WORLD) {
+        // `max` skips NaN, so finiteness is asked separately.
+        if !m.is_finite() || largest > MAX_WORLD {
             return Err(Error::located(
                 node.loc.clone(),
                 format!(

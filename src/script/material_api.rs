@@ -3,9 +3,10 @@
 use rhai::{Dynamic, Engine, Map, NativeCallContext, Position};
 
 use super::options::{
-    runtime_error, value_to_colour, value_to_number, Fallible, Options, MAX_SHININESS,
+    in_range, runtime_error, value_to_colour, value_to_number, Fallible, Options, MAX_SHININESS,
 };
 use super::{Builder, MaterialHandle, Shared};
+use crate::numbers::Decimal;
 use crate::render::gpu::ShaderSource;
 use crate::scene::{Material, MaterialShader, Shading};
 
@@ -33,12 +34,8 @@ fn set(m: &mut Material, prop: &str, value: &Dynamic) -> Result<(), String> {
         "specular" => m.specular = value_to_colour(value).map_err(what)?,
         "shininess" => {
             let s = value_to_number(value).map_err(what)?;
-            if !(0.0..=MAX_SHININESS).contains(&s) {
-                return Err(format!(
-                    "`shininess` ({s}) must be between 0 and {MAX_SHININESS:e} (0 is a flat \
-                     highlight: pow(0, 0) = 1)"
-                ));
-            }
+            in_range("shininess", s, Decimal::new(0.0, MAX_SHININESS))
+                .map_err(|m| format!("{m} (0 is a flat highlight: pow(0, 0) = 1)"))?;
             m.shininess = s;
         }
         "shading" => match value.clone().into_string().as_deref() {
@@ -55,12 +52,9 @@ fn set(m: &mut Material, prop: &str, value: &Dynamic) -> Result<(), String> {
         }
         "edge" => {
             let e = value_to_number(value).map_err(what)?;
-            if !(0.0..=1.0).contains(&e) {
-                return Err(format!(
-                    "`edge` ({e}) must be between 0 (no edge) and 1: it is the N.V below which \
-                     the colour is darkened"
-                ));
-            }
+            in_range("edge", e, Decimal::new(0.0, 1.0)).map_err(|m| {
+                format!("{m}: it is the N.V below which the colour is darkened (0: no edge)")
+            })?;
             m.edge = e;
         }
         "edge_color" => m.edge_color = value_to_colour(value).map_err(what)?,

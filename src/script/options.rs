@@ -5,7 +5,7 @@ use glam::DVec3;
 use rhai::{Dynamic, EvalAltResult, Map, NativeCallContext, Position};
 
 use super::values::{Rgb, Vec3};
-use crate::numbers::Decimal;
+use crate::numbers::{Decimal, Whole};
 use crate::scene::MAX_COORDINATE;
 
 /// Colours and light terms above this are refused, so that sums of products of them stay
@@ -144,9 +144,7 @@ impl Options {
         let Some(n) = self.number(key)? else {
             return Ok(None);
         };
-        range.check(n).map_err(|why| {
-            self.error(format!("`{key}` ({n}) {why}; expected {}", range.range()))
-        })?;
+        in_range(key, n, range).map_err(|m| self.error(m))?;
         Ok(Some(n))
     }
 
@@ -162,8 +160,10 @@ impl Options {
                 _ => return Err(self.expected(key, "a whole number", &value)),
             },
         };
+        let range = Whole::new(min as u64, max as u64);
         if n < min as f64 || n > max as f64 {
-            return Err(self.error(format!("`{key}` ({n}) must be between {min} and {max}")));
+            let why = if n < min as f64 { format!("below {min}") } else { format!("above {max}") };
+            return Err(self.error(format!("`{key}` ({n}) is {why}; expected {}", range.range())));
         }
         Ok(Some(n as u32))
     }
@@ -195,6 +195,12 @@ impl Options {
             None => Err(self.expected(key, what, &value)),
         }
     }
+}
+
+/// `n` (finite) in `range`, or the message: "`edge` (1.5) is above 1; expected a number
+/// from 0 to 1", in the words of the command line's errors and the docs.
+pub fn in_range(key: &str, n: f64, range: Decimal) -> Result<(), String> {
+    range.check(n).map_err(|why| format!("`{key}` ({n}) {why}; expected {}", range.range()))
 }
 
 pub fn check_finite(n: f64) -> Result<(), String> {

@@ -5,10 +5,11 @@ use glam::{DQuat, DVec3};
 use rhai::{Dynamic, Engine, NativeCallContext};
 
 use super::options::{
-    runtime_error, value_to_colour, value_to_number, value_to_scale, value_to_vec3, Fallible,
+    in_range, runtime_error, value_to_colour, value_to_number, value_to_scale, value_to_vec3,
+    Fallible,
 };
 use super::{Builder, MaterialHandle, NodeHandle, Shared};
-use crate::numbers::MAX_FRAMES;
+use crate::numbers::{Decimal, MAX_FRAMES};
 use crate::scene::keys::{Animated, Interpolation};
 use crate::scene::transform::{
     euler_degrees_from_quat, quat_from_direction, quat_from_euler_degrees,
@@ -121,11 +122,8 @@ fn parse(kind: &NodeKind, prop: &str, value: &Dynamic) -> Result<Value, String> 
         }
         "inner" | "outer" => {
             let n = value_to_number(value).map_err(what)?;
-            if !(0.0..=90.0).contains(&n) {
-                return Err(format!(
-                    "`{prop}` ({n}) must be between 0 and 90 degrees (a half-angle of the cone)"
-                ));
-            }
+            in_range(prop, n, Decimal::new(0.0, 90.0))
+                .map_err(|m| format!("{m} (degrees, a half-angle of the cone)"))?;
             Value::Number(n)
         }
         "fov" => {
@@ -137,8 +135,7 @@ fn parse(kind: &NodeKind, prop: &str, value: &Dynamic) -> Result<Value, String> 
         }
         "near" | "far" => {
             let n = value_to_number(value).map_err(what)?;
-            CLIP.check(n)
-                .map_err(|why| format!("`{prop}` ({n}) {why}; expected {}", CLIP.range()))?;
+            in_range(prop, n, CLIP)?;
             Value::Number(n)
         }
         other => {
