@@ -415,6 +415,25 @@ mod tests {
     }
 
     #[test]
+    fn header_numbers_follow_the_command_line_rules() {
+        let cases = [
+            ("flip_mean=nan", "a number from 0 to 1"),
+            ("flip_p99=1.5", "a number from 0 to 1"),
+            ("tolerance=256", "a whole number from 0 to 255"),
+            ("max_error=inf", "a number from 0 to 1000000"),
+            ("max_pixels=-3", "a whole number from 0 to 268435456"),
+            ("max_pixels=101%", "from 0 to 100"),
+            ("frames=0,0x3", "a whole number from 0 to 9999999"),
+        ];
+        for (pair, expected) in cases {
+            let text = format!("// check: {pair}\n");
+            let e = SceneHeader::parse(Path::new("s.rhai"), &text).unwrap_err().to_string();
+            assert!(e.starts_with(&format!("s.rhai:1:1: check header: `{pair}`")), "{e}");
+            assert!(e.contains(expected), "{pair}: {e}");
+        }
+    }
+
+    #[test]
     fn a_difference_within_the_tolerance_passes_and_beyond_it_fails() {
         let golden = image::RgbImage::from_pixel(4, 4, image::Rgb([100, 100, 100]));
         let mut actual = golden.clone();
