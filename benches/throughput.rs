@@ -27,8 +27,8 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc::sync_channel;
 use std::time::Instant;
 
-use footlight::commands::render::{render, RenderJob};
 use footlight::image::ImageF32;
+use footlight::job::{render, RenderJob};
 use footlight::output::{encode, Compression, Format};
 use footlight::render::gpu::gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexRaw};
 use footlight::render::gpu::pipeline::LightBinding;
@@ -56,7 +56,7 @@ fn baseline(scene: &Scene, states: &[FrameState], out: &Path) -> f64 {
     let counts = [count(LightType::Directional), count(LightType::Point), count(LightType::Spot)];
     let lights_total = first.lights.len().max(1);
     let binding = LightBinding::Uniform(lights_total as u32);
-    let source = binding.specialize(footlight::render::gpu::pipeline::BUILTIN_SHADER);
+    let source = binding.specialize(footlight::shader::BUILTIN_SHADER);
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: None,
         source: wgpu::ShaderSource::Wgsl(source.into()),

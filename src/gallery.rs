@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 
-use crate::commands::render::{render, RenderJob};
+use crate::job::{render, RenderJob};
 use crate::output::FrameRecord;
 use crate::render::gpu::BackendChoice;
 use crate::script::{load_scene, ScriptLimits};

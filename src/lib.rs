@@ -16,6 +16,7 @@ pub mod commands;
 pub mod error;
 pub mod gallery;
 pub mod image;
+pub mod job;
 pub mod numbers;
 pub mod output;
 pub mod process;
@@ -23,6 +24,7 @@ pub mod render;
 pub mod scene;
 pub mod script;
 pub mod serve;
+pub mod shader;
 pub mod watch;
 
 pub use error::{Error, Result, SourceLoc};

@@ -4,7 +4,7 @@ mod common;
 
 use std::path::Path;
 
-use footlight::commands::render::{render, RenderJob};
+use footlight::job::{render, RenderJob};
 
 fn example_scripts() -> Vec<std::path::PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts");

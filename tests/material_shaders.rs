@@ -141,7 +141,7 @@ fn a_shader_without_shade_material_or_of_the_wrong_type_is_an_error_that_says_so
 
 #[test]
 fn a_render_draws_every_frame_of_a_shader_that_reads_the_time_and_copies_the_others() {
-    use footlight::commands::render::{render, RenderJob};
+    use footlight::job::{render, RenderJob};
     let Some(ctx) = common::gpu("material shader: frames") else { return };
     drop(ctx);
     let project = TestProject::new();

@@ -321,9 +321,9 @@ fn srgb_and_linear_encodings_of_the_same_pixels() {
     for encoding in ["srgb", "linear"] {
         let source = scene(GREY, lights, &format!(", encoding: \"{encoding}\""));
         let script = project.write(&format!("{encoding}.rhai"), &source);
-        let mut job = footlight::commands::render::RenderJob::new(&script, project.path(encoding));
+        let mut job = footlight::job::RenderJob::new(&script, project.path(encoding));
         job.backend = common::test_backend();
-        footlight::commands::render::render(&job).expect("render");
+        footlight::job::render(&job).expect("render");
         let png = image::open(project.path(encoding).join("frame_0000.png")).unwrap().to_rgb8();
         decoded.push(png);
     }

@@ -7,9 +7,9 @@ pub mod report;
 
 use std::path::{Path, PathBuf};
 
-use crate::commands::render::FrameRenderer;
 use crate::numbers::{self, Decimal, Whole, MAX_IMAGE_SIDE};
 use crate::output::{encode_png, frame_file_name, write_atomic};
+use crate::render::frames::FrameRenderer;
 use crate::render::gpu::{BackendChoice, ShaderSource};
 use crate::script::{load_scene, ScriptLimits};
 use crate::{Error, Result};
@@ -339,7 +339,11 @@ pub fn run(job: &CheckJob) -> Result<Vec<FrameResult>> {
         if mine.is_empty() {
             continue;
         }
-        let (mut renderer, _) = FrameRenderer::open(job.backend, &scene, &job.shader)?;
+        let opened = FrameRenderer::open(job.backend, &scene, &job.shader)?;
+        for w in &opened.warnings {
+            eprintln!("warning: {w}");
+        }
+        let mut renderer = opened.renderer;
         for index in mine {
             let state = scene.frame(index)?;
             let image = renderer.render(&scene, &state)?;

@@ -5,12 +5,12 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use crate::cli::WatchArgs;
-use crate::commands::render::RenderJob;
+use crate::commands::render::job_for_scene;
 use crate::watch::files::Message;
 use crate::watch::{self, WatchJob};
 
 pub fn run(args: &WatchArgs) -> anyhow::Result<()> {
-    let mut render = RenderJob::for_scene(&args.scene)?;
+    let mut render = job_for_scene(&args.scene)?;
     render.backend = args.backend.backend;
     render.shader = args.backend.shader.clone();
     render.format = args.format;

@@ -1,11 +1,14 @@
 //! Writing frames: names, encoders, atomic writes, and the manifest.
 
+pub mod pass;
+
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use image::ImageEncoder;
 
 use crate::image::ImageF32;
+pub use crate::render::frames::AdapterRecord;
 use crate::scene::Encoding;
 use crate::{Error, Result};
 
@@ -251,15 +254,6 @@ pub struct FrameRecord {
     /// The frame it is a byte-for-byte copy of, when the scene did not change between them.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub copy_of: Option<u32>,
-}
-
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct AdapterRecord {
-    pub name: String,
-    pub backend: String,
-    pub device_type: String,
-    pub driver: String,
-    pub driver_info: String,
 }
 
 #[derive(Clone, Debug, serde::Serialize)]

@@ -1,5 +1,6 @@
 //! Renderers: the wgpu pipeline (gpu) and the f64 CPU reference (reference).
 
+pub mod frames;
 pub mod gizmos;
 pub mod gpu;
 pub mod reference;

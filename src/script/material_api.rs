@@ -7,8 +7,8 @@ use super::options::{
 };
 use super::{Builder, MaterialHandle, Shared};
 use crate::numbers::Decimal;
-use crate::render::gpu::ShaderSource;
 use crate::scene::{Material, MaterialShader, Shading};
+use crate::shader::{self, ShaderSource};
 
 const OPTIONS: &[&str] = &[
     "ambient",
@@ -116,7 +116,7 @@ fn shader(b: &mut Builder, value: &Dynamic) -> Result<usize, String> {
     // Checked against the built-in shader now, so a mistake is reported where the script
     // names the file as well as in the file; the pipeline checks it again against the
     // shader in use.
-    crate::render::gpu::pipeline::check_material_shader(&shader, &ShaderSource::builtin())
+    shader::check_material_shader(&shader, &ShaderSource::builtin())
         .map_err(|e| format!("the shader `{path}` does not compile:\n{e}"))?;
     b.scene.assets.push(resolved);
     b.scene.shaders.push(shader);

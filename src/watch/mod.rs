@@ -28,8 +28,10 @@ use std::time::{Duration, Instant};
 use files::{FileWatcher, InputKind, Inputs, Looks, Message};
 use status::{LastGood, Stage, State, Status, StatusError};
 
-use crate::commands::render::{frame_indices, FramePass, FrameRenderer, Progress, RenderJob};
+use crate::job::{frame_indices, RenderJob};
+use crate::output::pass::{FramePass, Progress};
 use crate::output::{AdapterRecord, FrameRecord, Manifest};
+use crate::render::frames::FrameRenderer;
 use crate::render::gpu::ShaderSource;
 use crate::scene::{FrameState, ObjReload, Scene, Settings};
 use crate::script::load_scene;
@@ -529,11 +531,14 @@ impl Session<'_> {
         let started = Instant::now();
         let (rebuilt, compiled) = match &mut self.renderer {
             None => {
-                let (renderer, adapter) = FrameRenderer::open(job.backend, scene, &shader)
+                let opened = FrameRenderer::open(job.backend, scene, &shader)
                     .map_err(|e| stage(e, scene))?;
-                redone.push(format!("opened {} ({})", renderer.describe(), ms(started)));
-                self.adapter = Some(adapter);
-                (Some(renderer), true)
+                for w in &opened.warnings {
+                    eprintln!("warning: {w}");
+                }
+                redone.push(format!("opened {} ({})", opened.renderer.describe(), ms(started)));
+                self.adapter = Some(opened.adapter);
+                (Some(opened.renderer), true)
             }
             Some(renderer) if new_scene.is_some() => {
                 let renderer = renderer.rebuild(scene, &shader).map_err(|e| stage(e, scene))?;

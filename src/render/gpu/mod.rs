@@ -7,7 +7,6 @@ pub mod gpu_types;
 pub mod pipeline;
 pub mod readback;
 
-use std::path::{Path, PathBuf};
 use std::sync::{mpsc, Arc};
 
 use glam::DMat4;
@@ -26,24 +25,7 @@ use crate::scene::mesh::Mesh;
 use crate::scene::{NodeKind, Scene};
 use crate::{Error, Result};
 
-/// The WGSL the pipeline is built from, and the file it came from (for errors).
-#[derive(Clone, Debug, PartialEq)]
-pub struct ShaderSource {
-    pub text: String,
-    pub path: PathBuf,
-}
-
-impl ShaderSource {
-    /// The shader compiled into footlight (a copy of shaders/phong.wgsl).
-    pub fn builtin() -> Self {
-        Self { text: pipeline::BUILTIN_SHADER.into(), path: pipeline::BUILTIN_SHADER_PATH.into() }
-    }
-
-    pub fn from_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        Ok(Self { text, path: path.to_path_buf() })
-    }
-}
+pub use crate::shader::ShaderSource;
 
 #[derive(Clone)]
 struct GpuMesh {

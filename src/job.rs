@@ -1,0 +1,228 @@
+//! A render job: load the script, evaluate the frames, render them, write them and the
+//! manifest. It ties the layers together (script -> scene -> frame -> render -> output),
+//! so `render`, `watch`, `check`, `gallery`, the tests and the benchmarks all run frames
+//! the same way; the command files only turn arguments into a [`RenderJob`].
+
+use std::ops::Range;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use crate::accuracy::{against_reference, Figures, Tolerances};
+use crate::output::pass::{FramePass, Progress};
+use crate::output::{Compression, Format, Manifest};
+use crate::render::frames::FrameRenderer;
+use crate::render::gpu::{BackendChoice, ShaderSource, Skips};
+use crate::render::reference::ReferenceRenderer;
+use crate::scene::Scene;
+use crate::script::{load_scene, ScriptLimits};
+use crate::{Error, Result};
+
+/// Everything a render needs, from the command line or from a test.
+#[derive(Clone, Debug)]
+pub struct RenderJob {
+    pub script: PathBuf,
+    pub out: PathBuf,
+    /// Frames asked for; `None`: every frame of the scene.
+    pub frames: Option<Range<u32>>,
+    pub shard: Option<(u32, u32)>,
+    pub width: Option<u32>,
+    pub height: Option<u32>,
+    /// Draw the light gizmos whatever the script says.
+    pub show_lights: bool,
+    pub backend: BackendChoice,
+    /// A WGSL file to build the pipeline from instead of the built-in shader.
+    pub shader: Option<PathBuf>,
+    pub format: Format,
+    pub compression: Compression,
+    /// The work the renderer leaves out (`--no-skip`: none).
+    pub skips: Skips,
+    /// Render a frame that shows the same picture as the one before it only once, and
+    /// write it again by copy (off with `--no-skip`).
+    pub copy_identical: bool,
+    /// Threads encoding frames while the next ones render.
+    pub encoders: usize,
+    /// Compare every rendered frame with the CPU reference, against these tolerances.
+    pub verify: Option<Tolerances>,
+    pub limits: ScriptLimits,
+    pub quiet: bool,
+    /// The built-in scene `script` is in, kept until the job is dropped.
+    pub builtin: Option<std::sync::Arc<crate::builtin::Extracted>>,
+}
+
+impl RenderJob {
+    pub fn new(script: impl Into<PathBuf>, out: impl Into<PathBuf>) -> Self {
+        Self {
+            script: script.into(),
+            out: out.into(),
+            frames: None,
+            shard: None,
+            width: None,
+            height: None,
+            show_lights: false,
+            backend: BackendChoice::Auto,
+            shader: None,
+            format: Format::Png,
+            compression: Compression::Fast,
+            skips: Skips::default(),
+            copy_identical: true,
+            encoders: default_encoders(),
+            verify: None,
+            limits: ScriptLimits::default(),
+            quiet: true,
+            builtin: None,
+        }
+    }
+
+    /// What the command line overrides in the script's settings: size, light gizmos.
+    pub fn override_settings(&self, scene: &mut Scene) {
+        if let Some(w) = self.width {
+            scene.settings.width = w;
+        }
+        if let Some(h) = self.height {
+            scene.settings.height = h;
+        }
+        scene.settings.show_lights |= self.show_lights;
+    }
+}
+
+/// How many threads encode frames by default: one on a machine of two cores or fewer,
+/// two above. With fast PNG compression one thread keeps up on two cores, where a second
+/// one only competes with a software rasterizer's threads (docs/performance.md, "Frame
+/// pipelining": bench scene on GL at 640x360, 1.04 s with one against 1.13 s with two);
+/// with a GPU doing the rendering, the second helps at large sizes.
+pub fn default_encoders() -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if cores <= 2 {
+        1
+    } else {
+        ENCODERS_DEFAULT
+    }
+}
+
+const ENCODERS_DEFAULT: usize = 2;
+
+/// What a render did.
+#[derive(Debug)]
+pub struct RenderReport {
+    pub manifest: Manifest,
+    pub out: PathBuf,
+    pub warnings: Vec<String>,
+    /// With `verify`: the figures of every rendered frame (copies are not compared again).
+    pub verified: Vec<(u32, Figures)>,
+}
+
+/// The frame indices a job renders: the range asked for (or all the scene's frames), then
+/// the shard's share of them. Nothing to render is an error that says why: a render that
+/// writes no frame must not look like a success.
+pub fn frame_indices(scene: &Scene, job: &RenderJob) -> Result<Vec<u32>> {
+    let range = job.frames.clone().unwrap_or(0..scene.frame_count());
+    let indices: Vec<u32> = match job.shard {
+        Some((i, n)) => range.clone().filter(|f| f % n == i).collect(),
+        None => range.clone().collect(),
+    };
+    if indices.is_empty() {
+        let what = match &job.frames {
+            Some(r) => format!("frames {}..{}", r.start, r.end),
+            None => format!("the scene's {} frame(s), {}..{}", range.end, range.start, range.end),
+        };
+        let (i, n) = job.shard.unwrap_or((0, 1));
+        return Err(Error::Other(format!(
+            "nothing to render: --shard {i}/{n} takes the frames whose index is {i} mod {n}, \
+             and none of {what} is; use fewer shards or more frames"
+        )));
+    }
+    Ok(indices)
+}
+
+/// Loads the script and renders the job's frames on the GPU.
+pub fn render(job: &RenderJob) -> Result<RenderReport> {
+    let started = Instant::now();
+    let loaded = load_scene(&job.script, &job.limits)?;
+    for w in &loaded.warnings {
+        eprintln!("warning: {w}");
+    }
+    let mut scene = loaded.scene;
+    job.override_settings(&mut scene);
+    let indices = frame_indices(&scene, job)?;
+    // Evaluate every frame first: a bad key shows before any GPU work or file is written.
+    // The states are made again as the frames render, so memory does not grow with the
+    // length of the animation.
+    for &i in &indices {
+        scene.frame(i)?;
+    }
+
+    if job.verify.is_some() && job.backend == BackendChoice::Cpu {
+        return Err(Error::Other(
+            "--verify compares the GPU with the CPU reference; with --backend cpu there is \
+             nothing to compare (use auto, vulkan or gl)"
+                .into(),
+        ));
+    }
+    let shader = match &job.shader {
+        Some(path) => ShaderSource::from_file(path)?,
+        None => ShaderSource::builtin(),
+    };
+    let opened = FrameRenderer::open_with(job.backend, &scene, &shader, job.skips)?;
+    if !job.quiet {
+        for w in &opened.warnings {
+            eprintln!("warning: {w}");
+        }
+    }
+    let (mut renderer, adapter) = (opened.renderer, opened.adapter);
+    if job.verify.is_some() {
+        ReferenceRenderer::check_size(&scene)?;
+    }
+    if job.verify.is_some() && matches!(renderer, FrameRenderer::Cpu) {
+        return Err(Error::Other(
+            "--verify needs a GPU adapter to compare with the reference, and none was found".into(),
+        ));
+    }
+    std::fs::create_dir_all(&job.out).map_err(|e| Error::io(&job.out, e))?;
+
+    let progress = Progress::new(job.quiet, indices.len());
+    let mut verified = Vec::new();
+    let pass = FramePass {
+        out: &job.out,
+        format: job.format,
+        compression: job.compression,
+        on_disk: None,
+        copy_identical: job.copy_identical,
+        encoders: job.encoders,
+        stop: &|| false,
+    };
+    let states = indices.iter().map(|&i| scene.frame(i));
+    let done = pass.run(&mut renderer, &scene, states, &progress, |state, image| {
+        if job.verify.is_some() {
+            let reference = ReferenceRenderer::render(&scene, state);
+            let figures = against_reference(image, &reference, &scene, state);
+            progress.line(&format!("verify frame {}: {figures}", state.index));
+            verified.push((state.index, figures));
+        }
+    })?;
+    let records = done.frames.into_iter().map(|f| f.record).collect();
+    progress.finish();
+
+    let total_ms = started.elapsed().as_secs_f64() * 1e3;
+    let manifest = Manifest::new(&scene, &job.script, adapter, job.format, records, total_ms);
+    manifest.write(&job.out)?;
+    if !job.quiet {
+        eprintln!(
+            "wrote {} frame(s) to {} in {:.2} s on {}",
+            manifest.frames.len(),
+            job.out.display(),
+            manifest.total_ms / 1e3,
+            renderer.describe()
+        );
+    }
+    if let Some(tolerances) = &job.verify {
+        let mut total = Figures::default();
+        for (_, f) in &verified {
+            total.add(f);
+        }
+        eprintln!("verify, all {} frame(s): {total}", verified.len());
+        if let Err(why) = total.check(tolerances) {
+            return Err(Error::Other(format!("verification failed: {why}")));
+        }
+    }
+    Ok(RenderReport { manifest, out: job.out.clone(), warnings: loaded.warnings, verified })
+}

@@ -1,0 +1,287 @@
+//! One pass of frames: render -> encoder pool -> ordered atomic writer, with the progress
+//! shown as it goes.
+
+use std::collections::HashMap;
+use std::io::IsTerminal;
+use std::path::Path;
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressStyle};
+
+use super::{
+    content_hash, encode, frame_file_name_as, write_atomic, Compression, Format, FrameRecord,
+};
+use crate::image::ImageF32;
+use crate::render::frames::{FrameRenderer, Submitted};
+use crate::scene::{FrameState, Scene};
+use crate::Result;
+
+/// One pass of frames through a renderer and a writer thread: the GPU renders frame N+1
+/// while frame N is encoded and written. The queue between them holds at most two frames,
+/// so memory stays flat however many frames there are.
+pub struct FramePass<'a> {
+    pub out: &'a Path,
+    pub format: Format,
+    pub compression: Compression,
+    /// The hash of each frame file already on disk (watch): a frame whose new bytes hash
+    /// the same is not written again.
+    pub on_disk: Option<&'a HashMap<u32, u64>>,
+    /// Write a frame showing the same picture as the last one rendered by copy.
+    pub copy_identical: bool,
+    /// Threads encoding frames in parallel.
+    pub encoders: usize,
+    /// Asked before each frame; `true` ends the pass early (watch: a newer change came, or
+    /// Ctrl-C).
+    pub stop: &'a (dyn Fn() -> bool + Sync),
+}
+
+/// A frame a pass finished.
+pub struct PassFrame {
+    pub record: FrameRecord,
+    /// The hash of the file's bytes.
+    pub hash: u64,
+    /// Whether the file was written (false: the same bytes were on disk already).
+    pub written: bool,
+    /// When the frame was on disk (or found to be there already).
+    pub done: Instant,
+}
+
+pub struct PassDone {
+    /// The frames finished, in order.
+    pub frames: Vec<PassFrame>,
+    /// Whether `stop` ended the pass before its last frame.
+    pub stopped: bool,
+}
+
+impl FramePass<'_> {
+    /// Renders `states` in order and writes each frame; a frame showing the same picture
+    /// as the last one rendered is written from the same bytes without rendering. Each
+    /// rendered image goes to `inspect` first (verification).
+    ///
+    /// The frames come from `states` one at a time, so a long animation holds only the
+    /// few frames in flight, not all of them.
+    pub fn run(
+        &self,
+        renderer: &mut FrameRenderer,
+        scene: &Scene,
+        states: impl Iterator<Item = Result<FrameState>>,
+        progress: &Progress,
+        mut inspect: impl FnMut(&FrameState, &ImageF32),
+    ) -> Result<PassDone> {
+        let encoding = scene.settings.encoding;
+        let encoders = self.encoders.max(1);
+        // Render thread -> encoder pool -> writer, each queue bounded: at most two frames
+        // wait for an encoder, and the writer holds at most a few encoded ones to put
+        // them back in order.
+        let (work_tx, work_rx) = std::sync::mpsc::sync_channel::<(usize, Work)>(2);
+        let (done_tx, done_rx) = std::sync::mpsc::sync_channel::<Result<Encoded>>(encoders + 2);
+        // The encoders share the queue's receiver. The first one to stop (the writer gave
+        // up on an error, or encoding failed) drops it, so the render thread's next send
+        // fails and it stops too, instead of waiting forever on a full queue.
+        let work_rx = std::sync::Mutex::new(Some(work_rx));
+        let close_queue = || {
+            if let Ok(mut receiver) = work_rx.lock() {
+                receiver.take();
+            }
+        };
+        let (rendered, written) = std::thread::scope(|scope| {
+            for _ in 0..encoders {
+                let (work_rx, done_tx, close_queue) = (&work_rx, done_tx.clone(), &close_queue);
+                scope.spawn(move || loop {
+                    let next = work_rx.lock().map_err(|_| ()).and_then(|r| match r.as_ref() {
+                        Some(r) => r.recv().map_err(|_| ()),
+                        None => Err(()),
+                    });
+                    let Ok((seq, work)) = next else {
+                        close_queue();
+                        break;
+                    };
+                    let encoded = match work {
+                        Work::Frame { index, time, image, started } => {
+                            encode(&image, encoding, self.format, self.compression).map(|bytes| {
+                                let hash = content_hash(&bytes);
+                                Encoded::Frame { seq, index, time, bytes, hash, started }
+                            })
+                        }
+                        Work::Copy { index, time, of } => {
+                            Ok(Encoded::Copy { seq, index, time, of })
+                        }
+                    };
+                    let failed = encoded.is_err();
+                    if done_tx.send(encoded).is_err() || failed {
+                        close_queue();
+                        break;
+                    }
+                });
+            }
+            drop(done_tx);
+            let writer = scope.spawn(|| self.write_frames(done_rx, progress));
+            let rendered = (|| -> Result<bool> {
+                // One frame in flight: frame N+1 is submitted before frame N is read back.
+                let mut in_flight: Option<(usize, FrameState, Instant, Submitted)> = None;
+                let mut finish = |renderer: &mut FrameRenderer,
+                                  flight: Option<(usize, FrameState, Instant, Submitted)>|
+                 -> Result<bool> {
+                    let Some((seq, state, started, pending)) = flight else { return Ok(true) };
+                    let image = renderer.finish(pending)?;
+                    inspect(&state, &image);
+                    let work = Work::Frame { index: state.index, time: state.time, image, started };
+                    // A closed queue: the writer stopped on an error, which it reports.
+                    Ok(work_tx.send((seq, work)).is_ok())
+                };
+                // The last frame rendered: a frame showing the same picture is its copy.
+                let mut previous: Option<FrameState> = None;
+                for (seq, state) in states.enumerate() {
+                    if (self.stop)() {
+                        finish(renderer, in_flight.take())?;
+                        return Ok(true);
+                    }
+                    let state = state?;
+                    let started = Instant::now();
+                    match &previous {
+                        Some(last) if self.copy_identical && last.same_picture(&state) => {
+                            if !finish(renderer, in_flight.take())? {
+                                break;
+                            }
+                            let copy =
+                                Work::Copy { index: state.index, time: state.time, of: last.index };
+                            if work_tx.send((seq, copy)).is_err() {
+                                break;
+                            }
+                        }
+                        _ => {
+                            let pending = renderer.submit(scene, &state)?;
+                            previous = Some(state.clone());
+                            if !finish(renderer, in_flight.replace((seq, state, started, pending)))?
+                            {
+                                break;
+                            }
+                        }
+                    }
+                }
+                finish(renderer, in_flight.take())?;
+                Ok(false)
+            })();
+            drop(work_tx);
+            // A panic is a bug: it goes on up (exit 101, reported once by the panic hook)
+            // rather than becoming an ordinary error.
+            let written = writer.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+            (rendered, written)
+        });
+        let frames = written?;
+        let stopped = rendered?;
+        Ok(PassDone { frames, stopped })
+    }
+
+    /// The writer: takes encoded frames as the pool finishes them and writes them in the
+    /// order they were rendered (a copy needs the bytes of the frame before it).
+    fn write_frames(
+        &self,
+        receiver: std::sync::mpsc::Receiver<Result<Encoded>>,
+        progress: &Progress,
+    ) -> Result<Vec<PassFrame>> {
+        let mut frames = Vec::new();
+        let mut last: Vec<u8> = Vec::new();
+        let mut last_hash = 0;
+        let mut waiting = std::collections::BTreeMap::new();
+        let mut next = 0;
+        for encoded in receiver {
+            let encoded = encoded?;
+            let seq = match &encoded {
+                Encoded::Frame { seq, .. } | Encoded::Copy { seq, .. } => *seq,
+            };
+            waiting.insert(seq, encoded);
+            while let Some(encoded) = waiting.remove(&next) {
+                next += 1;
+                let (index, time, copy_of, render_ms) = match encoded {
+                    Encoded::Frame { index, time, bytes, hash, started, .. } => {
+                        last = bytes;
+                        last_hash = hash;
+                        (index, time, None, Some(started))
+                    }
+                    Encoded::Copy { index, time, of, .. } => (index, time, Some(of), None),
+                };
+                let file = frame_file_name_as(index, self.format);
+                let path = self.out.join(&file);
+                let same = self.on_disk.and_then(|d| d.get(&index)) == Some(&last_hash);
+                if !same {
+                    write_atomic(&path, &last)?;
+                }
+                let render_ms = render_ms.map_or(0.0, |s| s.elapsed().as_secs_f64() * 1e3);
+                progress.frame(&path, index, time, render_ms, copy_of);
+                frames.push(PassFrame {
+                    record: FrameRecord { index, time, file, render_ms, copy_of },
+                    hash: last_hash,
+                    written: !same,
+                    done: Instant::now(),
+                });
+            }
+        }
+        Ok(frames)
+    }
+}
+
+/// A frame for the encoder pool.
+enum Work {
+    /// A rendered frame to encode and write.
+    Frame { index: u32, time: f64, image: ImageF32, started: Instant },
+    /// A frame identical to frame `of`, the last one rendered: the same bytes again.
+    Copy { index: u32, time: f64, of: u32 },
+}
+
+/// A frame the encoder pool is done with, numbered in render order.
+enum Encoded {
+    Frame { seq: usize, index: u32, time: f64, bytes: Vec<u8>, hash: u64, started: Instant },
+    Copy { seq: usize, index: u32, time: f64, of: u32 },
+}
+
+/// A progress bar on a terminal, one line per frame otherwise, nothing when quiet.
+pub struct Progress {
+    bar: Option<ProgressBar>,
+    lines: bool,
+}
+
+impl Progress {
+    pub fn new(quiet: bool, frames: usize) -> Self {
+        let terminal = std::io::stderr().is_terminal();
+        if quiet {
+            return Self { bar: None, lines: false };
+        }
+        if terminal && frames > 1 {
+            let bar = ProgressBar::new(frames as u64);
+            if let Ok(style) = ProgressStyle::with_template(
+                "{spinner} [{bar:30}] {pos}/{len} frames, {per_sec}, eta {eta} {msg}",
+            ) {
+                bar.set_style(style.progress_chars("=> "));
+            }
+            return Self { bar: Some(bar), lines: false };
+        }
+        Self { bar: None, lines: true }
+    }
+
+    pub fn frame(&self, path: &Path, index: u32, time: f64, ms: f64, copy_of: Option<u32>) {
+        if let Some(bar) = &self.bar {
+            bar.inc(1);
+        } else if self.lines {
+            let how = match copy_of {
+                Some(i) => format!("copy of frame {i}"),
+                None => format!("{ms:.1} ms"),
+            };
+            eprintln!("frame {} (t = {:.3} s): {} ({how})", index, time, path.display());
+        }
+    }
+
+    /// A line of text that must show even with a progress bar (verification figures).
+    pub fn line(&self, text: &str) {
+        match &self.bar {
+            Some(bar) => bar.println(text),
+            None => eprintln!("{text}"),
+        }
+    }
+
+    pub fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+    }
+}
