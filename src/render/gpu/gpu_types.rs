@@ -13,6 +13,16 @@ fn v3(v: DVec3) -> [f32; 3] {
     v.as_vec3().to_array()
 }
 
+/// The order of the light types in the light array: the shader's loops read directional,
+/// then point, then spot lights, their counts given as override constants. The one place
+/// the order is defined.
+pub const LIGHT_ORDER: [LightType; 3] = [LightType::Directional, LightType::Point, LightType::Spot];
+
+/// A frame's lights in [`LIGHT_ORDER`], the order the light array holds them.
+pub fn in_shader_order(lights: &[LightState]) -> impl Iterator<Item = &LightState> {
+    LIGHT_ORDER.iter().flat_map(move |kind| lights.iter().filter(move |l| l.kind == *kind))
+}
+
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct FrameRaw {

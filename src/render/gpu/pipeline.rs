@@ -108,6 +108,17 @@ pub struct LightCounts {
     pub spot: u32,
 }
 
+impl LightCounts {
+    pub fn total(&self) -> usize {
+        (self.directional + self.point + self.spot) as usize
+    }
+
+    /// Point and spot lights: those with a position, which light culling can leave out.
+    pub fn local(&self) -> usize {
+        (self.point + self.spot) as usize
+    }
+}
+
 /// What the pipeline is specialized for besides the light counts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ShaderFeatures {
@@ -269,7 +280,7 @@ pub(super) struct Pipelines {
 pub(super) fn create_pipeline(
     device: &wgpu::Device,
     layouts: &Layouts,
-    key: &super::PipelineKey,
+    key: &super::cache::PipelineKey,
 ) -> Result<Pipelines> {
     let path = &key.shader.path;
     let main = key.light_binding.specialize(&key.shader.text);
@@ -292,6 +303,15 @@ pub(super) fn create_pipeline(
         .into_iter()
         .filter(|(name, _)| declared.iter().any(|d| d == name))
         .collect();
+    // The second vertex buffer, when this pipeline reads it; a main shader without the
+    // plain stages (a user's copy of an older phong.wgsl) always reads it.
+    let stages = if key.material_shader.is_some() {
+        Stages::Material
+    } else if !key.features.vertex_extras && has("vs_plain") && has("fs_plain") {
+        Stages::Plain
+    } else {
+        Stages::Full
+    };
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("phong shader"),
@@ -302,18 +322,40 @@ pub(super) fn create_pipeline(
         bind_group_layouts: &[Some(&layouts.frame), Some(&layouts.material), Some(&layouts.object)],
         immediate_size: 0,
     });
-    let prepass = key.hidden == super::Hidden::DepthPrepass;
-    // The second vertex buffer, when this pipeline reads it; a main shader without the
-    // plain stages (a user's copy of an older phong.wgsl) always reads it.
-    let stages = if key.material_shader.is_some() {
-        Stages::Material
-    } else if !key.features.vertex_extras && has("vs_plain") && has("fs_plain") {
-        Stages::Plain
-    } else {
-        Stages::Full
+    let build = |depth_only| {
+        let shader = Compiled { module: &module, layout: &layout, stages, constants: &constants };
+        render_pipeline(device, key, &shader, depth_only)
     };
-    let extras = stages != Stages::Plain;
-    let vertex_entry = if extras { "vs_main" } else { "vs_plain" };
+    // The pre-pass only writes depth, the same for every material: only the main key's.
+    let prepass = key.hidden == super::Hidden::DepthPrepass && key.material_shader.is_none();
+    let pipelines = Pipelines { shade: build(false), prepass: prepass.then(|| build(true)) };
+    if let Some(e) = pollster::block_on(scope.pop()) {
+        // naga accepted the file, wgpu did not (a binding or entry point that does not
+        // match footlight's layout): still the shader file's error.
+        return Err(Error::located(
+            SourceLoc::file_only(error_file),
+            format!("the GPU refused the pipeline built from this shader: {e}"),
+        ));
+    }
+    Ok(pipelines)
+}
+
+/// A shader module ready for pipelines: its layout, entry points and override constants.
+struct Compiled<'a> {
+    module: &'a wgpu::ShaderModule,
+    layout: &'a wgpu::PipelineLayout,
+    stages: Stages,
+    constants: &'a [(&'a str, f64)],
+}
+
+/// One render pipeline of `key`: the shading one, or (`depth_only`) the pre-pass's.
+fn render_pipeline(
+    device: &wgpu::Device,
+    key: &super::cache::PipelineKey,
+    shader: &Compiled<'_>,
+    depth_only: bool,
+) -> wgpu::RenderPipeline {
+    let extras = shader.stages != Stages::Plain;
     let buffers = [
         Some(wgpu::VertexBufferLayout {
             array_stride: size_of::<VertexRaw>() as u64,
@@ -326,69 +368,55 @@ pub(super) fn create_pipeline(
             attributes: &VertexExtraRaw::ATTRIBUTES,
         }),
     ];
-    let buffers = if extras { &buffers[..] } else { &buffers[..1] };
-    let build = |depth_only: bool| {
-        // Reverse Z: depth 1 at the near plane, 0 at the far plane, cleared to 0 and tested
-        // with Greater, which spreads f32 depth precision evenly over distance. After a
-        // pre-pass, the shading pass shades only the fragment that won it (Equal).
-        let (depth_write, compare) = match (prepass, depth_only) {
-            (true, false) => (false, wgpu::CompareFunction::Equal),
-            _ => (true, wgpu::CompareFunction::Greater),
-        };
-        let targets = [Some(wgpu::ColorTargetState {
-            format: key.target.format(),
-            blend: None,
-            write_mask: wgpu::ColorWrites::ALL,
-        })];
-        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some(if depth_only { "depth pre-pass pipeline" } else { "phong pipeline" }),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some(vertex_entry),
-                compilation_options: Default::default(),
-                buffers,
-            },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                front_face: wgpu::FrontFace::Ccw,
-                // No back-face culling (shading.md).
-                cull_mode: None,
+    // Reverse Z: depth 1 at the near plane, 0 at the far plane, cleared to 0 and tested
+    // with Greater, which spreads f32 depth precision evenly over distance. After a
+    // pre-pass, the shading pass shades only the fragment that won it (Equal).
+    let prepass = key.hidden == super::Hidden::DepthPrepass;
+    let (depth_write, compare) = match (prepass, depth_only) {
+        (true, false) => (false, wgpu::CompareFunction::Equal),
+        _ => (true, wgpu::CompareFunction::Greater),
+    };
+    let targets = [Some(wgpu::ColorTargetState {
+        format: key.target.format(),
+        blend: None,
+        write_mask: wgpu::ColorWrites::ALL,
+    })];
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(if depth_only { "depth pre-pass pipeline" } else { "phong pipeline" }),
+        layout: Some(shader.layout),
+        vertex: wgpu::VertexState {
+            module: shader.module,
+            entry_point: Some(if extras { "vs_main" } else { "vs_plain" }),
+            compilation_options: Default::default(),
+            buffers: if extras { &buffers[..] } else { &buffers[..1] },
+        },
+        primitive: wgpu::PrimitiveState {
+            topology: wgpu::PrimitiveTopology::TriangleList,
+            front_face: wgpu::FrontFace::Ccw,
+            // No back-face culling (docs/shading-notes.md).
+            cull_mode: None,
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(depth_write),
+            depth_compare: Some(compare),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: wgpu::MultisampleState { count: key.samples, ..Default::default() },
+        fragment: (!depth_only).then(|| wgpu::FragmentState {
+            module: shader.module,
+            entry_point: Some(key.target.fragment_entry(shader.stages)),
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants: shader.constants,
                 ..Default::default()
             },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(depth_write),
-                depth_compare: Some(compare),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: wgpu::MultisampleState { count: key.samples, ..Default::default() },
-            fragment: (!depth_only).then(|| wgpu::FragmentState {
-                module: &module,
-                entry_point: Some(key.target.fragment_entry(stages)),
-                compilation_options: wgpu::PipelineCompilationOptions {
-                    constants: &constants,
-                    ..Default::default()
-                },
-                targets: &targets,
-            }),
-            multiview_mask: None,
-            cache: None,
-        })
-    };
-    // The pre-pass only writes depth, the same for every material: only the main key's.
-    let own_prepass = prepass && key.material_shader.is_none();
-    let pipelines = Pipelines { shade: build(false), prepass: own_prepass.then(|| build(true)) };
-    if let Some(e) = pollster::block_on(scope.pop()) {
-        // naga accepted the file, wgpu did not (a binding or entry point that does not
-        // match footlight's layout): still the shader file's error.
-        return Err(Error::located(
-            SourceLoc::file_only(error_file),
-            format!("the GPU refused the pipeline built from this shader: {e}"),
-        ));
-    }
-    Ok(pipelines)
+            targets: &targets,
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
 }
 
 /// The light gizmos' shader (shaders/gizmo.wgsl); not user-editable.

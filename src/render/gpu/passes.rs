@@ -1,0 +1,176 @@
+//! Recording a frame's passes: the optional depth pre-pass, the shading pass with the light
+//! gizmos over it, and the copy of the colour target into a readback buffer.
+
+use super::pipeline::{ColorTarget, Pipelines};
+use super::resources::Targets;
+use super::{readback, GpuRenderer};
+use crate::scene::FrameState;
+use crate::{Error, Result};
+
+impl GpuRenderer {
+    /// The frame's commands: its passes over the objects `draws` (in that order) and the
+    /// readback into buffer `slot`.
+    pub(super) fn record(
+        &self,
+        frame: &FrameState,
+        draws: &[usize],
+        gizmo_vertices: u32,
+        slot: usize,
+    ) -> Result<wgpu::CommandEncoder> {
+        let targets = self.targets.as_ref().ok_or_else(|| Error::Gpu("no render target".into()))?;
+        let mut encoder = self.ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("frame encoder"),
+        });
+        let main = &self.pipelines.main;
+        if let Some(prepass) = &main.prepass {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("depth pre-pass"),
+                color_attachments: &[],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &targets.depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(0.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            self.draw_objects(&mut pass, frame, draws, prepass, false);
+        }
+        self.shading_pass(&mut encoder, targets, main, frame, draws, gizmo_vertices);
+        copy_to_readback(&mut encoder, targets, slot);
+        Ok(encoder)
+    }
+
+    /// The shading pass: cleared to the background (kept depth after a pre-pass), every
+    /// object with its material's pipeline, then the light gizmos.
+    fn shading_pass(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        targets: &Targets,
+        main: &Pipelines,
+        frame: &FrameState,
+        draws: &[usize],
+        gizmo_vertices: u32,
+    ) {
+        let (view, resolve_target) = match &targets.msaa {
+            Some(msaa) => (msaa, Some(&targets.color_view)),
+            None => (&targets.color_view, None),
+        };
+        let clear = clear_color(self.pipelines.key.target, frame.background);
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("phong pass"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(clear),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &targets.depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: match main.prepass {
+                        Some(_) => wgpu::LoadOp::Load,
+                        None => wgpu::LoadOp::Clear(0.0),
+                    },
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        self.draw_objects(&mut pass, frame, draws, &main.shade, true);
+        if let (Some(gizmos), Some(buffer)) = (&self.pipelines.gizmos, &self.gizmo_buffer) {
+            if gizmo_vertices > 0 {
+                pass.set_vertex_buffer(0, buffer.slice(..));
+                for pipeline in [&gizmos.hidden, &gizmos.visible] {
+                    pass.set_pipeline(pipeline);
+                    pass.draw(0..gizmo_vertices, 0..1);
+                }
+            }
+        }
+    }
+
+    /// Draws the objects `draws`. `shading`: each with its material's pipeline (its own
+    /// shader's, or `pipeline`); else (the pre-pass) all with `pipeline`, which only writes
+    /// depth.
+    fn draw_objects(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        frame: &FrameState,
+        draws: &[usize],
+        pipeline: &wgpu::RenderPipeline,
+        shading: bool,
+    ) {
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, &self.buffers.frame_bind_group, &[]);
+        let mut current: Option<usize> = None;
+        for &i in draws {
+            let object = &frame.objects[i];
+            if shading {
+                let own = self.pipelines.for_material(object.material);
+                if own != current {
+                    pass.set_pipeline(match own {
+                        Some(k) => &self.pipelines.materials[k].1.shade,
+                        None => pipeline,
+                    });
+                    current = own;
+                }
+            }
+            let mesh = &self.meshes[object.mesh];
+            let material_offset = (object.material as u64 * self.buffers.material_stride) as u32;
+            let object_offset = (i as u64 * self.buffers.object_stride) as u32;
+            pass.set_bind_group(1, &self.buffers.material_bind_group, &[material_offset]);
+            pass.set_bind_group(2, &self.buffers.object_bind_group, &[object_offset]);
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            if let Some(extras) = &mesh.extras {
+                pass.set_vertex_buffer(1, extras.slice(..));
+            }
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+        }
+    }
+}
+
+/// Copies the colour target into readback buffer `slot`, rows padded as wgpu asks.
+fn copy_to_readback(encoder: &mut wgpu::CommandEncoder, targets: &Targets, slot: usize) {
+    let (width, height) = (targets.width, targets.height);
+    encoder.copy_texture_to_buffer(
+        wgpu::TexelCopyTextureInfo {
+            texture: &targets.color,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        wgpu::TexelCopyBufferInfo {
+            buffer: &targets.readback[slot],
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(readback::padded_bytes_per_row(width, targets.bytes_per_pixel)),
+                rows_per_image: Some(height),
+            },
+        },
+        wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+    );
+}
+
+/// The clear value of the colour target: the background, or its f32 bits for the integer
+/// target (integer clear values are taken as integers; f64 holds every u32 exactly).
+fn clear_color(target: ColorTarget, background: glam::DVec3) -> wgpu::Color {
+    let c = background.as_vec3();
+    match target {
+        ColorTarget::Float32Bits => {
+            let bits = |v: f32| v.to_bits() as f64;
+            wgpu::Color { r: bits(c.x), g: bits(c.y), b: bits(c.z), a: bits(1.0) }
+        }
+        _ => wgpu::Color { r: c.x as f64, g: c.y as f64, b: c.z as f64, a: 1.0 },
+    }
+}

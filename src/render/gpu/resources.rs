@@ -1,0 +1,373 @@
+//! The GPU resources of a scene: its meshes' buffers, the buffers and bind groups every
+//! frame writes (materials, objects, lights, light tiles, the frame uniform), and the render
+//! targets of one image size. All are made once, when the renderer is built, and reused.
+
+use std::sync::Arc;
+
+use wgpu::util::DeviceExt;
+
+use super::culling::{bounding_sphere, TILE};
+use super::gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexExtraRaw, VertexRaw};
+use super::pipeline::{ColorTarget, Layouts, LightBinding, DEPTH_FORMAT};
+use super::{readback, GpuContext};
+use crate::scene::mesh::Mesh;
+use crate::scene::{NodeKind, Scene};
+use crate::{Error, Result};
+
+/// One mesh's buffers.
+#[derive(Clone)]
+pub struct GpuMesh {
+    /// The mesh these buffers hold, so a rebuilt renderer can keep buffers whose mesh did
+    /// not change.
+    pub source: Arc<Mesh>,
+    /// A sphere holding every vertex, in the mesh's own coordinates: (centre, radius).
+    pub bounds: (glam::DVec3, f64),
+    pub vertices: wgpu::Buffer,
+    /// uv and colour, when the scene has a pipeline that reads them.
+    pub extras: Option<wgpu::Buffer>,
+    pub indices: wgpu::Buffer,
+    pub index_count: u32,
+}
+
+/// The buffers of every mesh of `scene`, reusing those of `previous` whose mesh is the
+/// same (and has the same vertex streams).
+pub fn upload_meshes(
+    device: &wgpu::Device,
+    scene: &Scene,
+    needs_extras: bool,
+    previous: &[GpuMesh],
+) -> Vec<GpuMesh> {
+    let kept = |mesh: &Arc<Mesh>| {
+        previous.iter().find(|m| {
+            (Arc::ptr_eq(&m.source, mesh) || m.source == *mesh)
+                && m.extras.is_some() == needs_extras
+        })
+    };
+    let buffer = |label: String, contents: &[u8], usage| {
+        device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(&label),
+            contents,
+            usage,
+        })
+    };
+    let vertex = wgpu::BufferUsages::VERTEX;
+    scene
+        .meshes
+        .iter()
+        .map(|mesh| {
+            if let Some(kept) = kept(mesh) {
+                return kept.clone();
+            }
+            let extras = needs_extras.then(|| {
+                let extras = VertexExtraRaw::of_mesh(mesh);
+                buffer(
+                    format!("{} uv and colours", mesh.name),
+                    bytemuck::cast_slice(&extras),
+                    vertex,
+                )
+            });
+            let vertices = VertexRaw::of_mesh(mesh);
+            GpuMesh {
+                source: mesh.clone(),
+                bounds: bounding_sphere(mesh),
+                vertices: buffer(
+                    format!("{} vertices", mesh.name),
+                    bytemuck::cast_slice(&vertices),
+                    vertex,
+                ),
+                extras,
+                indices: buffer(
+                    format!("{} indices", mesh.name),
+                    bytemuck::cast_slice(&mesh.indices),
+                    wgpu::BufferUsages::INDEX,
+                ),
+                index_count: mesh.indices.len() as u32,
+            }
+        })
+        .collect()
+}
+
+/// The buffers and bind groups the frames of one scene write and read.
+pub struct SceneBuffers {
+    pub material_bind_group: wgpu::BindGroup,
+    /// Bytes between two materials (the device's uniform offset alignment).
+    pub material_stride: u64,
+    pub object_buffer: wgpu::Buffer,
+    pub object_bind_group: wgpu::BindGroup,
+    pub object_stride: u64,
+    pub frame_buffer: wgpu::Buffer,
+    pub light_buffer: wgpu::Buffer,
+    /// The per-tile light lists (light culling); a placeholder without it.
+    pub tile_buffer: wgpu::Buffer,
+    pub frame_bind_group: wgpu::BindGroup,
+}
+
+impl SceneBuffers {
+    /// Makes them for `scene`: materials written once, the rest sized for the scene's
+    /// objects, lights and (with light culling, `tiled_lights` of them) tiles.
+    pub fn new(
+        ctx: &GpuContext,
+        scene: &Scene,
+        layouts: &Layouts,
+        light_binding: LightBinding,
+        tiled_lights: Option<usize>,
+    ) -> Result<Self> {
+        let device = &ctx.device;
+        let align = device.limits().min_uniform_buffer_offset_alignment as u64;
+        let (material_bind_group, material_stride) = materials(device, scene, layouts, align);
+        let (object_buffer, object_bind_group, object_stride) =
+            objects(ctx, scene, layouts, align)?;
+        let light_buffer = lights(ctx, scene, light_binding)?;
+        let tile_buffer = tiles(ctx, scene, tiled_lights)?;
+        let frame_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("frame"),
+            size: size_of::<FrameRaw>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let frame_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("frame bind group"),
+            layout: &layouts.frame,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: light_buffer.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 2, resource: tile_buffer.as_entire_binding() },
+            ],
+        });
+        Ok(Self {
+            material_bind_group,
+            material_stride,
+            object_buffer,
+            object_bind_group,
+            object_stride,
+            frame_buffer,
+            light_buffer,
+            tile_buffer,
+            frame_bind_group,
+        })
+    }
+}
+
+/// Every material of the scene, one per `align`ed slot, read with a dynamic offset.
+fn materials(
+    device: &wgpu::Device,
+    scene: &Scene,
+    layouts: &Layouts,
+    align: u64,
+) -> (wgpu::BindGroup, u64) {
+    let stride = align_to(size_of::<MaterialRaw>() as u64, align);
+    let mut bytes = vec![0u8; (stride as usize) * scene.materials.len().max(1)];
+    for (i, m) in scene.materials.iter().enumerate() {
+        let at = i * stride as usize;
+        bytes[at..at + size_of::<MaterialRaw>()]
+            .copy_from_slice(bytemuck::bytes_of(&MaterialRaw::from_material(m)));
+    }
+    let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("materials"),
+        contents: &bytes,
+        usage: wgpu::BufferUsages::UNIFORM,
+    });
+    let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("materials bind group"),
+        layout: &layouts.material,
+        entries: &[buffer_entry(0, &buffer, size_of::<MaterialRaw>())],
+    });
+    (group, stride)
+}
+
+/// A slot per object, written each frame.
+fn objects(
+    ctx: &GpuContext,
+    scene: &Scene,
+    layouts: &Layouts,
+    align: u64,
+) -> Result<(wgpu::Buffer, wgpu::BindGroup, u64)> {
+    let device = &ctx.device;
+    let count = scene.nodes.iter().filter(|n| matches!(n.kind, NodeKind::Object { .. })).count();
+    let stride = align_to(size_of::<ObjectRaw>() as u64, align);
+    let size = stride * count.max(1) as u64;
+    let max = device.limits().max_buffer_size;
+    if size > max {
+        return Err(size_error(
+            scene,
+            format!("the scene has {count} objects, more than {} fits in one buffer", max / stride),
+        ));
+    }
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("objects"),
+        size,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("objects bind group"),
+        layout: &layouts.object,
+        entries: &[buffer_entry(0, &buffer, size_of::<ObjectRaw>())],
+    });
+    Ok((buffer, group, stride))
+}
+
+/// The light array, as uniform or storage buffer.
+fn lights(ctx: &GpuContext, scene: &Scene, binding: LightBinding) -> Result<wgpu::Buffer> {
+    let count = scene.nodes.iter().filter(|n| matches!(n.kind, NodeKind::Light(_))).count();
+    let size = (size_of::<LightRaw>() * count.max(1)) as u64;
+    let max = ctx.device.limits().max_storage_buffer_binding_size;
+    if size > max {
+        return Err(size_error(
+            scene,
+            format!(
+                "the scene has {count} lights; {} allows at most {}",
+                ctx.describe(),
+                max as usize / size_of::<LightRaw>()
+            ),
+        ));
+    }
+    Ok(ctx.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("lights"),
+        size,
+        usage: binding.buffer_usage() | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    }))
+}
+
+/// The tile lists at their largest: every one of `tiled_lights` local lights in every tile
+/// (a two-word placeholder without light culling).
+fn tiles(ctx: &GpuContext, scene: &Scene, tiled_lights: Option<usize>) -> Result<wgpu::Buffer> {
+    let settings = &scene.settings;
+    let tiles = (settings.width.div_ceil(TILE) * settings.height.div_ceil(TILE)) as u64;
+    let words = tiled_lights.map_or(2, |n| tiles * (2 + n as u64));
+    let size = words * 4;
+    if size > ctx.device.limits().max_storage_buffer_binding_size {
+        return Err(size_error(
+            scene,
+            format!(
+                "light culling: {} lights over {tiles} tiles need {size} bytes of light lists, \
+                 more than {} allows; use fewer lights or no --light-cutoff",
+                tiled_lights.unwrap_or(0),
+                ctx.describe()
+            ),
+        ));
+    }
+    Ok(ctx.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("light tiles"),
+        size,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    }))
+}
+
+/// The render targets of one image size.
+pub struct Targets {
+    pub width: u32,
+    pub height: u32,
+    /// Multisampled colour, when `samples > 1`.
+    pub msaa: Option<wgpu::TextureView>,
+    /// Single-sampled colour: rendered into, or resolved into. Read back from.
+    pub color: wgpu::Texture,
+    pub color_view: wgpu::TextureView,
+    pub depth: wgpu::TextureView,
+    /// Two, so one frame can be read back while the next renders into the other.
+    pub readback: [wgpu::Buffer; 2],
+    pub bytes_per_pixel: u32,
+}
+
+impl Targets {
+    pub fn new(
+        device: &wgpu::Device,
+        (width, height): (u32, u32),
+        target: ColorTarget,
+        samples: u32,
+    ) -> Self {
+        let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
+        let texture = |label, samples, format, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        let format = target.format();
+        let color = texture("colour target", 1, format, attachment | wgpu::TextureUsages::COPY_SRC);
+        let msaa = (samples > 1)
+            .then(|| texture("msaa colour target", samples, format, attachment))
+            .map(|t| t.create_view(&Default::default()));
+        let depth = texture("depth target", samples, DEPTH_FORMAT, attachment)
+            .create_view(&Default::default());
+        let bytes_per_pixel = target.bytes_per_pixel();
+        let readback = [0, 1].map(|_| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("readback"),
+                size: readback::padded_bytes_per_row(width, bytes_per_pixel) as u64 * height as u64,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        });
+        let color_view = color.create_view(&Default::default());
+        Self { width, height, msaa, color, color_view, depth, readback, bytes_per_pixel }
+    }
+}
+
+fn align_to(size: u64, alignment: u64) -> u64 {
+    size.div_ceil(alignment) * alignment
+}
+
+fn buffer_entry(binding: u32, buffer: &wgpu::Buffer, size: usize) -> wgpu::BindGroupEntry<'_> {
+    wgpu::BindGroupEntry {
+        binding,
+        resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+            buffer,
+            offset: 0,
+            size: wgpu::BufferSize::new(size as u64),
+        }),
+    }
+}
+
+/// An error about the scene's size, at the `settings` call when there is one.
+pub fn size_error(scene: &Scene, message: String) -> Error {
+    match &scene.settings.loc {
+        Some(loc) => Error::located(loc.clone(), message),
+        None => Error::Other(format!("{}: {message}", scene.script.display())),
+    }
+}
+
+/// Whether the scene's image fits the device: its side and its readback buffer.
+pub fn check_image_size(ctx: &GpuContext, scene: &Scene) -> Result<()> {
+    let limits = ctx.device.limits();
+    let s = &scene.settings;
+    let max = limits.max_texture_dimension_2d;
+    if s.width > max || s.height > max {
+        return Err(size_error(
+            scene,
+            format!(
+                "settings: {}x{} is larger than {} allows ({max} pixels a side); use a smaller \
+                 width and height",
+                s.width,
+                s.height,
+                ctx.describe()
+            ),
+        ));
+    }
+    let bytes_per_pixel = if s.samples > 1 { 8 } else { 16 };
+    let readback =
+        readback::padded_bytes_per_row(s.width, bytes_per_pixel) as u64 * s.height as u64;
+    if readback > limits.max_buffer_size {
+        return Err(size_error(
+            scene,
+            format!(
+                "settings: a {}x{} frame needs a {readback}-byte readback buffer, more than {} \
+                 allows ({} bytes)",
+                s.width,
+                s.height,
+                ctx.describe(),
+                limits.max_buffer_size
+            ),
+        ));
+    }
+    Ok(())
+}
