@@ -264,7 +264,7 @@ fn baseline(scene: &Scene, states: &[FrameState], out: &Path) -> f64 {
             }
             let frame = FrameRaw {
                 view_proj: view_proj.as_mat4().to_cols_array_2d(),
-                camera_position: [0.0; 3],
+                _reserved: [0.0; 3],
                 directional_count: counts[0],
                 scene_ambient: state.ambient.as_vec3().to_array(),
                 point_count: counts[1],

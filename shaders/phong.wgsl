@@ -1,16 +1,17 @@
-// footlight's Phong shader: per-fragment lighting exactly as ../spec/shading.md (in the
-// footlight docs: docs/shading-notes.md) defines it, one function per light type, like the
+// footlight's Phong shader: per-fragment lighting exactly as the shading model defines it
+// (docs/shading-notes.md), one function per light type, like the
 // local-illumination practical it comes from.
 //
 // Positions are camera-relative (the host subtracts the camera position in f64 before
-// upload), so `frame.camera_position` is the origin and objects far from the world origin
-// keep their precision.
+// upload), so the eye is the origin and objects far from the world origin keep their
+// precision.
 //
 // Bind groups: 0 frame + lights, 1 material, 2 object.
 
 struct Frame {
     view_proj: mat4x4<f32>,
-    camera_position: vec3<f32>,
+    // Unused (the eye is the origin); keeps the layout of older copies of this shader.
+    _reserved: vec3<f32>,
     directional_count: u32,
     scene_ambient: vec3<f32>,
     point_count: u32,
@@ -335,7 +336,7 @@ fn surface_of(in: VertexOut, front_facing: bool) -> Surface {
     var s: Surface;
     s.position = in.position;
     s.normal = safe_normalize(in.normal, face_normal);
-    s.view = safe_normalize(frame.camera_position - in.position, s.normal);
+    s.view = safe_normalize(-in.position, s.normal);
     s.local = in.local;
     s.uv = in.uv;
     s.color = in.color;

@@ -1,4 +1,4 @@
-//! How GPU frames are compared with the reference (shading.md, "Accuracy"): on interior
+//! How GPU frames are compared with the reference (docs/accuracy.md): on interior
 //! pixels, whose 3x3 neighbourhood in the reference shows one continuous surface; edge
 //! pixels (silhouettes, creases, depth discontinuities) are counted and reported apart.
 

@@ -319,7 +319,7 @@ pub fn plot(points: &[Point], path: &Path, adapter: &str) -> Result<()> {
             FONT_FILES[0]
         );
     }
-    let failed = |e: String| Error::Other(format!("drawing {} failed: {e}", path.display()));
+    let failed = |e: String| Error::User(format!("drawing {} failed: {e}", path.display()));
     let root = BitMapBackend::new(path, (1000, 700)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| failed(e.to_string()))?;
     let positive = |v: f64| v.max(1e-3);

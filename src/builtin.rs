@@ -52,7 +52,7 @@ pub fn write_files<'a>(
         let path = dir.join(file.path);
         if let Ok(existing) = std::fs::read(&path) {
             if existing != file.bytes {
-                return Err(Error::Other(format!(
+                return Err(Error::User(format!(
                     "{} exists and differs from footlight's copy; nothing was written (choose \
                      an empty folder, or move the file away)",
                     path.display()

@@ -329,7 +329,7 @@ impl SkipArgs {
     }
 }
 
-/// Accuracy tolerances (shading.md, "Accuracy").
+/// Accuracy tolerances (docs/accuracy.md).
 #[derive(Debug, Args)]
 pub struct ToleranceArgs {
     /// Largest absolute difference allowed on interior pixels, in linear float: a number

@@ -109,7 +109,15 @@ pub enum Error {
     },
     /// Anything else the user can fix, with the message saying how.
     #[error("{0}")]
-    Other(String),
+    User(String),
+    /// A bug in footlight: a state the code should never reach. Its message says so, and
+    /// how to report it.
+    #[error(
+        "internal error (a bug in footlight {version}; please report it with the command line \
+         and the script): {0}",
+        version = env!("CARGO_PKG_VERSION")
+    )]
+    Internal(String),
 }
 
 impl Error {

@@ -6,12 +6,11 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use anyhow::Context;
-
 use crate::job::{render, RenderJob};
 use crate::output::FrameRecord;
 use crate::render::gpu::BackendChoice;
 use crate::script::{load_scene, ScriptLimits};
+use crate::{Error, Result};
 
 /// Frames on a contact sheet, at most.
 pub const SHEET_FRAMES: u32 = 8;
@@ -75,20 +74,19 @@ pub fn sheet_step(count: u32) -> Option<u32> {
 }
 
 /// Renders every script of `job.scripts` and writes the page and its images.
-pub fn run(job: &GalleryJob) -> anyhow::Result<Vec<Entry>> {
+pub fn run(job: &GalleryJob) -> Result<Vec<Entry>> {
     let mut scripts: Vec<PathBuf> = std::fs::read_dir(&job.scripts)
-        .with_context(|| format!("cannot list {}", job.scripts.display()))?
+        .map_err(|e| Error::io(&job.scripts, e))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|e| e == "rhai"))
         .collect();
     scripts.sort();
     if scripts.is_empty() {
-        anyhow::bail!("{} holds no .rhai scripts", job.scripts.display());
+        return Err(Error::User(format!("{} holds no .rhai scripts", job.scripts.display())));
     }
     let images = image_folder(&job.page);
-    std::fs::create_dir_all(&images)
-        .with_context(|| format!("cannot make {}", images.display()))?;
-    let scratch = tempfile::tempdir().context("cannot make a scratch folder")?;
+    std::fs::create_dir_all(&images).map_err(|e| Error::io(&images, e))?;
+    let scratch = tempfile::tempdir().map_err(|e| Error::io(std::env::temp_dir(), e))?;
     let mut entries = Vec::new();
     let mut adapter = String::new();
     for script in &scripts {
@@ -105,8 +103,7 @@ pub fn run(job: &GalleryJob) -> anyhow::Result<Vec<Entry>> {
         entries.push(entry);
     }
     let page = page(job, &entries, &adapter);
-    crate::output::write_atomic(&job.page, page.as_bytes())
-        .with_context(|| format!("cannot write {}", job.page.display()))?;
+    crate::output::write_atomic(&job.page, page.as_bytes())?;
     Ok(entries)
 }
 
@@ -120,10 +117,9 @@ fn render_entry(
     script: &Path,
     scratch: &Path,
     images: &Path,
-) -> anyhow::Result<(Entry, String)> {
+) -> Result<(Entry, String)> {
     let name = script.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-    let source = std::fs::read_to_string(script)
-        .with_context(|| format!("cannot read {}", script.display()))?;
+    let source = std::fs::read_to_string(script).map_err(|e| Error::io(script, e))?;
     let frame_count = load_scene(script, &ScriptLimits::default())?.scene.frame_count();
     let out = scratch.join(&name);
     let mut render_job = RenderJob::new(script, &out);
@@ -140,12 +136,11 @@ fn render_entry(
     let report = render(&render_job)?;
     let mut frames = report.manifest.frames.clone();
     frames.sort_by_key(|f| f.index);
-    let shown = frames
-        .get(frames.len() / 2)
-        .cloned()
-        .with_context(|| format!("{}: no frame was rendered", script.display()))?;
-    std::fs::copy(out.join(&shown.file), images.join(format!("{name}.png")))
-        .with_context(|| format!("cannot copy {name}'s picture into {}", images.display()))?;
+    let shown = frames.get(frames.len() / 2).cloned().ok_or_else(|| {
+        Error::Internal(format!("{}: a render reported no frame", script.display()))
+    })?;
+    let picture = images.join(format!("{name}.png"));
+    std::fs::copy(out.join(&shown.file), &picture).map_err(|e| Error::io(&picture, e))?;
     let sheet = if step.is_some() { frames } else { Vec::new() };
     if !sheet.is_empty() {
         let paths: Vec<PathBuf> = sheet.iter().map(|f| out.join(&f.file)).collect();
@@ -164,10 +159,11 @@ fn render_entry(
 }
 
 /// The frames at half size, [`SHEET_COLUMNS`] to a row, in order.
-fn contact_sheet(frames: &[PathBuf], to: &Path) -> anyhow::Result<()> {
+fn contact_sheet(frames: &[PathBuf], to: &Path) -> Result<()> {
     let mut tiles = Vec::new();
     for path in frames {
-        let image = image::open(path).with_context(|| format!("cannot read {}", path.display()))?;
+        let image = image::open(path)
+            .map_err(|e| Error::User(format!("{}: cannot read it: {e}", path.display())))?;
         let (w, h) = (image.width() / 2, image.height() / 2);
         tiles.push(image::imageops::resize(
             &image.to_rgb8(),
@@ -187,9 +183,8 @@ fn contact_sheet(frames: &[PathBuf], to: &Path) -> anyhow::Result<()> {
     let mut bytes = Vec::new();
     sheet
         .write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)
-        .context("cannot encode the contact sheet")?;
+        .map_err(|e| Error::Internal(format!("encoding the contact sheet: {e}")))?;
     crate::output::write_atomic(to, &bytes)
-        .with_context(|| format!("cannot write {}", to.display()))
 }
 
 fn page(job: &GalleryJob, entries: &[Entry], adapter: &str) -> String {

@@ -26,7 +26,7 @@ impl ImageF32 {
     }
 
     /// The 8-bit RGB encoding: clamp to [0, 1], apply the transfer function, round to
-    /// nearest (shading.md, "Output encoding"). A non-finite channel (which the renderers
+    /// nearest (docs/shading-notes.md, "Images"). A non-finite channel (which the renderers
     /// never produce) encodes as 0. Table-driven ([`CodeTable`]), with the same codes as
     /// [`encode_channel`] for every f32.
     pub fn to_rgb8(&self, encoding: Encoding) -> Vec<u8> {

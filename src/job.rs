@@ -9,7 +9,7 @@ use std::time::Instant;
 
 use crate::accuracy::{against_reference, Figures, Tolerances};
 use crate::output::pass::{FramePass, Progress};
-use crate::output::{Compression, Format, Manifest};
+use crate::output::{Compression, Format, Manifest, SettingsRecord};
 use crate::render::frames::FrameRenderer;
 use crate::render::gpu::{BackendChoice, ShaderSource, Skips};
 use crate::render::reference::ReferenceRenderer;
@@ -126,7 +126,7 @@ pub fn frame_indices(scene: &Scene, job: &RenderJob) -> Result<Vec<u32>> {
             None => format!("the scene's {} frame(s), {}..{}", range.end, range.start, range.end),
         };
         let (i, n) = job.shard.unwrap_or((0, 1));
-        return Err(Error::Other(format!(
+        return Err(Error::User(format!(
             "nothing to render: --shard {i}/{n} takes the frames whose index is {i} mod {n}, \
              and none of {what} is; use fewer shards or more frames"
         )));
@@ -152,7 +152,7 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
     }
 
     if job.verify.is_some() && job.backend == BackendChoice::Cpu {
-        return Err(Error::Other(
+        return Err(Error::User(
             "--verify compares the GPU with the CPU reference; with --backend cpu there is \
              nothing to compare (use auto, vulkan or gl)"
                 .into(),
@@ -173,7 +173,7 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
         ReferenceRenderer::check_size(&scene)?;
     }
     if job.verify.is_some() && matches!(renderer, FrameRenderer::Cpu) {
-        return Err(Error::Other(
+        return Err(Error::User(
             "--verify needs a GPU adapter to compare with the reference, and none was found".into(),
         ));
     }
@@ -203,7 +203,8 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
     progress.finish();
 
     let total_ms = started.elapsed().as_secs_f64() * 1e3;
-    let manifest = Manifest::new(&scene, &job.script, adapter, job.format, records, total_ms);
+    let settings = SettingsRecord::new(&scene.settings, scene.frame_count(), job.format);
+    let manifest = Manifest::new(&job.script, adapter, settings, records, total_ms);
     manifest.write(&job.out)?;
     if !job.quiet {
         eprintln!(
@@ -221,7 +222,7 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
         }
         eprintln!("verify, all {} frame(s): {total}", verified.len());
         if let Err(why) = total.check(tolerances) {
-            return Err(Error::Other(format!("verification failed: {why}")));
+            return Err(Error::User(format!("verification failed: {why}")));
         }
     }
     Ok(RenderReport { manifest, out: job.out.clone(), warnings: loaded.warnings, verified })

@@ -1,5 +1,5 @@
 //! The conformance scenes of tests/scenes/, each isolating one feature, rendered on the GPU
-//! and by the CPU reference: the GPU must match on interior pixels (shading.md, "Accuracy").
+//! and by the CPU reference: the GPU must match on interior pixels (docs/accuracy.md).
 //!
 //! The bar: max absolute error 1e-3 in linear float (a scene may set its own bound in a
 //! `// check: max_error=E` comment, with the reason), more than one 8-bit code off on

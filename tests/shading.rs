@@ -1,8 +1,8 @@
-//! Rendered pixels against values computed by hand from shading.md.
+//! Rendered pixels against values computed by hand from the shading model (docs/shading-notes.md).
 //!
 //! Each scene is a ground plane (y = 0, normal +Y) seen from straight above. For a pixel,
 //! the test casts the ray through the pixel centre itself (f64), finds the surfel on the
-//! plane and evaluates the Phong formulas of shading.md there, written out again below,
+//! plane and evaluates the Phong formulas of the shading model there, written out again below,
 //! independently of the shader, and compares with the GPU's linear float output.
 
 mod common;
@@ -55,7 +55,7 @@ struct Lit {
     ls: DVec3,
 }
 
-/// shading.md, "The lighting model", for a surfel on the plane (N = +Y).
+/// The shading model (docs/shading-notes.md, "Lighting"), for a surfel on the plane (N = +Y).
 fn phong(p: DVec3, m: &Mat, lights: &[Lit]) -> DVec3 {
     let n = DVec3::Y;
     let v = (DVec3::new(0.0, HEIGHT, 0.0) - p).normalize();
@@ -351,7 +351,7 @@ fn srgb_and_linear_encodings_of_the_same_pixels() {
     assert!(s[0] > l[0] + 20, "srgb {s:?} vs linear {l:?}");
 }
 
-/// Toon bands by hand (shading.md, "Toon shading"): with N.L = 0.6 everywhere on the plane,
+/// Toon bands by hand (docs/shading-notes.md, "Toon shading"): with N.L = 0.6 everywhere on the plane,
 /// n bands give floor(0.6 n) / (n - 1): 2 bands 1, 3 bands 0.5, 4 bands 2/3.
 #[test]
 fn toon_bands_quantize_the_diffuse_factor_as_the_spec_says() {

@@ -7,7 +7,7 @@
 //! `s`: f32's `pow(x, s) = exp2(s * log2(x))` carries an error of about 3.3e-7 * s. Up to 1% of interior pixels may exceed it: those on
 //! discontinuities that f32 and f64 may resolve to different sides (a hard cone's edge, the
 //! terminator where N.L changes sign and the specular term switches on, two surfaces that
-//! meet, where the depth test picks by a hair); shading.md's accuracy rules exclude such
+//! meet, where the depth test picks by a hair); the accuracy rules of docs/accuracy.md exclude such
 //! pixels, and the bound keeps a systematic error from hiding among them.
 
 mod common;

@@ -294,7 +294,7 @@ pub fn escape_xml(text: &str) -> String {
 /// The scenes of a folder, sorted.
 pub fn scene_files(dir: &Path) -> Result<Vec<PathBuf>> {
     let entries = std::fs::read_dir(dir).map_err(|e| {
-        Error::Other(format!(
+        Error::User(format!(
             "{}: cannot read the scenes folder ({e}); run from the project folder or pass \
              --scenes DIR",
             dir.display()
@@ -306,7 +306,7 @@ pub fn scene_files(dir: &Path) -> Result<Vec<PathBuf>> {
         .collect();
     scenes.sort();
     if scenes.is_empty() {
-        return Err(Error::Other(format!("{}: no scenes (*.rhai) to check", dir.display())));
+        return Err(Error::User(format!("{}: no scenes (*.rhai) to check", dir.display())));
     }
     Ok(scenes)
 }
@@ -356,7 +356,7 @@ pub fn run(job: &CheckJob) -> Result<Vec<FrameResult>> {
     if results.is_empty() {
         // Only a shard can leave nothing: every scene has at least one frame.
         let (i, n) = job.shard.unwrap_or((0, 1));
-        return Err(Error::Other(format!(
+        return Err(Error::User(format!(
             "nothing to check: --shard {i}/{n} takes every {n}th (scene, frame) pair from the \
              {i}th, and {} has only {counter}; use fewer shards",
             job.scenes.display()
@@ -383,7 +383,7 @@ fn check_frame(actual: &[u8], golden_path: &Path, t: &Thresholds, update: bool) 
     let decode = |bytes: &[u8], what: &Path| {
         image::load_from_memory(bytes)
             .map(|i| i.to_rgb8())
-            .map_err(|e| Error::Other(format!("{}: cannot read the PNG: {e}", what.display())))
+            .map_err(|e| Error::User(format!("{}: cannot read the PNG: {e}", what.display())))
     };
     let golden = decode(&golden, golden_path)?;
     let actual = decode(actual, Path::new("the rendered frame"))?;

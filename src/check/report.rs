@@ -48,7 +48,7 @@ fn save(image: &image::RgbImage, path: &Path) -> Result<()> {
     let mut bytes = Vec::new();
     image
         .write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)
-        .map_err(|e| Error::Other(format!("{}: {e}", path.display())))?;
+        .map_err(|e| Error::User(format!("{}: {e}", path.display())))?;
     write_atomic(path, &bytes)
 }
 

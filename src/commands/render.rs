@@ -63,7 +63,7 @@ pub fn script_or_demo(script: Option<&PathBuf>) -> Result<PathBuf> {
         None => {
             let demo = PathBuf::from(DEMO_SCRIPT);
             if !demo.exists() {
-                return Err(Error::Other(format!(
+                return Err(Error::User(format!(
                     "no SCRIPT given and no {DEMO_SCRIPT} in the current folder; name a script, \
                      or write footlight's demo out to edit it: footlight render --demo-to DIR"
                 )));

@@ -119,7 +119,7 @@ fn encode_png16_as(
             image.height,
             image::ExtendedColorType::Rgb16,
         )
-        .map_err(|e| Error::Other(format!("encoding a 16-bit PNG failed: {e}")))?;
+        .map_err(|e| Error::User(format!("encoding a 16-bit PNG failed: {e}")))?;
     Ok(out)
 }
 
@@ -133,14 +133,14 @@ pub fn encode_exr(image: &ImageF32) -> Result<Vec<u8>> {
             image.height,
             image::ExtendedColorType::Rgb32F,
         )
-        .map_err(|e| Error::Other(format!("encoding an EXR file failed: {e}")))?;
+        .map_err(|e| Error::User(format!("encoding an EXR file failed: {e}")))?;
     Ok(out.into_inner())
 }
 
 /// Reads an image file (8- or 16-bit PNG in `encoding`, or EXR) as linear float RGB.
 pub fn read_image(path: &Path, encoding: Encoding) -> Result<ImageF32> {
     let decoded = image::open(path)
-        .map_err(|e| Error::Other(format!("{}: cannot read the image: {e}", path.display())))?;
+        .map_err(|e| Error::User(format!("{}: cannot read the image: {e}", path.display())))?;
     let (width, height) = (decoded.width(), decoded.height());
     let to_linear = |v: f64| match encoding {
         Encoding::Srgb => crate::image::linear_from_srgb(v),
@@ -236,7 +236,7 @@ fn encode_png_as(
     let mut out = Vec::new();
     png_encoder(&mut out, compression)
         .write_image(&rgb, image.width, image.height, image::ExtendedColorType::Rgb8)
-        .map_err(|e| Error::Other(format!("encoding a PNG failed: {e}")))?;
+        .map_err(|e| Error::User(format!("encoding a PNG failed: {e}")))?;
     Ok(out)
 }
 
@@ -280,32 +280,38 @@ pub struct Manifest {
     pub total_ms: f64,
 }
 
+impl SettingsRecord {
+    /// The settings a render used: the scene's (after command-line overrides), its frame
+    /// count, and the file format.
+    pub fn new(s: &crate::scene::Settings, frame_count: u32, format: Format) -> Self {
+        SettingsRecord {
+            width: s.width,
+            height: s.height,
+            fps: s.fps,
+            frame_count,
+            background: s.background.to_array(),
+            ambient: s.ambient.to_array(),
+            encoding: s.encoding,
+            samples: s.samples,
+            format,
+        }
+    }
+}
+
 impl Manifest {
-    /// The manifest of `frames` of `scene`, rendered from `script` on `adapter` as `format`.
+    /// The manifest of `frames`, rendered from `script` on `adapter` with `settings`.
     pub fn new(
-        scene: &crate::scene::Scene,
         script: &Path,
         adapter: AdapterRecord,
-        format: Format,
+        settings: SettingsRecord,
         frames: Vec<FrameRecord>,
         total_ms: f64,
     ) -> Self {
-        let s = &scene.settings;
         Manifest {
             footlight_version: env!("CARGO_PKG_VERSION").into(),
             script: script.display().to_string(),
             adapter,
-            settings: SettingsRecord {
-                width: s.width,
-                height: s.height,
-                fps: s.fps,
-                frame_count: scene.frame_count(),
-                background: s.background.to_array(),
-                ambient: s.ambient.to_array(),
-                encoding: s.encoding,
-                samples: s.samples,
-                format,
-            },
+            settings,
             frames,
             total_ms,
         }
@@ -313,7 +319,7 @@ impl Manifest {
 
     pub fn write(&self, dir: &Path) -> Result<()> {
         let text = serde_json::to_string_pretty(self)
-            .map_err(|e| Error::Other(format!("writing the manifest failed: {e}")))?;
+            .map_err(|e| Error::Internal(format!("serializing the manifest: {e}")))?;
         write_atomic(&dir.join("manifest.json"), format!("{text}\n").as_bytes())
     }
 }

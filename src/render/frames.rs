@@ -147,7 +147,7 @@ impl FrameRenderer {
             (FrameRenderer::Gpu(gpu), Submitted::Gpu(p)) => gpu.finish(p),
             (_, Submitted::Ready(image)) => Ok(image),
             (FrameRenderer::Cpu, Submitted::Gpu(_)) => {
-                Err(Error::Other("internal: a GPU frame finished on the CPU renderer".into()))
+                Err(Error::Internal("a GPU frame finished on the CPU renderer".into()))
             }
         }
     }

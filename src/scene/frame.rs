@@ -195,7 +195,7 @@ impl Scene {
     fn camera_state(&self, nodes: &[Node], time: f64, world: &[DMat4]) -> Result<CameraState> {
         let node = &nodes[self.camera];
         let NodeKind::Camera(camera) = &node.kind else {
-            return Err(Error::Other("internal: the camera node is not a camera".into()));
+            return Err(Error::Internal("the camera node is not a camera".into()));
         };
         let (_, rotation, position) = world[self.camera].to_scale_rotation_translation();
         // A zero or vanishing scale on the camera or a parent leaves no rotation to read

@@ -6,12 +6,12 @@ use glam::DVec3;
 pub enum Shading {
     #[default]
     Phong,
-    /// Cartoon shading (shading.md "Toon shading"): banded diffuse, stepped specular and
+    /// Cartoon shading (docs/shading-notes.md, "Toon shading"): banded diffuse, stepped specular and
     /// darkened silhouettes, with the material's `bands`, `edge` and `edge_color`.
     Toon,
 }
 
-/// `Ka, Kd, Ks` in linear RGB and the specular exponent (shading.md).
+/// `Ka, Kd, Ks` in linear RGB and the specular exponent (docs/shading-notes.md, "Lighting").
 #[derive(Clone, Debug, PartialEq)]
 pub struct Material {
     pub ambient: DVec3,

@@ -8,7 +8,7 @@ use glam::DVec3;
 use super::material::Material;
 
 /// An indexed triangle mesh in object space. Normals are unit length or zero (a zero normal
-/// makes the renderers fall back to the face normal, shading.md "Geometry").
+/// makes the renderers fall back to the face normal, docs/shading-notes.md, "Geometry").
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Mesh {
     pub name: String,

@@ -23,7 +23,7 @@ pub use transform::Transform;
 use crate::numbers::{Decimal, MAX_FRAMES};
 use crate::SourceLoc;
 
-/// How linear colours become 8-bit values (shading.md, "Output encoding").
+/// How linear colours become 8-bit values (docs/shading-notes.md, "Images").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Encoding {

@@ -198,7 +198,9 @@ pub fn project_root(script_dir: &Path) -> PathBuf {
 }
 
 /// Builds the sandboxed engine with every limit set and the scene API registered, bound to
-/// `builder`. This is the only place an engine is made, for the binary and the tests alike.
+/// `builder`. Every engine that runs a script is made here, for the binary and the tests alike;
+/// [`update::defines_update`] compiles with a bare engine only to see whether a script
+/// defines `update`, and runs nothing.
 pub fn build_engine(limits: &ScriptLimits, builder: Shared) -> Engine {
     let mut engine = Engine::new_raw();
     engine.register_global_module(rhai::packages::StandardPackage::new().as_shared_module());
@@ -277,7 +279,7 @@ impl Ran {
         drop((engine, ast, scope));
         let builder = Rc::try_unwrap(builder)
             .map_err(|_| {
-                Error::Other(format!(
+                Error::User(format!(
                     "{}: internal: the script engine outlived the script",
                     path.display()
                 ))
@@ -335,9 +337,8 @@ fn run_script(path: &Path, source: &str, limits: &ScriptLimits, strict: bool) ->
         engine.run_ast_with_scope(&mut scope, &ast)
     }));
     let result = run.map_err(|panic| {
-        Error::Other(format!(
-            "{}: internal error while running the script (a bug in footlight; please report \
-             it with the script): {}",
+        Error::Internal(format!(
+            "{}: a panic while running the script: {}",
             path.display(),
             panic_text(&*panic)
         ))

@@ -9,7 +9,7 @@ use crate::numbers::{Decimal, Whole};
 use crate::scene::MAX_COORDINATE;
 
 /// Colours and light terms above this are refused, so that sums of products of them stay
-/// finite in 32-bit floats (shading.md only asks that values above 10^4 work).
+/// finite in 32-bit floats (the shading model only asks that values above 10^4 work; docs/shading-notes.md).
 pub const MAX_COLOUR: f64 = 1e6;
 /// Largest accepted specular exponent.
 pub const MAX_SHININESS: f64 = 1e6;

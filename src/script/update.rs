@@ -54,7 +54,7 @@ impl std::fmt::Debug for UpdateScript {
 impl FrameUpdate for UpdateScript {
     fn nodes_at(&self, index: u32, time: f64) -> Result<Vec<Node>> {
         let gone = || {
-            Error::Other(format!(
+            Error::User(format!(
                 "{}: internal: the thread running update() has stopped",
                 self.script.display()
             ))
@@ -81,9 +81,9 @@ pub fn load(path: &Path, source: &str, limits: &ScriptLimits) -> Result<LoadedSc
         // Rhai evaluates recursively; give it the main thread's usual stack.
         .stack_size(8 << 20)
         .spawn(move || serve(&thread_path, &thread_source, &thread_limits, loaded_tx, requests_rx))
-        .map_err(|e| Error::Other(format!("cannot start the thread for update(): {e}")))?;
+        .map_err(|e| Error::User(format!("cannot start the thread for update(): {e}")))?;
     let mut loaded = loaded_rx.recv().map_err(|_| {
-        Error::Other(format!("{}: internal: the script's thread ended early", path.display()))
+        Error::Internal(format!("{}: the script's thread ended early", path.display()))
     })??;
     loaded.scene.update =
         Some(Arc::new(UpdateScript { script: path.to_path_buf(), requests: Mutex::new(requests) }));
@@ -171,12 +171,7 @@ fn call_update(
     b.updating = None;
     let in_frame = format!("in update(t = {time}, frame {index})");
     let result = call.map_err(|panic| {
-        Error::Other(format!(
-            "{}: internal error {in_frame} (a bug in footlight; please report it with the \
-             script): {}",
-            path.display(),
-            panic_text(&*panic)
-        ))
+        Error::Internal(format!("{}: a panic {in_frame}: {}", path.display(), panic_text(&*panic)))
     })?;
     let _returned = result.map_err(|e| {
         let (pos, message) = runtime_message(&e, limits);
@@ -195,7 +190,7 @@ fn call_update(
         ));
     }
     if b.scene.settings != base.settings || b.scene.meshes.len() != base.meshes {
-        return Err(Error::Other(format!(
+        return Err(Error::User(format!(
             "{}: settings() or a mesh was called {in_frame}; settings and meshes are fixed \
              when the script runs",
             path.display()

@@ -162,7 +162,7 @@ impl Preview {
         std::thread::Builder::new()
             .name("footlight-preview".into())
             .spawn(move || accept(shared.0, shared.1, shared.2))
-            .map_err(|e| Error::Other(format!("cannot start the preview server: {e}")))?;
+            .map_err(|e| Error::User(format!("cannot start the preview server: {e}")))?;
         Ok(Preview { addr, events })
     }
 
@@ -211,12 +211,12 @@ fn bind_error(addr: SocketAddr, e: &(dyn std::error::Error + 'static)) -> Error 
         .is_some_and(|io| io.kind() == std::io::ErrorKind::AddrInUse)
         || e.to_string().to_lowercase().contains("in use");
     if in_use {
-        Error::Other(format!(
+        Error::User(format!(
             "cannot serve the preview on {addr}: the address is already in use (another \
              footlight?); choose another with --serve ADDR, or 127.0.0.1:0 for a free port"
         ))
     } else {
-        Error::Other(format!("cannot serve the preview on {addr}: {e}"))
+        Error::User(format!("cannot serve the preview on {addr}: {e}"))
     }
 }
 

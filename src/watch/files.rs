@@ -265,7 +265,7 @@ impl FileWatcher {
                     return self.watch(folders);
                 }
                 Err(e) => {
-                    return Err(Error::Other(format!(
+                    return Err(Error::User(format!(
                         "cannot watch {}: {}",
                         folder.display(),
                         describe_notify_error(&e)
@@ -303,7 +303,7 @@ fn poll_debouncer(
         FileIdMap::new(),
         config,
     )
-    .map_err(|e| Error::Other(format!("cannot start the polling file watcher: {e}")))
+    .map_err(|e| Error::User(format!("cannot start the polling file watcher: {e}")))
 }
 
 /// The watcher thread's handler: keeps events that touch an input (reading a file is an

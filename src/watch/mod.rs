@@ -30,7 +30,7 @@ use status::{LastGood, Stage, State, Status, StatusError};
 
 use crate::job::{frame_indices, RenderJob};
 use crate::output::pass::{FramePass, Progress};
-use crate::output::{AdapterRecord, FrameRecord, Manifest};
+use crate::output::{AdapterRecord, FrameRecord, Manifest, SettingsRecord};
 use crate::render::frames::FrameRenderer;
 use crate::render::gpu::ShaderSource;
 use crate::scene::{FrameState, ObjReload, Scene, Settings};
@@ -340,9 +340,8 @@ impl Session<'_> {
                     .unwrap_or_default();
                 Err((
                     Stage::Render,
-                    Error::Other(format!(
-                        "internal error (a bug in footlight, please report it): {what}; the \
-                         renderer is made again on the next change"
+                    Error::Internal(format!(
+                        "{what}; the renderer is made again on the next change"
                     )),
                 ))
             });
@@ -684,7 +683,8 @@ impl Session<'_> {
         let Some(adapter) = self.adapter.clone() else { return Ok(()) };
         let frames =
             indices.iter().filter_map(|i| Some(self.disk.get(i)?.record.clone())).collect();
-        let manifest = Manifest::new(scene, &job.script, adapter, job.format, frames, total_ms);
+        let settings = SettingsRecord::new(&scene.settings, scene.frame_count(), job.format);
+        let manifest = Manifest::new(&job.script, adapter, settings, frames, total_ms);
         manifest.write(&job.out)
     }
 }

@@ -133,7 +133,7 @@ impl Status {
     pub fn write(&mut self, dir: &Path) -> Result<()> {
         self.updated = now();
         let text = serde_json::to_string_pretty(self)
-            .map_err(|e| Error::Other(format!("writing status.json failed: {e}")))?;
+            .map_err(|e| Error::User(format!("writing status.json failed: {e}")))?;
         write_atomic(&dir.join("status.json"), format!("{text}\n").as_bytes())
     }
 }
@@ -170,7 +170,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let mut status = Status::new(Path::new("s.rhai"));
         status.state = State::Error;
-        status.error = Some(StatusError::new(Stage::Script, &Error::Other("boom".into())));
+        status.error = Some(StatusError::new(Stage::Script, &Error::User("boom".into())));
         status.write(dir.path()).unwrap();
         let text = std::fs::read_to_string(dir.path().join("status.json")).unwrap();
         let value: serde_json::Value = serde_json::from_str(&text).unwrap();

@@ -1,4 +1,4 @@
-// Conformance: toon shading (shading.md "Toon shading"): three spheres with 2, 3 and 5
+// Conformance: toon shading (docs/shading-notes.md, "Toon shading"): three spheres with 2, 3 and 5
 // diffuse bands, stepped specular highlights and darkened silhouettes (edge 0.25, a dark
 // blue edge colour), under a directional and a point light, on a Phong ground.
 settings(#{ width: 160, height: 90, background: rgb(0.05, 0.05, 0.08) });

@@ -27,7 +27,8 @@ pub fn in_shader_order(lights: &[LightState]) -> impl Iterator<Item = &LightStat
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct FrameRaw {
     pub view_proj: [[f32; 4]; 4],
-    pub camera_position: [f32; 3],
+    /// Unused: positions are camera-relative, so the eye is the origin.
+    pub _reserved: [f32; 3],
     pub directional_count: u32,
     pub scene_ambient: [f32; 3],
     pub point_count: u32,
@@ -225,7 +226,7 @@ mod tests {
             size_of::<FrameRaw>(),
             &[
                 ("view_proj", offset_of!(FrameRaw, view_proj)),
-                ("camera_position", offset_of!(FrameRaw, camera_position)),
+                ("_reserved", offset_of!(FrameRaw, _reserved)),
                 ("directional_count", offset_of!(FrameRaw, directional_count)),
                 ("scene_ambient", offset_of!(FrameRaw, scene_ambient)),
                 ("point_count", offset_of!(FrameRaw, point_count)),

@@ -257,7 +257,7 @@ impl GpuRenderer {
             in_shader_order(&frame.lights).map(|l| LightRaw::from_state(l, eye)).collect();
         let mut frame_raw = FrameRaw {
             view_proj: view_proj.as_mat4().to_cols_array_2d(),
-            camera_position: [0.0; 3],
+            _reserved: [0.0; 3],
             directional_count: counts.directional,
             scene_ambient: frame.ambient.as_vec3().to_array(),
             point_count: counts.point,

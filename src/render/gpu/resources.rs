@@ -332,7 +332,7 @@ fn buffer_entry(binding: u32, buffer: &wgpu::Buffer, size: usize) -> wgpu::BindG
 pub fn size_error(scene: &Scene, message: String) -> Error {
     match &scene.settings.loc {
         Some(loc) => Error::located(loc.clone(), message),
-        None => Error::Other(format!("{}: {message}", scene.script.display())),
+        None => Error::User(format!("{}: {message}", scene.script.display())),
     }
 }
 

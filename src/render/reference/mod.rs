@@ -2,7 +2,7 @@
 //! path, in f64, written from the spec with no GPU code shared. It is the `cpu` backend,
 //! the fallback when no adapter exists, and the oracle of every accuracy test.
 //!
-//! Conventions (shading.md): perspective projection with depth in [0, 1], pixel (x, y) has
+//! Conventions (docs/shading-notes.md): perspective projection with depth in [0, 1], pixel (x, y) has
 //! its centre at (x + 0.5, y + 0.5), row 0 at the top, the top-left fill rule, no culling,
 //! a strict less-than depth test (the first triangle drawn wins a tie), attributes
 //! interpolated perspective-correctly. Triangles are clipped against the near and far
@@ -163,7 +163,7 @@ impl ReferenceRenderer {
             );
             return Err(match &s.loc {
                 Some(loc) => crate::Error::located(loc.clone(), format!("settings: {message}")),
-                None => crate::Error::Other(message),
+                None => crate::Error::User(message),
             });
         }
         Ok(())
