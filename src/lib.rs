@@ -1,30 +1,70 @@
 //! footlight: run Rhai scripts that build and animate lit 3D scenes, render their frames
 //! offscreen through a wgpu Phong pipeline, and write them as image files.
 //!
-//! Data flows one way, and each module knows only the one before it:
+//! Data flows one way, and each module knows only those before it; docs/architecture.md
+//! follows one frame through them.
 //!
 //! ```text
 //! script (Rhai) -> scene (plain data) -> frame (state at time t) -> render -> image -> output
 //! ```
 
-pub mod accuracy;
-pub mod bench;
-pub mod builtin;
-pub mod check;
-pub mod cli;
-pub mod commands;
+// Foundations every layer uses.
+/// The one error type: located user errors, GPU, I/O, internal bugs.
 pub mod error;
-pub mod gallery;
-pub mod image;
-pub mod job;
+
+/// Numbers typed by users: decimal, finite, ranged; the frame cap.
 pub mod numbers;
-pub mod output;
-pub mod process;
-pub mod render;
-pub mod scene;
-pub mod script;
-pub mod serve;
+
+/// WGSL as text: parsed and validated with naga, no device needed.
 pub mod shader;
+
+// The layers, in the order a frame passes through them.
+/// Rhai: runs a script, checks every value, builds the scene.
+pub mod script;
+
+/// Plain data; `scene::frame` evaluates it at one time.
+pub mod scene;
+
+/// The wgpu pipeline, the f64 CPU reference, and the choice between them.
+pub mod render;
+
+/// Linear float images and their 8-bit and 16-bit encodings.
+pub mod image;
+
+/// Frame files (atomic), the encoder pool and writer, the manifest.
+pub mod output;
+
+// What ties the layers together.
+/// A render job: script -> frames on disk, for every command and test.
+pub mod job;
+
+/// GPU frames against the reference: the error figures.
+pub mod accuracy;
+
+/// The demo and bench scene compiled into the binary.
+pub mod builtin;
+
+// The tools built on jobs.
+/// Time against error over the quality settings.
+pub mod bench;
+
+/// Golden-image regression checks.
+pub mod check;
+
+/// One picture per example script, and the page.
+pub mod gallery;
+
+/// The live preview page.
+pub mod serve;
+
+/// Re-render on every change of the script, shader or assets.
 pub mod watch;
+
+// The binary's side: the command line and its adapters to the library.
+pub mod cli;
+
+pub mod commands;
+
+pub mod process;
 
 pub use error::{Error, Result, SourceLoc};

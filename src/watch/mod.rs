@@ -298,6 +298,113 @@ fn stage_of(error: &Error, script: &Path, shader: &Path, scene: &Scene) -> Stage
     }
 }
 
+/// The line a finished reload prints: what was redone, the frames rendered, written,
+/// unchanged and removed, and how long after the change (`seen`) the frames were on disk.
+fn reload_line(heading: &str, applied: &Applied, starting: bool, seen: Instant) -> String {
+    let frames = match applied.frames {
+        1 => "1 frame".to_string(),
+        n => format!("{n} frames"),
+    };
+    let mut line = format!("{heading}: ");
+    if !applied.redone.is_empty() {
+        line += &format!("{}; ", applied.redone.join(", "));
+    }
+    let unchanged = applied.frames - applied.rendered;
+    line += &format!("{frames}: {} rendered, {} written", applied.rendered, applied.written);
+    if !applied.stopped {
+        line += &format!(", {unchanged} unchanged");
+    }
+    if applied.removed > 0 {
+        line += &format!(", {} removed past the new end", applied.removed);
+    }
+    let total = applied.last_done.unwrap_or_else(Instant::now) - seen;
+    if starting {
+        line += &format!("; in {}", millis(total));
+    } else if applied.stopped {
+        line += &format!(
+            "; stopped after {} for a newer change (the rest follow)",
+            millis(seen.elapsed())
+        );
+    } else {
+        match applied.first_done {
+            Some(first) if applied.written > 1 => {
+                line += &format!(
+                    "; first new frame {}, last {} after the change was seen",
+                    millis(first - seen),
+                    millis(total)
+                )
+            }
+            Some(_) => line += &format!("; {} after the change was seen", millis(total)),
+            None => line += &format!("; done {} after the change", millis(total)),
+        }
+    }
+    line
+}
+
+/// The renderer for `scene` and `shader`: opened the first time, rebuilt for a new
+/// scene (keeping what did not change), or given the new shader. Returns a renderer to
+/// put in place (none: the current one, changed in place or not at all) and whether a
+/// pipeline was compiled.
+fn changed_renderer(
+    (renderer, adapter): (&mut Option<FrameRenderer>, &mut Option<AdapterRecord>),
+    job: &RenderJob,
+    scene: &Scene,
+    shader: &ShaderSource,
+    change: RendererChange,
+    redone: &mut Vec<String>,
+) -> Result<(Option<FrameRenderer>, bool)> {
+    let started = Instant::now();
+    Ok(match renderer {
+        None => {
+            let opened = FrameRenderer::open(job.backend, scene, shader)?;
+            for w in &opened.warnings {
+                eprintln!("warning: {w}");
+            }
+            redone.push(format!("opened {} ({})", opened.renderer.describe(), ms(started)));
+            *adapter = Some(opened.adapter);
+            (Some(opened.renderer), true)
+        }
+        Some(renderer) if change.new_scene => {
+            let renderer = renderer.rebuild(scene, shader)?;
+            let compiled = renderer.compiled_pipeline();
+            if compiled {
+                redone.push(format!("built the pipeline ({})", ms(started)));
+            }
+            (Some(renderer), compiled)
+        }
+        Some(renderer) if change.shader_changed => {
+            renderer.set_shader(shader)?;
+            redone.push(match renderer {
+                FrameRenderer::Gpu(_) => format!("built the pipeline ({})", ms(started)),
+                FrameRenderer::Cpu => {
+                    "checked the shader (the CPU reference renderer does not use it)".into()
+                }
+            });
+            (None, renderer.compiled_pipeline())
+        }
+        Some(_) => (None, false),
+    })
+}
+
+
+/// What changed for the renderer: the scene, the shader's text.
+#[derive(Clone, Copy)]
+struct RendererChange {
+    new_scene: bool,
+    shader_changed: bool,
+}
+
+/// What kind of input an asset of `scene` is, for what its change redoes.
+fn input_kind(scene: &Scene, asset: &Path) -> InputKind {
+    if scene.obj_assets.iter().any(|o| o.path == *asset) {
+        InputKind::Obj
+    } else if scene.shaders.iter().any(|s| s.path == *asset) {
+        InputKind::MaterialShader
+    } else {
+        InputKind::Other
+    }
+}
+
 impl Session<'_> {
     /// Sets the inputs from the last good scene (or the script and shader alone) and
     /// watches their folders.
@@ -326,11 +433,58 @@ impl Session<'_> {
         self.status.state = State::Rendering;
         self.status.reload = self.reload;
         self.write_status();
+        let result = self.apply_or_report_panic();
+        let heading = match self.reload {
+            0 => "start".to_string(),
+            n => format!("reload {n} ({trigger})"),
+        };
+        let mut changed: (Vec<String>, Vec<String>) = Default::default();
+        // Printed once status.json says the same: a reader that sees the line finds the
+        // state it reports there.
+        let report = match result {
+            Ok(applied) => {
+                changed = (applied.written_files.clone(), applied.removed_files.clone());
+                let line = reload_line(&heading, &applied, self.reload == 0, seen);
+                if !applied.stopped {
+                    self.record_good(applied, seen);
+                }
+                if self.job.render.quiet {
+                    Vec::new()
+                } else {
+                    vec![line]
+                }
+            }
+            Err((stage, error)) => {
+                if self.reload == 0 && matches!(error, Error::NoAdapter(_)) {
+                    return Err(error);
+                }
+                let kept = match (&self.scene, self.disk.is_empty()) {
+                    (Some(_), false) => "keeping the last good frames",
+                    _ => "no good frames yet",
+                };
+                let line =
+                    format!("{heading}: {} error ({kept}; fix the file to go on):", stage.name());
+                self.status.state = State::Error;
+                self.status.error = Some(StatusError::new(stage, &error));
+                vec![line, error.to_string()]
+            }
+        };
+        self.write_status();
+        self.publish(&changed.0, &changed.1);
+        for line in report {
+            eprintln!("{line}");
+        }
+        self.reload += 1;
+        Ok(())
+    }
+
+    /// [`Session::apply`], with a panic turned into an internal error: a panic is a bug,
+    /// but it must not end the watch. The renderer may be inconsistent, so a new one is
+    /// made on the next change.
+    fn apply_or_report_panic(&mut self) -> Result<Applied, (Stage, Error)> {
         let mut redone = Vec::new();
-        let result = std::panic::catch_unwind(AssertUnwindSafe(|| self.apply(&mut redone)))
-            .unwrap_or_else(|panic| {
-                // Defence in depth: a panic is a bug, but it must not end the watch. The
-                // renderer may be inconsistent, so a new one is made on the next change.
+        std::panic::catch_unwind(AssertUnwindSafe(|| self.apply(&mut redone))).unwrap_or_else(
+            |panic| {
                 self.renderer = None;
                 self.pending.script = true;
                 let what = panic
@@ -344,113 +498,38 @@ impl Session<'_> {
                         "{what}; the renderer is made again on the next change"
                     )),
                 ))
-            });
-        let quiet = self.job.render.quiet;
-        let label = match self.reload {
-            0 => "start".to_string(),
-            n => format!("reload {n}"),
-        };
-        let heading = if self.reload == 0 { label.clone() } else { format!("{label} ({trigger})") };
-        let mut changed: (Vec<String>, Vec<String>) = Default::default();
-        // Printed once status.json says the same: a reader that sees the line finds the
-        // state it reports there.
-        let mut report: Vec<String> = Vec::new();
-        match result {
-            Ok(applied) => {
-                changed = (applied.written_files.clone(), applied.removed_files.clone());
-                let frames = match applied.frames {
-                    1 => "1 frame".to_string(),
-                    n => format!("{n} frames"),
-                };
-                let mut line = format!("{heading}: ");
-                if !applied.redone.is_empty() {
-                    line += &format!("{}; ", applied.redone.join(", "));
-                }
-                let unchanged = applied.frames - applied.rendered;
-                line += &format!(
-                    "{frames}: {} rendered, {} written",
-                    applied.rendered, applied.written
-                );
-                if !applied.stopped {
-                    line += &format!(", {unchanged} unchanged");
-                }
-                if applied.removed > 0 {
-                    line += &format!(", {} removed past the new end", applied.removed);
-                }
-                let total = applied.last_done.unwrap_or_else(Instant::now) - seen;
-                if self.reload == 0 {
-                    line += &format!("; in {}", millis(total));
-                } else if applied.stopped {
-                    line += &format!(
-                        "; stopped after {} for a newer change (the rest follow)",
-                        millis(seen.elapsed())
-                    );
-                } else {
-                    match applied.first_done {
-                        Some(first) if applied.written > 1 => {
-                            line += &format!(
-                                "; first new frame {}, last {} after the change was seen",
-                                millis(first - seen),
-                                millis(total)
-                            )
-                        }
-                        Some(_) => {
-                            line += &format!("; {} after the change was seen", millis(total))
-                        }
-                        None => line += &format!("; done {} after the change", millis(total)),
-                    }
-                }
-                if !quiet {
-                    report.push(line);
-                }
-                if !applied.stopped {
-                    self.status.state = State::Ok;
-                    self.status.error = None;
-                    self.status.last_good = Some(LastGood {
-                        time: status::now(),
-                        reload: self.reload,
-                        redone: applied.redone,
-                        total_ms: total.as_secs_f64() * 1e3,
-                        first_frame_ms: applied.first_done.map(|f| (f - seen).as_secs_f64() * 1e3),
-                        frames: applied.frames,
-                        rendered: applied.rendered,
-                        written: applied.written,
-                    });
-                }
-            }
-            Err((stage, error)) => {
-                if self.reload == 0 && matches!(error, Error::NoAdapter(_)) {
-                    return Err(error);
-                }
-                let kept = match (&self.scene, self.disk.is_empty()) {
-                    (Some(_), false) => "keeping the last good frames",
-                    _ => "no good frames yet",
-                };
-                report.push(format!(
-                    "{heading}: {} error ({kept}; fix the file to go on):",
-                    stage.name()
-                ));
-                report.push(error.to_string());
-                self.status.state = State::Error;
-                self.status.error = Some(StatusError::new(stage, &error));
-            }
-        }
-        self.write_status();
+            },
+        )
+    }
+
+    /// status.json's account of a reload that finished.
+    fn record_good(&mut self, applied: Applied, seen: Instant) {
+        let total = applied.last_done.unwrap_or_else(Instant::now) - seen;
+        self.status.state = State::Ok;
+        self.status.error = None;
+        self.status.last_good = Some(LastGood {
+            time: status::now(),
+            reload: self.reload,
+            redone: applied.redone,
+            total_ms: total.as_secs_f64() * 1e3,
+            first_frame_ms: applied.first_done.map(|f| (f - seen).as_secs_f64() * 1e3),
+            frames: applied.frames,
+            rendered: applied.rendered,
+            written: applied.written,
+        });
+    }
+
+    /// Tells the preview a reload is done. After the frames, the manifest and status.json
+    /// are on disk: a page that reads them on this event sees this reload whole.
+    fn publish(&self, written: &[String], removed: &[String]) {
         if let Some(preview) = &self.preview {
-            // After the frames, the manifest and status.json are on disk: a page that
-            // reads them on this event sees this reload whole.
             let state = match self.status.state {
                 State::Ok => "ok",
                 State::Error => "error",
                 State::Rendering => "rendering",
             };
-            preview.publish_reload(self.reload, state, &changed.0, &changed.1);
+            preview.publish_reload(self.reload, state, written, removed);
         }
-        for line in report {
-            eprintln!("{line}");
-        }
-        self.reload += 1;
-        Ok(())
     }
 
     fn run_script(&self, redone: &mut Vec<String>) -> Result<Scene, (Stage, Error)> {
@@ -466,58 +545,20 @@ impl Session<'_> {
         Ok(scene)
     }
 
+    /// Applies the pending changes, in four steps: the shader's text, the scene, the
+    /// renderer, the frames. Nothing is changed until the first three have succeeded, so a
+    /// broken file leaves the last good state.
     fn apply(&mut self, redone: &mut Vec<String>) -> Result<Applied, (Stage, Error)> {
         let reload_started = Instant::now();
-        let watch_job = self.job;
-        let job = &watch_job.render;
-        let stage =
-            |e: Error, scene: &Scene| (stage_of(&e, &job.script, &self.shader.path, scene), e);
-
+        let job = &self.job.render;
         // 1. The shader's text.
-        let mut shader = self.shader.clone();
-        if self.pending.shader {
-            if let Some(path) = &job.shader {
-                shader = ShaderSource::from_file(path).map_err(|e| (Stage::Shader, e))?;
-            }
-        }
+        let shader = match (&job.shader, self.pending.shader) {
+            (Some(path), true) => ShaderSource::from_file(path).map_err(|e| (Stage::Shader, e))?,
+            _ => self.shader.clone(),
+        };
         let shader_changed = shader != self.shader;
-
         // 2. The scene.
-        let mut new_scene = None;
-        let mut script_ran = false;
-        if self.pending.script || self.scene.is_none() {
-            new_scene = Some(self.run_script(redone)?);
-            script_ran = true;
-        } else if let Some(last) = self
-            .scene
-            .as_ref()
-            .filter(|_| !self.pending.objs.is_empty() || !self.pending.material_shaders.is_empty())
-        {
-            let mut scene = last.clone();
-            for path in &self.pending.material_shaders {
-                let started = Instant::now();
-                if scene.reload_shader(path).map_err(|e| (Stage::Shader, e))? {
-                    let name = names(&BTreeSet::from([path.clone()]));
-                    redone.push(format!("read {name} again ({})", ms(started)));
-                }
-            }
-            for path in &self.pending.objs {
-                let started = Instant::now();
-                let name = names(&BTreeSet::from([path.clone()]));
-                match scene.reload_obj(path).map_err(|e| (Stage::Asset, e))? {
-                    ObjReload::Replaced { meshes } => {
-                        redone.push(format!("reloaded {name} ({meshes} mesh(es), {})", ms(started)))
-                    }
-                    ObjReload::NeedsScript(why) => {
-                        redone.push(format!("{name}: {why}"));
-                        scene = self.run_script(redone)?;
-                        script_ran = true;
-                        break;
-                    }
-                }
-            }
-            new_scene = Some(scene);
-        }
+        let (new_scene, script_ran) = self.changed_scene(redone)?;
         let scene = match (&new_scene, &self.scene) {
             (Some(s), _) | (None, Some(s)) => s,
             (None, None) => unreachable!("the script runs when there is no scene"),
@@ -525,44 +566,78 @@ impl Session<'_> {
         let indices = frame_indices(scene, job).map_err(|e| (Stage::Script, e))?;
         let states = indices.iter().map(|&i| scene.frame(i)).collect::<Result<Vec<_>>>();
         let states = states.map_err(|e| (Stage::Script, e))?;
-
         // 3. The renderer.
-        let started = Instant::now();
-        let (rebuilt, compiled) = match &mut self.renderer {
-            None => {
-                let opened = FrameRenderer::open(job.backend, scene, &shader)
-                    .map_err(|e| stage(e, scene))?;
-                for w in &opened.warnings {
-                    eprintln!("warning: {w}");
-                }
-                redone.push(format!("opened {} ({})", opened.renderer.describe(), ms(started)));
-                self.adapter = Some(opened.adapter);
-                (Some(opened.renderer), true)
-            }
-            Some(renderer) if new_scene.is_some() => {
-                let renderer = renderer.rebuild(scene, &shader).map_err(|e| stage(e, scene))?;
-                let compiled = renderer.compiled_pipeline();
-                if compiled {
-                    redone.push(format!("built the pipeline ({})", ms(started)));
-                }
-                (Some(renderer), compiled)
-            }
-            Some(renderer) if shader_changed => {
-                renderer.set_shader(&shader).map_err(|e| stage(e, scene))?;
-                match renderer {
-                    FrameRenderer::Gpu(_) => {
-                        redone.push(format!("built the pipeline ({})", ms(started)))
-                    }
-                    FrameRenderer::Cpu => redone.push(
-                        "checked the shader (the CPU reference renderer does not use it)".into(),
-                    ),
-                }
-                (None, renderer.compiled_pipeline())
-            }
-            Some(_) => (None, false),
-        };
+        let change = RendererChange { new_scene: new_scene.is_some(), shader_changed };
+        let stage = |e: Error| (stage_of(&e, &job.script, &self.shader.path, scene), e);
+        let slot = (&mut self.renderer, &mut self.adapter);
+        let (rebuilt, compiled) =
+            changed_renderer(slot, job, scene, &shader, change, redone).map_err(stage)?;
+        self.commit(new_scene, shader, rebuilt, compiled, script_ran);
+        // 4. The frames.
+        let mut applied = self.render_frames(&states, redone)?;
+        if applied.stopped {
+            return Ok(applied);
+        }
+        if job.frames.is_none() {
+            self.remove_frames_past(&indices, &mut applied);
+        }
+        let total_ms = reload_started.elapsed().as_secs_f64() * 1e3;
+        let scene = self.scene.as_ref().expect("committed above");
+        self.write_manifest(scene, &indices, total_ms).map_err(|e| (Stage::Render, e))?;
+        Ok(applied)
+    }
 
-        // Everything succeeded: commit.
+    /// The scene after the pending changes, when they change it: the script run again,
+    /// or the last scene with its changed material shaders and OBJ files read again (an OBJ
+    /// whose parts changed runs the script). Also whether the script ran.
+    fn changed_scene(
+        &self,
+        redone: &mut Vec<String>,
+    ) -> Result<(Option<Scene>, bool), (Stage, Error)> {
+        if self.pending.script || self.scene.is_none() {
+            return Ok((Some(self.run_script(redone)?), true));
+        }
+        let Some(last) = self
+            .scene
+            .as_ref()
+            .filter(|_| !self.pending.objs.is_empty() || !self.pending.material_shaders.is_empty())
+        else {
+            return Ok((None, false));
+        };
+        let mut scene = last.clone();
+        for path in &self.pending.material_shaders {
+            let started = Instant::now();
+            if scene.reload_shader(path).map_err(|e| (Stage::Shader, e))? {
+                let name = names(&BTreeSet::from([path.clone()]));
+                redone.push(format!("read {name} again ({})", ms(started)));
+            }
+        }
+        for path in &self.pending.objs {
+            let started = Instant::now();
+            let name = names(&BTreeSet::from([path.clone()]));
+            match scene.reload_obj(path).map_err(|e| (Stage::Asset, e))? {
+                ObjReload::Replaced { meshes } => {
+                    redone.push(format!("reloaded {name} ({meshes} mesh(es), {})", ms(started)))
+                }
+                ObjReload::NeedsScript(why) => {
+                    redone.push(format!("{name}: {why}"));
+                    return Ok((Some(self.run_script(redone)?), true));
+                }
+            }
+        }
+        Ok((Some(scene), false))
+    }
+
+    /// Puts the new state in place, once everything that could fail has succeeded; a new
+    /// look (or a new pipeline) starts a new generation of frames.
+    fn commit(
+        &mut self,
+        new_scene: Option<Scene>,
+        shader: ShaderSource,
+        rebuilt: Option<FrameRenderer>,
+        compiled: bool,
+        script_ran: bool,
+    ) {
         let look_changed = match (&new_scene, &self.scene) {
             (Some(new), Some(old)) => !same_look(new, old),
             (Some(_), None) => true,
@@ -579,30 +654,26 @@ impl Session<'_> {
             self.renderer = Some(renderer);
         }
         self.pending = Pending::default();
-        let scene = self.scene.as_ref().expect("committed above");
         if script_ran {
-            let assets: Vec<(PathBuf, InputKind)> = scene
-                .assets
-                .iter()
-                .map(|a| {
-                    let kind = if scene.obj_assets.iter().any(|o| o.path == *a) {
-                        InputKind::Obj
-                    } else if scene.shaders.iter().any(|s| s.path == *a) {
-                        InputKind::MaterialShader
-                    } else {
-                        InputKind::Other
-                    };
-                    (a.clone(), kind)
-                })
-                .collect();
+            let scene = self.scene.as_ref().expect("committed above");
+            let assets: Vec<(PathBuf, InputKind)> =
+                scene.assets.iter().map(|a| (a.clone(), input_kind(scene, a))).collect();
             // A folder that cannot be watched is reported; the render still goes on.
             if let Err(e) = self.watch_inputs(&assets) {
                 eprintln!("warning: {e}");
             }
         }
+    }
 
-        // 4. The frames.
-        let scene = self.scene.as_ref().expect("committed above");
+    /// Renders the frames of `states` that are not on disk as they are now, and records
+    /// what it wrote.
+    fn render_frames(
+        &mut self,
+        states: &[FrameState],
+        redone: &[String],
+    ) -> Result<Applied, (Stage, Error)> {
+        let job = &self.job.render;
+        let scene = self.scene.as_ref().expect("committed before the frames");
         let out = &job.out;
         let current = |d: &DiskFrame, s: &FrameState| {
             d.generation == self.generation && d.state == *s && out.join(&d.record.file).exists()
@@ -624,58 +695,48 @@ impl Session<'_> {
             encoders: job.encoders,
             stop: &stop_now,
         };
-        let renderer = self.renderer.as_mut().expect("opened above");
+        let renderer = self.renderer.as_mut().expect("opened before the frames");
         let progress = Progress::new(true, to_render.len());
         let done = pass
             .run(renderer, scene, to_render.iter().cloned().map(Ok), &progress, |_, _| {})
             .map_err(|e| (Stage::Render, e))?;
-        let mut applied = Applied {
-            redone: redone.clone(),
+        let written: Vec<_> = done.frames.iter().filter(|f| f.written).collect();
+        let applied = Applied {
+            redone: redone.to_vec(),
             frames: states.len(),
             rendered: done.frames.len(),
-            written: done.frames.iter().filter(|f| f.written).count(),
+            written: written.len(),
             removed: 0,
-            written_files: done
-                .frames
-                .iter()
-                .filter(|f| f.written)
-                .map(|f| f.record.file.clone())
-                .collect(),
+            written_files: written.iter().map(|f| f.record.file.clone()).collect(),
             removed_files: Vec::new(),
-            first_done: done.frames.iter().find(|f| f.written).map(|f| f.done),
-            last_done: done.frames.iter().rev().find(|f| f.written).map(|f| f.done),
+            first_done: written.first().map(|f| f.done),
+            last_done: written.last().map(|f| f.done),
             stopped: done.stopped,
         };
         let by_index: HashMap<u32, &FrameState> = states.iter().map(|s| (s.index, s)).collect();
         for frame in done.frames {
             let index = frame.record.index;
-            let state = by_index[&index].clone();
-            let record = frame.record;
-            self.disk.insert(
-                index,
-                DiskFrame { generation: self.generation, state, hash: frame.hash, record },
-            );
+            let (state, hash, record) = (by_index[&index].clone(), frame.hash, frame.record);
+            self.disk.insert(index, DiskFrame { generation: self.generation, state, hash, record });
         }
         self.needs_frames = done.stopped;
-        if done.stopped {
-            return Ok(applied);
-        }
-        if job.frames.is_none() {
-            let wanted: BTreeSet<u32> = indices.iter().copied().collect();
-            let past: Vec<u32> =
-                self.disk.keys().filter(|i| !wanted.contains(i)).copied().collect();
-            for index in past {
-                if let Some(d) = self.disk.remove(&index) {
-                    if std::fs::remove_file(out.join(&d.record.file)).is_ok() {
-                        applied.removed += 1;
-                        applied.removed_files.push(d.record.file);
-                    }
+        Ok(applied)
+    }
+
+    /// Removes the frames on disk past the scene's new end (when the whole animation is
+    /// rendered, not a range of it).
+    fn remove_frames_past(&mut self, indices: &[u32], applied: &mut Applied) {
+        let out = &self.job.render.out;
+        let wanted: BTreeSet<u32> = indices.iter().copied().collect();
+        let past: Vec<u32> = self.disk.keys().filter(|i| !wanted.contains(i)).copied().collect();
+        for index in past {
+            if let Some(d) = self.disk.remove(&index) {
+                if std::fs::remove_file(out.join(&d.record.file)).is_ok() {
+                    applied.removed += 1;
+                    applied.removed_files.push(d.record.file);
                 }
             }
         }
-        let total_ms = reload_started.elapsed().as_secs_f64() * 1e3;
-        self.write_manifest(scene, &indices, total_ms).map_err(|e| (Stage::Render, e))?;
-        Ok(applied)
     }
 
     fn write_manifest(&self, scene: &Scene, indices: &[u32], total_ms: f64) -> Result<()> {
