@@ -358,25 +358,25 @@ pub fn plot(points: &[Point], path: &Path, adapter: &str) -> Result<()> {
     let mut scenes: Vec<&str> = points.iter().map(|p| p.scene.as_str()).collect();
     scenes.dedup();
     for (k, scene) in scenes.iter().enumerate() {
-        let colour = Palette99::pick(k).to_rgba();
+        let color = Palette99::pick(k).to_rgba();
         let mine: Vec<&Point> = points.iter().filter(|p| p.scene == *scene).collect();
         let series = chart
             .draw_series(
                 mine.iter()
-                    .map(|p| Circle::new((p.ms_per_frame, positive(p.rmse)), 4, colour.filled())),
+                    .map(|p| Circle::new((p.ms_per_frame, positive(p.rmse)), 4, color.filled())),
             )
             .map_err(|e| failed(e.to_string()))?;
         if text {
-            series.label(*scene).legend(move |(x, y)| Circle::new((x, y), 4, colour.filled()));
+            series.label(*scene).legend(move |(x, y)| Circle::new((x, y), 4, color.filled()));
         }
         let mut front: Vec<(f64, f64)> =
             mine.iter().filter(|p| p.pareto).map(|p| (p.ms_per_frame, positive(p.rmse))).collect();
         front.sort_by(|a, b| a.0.total_cmp(&b.0));
         chart
-            .draw_series(LineSeries::new(front.clone(), colour.stroke_width(2)))
+            .draw_series(LineSeries::new(front.clone(), color.stroke_width(2)))
             .map_err(|e| failed(e.to_string()))?;
         chart
-            .draw_series(front.iter().map(|&p| Circle::new(p, 7, colour.stroke_width(2))))
+            .draw_series(front.iter().map(|&p| Circle::new(p, 7, color.stroke_width(2))))
             .map_err(|e| failed(e.to_string()))?;
     }
     if text {

@@ -95,7 +95,7 @@ pub fn parse_material(
         return Err(Error::located(
             SourceLoc::file_only(path),
             "a material's shader must define `fn shade_material(s: Surface) -> vec3<f32>`, \
-             which returns the linear colour of the surface point `s` (docs/shaders.md)",
+             which returns the linear color of the surface point `s` (docs/shaders.md)",
         ));
     }
     if !main.contains("fn surface_of") || !main.contains("fn finite_or_zero") {

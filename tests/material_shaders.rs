@@ -47,7 +47,7 @@ fn a_shader_returning_light_surface_draws_what_the_builtin_shading_draws() {
 }
 
 #[test]
-fn shade_material_gets_the_uv_the_time_and_its_colour_reaches_the_pixel() {
+fn shade_material_gets_the_uv_the_time_and_its_color_reaches_the_pixel() {
     // Red = u, green = the frame's time, blue a constant: read back exactly.
     let project = TestProject::new();
     project.write(

@@ -428,7 +428,7 @@ enum Kind {
     ScaleOrNumber,
 }
 
-const COLOURS: [(&str, Kind); 4] = [
+const COLORS: [(&str, Kind); 4] = [
     ("ambient", Kind::Colour),
     ("diffuse", Kind::Colour),
     ("specular", Kind::Colour),
@@ -503,8 +503,8 @@ fn functions() -> Vec<(&'static str, Vec<(&'static str, Kind)>)> {
         ),
         ("group", TRANSFORM.to_vec()),
         ("mesh", TRANSFORM.to_vec()),
-        ("directional_light", with(&[("direction", Kind::Vec3)], &COLOURS)),
-        ("point_light", with(&[("position", Kind::Vec3), ("attenuation", Kind::Vec3)], &COLOURS)),
+        ("directional_light", with(&[("direction", Kind::Vec3)], &COLORS)),
+        ("point_light", with(&[("position", Kind::Vec3), ("attenuation", Kind::Vec3)], &COLORS)),
         (
             "spot_light",
             with(
@@ -515,7 +515,7 @@ fn functions() -> Vec<(&'static str, Vec<(&'static str, Kind)>)> {
                     ("outer", Kind::Number),
                     ("attenuation", Kind::Vec3),
                 ],
-                &COLOURS,
+                &COLORS,
             ),
         ),
     ]
@@ -527,10 +527,10 @@ fn keyable(function: &str) -> Vec<(&'static str, Kind)> {
     match function {
         "camera" => props.extend([("fov", Kind::Number), ("target", Kind::Vec3)]),
         "directional_light" => {
-            props.extend(COLOURS.iter().copied().chain([("direction", Kind::Vec3)]))
+            props.extend(COLORS.iter().copied().chain([("direction", Kind::Vec3)]))
         }
-        "point_light" => props.extend(COLOURS.iter().copied().chain([("attenuation", Kind::Vec3)])),
-        "spot_light" => props.extend(COLOURS.iter().copied().chain([
+        "point_light" => props.extend(COLORS.iter().copied().chain([("attenuation", Kind::Vec3)])),
+        "spot_light" => props.extend(COLORS.iter().copied().chain([
             ("direction", Kind::Vec3),
             ("attenuation", Kind::Vec3),
             ("inner", Kind::Number),

@@ -166,7 +166,7 @@ fn a_static_scene_is_one_frame_however_many_frames_it_asks_for() {
 }
 
 #[test]
-fn vector_and_colour_operators_work() {
+fn vector_and_color_operators_work() {
     let scene = load(
         "let v = (vec3(1, 2, 3) + vec3(1, 0, 0)) * 2 - vec3(0, 0, 6);
          let n = cross(vec3(1, 0, 0), vec3(0, 1, 0)).normalize();
@@ -579,7 +579,7 @@ fn a_runaway_update_stops_at_the_sandbox_limit_for_each_frame() {
 }
 
 #[test]
-fn paint_colours_the_vertices_of_one_object_from_position_and_normal() {
+fn paint_colors_the_vertices_of_one_object_from_position_and_normal() {
     let scene = load(
         "let m = material(#{ vertex_colors: true });
          let a = cube(#{ material: m });

@@ -67,9 +67,9 @@ fn phong(p: DVec3, m: &Mat, lights: &[Lit]) -> DVec3 {
             if n_dot_l > 0.0 { v.dot(r).clamp(0.0, 1.0).powf(m.shininess) } else { 0.0 };
         (lit.la * m.ka, diffuse_factor * lit.ld * m.kd + specular_factor * lit.ls * m.ks)
     };
-    let mut colour = DVec3::ZERO;
+    let mut color = DVec3::ZERO;
     for lit in lights {
-        colour += match &lit.light {
+        color += match &lit.light {
             Light::Directional { direction } => {
                 let (ambient, direct) = terms(-direction.normalize(), lit);
                 ambient + direct
@@ -100,7 +100,7 @@ fn phong(p: DVec3, m: &Mat, lights: &[Lit]) -> DVec3 {
             }
         };
     }
-    colour
+    color
 }
 
 fn pixel(image: &ImageF32, x: u32, y: u32) -> DVec3 {
@@ -379,7 +379,7 @@ fn toon_bands_quantize_the_diffuse_factor_as_the_spec_says() {
 /// Edge darkening by hand: with edge 0.99 the centre pixel (N.V = 1) keeps its colour and
 /// a corner pixel (N.V = 0.775 at a 60-degree view) is multiplied by the edge colour.
 #[test]
-fn toon_edges_multiply_the_colour_where_n_dot_v_is_below_the_edge() {
+fn toon_edges_multiply_the_color_where_n_dot_v_is_below_the_edge() {
     let light = "directional_light(#{ direction: vec3(0, -1, 0), ambient: rgb(0, 0, 0), \
                  diffuse: rgb(1, 1, 1), specular: rgb(0, 0, 0) });";
     let material = "shading: \"toon\", bands: 2, edge: 0.99, edge_color: rgb(0.5, 0.25, 1), \

@@ -28,7 +28,7 @@ fn v3(x: f64, y: f64, z: f64) -> String {
     format!("vec3({x:e}, {y:e}, {z:e})")
 }
 
-fn colour() -> impl Strategy<Value = String> {
+fn color() -> impl Strategy<Value = String> {
     prop_oneof![
         (0.0..1.0f64, 0.0..1.0f64, 0.0..1.0f64).prop_map(|(r, g, b)| format!("rgb({r}, {g}, {b})")),
         log_uniform(-6.0, 4.0).prop_map(|c| format!("rgb({c:e}, {c:e}, 0)")),
@@ -41,7 +41,7 @@ fn shininess() -> impl Strategy<Value = f64> {
 }
 
 fn material() -> impl Strategy<Value = String> {
-    (colour(), colour(), colour(), shininess()).prop_map(|(a, d, s, n)| {
+    (color(), color(), color(), shininess()).prop_map(|(a, d, s, n)| {
         format!("material(#{{ ambient: {a}, diffuse: {d}, specular: {s}, shininess: {n} }})")
     })
 }
@@ -105,15 +105,15 @@ fn light() -> impl Strategy<Value = String> {
         Just((0.0, 90.0)),
     ];
     prop_oneof![
-        (direction(), colour(), colour()).prop_map(|(d, a, c)| {
+        (direction(), color(), color()).prop_map(|(d, a, c)| {
             format!("directional_light(#{{ direction: {d}, ambient: {a}, color: {c} }});")
         }),
-        (light_position(), attenuation(), colour(), colour()).prop_map(|(p, k, a, c)| {
+        (light_position(), attenuation(), color(), color()).prop_map(|(p, k, a, c)| {
             format!(
                 "point_light(#{{ position: {p}, attenuation: {k}, ambient: {a}, color: {c} }});"
             )
         }),
-        (light_position(), direction(), cone, attenuation(), colour()).prop_map(
+        (light_position(), direction(), cone, attenuation(), color()).prop_map(
             |(p, d, (inner, outer), k, c)| {
                 format!(
                     "spot_light(#{{ position: {p}, direction: {d}, inner: {inner}, outer: {outer}, \
@@ -138,12 +138,7 @@ fn camera() -> impl Strategy<Value = String> {
 }
 
 fn scene() -> impl Strategy<Value = String> {
-    (
-        camera(),
-        prop::collection::vec(object(), 0..4),
-        prop::collection::vec(light(), 1..6),
-        colour(),
-    )
+    (camera(), prop::collection::vec(object(), 0..4), prop::collection::vec(light(), 1..6), color())
         .prop_map(|(camera, objects, lights, ambient)| {
             let mut s =
                 format!("settings(#{{ width: 48, height: 27, ambient: {ambient} }});\n{camera}\n");

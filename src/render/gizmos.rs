@@ -162,7 +162,7 @@ mod tests {
     }
 
     #[test]
-    fn gizmos_keep_the_hue_of_the_diffuse_colour_at_full_brightness() {
+    fn gizmos_keep_the_hue_of_the_diffuse_color_at_full_brightness() {
         let l = light(LightType::Point, DVec3::new(0.2, 0.1, 0.0));
         assert_eq!(gizmo_color(&l), DVec3::new(1.0, 0.5, 0.0));
         assert_eq!(gizmo_color(&light(LightType::Point, DVec3::ZERO)), DVec3::ONE);

@@ -47,9 +47,9 @@ impl Light {
     }
 
     pub fn is_animated(&self) -> bool {
-        let colours =
+        let colors =
             self.ambient.is_animated() || self.diffuse.is_animated() || self.specular.is_animated();
-        colours
+        colors
             || match &self.kind {
                 LightKind::Directional => false,
                 LightKind::Point { attenuation } => attenuation.is_animated(),

@@ -316,15 +316,15 @@ pub fn load_obj(path: &Path) -> Result<ObjLoad, ObjError> {
 
 fn material_from_mtl(m: &tobj::Material) -> Material {
     let default = Material::default();
-    let colour = |c: Option<[f32; 3]>, d: DVec3| {
+    let color = |c: Option<[f32; 3]>, d: DVec3| {
         c.map(|c| DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64))
             .filter(|c| c.is_finite() && c.min_element() >= 0.0)
             .unwrap_or(d)
     };
     Material {
-        ambient: colour(m.ambient, default.ambient),
-        diffuse: colour(m.diffuse, default.diffuse),
-        specular: colour(m.specular, default.specular),
+        ambient: color(m.ambient, default.ambient),
+        diffuse: color(m.diffuse, default.diffuse),
+        specular: color(m.specular, default.specular),
         shininess: m
             .shininess
             .map(f64::from)
@@ -393,7 +393,7 @@ mod tests {
     }
 
     #[test]
-    fn obj_vertex_colours_and_texture_coordinates_are_read_per_vertex() {
+    fn obj_vertex_colors_and_texture_coordinates_are_read_per_vertex() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("tri.obj");
         let obj = "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nvt 0 0\nvt 1 0\nvt 0 1\n\

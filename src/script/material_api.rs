@@ -3,7 +3,7 @@
 use rhai::{Dynamic, Engine, Map, NativeCallContext, Position};
 
 use super::options::{
-    in_range, runtime_error, value_to_colour, value_to_number, Fallible, Options, MAX_SHININESS,
+    in_range, runtime_error, value_to_color, value_to_number, Fallible, Options, MAX_SHININESS,
 };
 use super::{Builder, MaterialHandle, Shared};
 use crate::numbers::Decimal;
@@ -29,9 +29,9 @@ const MAX_BANDS: f64 = 256.0;
 fn set(m: &mut Material, prop: &str, value: &Dynamic) -> Result<(), String> {
     let what = |e: String| format!("`{prop}` {e}");
     match prop {
-        "ambient" => m.ambient = value_to_colour(value).map_err(what)?,
-        "diffuse" => m.diffuse = value_to_colour(value).map_err(what)?,
-        "specular" => m.specular = value_to_colour(value).map_err(what)?,
+        "ambient" => m.ambient = value_to_color(value).map_err(what)?,
+        "diffuse" => m.diffuse = value_to_color(value).map_err(what)?,
+        "specular" => m.specular = value_to_color(value).map_err(what)?,
         "shininess" => {
             let s = value_to_number(value).map_err(what)?;
             in_range("shininess", s, Decimal::new(0.0, MAX_SHININESS))
@@ -57,7 +57,7 @@ fn set(m: &mut Material, prop: &str, value: &Dynamic) -> Result<(), String> {
             })?;
             m.edge = e;
         }
-        "edge_color" => m.edge_color = value_to_colour(value).map_err(what)?,
+        "edge_color" => m.edge_color = value_to_color(value).map_err(what)?,
         "vertex_colors" => {
             m.vertex_colors =
                 value.as_bool().map_err(|_| "`vertex_colors` must be true or false".to_string())?

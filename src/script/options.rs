@@ -10,7 +10,7 @@ use crate::scene::MAX_COORDINATE;
 
 /// Colours and light terms above this are refused, so that sums of products of them stay
 /// finite in 32-bit floats (the shading model only asks that values above 10^4 work; docs/shading-notes.md).
-pub const MAX_COLOUR: f64 = 1e6;
+pub const MAX_COLOR: f64 = 1e6;
 /// Largest accepted specular exponent.
 pub const MAX_SHININESS: f64 = 1e6;
 
@@ -168,11 +168,11 @@ impl Options {
         Ok(Some(n as u32))
     }
 
-    pub fn colour(&mut self, key: &str) -> Fallible<Option<DVec3>> {
+    pub fn color(&mut self, key: &str) -> Fallible<Option<DVec3>> {
         let Some(value) = self.take(key) else {
             return Ok(None);
         };
-        let c = value_to_colour(&value).map_err(|m| self.error(format!("`{key}` {m}")))?;
+        let c = value_to_color(&value).map_err(|m| self.error(format!("`{key}` {m}")))?;
         Ok(Some(c))
     }
 
@@ -211,16 +211,16 @@ pub fn check_finite(n: f64) -> Result<(), String> {
     }
 }
 
-/// A colour value: `rgb(..)`; each component finite, `>= 0` and at most [`MAX_COLOUR`].
-pub fn value_to_colour(value: &Dynamic) -> Result<DVec3, String> {
+/// A colour value: `rgb(..)`; each component finite, `>= 0` and at most [`MAX_COLOR`].
+pub fn value_to_color(value: &Dynamic) -> Result<DVec3, String> {
     let Some(c) = value.clone().try_cast::<Rgb>() else {
         return Err(format!("must be a colour rgb(r, g, b), not {}", describe(value)));
     };
-    check_colour(c.0)?;
+    check_color(c.0)?;
     Ok(c.0)
 }
 
-pub fn check_colour(c: DVec3) -> Result<(), String> {
+pub fn check_color(c: DVec3) -> Result<(), String> {
     let shown = format!("rgb({}, {}, {})", c.x, c.y, c.z);
     if !c.is_finite() {
         return Err(format!("{shown} is not finite"));
@@ -228,8 +228,8 @@ pub fn check_colour(c: DVec3) -> Result<(), String> {
     if c.min_element() < 0.0 {
         return Err(format!("{shown} has a negative component; colours are linear RGB, each >= 0"));
     }
-    if c.max_element() > MAX_COLOUR {
-        return Err(format!("{shown} has a component above the largest allowed, {MAX_COLOUR:e}"));
+    if c.max_element() > MAX_COLOR {
+        return Err(format!("{shown} has a component above the largest allowed, {MAX_COLOR:e}"));
     }
     Ok(())
 }

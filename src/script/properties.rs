@@ -5,7 +5,7 @@ use glam::{DQuat, DVec3};
 use rhai::{Dynamic, Engine, NativeCallContext};
 
 use super::options::{
-    in_range, runtime_error, value_to_colour, value_to_number, value_to_scale, value_to_vec3,
+    in_range, runtime_error, value_to_color, value_to_number, value_to_scale, value_to_vec3,
     Fallible,
 };
 use super::{Builder, MaterialHandle, NodeHandle, Shared};
@@ -17,7 +17,7 @@ use crate::scene::transform::{
 use crate::scene::{Light, LightKind, NodeId, NodeKind, ATTENUATION, CLIP};
 
 pub const TRANSFORM: &[&str] = &["position", "rotation", "scale", "parent"];
-const LIGHT_COLOURS: &[&str] = &["ambient", "diffuse", "specular", "color"];
+const LIGHT_COLORS: &[&str] = &["ambient", "diffuse", "specular", "color"];
 /// Every settable node property, for registering `h.prop = value`.
 const ALL: &[&str] = &[
     "position",
@@ -42,7 +42,7 @@ const ALL: &[&str] = &[
 
 /// A light's own properties, every one of them settable and keyable.
 fn light_properties(light: &Light) -> Vec<&'static str> {
-    let mut props = LIGHT_COLOURS.to_vec();
+    let mut props = LIGHT_COLORS.to_vec();
     props.extend_from_slice(match light.kind {
         LightKind::Directional => &["direction"],
         LightKind::Point { .. } => &["attenuation"],
@@ -98,7 +98,7 @@ fn parse(kind: &NodeKind, prop: &str, value: &Dynamic) -> Result<Value, String> 
         "rotation" => Value::Rotation(quat_from_euler_degrees(value_to_vec3(value).map_err(what)?)),
         "scale" => Value::Vector(value_to_scale(value).map_err(what)?),
         "ambient" | "diffuse" | "specular" | "color" => {
-            Value::Vector(value_to_colour(value).map_err(what)?)
+            Value::Vector(value_to_color(value).map_err(what)?)
         }
         "direction" => {
             let d = value_to_vec3(value).map_err(what)?;
@@ -226,9 +226,9 @@ pub fn apply(b: &mut Builder, id: NodeId, prop: &str, value: &Dynamic) -> Result
         ("position", Value::Vector(v)) => node.transform.position.base = v,
         ("scale", Value::Vector(v)) => node.transform.scale.base = v,
         ("rotation" | "direction", Value::Rotation(q)) => node.transform.rotation.base = q,
-        (colour @ ("ambient" | "diffuse" | "specular" | "color"), Value::Vector(c)) => {
+        (color @ ("ambient" | "diffuse" | "specular" | "color"), Value::Vector(c)) => {
             let light = light_mut(&mut node.kind).ok_or("not a light")?;
-            match colour {
+            match color {
                 "ambient" => light.ambient.base = c,
                 "diffuse" => light.diffuse.base = c,
                 "specular" => light.specular.base = c,

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use glam::DVec3;
 use rhai::{Dynamic, Engine, FnPtr, Map, NativeCallContext, Position};
 
-use super::options::{runtime_error, value_to_colour, Fallible, Options};
+use super::options::{runtime_error, value_to_color, Fallible, Options};
 use super::properties::{self, TRANSFORM};
 use super::values::Vec3;
 use super::{Builder, MaterialHandle, NodeHandle, Shared};
@@ -114,10 +114,10 @@ fn settings(b: &mut Builder, map: Map, pos: Position) -> Fallible<()> {
             MAX_FRAMES as f64 / s.fps
         )));
     }
-    if let Some(c) = o.colour("background")? {
+    if let Some(c) = o.color("background")? {
         s.background = c;
     }
-    if let Some(c) = o.colour("ambient")? {
+    if let Some(c) = o.color("ambient")? {
         s.ambient = c;
     }
     if let Some(e) = o.string("encoding")? {
@@ -249,7 +249,7 @@ fn paint(ctx: &NativeCallContext, b: &Shared, id: NodeId, f: &FnPtr) -> Fallible
         let p = Vec3(DVec3::from(mesh.positions[i].map(f64::from)));
         let n = Vec3(DVec3::from(mesh.normals[i].map(f64::from)));
         let value: Dynamic = f.call_within_context(ctx, (p, n))?;
-        let c = value_to_colour(&value).map_err(|m| {
+        let c = value_to_color(&value).map_err(|m| {
             error(format!(
                 "the function must return a colour (rgb(r, g, b)); for vertex {i} it gave {m}"
             ))

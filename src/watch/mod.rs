@@ -386,7 +386,6 @@ fn changed_renderer(
     })
 }
 
-
 /// What changed for the renderer: the scene, the shader's text.
 #[derive(Clone, Copy)]
 struct RendererChange {

@@ -301,12 +301,12 @@ impl PixelShading<'_> {
         let mut mixed = false;
         let mut near = false;
         for fragment in &self.fragments[p * self.samples..(p + 1) * self.samples] {
-            let (seen, colour) = match fragment {
+            let (seen, color) = match fragment {
                 None => (Coverage::Background, self.frame.background),
                 Some(f) => {
                     let tri = &self.screen[f.index as usize];
                     let key = self.first_triangle[tri.object as usize] + tri.triangle;
-                    let colour = match shaded.iter().find(|(k, _)| *k == key) {
+                    let color = match shaded.iter().find(|(k, _)| *k == key) {
                         Some((_, c)) => *c,
                         None => {
                             let (c, n) = self.shade(tri, key, centre);
@@ -315,12 +315,12 @@ impl PixelShading<'_> {
                             c
                         }
                     };
-                    (Coverage::Surface { object: tri.object, triangle: tri.triangle }, colour)
+                    (Coverage::Surface { object: tri.object, triangle: tri.triangle }, color)
                 }
             };
             mixed |= first.is_some_and(|f| f != seen);
             first.get_or_insert(seen);
-            sum += colour;
+            sum += color;
         }
         let coverage = if mixed { Coverage::Mixed } else { first.unwrap_or(Coverage::Background) };
         (sum / self.samples as f64, coverage, near)

@@ -163,13 +163,13 @@ pub fn light_contribution(light: &LightState, m: &Material, s: &Surfel) -> DVec3
 /// The colour of a surfel: scene ambient plus every light, then toon shading's edge
 /// darkening where `N.V < edge`.
 pub fn shade(lights: &[LightState], scene_ambient: DVec3, m: &Material, s: &Surfel) -> DVec3 {
-    let mut colour = m.ambient * scene_ambient;
+    let mut color = m.ambient * scene_ambient;
     for light in lights {
-        colour += light_contribution(light, m, s);
+        color += light_contribution(light, m, s);
     }
     match m.toon() {
-        Some((_, edge, edge_colour)) if s.normal.dot(s.view) < edge => colour * edge_colour,
-        _ => colour,
+        Some((_, edge, edge_color)) if s.normal.dot(s.view) < edge => color * edge_color,
+        _ => color,
     }
 }
 
