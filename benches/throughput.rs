@@ -577,7 +577,7 @@ fn eight_bit_target_codes(root: &Path) {
             adapter = ctx.describe();
             let mut float =
                 GpuRenderer::with_skips(ctx.clone(), &scene, &shader, Skips::default()).unwrap();
-            let srgb = scene.settings.encoding == footlight::scene::Encoding::Srgb;
+            let srgb = scene.settings.encoding == footlight::image::Encoding::Srgb;
             let mut eight = GpuRenderer::with_precision(
                 ctx,
                 &scene,

@@ -6,9 +6,10 @@ use std::fmt;
 
 use glam::DVec3;
 
+use crate::image::Encoding;
 use crate::image::{encode_channel, ImageF32};
 use crate::render::reference::{Coverage, ReferenceImage};
-use crate::scene::{Encoding, FrameState, Scene};
+use crate::scene::{FrameState, Scene};
 
 /// Thresholds a comparison must meet.
 #[derive(Clone, Copy, Debug, PartialEq)]

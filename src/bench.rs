@@ -15,10 +15,11 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use crate::image::Encoding;
 use crate::image::ImageF32;
 use crate::render::gpu::{BackendChoice, GpuContext, GpuRenderer, Precision, ShaderSource, Skips};
 use crate::render::reference::ReferenceRenderer;
-use crate::scene::{Encoding, Scene};
+use crate::scene::Scene;
 use crate::script::{load_scene, ScriptLimits};
 use crate::{Error, Result};
 

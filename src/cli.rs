@@ -7,10 +7,10 @@ use std::time::Duration;
 use clap::{Args, Parser, Subcommand};
 
 use crate::accuracy::Tolerances;
+use crate::image::Encoding;
 use crate::numbers::{self, Decimal, Whole, MAX_IMAGE_SIDE};
 use crate::output::{Compression, Format};
 use crate::render::gpu::{BackendChoice, Hidden, Skips};
-use crate::scene::Encoding;
 use crate::script::ScriptLimits;
 
 /// Render lit, animated Rhai scenes offscreen through a wgpu Phong pipeline.

@@ -1,6 +1,16 @@
 //! Linear float images, as renderers produce them, and their 8-bit encodings.
 
-use crate::scene::Encoding;
+/// How linear colours become 8-bit values (docs/shading-notes.md, "Images"). A scene's
+/// settings choose one; it belongs here, with the images it encodes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Encoding {
+    /// IEC 61966-2-1 transfer function, then quantization.
+    #[default]
+    Srgb,
+    /// Quantization of the clamped linear value, as a classic OpenGL program shows it.
+    Linear,
+}
 
 /// A linear RGB image in 32-bit float, row 0 at the top.
 #[derive(Clone, Debug, PartialEq)]

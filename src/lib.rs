@@ -18,6 +18,10 @@ pub mod numbers;
 /// WGSL as text: parsed and validated with naga, no device needed.
 pub mod shader;
 
+/// Linear float images and their encodings (a scene's settings choose one; renderers
+/// produce them; output encodes them).
+pub mod image;
+
 // The layers, in the order a frame passes through them.
 /// Rhai: runs a script, checks every value, builds the scene.
 pub mod script;
@@ -27,9 +31,6 @@ pub mod scene;
 
 /// The wgpu pipeline, the f64 CPU reference, and the choice between them.
 pub mod render;
-
-/// Linear float images and their 8-bit and 16-bit encodings.
-pub mod image;
 
 /// Frame files (atomic), the encoder pool and writer, the manifest.
 pub mod output;

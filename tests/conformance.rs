@@ -102,7 +102,7 @@ macro_rules! conformance {
 conformance!(
     attenuation,
     back_faces,
-    bright_colors,
+    bright_colours,
     directional,
     far_from_origin,
     hierarchy,

@@ -193,7 +193,7 @@ fn handles_change_their_object_after_it_is_made() {
     assert!(close(scene.materials[material].diffuse, DVec3::Y));
     assert!(close(object_position(&scene, 0), DVec3::new(0.0, 3.0, 0.0)));
     let light = &scene.frame(0).unwrap().lights[0];
-    assert_eq!((light.inner, light.outer), (35.0, 40.0));
+    assert_eq!((light.inner, light.outer), (35f64.to_radians(), 40f64.to_radians()));
 }
 
 // ---- Errors: every rejection of scripting.md, with its message and position. ----

@@ -7,8 +7,8 @@
 
 mod common;
 
+use footlight::image::Encoding;
 use footlight::image::{encode_channel, ImageF32};
-use footlight::scene::Encoding;
 use glam::DVec3;
 
 const SIZE: u32 = 64;

@@ -7,8 +7,8 @@ use glam::DVec3;
 
 use crate::accuracy::{compare, difference_image};
 use crate::cli::CompareArgs;
+use crate::image::Encoding;
 use crate::output::{encode_png, read_image, write_atomic};
-use crate::scene::Encoding;
 
 pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
     let encoding = args.encoding.encoding();

@@ -7,9 +7,9 @@ use std::path::{Path, PathBuf};
 
 use image::ImageEncoder;
 
+use crate::image::Encoding;
 use crate::image::ImageF32;
 pub use crate::render::frames::AdapterRecord;
-use crate::scene::Encoding;
 use crate::{Error, Result};
 
 /// How frames are written.

@@ -94,11 +94,11 @@ fn octahedron(centre: DVec3, r: f64, segment: &mut impl FnMut(DVec3, DVec3)) {
 fn cone(
     apex: DVec3,
     direction: DVec3,
-    half_angle_degrees: f64,
+    half_angle: f64,
     length: f64,
     segment: &mut impl FnMut(DVec3, DVec3),
 ) {
-    let angle = half_angle_degrees.clamp(0.0, WIDEST_CONE_DEGREES).to_radians();
+    let angle = half_angle.clamp(0.0, WIDEST_CONE_DEGREES.to_radians());
     let (u, v) = basis(direction);
     let centre = apex + direction * length;
     let radius = length * angle.tan();
@@ -156,8 +156,8 @@ mod tests {
             diffuse,
             specular: DVec3::ZERO,
             attenuation: DVec3::X,
-            inner: 20.0,
-            outer: 30.0,
+            inner: 20f64.to_radians(),
+            outer: 30f64.to_radians(),
         }
     }
 

@@ -2,9 +2,11 @@
 //! This is everything a renderer needs for one frame, and two frames that compare equal
 //! (ignoring their index and time) are the same picture.
 
+use std::f64::consts::FRAC_PI_2;
+
 use glam::{DMat4, DQuat, DVec3};
 
-use super::{LightKind, MaterialId, MeshId, Node, NodeId, NodeKind, Scene, MAX_WORLD};
+use super::{LightParams, MaterialId, MeshId, Node, NodeId, NodeKind, Scene, MAX_WORLD};
 use crate::{Error, Result};
 
 #[derive(Clone, Debug, PartialEq)]
@@ -46,6 +48,7 @@ pub struct ObjectState {
     pub model: DMat4,
 }
 
+/// A light's type: directional, point or spot (with its parameters: [`super::LightParams`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LightType {
     Directional,
@@ -66,7 +69,9 @@ pub struct LightState {
     pub specular: DVec3,
     /// `(kc, kl, kq)`; `(1, 0, 0)` for directional lights.
     pub attenuation: DVec3,
-    /// Half-angles in degrees (spot lights; 90 otherwise).
+    /// Half-angles in radians (spot lights; a right angle otherwise). The scene keeps the
+    /// script's degrees, so a script reads back what it set; frames are in radians, and
+    /// this is the one place they are converted.
     pub inner: f64,
     pub outer: f64,
 }
@@ -137,13 +142,16 @@ impl Scene {
                         .or_else(|| (largest > 0.0).then(|| (along / largest).try_normalize())?)
                         .unwrap_or_else(|| world_rotation(nodes, id, time) * DVec3::NEG_Z);
                     let (kind, attenuation, inner, outer) = match &light.kind {
-                        LightKind::Directional => {
-                            (LightType::Directional, DVec3::new(1.0, 0.0, 0.0), 90.0, 90.0)
+                        LightParams::Directional => (
+                            LightType::Directional,
+                            DVec3::new(1.0, 0.0, 0.0),
+                            FRAC_PI_2,
+                            FRAC_PI_2,
+                        ),
+                        LightParams::Point { attenuation } => {
+                            (LightType::Point, attenuation.at(time), FRAC_PI_2, FRAC_PI_2)
                         }
-                        LightKind::Point { attenuation } => {
-                            (LightType::Point, attenuation.at(time), 90.0, 90.0)
-                        }
-                        LightKind::Spot { attenuation, inner, outer } => {
+                        LightParams::Spot { attenuation, inner, outer } => {
                             let (inner, outer) = (inner.at(time), outer.at(time));
                             if inner > outer {
                                 return Err(Error::located(
@@ -155,7 +163,12 @@ impl Scene {
                                     ),
                                 ));
                             }
-                            (LightType::Spot, attenuation.at(time), inner, outer)
+                            (
+                                LightType::Spot,
+                                attenuation.at(time),
+                                inner.to_radians(),
+                                outer.to_radians(),
+                            )
                         }
                     };
                     lights.push(LightState {

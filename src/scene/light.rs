@@ -3,16 +3,21 @@
 
 use glam::DVec3;
 
+use super::frame::LightType;
 use super::keys::Animated;
 
+/// A light's type with the parameters only that type has, as the script set and keyed
+/// them. The type alone is [`LightType`] (what a frame and the shader need);
+/// [`LightParams::light_type`] gives it.
 #[derive(Clone, Debug, PartialEq)]
-pub enum LightKind {
+pub enum LightParams {
     Directional,
     /// `attenuation` is `(kc, kl, kq)`: `a = 1 / (kc + kl*d + kq*d^2)`, `d` in scene units.
     Point {
         attenuation: Animated<DVec3>,
     },
-    /// `inner` and `outer` are half-angles in degrees, `0 <= inner <= outer <= 90`.
+    /// `inner` and `outer` are half-angles in degrees as the script gave them (a script
+    /// reads back what it set), `0 <= inner <= outer <= 90`; frames hold them in radians.
     Spot {
         attenuation: Animated<DVec3>,
         inner: Animated<f64>,
@@ -20,16 +25,26 @@ pub enum LightKind {
     },
 }
 
+impl LightParams {
+    pub fn light_type(&self) -> LightType {
+        match self {
+            LightParams::Directional => LightType::Directional,
+            LightParams::Point { .. } => LightType::Point,
+            LightParams::Spot { .. } => LightType::Spot,
+        }
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Light {
-    pub kind: LightKind,
+    pub kind: LightParams,
     pub ambient: Animated<DVec3>,
     pub diffuse: Animated<DVec3>,
     pub specular: Animated<DVec3>,
 }
 
 impl Light {
-    pub fn new(kind: LightKind) -> Self {
+    pub fn new(kind: LightParams) -> Self {
         Self {
             kind,
             ambient: Animated::new(DVec3::ZERO),
@@ -40,9 +55,9 @@ impl Light {
 
     pub fn type_name(&self) -> &'static str {
         match self.kind {
-            LightKind::Directional => "directional_light",
-            LightKind::Point { .. } => "point_light",
-            LightKind::Spot { .. } => "spot_light",
+            LightParams::Directional => "directional_light",
+            LightParams::Point { .. } => "point_light",
+            LightParams::Spot { .. } => "spot_light",
         }
     }
 
@@ -51,9 +66,9 @@ impl Light {
             self.ambient.is_animated() || self.diffuse.is_animated() || self.specular.is_animated();
         colors
             || match &self.kind {
-                LightKind::Directional => false,
-                LightKind::Point { attenuation } => attenuation.is_animated(),
-                LightKind::Spot { attenuation, inner, outer } => {
+                LightParams::Directional => false,
+                LightParams::Point { attenuation } => attenuation.is_animated(),
+                LightParams::Spot { attenuation, inner, outer } => {
                     attenuation.is_animated() || inner.is_animated() || outer.is_animated()
                 }
             }
@@ -64,9 +79,9 @@ impl Light {
         let mut spans: Vec<_> =
             [&self.ambient, &self.diffuse, &self.specular].iter().map(|c| c.track.span()).collect();
         match &self.kind {
-            LightKind::Directional => {}
-            LightKind::Point { attenuation } => spans.push(attenuation.track.span()),
-            LightKind::Spot { attenuation, inner, outer } => {
+            LightParams::Directional => {}
+            LightParams::Point { attenuation } => spans.push(attenuation.track.span()),
+            LightParams::Spot { attenuation, inner, outer } => {
                 spans.extend([attenuation.track.span(), inner.track.span(), outer.track.span()])
             }
         }

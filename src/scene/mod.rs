@@ -15,24 +15,14 @@ use glam::DVec3;
 
 pub use frame::{CameraState, FrameState, LightState, ObjectState};
 pub use keys::{Animated, Interpolation, Track};
-pub use light::{Light, LightKind};
+pub use light::{Light, LightParams};
 pub use material::{Material, Shading};
 pub use mesh::Mesh;
 pub use transform::Transform;
 
+use crate::image::Encoding;
 use crate::numbers::{Decimal, MAX_FRAMES};
 use crate::SourceLoc;
-
-/// How linear colours become 8-bit values (docs/shading-notes.md, "Images").
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Encoding {
-    /// IEC 61966-2-1 transfer function, then quantization.
-    #[default]
-    Srgb,
-    /// Quantization of the clamped linear value, as a classic OpenGL program shows it.
-    Linear,
-}
 
 /// Scene-wide settings, from `settings(#{..})`. Defaults are documented in docs/scripting.md.
 #[derive(Clone, Debug, PartialEq)]

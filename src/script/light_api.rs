@@ -9,19 +9,19 @@ use super::scene_api::apply_remaining;
 use super::{Builder, NodeHandle, Shared};
 use crate::scene::keys::Animated;
 use crate::scene::transform::quat_from_direction;
-use crate::scene::{Light, LightKind, NodeKind};
+use crate::scene::{Light, LightParams, NodeKind};
 
 /// Defaults: white diffuse and specular, no ambient, pointing straight down, attenuation
 /// (1, 0, 0) (none), a spot cone of 20 to 30 degrees.
 fn light(b: &mut Builder, func: &'static str, map: Map, pos: Position) -> Fallible<NodeHandle> {
-    let (kind, own): (LightKind, &[&str]) = match func {
-        "directional_light" => (LightKind::Directional, &["direction"]),
+    let (kind, own): (LightParams, &[&str]) = match func {
+        "directional_light" => (LightParams::Directional, &["direction"]),
         "point_light" => (
-            LightKind::Point { attenuation: Animated::new(DVec3::new(1.0, 0.0, 0.0)) },
+            LightParams::Point { attenuation: Animated::new(DVec3::new(1.0, 0.0, 0.0)) },
             &["attenuation"],
         ),
         _ => (
-            LightKind::Spot {
+            LightParams::Spot {
                 attenuation: Animated::new(DVec3::new(1.0, 0.0, 0.0)),
                 inner: Animated::new(20.0),
                 outer: Animated::new(30.0),
@@ -42,7 +42,7 @@ fn light(b: &mut Builder, func: &'static str, map: Map, pos: Position) -> Fallib
     if o.has("color") && (o.has("diffuse") || o.has("specular")) {
         return Err(o.error("`color` sets diffuse and specular; give it or them, not both"));
     }
-    let directed = !matches!(kind, LightKind::Point { .. });
+    let directed = !matches!(kind, LightParams::Point { .. });
     let id = b.add_node(func, pos, NodeKind::Light(Light::new(kind)));
     if directed {
         b.scene.nodes[id].transform.rotation.base = quat_from_direction(DVec3::NEG_Y);

@@ -14,7 +14,7 @@ use crate::scene::keys::{Animated, Interpolation};
 use crate::scene::transform::{
     euler_degrees_from_quat, quat_from_direction, quat_from_euler_degrees,
 };
-use crate::scene::{Light, LightKind, NodeId, NodeKind, ATTENUATION, CLIP};
+use crate::scene::{Light, LightParams, NodeId, NodeKind, ATTENUATION, CLIP};
 
 pub const TRANSFORM: &[&str] = &["position", "rotation", "scale", "parent"];
 const LIGHT_COLORS: &[&str] = &["ambient", "diffuse", "specular", "color"];
@@ -44,9 +44,9 @@ const ALL: &[&str] = &[
 fn light_properties(light: &Light) -> Vec<&'static str> {
     let mut props = LIGHT_COLORS.to_vec();
     props.extend_from_slice(match light.kind {
-        LightKind::Directional => &["direction"],
-        LightKind::Point { .. } => &["attenuation"],
-        LightKind::Spot { .. } => &["direction", "attenuation", "inner", "outer"],
+        LightParams::Directional => &["direction"],
+        LightParams::Point { .. } => &["attenuation"],
+        LightParams::Spot { .. } => &["direction", "attenuation", "inner", "outer"],
     });
     props
 }
@@ -240,13 +240,13 @@ pub fn apply(b: &mut Builder, id: NodeId, prop: &str, value: &Dynamic) -> Result
         }
         ("attenuation", Value::Vector(a)) => match &mut node.kind {
             NodeKind::Light(Light {
-                kind: LightKind::Point { attenuation } | LightKind::Spot { attenuation, .. },
+                kind: LightParams::Point { attenuation } | LightParams::Spot { attenuation, .. },
                 ..
             }) => attenuation.base = a,
             _ => return Err("only point and spot lights have attenuation".into()),
         },
         (angle @ ("inner" | "outer"), Value::Number(n)) => match &mut node.kind {
-            NodeKind::Light(Light { kind: LightKind::Spot { inner, outer, .. }, .. }) => {
+            NodeKind::Light(Light { kind: LightParams::Spot { inner, outer, .. }, .. }) => {
                 if angle == "inner" {
                     inner.base = n
                 } else {
@@ -298,11 +298,11 @@ fn drop_keys(node: &mut crate::scene::Node, prop: &str) {
             }
             match (&mut light.kind, prop) {
                 (
-                    LightKind::Point { attenuation } | LightKind::Spot { attenuation, .. },
+                    LightParams::Point { attenuation } | LightParams::Spot { attenuation, .. },
                     "attenuation",
                 ) => attenuation.track = Default::default(),
-                (LightKind::Spot { inner, .. }, "inner") => inner.track = Default::default(),
-                (LightKind::Spot { outer, .. }, "outer") => outer.track = Default::default(),
+                (LightParams::Spot { inner, .. }, "inner") => inner.track = Default::default(),
+                (LightParams::Spot { outer, .. }, "outer") => outer.track = Default::default(),
                 _ => {}
             }
         }
@@ -323,7 +323,7 @@ fn drop_keys(node: &mut crate::scene::Node, prop: &str) {
 /// camera's near plane before its far plane.
 pub fn validate(b: &Builder, id: NodeId) -> Result<(), String> {
     match &b.scene.nodes[id].kind {
-        NodeKind::Light(Light { kind: LightKind::Spot { inner, outer, .. }, .. })
+        NodeKind::Light(Light { kind: LightParams::Spot { inner, outer, .. }, .. })
             if inner.base > outer.base =>
         {
             Err(format!(
@@ -366,13 +366,13 @@ pub fn get(b: &Builder, id: NodeId, prop: &str) -> Result<Dynamic, String> {
         ("specular", Some(l), _) => Dynamic::from(Rgb(now(&l.specular, time))),
         ("direction", Some(_), _) => Dynamic::from(Vec3(now(&t.rotation, time) * DVec3::NEG_Z)),
         ("attenuation", Some(l), _) => match &l.kind {
-            LightKind::Point { attenuation } | LightKind::Spot { attenuation, .. } => {
+            LightParams::Point { attenuation } | LightParams::Spot { attenuation, .. } => {
                 Dynamic::from(Vec3(now(attenuation, time)))
             }
-            LightKind::Directional => return Err("a directional light has no attenuation".into()),
+            LightParams::Directional => return Err("a directional light has no attenuation".into()),
         },
         ("inner" | "outer", Some(l), _) => match &l.kind {
-            LightKind::Spot { inner, outer, .. } => {
+            LightParams::Spot { inner, outer, .. } => {
                 Dynamic::from(now(if prop == "inner" { inner } else { outer }, time))
             }
             _ => return Err(format!("only spot lights have `{prop}`")),
@@ -455,14 +455,14 @@ pub fn key(
                     light.specular.track.insert(time, v, interpolation);
                 }
                 _ => match &mut light.kind {
-                    LightKind::Point { attenuation } | LightKind::Spot { attenuation, .. } => {
+                    LightParams::Point { attenuation } | LightParams::Spot { attenuation, .. } => {
                         attenuation.track.insert(time, v, interpolation)
                     }
-                    LightKind::Directional => {}
+                    LightParams::Directional => {}
                 },
             },
             (NodeKind::Light(light), Value::Number(n)) => {
-                if let LightKind::Spot { inner, outer, .. } = &mut light.kind {
+                if let LightParams::Spot { inner, outer, .. } = &mut light.kind {
                     let angle = if prop == "inner" { inner } else { outer };
                     angle.track.insert(time, n, interpolation);
                 }

@@ -10,10 +10,11 @@ use super::options::{runtime_error, value_to_color, Fallible, Options};
 use super::properties::{self, TRANSFORM};
 use super::values::Vec3;
 use super::{Builder, MaterialHandle, NodeHandle, Shared};
+use crate::image::Encoding;
 use crate::numbers::{MAX_FRAMES, MAX_IMAGE_SIDE};
 use crate::scene::mesh::{load_obj, Mesh};
 use crate::scene::transform::look_at_rotation;
-use crate::scene::{self as scene_mod, Curved, Encoding, MaterialId, NodeId, NodeKind, ObjAsset};
+use crate::scene::{self as scene_mod, Curved, MaterialId, NodeId, NodeKind, ObjAsset};
 
 /// Most segments or rings of a tessellated primitive.
 const MAX_TESSELLATION: u32 = 4096;

@@ -10,7 +10,8 @@ use super::pipeline::{
 };
 use super::resources::size_error;
 use super::{GpuContext, Hidden, Skips};
-use crate::scene::{LightKind, MaterialShader, NodeKind, Scene};
+use crate::scene::frame::LightType;
+use crate::scene::{MaterialShader, NodeKind, Scene};
 use crate::shader::ShaderSource;
 use crate::Result;
 
@@ -43,7 +44,7 @@ impl PipelineKey {
         let precision = match precision {
             // The codes of the scene's encoding.
             Precision::Unorm8 { .. } => {
-                Precision::Unorm8 { srgb: settings.encoding == crate::scene::Encoding::Srgb }
+                Precision::Unorm8 { srgb: settings.encoding == crate::image::Encoding::Srgb }
             }
             p => p,
         };
@@ -97,10 +98,10 @@ fn light_counts(scene: &Scene) -> LightCounts {
     let mut counts = LightCounts::default();
     for node in &scene.nodes {
         if let NodeKind::Light(light) = &node.kind {
-            match light.kind {
-                LightKind::Directional => counts.directional += 1,
-                LightKind::Point { .. } => counts.point += 1,
-                LightKind::Spot { .. } => counts.spot += 1,
+            match light.kind.light_type() {
+                LightType::Directional => counts.directional += 1,
+                LightType::Point => counts.point += 1,
+                LightType::Spot => counts.spot += 1,
             }
         }
     }

@@ -181,8 +181,8 @@ mod tests {
             diffuse: DVec3::splat(0.8),
             specular: DVec3::splat(0.2),
             attenuation: DVec3::new(1.0, 0.0, 4.0),
-            inner: 90.0,
-            outer: 90.0,
+            inner: std::f64::consts::FRAC_PI_2,
+            outer: std::f64::consts::FRAC_PI_2,
         }
     }
 

@@ -57,7 +57,7 @@ impl LightRaw {
     /// The light relative to the camera at `eye` (positions are camera-relative on the GPU).
     pub fn from_state(light: &LightState, eye: DVec3) -> Self {
         let (cos_inner, cos_outer) = match light.kind {
-            LightType::Spot => (light.inner.to_radians().cos(), light.outer.to_radians().cos()),
+            LightType::Spot => (light.inner.cos(), light.outer.cos()),
             _ => (0.0, 0.0),
         };
         LightRaw {

@@ -468,7 +468,7 @@ mod tests {
     #[test]
     fn eight_bit_targets_decode_to_values_that_encode_to_the_same_codes() {
         for (srgb, encoding) in
-            [(true, crate::scene::Encoding::Srgb), (false, crate::scene::Encoding::Linear)]
+            [(true, crate::image::Encoding::Srgb), (false, crate::image::Encoding::Linear)]
         {
             let rows: Vec<u8> = (0..=255u8).flat_map(|c| [c, c, c, 255]).collect();
             let pixels = decode_pixels(&rows, ColorTarget::Unorm8 { srgb });

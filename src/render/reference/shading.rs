@@ -79,8 +79,8 @@ fn attenuation(k: DVec3, d: f64) -> f64 {
 /// The spot cone factor for a light whose direction is `direction` (unit).
 fn spot_factor(light: &LightState, l: DVec3) -> f64 {
     let cos_phi = l.dot(-light.direction);
-    let cos_inner = light.inner.to_radians().cos();
-    let cos_outer = light.outer.to_radians().cos();
+    let cos_inner = light.inner.cos();
+    let cos_outer = light.outer.cos();
     let width = cos_inner - cos_outer;
     if light.inner == light.outer || width <= 0.0 {
         if cos_phi >= cos_outer {
@@ -127,8 +127,8 @@ pub fn near_discontinuity(light: &LightState, m: &Material, s: &Surfel) -> bool 
         }
     }
     if light.kind == LightType::Spot {
-        let cos_inner = light.inner.to_radians().cos();
-        let cos_outer = light.outer.to_radians().cos();
+        let cos_inner = light.inner.cos();
+        let cos_outer = light.outer.cos();
         let width = cos_inner - cos_outer;
         if width < 1e-3 {
             let cos_phi = l.dot(-light.direction);
@@ -202,8 +202,8 @@ mod tests {
             diffuse: DVec3::ONE,
             specular: DVec3::ONE,
             attenuation: DVec3::new(2.0, 1.0, 1.0),
-            inner: 90.0,
-            outer: 90.0,
+            inner: std::f64::consts::FRAC_PI_2,
+            outer: std::f64::consts::FRAC_PI_2,
         };
         let m = Material::default();
         let s = Surfel { position: DVec3::ZERO, normal: DVec3::Y, view: DVec3::Y };
