@@ -13,12 +13,7 @@ fn footlight(args: &[&str], dir: &Path) -> Output {
 
 /// Runs the binary with extra environment variables.
 fn footlight_with(args: &[&str], dir: &Path, env: &[(&str, &str)]) -> Output {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_footlight"));
-    command.args(args).current_dir(dir);
-    for (key, value) in env {
-        command.env(key, value);
-    }
-    command.output().expect("footlight runs")
+    common::run_footlight(args, dir, env)
 }
 
 /// The Vulkan loader pointed at a driver that does not exist: no Vulkan adapter remains.
@@ -26,7 +21,7 @@ const NO_VULKAN: [(&str, &str); 2] =
     [("VK_DRIVER_FILES", "/nonexistent/icd.json"), ("VK_ICD_FILENAMES", "/nonexistent/icd.json")];
 
 fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
+    common::stderr_of(o)
 }
 
 fn backend() -> &'static str {

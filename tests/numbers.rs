@@ -7,8 +7,7 @@ mod common;
 
 use std::any::TypeId;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::PathBuf;
 
 use clap::{CommandFactory, Parser};
 use footlight::cli::{Cli, SkipList};
@@ -209,18 +208,7 @@ fn every_numeric_flag_refuses_what_is_out_of_range_naming_the_flag_and_its_range
 // ---------------------------------------------------------------------------------------
 // The regressions the issue lists, through the binary.
 
-fn footlight(args: &[&str], dir: &Path, env: &[(&str, &str)]) -> Output {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_footlight"));
-    command.args(args).current_dir(dir).env_remove("RUST_BACKTRACE");
-    for (key, value) in env {
-        command.env(key, value);
-    }
-    command.output().expect("footlight runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use common::{run_footlight as footlight, stderr_of as stderr};
 
 const TINY: &str = "settings(#{ width: 16, height: 16 });\ncamera(#{});\nlet c = cube(#{});\n";
 
@@ -760,11 +748,7 @@ proptest! {
     #![proptest_config(ProptestConfig {
         cases: std::env::var("PROPTEST_CASES").ok().and_then(|n| n.parse().ok()).unwrap_or(1500),
         failure_persistence: None,
-        rng_seed: match std::env::var("PROPTEST_RNG_SEED").as_deref() {
-            Ok("random") => proptest::test_runner::RngSeed::Random,
-            Ok(n) => proptest::test_runner::RngSeed::Fixed(n.parse().unwrap_or(2026)),
-            Err(_) => proptest::test_runner::RngSeed::Fixed(2026),
-        },
+        rng_seed: common::proptest_seed(),
         ..ProptestConfig::default()
     })]
 

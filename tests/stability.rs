@@ -199,11 +199,7 @@ proptest! {
     #![proptest_config(ProptestConfig {
         cases: 48,
         failure_persistence: None,
-        rng_seed: match std::env::var("PROPTEST_RNG_SEED").as_deref() {
-            Ok("random") => proptest::test_runner::RngSeed::Random,
-            Ok(n) => proptest::test_runner::RngSeed::Fixed(n.parse().unwrap_or(2026)),
-            Err(_) => proptest::test_runner::RngSeed::Fixed(2026),
-        },
+        rng_seed: common::proptest_seed(),
         ..ProptestConfig::default()
     })]
 

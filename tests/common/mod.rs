@@ -61,6 +61,32 @@ impl TestProject {
     }
 }
 
+/// Runs the footlight binary in `dir`, with extra environment variables. `RUST_BACKTRACE`
+/// is unset (unless `env` sets it), so the messages are those a user sees by default.
+pub fn run_footlight(args: &[&str], dir: &Path, env: &[(&str, &str)]) -> std::process::Output {
+    let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_footlight"));
+    command.args(args).current_dir(dir).env_remove("RUST_BACKTRACE");
+    for (key, value) in env {
+        command.env(key, value);
+    }
+    command.output().expect("footlight runs")
+}
+
+/// A finished run's stderr, as text.
+pub fn stderr_of(o: &std::process::Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// The seed of the property tests: fixed (2026) so CI is deterministic;
+/// `PROPTEST_RNG_SEED=random` (or a number) explores.
+pub fn proptest_seed() -> proptest::test_runner::RngSeed {
+    match std::env::var("PROPTEST_RNG_SEED").as_deref() {
+        Ok("random") => proptest::test_runner::RngSeed::Random,
+        Ok(n) => proptest::test_runner::RngSeed::Fixed(n.parse().unwrap_or(2026)),
+        Err(_) => proptest::test_runner::RngSeed::Fixed(2026),
+    }
+}
+
 /// The backend GPU tests use: `FOOTLIGHT_TEST_BACKEND` = vulkan | gl | auto (default).
 pub fn test_backend() -> BackendChoice {
     match std::env::var("FOOTLIGHT_TEST_BACKEND").as_deref() {
