@@ -120,6 +120,16 @@ pub enum Error {
     Internal(String),
 }
 
+/// What a panic carried (its message), for the internal-error reports of the panic hook,
+/// the script runner and watch.
+pub fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "(no message)".into())
+}
+
 impl Error {
     pub fn located(loc: SourceLoc, message: impl Into<String>) -> Self {
         Error::Located(LocatedError::new(loc, message))

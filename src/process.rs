@@ -59,12 +59,7 @@ pub fn report_panics_as_bugs() {
         if REPORTED.swap(true, std::sync::atomic::Ordering::SeqCst) {
             return;
         }
-        let message = info
-            .payload()
-            .downcast_ref::<&str>()
-            .map(|s| s.to_string())
-            .or_else(|| info.payload().downcast_ref::<String>().cloned())
-            .unwrap_or_else(|| "(no message)".into());
+        let message = crate::error::panic_text(info.payload());
         let place = info.location().map(|l| format!(" at {}:{}", l.file(), l.line()));
         let backtrace = std::backtrace::Backtrace::capture();
         let hint = match backtrace.status() {

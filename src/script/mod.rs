@@ -20,7 +20,7 @@ use std::time::{Duration, Instant};
 use rhai::packages::Package;
 use rhai::{Dynamic, Engine, EvalAltResult, Position};
 
-use crate::error::LocatedError;
+use crate::error::{panic_text, LocatedError};
 use crate::numbers::{Decimal, Whole};
 use crate::scene::{MaterialId, MeshId, Node, NodeId, NodeKind, Scene, Transform};
 use crate::{Error, Result, SourceLoc};
@@ -293,15 +293,6 @@ impl Ran {
 fn locate(path: &Path, source: &str, pos: Position, message: String) -> Error {
     let loc = SourceLoc::new(path, pos.line().unwrap_or(0), pos.position().unwrap_or(0));
     Error::Located(LocatedError::with_source(loc, message, source))
-}
-
-/// What a panic inside Rhai or a host function carried, for the "internal error" message.
-fn panic_text(panic: &(dyn std::any::Any + Send)) -> String {
-    panic
-        .downcast_ref::<&str>()
-        .map(|s| s.to_string())
-        .or_else(|| panic.downcast_ref::<String>().cloned())
-        .unwrap_or_default()
 }
 
 /// Compiles and runs the script. `strict` refuses undefined variables when compiling; a

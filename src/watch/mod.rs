@@ -486,11 +486,7 @@ impl Session<'_> {
             |panic| {
                 self.renderer = None;
                 self.pending.script = true;
-                let what = panic
-                    .downcast_ref::<String>()
-                    .cloned()
-                    .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
-                    .unwrap_or_default();
+                let what = crate::error::panic_text(&*panic);
                 Err((
                     Stage::Render,
                     Error::Internal(format!(
