@@ -41,11 +41,8 @@ impl ImageF32 {
     /// [`encode_channel`] for every f32.
     pub fn to_rgb8(&self, encoding: Encoding) -> Vec<u8> {
         let table = CodeTable::of(encoding);
-        let mut out = Vec::with_capacity(self.pixels.len() * 3);
-        for p in &self.pixels {
-            out.extend(p.map(|c| table.code(c)));
-        }
-        out
+        let channels: &[f32] = bytemuck::cast_slice(&self.pixels);
+        channels.iter().map(|&c| table.code(c)).collect()
     }
 }
 
@@ -56,17 +53,21 @@ impl ImageF32 {
 pub struct CodeTable {
     /// `thresholds[k - 1]`: the bits of the smallest f32 whose code is k (k = 1..=255).
     thresholds: [u32; 255],
-    /// For each bucket of the top bits of a value in (0, 1): the code of the bucket's first
-    /// value, and the bits of the next threshold (u32::MAX past code 255). No bucket holds
-    /// two thresholds (the codes are far wider than a bucket; checked when it is built),
-    /// so a value's code is the first plus whether it reaches the next.
-    buckets: Vec<(u32, u8)>,
+    /// For each bucket of the top bits of a value in [2^-20, 1], the last bucket holding
+    /// 1.0 alone: the bits of the first threshold above the bucket's first value (u32::MAX
+    /// past code 255), and that first value's code. No bucket holds two thresholds (the
+    /// codes are far wider than a bucket; checked when it is built), so a value's code is
+    /// the first plus whether it reaches the next. Two arrays rather than pairs: one load
+    /// each, no padding.
+    next: Vec<u32>,
+    first_code: Vec<u8>,
 }
 
 /// Bits of f32 below which no code is above 0 for either encoding (2^-20, far below the
 /// first threshold, ~1.5e-4 linear for sRGB), and the shift that makes buckets of them.
 const TABLE_FLOOR: u32 = 0x3580_0000;
 const TABLE_SHIFT: u32 = 14;
+const ONE_BITS: u32 = 0x3F80_0000;
 
 impl CodeTable {
     /// The table of `encoding`, built once.
@@ -84,7 +85,7 @@ impl CodeTable {
         for (k, threshold) in (1..=255u8).zip(thresholds.iter_mut()) {
             // The smallest bits in (0, 1.0] whose code is at least k: binary search, the
             // encoding being monotonic on non-negative floats.
-            let (mut lo, mut hi) = (0u32, 1.0f32.to_bits());
+            let (mut lo, mut hi) = (0u32, ONE_BITS);
             while lo < hi {
                 let mid = lo + (hi - lo) / 2;
                 if encode_channel(f32::from_bits(mid), encoding) >= k {
@@ -96,36 +97,37 @@ impl CodeTable {
             *threshold = lo;
         }
         assert!(thresholds[0] > TABLE_FLOOR, "the first code starts above the table's floor");
-        let count = ((1.0f32.to_bits() - TABLE_FLOOR) >> TABLE_SHIFT) as usize;
-        let buckets = (0..count as u32)
-            .map(|b| {
-                let first = TABLE_FLOOR + (b << TABLE_SHIFT);
-                let last = first + (1 << TABLE_SHIFT) - 1;
-                let code = thresholds.partition_point(|&t| t <= first);
-                let inside = thresholds.iter().filter(|&&t| t > first && t <= last).count();
-                assert!(inside <= 1, "a bucket of the code table holds {inside} thresholds");
-                (thresholds.get(code).copied().unwrap_or(u32::MAX), code as u8)
-            })
-            .collect();
-        Self { thresholds, buckets }
+        let count = ((ONE_BITS - TABLE_FLOOR) >> TABLE_SHIFT) + 1;
+        let (mut next, mut first_code) = (Vec::new(), Vec::new());
+        for b in 0..count {
+            let first = TABLE_FLOOR + (b << TABLE_SHIFT);
+            let last = first + (1 << TABLE_SHIFT) - 1;
+            let code = thresholds.partition_point(|&t| t <= first);
+            let inside = thresholds.iter().filter(|&&t| t > first && t <= last).count();
+            assert!(inside <= 1, "a bucket of the code table holds {inside} thresholds");
+            next.push(thresholds.get(code).copied().unwrap_or(u32::MAX));
+            first_code.push(code as u8);
+        }
+        Self { thresholds, next, first_code }
     }
 
-    /// The code of `c`: [`encode_channel`]'s, for every f32.
+    /// The code of `c`: [`encode_channel`]'s, for every f32. Without branches (the image
+    /// loops over millions of channels, and which side of 0 or 1 a value falls is not
+    /// predictable): as a signed integer the bits order every float that is not NaN, so one
+    /// clamp sends negative values and zero to the floor's bucket (code 0) and values from
+    /// 1 up to the last (code 255); NaN and infinities are 0 by the formula's rule.
     #[inline]
     pub fn code(&self, c: f32) -> u8 {
-        // NaN, infinities, negative values and zero: 0; 1 and above: 255.
-        if !(c > 0.0 && c.is_finite()) {
-            return 0;
-        }
-        if c >= 1.0 {
-            return 255;
-        }
         let bits = c.to_bits();
-        if bits < TABLE_FLOOR {
-            return 0;
+        let non_finite = bits & 0x7FFF_FFFF >= 0x7F80_0000;
+        let clamped = (bits as i32).clamp(TABLE_FLOOR as i32, ONE_BITS as i32) as u32;
+        let bucket = (((clamped - TABLE_FLOOR) >> TABLE_SHIFT) as usize).min(self.next.len() - 1);
+        let code = self.first_code[bucket] + u8::from(clamped >= self.next[bucket]);
+        if non_finite {
+            0
+        } else {
+            code
         }
-        let (next, code) = self.buckets[((bits - TABLE_FLOOR) >> TABLE_SHIFT) as usize];
-        code + u8::from(bits >= next)
     }
 
     /// The smallest f32 whose code is `k` (1..=255), for tests.
@@ -231,6 +233,12 @@ mod tests {
                 1e-45,
             ] {
                 assert_eq!(table.code(c), encode_channel(c, encoding), "{encoding:?} at {c:e}");
+            }
+            // Every sign, NaN payload and magnitude: a stride through all 2^32 bit patterns
+            // (odd, so it visits every residue of the low bits).
+            for bits in (0..=u32::MAX).step_by(4099) {
+                let c = f32::from_bits(bits);
+                assert_eq!(table.code(c), encode_channel(c, encoding), "{encoding:?} at {bits:#x}");
             }
         }
     }
