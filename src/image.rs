@@ -53,14 +53,14 @@ impl ImageF32 {
 pub struct CodeTable {
     /// `thresholds[k - 1]`: the bits of the smallest f32 whose code is k (k = 1..=255).
     thresholds: [u32; 255],
-    /// For each bucket of the top bits of a value in [2^-20, 1], the last bucket holding
-    /// 1.0 alone: the bits of the first threshold above the bucket's first value (u32::MAX
-    /// past code 255), and that first value's code. No bucket holds two thresholds (the
-    /// codes are far wider than a bucket; checked when it is built), so a value's code is
-    /// the first plus whether it reaches the next. Two arrays rather than pairs: one load
-    /// each, no padding.
-    next: Vec<u32>,
-    first_code: Vec<u8>,
+    /// For each bucket of the top bits of a value in [2^-20, 1] (the last bucket holds
+    /// 1.0 alone), one word: the code of the bucket's first value in the low 8 bits, and
+    /// above them the offset within the bucket where the next code starts (the bucket's
+    /// width when it starts past the bucket). No bucket holds two thresholds (the codes are
+    /// far wider than a bucket; checked when it is built), so a value's code is the first
+    /// plus whether its offset reaches the next. One load a channel; the GPU's exact
+    /// encoding reads the same words ([`CodeTable::words`]).
+    words: Vec<u32>,
 }
 
 /// Bits of f32 below which no code is above 0 for either encoding (2^-20, far below the
@@ -98,17 +98,18 @@ impl CodeTable {
         }
         assert!(thresholds[0] > TABLE_FLOOR, "the first code starts above the table's floor");
         let count = ((ONE_BITS - TABLE_FLOOR) >> TABLE_SHIFT) + 1;
-        let (mut next, mut first_code) = (Vec::new(), Vec::new());
-        for b in 0..count {
-            let first = TABLE_FLOOR + (b << TABLE_SHIFT);
-            let last = first + (1 << TABLE_SHIFT) - 1;
-            let code = thresholds.partition_point(|&t| t <= first);
-            let inside = thresholds.iter().filter(|&&t| t > first && t <= last).count();
-            assert!(inside <= 1, "a bucket of the code table holds {inside} thresholds");
-            next.push(thresholds.get(code).copied().unwrap_or(u32::MAX));
-            first_code.push(code as u8);
-        }
-        Self { thresholds, next, first_code }
+        let width = 1u32 << TABLE_SHIFT;
+        let words = (0..count)
+            .map(|b| {
+                let first = TABLE_FLOOR + (b << TABLE_SHIFT);
+                let code = thresholds.partition_point(|&t| t <= first);
+                let inside = thresholds.iter().filter(|&&t| t > first && t < first + width);
+                assert!(inside.count() <= 1, "a bucket of the code table holds two thresholds");
+                let next = thresholds.get(code).map_or(width, |&t| (t - first).min(width));
+                code as u32 | next << 8
+            })
+            .collect();
+        Self { thresholds, words }
     }
 
     /// The code of `c`: [`encode_channel`]'s, for every f32. Without branches (the image
@@ -121,14 +122,25 @@ impl CodeTable {
         let bits = c.to_bits();
         let non_finite = bits & 0x7FFF_FFFF >= 0x7F80_0000;
         let clamped = (bits as i32).clamp(TABLE_FLOOR as i32, ONE_BITS as i32) as u32;
-        let bucket = (((clamped - TABLE_FLOOR) >> TABLE_SHIFT) as usize).min(self.next.len() - 1);
-        let code = self.first_code[bucket] + u8::from(clamped >= self.next[bucket]);
+        let offset = clamped - TABLE_FLOOR;
+        let word = self.words[(offset >> TABLE_SHIFT) as usize];
+        let code = word as u8 + u8::from(offset & ((1 << TABLE_SHIFT) - 1) >= word >> 8);
         if non_finite {
             0
         } else {
             code
         }
     }
+
+    /// The table's words, bucket by bucket, for a shader that encodes the same way; see
+    /// [`CodeTable::code`] for how they are read, with [`CodeTable::FLOOR_BITS`] and
+    /// [`CodeTable::SHIFT`].
+    pub fn words(&self) -> &[u32] {
+        &self.words
+    }
+
+    pub const FLOOR_BITS: u32 = TABLE_FLOOR;
+    pub const SHIFT: u32 = TABLE_SHIFT;
 
     /// The smallest f32 whose code is `k` (1..=255), for tests.
     pub fn threshold(&self, k: u8) -> f32 {
