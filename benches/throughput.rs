@@ -39,6 +39,9 @@ use footlight::script::{load_scene, ScriptLimits};
 use wgpu::util::DeviceExt;
 
 const REPEATS: usize = 3;
+/// Rounds of the independent comparison: more than the cases, because its ratio is read
+/// against a 1.1x goal and a software rasterizer's run time moves by 5-15% between runs.
+const INDEPENDENT_ROUNDS: usize = 7;
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -487,7 +490,7 @@ fn against_independent(root: &Path, dir: &Path) {
             let mut times: [Vec<f64>; 3] = Default::default();
             let mut faults = [0i64; 3];
             let (mut first, mut adapter) = (Vec::new(), String::new());
-            for _ in 0..REPEATS {
+            for _ in 0..INDEPENDENT_ROUNDS {
                 for d in [&out, &base_out] {
                     let _ = std::fs::remove_dir_all(d);
                     std::fs::create_dir_all(d).unwrap();
@@ -536,18 +539,27 @@ fn against_independent(root: &Path, dir: &Path) {
                     total += 1;
                 }
             }
+            let spread = |t: &[f64]| {
+                let (lo, hi) = t.iter().fold((f64::MAX, 0.0f64), |(l, h), &x| (l.min(x), h.max(x)));
+                format!("[{lo:.2}-{hi:.2}]")
+            };
+            let spreads = [spread(&times[0]), spread(&times[1]), spread(&times[2])];
             let [ours, theirs, tuned] = times.map(median);
-            let per_run = |f: i64| f / REPEATS as i64;
+            let per_run = |f: i64| f / INDEPENDENT_ROUNDS as i64;
             println!(
-                "independent baseline, bench scene, 48 frames at {width}x{height} on {adapter}: \
-                 footlight {ours:.2} s ({} page faults), baseline {theirs:.2} s ({} page \
+                "independent baseline, bench scene, 48 frames at {width}x{height} on {adapter}, \
+                 median of {INDEPENDENT_ROUNDS} alternating rounds [fastest-slowest]: \
+                 footlight {ours:.2} s {} ({} page faults), baseline {theirs:.2} s {} ({} page \
                  faults; first frame on disk after {:.2} s), ratio {:.2}; baseline with \
-                 footlight's allocator setting {tuned:.2} s ({} page faults), ratio {:.2}; \
+                 footlight's allocator setting {tuned:.2} s {} ({} page faults), ratio {:.2}; \
                  frames: {:.3}% of pixels more than one code apart, largest {worst}",
+                spreads[0],
                 per_run(faults[0]),
+                spreads[1],
                 per_run(faults[1]),
                 median(first),
                 ours / theirs,
+                spreads[2],
                 per_run(faults[2]),
                 ours / tuned,
                 100.0 * off as f64 / total.max(1) as f64,

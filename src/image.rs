@@ -58,8 +58,7 @@ pub struct CodeTable {
     /// above them the offset within the bucket where the next code starts (the bucket's
     /// width when it starts past the bucket). No bucket holds two thresholds (the codes are
     /// far wider than a bucket; checked when it is built), so a value's code is the first
-    /// plus whether its offset reaches the next. One load a channel; the GPU's exact
-    /// encoding reads the same words ([`CodeTable::words`]).
+    /// plus whether its offset reaches the next. One load a channel.
     words: Vec<u32>,
 }
 
@@ -131,16 +130,6 @@ impl CodeTable {
             code
         }
     }
-
-    /// The table's words, bucket by bucket, for a shader that encodes the same way; see
-    /// [`CodeTable::code`] for how they are read, with [`CodeTable::FLOOR_BITS`] and
-    /// [`CodeTable::SHIFT`].
-    pub fn words(&self) -> &[u32] {
-        &self.words
-    }
-
-    pub const FLOOR_BITS: u32 = TABLE_FLOOR;
-    pub const SHIFT: u32 = TABLE_SHIFT;
 
     /// The smallest f32 whose code is `k` (1..=255), for tests.
     pub fn threshold(&self, k: u8) -> f32 {
