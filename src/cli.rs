@@ -141,8 +141,9 @@ pub struct WatchArgs {
     /// How hard the PNG encoder works (the pixels are the same at every level).
     #[arg(long, value_enum, value_name = "LEVEL", default_value_t = Compression::Fast)]
     pub png_compression: Compression,
-    /// How long a burst of file events must be quiet before it counts as one change, in
-    /// milliseconds from 1 to 10000: the delay every reload pays.
+    /// The window after a file event within which further events belong to the same save,
+    /// in milliseconds from 1 to 10000. The first event reloads at once; a file that fails
+    /// to parse is reported only when the window passes without another write.
     #[arg(long, value_name = "MS", default_value_t = 25, value_parser = Whole::new(1, 10_000).parser::<u64>())]
     pub debounce: u64,
     /// Poll the files instead of using the OS's file events (network drives, some

@@ -321,6 +321,52 @@ fn a_save_that_empties_the_file_first_is_not_reported_as_an_error() {
     assert!(!watch.text().contains("script error"), "{}", watch.text());
 }
 
+/// An editor that writes a file in two parts (truncate and the first half, then the rest a
+/// moment later), keeping it open or closing it in between: footlight reloads on the first
+/// event, so it may read the half file, which does not parse. That state was never a save:
+/// no error line, no error in status.json, and one reload per save, of the whole file.
+#[test]
+fn a_save_written_in_two_halves_is_one_reload_and_no_error() {
+    let test = "a_save_written_in_two_halves_is_one_reload_and_no_error";
+    let project = TestProject::new();
+    project.write("scene.rhai", SCENE);
+    // A window with room for a loaded machine: the halves come 5 ms apart.
+    let args = ["scene.rhai", "--debounce", "200"];
+    let Some(mut watch) = Watch::start(test, project, &args) else { return };
+    let path = watch.project.path("scene.rhai");
+    const SAVES: usize = 12;
+    for n in 1..=SAVES {
+        let text =
+            SCENE.replace("rgb(0.1, 0.1, 0.1)", &format!("rgb(0.1, 0.1, {})", n as f64 / 20.0));
+        // Cut inside `sphere(#{ ... })`: the first half never parses.
+        let cut = text.find("radius: 1").expect("the scene has a sphere");
+        {
+            use std::io::Write;
+            let mut file = std::fs::File::create(&path).unwrap();
+            file.write_all(&text.as_bytes()[..cut]).unwrap();
+            if n % 2 == 0 {
+                // Closed between the halves: the first close shows the half file.
+                drop(file);
+                std::thread::sleep(Duration::from_millis(5));
+                file = std::fs::OpenOptions::new().append(true).open(&path).unwrap();
+            } else {
+                std::thread::sleep(Duration::from_millis(5));
+            }
+            file.write_all(&text.as_bytes()[cut..]).unwrap();
+        }
+        let line = watch.reload(n);
+        assert!(line.contains("ran the script") && line.contains("1 written"), "{line}");
+        assert_eq!(watch.status()["state"], "ok", "{}", watch.text());
+    }
+    // Time for a late, wrong report to show.
+    std::thread::sleep(Duration::from_millis(600));
+    let text = watch.text();
+    assert_eq!(watch.reload_lines().len(), SAVES, "one reload a save:\n{text}");
+    assert!(!text.contains("error"), "a half-written file was reported:\n{text}");
+    assert!(!text.contains("saved with the same content"), "{text}");
+    watch.assert_alive();
+}
+
 #[test]
 fn a_deleted_and_recreated_script_is_picked_up_again() {
     let test = "a_deleted_and_recreated_script_is_picked_up_again";

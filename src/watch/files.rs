@@ -6,20 +6,20 @@
 //! after the first rename, so footlight watches each file's *folder* (not recursively) and
 //! keeps the events whose path is one of its inputs. Whether a file really changed is
 //! decided by a hash of its content, never by an event or a modification time alone.
+//!
+//! Events are passed on the moment they arrive (leading edge), stamped with when they did:
+//! the watch loop reloads on the first and decides itself which later ones belong to the
+//! same save (docs/watch.md, "Latency"). A trailing-edge debouncer would make every
+//! reload wait for the quiet period first.
 
 use std::collections::{BTreeMap, BTreeSet, HashSet};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::Sender;
 use std::sync::{Arc, RwLock};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
-use notify_debouncer_full::notify::{
-    self, EventKind, PollWatcher, RecommendedWatcher, RecursiveMode,
-};
-use notify_debouncer_full::{
-    new_debouncer_opt, DebounceEventResult, Debouncer, FileIdMap, RecommendedCache,
-};
+use notify::{EventKind, PollWatcher, RecommendedWatcher, RecursiveMode, Watcher};
 
 use crate::output::content_hash;
 use crate::{Error, Result};
@@ -151,6 +151,13 @@ impl Inputs {
             .collect()
     }
 
+    /// Whether any input's content on disk differs from what was last read: an event
+    /// that comes during a reload may be the rest of the save being applied (an editor's
+    /// second write of the same bytes, a close), which is no reason to stop.
+    pub fn differ_on_disk(&self) -> bool {
+        self.files.iter().any(|(key, input)| read_hash(key).0 != input.hash)
+    }
+
     pub fn shared_keys(&self) -> Arc<RwLock<HashSet<PathBuf>>> {
         self.keys.clone()
     }
@@ -166,8 +173,8 @@ fn read_hash(path: &Path) -> (Option<u64>, bool) {
 /// What the watcher's thread tells the watch loop.
 #[derive(Debug)]
 pub enum Message {
-    /// These inputs were touched (created, written, renamed, removed).
-    Touched(Vec<PathBuf>),
+    /// These inputs were touched (created, written, renamed, removed), at this moment.
+    Touched(Vec<PathBuf>, Instant),
     /// The watcher reported a problem.
     WatchError(String),
     /// Ctrl-C.
@@ -175,15 +182,23 @@ pub enum Message {
 }
 
 enum Backend {
-    Native(Debouncer<RecommendedWatcher, RecommendedCache>),
-    Poll(Debouncer<PollWatcher, FileIdMap>),
+    Native(RecommendedWatcher),
+    Poll(PollWatcher),
 }
 
-/// A debounced watch on the inputs' folders.
+impl Backend {
+    fn watcher(&mut self) -> &mut dyn Watcher {
+        match self {
+            Backend::Native(w) => w,
+            Backend::Poll(w) => w,
+        }
+    }
+}
+
+/// A watch on the inputs' folders.
 pub struct FileWatcher {
     backend: Backend,
     watched: BTreeSet<PathBuf>,
-    debounce: Duration,
     sender: Sender<Message>,
     keys: Arc<RwLock<HashSet<PathBuf>>>,
     /// Set as soon as an input is touched, so a long render can stop early for it.
@@ -197,24 +212,20 @@ impl FileWatcher {
     /// A watcher sending [`Message`]s to `sender`; `poll` uses polling instead of the OS's
     /// file events (network file systems, some containers and VMs).
     pub fn new(
-        debounce: Duration,
         poll: bool,
         sender: Sender<Message>,
         keys: Arc<RwLock<HashSet<PathBuf>>>,
         touched: Arc<AtomicBool>,
     ) -> Result<Self> {
-        let handler = handler(sender.clone(), keys.clone(), touched.clone());
+        // inotify reports closes; the polling watcher sees contents, not writers.
+        let native_closes = cfg!(target_os = "linux");
+        let handler =
+            self::handler(sender.clone(), keys.clone(), touched.clone(), native_closes && !poll);
         let backend = if poll {
-            Backend::Poll(poll_debouncer(debounce, handler)?)
+            Backend::Poll(poll_watcher(handler)?)
         } else {
-            match new_debouncer_opt::<_, RecommendedWatcher, _>(
-                debounce,
-                Some(tick(debounce)),
-                handler,
-                RecommendedCache::new(),
-                notify::Config::default(),
-            ) {
-                Ok(d) => Backend::Native(d),
+            match RecommendedWatcher::new(handler, notify::Config::default()) {
+                Ok(w) => Backend::Native(w),
                 Err(e) => {
                     eprintln!(
                         "warning: the OS file watcher could not start ({}); polling the files \
@@ -222,12 +233,13 @@ impl FileWatcher {
                         describe_notify_error(&e),
                         POLL_INTERVAL.as_millis()
                     );
-                    let handler = self::handler(sender.clone(), keys.clone(), touched.clone());
-                    Backend::Poll(poll_debouncer(debounce, handler)?)
+                    let handler =
+                        self::handler(sender.clone(), keys.clone(), touched.clone(), false);
+                    Backend::Poll(poll_watcher(handler)?)
                 }
             }
         };
-        Ok(Self { backend, watched: BTreeSet::new(), debounce, sender, keys, touched })
+        Ok(Self { backend, watched: BTreeSet::new(), sender, keys, touched })
     }
 
     pub fn is_polling(&self) -> bool {
@@ -238,17 +250,11 @@ impl FileWatcher {
     /// the OS runs out of watches, says which setting to raise and falls back to polling.
     pub fn watch(&mut self, folders: &BTreeSet<PathBuf>) -> Result<()> {
         for gone in self.watched.difference(folders).cloned().collect::<Vec<_>>() {
-            let _ = match &mut self.backend {
-                Backend::Native(d) => d.unwatch(&gone),
-                Backend::Poll(d) => d.unwatch(&gone),
-            };
+            let _ = self.backend.watcher().unwatch(&gone);
             self.watched.remove(&gone);
         }
         for folder in folders.difference(&self.watched.clone()) {
-            let result = match &mut self.backend {
-                Backend::Native(d) => d.watch(folder, RecursiveMode::NonRecursive),
-                Backend::Poll(d) => d.watch(folder, RecursiveMode::NonRecursive),
-            };
+            let result = self.backend.watcher().watch(folder, RecursiveMode::NonRecursive);
             match result {
                 Ok(()) => {
                     self.watched.insert(folder.clone());
@@ -277,61 +283,63 @@ impl FileWatcher {
     }
 
     fn fall_back_to_polling(&mut self) -> Result<()> {
-        let handler = handler(self.sender.clone(), self.keys.clone(), self.touched.clone());
-        self.backend = Backend::Poll(poll_debouncer(self.debounce, handler)?);
+        let handler = handler(self.sender.clone(), self.keys.clone(), self.touched.clone(), false);
+        self.backend = Backend::Poll(poll_watcher(handler)?);
         self.watched.clear();
         Ok(())
     }
 }
 
-/// The debouncer's tick: how often it looks for bursts that have ended. A fifth of the
-/// window, so an event is delivered at most 1.2 windows after the last write.
-fn tick(debounce: Duration) -> Duration {
-    (debounce / 5).max(Duration::from_millis(1))
-}
-
-fn poll_debouncer(
-    debounce: Duration,
-    handler: impl notify_debouncer_full::DebounceEventHandler,
-) -> Result<Debouncer<PollWatcher, FileIdMap>> {
+/// The polling watcher: looks at the files every [`POLL_INTERVAL`], comparing contents.
+fn poll_watcher(handler: impl notify::EventHandler) -> Result<PollWatcher> {
     let config =
         notify::Config::default().with_poll_interval(POLL_INTERVAL).with_compare_contents(true);
-    new_debouncer_opt::<_, PollWatcher, _>(
-        debounce,
-        Some(tick(debounce)),
-        handler,
-        FileIdMap::new(),
-        config,
-    )
-    .map_err(|e| Error::User(format!("cannot start the polling file watcher: {e}")))
+    PollWatcher::new(handler, config)
+        .map_err(|e| Error::User(format!("cannot start the polling file watcher: {e}")))
 }
 
-/// The watcher thread's handler: keeps events that touch an input (reading a file is an
-/// event too, so access events are dropped, or footlight would wake itself up).
+/// The watcher thread's handler: passes on the events that touch an input. Reading a
+/// file is an event too, so access events are dropped (footlight would wake itself up),
+/// except a writer's close. Where the OS reports that close (inotify: Linux), a write is
+/// taken at the close rather than at each write call: a save is whole by then, so the
+/// leading edge does not read an editor's file half-written, and an `O_TRUNC` is not an
+/// empty file seen. Elsewhere (other OSs, polling) each write is the event.
 fn handler(
     sender: Sender<Message>,
     keys: Arc<RwLock<HashSet<PathBuf>>>,
     touched: Arc<AtomicBool>,
-) -> impl FnMut(DebounceEventResult) + Send + 'static {
-    move |result: DebounceEventResult| match result {
-        Ok(events) => {
+    closes: bool,
+) -> impl FnMut(notify::Result<notify::Event>) + Send + 'static {
+    move |result: notify::Result<notify::Event>| match result {
+        Ok(event) => {
+            if !counts(&event.kind, closes) {
+                return;
+            }
             let Ok(keys) = keys.read() else { return };
-            let paths: BTreeSet<PathBuf> = events
-                .iter()
-                .filter(|e| !matches!(e.event.kind, EventKind::Access(_)))
-                .flat_map(|e| e.event.paths.iter())
-                .filter(|p| keys.contains(*p))
-                .cloned()
-                .collect();
+            let paths: Vec<PathBuf> =
+                event.paths.iter().filter(|p| keys.contains(*p)).cloned().collect();
             if !paths.is_empty() {
                 touched.store(true, Ordering::SeqCst);
-                let _ = sender.send(Message::Touched(paths.into_iter().collect()));
+                let _ = sender.send(Message::Touched(paths, Instant::now()));
             }
         }
-        Err(errors) => {
-            let text: Vec<String> = errors.iter().map(describe_notify_error).collect();
-            let _ = sender.send(Message::WatchError(text.join("; ")));
+        Err(error) => {
+            let _ = sender.send(Message::WatchError(describe_notify_error(&error)));
         }
+    }
+}
+
+/// Whether an event of `kind` may change an input's content; `closes`: the OS reports a
+/// writer's close, which then stands for its writes.
+fn counts(kind: &EventKind, closes: bool) -> bool {
+    use notify::event::{AccessKind, AccessMode, ModifyKind};
+    match kind {
+        EventKind::Access(AccessKind::Close(AccessMode::Write)) => true,
+        EventKind::Access(_) => false,
+        EventKind::Modify(ModifyKind::Data(_) | ModifyKind::Metadata(_) | ModifyKind::Any) => {
+            !closes
+        }
+        _ => true,
     }
 }
 

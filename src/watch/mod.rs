@@ -74,6 +74,20 @@ struct Pending {
     material_shaders: BTreeSet<PathBuf>,
 }
 
+/// A reload done and not reported yet.
+struct Outcome {
+    trigger: String,
+    /// When the change was seen.
+    seen: Instant,
+    result: Result<Applied, (Stage, Error)>,
+}
+
+impl Outcome {
+    fn failed(&self) -> bool {
+        self.result.is_err()
+    }
+}
+
 /// What a successful reload did.
 struct Applied {
     redone: Vec<String>,
@@ -129,8 +143,7 @@ pub fn run(
     }
     let touched = Arc::new(AtomicBool::new(false));
     let inputs = Inputs::default();
-    let watcher =
-        FileWatcher::new(job.debounce, job.poll, sender, inputs.shared_keys(), touched.clone())?;
+    let watcher = FileWatcher::new(job.poll, sender, inputs.shared_keys(), touched.clone())?;
     let shader = match &job.render.shader {
         Some(path) => ShaderSource { text: String::new(), path: path.clone() },
         None => ShaderSource::builtin(),
@@ -169,26 +182,43 @@ pub fn run(
             out.display()
         );
     }
-    session.reload("start".into(), Instant::now())?;
+    let start = session.reload("start".into(), Instant::now())?;
+    session.report(start);
 
+    // When the last event taken in arrived: an event within the debounce window of it is
+    // part of the same save (an editor's second write), not a save of its own.
+    let mut last_event: Option<Instant> = None;
+    // A message taken while deciding whether a failed reload is reported.
+    let mut next: Option<Message> = None;
     while !stop.load(Ordering::SeqCst) {
-        let Ok(message) = receiver.recv() else { break };
-        let mut keys: BTreeSet<PathBuf> = match message {
+        let message = match next.take() {
+            Some(message) => message,
+            None => match receiver.recv() {
+                Ok(message) => message,
+                Err(_) => break,
+            },
+        };
+        let (mut keys, first, mut latest): (BTreeSet<PathBuf>, Instant, Instant) = match message {
             Message::Stop => break,
             Message::WatchError(text) => {
                 eprintln!("warning: the file watcher: {text}");
                 continue;
             }
-            Message::Touched(paths) => paths.into_iter().collect(),
+            Message::Touched(paths, at) => (paths.into_iter().collect(), at, at),
         };
         touched.store(false, Ordering::SeqCst);
         while let Ok(more) = receiver.try_recv() {
             match more {
-                Message::Touched(paths) => keys.extend(paths),
+                Message::Touched(paths, at) => {
+                    keys.extend(paths);
+                    latest = latest.max(at);
+                }
                 Message::Stop => stop.store(true, Ordering::SeqCst),
                 Message::WatchError(text) => eprintln!("warning: the file watcher: {text}"),
             }
         }
+        let same_save =
+            last_event.is_some_and(|t| first.saturating_duration_since(t) <= job.debounce);
         let seen = Instant::now();
         let mut before = session.inputs.snapshot(&keys);
         let mut looks = session.inputs.reread(&keys);
@@ -199,8 +229,9 @@ pub fn run(
                 break;
             }
             match receiver.recv_timeout(deadline - now) {
-                Ok(Message::Touched(paths)) => {
+                Ok(Message::Touched(paths, at)) => {
                     touched.store(false, Ordering::SeqCst);
+                    latest = latest.max(at);
                     let new: BTreeSet<PathBuf> =
                         paths.into_iter().filter(|p| !keys.contains(p)).collect();
                     before.extend(session.inputs.snapshot(&new));
@@ -213,16 +244,19 @@ pub fn run(
                 Err(RecvTimeoutError::Disconnected) => break,
             }
         }
+        last_event = Some(latest);
         if stop.load(Ordering::SeqCst) {
             break;
         }
         let changed = session.inputs.changed_since(&before);
         if changed.is_empty() {
-            if !job.render.quiet {
+            // The rest of a save already reloaded says nothing; a save of its own does.
+            if !job.render.quiet && !same_save {
                 eprintln!("{}: saved with the same content; nothing to redo", names(&keys));
             }
             if session.needs_frames {
-                session.reload("resume".into(), seen)?;
+                let resumed = session.reload("resume".into(), seen)?;
+                session.report(resumed);
             }
             continue;
         }
@@ -239,12 +273,49 @@ pub fn run(
             }
         }
         let shown: BTreeSet<PathBuf> = changed.into_iter().map(|(_, _, p)| p).collect();
-        session.reload(format!("{} changed", names(&shown)), seen)?;
+        let outcome = session.reload(format!("{} changed", names(&shown)), seen)?;
+        if outcome.failed() {
+            // A file read while its editor was still writing it can fail to parse; the
+            // editor's next write comes within the window. Then that state never was the
+            // file as saved, and is not reported: the change stays pending, and the next
+            // iteration reloads the new content.
+            let (overtaken, message) = overtaken(&receiver, &session.inputs, latest, job.debounce);
+            next = message;
+            if overtaken {
+                continue;
+            }
+        }
+        session.report(outcome);
     }
     if !job.render.quiet {
         eprintln!("stopped watching; {} holds the frames of the last good reload", out.display());
     }
     Ok(())
+}
+
+/// Waits out the debounce window after the event at `latest` for one that changes an
+/// input's content again (the rest of a save seen half-written). Returns whether one came,
+/// and the message that ended the wait, to be handled next.
+fn overtaken(
+    receiver: &Receiver<Message>,
+    inputs: &Inputs,
+    mut latest: Instant,
+    window: Duration,
+) -> (bool, Option<Message>) {
+    loop {
+        let wait = (latest + window).saturating_duration_since(Instant::now());
+        match receiver.recv_timeout(wait) {
+            Ok(Message::Touched(paths, at)) => {
+                if inputs.differ_on_disk() {
+                    return (true, Some(Message::Touched(paths, at)));
+                }
+                // The same bytes again (a close after the write): the window goes on.
+                latest = latest.max(at);
+            }
+            Ok(message) => return (false, Some(message)),
+            Err(_) => return (false, None),
+        }
+    }
 }
 
 /// The file names of `paths`, for a reload line.
@@ -426,13 +497,26 @@ impl Session<'_> {
         }
     }
 
-    /// One reload: applies the pending changes, prints its line and updates status.json.
-    /// Returns an error only when the watch cannot go on (no GPU adapter).
-    fn reload(&mut self, trigger: String, seen: Instant) -> Result<()> {
+    /// One reload: applies the pending changes. What it did is reported by
+    /// [`Session::report`] (its line, status.json, the preview), which the caller may skip
+    /// for a failure that a newer change overtakes. Returns an error only when the watch
+    /// cannot go on (no GPU adapter).
+    fn reload(&mut self, trigger: String, seen: Instant) -> Result<Outcome> {
         self.status.state = State::Rendering;
         self.status.reload = self.reload;
         self.write_status();
         let result = self.apply_or_report_panic();
+        if let Err((_, error)) = &result {
+            if self.reload == 0 && matches!(error, Error::NoAdapter(_)) {
+                return Err(result.err().map(|(_, e)| e).expect("an error"));
+            }
+        }
+        Ok(Outcome { trigger, seen, result })
+    }
+
+    /// Reports a reload: status.json, then the preview's event, then its line on stderr.
+    fn report(&mut self, outcome: Outcome) {
+        let Outcome { trigger, seen, result } = outcome;
         let heading = match self.reload {
             0 => "start".to_string(),
             n => format!("reload {n} ({trigger})"),
@@ -454,9 +538,6 @@ impl Session<'_> {
                 }
             }
             Err((stage, error)) => {
-                if self.reload == 0 && matches!(error, Error::NoAdapter(_)) {
-                    return Err(error);
-                }
                 let kept = match (&self.scene, self.disk.is_empty()) {
                     (Some(_), false) => "keeping the last good frames",
                     _ => "no good frames yet",
@@ -474,7 +555,6 @@ impl Session<'_> {
             eprintln!("{line}");
         }
         self.reload += 1;
-        Ok(())
     }
 
     /// [`Session::apply`], with a panic turned into an internal error: a panic is a bug,
@@ -679,8 +759,19 @@ impl Session<'_> {
             .cloned()
             .collect();
         let on_disk: HashMap<u32, u64> = self.disk.iter().map(|(i, d)| (*i, d.hash)).collect();
-        let (stop, touched) = (&self.stop, &self.touched);
-        let stop_now = || stop.load(Ordering::SeqCst) || touched.load(Ordering::SeqCst);
+        let (stop, touched, inputs) = (&self.stop, &self.touched, &self.inputs);
+        // A newer change stops the render after the frame in progress; an event that
+        // leaves every input as this reload read it does not.
+        let stop_now = || {
+            stop.load(Ordering::SeqCst)
+                || (touched.load(Ordering::SeqCst) && {
+                    let differ = inputs.differ_on_disk();
+                    if !differ {
+                        touched.store(false, Ordering::SeqCst);
+                    }
+                    differ
+                })
+        };
         let pass = FramePass {
             out,
             format: job.format,
