@@ -1,5 +1,7 @@
-//! Reload latency of `footlight watch`: from a file saved to the new frame on disk, for a
-//! shader edit and a script edit on the demo scene at 640x360.
+//! Reload latency of `footlight watch`: from a file saved to the new frame on disk, for
+//! shader and script edits saved in place and by rename, on the demo scene at 160x90 and
+//! 640x360, with and without `--serve` (and a page following it); then 1000 saves of mixed
+//! kinds in a row, counting lost reloads and error lines.
 //!
 //!     cargo bench --bench watch_latency
 //!
@@ -8,7 +10,8 @@
 //! the write to the frame file being replaced (polled every 0.2 ms) and to status.json
 //! reporting the reload done. It prints p50/p95 per case, the machine and the adapter.
 //! `FOOTLIGHT_BENCH_BACKEND` picks the backend (default vulkan: lavapipe here);
-//! `FOOTLIGHT_BENCH_ROUNDS` the saves per case (default 15).
+//! `FOOTLIGHT_BENCH_ROUNDS` the saves per case (default 16); `FOOTLIGHT_BENCH_SAVES` the
+//! saves of the mixed run (default 1000).
 
 mod common;
 
@@ -79,10 +82,16 @@ fn modified(path: &Path) -> Option<SystemTime> {
     std::fs::metadata(path).and_then(|m| m.modified()).ok()
 }
 
-fn start(project: &Project, extra: &[&str], debounce: u64) -> Watch {
+/// Starts `footlight watch` on the demo with `extra` options; stderr goes to `log` (or is
+/// inherited).
+fn start(project: &Project, extra: &[&str], debounce: u64, log: Option<&Path>) -> Watch {
     let backend = std::env::var("FOOTLIGHT_BENCH_BACKEND").unwrap_or_else(|_| "vulkan".into());
     let out = project.path("out");
     let _ = std::fs::remove_dir_all(&out);
+    let stderr = match log {
+        Some(path) => Stdio::from(std::fs::File::create(path).expect("the log file")),
+        None => Stdio::inherit(),
+    };
     let child = Command::new(env!("CARGO_BIN_EXE_footlight"))
         .args(["watch", "scripts/demo.rhai", "--shader", "phong.wgsl", "--out", "out", "-q"])
         .args(["--backend", &backend, "--debounce", &debounce.to_string()])
@@ -90,11 +99,43 @@ fn start(project: &Project, extra: &[&str], debounce: u64) -> Watch {
         .current_dir(project.dir.path())
         .stdin(Stdio::null())
         .stdout(Stdio::null())
-        .stderr(Stdio::inherit())
+        .stderr(stderr)
         .spawn()
         .expect("footlight starts");
     wait_reload(&out, 0);
     Watch { child, out }
+}
+
+/// How a file is saved.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Save {
+    /// Truncated and written again (`std::fs::write`).
+    InPlace,
+    /// A temporary file in the same folder renamed over it (vim, many IDEs).
+    Rename,
+    /// Truncated, the first half written and the file closed, the rest appended 2 ms
+    /// later: footlight may see the half file first.
+    Halves,
+}
+
+fn save(path: &Path, text: &str, how: Save) {
+    match how {
+        Save::InPlace => std::fs::write(path, text).unwrap(),
+        Save::Rename => {
+            let name = path.file_name().unwrap().to_string_lossy();
+            let temp = path.with_file_name(format!(".{name}.tmp"));
+            std::fs::write(&temp, text).unwrap();
+            std::fs::rename(&temp, path).unwrap();
+        }
+        Save::Halves => {
+            use std::io::Write;
+            let cut = text.len() / 2;
+            std::fs::write(path, &text.as_bytes()[..cut]).unwrap();
+            std::thread::sleep(Duration::from_millis(2));
+            let mut file = std::fs::OpenOptions::new().append(true).open(path).unwrap();
+            file.write_all(&text.as_bytes()[cut..]).unwrap();
+        }
+    }
 }
 
 /// What an open preview tab does, on a thread: follow the event stream and fetch the
@@ -126,23 +167,26 @@ struct Sample {
     inside_first: f64,
 }
 
-/// Saves `file` alternately as `a` and `b`, `rounds` times, timing each reload.
+/// Saves `file` alternately as `b` and `a`, `rounds` times (even: it ends as it began),
+/// saving `how`, timing each reload; `reloads` counts the watch's reloads so far.
+#[allow(clippy::too_many_arguments)]
 fn run_case(
     watch: &Watch,
     project: &Project,
     file: &str,
-    a: &str,
-    b: &str,
+    (a, b): (&str, &str),
+    how: Save,
     rounds: u32,
+    reloads: &mut u64,
 ) -> Vec<Sample> {
     let path = project.path(file);
     let frame = watch.out.join("frame_0000.png");
     let mut samples = Vec::new();
-    for round in 1..=rounds {
+    for round in 1..=rounds.next_multiple_of(2) {
         let before = modified(&frame);
         let text = if round % 2 == 1 { b } else { a };
         let saved = Instant::now();
-        std::fs::write(&path, text).unwrap();
+        save(&path, text, how);
         let first = loop {
             if modified(&frame) != before {
                 break saved.elapsed();
@@ -150,7 +194,8 @@ fn run_case(
             assert!(saved.elapsed() < TIMEOUT, "no new frame");
             std::thread::sleep(Duration::from_micros(200));
         };
-        let s = wait_reload(&watch.out, round as u64);
+        *reloads += 1;
+        let s = wait_reload(&watch.out, *reloads);
         let last = saved.elapsed();
         samples.push(Sample {
             first: first.as_secs_f64() * 1e3,
@@ -160,9 +205,55 @@ fn run_case(
         // Let the machine settle between saves, as between a user's saves.
         std::thread::sleep(Duration::from_millis(100));
     }
-    // Leave the file as it started.
-    std::fs::write(&path, a).unwrap();
     samples
+}
+
+/// `saves` saves in a row of mixed kinds (script and shader; in place, by rename, in two
+/// halves), each as soon as the frame of the one before is on disk: how many never gave
+/// a new frame (lost reloads), and how many lines footlight printed (with `-q` it prints
+/// only errors: a half-written file reported is one).
+fn stress(project: &Project, texts: [(&str, &str, &str); 2], saves: u32) {
+    let dir = tempfile::tempdir().unwrap();
+    let log = dir.path().join("stderr.txt");
+    let size = ["--frame", "0", "--width", "160", "--height", "90"];
+    let watch = start(project, &size, 25, Some(&log));
+    let frame = watch.out.join("frame_0000.png");
+    let kinds = [Save::InPlace, Save::Rename, Save::Halves];
+    let mut state = [false; 2];
+    let (mut lost, mut times) = (0, Vec::new());
+    for n in 0..saves as usize {
+        let which = n % 2;
+        let (file, a, b) = texts[which];
+        state[which] = !state[which];
+        let before = std::fs::read(&frame).ok();
+        let saved = Instant::now();
+        save(&project.path(file), if state[which] { b } else { a }, kinds[(n / 2) % 3]);
+        loop {
+            if std::fs::read(&frame).ok() != before {
+                times.push(saved.elapsed().as_secs_f64() * 1e3);
+                break;
+            }
+            if saved.elapsed() > Duration::from_secs(5) {
+                lost += 1;
+                break;
+            }
+            std::thread::sleep(Duration::from_micros(500));
+        }
+    }
+    drop(watch);
+    let printed = std::fs::read_to_string(&log).unwrap_or_default();
+    let lines: Vec<&str> = printed.lines().collect();
+    println!(
+        "{saves} saves of mixed kinds at 160x90 (script and shader; in place, by rename, in \
+         two halves; each as soon as the last frame was on disk): {lost} lost reloads, {} \
+         lines printed (errors), save->new frame p50 {:.1} ms p95 {:.1} ms",
+        lines.len(),
+        percentile(&mut times.clone(), 0.5),
+        percentile(&mut times, 0.95),
+    );
+    for line in lines.iter().take(10) {
+        println!("  printed: {line}");
+    }
 }
 
 fn percentile(values: &mut [f64], p: f64) -> f64 {
@@ -195,7 +286,7 @@ fn main() {
         return;
     }
     let rounds: u32 =
-        std::env::var("FOOTLIGHT_BENCH_ROUNDS").ok().and_then(|r| r.parse().ok()).unwrap_or(15);
+        std::env::var("FOOTLIGHT_BENCH_ROUNDS").ok().and_then(|r| r.parse().ok()).unwrap_or(16);
     let project = Project::demo();
     let shader_a = std::fs::read_to_string(project.path("phong.wgsl")).unwrap();
     // The end of shade(), which every pixel goes through.
@@ -207,22 +298,30 @@ fn main() {
     let script_b = script_a.replace(snow, "diffuse: rgb(0.78, 0.86, 0.95)");
 
     println!("machine: {}", common::machine());
-    let mut adapter_shown = false;
     let free = std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap();
     let serve = free.to_string();
-    let cases: [(&str, &[&str], u64); 5] = [
-        ("demo 640x360, frame 0 only, debounce 25 ms", &["--frame", "0"], 25),
-        (
-            "demo 640x360, frame 0, debounce 25, --serve + a page",
-            &["--frame", "0", "--serve", &serve],
-            25,
-        ),
-        ("demo 640x360, frame 0 only, debounce 5 ms", &["--frame", "0"], 5),
-        ("demo 640x360, frame 0 only, debounce 100 ms", &["--frame", "0"], 100),
-        ("demo 640x360, all 48 frames, debounce 25 ms", &[], 25),
+    let mut adapter_shown = false;
+    let edits = [
+        ("shader", "phong.wgsl", (&*shader_a, &*shader_b)),
+        ("script", "scripts/demo.rhai", (&*script_a, &*script_b)),
     ];
-    for (name, extra, debounce) in cases {
-        let watch = start(&project, extra, debounce);
+    let mut cases: Vec<(String, Vec<&str>, u64)> = Vec::new();
+    for (w, h) in [("160", "90"), ("640", "360")] {
+        for served in [false, true] {
+            let mut extra = vec!["--frame", "0", "--width", w, "--height", h];
+            if served {
+                extra.extend(["--serve", &serve]);
+            }
+            let name =
+                format!("{w}x{h}, frame 0{}", if served { ", --serve + a page" } else { "" });
+            cases.push((name, extra, 25));
+        }
+    }
+    cases.push(("640x360, frame 0".into(), vec!["--frame", "0"], 5));
+    cases.push(("640x360, frame 0".into(), vec!["--frame", "0"], 100));
+    cases.push(("640x360, all 48 frames".into(), vec![], 25));
+    for (name, extra, debounce) in &cases {
+        let watch = start(&project, extra, *debounce, None);
         if extra.contains(&"--serve") {
             follow_like_a_page(&serve);
         }
@@ -235,14 +334,19 @@ fn main() {
             println!("adapter: {} ({}, {})", a["name"], a["backend"], a["driver_info"]);
             adapter_shown = true;
         }
-        let shader = run_case(&watch, &project, "phong.wgsl", &shader_a, &shader_b, rounds);
-        report(&format!("{name}: shader edit"), &shader);
-        drop(watch);
-        let watch = start(&project, extra, debounce);
-        if extra.contains(&"--serve") {
-            follow_like_a_page(&serve);
+        let mut reloads = 0;
+        for (edit, file, texts) in edits {
+            for how in [Save::InPlace, Save::Rename] {
+                let samples = run_case(&watch, &project, file, texts, how, rounds, &mut reloads);
+                let how = if how == Save::InPlace { "in place" } else { "by rename" };
+                report(&format!("{name}, debounce {debounce} ms: {edit} saved {how}"), &samples);
+            }
         }
-        let script = run_case(&watch, &project, "scripts/demo.rhai", &script_a, &script_b, rounds);
-        report(&format!("{name}: script edit"), &script);
     }
+    let saves = std::env::var("FOOTLIGHT_BENCH_SAVES").ok().and_then(|r| r.parse().ok());
+    stress(
+        &project,
+        [("scripts/demo.rhai", &script_a, &script_b), ("phong.wgsl", &shader_a, &shader_b)],
+        saves.unwrap_or(1000),
+    );
 }
