@@ -5,7 +5,7 @@
 use std::num::NonZeroU64;
 
 use super::gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexExtraRaw, VertexRaw};
-use crate::shader::{material_module, parse_material, parse_wgsl};
+use crate::shader::{parse_material, parse_wgsl};
 use crate::{Error, Result, SourceLoc};
 
 /// What the colour target holds: float (the default, exact), or the 8-bit codes of the
@@ -284,15 +284,11 @@ pub(super) fn create_pipeline(
 ) -> Result<Pipelines> {
     let path = &key.shader.path;
     let main = key.light_binding.specialize(&key.shader.text);
-    let (source, module) = match &key.material_shader {
-        None => {
-            let module = parse_wgsl(&main, path)?;
-            (main, module)
-        }
-        Some(material) => {
-            let module = parse_material(material, &main, path)?;
-            (material_module(material, &main), module)
-        }
+    // Parsed and validated once, here (for errors with file, line and column); wgpu gets
+    // naga's module rather than the text, so it does not parse it again.
+    let module = match &key.material_shader {
+        None => parse_wgsl(&main, path)?,
+        Some(material) => parse_material(material, &main, path)?,
     };
     let error_file = key.material_shader.as_ref().map_or(path.as_path(), |m| m.path.as_path());
     let has = |name: &str| module.entry_points.iter().any(|e| e.name == name);
@@ -315,7 +311,7 @@ pub(super) fn create_pipeline(
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("phong shader"),
-        source: wgpu::ShaderSource::Wgsl(source.as_str().into()),
+        source: wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(module)),
     });
     let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some("phong pipeline layout"),
