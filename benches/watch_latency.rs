@@ -106,6 +106,9 @@ fn start(project: &Project, extra: &[&str], debounce: u64, log: Option<&Path>) -
     Watch { child, out }
 }
 
+/// The content of a file's n-th save (from 1).
+type Text<'a> = dyn Fn(u32) -> String + 'a;
+
 /// How a file is saved.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Save {
@@ -167,14 +170,14 @@ struct Sample {
     inside_first: f64,
 }
 
-/// Saves `file` alternately as `b` and `a`, `rounds` times (even: it ends as it began),
-/// saving `how`, timing each reload; `reloads` counts the watch's reloads so far.
-#[allow(clippy::too_many_arguments)]
+/// Saves `file` `rounds` times, saving `how`, as `text(n)` for reload n of the watch
+/// (each renders differently from the one before), timing each reload; `reloads` counts
+/// the watch's reloads so far.
 fn run_case(
     watch: &Watch,
     project: &Project,
     file: &str,
-    (a, b): (&str, &str),
+    text: &Text<'_>,
     how: Save,
     rounds: u32,
     reloads: &mut u64,
@@ -182,11 +185,11 @@ fn run_case(
     let path = project.path(file);
     let frame = watch.out.join("frame_0000.png");
     let mut samples = Vec::new();
-    for round in 1..=rounds.next_multiple_of(2) {
+    for _ in 0..rounds {
         let before = modified(&frame);
-        let text = if round % 2 == 1 { b } else { a };
         let saved = Instant::now();
-        save(&path, text, how);
+        // Numbered by the watch's reloads, so each save differs from the one before.
+        save(&path, &text(*reloads as u32 + 1), how);
         let first = loop {
             if modified(&frame) != before {
                 break saved.elapsed();
@@ -212,22 +215,20 @@ fn run_case(
 /// halves), each as soon as the frame of the one before is on disk: how many never gave
 /// a new frame (lost reloads), and how many lines footlight printed (with `-q` it prints
 /// only errors: a half-written file reported is one).
-fn stress(project: &Project, texts: [(&str, &str, &str); 2], saves: u32) {
+fn stress(project: &Project, texts: [(&str, &Text<'_>); 2], saves: u32) {
     let dir = tempfile::tempdir().unwrap();
     let log = dir.path().join("stderr.txt");
     let size = ["--frame", "0", "--width", "160", "--height", "90"];
     let watch = start(project, &size, 25, Some(&log));
     let frame = watch.out.join("frame_0000.png");
     let kinds = [Save::InPlace, Save::Rename, Save::Halves];
-    let mut state = [false; 2];
     let (mut lost, mut times) = (0, Vec::new());
     for n in 0..saves as usize {
-        let which = n % 2;
-        let (file, a, b) = texts[which];
-        state[which] = !state[which];
+        let (file, text) = texts[n % 2];
         let before = std::fs::read(&frame).ok();
         let saved = Instant::now();
-        save(&project.path(file), if state[which] { b } else { a }, kinds[(n / 2) % 3]);
+        // The file's own count of saves, so each differs from its last.
+        save(&project.path(file), &text((n / 2) as u32 + 1), kinds[(n / 2) % 3]);
         loop {
             if std::fs::read(&frame).ok() != before {
                 times.push(saved.elapsed().as_secs_f64() * 1e3);
@@ -288,23 +289,35 @@ fn main() {
     let rounds: u32 =
         std::env::var("FOOTLIGHT_BENCH_ROUNDS").ok().and_then(|r| r.parse().ok()).unwrap_or(16);
     let project = Project::demo();
-    let shader_a = std::fs::read_to_string(project.path("phong.wgsl")).unwrap();
+    let shader = std::fs::read_to_string(project.path("phong.wgsl")).unwrap();
     // The end of shade(), which every pixel goes through.
-    let at = shader_a.rfind("return color;").expect("shade() ends with `return color;`");
-    let shader_b = format!("{}return color * 0.97;{}", &shader_a[..at], &shader_a[at + 13..]);
-    let script_a = std::fs::read_to_string(project.path("scripts/demo.rhai")).unwrap();
+    let at = shader.rfind("return color;").expect("shade() ends with `return color;`");
+    // Every save is a new shader, as a user's edit is: the driver compiles it again (on
+    // lavapipe most of a shader edit's time; a shader cache would hit on a text seen
+    // before, here or in an earlier run). A factor that alternates between darker and not
+    // with n, and moves by 2e-7 (a few f32 steps) at every call and by 1e-3 between runs.
+    let run = std::process::id() % 10;
+    let calls = std::cell::Cell::new(0u32);
+    let shader_text = |n: u32| {
+        calls.set(calls.get() + 1);
+        let base = if n % 2 == 1 { 0.97 } else { 1.0 };
+        let factor = base - calls.get() as f64 * 2e-7 - run as f64 * 1e-3;
+        format!("{}return color * {factor:.8};{}", &shader[..at], &shader[at + 13..])
+    };
+    let script = std::fs::read_to_string(project.path("scripts/demo.rhai")).unwrap();
     let snow = "diffuse: rgb(0.82, 0.86, 0.95)";
-    assert!(script_a.contains(snow));
-    let script_b = script_a.replace(snow, "diffuse: rgb(0.78, 0.86, 0.95)");
+    assert!(script.contains(snow));
+    let script_text = |n: u32| {
+        let red = if n % 2 == 1 { 0.78 } else { 0.82 };
+        script.replace(snow, &format!("diffuse: rgb({red}, 0.86, 0.95)"))
+    };
 
     println!("machine: {}", common::machine());
     let free = std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap();
     let serve = free.to_string();
     let mut adapter_shown = false;
-    let edits = [
-        ("shader", "phong.wgsl", (&*shader_a, &*shader_b)),
-        ("script", "scripts/demo.rhai", (&*script_a, &*script_b)),
-    ];
+    let edits: [(&str, &str, &Text<'_>); 2] =
+        [("shader", "phong.wgsl", &shader_text), ("script", "scripts/demo.rhai", &script_text)];
     let mut cases: Vec<(String, Vec<&str>, u64)> = Vec::new();
     for (w, h) in [("160", "90"), ("640", "360")] {
         for served in [false, true] {
@@ -346,7 +359,7 @@ fn main() {
     let saves = std::env::var("FOOTLIGHT_BENCH_SAVES").ok().and_then(|r| r.parse().ok());
     stress(
         &project,
-        [("scripts/demo.rhai", &script_a, &script_b), ("phong.wgsl", &shader_a, &shader_b)],
+        [("scripts/demo.rhai", &script_text), ("phong.wgsl", &shader_text)],
         saves.unwrap_or(1000),
     );
 }
