@@ -188,6 +188,7 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
         on_disk: None,
         copy_identical: job.copy_identical,
         encoders: job.encoders,
+        written: None,
         stop: &|| false,
     };
     let states = indices.iter().map(|&i| scene.frame(i));

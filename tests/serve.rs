@@ -243,9 +243,14 @@ fn watch_serve_sends_an_event_once_the_new_frames_are_on_disk() {
     let mut events = open_events(&served.addr);
 
     project.write("scene.rhai", &SCENE.replace("rgb(0.8, 0.3, 0.2)", "rgb(0.2, 0.3, 0.8)"));
+    // First the frame, the moment its file is in place, then the end of the reload.
     let (name, data) = next_event(&mut events);
-    // The frame named is already the new one on disk when the event arrives.
     let after = std::fs::read(project.path("out/frame_0000.png")).unwrap();
+    assert_eq!(name, "frame", "{data}");
+    assert_eq!(data["frame"], "frame_0000.png", "{data}");
+    assert_eq!(data["reload"], 1, "{data}");
+    assert_ne!(after, before, "the frame named is already the new one on disk");
+    let (name, data) = next_event(&mut events);
     assert_eq!(name, "reload");
     assert_eq!(data["state"], "ok", "{data}");
     assert_eq!(data["reload"], 1, "{data}");
@@ -260,6 +265,49 @@ fn watch_serve_sends_an_event_once_the_new_frames_are_on_disk() {
     let status: serde_json::Value = serde_json::from_slice(&status).unwrap();
     assert_eq!(status["state"], "error");
     assert_eq!(std::fs::read(project.path("out/frame_0000.png")).unwrap(), after, "kept");
+}
+
+/// The page says which frame it shows (`POST /focus?frame=N`); after an edit, watch renders
+/// that frame first and tells the page as soon as its file is in place, then the others.
+#[test]
+fn watch_serve_renders_the_frame_the_page_shows_first() {
+    if common::gpu("watch --serve focus").is_none() {
+        return;
+    }
+    let project = TestProject::new();
+    // Six frames (an `update` makes the scene an animation; they look alike, so all but
+    // the first rendered are copies).
+    let scene = SCENE.replace("settings(#{ ", "settings(#{ frames: 6, fps: 1, ")
+        + "fn update(t, frame) { }\n";
+    assert!(scene.contains("frames: 6"));
+    project.write("scene.rhai", &scene);
+    let backend = common::test_backend().name();
+    let mut served = Served::start(
+        project.root(),
+        &["watch", "scene.rhai", "--serve", "127.0.0.1:0", "--out", "out", "--backend", backend],
+    );
+    served.wait_for("the first render", |t| t.contains("start: "));
+    assert_eq!(request(&served.addr, "POST", "/focus?frame=x").0, 400);
+    assert_eq!(request(&served.addr, "GET", "/focus?frame=4").0, 405);
+    assert_eq!(request(&served.addr, "POST", "/focus?frame=4").0, 204);
+    let mut events = open_events(&served.addr);
+
+    project.write("scene.rhai", &scene.replace("rgb(0.8, 0.3, 0.2)", "rgb(0.2, 0.3, 0.8)"));
+    let (name, data) = next_event(&mut events);
+    assert_eq!((name.as_str(), &data["frame"]), ("frame", &serde_json::json!("frame_0004.png")));
+    let mut told = vec![data["frame"].as_str().unwrap().to_string()];
+    let reload = loop {
+        let (name, data) = next_event(&mut events);
+        match name.as_str() {
+            "frame" => told.push(data["frame"].as_str().unwrap().to_string()),
+            _ => break data,
+        }
+    };
+    assert_eq!(reload["state"], "ok", "{reload}");
+    let expected: Vec<String> =
+        [4, 0, 1, 2, 3, 5].iter().map(|i| format!("frame_{i:04}.png")).collect();
+    assert_eq!(told, expected, "the frame on screen first, then the rest in order");
+    assert_eq!(reload["frames"], serde_json::json!(expected), "{reload}");
 }
 
 /// A child process killed when dropped, so a test that fails half-way leaves none behind.
@@ -378,6 +426,7 @@ const PAGE_STATE: &str = r#"(() => {
     for (let k = 0; k < d.length; k++) hash = (Math.imul(hash, 31) + d[k]) >>> 0;
   }
   return { loadId: f.loadId, updates: f.updates, loaded: f.loaded, shown: f.shown, error: f.error,
+           frameEvents: f.frameEvents || 0, focus: f.focus === undefined ? null : f.focus,
            dimmed: img ? img.classList.contains("dimmed") : null, hash, width: img ? img.naturalWidth : 0 };
 })()"#;
 
@@ -409,6 +458,9 @@ fn the_preview_page_updates_itself_after_an_edit_and_shows_an_error_over_the_las
     );
     assert_eq!(updated["loadId"], first["loadId"], "the page was not reloaded: {updated}");
     assert_ne!(updated["hash"], first["hash"], "{updated}");
+    // It told watch the frame it shows, and heard of the new frame before the reload's end.
+    assert_eq!(updated["focus"], 0, "{updated}");
+    assert!(updated["frameEvents"].as_u64() >= Some(1), "{updated}");
 
     // A broken script: the error text over the last good frame, dimmed.
     project.write("scene.rhai", &SCENE.replace("point_light(", "point_light(#{ oops"));

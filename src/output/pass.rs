@@ -33,6 +33,9 @@ pub struct FramePass<'a> {
     /// Asked before each frame; `true` ends the pass early (watch: a newer change came, or
     /// Ctrl-C).
     pub stop: &'a (dyn Fn() -> bool + Sync),
+    /// Told of each frame file written, the moment it is in place (`watch` tells the
+    /// preview, so the first frame of a reload shows before the others are done).
+    pub written: Option<&'a (dyn Fn(&FrameRecord) + Sync)>,
 }
 
 /// A frame a pass finished.
@@ -209,8 +212,12 @@ impl FramePass<'_> {
                 }
                 let render_ms = render_ms.map_or(0.0, |s| s.elapsed().as_secs_f64() * 1e3);
                 progress.frame(&path, index, time, render_ms, copy_of);
+                let record = FrameRecord { index, time, file, render_ms, copy_of };
+                if let (false, Some(told)) = (same, self.written) {
+                    told(&record);
+                }
                 frames.push(PassFrame {
-                    record: FrameRecord { index, time, file, render_ms, copy_of },
+                    record,
                     hash: last_hash,
                     written: !same,
                     done: Instant::now(),

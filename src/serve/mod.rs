@@ -11,12 +11,14 @@
 //! Only these are served: `/` (the page), `/frames/<name>.png` (a PNG file directly in the
 //! folder), `/frames.json` (the frames' names), `/status.json`, `/manifest.json`,
 //! `/events`. Any other path, and any frame name that is not a plain file name inside the
-//! folder after percent-decoding and resolving symlinks, is 404.
+//! folder after percent-decoding and resolving symlinks, is 404. The one request that is
+//! not a read is `POST /focus?frame=N`: the page says which frame it shows, and `watch`
+//! renders that frame first after a change. It changes nothing on disk.
 
 use std::io::{Read, Write};
 use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU32, AtomicUsize, Ordering};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError, SyncSender, TrySendError};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, SystemTime};
@@ -83,6 +85,9 @@ pub enum Route {
     /// `status.json` or `manifest.json`.
     Json(&'static str),
     Events,
+    /// `/focus?frame=N`: the frame the page shows (`None`: the number is missing or not a
+    /// frame number).
+    Focus(Option<u32>),
     NotFound,
 }
 
@@ -95,6 +100,12 @@ pub fn route(dir: &Path, url: &str) -> Route {
         "/status.json" => Route::Json("status.json"),
         "/manifest.json" => Route::Json("manifest.json"),
         "/events" => Route::Events,
+        "/focus" => Route::Focus(
+            url.split_once('?')
+                .and_then(|(_, query)| query.split('&').find_map(|p| p.strip_prefix("frame=")))
+                .and_then(|n| n.parse::<u32>().ok())
+                .filter(|&n| n < crate::numbers::MAX_FRAMES),
+        ),
         _ => match path.strip_prefix("/frames/").and_then(|name| frame_path(dir, name)) {
             Some(file) => Route::Frame(file),
             None => Route::NotFound,
@@ -145,10 +156,15 @@ pub fn frame_names(dir: &Path) -> Vec<String> {
     names
 }
 
+/// The frame the page shows, as it last said (`NO_FOCUS`: none yet).
+type Focus = Arc<AtomicU32>;
+const NO_FOCUS: u32 = u32::MAX;
+
 /// A running preview server.
 pub struct Preview {
     addr: SocketAddr,
     events: Arc<Events>,
+    focus: Focus,
 }
 
 impl Preview {
@@ -158,12 +174,13 @@ impl Preview {
         let server = tiny_http::Server::http(addr).map_err(|e| bind_error(addr, &*e))?;
         let addr = server.server_addr().to_ip().unwrap_or(addr);
         let events = Arc::new(Events::default());
-        let shared = (Arc::new(server), Arc::new(dir), events.clone());
+        let focus: Focus = Arc::new(AtomicU32::new(NO_FOCUS));
+        let shared = (Arc::new(server), Arc::new(dir), events.clone(), focus.clone());
         std::thread::Builder::new()
             .name("footlight-preview".into())
-            .spawn(move || accept(shared.0, shared.1, shared.2))
+            .spawn(move || accept(shared.0, shared.1, shared.2, shared.3))
             .map_err(|e| Error::User(format!("cannot start the preview server: {e}")))?;
-        Ok(Preview { addr, events })
+        Ok(Preview { addr, events, focus })
     }
 
     pub fn addr(&self) -> SocketAddr {
@@ -177,6 +194,18 @@ impl Preview {
 
     pub fn events(&self) -> &Events {
         &self.events
+    }
+
+    /// The frame number the page last said it shows, if any page did.
+    pub fn focus(&self) -> Option<u32> {
+        Some(self.focus.load(Ordering::SeqCst)).filter(|&f| f != NO_FOCUS)
+    }
+
+    /// Says that frame file `file` of reload `reload` is in place, before the reload ends
+    /// (the page shows the new frame at once if it is the one on screen).
+    pub fn publish_frame(&self, reload: u64, file: &str) {
+        let data = serde_json::json!({ "reload": reload, "frame": file });
+        self.events.publish("frame", &data.to_string());
     }
 
     /// Says that a reload ended: `written` and `removed` name the frame files it changed.
@@ -237,7 +266,7 @@ pub fn host_allowed(bound: SocketAddr, host: Option<&str>) -> bool {
         && port == Some(bound.port())
 }
 
-fn accept(server: Arc<tiny_http::Server>, dir: Arc<PathBuf>, events: Arc<Events>) {
+fn accept(server: Arc<tiny_http::Server>, dir: Arc<PathBuf>, events: Arc<Events>, focus: Focus) {
     let bound = server.server_addr().to_ip();
     let busy = Arc::new(AtomicUsize::new(0));
     for request in server.incoming_requests() {
@@ -246,10 +275,10 @@ fn accept(server: Arc<tiny_http::Server>, dir: Arc<PathBuf>, events: Arc<Events>
             let _ = request.respond(text_response(503, "busy: too many requests at once"));
             continue;
         }
-        let (dir, events, busy) = (dir.clone(), events.clone(), busy.clone());
+        let (dir, events, busy, focus) = (dir.clone(), events.clone(), busy.clone(), focus.clone());
         let spawned =
             std::thread::Builder::new().name("footlight-request".into()).spawn(move || {
-                handle(request, &dir, &events, bound);
+                handle(request, &dir, (&events, &focus), bound);
                 busy.fetch_sub(1, Ordering::SeqCst);
             });
         if spawned.is_err() {
@@ -297,7 +326,12 @@ fn bytes_response(
     )
 }
 
-fn handle(request: tiny_http::Request, dir: &Path, events: &Events, bound: Option<SocketAddr>) {
+fn handle(
+    request: tiny_http::Request,
+    dir: &Path,
+    (events, focus): (&Events, &Focus),
+    bound: Option<SocketAddr>,
+) {
     use tiny_http::Method;
     let host = request.headers().iter().find(|h| h.field.equiv("Host")).map(|h| h.value.as_str());
     if bound.is_some_and(|b| !host_allowed(b, host)) {
@@ -307,11 +341,24 @@ fn handle(request: tiny_http::Request, dir: &Path, events: &Events, bound: Optio
         ));
         return;
     }
+    let route = route(dir, request.url());
+    if let Route::Focus(frame) = route {
+        let response = match (request.method(), frame) {
+            (Method::Post, Some(n)) => {
+                focus.store(n, Ordering::SeqCst);
+                let _ = request.respond(common_headers(tiny_http::Response::empty(204)));
+                return;
+            }
+            (Method::Post, None) => text_response(400, "expected /focus?frame=N, N a frame number"),
+            _ => text_response(405, "only POST"),
+        };
+        let _ = request.respond(response);
+        return;
+    }
     if !matches!(request.method(), Method::Get | Method::Head) {
         let _ = request.respond(text_response(405, "read-only: only GET and HEAD"));
         return;
     }
-    let route = route(dir, request.url());
     let response = match route {
         Route::Page => bytes_response(PAGE.as_bytes().to_vec(), "text/html; charset=utf-8"),
         Route::Frame(file) => match std::fs::read(&file) {
@@ -327,7 +374,7 @@ fn handle(request: tiny_http::Request, dir: &Path, events: &Events, bound: Optio
             Err(_) => text_response(404, "not found"),
         },
         Route::Events => return stream_events(request, events),
-        Route::NotFound => text_response(404, "not found"),
+        Route::Focus(_) | Route::NotFound => text_response(404, "not found"),
     };
     let _ = request.respond(response);
 }

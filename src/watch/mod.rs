@@ -753,11 +753,17 @@ impl Session<'_> {
         let current = |d: &DiskFrame, s: &FrameState| {
             d.generation == self.generation && d.state == *s && out.join(&d.record.file).exists()
         };
-        let to_render: Vec<FrameState> = states
+        let mut to_render: Vec<FrameState> = states
             .iter()
             .filter(|s| !self.disk.get(&s.index).is_some_and(|d| current(d, s)))
             .cloned()
             .collect();
+        // The frame the preview shows comes first (without a preview the first is frame 0,
+        // or the start of --frames); the rest follow in order.
+        let focus = self.preview.as_ref().and_then(Preview::focus);
+        if let Some(at) = focus.and_then(|f| to_render.iter().position(|s| s.index == f)) {
+            to_render[..=at].rotate_right(1);
+        }
         let on_disk: HashMap<u32, u64> = self.disk.iter().map(|(i, d)| (*i, d.hash)).collect();
         let (stop, touched, inputs) = (&self.stop, &self.touched, &self.inputs);
         // A newer change stops the render after the frame in progress; an event that
@@ -772,6 +778,13 @@ impl Session<'_> {
                     differ
                 })
         };
+        // Each frame goes to the preview the moment its file is in place.
+        let (preview, reload) = (&self.preview, self.reload);
+        let tell = |record: &FrameRecord| {
+            if let Some(preview) = preview {
+                preview.publish_frame(reload, &record.file);
+            }
+        };
         let pass = FramePass {
             out,
             format: job.format,
@@ -780,6 +793,7 @@ impl Session<'_> {
             copy_identical: true,
             encoders: job.encoders,
             stop: &stop_now,
+            written: Some(&tell),
         };
         let renderer = self.renderer.as_mut().expect("opened before the frames");
         let progress = Progress::new(true, to_render.len());
