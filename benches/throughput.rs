@@ -568,6 +568,39 @@ fn against_independent(root: &Path, dir: &Path) {
     }
 }
 
+/// How long the exact 8-bit encoding (`ImageF32::to_rgb8`) takes a frame, on values spread
+/// as a lit frame's are hard to predict: a tenth negative, a fifth one dark value, a twentieth
+/// above 1, the rest uniform in (0, 0.9); fixed seed.
+fn encoding_speed() {
+    for (width, height) in [(640u32, 360u32), (1280, 720)] {
+        let mut image = ImageF32::new(width, height);
+        let mut seed = 12345u64;
+        for channel in image.pixels.iter_mut().flatten() {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let r = (seed >> 40) as f32 / (1u64 << 24) as f32;
+            *channel = match r {
+                r if r < 0.1 => -0.1,
+                r if r < 0.3 => 0.02,
+                r if r > 0.95 => 1.5,
+                r => r * 0.9,
+            };
+        }
+        let encoding = footlight::image::Encoding::Srgb;
+        let mut times: Vec<f64> = (0..20)
+            .map(|_| {
+                let start = Instant::now();
+                std::hint::black_box(image.to_rgb8(encoding));
+                start.elapsed().as_secs_f64() * 1e3
+            })
+            .collect();
+        times.sort_by(f64::total_cmp);
+        println!(
+            "exact 8-bit encoding of a {width}x{height} frame: {:.2} ms (median of 20)",
+            times[10]
+        );
+    }
+}
+
 /// Whether the GPU's 8-bit target gives the PNG the same codes as footlight's float target
 /// and exact encoder: every frame of every conformance scene, rendered both ways.
 fn eight_bit_target_codes(root: &Path) {
@@ -633,6 +666,7 @@ fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let dir = tempfile::tempdir().unwrap();
     println!("machine: {}", common::machine());
+    encoding_speed();
     eight_bit_target_codes(root);
     against_independent(root, dir.path());
     if std::env::var_os("FOOTLIGHT_BENCH_INDEPENDENT_ONLY").is_some() {

@@ -257,6 +257,60 @@ fn stress(project: &Project, texts: [(&str, &Text<'_>); 2], saves: u32) {
     }
 }
 
+/// Where a shader edit's time goes inside footlight, on `backend` (in this process, the
+/// library called as `watch` calls it): naga's parse and validation, the pipeline build
+/// (`set_shader`: footlight's parse, wgpu, the driver), the first frame drawn with the new
+/// pipeline and the one after it, against a script run. Each edit is a shader the driver
+/// has not seen.
+fn shader_path(backend: footlight::render::gpu::BackendChoice, name: &str) {
+    use footlight::render::frames::FrameRenderer;
+    use footlight::render::gpu::ShaderSource;
+    let ms = |t: Instant| t.elapsed().as_secs_f64() * 1e3;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let script = root.join("scripts/demo.rhai");
+    let limits = footlight::script::ScriptLimits::default();
+    let mut scene = footlight::script::load_scene(&script, &limits).unwrap().scene;
+    (scene.settings.width, scene.settings.height) = (640, 360);
+    let path = root.join("shaders/phong.wgsl");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let source = |text: String| ShaderSource { text, path: path.clone() };
+    let Ok(opened) = FrameRenderer::open(backend, &scene, &source(text.clone())) else {
+        println!("shader path on {name}: no adapter");
+        return;
+    };
+    let mut renderer = opened.renderer;
+    let frame = scene.frame(0).unwrap();
+    renderer.render(&scene, &frame).unwrap();
+    let at = text.rfind("return color;").expect("shade() ends with `return color;`");
+    let run = std::process::id() % 1000;
+    let mut figures: [Vec<f64>; 5] = Default::default();
+    for i in 0..12 {
+        let factor = 0.7 + i as f64 * 1e-3 + run as f64 * 1e-6;
+        let edited = format!("{}return color * {factor:.7};{}", &text[..at], &text[at + 13..]);
+        let t = Instant::now();
+        footlight::shader::parse_wgsl(&edited, &path).unwrap();
+        figures[0].push(ms(t));
+        let t = Instant::now();
+        renderer.set_shader(&source(edited)).unwrap();
+        figures[1].push(ms(t));
+        for k in [2, 3] {
+            let t = Instant::now();
+            renderer.render(&scene, &frame).unwrap();
+            figures[k].push(ms(t));
+        }
+        let t = Instant::now();
+        footlight::script::load_scene(&script, &limits).unwrap();
+        figures[4].push(ms(t));
+    }
+    let [parse, build, first, next, script_run] = figures.map(|mut v| percentile(&mut v, 0.5));
+    println!(
+        "shader path on {} (demo, 640x360, 12 new shaders, medians): parse and validate \
+         {parse:.1} ms; pipeline build {build:.1} ms; first frame with it {first:.1} ms, the \
+         next {next:.1} ms; a script run for comparison {script_run:.1} ms",
+        renderer.describe()
+    );
+}
+
 fn percentile(values: &mut [f64], p: f64) -> f64 {
     values.sort_by(f64::total_cmp);
     let rank = (p * (values.len() - 1) as f64).round() as usize;
@@ -313,6 +367,9 @@ fn main() {
     };
 
     println!("machine: {}", common::machine());
+    use footlight::render::gpu::BackendChoice;
+    shader_path(BackendChoice::Vulkan, "Vulkan");
+    shader_path(BackendChoice::Gl, "GL");
     let free = std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap();
     let serve = free.to_string();
     let mut adapter_shown = false;
