@@ -282,11 +282,15 @@ fn shader_path(backend: footlight::render::gpu::BackendChoice, name: &str) {
     let frame = scene.frame(0).unwrap();
     renderer.render(&scene, &frame).unwrap();
     let at = text.rfind("return color;").expect("shade() ends with `return color;`");
-    let run = std::process::id() % 1000;
+    // New to the driver's shader cache (see the edits of `main`).
+    let nanos = SystemTime::now().duration_since(SystemTime::UNIX_EPOCH).unwrap().subsec_nanos();
+    let run = (nanos ^ std::process::id().rotate_left(16)) % (1 << 23);
+    let unique = 1e-30 * (1.0 + run as f64 / 8388608.0);
     let mut figures: [Vec<f64>; 5] = Default::default();
     for i in 0..12 {
-        let factor = 0.7 + i as f64 * 1e-3 + run as f64 * 1e-6;
-        let edited = format!("{}return color * {factor:.7};{}", &text[..at], &text[at + 13..]);
+        let factor = 0.7 + i as f64 * 1e-3;
+        let end = format!("return color * {factor:.7} + vec3<f32>({unique:e});");
+        let edited = format!("{}{end}{}", &text[..at], &text[at + 13..]);
         let t = Instant::now();
         footlight::shader::parse_wgsl(&edited, &path).unwrap();
         figures[0].push(ms(t));
@@ -347,16 +351,22 @@ fn main() {
     // The end of shade(), which every pixel goes through.
     let at = shader.rfind("return color;").expect("shade() ends with `return color;`");
     // Every save is a new shader, as a user's edit is: the driver compiles it again (on
-    // lavapipe most of a shader edit's time; a shader cache would hit on a text seen
-    // before, here or in an earlier run). A factor that alternates between darker and not
-    // with n, and moves by 2e-7 (a few f32 steps) at every call and by 1e-3 between runs.
-    let run = std::process::id() % 10;
+    // lavapipe most of a shader edit's time). Mesa keeps compiled shaders in a disk cache,
+    // which would hit on a text seen before, here or in an earlier run. So each save
+    // alternates between darker and not (so its frame differs from the one before), with a
+    // factor that moves by 2e-7 (a few f32 steps) at every call, and adds a constant of
+    // 1e-30 (no visible change) scaled by a number drawn for this run: two runs share a
+    // shader with a chance of one in 8 million.
+    let nanos = SystemTime::now().duration_since(SystemTime::UNIX_EPOCH).unwrap().subsec_nanos();
+    let run = (nanos ^ std::process::id().rotate_left(16)) % (1 << 23);
     let calls = std::cell::Cell::new(0u32);
     let shader_text = |n: u32| {
         calls.set(calls.get() + 1);
         let base = if n % 2 == 1 { 0.97 } else { 1.0 };
-        let factor = base - calls.get() as f64 * 2e-7 - run as f64 * 1e-3;
-        format!("{}return color * {factor:.8};{}", &shader[..at], &shader[at + 13..])
+        let factor = base - calls.get() as f64 * 2e-7;
+        let unique = 1e-30 * (1.0 + run as f64 / 8388608.0);
+        let end = format!("return color * {factor:.8} + vec3<f32>({unique:e});");
+        format!("{}{end}{}", &shader[..at], &shader[at + 13..])
     };
     let script = std::fs::read_to_string(project.path("scripts/demo.rhai")).unwrap();
     let snow = "diffuse: rgb(0.82, 0.86, 0.95)";
