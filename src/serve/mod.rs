@@ -479,6 +479,17 @@ mod tests {
         assert_eq!(route(&dir, "/"), Route::Page);
         assert_eq!(route(&dir, "/?x"), Route::Page);
         assert_eq!(route(&dir, "/events"), Route::Events);
+        assert_eq!(route(&dir, "/focus?frame=4"), Route::Focus(Some(4)));
+        assert_eq!(route(&dir, "/focus?x=1&frame=9999999"), Route::Focus(Some(9_999_999)));
+        for bad in [
+            "/focus",
+            "/focus?frame=",
+            "/focus?frame=x",
+            "/focus?frame=-1",
+            "/focus?frame=10000000",
+        ] {
+            assert_eq!(route(&dir, bad), Route::Focus(None), "{bad}");
+        }
         assert_eq!(route(&dir, "/status.json"), Route::Json("status.json"));
         assert_eq!(route(&dir, "/manifest.json"), Route::Json("manifest.json"));
         assert_eq!(route(&dir, "/frames.json"), Route::FrameList);

@@ -392,6 +392,33 @@ mod tests {
         assert_eq!(inputs.reread(&keys)[0].1, Looks::Missing);
     }
 
+    /// Where closes are reported, a write counts at its close; elsewhere at each write.
+    /// Reads never count, renames, creations and removals always do.
+    #[test]
+    fn which_events_count_as_a_possible_change() {
+        use notify::event::{
+            AccessKind, AccessMode, CreateKind, DataChange, ModifyKind, RemoveKind, RenameMode,
+        };
+        let close_write = EventKind::Access(AccessKind::Close(AccessMode::Write));
+        let write = EventKind::Modify(ModifyKind::Data(DataChange::Any));
+        let reads = [
+            EventKind::Access(AccessKind::Open(AccessMode::Any)),
+            EventKind::Access(AccessKind::Close(AccessMode::Read)),
+            EventKind::Access(AccessKind::Read),
+        ];
+        let always = [
+            EventKind::Modify(ModifyKind::Name(RenameMode::To)),
+            EventKind::Create(CreateKind::File),
+            EventKind::Remove(RemoveKind::File),
+        ];
+        for closes in [true, false] {
+            assert!(counts(&close_write, closes));
+            assert_eq!(counts(&write, closes), !closes);
+            assert!(reads.iter().all(|k| !counts(k, closes)), "{closes}");
+            assert!(always.iter().all(|k| counts(k, closes)), "{closes}");
+        }
+    }
+
     #[test]
     fn a_file_used_two_ways_keeps_the_kind_that_redoes_most() {
         let dir = tempfile::tempdir().unwrap();

@@ -505,13 +505,12 @@ impl Session<'_> {
         self.status.state = State::Rendering;
         self.status.reload = self.reload;
         self.write_status();
-        let result = self.apply_or_report_panic();
-        if let Err((_, error)) = &result {
-            if self.reload == 0 && matches!(error, Error::NoAdapter(_)) {
-                return Err(result.err().map(|(_, e)| e).expect("an error"));
+        match self.apply_or_report_panic() {
+            Err((_, error)) if self.reload == 0 && matches!(error, Error::NoAdapter(_)) => {
+                Err(error)
             }
+            result => Ok(Outcome { trigger, seen, result }),
         }
-        Ok(Outcome { trigger, seen, result })
     }
 
     /// Reports a reload: status.json, then the preview's event, then its line on stderr.
