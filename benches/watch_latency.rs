@@ -257,6 +257,15 @@ fn stress(project: &Project, texts: [(&str, &Text<'_>); 2], saves: u32) {
     }
 }
 
+/// A constant of about 1e-30 (no visible change when added to a colour) drawn for this
+/// run, so the shaders a run makes are new to Mesa's shader cache: two runs share one with
+/// a chance of one in 8 million.
+fn unique_constant() -> f64 {
+    let nanos = SystemTime::now().duration_since(SystemTime::UNIX_EPOCH).unwrap().subsec_nanos();
+    let run = (nanos ^ std::process::id().rotate_left(16)) % (1 << 23);
+    1e-30 * (1.0 + run as f64 / 8388608.0)
+}
+
 /// Where a shader edit's time goes inside footlight, on `backend` (in this process, the
 /// library called as `watch` calls it): naga's parse and validation, the pipeline build
 /// (`set_shader`: footlight's parse, wgpu, the driver), the first frame drawn with the new
@@ -283,9 +292,7 @@ fn shader_path(backend: footlight::render::gpu::BackendChoice, name: &str) {
     renderer.render(&scene, &frame).unwrap();
     let at = text.rfind("return color;").expect("shade() ends with `return color;`");
     // New to the driver's shader cache (see the edits of `main`).
-    let nanos = SystemTime::now().duration_since(SystemTime::UNIX_EPOCH).unwrap().subsec_nanos();
-    let run = (nanos ^ std::process::id().rotate_left(16)) % (1 << 23);
-    let unique = 1e-30 * (1.0 + run as f64 / 8388608.0);
+    let unique = unique_constant();
     let mut figures: [Vec<f64>; 5] = Default::default();
     for i in 0..12 {
         let factor = 0.7 + i as f64 * 1e-3;
@@ -357,14 +364,12 @@ fn main() {
     // factor that moves by 2e-7 (a few f32 steps) at every call, and adds a constant of
     // 1e-30 (no visible change) scaled by a number drawn for this run: two runs share a
     // shader with a chance of one in 8 million.
-    let nanos = SystemTime::now().duration_since(SystemTime::UNIX_EPOCH).unwrap().subsec_nanos();
-    let run = (nanos ^ std::process::id().rotate_left(16)) % (1 << 23);
+    let unique = unique_constant();
     let calls = std::cell::Cell::new(0u32);
     let shader_text = |n: u32| {
         calls.set(calls.get() + 1);
         let base = if n % 2 == 1 { 0.97 } else { 1.0 };
         let factor = base - calls.get() as f64 * 2e-7;
-        let unique = 1e-30 * (1.0 + run as f64 / 8388608.0);
         let end = format!("return color * {factor:.8} + vec3<f32>({unique:e});");
         format!("{}{end}{}", &shader[..at], &shader[at + 13..])
     };
