@@ -158,6 +158,11 @@ impl Inputs {
         self.files.iter().any(|(key, input)| read_hash(key).0 != input.hash)
     }
 
+    /// [`Inputs::differ_on_disk`] for the inputs at `keys` only (those an event named).
+    pub fn any_differs_on_disk(&self, keys: &[PathBuf]) -> bool {
+        keys.iter().any(|k| self.files.get(k).is_some_and(|i| read_hash(k).0 != i.hash))
+    }
+
     pub fn shared_keys(&self) -> Arc<RwLock<HashSet<PathBuf>>> {
         self.keys.clone()
     }

@@ -306,7 +306,7 @@ fn overtaken(
         let wait = (latest + window).saturating_duration_since(Instant::now());
         match receiver.recv_timeout(wait) {
             Ok(Message::Touched(paths, at)) => {
-                if inputs.differ_on_disk() {
+                if inputs.any_differs_on_disk(&paths) {
                     return (true, Some(Message::Touched(paths, at)));
                 }
                 // The same bytes again (a close after the write): the window goes on.
