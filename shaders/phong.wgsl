@@ -6,7 +6,7 @@
 // upload), so the eye is the origin and objects far from the world origin keep their
 // precision.
 //
-// Bind groups: 0 frame + lights, 1 material, 2 object.
+// Bind groups: 0 frame + lights, 1 material (and its maps), 2 object.
 
 struct Frame {
     view_proj: mat4x4<f32>,
@@ -49,6 +49,9 @@ struct Material {
     edge_color: vec3<f32>,
     // Bit 0: the vertex colour replaces `diffuse` (vertex_colors).
     flags: u32,
+    // The maps are read at uv * uv_scale + uv_offset.
+    uv_scale: vec2<f32>,
+    uv_offset: vec2<f32>,
 };
 const VERTEX_COLORS: u32 = 1u;
 
@@ -64,6 +67,11 @@ struct Object {
 // the indices (into `lights`) of the point and spot lights that reach into the tile.
 @group(0) @binding(2) var<storage, read> tiles: array<u32>;
 @group(1) @binding(0) var<uniform> material: Material;
+// The material's maps (linear f16 texels with their mip levels, made on the host), white
+// where it has none; read only when HAS_TEXTURES.
+@group(1) @binding(1) var diffuse_map: texture_2d<f32>;
+@group(1) @binding(2) var specular_map: texture_2d<f32>;
+@group(1) @binding(3) var map_sampler: sampler;
 @group(2) @binding(0) var<uniform> object: Object;
 
 // How many lights of each type the scene has, fixed when the pipeline is built for it, so
@@ -84,6 +92,8 @@ override HAS_TOON: bool = true;
 // Whether point and spot lights come from the tile's light list (`--light-cutoff`): only
 // the lights whose reach, where they add less than the cutoff, touches the tile.
 override TILED: bool = false;
+// Whether any material of the scene has a texture map; when none has, nothing is sampled.
+override HAS_TEXTURES: bool = false;
 const TILE_SIZE: f32 = 16.0;
 
 // No uniform-only branches. Nothing here branches (`if`, `&&`, `||`) on a condition made of
@@ -202,8 +212,11 @@ struct Surface {
     uv: vec2<f32>,
     // The vertex colour (white when the mesh has none).
     color: vec3<f32>,
-    // The diffuse colour the lights use: the material's, or the vertex colour.
+    // The colours the lights use: the material's, the vertex colour replacing the
+    // diffuse one, and the maps multiplying them (the diffuse map also multiplies ambient).
     diffuse: vec3<f32>,
+    ambient: vec3<f32>,
+    specular: vec3<f32>,
     // Framebuffer position of the fragment, in pixels.
     pixel: vec2<f32>,
     // The frame's time, in seconds.
@@ -235,7 +248,7 @@ fn phong_terms(light: Light, s: Surface, l: vec3<f32>) -> Terms {
     // No branch on a material or light value alone: see "No uniform-only branches" above.
     let toon = HAS_TOON & (material.bands > 0.0);
     var t: Terms;
-    t.ambient = light.ambient * material.ambient;
+    t.ambient = light.ambient * s.ambient;
     // Toon: floor(d n) / (n - 1), clamped: n bands, the lit side reaching full brightness.
     let n = material.bands;
     // (bands >= 2 for toon materials; the divisor is kept finite for the others.)
@@ -245,7 +258,7 @@ fn phong_terms(light: Light, s: Surface, l: vec3<f32>) -> Terms {
         let r = 2.0 * n_dot_l * s.normal - l;
         let specular_factor = phong_pow(clamp(dot(s.view, r), 0.0, 1.0), material.shininess);
         t.direct += select(specular_factor, step(0.5, specular_factor), toon) * light.specular
-            * material.specular;
+            * s.specular;
     }
     return t;
 }
@@ -281,15 +294,15 @@ fn to_light(light: Light, s: Surface) -> ToLight {
 }
 
 // At a light's position only its ambient term remains, with a = 1 / kc.
-fn ambient_at_light(light: Light) -> vec3<f32> {
-    return light.ambient * material.ambient / max(light.kc, MIN_DENOMINATOR);
+fn ambient_at_light(light: Light, s: Surface) -> vec3<f32> {
+    return light.ambient * s.ambient / max(light.kc, MIN_DENOMINATOR);
 }
 
 // Point: L = normalize(position - P), contribution = a * (ambient + diffuse + specular).
 fn point_light(light: Light, s: Surface) -> vec3<f32> {
     let to = to_light(light, s);
     if (to.at_light) {
-        return ambient_at_light(light);
+        return ambient_at_light(light, s);
     }
     let t = phong_terms(light, s, to.l);
     return attenuation(light, to.d) * (t.ambient + t.direct);
@@ -310,7 +323,7 @@ fn spot_factor(light: Light, l: vec3<f32>) -> f32 {
 fn spot_light(light: Light, s: Surface) -> vec3<f32> {
     let to = to_light(light, s);
     if (to.at_light) {
-        return ambient_at_light(light);
+        return ambient_at_light(light, s);
     }
     let t = phong_terms(light, s, to.l);
     return attenuation(light, to.d) * (t.ambient + spot_factor(light, to.l) * t.direct);
@@ -341,15 +354,26 @@ fn surface_of(in: VertexOut, front_facing: bool) -> Surface {
     s.uv = in.uv;
     s.color = in.color;
     s.diffuse = select(material.diffuse, in.color, (material.flags & VERTEX_COLORS) != 0u);
+    s.ambient = material.ambient;
+    s.specular = material.specular;
+    if (HAS_TEXTURES) {
+        // uv has v up (OBJ); texture rows run down from the top of the image.
+        let st = in.uv * material.uv_scale + material.uv_offset;
+        let at = vec2<f32>(st.x, 1.0 - st.y);
+        let diffuse_texel = textureSample(diffuse_map, map_sampler, at).rgb;
+        s.diffuse *= diffuse_texel;
+        s.ambient *= diffuse_texel;
+        s.specular *= textureSample(specular_map, map_sampler, at).rgb;
+    }
     s.pixel = in.clip.xy;
     s.time = frame.time;
     return s;
 }
 
-// The scene's ambient term and every light's contribution at `s`, with the material's
-// ambient, specular and shininess and the surface's diffuse colour.
+// The scene's ambient term and every light's contribution at `s`, with the surface's
+// ambient, diffuse and specular colours and the material's shininess.
 fn light_surface(s: Surface) -> vec3<f32> {
-    var color = material.ambient * frame.scene_ambient;
+    var color = s.ambient * frame.scene_ambient;
     let directional_count = select(frame.directional_count, DIRECTIONAL_COUNT, SPECIALIZED);
     let point_count = select(frame.point_count, POINT_COUNT, SPECIALIZED);
     let spot_count = select(frame.spot_count, SPOT_COUNT, SPECIALIZED);

@@ -40,6 +40,11 @@ pub struct Figures {
     pub edge: usize,
     /// Edge pixels with an 8-bit channel more than one code off.
     pub edge_differ: usize,
+    /// Pixels where a texture's level of detail decides the colour, which the GPU estimates
+    /// its own way (otherwise interior).
+    pub lod: usize,
+    /// Those with an 8-bit channel more than one code off.
+    pub lod_differ: usize,
     /// Pixels of the image under test with a NaN or infinite channel.
     pub non_finite: usize,
 }
@@ -69,6 +74,8 @@ impl Figures {
         self.codes_differ_by_more_than_one += other.codes_differ_by_more_than_one;
         self.edge += other.edge;
         self.edge_differ += other.edge_differ;
+        self.lod += other.lod;
+        self.lod_differ += other.lod_differ;
         self.non_finite += other.non_finite;
     }
 
@@ -114,7 +121,11 @@ impl fmt::Display for Figures {
             self.edge,
             self.edge_differ,
             self.non_finite
-        )
+        )?;
+        if self.lod > 0 {
+            write!(f, "; texture level of detail {} px, {} differ by >1", self.lod, self.lod_differ)?;
+        }
+        Ok(())
     }
 }
 
@@ -165,16 +176,38 @@ pub fn interior_mask(reference: &ReferenceImage, scene: &Scene, frame: &FrameSta
     mask
 }
 
-/// Compares `image` with `expected` pixel by pixel; pixels where `interior` is false are
-/// counted as edge pixels.
+/// How a pixel is counted.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PixelClass {
+    Interior,
+    Edge,
+    /// Interior, but a texture's level of detail decides its colour.
+    Lod,
+}
+
+/// Each pixel's class: edge where [`interior_mask`] says so, level of detail where the
+/// reference says a texture's level decides it, interior otherwise.
+pub fn pixel_classes(reference: &ReferenceImage, scene: &Scene, frame: &FrameState) -> Vec<PixelClass> {
+    let mask = interior_mask(reference, scene, frame);
+    mask.iter()
+        .zip(&reference.lod_dependent)
+        .map(|(&inside, &lod)| match (inside, lod) {
+            (false, _) => PixelClass::Edge,
+            (true, true) => PixelClass::Lod,
+            (true, false) => PixelClass::Interior,
+        })
+        .collect()
+}
+
+/// Compares `image` with `expected` pixel by pixel, each pixel counted by its class.
 pub fn compare(
     image: &ImageF32,
     expected: &[DVec3],
-    interior: &[bool],
+    classes: &[PixelClass],
     encoding: Encoding,
 ) -> Figures {
     let mut f = Figures { non_finite: image.non_finite_count(), ..Default::default() };
-    for ((got, want), &inside) in image.pixels.iter().zip(expected).zip(interior) {
+    for ((got, want), &class) in image.pixels.iter().zip(expected).zip(classes) {
         let mut max_code = 0;
         let mut err: f64 = 0.0;
         let mut squared = 0.0;
@@ -186,15 +219,22 @@ pub fn compare(
             let code = |v: f64| encode_channel(v as f32, encoding) as i32;
             max_code = max_code.max((code(g) - code(want[c])).abs());
         }
-        if inside {
-            f.interior += 1;
-            f.max_error = f.max_error.max(err);
-            f.squared_error += squared;
-            f.codes_differ += usize::from(max_code > 0);
-            f.codes_differ_by_more_than_one += usize::from(max_code > 1);
-        } else {
-            f.edge += 1;
-            f.edge_differ += usize::from(max_code > 1);
+        match class {
+            PixelClass::Interior => {
+                f.interior += 1;
+                f.max_error = f.max_error.max(err);
+                f.squared_error += squared;
+                f.codes_differ += usize::from(max_code > 0);
+                f.codes_differ_by_more_than_one += usize::from(max_code > 1);
+            }
+            PixelClass::Edge => {
+                f.edge += 1;
+                f.edge_differ += usize::from(max_code > 1);
+            }
+            PixelClass::Lod => {
+                f.lod += 1;
+                f.lod_differ += usize::from(max_code > 1);
+            }
         }
     }
     f
@@ -207,8 +247,8 @@ pub fn against_reference(
     scene: &Scene,
     frame: &FrameState,
 ) -> Figures {
-    let mask = interior_mask(reference, scene, frame);
-    compare(image, &reference.pixels, &mask, scene.settings.encoding)
+    let classes = pixel_classes(reference, scene, frame);
+    compare(image, &reference.pixels, &classes, scene.settings.encoding)
 }
 
 /// An amplified difference picture: `|a - b| * gain` per channel, in sRGB 8-bit.
@@ -241,7 +281,7 @@ mod tests {
             pixels: vec![[0.5, 0.5, 0.5], [0.5, 0.5, 0.5], [1.0, 0.0, 0.0]],
         };
         let expected = [DVec3::splat(0.5), DVec3::new(0.5, 0.5, 0.5004), DVec3::ZERO];
-        let f = compare(&image, &expected, &[true, true, false], Encoding::Linear);
+        let f = compare(&image, &expected, &[PixelClass::Interior, PixelClass::Interior, PixelClass::Edge], Encoding::Linear);
         assert_eq!((f.interior, f.edge, f.edge_differ), (2, 1, 1));
         assert!((f.max_error - 0.0004).abs() < 1e-6);
         assert_eq!(f.codes_differ_by_more_than_one, 0);
@@ -253,7 +293,7 @@ mod tests {
     #[test]
     fn non_finite_pixels_always_fail() {
         let image = ImageF32 { width: 1, height: 1, pixels: vec![[f32::NAN, 0.0, 0.0]] };
-        let f = compare(&image, &[DVec3::ZERO], &[true], Encoding::Srgb);
+        let f = compare(&image, &[DVec3::ZERO], &[PixelClass::Interior], Encoding::Srgb);
         assert_eq!(f.non_finite, 1);
         assert!(f.check(&Tolerances { max_error: 1e9, max_code_share: 1.0 }).is_err());
     }

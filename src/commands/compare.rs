@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use glam::DVec3;
 
-use crate::accuracy::{compare, difference_image};
+use crate::accuracy::{compare, difference_image, PixelClass};
 use crate::cli::CompareArgs;
 use crate::image::Encoding;
 use crate::output::{encode_png, read_image, write_atomic};
@@ -26,7 +26,7 @@ pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
         );
     }
     let expected: Vec<DVec3> = b.pixels.iter().map(|p| DVec3::from(p.map(f64::from))).collect();
-    let figures = compare(&a, &expected, &vec![true; a.pixels.len()], encoding);
+    let figures = compare(&a, &expected, &vec![PixelClass::Interior; a.pixels.len()], encoding);
     let diff_path = args.diff.clone().unwrap_or_else(|| {
         let mut p = PathBuf::from(&args.a);
         p.set_extension("diff.png");

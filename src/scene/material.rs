@@ -1,6 +1,11 @@
 //! Phong materials.
 
-use glam::DVec3;
+use glam::{DVec2, DVec3};
+
+use super::texture::Wrap;
+
+/// A texture of the scene: an index into `Scene::textures`.
+pub type TextureId = usize;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Shading {
@@ -29,12 +34,26 @@ pub struct Material {
     pub vertex_colors: bool,
     /// A custom WGSL shader for this material: an index into the scene's `shaders`.
     pub shader: Option<usize>,
+    /// A texture whose colour multiplies `ambient` and `diffuse` (docs/shading-notes.md,
+    /// "Textures").
+    pub diffuse_map: Option<TextureId>,
+    /// A texture whose colour multiplies `specular`.
+    pub specular_map: Option<TextureId>,
+    /// The texture coordinate the maps are read at: `uv * uv_scale + uv_offset`.
+    pub uv_scale: DVec2,
+    pub uv_offset: DVec2,
+    pub wrap: Wrap,
 }
 
 impl Material {
     /// The toon parameters when the material is toon-shaded: (bands, edge, edge colour).
     pub fn toon(&self) -> Option<(u32, f64, DVec3)> {
         (self.shading == Shading::Toon).then_some((self.bands, self.edge, self.edge_color))
+    }
+
+    /// Whether a texture is read: the surface needs its uv.
+    pub fn is_textured(&self) -> bool {
+        self.diffuse_map.is_some() || self.specular_map.is_some()
     }
 }
 
@@ -52,6 +71,11 @@ impl Default for Material {
             edge_color: DVec3::ZERO,
             vertex_colors: false,
             shader: None,
+            diffuse_map: None,
+            specular_map: None,
+            uv_scale: DVec2::ONE,
+            uv_offset: DVec2::ZERO,
+            wrap: Wrap::Repeat,
         }
     }
 }

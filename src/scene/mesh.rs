@@ -155,6 +155,32 @@ impl Mesh {
 pub struct ObjPart {
     pub mesh: Mesh,
     pub material: Option<Material>,
+    /// The texture files its MTL material names (`map_Kd`, `map_Ks`).
+    pub maps: MtlMaps,
+}
+
+/// The texture files of an MTL material, relative paths joined to the MTL's folder with
+/// Windows `\` separators made `/`. Whether they exist is the caller's to check.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MtlMaps {
+    pub diffuse: Option<std::path::PathBuf>,
+    pub specular: Option<std::path::PathBuf>,
+}
+
+/// The file of an MTL map statement's value: its options (`-s 2 2 1`, `-clamp on`, ...)
+/// left out, the rest (which may hold spaces) with `\` made `/`.
+fn map_file(value: &str) -> Option<String> {
+    let mut tokens: Vec<&str> = value.split_whitespace().collect();
+    while let Some(first) = tokens.first().filter(|t| t.starts_with('-')) {
+        let args = match *first {
+            "-o" | "-s" | "-t" => 3,
+            "-mm" => 2,
+            _ => 1,
+        };
+        tokens.drain(..(1 + args).min(tokens.len()));
+    }
+    let file = tokens.join(" ").replace('\\', "/");
+    (!file.is_empty()).then_some(file)
 }
 
 /// Why an OBJ file could not be loaded: the message, and the 1-based line it is about
@@ -191,7 +217,7 @@ pub struct ObjLoad {
 }
 
 /// Loads an OBJ file with its MTL materials (Ka, Kd, Ks, Ns become the Phong material;
-/// textures are ignored). Faces are triangulated. A model without normals gets flat face
+/// `map_Kd` and `map_Ks` are returned as paths, for the caller to load). Faces are triangulated. A model without normals gets flat face
 /// normals (its vertices are split per face), since OBJ files without `vn` are mostly
 /// faceted models such as boxes. The error says what is wrong with the file.
 pub fn load_obj(path: &Path) -> Result<ObjLoad, ObjError> {
@@ -205,13 +231,18 @@ pub fn load_obj(path: &Path) -> Result<ObjLoad, ObjError> {
     };
     let folder = path.parent().unwrap_or(Path::new("."));
     let material_files = std::cell::RefCell::new(Vec::new());
+    // How many materials each library gave, in order: a material's index says its file.
+    let material_counts = std::cell::RefCell::new(Vec::new());
     let material_errors = std::cell::RefCell::new(Vec::new());
     let (models, materials) = tobj::load_obj_buf(&mut text.as_bytes(), &options, |mtl_path| {
         let full = folder.join(mtl_path);
         match std::fs::read_to_string(&full) {
             Ok(mtl) => {
+                let loaded = tobj::load_mtl_buf(&mut mtl.as_bytes());
+                let count = loaded.as_ref().map_or(0, |(m, _)| m.len());
+                material_counts.borrow_mut().push((full.clone(), count));
                 material_files.borrow_mut().push(full);
-                tobj::load_mtl_buf(&mut mtl.as_bytes())
+                loaded
             }
             Err(e) => {
                 material_errors.borrow_mut().push(format!("{}: {e}", full.display()));
@@ -305,13 +336,34 @@ pub fn load_obj(path: &Path) -> Result<ObjLoad, ObjError> {
         if m.texcoords.is_empty() {
             mesh.uvs.clear();
         }
-        let material = m.material_id.and_then(|id| materials.get(id)).map(material_from_mtl);
-        parts.push(ObjPart { mesh, material });
+        let mtl = m.material_id.and_then(|id| materials.get(id).map(|mat| (id, mat)));
+        let material = mtl.map(|(_, mat)| material_from_mtl(mat));
+        let maps = mtl.map_or_else(MtlMaps::default, |(id, mat)| {
+            let library = library_of(&material_counts.borrow(), id);
+            let mtl_folder = library.as_deref().and_then(Path::parent).unwrap_or(folder);
+            let map = |value: &Option<String>| {
+                value.as_deref().and_then(map_file).map(|f| mtl_folder.join(f))
+            };
+            MtlMaps { diffuse: map(&mat.diffuse_texture), specular: map(&mat.specular_texture) }
+        });
+        parts.push(ObjPart { mesh, material, maps });
     }
     if parts.is_empty() {
         return Err(ObjError::file("it has no triangles (no `f` lines, or only points and lines)"));
     }
     Ok(ObjLoad { parts, material_files: material_files.into_inner(), warnings })
+}
+
+/// The library material `index` came from, given each library's material count in order.
+fn library_of(counts: &[(std::path::PathBuf, usize)], index: usize) -> Option<std::path::PathBuf> {
+    let mut first = 0;
+    for (path, count) in counts {
+        if index < first + count {
+            return Some(path.clone());
+        }
+        first += count;
+    }
+    None
 }
 
 fn material_from_mtl(m: &tobj::Material) -> Material {
@@ -412,6 +464,21 @@ mod tests {
         std::fs::write(&path, "v 0 0 0 1 0 0\nv 1 0 0 0 -1 0\nv 0 1 0 0 0 1\nf 1 2 3\n").unwrap();
         let e = load_obj(&path).unwrap_err();
         assert_eq!(e.line, 2, "{e}");
+    }
+
+    #[test]
+    fn mtl_maps_are_relative_to_the_mtl_without_options_and_with_forward_slashes() {
+        assert_eq!(map_file("wood.png").as_deref(), Some("wood.png"));
+        assert_eq!(map_file("-s 2 2 1 -clamp on tex\\wood grain.png").as_deref(), Some("tex/wood grain.png"));
+        assert_eq!(map_file("-bm"), None);
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir(dir.path().join("mtl")).unwrap();
+        std::fs::write(dir.path().join("mtl/a.mtl"), "newmtl a\nKd 1 1 1\nmap_Kd tex\\a.png\nmap_Ks b.jpg\n").unwrap();
+        let obj = "mtllib mtl/a.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n";
+        std::fs::write(dir.path().join("m.obj"), obj).unwrap();
+        let part = &load_obj(&dir.path().join("m.obj")).unwrap().parts[0];
+        assert_eq!(part.maps.diffuse, Some(dir.path().join("mtl").join("tex/a.png")));
+        assert_eq!(part.maps.specular, Some(dir.path().join("mtl").join("b.jpg")));
     }
 
     #[test]

@@ -6,6 +6,7 @@ pub mod keys;
 pub mod light;
 pub mod material;
 pub mod mesh;
+pub mod texture;
 pub mod transform;
 
 use std::path::PathBuf;
@@ -18,6 +19,7 @@ pub use keys::{Animated, Interpolation, Track};
 pub use light::{Light, LightParams};
 pub use material::{Material, Shading};
 pub use mesh::Mesh;
+pub use texture::{Texture, Wrap};
 pub use transform::Transform;
 
 use crate::image::Encoding;
@@ -166,6 +168,8 @@ pub struct Scene {
     pub curved: Vec<(MeshId, Curved)>,
     /// The custom WGSL shaders materials use (`material(#{ shader: .. })`), each once.
     pub shaders: Vec<MaterialShader>,
+    /// The image textures materials use (`diffuse_map`, MTL `map_Kd`), each file once.
+    pub textures: Vec<Arc<Texture>>,
     /// The script's `fn update(t, frame)`, when it defines one: it gives the nodes of each
     /// frame (see [`FrameUpdate`]).
     pub update: Option<Arc<dyn FrameUpdate>>,
@@ -216,6 +220,8 @@ pub struct ObjAsset {
     pub path: PathBuf,
     pub meshes: Vec<MeshId>,
     pub materials: Vec<Option<Material>>,
+    /// The texture files each part's MTL material names.
+    pub maps: Vec<mesh::MtlMaps>,
 }
 
 /// What [`Scene::reload_obj`] did.
@@ -252,6 +258,7 @@ impl Scene {
             obj_assets: Vec::new(),
             curved: Vec::new(),
             shaders: Vec::new(),
+            textures: Vec::new(),
             update: None,
         }
     }
@@ -338,7 +345,9 @@ impl Scene {
                 asset.meshes.len()
             )));
         }
-        if loaded.parts.iter().zip(&asset.materials).any(|(p, m)| p.material != *m) {
+        if loaded.parts.iter().zip(&asset.materials).any(|(p, m)| p.material != *m)
+            || loaded.parts.iter().zip(&asset.maps).any(|(p, m)| p.maps != *m)
+        {
             return Ok(ObjReload::NeedsScript("its parts' materials changed".into()));
         }
         let ids = asset.meshes.clone();
@@ -360,6 +369,22 @@ impl Scene {
         let changed = *shader != new;
         *shader = new;
         Ok(changed)
+    }
+
+    /// Reads the texture at `path` again; says whether its texels changed. A broken image
+    /// is an error located in its file, and the scene keeps the old texture.
+    pub fn reload_texture(&mut self, path: &std::path::Path) -> crate::Result<bool> {
+        let Some(slot) = self.textures.iter_mut().find(|t| t.path == path) else {
+            return Ok(false);
+        };
+        let new = Texture::load(path).map_err(|e| {
+            crate::Error::located(SourceLoc::file_only(path), format!("texture: {e}"))
+        })?;
+        if **slot == new {
+            return Ok(false);
+        }
+        *slot = Arc::new(new);
+        Ok(true)
     }
 
     /// The time of frame `index`, in seconds: `index / fps`.

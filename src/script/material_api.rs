@@ -7,7 +7,9 @@ use super::options::{
 };
 use super::{Builder, MaterialHandle, Shared};
 use crate::numbers::Decimal;
-use crate::scene::{Material, MaterialShader, Shading};
+use crate::scene::material::TextureId;
+use crate::scene::{Material, MaterialShader, Shading, Wrap};
+use glam::DVec2;
 use crate::shader::{self, ShaderSource};
 
 const OPTIONS: &[&str] = &[
@@ -21,7 +23,18 @@ const OPTIONS: &[&str] = &[
     "edge_color",
     "vertex_colors",
     "shader",
+    "diffuse_map",
+    "specular_map",
+    "uv_scale",
+    "uv_offset",
+    "wrap",
 ];
+
+/// The options that read a file (registered apart from the others).
+const FILE_OPTIONS: &[&str] = &["shader", "diffuse_map", "specular_map"];
+
+/// The largest uv scale or offset magnitude: beyond it f32 uvs lose the texel.
+const MAX_UV: f64 = 1e6;
 
 /// Most toon bands.
 const MAX_BANDS: f64 = 256.0;
@@ -62,11 +75,72 @@ fn set(m: &mut Material, prop: &str, value: &Dynamic) -> Result<(), String> {
             m.vertex_colors =
                 value.as_bool().map_err(|_| "`vertex_colors` must be true or false".to_string())?
         }
+        "uv_scale" => m.uv_scale = value_to_uv(value, true).map_err(what)?,
+        "uv_offset" => m.uv_offset = value_to_uv(value, false).map_err(what)?,
+        "wrap" => match value.clone().into_string().as_deref() {
+            Ok("repeat") => m.wrap = Wrap::Repeat,
+            Ok("clamp") => m.wrap = Wrap::Clamp,
+            _ => return Err("`wrap` must be \"repeat\" or \"clamp\"".into()),
+        },
         other => {
             return Err(format!(
                 "a material has no property `{other}`; its properties are: {}",
                 OPTIONS.join(", ")
             ))
+        }
+    }
+    Ok(())
+}
+
+/// A uv scale (a number for both axes, or `[u, v]`) or offset (`[u, v]`, or a number).
+fn value_to_uv(value: &Dynamic, scale: bool) -> Result<DVec2, String> {
+    let pair = match value.clone().into_typed_array::<Dynamic>() {
+        Ok(items) if items.len() == 2 => {
+            let u = value_to_number(&items[0])?;
+            let v = value_to_number(&items[1])?;
+            DVec2::new(u, v)
+        }
+        Ok(items) => return Err(format!("must be a number or [u, v], not {} values", items.len())),
+        Err(_) => DVec2::splat(value_to_number(value)?),
+    };
+    if !pair.is_finite() || pair.abs().max_element() > MAX_UV {
+        return Err(format!("({}, {}) must be finite and within {MAX_UV:e}", pair.x, pair.y));
+    }
+    if scale && pair.min_element() <= 0.0 {
+        return Err(format!(
+            "({}, {}) must be above 0 (a repeat count; flip an image with uv_offset and a \
+             mirrored file instead)",
+            pair.x, pair.y
+        ));
+    }
+    Ok(pair)
+}
+
+/// Reads the texture `value` names (relative to the script; a PNG or JPEG inside the
+/// project), once per file.
+fn texture(b: &mut Builder, key: &str, value: &Dynamic) -> Result<TextureId, String> {
+    let path = value
+        .clone()
+        .into_string()
+        .map_err(|_| format!("`{key}` must be the path of a PNG or JPEG file, as a string"))?;
+    let resolved = b.resolve_path(&path)?;
+    b.texture(&resolved).map_err(|e| format!("the texture `{path}` ({}): {e}", resolved.display()))
+}
+
+/// Sets a file option: the shader or a texture map.
+fn set_file(b: &mut Builder, id: usize, key: &str, value: &Dynamic) -> Result<(), String> {
+    match key {
+        "shader" => {
+            let index = shader(b, value)?;
+            b.scene.materials[id].shader = Some(index);
+        }
+        "diffuse_map" => {
+            let texture = texture(b, key, value)?;
+            b.scene.materials[id].diffuse_map = Some(texture);
+        }
+        _ => {
+            let texture = texture(b, key, value)?;
+            b.scene.materials[id].specular_map = Some(texture);
         }
     }
     Ok(())
@@ -87,16 +161,20 @@ fn not_in_update(b: &Builder, pos: Position) -> Fallible<()> {
 fn material(b: &mut Builder, map: Map, pos: Position) -> Fallible<MaterialHandle> {
     not_in_update(b, pos)?;
     let o = Options::new("material", map, OPTIONS, pos)?;
-    let mut m = Material::default();
-    for (key, value) in o.remaining() {
-        let set = match key.as_str() {
-            "shader" => shader(b, &value).map(|index| m.shader = Some(index)),
-            _ => set(&mut m, &key, &value),
-        };
-        set.map_err(|e| runtime_error(pos, format!("material: {e}")))?;
+    b.scene.materials.push(Material::default());
+    let id = b.scene.materials.len() - 1;
+    let result = o.remaining().into_iter().try_for_each(|(key, value)| {
+        if FILE_OPTIONS.contains(&key.as_str()) {
+            set_file(b, id, &key, &value)
+        } else {
+            set(&mut b.scene.materials[id], &key, &value)
+        }
+    });
+    if let Err(e) = result {
+        b.scene.materials.pop();
+        return Err(runtime_error(pos, format!("material: {e}")));
     }
-    b.scene.materials.push(m);
-    Ok(MaterialHandle { id: b.scene.materials.len() - 1 })
+    Ok(MaterialHandle { id })
 }
 
 /// Reads and checks the custom shader `value` names (relative to the script), once per
@@ -133,20 +211,20 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
     engine.register_fn("material", move |ctx: NativeCallContext| {
         material(&mut b.borrow_mut(), Map::new(), ctx.call_position())
     });
-    let b = builder.clone();
-    engine.register_fn(
-        "set$shader",
-        move |ctx: NativeCallContext, h: &mut MaterialHandle, value: Dynamic| -> Fallible<()> {
-            let mut b = b.borrow_mut();
-            not_in_update(&b, ctx.call_position())?;
-            let index = shader(&mut b, &value)
-                .map_err(|e| runtime_error(ctx.call_position(), format!("material: {e}")))?;
-            b.scene.materials[h.id].shader = Some(index);
-            Ok(())
-        },
-    );
-    // Every option but `shader` (registered above, since it reads a file) is set the same way.
-    for &prop in OPTIONS.iter().filter(|&&p| p != "shader") {
+    for &prop in FILE_OPTIONS {
+        let b = builder.clone();
+        engine.register_fn(
+            format!("set${prop}"),
+            move |ctx: NativeCallContext, h: &mut MaterialHandle, value: Dynamic| -> Fallible<()> {
+                let mut b = b.borrow_mut();
+                not_in_update(&b, ctx.call_position())?;
+                set_file(&mut b, h.id, prop, &value)
+                    .map_err(|e| runtime_error(ctx.call_position(), format!("material: {e}")))
+            },
+        );
+    }
+    // Every other option is set the same way.
+    for &prop in OPTIONS.iter().filter(|p| !FILE_OPTIONS.contains(p)) {
         let b = builder.clone();
         engine.register_fn(
             format!("set${prop}"),

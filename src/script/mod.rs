@@ -167,6 +167,23 @@ impl Builder {
         id
     }
 
+    /// The texture in the file at `path` (canonical, checked), read once however many
+    /// materials use it. The error says what is wrong with the image.
+    pub fn texture(&mut self, path: &Path) -> Result<crate::scene::material::TextureId, String> {
+        if let Some(i) = self.scene.textures.iter().position(|t| t.path == path) {
+            return Ok(i);
+        }
+        let texture = crate::scene::Texture::load(path)?;
+        self.scene.textures.push(Arc::new(texture));
+        self.scene.assets.push(path.to_path_buf());
+        Ok(self.scene.textures.len() - 1)
+    }
+
+    /// Whether `path` (canonical) lies inside the project folder.
+    pub fn in_project(&self, path: &Path) -> bool {
+        path.starts_with(&self.project_root)
+    }
+
     /// A path from the script, relative to the script's folder, that must stay inside the
     /// project folder. Returns the canonical path of an existing file.
     pub fn resolve_path(&self, path: &str) -> Result<PathBuf, String> {

@@ -163,6 +163,38 @@ fn camera(b: &mut Builder, map: Map, pos: Position) -> Fallible<NodeHandle> {
     Ok(NodeHandle { id })
 }
 
+/// The texture an MTL map names (`what`: `map_Kd` or `map_Ks`), for the OBJ `obj`: none,
+/// with a warning, when the file is missing (as a missing MTL is); an error when it lies
+/// outside the project or is not an image footlight reads.
+fn mtl_map(
+    b: &mut Builder,
+    obj: &std::path::Path,
+    map: Option<&std::path::Path>,
+    what: &str,
+) -> Result<Option<scene_mod::material::TextureId>, String> {
+    let Some(path) = map else { return Ok(None) };
+    let Ok(canonical) = path.canonicalize() else {
+        b.warnings.push(format!(
+            "{}: {what} texture {} not found; the material is drawn without it",
+            obj.display(),
+            path.display()
+        ));
+        return Ok(None);
+    };
+    if !b.in_project(&canonical) {
+        return Err(format!(
+            "{}: the {what} texture {} is outside the project folder {}; scripts may only read \
+             files inside it",
+            obj.display(),
+            path.display(),
+            b.project_root.display()
+        ));
+    }
+    b.texture(&canonical)
+        .map(Some)
+        .map_err(|e| format!("{}: the {what} texture {}: {e}", obj.display(), path.display()))
+}
+
 fn mesh(b: &mut Builder, path: &str, map: Map, pos: Position) -> Fallible<NodeHandle> {
     let allowed = with_transform(&["material"]);
     let mut o = Options::new("mesh", map, &allowed, pos)?;
@@ -176,16 +208,28 @@ fn mesh(b: &mut Builder, path: &str, map: Map, pos: Position) -> Fallible<NodeHa
                 b.warnings.push(format!("{}: {w}", file.display()));
             }
             let mut parts = Vec::new();
-            let mut asset =
-                ObjAsset { path: file.clone(), meshes: Vec::new(), materials: Vec::new() };
+            let mut asset = ObjAsset {
+                path: file.clone(),
+                meshes: Vec::new(),
+                materials: Vec::new(),
+                maps: Vec::new(),
+            };
             for part in loaded.parts {
                 asset.materials.push(part.material.clone());
+                asset.maps.push(part.maps.clone());
                 b.scene.meshes.push(Arc::new(part.mesh));
                 asset.meshes.push(b.scene.meshes.len() - 1);
-                let material = part.material.map(|m| {
-                    b.scene.materials.push(m);
-                    b.scene.materials.len() - 1
-                });
+                let material = match part.material {
+                    Some(mut m) => {
+                        m.diffuse_map = mtl_map(b, &file, part.maps.diffuse.as_deref(), "map_Kd")
+                            .map_err(|e| o.error(e))?;
+                        m.specular_map = mtl_map(b, &file, part.maps.specular.as_deref(), "map_Ks")
+                            .map_err(|e| o.error(e))?;
+                        b.scene.materials.push(m);
+                        Some(b.scene.materials.len() - 1)
+                    }
+                    None => None,
+                };
                 parts.push((b.scene.meshes.len() - 1, material));
             }
             b.scene.obj_assets.push(asset);

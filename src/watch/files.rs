@@ -33,6 +33,8 @@ pub enum InputKind {
     Obj,
     /// A material's own WGSL shader: read again and its pipeline rebuilt; no script run.
     MaterialShader,
+    /// A texture image: decoded again and uploaded; no script run.
+    Texture,
     /// Anything else the script read (MTL libraries): the script runs again.
     Other,
 }

@@ -72,6 +72,7 @@ struct Pending {
     shader: bool,
     objs: BTreeSet<PathBuf>,
     material_shaders: BTreeSet<PathBuf>,
+    textures: BTreeSet<PathBuf>,
 }
 
 /// A reload done and not reported yet.
@@ -270,6 +271,9 @@ pub fn run(
                 InputKind::MaterialShader => {
                     session.pending.material_shaders.insert(key.clone());
                 }
+                InputKind::Texture => {
+                    session.pending.textures.insert(key.clone());
+                }
             }
         }
         let shown: BTreeSet<PathBuf> = changed.into_iter().map(|(_, _, p)| p).collect();
@@ -354,6 +358,8 @@ fn same_look(a: &Scene, b: &Scene) -> bool {
         && a.shaders == b.shaders
         && a.meshes.len() == b.meshes.len()
         && a.meshes.iter().zip(&b.meshes).all(|(x, y)| Arc::ptr_eq(x, y) || x == y)
+        && a.textures.len() == b.textures.len()
+        && a.textures.iter().zip(&b.textures).all(|(x, y)| Arc::ptr_eq(x, y) || x == y)
 }
 
 /// The step an error belongs to, from the file it is in.
@@ -470,6 +476,8 @@ fn input_kind(scene: &Scene, asset: &Path) -> InputKind {
         InputKind::Obj
     } else if scene.shaders.iter().any(|s| s.path == *asset) {
         InputKind::MaterialShader
+    } else if scene.textures.iter().any(|t| t.path == *asset) {
+        InputKind::Texture
     } else {
         InputKind::Other
     }
@@ -674,7 +682,11 @@ impl Session<'_> {
         let Some(last) = self
             .scene
             .as_ref()
-            .filter(|_| !self.pending.objs.is_empty() || !self.pending.material_shaders.is_empty())
+            .filter(|_| {
+                !self.pending.objs.is_empty()
+                    || !self.pending.material_shaders.is_empty()
+                    || !self.pending.textures.is_empty()
+            })
         else {
             return Ok((None, false));
         };
@@ -684,6 +696,14 @@ impl Session<'_> {
             if scene.reload_shader(path).map_err(|e| (Stage::Shader, e))? {
                 let name = names(&BTreeSet::from([path.clone()]));
                 redone.push(format!("read {name} again ({})", ms(started)));
+            }
+        }
+        for path in &self.pending.textures {
+            let started = Instant::now();
+            // A broken image is an error in its file; the last good frames stay.
+            if scene.reload_texture(path).map_err(|e| (Stage::Asset, e))? {
+                let name = names(&BTreeSet::from([path.clone()]));
+                redone.push(format!("reloaded the texture {name} ({})", ms(started)));
             }
         }
         for path in &self.pending.objs {

@@ -69,7 +69,8 @@ impl PipelineKey {
         let materials = &scene.materials;
         let features = ShaderFeatures {
             tiled: skips.light_cutoff.is_some() && light_counts.local() > 0,
-            vertex_extras: materials.iter().any(|m| m.vertex_colors),
+            vertex_extras: materials.iter().any(|m| m.vertex_colors || m.is_textured()),
+            has_textures: materials.iter().any(|m| m.is_textured()),
             specialized: skips.specialize,
             has_specular: !skips.specialize
                 || materials.iter().any(|m| m.specular != glam::DVec3::ZERO),

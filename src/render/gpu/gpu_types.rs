@@ -89,6 +89,9 @@ pub struct MaterialRaw {
     pub edge_color: [f32; 3],
     /// Bit 0: vertex colours replace `diffuse`.
     pub flags: u32,
+    /// The maps' texture coordinate: `uv * uv_scale + uv_offset`.
+    pub uv_scale: [f32; 2],
+    pub uv_offset: [f32; 2],
 }
 
 impl MaterialRaw {
@@ -103,6 +106,8 @@ impl MaterialRaw {
             edge: edge as f32,
             edge_color: v3(edge_color),
             flags: u32::from(m.vertex_colors),
+            uv_scale: m.uv_scale.as_vec2().to_array(),
+            uv_offset: m.uv_offset.as_vec2().to_array(),
         }
     }
 }
@@ -272,6 +277,8 @@ mod tests {
                 ("edge", offset_of!(MaterialRaw, edge)),
                 ("edge_color", offset_of!(MaterialRaw, edge_color)),
                 ("flags", offset_of!(MaterialRaw, flags)),
+                ("uv_scale", offset_of!(MaterialRaw, uv_scale)),
+                ("uv_offset", offset_of!(MaterialRaw, uv_offset)),
             ],
         );
     }

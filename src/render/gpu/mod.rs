@@ -22,7 +22,7 @@ pub use culling::{light_reach, tile_lists};
 use gpu_types::{in_shader_order, FrameRaw, LightRaw, ObjectRaw};
 use pipeline::ColorTarget;
 pub use pipeline::Precision;
-use resources::{check_image_size, GpuMesh, SceneBuffers, Targets};
+use resources::{check_image_size, GpuMesh, GpuTexture, SceneBuffers, Targets};
 
 use crate::image::ImageF32;
 use crate::scene::frame::{FrameState, LightType};
@@ -95,6 +95,8 @@ pub struct GpuRenderer {
     /// The readback buffer the next frame goes to.
     next_slot: usize,
     meshes: Vec<GpuMesh>,
+    /// The scene's textures, and the white one that stands for a missing map.
+    textures: (Vec<GpuTexture>, wgpu::TextureView),
     buffers: SceneBuffers,
     targets: Option<Targets>,
     /// What was last written to the object and light buffers, so unchanged data is not
@@ -160,12 +162,14 @@ impl GpuRenderer {
         let kept = previous.map_or(&[][..], |p| &p.meshes);
         let meshes = resources::upload_meshes(device, scene, needs_extras, kept);
         let tiled_lights = pipelines.key.features.tiled.then(|| pipelines.key.light_counts.local());
+        let textures = resources::upload_textures(&ctx, scene, previous.map_or(&[][..], |p| &p.textures.0));
         let buffers = SceneBuffers::new(
             &ctx,
             scene,
             &pipelines.layouts,
             pipelines.key.light_binding,
             tiled_lights,
+            &textures,
         )?;
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(Error::Gpu(format!("uploading the scene failed: {e}")));
@@ -179,6 +183,7 @@ impl GpuRenderer {
             drawn: 0,
             next_slot: 0,
             meshes,
+            textures,
             buffers,
             targets: None,
             uploaded_objects: Vec::new(),

@@ -134,12 +134,15 @@ pub struct ShaderFeatures {
     /// Point and spot lights come from per-tile light lists (light culling).
     pub tiled: bool,
     /// The main pipeline reads the second vertex buffer (uv, colour): some material uses
-    /// vertex colours. Materials' own shaders always read it.
+    /// vertex colours or a texture. Materials' own shaders always read it.
     pub vertex_extras: bool,
+    /// Texture maps are sampled: some material has one. Without, no sampling is compiled
+    /// in (the white placeholder would give 1 anyway, at the cost of two samples).
+    pub has_textures: bool,
 }
 
 /// The override constants of a pipeline: the light counts and the features.
-fn constants(counts: LightCounts, features: ShaderFeatures) -> [(&'static str, f64); 7] {
+fn constants(counts: LightCounts, features: ShaderFeatures) -> [(&'static str, f64); 8] {
     let flag = |b: bool| if b { 1.0 } else { 0.0 };
     [
         ("DIRECTIONAL_COUNT", counts.directional as f64),
@@ -149,6 +152,7 @@ fn constants(counts: LightCounts, features: ShaderFeatures) -> [(&'static str, f
         ("HAS_SPECULAR", flag(features.has_specular)),
         ("HAS_TOON", flag(features.has_toon)),
         ("TILED", flag(features.tiled)),
+        ("HAS_TEXTURES", flag(features.has_textures)),
     ]
 }
 
@@ -211,7 +215,8 @@ impl LightBinding {
     }
 }
 
-/// Bind group layouts: 0 frame + lights, 1 material, 2 object (dynamic offsets).
+/// Bind group layouts: 0 frame + lights, 1 material (its uniform with a dynamic offset, its
+/// diffuse and specular maps, their sampler), 2 object (dynamic offsets).
 #[derive(Clone)]
 pub struct Layouts {
     pub frame: wgpu::BindGroupLayout,
@@ -256,9 +261,29 @@ impl Layouts {
                 },
             ],
         });
+        let map = |binding| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled: false,
+            },
+            count: None,
+        };
         let material = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("material layout"),
-            entries: &[uniform_entry(0, size_of::<MaterialRaw>(), true)],
+            entries: &[
+                uniform_entry(0, size_of::<MaterialRaw>(), true),
+                map(1),
+                map(2),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 3,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
         });
         let object = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("object layout"),

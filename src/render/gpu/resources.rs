@@ -11,7 +11,7 @@ use super::gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexExtraRa
 use super::pipeline::{ColorTarget, Layouts, LightBinding, DEPTH_FORMAT};
 use super::{readback, GpuContext};
 use crate::scene::mesh::Mesh;
-use crate::scene::{NodeKind, Scene};
+use crate::scene::{NodeKind, Scene, Texture, Wrap};
 use crate::{Error, Result};
 
 /// One mesh's buffers.
@@ -87,9 +87,87 @@ pub fn upload_meshes(
         .collect()
 }
 
+/// One texture of the scene on the GPU: its mip levels as uploaded.
+#[derive(Clone)]
+pub struct GpuTexture {
+    /// The texture these texels are, so a rebuilt renderer keeps an unchanged one.
+    pub source: Arc<Texture>,
+    pub view: wgpu::TextureView,
+}
+
+/// The scene's textures (each file once, shared by every material that uses it), reusing
+/// those of `previous` whose texels are the same, and a 1x1 white texture that stands for
+/// a map a material does not have (sampling it gives exactly 1).
+pub fn upload_textures(
+    ctx: &GpuContext,
+    scene: &Scene,
+    previous: &[GpuTexture],
+) -> (Vec<GpuTexture>, wgpu::TextureView) {
+    let white = Texture::from_linear("white".into(), 1, 1, vec![[1.0; 3]]);
+    let textures = scene
+        .textures
+        .iter()
+        .map(|texture| {
+            let kept = previous
+                .iter()
+                .find(|t| Arc::ptr_eq(&t.source, texture) || *t.source == **texture);
+            kept.cloned().unwrap_or_else(|| GpuTexture {
+                source: texture.clone(),
+                view: upload_texture(ctx, texture),
+            })
+        })
+        .collect();
+    (textures, upload_texture(ctx, &white))
+}
+
+/// Every mip level of `texture` in an `Rgba16Float` texture: the f16 texels both renderers
+/// sample (docs/shading-notes.md, "Textures"), filtered by the GPU in linear light.
+fn upload_texture(ctx: &GpuContext, texture: &Texture) -> wgpu::TextureView {
+    let base = &texture.levels[0];
+    let gpu = ctx.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(&texture.path.display().to_string()),
+        size: wgpu::Extent3d { width: base.width, height: base.height, depth_or_array_layers: 1 },
+        mip_level_count: texture.levels.len() as u32,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba16Float,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    for (mip, level) in texture.levels.iter().enumerate() {
+        ctx.queue.write_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture: &gpu,
+                mip_level: mip as u32,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            bytemuck::cast_slice(&level.texels),
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(level.width * 8),
+                rows_per_image: Some(level.height),
+            },
+            wgpu::Extent3d { width: level.width, height: level.height, depth_or_array_layers: 1 },
+        );
+    }
+    gpu.create_view(&Default::default())
+}
+
+/// The maps a material reads and how: what one material bind group holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct MapSet {
+    diffuse: Option<usize>,
+    specular: Option<usize>,
+    wrap: Wrap,
+}
+
 /// The buffers and bind groups the frames of one scene write and read.
 pub struct SceneBuffers {
-    pub material_bind_group: wgpu::BindGroup,
+    /// One per distinct set of maps (all untextured materials share the first).
+    pub material_bind_groups: Vec<wgpu::BindGroup>,
+    /// For each material, its bind group.
+    pub material_group: Vec<usize>,
     /// Bytes between two materials (the device's uniform offset alignment).
     pub material_stride: u64,
     pub object_buffer: wgpu::Buffer,
@@ -111,10 +189,12 @@ impl SceneBuffers {
         layouts: &Layouts,
         light_binding: LightBinding,
         tiled_lights: Option<usize>,
+        textures: &(Vec<GpuTexture>, wgpu::TextureView),
     ) -> Result<Self> {
         let device = &ctx.device;
         let align = device.limits().min_uniform_buffer_offset_alignment as u64;
-        let (material_bind_group, material_stride) = materials(device, scene, layouts, align);
+        let (material_bind_groups, material_group, material_stride) =
+            materials(device, scene, layouts, align, textures);
         let (object_buffer, object_bind_group, object_stride) =
             objects(ctx, scene, layouts, align)?;
         let light_buffer = lights(ctx, scene, light_binding)?;
@@ -135,7 +215,8 @@ impl SceneBuffers {
             ],
         });
         Ok(Self {
-            material_bind_group,
+            material_bind_groups,
+            material_group,
             material_stride,
             object_buffer,
             object_bind_group,
@@ -148,13 +229,15 @@ impl SceneBuffers {
     }
 }
 
-/// Every material of the scene, one per `align`ed slot, read with a dynamic offset.
+/// Every material of the scene, one per `align`ed slot, read with a dynamic offset, and a
+/// bind group for each distinct set of maps (with the sampler of its wrap mode).
 fn materials(
     device: &wgpu::Device,
     scene: &Scene,
     layouts: &Layouts,
     align: u64,
-) -> (wgpu::BindGroup, u64) {
+    (textures, white): &(Vec<GpuTexture>, wgpu::TextureView),
+) -> (Vec<wgpu::BindGroup>, Vec<usize>, u64) {
     let stride = align_to(size_of::<MaterialRaw>() as u64, align);
     let mut bytes = vec![0u8; (stride as usize) * scene.materials.len().max(1)];
     for (i, m) in scene.materials.iter().enumerate() {
@@ -167,12 +250,62 @@ fn materials(
         contents: &bytes,
         usage: wgpu::BufferUsages::UNIFORM,
     });
-    let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("materials bind group"),
-        layout: &layouts.material,
-        entries: &[buffer_entry(0, &buffer, size_of::<MaterialRaw>())],
-    });
-    (group, stride)
+    let untextured = MapSet { diffuse: None, specular: None, wrap: Wrap::Repeat };
+    let mut sets = vec![untextured];
+    let material_group: Vec<usize> = scene
+        .materials
+        .iter()
+        .map(|m| {
+            let set = match m.is_textured() {
+                true => MapSet { diffuse: m.diffuse_map, specular: m.specular_map, wrap: m.wrap },
+                false => untextured,
+            };
+            sets.iter().position(|s| *s == set).unwrap_or_else(|| {
+                sets.push(set);
+                sets.len() - 1
+            })
+        })
+        .collect();
+    let sampler = |wrap: Wrap| {
+        let mode = match wrap {
+            Wrap::Repeat => wgpu::AddressMode::Repeat,
+            Wrap::Clamp => wgpu::AddressMode::ClampToEdge,
+        };
+        device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("texture sampler"),
+            address_mode_u: mode,
+            address_mode_v: mode,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            mipmap_filter: wgpu::MipmapFilterMode::Linear,
+            ..Default::default()
+        })
+    };
+    let samplers = [sampler(Wrap::Repeat), sampler(Wrap::Clamp)];
+    let view = |map: Option<usize>| map.map_or(white, |i| &textures[i].view);
+    let groups = sets
+        .iter()
+        .map(|set| {
+            let sampler = &samplers[usize::from(set.wrap == Wrap::Clamp)];
+            device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("material bind group"),
+                layout: &layouts.material,
+                entries: &[
+                    buffer_entry(0, &buffer, size_of::<MaterialRaw>()),
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: wgpu::BindingResource::TextureView(view(set.diffuse)),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 2,
+                        resource: wgpu::BindingResource::TextureView(view(set.specular)),
+                    },
+                    wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::Sampler(sampler) },
+                ],
+            })
+        })
+        .collect();
+    (groups, material_group, stride)
 }
 
 /// A slot per object, written each frame.

@@ -41,6 +41,10 @@ pub struct ReferenceImage {
     /// Pixels shaded within a hair of a discontinuity of the lighting model (the specular
     /// gate at N.L = 0, a hard cone's edge), where f32 may land on the other side.
     pub near_discontinuity: Vec<bool>,
+    /// Pixels where a texture's level of detail decides the colour: the reference's
+    /// analytic footprint chose a level (or a blend) that the GPU's own estimate from its
+    /// 2x2-pixel differences may choose otherwise (docs/accuracy.md).
+    pub lod_dependent: Vec<bool>,
 }
 
 impl ReferenceImage {
@@ -91,6 +95,8 @@ struct WorldTriangle {
     normal: [DVec3; 3],
     /// Vertex colours (white where the mesh has none).
     color: [DVec3; 3],
+    /// Texture coordinates ((0, 0) where the mesh has none).
+    uv: [DVec2; 3],
 }
 
 /// The fragment that won a sample: which triangle and where in it.
@@ -191,12 +197,14 @@ impl ReferenceRenderer {
                 safe_normalize(normals * n, DVec3::ZERO)
             };
             let color = |i: u32| DVec3::from(mesh.color(i as usize).map(f64::from));
+            let uv = |i: u32| DVec2::from(mesh.uv(i as usize).map(f64::from));
             for (t, tri) in mesh.indices.chunks_exact(3).enumerate() {
                 let p = [position(tri[0]), position(tri[1]), position(tri[2])];
                 world.push(WorldTriangle {
                     position: p,
                     normal: [normal(tri[0]), normal(tri[1]), normal(tri[2])],
                     color: [color(tri[0]), color(tri[1]), color(tri[2])],
+                    uv: [uv(tri[0]), uv(tri[1]), uv(tri[2])],
                 });
                 let corners = [DVec3::X, DVec3::Y, DVec3::Z];
                 let polygon: Vec<ClipVertex> = (0..3)
@@ -265,16 +273,33 @@ impl ReferenceRenderer {
             samples,
             width: w,
         };
-        let resolved: Vec<(DVec3, Coverage, bool)> =
+        let resolved: Vec<Resolved> =
             (0..w * h).into_par_iter().map(|p| shading.pixel(p)).collect();
         ReferenceImage {
             width,
             height,
-            pixels: resolved.iter().map(|r| r.0).collect(),
-            coverage: resolved.iter().map(|r| r.1).collect(),
-            near_discontinuity: resolved.iter().map(|r| r.2).collect(),
+            pixels: resolved.iter().map(|r| r.color).collect(),
+            coverage: resolved.iter().map(|r| r.coverage).collect(),
+            near_discontinuity: resolved.iter().map(|r| r.near_discontinuity).collect(),
+            lod_dependent: resolved.iter().map(|r| r.lod_dependent).collect(),
         }
     }
+}
+
+/// One pixel of a reference render.
+struct Resolved {
+    color: DVec3,
+    coverage: Coverage,
+    near_discontinuity: bool,
+    lod_dependent: bool,
+}
+
+/// What one surfel's shading found besides its colour.
+#[derive(Clone, Copy, Default)]
+struct Shaded {
+    color: DVec3,
+    near_discontinuity: bool,
+    lod_dependent: bool,
 }
 
 /// What shading a pixel needs: the rasterized fragments and the triangles they came from.
@@ -291,15 +316,17 @@ struct PixelShading<'a> {
 }
 
 impl PixelShading<'_> {
-    /// Pixel `p`'s colour (the mean of its samples), what it shows, and whether a surfel
-    /// it shades is near a discontinuity of the lighting.
-    fn pixel(&self, p: usize) -> (DVec3, Coverage, bool) {
+    /// Pixel `p`'s colour (the mean of its samples), what it shows, whether a surfel it
+    /// shades is near a discontinuity of the lighting, and whether a texture's level of
+    /// detail decides it.
+    fn pixel(&self, p: usize) -> Resolved {
         let centre = DVec2::new((p % self.width) as f64 + 0.5, (p / self.width) as f64 + 0.5);
         let mut sum = DVec3::ZERO;
         let mut shaded: Vec<(u32, DVec3)> = Vec::new();
         let mut first: Option<Coverage> = None;
         let mut mixed = false;
         let mut near = false;
+        let mut lod = false;
         for fragment in &self.fragments[p * self.samples..(p + 1) * self.samples] {
             let (seen, color) = match fragment {
                 None => (Coverage::Background, self.frame.background),
@@ -309,10 +336,11 @@ impl PixelShading<'_> {
                     let color = match shaded.iter().find(|(k, _)| *k == key) {
                         Some((_, c)) => *c,
                         None => {
-                            let (c, n) = self.shade(tri, key, centre);
-                            near |= n;
-                            shaded.push((key, c));
-                            c
+                            let s = self.shade(tri, key, centre);
+                            near |= s.near_discontinuity;
+                            lod |= s.lod_dependent;
+                            shaded.push((key, s.color));
+                            s.color
                         }
                     };
                     (Coverage::Surface { object: tri.object, triangle: tri.triangle }, color)
@@ -323,19 +351,23 @@ impl PixelShading<'_> {
             sum += color;
         }
         let coverage = if mixed { Coverage::Mixed } else { first.unwrap_or(Coverage::Background) };
-        (sum / self.samples as f64, coverage, near)
+        Resolved {
+            color: sum / self.samples as f64,
+            coverage,
+            near_discontinuity: near,
+            lod_dependent: lod,
+        }
     }
 
-    fn shade(&self, tri: &ScreenTriangle, key: u32, centre: DVec2) -> (DVec3, bool) {
+    fn shade(&self, tri: &ScreenTriangle, key: u32, centre: DVec2) -> Shaded {
         let object = &self.frame.objects[tri.object as usize];
         shade_at(
             tri,
             &self.world[key as usize],
             centre,
             &self.scene.materials[object.material],
-            &self.frame.lights,
-            self.frame.ambient,
-            self.frame.camera.position,
+            self.scene,
+            self.frame,
         )
     }
 }
@@ -395,25 +427,80 @@ fn rasterize(
     }
 }
 
+/// How much a texture's level of detail may differ between the reference's analytic
+/// footprint and the GPU's estimate before the two may sample different levels: levels of
+/// detail within this of magnification (0) or of the last level count as deciding.
+const LOD_MARGIN: f64 = 0.5;
+
+/// Perspective-correct barycentrics of the original triangle at screen point `p`, and
+/// their derivatives along x and y (the analytic footprint textures are filtered over).
+fn barycentrics(tri: &ScreenTriangle, p: DVec2) -> (DVec3, DVec3, DVec3) {
+    let [a, b, c] = tri.screen;
+    let area = edge(a, b, c);
+    let l = [edge(b, c, p) / area, edge(c, a, p) / area, edge(a, b, p) / area];
+    // d edge(q, r, p) / dp = (-(r.y - q.y), r.x - q.x).
+    let dl = |q: DVec2, r: DVec2| DVec2::new(-(r.y - q.y), r.x - q.x) / area;
+    let dl = [dl(b, c), dl(c, a), dl(a, b)];
+    let w = tri.inv_w;
+    let n = tri.bary[0] * l[0] * w[0] + tri.bary[1] * l[1] * w[1] + tri.bary[2] * l[2] * w[2];
+    let d = l[0] * w[0] + l[1] * w[1] + l[2] * w[2];
+    let derivative = |axis: usize| {
+        let dn = tri.bary[0] * dl[0][axis] * w[0]
+            + tri.bary[1] * dl[1][axis] * w[1]
+            + tri.bary[2] * dl[2][axis] * w[2];
+        let dd = dl[0][axis] * w[0] + dl[1][axis] * w[1] + dl[2][axis] * w[2];
+        (dn * d - n * dd) / (d * d)
+    };
+    (n / d, derivative(0), derivative(1))
+}
+
+/// The material with its maps applied at the surfel (docs/shading-notes.md, "Textures"):
+/// the diffuse map's colour multiplies ambient and diffuse, the specular map's the
+/// specular. Also whether the level of detail decides the colour.
+fn textured(
+    material: &crate::scene::Material,
+    textures: &[std::sync::Arc<crate::scene::Texture>],
+    uv: DVec2,
+    du_dx: DVec2,
+    du_dy: DVec2,
+) -> (crate::scene::Material, bool) {
+    let mut m = material.clone();
+    let st = uv * m.uv_scale + m.uv_offset;
+    let (dx, dy) = (du_dx * m.uv_scale, du_dy * m.uv_scale);
+    let mut lod_dependent = false;
+    let mut sample = |map: Option<usize>| {
+        map.map(|i| {
+            let texture = &textures[i];
+            let s = texture.sample(st, dx, dy, m.wrap);
+            let last = (texture.levels.len() - 1) as f64;
+            lod_dependent |= s.lod > -LOD_MARGIN && s.lod < last + LOD_MARGIN && last > 0.0;
+            s.color
+        })
+    };
+    let (diffuse, specular) = (sample(material.diffuse_map), sample(material.specular_map));
+    if let Some(t) = diffuse {
+        m.ambient *= t;
+        m.diffuse *= t;
+    }
+    if let Some(t) = specular {
+        m.specular *= t;
+    }
+    (m, lod_dependent)
+}
+
 /// Shades triangle `tri` at screen point `p` (perspective-correct attributes); also says
-/// whether the surfel is near a discontinuity of the lighting.
+/// whether the surfel is near a discontinuity of the lighting, and whether a texture's
+/// level of detail decides it.
 fn shade_at(
     tri: &ScreenTriangle,
     world: &WorldTriangle,
     p: DVec2,
     material: &crate::scene::Material,
-    lights: &[crate::scene::LightState],
-    scene_ambient: DVec3,
-    eye: DVec3,
-) -> (DVec3, bool) {
-    let [a, b, c] = tri.screen;
-    let area = edge(a, b, c);
-    let l = [edge(b, c, p) / area, edge(c, a, p) / area, edge(a, b, p) / area];
-    // Perspective-correct barycentrics of the original triangle.
-    let weights = [l[0] * tri.inv_w[0], l[1] * tri.inv_w[1], l[2] * tri.inv_w[2]];
-    let total = weights[0] + weights[1] + weights[2];
-    let bary =
-        (tri.bary[0] * weights[0] + tri.bary[1] * weights[1] + tri.bary[2] * weights[2]) / total;
+    scene: &Scene,
+    frame: &FrameState,
+) -> Shaded {
+    let (lights, scene_ambient, eye) = (&frame.lights, frame.ambient, frame.camera.position);
+    let (bary, bary_dx, bary_dy) = barycentrics(tri, p);
     let interpolate = |v: &[DVec3; 3]| v[0] * bary.x + v[1] * bary.y + v[2] * bary.z;
     let position = interpolate(&world.position);
     let [p0, p1, p2] = world.position;
@@ -430,9 +517,24 @@ fn shade_at(
     } else {
         material
     };
+    let mapped;
+    let mut lod_dependent = false;
+    let material = if material.is_textured() {
+        let uv_of = |b: DVec3| world.uv[0] * b.x + world.uv[1] * b.y + world.uv[2] * b.z;
+        let (m, lod) =
+            textured(material, &scene.textures, uv_of(bary), uv_of(bary_dx), uv_of(bary_dy));
+        (mapped, lod_dependent) = (m, lod);
+        &mapped
+    } else {
+        material
+    };
     let near = shading::near_edge(material, &surfel)
         || lights.iter().any(|l| shading::near_discontinuity(l, material, &surfel));
-    (shading::shade(lights, scene_ambient, material, &surfel), near)
+    Shaded {
+        color: shading::shade(lights, scene_ambient, material, &surfel),
+        near_discontinuity: near,
+        lod_dependent,
+    }
 }
 
 #[cfg(test)]

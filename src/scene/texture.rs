@@ -1,0 +1,331 @@
+//! Image textures (docs/shading-notes.md, "Textures"): decoded once, sRGB-decoded to linear
+//! light, their mip levels box-filtered in linear light on the CPU and rounded to f16. Those
+//! texels are what both renderers sample: the GPU uploads them as they are (`Rgba16Float`),
+//! the CPU reference reads them in f64 with the same sampling rule.
+
+use std::path::{Path, PathBuf};
+
+use glam::{DVec2, DVec3};
+use half::f16;
+
+/// The largest side of a texture, in pixels. A 4096x4096 texture takes about 180 MB with
+/// its mip levels (8 bytes a texel) while footlight runs, and about 400 MB while it loads.
+pub const MAX_SIDE: u32 = 4096;
+
+/// What happens outside uv [0, 1]: the image repeats, or its edge texels stretch.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Wrap {
+    #[default]
+    Repeat,
+    Clamp,
+}
+
+/// One mip level: `width x height` texels, row 0 at the top of the image, each the f16 bits
+/// of linear R, G, B and 1.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Level {
+    pub width: u32,
+    pub height: u32,
+    pub texels: Vec<[u16; 4]>,
+}
+
+impl Level {
+    /// The linear colour of texel (x, y), which must be inside the level.
+    pub fn texel(&self, x: u32, y: u32) -> DVec3 {
+        let t = self.texels[(y * self.width + x) as usize];
+        DVec3::new(to_f64(t[0]), to_f64(t[1]), to_f64(t[2]))
+    }
+}
+
+fn to_f64(bits: u16) -> f64 {
+    f16::from_bits(bits).to_f64()
+}
+
+/// A texture: its file and its mip chain, level 0 the image itself, each next level half
+/// the size (rounded down, at least 1), down to 1x1.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Texture {
+    pub path: PathBuf,
+    pub levels: Vec<Level>,
+}
+
+/// The exact sRGB decoding of one channel in [0, 1] (the inverse of image.rs's encoding).
+pub fn srgb_to_linear(c: f64) -> f64 {
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+impl Texture {
+    /// Reads a PNG or JPEG file. The error says what is wrong with it (the caller names
+    /// the file and where it was asked for).
+    pub fn load(path: &Path) -> Result<Texture, String> {
+        let open = || {
+            image::ImageReader::open(path)
+                .and_then(|r| r.with_guessed_format())
+                .map_err(|e| format!("cannot read it: {e}"))
+        };
+        let reader = open()?;
+        match reader.format() {
+            Some(image::ImageFormat::Png | image::ImageFormat::Jpeg) => {}
+            Some(other) => {
+                return Err(format!(
+                    "it is a {other:?} image; footlight reads PNG and JPEG textures"
+                ))
+            }
+            None => return Err("it is not a PNG or JPEG image".into()),
+        }
+        // The size first, from the header, so an image too large is refused before any
+        // memory is given to its pixels.
+        let (width, height) =
+            reader.into_dimensions().map_err(|e| format!("it is not a valid image: {e}"))?;
+        check_size(width, height)?;
+        let mut reader = open()?;
+        let mut limits = image::Limits::default();
+        limits.max_image_width = Some(MAX_SIDE);
+        limits.max_image_height = Some(MAX_SIDE);
+        reader.limits(limits);
+        let image = reader.decode().map_err(|e| format!("it is not a valid image: {e}"))?;
+        Ok(Texture::from_linear(path.to_path_buf(), width, height, linear_pixels(&image)))
+    }
+
+    /// A texture made from linear RGB pixels, row 0 at the top; builds the mip chain.
+    pub fn from_linear(path: PathBuf, width: u32, height: u32, pixels: Vec<[f32; 3]>) -> Texture {
+        assert_eq!(pixels.len(), (width * height) as usize, "pixels of a {width}x{height} image");
+        let mut levels = vec![level_of(width, height, &pixels)];
+        let (mut w, mut h, mut current) = (width, height, pixels);
+        while w > 1 || h > 1 {
+            let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
+            current = downsample(&current, (w, h), (nw, nh));
+            (w, h) = (nw, nh);
+            levels.push(level_of(w, h, &current));
+        }
+        Texture { path, levels }
+    }
+
+    pub fn width(&self) -> u32 {
+        self.levels[0].width
+    }
+
+    pub fn height(&self) -> u32 {
+        self.levels[0].height
+    }
+
+    /// The texture's colour at `uv` (OBJ convention: v = 0 at the bottom row of the image)
+    /// for a pixel whose uv changes by `du_dx` and `du_dy` across it: docs/shading-notes.md,
+    /// "Textures". This is the CPU reference's sampler; the GPU's does the same in hardware.
+    pub fn sample(&self, uv: DVec2, du_dx: DVec2, du_dy: DVec2, wrap: Wrap) -> Sample {
+        let st = DVec2::new(uv.x, 1.0 - uv.y);
+        let size = DVec2::new(self.width() as f64, self.height() as f64);
+        // v runs up, rows down: the flip changes the sign of the derivative's t, not its length.
+        let rho = (du_dx * size).length().max((du_dy * size).length());
+        let lod = rho.log2();
+        let last = (self.levels.len() - 1) as f64;
+        let color = if !(lod > 0.0) || last == 0.0 {
+            // Magnified (or a texture of one level): bilinear on level 0. NaN (a footprint
+            // of zero, log2(0) = -inf) lands here too.
+            bilinear(&self.levels[0], st, wrap)
+        } else {
+            let lod = lod.min(last);
+            let d = lod.floor();
+            let f = lod - d;
+            let lower = bilinear(&self.levels[d as usize], st, wrap);
+            if f == 0.0 {
+                lower
+            } else {
+                let upper = bilinear(&self.levels[d as usize + 1], st, wrap);
+                lower * (1.0 - f) + upper * f
+            }
+        };
+        Sample { color, lod }
+    }
+}
+
+/// A texture sample: the colour, and the level of detail the footprint chose (log2 of
+/// texels per pixel; at most 0 is magnification).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    pub color: DVec3,
+    pub lod: f64,
+}
+
+/// Bilinear filtering of one level at image coordinates `st` (0..1 across, row 0 at the
+/// top): the four texels around `st * size - 0.5`, weighted by the distances.
+fn bilinear(level: &Level, st: DVec2, wrap: Wrap) -> DVec3 {
+    let p = st * DVec2::new(level.width as f64, level.height as f64) - 0.5;
+    let (x0, y0) = (p.x.floor(), p.y.floor());
+    let (a, b) = (p.x - x0, p.y - y0);
+    let index = |i: f64, n: u32| -> u32 {
+        match wrap {
+            Wrap::Repeat => i.rem_euclid(n as f64) as u32 % n,
+            Wrap::Clamp => i.clamp(0.0, (n - 1) as f64) as u32,
+        }
+    };
+    let (xa, xb) = (index(x0, level.width), index(x0 + 1.0, level.width));
+    let (ya, yb) = (index(y0, level.height), index(y0 + 1.0, level.height));
+    let top = level.texel(xa, ya) * (1.0 - a) + level.texel(xb, ya) * a;
+    let bottom = level.texel(xa, yb) * (1.0 - a) + level.texel(xb, yb) * a;
+    top * (1.0 - b) + bottom * b
+}
+
+fn check_size(width: u32, height: u32) -> Result<(), String> {
+    if width == 0 || height == 0 {
+        return Err(format!("it is {width}x{height}: an image without pixels"));
+    }
+    if width > MAX_SIDE || height > MAX_SIDE {
+        return Err(format!(
+            "it is {width}x{height}, larger than footlight's texture limit of {MAX_SIDE} pixels \
+             a side; scale it down"
+        ));
+    }
+    Ok(())
+}
+
+/// The image's RGB in linear light, row 0 at the top; alpha is ignored (footlight has no
+/// transparency). 8-bit channels go through a table of the exact decoding, others (16-bit,
+/// float) through the formula.
+fn linear_pixels(image: &image::DynamicImage) -> Vec<[f32; 3]> {
+    use image::DynamicImage::*;
+    match image {
+        ImageLuma8(_) | ImageLumaA8(_) | ImageRgb8(_) | ImageRgba8(_) => {
+            let table: Vec<f32> =
+                (0..256).map(|c| srgb_to_linear(c as f64 / 255.0) as f32).collect();
+            let rgb = image.to_rgb8();
+            rgb.pixels().map(|p| p.0.map(|c| table[c as usize])).collect()
+        }
+        _ => {
+            let rgb = image.to_rgb32f();
+            rgb.pixels().map(|p| p.0.map(|c| srgb_to_linear(c.clamp(0.0, 1.0) as f64) as f32)).collect()
+        }
+    }
+}
+
+fn level_of(width: u32, height: u32, pixels: &[[f32; 3]]) -> Level {
+    let bits = |c: f32| f16::from_f32(c).to_bits();
+    let one = f16::ONE.to_bits();
+    Level { width, height, texels: pixels.iter().map(|p| [bits(p[0]), bits(p[1]), bits(p[2]), one]).collect() }
+}
+
+/// A box filter from `from` to `to` texels: each new texel is the mean of the old texels
+/// under its footprint, weighted by how much of each it covers (so odd sizes lose nothing).
+/// Separable: rows first, then columns; in f64, stored as f32.
+fn downsample(pixels: &[[f32; 3]], from: (u32, u32), to: (u32, u32)) -> Vec<[f32; 3]> {
+    let rows = resample_axis(pixels, from.0, from.1, to.0, true);
+    resample_axis(&rows, to.0, from.1, to.1, false)
+}
+
+/// Box-resamples `pixels` (`width x height`) along x (`along_x`) or y to `n` texels there.
+fn resample_axis(pixels: &[[f32; 3]], width: u32, height: u32, n: u32, along_x: bool) -> Vec<[f32; 3]> {
+    let old = if along_x { width } else { height };
+    let (out_w, out_h) = if along_x { (n, height) } else { (width, n) };
+    let scale = old as f64 / n as f64;
+    // For each new texel: the old texels it covers and how much of each.
+    let weights: Vec<Vec<(u32, f64)>> = (0..n)
+        .map(|i| {
+            let (start, end) = (i as f64 * scale, (i + 1) as f64 * scale);
+            (start.floor() as u32..(end.ceil() as u32).min(old))
+                .map(|k| (k, ((k + 1) as f64).min(end) - (k as f64).max(start)))
+                .filter(|&(_, w)| w > 0.0)
+                .collect()
+        })
+        .collect();
+    let mut out = vec![[0.0f32; 3]; (out_w * out_h) as usize];
+    for y in 0..out_h {
+        for x in 0..out_w {
+            let (i, fixed) = if along_x { (x, y) } else { (y, x) };
+            let mut sum = [0.0f64; 3];
+            for &(k, w) in &weights[i as usize] {
+                let (sx, sy) = if along_x { (k, fixed) } else { (fixed, k) };
+                let p = pixels[(sy * width + sx) as usize];
+                for c in 0..3 {
+                    sum[c] += p[c] as f64 * w;
+                }
+            }
+            out[(y * out_w + x) as usize] = sum.map(|s| (s / scale) as f32);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn checker(n: u32) -> Texture {
+        let pixels = (0..n * n)
+            .map(|i| if (i % n + i / n) % 2 == 0 { [1.0; 3] } else { [0.0; 3] })
+            .collect();
+        Texture::from_linear("checker".into(), n, n, pixels)
+    }
+
+    #[test]
+    fn srgb_decoding_inverts_the_encoding_at_every_code() {
+        for code in 0..=255u8 {
+            let linear = srgb_to_linear(code as f64 / 255.0);
+            let back = crate::image::encode_channel(linear as f32, crate::image::Encoding::Srgb);
+            assert_eq!(back, code, "code {code}");
+        }
+    }
+
+    #[test]
+    fn mip_levels_halve_down_to_one_texel_and_keep_the_mean() {
+        let t = checker(8);
+        let sizes: Vec<(u32, u32)> = t.levels.iter().map(|l| (l.width, l.height)).collect();
+        assert_eq!(sizes, [(8, 8), (4, 4), (2, 2), (1, 1)]);
+        // A 1-texel checker box-filters to grey in linear light: 0.5 at every level past 0.
+        for level in &t.levels[1..] {
+            for y in 0..level.height {
+                for x in 0..level.width {
+                    assert_eq!(level.texel(x, y), DVec3::splat(0.5));
+                }
+            }
+        }
+        // Odd sizes keep every texel's weight: a 3x1 row of 0, 0, 1 is one texel of 1/3.
+        let odd = Texture::from_linear("odd".into(), 3, 1, vec![[0.0; 3], [0.0; 3], [1.0; 3]]);
+        assert_eq!(odd.levels.len(), 2);
+        let third = odd.levels[1].texel(0, 0).x;
+        assert!((third - 1.0 / 3.0).abs() < 1e-3, "{third}");
+    }
+
+    #[test]
+    fn magnified_texel_centres_are_the_texels_and_between_them_the_blend() {
+        let t = checker(4);
+        let tiny = DVec2::splat(1e-3);
+        // Texel (0, 0) is the top-left: uv (0.125, 0.875) (v up).
+        let at = |u: f64, v: f64, wrap| t.sample(DVec2::new(u, v), tiny, tiny, wrap).color.x;
+        assert_eq!(at(0.125, 0.875, Wrap::Repeat), 1.0);
+        assert_eq!(at(0.375, 0.875, Wrap::Repeat), 0.0);
+        assert_eq!(at(0.25, 0.875, Wrap::Repeat), 0.5);
+        // The left edge: repeat blends with the last column (0 there), clamp does not.
+        assert_eq!(at(0.0, 0.875, Wrap::Repeat), 0.5);
+        assert_eq!(at(0.0, 0.875, Wrap::Clamp), 1.0);
+        // Repeat: one period over is the same.
+        assert_eq!(at(1.125, 0.875, Wrap::Repeat), 1.0);
+        assert_eq!(at(-0.875, -0.125, Wrap::Repeat), 1.0);
+    }
+
+    #[test]
+    fn minification_blends_the_levels_its_footprint_chooses() {
+        let t = checker(8);
+        // 4 texels a pixel: lod 2, the 2x2 level, grey.
+        let s = t.sample(DVec2::new(0.3, 0.3), DVec2::new(0.5, 0.0), DVec2::ZERO, Wrap::Repeat);
+        assert_eq!(s.lod, 2.0);
+        assert_eq!(s.color, DVec3::splat(0.5));
+        // Beyond the last level it stays there.
+        let s = t.sample(DVec2::new(0.3, 0.3), DVec2::new(100.0, 0.0), DVec2::ZERO, Wrap::Repeat);
+        assert_eq!(s.color, DVec3::splat(0.5));
+        // A zero footprint is magnification, never NaN.
+        let s = t.sample(DVec2::new(0.3, 0.3), DVec2::ZERO, DVec2::ZERO, Wrap::Repeat);
+        assert!(s.color.is_finite());
+    }
+
+    #[test]
+    fn texels_are_f16_of_linear_light() {
+        let t = Texture::from_linear("one".into(), 1, 1, vec![[0.1, 0.2, 0.3]]);
+        let c = t.levels[0].texel(0, 0);
+        assert_eq!(c.x, f16::from_f32(0.1).to_f64());
+        assert!((c - DVec3::new(0.1, 0.2, 0.3)).abs().max_element() < 1e-3);
+    }
+}
