@@ -123,7 +123,11 @@ impl fmt::Display for Figures {
             self.non_finite
         )?;
         if self.lod > 0 {
-            write!(f, "; texture level of detail {} px, {} differ by >1", self.lod, self.lod_differ)?;
+            write!(
+                f,
+                "; texture level of detail {} px, {} differ by >1",
+                self.lod, self.lod_differ
+            )?;
         }
         Ok(())
     }
@@ -187,7 +191,11 @@ pub enum PixelClass {
 
 /// Each pixel's class: edge where [`interior_mask`] says so, level of detail where the
 /// reference says a texture's level decides it, interior otherwise.
-pub fn pixel_classes(reference: &ReferenceImage, scene: &Scene, frame: &FrameState) -> Vec<PixelClass> {
+pub fn pixel_classes(
+    reference: &ReferenceImage,
+    scene: &Scene,
+    frame: &FrameState,
+) -> Vec<PixelClass> {
     let mask = interior_mask(reference, scene, frame);
     mask.iter()
         .zip(&reference.lod_dependent)
@@ -281,7 +289,12 @@ mod tests {
             pixels: vec![[0.5, 0.5, 0.5], [0.5, 0.5, 0.5], [1.0, 0.0, 0.0]],
         };
         let expected = [DVec3::splat(0.5), DVec3::new(0.5, 0.5, 0.5004), DVec3::ZERO];
-        let f = compare(&image, &expected, &[PixelClass::Interior, PixelClass::Interior, PixelClass::Edge], Encoding::Linear);
+        let f = compare(
+            &image,
+            &expected,
+            &[PixelClass::Interior, PixelClass::Interior, PixelClass::Edge],
+            Encoding::Linear,
+        );
         assert_eq!((f.interior, f.edge, f.edge_differ), (2, 1, 1));
         assert!((f.max_error - 0.0004).abs() < 1e-6);
         assert_eq!(f.codes_differ_by_more_than_one, 0);

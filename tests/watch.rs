@@ -430,6 +430,50 @@ fn an_obj_edit_reloads_that_asset_without_running_the_script() {
     assert_eq!(watch.status()["state"], "ok");
 }
 
+/// A 2x2 PNG of one colour.
+fn flat_png(rgb: [u8; 3]) -> Vec<u8> {
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    image::RgbImage::from_pixel(2, 2, image::Rgb(rgb))
+        .write_to(&mut bytes, image::ImageFormat::Png)
+        .unwrap();
+    bytes.into_inner()
+}
+
+#[test]
+fn a_texture_edit_reloads_that_image_without_running_the_script() {
+    let test = "a_texture_edit_reloads_that_image_without_running_the_script";
+    let project = TestProject::new();
+    std::fs::write(project.path("paint.png"), flat_png([200, 40, 40])).unwrap();
+    let scene = SCENE.replace("diffuse: rgb(0.8, 0.3, 0.2)", "diffuse_map: \"paint.png\"");
+    project.write("scene.rhai", &scene);
+    let Some(mut watch) = Watch::start(test, project, &["scene.rhai"]) else { return };
+    let red = watch.frame(0);
+
+    std::fs::write(watch.project.path("paint.png"), flat_png([40, 40, 200])).unwrap();
+    let line = watch.reload(1);
+    assert!(line.contains("paint.png changed") && line.contains("reloaded the texture"), "{line}");
+    assert!(!line.contains("ran the script"), "a texture edit must not run the script: {line}");
+    assert!(line.contains("1 written"), "{line}");
+    let blue = watch.frame(0);
+    assert_ne!(blue, red);
+
+    // A broken image keeps the last good frame, and says where the error is.
+    std::fs::write(watch.project.path("paint.png"), b"not a png").unwrap();
+    let line = watch.reload(2);
+    assert!(line.contains("asset error"), "{line}");
+    let status = watch.status();
+    assert_eq!(status["error"]["stage"], "asset", "{status}");
+    assert!(status["error"]["file"].as_str().unwrap().ends_with("paint.png"), "{status}");
+    assert_eq!(watch.frame(0), blue);
+    watch.assert_alive();
+
+    std::fs::write(watch.project.path("paint.png"), flat_png([200, 40, 40])).unwrap();
+    let line = watch.reload(3);
+    assert!(line.contains("reloaded the texture") && line.contains("1 written"), "{line}");
+    assert_eq!(watch.frame(0), red);
+    assert_eq!(watch.status()["state"], "ok");
+}
+
 #[test]
 fn a_material_shader_edit_rebuilds_its_pipeline_without_running_the_script() {
     let test = "a_material_shader_edit_rebuilds_its_pipeline_without_running_the_script";

@@ -104,6 +104,10 @@ TEXTURES = {
     # Conformance: a specular map, bright in one half.
     "tests/scenes/textures/half_specular.png": lambda: png(
         16, 16, lambda x, y: (255, 255, 255) if x < 8 else (40, 40, 40)),
+    # Format tests (tests/textures.rs): a palette PNG of 2x2 texels.
+    "tests/scenes/textures/palette.png": lambda: png(
+        2, 2, lambda x, y: ((x + 2 * y),), channels=1, colour_type=3,
+        palette=[(255, 0, 0), (0, 255, 0), (0, 0, 255), (255, 255, 255)]),
     # Example textures (scripts/north_pole.rhai).
     "assets/textures/wood.png": lambda: png(256, 256, wood),
     "assets/textures/snow.png": lambda: png(256, 256, snow),

@@ -469,11 +469,18 @@ mod tests {
     #[test]
     fn mtl_maps_are_relative_to_the_mtl_without_options_and_with_forward_slashes() {
         assert_eq!(map_file("wood.png").as_deref(), Some("wood.png"));
-        assert_eq!(map_file("-s 2 2 1 -clamp on tex\\wood grain.png").as_deref(), Some("tex/wood grain.png"));
+        assert_eq!(
+            map_file("-s 2 2 1 -clamp on tex\\wood grain.png").as_deref(),
+            Some("tex/wood grain.png")
+        );
         assert_eq!(map_file("-bm"), None);
         let dir = tempfile::tempdir().unwrap();
         std::fs::create_dir(dir.path().join("mtl")).unwrap();
-        std::fs::write(dir.path().join("mtl/a.mtl"), "newmtl a\nKd 1 1 1\nmap_Kd tex\\a.png\nmap_Ks b.jpg\n").unwrap();
+        std::fs::write(
+            dir.path().join("mtl/a.mtl"),
+            "newmtl a\nKd 1 1 1\nmap_Kd tex\\a.png\nmap_Ks b.jpg\n",
+        )
+        .unwrap();
         let obj = "mtllib mtl/a.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n";
         std::fs::write(dir.path().join("m.obj"), obj).unwrap();
         let part = &load_obj(&dir.path().join("m.obj")).unwrap().parts[0];

@@ -197,7 +197,9 @@ fn linear_pixels(image: &image::DynamicImage) -> Vec<[f32; 3]> {
         }
         _ => {
             let rgb = image.to_rgb32f();
-            rgb.pixels().map(|p| p.0.map(|c| srgb_to_linear(c.clamp(0.0, 1.0) as f64) as f32)).collect()
+            rgb.pixels()
+                .map(|p| p.0.map(|c| srgb_to_linear(c.clamp(0.0, 1.0) as f64) as f32))
+                .collect()
         }
     }
 }
@@ -205,7 +207,11 @@ fn linear_pixels(image: &image::DynamicImage) -> Vec<[f32; 3]> {
 fn level_of(width: u32, height: u32, pixels: &[[f32; 3]]) -> Level {
     let bits = |c: f32| f16::from_f32(c).to_bits();
     let one = f16::ONE.to_bits();
-    Level { width, height, texels: pixels.iter().map(|p| [bits(p[0]), bits(p[1]), bits(p[2]), one]).collect() }
+    Level {
+        width,
+        height,
+        texels: pixels.iter().map(|p| [bits(p[0]), bits(p[1]), bits(p[2]), one]).collect(),
+    }
 }
 
 /// A box filter from `from` to `to` texels: each new texel is the mean of the old texels
@@ -217,7 +223,13 @@ fn downsample(pixels: &[[f32; 3]], from: (u32, u32), to: (u32, u32)) -> Vec<[f32
 }
 
 /// Box-resamples `pixels` (`width x height`) along x (`along_x`) or y to `n` texels there.
-fn resample_axis(pixels: &[[f32; 3]], width: u32, height: u32, n: u32, along_x: bool) -> Vec<[f32; 3]> {
+fn resample_axis(
+    pixels: &[[f32; 3]],
+    width: u32,
+    height: u32,
+    n: u32,
+    along_x: bool,
+) -> Vec<[f32; 3]> {
     let old = if along_x { width } else { height };
     let (out_w, out_h) = if along_x { (n, height) } else { (width, n) };
     let scale = old as f64 / n as f64;

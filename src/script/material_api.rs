@@ -9,8 +9,8 @@ use super::{Builder, MaterialHandle, Shared};
 use crate::numbers::Decimal;
 use crate::scene::material::TextureId;
 use crate::scene::{Material, MaterialShader, Shading, Wrap};
-use glam::DVec2;
 use crate::shader::{self, ShaderSource};
+use glam::DVec2;
 
 const OPTIONS: &[&str] = &[
     "ambient",

@@ -679,15 +679,11 @@ impl Session<'_> {
         if self.pending.script || self.scene.is_none() {
             return Ok((Some(self.run_script(redone)?), true));
         }
-        let Some(last) = self
-            .scene
-            .as_ref()
-            .filter(|_| {
-                !self.pending.objs.is_empty()
-                    || !self.pending.material_shaders.is_empty()
-                    || !self.pending.textures.is_empty()
-            })
-        else {
+        let Some(last) = self.scene.as_ref().filter(|_| {
+            !self.pending.objs.is_empty()
+                || !self.pending.material_shaders.is_empty()
+                || !self.pending.textures.is_empty()
+        }) else {
             return Ok((None, false));
         };
         let mut scene = last.clone();

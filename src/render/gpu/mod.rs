@@ -162,7 +162,8 @@ impl GpuRenderer {
         let kept = previous.map_or(&[][..], |p| &p.meshes);
         let meshes = resources::upload_meshes(device, scene, needs_extras, kept);
         let tiled_lights = pipelines.key.features.tiled.then(|| pipelines.key.light_counts.local());
-        let textures = resources::upload_textures(&ctx, scene, previous.map_or(&[][..], |p| &p.textures.0));
+        let textures =
+            resources::upload_textures(&ctx, scene, previous.map_or(&[][..], |p| &p.textures.0));
         let buffers = SceneBuffers::new(
             &ctx,
             scene,

@@ -128,7 +128,8 @@ impl GpuRenderer {
             let mesh = &self.meshes[object.mesh];
             let material_offset = (object.material as u64 * self.buffers.material_stride) as u32;
             let object_offset = (i as u64 * self.buffers.object_stride) as u32;
-            let group = &self.buffers.material_bind_groups[self.buffers.material_group[object.material]];
+            let group =
+                &self.buffers.material_bind_groups[self.buffers.material_group[object.material]];
             pass.set_bind_group(1, group, &[material_offset]);
             pass.set_bind_group(2, &self.buffers.object_bind_group, &[object_offset]);
             pass.set_vertex_buffer(0, mesh.vertices.slice(..));

@@ -108,9 +108,8 @@ pub fn upload_textures(
         .textures
         .iter()
         .map(|texture| {
-            let kept = previous
-                .iter()
-                .find(|t| Arc::ptr_eq(&t.source, texture) || *t.source == **texture);
+            let kept =
+                previous.iter().find(|t| Arc::ptr_eq(&t.source, texture) || *t.source == **texture);
             kept.cloned().unwrap_or_else(|| GpuTexture {
                 source: texture.clone(),
                 view: upload_texture(ctx, texture),
@@ -300,7 +299,10 @@ fn materials(
                         binding: 2,
                         resource: wgpu::BindingResource::TextureView(view(set.specular)),
                     },
-                    wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::Sampler(sampler) },
+                    wgpu::BindGroupEntry {
+                        binding: 3,
+                        resource: wgpu::BindingResource::Sampler(sampler),
+                    },
                 ],
             })
         })
