@@ -93,7 +93,24 @@ fn baseline(scene: &Scene, states: &[FrameState], out: &Path) -> f64 {
         wgpu::BindGroupLayoutEntry { binding: 1, ..uniform(false) },
         tiles_entry,
     ]);
-    let material_layout = layout(&[uniform(true)]);
+    // And the material's maps; unread here (HAS_TEXTURES is off), but bound: a 1x1 texture.
+    let map_entry = |binding| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable: true },
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        },
+        count: None,
+    };
+    let sampler_entry = wgpu::BindGroupLayoutEntry {
+        binding: 3,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+        count: None,
+    };
+    let material_layout = layout(&[uniform(true), map_entry(1), map_entry(2), sampler_entry]);
     let object_layout = layout(&[uniform(true)]);
     let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: None,
@@ -203,12 +220,30 @@ fn baseline(scene: &Scene, states: &[FrameState], out: &Path) -> f64 {
             wgpu::BindGroupEntry { binding: 2, resource: tiles.as_entire_binding() },
         ],
     );
+    let map = device
+        .create_texture(&wgpu::TextureDescriptor {
+            label: None,
+            size: wgpu::Extent3d { width: 1, height: 1, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba16Float,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        })
+        .create_view(&Default::default());
+    let sampler = device.create_sampler(&Default::default());
     let material_group = group(
         &material_layout,
-        &[wgpu::BindGroupEntry {
-            binding: 0,
-            resource: sized(&materials, size_of::<MaterialRaw>()),
-        }],
+        &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: sized(&materials, size_of::<MaterialRaw>()),
+            },
+            wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&map) },
+            wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::TextureView(&map) },
+            wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::Sampler(&sampler) },
+        ],
     );
     let object_group = group(
         &object_layout,
@@ -408,6 +443,8 @@ fn run(case: &Case, dir: &Path) {
     let decode = |d: &Path| image::open(d.join(&last)).unwrap().to_rgb8().into_raw();
     let worst =
         decode(&out).iter().zip(decode(&base_out)).map(|(a, b)| a.abs_diff(b)).max().unwrap_or(0);
+    // A baseline that draws something else times nothing: the pictures must agree.
+    assert!(worst <= 1, "{}: the mirror baseline's frame differs by {worst} codes", case.name);
     println!(
         "{:<46} {:>5}x{:<5} {:>3} fr {:>9} tris {:>3} lights | footlight {:>8.1} ms/fr | baseline {:>8.1} ms/fr | ratio {:.2} | max code diff {worst}",
         case.name,

@@ -172,6 +172,38 @@ fn vs_plain(v: VertexIn) -> PlainOut {
     return out;
 }
 
+// The stages of textured scenes without vertex colours or materials' own shaders: the plain
+// ones with the uv added.
+struct TexturedOut {
+    @builtin(position) @invariant clip: vec4<f32>,
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) uv: vec2<f32>,
+};
+
+@vertex
+fn vs_textured(v: VertexIn, extra: VertexExtra) -> TexturedOut {
+    let full = vertex(v, extra);
+    var out: TexturedOut;
+    out.clip = full.clip;
+    out.position = full.position;
+    out.normal = full.normal;
+    out.uv = full.uv;
+    return out;
+}
+
+// A textured fragment as the full one, with a white vertex colour.
+fn widened_textured(in: TexturedOut) -> VertexOut {
+    var full: VertexOut;
+    full.clip = in.clip;
+    full.position = in.position;
+    full.normal = in.normal;
+    full.uv = in.uv;
+    full.color = vec3<f32>(1.0);
+    full.local = vec3<f32>(0.0);
+    return full;
+}
+
 // A plain fragment as the full one, with the constant uv and colour of vs_plain.
 fn widened(in: PlainOut) -> VertexOut {
     var full: VertexOut;
@@ -433,4 +465,15 @@ fn fs_plain(in: PlainOut, @builtin(front_facing) front_facing: bool) -> @locatio
 @fragment
 fn fs_plain_bits(in: PlainOut, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<u32> {
     return bitcast<vec4<u32>>(vec4<f32>(shade(widened(in), front_facing), 1.0));
+}
+
+// And for vs_textured's.
+@fragment
+fn fs_textured(in: TexturedOut, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
+    return vec4<f32>(shade(widened_textured(in), front_facing), 1.0);
+}
+
+@fragment
+fn fs_textured_bits(in: TexturedOut, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<u32> {
+    return bitcast<vec4<u32>>(vec4<f32>(shade(widened_textured(in), front_facing), 1.0));
 }

@@ -70,6 +70,7 @@ impl PipelineKey {
         let features = ShaderFeatures {
             tiled: skips.light_cutoff.is_some() && light_counts.local() > 0,
             vertex_extras: materials.iter().any(|m| m.vertex_colors || m.is_textured()),
+            vertex_colors: materials.iter().any(|m| m.vertex_colors),
             has_textures: materials.iter().any(|m| m.is_textured()),
             specialized: skips.specialize,
             has_specular: !skips.specialize

@@ -72,6 +72,8 @@ impl ColorTarget {
             (Stages::Full, true) => "fs_main_bits",
             (Stages::Plain, false) => "fs_plain",
             (Stages::Plain, true) => "fs_plain_bits",
+            (Stages::Textured, false) => "fs_textured",
+            (Stages::Textured, true) => "fs_textured_bits",
             (Stages::Material, false) => "fs_material",
             (Stages::Material, true) => "fs_material_bits",
         }
@@ -96,6 +98,9 @@ enum Stages {
     Full,
     /// `vs_plain` and `fs_plain`: the built-in shading passing only position and normal.
     Plain,
+    /// `vs_textured` and `fs_textured`: position, normal and uv (textures without vertex
+    /// colours).
+    Textured,
     /// `vs_main` and a material's own `fs_material`.
     Material,
 }
@@ -136,6 +141,8 @@ pub struct ShaderFeatures {
     /// The main pipeline reads the second vertex buffer (uv, colour): some material uses
     /// vertex colours or a texture. Materials' own shaders always read it.
     pub vertex_extras: bool,
+    /// Some material uses vertex colours (which only the full stages pass on).
+    pub vertex_colors: bool,
     /// Texture maps are sampled: some material has one. Without, no sampling is compiled
     /// in (the white placeholder would give 1 anyway, at the cost of two samples).
     pub has_textures: bool,
@@ -330,6 +337,8 @@ pub(super) fn create_pipeline(
         Stages::Material
     } else if !key.features.vertex_extras && has("vs_plain") && has("fs_plain") {
         Stages::Plain
+    } else if !key.features.vertex_colors && has("vs_textured") && has("fs_textured") {
+        Stages::Textured
     } else {
         Stages::Full
     };
@@ -377,6 +386,11 @@ fn render_pipeline(
     depth_only: bool,
 ) -> wgpu::RenderPipeline {
     let extras = shader.stages != Stages::Plain;
+    let vertex_entry = match shader.stages {
+        Stages::Plain => "vs_plain",
+        Stages::Textured => "vs_textured",
+        Stages::Full | Stages::Material => "vs_main",
+    };
     let buffers = [
         Some(wgpu::VertexBufferLayout {
             array_stride: size_of::<VertexRaw>() as u64,
@@ -407,7 +421,7 @@ fn render_pipeline(
         layout: Some(shader.layout),
         vertex: wgpu::VertexState {
             module: shader.module,
-            entry_point: Some(if extras { "vs_main" } else { "vs_plain" }),
+            entry_point: Some(vertex_entry),
             compilation_options: Default::default(),
             buffers: if extras { &buffers[..] } else { &buffers[..1] },
         },

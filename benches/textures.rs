@@ -1,0 +1,92 @@
+//! What textures cost: the bench scene against the same scene with every material textured
+//! (scripts/bench_textured.rhai), 48 frames at 640x360, on Vulkan and on GL.
+//!
+//!     cargo bench --bench textures      (FOOTLIGHT_BENCH_ROUNDS=N: rounds, default 7)
+//!
+//! Two figures for each backend, the two scenes alternating round by round, medians:
+//! - render: the renderer alone in this process (submit, draw, read back the float image;
+//!   no encoding, no files), milliseconds a frame;
+//! - process: a whole `footlight render` of the 48 frames (the release binary), which also
+//!   loads the textures and encodes the PNGs (the textured frames hold more detail, so they
+//!   compress more slowly).
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+use footlight::render::gpu::{BackendChoice, GpuContext, GpuRenderer, ShaderSource};
+use footlight::script::{load_scene, ScriptLimits};
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn script(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts").join(name)
+}
+
+/// Milliseconds a frame for rendering every frame of `renderer`'s scene once.
+fn render_all(renderer: &mut GpuRenderer, scene: &footlight::scene::Scene) -> f64 {
+    let states: Vec<_> = (0..scene.frame_count()).map(|i| scene.frame(i).unwrap()).collect();
+    let started = Instant::now();
+    for state in &states {
+        renderer.render(scene, state).expect("the frame renders");
+    }
+    started.elapsed().as_secs_f64() * 1e3 / states.len() as f64
+}
+
+/// Seconds for a whole `footlight render` of `script` on `backend`.
+fn process(script: &Path, backend: &str) -> f64 {
+    let out = std::env::temp_dir().join("footlight-bench-textures");
+    let _ = std::fs::remove_dir_all(&out);
+    let started = Instant::now();
+    let status = Command::new(env!("CARGO_BIN_EXE_footlight"))
+        .arg("render")
+        .arg(script)
+        .args(["--backend", backend, "-q", "--out"])
+        .arg(&out)
+        .status()
+        .expect("footlight starts");
+    assert!(status.success(), "footlight render {} failed", script.display());
+    started.elapsed().as_secs_f64()
+}
+
+fn main() {
+    let rounds: usize =
+        std::env::var("FOOTLIGHT_BENCH_ROUNDS").ok().and_then(|r| r.parse().ok()).unwrap_or(7);
+    println!("machine: {}", common::machine());
+    let plain = script("bench_scene.rhai");
+    let textured = script("bench_textured.rhai");
+    for (backend, name) in [(BackendChoice::Vulkan, "vulkan"), (BackendChoice::Gl, "gl")] {
+        let limits = ScriptLimits::default();
+        let scenes = [&plain, &textured].map(|s| load_scene(s, &limits).unwrap().scene);
+        let ctx = GpuContext::new(backend).expect("an adapter");
+        let adapter = ctx.describe();
+        let mut renderers =
+            scenes.each_ref().map(|s| GpuRenderer::new(ctx.clone(), s, &ShaderSource::builtin()).unwrap());
+        // One warm-up pass each: the first draws compile the shaders.
+        for (r, s) in renderers.iter_mut().zip(&scenes) {
+            r.render(s, &s.frame(0).unwrap()).unwrap();
+        }
+        let (mut render, mut whole) = ([Vec::new(), Vec::new()], [Vec::new(), Vec::new()]);
+        for round in 0..rounds {
+            // Each round starts with the other scene, so neither always goes first.
+            for k in [round % 2, 1 - round % 2] {
+                render[k].push(render_all(&mut renderers[k], &scenes[k]));
+                whole[k].push(process([&plain, &textured][k], name));
+            }
+        }
+        let [r0, r1] = render.map(median);
+        let [w0, w1] = whole.map(median);
+        println!(
+            "bench scene, 48 frames at 640x360, {adapter}, median of {rounds} alternating rounds: \
+             render {r0:.1} ms/frame untextured, {r1:.1} textured ({:.3}x); whole process \
+             {w0:.2} s untextured, {w1:.2} s textured ({:.3}x)",
+            r1 / r0,
+            w1 / w0
+        );
+    }
+}
