@@ -28,14 +28,24 @@ fn script(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts").join(name)
 }
 
-/// Milliseconds a frame for rendering every frame of `renderer`'s scene once.
-fn render_all(renderer: &mut GpuRenderer, scene: &footlight::scene::Scene) -> f64 {
+/// CPU seconds this process (every thread: the software rasterizer's too) has used.
+fn cpu_seconds() -> f64 {
+    // SAFETY: getrusage fills the struct it is given.
+    let mut usage = unsafe { std::mem::zeroed::<libc::rusage>() };
+    unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut usage) };
+    let seconds = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+    seconds(usage.ru_utime) + seconds(usage.ru_stime)
+}
+
+/// Wall and CPU milliseconds a frame for rendering every frame of `renderer`'s scene once.
+fn render_all(renderer: &mut GpuRenderer, scene: &footlight::scene::Scene) -> (f64, f64) {
     let states: Vec<_> = (0..scene.frame_count()).map(|i| scene.frame(i).unwrap()).collect();
-    let started = Instant::now();
+    let (started, cpu) = (Instant::now(), cpu_seconds());
     for state in &states {
         renderer.render(scene, state).expect("the frame renders");
     }
-    started.elapsed().as_secs_f64() * 1e3 / states.len() as f64
+    let per_frame = |s: f64| s * 1e3 / states.len() as f64;
+    (per_frame(started.elapsed().as_secs_f64()), per_frame(cpu_seconds() - cpu))
 }
 
 /// Seconds for a whole `footlight render` of `script` on `backend`.
@@ -71,21 +81,28 @@ fn main() {
         for (r, s) in renderers.iter_mut().zip(&scenes) {
             r.render(s, &s.frame(0).unwrap()).unwrap();
         }
-        let (mut render, mut whole) = ([Vec::new(), Vec::new()], [Vec::new(), Vec::new()]);
+        let mut render = [Vec::new(), Vec::new()];
+        let mut cpu = [Vec::new(), Vec::new()];
+        let mut whole = [Vec::new(), Vec::new()];
         for round in 0..rounds {
             // Each round starts with the other scene, so neither always goes first.
             for k in [round % 2, 1 - round % 2] {
-                render[k].push(render_all(&mut renderers[k], &scenes[k]));
+                let (wall, used) = render_all(&mut renderers[k], &scenes[k]);
+                render[k].push(wall);
+                cpu[k].push(used);
                 whole[k].push(process([&plain, &textured][k], name));
             }
         }
         let [r0, r1] = render.map(median);
+        let [c0, c1] = cpu.map(median);
         let [w0, w1] = whole.map(median);
         println!(
             "bench scene, 48 frames at 640x360, {adapter}, median of {rounds} alternating rounds: \
-             render {r0:.1} ms/frame untextured, {r1:.1} textured ({:.3}x); whole process \
-             {w0:.2} s untextured, {w1:.2} s textured ({:.3}x)",
+             render {r0:.1} ms/frame untextured, {r1:.1} textured ({:.3}x), CPU time {c0:.1} \
+             against {c1:.1} ms/frame ({:.3}x); whole process {w0:.2} s untextured, {w1:.2} s \
+             textured ({:.3}x)",
             r1 / r0,
+            c1 / c0,
             w1 / w0
         );
     }

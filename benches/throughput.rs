@@ -93,7 +93,7 @@ fn baseline(scene: &Scene, states: &[FrameState], out: &Path) -> f64 {
         wgpu::BindGroupLayoutEntry { binding: 1, ..uniform(false) },
         tiles_entry,
     ]);
-    // And the material's maps; unread here (HAS_TEXTURES is off), but bound: a 1x1 texture.
+    // And the material's maps; unread here (HAS_DIFFUSE_MAPS and HAS_SPECULAR_MAPS are off), but bound: a 1x1 texture.
     let map_entry = |binding| wgpu::BindGroupLayoutEntry {
         binding,
         visibility: wgpu::ShaderStages::FRAGMENT,

@@ -18,7 +18,6 @@ for i in 0..5 {
         sphere(#{ radius: 0.4, segments: 64, rings: 32,
                   position: vec3(-4.0 + 2.0 * i.to_float(), 0.4, -4.0 + 2.0 * j.to_float()),
                   material: material(#{ diffuse_map: "../assets/textures/snow.png",
-                                        specular_map: "../assets/textures/snow_sparkle.png",
                                         ambient: rgb(0.25 * r, 0.25 * g, 0.25 * b), diffuse: rgb(r, g, b),
                                         specular: rgb(1.0, 1.0, 1.0), shininess: 64.0 }) });
     }

@@ -68,7 +68,7 @@ struct Object {
 @group(0) @binding(2) var<storage, read> tiles: array<u32>;
 @group(1) @binding(0) var<uniform> material: Material;
 // The material's maps (linear f16 texels with their mip levels, made on the host), white
-// where it has none; read only when HAS_TEXTURES.
+// where it has none; read only when HAS_DIFFUSE_MAPS, HAS_SPECULAR_MAPS.
 @group(1) @binding(1) var diffuse_map: texture_2d<f32>;
 @group(1) @binding(2) var specular_map: texture_2d<f32>;
 @group(1) @binding(3) var map_sampler: sampler;
@@ -92,8 +92,10 @@ override HAS_TOON: bool = true;
 // Whether point and spot lights come from the tile's light list (`--light-cutoff`): only
 // the lights whose reach, where they add less than the cutoff, touches the tile.
 override TILED: bool = false;
-// Whether any material of the scene has a texture map; when none has, nothing is sampled.
-override HAS_TEXTURES: bool = false;
+// Whether any material of the scene has a diffuse map, a specular map: only those are
+// sampled (each sample costs a software rasterizer as much as a light).
+override HAS_DIFFUSE_MAPS: bool = false;
+override HAS_SPECULAR_MAPS: bool = false;
 const TILE_SIZE: f32 = 16.0;
 
 // No uniform-only branches. Nothing here branches (`if`, `&&`, `||`) on a condition made of
@@ -388,13 +390,15 @@ fn surface_of(in: VertexOut, front_facing: bool) -> Surface {
     s.diffuse = select(material.diffuse, in.color, (material.flags & VERTEX_COLORS) != 0u);
     s.ambient = material.ambient;
     s.specular = material.specular;
-    if (HAS_TEXTURES) {
-        // uv has v up (OBJ); texture rows run down from the top of the image.
-        let st = in.uv * material.uv_scale + material.uv_offset;
-        let at = vec2<f32>(st.x, 1.0 - st.y);
+    // uv has v up (OBJ); texture rows run down from the top of the image.
+    let st = in.uv * material.uv_scale + material.uv_offset;
+    let at = vec2<f32>(st.x, 1.0 - st.y);
+    if (HAS_DIFFUSE_MAPS) {
         let diffuse_texel = textureSample(diffuse_map, map_sampler, at).rgb;
         s.diffuse *= diffuse_texel;
         s.ambient *= diffuse_texel;
+    }
+    if (HAS_SPECULAR_MAPS) {
         s.specular *= textureSample(specular_map, map_sampler, at).rgb;
     }
     s.pixel = in.clip.xy;

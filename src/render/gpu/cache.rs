@@ -71,7 +71,8 @@ impl PipelineKey {
             tiled: skips.light_cutoff.is_some() && light_counts.local() > 0,
             vertex_extras: materials.iter().any(|m| m.vertex_colors || m.is_textured()),
             vertex_colors: materials.iter().any(|m| m.vertex_colors),
-            has_textures: materials.iter().any(|m| m.is_textured()),
+            diffuse_maps: materials.iter().any(|m| m.diffuse_map.is_some()),
+            specular_maps: materials.iter().any(|m| m.specular_map.is_some()),
             specialized: skips.specialize,
             has_specular: !skips.specialize
                 || materials.iter().any(|m| m.specular != glam::DVec3::ZERO),

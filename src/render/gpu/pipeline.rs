@@ -143,13 +143,15 @@ pub struct ShaderFeatures {
     pub vertex_extras: bool,
     /// Some material uses vertex colours (which only the full stages pass on).
     pub vertex_colors: bool,
-    /// Texture maps are sampled: some material has one. Without, no sampling is compiled
-    /// in (the white placeholder would give 1 anyway, at the cost of two samples).
-    pub has_textures: bool,
+    /// Diffuse maps are sampled: some material has one. Without, no sampling is compiled
+    /// in (the white placeholder would give 1 anyway, at the cost of a sample).
+    pub diffuse_maps: bool,
+    /// Specular maps are sampled: some material has one.
+    pub specular_maps: bool,
 }
 
 /// The override constants of a pipeline: the light counts and the features.
-fn constants(counts: LightCounts, features: ShaderFeatures) -> [(&'static str, f64); 8] {
+fn constants(counts: LightCounts, features: ShaderFeatures) -> [(&'static str, f64); 9] {
     let flag = |b: bool| if b { 1.0 } else { 0.0 };
     [
         ("DIRECTIONAL_COUNT", counts.directional as f64),
@@ -159,7 +161,8 @@ fn constants(counts: LightCounts, features: ShaderFeatures) -> [(&'static str, f
         ("HAS_SPECULAR", flag(features.has_specular)),
         ("HAS_TOON", flag(features.has_toon)),
         ("TILED", flag(features.tiled)),
-        ("HAS_TEXTURES", flag(features.has_textures)),
+        ("HAS_DIFFUSE_MAPS", flag(features.diffuse_maps)),
+        ("HAS_SPECULAR_MAPS", flag(features.specular_maps)),
     ]
 }
 
