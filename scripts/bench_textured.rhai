@@ -1,9 +1,9 @@
 // bench_textured: bench-scene (version 1, scripts/bench_scene.rhai) with every material
 // textured, to measure what textures cost (docs/performance.md, "Textures"): the ground
 // gets footlight's wood grain repeated 4 times across (minified towards the back, so the
-// mip levels are read), each sphere the snow texture with its sparkle as a specular map
-// (magnified: 256 texels around a sphere of ~100 pixels). Otherwise the same scene, lights
-// and orbit.
+// mip levels are read), each sphere the snow texture (magnified: 256 texels around a
+// sphere of ~100 pixels). Otherwise the same scene, lights and orbit. `cargo bench --bench
+// textures` also times it with a specular map on every sphere.
 settings(#{ width: 640, height: 360, fps: 24, frames: 48, background: rgb(0.0, 0.0, 0.0),
             ambient: rgb(0.0, 0.0, 0.0), encoding: "srgb", samples: 1 });
 camera(#{ position: vec3(0.0, 3.0, 9.0), target: vec3(0.0, 0.5, 0.0), up: vec3(0.0, 1.0, 0.0),

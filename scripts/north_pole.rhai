@@ -1,7 +1,9 @@
 // The practical's project scene: the North Pole at night.
-// - snow: a wide bluish-white ground, slightly glossy, and snowflakes that fall through
+// - snow: a wide bluish-white ground with soft drifts (a texture repeated every 2 units),
+//   glossy only where its specular map has sparkles, and snowflakes that fall through
 //   the frames (small spheres made once, moved by update(), wrapping back to the top);
-// - an igloo: a flattened half-buried sphere with a cylinder for its entrance tunnel;
+// - an igloo: a flattened half-buried sphere with a cylinder for its entrance tunnel, and
+//   a round wooden door (footlight's wood grain texture) at the tunnel's mouth;
 // - pine trees (assets/models/pine.obj, with the colours of its MTL);
 // - a toon-shaded snowman: three spheres with 3 diffuse bands, a dark outline where the
 //   surface turns away from the camera (edge), a carrot nose (a cylinder) and coal eyes;
@@ -14,8 +16,12 @@ settings(#{ width: 640, height: 360, fps: 24, duration: 4, background: rgb(0.005
             ambient: rgb(0.02, 0.03, 0.05) });
 camera(#{ position: vec3(0, 2.6, 9.5), target: vec3(0, 1.0, 0), fov: 45 });
 
-let snow = material(#{ ambient: rgb(0.5, 0.55, 0.65), diffuse: rgb(0.85, 0.9, 1.0),
-                       specular: rgb(0.3, 0.3, 0.35), shininess: 12 });
+let snow = material(#{ ambient: rgb(0.5, 0.55, 0.65), diffuse: rgb(0.9, 0.92, 1.0),
+                       specular: rgb(0.9, 0.9, 1.0), shininess: 40, uv_scale: 20,
+                       diffuse_map: "../assets/textures/snow.png",
+                       specular_map: "../assets/textures/snow_sparkle.png" });
+let wood = material(#{ ambient: rgb(0.4, 0.4, 0.4), diffuse: rgb(1, 1, 1), specular: rgb(0.1, 0.08, 0.05),
+                       shininess: 8, diffuse_map: "../assets/textures/wood.png" });
 let ice = material(#{ ambient: rgb(0.45, 0.5, 0.6), diffuse: rgb(0.8, 0.88, 0.95),
                       specular: rgb(0.6, 0.6, 0.7), shininess: 40 });
 plane(#{ size: 40, material: snow });
@@ -25,6 +31,9 @@ sphere(#{ radius: 1.6, segments: 64, rings: 32, position: vec3(-2.6, -0.2, -1.2)
           material: ice });
 let tunnel = cylinder(#{ radius: 0.55, height: 1.2, segments: 48, position: vec3(-2.0, 0.35, 0.2),
                          rotation: vec3(90, -25, 0), material: ice });
+// The door: a thin disc at the tunnel's mouth, 0.58 along its axis (sin, 0, cos of -25 deg).
+cylinder(#{ radius: 0.47, height: 0.04, segments: 48, position: vec3(-2.245, 0.35, 0.726),
+            rotation: vec3(90, -25, 0), material: wood });
 
 // Pines around the back.
 for i in 0..7 {

@@ -54,6 +54,12 @@ fn verify(script: &Path) -> Option<Figures> {
         panic!("{name}: {why}\n{total}");
     }
     assert!(total.interior > total.edge, "{name}: most pixels should be interior: {total}");
+    // Where a texture's level of detail decides the colour, the GPU's estimate (from 2x2
+    // pixel differences) and the reference's analytic footprint may blend other levels:
+    // those pixels are counted apart, and at most a quarter may be more than a code off
+    // (docs/accuracy.md gives the figures).
+    let lod_share = total.lod_differ as f64 / total.lod.max(1) as f64;
+    assert!(lod_share <= 0.25, "{name}: {lod_share:.3} of level-of-detail pixels differ: {total}");
     Some(total)
 }
 

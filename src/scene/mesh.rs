@@ -46,24 +46,27 @@ impl Mesh {
     }
 
     /// A square of side `size` in the XZ plane, centred on the origin, normal +Y,
-    /// two counter-clockwise triangles seen from above.
+    /// two counter-clockwise triangles seen from above. uv: u along +X, v along -Z (seen
+    /// from above with -Z ahead, the image lies upright), (0, 0) at the corner (-h, +h).
     pub fn plane(size: f64) -> Mesh {
         let h = size / 2.0;
         let mut m = Mesh { name: "plane".into(), ..Default::default() };
         for (x, z) in [(-h, -h), (-h, h), (h, h), (h, -h)] {
-            m.push(DVec3::new(x, 0.0, z), DVec3::Y, [x / size + 0.5, z / size + 0.5]);
+            m.push(DVec3::new(x, 0.0, z), DVec3::Y, [x / size + 0.5, 0.5 - z / size]);
         }
         m.indices = vec![0, 1, 2, 0, 2, 3];
         m
     }
 
-    /// A cube of edge `size` centred on the origin, flat faces (4 vertices each).
+    /// A cube of edge `size` centred on the origin, flat faces (4 vertices each). Each
+    /// face's uv spans 0..1 with u x v = the face's normal, so an image is upright on the
+    /// side faces and on the top one seen from the front (+Z).
     pub fn cube(size: f64) -> Mesh {
         let h = size / 2.0;
         let mut m = Mesh { name: "cube".into(), ..Default::default() };
         for normal in [DVec3::X, DVec3::NEG_X, DVec3::Y, DVec3::NEG_Y, DVec3::Z, DVec3::NEG_Z] {
             // Two axes spanning the face, with u x v = normal (counter-clockwise from outside).
-            let u = if normal.y.abs() > 0.5 { DVec3::Z } else { DVec3::Y }.cross(normal);
+            let u = if normal.y.abs() > 0.5 { DVec3::NEG_Z } else { DVec3::Y }.cross(normal);
             let v = normal.cross(u);
             let base = m.positions.len() as u32;
             for (su, sv) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
@@ -89,7 +92,9 @@ impl Mesh {
             for ix in 0..=segments {
                 let phi = 2.0 * PI * ix as f64 / segments as f64;
                 let n = DVec3::new(-phi.cos() * theta.sin(), theta.cos(), phi.sin() * theta.sin());
-                m.push(n * radius, n, [ix as f64 / segments as f64, iy as f64 / rings as f64]);
+                // v = 1 at the top pole, 0 at the bottom: an equirectangular image upright.
+                let v = 1.0 - iy as f64 / rings as f64;
+                m.push(n * radius, n, [ix as f64 / segments as f64, v]);
             }
         }
         let row = segments + 1;
@@ -111,7 +116,8 @@ impl Mesh {
     }
 
     /// A cylinder of `radius` and `height` along +Y, centred on the origin: a smooth side
-    /// and two flat caps.
+    /// and two flat caps. uv: the side's u goes round +Y from +Z, v from the bottom (0) to
+    /// the top (1); the caps are planar, as the plane's.
     pub fn cylinder(radius: f64, height: f64, segments: u32) -> Mesh {
         let mut m = Mesh { name: "cylinder".into(), ..Default::default() };
         let h = height / 2.0;
@@ -123,8 +129,8 @@ impl Mesh {
         for i in 0..=segments {
             let n = around(i);
             let u = i as f64 / segments as f64;
-            m.push(n * radius + DVec3::Y * h, n, [u, 0.0]);
-            m.push(n * radius - DVec3::Y * h, n, [u, 1.0]);
+            m.push(n * radius + DVec3::Y * h, n, [u, 1.0]);
+            m.push(n * radius - DVec3::Y * h, n, [u, 0.0]);
         }
         for i in 0..segments {
             let (top0, bottom0, top1, bottom1) = (2 * i, 2 * i + 1, 2 * i + 2, 2 * i + 3);
@@ -135,7 +141,9 @@ impl Mesh {
             let centre = m.push(DVec3::Y * y, normal, [0.5, 0.5]);
             for i in 0..=segments {
                 let a = around(i);
-                m.push(a * radius + DVec3::Y * y, normal, [0.5 + a.x / 2.0, 0.5 + a.z / 2.0]);
+                // u along +X; v along -Z on the top cap, +Z on the bottom (u x v = normal).
+                let v = 0.5 - normal.y * a.z / 2.0;
+                m.push(a * radius + DVec3::Y * y, normal, [0.5 + a.x / 2.0, v]);
             }
             for i in 0..segments {
                 let (p, q) = (centre + 1 + i, centre + 2 + i);
@@ -486,6 +494,42 @@ mod tests {
         let part = &load_obj(&dir.path().join("m.obj")).unwrap().parts[0];
         assert_eq!(part.maps.diffuse, Some(dir.path().join("mtl").join("tex/a.png")));
         assert_eq!(part.maps.specular, Some(dir.path().join("mtl").join("b.jpg")));
+    }
+
+    /// Every triangle's texture frame agrees with its normal: the directions of growing u
+    /// and growing v across it, crossed, point outwards (an image lies upright, unmirrored).
+    fn assert_upright_uvs(m: &Mesh) {
+        for tri in m.indices.chunks_exact(3) {
+            let p = |i: u32| DVec3::from(m.positions[i as usize].map(f64::from));
+            let uv = |i: u32| m.uvs[i as usize].map(f64::from);
+            let (e1, e2) = (p(tri[1]) - p(tri[0]), p(tri[2]) - p(tri[0]));
+            let (a, b, c) = (uv(tri[0]), uv(tri[1]), uv(tri[2]));
+            let (du1, dv1, du2, dv2) = (b[0] - a[0], b[1] - a[1], c[0] - a[0], c[1] - a[1]);
+            let det = du1 * dv2 - du2 * dv1;
+            if det.abs() < 1e-12 {
+                continue;
+            }
+            // dP/du and dP/dv from the two edges.
+            let dp_du = (e1 * dv2 - e2 * dv1) / det;
+            let dp_dv = (e2 * du1 - e1 * du2) / det;
+            let n = DVec3::from(m.normals[tri[0] as usize].map(f64::from));
+            assert!(dp_du.cross(dp_dv).dot(n) > 0.0, "{} triangle {tri:?}: uvs mirrored", m.name);
+        }
+    }
+
+    #[test]
+    fn primitive_uvs_are_upright_with_v_up() {
+        assert_upright_uvs(&Mesh::plane(2.0));
+        assert_upright_uvs(&Mesh::cube(1.0));
+        assert_upright_uvs(&Mesh::sphere(1.0, 16, 8));
+        assert_upright_uvs(&Mesh::cylinder(0.5, 2.0, 12));
+        // v = 1 at the top: the sphere's north pole, the cylinder's top rim, the plane's far edge.
+        let sphere = Mesh::sphere(1.0, 16, 8);
+        assert_eq!(sphere.uvs[0][1], 1.0);
+        assert!(sphere.positions[0][1] > 0.99);
+        let plane = Mesh::plane(2.0);
+        let far = plane.positions.iter().position(|p| p[0] < 0.0 && p[2] < 0.0).unwrap();
+        assert_eq!(plane.uvs[far], [0.0, 1.0]);
     }
 
     #[test]
