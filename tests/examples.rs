@@ -56,6 +56,7 @@ fn every_example_script_has_a_test_here() {
             "bench_one_light",
             "bench_overdraw",
             "bench_scene",
+            "bench_textured",
             "demo",
             "directional",
             "moving_lights",
@@ -63,10 +64,54 @@ fn every_example_script_has_a_test_here() {
             "spot_cones",
             "spot_hard",
             "spot_smooth",
+            "textured",
             "vertex_colors",
             "water"
         ]
     );
+}
+
+#[test]
+fn textured_renders() {
+    renders("textured");
+}
+
+#[test]
+fn bench_textured_renders() {
+    renders("bench_textured");
+}
+
+/// The cow of scripts/textured.rhai comes out patched, as its texture is: inside its
+/// outline, near-black patches (and eyes) beside a white hide. Without the texture it is
+/// one lit colour.
+#[test]
+fn the_textured_cow_comes_out_patched() {
+    let Some(ctx) = common::gpu("textured cow") else { return };
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/textured.rhai");
+    let scene = footlight::script::load_scene(&script, &Default::default()).unwrap().scene;
+    let image = common::render_frame(ctx.clone(), &scene, 12);
+    let luminance = |p: &[f32; 3]| 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+    // The middle of the frame, where the cow stands (640x360: x 250..390, y 120..300).
+    let region: Vec<f32> = (120..300)
+        .flat_map(|y| (250..390).map(move |x| (x, y)))
+        .map(|(x, y)| luminance(&image.pixels[y * 640 + x]))
+        .collect();
+    let dark = region.iter().filter(|&&l| l < 0.03).count();
+    let white = region.iter().filter(|&&l| l > 0.5).count();
+    assert!(dark > 200 && white > 2000, "dark {dark}, white {white}: not patched");
+    // The same scene with the cow's map taken away: no such patches.
+    let mut plain = scene.clone();
+    for m in &mut plain.materials {
+        if m.diffuse_map.is_some_and(|t| scene.textures[t].path.ends_with("spot_texture.png")) {
+            m.diffuse_map = None;
+        }
+    }
+    let image = common::render_frame(ctx, &plain, 12);
+    let dark_plain = (120..300)
+        .flat_map(|y| (250..390).map(move |x| (x, y)))
+        .filter(|&(x, y)| luminance(&image.pixels[y * 640 + x]) < 0.03)
+        .count();
+    assert!(dark_plain < dark / 4, "untextured: {dark_plain} dark pixels, textured {dark}");
 }
 
 #[test]

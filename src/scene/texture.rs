@@ -123,9 +123,10 @@ impl Texture {
         let rho = (du_dx * size).length().max((du_dy * size).length());
         let lod = rho.log2();
         let last = (self.levels.len() - 1) as f64;
-        let color = if !(lod > 0.0) || last == 0.0 {
-            // Magnified (or a texture of one level): bilinear on level 0. NaN (a footprint
-            // of zero, log2(0) = -inf) lands here too.
+        // Magnified (or a texture of one level): bilinear on level 0. A footprint of zero
+        // (log2(0) = -inf) or NaN lands here too.
+        let magnified = lod.is_nan() || lod <= 0.0;
+        let color = if magnified || last == 0.0 {
             bilinear(&self.levels[0], st, wrap)
         } else {
             let lod = lod.min(last);
