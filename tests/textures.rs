@@ -84,6 +84,20 @@ fn a_texture_is_read_once_however_many_materials_use_it() {
 }
 
 #[test]
+fn a_script_run_again_gets_its_unchanged_textures_without_decoding_them_again() {
+    let project = project_with("checker8.png");
+    let first = textured(&project, "checker8.png").unwrap();
+    let again = textured(&project, "checker8.png").unwrap();
+    // The same decoded texture (the GPU renderer then keeps its upload too).
+    assert!(std::sync::Arc::ptr_eq(&first.textures[0], &again.textures[0]));
+    // New bytes in the file: decoded anew.
+    std::fs::copy(scenes_folder().join("tiles4.png"), project.path("checker8.png")).unwrap();
+    let changed = textured(&project, "checker8.png").unwrap();
+    assert!(!std::sync::Arc::ptr_eq(&first.textures[0], &changed.textures[0]));
+    assert_eq!(changed.textures[0].levels[0].width, 4);
+}
+
+#[test]
 fn texels_are_the_images_srgb_codes_decoded_to_linear() {
     let project = project_with("checker8.png");
     let scene = textured(&project, "checker8.png").unwrap();
@@ -132,7 +146,7 @@ fn bad_images_are_errors_naming_the_file_and_the_script_line() {
     std::fs::write(project.path("noise.png"), b"this is not a PNG at all").unwrap();
     let (line, message) = map_error(&project, "noise.png");
     assert_eq!(line, 2);
-    assert!(message.contains("noise.png") && message.contains("not a valid image"), "{message}");
+    assert!(message.contains("noise.png") && message.contains("not a PNG or JPEG"), "{message}");
 
     // A JPEG cut in half.
     let rgb = image::RgbImage::from_fn(64, 64, |x, y| image::Rgb([x as u8 * 4, y as u8 * 4, 90]));

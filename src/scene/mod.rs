@@ -380,10 +380,10 @@ impl Scene {
         let new = Texture::load(path).map_err(|e| {
             crate::Error::located(SourceLoc::file_only(path), format!("texture: {e}"))
         })?;
-        if **slot == new {
+        if Arc::ptr_eq(slot, &new) || **slot == *new {
             return Ok(false);
         }
-        *slot = Arc::new(new);
+        *slot = new;
         Ok(true)
     }
 

@@ -3,7 +3,10 @@
 //! texels are what both renderers sample: the GPU uploads them as they are (`Rgba16Float`),
 //! the CPU reference reads them in f64 with the same sampling rule.
 
+use std::collections::HashMap;
+use std::hash::{Hash, Hasher};
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex, Weak};
 
 use glam::{DVec2, DVec3};
 use half::f16;
@@ -11,6 +14,8 @@ use half::f16;
 /// The largest side of a texture, in pixels. A 4096x4096 texture takes about 180 MB with
 /// its mip levels (8 bytes a texel) while footlight runs, and about 400 MB while it loads.
 pub const MAX_SIDE: u32 = 4096;
+/// The largest texture file read, in bytes (a PNG or JPEG of 4096x4096 is far smaller).
+pub const MAX_FILE_BYTES: u64 = 256 << 20;
 
 /// What happens outside uv [0, 1]: the image repeats, or its edge texels stretch.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -58,13 +63,50 @@ pub fn srgb_to_linear(c: f64) -> f64 {
     }
 }
 
+/// The textures decoded so far, by file: the hash of the file's bytes and the texture, for
+/// as long as a scene holds it. A script run again (watch) finds its unchanged textures
+/// here instead of decoding them and making their mip levels again, and gets the same
+/// `Arc`, which the GPU renderer recognises and does not upload again.
+static DECODED: Mutex<Option<Decoded>> = Mutex::new(None);
+
+/// Each file's path, the hash of its bytes, and its texture while some scene holds it.
+type Decoded = HashMap<PathBuf, (u64, Weak<Texture>)>;
+
 impl Texture {
-    /// Reads a PNG or JPEG file. The error says what is wrong with it (the caller names
-    /// the file and where it was asked for).
-    pub fn load(path: &Path) -> Result<Texture, String> {
+    /// Reads a PNG or JPEG file, or finds it decoded already with the same bytes. The error
+    /// says what is wrong with it (the caller names the file and where it was asked for).
+    pub fn load(path: &Path) -> Result<Arc<Texture>, String> {
+        let size = std::fs::metadata(path).map_err(|e| format!("cannot read it: {e}"))?.len();
+        if size > MAX_FILE_BYTES {
+            return Err(format!(
+                "the file has {size} bytes, more than footlight reads for a texture \
+                 ({MAX_FILE_BYTES}); scale the image down"
+            ));
+        }
+        let bytes = std::fs::read(path).map_err(|e| format!("cannot read it: {e}"))?;
+        let mut hasher = std::collections::hash_map::DefaultHasher::new();
+        bytes.hash(&mut hasher);
+        let hash = hasher.finish();
+        // A poisoned lock only means another thread panicked while holding it; the map
+        // holds nothing that panic could leave half-written.
+        let mut decoded = DECODED.lock().unwrap_or_else(|p| p.into_inner());
+        let decoded = decoded.get_or_insert_with(HashMap::new);
+        if let Some(texture) =
+            decoded.get(path).filter(|(h, _)| *h == hash).and_then(|(_, w)| w.upgrade())
+        {
+            return Ok(texture);
+        }
+        let texture = Arc::new(Texture::decode(path, &bytes)?);
+        decoded.retain(|_, (_, w)| w.strong_count() > 0);
+        decoded.insert(path.to_path_buf(), (hash, Arc::downgrade(&texture)));
+        Ok(texture)
+    }
+
+    /// Decodes the bytes of the PNG or JPEG file `path`.
+    fn decode(path: &Path, bytes: &[u8]) -> Result<Texture, String> {
         let open = || {
-            image::ImageReader::open(path)
-                .and_then(|r| r.with_guessed_format())
+            image::ImageReader::new(std::io::Cursor::new(bytes))
+                .with_guessed_format()
                 .map_err(|e| format!("cannot read it: {e}"))
         };
         let reader = open()?;

@@ -174,7 +174,7 @@ impl Builder {
             return Ok(i);
         }
         let texture = crate::scene::Texture::load(path)?;
-        self.scene.textures.push(Arc::new(texture));
+        self.scene.textures.push(texture);
         self.scene.assets.push(path.to_path_buf());
         Ok(self.scene.textures.len() - 1)
     }
