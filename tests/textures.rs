@@ -98,6 +98,22 @@ fn a_script_run_again_gets_its_unchanged_textures_without_decoding_them_again() 
 }
 
 #[test]
+fn maps_can_be_set_through_a_material_handle() {
+    let project = project_with("checker8.png");
+    let source = "let m = material();\nm.diffuse_map = \"checker8.png\";\nm.wrap = \"clamp\";\n\
+                  plane(#{ material: m });";
+    let scene = project.load("scene.rhai", source).unwrap();
+    assert_eq!(scene.materials[0].diffuse_map, Some(0));
+    assert_eq!(scene.materials[0].wrap, footlight::scene::Wrap::Clamp);
+    let (line, _, message) = project.script_error(
+        "let m = material();\nm.specular_map = \"nope.png\";",
+        &ScriptLimits::default(),
+    );
+    assert_eq!(line, 2);
+    assert!(message.contains("cannot open `nope.png`"), "{message}");
+}
+
+#[test]
 fn texels_are_the_images_srgb_codes_decoded_to_linear() {
     let project = project_with("checker8.png");
     let scene = textured(&project, "checker8.png").unwrap();

@@ -146,6 +146,15 @@ fn set_file(b: &mut Builder, id: usize, key: &str, value: &Dynamic) -> Result<()
     Ok(())
 }
 
+/// Sets option `key` of material `id`: a file option (which reads the file) or another.
+fn set_option(b: &mut Builder, id: usize, key: &str, value: &Dynamic) -> Result<(), String> {
+    if FILE_OPTIONS.contains(&key) {
+        set_file(b, id, key, value)
+    } else {
+        set(&mut b.scene.materials[id], key, value)
+    }
+}
+
 /// Materials are made and changed while the script runs, never per frame.
 fn not_in_update(b: &Builder, pos: Position) -> Fallible<()> {
     match b.updating {
@@ -163,13 +172,8 @@ fn material(b: &mut Builder, map: Map, pos: Position) -> Fallible<MaterialHandle
     let o = Options::new("material", map, OPTIONS, pos)?;
     b.scene.materials.push(Material::default());
     let id = b.scene.materials.len() - 1;
-    let result = o.remaining().into_iter().try_for_each(|(key, value)| {
-        if FILE_OPTIONS.contains(&key.as_str()) {
-            set_file(b, id, &key, &value)
-        } else {
-            set(&mut b.scene.materials[id], &key, &value)
-        }
-    });
+    let result =
+        o.remaining().into_iter().try_for_each(|(key, value)| set_option(b, id, &key, &value));
     if let Err(e) = result {
         b.scene.materials.pop();
         return Err(runtime_error(pos, format!("material: {e}")));
@@ -211,27 +215,15 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
     engine.register_fn("material", move |ctx: NativeCallContext| {
         material(&mut b.borrow_mut(), Map::new(), ctx.call_position())
     });
-    for &prop in FILE_OPTIONS {
+    // Every option is a property too (`m.diffuse_map = "wood.png"`), set the same way.
+    for &prop in OPTIONS {
         let b = builder.clone();
         engine.register_fn(
             format!("set${prop}"),
             move |ctx: NativeCallContext, h: &mut MaterialHandle, value: Dynamic| -> Fallible<()> {
                 let mut b = b.borrow_mut();
                 not_in_update(&b, ctx.call_position())?;
-                set_file(&mut b, h.id, prop, &value)
-                    .map_err(|e| runtime_error(ctx.call_position(), format!("material: {e}")))
-            },
-        );
-    }
-    // Every other option is set the same way.
-    for &prop in OPTIONS.iter().filter(|p| !FILE_OPTIONS.contains(p)) {
-        let b = builder.clone();
-        engine.register_fn(
-            format!("set${prop}"),
-            move |ctx: NativeCallContext, h: &mut MaterialHandle, value: Dynamic| -> Fallible<()> {
-                let mut b = b.borrow_mut();
-                not_in_update(&b, ctx.call_position())?;
-                set(&mut b.scene.materials[h.id], prop, &value)
+                set_option(&mut b, h.id, prop, &value)
                     .map_err(|e| runtime_error(ctx.call_position(), format!("material: {e}")))
             },
         );
