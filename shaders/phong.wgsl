@@ -35,6 +35,24 @@ struct Light {
     kl: f32,
     specular: vec3<f32>,
     kq: f32,
+    // Shadows (docs/shading-notes.md, "Shadows"): the light's first view in
+    // `shadow_views`, how many (6: a cube's faces, +X -X +Y -Y +Z -Z), and its biases in
+    // texels of its map.
+    shadow_view: u32,
+    shadow_faces: u32,
+    shadow_constant: f32,
+    shadow_slope: f32,
+};
+
+// One shadow-map view: camera-relative position to the map's clip space (reverse depth,
+// 1 nearest the light), the world size of a texel (times clip w when perspective), the
+// view's share of its atlas layer, and the layer.
+struct ShadowView {
+    view_proj: mat4x4<f32>,
+    texel: f32,
+    perspective: f32,
+    scale: f32,
+    layer: u32,
 };
 
 struct Material {
@@ -66,6 +84,11 @@ struct Object {
 // With light culling (TILED): for each 16x16-pixel tile, [offset, count], then at offset
 // the indices (into `lights`) of the point and spot lights that reach into the tile.
 @group(0) @binding(2) var<storage, read> tiles: array<u32>;
+// The shadow maps of the lights that cast shadows, read only when HAS_SHADOWS.
+@group(0) @binding(3) var<storage, read> shadow_views: array<ShadowView>;
+@group(0) @binding(4) var shadow_maps: texture_depth_2d_array;
+// Bilinear comparisons (one sampler: wgpu's GL backend allows one per texture).
+@group(0) @binding(5) var shadow_sampler: sampler_comparison;
 @group(1) @binding(0) var<uniform> material: Material;
 // The material's maps (linear f16 texels with their mip levels, made on the host), white
 // where it has none; read only when HAS_DIFFUSE_MAPS, HAS_SPECULAR_MAPS.
@@ -96,6 +119,16 @@ override TILED: bool = false;
 // sampled (each sample costs a software rasterizer as much as a light).
 override HAS_DIFFUSE_MAPS: bool = false;
 override HAS_SPECULAR_MAPS: bool = false;
+// Whether any light casts shadows; which do, by their index among the lights of their
+// type (bit i: the i-th), and which of those filter with PCF (the others: hard). Fixed
+// per pipeline, so lights without shadows cost nothing.
+override HAS_SHADOWS: bool = false;
+override SHADOWED_DIRECTIONAL: u32 = 0u;
+override SHADOWED_POINT: u32 = 0u;
+override SHADOWED_SPOT: u32 = 0u;
+override SOFT_DIRECTIONAL: u32 = 0u;
+override SOFT_POINT: u32 = 0u;
+override SOFT_SPOT: u32 = 0u;
 const TILE_SIZE: f32 = 16.0;
 
 // No uniform-only branches. Nothing here branches (`if`, `&&`, `||`) on a condition made of
@@ -257,6 +290,45 @@ struct Surface {
     time: f32,
 };
 
+// Whether bit i of mask is set (lights past the 32nd of a type never cast).
+fn has_bit(mask: u32, i: u32) -> bool {
+    return (i < 32u) & (((mask >> min(i, 31u)) & 1u) != 0u);
+}
+
+// How much of `light` reaches `s` along the unit direction `l` to it: 1 lit, 0 in shadow,
+// between on a filtered edge. The receiver is moved `shadow_constant` texels towards the
+// light and `shadow_slope` texels, times sin(N, L), along its normal before the test.
+fn shadow_visibility(light: Light, s: Surface, l: vec3<f32>, soft: bool) -> f32 {
+    let d = s.position - light.position;
+    let a = abs(d);
+    let face = select(select(select(5u, 4u, d.z > 0.0), select(3u, 2u, d.y > 0.0), a.y >= a.z),
+                      select(1u, 0u, d.x > 0.0), (a.x >= a.y) & (a.x >= a.z));
+    let view = shadow_views[light.shadow_view + select(0u, face, light.shadow_faces == 6u)];
+    let at = view.view_proj * vec4<f32>(s.position, 1.0);
+    let texel = view.texel * select(1.0, max(at.w, 0.0), view.perspective > 0.5);
+    let n_dot_l = clamp(dot(s.normal, l), -1.0, 1.0);
+    let sine = sqrt(max(1.0 - n_dot_l * n_dot_l, 0.0));
+    let p = s.position + texel * (light.shadow_constant * l + light.shadow_slope * sine * s.normal);
+    let clip = view.view_proj * vec4<f32>(p, 1.0);
+    let ndc = clip.xyz / clip.w;
+    let uv = (ndc.xy * vec2<f32>(0.5, -0.5) + 0.5) * view.scale;
+    let side = f32(textureDimensions(shadow_maps).x);
+    if (!soft) {
+        // Hard: the one texel under the point (a bilinear comparison at its centre).
+        let centre = (floor(uv * side) + 0.5) / side;
+        return textureSampleCompareLevel(shadow_maps, shadow_sampler, centre, view.layer, ndc.z);
+    }
+    // PCF: 3x3 bilinear comparisons a texel apart.
+    var sum = 0.0;
+    for (var y = -1; y <= 1; y++) {
+        for (var x = -1; x <= 1; x++) {
+            let offset = vec2<f32>(f32(x), f32(y)) / side;
+            sum += textureSampleCompareLevel(shadow_maps, shadow_sampler, uv + offset, view.layer, ndc.z);
+        }
+    }
+    return sum / 9.0;
+}
+
 // The ambient and direct (diffuse + specular) terms of one light.
 struct Terms {
     ambient: vec3<f32>,
@@ -308,6 +380,12 @@ fn directional_light(light: Light, s: Surface) -> vec3<f32> {
     return t.ambient + t.direct;
 }
 
+// The same, the direct terms scaled by how much of the light reaches the surfel.
+fn directional_light_shadowed(light: Light, s: Surface, soft: bool) -> vec3<f32> {
+    let t = phong_terms(light, s, -light.direction);
+    return t.ambient + shadow_visibility(light, s, -light.direction, soft) * t.direct;
+}
+
 // Unit direction and distance from a surfel to a point or spot light.
 struct ToLight {
     l: vec3<f32>,
@@ -342,6 +420,15 @@ fn point_light(light: Light, s: Surface) -> vec3<f32> {
     return attenuation(light, to.d) * (t.ambient + t.direct);
 }
 
+fn point_light_shadowed(light: Light, s: Surface, soft: bool) -> vec3<f32> {
+    let to = to_light(light, s);
+    if (to.at_light) {
+        return ambient_at_light(light, s);
+    }
+    let t = phong_terms(light, s, to.l);
+    return attenuation(light, to.d) * (t.ambient + shadow_visibility(light, s, to.l, soft) * t.direct);
+}
+
 // The cone: clamp((cos_phi - cos_outer) / (cos_inner - cos_outer), 0, 1), and a hard
 // edge (a step at the outer angle) when inner == outer.
 fn spot_factor(light: Light, l: vec3<f32>) -> f32 {
@@ -361,6 +448,39 @@ fn spot_light(light: Light, s: Surface) -> vec3<f32> {
     }
     let t = phong_terms(light, s, to.l);
     return attenuation(light, to.d) * (t.ambient + spot_factor(light, to.l) * t.direct);
+}
+
+fn spot_light_shadowed(light: Light, s: Surface, soft: bool) -> vec3<f32> {
+    let to = to_light(light, s);
+    if (to.at_light) {
+        return ambient_at_light(light, s);
+    }
+    let t = phong_terms(light, s, to.l);
+    let seen = shadow_visibility(light, s, to.l, soft);
+    return attenuation(light, to.d) * (t.ambient + spot_factor(light, to.l) * seen * t.direct);
+}
+
+// Light `k` of its type: the shadowed form where the pipeline says it casts shadows (a
+// choice of override constants, never of light values: see "No uniform-only branches").
+fn directional_at(k: u32, s: Surface) -> vec3<f32> {
+    if (HAS_SHADOWS && has_bit(SHADOWED_DIRECTIONAL, k)) {
+        return directional_light_shadowed(lights[k], s, has_bit(SOFT_DIRECTIONAL, k));
+    }
+    return directional_light(lights[k], s);
+}
+
+fn point_at(i: u32, k: u32, s: Surface) -> vec3<f32> {
+    if (HAS_SHADOWS && has_bit(SHADOWED_POINT, k)) {
+        return point_light_shadowed(lights[i], s, has_bit(SOFT_POINT, k));
+    }
+    return point_light(lights[i], s);
+}
+
+fn spot_at(i: u32, k: u32, s: Surface) -> vec3<f32> {
+    if (HAS_SHADOWS && has_bit(SHADOWED_SPOT, k)) {
+        return spot_light_shadowed(lights[i], s, has_bit(SOFT_SPOT, k));
+    }
+    return spot_light(lights[i], s);
 }
 
 // The linear colour of a fragment: the lights, then toon shading's edge darkening where
@@ -414,7 +534,7 @@ fn light_surface(s: Surface) -> vec3<f32> {
     let point_count = select(frame.point_count, POINT_COUNT, SPECIALIZED);
     let spot_count = select(frame.spot_count, SPOT_COUNT, SPECIALIZED);
     for (var i = 0u; i < directional_count; i++) {
-        color += directional_light(lights[i], s);
+        color += directional_at(i, s);
     }
     if (TILED) {
         let tile = u32(s.pixel.y / TILE_SIZE) * frame.tiles_x + u32(s.pixel.x / TILE_SIZE);
@@ -424,18 +544,18 @@ fn light_surface(s: Surface) -> vec3<f32> {
         for (var k = 0u; k < count; k++) {
             let i = tiles[offset + k];
             if (i < directional_count + point_count) {
-                color += point_light(lights[i], s);
+                color += point_at(i, i - directional_count, s);
             } else {
-                color += spot_light(lights[i], s);
+                color += spot_at(i, i - directional_count - point_count, s);
             }
         }
         return color;
     }
     for (var i = 0u; i < point_count; i++) {
-        color += point_light(lights[directional_count + i], s);
+        color += point_at(directional_count + i, i, s);
     }
     for (var i = 0u; i < spot_count; i++) {
-        color += spot_light(lights[directional_count + point_count + i], s);
+        color += spot_at(directional_count + point_count + i, i, s);
     }
     return color;
 }

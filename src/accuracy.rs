@@ -45,6 +45,13 @@ pub struct Figures {
     pub lod: usize,
     /// Those with an 8-bit channel more than one code off.
     pub lod_differ: usize,
+    /// Pixels near a shadow's edge, where the GPU's shadow map may put the edge elsewhere
+    /// than the exact shadow rays do (otherwise interior).
+    pub shadow_edge: usize,
+    /// Those with an 8-bit channel more than one code off: the shadow disagreements.
+    pub shadow_edge_differ: usize,
+    /// Interior pixels in an exact shadow (their colour is checked with the interior's).
+    pub shadowed: usize,
     /// Pixels of the image under test with a NaN or infinite channel.
     pub non_finite: usize,
 }
@@ -76,6 +83,9 @@ impl Figures {
         self.edge_differ += other.edge_differ;
         self.lod += other.lod;
         self.lod_differ += other.lod_differ;
+        self.shadow_edge += other.shadow_edge;
+        self.shadow_edge_differ += other.shadow_edge_differ;
+        self.shadowed += other.shadowed;
         self.non_finite += other.non_finite;
     }
 
@@ -127,6 +137,13 @@ impl fmt::Display for Figures {
                 f,
                 "; texture level of detail {} px, {} differ by >1",
                 self.lod, self.lod_differ
+            )?;
+        }
+        if self.shadow_edge > 0 || self.shadowed > 0 {
+            write!(
+                f,
+                "; shadows: {} interior px shadowed, shadow edge {} px, {} differ by >1",
+                self.shadowed, self.shadow_edge, self.shadow_edge_differ
             )?;
         }
         Ok(())
@@ -187,22 +204,34 @@ pub enum PixelClass {
     Edge,
     /// Interior, but a texture's level of detail decides its colour.
     Lod,
+    /// Interior, but near a shadow's edge.
+    ShadowEdge,
+    /// Interior and in an exact shadow (counted as interior too).
+    Shadowed,
 }
 
 /// Each pixel's class: edge where [`interior_mask`] says so, level of detail where the
-/// reference says a texture's level decides it, interior otherwise.
+/// reference says a texture's level decides it, shadow edge where it says the exact
+/// shadow changes nearby, interior otherwise (shadowed or not).
 pub fn pixel_classes(
     reference: &ReferenceImage,
     scene: &Scene,
     frame: &FrameState,
 ) -> Vec<PixelClass> {
     let mask = interior_mask(reference, scene, frame);
-    mask.iter()
-        .zip(&reference.lod_dependent)
-        .map(|(&inside, &lod)| match (inside, lod) {
-            (false, _) => PixelClass::Edge,
-            (true, true) => PixelClass::Lod,
-            (true, false) => PixelClass::Interior,
+    (0..mask.len())
+        .map(|i| {
+            if !mask[i] {
+                PixelClass::Edge
+            } else if reference.lod_dependent[i] {
+                PixelClass::Lod
+            } else if reference.shadow_edge[i] {
+                PixelClass::ShadowEdge
+            } else if reference.shadowed[i] {
+                PixelClass::Shadowed
+            } else {
+                PixelClass::Interior
+            }
         })
         .collect()
 }
@@ -228,7 +257,8 @@ pub fn compare(
             max_code = max_code.max((code(g) - code(want[c])).abs());
         }
         match class {
-            PixelClass::Interior => {
+            PixelClass::Interior | PixelClass::Shadowed => {
+                f.shadowed += usize::from(class == PixelClass::Shadowed);
                 f.interior += 1;
                 f.max_error = f.max_error.max(err);
                 f.squared_error += squared;
@@ -242,6 +272,10 @@ pub fn compare(
             PixelClass::Lod => {
                 f.lod += 1;
                 f.lod_differ += usize::from(max_code > 1);
+            }
+            PixelClass::ShadowEdge => {
+                f.shadow_edge += 1;
+                f.shadow_edge_differ += usize::from(max_code > 1);
             }
         }
     }

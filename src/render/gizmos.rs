@@ -158,6 +158,7 @@ mod tests {
             attenuation: DVec3::X,
             inner: 20f64.to_radians(),
             outer: 30f64.to_radians(),
+            shadow: None,
         }
     }
 

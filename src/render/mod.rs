@@ -4,3 +4,4 @@ pub mod frames;
 pub mod gizmos;
 pub mod gpu;
 pub mod reference;
+pub mod shadow;

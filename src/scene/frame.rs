@@ -6,7 +6,9 @@ use std::f64::consts::FRAC_PI_2;
 
 use glam::{DMat4, DQuat, DVec3};
 
-use super::{LightParams, MaterialId, MeshId, Node, NodeId, NodeKind, Scene, MAX_WORLD};
+use super::{
+    LightParams, MaterialId, MeshId, Node, NodeId, NodeKind, Scene, ShadowSettings, MAX_WORLD,
+};
 use crate::{Error, Result};
 
 #[derive(Clone, Debug, PartialEq)]
@@ -46,6 +48,8 @@ pub struct ObjectState {
     pub material: MaterialId,
     /// Object to world.
     pub model: DMat4,
+    /// Whether it casts shadows: neither it nor an ancestor has `shadows: false`.
+    pub casts_shadows: bool,
 }
 
 /// A light's type: directional, point or spot (with its parameters: [`super::LightParams`]).
@@ -74,6 +78,8 @@ pub struct LightState {
     /// this is the one place they are converted.
     pub inner: f64,
     pub outer: f64,
+    /// The light's shadow settings when it casts shadows.
+    pub shadow: Option<ShadowSettings>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -102,6 +108,18 @@ impl FrameState {
     }
 }
 
+/// Whether node `id` casts shadows: no node from it up to the root says `shadows: false`.
+fn casts_shadows(nodes: &[Node], id: NodeId) -> bool {
+    let mut at = Some(id);
+    while let Some(n) = at {
+        if !nodes[n].casts_shadows {
+            return false;
+        }
+        at = nodes[n].parent;
+    }
+    true
+}
+
 impl Scene {
     /// Evaluates the scene at frame `index` (time `index / fps`).
     /// With an `update` function, the nodes it gives for the frame are evaluated instead of
@@ -128,6 +146,7 @@ impl Scene {
                     mesh: *mesh,
                     material: *material,
                     model: world[id],
+                    casts_shadows: casts_shadows(nodes, id),
                 }),
                 NodeKind::Light(light) => {
                     let position = world[id].w_axis.truncate();
@@ -182,6 +201,7 @@ impl Scene {
                         attenuation,
                         inner,
                         outer,
+                        shadow: light.cast_shadows.then_some(light.shadow),
                     });
                 }
                 NodeKind::Group | NodeKind::Camera(_) => {}

@@ -35,12 +35,52 @@ impl LightParams {
     }
 }
 
+/// How a shadow map is filtered when the GPU reads it (docs/shading-notes.md, "Shadows").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum ShadowFilter {
+    /// One comparison at the nearest texel: hard, aliased edges.
+    Hard,
+    /// Percentage-closer filtering: 3x3 bilinear comparisons, edges about four texels
+    /// wide.
+    #[default]
+    Pcf,
+}
+
+/// A shadow-casting light's shadow settings (docs/shading-notes.md, "Shadows").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShadowSettings {
+    /// Texels along each side of each of the light's maps.
+    pub resolution: u32,
+    /// The receiver's offset in texels of its own map: `constant` towards the light, and
+    /// `slope` along the normal, scaled by sin of the angle between normal and light.
+    pub constant_bias: f64,
+    pub slope_bias: f64,
+    pub filter: ShadowFilter,
+}
+
+impl ShadowSettings {
+    pub const MIN_RESOLUTION: u32 = 16;
+    pub const MAX_RESOLUTION: u32 = 8192;
+    /// The largest bias (texels) a script may give.
+    pub const MAX_BIAS: f64 = 64.0;
+}
+
+impl Default for ShadowSettings {
+    fn default() -> Self {
+        Self { resolution: 1024, constant_bias: 1.0, slope_bias: 1.5, filter: ShadowFilter::Pcf }
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Light {
     pub kind: LightParams,
     pub ambient: Animated<DVec3>,
     pub diffuse: Animated<DVec3>,
     pub specular: Animated<DVec3>,
+    /// Whether the light casts shadows (`cast_shadows`); off by default.
+    pub cast_shadows: bool,
+    /// Its shadow settings, kept when it does not cast (a script reads back what it set).
+    pub shadow: ShadowSettings,
 }
 
 impl Light {
@@ -50,6 +90,8 @@ impl Light {
             ambient: Animated::new(DVec3::ZERO),
             diffuse: Animated::new(DVec3::ONE),
             specular: Animated::new(DVec3::ONE),
+            cast_shadows: false,
+            shadow: ShadowSettings::default(),
         }
     }
 

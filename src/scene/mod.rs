@@ -16,7 +16,7 @@ use glam::DVec3;
 
 pub use frame::{CameraState, FrameState, LightState, ObjectState};
 pub use keys::{Animated, Interpolation, Track};
-pub use light::{Light, LightParams};
+pub use light::{Light, LightParams, ShadowFilter, ShadowSettings};
 pub use material::{Material, Shading};
 pub use mesh::Mesh;
 pub use texture::{Texture, Wrap};
@@ -129,6 +129,9 @@ pub struct Node {
     pub parent: Option<NodeId>,
     pub transform: Transform,
     pub kind: NodeKind,
+    /// `shadows: false` on an object or group: neither it nor anything under it casts a
+    /// shadow (it still receives them).
+    pub casts_shadows: bool,
 }
 
 impl Node {
@@ -246,6 +249,7 @@ impl Scene {
             parent: None,
             transform,
             kind: NodeKind::Camera(Camera::default()),
+            casts_shadows: true,
         };
         Self {
             script,

@@ -4,7 +4,7 @@ use glam::DVec3;
 use rhai::{Engine, Map, NativeCallContext, Position};
 
 use super::options::{Fallible, Options};
-use super::properties::TRANSFORM;
+use super::properties::{SHADOW, TRANSFORM};
 use super::scene_api::apply_remaining;
 use super::{Builder, NodeHandle, Shared};
 use crate::scene::keys::Animated;
@@ -32,6 +32,7 @@ fn light(b: &mut Builder, func: &'static str, map: Map, pos: Position) -> Fallib
     let allowed: Vec<&str> = own
         .iter()
         .chain(&["ambient", "diffuse", "specular", "color"])
+        .chain(SHADOW)
         .chain(TRANSFORM)
         .copied()
         .collect();

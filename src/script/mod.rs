@@ -108,6 +108,7 @@ impl Builder {
             parent: None,
             transform: Transform::default(),
             kind,
+            casts_shadows: true,
         });
         self.scene.nodes.len() - 1
     }

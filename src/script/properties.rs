@@ -5,8 +5,8 @@ use glam::{DQuat, DVec3};
 use rhai::{Dynamic, Engine, NativeCallContext};
 
 use super::options::{
-    in_range, runtime_error, value_to_color, value_to_number, value_to_scale, value_to_vec3,
-    Fallible,
+    describe, in_range, runtime_error, value_to_color, value_to_number, value_to_scale,
+    value_to_vec3, Fallible,
 };
 use super::{Builder, MaterialHandle, NodeHandle, Shared};
 use crate::numbers::{Decimal, MAX_FRAMES};
@@ -14,9 +14,13 @@ use crate::scene::keys::{Animated, Interpolation};
 use crate::scene::transform::{
     euler_degrees_from_quat, quat_from_direction, quat_from_euler_degrees,
 };
-use crate::scene::{Light, LightParams, NodeId, NodeKind, ATTENUATION, CLIP};
+use crate::scene::{
+    Light, LightParams, NodeId, NodeKind, ShadowFilter, ShadowSettings, ATTENUATION, CLIP,
+};
 
 pub const TRANSFORM: &[&str] = &["position", "rotation", "scale", "parent"];
+/// Every light's shadow settings (docs/scripting.md, "Shadows"); set, never keyed.
+pub const SHADOW: &[&str] = &["cast_shadows", "shadow_resolution", "shadow_bias", "shadow_filter"];
 const LIGHT_COLORS: &[&str] = &["ambient", "diffuse", "specular", "color"];
 /// Every settable node property, for registering `h.prop = value`.
 const ALL: &[&str] = &[
@@ -38,9 +42,15 @@ const ALL: &[&str] = &[
     "fov",
     "near",
     "far",
+    "cast_shadows",
+    "shadow_resolution",
+    "shadow_bias",
+    "shadow_filter",
+    "shadows",
 ];
 
-/// A light's own properties, every one of them settable and keyable.
+/// A light's own properties, every one of them settable and keyable (the shadow settings,
+/// [`SHADOW`], are settable only).
 fn light_properties(light: &Light) -> Vec<&'static str> {
     let mut props = LIGHT_COLORS.to_vec();
     props.extend_from_slice(match light.kind {
@@ -55,9 +65,12 @@ fn light_properties(light: &Light) -> Vec<&'static str> {
 pub fn settable(kind: &NodeKind) -> Vec<&'static str> {
     let mut props = TRANSFORM.to_vec();
     match kind {
-        NodeKind::Group => {}
-        NodeKind::Object { .. } => props.push("material"),
-        NodeKind::Light(light) => props.extend(light_properties(light)),
+        NodeKind::Group => props.push("shadows"),
+        NodeKind::Object { .. } => props.extend(["material", "shadows"]),
+        NodeKind::Light(light) => {
+            props.extend(light_properties(light));
+            props.extend(SHADOW);
+        }
         NodeKind::Camera(_) => props.extend(["target", "up", "fov", "near", "far"]),
     }
     props
@@ -203,6 +216,16 @@ pub fn apply(b: &mut Builder, id: NodeId, prop: &str, value: &Dynamic) -> Result
             };
             return b.set_parent(id, parent);
         }
+        "shadows" => {
+            b.scene.nodes[id].casts_shadows = value
+                .as_bool()
+                .map_err(|_| format!("`shadows` must be true or false, not {}", describe(value)))?;
+            return Ok(());
+        }
+        "cast_shadows" | "shadow_resolution" | "shadow_bias" | "shadow_filter" => {
+            let light = light_mut(&mut b.scene.nodes[id].kind).ok_or("not a light")?;
+            return set_shadow(light, prop, value);
+        }
         "material" => {
             let m = value
                 .clone()
@@ -270,6 +293,68 @@ pub fn apply(b: &mut Builder, id: NodeId, prop: &str, value: &Dynamic) -> Result
                 ("far", Value::Number(n)) => camera.far = n,
                 _ => return Err(format!("internal: unexpected value for `{camera_prop}`")),
             }
+        }
+    }
+    Ok(())
+}
+
+/// Sets one of a light's shadow settings ([`SHADOW`]).
+fn set_shadow(light: &mut Light, prop: &str, value: &Dynamic) -> Result<(), String> {
+    let shadow = &mut light.shadow;
+    match prop {
+        "cast_shadows" => {
+            light.cast_shadows = value.as_bool().map_err(|_| {
+                format!("`cast_shadows` must be true or false, not {}", describe(value))
+            })?
+        }
+        "shadow_resolution" => {
+            let (min, max) = (ShadowSettings::MIN_RESOLUTION, ShadowSettings::MAX_RESOLUTION);
+            let n = value_to_number(value).map_err(|m| format!("`shadow_resolution` {m}"))?;
+            if n.fract() != 0.0 || n < min as f64 || n > max as f64 {
+                return Err(format!(
+                    "`shadow_resolution` ({n}) must be a whole number of texels from {min} to \
+                     {max} (each side of the light's map)"
+                ));
+            }
+            shadow.resolution = n as u32;
+        }
+        "shadow_bias" => {
+            let bias = |key: &str, v: &Dynamic| -> Result<f64, String> {
+                let n = value_to_number(v).map_err(|m| format!("`shadow_bias` {key} {m}"))?;
+                in_range("shadow_bias", n, Decimal::new(0.0, ShadowSettings::MAX_BIAS))
+                    .map_err(|m| format!("{m} (texels of the shadow map)"))?;
+                Ok(n)
+            };
+            if let Some(map) = value.read_lock::<rhai::Map>() {
+                for (key, v) in map.iter() {
+                    match key.as_str() {
+                        "constant" => shadow.constant_bias = bias("constant", v)?,
+                        "slope" => shadow.slope_bias = bias("slope", v)?,
+                        other => {
+                            return Err(format!(
+                            "`shadow_bias` has no `{other}`; give #{{ constant: .., slope: .. }} \
+                                 (texels) or one number (the constant bias)"
+                        ))
+                        }
+                    }
+                }
+            } else {
+                shadow.constant_bias = bias("", value).map_err(|m| m.replace("  ", " "))?;
+            }
+        }
+        _ => {
+            let name = value.clone().into_string().map_err(|_| {
+                format!("`shadow_filter` must be \"hard\" or \"pcf\", not {}", describe(value))
+            })?;
+            shadow.filter = match name.as_str() {
+                "hard" => ShadowFilter::Hard,
+                "pcf" => ShadowFilter::Pcf,
+                other => {
+                    return Err(format!(
+                        "`shadow_filter` \"{other}\" is not a filter; use \"hard\" or \"pcf\""
+                    ))
+                }
+            };
         }
     }
     Ok(())
@@ -361,6 +446,21 @@ pub fn get(b: &Builder, id: NodeId, prop: &str) -> Result<Dynamic, String> {
         ("material", _, NodeKind::Object { material, .. }) => {
             Dynamic::from(MaterialHandle { id: *material })
         }
+        ("shadows", _, NodeKind::Object { .. } | NodeKind::Group) => {
+            Dynamic::from(node.casts_shadows)
+        }
+        ("cast_shadows", Some(l), _) => Dynamic::from(l.cast_shadows),
+        ("shadow_resolution", Some(l), _) => Dynamic::from(l.shadow.resolution as i64),
+        ("shadow_bias", Some(l), _) => {
+            let mut map = rhai::Map::new();
+            map.insert("constant".into(), Dynamic::from(l.shadow.constant_bias));
+            map.insert("slope".into(), Dynamic::from(l.shadow.slope_bias));
+            Dynamic::from(map)
+        }
+        ("shadow_filter", Some(l), _) => Dynamic::from(match l.shadow.filter {
+            ShadowFilter::Hard => "hard",
+            ShadowFilter::Pcf => "pcf",
+        }),
         ("ambient", Some(l), _) => Dynamic::from(Rgb(now(&l.ambient, time))),
         ("diffuse" | "color", Some(l), _) => Dynamic::from(Rgb(now(&l.diffuse, time))),
         ("specular", Some(l), _) => Dynamic::from(Rgb(now(&l.specular, time))),

@@ -196,7 +196,7 @@ fn mtl_map(
 }
 
 fn mesh(b: &mut Builder, path: &str, map: Map, pos: Position) -> Fallible<NodeHandle> {
-    let allowed = with_transform(&["material"]);
+    let allowed = with_transform(&["material", "shadows"]);
     let mut o = Options::new("mesh", map, &allowed, pos)?;
     let file = b.resolve_path(path).map_err(|m| o.error(m))?;
     let parts = match b.obj_files.get(&file) {
@@ -357,7 +357,7 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
         let o = Options::new(
             "plane",
             map,
-            &with_transform(&["size", "material"]),
+            &with_transform(&["size", "material", "shadows"]),
             ctx.call_position(),
         )?;
         let mut o = o;
@@ -366,14 +366,18 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
     });
     let b = builder.clone();
     engine.register_fn("cube", move |ctx: NativeCallContext, map: Map| {
-        let mut o =
-            Options::new("cube", map, &with_transform(&["size", "material"]), ctx.call_position())?;
+        let mut o = Options::new(
+            "cube",
+            map,
+            &with_transform(&["size", "material", "shadows"]),
+            ctx.call_position(),
+        )?;
         let size = size(&mut o, "size", 1.0)?;
         primitive(&mut b.borrow_mut(), o, format!("cube:{size}"), None, || Mesh::cube(size))
     });
     let b = builder.clone();
     engine.register_fn("sphere", move |ctx: NativeCallContext, map: Map| {
-        let allowed = with_transform(&["radius", "segments", "rings", "material"]);
+        let allowed = with_transform(&["radius", "segments", "rings", "material", "shadows"]);
         let mut o = Options::new("sphere", map, &allowed, ctx.call_position())?;
         let radius = size(&mut o, "radius", 0.5)?;
         let segments = o.count("segments", 3, MAX_TESSELLATION)?.unwrap_or(32);
@@ -386,7 +390,7 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
     });
     let b = builder.clone();
     engine.register_fn("cylinder", move |ctx: NativeCallContext, map: Map| {
-        let allowed = with_transform(&["radius", "height", "segments", "material"]);
+        let allowed = with_transform(&["radius", "height", "segments", "material", "shadows"]);
         let mut o = Options::new("cylinder", map, &allowed, ctx.call_position())?;
         let radius = size(&mut o, "radius", 0.5)?;
         let height = size(&mut o, "height", 1.0)?;
@@ -407,7 +411,8 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
     });
     let b = builder.clone();
     engine.register_fn("group", move |ctx: NativeCallContext, map: Map| -> Fallible<NodeHandle> {
-        let o = Options::new("group", map, TRANSFORM, ctx.call_position())?;
+        let allowed = with_transform(&["shadows"]);
+        let o = Options::new("group", map, &allowed, ctx.call_position())?;
         let mut b = b.borrow_mut();
         let id = b.add_node("group", ctx.call_position(), NodeKind::Group);
         apply_remaining(&mut b, id, o)?;

@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use super::pipeline::{
     self, ColorTarget, GizmoPipelines, Layouts, LightBinding, LightCounts, Pipelines, Precision,
-    ShaderFeatures,
+    ShaderFeatures, ShadowMasks,
 };
 use super::resources::size_error;
 use super::{GpuContext, Hidden, Skips};
@@ -77,6 +77,7 @@ impl PipelineKey {
             has_specular: !skips.specialize
                 || materials.iter().any(|m| m.specular != glam::DVec3::ZERO),
             has_toon: !skips.specialize || materials.iter().any(|m| m.toon().is_some()),
+            shadows: shadow_masks(scene)?,
         };
         Ok(Self {
             shader: shader.clone(),
@@ -109,6 +110,41 @@ fn light_counts(scene: &Scene) -> LightCounts {
         }
     }
     counts
+}
+
+/// Which of the scene's lights cast shadows (a light's index among those of its type, in
+/// the scene's order, which is the light array's).
+fn shadow_masks(scene: &Scene) -> Result<ShadowMasks> {
+    let mut masks = ShadowMasks::default();
+    let mut seen = [0u32; 3];
+    for node in &scene.nodes {
+        let NodeKind::Light(light) = &node.kind else { continue };
+        let t = super::gpu_types::LIGHT_ORDER
+            .iter()
+            .position(|&k| k == light.kind.light_type())
+            .unwrap_or(0);
+        let k = seen[t];
+        seen[t] += 1;
+        if !light.cast_shadows {
+            continue;
+        }
+        if k >= 32 {
+            return Err(crate::Error::located(
+                node.loc.clone(),
+                format!(
+                    "{}: only the first 32 lights of each type can cast shadows; this is \
+                     number {}",
+                    light.type_name(),
+                    k + 1
+                ),
+            ));
+        }
+        masks.shadowed[t] |= 1 << k;
+        if light.shadow.filter == crate::scene::ShadowFilter::Pcf {
+            masks.soft[t] |= 1 << k;
+        }
+    }
+    Ok(masks)
 }
 
 /// The pipelines of one scene: the main one, one per material shader, the light gizmos'.

@@ -183,6 +183,7 @@ mod tests {
             attenuation: DVec3::new(1.0, 0.0, 4.0),
             inner: std::f64::consts::FRAC_PI_2,
             outer: std::f64::consts::FRAC_PI_2,
+            shadow: None,
         }
     }
 

@@ -51,6 +51,13 @@ pub struct LightRaw {
     pub kl: f32,
     pub specular: [f32; 3],
     pub kq: f32,
+    /// The light's first view in the shadow-view array, when it casts shadows.
+    pub shadow_view: u32,
+    /// 6 when its views are a cube's faces, 1 when one view, 0 when it casts none.
+    pub shadow_faces: u32,
+    /// Its shadow biases, texels (docs/shading-notes.md, "Shadows").
+    pub shadow_constant: f32,
+    pub shadow_slope: f32,
 }
 
 impl LightRaw {
@@ -71,8 +78,27 @@ impl LightRaw {
             kl: light.attenuation.y as f32,
             specular: v3(light.specular),
             kq: light.attenuation.z as f32,
+            shadow_view: 0,
+            shadow_faces: 0,
+            shadow_constant: 0.0,
+            shadow_slope: 0.0,
         }
     }
+}
+
+/// One shadow-map view as the shader reads it (`ShadowView` in phong.wgsl).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct ShadowViewRaw {
+    /// Camera-relative world position to the map's clip space (reverse depth).
+    pub view_proj: [[f32; 4]; 4],
+    /// World size of a texel (at unit clip w for perspective views).
+    pub texel: f32,
+    /// 1 for a perspective view, 0 for an orthographic one.
+    pub perspective: f32,
+    /// The view's share of the atlas layer's side (its resolution over the layer's).
+    pub scale: f32,
+    pub layer: u32,
 }
 
 #[repr(C)]
@@ -259,6 +285,25 @@ mod tests {
                 ("kl", offset_of!(LightRaw, kl)),
                 ("specular", offset_of!(LightRaw, specular)),
                 ("kq", offset_of!(LightRaw, kq)),
+                ("shadow_view", offset_of!(LightRaw, shadow_view)),
+                ("shadow_faces", offset_of!(LightRaw, shadow_faces)),
+                ("shadow_constant", offset_of!(LightRaw, shadow_constant)),
+                ("shadow_slope", offset_of!(LightRaw, shadow_slope)),
+            ],
+        );
+    }
+
+    #[test]
+    fn shadow_view_layout_matches_wgsl() {
+        check(
+            "ShadowView",
+            size_of::<ShadowViewRaw>(),
+            &[
+                ("view_proj", offset_of!(ShadowViewRaw, view_proj)),
+                ("texel", offset_of!(ShadowViewRaw, texel)),
+                ("perspective", offset_of!(ShadowViewRaw, perspective)),
+                ("scale", offset_of!(ShadowViewRaw, scale)),
+                ("layer", offset_of!(ShadowViewRaw, layer)),
             ],
         );
     }

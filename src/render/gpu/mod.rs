@@ -10,6 +10,7 @@ mod passes;
 pub mod pipeline;
 pub mod readback;
 mod resources;
+mod shadows;
 
 use std::sync::mpsc;
 
@@ -103,6 +104,10 @@ pub struct GpuRenderer {
     /// uploaded again.
     uploaded_objects: Vec<u8>,
     uploaded_lights: Vec<u8>,
+    shadows: shadows::ShadowMaps,
+    /// The frame's shadow views in the atlas, and each one's resolution (set by
+    /// `upload_frame`, read when recording).
+    shadow_views: (Vec<gpu_types::ShadowViewRaw>, Vec<u32>),
 }
 
 impl GpuRenderer {
@@ -164,6 +169,7 @@ impl GpuRenderer {
         let tiled_lights = pipelines.key.features.tiled.then(|| pipelines.key.light_counts.local());
         let textures =
             resources::upload_textures(&ctx, scene, previous.map_or(&[][..], |p| &p.textures.0));
+        let shadows = shadows::ShadowMaps::new(device, scene, &pipelines.layouts.object)?;
         let buffers = SceneBuffers::new(
             &ctx,
             scene,
@@ -171,6 +177,7 @@ impl GpuRenderer {
             pipelines.key.light_binding,
             tiled_lights,
             &textures,
+            &shadows,
         )?;
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(Error::Gpu(format!("uploading the scene failed: {e}")));
@@ -189,6 +196,8 @@ impl GpuRenderer {
             targets: None,
             uploaded_objects: Vec::new(),
             uploaded_lights: Vec::new(),
+            shadows,
+            shadow_views: (Vec::new(), Vec::new()),
         })
     }
 
@@ -233,7 +242,7 @@ impl GpuRenderer {
         let view = DMat4::from_quat(frame.camera.rotation.inverse());
         let aspect = size.0 as f64 / size.1 as f64;
         let view_proj = frame.camera.projection_reverse_z(aspect) * view;
-        self.upload_frame(frame, &view_proj, size)?;
+        self.upload_frame(scene, frame, &view_proj, size)?;
         let gizmo_vertices = self.upload_gizmos(frame, &view_proj);
         let draws = self.draw_list(frame, &view_proj);
         self.drawn = draws.len();
@@ -253,14 +262,33 @@ impl GpuRenderer {
     /// shader's order) and the objects, each only when it changed, and the light tiles.
     fn upload_frame(
         &mut self,
+        scene: &Scene,
         frame: &FrameState,
         view_proj: &DMat4,
         size: (u32, u32),
     ) -> Result<()> {
         let eye = frame.camera.position;
         let counts = self.pipelines.key.light_counts;
-        let lights: Vec<LightRaw> =
+        let mut lights: Vec<LightRaw> =
             in_shader_order(&frame.lights).map(|l| LightRaw::from_state(l, eye)).collect();
+        if self.shadows.active() {
+            shadows::check_casters(frame, &self.pipelines.key.features.shadows)?;
+            let aspect = size.0 as f64 / size.1 as f64;
+            let views = crate::render::shadow::shadow_views(scene, frame, aspect);
+            let (first, raws) = self.shadows.layout(frame, &views)?;
+            for (raw, i) in lights.iter_mut().zip(shadows::shader_order_indices(frame)) {
+                if let Some(settings) = frame.lights[i].shadow {
+                    (raw.shadow_view, raw.shadow_faces) = first[i];
+                    raw.shadow_constant = settings.constant_bias as f32;
+                    raw.shadow_slope = settings.slope_bias as f32;
+                }
+            }
+            let resolutions = views
+                .iter()
+                .flat_map(|v| std::iter::repeat_n(v.settings.resolution, v.views.len()))
+                .collect();
+            self.shadow_views = (raws, resolutions);
+        }
         let mut frame_raw = FrameRaw {
             view_proj: view_proj.as_mat4().to_cols_array_2d(),
             _reserved: [0.0; 3],

@@ -11,16 +11,19 @@ impl GpuRenderer {
     /// The frame's commands: its passes over the objects `draws` (in that order) and the
     /// readback into buffer `slot`.
     pub(super) fn record(
-        &self,
+        &mut self,
         frame: &FrameState,
         draws: &[usize],
         gizmo_vertices: u32,
         slot: usize,
     ) -> Result<wgpu::CommandEncoder> {
-        let targets = self.targets.as_ref().ok_or_else(|| Error::Gpu("no render target".into()))?;
         let mut encoder = self.ctx.device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("frame encoder"),
         });
+        if self.shadows.active() {
+            self.shadow_passes(&mut encoder, frame);
+        }
+        let targets = self.targets.as_ref().ok_or_else(|| Error::Gpu("no render target".into()))?;
         let main = &self.pipelines.main;
         if let Some(prepass) = &main.prepass {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -43,6 +46,33 @@ impl GpuRenderer {
         self.shading_pass(&mut encoder, targets, main, frame, draws, gizmo_vertices);
         copy_to_readback(&mut encoder, targets, slot);
         Ok(encoder)
+    }
+
+    /// The shadow maps of the frame, unless they already show it: every object that casts,
+    /// culled by nothing (a caster outside the view still casts into it).
+    fn shadow_passes(&mut self, encoder: &mut wgpu::CommandEncoder, frame: &FrameState) {
+        let (raws, resolutions) = std::mem::take(&mut self.shadow_views);
+        let casters: Vec<usize> =
+            (0..frame.objects.len()).filter(|&i| frame.objects[i].casts_shadows).collect();
+        // What the maps show: the views, and each caster's mesh and camera-relative model.
+        let mut key: Vec<u8> = bytemuck::cast_slice(&raws).to_vec();
+        let stride = self.buffers.object_stride as usize;
+        for &i in &casters {
+            key.extend_from_slice(&(frame.objects[i].mesh as u64).to_le_bytes());
+            key.extend_from_slice(&self.uploaded_objects[i * stride..(i + 1) * stride]);
+        }
+        let (meshes, buffers) = (&self.meshes, &self.buffers);
+        self.shadows.record(&self.ctx.queue, encoder, &raws, &resolutions, key, |pass| {
+            for &i in &casters {
+                let mesh = &meshes[frame.objects[i].mesh];
+                let offset = (i as u64 * buffers.object_stride) as u32;
+                pass.set_bind_group(1, &buffers.object_bind_group, &[offset]);
+                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+            }
+        });
+        self.shadow_views = (raws, resolutions);
     }
 
     /// The shading pass: cleared to the background (kept depth after a pre-pass), every

@@ -4,7 +4,9 @@
 
 use std::num::NonZeroU64;
 
-use super::gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexExtraRaw, VertexRaw};
+use super::gpu_types::{
+    FrameRaw, LightRaw, MaterialRaw, ObjectRaw, ShadowViewRaw, VertexExtraRaw, VertexRaw,
+};
 use crate::shader::{parse_material, parse_wgsl};
 use crate::{Error, Result, SourceLoc};
 
@@ -148,12 +150,36 @@ pub struct ShaderFeatures {
     pub diffuse_maps: bool,
     /// Specular maps are sampled: some material has one.
     pub specular_maps: bool,
+    /// Which lights cast shadows, and with which filter.
+    pub shadows: ShadowMasks,
+}
+
+/// The lights that cast shadows, by type in [`super::gpu_types::LIGHT_ORDER`]: bit `k` of
+/// `shadowed[t]` is the `k`-th light of type `t`; `soft` marks those filtered with PCF.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ShadowMasks {
+    pub shadowed: [u32; 3],
+    pub soft: [u32; 3],
+}
+
+impl ShadowMasks {
+    pub fn any(&self) -> bool {
+        self.shadowed.iter().any(|&m| m != 0)
+    }
 }
 
 /// The override constants of a pipeline: the light counts and the features.
-fn constants(counts: LightCounts, features: ShaderFeatures) -> [(&'static str, f64); 9] {
+fn constants(counts: LightCounts, features: ShaderFeatures) -> [(&'static str, f64); 16] {
     let flag = |b: bool| if b { 1.0 } else { 0.0 };
+    let masks = features.shadows;
     [
+        ("HAS_SHADOWS", flag(masks.any())),
+        ("SHADOWED_DIRECTIONAL", masks.shadowed[0] as f64),
+        ("SHADOWED_POINT", masks.shadowed[1] as f64),
+        ("SHADOWED_SPOT", masks.shadowed[2] as f64),
+        ("SOFT_DIRECTIONAL", masks.soft[0] as f64),
+        ("SOFT_POINT", masks.soft[1] as f64),
+        ("SOFT_SPOT", masks.soft[2] as f64),
         ("DIRECTIONAL_COUNT", counts.directional as f64),
         ("POINT_COUNT", counts.point as f64),
         ("SPOT_COUNT", counts.spot as f64),
@@ -225,7 +251,8 @@ impl LightBinding {
     }
 }
 
-/// Bind group layouts: 0 frame + lights, 1 material (its uniform with a dynamic offset, its
+/// Bind group layouts: 0 frame + lights (+ light tiles, shadow views, shadow maps and
+/// their comparison sampler), 1 material (its uniform with a dynamic offset, its
 /// diffuse and specular maps, their sampler), 2 object (dynamic offsets).
 #[derive(Clone)]
 pub struct Layouts {
@@ -267,6 +294,32 @@ impl Layouts {
                         has_dynamic_offset: false,
                         min_binding_size: NonZeroU64::new(8),
                     },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 3,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Storage { read_only: true },
+                        has_dynamic_offset: false,
+                        min_binding_size: NonZeroU64::new(size_of::<ShadowViewRaw>() as u64),
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 4,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Depth,
+                        view_dimension: wgpu::TextureViewDimension::D2Array,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 5,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
                     count: None,
                 },
             ],
@@ -457,6 +510,58 @@ fn render_pipeline(
     })
 }
 
+/// The shadow-map pass's shader (shaders/shadow.wgsl); not user-editable.
+const SHADOW_SHADER: &str = include_str!("../../../shaders/shadow.wgsl");
+
+/// The shadow-map pass: depth alone from a light's view (reverse depth, tested Greater),
+/// every casting object with the object layout of the main pipeline.
+pub(super) fn create_shadow_pipeline(
+    device: &wgpu::Device,
+    pass_layout: &wgpu::BindGroupLayout,
+    object_layout: &wgpu::BindGroupLayout,
+) -> wgpu::RenderPipeline {
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("shadow shader"),
+        source: wgpu::ShaderSource::Wgsl(SHADOW_SHADER.into()),
+    });
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("shadow pipeline layout"),
+        bind_group_layouts: &[Some(pass_layout), Some(object_layout)],
+        immediate_size: 0,
+    });
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("shadow pipeline"),
+        layout: Some(&layout),
+        vertex: wgpu::VertexState {
+            module: &module,
+            entry_point: Some("vs_shadow"),
+            compilation_options: Default::default(),
+            buffers: &[Some(wgpu::VertexBufferLayout {
+                array_stride: size_of::<VertexRaw>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &VertexRaw::ATTRIBUTES[..1],
+            })],
+        },
+        primitive: wgpu::PrimitiveState {
+            topology: wgpu::PrimitiveTopology::TriangleList,
+            // Both faces cast, as in the reference.
+            cull_mode: None,
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(true),
+            depth_compare: Some(wgpu::CompareFunction::Greater),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: Default::default(),
+        fragment: None,
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
 /// The light gizmos' shader (shaders/gizmo.wgsl); not user-editable.
 const GIZMO_SHADER: &str = include_str!("../../../shaders/gizmo.wgsl");
 
@@ -554,8 +659,8 @@ mod tests {
 
     #[test]
     fn lights_use_a_uniform_array_while_it_fits_and_storage_beyond() {
-        let limits = wgpu::Limits { max_uniform_buffer_binding_size: 8000, ..Default::default() };
-        // 100 lights of 80 bytes fill 8000 bytes exactly.
+        let limits = wgpu::Limits { max_uniform_buffer_binding_size: 9600, ..Default::default() };
+        // 100 lights of 96 bytes fill 9600 bytes exactly.
         assert_eq!(LightBinding::choose(100, &limits, BUILTIN_SHADER), LightBinding::Uniform(100));
         assert_eq!(LightBinding::choose(101, &limits, BUILTIN_SHADER), LightBinding::Storage);
         assert_eq!(LightBinding::choose(0, &limits, BUILTIN_SHADER), LightBinding::Uniform(1));
@@ -576,6 +681,11 @@ mod tests {
     #[test]
     fn the_gizmo_shader_is_valid_wgsl() {
         check_wgsl(GIZMO_SHADER, Path::new("shaders/gizmo.wgsl")).unwrap();
+    }
+
+    #[test]
+    fn the_shadow_shader_is_valid_wgsl() {
+        check_wgsl(SHADOW_SHADER, Path::new("shaders/shadow.wgsl")).unwrap();
     }
 
     #[test]

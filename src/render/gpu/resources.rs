@@ -189,6 +189,7 @@ impl SceneBuffers {
         light_binding: LightBinding,
         tiled_lights: Option<usize>,
         textures: &(Vec<GpuTexture>, wgpu::TextureView),
+        shadows: &super::shadows::ShadowMaps,
     ) -> Result<Self> {
         let device = &ctx.device;
         let align = device.limits().min_uniform_buffer_offset_alignment as u64;
@@ -211,6 +212,18 @@ impl SceneBuffers {
                 wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 1, resource: light_buffer.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 2, resource: tile_buffer.as_entire_binding() },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: shadows.views_buffer.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 4,
+                    resource: wgpu::BindingResource::TextureView(&shadows.array_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 5,
+                    resource: wgpu::BindingResource::Sampler(&shadows.sampler),
+                },
             ],
         });
         Ok(Self {

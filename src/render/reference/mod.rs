@@ -9,6 +9,7 @@
 //! planes; the other planes need no clipping, since pixels outside the image are never
 //! visited.
 
+mod occluders;
 pub mod shading;
 
 use glam::{DVec2, DVec3, DVec4};
@@ -45,6 +46,11 @@ pub struct ReferenceImage {
     /// analytic footprint chose a level (or a blend) that the GPU's own estimate from its
     /// 2x2-pixel differences may choose otherwise (docs/accuracy.md).
     pub lod_dependent: Vec<bool>,
+    /// Pixels near the edge of a shadow: within a few shadow-map texels of a point whose
+    /// exact shadow differs, where the GPU's map may decide otherwise (docs/accuracy.md).
+    pub shadow_edge: Vec<bool>,
+    /// Pixels where some light's exact shadow falls (a sample's surfel is shadowed).
+    pub shadowed: Vec<bool>,
 }
 
 impl ReferenceImage {
@@ -246,6 +252,7 @@ impl ReferenceRenderer {
             first_triangle.push(count);
             count += (scene.meshes[object.mesh].indices.len() / 3) as u32;
         }
+        let shadows = Shadows::new(scene, frame, aspect, &world, &first_triangle);
 
         let offsets = sample_offsets(scene.settings.samples);
         let samples = offsets.len();
@@ -269,6 +276,7 @@ impl ReferenceRenderer {
             screen: &screen,
             world: &world,
             first_triangle: &first_triangle,
+            shadows: &shadows,
             fragments: &fragments,
             samples,
             width: w,
@@ -282,9 +290,112 @@ impl ReferenceRenderer {
             coverage: resolved.iter().map(|r| r.coverage).collect(),
             near_discontinuity: resolved.iter().map(|r| r.near_discontinuity).collect(),
             lod_dependent: resolved.iter().map(|r| r.lod_dependent).collect(),
+            shadow_edge: resolved.iter().map(|r| r.shadow_edge).collect(),
+            shadowed: resolved.iter().map(|r| r.shadowed).collect(),
         }
     }
 }
+
+/// A frame's exact shadows: its shadow-casting triangles, and each casting light's views
+/// (whose texel sizes say how far from a shadow's edge the GPU may disagree).
+struct Shadows {
+    occluders: occluders::Occluders,
+    /// For each light of the frame, its shadow maps' views when it casts.
+    views: Vec<Option<crate::render::shadow::LightShadow>>,
+}
+
+/// How far from a point whose exact shadow differs a pixel counts as a shadow edge: the
+/// filter's reach (1.5 texels for PCF) and half a texel, plus the light's biases, in texels
+/// of its map, spread by 1 / N.L (at most 4) where the map falls obliquely.
+const EDGE_TEXELS: f64 = 2.0;
+/// Below this `|face normal . L|`, a surfel counts as on its shadow terminator.
+const TERMINATOR: f64 = 0.02;
+
+impl Shadows {
+    fn new(
+        scene: &Scene,
+        frame: &FrameState,
+        aspect: f64,
+        world: &[WorldTriangle],
+        first_triangle: &[u32],
+    ) -> Self {
+        let casting = crate::render::shadow::shadow_views(scene, frame, aspect);
+        let mut views = vec![None; frame.lights.len()];
+        let mut items = Vec::new();
+        if !casting.is_empty() {
+            for (i, object) in frame.objects.iter().enumerate() {
+                if !object.casts_shadows {
+                    continue;
+                }
+                let first = first_triangle[i];
+                let count = (scene.meshes[object.mesh].indices.len() / 3) as u32;
+                for key in first..first + count {
+                    items.push((key, world[key as usize].position));
+                }
+            }
+        }
+        for light in casting {
+            let index = light.light;
+            views[index] = Some(light);
+        }
+        Shadows { occluders: occluders::Occluders::new(items), views }
+    }
+
+    /// Whether the exact shadow ray from `p` (on triangle `key`) to `light` is blocked.
+    fn blocked(&self, light: &LightState, p: DVec3, key: u32) -> bool {
+        let Some((l, distance)) = shading::to_light(light, p) else { return false };
+        let t_min = 1e-9 * (1.0 + p.abs().max_element());
+        self.occluders.blocked(p, l, t_min, distance * (1.0 - 1e-12), key)
+    }
+
+    /// For each light, how much of it reaches the surfel (1 or 0), and whether the surfel
+    /// is near a shadow's edge.
+    /// `face` is the unit normal of the surfel's triangle: where it faces away from a light
+    /// that the interpolated normal faces, the triangle shadows its own surfel (the
+    /// "shadow terminator" of a faceted surface), which no shadow map resolves, so that is an
+    /// edge too.
+    fn visibility(
+        &self,
+        lights: &[LightState],
+        s: &Surfel,
+        face: DVec3,
+        key: u32,
+    ) -> (Vec<f64>, bool) {
+        let mut visible = vec![1.0; lights.len()];
+        let mut edge = false;
+        for (i, light) in lights.iter().enumerate() {
+            let Some(shadow) = &self.views[i] else { continue };
+            let Some((l, _)) = shading::to_light(light, s.position) else { continue };
+            let n_dot_l = s.normal.dot(l);
+            if n_dot_l <= 0.0 {
+                continue; // no direct light to take away
+            }
+            let here = self.blocked(light, s.position, key);
+            visible[i] = if here { 0.0 } else { 1.0 };
+            if face.dot(l).abs() < TERMINATOR || face.dot(l) * n_dot_l < 0.0 {
+                edge = true;
+                continue;
+            }
+            // The ring of points around the surfel, in its tangent plane, at the distance
+            // the map may be off by.
+            let view = shadow.view_for(s.position, light.position);
+            let settings = shadow.settings;
+            let texels = EDGE_TEXELS + settings.constant_bias + settings.slope_bias;
+            let radius = texels * view.texel_at(s.position) / n_dot_l.max(0.25);
+            let u = s.normal.any_orthonormal_vector();
+            let v = s.normal.cross(u);
+            edge |= (0..8).any(|k| {
+                let angle = k as f64 * std::f64::consts::FRAC_PI_4;
+                let q = s.position + radius * (angle.cos() * u + angle.sin() * v);
+                self.blocked(light, q, key) != here
+            });
+        }
+        (visible, edge)
+    }
+}
+
+/// A light of the frame, for [`Shadows`].
+use crate::scene::frame::LightState;
 
 /// One pixel of a reference render.
 struct Resolved {
@@ -292,6 +403,8 @@ struct Resolved {
     coverage: Coverage,
     near_discontinuity: bool,
     lod_dependent: bool,
+    shadow_edge: bool,
+    shadowed: bool,
 }
 
 /// What one surfel's shading found besides its colour.
@@ -300,6 +413,8 @@ struct Shaded {
     color: DVec3,
     near_discontinuity: bool,
     lod_dependent: bool,
+    shadow_edge: bool,
+    shadowed: bool,
 }
 
 /// What shading a pixel needs: the rasterized fragments and the triangles they came from.
@@ -310,6 +425,7 @@ struct PixelShading<'a> {
     world: &'a [WorldTriangle],
     /// Index in `world` of each object's first triangle.
     first_triangle: &'a [u32],
+    shadows: &'a Shadows,
     fragments: &'a [Option<Fragment>],
     samples: usize,
     width: usize,
@@ -327,6 +443,7 @@ impl PixelShading<'_> {
         let mut mixed = false;
         let mut near = false;
         let mut lod = false;
+        let (mut shadow_edge, mut shadowed) = (false, false);
         for fragment in &self.fragments[p * self.samples..(p + 1) * self.samples] {
             let (seen, color) = match fragment {
                 None => (Coverage::Background, self.frame.background),
@@ -339,6 +456,8 @@ impl PixelShading<'_> {
                             let s = self.shade(tri, key, centre);
                             near |= s.near_discontinuity;
                             lod |= s.lod_dependent;
+                            shadow_edge |= s.shadow_edge;
+                            shadowed |= s.shadowed;
                             shaded.push((key, s.color));
                             s.color
                         }
@@ -356,6 +475,8 @@ impl PixelShading<'_> {
             coverage,
             near_discontinuity: near,
             lod_dependent: lod,
+            shadow_edge,
+            shadowed,
         }
     }
 
@@ -363,11 +484,11 @@ impl PixelShading<'_> {
         let object = &self.frame.objects[tri.object as usize];
         shade_at(
             tri,
-            &self.world[key as usize],
+            (key, &self.world[key as usize]),
             centre,
             &self.scene.materials[object.material],
-            self.scene,
-            self.frame,
+            (self.scene, self.frame),
+            self.shadows,
         )
     }
 }
@@ -493,11 +614,11 @@ fn textured(
 /// level of detail decides it.
 fn shade_at(
     tri: &ScreenTriangle,
-    world: &WorldTriangle,
+    (key, world): (u32, &WorldTriangle),
     p: DVec2,
     material: &crate::scene::Material,
-    scene: &Scene,
-    frame: &FrameState,
+    (scene, frame): (&Scene, &FrameState),
+    shadows: &Shadows,
 ) -> Shaded {
     let (lights, scene_ambient, eye) = (&frame.lights, frame.ambient, frame.camera.position);
     let (bary, bary_dx, bary_dy) = barycentrics(tri, p);
@@ -530,10 +651,13 @@ fn shade_at(
     };
     let near = shading::near_edge(material, &surfel)
         || lights.iter().any(|l| shading::near_discontinuity(l, material, &surfel));
+    let (visible, shadow_edge) = shadows.visibility(lights, &surfel, face, key);
     Shaded {
-        color: shading::shade(lights, scene_ambient, material, &surfel),
+        color: shading::shade(lights, &visible, scene_ambient, material, &surfel),
         near_discontinuity: near,
         lod_dependent,
+        shadow_edge,
+        shadowed: visible.iter().any(|&v| v < 1.0),
     }
 }
 

@@ -138,12 +138,26 @@ pub fn near_discontinuity(light: &LightState, m: &Material, s: &Surfel) -> bool 
     false
 }
 
-/// One light's contribution at a surfel.
-pub fn light_contribution(light: &LightState, m: &Material, s: &Surfel) -> DVec3 {
+/// The unit direction from a surfel to a light, and the distance to it (infinite for a
+/// directional light); `None` at a point or spot light's position.
+pub fn to_light(light: &LightState, position: DVec3) -> Option<(DVec3, f64)> {
+    match light.kind {
+        LightType::Directional => Some((-light.direction, f64::INFINITY)),
+        LightType::Point | LightType::Spot => {
+            let to_light = light.position - position;
+            let d2 = to_light.length_squared();
+            (d2 >= MIN_DISTANCE2).then(|| (to_light / d2.sqrt(), d2.sqrt()))
+        }
+    }
+}
+
+/// One light's contribution at a surfel, `visible` of it reaching the surfel (1 lit, 0 in
+/// shadow): a shadow takes the diffuse and specular terms and keeps the ambient one.
+pub fn light_contribution(light: &LightState, m: &Material, s: &Surfel, visible: f64) -> DVec3 {
     match light.kind {
         LightType::Directional => {
             let (ambient, direct) = terms(light, m, s, -light.direction);
-            ambient + direct
+            ambient + visible * direct
         }
         LightType::Point | LightType::Spot => {
             let to_light = light.position - s.position;
@@ -155,17 +169,23 @@ pub fn light_contribution(light: &LightState, m: &Material, s: &Surfel) -> DVec3
             let l = to_light / d;
             let (ambient, direct) = terms(light, m, s, l);
             let cone = if light.kind == LightType::Spot { spot_factor(light, l) } else { 1.0 };
-            attenuation(light.attenuation, d) * (ambient + cone * direct)
+            attenuation(light.attenuation, d) * (ambient + visible * cone * direct)
         }
     }
 }
 
-/// The colour of a surfel: scene ambient plus every light, then toon shading's edge
-/// darkening where `N.V < edge`.
-pub fn shade(lights: &[LightState], scene_ambient: DVec3, m: &Material, s: &Surfel) -> DVec3 {
+/// The colour of a surfel: scene ambient plus every light (`visible[i]` of light `i`
+/// reaching it), then toon shading's edge darkening where `N.V < edge`.
+pub fn shade(
+    lights: &[LightState],
+    visible: &[f64],
+    scene_ambient: DVec3,
+    m: &Material,
+    s: &Surfel,
+) -> DVec3 {
     let mut color = m.ambient * scene_ambient;
-    for light in lights {
-        color += light_contribution(light, m, s);
+    for (light, &v) in lights.iter().zip(visible) {
+        color += light_contribution(light, m, s, v);
     }
     match m.toon() {
         Some((_, edge, edge_color)) if s.normal.dot(s.view) < edge => color * edge_color,
@@ -204,10 +224,11 @@ mod tests {
             attenuation: DVec3::new(2.0, 1.0, 1.0),
             inner: std::f64::consts::FRAC_PI_2,
             outer: std::f64::consts::FRAC_PI_2,
+            shadow: None,
         };
         let m = Material::default();
         let s = Surfel { position: DVec3::ZERO, normal: DVec3::Y, view: DVec3::Y };
-        let c = light_contribution(&light, &m, &s);
+        let c = light_contribution(&light, &m, &s, 1.0);
         assert_eq!(c, 0.5 * m.ambient / 2.0);
     }
 }
