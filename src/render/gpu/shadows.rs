@@ -66,7 +66,9 @@ impl ShadowMaps {
         object_layout: &wgpu::BindGroupLayout,
     ) -> Result<Self> {
         let (needed, side) = layers_needed(scene);
-        let layers = needed.max(1);
+        // At least two: wgpu's GL backend makes a one-layer texture a plain 2D texture,
+        // which then reads as nothing through the array view the shader samples.
+        let layers = needed.max(2);
         let limits = device.limits();
         if side > limits.max_texture_dimension_2d || layers > limits.max_texture_array_layers {
             return Err(Error::User(format!(
