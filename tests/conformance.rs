@@ -60,6 +60,20 @@ fn verify(script: &Path) -> Option<Figures> {
     // (docs/accuracy.md gives the figures).
     let lod_share = total.lod_differ as f64 / total.lod.max(1) as f64;
     assert!(lod_share <= 0.25, "{name}: {lod_share:.3} of level-of-detail pixels differ: {total}");
+    // Shadows (docs/accuracy.md, "Shadows"): no interior pixel, shadowed or lit, more than
+    // a code off, and at most 0.5% of the surface's pixels (interior and shadow edge) on
+    // the other side of a shadow's edge from the exact one.
+    if name.starts_with("shadow_") {
+        assert_eq!(total.codes_differ_by_more_than_one, 0, "{name}: {total}");
+        assert!(total.shadow_edge > 0, "{name}: the scene shows no shadow edge: {total}");
+        let surface = (total.interior + total.shadow_edge) as f64;
+        let share = total.shadow_edge_differ as f64 / surface;
+        assert!(
+            share <= 0.005,
+            "{name}: {:.3}% of pixels disagree on shadows: {total}",
+            share * 100.0
+        );
+    }
     Some(total)
 }
 
@@ -82,6 +96,12 @@ fn the_scene_list_is_what_this_file_expects() {
             "non_uniform_scale",
             "obj_mesh",
             "point",
+            "shadow_grazing",
+            "shadow_offscreen",
+            "shadow_pillars",
+            "shadow_sphere",
+            "shadow_spot_cube",
+            "shadow_torus",
             "shininess",
             "spot_hard",
             "spot_near",
@@ -123,6 +143,12 @@ conformance!(
     non_uniform_scale,
     obj_mesh,
     point,
+    shadow_grazing,
+    shadow_offscreen,
+    shadow_pillars,
+    shadow_sphere,
+    shadow_spot_cube,
+    shadow_torus,
     shininess,
     spot_hard,
     spot_near,

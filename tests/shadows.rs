@@ -56,7 +56,16 @@ fn shadow_settings_are_read_back_and_bad_ones_name_their_line() {
     assert!(light.cast_shadows);
     assert_eq!(light.shadow.resolution, 512);
     assert_eq!(light.shadow.filter, ShadowFilter::Hard);
-    assert_eq!((light.shadow.constant_bias, light.shadow.slope_bias), (0.5, 2.0));
+    assert_eq!((light.shadow.constant_bias, light.shadow.slope()), (0.5, 2.0));
+    // The defaults: off, hard, 1024 texels, and the filter's own slope bias.
+    let plain = project.load("plain.rhai", &spot("")).unwrap();
+    let NodeKind::Light(light) = &plain.nodes.last().unwrap().kind else { panic!() };
+    assert!(!light.cast_shadows);
+    assert_eq!((light.shadow.filter, light.shadow.resolution), (ShadowFilter::Hard, 1024));
+    assert_eq!((light.shadow.constant_bias, light.shadow.slope()), (1.0, 1.5));
+    let pcf = project.load("pcf.rhai", &spot(", shadow_filter: \"pcf\"")).unwrap();
+    let NodeKind::Light(light) = &pcf.nodes.last().unwrap().kind else { panic!() };
+    assert_eq!(light.shadow.slope(), 3.0);
 
     for (options, expected) in [
         (", cast_shadows: 1", "`cast_shadows` must be true or false"),
@@ -125,15 +134,9 @@ fn spot_light_shadow_maps_match_the_exact_shadows_in_the_interior() {
         let f = against_reference(&image, &reference, &scene, &frame);
         println!("{filter}: {f}");
         assert!(f.shadowed > 100, "{filter}: {f}");
-        if filter == "hard" {
-            // The hard map's interior is exact.
-            assert_eq!(f.codes_differ_by_more_than_one, 0, "{filter}: {f}");
-            assert!(f.max_error < 1e-3, "{filter}: {f}");
-        } else {
-            // PCF's soft edge still reaches a few interior pixels past the edge margin
-            // (docs/accuracy.md, "Shadows"); within --verify's default share.
-            assert!(f.code_share() <= 1e-3, "{filter}: {f}");
-        }
+        // Interior pixels, lit and shadowed, are exact with either filter at its default bias.
+        assert_eq!(f.codes_differ_by_more_than_one, 0, "{filter}: {f}");
+        assert!(f.max_error < 1e-3, "{filter}: {f}");
         // At most half the edge pixels disagree (a guard taken from the measured 11-28%, not
         // a derived bound).
         assert!(f.shadow_edge_differ * 2 <= f.shadow_edge, "{filter}: {f}");

@@ -38,11 +38,12 @@ impl LightParams {
 /// How a shadow map is filtered when the GPU reads it (docs/shading-notes.md, "Shadows").
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum ShadowFilter {
-    /// One comparison at the nearest texel: hard, aliased edges.
-    Hard,
-    /// Percentage-closer filtering: 3x3 bilinear comparisons, edges about four texels
-    /// wide.
+    /// One comparison at the texel under the point: hard edges, the closest to the exact
+    /// shadow (docs/accuracy.md, "Shadows").
     #[default]
+    Hard,
+    /// Percentage-closer filtering: 3x3 bilinear comparisons a texel apart, edges about
+    /// four texels wide.
     Pcf,
 }
 
@@ -54,7 +55,8 @@ pub struct ShadowSettings {
     /// The receiver's offset in texels of its own map: `constant` towards the light, and
     /// `slope` along the normal, scaled by sin of the angle between normal and light.
     pub constant_bias: f64,
-    pub slope_bias: f64,
+    /// `None`: the filter's default ([`ShadowSettings::slope`]).
+    pub slope_bias: Option<f64>,
     pub filter: ShadowFilter,
 }
 
@@ -63,11 +65,21 @@ impl ShadowSettings {
     pub const MAX_RESOLUTION: u32 = 8192;
     /// The largest bias (texels) a script may give.
     pub const MAX_BIAS: f64 = 64.0;
+
+    /// The slope bias in effect: the one set, or the filter's default: 1.5 texels for the
+    /// hard filter, 3 for PCF, whose 4-texel footprint spans more of a sloped receiver's
+    /// depth (docs/accuracy.md, "Shadows", has the measurements behind both).
+    pub fn slope(&self) -> f64 {
+        self.slope_bias.unwrap_or(match self.filter {
+            ShadowFilter::Hard => 1.5,
+            ShadowFilter::Pcf => 3.0,
+        })
+    }
 }
 
 impl Default for ShadowSettings {
     fn default() -> Self {
-        Self { resolution: 1024, constant_bias: 1.0, slope_bias: 1.5, filter: ShadowFilter::Pcf }
+        Self { resolution: 1024, constant_bias: 1.0, slope_bias: None, filter: ShadowFilter::Hard }
     }
 }
 

@@ -329,7 +329,7 @@ fn set_shadow(light: &mut Light, prop: &str, value: &Dynamic) -> Result<(), Stri
                 for (key, v) in map.iter() {
                     match key.as_str() {
                         "constant" => shadow.constant_bias = bias("constant", v)?,
-                        "slope" => shadow.slope_bias = bias("slope", v)?,
+                        "slope" => shadow.slope_bias = Some(bias("slope", v)?),
                         other => {
                             return Err(format!(
                             "`shadow_bias` has no `{other}`; give #{{ constant: .., slope: .. }} \
@@ -454,7 +454,7 @@ pub fn get(b: &Builder, id: NodeId, prop: &str) -> Result<Dynamic, String> {
         ("shadow_bias", Some(l), _) => {
             let mut map = rhai::Map::new();
             map.insert("constant".into(), Dynamic::from(l.shadow.constant_bias));
-            map.insert("slope".into(), Dynamic::from(l.shadow.slope_bias));
+            map.insert("slope".into(), Dynamic::from(l.shadow.slope()));
             Dynamic::from(map)
         }
         ("shadow_filter", Some(l), _) => Dynamic::from(match l.shadow.filter {

@@ -280,7 +280,7 @@ impl GpuRenderer {
                 if let Some(settings) = frame.lights[i].shadow {
                     (raw.shadow_view, raw.shadow_faces) = first[i];
                     raw.shadow_constant = settings.constant_bias as f32;
-                    raw.shadow_slope = settings.slope_bias as f32;
+                    raw.shadow_slope = settings.slope() as f32;
                 }
             }
             let resolutions = views

@@ -66,9 +66,12 @@ impl ShadowMaps {
         object_layout: &wgpu::BindGroupLayout,
     ) -> Result<Self> {
         let (needed, side) = layers_needed(scene);
-        // At least two: wgpu's GL backend makes a one-layer texture a plain 2D texture,
-        // which then reads as nothing through the array view the shader samples.
+        // wgpu's GL backend picks a texture's kind from its size: one layer makes a plain
+        // 2D texture, a multiple of six square layers a cube map, and either reads as
+        // nothing through the array view the shader samples. So at least two layers, and
+        // never a multiple of six.
         let layers = needed.max(2);
+        let layers = if layers % 6 == 0 { layers + 1 } else { layers };
         let limits = device.limits();
         if side > limits.max_texture_dimension_2d || layers > limits.max_texture_array_layers {
             return Err(Error::User(format!(

@@ -305,9 +305,13 @@ struct Shadows {
 }
 
 /// How far from a point whose exact shadow differs a pixel counts as a shadow edge: the
-/// filter's reach (1.5 texels for PCF) and half a texel, plus the light's biases, in texels
-/// of its map, spread by 1 / N.L (at most 4) where the map falls obliquely.
+/// filter's reach (2 texels for PCF: bilinear taps a texel apart; half a texel hard), plus the light's biases, in texels
+/// of its map, spread by 1 / N.L (at most 1 / [`MIN_STRETCH`]) where the map falls
+/// obliquely.
 const EDGE_TEXELS: f64 = 2.0;
+/// The smallest N.L the edge margin is spread by: a map's texel on a receiver grazed at
+/// angle `a` is `1 / sin(a)` texels long.
+const MIN_STRETCH: f64 = 0.05;
 /// Below this `|face normal . L|`, a surfel counts as on its shadow terminator.
 const TERMINATOR: f64 = 0.02;
 
@@ -380,8 +384,8 @@ impl Shadows {
             // the map may be off by.
             let view = shadow.view_for(s.position, light.position);
             let settings = shadow.settings;
-            let texels = EDGE_TEXELS + settings.constant_bias + settings.slope_bias;
-            let radius = texels * view.texel_at(s.position) / n_dot_l.max(0.25);
+            let texels = EDGE_TEXELS + settings.constant_bias + settings.slope();
+            let radius = texels * view.texel_at(s.position) / n_dot_l.max(MIN_STRETCH);
             let u = s.normal.any_orthonormal_vector();
             let v = s.normal.cross(u);
             edge |= (0..8).any(|k| {
