@@ -15,57 +15,12 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
-use std::time::Instant;
+use std::path::Path;
 
 use footlight::render::gpu::{BackendChoice, GpuContext, GpuRenderer, ShaderSource};
 use footlight::script::{load_scene, ScriptLimits};
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
-fn script(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts").join(name)
-}
-
-/// CPU seconds this process (every thread: the software rasterizer's too) has used.
-fn cpu_seconds() -> f64 {
-    // SAFETY: getrusage fills the struct it is given.
-    let mut usage = unsafe { std::mem::zeroed::<libc::rusage>() };
-    unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut usage) };
-    let seconds = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
-    seconds(usage.ru_utime) + seconds(usage.ru_stime)
-}
-
-/// Wall and CPU milliseconds a frame for rendering every frame of `renderer`'s scene once.
-fn render_all(renderer: &mut GpuRenderer, scene: &footlight::scene::Scene) -> (f64, f64) {
-    let states: Vec<_> = (0..scene.frame_count()).map(|i| scene.frame(i).unwrap()).collect();
-    let (started, cpu) = (Instant::now(), cpu_seconds());
-    for state in &states {
-        renderer.render(scene, state).expect("the frame renders");
-    }
-    let per_frame = |s: f64| s * 1e3 / states.len() as f64;
-    (per_frame(started.elapsed().as_secs_f64()), per_frame(cpu_seconds() - cpu))
-}
-
-/// Seconds for a whole `footlight render` of `script` on `backend`.
-fn process(script: &Path, backend: &str) -> f64 {
-    let out = std::env::temp_dir().join("footlight-bench-textures");
-    let _ = std::fs::remove_dir_all(&out);
-    let started = Instant::now();
-    let status = Command::new(env!("CARGO_BIN_EXE_footlight"))
-        .arg("render")
-        .arg(script)
-        .args(["--backend", backend, "-q", "--out"])
-        .arg(&out)
-        .status()
-        .expect("footlight starts");
-    assert!(status.success(), "footlight render {} failed", script.display());
-    started.elapsed().as_secs_f64()
-}
+use common::timing::{median, process, render_all, script};
 
 fn main() {
     let rounds: usize =
@@ -108,7 +63,7 @@ fn main() {
                 let (wall, used) = render_all(&mut renderers[k], &scenes[k]);
                 render[k].push(wall);
                 cpu[k].push(used);
-                whole[k].push(process(scripts[k], name));
+                whole[k].push(process(scripts[k], name, &[]));
             }
         }
         let (render, cpu, whole) = (render.map(median), cpu.map(median), whole.map(median));

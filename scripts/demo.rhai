@@ -51,16 +51,18 @@ for x in [-0.12, 0.12] {
 snowman.add(cylinder(#{ radius: 0.26, height: 0.32, position: vec3(0, 2.68, 0), material: coal }));
 snowman.add(cylinder(#{ radius: 0.38, height: 0.03, position: vec3(0, 2.53, 0), material: coal }));
 
-// The street lamp: a pole, a head, and a spot light under the head.
-cylinder(#{ radius: 0.06, height: 3.2, position: vec3(-1.6, 1.6, -1.4), material: iron });
-cube(#{ size: 0.3, scale: vec3(1.4, 0.5, 1.4), position: vec3(-1.6, 3.25, -1.4), material: iron });
+// The street lamp: a pole, a head, and a spot light under the head. The lamp casts its own
+// light, so it is kept out of the shadows (`shadows: false`); the snowman shadows the snow.
+let lamp = group(#{ shadows: false });
+lamp.add(cylinder(#{ radius: 0.06, height: 3.2, position: vec3(-1.6, 1.6, -1.4), material: iron }));
+lamp.add(cube(#{ size: 0.3, scale: vec3(1.4, 0.5, 1.4), position: vec3(-1.6, 3.25, -1.4), material: iron }));
 spot_light(#{ position: vec3(-1.6, 3.1, -1.4), direction: vec3(0.15, -1, 0.1),
               inner: 22, outer: 34, attenuation: vec3(1, 0.05, 0.02),
-              ambient: rgb(0.02, 0.015, 0.01), color: rgb(1.0, 0.78, 0.45) });
+              ambient: rgb(0.02, 0.015, 0.01), color: rgb(1.0, 0.78, 0.45), cast_shadows: true });
 
-// A low sun.
+// A low sun, casting long shadows.
 directional_light(#{ direction: vec3(-1, -0.45, -0.6), ambient: rgb(0.05, 0.05, 0.07),
-                     diffuse: rgb(0.55, 0.45, 0.4), specular: rgb(0.6, 0.5, 0.45) });
+                     diffuse: rgb(0.55, 0.45, 0.4), specular: rgb(0.6, 0.5, 0.45), cast_shadows: true });
 
 // The lantern: a warm point light circling the snowman once in two seconds.
 let lantern = point_light(#{ attenuation: vec3(1, 0.25, 0.12), color: rgb(1.0, 0.55, 0.2) });

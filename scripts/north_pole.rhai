@@ -9,7 +9,8 @@
 //   surface turns away from the camera (edge), a carrot nose (a cylinder) and coal eyes;
 // - the aurora: a point light keyed along the sky above the scene, its colour keyed from
 //   green through teal to violet, with a "smooth" (cubic) path; a dim blue moonlight
-//   (directional) keeps the shadowed sides readable; a warm lamp glows in the igloo door.
+//   (directional, casting shadows: the snowman and the pines stand on the snow) keeps the
+//   shadowed sides readable; a warm lamp glows in the igloo door.
 // Render with --show-lights to see where the lights are as they move.
 
 settings(#{ width: 640, height: 360, fps: 24, duration: 4, background: rgb(0.005, 0.01, 0.03),
@@ -63,7 +64,8 @@ for side in [-1.0, 1.0] {
 let flake = material(#{ ambient: rgb(1, 1, 1), diffuse: rgb(1, 1, 1), specular: rgb(0, 0, 0) });
 let flakes = [];
 for i in 0..60 {
-    flakes.push(sphere(#{ radius: 0.035, segments: 8, rings: 4, material: flake }));
+    // Too small to shadow anything, and moving every frame: kept out of the moon's map.
+    flakes.push(sphere(#{ radius: 0.035, segments: 8, rings: 4, material: flake, shadows: false }));
 }
 
 // Lights: the aurora (moving, changing colour), the moon, the igloo's lamp.
@@ -75,7 +77,8 @@ aurora.key("color", 0, rgb(0.05, 0.7, 0.3), "smooth");
 aurora.key("color", 2, rgb(0.05, 0.55, 0.65), "smooth");
 aurora.key("color", 4, rgb(0.5, 0.15, 0.7), "smooth");
 directional_light(#{ position: vec3(4, 4, 2), direction: vec3(-0.3, -1, -0.6), ambient: rgb(0.05, 0.06, 0.1),
-                     diffuse: rgb(0.12, 0.15, 0.3), specular: rgb(0.1, 0.1, 0.2) });
+                     diffuse: rgb(0.12, 0.15, 0.3), specular: rgb(0.1, 0.1, 0.2),
+                     cast_shadows: true, shadow_resolution: 2048 });
 point_light(#{ position: vec3(-1.7, 0.35, 0.9), attenuation: vec3(1, 0.8, 1.5),
                diffuse: rgb(1.0, 0.6, 0.25), specular: rgb(0.5, 0.3, 0.1) });
 

@@ -6,7 +6,9 @@
 //!
 //! The settings swept: supersampling (render at 1x or 2x the size and average down), MSAA
 //! (1 or 4 samples), and the tessellation of curved primitives (0.25x to 2x the segments
-//! the script asked for), float or 8-bit colour targets, and light culling at two cutoffs.
+//! the script asked for), float or 8-bit colour targets, and light culling at two cutoffs;
+//! for scenes with shadow-casting lights, the shadow maps' resolution (256 to 2048) and
+//! filter (hard, PCF), set on every casting light, against the reference's exact shadows.
 //! The reference is the CPU reference renderer (f64) with the
 //! primitives tessellated at 4x and 4x4 supersampling. Error is the RMS difference, in
 //! 8-bit sRGB code values, over every pixel of the frame (edges included: that is where
@@ -19,7 +21,7 @@ use crate::image::Encoding;
 use crate::image::ImageF32;
 use crate::render::gpu::{BackendChoice, GpuContext, GpuRenderer, Precision, ShaderSource, Skips};
 use crate::render::reference::ReferenceRenderer;
-use crate::scene::Scene;
+use crate::scene::{NodeKind, Scene, ShadowFilter};
 use crate::script::{load_scene, ScriptLimits};
 use crate::{Error, Result};
 
@@ -35,22 +37,30 @@ pub struct Quality {
     pub light_cutoff: Option<f64>,
     /// Render into an 8-bit target instead of a float one.
     pub eight_bit: bool,
+    /// Every shadow-casting light's map resolution and filter, or the script's own.
+    pub shadows: Option<(u32, ShadowFilter)>,
 }
 
 impl Quality {
     pub fn label(&self) -> String {
         let cutoff = self.light_cutoff.map_or(String::new(), |c| format!(" cutoff{c}"));
         let target = if self.eight_bit { " 8-bit" } else { "" };
+        let shadows = match self.shadows {
+            Some((resolution, ShadowFilter::Hard)) => format!(" shadows{resolution} hard"),
+            Some((resolution, ShadowFilter::Pcf)) => format!(" shadows{resolution} pcf"),
+            None => String::new(),
+        };
         format!(
-            "ss{}x msaa{} tess{}{cutoff}{target}",
+            "ss{}x msaa{} tess{}{cutoff}{target}{shadows}",
             self.supersample, self.msaa, self.tessellation
         )
     }
 }
 
 /// The sweep: every combination of supersampling, MSAA and tessellation, and light
-/// culling at two cutoffs on the script's own quality.
-pub fn sweep() -> Vec<Quality> {
+/// culling at two cutoffs on the script's own quality; with `shadows` (the scene has
+/// shadow-casting lights), every shadow resolution and filter too.
+pub fn sweep(shadows: bool) -> Vec<Quality> {
     let mut all = Vec::new();
     for supersample in [1, 2] {
         for msaa in [1, 4] {
@@ -62,6 +72,7 @@ pub fn sweep() -> Vec<Quality> {
                         tessellation,
                         light_cutoff: None,
                         eight_bit,
+                        shadows: None,
                     });
                 }
             }
@@ -74,9 +85,34 @@ pub fn sweep() -> Vec<Quality> {
             tessellation: 1.0,
             light_cutoff: Some(cutoff),
             eight_bit: false,
+            shadows: None,
         });
     }
+    if shadows {
+        for resolution in [256, 512, 1024, 2048] {
+            for filter in [ShadowFilter::Hard, ShadowFilter::Pcf] {
+                all.push(Quality {
+                    supersample: 1,
+                    msaa: 1,
+                    tessellation: 1.0,
+                    light_cutoff: None,
+                    eight_bit: false,
+                    shadows: Some((resolution, filter)),
+                });
+            }
+        }
+    }
     all
+}
+
+/// `scene` with every shadow-casting light's maps at `resolution`, read with `filter`.
+fn with_shadows(scene: &mut Scene, (resolution, filter): (u32, ShadowFilter)) {
+    for node in &mut scene.nodes {
+        if let NodeKind::Light(light) = &mut node.kind {
+            light.shadow.resolution = resolution;
+            light.shadow.filter = filter;
+        }
+    }
 }
 
 /// What one scene at one quality measured.
@@ -91,6 +127,10 @@ pub struct Point {
     /// Largest channel difference from the reference, 8-bit codes.
     pub max: u8,
     pub triangles: usize,
+    /// On the shadow axis: the share of the surface's pixels (at 1x, against the reference
+    /// with exact shadows at the same size) more than a code off in the interior or on the
+    /// other side of a shadow's edge.
+    pub shadow_disagree: Option<f64>,
     pub pareto: bool,
 }
 
@@ -205,9 +245,27 @@ pub fn run(job: &BenchJob) -> Result<Vec<Point>> {
             );
         }
 
-        for quality in sweep() {
+        let casts =
+            scene.nodes.iter().any(|n| matches!(&n.kind, NodeKind::Light(l) if l.cast_shadows));
+        // With shadows, the reference at the frame's own size and tessellation too: what the
+        // shadow axis is compared with pixel for pixel (docs/accuracy.md, "Shadows").
+        let exact: Vec<_> = if casts {
+            indices
+                .iter()
+                .map(|&i| {
+                    let state = scene.frame(i)?;
+                    Ok((ReferenceRenderer::render(&scene, &state), state))
+                })
+                .collect::<Result<_>>()?
+        } else {
+            Vec::new()
+        };
+        for quality in sweep(casts) {
             let mut s = scene.clone();
             s.retessellate(quality.tessellation);
+            if let Some(shadows) = quality.shadows {
+                with_shadows(&mut s, shadows);
+            }
             s.settings.width = job.width * quality.supersample;
             s.settings.height = job.height * quality.supersample;
             s.settings.samples = quality.msaa;
@@ -227,15 +285,29 @@ pub fn run(job: &BenchJob) -> Result<Vec<Point>> {
             renderer.render(&s, &s.frame(indices[0])?)?;
             let mut times = Vec::new();
             let (mut squares, mut max) = (0.0, 0u8);
+            let mut shadow_figures = crate::accuracy::Figures::default();
             for (k, &i) in indices.iter().enumerate() {
                 let state = s.frame(i)?;
                 let t = Instant::now();
-                let image = downsample(&renderer.render(&s, &state)?, quality.supersample);
+                let rendered = renderer.render(&s, &state)?;
+                let image = downsample(&rendered, quality.supersample);
                 times.push(t.elapsed().as_secs_f64() * 1e3);
                 let (sq, m) = code_error(&image.to_rgb8(encoding), &references[k]);
                 squares += sq;
                 max = max.max(m);
+                if quality.shadows.is_some() {
+                    let (reference, state) = &exact[k];
+                    shadow_figures
+                        .add(&crate::accuracy::against_reference(&rendered, reference, &s, state));
+                }
             }
+            // Pixels on the other side of a shadow's edge (or interior pixels off), as a
+            // share of the surface's pixels.
+            let shadow_disagree = quality.shadows.map(|_| {
+                let f = &shadow_figures;
+                (f.shadow_edge_differ + f.codes_differ_by_more_than_one) as f64
+                    / (f.interior + f.shadow_edge).max(1) as f64
+            });
             times.sort_by(f64::total_cmp);
             let samples = (indices.len() as u64 * job.width as u64 * job.height as u64 * 3) as f64;
             let triangles =
@@ -247,6 +319,7 @@ pub fn run(job: &BenchJob) -> Result<Vec<Point>> {
                 rmse: (squares / samples).sqrt(),
                 max,
                 triangles,
+                shadow_disagree,
                 pareto: false,
             };
             if !job.quiet {
@@ -270,21 +343,29 @@ pub fn run(job: &BenchJob) -> Result<Vec<Point>> {
 
 pub fn write_csv(points: &[Point], path: &Path) -> Result<()> {
     let mut text = String::from(
-        "scene,supersample,msaa,tessellation,light_cutoff,target,triangles,ms_per_frame,rmse_codes,max_codes,pareto\n",
+        "scene,supersample,msaa,tessellation,light_cutoff,target,shadow_resolution,shadow_filter,triangles,ms_per_frame,rmse_codes,max_codes,shadow_disagree,pareto\n",
     );
     for p in points {
+        let (resolution, filter) = match p.quality.shadows {
+            Some((r, ShadowFilter::Hard)) => (r.to_string(), "hard"),
+            Some((r, ShadowFilter::Pcf)) => (r.to_string(), "pcf"),
+            None => (String::new(), ""),
+        };
         text += &format!(
-            "{},{},{},{},{},{},{},{:.3},{:.4},{},{}\n",
+            "{},{},{},{},{},{},{},{},{},{:.3},{:.4},{},{},{}\n",
             p.scene,
             p.quality.supersample,
             p.quality.msaa,
             p.quality.tessellation,
             p.quality.light_cutoff.map_or(String::new(), |c| c.to_string()),
             if p.quality.eight_bit { "8bit" } else { "float" },
+            resolution,
+            filter,
             p.triangles,
             p.ms_per_frame,
             p.rmse,
             p.max,
+            p.shadow_disagree.map_or(String::new(), |d| format!("{d:.5}")),
             p.pareto
         );
     }
@@ -405,11 +486,13 @@ mod tests {
                 tessellation: 1.0,
                 light_cutoff: None,
                 eight_bit: false,
+                shadows: None,
             },
             ms_per_frame: ms,
             rmse,
             max: 0,
             triangles: 0,
+            shadow_disagree: None,
             pareto: false,
         }
     }

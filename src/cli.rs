@@ -231,7 +231,8 @@ pub struct GalleryArgs {
 pub struct SkipArgs {
     /// Turn skips off, to measure what each gains: `--no-skip` turns off all of them,
     /// `--no-skip=specialize,cull` those named (specialize: shader specialization; cull:
-    /// frustum culling; order: front-to-back drawing; copy: identical frames rendered once).
+    /// frustum culling; order: front-to-back drawing; copy: identical frames rendered once;
+    /// shadows: shadow maps drawn only when they change).
     /// The frames stay the same within one 8-bit code.
     #[arg(
         long,
@@ -260,11 +261,12 @@ pub struct SkipList {
     pub cull: bool,
     pub order: bool,
     pub copy: bool,
+    pub shadows: bool,
 }
 
 impl SkipList {
     /// The names `--no-skip=` takes, with what each turns off.
-    pub const NAMES: [&'static str; 5] = ["specialize", "cull", "order", "copy", "all"];
+    pub const NAMES: [&'static str; 6] = ["specialize", "cull", "order", "copy", "shadows", "all"];
 }
 
 fn parse_skip_list(text: &str) -> Result<SkipList, String> {
@@ -275,7 +277,16 @@ fn parse_skip_list(text: &str) -> Result<SkipList, String> {
             "cull" => list.cull = true,
             "order" => list.order = true,
             "copy" => list.copy = true,
-            "all" => list = SkipList { specialize: true, cull: true, order: true, copy: true },
+            "shadows" => list.shadows = true,
+            "all" => {
+                list = SkipList {
+                    specialize: true,
+                    cull: true,
+                    order: true,
+                    copy: true,
+                    shadows: true,
+                }
+            }
             _ => {
                 return Err(format!(
                     "`{name}` is not a skip; --no-skip takes a comma-separated list of {} \
@@ -319,6 +330,9 @@ impl SkipArgs {
             }
             if off.order {
                 skips.hidden = none.hidden;
+            }
+            if off.shadows {
+                skips.shadow_maps = none.shadow_maps;
             }
         }
         skips
@@ -511,6 +525,8 @@ mod tests {
         assert_eq!(cull, (Skips { cull: false, ..Skips::default() }, true));
         let two = parse(&["--no-skip=specialize,copy"]).unwrap();
         assert_eq!(two, (Skips { specialize: false, ..Skips::default() }, false));
+        let shadows = parse(&["--no-skip=shadows"]).unwrap();
+        assert_eq!(shadows, (Skips { shadow_maps: false, ..Skips::default() }, true));
         let order = parse(&["--no-skip=order"]).unwrap();
         assert_eq!(order, (Skips { hidden: Hidden::Unsorted, ..Skips::default() }, true));
         let err: String = parse(&["--no-skip=cull,fast"]).unwrap_err();

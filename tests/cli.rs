@@ -504,15 +504,23 @@ fn bench_writes_a_csv_and_a_plot_and_more_quality_costs_time_and_buys_accuracy()
          sphere(#{ radius: 0.8, segments: 16, rings: 8 });\n\
          point_light(#{ position: vec3(1, 2, 3) });\n",
     );
+    project.write(
+        "shadow.rhai",
+        "camera(#{ position: vec3(0, 3, 5), target: vec3(0, 0.5, 0) });\n\
+         plane(#{ size: 6 });\n\
+         sphere(#{ radius: 0.6, position: vec3(0, 1, 0) });\n\
+         directional_light(#{ direction: vec3(-1, -2, -0.5), cast_shadows: true });\n",
+    );
     let o = footlight(
         &[
             "bench",
             "--scenes",
             "ball.rhai",
+            "shadow.rhai",
             "--width",
-            "48",
+            "96",
             "--height",
-            "27",
+            "54",
             "--frames",
             "1",
             "--out",
@@ -524,9 +532,20 @@ fn bench_writes_a_csv_and_a_plot_and_more_quality_costs_time_and_buys_accuracy()
     );
     assert!(o.status.success(), "{}", stderr(&o));
     let csv = std::fs::read_to_string(project.path("b/bench.csv")).unwrap();
-    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let all: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let rows: Vec<Vec<&str>> = all.iter().filter(|r| r[0] == "ball").cloned().collect();
     assert_eq!(rows.len(), 34, "{csv}");
-    assert!(rows.iter().any(|r| r[10] == "true"), "a Pareto front: {csv}");
+    // The scene with a shadow-casting light gets the shadow axis too: 4 resolutions x 2
+    // filters, whose disagreement with the exact shadows falls as the maps get finer.
+    let shadow: Vec<&Vec<&str>> = all.iter().filter(|r| r[0] == "shadow").collect();
+    assert_eq!(shadow.len(), 34 + 8, "{csv}");
+    let disagree = |resolution: &str, filter: &str| -> f64 {
+        let row = shadow.iter().find(|r| r[6] == resolution && r[7] == filter).unwrap();
+        row[12].parse().unwrap()
+    };
+    assert!(disagree("256", "pcf") > disagree("2048", "pcf"), "{csv}");
+    assert!(disagree("256", "hard") >= disagree("2048", "hard"), "{csv}");
+    assert!(rows.iter().any(|r| r[13] == "true"), "a Pareto front: {csv}");
     let find = |ss: &str, msaa: &str, tess: &str, target: &str| {
         let row = |r: &&Vec<&str>| {
             r[1] == ss && r[2] == msaa && r[3] == tess && r[4].is_empty() && r[5] == target
@@ -534,9 +553,9 @@ fn bench_writes_a_csv_and_a_plot_and_more_quality_costs_time_and_buys_accuracy()
         rows.iter().find(row).unwrap().clone()
     };
     let (low, high) = (find("1", "1", "0.25", "float"), find("2", "4", "2", "float"));
-    let rmse = |r: &Vec<&str>| r[8].parse::<f64>().unwrap();
+    let rmse = |r: &Vec<&str>| r[10].parse::<f64>().unwrap();
     assert!(rmse(&high) < rmse(&low), "more quality, less error: {csv}");
-    assert!(low[6].parse::<u64>().unwrap() < high[6].parse::<u64>().unwrap(), "{csv}");
+    assert!(low[8].parse::<u64>().unwrap() < high[8].parse::<u64>().unwrap(), "{csv}");
     // Without supersampling or MSAA the 8-bit target holds the file's own codes: the same
     // error as the float target, within the GPU's own rounding of the sRGB encoding.
     let (float, eight) = (find("1", "1", "1", "float"), find("1", "1", "1", "8bit"));

@@ -56,11 +56,13 @@ fn every_example_script_has_a_test_here() {
             "bench_one_light",
             "bench_overdraw",
             "bench_scene",
+            "bench_shadows",
             "bench_textured",
             "demo",
             "directional",
             "moving_lights",
             "north_pole",
+            "shadows",
             "spot_cones",
             "spot_hard",
             "spot_smooth",
@@ -74,6 +76,16 @@ fn every_example_script_has_a_test_here() {
 #[test]
 fn textured_renders() {
     renders("textured");
+}
+
+#[test]
+fn shadows_renders() {
+    renders("shadows");
+}
+
+#[test]
+fn bench_shadows_renders() {
+    renders("bench_shadows");
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! Memory stays flat over long renders: the peak resident memory of a render of 80 frames
-//! is within 25% of one of 8 frames, for the bench scene and the demo, on Vulkan and on
-//! GL. Each render is a child process (`footlight render`), measured by the kernel
+//! is within 25% of one of 8 frames, for the bench scene, the demo (its sun and street
+//! lamp cast shadows) and scripts/shadows.rhai (a moving point light's six shadow maps drawn
+//! every frame), on Vulkan and on GL. Each render is a child process (`footlight render`), measured by the kernel
 //! (`wait4`'s `ru_maxrss`). Every frame is rendered (`--no-skip=copy`): a leak that grows
 //! per rendered frame, as lavapipe's shader variants once did (docs/performance.md, "The
 //! Vulkan leak"), cannot hide behind copied frames. This is a leak test, not a timing.
@@ -49,7 +50,7 @@ fn memory_stays_flat(test: &str, choice: BackendChoice, backend: &str) {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
-    for script in ["scripts/bench_scene.rhai", "scripts/demo.rhai"] {
+    for script in ["scripts/bench_scene.rhai", "scripts/demo.rhai", "scripts/shadows.rhai"] {
         let script = Path::new(script);
         let short = peak_rss_kib(script, backend, 8, &dir.path().join("short"));
         let long = peak_rss_kib(script, backend, 80, &dir.path().join("long"));

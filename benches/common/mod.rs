@@ -1,4 +1,6 @@
-//! What every benchmark prints about the machine it ran on.
+//! What every benchmark prints about the machine it ran on, and timing helpers (timing).
+
+pub mod timing;
 
 /// The CPU model and how many cores the process may use.
 pub fn machine() -> String {

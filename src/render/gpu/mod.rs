@@ -61,18 +61,33 @@ pub struct Skips {
     /// this much to any channel (linear, for material colours up to 1). `None`: off, the
     /// default (docs/performance.md measures its gain and its error).
     pub light_cutoff: Option<f64>,
+    /// Draw the shadow maps again only when their views or a caster changed (otherwise
+    /// every frame).
+    pub shadow_maps: bool,
 }
 
 impl Default for Skips {
     fn default() -> Self {
-        Self { specialize: true, cull: true, hidden: Hidden::FrontToBack, light_cutoff: None }
+        Self {
+            specialize: true,
+            cull: true,
+            hidden: Hidden::FrontToBack,
+            light_cutoff: None,
+            shadow_maps: true,
+        }
     }
 }
 
 impl Skips {
     /// No skip at all: the baseline each skip's gain is measured against.
     pub fn none() -> Self {
-        Self { specialize: false, cull: false, hidden: Hidden::Unsorted, light_cutoff: None }
+        Self {
+            specialize: false,
+            cull: false,
+            hidden: Hidden::Unsorted,
+            light_cutoff: None,
+            shadow_maps: false,
+        }
     }
 }
 
@@ -108,6 +123,8 @@ pub struct GpuRenderer {
     /// The frame's shadow views in the atlas, and each one's resolution (set by
     /// `upload_frame`, read when recording).
     shadow_views: (Vec<gpu_types::ShadowViewRaw>, Vec<u32>),
+    /// Frames whose shadow maps were drawn with the skip off (`--no-skip=shadows`).
+    shadow_frames: u64,
 }
 
 impl GpuRenderer {
@@ -198,6 +215,7 @@ impl GpuRenderer {
             uploaded_lights: Vec::new(),
             shadows,
             shadow_views: (Vec::new(), Vec::new()),
+            shadow_frames: 0,
         })
     }
 

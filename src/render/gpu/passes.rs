@@ -56,6 +56,11 @@ impl GpuRenderer {
             (0..frame.objects.len()).filter(|&i| frame.objects[i].casts_shadows).collect();
         // What the maps show: the views, and each caster's mesh and camera-relative model.
         let mut key: Vec<u8> = bytemuck::cast_slice(&raws).to_vec();
+        // Without the skip, a key that never matches: one more than the frame's index bytes.
+        if !self.skips.shadow_maps {
+            key.extend_from_slice(&self.shadow_frames.to_le_bytes());
+            self.shadow_frames += 1;
+        }
         let stride = self.buffers.object_stride as usize;
         for &i in &casters {
             key.extend_from_slice(&(frame.objects[i].mesh as u64).to_le_bytes());
