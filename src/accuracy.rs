@@ -52,6 +52,9 @@ pub struct Figures {
     pub shadow_edge_differ: usize,
     /// Interior pixels in an exact shadow (their colour is checked with the interior's).
     pub shadowed: usize,
+    /// Those more than one code off: inside a shadow, the GPU lit them (or shaded them
+    /// otherwise wrong).
+    pub shadowed_differ: usize,
     /// Pixels of the image under test with a NaN or infinite channel.
     pub non_finite: usize,
 }
@@ -86,6 +89,7 @@ impl Figures {
         self.shadow_edge += other.shadow_edge;
         self.shadow_edge_differ += other.shadow_edge_differ;
         self.shadowed += other.shadowed;
+        self.shadowed_differ += other.shadowed_differ;
         self.non_finite += other.non_finite;
     }
 
@@ -142,8 +146,9 @@ impl fmt::Display for Figures {
         if self.shadow_edge > 0 || self.shadowed > 0 {
             write!(
                 f,
-                "; shadows: {} interior px shadowed, shadow edge {} px, {} differ by >1",
-                self.shadowed, self.shadow_edge, self.shadow_edge_differ
+                "; shadows: {} interior px shadowed ({} differ by >1), shadow edge {} px, {} \
+                 differ by >1",
+                self.shadowed, self.shadowed_differ, self.shadow_edge, self.shadow_edge_differ
             )?;
         }
         Ok(())
@@ -258,7 +263,9 @@ pub fn compare(
         }
         match class {
             PixelClass::Interior | PixelClass::Shadowed => {
-                f.shadowed += usize::from(class == PixelClass::Shadowed);
+                let shadowed = class == PixelClass::Shadowed;
+                f.shadowed += usize::from(shadowed);
+                f.shadowed_differ += usize::from(shadowed && max_code > 1);
                 f.interior += 1;
                 f.max_error = f.max_error.max(err);
                 f.squared_error += squared;

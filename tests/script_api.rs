@@ -280,8 +280,10 @@ fn unknown_keys_name_the_keys_allowed() {
     let (_, _, message) = error_of("point_light(#{ colour: rgb(1, 1, 1) });");
     assert!(message.contains("unknown option `colour` (did you mean `color`?)"), "{message}");
     assert!(
-        message
-            .contains("the options are: attenuation, ambient, diffuse, specular, color, position"),
+        message.contains(
+            "the options are: attenuation, ambient, diffuse, specular, color, \
+                       cast_shadows, shadow_resolution, shadow_bias, shadow_filter, position"
+        ),
         "{message}"
     );
 }

@@ -174,3 +174,36 @@ fn every_light_type_casts_on_the_gpu_where_the_reference_does() {
         assert!(agree * 100 >= inside * 99, "{light}: {agree} of {inside} shadowed pixels agree");
     }
 }
+
+#[test]
+fn textured_and_toon_receivers_shadow_like_the_reference() {
+    let Some(ctx) = common::gpu("textured_and_toon_receivers_shadow_like_the_reference") else {
+        return;
+    };
+    let project = TestProject::new();
+    let wood = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/textures/wood.png");
+    std::fs::copy(wood, project.path("wood.png")).unwrap();
+    let source = scene_with(
+        "directional_light(#{ direction: vec3(-1.0, -2.0, -0.5), ambient: rgb(0.1, 0.1, 0.1), \
+         cast_shadows: true });",
+    )
+    .replace(
+        "ambient: rgb(0.2, 0.2, 0.2), diffuse: rgb(0.8, 0.8, 0.8),",
+        "diffuse_map: \"wood.png\", uv_scale: 0.1, ambient: rgb(0.2, 0.2, 0.2), \
+         diffuse: rgb(0.8, 0.8, 0.8),",
+    )
+    .replace(
+        "material: material(#{ diffuse: rgb(0.8, 0.3, 0.2), specular: rgb(0.0, 0.0, 0.0) })",
+        "material: material(#{ diffuse: rgb(0.8, 0.3, 0.2), specular: rgb(0.0, 0.0, 0.0), \
+         shading: \"toon\", bands: 3 })",
+    );
+    assert!(source.contains("wood.png") && source.contains("toon"), "{source}");
+    let scene = project.load("scene.rhai", &source).unwrap();
+    let frame = scene.frame(0).unwrap();
+    let image = common::render_frame(ctx, &scene, 0);
+    let reference = ReferenceRenderer::render(&scene, &frame);
+    let f = against_reference(&image, &reference, &scene, &frame);
+    println!("{f}");
+    assert!(f.shadowed > 50, "{f}");
+    assert_eq!(f.codes_differ_by_more_than_one, 0, "{f}");
+}
