@@ -142,19 +142,17 @@ impl ShadowMaps {
                 }),
             }],
         });
-        let sampler = |filter: wgpu::FilterMode| {
-            device.create_sampler(&wgpu::SamplerDescriptor {
-                label: Some("shadow sampler"),
-                address_mode_u: wgpu::AddressMode::ClampToEdge,
-                address_mode_v: wgpu::AddressMode::ClampToEdge,
-                mag_filter: filter,
-                min_filter: filter,
-                // Lit where the receiver is at least as near the light as the map's depth
-                // (reverse depth: nearer is larger).
-                compare: Some(wgpu::CompareFunction::GreaterEqual),
-                ..Default::default()
-            })
-        };
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("shadow sampler"),
+            address_mode_u: wgpu::AddressMode::ClampToEdge,
+            address_mode_v: wgpu::AddressMode::ClampToEdge,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            // Lit where the receiver is at least as near the light as the map's depth
+            // (reverse depth: nearer is larger).
+            compare: Some(wgpu::CompareFunction::GreaterEqual),
+            ..Default::default()
+        });
         let pipeline =
             (needed > 0).then(|| create_shadow_pipeline(device, &pass_layout, object_layout));
         Ok(Self {
@@ -165,7 +163,7 @@ impl ShadowMaps {
             pass_buffer,
             pass_group,
             pipeline,
-            sampler: sampler(wgpu::FilterMode::Linear),
+            sampler,
             drawn: Vec::new(),
         })
     }

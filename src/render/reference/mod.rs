@@ -16,7 +16,7 @@ use glam::{DVec2, DVec3, DVec4};
 use rayon::prelude::*;
 
 use crate::image::ImageF32;
-use crate::scene::frame::FrameState;
+use crate::scene::frame::{FrameState, LightState};
 use crate::scene::transform::normal_matrix;
 use crate::scene::Scene;
 use shading::{safe_normalize, Surfel};
@@ -397,9 +397,6 @@ impl Shadows {
         (visible, edge)
     }
 }
-
-/// A light of the frame, for [`Shadows`].
-use crate::scene::frame::LightState;
 
 /// One pixel of a reference render.
 struct Resolved {
