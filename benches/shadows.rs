@@ -15,10 +15,9 @@ mod common;
 
 use std::path::Path;
 
-use footlight::render::gpu::{BackendChoice, GpuContext, GpuRenderer, ShaderSource, Skips};
-use footlight::script::{load_scene, ScriptLimits};
+use footlight::render::gpu::{BackendChoice, Skips};
 
-use common::timing::{median, process, render_all, script};
+use common::timing::{compare, script, Variant};
 
 fn main() {
     let rounds: usize =
@@ -32,57 +31,19 @@ fn main() {
         text.replace("cast_shadows: true,", "cast_shadows: true, shadow_filter: \"pcf\",");
     assert_ne!(text, with_pcf, "the lights are where this bench expects them");
     std::fs::write(&pcf, with_pcf).unwrap();
-    let scripts = [&plain, &shadowed, &pcf, &shadowed];
-    let redraw = Skips { shadow_maps: false, ..Skips::default() };
-    let skips = [Skips::default(), Skips::default(), Skips::default(), redraw];
-    let extra: [&[&str]; 4] = [&[], &[], &[], &["--no-skip=shadows"]];
-    let labels = ["no shadows", "shadows (hard)", "shadows (PCF)", "hard, maps drawn every frame"];
-    for (backend, name) in [(BackendChoice::Vulkan, "vulkan"), (BackendChoice::Gl, "gl")] {
-        let limits = ScriptLimits::default();
-        let scenes = scripts.map(|s| load_scene(s, &limits).unwrap().scene);
-        let ctx = GpuContext::new(backend).expect("an adapter");
-        let adapter = ctx.describe();
-        let mut renderers: Vec<GpuRenderer> = scenes
-            .iter()
-            .zip(skips)
-            .map(|(s, k)| {
-                GpuRenderer::with_skips(ctx.clone(), s, &ShaderSource::builtin(), k).unwrap()
-            })
-            .collect();
-        // One warm-up pass each: the first draws compile the shaders.
-        for (r, s) in renderers.iter_mut().zip(&scenes) {
-            r.render(s, &s.frame(0).unwrap()).unwrap();
-        }
-        let n = scripts.len();
-        let mut render = vec![Vec::new(); n];
-        let mut cpu = vec![Vec::new(); n];
-        let mut whole = vec![Vec::new(); n];
-        for round in 0..rounds {
-            // Each round starts with the next variant, so none always goes first.
-            for k in (0..n).map(|i| (i + round) % n) {
-                let (wall, used) = render_all(&mut renderers[k], &scenes[k]);
-                render[k].push(wall);
-                cpu[k].push(used);
-                whole[k].push(process(scripts[k], name, extra[k]));
-            }
-        }
-        let [render, cpu, whole] =
-            [render, cpu, whole].map(|v| v.into_iter().map(median).collect::<Vec<_>>());
-        println!(
-            "bench scene, 48 frames at 640x360, {adapter}, median of {rounds} alternating rounds:"
-        );
-        for k in 0..n {
-            println!(
-                "  {:<30} render {:>5.1} ms/frame ({:.3}x), CPU time {:>5.1} ms/frame ({:.3}x), \
-                 whole process {:.2} s ({:.3}x)",
-                labels[k],
-                render[k],
-                render[k] / render[0],
-                cpu[k],
-                cpu[k] / cpu[0],
-                whole[k],
-                whole[k] / whole[0]
-            );
-        }
+    let skips = Skips::default();
+    let variants = [
+        Variant { label: "no shadows", script: &plain, extra: &[], skips },
+        Variant { label: "shadows (hard)", script: &shadowed, extra: &[], skips },
+        Variant { label: "shadows (PCF)", script: &pcf, extra: &[], skips },
+        Variant {
+            label: "hard, maps drawn every frame",
+            script: &shadowed,
+            extra: &["--no-skip=shadows"],
+            skips: Skips { shadow_maps: false, ..skips },
+        },
+    ];
+    for backend in [BackendChoice::Vulkan, BackendChoice::Gl] {
+        compare(&variants, backend, rounds);
     }
 }

@@ -17,10 +17,9 @@ mod common;
 
 use std::path::Path;
 
-use footlight::render::gpu::{BackendChoice, GpuContext, GpuRenderer, ShaderSource};
-use footlight::script::{load_scene, ScriptLimits};
+use footlight::render::gpu::{BackendChoice, Skips};
 
-use common::timing::{median, process, render_all, script};
+use common::timing::{compare, script, Variant};
 
 fn main() {
     let rounds: usize =
@@ -40,48 +39,13 @@ fn main() {
     );
     assert_ne!(text, with_specular, "the spheres' material is where this bench expects it");
     std::fs::write(&specular, with_specular).unwrap();
-    let scripts = [&plain, &textured, &specular];
-    let labels = ["untextured", "diffuse maps", "diffuse and specular maps"];
-    for (backend, name) in [(BackendChoice::Vulkan, "vulkan"), (BackendChoice::Gl, "gl")] {
-        let limits = ScriptLimits::default();
-        let scenes = scripts.map(|s| load_scene(s, &limits).unwrap().scene);
-        let ctx = GpuContext::new(backend).expect("an adapter");
-        let adapter = ctx.describe();
-        let mut renderers = scenes
-            .each_ref()
-            .map(|s| GpuRenderer::new(ctx.clone(), s, &ShaderSource::builtin()).unwrap());
-        // One warm-up pass each: the first draws compile the shaders.
-        for (r, s) in renderers.iter_mut().zip(&scenes) {
-            r.render(s, &s.frame(0).unwrap()).unwrap();
-        }
-        let mut render = [(); 3].map(|_| Vec::new());
-        let mut cpu = [(); 3].map(|_| Vec::new());
-        let mut whole = [(); 3].map(|_| Vec::new());
-        for round in 0..rounds {
-            // Each round starts with the next scene, so none always goes first.
-            for k in (0..3).map(|i| (i + round) % 3) {
-                let (wall, used) = render_all(&mut renderers[k], &scenes[k]);
-                render[k].push(wall);
-                cpu[k].push(used);
-                whole[k].push(process(scripts[k], name, &[]));
-            }
-        }
-        let (render, cpu, whole) = (render.map(median), cpu.map(median), whole.map(median));
-        println!(
-            "bench scene, 48 frames at 640x360, {adapter}, median of {rounds} alternating rounds:"
-        );
-        for k in 0..3 {
-            println!(
-                "  {:<26} render {:>5.1} ms/frame ({:.3}x), CPU time {:>5.1} ms/frame ({:.3}x), \
-                 whole process {:.2} s ({:.3}x)",
-                labels[k],
-                render[k],
-                render[k] / render[0],
-                cpu[k],
-                cpu[k] / cpu[0],
-                whole[k],
-                whole[k] / whole[0]
-            );
-        }
+    let skips = Skips::default();
+    let variants = [
+        Variant { label: "untextured", script: &plain, extra: &[], skips },
+        Variant { label: "diffuse maps", script: &textured, extra: &[], skips },
+        Variant { label: "diffuse and specular maps", script: &specular, extra: &[], skips },
+    ];
+    for backend in [BackendChoice::Vulkan, BackendChoice::Gl] {
+        compare(&variants, backend, rounds);
     }
 }

@@ -56,3 +56,75 @@ pub fn process(script: &Path, backend: &str, extra: &[&str]) -> f64 {
     assert!(status.success(), "footlight render {} failed", script.display());
     started.elapsed().as_secs_f64()
 }
+
+/// One variant of a scene-against-scene comparison: its script, the `footlight render`
+/// arguments it adds, and the skips its in-process renderer uses.
+pub struct Variant<'a> {
+    pub label: &'a str,
+    pub script: &'a Path,
+    pub extra: &'a [&'a str],
+    pub skips: footlight::render::gpu::Skips,
+}
+
+/// Renders every variant's scene on `backend` for `rounds` rounds (each round starting with
+/// the next variant, so none always goes first), each in this process and as a whole
+/// `footlight render`, and prints the medians against the first variant: the renderer
+/// alone (ms a frame), its CPU time, and the whole process.
+pub fn compare(
+    variants: &[Variant],
+    backend: footlight::render::gpu::BackendChoice,
+    rounds: usize,
+) {
+    use footlight::render::gpu::{GpuContext, ShaderSource};
+    use footlight::script::{load_scene, ScriptLimits};
+    let name = match backend {
+        footlight::render::gpu::BackendChoice::Gl => "gl",
+        _ => "vulkan",
+    };
+    let scenes: Vec<Scene> = variants
+        .iter()
+        .map(|v| load_scene(v.script, &ScriptLimits::default()).unwrap().scene)
+        .collect();
+    let ctx = GpuContext::new(backend).expect("an adapter");
+    let mut renderers: Vec<GpuRenderer> = scenes
+        .iter()
+        .zip(variants)
+        .map(|(s, v)| {
+            GpuRenderer::with_skips(ctx.clone(), s, &ShaderSource::builtin(), v.skips).unwrap()
+        })
+        .collect();
+    // One warm-up pass each: the first draws compile the shaders.
+    for (r, s) in renderers.iter_mut().zip(&scenes) {
+        r.render(s, &s.frame(0).unwrap()).unwrap();
+    }
+    let n = variants.len();
+    let (mut render, mut cpu, mut whole) =
+        (vec![Vec::new(); n], vec![Vec::new(); n], vec![Vec::new(); n]);
+    for round in 0..rounds {
+        for k in (0..n).map(|i| (i + round) % n) {
+            let (wall, used) = render_all(&mut renderers[k], &scenes[k]);
+            render[k].push(wall);
+            cpu[k].push(used);
+            whole[k].push(process(variants[k].script, name, variants[k].extra));
+        }
+    }
+    let [render, cpu, whole] =
+        [render, cpu, whole].map(|v| v.into_iter().map(median).collect::<Vec<_>>());
+    println!(
+        "bench scene, 48 frames at 640x360, {}, median of {rounds} alternating rounds:",
+        ctx.describe()
+    );
+    for k in 0..n {
+        println!(
+            "  {:<30} render {:>5.1} ms/frame ({:.3}x), CPU time {:>5.1} ms/frame ({:.3}x), \
+             whole process {:.2} s ({:.3}x)",
+            variants[k].label,
+            render[k],
+            render[k] / render[0],
+            cpu[k],
+            cpu[k] / cpu[0],
+            whole[k],
+            whole[k] / whole[0]
+        );
+    }
+}

@@ -26,21 +26,7 @@ impl GpuRenderer {
         let targets = self.targets.as_ref().ok_or_else(|| Error::Gpu("no render target".into()))?;
         let main = &self.pipelines.main;
         if let Some(prepass) = &main.prepass {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("depth pre-pass"),
-                color_attachments: &[],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &targets.depth,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(0.0),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let mut pass = depth_only_pass(&mut encoder, &targets.depth, "depth pre-pass");
             self.draw_objects(&mut pass, frame, draws, prepass, false);
         }
         self.shading_pass(&mut encoder, targets, main, frame, draws, gizmo_vertices);
@@ -175,6 +161,30 @@ impl GpuRenderer {
             pass.draw_indexed(0..mesh.index_count, 0, 0..1);
         }
     }
+}
+
+/// A pass that writes depth alone into `view`, cleared to 0 (reverse depth: the far end):
+/// the depth pre-pass's and each shadow map's.
+pub(super) fn depth_only_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    view: &wgpu::TextureView,
+    label: &str,
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[],
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view,
+            depth_ops: Some(wgpu::Operations {
+                load: wgpu::LoadOp::Clear(0.0),
+                store: wgpu::StoreOp::Store,
+            }),
+            stencil_ops: None,
+        }),
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
 }
 
 /// Copies the colour target into readback buffer `slot`, rows padded as wgpu asks.

@@ -6,6 +6,7 @@
 use glam::DMat4;
 
 use super::gpu_types::{ShadowViewRaw, LIGHT_ORDER};
+use super::passes::depth_only_pass;
 use super::pipeline::{create_shadow_pipeline, DEPTH_FORMAT};
 use crate::render::shadow::{LightShadow, MAX_SPOT_CONE};
 use crate::scene::frame::{FrameState, LightType};
@@ -229,21 +230,7 @@ impl ShadowMaps {
         }
         queue.write_buffer(&self.pass_buffer, 0, &pass_bytes);
         for (i, resolution) in resolutions.iter().enumerate() {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("shadow pass"),
-                color_attachments: &[],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &self.layer_views[i],
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(0.0),
-                        store: wgpu::StoreOp::Store,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let mut pass = depth_only_pass(encoder, &self.layer_views[i], "shadow pass");
             let r = *resolution as f32;
             pass.set_viewport(0.0, 0.0, r, r, 0.0, 1.0);
             pass.set_pipeline(pipeline);
