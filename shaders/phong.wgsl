@@ -77,6 +77,10 @@ struct Object {
     model: mat4x4<f32>,
     // Cofactor of the model's upper 3x3 times sign(det), scaled to unit size on the host.
     normal_matrix: mat3x3<f32>,
+    // An exact sphere's or cylinder's (docs/shading-notes.md): camera-relative position
+    // to the quadric's own coordinates, and its radius and half height (zero: draws nothing).
+    to_local: mat4x4<f32>,
+    quadric: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;
@@ -129,6 +133,8 @@ override SHADOWED_SPOT: u32 = 0u;
 override SOFT_DIRECTIONAL: u32 = 0u;
 override SOFT_POINT: u32 = 0u;
 override SOFT_SPOT: u32 = 0u;
+// Which quadric the exact pipeline ray-casts: a cylinder, or a sphere (shaders/quadric.wgsl).
+override EXACT_CYLINDER: bool = false;
 const TILE_SIZE: f32 = 16.0;
 
 // No uniform-only branches. Nothing here branches (`if`, `&&`, `||`) on a condition made of
@@ -600,4 +606,81 @@ fn fs_textured(in: TexturedOut, @builtin(front_facing) front_facing: bool) -> @l
 @fragment
 fn fs_textured_bits(in: TexturedOut, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<u32> {
     return bitcast<vec4<u32>>(vec4<f32>(shade(widened_textured(in), front_facing), 1.0));
+}
+
+// Exact spheres and cylinders (docs/shading-notes.md, "Exact spheres and cylinders"): the
+// rasterizer draws the box around the quadric, and each fragment casts the view ray through
+// its point on the box at the true surface (shaders/quadric.wgsl, appended by footlight),
+// writing the hit's depth. The box's position in the quadric's coordinates is sampled per
+// sample, so with MSAA every sample casts its own ray: the silhouette is resolved per sample.
+struct ExactOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) @interpolate(perspective, sample) local: vec3<f32>,
+};
+
+@vertex
+fn vs_exact(v: VertexIn) -> ExactOut {
+    var out: ExactOut;
+    out.clip = frame.view_proj * (object.model * vec4<f32>(v.position, 1.0));
+    out.local = v.position;
+    return out;
+}
+
+// The shaded hit, its depth, and whether the ray met the surface at all.
+struct ExactShaded {
+    color: vec3<f32>,
+    depth: f32,
+    hit: bool,
+};
+
+fn exact_shaded(in: ExactOut) -> ExactShaded {
+    // The eye is the camera-relative origin. The ray starts on the box, near the surface,
+    // so its parameters stay small in f32 however far the camera is.
+    let eye = (object.to_local * vec4<f32>(0.0, 0.0, 0.0, 1.0)).xyz;
+    let direction = in.local - eye;
+    let to_clip = frame.view_proj * object.model;
+    let hit = quadric_hit(EXACT_CYLINDER, object.quadric.xy, in.local, direction, to_clip);
+    let local = in.local + hit.t * direction;
+    let world = object.model * vec4<f32>(local, 1.0);
+    var full: VertexOut;
+    full.clip = vec4<f32>(in.clip.xy, 0.0, 1.0);
+    full.position = world.xyz;
+    full.normal = safe_normalize(object.normal_matrix * hit.normal, vec3<f32>(0.0, 1.0, 0.0));
+    full.uv = hit.uv;
+    full.color = vec3<f32>(1.0);
+    full.local = local;
+    let clip = frame.view_proj * world;
+    var out: ExactShaded;
+    out.color = shade(full, true);
+    out.depth = clamp(clip.z / clip.w, 0.0, 1.0);
+    out.hit = hit.hit & (object.quadric.x > 0.0);
+    return out;
+}
+
+struct ExactFragment {
+    @location(0) color: vec4<f32>,
+    @builtin(frag_depth) depth: f32,
+};
+
+@fragment
+fn fs_exact(in: ExactOut) -> ExactFragment {
+    let s = exact_shaded(in);
+    if (!s.hit) {
+        discard;
+    }
+    return ExactFragment(vec4<f32>(s.color, 1.0), s.depth);
+}
+
+struct ExactBitsFragment {
+    @location(0) color: vec4<u32>,
+    @builtin(frag_depth) depth: f32,
+};
+
+@fragment
+fn fs_exact_bits(in: ExactOut) -> ExactBitsFragment {
+    let s = exact_shaded(in);
+    if (!s.hit) {
+        discard;
+    }
+    return ExactBitsFragment(bitcast<vec4<u32>>(vec4<f32>(s.color, 1.0)), s.depth);
 }

@@ -14,6 +14,17 @@ pub const BUILTIN_SHADER: &str = include_str!("../shaders/phong.wgsl");
 /// Where the built-in shader lives in the repository, for its errors.
 pub const BUILTIN_SHADER_PATH: &str = "shaders/phong.wgsl";
 
+/// Footlight's own WGSL functions that every main shader is compiled with, appended after
+/// its text (so its line numbers stay its own): the exact quadrics' intersection
+/// (docs/shading-notes.md, "Exact spheres and cylinders"), which the built-in shader's
+/// `fs_exact` and the shadow pass call.
+pub const QUADRIC_SHADER: &str = include_str!("../shaders/quadric.wgsl");
+
+/// `text` with footlight's functions ([`QUADRIC_SHADER`]) appended.
+pub fn with_library(text: &str) -> String {
+    format!("{text}\n{QUADRIC_SHADER}")
+}
+
 /// The WGSL the pipeline is built from, and the file it came from (for errors).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ShaderSource {

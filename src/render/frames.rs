@@ -114,7 +114,9 @@ impl FrameRenderer {
     pub fn set_shader(&mut self, shader: &ShaderSource) -> Result<()> {
         match self {
             FrameRenderer::Gpu(gpu) => gpu.set_shader(shader),
-            FrameRenderer::Cpu => shader::check_wgsl(&shader.text, &shader.path),
+            FrameRenderer::Cpu => {
+                shader::check_wgsl(&shader::with_library(&shader.text), &shader.path)
+            }
         }
     }
 

@@ -20,6 +20,10 @@ pub struct Mesh {
     /// script), or none: then the colour is white.
     pub colors: Vec<[f32; 3]>,
     pub indices: Vec<u32>,
+    /// Set on an exact sphere's or cylinder's proxy: the box the rasterizer draws, whose
+    /// fragments ray-cast this quadric (docs/shading-notes.md, "Exact spheres and
+    /// cylinders"). The triangles are then the box's, not the surface's.
+    pub quadric: Option<super::quadric::Quadric>,
 }
 
 impl Mesh {

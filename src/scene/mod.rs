@@ -6,6 +6,7 @@ pub mod keys;
 pub mod light;
 pub mod material;
 pub mod mesh;
+pub mod quadric;
 pub mod texture;
 pub mod transform;
 
@@ -19,6 +20,7 @@ pub use keys::{Animated, Interpolation, Track};
 pub use light::{Light, LightParams, ShadowFilter, ShadowSettings};
 pub use material::{Material, Shading};
 pub use mesh::Mesh;
+pub use quadric::Quadric;
 pub use texture::{Texture, Wrap};
 pub use transform::Transform;
 

@@ -14,7 +14,7 @@ use crate::image::Encoding;
 use crate::numbers::{MAX_FRAMES, MAX_IMAGE_SIDE};
 use crate::scene::mesh::{load_obj, Mesh};
 use crate::scene::transform::look_at_rotation;
-use crate::scene::{self as scene_mod, Curved, MaterialId, NodeId, NodeKind, ObjAsset};
+use crate::scene::{self as scene_mod, Curved, MaterialId, NodeId, NodeKind, ObjAsset, Quadric};
 
 /// Most segments or rings of a tessellated primitive.
 const MAX_TESSELLATION: u32 = 4096;
@@ -52,9 +52,27 @@ fn primitive(
 ) -> Fallible<NodeHandle> {
     let material = object_material(b, &mut o)?;
     let mesh = b.primitive_mesh(key, curved, make);
+    if let Some(message) = b.exact_material_error(mesh, material) {
+        return Err(o.error(message));
+    }
     let id = b.add_node(o.func(), o.pos(), NodeKind::Object { mesh, material });
     apply_remaining(b, id, o)?;
     Ok(NodeHandle { id })
+}
+
+/// Whether a sphere or cylinder is `exact: true` (drawn as the true surface,
+/// docs/scripting.md); a tessellation option with it is an error, since an exact surface
+/// has none.
+fn exact(o: &mut Options, tessellation: &[&str]) -> Fallible<bool> {
+    let Some(exact) = o.custom::<bool>("exact", "true or false")? else { return Ok(false) };
+    if let Some(t) = tessellation.iter().find(|t| o.has(t)).filter(|_| exact) {
+        return Err(o.error(format!(
+            "`{t}` tessellates a mesh, and an `exact: true` {} has none: leave out `{t}` for \
+             the true surface, or `exact` for a faceted mesh",
+            o.func()
+        )));
+    }
+    Ok(exact)
 }
 
 fn with_transform<'a>(own: &[&'a str]) -> Vec<&'a str> {
@@ -278,7 +296,11 @@ fn paint(ctx: &NativeCallContext, b: &Shared, id: NodeId, f: &FnPtr) -> Fallible
             ));
         }
         match &b.scene.nodes[id].kind {
-            NodeKind::Object { mesh, .. } => b.scene.meshes[*mesh].clone(),
+            // An exact surface has no vertices: painted, it becomes its faceted mesh.
+            NodeKind::Object { mesh, .. } => match b.scene.meshes[*mesh].quadric {
+                Some(q) => Arc::new(q.faceted()),
+                None => b.scene.meshes[*mesh].clone(),
+            },
             _ => return Err(error(format!("{} has no vertices to paint", b.describe(id)))),
         }
     };
@@ -377,9 +399,16 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
     });
     let b = builder.clone();
     engine.register_fn("sphere", move |ctx: NativeCallContext, map: Map| {
-        let allowed = with_transform(&["radius", "segments", "rings", "material", "shadows"]);
+        let allowed =
+            with_transform(&["radius", "segments", "rings", "exact", "material", "shadows"]);
         let mut o = Options::new("sphere", map, &allowed, ctx.call_position())?;
         let radius = size(&mut o, "radius", 0.5)?;
+        if exact(&mut o, &["segments", "rings"])? {
+            let quadric = Quadric::Sphere { radius };
+            return primitive(&mut b.borrow_mut(), o, format!("exact sphere:{radius}"), None, || {
+                quadric.proxy()
+            });
+        }
         let segments = o.count("segments", 3, MAX_TESSELLATION)?.unwrap_or(32);
         let rings = o.count("rings", 2, MAX_TESSELLATION)?.unwrap_or(16);
         let key = format!("sphere:{radius}:{segments}:{rings}");
@@ -390,10 +419,16 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
     });
     let b = builder.clone();
     engine.register_fn("cylinder", move |ctx: NativeCallContext, map: Map| {
-        let allowed = with_transform(&["radius", "height", "segments", "material", "shadows"]);
+        let allowed =
+            with_transform(&["radius", "height", "segments", "exact", "material", "shadows"]);
         let mut o = Options::new("cylinder", map, &allowed, ctx.call_position())?;
         let radius = size(&mut o, "radius", 0.5)?;
         let height = size(&mut o, "height", 1.0)?;
+        if exact(&mut o, &["segments"])? {
+            let quadric = Quadric::Cylinder { radius, height };
+            let key = format!("exact cylinder:{radius}:{height}");
+            return primitive(&mut b.borrow_mut(), o, key, None, || quadric.proxy());
+        }
         let segments = o.count("segments", 3, MAX_TESSELLATION)?.unwrap_or(32);
         let key = format!("cylinder:{radius}:{height}:{segments}");
         let curved = Curved::Cylinder { radius, height, segments };

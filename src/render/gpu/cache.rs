@@ -78,6 +78,7 @@ impl PipelineKey {
                 || materials.iter().any(|m| m.specular != glam::DVec3::ZERO),
             has_toon: !skips.specialize || materials.iter().any(|m| m.toon().is_some()),
             shadows: shadow_masks(scene)?,
+            exact: scene.meshes.iter().any(|m| m.quadric.is_some()),
         };
         Ok(Self {
             shader: shader.clone(),

@@ -7,7 +7,7 @@ use glam::{DMat3, DMat4, DVec3};
 
 use crate::scene::frame::{LightState, LightType};
 use crate::scene::transform::normal_matrix;
-use crate::scene::Material;
+use crate::scene::{Material, Quadric};
 
 fn v3(v: DVec3) -> [f32; 3] {
     v.as_vec3().to_array()
@@ -144,6 +144,11 @@ pub struct ObjectRaw {
     pub model: [[f32; 4]; 4],
     /// WGSL `mat3x3<f32>`: three columns, each padded to 16 bytes.
     pub normal_matrix: [[f32; 4]; 3],
+    /// An exact sphere's or cylinder's: camera-relative position to the quadric's own
+    /// coordinates (zero for other objects, and where `model` cannot be inverted).
+    pub to_local: [[f32; 4]; 4],
+    /// The quadric's radius and half height (a sphere's: its radius twice); zero otherwise.
+    pub quadric: [f32; 4],
 }
 
 impl ObjectRaw {
@@ -160,7 +165,24 @@ impl ObjectRaw {
         ObjectRaw {
             model: relative.as_mat4().to_cols_array_2d(),
             normal_matrix: [col(n.x_axis), col(n.y_axis), col(n.z_axis)],
+            to_local: [[0.0; 4]; 4],
+            quadric: [0.0; 4],
         }
+    }
+
+    /// [`ObjectRaw::from_model`] for an object that may be an exact quadric. Its inverse is
+    /// taken in f64 from the camera-relative model, so the ray's origin (the eye) is exact.
+    pub fn from_object(model: &DMat4, eye: DVec3, quadric: Option<Quadric>) -> Self {
+        let mut raw = Self::from_model(model, eye);
+        let Some(q) = quadric else { return raw };
+        let relative = DMat4::from_translation(-eye) * *model;
+        let inverse = relative.inverse();
+        if relative.determinant() != 0.0 && inverse.is_finite() {
+            raw.to_local = inverse.as_mat4().to_cols_array_2d();
+            let h = q.half_extent();
+            raw.quadric = [h.x as f32, h.y as f32, 0.0, 0.0];
+        }
+        raw
     }
 }
 
@@ -219,8 +241,8 @@ mod tests {
 
     /// naga's layout of the shader's structs.
     fn wgsl_layouts() -> Vec<Layout> {
-        let source = include_str!("../../../shaders/phong.wgsl");
-        let module = naga::front::wgsl::parse_str(source).expect("phong.wgsl parses");
+        let source = crate::shader::with_library(include_str!("../../../shaders/phong.wgsl"));
+        let module = naga::front::wgsl::parse_str(&source).expect("phong.wgsl parses");
         let mut layouter = naga::proc::Layouter::default();
         layouter.update(module.to_ctx()).expect("layout");
         let mut out = Vec::new();
@@ -336,6 +358,8 @@ mod tests {
             &[
                 ("model", offset_of!(ObjectRaw, model)),
                 ("normal_matrix", offset_of!(ObjectRaw, normal_matrix)),
+                ("to_local", offset_of!(ObjectRaw, to_local)),
+                ("quadric", offset_of!(ObjectRaw, quadric)),
             ],
         );
     }

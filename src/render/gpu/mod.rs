@@ -324,7 +324,8 @@ impl GpuRenderer {
         let stride = self.buffers.object_stride as usize;
         let mut object_bytes = vec![0u8; stride * frame.objects.len()];
         for (i, object) in frame.objects.iter().enumerate() {
-            let raw = ObjectRaw::from_model(&object.model, eye);
+            let quadric = self.meshes[object.mesh].source.quadric;
+            let raw = ObjectRaw::from_object(&object.model, eye, quadric);
             object_bytes[i * stride..i * stride + size_of::<ObjectRaw>()]
                 .copy_from_slice(bytemuck::bytes_of(&raw));
         }

@@ -53,9 +53,18 @@ impl GpuRenderer {
             key.extend_from_slice(&self.uploaded_objects[i * stride..(i + 1) * stride]);
         }
         let (meshes, buffers) = (&self.meshes, &self.buffers);
-        self.shadows.record(&self.ctx.queue, encoder, &raws, &resolutions, key, |pass| {
+        self.shadows.record(&self.ctx.queue, encoder, &raws, &resolutions, key, |pass, pipelines| {
+            let mut current = None;
             for &i in &casters {
                 let mesh = &meshes[frame.objects[i].mesh];
+                let kind = mesh.source.quadric.map(is_cylinder);
+                if kind != current {
+                    pass.set_pipeline(match (kind, &pipelines.exact) {
+                        (Some(cylinder), Some(exact)) => &exact[cylinder as usize],
+                        _ => &pipelines.mesh,
+                    });
+                    current = kind;
+                }
                 let offset = (i as u64 * buffers.object_stride) as u32;
                 pass.set_bind_group(1, &buffers.object_bind_group, &[offset]);
                 pass.set_vertex_buffer(0, mesh.vertices.slice(..));
@@ -133,20 +142,27 @@ impl GpuRenderer {
     ) {
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &self.buffers.frame_bind_group, &[]);
-        let mut current: Option<usize> = None;
+        // The pipeline set: a material's own (its index), or the main one, and for exact
+        // quadrics which kind (false: sphere, true: cylinder).
+        let mut current: (Option<usize>, Option<bool>) = (None, None);
         for &i in draws {
             let object = &frame.objects[i];
+            let mesh = &self.meshes[object.mesh];
+            let exact = mesh.source.quadric.map(is_cylinder);
+            if exact.is_some() && !shading {
+                continue; // exact surfaces write their depth in the shading pass
+            }
             if shading {
-                let own = self.pipelines.for_material(object.material);
+                let own = (self.pipelines.for_material(object.material), exact);
                 if own != current {
-                    pass.set_pipeline(match own {
-                        Some(k) => &self.pipelines.materials[k].1.shade,
-                        None => pipeline,
+                    pass.set_pipeline(match (own, &self.pipelines.main.exact) {
+                        ((None, Some(cylinder)), Some(exact)) => &exact[cylinder as usize],
+                        ((Some(k), _), _) => &self.pipelines.materials[k].1.shade,
+                        _ => pipeline,
                     });
                     current = own;
                 }
             }
-            let mesh = &self.meshes[object.mesh];
             let material_offset = (object.material as u64 * self.buffers.material_stride) as u32;
             let object_offset = (i as u64 * self.buffers.object_stride) as u32;
             let group =
@@ -185,6 +201,11 @@ pub(super) fn depth_only_pass<'e>(
         occlusion_query_set: None,
         multiview_mask: None,
     })
+}
+
+/// Which exact pipeline draws `q`: false for a sphere, true for a cylinder.
+fn is_cylinder(q: crate::scene::Quadric) -> bool {
+    matches!(q, crate::scene::Quadric::Cylinder { .. })
 }
 
 /// Copies the colour target into readback buffer `slot`, rows padded as wgpu asks.

@@ -7,7 +7,7 @@ use std::num::NonZeroU64;
 use super::gpu_types::{
     FrameRaw, LightRaw, MaterialRaw, ObjectRaw, ShadowViewRaw, VertexExtraRaw, VertexRaw,
 };
-use crate::shader::{parse_material, parse_wgsl};
+use crate::shader::{parse_material, parse_wgsl, with_library};
 use crate::{Error, Result, SourceLoc};
 
 /// What the colour target holds: float (the default, exact), or the 8-bit codes of the
@@ -152,6 +152,9 @@ pub struct ShaderFeatures {
     pub specular_maps: bool,
     /// Which lights cast shadows, and with which filter.
     pub shadows: ShadowMasks,
+    /// Some object is an exact sphere or cylinder: the exact pipelines are built, with the
+    /// intersection code (shaders/quadric.wgsl) appended to the shader.
+    pub exact: bool,
 }
 
 /// The lights that cast shadows, by type in [`super::gpu_types::LIGHT_ORDER`]: bit `k` of
@@ -362,7 +365,10 @@ impl Layouts {
 pub(super) struct Pipelines {
     pub shade: wgpu::RenderPipeline,
     pub prepass: Option<wgpu::RenderPipeline>,
+    /// The exact spheres' and cylinders' pipelines, in that order, when the scene has any.
+    pub exact: Option<[wgpu::RenderPipeline; 2]>,
 }
+
 
 /// Builds the pipelines from the key's WGSL (named by its path in errors).
 pub(super) fn create_pipeline(
@@ -371,7 +377,8 @@ pub(super) fn create_pipeline(
     key: &super::cache::PipelineKey,
 ) -> Result<Pipelines> {
     let path = &key.shader.path;
-    let main = key.light_binding.specialize(&key.shader.text);
+    let main = with_library(&key.light_binding.specialize(&key.shader.text));
+    let exact = key.features.exact && key.material_shader.is_none();
     // Parsed and validated once, here (for errors with file, line and column); wgpu gets
     // naga's module rather than the text, so it does not parse it again.
     let module = match &key.material_shader {
@@ -398,6 +405,14 @@ pub(super) fn create_pipeline(
     } else {
         Stages::Full
     };
+    if exact && !(has("vs_exact") && has("fs_exact") && has("fs_exact_bits")) {
+        return Err(Error::located(
+            SourceLoc::file_only(path.as_path()),
+            "the scene has exact spheres or cylinders, and this shader has no vs_exact, \
+             fs_exact and fs_exact_bits to draw them: copy them from footlight's phong.wgsl \
+             (`footlight shader`), or leave out `exact`",
+        ));
+    }
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("phong shader"),
@@ -414,7 +429,15 @@ pub(super) fn create_pipeline(
     };
     // The pre-pass only writes depth, the same for every material: only the main key's.
     let prepass = key.hidden == super::Hidden::DepthPrepass && key.material_shader.is_none();
-    let pipelines = Pipelines { shade: build(false), prepass: prepass.then(|| build(true)) };
+    let exact_pipeline = |cylinder| {
+        let shader = Compiled { module: &module, layout: &layout, stages, constants: &constants };
+        exact_pipeline(device, key, &shader, cylinder)
+    };
+    let pipelines = Pipelines {
+        shade: build(false),
+        prepass: prepass.then(|| build(true)),
+        exact: exact.then(|| [exact_pipeline(false), exact_pipeline(true)]),
+    };
     if let Some(e) = pollster::block_on(scope.pop()) {
         // naga accepted the file, wgpu did not (a binding or entry point that does not
         // match footlight's layout): still the shader file's error.
@@ -510,41 +533,41 @@ fn render_pipeline(
     })
 }
 
-/// The shadow-map pass's shader (shaders/shadow.wgsl); not user-editable.
-const SHADOW_SHADER: &str = include_str!("../../../shaders/shadow.wgsl");
-
-/// The shadow-map pass: depth alone from a light's view (reverse depth, tested Greater),
-/// every casting object with the object layout of the main pipeline.
-pub(super) fn create_shadow_pipeline(
+/// An exact sphere's (`cylinder` false) or cylinder's pipeline: the proxy box drawn with
+/// the ray-casting fragment stage, which writes its own depth. Never part of the pre-pass:
+/// its fragments test Greater and write depth in the shading pass, so where an exact
+/// surface is nearer than the pre-pass's depth it replaces it, and a mesh behind it then
+/// fails its Equal test (docs/performance.md, "Exact spheres and cylinders").
+fn exact_pipeline(
     device: &wgpu::Device,
-    pass_layout: &wgpu::BindGroupLayout,
-    object_layout: &wgpu::BindGroupLayout,
+    key: &super::cache::PipelineKey,
+    shader: &Compiled<'_>,
+    cylinder: bool,
 ) -> wgpu::RenderPipeline {
-    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some("shadow shader"),
-        source: wgpu::ShaderSource::Wgsl(SHADOW_SHADER.into()),
-    });
-    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: Some("shadow pipeline layout"),
-        bind_group_layouts: &[Some(pass_layout), Some(object_layout)],
-        immediate_size: 0,
-    });
+    let mut constants = shader.constants.to_vec();
+    constants.push(("EXACT_CYLINDER", if cylinder { 1.0 } else { 0.0 }));
+    let targets = [Some(wgpu::ColorTargetState {
+        format: key.target.format(),
+        blend: None,
+        write_mask: wgpu::ColorWrites::ALL,
+    })];
+    let bits = key.target == ColorTarget::Float32Bits;
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("shadow pipeline"),
-        layout: Some(&layout),
+        label: Some(if cylinder { "exact cylinder pipeline" } else { "exact sphere pipeline" }),
+        layout: Some(shader.layout),
         vertex: wgpu::VertexState {
-            module: &module,
-            entry_point: Some("vs_shadow"),
+            module: shader.module,
+            entry_point: Some("vs_exact"),
             compilation_options: Default::default(),
             buffers: &[Some(wgpu::VertexBufferLayout {
                 array_stride: size_of::<VertexRaw>() as u64,
                 step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &VertexRaw::ATTRIBUTES[..1],
+                attributes: &VertexRaw::ATTRIBUTES,
             })],
         },
         primitive: wgpu::PrimitiveState {
             topology: wgpu::PrimitiveTopology::TriangleList,
-            // Both faces cast, as in the reference.
+            // Both faces of the box: from inside it, only its back faces are in view.
             cull_mode: None,
             ..Default::default()
         },
@@ -555,11 +578,96 @@ pub(super) fn create_shadow_pipeline(
             stencil: Default::default(),
             bias: Default::default(),
         }),
-        multisample: Default::default(),
-        fragment: None,
+        multisample: wgpu::MultisampleState { count: key.samples, ..Default::default() },
+        fragment: Some(wgpu::FragmentState {
+            module: shader.module,
+            entry_point: Some(if bits { "fs_exact_bits" } else { "fs_exact" }),
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants: &constants,
+                ..Default::default()
+            },
+            targets: &targets,
+        }),
         multiview_mask: None,
         cache: None,
     })
+}
+
+/// The shadow-map pass's shader (shaders/shadow.wgsl); not user-editable.
+const SHADOW_SHADER: &str = include_str!("../../../shaders/shadow.wgsl");
+
+/// The shadow-map pass: depth alone from a light's view (reverse depth, tested Greater),
+/// every casting object with the object layout of the main pipeline.
+pub(super) fn create_shadow_pipeline(
+    device: &wgpu::Device,
+    pass_layout: &wgpu::BindGroupLayout,
+    object_layout: &wgpu::BindGroupLayout,
+    exact: bool,
+) -> ShadowPipelines {
+    let source = with_library(SHADOW_SHADER);
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("shadow shader"),
+        source: wgpu::ShaderSource::Wgsl(source.into()),
+    });
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("shadow pipeline layout"),
+        bind_group_layouts: &[Some(pass_layout), Some(object_layout)],
+        immediate_size: 0,
+    });
+    // None: meshes; Some(cylinder): exact quadrics, ray-cast by the fragment stage.
+    let build = |exact: Option<bool>| {
+        let constants = [("EXACT_CYLINDER", if exact == Some(true) { 1.0 } else { 0.0 })];
+        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(if exact.is_some() { "exact shadow pipeline" } else { "shadow pipeline" }),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some(if exact.is_some() { "vs_shadow_exact" } else { "vs_shadow" }),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: size_of::<VertexRaw>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &VertexRaw::ATTRIBUTES[..1],
+                })],
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleList,
+                // Both faces cast, as in the reference.
+                cull_mode: None,
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Greater),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: exact.map(|_| wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_shadow_exact"),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants: &constants,
+                    ..Default::default()
+                },
+                targets: &[],
+            }),
+            multiview_mask: None,
+            cache: None,
+        })
+    };
+    ShadowPipelines {
+        mesh: build(None),
+        exact: exact.then(|| [build(Some(false)), build(Some(true))]),
+    }
+}
+
+/// The shadow pass's pipelines: meshes', and exact spheres' and cylinders'.
+pub(super) struct ShadowPipelines {
+    pub mesh: wgpu::RenderPipeline,
+    /// Built when the scene has exact objects.
+    pub exact: Option<[wgpu::RenderPipeline; 2]>,
 }
 
 /// The light gizmos' shader (shaders/gizmo.wgsl); not user-editable.
@@ -673,7 +781,7 @@ mod tests {
         for binding in [LightBinding::Uniform(7), LightBinding::Storage] {
             let source = binding.specialize(BUILTIN_SHADER);
             assert_eq!(source.lines().count(), BUILTIN_SHADER.lines().count());
-            check_wgsl(&source, Path::new(BUILTIN_SHADER_PATH)).unwrap();
+            check_wgsl(&with_library(&source), Path::new(BUILTIN_SHADER_PATH)).unwrap();
         }
         assert!(LightBinding::Uniform(7).specialize(BUILTIN_SHADER).contains("array<Light, 7>"));
     }
@@ -685,7 +793,7 @@ mod tests {
 
     #[test]
     fn the_shadow_shader_is_valid_wgsl() {
-        check_wgsl(SHADOW_SHADER, Path::new("shaders/shadow.wgsl")).unwrap();
+        check_wgsl(&with_library(SHADOW_SHADER), Path::new("shaders/shadow.wgsl")).unwrap();
     }
 
     #[test]

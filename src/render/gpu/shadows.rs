@@ -7,7 +7,7 @@ use glam::DMat4;
 
 use super::gpu_types::{ShadowViewRaw, LIGHT_ORDER};
 use super::passes::depth_only_pass;
-use super::pipeline::{create_shadow_pipeline, DEPTH_FORMAT};
+use super::pipeline::{create_shadow_pipeline, ShadowPipelines, DEPTH_FORMAT};
 use crate::render::shadow::{LightShadow, MAX_SPOT_CONE};
 use crate::scene::frame::{FrameState, LightType};
 use crate::scene::{LightParams, NodeKind, Scene};
@@ -27,8 +27,8 @@ pub struct ShadowMaps {
     pub views_buffer: wgpu::Buffer,
     pass_buffer: wgpu::Buffer,
     pass_group: wgpu::BindGroup,
-    /// The depth-only pipeline; none when no light casts.
-    pipeline: Option<wgpu::RenderPipeline>,
+    /// The depth-only pipelines; none when no light casts.
+    pipeline: Option<ShadowPipelines>,
     /// Bilinear depth comparisons (the hard filter reads at texel centres).
     pub sampler: wgpu::Sampler,
     /// What the maps hold now (the views and the casters' transforms), so unchanged maps
@@ -120,7 +120,7 @@ impl ShadowMaps {
                 ty: wgpu::BindingType::Buffer {
                     ty: wgpu::BufferBindingType::Uniform,
                     has_dynamic_offset: true,
-                    min_binding_size: wgpu::BufferSize::new(64),
+                    min_binding_size: wgpu::BufferSize::new(80),
                 },
                 count: None,
             }],
@@ -139,7 +139,7 @@ impl ShadowMaps {
                 resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
                     buffer: &pass_buffer,
                     offset: 0,
-                    size: wgpu::BufferSize::new(64),
+                    size: wgpu::BufferSize::new(80),
                 }),
             }],
         });
@@ -154,8 +154,9 @@ impl ShadowMaps {
             compare: Some(wgpu::CompareFunction::GreaterEqual),
             ..Default::default()
         });
-        let pipeline =
-            (needed > 0).then(|| create_shadow_pipeline(device, &pass_layout, object_layout));
+        let exact = scene.meshes.iter().any(|m| m.quadric.is_some());
+        let pipeline = (needed > 0)
+            .then(|| create_shadow_pipeline(device, &pass_layout, object_layout, exact));
         Ok(Self {
             side,
             array_view,
@@ -216,7 +217,7 @@ impl ShadowMaps {
         raws: &[ShadowViewRaw],
         resolutions: &[u32],
         key: Vec<u8>,
-        mut draw: impl FnMut(&mut wgpu::RenderPass<'_>),
+        mut draw: impl FnMut(&mut wgpu::RenderPass<'_>, &ShadowPipelines),
     ) {
         let Some(pipeline) = &self.pipeline else { return };
         if raws.is_empty() || key == self.drawn {
@@ -227,17 +228,32 @@ impl ShadowMaps {
         for (i, raw) in raws.iter().enumerate() {
             let at = i * PASS_STRIDE as usize;
             pass_bytes[at..at + 64].copy_from_slice(bytemuck::bytes_of(&raw.view_proj));
+            pass_bytes[at + 64..at + 80].copy_from_slice(bytemuck::bytes_of(&view_eye(raw)));
         }
         queue.write_buffer(&self.pass_buffer, 0, &pass_bytes);
         for (i, resolution) in resolutions.iter().enumerate() {
             let mut pass = depth_only_pass(encoder, &self.layer_views[i], "shadow pass");
             let r = *resolution as f32;
             pass.set_viewport(0.0, 0.0, r, r, 0.0, 1.0);
-            pass.set_pipeline(pipeline);
+            pass.set_pipeline(&pipeline.mesh);
             pass.set_bind_group(0, &self.pass_group, &[(i as u64 * PASS_STRIDE) as u32]);
-            draw(&mut pass);
+            draw(&mut pass, pipeline);
         }
         self.drawn = key;
+    }
+}
+
+/// Where a view looks from, camera-relative, for the rays of exact quadrics: its centre of
+/// projection (w = 1), or for an orthographic view the unit direction its depth falls
+/// along, away from the light (w = 0). Taken from the matrix the GPU uses: the point that
+/// projects to clip (0, 0, 1, 0).
+fn view_eye(raw: &ShadowViewRaw) -> [f32; 4] {
+    let m = glam::Mat4::from_cols_array_2d(&raw.view_proj).as_dmat4();
+    let q = m.inverse() * glam::DVec4::Z;
+    if raw.perspective > 0.5 && q.w != 0.0 {
+        (q.truncate() / q.w).extend(1.0).as_vec4().to_array()
+    } else {
+        (-q.truncate().normalize_or_zero()).extend(0.0).as_vec4().to_array()
     }
 }
 

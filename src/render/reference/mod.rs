@@ -9,10 +9,11 @@
 //! planes; the other planes need no clipping, since pixels outside the image are never
 //! visited.
 
+mod exact;
 mod occluders;
 pub mod shading;
 
-use glam::{DVec2, DVec3, DVec4};
+use glam::{DMat4, DVec2, DVec3, DVec4};
 use rayon::prelude::*;
 
 use crate::image::ImageF32;
@@ -146,6 +147,30 @@ fn edge(a: DVec2, b: DVec2, p: DVec2) -> f64 {
     (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x)
 }
 
+/// How many triangles the reference rasterizes of `mesh`: none of an exact surface's proxy.
+fn triangles_of(mesh: &crate::scene::Mesh) -> u32 {
+    if mesh.quadric.is_some() {
+        0
+    } else {
+        (mesh.indices.len() / 3) as u32
+    }
+}
+
+/// The camera's rays: from the eye through a screen point (pixels, y down).
+struct Rays {
+    eye: DVec3,
+    view_proj: DMat4,
+    inverse: DMat4,
+    size: DVec2,
+}
+
+impl Rays {
+    fn hit(&self, e: &exact::Exact, p: DVec2) -> Option<exact::ExactHit> {
+        let ndc = DVec3::new(2.0 * p.x / self.size.x - 1.0, 1.0 - 2.0 * p.y / self.size.y, 0.0);
+        e.hit(self.eye, self.inverse.project_point3(ndc), &self.view_proj)
+    }
+}
+
 /// Most samples (pixels times samples per pixel) the reference renders: its buffers take
 /// about 40 bytes a sample, so this keeps a frame near 2.5 GiB at most.
 pub const MAX_SAMPLES: u64 = 64 << 20;
@@ -192,6 +217,9 @@ impl ReferenceRenderer {
         let mut screen: Vec<ScreenTriangle> = Vec::new();
         for (object_index, object) in frame.objects.iter().enumerate() {
             let mesh = &scene.meshes[object.mesh];
+            if mesh.quadric.is_some() {
+                continue; // ray cast below, not rasterized
+            }
             let normals = normal_matrix(&object.model);
             let position = |i: u32| {
                 object
@@ -250,13 +278,20 @@ impl ReferenceRenderer {
         let mut count = 0u32;
         for object in &frame.objects {
             first_triangle.push(count);
-            count += (scene.meshes[object.mesh].indices.len() / 3) as u32;
+            count += triangles_of(&scene.meshes[object.mesh]);
         }
-        let shadows = Shadows::new(scene, frame, aspect, &world, &first_triangle);
+        let (w, h) = (width as usize, height as usize);
+        let exact = exact::exact_objects(scene, frame, &view_proj, (w, h));
+        let shadows = Shadows::new(scene, frame, aspect, (&world, &first_triangle), &exact);
+        let rays = Rays {
+            eye: frame.camera.position,
+            view_proj,
+            inverse: view_proj.inverse(),
+            size: DVec2::new(width as f64, height as f64),
+        };
 
         let offsets = sample_offsets(scene.settings.samples);
         let samples = offsets.len();
-        let (w, h) = (width as usize, height as usize);
         // Rasterize in bands of rows, one band per task: each band tests every triangle's
         // bounding box against its rows.
         let band_rows = (h / (rayon::current_num_threads() * 4)).max(1);
@@ -266,6 +301,23 @@ impl ReferenceRenderer {
             let rows = out.len() / (w * samples);
             for (i, tri) in screen.iter().enumerate() {
                 rasterize(tri, i as u32, y0, rows, w, offsets, out);
+            }
+            for (k, e) in exact.iter().enumerate() {
+                let index = (screen.len() + k) as u32;
+                for y in e.y.0.max(y0)..e.y.1.min(y0 + rows) {
+                    for x in e.x.0..e.x.1 {
+                        for (s, &(ox, oy)) in offsets.iter().enumerate() {
+                            let Some(hit) = rays.hit(e, DVec2::new(x as f64 + ox, y as f64 + oy))
+                            else {
+                                continue;
+                            };
+                            let slot = &mut out[((y - y0) * w + x) * samples + s];
+                            if slot.is_none_or(|f| hit.depth < f.depth) {
+                                *slot = Some(Fragment { depth: hit.depth, index });
+                            }
+                        }
+                    }
+                }
             }
         });
 
@@ -277,6 +329,9 @@ impl ReferenceRenderer {
             world: &world,
             first_triangle: &first_triangle,
             shadows: &shadows,
+            exact: &exact,
+            rays: &rays,
+            offsets,
             fragments: &fragments,
             samples,
             width: w,
@@ -300,6 +355,8 @@ impl ReferenceRenderer {
 /// (whose texel sizes say how far from a shadow's edge the GPU may disagree).
 struct Shadows {
     occluders: occluders::Occluders,
+    /// The exact objects that cast shadows.
+    exact: Vec<exact::Exact>,
     /// For each light of the frame, its shadow maps' views when it casts.
     views: Vec<Option<crate::render::shadow::LightShadow>>,
 }
@@ -320,8 +377,8 @@ impl Shadows {
         scene: &Scene,
         frame: &FrameState,
         aspect: f64,
-        world: &[WorldTriangle],
-        first_triangle: &[u32],
+        (world, first_triangle): (&[WorldTriangle], &[u32]),
+        exact: &[exact::Exact],
     ) -> Self {
         let casting = crate::render::shadow::shadow_views(scene, frame, aspect);
         let mut views = vec![None; frame.lights.len()];
@@ -332,7 +389,7 @@ impl Shadows {
                     continue;
                 }
                 let first = first_triangle[i];
-                let count = (scene.meshes[object.mesh].indices.len() / 3) as u32;
+                let count = triangles_of(&scene.meshes[object.mesh]);
                 for key in first..first + count {
                     items.push((key, world[key as usize].position));
                 }
@@ -342,14 +399,22 @@ impl Shadows {
             let index = light.light;
             views[index] = Some(light);
         }
-        Shadows { occluders: occluders::Occluders::new(items), views }
+        let any_casting = views.iter().any(Option::is_some);
+        let casting_exact = exact
+            .iter()
+            .filter(|e| any_casting && frame.objects[e.object as usize].casts_shadows)
+            .cloned()
+            .collect();
+        Shadows { occluders: occluders::Occluders::new(items), exact: casting_exact, views }
     }
 
     /// Whether the exact shadow ray from `p` (on triangle `key`) to `light` is blocked.
     fn blocked(&self, light: &LightState, p: DVec3, key: u32) -> bool {
         let Some((l, distance)) = shading::to_light(light, p) else { return false };
         let t_min = 1e-9 * (1.0 + p.abs().max_element());
-        self.occluders.blocked(p, l, t_min, distance * (1.0 - 1e-12), key)
+        let t_max = distance * (1.0 - 1e-12);
+        self.occluders.blocked(p, l, t_min, t_max, key)
+            || self.exact.iter().any(|e| e.blocks(p, l, t_min, t_max))
     }
 
     /// For each light, how much of it reaches the surfel (1 or 0), and whether the surfel
@@ -427,6 +492,9 @@ struct PixelShading<'a> {
     /// Index in `world` of each object's first triangle.
     first_triangle: &'a [u32],
     shadows: &'a Shadows,
+    exact: &'a [exact::Exact],
+    rays: &'a Rays,
+    offsets: &'a [(f64, f64)],
     fragments: &'a [Option<Fragment>],
     samples: usize,
     width: usize,
@@ -445,9 +513,21 @@ impl PixelShading<'_> {
         let mut near = false;
         let mut lod = false;
         let (mut shadow_edge, mut shadowed) = (false, false);
-        for fragment in &self.fragments[p * self.samples..(p + 1) * self.samples] {
+        let corner = centre - DVec2::splat(0.5);
+        let range = p * self.samples..(p + 1) * self.samples;
+        for (fragment, &(ox, oy)) in self.fragments[range].iter().zip(self.offsets) {
             let (seen, color) = match fragment {
                 None => (Coverage::Background, self.frame.background),
+                // An exact surface is shaded at each sample (as the GPU's sample-rate
+                // shading of it does).
+                Some(f) if f.index as usize >= self.screen.len() => {
+                    let e = &self.exact[f.index as usize - self.screen.len()];
+                    let s = self.shade_exact(e, corner + DVec2::new(ox, oy));
+                    near |= s.near_discontinuity;
+                    shadow_edge |= s.shadow_edge;
+                    shadowed |= s.shadowed;
+                    (Coverage::Surface { object: e.object, triangle: 0 }, s.color)
+                }
                 Some(f) => {
                     let tri = &self.screen[f.index as usize];
                     let key = self.first_triangle[tri.object as usize] + tri.triangle;
@@ -478,6 +558,38 @@ impl PixelShading<'_> {
             lod_dependent: lod,
             shadow_edge,
             shadowed,
+        }
+    }
+
+    /// Shades exact object `e` where the ray through screen point `p` meets it.
+    fn shade_exact(&self, e: &exact::Exact, p: DVec2) -> Shaded {
+        let Some(hit) = self.rays.hit(e, p) else {
+            return Shaded { color: self.frame.background, ..Default::default() };
+        };
+        let object = &self.frame.objects[e.object as usize];
+        let material = &self.scene.materials[object.material];
+        let normal = safe_normalize(normal_matrix(&e.model) * hit.hit.normal, DVec3::Y);
+        let view = safe_normalize(self.rays.eye - hit.position, normal);
+        let surfel = Surfel { position: hit.position, normal, view };
+        // No vertex colours on an exact surface: white, as on a mesh without them.
+        let white;
+        let material = if material.vertex_colors {
+            white = crate::scene::Material { diffuse: DVec3::ONE, ..material.clone() };
+            &white
+        } else {
+            material
+        };
+        let lights = &self.frame.lights;
+        let near = shading::near_edge(material, &surfel)
+            || lights.iter().any(|l| shading::near_discontinuity(l, material, &surfel));
+        // The true surface is its own face: a shadow terminator only where N.L is 0.
+        let (visible, shadow_edge) = self.shadows.visibility(lights, &surfel, normal, u32::MAX);
+        Shaded {
+            color: shading::shade(lights, &visible, self.frame.ambient, material, &surfel),
+            near_discontinuity: near,
+            lod_dependent: false,
+            shadow_edge,
+            shadowed: visible.iter().any(|&v| v < 1.0),
         }
     }
 

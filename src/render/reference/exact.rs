@@ -1,0 +1,107 @@
+//! Exact spheres and cylinders in the reference: each sample's view ray intersected with the
+//! true quadric in f64, in the quadric's own coordinates (so any transform is exact), and
+//! the shadow rays tested against the casting ones.
+
+use glam::{DMat4, DVec2, DVec3, DVec4};
+
+use crate::scene::quadric::Hit;
+use crate::scene::{FrameState, Quadric, Scene};
+
+/// An exact object of the frame, with what ray casting it needs.
+#[derive(Clone)]
+pub(super) struct Exact {
+    /// Its index in `FrameState::objects`.
+    pub object: u32,
+    pub quadric: Quadric,
+    pub model: DMat4,
+    /// World to the quadric's own coordinates.
+    to_local: DMat4,
+    /// The pixels it may cover: columns `x.0..x.1`, rows `y.0..y.1`.
+    pub x: (usize, usize),
+    pub y: (usize, usize),
+}
+
+/// Where a sample's ray meets an exact object: the hit in the quadric's coordinates, the
+/// world point and its depth (NDC z, 0 at the near plane).
+pub(super) struct ExactHit {
+    pub hit: Hit,
+    pub position: DVec3,
+    pub depth: f64,
+}
+
+/// The frame's exact objects. One whose transform cannot be inverted (a scale of zero on
+/// some axis) is left out: it has no volume to meet a ray, the same on the GPU.
+pub(super) fn exact_objects(
+    scene: &Scene,
+    frame: &FrameState,
+    view_proj: &DMat4,
+    size: (usize, usize),
+) -> Vec<Exact> {
+    let mut out = Vec::new();
+    for (i, object) in frame.objects.iter().enumerate() {
+        let Some(quadric) = scene.meshes[object.mesh].quadric else { continue };
+        let to_local = object.model.inverse();
+        if object.model.determinant() == 0.0 || !to_local.is_finite() {
+            continue;
+        }
+        let (x, y) = screen_bounds(quadric, &object.model, view_proj, size);
+        out.push(Exact { object: i as u32, quadric, model: object.model, to_local, x, y });
+    }
+    out
+}
+
+/// The pixels the quadric's box may cover: its corners' screen bounds widened by a pixel,
+/// or the whole image when a corner is not in front of the camera.
+fn screen_bounds(
+    quadric: Quadric,
+    model: &DMat4,
+    view_proj: &DMat4,
+    (w, h): (usize, usize),
+) -> ((usize, usize), (usize, usize)) {
+    let e = quadric.half_extent();
+    let (mut lo, mut hi) = (DVec2::INFINITY, DVec2::NEG_INFINITY);
+    for k in 0..8 {
+        let sign = |bit: usize| if k & bit == 0 { -1.0 } else { 1.0 };
+        let corner = DVec3::new(e.x * sign(1), e.y * sign(2), e.z * sign(4));
+        let clip: DVec4 = *view_proj * model.transform_point3(corner).extend(1.0);
+        if clip.w <= 0.0 || clip.z < 0.0 {
+            return ((0, w), (0, h));
+        }
+        let ndc = clip.truncate() / clip.w;
+        let s = DVec2::new((ndc.x + 1.0) * 0.5 * w as f64, (1.0 - ndc.y) * 0.5 * h as f64);
+        (lo, hi) = (lo.min(s), hi.max(s));
+    }
+    let clamp = |v: f64, n: usize| (v.max(0.0) as usize).min(n);
+    (
+        (clamp((lo.x - 1.0).floor(), w), clamp((hi.x + 1.0).ceil(), w)),
+        (clamp((lo.y - 1.0).floor(), h), clamp((hi.y + 1.0).ceil(), h)),
+    )
+}
+
+impl Exact {
+    /// The first hit of the ray from `eye` through world point `through` that lies between
+    /// the near and far planes: the front of the surface, or its inside where the near
+    /// plane cuts it or the camera is within it.
+    pub fn hit(&self, eye: DVec3, through: DVec3, view_proj: &DMat4) -> Option<ExactHit> {
+        let d = through - eye;
+        let origin = self.to_local.transform_point3(eye);
+        let direction = self.to_local.transform_vector3(d);
+        self.quadric.hits(origin, direction).into_iter().find_map(|hit| {
+            let position = eye + hit.t * d;
+            let clip = *view_proj * position.extend(1.0);
+            let depth = clip.z / clip.w;
+            (clip.w > 0.0 && (0.0..=1.0).contains(&depth)).then_some(ExactHit {
+                hit,
+                position,
+                depth,
+            })
+        })
+    }
+
+    /// Whether the segment `p + t l`, `t_min < t < t_max`, meets the surface.
+    pub fn blocks(&self, p: DVec3, l: DVec3, t_min: f64, t_max: f64) -> bool {
+        let origin = self.to_local.transform_point3(p);
+        let direction = self.to_local.transform_vector3(l);
+        self.quadric.hits(origin, direction).iter().any(|h| h.t > t_min && h.t < t_max)
+    }
+}

@@ -1,0 +1,203 @@
+//! Exact curved surfaces: spheres and cylinders drawn as the true quadric rather than a mesh
+//! (docs/shading-notes.md, "Exact spheres and cylinders"). The GPU ray-casts them in the
+//! fragment shader on a proxy box; the reference intersects the same surfaces in f64 here.
+
+use std::f64::consts::PI;
+
+use glam::{DVec2, DVec3};
+
+use super::mesh::Mesh;
+
+/// A quadric in its object's own coordinates, centred on the origin.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Quadric {
+    Sphere { radius: f64 },
+    /// Along +Y, from `-height / 2` to `height / 2`, with flat caps.
+    Cylinder { radius: f64, height: f64 },
+}
+
+/// Where a ray meets a quadric: its parameter, the unit outward normal and the texture
+/// coordinate there, all in the quadric's own coordinates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hit {
+    pub t: f64,
+    pub normal: DVec3,
+    pub uv: DVec2,
+}
+
+impl Quadric {
+    /// Half the extent of the box around it, along each local axis.
+    pub fn half_extent(&self) -> DVec3 {
+        match *self {
+            Quadric::Sphere { radius } => DVec3::splat(radius),
+            Quadric::Cylinder { radius, height } => DVec3::new(radius, height / 2.0, radius),
+        }
+    }
+
+    /// The proxy the rasterizer draws: the box around the quadric (so every pixel the
+    /// quadric covers is covered by the box), marked with the quadric it stands for.
+    pub fn proxy(&self) -> Mesh {
+        let h = self.half_extent();
+        let mut m = Mesh::cube(2.0);
+        for p in &mut m.positions {
+            *p = [p[0] * h.x as f32, p[1] * h.y as f32, p[2] * h.z as f32];
+        }
+        m.name = match self {
+            Quadric::Sphere { .. } => "exact sphere".into(),
+            Quadric::Cylinder { .. } => "exact cylinder".into(),
+        };
+        m.quadric = Some(*self);
+        m
+    }
+
+    /// The faceted mesh of the same surface at the default tessellation (what `paint`
+    /// colours: it needs vertices).
+    pub fn faceted(&self) -> Mesh {
+        match *self {
+            Quadric::Sphere { radius } => Mesh::sphere(radius, 32, 16),
+            Quadric::Cylinder { radius, height } => Mesh::cylinder(radius, height, 32),
+        }
+    }
+
+    /// The hits of the ray `origin + t * direction` with the surface, nearest first (at most
+    /// two: a ray through a convex surface enters once and leaves once). `direction` need not
+    /// be unit length.
+    pub fn hits(&self, origin: DVec3, direction: DVec3) -> Vec<Hit> {
+        let mut hits = match *self {
+            Quadric::Sphere { radius } => sphere_hits(radius, origin, direction),
+            Quadric::Cylinder { radius, height } => {
+                cylinder_hits(radius, height, origin, direction)
+            }
+        };
+        hits.sort_by(|a, b| a.t.total_cmp(&b.t));
+        hits
+    }
+}
+
+/// The roots of `a t^2 + 2 b t + c = 0`, smaller first, computed without cancellation.
+fn roots(a: f64, b: f64, c: f64) -> Option<(f64, f64)> {
+    let discriminant = b * b - a * c;
+    if a == 0.0 || discriminant < 0.0 || !discriminant.is_finite() {
+        return None;
+    }
+    let q = -(b + b.signum() * discriminant.sqrt());
+    if q == 0.0 {
+        return Some((0.0, 0.0));
+    }
+    let (t0, t1) = (q / a, c / q);
+    Some((t0.min(t1), t0.max(t1)))
+}
+
+/// A sphere's uv at unit normal `n`: that of [`Mesh::sphere`]'s vertices, u around +Y from
+/// -X towards +Z, v from the bottom pole (0) to the top (1).
+pub fn sphere_uv(n: DVec3) -> DVec2 {
+    let phi = n.z.atan2(-n.x).rem_euclid(2.0 * PI);
+    DVec2::new(phi / (2.0 * PI), 1.0 - n.y.clamp(-1.0, 1.0).acos() / PI)
+}
+
+fn sphere_hits(radius: f64, o: DVec3, d: DVec3) -> Vec<Hit> {
+    let Some((t0, t1)) = roots(d.dot(d), o.dot(d), o.dot(o) - radius * radius) else {
+        return Vec::new();
+    };
+    [t0, t1]
+        .into_iter()
+        .map(|t| {
+            let normal = ((o + t * d) / radius).normalize_or(DVec3::Y);
+            Hit { t, normal, uv: sphere_uv(normal) }
+        })
+        .collect()
+}
+
+fn cylinder_hits(radius: f64, height: f64, o: DVec3, d: DVec3) -> Vec<Hit> {
+    let h = height / 2.0;
+    let mut hits = Vec::new();
+    // The side: x^2 + z^2 = r^2 with |y| <= h.
+    let (o2, d2) = (DVec2::new(o.x, o.z), DVec2::new(d.x, d.z));
+    if let Some((t0, t1)) = roots(d2.dot(d2), o2.dot(d2), o2.dot(o2) - radius * radius) {
+        for t in [t0, t1] {
+            let p = o + t * d;
+            if p.y.abs() <= h {
+                let normal = DVec3::new(p.x, 0.0, p.z).normalize_or(DVec3::Z);
+                let u = normal.x.atan2(normal.z).rem_euclid(2.0 * PI) / (2.0 * PI);
+                hits.push(Hit { t, normal, uv: DVec2::new(u, (p.y + h) / height) });
+            }
+        }
+    }
+    // The caps: y = +-h with x^2 + z^2 <= r^2.
+    if d.y != 0.0 {
+        for (y, sign) in [(h, 1.0), (-h, -1.0)] {
+            let t = (y - o.y) / d.y;
+            let p = o + t * d;
+            if p.x * p.x + p.z * p.z <= radius * radius {
+                // u along +X; v along -Z on the top cap, +Z on the bottom (as the mesh's).
+                let uv = DVec2::new(0.5 + p.x / (2.0 * radius), 0.5 - sign * p.z / (2.0 * radius));
+                hits.push(Hit { t, normal: DVec3::Y * sign, uv });
+            }
+        }
+    }
+    hits
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_ray_through_the_centre_enters_and_leaves_at_the_radius() {
+        let s = Quadric::Sphere { radius: 2.0 };
+        let hits = s.hits(DVec3::new(0.0, 0.0, 10.0), DVec3::new(0.0, 0.0, -1.0));
+        assert_eq!(hits.len(), 2);
+        assert!((hits[0].t - 8.0).abs() < 1e-12 && (hits[1].t - 12.0).abs() < 1e-12);
+        assert!(hits[0].normal.abs_diff_eq(DVec3::Z, 1e-12));
+        // From inside, one hit behind (t < 0) and one ahead.
+        let hits = s.hits(DVec3::ZERO, DVec3::X);
+        assert!((hits[0].t + 2.0).abs() < 1e-12 && (hits[1].t - 2.0).abs() < 1e-12);
+        assert!(s.hits(DVec3::new(0.0, 2.5, 10.0), DVec3::NEG_Z).is_empty());
+    }
+
+    #[test]
+    fn the_sphere_uv_is_that_of_the_mesh_vertices() {
+        let m = Mesh::sphere(1.0, 8, 4);
+        for (p, uv) in m.positions.iter().zip(&m.uvs) {
+            let n = DVec3::from(p.map(f64::from)).normalize();
+            // Off the poles and the seam (u = 0 and u = 1 are the same point).
+            if n.y.abs() > 0.99 || uv[0] == 1.0 {
+                continue;
+            }
+            let got = sphere_uv(n);
+            assert!((got.x - uv[0] as f64).abs() < 1e-6, "{n} {got} {uv:?}");
+            assert!((got.y - uv[1] as f64).abs() < 1e-6, "{n} {got} {uv:?}");
+        }
+    }
+
+    #[test]
+    fn a_cylinder_is_hit_on_its_side_and_on_its_caps() {
+        let c = Quadric::Cylinder { radius: 1.0, height: 2.0 };
+        // Edge-on through the middle: the side twice.
+        let hits = c.hits(DVec3::new(0.0, 0.0, 5.0), DVec3::NEG_Z);
+        assert_eq!(hits.len(), 2);
+        assert!((hits[0].t - 4.0).abs() < 1e-12 && hits[0].normal.abs_diff_eq(DVec3::Z, 1e-12));
+        assert!((hits[0].uv.y - 0.5).abs() < 1e-12 && hits[0].uv.x.abs() < 1e-12);
+        // End-on down the axis: the top cap, then the bottom one.
+        let hits = c.hits(DVec3::new(0.2, 5.0, 0.0), DVec3::NEG_Y);
+        assert_eq!(hits.len(), 2);
+        assert!((hits[0].t - 4.0).abs() < 1e-12 && hits[0].normal == DVec3::Y);
+        assert!((hits[1].t - 6.0).abs() < 1e-12 && hits[1].normal == DVec3::NEG_Y);
+        assert!((hits[0].uv - DVec2::new(0.6, 0.5)).length() < 1e-12);
+        // Above the top, beside the axis: a miss.
+        assert!(c.hits(DVec3::new(0.0, 1.5, 5.0), DVec3::NEG_Z).is_empty());
+    }
+
+    #[test]
+    fn the_proxy_box_holds_the_surface() {
+        for q in [Quadric::Sphere { radius: 0.7 }, Quadric::Cylinder { radius: 0.3, height: 2.0 }] {
+            let proxy = q.proxy();
+            let h = q.half_extent();
+            let max = proxy.positions.iter().fold(DVec3::ZERO, |m, p| {
+                m.max(DVec3::from(p.map(f64::from)).abs())
+            });
+            assert!(max.abs_diff_eq(h, 1e-6), "{max} {h}");
+            assert_eq!(proxy.quadric, Some(q));
+        }
+    }
+}
