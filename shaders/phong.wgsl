@@ -366,11 +366,14 @@ fn phong_terms(light: Light, s: Surface, l: vec3<f32>) -> Terms {
     // (bands >= 2 for toon materials; the divisor is kept finite for the others.)
     let banded = clamp(floor(diffuse_factor * n) / select(1.0, n - 1.0, toon), 0.0, 1.0);
     t.direct = select(diffuse_factor, banded, toon) * light.diffuse * s.diffuse;
-    if (HAS_SPECULAR && n_dot_l > 0.0) {
+    // The gate at N.L > 0 is a select, not an `if`: with the `if`, lavapipe (Mesa 22.3)
+    // crashed drawing exact quadrics (fs_exact) in its queue thread.
+    if (HAS_SPECULAR) {
         let r = 2.0 * n_dot_l * s.normal - l;
         let specular_factor = phong_pow(clamp(dot(s.view, r), 0.0, 1.0), material.shininess);
-        t.direct += select(specular_factor, step(0.5, specular_factor), toon) * light.specular
+        let specular = select(specular_factor, step(0.5, specular_factor), toon) * light.specular
             * s.specular;
+        t.direct += select(vec3<f32>(0.0), specular, n_dot_l > 0.0);
     }
     return t;
 }
@@ -611,11 +614,14 @@ fn fs_textured_bits(in: TexturedOut, @builtin(front_facing) front_facing: bool) 
 // Exact spheres and cylinders (docs/shading-notes.md, "Exact spheres and cylinders"): the
 // rasterizer draws the box around the quadric, and each fragment casts the view ray through
 // its point on the box at the true surface (shaders/quadric.wgsl, appended by footlight),
-// writing the hit's depth. The box's position in the quadric's coordinates is sampled per
-// sample, so with MSAA every sample casts its own ray: the silhouette is resolved per sample.
+// writing the hit's depth. (Scenes with exact objects render at one sample a pixel so far.)
+//
+// lavapipe (Mesa 22.3) crashes in its queue thread on some forms of this stage (a ray from
+// the sample's screen position and the inverse projection; the hit point returned from
+// quadric_hit): the form here is the one every conformance scene runs with, on Vulkan and GL.
 struct ExactOut {
     @builtin(position) clip: vec4<f32>,
-    @location(0) @interpolate(perspective, sample) local: vec3<f32>,
+    @location(0) local: vec3<f32>,
 };
 
 @vertex

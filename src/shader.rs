@@ -84,9 +84,10 @@ fn fs_material_bits(in: VertexOut, @builtin(front_facing) front_facing: bool) ->
 ";
 
 /// The module a material's own shader is compiled in: its file first (so naga's line
-/// numbers are the file's), then the main shader, then the entry points that call it.
+/// numbers are the file's), then the main shader, then the entry points that call it, then
+/// footlight's own functions ([`with_library`]).
 pub fn material_module(material: &MaterialShader, main: &str) -> String {
-    format!("{}\n{main}\n{MATERIAL_ENTRIES}", material.text)
+    with_library(&format!("{}\n{main}\n{MATERIAL_ENTRIES}", material.text))
 }
 
 /// Checks a material's own shader (docs/shaders.md) against the main shader: it defines

@@ -377,12 +377,13 @@ pub(super) fn create_pipeline(
     key: &super::cache::PipelineKey,
 ) -> Result<Pipelines> {
     let path = &key.shader.path;
-    let main = with_library(&key.light_binding.specialize(&key.shader.text));
+    let main = key.light_binding.specialize(&key.shader.text);
     let exact = key.features.exact && key.material_shader.is_none();
     // Parsed and validated once, here (for errors with file, line and column); wgpu gets
-    // naga's module rather than the text, so it does not parse it again.
+    // naga's module rather than the text, so it does not parse it again. Both get
+    // footlight's own functions appended (`with_library`; `parse_material` appends them).
     let module = match &key.material_shader {
-        None => parse_wgsl(&main, path)?,
+        None => parse_wgsl(&with_library(&main), path)?,
         Some(material) => parse_material(material, &main, path)?,
     };
     let error_file = key.material_shader.as_ref().map_or(path.as_path(), |m| m.path.as_path());

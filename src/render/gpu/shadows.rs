@@ -116,11 +116,12 @@ impl ShadowMaps {
             label: Some("shadow pass layout"),
             entries: &[wgpu::BindGroupLayoutEntry {
                 binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX,
+                // The fragment stage of exact quadrics reads the view's eye.
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
                 ty: wgpu::BindingType::Buffer {
                     ty: wgpu::BufferBindingType::Uniform,
                     has_dynamic_offset: true,
-                    min_binding_size: wgpu::BufferSize::new(80),
+                    min_binding_size: wgpu::BufferSize::new(160),
                 },
                 count: None,
             }],
@@ -139,7 +140,7 @@ impl ShadowMaps {
                 resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
                     buffer: &pass_buffer,
                     offset: 0,
-                    size: wgpu::BufferSize::new(80),
+                    size: wgpu::BufferSize::new(160),
                 }),
             }],
         });
@@ -229,6 +230,11 @@ impl ShadowMaps {
             let at = i * PASS_STRIDE as usize;
             pass_bytes[at..at + 64].copy_from_slice(bytemuck::bytes_of(&raw.view_proj));
             pass_bytes[at + 64..at + 80].copy_from_slice(bytemuck::bytes_of(&view_eye(raw)));
+            let inverse = glam::Mat4::from_cols_array_2d(&raw.view_proj).as_dmat4().inverse();
+            let inverse = inverse.as_mat4().to_cols_array();
+            pass_bytes[at + 80..at + 144].copy_from_slice(bytemuck::cast_slice(&inverse));
+            let resolution = resolutions[i] as f32;
+            pass_bytes[at + 144..at + 148].copy_from_slice(bytemuck::bytes_of(&resolution));
         }
         queue.write_buffer(&self.pass_buffer, 0, &pass_bytes);
         for (i, resolution) in resolutions.iter().enumerate() {

@@ -164,7 +164,26 @@ struct Rays {
     size: DVec2,
 }
 
+/// How far from a sample (in pixels) the reference looks for a change in what its ray
+/// meets: far more than the GPU's f32 ray is off by, far less than a pixel.
+const GRAZING_PIXELS: f64 = 1.0 / 128.0;
+
 impl Rays {
+    /// Whether the rays a hair from screen point `p` meet `e` otherwise than the ray through
+    /// `p`: one misses where it hits (a silhouette the ray grazes), or meets it with another
+    /// normal (the rim between a cylinder's side and cap). There f32 may land on the other
+    /// side, so the sample counts as near a discontinuity (docs/accuracy.md).
+    fn grazing(&self, e: &exact::Exact, p: DVec2) -> bool {
+        let here = self.hit(e, p).map(|h| h.hit.normal);
+        [(1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)].iter().any(|&(dx, dy)| {
+            let there = self.hit(e, p + GRAZING_PIXELS * DVec2::new(dx, dy)).map(|h| h.hit.normal);
+            match (here, there) {
+                (Some(a), Some(b)) => a.dot(b) < 1.0 - 1e-3,
+                (a, b) => a.is_some() != b.is_some(),
+            }
+        })
+    }
+
     fn hit(&self, e: &exact::Exact, p: DVec2) -> Option<exact::ExactHit> {
         let ndc = DVec3::new(2.0 * p.x / self.size.x - 1.0, 1.0 - 2.0 * p.y / self.size.y, 0.0);
         e.hit(self.eye, self.inverse.project_point3(ndc), &self.view_proj)
@@ -522,8 +541,9 @@ impl PixelShading<'_> {
                 // shading of it does).
                 Some(f) if f.index as usize >= self.screen.len() => {
                     let e = &self.exact[f.index as usize - self.screen.len()];
-                    let s = self.shade_exact(e, corner + DVec2::new(ox, oy));
-                    near |= s.near_discontinuity;
+                    let point = corner + DVec2::new(ox, oy);
+                    let s = self.shade_exact(e, point);
+                    near |= s.near_discontinuity || self.rays.grazing(e, point);
                     shadow_edge |= s.shadow_edge;
                     shadowed |= s.shadowed;
                     (Coverage::Surface { object: e.object, triangle: 0 }, s.color)
