@@ -50,6 +50,7 @@ fn every_example_script_has_a_test_here() {
         names,
         [
             "attenuation",
+            "bench_exact",
             "bench_geometry",
             "bench_heavy",
             "bench_lights",
@@ -81,6 +82,11 @@ fn textured_renders() {
 #[test]
 fn shadows_renders() {
     renders("shadows");
+}
+
+#[test]
+fn bench_exact_renders() {
+    renders("bench_exact");
 }
 
 #[test]

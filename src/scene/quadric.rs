@@ -11,9 +11,14 @@ use super::mesh::Mesh;
 /// A quadric in its object's own coordinates, centred on the origin.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Quadric {
-    Sphere { radius: f64 },
+    Sphere {
+        radius: f64,
+    },
     /// Along +Y, from `-height / 2` to `height / 2`, with flat caps.
-    Cylinder { radius: f64, height: f64 },
+    Cylinder {
+        radius: f64,
+        height: f64,
+    },
 }
 
 /// Where a ray meets a quadric: its parameter, the unit outward normal and the texture
@@ -193,9 +198,10 @@ mod tests {
         for q in [Quadric::Sphere { radius: 0.7 }, Quadric::Cylinder { radius: 0.3, height: 2.0 }] {
             let proxy = q.proxy();
             let h = q.half_extent();
-            let max = proxy.positions.iter().fold(DVec3::ZERO, |m, p| {
-                m.max(DVec3::from(p.map(f64::from)).abs())
-            });
+            let max = proxy
+                .positions
+                .iter()
+                .fold(DVec3::ZERO, |m, p| m.max(DVec3::from(p.map(f64::from)).abs()));
             assert!(max.abs_diff_eq(h, 1e-6), "{max} {h}");
             assert_eq!(proxy.quadric, Some(q));
         }

@@ -170,11 +170,7 @@ impl Builder {
 
     /// Why an object of `mesh` cannot wear `material`, if it cannot: an exact sphere or
     /// cylinder with what it does not draw yet.
-    pub fn exact_material_error(
-        &self,
-        mesh: MeshId,
-        material: MaterialId,
-    ) -> Option<String> {
+    pub fn exact_material_error(&self, mesh: MeshId, material: MaterialId) -> Option<String> {
         self.scene.meshes[mesh].quadric?;
         let what = self.scene.materials[material].exact_limitation()?;
         Some(format!(

@@ -405,9 +405,13 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
         let radius = size(&mut o, "radius", 0.5)?;
         if exact(&mut o, &["segments", "rings"])? {
             let quadric = Quadric::Sphere { radius };
-            return primitive(&mut b.borrow_mut(), o, format!("exact sphere:{radius}"), None, || {
-                quadric.proxy()
-            });
+            return primitive(
+                &mut b.borrow_mut(),
+                o,
+                format!("exact sphere:{radius}"),
+                None,
+                || quadric.proxy(),
+            );
         }
         let segments = o.count("segments", 3, MAX_TESSELLATION)?.unwrap_or(32);
         let rings = o.count("rings", 2, MAX_TESSELLATION)?.unwrap_or(16);

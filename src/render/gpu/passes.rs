@@ -53,25 +53,32 @@ impl GpuRenderer {
             key.extend_from_slice(&self.uploaded_objects[i * stride..(i + 1) * stride]);
         }
         let (meshes, buffers) = (&self.meshes, &self.buffers);
-        self.shadows.record(&self.ctx.queue, encoder, &raws, &resolutions, key, |pass, pipelines| {
-            let mut current = None;
-            for &i in &casters {
-                let mesh = &meshes[frame.objects[i].mesh];
-                let kind = mesh.source.quadric.map(is_cylinder);
-                if kind != current {
-                    pass.set_pipeline(match (kind, &pipelines.exact) {
-                        (Some(cylinder), Some(exact)) => &exact[cylinder as usize],
-                        _ => &pipelines.mesh,
-                    });
-                    current = kind;
+        self.shadows.record(
+            &self.ctx.queue,
+            encoder,
+            &raws,
+            &resolutions,
+            key,
+            |pass, pipelines| {
+                let mut current = None;
+                for &i in &casters {
+                    let mesh = &meshes[frame.objects[i].mesh];
+                    let kind = mesh.source.quadric.map(is_cylinder);
+                    if kind != current {
+                        pass.set_pipeline(match (kind, &pipelines.exact) {
+                            (Some(cylinder), Some(exact)) => &exact[cylinder as usize],
+                            _ => &pipelines.mesh,
+                        });
+                        current = kind;
+                    }
+                    let offset = (i as u64 * buffers.object_stride) as u32;
+                    pass.set_bind_group(1, &buffers.object_bind_group, &[offset]);
+                    pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                    pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                    pass.draw_indexed(0..mesh.index_count, 0, 0..1);
                 }
-                let offset = (i as u64 * buffers.object_stride) as u32;
-                pass.set_bind_group(1, &buffers.object_bind_group, &[offset]);
-                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..mesh.index_count, 0, 0..1);
-            }
-        });
+            },
+        );
         self.shadow_views = (raws, resolutions);
     }
 

@@ -369,7 +369,6 @@ pub(super) struct Pipelines {
     pub exact: Option<[wgpu::RenderPipeline; 2]>,
 }
 
-
 /// Builds the pipelines from the key's WGSL (named by its path in errors).
 pub(super) fn create_pipeline(
     device: &wgpu::Device,
