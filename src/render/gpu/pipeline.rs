@@ -504,20 +504,8 @@ fn render_pipeline(
             compilation_options: Default::default(),
             buffers: if extras { &buffers[..] } else { &buffers[..1] },
         },
-        primitive: wgpu::PrimitiveState {
-            topology: wgpu::PrimitiveTopology::TriangleList,
-            front_face: wgpu::FrontFace::Ccw,
-            // No back-face culling (docs/shading-notes.md).
-            cull_mode: None,
-            ..Default::default()
-        },
-        depth_stencil: Some(wgpu::DepthStencilState {
-            format: DEPTH_FORMAT,
-            depth_write_enabled: Some(depth_write),
-            depth_compare: Some(compare),
-            stencil: Default::default(),
-            bias: Default::default(),
-        }),
+        primitive: both_faces(),
+        depth_stencil: Some(depth_state(depth_write, compare)),
         multisample: wgpu::MultisampleState { count: key.samples, ..Default::default() },
         fragment: (!depth_only).then(|| wgpu::FragmentState {
             module: shader.module,
@@ -565,19 +553,9 @@ fn exact_pipeline(
                 attributes: &VertexRaw::ATTRIBUTES,
             })],
         },
-        primitive: wgpu::PrimitiveState {
-            topology: wgpu::PrimitiveTopology::TriangleList,
-            // Both faces of the box: from inside it, only its back faces are in view.
-            cull_mode: None,
-            ..Default::default()
-        },
-        depth_stencil: Some(wgpu::DepthStencilState {
-            format: DEPTH_FORMAT,
-            depth_write_enabled: Some(true),
-            depth_compare: Some(wgpu::CompareFunction::Greater),
-            stencil: Default::default(),
-            bias: Default::default(),
-        }),
+        // Both faces of the box: from inside it, only its back faces are in view.
+        primitive: both_faces(),
+        depth_stencil: Some(depth_state(true, wgpu::CompareFunction::Greater)),
         multisample: wgpu::MultisampleState { count: key.samples, ..Default::default() },
         fragment: Some(wgpu::FragmentState {
             module: shader.module,
@@ -591,6 +569,28 @@ fn exact_pipeline(
         multiview_mask: None,
         cache: None,
     })
+}
+
+/// Triangle lists, counter-clockwise front faces, both faces drawn: no back-face culling
+/// (docs/shading-notes.md), and shadows cast by both faces, as in the reference.
+fn both_faces() -> wgpu::PrimitiveState {
+    wgpu::PrimitiveState {
+        topology: wgpu::PrimitiveTopology::TriangleList,
+        front_face: wgpu::FrontFace::Ccw,
+        cull_mode: None,
+        ..Default::default()
+    }
+}
+
+/// The depth buffer's test (reverse Z: nearer is greater), writing depth when `write`.
+fn depth_state(write: bool, compare: wgpu::CompareFunction) -> wgpu::DepthStencilState {
+    wgpu::DepthStencilState {
+        format: DEPTH_FORMAT,
+        depth_write_enabled: Some(write),
+        depth_compare: Some(compare),
+        stencil: Default::default(),
+        bias: Default::default(),
+    }
 }
 
 /// The shadow-map pass's shader (shaders/shadow.wgsl); not user-editable.
@@ -630,19 +630,9 @@ pub(super) fn create_shadow_pipeline(
                     attributes: &VertexRaw::ATTRIBUTES[..1],
                 })],
             },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                // Both faces cast, as in the reference.
-                cull_mode: None,
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Greater),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
+            // Both faces cast, as in the reference.
+            primitive: both_faces(),
+            depth_stencil: Some(depth_state(true, wgpu::CompareFunction::Greater)),
             multisample: Default::default(),
             fragment: exact.map(|_| wgpu::FragmentState {
                 module: &module,
