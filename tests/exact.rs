@@ -163,3 +163,22 @@ fn the_gpu_refuses_exact_objects_with_msaa_at_the_object() {
     let reference = ReferenceRenderer::render(&scene, &scene.frame(0).unwrap());
     assert!(reference.coverage.iter().any(|c| matches!(c, Coverage::Surface { .. })));
 }
+
+#[test]
+fn a_main_shader_without_the_exact_stages_is_an_error_naming_it() {
+    let Some(ctx) = common::gpu("a_main_shader_without_the_exact_stages_is_an_error_naming_it")
+    else {
+        return;
+    };
+    let project = TestProject::new();
+    let scene = project.load("s.rhai", &format!("{HEADER}sphere(#{{ exact: true }});\n")).unwrap();
+    // A user's copy of the main shader from before exact quadrics: no fs_exact.
+    let text = footlight::shader::BUILTIN_SHADER.replace("fn fs_exact(", "fn fs_exact_old(");
+    let path = project.write("old.wgsl", &text);
+    let shader = ShaderSource { text, path };
+    let Err(e) = GpuRenderer::new(ctx, &scene, &shader) else {
+        panic!("a shader without fs_exact cannot draw exact spheres");
+    };
+    let message = e.to_string();
+    assert!(message.contains("old.wgsl") && message.contains("fs_exact"), "{message}");
+}

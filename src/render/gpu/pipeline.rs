@@ -409,8 +409,8 @@ pub(super) fn create_pipeline(
         return Err(Error::located(
             SourceLoc::file_only(path.as_path()),
             "the scene has exact spheres or cylinders, and this shader has no vs_exact, \
-             fs_exact and fs_exact_bits to draw them: copy them from footlight's phong.wgsl \
-             (`footlight shader`), or leave out `exact`",
+             fs_exact and fs_exact_bits to draw them: copy them (and the Object fields \
+             to_local and quadric) from footlight's shaders/phong.wgsl, or leave out `exact`",
         ));
     }
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
