@@ -66,16 +66,44 @@ impl Quadric {
 
     /// The hits of the ray `origin + t * direction` with the surface, nearest first (at most
     /// two: a ray through a convex surface enters once and leaves once). `direction` need not
-    /// be unit length.
-    pub fn hits(&self, origin: DVec3, direction: DVec3) -> Vec<Hit> {
+    /// be unit length. No allocation: the reference calls this for every sample.
+    pub fn hits(&self, origin: DVec3, direction: DVec3) -> Hits {
         let mut hits = match *self {
             Quadric::Sphere { radius } => sphere_hits(radius, origin, direction),
             Quadric::Cylinder { radius, height } => {
                 cylinder_hits(radius, height, origin, direction)
             }
         };
-        hits.sort_by(|a, b| a.t.total_cmp(&b.t));
+        hits.hits[..hits.len].sort_by(|a, b| a.t.total_cmp(&b.t));
         hits
+    }
+}
+
+/// The hits of one ray, at most four candidates (a cylinder's side twice and its caps; a
+/// ray through its rim meets both), read as a slice.
+#[derive(Clone, Copy, Debug)]
+pub struct Hits {
+    hits: [Hit; 4],
+    len: usize,
+}
+
+impl Hits {
+    fn new() -> Self {
+        let none = Hit { t: 0.0, normal: DVec3::ZERO, uv: DVec2::ZERO };
+        Hits { hits: [none; 4], len: 0 }
+    }
+
+    fn push(&mut self, hit: Hit) {
+        self.hits[self.len] = hit;
+        self.len += 1;
+    }
+}
+
+impl std::ops::Deref for Hits {
+    type Target = [Hit];
+
+    fn deref(&self) -> &[Hit] {
+        &self.hits[..self.len]
     }
 }
 
@@ -100,22 +128,20 @@ pub fn sphere_uv(n: DVec3) -> DVec2 {
     DVec2::new(phi / (2.0 * PI), 1.0 - n.y.clamp(-1.0, 1.0).acos() / PI)
 }
 
-fn sphere_hits(radius: f64, o: DVec3, d: DVec3) -> Vec<Hit> {
-    let Some((t0, t1)) = roots(d.dot(d), o.dot(d), o.dot(o) - radius * radius) else {
-        return Vec::new();
-    };
-    [t0, t1]
-        .into_iter()
-        .map(|t| {
+fn sphere_hits(radius: f64, o: DVec3, d: DVec3) -> Hits {
+    let mut hits = Hits::new();
+    if let Some((t0, t1)) = roots(d.dot(d), o.dot(d), o.dot(o) - radius * radius) {
+        for t in [t0, t1] {
             let normal = ((o + t * d) / radius).normalize_or(DVec3::Y);
-            Hit { t, normal, uv: sphere_uv(normal) }
-        })
-        .collect()
+            hits.push(Hit { t, normal, uv: sphere_uv(normal) });
+        }
+    }
+    hits
 }
 
-fn cylinder_hits(radius: f64, height: f64, o: DVec3, d: DVec3) -> Vec<Hit> {
+fn cylinder_hits(radius: f64, height: f64, o: DVec3, d: DVec3) -> Hits {
     let h = height / 2.0;
-    let mut hits = Vec::new();
+    let mut hits = Hits::new();
     // The side: x^2 + z^2 = r^2 with |y| <= h.
     let (o2, d2) = (DVec2::new(o.x, o.z), DVec2::new(d.x, d.z));
     if let Some((t0, t1)) = roots(d2.dot(d2), o2.dot(d2), o2.dot(o2) - radius * radius) {

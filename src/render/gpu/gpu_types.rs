@@ -155,6 +155,13 @@ impl ObjectRaw {
     /// `model` made camera-relative: the eye's translation is removed in f64, so large world
     /// coordinates never meet the GPU's f32.
     pub fn from_model(model: &DMat4, eye: DVec3) -> Self {
+        Self::from_object(model, eye, None)
+    }
+
+    /// [`ObjectRaw::from_model`] for an object that may be an exact quadric, whose inverse
+    /// is taken in f64 from the camera-relative model, so the ray's origin (the eye) is
+    /// exact; left zero (the quadric draws nothing) where the model cannot be inverted.
+    pub fn from_object(model: &DMat4, eye: DVec3, quadric: Option<Quadric>) -> Self {
         let relative = DMat4::from_translation(-eye) * *model;
         let n = normal_matrix(model);
         // Normals are normalized in the shader; scaling the matrix to unit size keeps the
@@ -162,25 +169,19 @@ impl ObjectRaw {
         let largest = n.to_cols_array().iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let n = if largest > 0.0 { n * (1.0 / largest) } else { DMat3::ZERO };
         let col = |c: DVec3| [c.x as f32, c.y as f32, c.z as f32, 0.0];
-        ObjectRaw {
+        let mut raw = ObjectRaw {
             model: relative.as_mat4().to_cols_array_2d(),
             normal_matrix: [col(n.x_axis), col(n.y_axis), col(n.z_axis)],
             to_local: [[0.0; 4]; 4],
             quadric: [0.0; 4],
-        }
-    }
-
-    /// [`ObjectRaw::from_model`] for an object that may be an exact quadric. Its inverse is
-    /// taken in f64 from the camera-relative model, so the ray's origin (the eye) is exact.
-    pub fn from_object(model: &DMat4, eye: DVec3, quadric: Option<Quadric>) -> Self {
-        let mut raw = Self::from_model(model, eye);
-        let Some(q) = quadric else { return raw };
-        let relative = DMat4::from_translation(-eye) * *model;
-        let inverse = relative.inverse();
-        if relative.determinant() != 0.0 && inverse.is_finite() {
-            raw.to_local = inverse.as_mat4().to_cols_array_2d();
-            let h = q.half_extent();
-            raw.quadric = [h.x as f32, h.y as f32, 0.0, 0.0];
+        };
+        if let Some(q) = quadric {
+            let inverse = relative.inverse();
+            if relative.determinant() != 0.0 && inverse.is_finite() {
+                raw.to_local = inverse.as_mat4().to_cols_array_2d();
+                let h = q.half_extent();
+                raw.quadric = [h.x as f32, h.y as f32, 0.0, 0.0];
+            }
         }
         raw
     }

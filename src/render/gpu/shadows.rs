@@ -229,8 +229,9 @@ impl ShadowMaps {
         for (i, raw) in raws.iter().enumerate() {
             let at = i * PASS_STRIDE as usize;
             pass_bytes[at..at + 64].copy_from_slice(bytemuck::bytes_of(&raw.view_proj));
-            pass_bytes[at + 64..at + 80].copy_from_slice(bytemuck::bytes_of(&view_eye(raw)));
             let inverse = glam::Mat4::from_cols_array_2d(&raw.view_proj).as_dmat4().inverse();
+            let eye = view_eye(&inverse, raw.perspective > 0.5);
+            pass_bytes[at + 64..at + 80].copy_from_slice(bytemuck::bytes_of(&eye));
             let inverse = inverse.as_mat4().to_cols_array();
             pass_bytes[at + 80..at + 144].copy_from_slice(bytemuck::cast_slice(&inverse));
             let resolution = resolutions[i] as f32;
@@ -251,12 +252,11 @@ impl ShadowMaps {
 
 /// Where a view looks from, camera-relative, for the rays of exact quadrics: its centre of
 /// projection (w = 1), or for an orthographic view the unit direction its depth falls
-/// along, away from the light (w = 0). Taken from the matrix the GPU uses: the point that
-/// projects to clip (0, 0, 1, 0).
-fn view_eye(raw: &ShadowViewRaw) -> [f32; 4] {
-    let m = glam::Mat4::from_cols_array_2d(&raw.view_proj).as_dmat4();
-    let q = m.inverse() * glam::DVec4::Z;
-    if raw.perspective > 0.5 && q.w != 0.0 {
+/// along, away from the light (w = 0). Taken from the inverse of the matrix the GPU uses:
+/// the point that projects to clip (0, 0, 1, 0).
+fn view_eye(inverse: &DMat4, perspective: bool) -> [f32; 4] {
+    let q = *inverse * glam::DVec4::Z;
+    if perspective && q.w != 0.0 {
         (q.truncate() / q.w).extend(1.0).as_vec4().to_array()
     } else {
         (-q.truncate().normalize_or_zero()).extend(0.0).as_vec4().to_array()

@@ -86,7 +86,7 @@ impl Exact {
         let d = through - eye;
         let origin = self.to_local.transform_point3(eye);
         let direction = self.to_local.transform_vector3(d);
-        self.quadric.hits(origin, direction).into_iter().find_map(|hit| {
+        self.quadric.hits(origin, direction).iter().find_map(|&hit| {
             let position = eye + hit.t * d;
             let clip = *view_proj * position.extend(1.0);
             let depth = clip.z / clip.w;
