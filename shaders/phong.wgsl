@@ -504,6 +504,21 @@ fn shade(in: VertexOut, front_facing: bool) -> vec3<f32> {
 
 // The surface point a fragment shows.
 fn surface_of(in: VertexOut, front_facing: bool) -> Surface {
+    var s = unmapped_surface(in, front_facing);
+    let at = map_coordinates(in.uv);
+    if (HAS_DIFFUSE_MAPS) {
+        let diffuse_texel = textureSample(diffuse_map, map_sampler, at).rgb;
+        s.diffuse *= diffuse_texel;
+        s.ambient *= diffuse_texel;
+    }
+    if (HAS_SPECULAR_MAPS) {
+        s.specular *= textureSample(specular_map, map_sampler, at).rgb;
+    }
+    return s;
+}
+
+// The surface point a fragment shows, with the material's colours before its maps.
+fn unmapped_surface(in: VertexOut, front_facing: bool) -> Surface {
     // The face normal, for where the interpolated normal vanishes (normals n and -n on one
     // triangle, zero normals): it points to the viewer on front (counter-clockwise) faces.
     let face = cross(safe_normalize(dpdy(in.position), vec3<f32>(0.0)),
@@ -519,20 +534,16 @@ fn surface_of(in: VertexOut, front_facing: bool) -> Surface {
     s.diffuse = select(material.diffuse, in.color, (material.flags & VERTEX_COLORS) != 0u);
     s.ambient = material.ambient;
     s.specular = material.specular;
-    // uv has v up (OBJ); texture rows run down from the top of the image.
-    let st = in.uv * material.uv_scale + material.uv_offset;
-    let at = vec2<f32>(st.x, 1.0 - st.y);
-    if (HAS_DIFFUSE_MAPS) {
-        let diffuse_texel = textureSample(diffuse_map, map_sampler, at).rgb;
-        s.diffuse *= diffuse_texel;
-        s.ambient *= diffuse_texel;
-    }
-    if (HAS_SPECULAR_MAPS) {
-        s.specular *= textureSample(specular_map, map_sampler, at).rgb;
-    }
     s.pixel = in.clip.xy;
     s.time = frame.time;
     return s;
+}
+
+// Where the maps are read for uv: the material's uv transform, and v flipped (uv has v up,
+// as OBJ; texture rows run down from the top of the image).
+fn map_coordinates(uv: vec2<f32>) -> vec2<f32> {
+    let st = uv * material.uv_scale + material.uv_offset;
+    return vec2<f32>(st.x, 1.0 - st.y);
 }
 
 // The scene's ambient term and every light's contribution at `s`, with the surface's
@@ -621,7 +632,9 @@ fn fs_textured_bits(in: TexturedOut, @builtin(front_facing) front_facing: bool) 
 // quadric_hit): the form here is the one every conformance scene runs with, on Vulkan and GL.
 struct ExactOut {
     @builtin(position) clip: vec4<f32>,
-    @location(0) local: vec3<f32>,
+    // The box's point in the quadric's coordinates, and its clip w, at the pixel's centre.
+    @location(0) @interpolate(perspective, center) local: vec3<f32>,
+    @location(1) @interpolate(perspective, center) w: f32,
 };
 
 @vertex
@@ -629,24 +642,70 @@ fn vs_exact(v: VertexIn) -> ExactOut {
     var out: ExactOut;
     out.clip = frame.view_proj * (object.model * vec4<f32>(v.position, 1.0));
     out.local = v.position;
+    out.w = out.clip.w;
     return out;
 }
 
-// The shaded hit, its depth, and whether the ray met the surface at all.
-struct ExactShaded {
-    color: vec3<f32>,
+// Samples a pixel of the exact pipelines: 1, or 4 (MSAA).
+override EXACT_SAMPLES: u32 = 1u;
+
+// Where sample `k` lies from the pixel's centre: the standard 4x positions (Vulkan's, which
+// llvmpipe reports on Vulkan and GL alike; the reference's), or the centre. Reading the
+// sample index here also makes the stage run once per sample (sample-rate shading).
+fn exact_sample_offset(k: u32) -> vec2<f32> {
+    let i = k & 3u;
+    let four = vec2<f32>(vec4<f32>(-0.125, 0.375, -0.375, 0.125)[i],
+                         vec4<f32>(-0.375, -0.125, 0.125, 0.375)[i]);
+    return select(vec2<f32>(0.0), four, EXACT_SAMPLES == 4u);
+}
+
+// The box's point on the ray through the fragment's sample (its centre without MSAA), and
+// its screen derivatives. local / w and 1 / w are affine in screen space, so they
+// extrapolate exactly from the centre, where they are interpolated, to the sample: nothing
+// is left to where a driver interpolates in a sample-rate stage (llvmpipe's own per-sample
+// interpolation was off by up to 0.4 px), and perspective interpolation keeps them right
+// where the near plane clips the box (noperspective varyings did not). lavapipe (Mesa
+// 22.3) crashes on other arrangements of the same arithmetic (the eye inside the
+// derivatives): keep this one.
+struct ExactPoint {
+    local: vec3<f32>,
+    dx: vec3<f32>,
+    dy: vec3<f32>,
+};
+
+fn exact_point(in: ExactOut, sample: u32) -> ExactPoint {
+    let offset = exact_sample_offset(sample);
+    let local_w = in.local / in.w;
+    let inv_w = 1.0 / in.w;
+    let lw_dx = dpdx(local_w);
+    let lw_dy = dpdy(local_w);
+    let iw_dx = dpdx(inv_w);
+    let iw_dy = dpdy(inv_w);
+    let lw = local_w + lw_dx * offset.x + lw_dy * offset.y;
+    let iw = inv_w + iw_dx * offset.x + iw_dy * offset.y;
+    var p: ExactPoint;
+    p.local = lw / iw;
+    p.dx = (lw_dx - p.local * iw_dx) / iw;
+    p.dy = (lw_dy - p.local * iw_dy) / iw;
+    return p;
+}
+
+// The surface point an exact fragment shows, its depth, and whether the ray met the surface.
+struct ExactSurface {
+    surface: Surface,
     depth: f32,
     hit: bool,
 };
 
-fn exact_shaded(in: ExactOut) -> ExactShaded {
+fn exact_surface(in: ExactOut, sample: u32) -> ExactSurface {
     // The eye is the camera-relative origin. The ray starts on the box, near the surface,
     // so its parameters stay small in f32 however far the camera is.
     let eye = (object.to_local * vec4<f32>(0.0, 0.0, 0.0, 1.0)).xyz;
-    let direction = in.local - eye;
+    let point = exact_point(in, sample);
+    let direction = point.local - eye;
     let to_clip = frame.view_proj * object.model;
-    let hit = quadric_hit(EXACT_CYLINDER, object.quadric.xy, in.local, direction, to_clip);
-    let local = in.local + hit.t * direction;
+    let hit = quadric_hit(EXACT_CYLINDER, object.quadric.xy, point.local, direction, to_clip);
+    let local = point.local + hit.t * direction;
     let world = object.model * vec4<f32>(local, 1.0);
     var full: VertexOut;
     full.clip = vec4<f32>(in.clip.xy, 0.0, 1.0);
@@ -655,12 +714,39 @@ fn exact_shaded(in: ExactOut) -> ExactShaded {
     full.uv = hit.uv;
     full.color = vec3<f32>(1.0);
     full.local = local;
+    var s = unmapped_surface(full, true);
+    // The maps, at the level of detail of the true footprint: the ray's screen derivatives
+    // (the box's point is the ray's, moving in the box's plane) carried to the surface
+    // (docs/shading-notes.md, "Exact spheres and cylinders").
+    if (HAS_DIFFUSE_MAPS | HAS_SPECULAR_MAPS) {
+        let gradient = quadric_uv_gradient(EXACT_CYLINDER, object.quadric.xy, local, hit.normal,
+                                           direction, 1.0 + hit.t, point.dx, point.dy);
+        let at = map_coordinates(hit.uv);
+        let scale = material.uv_scale * vec2<f32>(1.0, -1.0);
+        let dx = gradient.xy * scale;
+        let dy = gradient.zw * scale;
+        if (HAS_DIFFUSE_MAPS) {
+            let diffuse_texel = textureSampleGrad(diffuse_map, map_sampler, at, dx, dy).rgb;
+            s.diffuse *= diffuse_texel;
+            s.ambient *= diffuse_texel;
+        }
+        if (HAS_SPECULAR_MAPS) {
+            s.specular *= textureSampleGrad(specular_map, map_sampler, at, dx, dy).rgb;
+        }
+    }
     let clip = frame.view_proj * world;
-    var out: ExactShaded;
-    out.color = shade(full, true);
+    var out: ExactSurface;
+    out.surface = s;
     out.depth = clamp(clip.z / clip.w, 0.0, 1.0);
     out.hit = hit.hit & (object.quadric.x > 0.0);
     return out;
+}
+
+// The shaded hit (with toon shading's edge, as `shade`).
+fn exact_color(s: Surface) -> vec3<f32> {
+    let color = light_surface(s);
+    let edge = HAS_TOON & (material.bands > 0.0) & (dot(s.normal, s.view) < material.edge);
+    return select(color, color * material.edge_color, edge);
 }
 
 struct ExactFragment {
@@ -669,12 +755,12 @@ struct ExactFragment {
 };
 
 @fragment
-fn fs_exact(in: ExactOut) -> ExactFragment {
-    let s = exact_shaded(in);
-    if (!s.hit) {
+fn fs_exact(in: ExactOut, @builtin(sample_index) sample: u32) -> ExactFragment {
+    let e = exact_surface(in, sample);
+    if (!e.hit) {
         discard;
     }
-    return ExactFragment(vec4<f32>(s.color, 1.0), s.depth);
+    return ExactFragment(vec4<f32>(exact_color(e.surface), 1.0), e.depth);
 }
 
 struct ExactBitsFragment {
@@ -683,10 +769,10 @@ struct ExactBitsFragment {
 };
 
 @fragment
-fn fs_exact_bits(in: ExactOut) -> ExactBitsFragment {
-    let s = exact_shaded(in);
-    if (!s.hit) {
+fn fs_exact_bits(in: ExactOut, @builtin(sample_index) sample: u32) -> ExactBitsFragment {
+    let e = exact_surface(in, sample);
+    if (!e.hit) {
         discard;
     }
-    return ExactBitsFragment(bitcast<vec4<u32>>(vec4<f32>(s.color, 1.0)), s.depth);
+    return ExactBitsFragment(bitcast<vec4<u32>>(vec4<f32>(exact_color(e.surface), 1.0)), e.depth);
 }

@@ -102,3 +102,32 @@ fn quadric_hit(cylinder: bool, size: vec2<f32>, origin: vec3<f32>, direction: ve
     }
     return best;
 }
+
+// The screen derivatives of the uv at the hit `p` (unit normal `normal`) of the ray
+// `eye + t_eye * direction`, for ray directions that change by `dd_dx` and `dd_dy` from one
+// pixel to the next: the ray differential carried to the surface's tangent plane, then
+// through the uv map's own derivatives. (du/dx, dv/dx, du/dy, dv/dy): finite, and large where
+// the map is singular (a sphere's poles) or the ray grazes the surface.
+fn quadric_uv_gradient(cylinder: bool, size: vec2<f32>, p: vec3<f32>, normal: vec3<f32>,
+                       direction: vec3<f32>, t_eye: f32, dd_dx: vec3<f32>,
+                       dd_dy: vec3<f32>) -> vec4<f32> {
+    let facing = dot(direction, normal);
+    let safe_facing = select(facing, select(-1e-20, 1e-20, facing >= 0.0), abs(facing) < 1e-20);
+    let dp_dx = t_eye * (dd_dx - (dot(dd_dx, normal) / safe_facing) * direction);
+    let dp_dy = t_eye * (dd_dy - (dot(dd_dy, normal) / safe_facing) * direction);
+    let g = vec4<f32>(quadric_duv(cylinder, size, p, normal, dp_dx),
+                      quadric_duv(cylinder, size, p, normal, dp_dy));
+    return clamp(g, vec4<f32>(-1e18), vec4<f32>(1e18));
+}
+
+// How the uv changes for a step `dp` along the surface at `p`.
+fn quadric_duv(cylinder: bool, size: vec2<f32>, p: vec3<f32>, normal: vec3<f32>,
+               dp: vec3<f32>) -> vec2<f32> {
+    let ring2 = max(p.x * p.x + p.z * p.z, 1e-30);
+    // u around +Y is the same angle's on the sphere and on the cylinder's side.
+    let du_around = (p.z * dp.x - p.x * dp.z) / (2.0 * QUADRIC_PI * ring2);
+    let sphere = vec2<f32>(du_around, dp.y / (QUADRIC_PI * sqrt(ring2)));
+    let side = vec2<f32>(du_around, dp.y / (2.0 * size.y));
+    let cap = vec2<f32>(dp.x, -normal.y * dp.z) / (2.0 * size.x);
+    return select(sphere, select(side, cap, abs(normal.y) > 0.5), cylinder);
+}

@@ -83,11 +83,35 @@ fn fs_material_bits(in: VertexOut, @builtin(front_facing) front_facing: bool) ->
 }
 ";
 
+/// The same for exact spheres and cylinders wearing the material, added where the main
+/// shader has their `exact_surface` (docs/shaders.md).
+const MATERIAL_EXACT_ENTRIES: &str = "
+@fragment
+fn fs_exact_material(in: ExactOut, @builtin(sample_index) sample: u32) -> ExactFragment {
+    let e = exact_surface(in, sample);
+    if (!e.hit) {
+        discard;
+    }
+    return ExactFragment(vec4<f32>(finite_or_zero(shade_material(e.surface)), 1.0), e.depth);
+}
+
+@fragment
+fn fs_exact_material_bits(in: ExactOut, @builtin(sample_index) sample: u32) -> ExactBitsFragment {
+    let e = exact_surface(in, sample);
+    if (!e.hit) {
+        discard;
+    }
+    let color = finite_or_zero(shade_material(e.surface));
+    return ExactBitsFragment(bitcast<vec4<u32>>(vec4<f32>(color, 1.0)), e.depth);
+}
+";
+
 /// The module a material's own shader is compiled in: its file first (so naga's line
 /// numbers are the file's), then the main shader, then the entry points that call it, then
 /// footlight's own functions ([`with_library`]).
 pub fn material_module(material: &MaterialShader, main: &str) -> String {
-    with_library(&format!("{}\n{main}\n{MATERIAL_ENTRIES}", material.text))
+    let exact = if main.contains("fn exact_surface") { MATERIAL_EXACT_ENTRIES } else { "" };
+    with_library(&format!("{}\n{main}\n{MATERIAL_ENTRIES}{exact}", material.text))
 }
 
 /// Checks a material's own shader (docs/shaders.md) against the main shader: it defines

@@ -55,16 +55,7 @@ fn exact_is_an_option_of_spheres_and_cylinders_and_bad_uses_name_their_line() {
         ("sphere(#{ exact: true, rings: 8 });", "`rings` tessellates a mesh"),
         ("cylinder(#{ exact: true, segments: 8 });", "`segments` tessellates a mesh"),
         ("sphere(#{ exact: 1 });", "`exact`"),
-        (
-            "sphere(#{ exact: true, material: material(#{ diffuse_map: \"t.png\" }) });",
-            "cannot wear a material with maps",
-        ),
-        (
-            "let s = sphere(#{ exact: true });\ns.material = material(#{ diffuse_map: \"t.png\" });",
-            "cannot wear a material with maps",
-        ),
     ];
-    image::RgbImage::new(2, 2).save(project.path("t.png")).unwrap();
     for (line, expected) in cases {
         let source = format!("{HEADER}{line}\n");
         let (at, _, message) = project.script_error(&source, &ScriptLimits::default());
@@ -73,11 +64,12 @@ fn exact_is_an_option_of_spheres_and_cylinders_and_bad_uses_name_their_line() {
     }
 }
 
-/// Whether the ray from `eye` through pixel centre `(x, y)` passes within `radius` of
-/// `centre`: the true coverage of a sphere, from the camera's geometry alone.
+/// How far (in scene units) the ray from `eye` through screen point `(x, y)` passes outside
+/// a sphere of `radius` around `centre` (negative inside): the true coverage of a sphere,
+/// from the camera's geometry alone.
 fn covers(
-    x: u32,
-    y: u32,
+    x: f64,
+    y: f64,
     size: (u32, u32),
     fov_y: f64,
     eye: DVec3,
@@ -86,7 +78,7 @@ fn covers(
 ) -> f64 {
     let (w, h) = (size.0 as f64, size.1 as f64);
     let tan = (fov_y.to_radians() / 2.0).tan();
-    let ndc = DVec2::new(2.0 * (x as f64 + 0.5) / w - 1.0, 1.0 - 2.0 * (y as f64 + 0.5) / h);
+    let ndc = DVec2::new(2.0 * x / w - 1.0, 1.0 - 2.0 * y / h);
     // The camera looks down -Z from `eye`.
     let d = DVec3::new(ndc.x * tan * w / h, ndc.y * tan, -1.0).normalize();
     let to_centre = centre - eye;
@@ -109,7 +101,8 @@ fn the_reference_silhouette_of_an_exact_sphere_is_the_true_one_and_a_mesh_misses
         let mut checked = 0;
         for y in 0..image.height {
             for x in 0..image.width {
-                let margin = covers(x, y, (96, 64), 40.0, DVec3::new(0.0, 0.0, 4.0), centre, 1.1);
+                let (px, py) = (x as f64 + 0.5, y as f64 + 0.5);
+                let margin = covers(px, py, (96, 64), 40.0, DVec3::new(0.0, 0.0, 4.0), centre, 1.1);
                 if margin.abs() < 1e-9 {
                     continue; // on the silhouette to within rounding: either answer is right
                 }
@@ -144,24 +137,69 @@ fn an_exact_sphere_scaled_to_zero_on_an_axis_draws_nothing_on_either_renderer() 
 }
 
 #[test]
-fn the_gpu_refuses_exact_objects_with_msaa_at_the_object() {
-    let Some(ctx) = common::gpu("the_gpu_refuses_exact_objects_with_msaa_at_the_object") else {
-        return;
-    };
+fn with_msaa_each_sample_of_an_exact_sphere_is_covered_as_its_own_ray_says() {
+    let Some(ctx) = common::gpu("with_msaa_each_sample_of_an_exact_sphere") else { return };
+    // A white sphere lit by the scene ambient alone on black, in linear encoding: a pixel's
+    // value is the share of its 4 samples the sphere covers (k / 4 is exact in f16).
     let project = TestProject::new();
+    let source = "settings(#{ width: 96, height: 64, samples: 4, encoding: \"linear\", \
+                  ambient: rgb(1, 1, 1), background: rgb(0, 0, 0) });\n\
+                  camera(#{ position: vec3(0.0, 0.0, 4.0), target: vec3(0.0, 0.0, 0.0), fov: 40.0 });\n\
+                  sphere(#{ radius: 1.1, exact: true, position: vec3(0.3, -0.2, 0.0), \
+                  material: material(#{ ambient: rgb(1, 1, 1), diffuse: rgb(0, 0, 0), \
+                  specular: rgb(0, 0, 0) }) });\n";
+    let scene = project.load("msaa.rhai", source).unwrap();
+    let image = common::render_frame(ctx, &scene, 0);
+    // The standard 4x sample positions.
+    let offsets = [(0.375, 0.125), (0.875, 0.375), (0.125, 0.625), (0.625, 0.875)];
+    let (eye, centre) = (DVec3::new(0.0, 0.0, 4.0), DVec3::new(0.3, -0.2, 0.0));
+    let (mut partial, mut wrong) = (0, Vec::new());
+    for y in 0..64u32 {
+        for x in 0..96u32 {
+            let margins: Vec<f64> = offsets
+                .iter()
+                .map(|&(ox, oy)| covers(x as f64 + ox, y as f64 + oy, (96, 64), 40.0, eye, centre, 1.1))
+                .collect();
+            if margins.iter().any(|m| m.abs() < 1e-5) {
+                continue; // a sample on the silhouette to within f32: either answer is right
+            }
+            let expected = margins.iter().filter(|&&m| m < 0.0).count();
+            let got = (image.pixels[(y * 96 + x) as usize][0] * 4.0).round() as usize;
+            partial += usize::from(expected > 0 && expected < 4);
+            if got != expected {
+                wrong.push((x, y, got, expected));
+            }
+        }
+    }
+    assert!(partial > 40, "the silhouette should cross pixels: {partial}");
+    assert!(wrong.is_empty(), "samples covered otherwise than their rays say: {wrong:?}");
+}
+
+#[test]
+fn a_material_shader_on_an_exact_sphere_gets_the_true_surface_s_uv() {
+    let Some(ctx) = common::gpu("a_material_shader_on_an_exact_sphere") else { return };
+    let project = TestProject::new();
+    project.write("uv.wgsl", "fn shade_material(s: Surface) -> vec3<f32> {\n    return vec3<f32>(s.uv, 0.0);\n}\n");
     let source = format!(
-        "{}cube(#{{}});\nsphere(#{{ exact: true }});\n",
-        HEADER.replace("height: 64,", "height: 64, samples: 4,")
+        "{HEADER}sphere(#{{ radius: 1.0, exact: true, material: material(#{{ shader: \"uv.wgsl\" }}) }});\n"
     );
-    let scene = project.load("msaa.rhai", &source).unwrap();
-    let Err(e) = GpuRenderer::new(ctx, &scene, &ShaderSource::builtin()) else {
-        panic!("MSAA with an exact sphere should be refused");
-    };
-    assert_eq!(e.location().map(|l| l.line), Some(5), "{e}");
-    assert!(e.to_string().contains("`samples: 4`"), "{e}");
-    // The reference renders it (it casts a ray per sample).
-    let reference = ReferenceRenderer::render(&scene, &scene.frame(0).unwrap());
-    assert!(reference.coverage.iter().any(|c| matches!(c, Coverage::Surface { .. })));
+    let scene = project.load("s.rhai", &source).unwrap();
+    let image = common::render_frame(ctx, &scene, 0);
+    // The pixel at (48, 32) sees the sphere where the ray through its centre meets it: the
+    // uv of docs/scripting.md there (u around +Y from -X towards +Z, v from the bottom).
+    let eye = DVec3::new(0.0, 0.0, 4.0);
+    let tan = (20.0f64).to_radians().tan();
+    let ndc = DVec2::new(2.0 * 48.5 / 96.0 - 1.0, 1.0 - 2.0 * 32.5 / 64.0);
+    let d = DVec3::new(ndc.x * tan * 1.5, ndc.y * tan, -1.0).normalize();
+    let t = -eye.dot(d) - (eye.dot(d).powi(2) - eye.dot(eye) + 1.0).sqrt();
+    let expected = footlight::scene::quadric::sphere_uv((eye + t * d).normalize());
+    let got = image.pixels[32 * 96 + 48];
+    assert!(
+        (got[0] as f64 - expected.x).abs() < 1e-4 && (got[1] as f64 - expected.y).abs() < 1e-4,
+        "uv {got:?}, the true surface's {expected}"
+    );
+    // And the material's pixels are its own: no Phong shading (blue stays 0 on the sphere).
+    assert_eq!(got[2], 0.0);
 }
 
 #[test]

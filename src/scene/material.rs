@@ -52,18 +52,6 @@ impl Material {
     }
 
     /// Whether a texture is read: the surface needs its uv.
-    /// Why an exact sphere or cylinder cannot wear this material yet, if it cannot: the
-    /// exact surfaces do not sample textures or run materials' own shaders so far.
-    pub fn exact_limitation(&self) -> Option<&'static str> {
-        if self.is_textured() {
-            Some("a material with maps")
-        } else if self.shader.is_some() {
-            Some("a material with its own shader")
-        } else {
-            None
-        }
-    }
-
     pub fn is_textured(&self) -> bool {
         self.diffuse_map.is_some() || self.specular_map.is_some()
     }

@@ -79,6 +79,26 @@ impl Quadric {
     }
 }
 
+impl Quadric {
+    /// The uv of point `p` on (or beside) the surface, in the map of the part whose unit
+    /// normal is `normal` there: [`sphere_uv`] on a sphere; on a cylinder u around +Y from +Z
+    /// towards +X and v from the bottom (0) to the top (1) on its side, u along +X and v
+    /// along -Z (top) or +Z (bottom) on its caps, as [`Mesh::cylinder`]'s vertices.
+    pub fn uv_at(&self, p: DVec3, normal: DVec3) -> DVec2 {
+        match *self {
+            Quadric::Sphere { .. } => sphere_uv(p.normalize_or(DVec3::Y)),
+            Quadric::Cylinder { radius, .. } if normal.y.abs() > 0.5 => {
+                let sign = normal.y.signum();
+                DVec2::new(0.5 + p.x / (2.0 * radius), 0.5 - sign * p.z / (2.0 * radius))
+            }
+            Quadric::Cylinder { height, .. } => {
+                let u = p.x.atan2(p.z).rem_euclid(2.0 * PI) / (2.0 * PI);
+                DVec2::new(u, (p.y + height / 2.0) / height)
+            }
+        }
+    }
+}
+
 /// The hits of one ray, at most four candidates (a cylinder's side twice and its caps; a
 /// ray through its rim meets both), read as a slice.
 #[derive(Clone, Copy, Debug)]
@@ -217,6 +237,24 @@ mod tests {
         assert!((hits[0].uv - DVec2::new(0.6, 0.5)).length() < 1e-12);
         // Above the top, beside the axis: a miss.
         assert!(c.hits(DVec3::new(0.0, 1.5, 5.0), DVec3::NEG_Z).is_empty());
+    }
+
+    #[test]
+    fn uv_at_a_hit_is_the_hit_s_uv() {
+        let quadrics = [Quadric::Sphere { radius: 0.7 }, Quadric::Cylinder { radius: 0.3, height: 2.0 }];
+        for q in quadrics {
+            for (o, d) in [
+                (DVec3::new(0.1, 0.2, 5.0), DVec3::NEG_Z),
+                (DVec3::new(-3.0, 0.3, 0.2), DVec3::new(1.0, -0.05, 0.02)),
+                (DVec3::new(0.05, 4.0, -0.1), DVec3::new(0.01, -1.0, 0.02)),
+                (DVec3::new(0.1, -4.0, 0.1), DVec3::new(0.0, 1.0, -0.01)),
+            ] {
+                for hit in q.hits(o, d).iter() {
+                    let uv = q.uv_at(o + hit.t * d, hit.normal);
+                    assert!((uv - hit.uv).length() < 1e-9, "{q:?} {o} {d}: {uv} {}", hit.uv);
+                }
+            }
+        }
     }
 
     #[test]

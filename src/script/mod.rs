@@ -168,17 +168,6 @@ impl Builder {
         id
     }
 
-    /// Why an object of `mesh` cannot wear `material`, if it cannot: an exact sphere or
-    /// cylinder with what it does not draw yet.
-    pub fn exact_material_error(&self, mesh: MeshId, material: MaterialId) -> Option<String> {
-        self.scene.meshes[mesh].quadric?;
-        let what = self.scene.materials[material].exact_limitation()?;
-        Some(format!(
-            "an `exact: true` sphere or cylinder cannot wear {what} yet; leave out `exact` \
-             for a faceted mesh"
-        ))
-    }
-
     /// The texture in the file at `path` (canonical, checked), read once however many
     /// materials use it. The error says what is wrong with the image.
     pub fn texture(&mut self, path: &Path) -> Result<crate::scene::material::TextureId, String> {

@@ -231,11 +231,6 @@ pub fn apply(b: &mut Builder, id: NodeId, prop: &str, value: &Dynamic) -> Result
                 .clone()
                 .try_cast::<MaterialHandle>()
                 .ok_or("`material` must be a handle returned by material(#{..})")?;
-            if let NodeKind::Object { mesh, .. } = b.scene.nodes[id].kind {
-                if let Some(message) = b.exact_material_error(mesh, m.id) {
-                    return Err(message);
-                }
-            }
             if let NodeKind::Object { material, .. } = &mut b.scene.nodes[id].kind {
                 *material = m.id;
             }

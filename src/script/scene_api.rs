@@ -52,9 +52,6 @@ fn primitive(
 ) -> Fallible<NodeHandle> {
     let material = object_material(b, &mut o)?;
     let mesh = b.primitive_mesh(key, curved, make);
-    if let Some(message) = b.exact_material_error(mesh, material) {
-        return Err(o.error(message));
-    }
     let id = b.add_node(o.func(), o.pos(), NodeKind::Object { mesh, material });
     apply_remaining(b, id, o)?;
     Ok(NodeHandle { id })

@@ -127,31 +127,6 @@ pub struct GpuRenderer {
     shadow_frames: u64,
 }
 
-/// The GPU draws exact spheres and cylinders at one sample a pixel so far: with MSAA its
-/// per-sample rays disagreed with the reference's on silhouettes (docs/performance.md,
-/// "Exact spheres and cylinders"), so a scene with both is refused, at the first exact
-/// object, rather than drawn wrong.
-fn check_exact_samples(scene: &Scene) -> Result<()> {
-    if scene.settings.samples <= 1 {
-        return Ok(());
-    }
-    let exact = scene.nodes.iter().find(|n| {
-        matches!(n.kind, crate::scene::NodeKind::Object { mesh, .. }
-            if scene.meshes[mesh].quadric.is_some())
-    });
-    match exact {
-        Some(node) => Err(Error::located(
-            node.loc.clone(),
-            format!(
-                "this `exact: true` {} cannot be drawn with `samples: {}` on a GPU yet; \
-                 leave out `exact` (a faceted mesh) or set `samples: 1`",
-                node.name, scene.settings.samples
-            ),
-        )),
-        None => Ok(()),
-    }
-}
-
 impl GpuRenderer {
     /// Uploads `scene` (meshes, materials) and builds the pipeline from `shader`.
     pub fn new(ctx: GpuContext, scene: &Scene, shader: &ShaderSource) -> Result<Self> {
@@ -201,7 +176,6 @@ impl GpuRenderer {
         previous: Option<&GpuRenderer>,
     ) -> Result<Self> {
         check_image_size(&ctx, scene)?;
-        check_exact_samples(scene)?;
         let key = PipelineKey::for_scene(&ctx, scene, shader, skips, precision)?;
         let device = &ctx.device;
         let pipelines = PipelineSet::build(device, scene, key, previous.map(|p| &p.pipelines))?;

@@ -162,9 +162,10 @@ impl GpuRenderer {
             if shading {
                 let own = (self.pipelines.for_material(object.material), exact);
                 if own != current {
-                    pass.set_pipeline(match (own, &self.pipelines.main.exact) {
-                        ((None, Some(cylinder)), Some(exact)) => &exact[cylinder as usize],
-                        ((Some(k), _), _) => &self.pipelines.materials[k].1.shade,
+                    let set = own.0.map_or(&self.pipelines.main, |k| &self.pipelines.materials[k].1);
+                    pass.set_pipeline(match (exact, &set.exact) {
+                        (Some(cylinder), Some(exact)) => &exact[cylinder as usize],
+                        _ if own.0.is_some() => &set.shade,
                         _ => pipeline,
                     });
                     current = own;

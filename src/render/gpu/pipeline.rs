@@ -377,7 +377,7 @@ pub(super) fn create_pipeline(
 ) -> Result<Pipelines> {
     let path = &key.shader.path;
     let main = key.light_binding.specialize(&key.shader.text);
-    let exact = key.features.exact && key.material_shader.is_none();
+    let exact = key.features.exact;
     // Parsed and validated once, here (for errors with file, line and column); wgpu gets
     // naga's module rather than the text, so it does not parse it again. Both get
     // footlight's own functions appended (`with_library`; `parse_material` appends them).
@@ -392,6 +392,7 @@ pub(super) fn create_pipeline(
         module.overrides.iter().filter_map(|(_, o)| o.name.clone()).collect();
     let constants: Vec<(&str, f64)> = constants(key.light_counts, key.features)
         .into_iter()
+        .chain([("EXACT_SAMPLES", key.samples as f64)])
         .filter(|(name, _)| declared.iter().any(|d| d == name))
         .collect();
     // The second vertex buffer, when this pipeline reads it; a main shader without the
@@ -405,12 +406,17 @@ pub(super) fn create_pipeline(
     } else {
         Stages::Full
     };
-    if exact && !(has("vs_exact") && has("fs_exact") && has("fs_exact_bits")) {
+    let exact_entries = match key.material_shader {
+        None => has("fs_exact") && has("fs_exact_bits"),
+        Some(_) => has("fs_exact_material") && has("fs_exact_material_bits"),
+    };
+    if exact && !(has("vs_exact") && exact_entries) {
         return Err(Error::located(
             SourceLoc::file_only(path.as_path()),
             "the scene has exact spheres or cylinders, and this shader has no vs_exact, \
-             fs_exact and fs_exact_bits to draw them: copy them (and the Object fields \
-             to_local and quadric) from footlight's shaders/phong.wgsl, or leave out `exact`",
+             fs_exact and fs_exact_bits (nor exact_surface, for materials' own shaders) to \
+             draw them: copy them (and the Object fields to_local and quadric) from \
+             footlight's shaders/phong.wgsl, or give the spheres and cylinders `exact: false`",
         ));
     }
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
@@ -534,6 +540,7 @@ fn exact_pipeline(
 ) -> wgpu::RenderPipeline {
     let mut constants = shader.constants.to_vec();
     constants.push(("EXACT_CYLINDER", if cylinder { 1.0 } else { 0.0 }));
+
     let targets = [Some(wgpu::ColorTargetState {
         format: key.target.format(),
         blend: None,
@@ -559,7 +566,12 @@ fn exact_pipeline(
         multisample: wgpu::MultisampleState { count: key.samples, ..Default::default() },
         fragment: Some(wgpu::FragmentState {
             module: shader.module,
-            entry_point: Some(if bits { "fs_exact_bits" } else { "fs_exact" }),
+            entry_point: Some(match (key.material_shader.is_some(), bits) {
+                (false, false) => "fs_exact",
+                (false, true) => "fs_exact_bits",
+                (true, false) => "fs_exact_material",
+                (true, true) => "fs_exact_material_bits",
+            }),
             compilation_options: wgpu::PipelineCompilationOptions {
                 constants: &constants,
                 ..Default::default()

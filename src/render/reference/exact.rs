@@ -98,6 +98,36 @@ impl Exact {
         })
     }
 
+    /// The screen derivatives of the uv at `hit`, the hit of the ray from `eye` through
+    /// `through(p)` (`through` maps a screen point to a world point on its ray): the rays a
+    /// thousandth of a pixel to each side met with the hit's tangent plane (the first-order
+    /// footprint of the pixel on the surface), their uvs differenced centrally, u across the
+    /// seam the short way. Independent of the GPU's way to the same quantity (the ray
+    /// differential through the uv map's analytic derivatives, shaders/quadric.wgsl).
+    pub fn uv_footprint(
+        &self,
+        eye: DVec3,
+        through: impl Fn(DVec2) -> DVec3,
+        p: DVec2,
+        hit: &ExactHit,
+    ) -> (DVec2, DVec2) {
+        const H: f64 = 1e-3;
+        let origin = self.to_local.transform_point3(eye);
+        let at = self.to_local.transform_point3(hit.position);
+        let normal = hit.hit.normal;
+        let uv = |q: DVec2| {
+            let d = self.to_local.transform_vector3(through(q) - eye);
+            let s = (at - origin).dot(normal) / d.dot(normal);
+            self.quadric.uv_at(origin + s * d, normal)
+        };
+        let derivative = |step: DVec2| {
+            let mut d = uv(p + step) - uv(p - step);
+            d.x -= d.x.round();
+            d / (2.0 * H)
+        };
+        (derivative(DVec2::new(H, 0.0)), derivative(DVec2::new(0.0, H)))
+    }
+
     /// Whether the segment `p + t l`, `t_min < t < t_max`, meets the surface.
     pub fn blocks(&self, p: DVec3, l: DVec3, t_min: f64, t_max: f64) -> bool {
         let origin = self.to_local.transform_point3(p);

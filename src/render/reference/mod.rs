@@ -185,8 +185,13 @@ impl Rays {
     }
 
     fn hit(&self, e: &exact::Exact, p: DVec2) -> Option<exact::ExactHit> {
+        e.hit(self.eye, self.through(p), &self.view_proj)
+    }
+
+    /// The world point on the near plane that screen point `p`'s ray passes through.
+    fn through(&self, p: DVec2) -> DVec3 {
         let ndc = DVec3::new(2.0 * p.x / self.size.x - 1.0, 1.0 - 2.0 * p.y / self.size.y, 0.0);
-        e.hit(self.eye, self.inverse.project_point3(ndc), &self.view_proj)
+        self.inverse.project_point3(ndc)
     }
 }
 
@@ -544,6 +549,7 @@ impl PixelShading<'_> {
                     let point = corner + DVec2::new(ox, oy);
                     let s = self.shade_exact(e, point);
                     near |= s.near_discontinuity || self.rays.grazing(e, point);
+                    lod |= s.lod_dependent;
                     shadow_edge |= s.shadow_edge;
                     shadowed |= s.shadowed;
                     (Coverage::Surface { object: e.object, triangle: 0 }, s.color)
@@ -599,6 +605,17 @@ impl PixelShading<'_> {
         } else {
             material
         };
+        // The maps, over the pixel's footprint on the true surface.
+        let mapped;
+        let mut lod_dependent = false;
+        let material = if material.is_textured() {
+            let (dx, dy) = e.uv_footprint(self.rays.eye, |q| self.rays.through(q), p, &hit);
+            let (m, lod) = textured(material, &self.scene.textures, hit.hit.uv, dx, dy);
+            (mapped, lod_dependent) = (m, lod);
+            &mapped
+        } else {
+            material
+        };
         let lights = &self.frame.lights;
         let near = shading::near_edge(material, &surfel)
             || lights.iter().any(|l| shading::near_discontinuity(l, material, &surfel));
@@ -607,7 +624,7 @@ impl PixelShading<'_> {
         Shaded {
             color: shading::shade(lights, &visible, self.frame.ambient, material, &surfel),
             near_discontinuity: near,
-            lod_dependent: false,
+            lod_dependent,
             shadow_edge,
             shadowed: visible.iter().any(|&v| v < 1.0),
         }
