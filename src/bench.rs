@@ -6,11 +6,12 @@
 //!
 //! The settings swept: supersampling (render at 1x or 2x the size and average down), MSAA
 //! (1 or 4 samples), and the tessellation of curved primitives (0.25x to 2x the segments
-//! the script asked for), float or 8-bit colour targets, and light culling at two cutoffs;
+//! the script asked for, and the exact surfaces), float or 8-bit colour targets, and light
+//! culling at two cutoffs;
 //! for scenes with shadow-casting lights, the shadow maps' resolution (256 to 2048) and
 //! filter (hard, PCF), set on every casting light, against the reference's exact shadows.
-//! The reference is the CPU reference renderer (f64) with the
-//! primitives tessellated at 4x and 4x4 supersampling. Error is the RMS difference, in
+//! The reference is the CPU reference renderer (f64) with every sphere and cylinder the true
+//! surface (so tessellation error is measured against the truth) and 4x4 supersampling. Error is the RMS difference, in
 //! 8-bit sRGB code values, over every pixel of the frame (edges included: that is where
 //! anti-aliasing and tessellation show).
 
@@ -31,14 +32,32 @@ pub struct Quality {
     /// Render at this many times the width and height, then average down.
     pub supersample: u32,
     pub msaa: u32,
-    /// Times the segments (and rings) of every curved primitive.
-    pub tessellation: f64,
+    /// The curved primitives: their meshes' segments (and rings) scaled, or exact.
+    pub tessellation: Tessellation,
     /// Light culling's cutoff (`--light-cutoff`), or none.
     pub light_cutoff: Option<f64>,
     /// Render into an 8-bit target instead of a float one.
     pub eight_bit: bool,
     /// Every shadow-casting light's map resolution and filter, or the script's own.
     pub shadows: Option<(u32, ShadowFilter)>,
+}
+
+/// How the curved primitives (spheres and cylinders a script tessellated) are drawn.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Tessellation {
+    /// Meshes of this many times the segments and rings the script asked for.
+    Times(f64),
+    /// The true surfaces (docs/shading-notes.md, "Exact spheres and cylinders").
+    Exact,
+}
+
+impl std::fmt::Display for Tessellation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Tessellation::Times(factor) => write!(f, "{factor}"),
+            Tessellation::Exact => f.write_str("exact"),
+        }
+    }
 }
 
 impl Quality {
@@ -64,7 +83,8 @@ pub fn sweep(shadows: bool) -> Vec<Quality> {
     let mut all = Vec::new();
     for supersample in [1, 2] {
         for msaa in [1, 4] {
-            for tessellation in [0.25, 0.5, 1.0, 2.0] {
+            let tessellations = [0.25, 0.5, 1.0, 2.0].map(Tessellation::Times);
+            for tessellation in tessellations.into_iter().chain([Tessellation::Exact]) {
                 for eight_bit in [false, true] {
                     all.push(Quality {
                         supersample,
@@ -82,7 +102,7 @@ pub fn sweep(shadows: bool) -> Vec<Quality> {
         all.push(Quality {
             supersample: 1,
             msaa: 1,
-            tessellation: 1.0,
+            tessellation: Tessellation::Times(1.0),
             light_cutoff: Some(cutoff),
             eight_bit: false,
             shadows: None,
@@ -94,7 +114,7 @@ pub fn sweep(shadows: bool) -> Vec<Quality> {
                 all.push(Quality {
                     supersample: 1,
                     msaa: 1,
-                    tessellation: 1.0,
+                    tessellation: Tessellation::Times(1.0),
                     light_cutoff: None,
                     eight_bit: false,
                     shadows: Some((resolution, filter)),
@@ -145,8 +165,7 @@ pub struct BenchJob {
     pub quiet: bool,
 }
 
-/// The CPU reference's quality: 4x tessellation, 4x4 supersampling.
-const REFERENCE_TESSELLATION: f64 = 4.0;
+/// The CPU reference's quality: exact surfaces, 4x4 supersampling.
 const REFERENCE_SUPERSAMPLE: u32 = 4;
 
 /// The mean of each `factor` x `factor` block: a box filter down to the base size.
@@ -221,7 +240,7 @@ pub fn run(job: &BenchJob) -> Result<Vec<Point>> {
 
         let started = Instant::now();
         let mut reference_scene = scene.clone();
-        reference_scene.retessellate(REFERENCE_TESSELLATION);
+        reference_scene.make_exact();
         reference_scene.settings.width = job.width * REFERENCE_SUPERSAMPLE;
         reference_scene.settings.height = job.height * REFERENCE_SUPERSAMPLE;
         reference_scene.settings.samples = 1;
@@ -236,10 +255,9 @@ pub fn run(job: &BenchJob) -> Result<Vec<Point>> {
             .collect::<Result<_>>()?;
         if !job.quiet {
             eprintln!(
-                "bench: {name}: reference ({} frame(s), {}x tessellation, {s}x{s} supersampling) \
-                 in {:.1} s",
+                "bench: {name}: reference ({} frame(s), exact spheres and cylinders, {s}x{s} \
+                 supersampling) in {:.1} s",
                 indices.len(),
-                REFERENCE_TESSELLATION,
                 started.elapsed().as_secs_f64(),
                 s = REFERENCE_SUPERSAMPLE
             );
@@ -262,7 +280,10 @@ pub fn run(job: &BenchJob) -> Result<Vec<Point>> {
         };
         for quality in sweep(casts) {
             let mut s = scene.clone();
-            s.retessellate(quality.tessellation);
+            match quality.tessellation {
+                Tessellation::Times(factor) => s.retessellate(factor),
+                Tessellation::Exact => s.make_exact(),
+            }
             if let Some(shadows) = quality.shadows {
                 with_shadows(&mut s, shadows);
             }
@@ -483,7 +504,7 @@ mod tests {
             quality: Quality {
                 supersample: 1,
                 msaa: 1,
-                tessellation: 1.0,
+                tessellation: Tessellation::Times(1.0),
                 light_cutoff: None,
                 eight_bit: false,
                 shadows: None,

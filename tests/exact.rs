@@ -29,21 +29,30 @@ fn mesh_of(scene: &Scene, index: usize) -> &footlight::scene::Mesh {
 }
 
 #[test]
-fn exact_is_an_option_of_spheres_and_cylinders_and_bad_uses_name_their_line() {
+fn spheres_and_cylinders_are_exact_unless_tessellated_and_bad_uses_name_their_line() {
     let project = TestProject::new();
     let source = format!(
-        "{HEADER}sphere(#{{ radius: 0.7, exact: true }});\n\
+        "{HEADER}sphere(#{{ radius: 0.7 }});\n\
          cylinder(#{{ radius: 0.3, height: 2.0, exact: true }});\n\
          sphere(#{{ radius: 0.7, exact: false }});\n\
-         let p = sphere(#{{ radius: 0.7, exact: true }});\n\
-         p.paint(|position, normal| rgb(1.0, 0.0, 0.0));\n"
+         let p = sphere(#{{ radius: 0.7 }});\n\
+         p.paint(|position, normal| rgb(1.0, 0.0, 0.0));\n\
+         sphere(#{{ radius: 0.7, segments: 8 }});\n\
+         cylinder(#{{ segments: 6 }});\n\
+         cylinder(#{{}});\n"
     );
     let scene = project.load("scene.rhai", &source).unwrap();
+    // By default (or with `exact: true`), the true surface.
     assert_eq!(mesh_of(&scene, 0).quadric, Some(Quadric::Sphere { radius: 0.7 }));
     assert_eq!(mesh_of(&scene, 1).quadric, Some(Quadric::Cylinder { radius: 0.3, height: 2.0 }));
-    // Without it (or false), the faceted 32x16 mesh as before.
+    assert_eq!(mesh_of(&scene, 6).quadric, Some(Quadric::Cylinder { radius: 0.5, height: 1.0 }));
+    // `exact: false`: the faceted 32x16 mesh.
     assert_eq!(mesh_of(&scene, 2).quadric, None);
     assert_eq!(mesh_of(&scene, 2).triangle_count(), 32 * 16 * 2 - 2 * 32);
+    // A tessellation: a mesh of it (a low-poly look is a choice).
+    assert_eq!(mesh_of(&scene, 4).quadric, None);
+    assert_eq!(mesh_of(&scene, 4).triangle_count(), 8 * 16 * 2 - 2 * 8);
+    assert_eq!(mesh_of(&scene, 5).quadric, None);
     // Painted, an exact sphere becomes its faceted mesh with the colours.
     let painted = mesh_of(&scene, 3);
     assert_eq!(painted.quadric, None);
@@ -94,7 +103,9 @@ fn the_reference_silhouette_of_an_exact_sphere_is_the_true_one_and_a_mesh_misses
     let exact = project
         .load("exact.rhai", &format!("{HEADER}sphere(#{{ {body}, exact: true }});\n"))
         .unwrap();
-    let mesh = project.load("mesh.rhai", &format!("{HEADER}sphere(#{{ {body} }});\n")).unwrap();
+    let mesh = project
+        .load("mesh.rhai", &format!("{HEADER}sphere(#{{ {body}, exact: false }});\n"))
+        .unwrap();
     let count = |scene: &Scene| {
         let image = ReferenceRenderer::render(scene, &scene.frame(0).unwrap());
         let mut wrong = 0;

@@ -331,6 +331,18 @@ impl Scene {
         }
     }
 
+    /// Makes every curved primitive the exact surface it tessellates (`footlight bench`'s
+    /// reference and its exact points).
+    pub fn make_exact(&mut self) {
+        for (id, curved) in &self.curved {
+            let quadric = match *curved {
+                Curved::Sphere { radius, .. } => Quadric::Sphere { radius },
+                Curved::Cylinder { radius, height, .. } => Quadric::Cylinder { radius, height },
+            };
+            self.meshes[*id] = Arc::new(quadric.proxy());
+        }
+    }
+
     /// Loads the OBJ file `path` again and puts its new geometry in place of the old, when
     /// the file still has the same parts with the same materials. The error is located in
     /// the OBJ file.
@@ -424,5 +436,8 @@ mod tests {
         assert_eq!(*scene.meshes[1], Mesh::cube(1.0));
         scene.retessellate(0.01);
         assert_eq!(*scene.meshes[0], Mesh::sphere(1.0, 3, 2), "never below 3 segments, 2 rings");
+        scene.make_exact();
+        assert_eq!(scene.meshes[0].quadric, Some(Quadric::Sphere { radius: 1.0 }));
+        assert_eq!(*scene.meshes[1], Mesh::cube(1.0));
     }
 }

@@ -57,19 +57,19 @@ fn primitive(
     Ok(NodeHandle { id })
 }
 
-/// Whether a sphere or cylinder is `exact: true` (drawn as the true surface,
-/// docs/scripting.md); a tessellation option with it is an error, since an exact surface
-/// has none.
+/// Whether a sphere or cylinder is the exact surface: by default, unless the script gives it
+/// a tessellation (`segments`, `rings`) or `exact: false` (docs/scripting.md, "Primitives").
 fn exact(o: &mut Options, tessellation: &[&str]) -> Fallible<bool> {
-    let Some(exact) = o.custom::<bool>("exact", "true or false")? else { return Ok(false) };
-    if let Some(t) = tessellation.iter().find(|t| o.has(t)).filter(|_| exact) {
-        return Err(o.error(format!(
-            "`{t}` tessellates a mesh, and an `exact: true` {} has none: leave out `{t}` for \
-             the true surface, or `exact` for a faceted mesh",
+    let tessellated = tessellation.iter().find(|t| o.has(t));
+    match (o.custom::<bool>("exact", "true or false")?, tessellated) {
+        (Some(true), Some(t)) => Err(o.error(format!(
+            "`{t}` tessellates a mesh, and an exact {} has none: leave out `{t}` for the true \
+             surface, or `exact` for a faceted mesh of that tessellation",
             o.func()
-        )));
+        ))),
+        (Some(exact), _) => Ok(exact),
+        (None, tessellated) => Ok(tessellated.is_none()),
     }
-    Ok(exact)
 }
 
 fn with_transform<'a>(own: &[&'a str]) -> Vec<&'a str> {
