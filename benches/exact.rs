@@ -1,5 +1,6 @@
 //! What exact spheres cost against meshes: the bench scene as it is (25 spheres of 64x32
-//! segments), with footlight's default 32x16 spheres, and with exact spheres
+//! segments), with 32x16 spheres (footlight's default mesh until spheres became exact),
+//! and with exact spheres
 //! (scripts/bench_exact.rhai), 48 frames at 640x360, on Vulkan and on GL.
 //!
 //!     cargo bench --bench exact      (FOOTLIGHT_BENCH_ROUNDS=N: rounds, default 7)
@@ -22,12 +23,13 @@ fn main() {
     println!("machine: {}", common::machine());
     let dense = script("bench_scene.rhai");
     let exact = script("bench_exact.rhai");
-    // The default tessellation, written beside the scripts' build folder from the scene.
+    // The mesh a sphere was by default before exact ones (32x16), written beside the
+    // scripts' build folder from the scene.
     let coarse = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/bench_scene_32x16.rhai");
     let text = std::fs::read_to_string(&dense).unwrap();
-    let default_spheres = text.replace("segments: 64, rings: 32,", "");
-    assert_ne!(text, default_spheres, "the spheres are where this bench expects them");
-    std::fs::write(&coarse, default_spheres).unwrap();
+    let coarse_spheres = text.replace("segments: 64, rings: 32,", "segments: 32, rings: 16,");
+    assert_ne!(text, coarse_spheres, "the spheres are where this bench expects them");
+    std::fs::write(&coarse, coarse_spheres).unwrap();
     let skips = Skips::default();
     let variants = [
         Variant { label: "64x32 meshes", script: &dense, extra: &[], skips },

@@ -8,7 +8,9 @@ plane(#{ size: 40, material: material(#{ diffuse: rgb(0.8, 0.8, 0.8), specular: 
                                          shininess: 16 }) });
 for i in 0..3 {
     for j in 0..3 {
-        sphere(#{ radius: 0.7, position: vec3(-4.0 + 4.0 * i.to_float(), 0.7, -5.0 + 4.0 * j.to_float()) });
+        // 32x16 meshes, as when docs/performance.md's light-culling figures were measured.
+        sphere(#{ radius: 0.7, segments: 32, rings: 16,
+                  position: vec3(-4.0 + 4.0 * i.to_float(), 0.7, -5.0 + 4.0 * j.to_float()) });
     }
 }
 for k in 0..256 {

@@ -674,19 +674,26 @@ struct ExactPoint {
 };
 
 fn exact_point(in: ExactOut, sample: u32) -> ExactPoint {
-    let offset = exact_sample_offset(sample);
-    let local_w = in.local / in.w;
-    let inv_w = 1.0 / in.w;
-    let lw_dx = dpdx(local_w);
-    let lw_dy = dpdy(local_w);
-    let iw_dx = dpdx(inv_w);
-    let iw_dy = dpdy(inv_w);
-    let lw = local_w + lw_dx * offset.x + lw_dy * offset.y;
-    let iw = inv_w + iw_dx * offset.x + iw_dy * offset.y;
     var p: ExactPoint;
-    p.local = lw / iw;
-    p.dx = (lw_dx - p.local * iw_dx) / iw;
-    p.dy = (lw_dy - p.local * iw_dy) / iw;
+    p.local = in.local;
+    p.dx = vec3<f32>(0.0);
+    p.dy = vec3<f32>(0.0);
+    // One sample a pixel and no maps: the centre's point is the ray's, and nothing else is
+    // needed (override constants, so this costs nothing where it is not compiled in).
+    if (EXACT_SAMPLES > 1u || HAS_DIFFUSE_MAPS || HAS_SPECULAR_MAPS) {
+        let offset = exact_sample_offset(sample);
+        let local_w = in.local / in.w;
+        let inv_w = 1.0 / in.w;
+        let lw_dx = dpdx(local_w);
+        let lw_dy = dpdy(local_w);
+        let iw_dx = dpdx(inv_w);
+        let iw_dy = dpdy(inv_w);
+        let lw = local_w + lw_dx * offset.x + lw_dy * offset.y;
+        let iw = inv_w + iw_dx * offset.x + iw_dy * offset.y;
+        p.local = lw / iw;
+        p.dx = (lw_dx - p.local * iw_dx) / iw;
+        p.dy = (lw_dy - p.local * iw_dy) / iw;
+    }
     return p;
 }
 

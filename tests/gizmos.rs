@@ -11,11 +11,14 @@ use glam::{DVec2, DVec3};
 const W: u32 = 160;
 const H: u32 = 120;
 
-fn scene(show: bool) -> String {
+/// The scene, its sphere exact (the default) or a 48x24 mesh: gizmos hidden by either are
+/// dimmed the same way, since an exact surface writes its true depth.
+fn scene(show: bool, exact: bool) -> String {
+    let sphere = if exact { "" } else { ", segments: 48, rings: 24" };
     format!(
         "settings(#{{ width: {W}, height: {H}, background: rgb(0.05, 0.05, 0.05), show_lights: {show} }});
          camera(#{{ position: vec3(0, 0, 8), target: vec3(0, 0, 0), fov: 50 }});
-         sphere(#{{ radius: 1, segments: 48, rings: 24 }});
+         sphere(#{{ radius: 1{sphere} }});
          plane(#{{ size: 20, position: vec3(0, -2, 0) }});
          point_light(#{{ position: vec3(-2.5, 1.5, 0), diffuse: rgb(0.5, 0, 0), specular: rgb(0, 0, 0) }});
          spot_light(#{{ position: vec3(2.5, 1.5, 0), direction: vec3(0, -1, 0), inner: 15, outer: 25,
@@ -52,9 +55,15 @@ fn has_color_near(image: &ImageF32, centre: DVec2, radius: f64, color: [f32; 3])
 #[test]
 fn gizmos_are_drawn_at_the_lights_and_change_nothing_else() {
     let Some(ctx) = common::gpu("light gizmos") else { return };
+    for exact in [true, false] {
+        gizmos_over(ctx.clone(), exact);
+    }
+}
+
+fn gizmos_over(ctx: footlight::render::gpu::GpuContext, exact: bool) {
     let project_dir = TestProject::new();
-    let with = project_dir.load("with.rhai", &scene(true)).unwrap();
-    let without = project_dir.load("without.rhai", &scene(false)).unwrap();
+    let with = project_dir.load("with.rhai", &scene(true, exact)).unwrap();
+    let without = project_dir.load("without.rhai", &scene(false, exact)).unwrap();
     let shown = common::render_frame(ctx.clone(), &with, 0);
     let plain = common::render_frame(ctx, &without, 0);
 
@@ -76,7 +85,7 @@ fn gizmos_are_drawn_at_the_lights_and_change_nothing_else() {
             let at = DVec2::new(x as f64 + 0.5, y as f64 + 0.5);
             assert!(
                 allowed.iter().any(|(c, r)| (at - *c).length() <= *r),
-                "pixel ({x}, {y}) changed away from every light"
+                "pixel ({x}, {y}) changed away from every light (exact sphere: {exact})"
             );
         }
     }
@@ -85,7 +94,10 @@ fn gizmos_are_drawn_at_the_lights_and_change_nothing_else() {
     assert!(has_color_near(&shown, red, 3.0, [1.0, 0.0, 0.0]), "red point marker");
     assert!(has_color_near(&shown, green, 3.0, [0.0, 1.0, 0.0]), "green spot apex");
     // Behind the sphere: drawn dimmed (0.35) over it.
-    assert!(has_color_near(&shown, hidden_blue, 3.0, [0.0, 0.0, 0.35]), "hidden blue marker");
+    assert!(
+        has_color_near(&shown, hidden_blue, 3.0, [0.0, 0.0, 0.35]),
+        "hidden blue marker (exact sphere: {exact})"
+    );
     assert_eq!(shown.non_finite_count(), 0);
 }
 
