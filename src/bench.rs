@@ -453,7 +453,7 @@ pub fn plot(points: &[Point], path: &Path, adapter: &str) -> Result<()> {
             .y_labels(20)
             .x_label_formatter(&|v| format!("{v:.0}"))
             .y_label_formatter(&|v| format!("{v:.1}"))
-            .x_desc("time per frame (ms, log)")
+            .x_desc("time per frame (ms, log); triangles: spheres and cylinders exact")
             .y_desc("RMS error (8-bit codes, log)")
             .draw()
             .map_err(|e| failed(e.to_string()))?;
@@ -463,15 +463,24 @@ pub fn plot(points: &[Point], path: &Path, adapter: &str) -> Result<()> {
     for (k, scene) in scenes.iter().enumerate() {
         let color = Palette99::pick(k).to_rgba();
         let mine: Vec<&Point> = points.iter().filter(|p| p.scene == *scene).collect();
+        // Meshes as dots, exact surfaces as triangles.
+        let (exact, meshes): (Vec<&Point>, Vec<&Point>) =
+            mine.iter().partition(|p| p.quality.tessellation == Tessellation::Exact);
         let series = chart
             .draw_series(
-                mine.iter()
+                meshes
+                    .iter()
                     .map(|p| Circle::new((p.ms_per_frame, positive(p.rmse)), 4, color.filled())),
             )
             .map_err(|e| failed(e.to_string()))?;
         if text {
             series.label(*scene).legend(move |(x, y)| Circle::new((x, y), 4, color.filled()));
         }
+        chart
+            .draw_series(exact.iter().map(|p| {
+                TriangleMarker::new((p.ms_per_frame, positive(p.rmse)), 6, color.filled())
+            }))
+            .map_err(|e| failed(e.to_string()))?;
         let mut front: Vec<(f64, f64)> =
             mine.iter().filter(|p| p.pareto).map(|p| (p.ms_per_frame, positive(p.rmse))).collect();
         front.sort_by(|a, b| a.0.total_cmp(&b.0));
