@@ -169,7 +169,9 @@ fn with_msaa_each_sample_of_an_exact_sphere_is_covered_as_its_own_ray_says() {
         for x in 0..96u32 {
             let margins: Vec<f64> = offsets
                 .iter()
-                .map(|&(ox, oy)| covers(x as f64 + ox, y as f64 + oy, (96, 64), 40.0, eye, centre, 1.1))
+                .map(|&(ox, oy)| {
+                    covers(x as f64 + ox, y as f64 + oy, (96, 64), 40.0, eye, centre, 1.1)
+                })
                 .collect();
             if margins.iter().any(|m| m.abs() < 1e-5) {
                 continue; // a sample on the silhouette to within f32: either answer is right
@@ -190,7 +192,10 @@ fn with_msaa_each_sample_of_an_exact_sphere_is_covered_as_its_own_ray_says() {
 fn a_material_shader_on_an_exact_sphere_gets_the_true_surface_s_uv() {
     let Some(ctx) = common::gpu("a_material_shader_on_an_exact_sphere") else { return };
     let project = TestProject::new();
-    project.write("uv.wgsl", "fn shade_material(s: Surface) -> vec3<f32> {\n    return vec3<f32>(s.uv, 0.0);\n}\n");
+    project.write(
+        "uv.wgsl",
+        "fn shade_material(s: Surface) -> vec3<f32> {\n    return vec3<f32>(s.uv, 0.0);\n}\n",
+    );
     let source = format!(
         "{HEADER}sphere(#{{ radius: 1.0, exact: true, material: material(#{{ shader: \"uv.wgsl\" }}) }});\n"
     );

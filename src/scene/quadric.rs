@@ -241,7 +241,8 @@ mod tests {
 
     #[test]
     fn uv_at_a_hit_is_the_hit_s_uv() {
-        let quadrics = [Quadric::Sphere { radius: 0.7 }, Quadric::Cylinder { radius: 0.3, height: 2.0 }];
+        let quadrics =
+            [Quadric::Sphere { radius: 0.7 }, Quadric::Cylinder { radius: 0.3, height: 2.0 }];
         for q in quadrics {
             for (o, d) in [
                 (DVec3::new(0.1, 0.2, 5.0), DVec3::NEG_Z),

@@ -162,7 +162,8 @@ impl GpuRenderer {
             if shading {
                 let own = (self.pipelines.for_material(object.material), exact);
                 if own != current {
-                    let set = own.0.map_or(&self.pipelines.main, |k| &self.pipelines.materials[k].1);
+                    let set =
+                        own.0.map_or(&self.pipelines.main, |k| &self.pipelines.materials[k].1);
                     pass.set_pipeline(match (exact, &set.exact) {
                         (Some(cylinder), Some(exact)) => &exact[cylinder as usize],
                         _ if own.0.is_some() => &set.shade,
