@@ -7,7 +7,8 @@
 //! First, the independent baseline (benches/independent): the bench scene as an outsider
 //! would write it from scratch, with its own shader, an sRGB 8-bit target and fast PNG
 //! compression, against footlight's default `render`, on Vulkan and GL, 640x360 and
-//! 1280x720.
+//! 1280x720; and in the same rounds footlight rendering the scene with its spheres exact
+//! (scripts/bench_exact.rhai), against the baseline's 64x32 meshes.
 //!
 //! Then the cases, on Vulkan, against the mirror baseline: it is the least a program can do to produce the same files: it opens the
 //! device, builds one pipeline from footlight's own shader specialized for the scene (the
@@ -520,10 +521,15 @@ fn timed(command: &mut std::process::Command) -> (f64, String, i64) {
 /// check that they draw the same scene.
 fn against_independent(root: &Path, dir: &Path) {
     let script = root.join("scripts/bench_scene.rhai");
+    // The same scene with its spheres exact, timed in the same rounds: against the baseline
+    // drawing the 64x32 meshes (docs/performance.md, "Exact spheres and cylinders").
+    let exact_script = root.join("scripts/bench_exact.rhai");
     let exe = std::env::current_exe().unwrap();
     for backend in ["vulkan", "gl"] {
         for (width, height) in [(640, 360), (1280, 720)] {
             let (out, base_out) = (dir.join("fl"), dir.join("independent"));
+            let exact_out = dir.join("fl_exact");
+            let mut exact_times = Vec::new();
             let mut times: [Vec<f64>; 3] = Default::default();
             let mut faults = [0i64; 3];
             let (mut first, mut adapter) = (Vec::new(), String::new());
@@ -543,6 +549,16 @@ fn against_independent(root: &Path, dir: &Path) {
                 );
                 times[0].push(s);
                 faults[0] += after - before;
+                let _ = std::fs::remove_dir_all(&exact_out);
+                let (s, _, _) = timed(
+                    std::process::Command::new(env!("CARGO_BIN_EXE_footlight"))
+                        .args(["render", "-q", "--backend", backend])
+                        .arg(&exact_script)
+                        .args(["--width", &width.to_string(), "--height", &height.to_string()])
+                        .arg("--out")
+                        .arg(&exact_out),
+                );
+                exact_times.push(s);
                 for (k, tuned) in [(1, ""), (2, ":tuned")] {
                     let spec = format!("{backend}:{width}:{height}:{}{tuned}", base_out.display());
                     let before = timed(&mut std::process::Command::new("true")).2;
@@ -600,6 +616,13 @@ fn against_independent(root: &Path, dir: &Path) {
                 per_run(faults[2]),
                 ours / tuned,
                 100.0 * off as f64 / total.max(1) as f64,
+            );
+            let exact = median(exact_times.clone());
+            println!(
+                "  footlight with the spheres exact (scripts/bench_exact.rhai): {exact:.2} s {}; \
+                 the baseline's 64x32 meshes take {:.2}x as long",
+                spread(&exact_times),
+                theirs / exact,
             );
         }
     }
