@@ -11,9 +11,9 @@
 //! for scenes with shadow-casting lights, the shadow maps' resolution (256 to 2048) and
 //! filter (hard, PCF), set on every casting light, against the reference's exact shadows.
 //! The reference is the CPU reference renderer (f64) with every sphere and cylinder the true
-//! surface (so tessellation error is measured against the truth) and 4x4 supersampling. Error is the RMS difference, in
-//! 8-bit sRGB code values, over every pixel of the frame (edges included: that is where
-//! anti-aliasing and tessellation show).
+//! surface (so tessellation error is measured against the truth) and 4x4 supersampling.
+//! Error is the RMS difference, in 8-bit sRGB code values, over every pixel of the frame
+//! (edges included: that is where anti-aliasing and tessellation show).
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;

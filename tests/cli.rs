@@ -534,11 +534,13 @@ fn bench_writes_a_csv_and_a_plot_and_more_quality_costs_time_and_buys_accuracy()
     let csv = std::fs::read_to_string(project.path("b/bench.csv")).unwrap();
     let all: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
     let rows: Vec<Vec<&str>> = all.iter().filter(|r| r[0] == "ball").cloned().collect();
-    assert_eq!(rows.len(), 34, "{csv}");
+    // 2 supersamplings x 2 MSAA x 5 tessellations (0.25x-2x and exact) x 2 targets, and
+    // two light-culling cutoffs.
+    assert_eq!(rows.len(), 42, "{csv}");
     // The scene with a shadow-casting light gets the shadow axis too: 4 resolutions x 2
     // filters, whose disagreement with the exact shadows falls as the maps get finer.
     let shadow: Vec<&Vec<&str>> = all.iter().filter(|r| r[0] == "shadow").collect();
-    assert_eq!(shadow.len(), 34 + 8, "{csv}");
+    assert_eq!(shadow.len(), 42 + 8, "{csv}");
     let disagree = |resolution: &str, filter: &str| -> f64 {
         let row = shadow.iter().find(|r| r[6] == resolution && r[7] == filter).unwrap();
         row[12].parse().unwrap()
@@ -560,6 +562,11 @@ fn bench_writes_a_csv_and_a_plot_and_more_quality_costs_time_and_buys_accuracy()
     // error as the float target, within the GPU's own rounding of the sRGB encoding.
     let (float, eight) = (find("1", "1", "1", "float"), find("1", "1", "1", "8bit"));
     assert!((rmse(&float) - rmse(&eight)).abs() < 0.1, "{csv}");
+    // The exact point: the sphere as its proxy box (12 triangles), and against the exact
+    // reference more accurate than the coarsest mesh at the same anti-aliasing.
+    let exact = find("2", "4", "exact", "float");
+    assert_eq!(exact[8], "12", "{csv}");
+    assert!(rmse(&exact) < rmse(&find("2", "4", "0.25", "float")), "{csv}");
     let png = image::open(project.path("b/bench.png")).expect("the plot is a PNG");
     assert_eq!((png.width(), png.height()), (1000, 700));
 }
