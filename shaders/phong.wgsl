@@ -625,11 +625,12 @@ fn fs_textured_bits(in: TexturedOut, @builtin(front_facing) front_facing: bool) 
 // Exact spheres and cylinders (docs/shading-notes.md, "Exact spheres and cylinders"): the
 // rasterizer draws the box around the quadric, and each fragment casts the view ray through
 // its point on the box at the true surface (shaders/quadric.wgsl, appended by footlight),
-// writing the hit's depth. (Scenes with exact objects render at one sample a pixel so far.)
+// writing the hit's depth; with MSAA, once per sample.
 //
 // lavapipe (Mesa 22.3) crashes in its queue thread on some forms of this stage (a ray from
 // the sample's screen position and the inverse projection; the hit point returned from
-// quadric_hit): the form here is the one every conformance scene runs with, on Vulkan and GL.
+// quadric_hit; the eye inside the sample extrapolation's derivatives): the form here is the
+// one every conformance scene runs with, on Vulkan and GL.
 struct ExactOut {
     @builtin(position) clip: vec4<f32>,
     // The box's point in the quadric's coordinates, and its clip w, at the pixel's centre.

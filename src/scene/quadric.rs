@@ -64,22 +64,6 @@ impl Quadric {
         }
     }
 
-    /// The hits of the ray `origin + t * direction` with the surface, nearest first (at most
-    /// two: a ray through a convex surface enters once and leaves once). `direction` need not
-    /// be unit length. No allocation: the reference calls this for every sample.
-    pub fn hits(&self, origin: DVec3, direction: DVec3) -> Hits {
-        let mut hits = match *self {
-            Quadric::Sphere { radius } => sphere_hits(radius, origin, direction),
-            Quadric::Cylinder { radius, height } => {
-                cylinder_hits(radius, height, origin, direction)
-            }
-        };
-        hits.hits[..hits.len].sort_by(|a, b| a.t.total_cmp(&b.t));
-        hits
-    }
-}
-
-impl Quadric {
     /// The uv of point `p` on (or beside) the surface, in the map of the part whose unit
     /// normal is `normal` there: [`sphere_uv`] on a sphere; on a cylinder u around +Y from +Z
     /// towards +X and v from the bottom (0) to the top (1) on its side, u along +X and v
@@ -96,6 +80,20 @@ impl Quadric {
                 DVec2::new(u, (p.y + height / 2.0) / height)
             }
         }
+    }
+
+    /// The hits of the ray `origin + t * direction` with the surface, nearest first (at most
+    /// two: a ray through a convex surface enters once and leaves once). `direction` need not
+    /// be unit length. No allocation: the reference calls this for every sample.
+    pub fn hits(&self, origin: DVec3, direction: DVec3) -> Hits {
+        let mut hits = match *self {
+            Quadric::Sphere { radius } => sphere_hits(radius, origin, direction),
+            Quadric::Cylinder { radius, height } => {
+                cylinder_hits(radius, height, origin, direction)
+            }
+        };
+        hits.hits[..hits.len].sort_by(|a, b| a.t.total_cmp(&b.t));
+        hits
     }
 }
 
@@ -169,8 +167,8 @@ fn cylinder_hits(radius: f64, height: f64, o: DVec3, d: DVec3) -> Hits {
             let p = o + t * d;
             if p.y.abs() <= h {
                 let normal = DVec3::new(p.x, 0.0, p.z).normalize_or(DVec3::Z);
-                let u = normal.x.atan2(normal.z).rem_euclid(2.0 * PI) / (2.0 * PI);
-                hits.push(Hit { t, normal, uv: DVec2::new(u, (p.y + h) / height) });
+                let uv = Quadric::Cylinder { radius, height }.uv_at(p, normal);
+                hits.push(Hit { t, normal, uv });
             }
         }
     }
@@ -180,9 +178,9 @@ fn cylinder_hits(radius: f64, height: f64, o: DVec3, d: DVec3) -> Hits {
             let t = (y - o.y) / d.y;
             let p = o + t * d;
             if p.x * p.x + p.z * p.z <= radius * radius {
-                // u along +X; v along -Z on the top cap, +Z on the bottom (as the mesh's).
-                let uv = DVec2::new(0.5 + p.x / (2.0 * radius), 0.5 - sign * p.z / (2.0 * radius));
-                hits.push(Hit { t, normal: DVec3::Y * sign, uv });
+                let normal = DVec3::Y * sign;
+                let uv = Quadric::Cylinder { radius, height }.uv_at(p, normal);
+                hits.push(Hit { t, normal, uv });
             }
         }
     }
@@ -240,21 +238,34 @@ mod tests {
     }
 
     #[test]
-    fn uv_at_a_hit_is_the_hit_s_uv() {
-        let quadrics =
-            [Quadric::Sphere { radius: 0.7 }, Quadric::Cylinder { radius: 0.3, height: 2.0 }];
-        for q in quadrics {
-            for (o, d) in [
-                (DVec3::new(0.1, 0.2, 5.0), DVec3::NEG_Z),
-                (DVec3::new(-3.0, 0.3, 0.2), DVec3::new(1.0, -0.05, 0.02)),
-                (DVec3::new(0.05, 4.0, -0.1), DVec3::new(0.01, -1.0, 0.02)),
-                (DVec3::new(0.1, -4.0, 0.1), DVec3::new(0.0, 1.0, -0.01)),
-            ] {
-                for hit in q.hits(o, d).iter() {
-                    let uv = q.uv_at(o + hit.t * d, hit.normal);
-                    assert!((uv - hit.uv).length() < 1e-9, "{q:?} {o} {d}: {uv} {}", hit.uv);
-                }
+    fn uv_at_follows_the_documented_maps_on_and_beside_the_surface() {
+        let close = |a: DVec2, b: (f64, f64)| (a - DVec2::new(b.0, b.1)).length() < 1e-12;
+        let s = Quadric::Sphere { radius: 2.0 };
+        // u around +Y from -X (0) towards +Z (0.25); v from the bottom pole (0) to the top.
+        assert!(close(s.uv_at(DVec3::new(-2.0, 0.0, 0.0), DVec3::NEG_X), (0.0, 0.5)));
+        assert!(close(s.uv_at(DVec3::new(0.0, 0.0, 2.0), DVec3::Z), (0.25, 0.5)));
+        assert!(close(s.uv_at(DVec3::new(2.0, 0.0, 0.0), DVec3::X), (0.5, 0.5)));
+        assert!((s.uv_at(DVec3::new(0.0, 2.0, 0.0), DVec3::Y).y - 1.0).abs() < 1e-12);
+        // Beside the surface (the reference's tangent-plane points): the uv along the ray
+        // from the centre.
+        assert!(close(s.uv_at(DVec3::new(0.0, 0.0, 3.0), DVec3::Z), (0.25, 0.5)));
+        let c = Quadric::Cylinder { radius: 0.5, height: 2.0 };
+        // Side: u from +Z (0) towards +X (0.25), v from the bottom (0) to the top (1).
+        assert!(close(c.uv_at(DVec3::new(0.0, 0.0, 0.5), DVec3::Z), (0.0, 0.5)));
+        assert!(close(c.uv_at(DVec3::new(0.5, 1.0, 0.0), DVec3::X), (0.25, 1.0)));
+        // Caps: u along +X, v along -Z on the top and +Z on the bottom.
+        assert!(close(c.uv_at(DVec3::new(0.25, 1.0, 0.0), DVec3::Y), (0.75, 0.5)));
+        assert!(close(c.uv_at(DVec3::new(0.0, -1.0, 0.25), DVec3::NEG_Y), (0.5, 0.75)));
+        assert!(close(c.uv_at(DVec3::new(0.0, 1.0, 0.25), DVec3::Y), (0.5, 0.25)));
+        // And the cylinder mesh's vertices (off the seam, where u = 1 is u = 0).
+        let m = Mesh::cylinder(0.5, 2.0, 8);
+        for ((p, n), uv) in m.positions.iter().zip(&m.normals).zip(&m.uvs) {
+            let (p, n) = (DVec3::from(p.map(f64::from)), DVec3::from(n.map(f64::from)));
+            if uv[0] == 1.0 {
+                continue;
             }
+            let got = c.uv_at(p, n);
+            assert!((got - DVec2::new(uv[0] as f64, uv[1] as f64)).length() < 1e-6, "{p} {got}");
         }
     }
 
