@@ -56,6 +56,7 @@ fn every_example_script_has_a_test_here() {
             "bench_lights",
             "bench_one_light",
             "bench_overdraw",
+            "bench_overdraw_exact",
             "bench_scene",
             "bench_shadows",
             "bench_textured",
@@ -87,6 +88,11 @@ fn shadows_renders() {
 #[test]
 fn bench_exact_renders() {
     renders("bench_exact");
+}
+
+#[test]
+fn bench_overdraw_exact_renders() {
+    renders("bench_overdraw_exact");
 }
 
 #[test]
