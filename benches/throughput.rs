@@ -538,27 +538,23 @@ fn against_independent(root: &Path, dir: &Path) {
                     let _ = std::fs::remove_dir_all(d);
                     std::fs::create_dir_all(d).unwrap();
                 }
-                let before = timed(&mut std::process::Command::new("true")).2;
-                let (s, _, after) = timed(
-                    std::process::Command::new(env!("CARGO_BIN_EXE_footlight"))
+                // footlight's default `render` of `script` into `out`.
+                let render = |script: &Path, out: &Path| {
+                    let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_footlight"));
+                    command
                         .args(["render", "-q", "--backend", backend])
-                        .arg(&script)
+                        .arg(script)
                         .args(["--width", &width.to_string(), "--height", &height.to_string()])
                         .arg("--out")
-                        .arg(&out),
-                );
+                        .arg(out);
+                    command
+                };
+                let before = timed(&mut std::process::Command::new("true")).2;
+                let (s, _, after) = timed(&mut render(&script, &out));
                 times[0].push(s);
                 faults[0] += after - before;
                 let _ = std::fs::remove_dir_all(&exact_out);
-                let (s, _, _) = timed(
-                    std::process::Command::new(env!("CARGO_BIN_EXE_footlight"))
-                        .args(["render", "-q", "--backend", backend])
-                        .arg(&exact_script)
-                        .args(["--width", &width.to_string(), "--height", &height.to_string()])
-                        .arg("--out")
-                        .arg(&exact_out),
-                );
-                exact_times.push(s);
+                exact_times.push(timed(&mut render(&exact_script, &exact_out)).0);
                 for (k, tuned) in [(1, ""), (2, ":tuned")] {
                     let spec = format!("{backend}:{width}:{height}:{}{tuned}", base_out.display());
                     let before = timed(&mut std::process::Command::new("true")).2;

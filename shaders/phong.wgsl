@@ -504,16 +504,26 @@ fn shade(in: VertexOut, front_facing: bool) -> vec3<f32> {
 
 // The surface point a fragment shows.
 fn surface_of(in: VertexOut, front_facing: bool) -> Surface {
-    var s = unmapped_surface(in, front_facing);
     let at = map_coordinates(in.uv);
+    var diffuse_texel = vec3<f32>(1.0);
+    var specular_texel = vec3<f32>(1.0);
     if (HAS_DIFFUSE_MAPS) {
-        let diffuse_texel = textureSample(diffuse_map, map_sampler, at).rgb;
-        s.diffuse *= diffuse_texel;
-        s.ambient *= diffuse_texel;
+        diffuse_texel = textureSample(diffuse_map, map_sampler, at).rgb;
     }
     if (HAS_SPECULAR_MAPS) {
-        s.specular *= textureSample(specular_map, map_sampler, at).rgb;
+        specular_texel = textureSample(specular_map, map_sampler, at).rgb;
     }
+    return with_maps(unmapped_surface(in, front_facing), diffuse_texel, specular_texel);
+}
+
+// The surface with its maps' colours applied (docs/shading-notes.md, "Textures"): the
+// diffuse map's multiplies the diffuse and ambient colours, the specular map's the specular
+// (white where a map is absent: a product by 1 is exact).
+fn with_maps(unmapped: Surface, diffuse_texel: vec3<f32>, specular_texel: vec3<f32>) -> Surface {
+    var s = unmapped;
+    s.diffuse *= diffuse_texel;
+    s.ambient *= diffuse_texel;
+    s.specular *= specular_texel;
     return s;
 }
 
@@ -722,10 +732,11 @@ fn exact_surface(in: ExactOut, sample: u32) -> ExactSurface {
     full.uv = hit.uv;
     full.color = vec3<f32>(1.0);
     full.local = local;
-    var s = unmapped_surface(full, true);
     // The maps, at the level of detail of the true footprint: the ray's screen derivatives
     // (the box's point is the ray's, moving in the box's plane) carried to the surface
     // (docs/shading-notes.md, "Exact spheres and cylinders").
+    var diffuse_texel = vec3<f32>(1.0);
+    var specular_texel = vec3<f32>(1.0);
     if (HAS_DIFFUSE_MAPS | HAS_SPECULAR_MAPS) {
         let gradient = quadric_uv_gradient(EXACT_CYLINDER, object.quadric.xy, local, hit.normal,
                                            direction, 1.0 + hit.t, point.dx, point.dy);
@@ -734,14 +745,13 @@ fn exact_surface(in: ExactOut, sample: u32) -> ExactSurface {
         let dx = gradient.xy * scale;
         let dy = gradient.zw * scale;
         if (HAS_DIFFUSE_MAPS) {
-            let diffuse_texel = textureSampleGrad(diffuse_map, map_sampler, at, dx, dy).rgb;
-            s.diffuse *= diffuse_texel;
-            s.ambient *= diffuse_texel;
+            diffuse_texel = textureSampleGrad(diffuse_map, map_sampler, at, dx, dy).rgb;
         }
         if (HAS_SPECULAR_MAPS) {
-            s.specular *= textureSampleGrad(specular_map, map_sampler, at, dx, dy).rgb;
+            specular_texel = textureSampleGrad(specular_map, map_sampler, at, dx, dy).rgb;
         }
     }
+    let s = with_maps(unmapped_surface(full, true), diffuse_texel, specular_texel);
     let clip = frame.view_proj * world;
     var out: ExactSurface;
     out.surface = s;
