@@ -78,9 +78,12 @@ struct Object {
     // Cofactor of the model's upper 3x3 times sign(det), scaled to unit size on the host.
     normal_matrix: mat3x3<f32>,
     // An exact sphere's or cylinder's (docs/shading-notes.md): camera-relative position
-    // to the quadric's own coordinates, and its radius and half height (zero: draws nothing).
+    // to the quadric's own coordinates, and its radius and half height (zero: draws nothing),
+    // then 1 where a sphere is drawn as its screen-space quad.
     to_local: mat4x4<f32>,
     quadric: vec4<f32>,
+    // That quad's corners in the sphere's own coordinates (set by the host).
+    quad: array<vec4<f32>, 4>,
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;
@@ -649,10 +652,12 @@ struct ExactOut {
 };
 
 @vertex
-fn vs_exact(v: VertexIn) -> ExactOut {
+fn vs_exact(v: VertexIn, @builtin(vertex_index) index: u32) -> ExactOut {
     var out: ExactOut;
-    out.clip = frame.view_proj * (object.model * vec4<f32>(v.position, 1.0));
-    out.local = v.position;
+    // A sphere's quad is drawn as the box's first six indices, vertices 0 to 3.
+    let position = select(v.position, object.quad[index & 3u].xyz, object.quadric.z > 0.5);
+    out.clip = frame.view_proj * (object.model * vec4<f32>(position, 1.0));
+    out.local = position;
     out.w = out.clip.w;
     return out;
 }

@@ -236,3 +236,49 @@ fn a_main_shader_without_the_exact_stages_is_an_error_naming_it() {
     let message = e.to_string();
     assert!(message.contains("old.wgsl") && message.contains("fs_exact"), "{message}");
 }
+
+#[test]
+fn an_exact_sphere_is_drawn_as_its_screen_quad_and_as_its_box_where_it_must_with_the_same_pixels() {
+    let Some(ctx) = common::gpu("an_exact_sphere_is_drawn_as_its_screen_quad") else { return };
+    let project = TestProject::new();
+    let scene = project
+        .load(
+            "s.rhai",
+            &format!("{HEADER}sphere(#{{ radius: 1.1, position: vec3(0.3, -0.2, 0.0) }});\n"),
+        )
+        .unwrap();
+    let mut quad = GpuRenderer::new(ctx.clone(), &scene, &ShaderSource::builtin()).unwrap();
+    let with_quad = quad.render(&scene, &scene.frame(0).unwrap()).unwrap();
+    assert_eq!(quad.sphere_quads(), 1, "a sphere beyond the near plane gets its quad");
+    // A user's copy of the main shader from before the quad: its Object has no `quad`, and
+    // its spheres are drawn as their box.
+    let text = footlight::shader::BUILTIN_SHADER
+        .replace("    quad: array<vec4<f32>, 4>,\n", "")
+        .replace("object.quad[index & 3u].xyz", "v.position");
+    assert_ne!(text, footlight::shader::BUILTIN_SHADER);
+    let path = project.write("old.wgsl", &text);
+    let mut boxed = GpuRenderer::new(ctx.clone(), &scene, &ShaderSource { text, path }).unwrap();
+    let with_box = boxed.render(&scene, &scene.frame(0).unwrap()).unwrap();
+    assert_eq!(boxed.sphere_quads(), 0);
+    // The same rays meet the same surface: a pixel differs at most by f32 rounding (its ray
+    // starts on the quad's plane or on the box), and coverage not at all.
+    let covered = |p: &[f32; 3]| p.iter().any(|c| *c > 0.0);
+    let mut lit = 0;
+    for (a, b) in with_quad.pixels.iter().zip(&with_box.pixels) {
+        assert_eq!(covered(a), covered(b), "coverage differs");
+        lit += usize::from(covered(a));
+        assert!(a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-4), "{a:?} against {b:?}");
+    }
+    assert!(lit > 1000, "the sphere fills part of the image: {lit} pixels");
+    // The camera inside a sphere (lit by the scene ambient alone, so every pixel that sees
+    // it is white): its box, from inside.
+    let source = "settings(#{ width: 96, height: 64, ambient: rgb(1, 1, 1), background: rgb(0, 0, 0) });\n\
+                  camera(#{ position: vec3(0.0, 0.0, 4.0), target: vec3(0.0, 0.0, 0.0), fov: 40.0 });\n\
+                  sphere(#{ radius: 8.0, position: vec3(0.0, 0.0, 3.0), material: material(#{ \
+                  ambient: rgb(1, 1, 1), diffuse: rgb(0, 0, 0), specular: rgb(0, 0, 0) }) });\n";
+    let inside = project.load("in.rhai", source).unwrap();
+    let mut renderer = GpuRenderer::new(ctx, &inside, &ShaderSource::builtin()).unwrap();
+    let image = renderer.render(&inside, &inside.frame(0).unwrap()).unwrap();
+    assert_eq!(renderer.sphere_quads(), 0);
+    assert!(image.pixels.iter().all(covered), "from inside, the sphere fills the view");
+}

@@ -1,6 +1,9 @@
 //! What a frame can leave out, decided on the host and pure (unit-tested without a
-//! device): objects outside the view frustum, and the lights each 16x16-pixel tile need not
-//! evaluate (light culling, `--light-cutoff`).
+//! device): objects outside the view frustum, the lights each 16x16-pixel tile need not
+//! evaluate (light culling, `--light-cutoff`), and the faces of an exact object's proxy box
+//! that the eye does not see.
+
+use std::ops::Range;
 
 use glam::{DMat4, DVec3, DVec4};
 
@@ -137,6 +140,98 @@ pub fn sphere_in_frustum(planes: &[DVec4; 6], centre: DVec3, radius: f64) -> boo
     planes.iter().all(|p| p.truncate().dot(centre) + p.w >= -radius)
 }
 
+/// The triangles of an exact sphere's or cylinder's proxy box ([`Quadric::proxy`]) to draw
+/// in the view `to_clip` (a view-projection times the object's model), as runs of
+/// consecutive indices: those whose outer side faces the eye. Each pixel of the box is then
+/// ray-cast once; drawn with both faces, it was ray-cast and shaded twice, and the back
+/// face's fragment, meeting the same surface, lost the depth test. The test is in the
+/// object's own coordinates (its triangles wind counter-clockwise from outside, as
+/// [`Mesh::cube`]'s), against the eye taken from `to_clip`'s inverse, so mirroring models
+/// and views, and orthographic views (an eye at infinity), need nothing of their own.
+/// Edge-on triangles cover no pixel and are left out. The whole box where any corner is
+/// not strictly beyond the near plane (reverse depth: clip z below w), that is the eye
+/// within the box or the near plane cutting it, where its back faces show what the
+/// clipped front ones do not, and where `to_clip` cannot be inverted.
+///
+/// [`Quadric::proxy`]: crate::scene::quadric::Quadric::proxy
+pub fn facing_runs(proxy: &Mesh, to_clip: &DMat4) -> Vec<Range<u32>> {
+    let whole = std::iter::once(0..proxy.indices.len() as u32).collect();
+    if !beyond_near_plane(proxy, to_clip) {
+        return whole;
+    }
+    let position = |i: u32| {
+        let p = proxy.positions[i as usize];
+        DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)
+    };
+    let inverse = to_clip.inverse();
+    // The eye: the point that projects to clip (0, 0, 1, 0). A finite one (perspective) as
+    // a point (w = 1); at infinity (orthographic), the direction towards it (clip z, which
+    // grows towards the eye with reverse depth, grows along it).
+    let q = inverse * DVec4::Z;
+    let eye =
+        if q.w.abs() > 1e-12 * q.truncate().length() { q / q.w } else { q.truncate().extend(0.0) };
+    let mut runs: Vec<Range<u32>> = Vec::new();
+    for (k, triangle) in proxy.indices.chunks_exact(3).enumerate() {
+        let [a, b, c] = [0, 1, 2].map(|j| position(triangle[j]));
+        let outward = (b - a).cross(c - a);
+        if outward.dot(eye.truncate()) - outward.dot(a) * eye.w > 0.0 {
+            let start = 3 * k as u32;
+            match runs.last_mut() {
+                Some(run) if run.end == start => run.end = start + 3,
+                _ => runs.push(start..start + 3),
+            }
+        }
+    }
+    runs
+}
+
+/// Whether every vertex of `proxy` is strictly beyond the near plane of the view
+/// `to_clip` (reverse depth: clip z below w), and `to_clip` can be inverted. A margin of a
+/// millionth of the depth range keeps f32 rasterization from clipping what f64 puts just
+/// beyond the plane.
+fn beyond_near_plane(proxy: &Mesh, to_clip: &DMat4) -> bool {
+    to_clip.inverse().is_finite()
+        && proxy.positions.iter().all(|p| {
+            let c = *to_clip * DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64).extend(1.0);
+            c.w > 0.0 && c.z < c.w * (1.0 - 1e-6)
+        })
+}
+
+/// The screen-space quad around an exact sphere of `radius` (with its `proxy` box) in the
+/// view `to_clip`: the smallest screen rectangle holding its projection (an ellipse, for any
+/// model), from the planes through the eye tangent to it (the dual quadric), widened by
+/// 1e-5 in normalized device coordinates for f32. Its corners are returned in the sphere's
+/// own coordinates, on the plane of its centre's depth (parallel to the image), in the
+/// order of a quad's two counter-clockwise triangles (0, 1, 2) and (0, 2, 3). None where
+/// the box is not wholly beyond the near plane (the projection can be unbounded: the box's
+/// faces are drawn there).
+pub fn sphere_quad(proxy: &Mesh, to_clip: &DMat4, radius: f64) -> Option<[DVec3; 4]> {
+    if !beyond_near_plane(proxy, to_clip) || !(radius > 0.0) {
+        return None;
+    }
+    // The plane x = a w of clip space is tangent to the sphere where its plane in the
+    // sphere's coordinates, row_x - a row_w, lies at the radius from the centre:
+    // (row_x - a row_w)^T D (row_x - a row_w) = 0, D = diag(1, 1, 1, -1 / r^2).
+    let d = DVec4::new(1.0, 1.0, 1.0, -1.0 / (radius * radius));
+    let dual = |i: usize, j: usize| (to_clip.row(i) * d).dot(to_clip.row(j));
+    let bounds = |i: usize| {
+        let (a, b, c) = (dual(3, 3), dual(i, 3), dual(i, i));
+        let root = (b * b - a * c).sqrt();
+        let (lo, hi) = ((b - root) / a, (b + root) / a);
+        (lo.min(hi) - 1e-5, lo.max(hi) + 1e-5)
+    };
+    let ((x0, x1), (y0, y1)) = (bounds(0), bounds(1));
+    let centre = to_clip.w_axis;
+    let depth = (centre.z / centre.w).clamp(1e-6, 1.0 - 1e-6);
+    let inverse = to_clip.inverse();
+    let corner = |x: f64, y: f64| {
+        let p = inverse * DVec4::new(x, y, depth, 1.0);
+        p.truncate() / p.w
+    };
+    let corners = [corner(x0, y0), corner(x1, y0), corner(x1, y1), corner(x0, y1)];
+    corners.iter().all(|c| c.is_finite()).then_some(corners)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -232,5 +327,158 @@ mod tests {
             assert!(DVec3::from(p.map(f64::from)).distance(centre) <= radius);
         }
         assert_eq!(bounding_sphere(&Mesh::default()), (DVec3::ZERO, 0.0));
+    }
+
+    /// Where the ray from `eye` through `p` enters the box of half extents `h` (slab
+    /// method): its parameter, 1 at `p` (None when it misses).
+    fn entry(eye: DVec3, p: DVec3, h: DVec3) -> Option<f64> {
+        let d = p - eye;
+        let (mut near, mut far) = (f64::NEG_INFINITY, f64::INFINITY);
+        for a in 0..3 {
+            let (t0, t1) = ((-h[a] - eye[a]) / d[a], (h[a] - eye[a]) / d[a]);
+            near = near.max(t0.min(t1));
+            far = far.min(t0.max(t1));
+        }
+        (near <= far).then_some(near)
+    }
+
+    proptest::proptest! {
+        /// A triangle of the proxy is drawn exactly where the eye sees it: its centroid is
+        /// where the ray from the eye first enters the box (found by the slab method, not
+        /// by winding), under rotations, non-uniform scales and mirrors, in perspective and
+        /// orthographic views, mirroring or not.
+        #[test]
+        fn the_proxy_triangles_drawn_are_those_the_eye_sees(
+            axis in (-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0),
+            angle in 0.0f64..6.3,
+            scale in (0.2f64..3.0, 0.2f64..3.0, 0.2f64..3.0),
+            mirror in proptest::bool::ANY,
+            at in (-4.0f64..4.0, -4.0f64..4.0, -30.0f64..-8.0),
+            cylinder in proptest::bool::ANY,
+            orthographic in proptest::bool::ANY,
+            mirrored_view in proptest::bool::ANY,
+        ) {
+            use crate::scene::quadric::Quadric;
+            let axis = DVec3::new(axis.0, axis.1, axis.2).normalize_or(DVec3::Y);
+            let scale = DVec3::new(if mirror { -scale.0 } else { scale.0 }, scale.1, scale.2);
+            let model = DMat4::from_scale_rotation_translation(
+                scale, glam::DQuat::from_axis_angle(axis, angle), DVec3::new(at.0, at.1, at.2));
+            let quadric = if cylinder {
+                Quadric::Cylinder { radius: 0.7, height: 2.5 }
+            } else {
+                Quadric::Sphere { radius: 1.0 }
+            };
+            let proxy = quadric.proxy();
+            // The camera looks down -Z from the origin; an orthographic one sees along
+            // parallel rays, from +Z. A mirroring view flips x on screen.
+            let projection = if orthographic {
+                DMat4::orthographic_rh(-10.0, 10.0, -10.0, 10.0, 100.0, 0.1)
+            } else {
+                camera_at_origin_looking_down_z()
+            };
+            let flip = DMat4::from_scale(DVec3::new(if mirrored_view { -1.0 } else { 1.0 }, 1.0, 1.0));
+            let runs = facing_runs(&proxy, &(flip * projection * model));
+            let drawn = |k: u32| runs.iter().any(|r| r.contains(&(3 * k)));
+            let local = model.inverse();
+            let eye = |p: DVec3| if orthographic {
+                p + 1e3 * local.transform_vector3(DVec3::Z)
+            } else {
+                local.transform_point3(DVec3::ZERO)
+            };
+            // The box as the proxy's f32 corners have it.
+            let h = quadric.half_extent().as_vec3().as_dvec3();
+            for (k, t) in proxy.indices.chunks_exact(3).enumerate() {
+                let centroid = t.iter().fold(DVec3::ZERO, |s, &i| {
+                    let p = proxy.positions[i as usize];
+                    s + DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64) / 3.0
+                });
+                let seen = entry(eye(centroid), centroid, h).is_some_and(|t| (t - 1.0).abs() < 1e-9);
+                proptest::prop_assert_eq!(drawn(k as u32), seen, "triangle {}", k);
+            }
+        }
+    }
+
+    proptest::proptest! {
+        /// An exact sphere's quad holds its whole projection and no more than the widening:
+        /// its rectangle against the extremes of 4,000 points of the (rotated, scaled,
+        /// mirrored) sphere's surface projected one by one, with its corners at the depth
+        /// of the sphere's centre.
+        #[test]
+        fn a_sphere_quad_is_the_rectangle_around_its_projection(
+            axis in (-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0),
+            angle in 0.0f64..6.3,
+            scale in (0.2f64..3.0, 0.2f64..3.0, 0.2f64..3.0),
+            mirror in proptest::bool::ANY,
+            at in (-6.0f64..6.0, -6.0f64..6.0, -30.0f64..-8.0),
+        ) {
+            use crate::scene::quadric::Quadric;
+            let axis = DVec3::new(axis.0, axis.1, axis.2).normalize_or(DVec3::Y);
+            let scale = DVec3::new(if mirror { -scale.0 } else { scale.0 }, scale.1, scale.2);
+            let model = DMat4::from_scale_rotation_translation(
+                scale, glam::DQuat::from_axis_angle(axis, angle), DVec3::new(at.0, at.1, at.2));
+            let radius = 0.8;
+            let proxy = Quadric::Sphere { radius }.proxy();
+            let to_clip = camera_at_origin_looking_down_z() * model;
+            let corners = sphere_quad(&proxy, &to_clip, radius).expect("in front of the eye");
+            let ndc = |p: DVec3| {
+                let c = to_clip * p.extend(1.0);
+                c.truncate() / c.w
+            };
+            let quad: Vec<DVec3> = corners.iter().map(|&c| ndc(c)).collect();
+            let centre = ndc(DVec3::ZERO);
+            for c in &quad {
+                proptest::prop_assert!((c.z - centre.z).abs() < 1e-9, "corner at the centre's depth");
+            }
+            let (lo, hi) = (quad[0], quad[2]);
+            proptest::prop_assert!((quad[1].x - hi.x).abs() < 1e-9 && (quad[1].y - lo.y).abs() < 1e-9);
+            proptest::prop_assert!((quad[3].x - lo.x).abs() < 1e-9 && (quad[3].y - hi.y).abs() < 1e-9);
+            let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+            let n = 4000;
+            for k in 0..n {
+                // A Fibonacci lattice: evenly spread directions.
+                let y = 1.0 - 2.0 * (k as f64 + 0.5) / n as f64;
+                let turn = k as f64 * 2.399963229728653;
+                let ring = (1.0 - y * y).sqrt();
+                let p = ndc(radius * DVec3::new(ring * turn.cos(), y, ring * turn.sin()));
+                min = min.min(p);
+                max = max.max(p);
+            }
+            // Inside: the widening is 1e-5; tight: the lattice's points are within about
+            // 0.05 radians of the tangent points, a relative 1.3e-3 of the extent inwards.
+            let extent = (max - min).truncate().max_element();
+            for (edge, sample) in [(lo.x, min.x), (lo.y, min.y)] {
+                proptest::prop_assert!(edge <= sample && sample - edge < 1e-5 + 2e-3 * extent);
+            }
+            for (edge, sample) in [(hi.x, max.x), (hi.y, max.y)] {
+                proptest::prop_assert!(edge >= sample && edge - sample < 1e-5 + 2e-3 * extent);
+            }
+        }
+    }
+
+    #[test]
+    fn no_sphere_quad_where_the_near_plane_cuts_the_box() {
+        use crate::scene::quadric::Quadric;
+        let proxy = Quadric::Sphere { radius: 1.0 }.proxy();
+        let view = camera_at_origin_looking_down_z();
+        let at = |z: f64| view * DMat4::from_translation(DVec3::new(0.0, 0.0, z));
+        assert!(sphere_quad(&proxy, &at(0.0), 1.0).is_none(), "the eye at the centre");
+        assert!(sphere_quad(&proxy, &at(-1.05), 1.0).is_none(), "the near plane cuts the box");
+        assert!(sphere_quad(&proxy, &at(-5.0), 1.0).is_some());
+    }
+
+    #[test]
+    fn the_whole_proxy_is_drawn_from_inside_it_and_where_the_near_plane_cuts_it() {
+        use crate::scene::quadric::Quadric;
+        let proxy = Quadric::Sphere { radius: 1.0 }.proxy();
+        let all: Vec<Range<u32>> = std::iter::once(0..36).collect();
+        let view = camera_at_origin_looking_down_z();
+        let at = |z: f64| DMat4::from_translation(DVec3::new(0.0, 0.0, z));
+        let runs = |model: DMat4| facing_runs(&proxy, &(view * model));
+        assert_eq!(runs(at(0.0)), all, "the eye at the centre");
+        assert_eq!(runs(at(-0.9)), all, "the eye inside, near the front");
+        // The front face at z = -1.05 + 1 is 0.05 from the eye, nearer than the near plane.
+        assert_eq!(runs(at(-1.05)), all, "the near plane cuts the box");
+        // Far enough: the front face (+Z, the fifth in Mesh::cube's order) alone.
+        assert_eq!(runs(at(-5.0)), vec![24..30], "straight ahead");
     }
 }

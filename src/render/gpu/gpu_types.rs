@@ -148,7 +148,11 @@ pub struct ObjectRaw {
     /// coordinates (zero for other objects, and where `model` cannot be inverted).
     pub to_local: [[f32; 4]; 4],
     /// The quadric's radius and half height (a sphere's: its radius twice); zero otherwise.
+    /// Then 1 where the sphere is drawn as its screen-space quad (`quad`), else 0.
     pub quadric: [f32; 4],
+    /// An exact sphere's screen-space quad, when `quadric[2]` is 1: its corners in the
+    /// sphere's own coordinates (`culling::sphere_quad`).
+    pub quad: [[f32; 4]; 4],
 }
 
 impl ObjectRaw {
@@ -174,6 +178,7 @@ impl ObjectRaw {
             normal_matrix: [col(n.x_axis), col(n.y_axis), col(n.z_axis)],
             to_local: [[0.0; 4]; 4],
             quadric: [0.0; 4],
+            quad: [[0.0; 4]; 4],
         };
         if let Some(q) = quadric {
             let inverse = relative.inverse();

@@ -18,7 +18,7 @@ use glam::DMat4;
 
 use cache::{PipelineKey, PipelineSet};
 pub use context::{BackendChoice, GpuContext};
-use culling::{frustum_planes, sphere_in_frustum};
+use culling::{facing_runs, frustum_planes, sphere_in_frustum, sphere_quad};
 pub use culling::{light_reach, tile_lists};
 use gpu_types::{in_shader_order, FrameRaw, LightRaw, ObjectRaw};
 use pipeline::ColorTarget;
@@ -27,6 +27,7 @@ use resources::{check_image_size, GpuMesh, GpuTexture, SceneBuffers, Targets};
 
 use crate::image::ImageF32;
 use crate::scene::frame::{FrameState, LightType};
+use crate::scene::quadric::Quadric;
 use crate::scene::Scene;
 use crate::{Error, Result};
 
@@ -108,6 +109,9 @@ pub struct GpuRenderer {
     skips: Skips,
     /// How many objects the last frame drew (after culling).
     drawn: usize,
+    /// How many exact spheres of the last frame had a screen-space quad
+    /// (`culling::sphere_quad`).
+    sphere_quads: usize,
     /// The readback buffer the next frame goes to.
     next_slot: usize,
     meshes: Vec<GpuMesh>,
@@ -119,6 +123,9 @@ pub struct GpuRenderer {
     /// uploaded again.
     uploaded_objects: Vec<u8>,
     uploaded_lights: Vec<u8>,
+    /// For each object of the frame that is an exact quadric, the runs of its proxy's
+    /// indices that face the eye (`culling::facing_runs`); None: the whole mesh.
+    proxy_runs: Vec<Option<Vec<std::ops::Range<u32>>>>,
     shadows: shadows::ShadowMaps,
     /// The frame's shadow views in the atlas, and each one's resolution (set by
     /// `upload_frame`, read when recording).
@@ -212,6 +219,8 @@ impl GpuRenderer {
             buffers,
             targets: None,
             uploaded_objects: Vec::new(),
+            proxy_runs: Vec::new(),
+            sphere_quads: 0,
             uploaded_lights: Vec::new(),
             shadows,
             shadow_views: (Vec::new(), Vec::new()),
@@ -226,6 +235,13 @@ impl GpuRenderer {
     /// How many objects the last frame drew: those the frustum culling kept.
     pub fn drawn_objects(&self) -> usize {
         self.drawn
+    }
+
+    /// How many exact spheres of the last frame were to be drawn as their screen-space
+    /// quad rather than their box, culled or not (docs/shading-notes.md, "Exact spheres and
+    /// cylinders").
+    pub fn sphere_quads(&self) -> usize {
+        self.sphere_quads
     }
 
     /// Whether building this renderer (or its last `set_shader`) compiled a pipeline,
@@ -323,9 +339,29 @@ impl GpuRenderer {
         }
         let stride = self.buffers.object_stride as usize;
         let mut object_bytes = vec![0u8; stride * frame.objects.len()];
+        self.proxy_runs.clear();
+        self.sphere_quads = 0;
         for (i, object) in frame.objects.iter().enumerate() {
-            let quadric = self.meshes[object.mesh].source.quadric;
-            let raw = ObjectRaw::from_object(&object.model, eye, quadric);
+            let source = &self.meshes[object.mesh].source;
+            let quadric = source.quadric;
+            let to_clip = *view_proj * DMat4::from_translation(-eye) * object.model;
+            let mut raw = ObjectRaw::from_object(&object.model, eye, quadric);
+            let quad = match quadric {
+                Some(Quadric::Sphere { radius }) if self.quads_for_spheres() => {
+                    sphere_quad(source, &to_clip, radius)
+                }
+                _ => None,
+            };
+            self.proxy_runs.push(match (quad, quadric) {
+                (Some(corners), _) => {
+                    raw.quad = corners.map(|c| c.as_vec3().extend(1.0).to_array());
+                    raw.quadric[2] = 1.0;
+                    self.sphere_quads += 1;
+                    Some(vec![0..6])
+                }
+                (None, Some(_)) => Some(facing_runs(source, &to_clip)),
+                (None, None) => None,
+            });
             object_bytes[i * stride..i * stride + size_of::<ObjectRaw>()]
                 .copy_from_slice(bytemuck::bytes_of(&raw));
         }
@@ -341,6 +377,16 @@ impl GpuRenderer {
             self.uploaded_objects = object_bytes;
         }
         Ok(())
+    }
+
+    /// Whether exact spheres are drawn as their screen-space quad, or as their box: where
+    /// the shader has the quad, unless `FOOTLIGHT_EXACT_PROXY=box` asks for the box (how
+    /// docs/performance.md, "Exact spheres and cylinders", measures one against the other).
+    fn quads_for_spheres(&self) -> bool {
+        static BOX: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+        let boxes =
+            *BOX.get_or_init(|| std::env::var("FOOTLIGHT_EXACT_PROXY").is_ok_and(|v| v == "box"));
+        self.pipelines.main.sphere_quads && !boxes
     }
 
     /// Writes the per-tile light lists of the frame's point and spot lights; returns the

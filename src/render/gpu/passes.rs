@@ -1,6 +1,7 @@
 //! Recording a frame's passes: the optional depth pre-pass, the shading pass with the light
 //! gizmos over it, and the copy of the colour target into a readback buffer.
 
+use super::culling::facing_runs;
 use super::pipeline::{ColorTarget, Pipelines};
 use super::resources::Targets;
 use super::{readback, GpuRenderer};
@@ -59,10 +60,12 @@ impl GpuRenderer {
             &raws,
             &resolutions,
             key,
-            |pass, pipelines| {
+            |pass, pipelines, view_proj| {
                 let mut current = None;
+                let eye = frame.camera.position;
                 for &i in &casters {
-                    let mesh = &meshes[frame.objects[i].mesh];
+                    let object = &frame.objects[i];
+                    let mesh = &meshes[object.mesh];
                     let kind = mesh.source.quadric.map(is_cylinder);
                     if kind != current {
                         pass.set_pipeline(match (kind, &pipelines.exact) {
@@ -75,7 +78,15 @@ impl GpuRenderer {
                     pass.set_bind_group(1, &buffers.object_bind_group, &[offset]);
                     pass.set_vertex_buffer(0, mesh.vertices.slice(..));
                     pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-                    pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+                    // An exact caster's proxy: the triangles facing the light.
+                    if mesh.source.quadric.is_some() {
+                        let relative = glam::DMat4::from_translation(-eye) * object.model;
+                        for run in facing_runs(&mesh.source, &(*view_proj * relative)) {
+                            pass.draw_indexed(run, 0, 0..1);
+                        }
+                    } else {
+                        pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+                    }
                 }
             },
         );
@@ -183,7 +194,12 @@ impl GpuRenderer {
                 pass.set_vertex_buffer(1, extras.slice(..));
             }
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-            pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+            // An exact object's proxy: the triangles that face the eye, so each of its
+            // pixels is ray-cast once.
+            match &self.proxy_runs[i] {
+                Some(runs) => runs.iter().for_each(|r| pass.draw_indexed(r.clone(), 0, 0..1)),
+                None => pass.draw_indexed(0..mesh.index_count, 0, 0..1),
+            }
         }
     }
 }

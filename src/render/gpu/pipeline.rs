@@ -367,6 +367,9 @@ pub(super) struct Pipelines {
     pub prepass: Option<wgpu::RenderPipeline>,
     /// The exact spheres' and cylinders' pipelines, in that order, when the scene has any.
     pub exact: Option<[wgpu::RenderPipeline; 2]>,
+    /// Whether the shader's `Object` has the `quad` an exact sphere can be drawn as (a
+    /// user's copy of an older phong.wgsl has not: its spheres are drawn as their box).
+    pub sphere_quads: bool,
 }
 
 /// Builds the pipelines from the key's WGSL (named by its path in errors).
@@ -419,6 +422,13 @@ pub(super) fn create_pipeline(
              footlight's shaders/phong.wgsl, or give the spheres and cylinders `exact: false`",
         ));
     }
+    let sphere_quads = module.types.iter().any(|(_, t)| match &t.inner {
+        naga::TypeInner::Struct { members, .. } => {
+            t.name.as_deref() == Some("Object")
+                && members.iter().any(|m| m.name.as_deref() == Some("quad"))
+        }
+        _ => false,
+    });
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("phong shader"),
@@ -443,6 +453,7 @@ pub(super) fn create_pipeline(
         shade: build(false),
         prepass: prepass.then(|| build(true)),
         exact: exact.then(|| [exact_pipeline(false), exact_pipeline(true)]),
+        sphere_quads,
     };
     if let Some(e) = pollster::block_on(scope.pop()) {
         // naga accepted the file, wgpu did not (a binding or entry point that does not

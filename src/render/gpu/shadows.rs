@@ -209,7 +209,8 @@ impl ShadowMaps {
     }
 
     /// Writes the views and records the shadow passes of a frame, unless the maps already
-    /// show exactly this (`key`: the views and the casters' transforms).
+    /// show exactly this (`key`: the views and the casters' transforms). `draw` records
+    /// the casters into each view's pass, given the view's camera-relative view-projection.
     #[allow(clippy::too_many_arguments)]
     pub fn record(
         &mut self,
@@ -218,7 +219,7 @@ impl ShadowMaps {
         raws: &[ShadowViewRaw],
         resolutions: &[u32],
         key: Vec<u8>,
-        mut draw: impl FnMut(&mut wgpu::RenderPass<'_>, &ShadowPipelines),
+        mut draw: impl FnMut(&mut wgpu::RenderPass<'_>, &ShadowPipelines, &DMat4),
     ) {
         let Some(pipeline) = &self.pipeline else { return };
         if raws.is_empty() || key == self.drawn {
@@ -244,7 +245,11 @@ impl ShadowMaps {
             pass.set_viewport(0.0, 0.0, r, r, 0.0, 1.0);
             pass.set_pipeline(&pipeline.mesh);
             pass.set_bind_group(0, &self.pass_group, &[(i as u64 * PASS_STRIDE) as u32]);
-            draw(&mut pass, pipeline);
+            draw(
+                &mut pass,
+                pipeline,
+                &glam::Mat4::from_cols_array_2d(&raws[i].view_proj).as_dmat4(),
+            );
         }
         self.drawn = key;
     }
