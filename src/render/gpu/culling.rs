@@ -206,7 +206,7 @@ fn beyond_near_plane(proxy: &Mesh, to_clip: &DMat4) -> bool {
 /// the box is not wholly beyond the near plane (the projection can be unbounded: the box's
 /// faces are drawn there).
 pub fn sphere_quad(proxy: &Mesh, to_clip: &DMat4, radius: f64) -> Option<[DVec3; 4]> {
-    if !beyond_near_plane(proxy, to_clip) || !(radius > 0.0) {
+    if !beyond_near_plane(proxy, to_clip) || radius.is_nan() || radius <= 0.0 {
         return None;
     }
     // The plane x = a w of clip space is tangent to the sphere where its plane in the

@@ -357,7 +357,7 @@ impl GpuRenderer {
                     raw.quad = corners.map(|c| c.as_vec3().extend(1.0).to_array());
                     raw.quadric[2] = 1.0;
                     self.sphere_quads += 1;
-                    Some(vec![0..6])
+                    Some(std::iter::once(0..6).collect())
                 }
                 (None, Some(_)) => Some(facing_runs(source, &to_clip)),
                 (None, None) => None,
