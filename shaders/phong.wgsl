@@ -636,9 +636,11 @@ fn fs_textured_bits(in: TexturedOut, @builtin(front_facing) front_facing: bool) 
 }
 
 // Exact spheres and cylinders (docs/shading-notes.md, "Exact spheres and cylinders"): the
-// rasterizer draws the box around the quadric, and each fragment casts the view ray through
-// its point on the box at the true surface (shaders/quadric.wgsl, appended by footlight),
-// writing the hit's depth; with MSAA, once per sample.
+// rasterizer draws a proxy covering the quadric's projection once (a sphere's screen-space
+// quad, or the faces of the box around it that face the eye, chosen by the host), and each
+// fragment casts the view ray through its point on the proxy at the true surface
+// (shaders/quadric.wgsl, appended by footlight), writing the hit's depth; with MSAA, once
+// per sample.
 //
 // lavapipe (Mesa 22.3) crashes in its queue thread on some forms of this stage (a ray from
 // the sample's screen position and the inverse projection; the hit point returned from
@@ -646,7 +648,7 @@ fn fs_textured_bits(in: TexturedOut, @builtin(front_facing) front_facing: bool) 
 // one every conformance scene runs with, on Vulkan and GL.
 struct ExactOut {
     @builtin(position) clip: vec4<f32>,
-    // The box's point in the quadric's coordinates, and its clip w, at the pixel's centre.
+    // The proxy's point in the quadric's coordinates, and its clip w, at the pixel's centre.
     @location(0) @interpolate(perspective, center) local: vec3<f32>,
     @location(1) @interpolate(perspective, center) w: f32,
 };
@@ -675,7 +677,7 @@ fn exact_sample_offset(k: u32) -> vec2<f32> {
     return select(vec2<f32>(0.0), four, EXACT_SAMPLES == 4u);
 }
 
-// The box's point on the ray through the fragment's sample (its centre without MSAA), and
+// The proxy's point on the ray through the fragment's sample (its centre without MSAA), and
 // its screen derivatives. local / w and 1 / w are affine in screen space, so they
 // extrapolate exactly from the centre, where they are interpolated, to the sample: nothing
 // is left to where a driver interpolates in a sample-rate stage (llvmpipe's own per-sample
@@ -721,7 +723,7 @@ struct ExactSurface {
 };
 
 fn exact_surface(in: ExactOut, sample: u32) -> ExactSurface {
-    // The eye is the camera-relative origin. The ray starts on the box, near the surface,
+    // The eye is the camera-relative origin. The ray starts on the proxy, near the surface,
     // so its parameters stay small in f32 however far the camera is.
     let eye = (object.to_local * vec4<f32>(0.0, 0.0, 0.0, 1.0)).xyz;
     let point = exact_point(in, sample);
@@ -738,7 +740,7 @@ fn exact_surface(in: ExactOut, sample: u32) -> ExactSurface {
     full.color = vec3<f32>(1.0);
     full.local = local;
     // The maps, at the level of detail of the true footprint: the ray's screen derivatives
-    // (the box's point is the ray's, moving in the box's plane) carried to the surface
+    // (the proxy's point is the ray's, moving in the proxy's plane) carried to the surface
     // (docs/shading-notes.md, "Exact spheres and cylinders").
     var diffuse_texel = vec3<f32>(1.0);
     var specular_texel = vec3<f32>(1.0);

@@ -1,6 +1,7 @@
 //! Exact curved surfaces: spheres and cylinders drawn as the true quadric rather than a mesh
 //! (docs/shading-notes.md, "Exact spheres and cylinders"). The GPU ray-casts them in the
-//! fragment shader on a proxy box; the reference intersects the same surfaces in f64 here.
+//! fragment shader on a proxy (its box, of which the renderer draws what faces the eye, or
+//! a sphere's screen-space quad); the reference intersects the same surfaces in f64 here.
 
 use std::f64::consts::PI;
 
