@@ -342,6 +342,26 @@ mod tests {
         (near <= far).then_some(near)
     }
 
+    /// A model: any rotation, a non-uniform scale of 0.2 to 3 on each axis (mirrored or
+    /// not), up to `spread` beside the view axis and 8 to 30 in front of the eye.
+    fn any_model(spread: f64) -> impl proptest::strategy::Strategy<Value = DMat4> {
+        use proptest::strategy::Strategy;
+        let axis = (-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0);
+        let scale = (0.2f64..3.0, 0.2f64..3.0, 0.2f64..3.0);
+        let at = (-spread..spread, -spread..spread, -30.0f64..-8.0);
+        (axis, 0.0f64..6.3, scale, proptest::bool::ANY, at).prop_map(
+            |(axis, angle, scale, mirror, at)| {
+                let axis = DVec3::new(axis.0, axis.1, axis.2).normalize_or(DVec3::Y);
+                let x = if mirror { -scale.0 } else { scale.0 };
+                DMat4::from_scale_rotation_translation(
+                    DVec3::new(x, scale.1, scale.2),
+                    glam::DQuat::from_axis_angle(axis, angle),
+                    DVec3::new(at.0, at.1, at.2),
+                )
+            },
+        )
+    }
+
     proptest::proptest! {
         /// A triangle of the proxy is drawn exactly where the eye sees it: its centroid is
         /// where the ray from the eye first enters the box (found by the slab method, not
@@ -349,20 +369,12 @@ mod tests {
         /// orthographic views, mirroring or not.
         #[test]
         fn the_proxy_triangles_drawn_are_those_the_eye_sees(
-            axis in (-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0),
-            angle in 0.0f64..6.3,
-            scale in (0.2f64..3.0, 0.2f64..3.0, 0.2f64..3.0),
-            mirror in proptest::bool::ANY,
-            at in (-4.0f64..4.0, -4.0f64..4.0, -30.0f64..-8.0),
+            model in any_model(4.0),
             cylinder in proptest::bool::ANY,
             orthographic in proptest::bool::ANY,
             mirrored_view in proptest::bool::ANY,
         ) {
             use crate::scene::quadric::Quadric;
-            let axis = DVec3::new(axis.0, axis.1, axis.2).normalize_or(DVec3::Y);
-            let scale = DVec3::new(if mirror { -scale.0 } else { scale.0 }, scale.1, scale.2);
-            let model = DMat4::from_scale_rotation_translation(
-                scale, glam::DQuat::from_axis_angle(axis, angle), DVec3::new(at.0, at.1, at.2));
             let quadric = if cylinder {
                 Quadric::Cylinder { radius: 0.7, height: 2.5 }
             } else {
@@ -405,17 +417,9 @@ mod tests {
         /// of the sphere's centre.
         #[test]
         fn a_sphere_quad_is_the_rectangle_around_its_projection(
-            axis in (-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0),
-            angle in 0.0f64..6.3,
-            scale in (0.2f64..3.0, 0.2f64..3.0, 0.2f64..3.0),
-            mirror in proptest::bool::ANY,
-            at in (-6.0f64..6.0, -6.0f64..6.0, -30.0f64..-8.0),
+            model in any_model(6.0),
         ) {
             use crate::scene::quadric::Quadric;
-            let axis = DVec3::new(axis.0, axis.1, axis.2).normalize_or(DVec3::Y);
-            let scale = DVec3::new(if mirror { -scale.0 } else { scale.0 }, scale.1, scale.2);
-            let model = DMat4::from_scale_rotation_translation(
-                scale, glam::DQuat::from_axis_angle(axis, angle), DVec3::new(at.0, at.1, at.2));
             let radius = 0.8;
             let proxy = Quadric::Sphere { radius }.proxy();
             let to_clip = camera_at_origin_looking_down_z() * model;

@@ -366,6 +366,7 @@ mod tests {
                 ("normal_matrix", offset_of!(ObjectRaw, normal_matrix)),
                 ("to_local", offset_of!(ObjectRaw, to_local)),
                 ("quadric", offset_of!(ObjectRaw, quadric)),
+                ("quad", offset_of!(ObjectRaw, quad)),
             ],
         );
     }
