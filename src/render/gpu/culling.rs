@@ -482,6 +482,9 @@ mod tests {
         assert_eq!(runs(at(-0.9)), all, "the eye inside, near the front");
         // The front face at z = -1.05 + 1 is 0.05 from the eye, nearer than the near plane.
         assert_eq!(runs(at(-1.05)), all, "the near plane cuts the box");
+        // A sphere's quad is drawn as the proxy's first six indices (passes.rs), which
+        // vs_exact reads as the quad's corners 0 to 3: the first face's two triangles.
+        assert_eq!(proxy.indices[..6], [0, 1, 2, 0, 2, 3]);
         // Far enough: the front face (+Z, the fifth in Mesh::cube's order) alone.
         assert_eq!(runs(at(-5.0)), vec![24..30], "straight ahead");
     }
