@@ -156,14 +156,13 @@ pub fn sphere_in_frustum(planes: &[DVec4; 6], centre: DVec3, radius: f64) -> boo
 /// [`Quadric::proxy`]: crate::scene::quadric::Quadric::proxy
 pub fn facing_runs(proxy: &Mesh, to_clip: &DMat4) -> Vec<Range<u32>> {
     let whole = std::iter::once(0..proxy.indices.len() as u32).collect();
-    if !beyond_near_plane(proxy, to_clip) {
+    let Some(inverse) = beyond_near_plane(proxy, to_clip) else {
         return whole;
-    }
+    };
     let position = |i: u32| {
         let p = proxy.positions[i as usize];
         DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)
     };
-    let inverse = to_clip.inverse();
     // The eye: the point that projects to clip (0, 0, 1, 0). A finite one (perspective) as
     // a point (w = 1); at infinity (orthographic), the direction towards it (clip z, which
     // grows towards the eye with reverse depth, grows along it).
@@ -185,16 +184,17 @@ pub fn facing_runs(proxy: &Mesh, to_clip: &DMat4) -> Vec<Range<u32>> {
     runs
 }
 
-/// Whether every vertex of `proxy` is strictly beyond the near plane of the view
-/// `to_clip` (reverse depth: clip z below w), and `to_clip` can be inverted. A margin of a
-/// millionth of the depth range keeps f32 rasterization from clipping what f64 puts just
-/// beyond the plane.
-fn beyond_near_plane(proxy: &Mesh, to_clip: &DMat4) -> bool {
-    to_clip.inverse().is_finite()
-        && proxy.positions.iter().all(|p| {
-            let c = *to_clip * DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64).extend(1.0);
-            c.w > 0.0 && c.z < c.w * (1.0 - 1e-6)
-        })
+/// `to_clip`'s inverse, where every vertex of `proxy` is strictly beyond the near plane
+/// of that view (reverse depth: clip z below w) and the inverse is finite; else None. A
+/// margin of a millionth of the depth range keeps f32 rasterization from clipping what f64
+/// puts just beyond the plane.
+fn beyond_near_plane(proxy: &Mesh, to_clip: &DMat4) -> Option<DMat4> {
+    let inverse = to_clip.inverse();
+    let beyond = proxy.positions.iter().all(|p| {
+        let c = *to_clip * DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64).extend(1.0);
+        c.w > 0.0 && c.z < c.w * (1.0 - 1e-6)
+    });
+    (inverse.is_finite() && beyond).then_some(inverse)
 }
 
 /// The screen-space quad around an exact sphere of `radius` (with its `proxy` box) in the
@@ -206,7 +206,8 @@ fn beyond_near_plane(proxy: &Mesh, to_clip: &DMat4) -> bool {
 /// the box is not wholly beyond the near plane (the projection can be unbounded: the box's
 /// faces are drawn there).
 pub fn sphere_quad(proxy: &Mesh, to_clip: &DMat4, radius: f64) -> Option<[DVec3; 4]> {
-    if !beyond_near_plane(proxy, to_clip) || radius.is_nan() || radius <= 0.0 {
+    let inverse = beyond_near_plane(proxy, to_clip)?;
+    if radius.is_nan() || radius <= 0.0 {
         return None;
     }
     // The plane x = a w of clip space is tangent to the sphere where its plane in the
@@ -223,7 +224,6 @@ pub fn sphere_quad(proxy: &Mesh, to_clip: &DMat4, radius: f64) -> Option<[DVec3;
     let ((x0, x1), (y0, y1)) = (bounds(0), bounds(1));
     let centre = to_clip.w_axis;
     let depth = (centre.z / centre.w).clamp(1e-6, 1.0 - 1e-6);
-    let inverse = to_clip.inverse();
     let corner = |x: f64, y: f64| {
         let p = inverse * DVec4::new(x, y, depth, 1.0);
         p.truncate() / p.w
