@@ -260,6 +260,20 @@ fn an_exact_sphere_is_drawn_as_its_screen_quad_and_as_its_box_where_it_must_with
     let mut boxed = GpuRenderer::new(ctx.clone(), &scene, &ShaderSource { text, path }).unwrap();
     let with_box = boxed.render(&scene, &scene.frame(0).unwrap()).unwrap();
     assert_eq!(boxed.sphere_quads(), 0);
+    // A copy with the field but a vs_exact that does not read the vertex index: the box too.
+    let text = footlight::shader::BUILTIN_SHADER
+        .replace(
+            "fn vs_exact(v: VertexIn, @builtin(vertex_index) index: u32)",
+            "fn vs_exact(v: VertexIn)",
+        )
+        .replace("object.quad[index & 3u].xyz", "v.position");
+    assert!(text.contains("quad: array<vec4<f32>, 4>") && !text.contains("vertex_index) index"));
+    let path = project.write("field_only.wgsl", &text);
+    let mut field_only =
+        GpuRenderer::new(ctx.clone(), &scene, &ShaderSource { text, path }).unwrap();
+    let with_field_only = field_only.render(&scene, &scene.frame(0).unwrap()).unwrap();
+    assert_eq!(field_only.sphere_quads(), 0);
+    assert_eq!(with_field_only.pixels, with_box.pixels, "both copies draw the box");
     // The same rays meet the same surface: a pixel differs at most by f32 rounding (its ray
     // starts on the quad's plane or on the box), and coverage not at all.
     let covered = |p: &[f32; 3]| p.iter().any(|c| *c > 0.0);

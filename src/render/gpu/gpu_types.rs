@@ -166,7 +166,7 @@ impl ObjectRaw {
     /// is taken in f64 from the camera-relative model, so the ray's origin (the eye) is
     /// exact; left zero (the quadric draws nothing) where the model cannot be inverted.
     pub fn from_object(model: &DMat4, eye: DVec3, quadric: Option<Quadric>) -> Self {
-        let relative = DMat4::from_translation(-eye) * *model;
+        let relative = camera_relative(model, eye);
         let n = normal_matrix(model);
         // Normals are normalized in the shader; scaling the matrix to unit size keeps the
         // products well inside f32 range for tiny or huge objects.
@@ -190,6 +190,12 @@ impl ObjectRaw {
         }
         raw
     }
+}
+
+/// `model` with the eye's translation removed in f64: what the GPU's camera-relative
+/// view-projection applies to.
+pub fn camera_relative(model: &DMat4, eye: DVec3) -> DMat4 {
+    DMat4::from_translation(-eye) * *model
 }
 
 /// One interleaved vertex as every pipeline reads it: position, normal (vertex buffer 0).

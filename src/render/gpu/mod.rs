@@ -20,7 +20,7 @@ use cache::{PipelineKey, PipelineSet};
 pub use context::{BackendChoice, GpuContext};
 use culling::{facing_runs, frustum_planes, sphere_in_frustum, sphere_quad};
 pub use culling::{light_reach, tile_lists};
-use gpu_types::{in_shader_order, FrameRaw, LightRaw, ObjectRaw};
+use gpu_types::{camera_relative, in_shader_order, FrameRaw, LightRaw, ObjectRaw};
 use pipeline::ColorTarget;
 pub use pipeline::Precision;
 use resources::{check_image_size, GpuMesh, GpuTexture, SceneBuffers, Targets};
@@ -344,24 +344,29 @@ impl GpuRenderer {
         for (i, object) in frame.objects.iter().enumerate() {
             let source = &self.meshes[object.mesh].source;
             let quadric = source.quadric;
-            let to_clip = *view_proj * DMat4::from_translation(-eye) * object.model;
             let mut raw = ObjectRaw::from_object(&object.model, eye, quadric);
-            let quad = match quadric {
-                Some(Quadric::Sphere { radius }) if self.quads_for_spheres() => {
-                    sphere_quad(source, &to_clip, radius)
+            // An exact object's proxy: its sphere's quad, or its box's faces facing the eye.
+            let runs = match quadric {
+                None => None,
+                Some(q) => {
+                    let to_clip = *view_proj * camera_relative(&object.model, eye);
+                    let quad = match q {
+                        Quadric::Sphere { radius } if self.quads_for_spheres() => {
+                            sphere_quad(source, &to_clip, radius)
+                        }
+                        _ => None,
+                    };
+                    if let Some(corners) = quad {
+                        raw.quad = corners.map(|c| c.as_vec3().extend(1.0).to_array());
+                        raw.quadric[2] = 1.0;
+                        self.sphere_quads += 1;
+                        Some(std::iter::once(0..6).collect())
+                    } else {
+                        Some(facing_runs(source, &to_clip))
+                    }
                 }
-                _ => None,
             };
-            self.proxy_runs.push(match (quad, quadric) {
-                (Some(corners), _) => {
-                    raw.quad = corners.map(|c| c.as_vec3().extend(1.0).to_array());
-                    raw.quadric[2] = 1.0;
-                    self.sphere_quads += 1;
-                    Some(std::iter::once(0..6).collect())
-                }
-                (None, Some(_)) => Some(facing_runs(source, &to_clip)),
-                (None, None) => None,
-            });
+            self.proxy_runs.push(runs);
             object_bytes[i * stride..i * stride + size_of::<ObjectRaw>()]
                 .copy_from_slice(bytemuck::bytes_of(&raw));
         }

@@ -2,6 +2,7 @@
 //! gizmos over it, and the copy of the colour target into a readback buffer.
 
 use super::culling::facing_runs;
+use super::gpu_types::camera_relative;
 use super::pipeline::{ColorTarget, Pipelines};
 use super::resources::Targets;
 use super::{readback, GpuRenderer};
@@ -80,8 +81,8 @@ impl GpuRenderer {
                     pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
                     // An exact caster's proxy: the triangles facing the light.
                     if mesh.source.quadric.is_some() {
-                        let relative = glam::DMat4::from_translation(-eye) * object.model;
-                        for run in facing_runs(&mesh.source, &(*view_proj * relative)) {
+                        let to_clip = *view_proj * camera_relative(&object.model, eye);
+                        for run in facing_runs(&mesh.source, &to_clip) {
                             pass.draw_indexed(run, 0, 0..1);
                         }
                     } else {

@@ -367,8 +367,9 @@ pub(super) struct Pipelines {
     pub prepass: Option<wgpu::RenderPipeline>,
     /// The exact spheres' and cylinders' pipelines, in that order, when the scene has any.
     pub exact: Option<[wgpu::RenderPipeline; 2]>,
-    /// Whether the shader's `Object` has the `quad` an exact sphere can be drawn as (a
-    /// user's copy of an older phong.wgsl has not: its spheres are drawn as their box).
+    /// Whether the shader's `Object` has the `quad` an exact sphere can be drawn as, and its
+    /// `vs_exact` the vertex index it picks a corner by (a user's copy of an older
+    /// phong.wgsl has neither: its spheres are drawn as their box).
     pub sphere_quads: bool,
 }
 
@@ -422,13 +423,22 @@ pub(super) fn create_pipeline(
              footlight's shaders/phong.wgsl, or give the spheres and cylinders `exact: false`",
         ));
     }
-    let sphere_quads = module.types.iter().any(|(_, t)| match &t.inner {
+    // The quad needs both the field and a vs_exact that reads it by vertex index.
+    let has_quad = module.types.iter().any(|(_, t)| match &t.inner {
         naga::TypeInner::Struct { members, .. } => {
             t.name.as_deref() == Some("Object")
                 && members.iter().any(|m| m.name.as_deref() == Some("quad"))
         }
         _ => false,
     });
+    let reads_vertex_index = module.entry_points.iter().any(|e| {
+        e.name == "vs_exact"
+            && e.function
+                .arguments
+                .iter()
+                .any(|a| a.binding == Some(naga::Binding::BuiltIn(naga::BuiltIn::VertexIndex)))
+    });
+    let sphere_quads = has_quad && reads_vertex_index;
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("phong shader"),
