@@ -139,6 +139,23 @@ impl Inputs {
         looks
     }
 
+    /// Remembers `bytes` as what the input at `path` holds: the text a reload read and
+    /// used. The hash taken when the event came may be older (the editor still writing),
+    /// and a change is measured from what was used, not from that.
+    pub fn saw(&mut self, path: &Path, bytes: &[u8]) {
+        self.saw_hash(path, content_hash(bytes));
+        if let Some(input) = self.files.get_mut(&watch_key(path)) {
+            input.empty = bytes.is_empty();
+        }
+    }
+
+    /// [`Inputs::saw`] with the hash of the bytes already taken.
+    pub fn saw_hash(&mut self, path: &Path, hash: u64) {
+        if let Some(input) = self.files.get_mut(&watch_key(path)) {
+            input.hash = Some(hash);
+        }
+    }
+
     /// The inputs whose content differs from `before`, with their kind and shown path.
     pub fn changed_since(
         &self,
@@ -397,6 +414,36 @@ mod tests {
 
         std::fs::remove_file(&path).unwrap();
         assert_eq!(inputs.reread(&keys)[0].1, Looks::Missing);
+    }
+
+    /// The editor's second half lands between the event's read and the reload's: the
+    /// reload used the whole file, so the whole file is what a later event is measured
+    /// against (the race that once gave a save two reloads under load).
+    #[test]
+    fn what_a_reload_used_is_what_changes_are_measured_from() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("s.rhai");
+        std::fs::write(&path, "plane(#{").unwrap();
+        let mut inputs = Inputs::default();
+        inputs.set(&[(path.clone(), InputKind::Script)]);
+        let keys: BTreeSet<_> = [watch_key(&path)].into();
+
+        // The event's read saw the first half; the reload then read the whole save.
+        inputs.reread(&keys);
+        std::fs::write(&path, "plane(#{});").unwrap();
+        assert!(inputs.differ_on_disk(), "the disk holds more than the event's read");
+        inputs.saw(&path, b"plane(#{});");
+        assert!(!inputs.differ_on_disk(), "the close that follows is no newer change");
+        let before = inputs.snapshot(&keys);
+        inputs.reread(&keys);
+        assert!(inputs.changed_since(&before).is_empty());
+
+        // Written after the reload read it: a change.
+        std::fs::write(&path, "cube(#{});").unwrap();
+        assert!(inputs.differ_on_disk());
+        assert!(inputs.any_differs_on_disk(&[watch_key(&path)]));
+        inputs.saw_hash(&path, content_hash(b"cube(#{});"));
+        assert!(!inputs.differ_on_disk());
     }
 
     /// Where closes are reported, a write counts at its close; elsewhere at each write.

@@ -29,12 +29,13 @@ use files::{FileWatcher, InputKind, Inputs, Looks, Message};
 use status::{LastGood, Stage, State, Status, StatusError};
 
 use crate::job::{frame_indices, RenderJob};
+use crate::output::content_hash;
 use crate::output::pass::{FramePass, Progress};
 use crate::output::{AdapterRecord, FrameRecord, Manifest, SettingsRecord};
 use crate::render::frames::FrameRenderer;
 use crate::render::gpu::ShaderSource;
 use crate::scene::{FrameState, ObjReload, Scene, Settings};
-use crate::script::load_scene;
+use crate::script::load_scene_from_source;
 use crate::serve::Preview;
 use crate::{Error, Result};
 
@@ -614,17 +615,24 @@ impl Session<'_> {
         }
     }
 
-    fn run_script(&self, redone: &mut Vec<String>) -> Result<Scene, (Stage, Error)> {
+    /// Runs the script; returns its scene and the hash of the text it ran.
+    fn run_script(&self, redone: &mut Vec<String>) -> Result<(Scene, u64), (Stage, Error)> {
         let started = Instant::now();
         let job = &self.job.render;
-        let loaded = load_scene(&job.script, &job.limits).map_err(|e| (Stage::Script, e))?;
+        // Read here, not by the loader: the hash of the text that ran is what the watch
+        // then compares the file on disk against.
+        let source = std::fs::read_to_string(&job.script)
+            .map_err(|e| (Stage::Script, Error::io(&job.script, e)))?;
+        let hash = content_hash(source.as_bytes());
+        let loaded = load_scene_from_source(&job.script, &source, &job.limits)
+            .map_err(|e| (Stage::Script, e))?;
         for w in &loaded.warnings {
             eprintln!("warning: {w}");
         }
         let mut scene = loaded.scene;
         job.override_settings(&mut scene);
         redone.push(format!("ran the script ({})", ms(started)));
-        Ok(scene)
+        Ok((scene, hash))
     }
 
     /// Applies the pending changes, in four steps: the shader's text, the scene, the
@@ -635,12 +643,20 @@ impl Session<'_> {
         let job = &self.job.render;
         // 1. The shader's text.
         let shader = match (&job.shader, self.pending.shader) {
-            (Some(path), true) => ShaderSource::from_file(path).map_err(|e| (Stage::Shader, e))?,
+            (Some(path), true) => {
+                let read = ShaderSource::from_file(path).map_err(|e| (Stage::Shader, e))?;
+                self.inputs.saw(path, read.text.as_bytes());
+                read
+            }
             _ => self.shader.clone(),
         };
         let shader_changed = shader != self.shader;
         // 2. The scene.
-        let (new_scene, script_ran) = self.changed_scene(redone)?;
+        let (new_scene, script_read) = self.changed_scene(redone)?;
+        if let Some(hash) = script_read {
+            self.inputs.saw_hash(&job.script, hash);
+        }
+        let script_ran = script_read.is_some();
         let scene = match (&new_scene, &self.scene) {
             (Some(s), _) | (None, Some(s)) => s,
             (None, None) => unreachable!("the script runs when there is no scene"),
@@ -671,20 +687,22 @@ impl Session<'_> {
 
     /// The scene after the pending changes, when they change it: the script run again,
     /// or the last scene with its changed material shaders and OBJ files read again (an OBJ
-    /// whose parts changed runs the script). Also whether the script ran.
+    /// whose parts changed runs the script). Also, when the script ran, the hash of its
+    /// text.
     fn changed_scene(
         &self,
         redone: &mut Vec<String>,
-    ) -> Result<(Option<Scene>, bool), (Stage, Error)> {
+    ) -> Result<(Option<Scene>, Option<u64>), (Stage, Error)> {
         if self.pending.script || self.scene.is_none() {
-            return Ok((Some(self.run_script(redone)?), true));
+            let (scene, hash) = self.run_script(redone)?;
+            return Ok((Some(scene), Some(hash)));
         }
         let Some(last) = self.scene.as_ref().filter(|_| {
             !self.pending.objs.is_empty()
                 || !self.pending.material_shaders.is_empty()
                 || !self.pending.textures.is_empty()
         }) else {
-            return Ok((None, false));
+            return Ok((None, None));
         };
         let mut scene = last.clone();
         for path in &self.pending.material_shaders {
@@ -711,11 +729,12 @@ impl Session<'_> {
                 }
                 ObjReload::NeedsScript(why) => {
                     redone.push(format!("{name}: {why}"));
-                    return Ok((Some(self.run_script(redone)?), true));
+                    let (scene, hash) = self.run_script(redone)?;
+                    return Ok((Some(scene), Some(hash)));
                 }
             }
         }
-        Ok((Some(scene), false))
+        Ok((Some(scene), None))
     }
 
     /// Puts the new state in place, once everything that could fail has succeeded; a new
