@@ -79,7 +79,7 @@ struct Object {
     normal_matrix: mat3x3<f32>,
     // An exact sphere's or cylinder's (docs/shading-notes.md): camera-relative position
     // to the quadric's own coordinates, and its radius and half height (zero: draws nothing),
-    // then 1 where a sphere is drawn as its screen-space quad.
+    // then 1 where a sphere is drawn as its screen-space quad, then the object's index.
     to_local: mat4x4<f32>,
     quadric: vec4<f32>,
     // That quad's corners in the sphere's own coordinates (set by the host).
@@ -779,13 +779,69 @@ struct ExactFragment {
     @builtin(frag_depth) depth: f32,
 };
 
+// The hit, if the fragment is shown (its ray meets the surface, and no other exact
+// object's is nearer: `exact_is_front`), shaded. The shading is inside an `if` on that,
+// not after a `discard`: lavapipe (Mesa 22.3) runs the rest of a stage for the fragments
+// a `discard` removed (as helpers), but skips an `if` no fragment of a block takes, and
+// llvmpipe on GL does both (docs/performance.md, "Exact spheres and cylinders").
+struct ExactShaded {
+    shown: bool,
+    color: vec3<f32>,
+    depth: f32,
+};
+
+fn exact_shaded(in: ExactOut, sample: u32) -> ExactShaded {
+    let e = exact_surface(in, sample);
+    var out: ExactShaded;
+    out.shown = e.hit & exact_is_front(in);
+    out.color = vec3<f32>(0.0);
+    out.depth = e.depth;
+    if (out.shown) {
+        out.color = exact_color(e.surface);
+    }
+    return out;
+}
+
 @fragment
 fn fs_exact(in: ExactOut, @builtin(sample_index) sample: u32) -> ExactFragment {
+    let e = exact_shaded(in, sample);
+    if (!e.shown) {
+        discard;
+    }
+    return ExactFragment(vec4<f32>(e.color, 1.0), e.depth);
+}
+
+// The exact front pre-pass (docs/performance.md, "Exact spheres and cylinders"): where
+// exact objects overlap each other, a pass before the shading draws their proxies with the
+// ray alone and writes, for each pixel, the index of the exact object whose hit won the
+// depth test (fs_exact_front). The shading pass's exact stage (EXACT_FRONT) then discards,
+// before any lighting, a fragment of any other exact object: it would lose the depth test
+// to that one. Meshes are not in it; they and the depth test decide the rest as before.
+override EXACT_FRONT: bool = false;
+@group(3) @binding(0) var exact_front: texture_2d<u32>;
+
+// Whether the fragment's object is the exact object nearest at its pixel (always true
+// without the pre-pass).
+fn exact_is_front(in: ExactOut) -> bool {
+    var front = true;
+    if (EXACT_FRONT) {
+        front = textureLoad(exact_front, vec2<i32>(in.clip.xy), 0).r == u32(object.quadric.w);
+    }
+    return front;
+}
+
+struct ExactFrontFragment {
+    @location(0) index: u32,
+    @builtin(frag_depth) depth: f32,
+};
+
+@fragment
+fn fs_exact_front(in: ExactOut, @builtin(sample_index) sample: u32) -> ExactFrontFragment {
     let e = exact_surface(in, sample);
     if (!e.hit) {
         discard;
     }
-    return ExactFragment(vec4<f32>(exact_color(e.surface), 1.0), e.depth);
+    return ExactFrontFragment(u32(object.quadric.w), e.depth);
 }
 
 struct ExactBitsFragment {
@@ -795,9 +851,9 @@ struct ExactBitsFragment {
 
 @fragment
 fn fs_exact_bits(in: ExactOut, @builtin(sample_index) sample: u32) -> ExactBitsFragment {
-    let e = exact_surface(in, sample);
-    if (!e.hit) {
+    let e = exact_shaded(in, sample);
+    if (!e.shown) {
         discard;
     }
-    return ExactBitsFragment(bitcast<vec4<u32>>(vec4<f32>(exact_color(e.surface), 1.0)), e.depth);
+    return ExactBitsFragment(bitcast<vec4<u32>>(vec4<f32>(e.color, 1.0)), e.depth);
 }

@@ -232,7 +232,8 @@ pub struct SkipArgs {
     /// Turn skips off, to measure what each gains: `--no-skip` turns off all of them,
     /// `--no-skip=specialize,cull` those named (specialize: shader specialization; cull:
     /// frustum culling; order: front-to-back drawing; copy: identical frames rendered once;
-    /// shadows: shadow maps drawn only when they change).
+    /// shadows: shadow maps drawn only when they change; exact-front: the pre-pass that
+    /// keeps exact spheres and cylinders hidden by others from being shaded).
     /// The frames stay the same within one 8-bit code.
     #[arg(
         long,
@@ -262,11 +263,13 @@ pub struct SkipList {
     pub order: bool,
     pub copy: bool,
     pub shadows: bool,
+    pub exact_front: bool,
 }
 
 impl SkipList {
     /// The names `--no-skip=` takes, with what each turns off.
-    pub const NAMES: [&'static str; 6] = ["specialize", "cull", "order", "copy", "shadows", "all"];
+    pub const NAMES: [&'static str; 7] =
+        ["specialize", "cull", "order", "copy", "shadows", "exact-front", "all"];
 }
 
 fn parse_skip_list(text: &str) -> Result<SkipList, String> {
@@ -278,6 +281,7 @@ fn parse_skip_list(text: &str) -> Result<SkipList, String> {
             "order" => list.order = true,
             "copy" => list.copy = true,
             "shadows" => list.shadows = true,
+            "exact-front" => list.exact_front = true,
             "all" => {
                 list = SkipList {
                     specialize: true,
@@ -285,6 +289,7 @@ fn parse_skip_list(text: &str) -> Result<SkipList, String> {
                     order: true,
                     copy: true,
                     shadows: true,
+                    exact_front: true,
                 }
             }
             _ => {
@@ -333,6 +338,9 @@ impl SkipArgs {
             }
             if off.shadows {
                 skips.shadow_maps = none.shadow_maps;
+            }
+            if off.exact_front {
+                skips.exact_front = none.exact_front;
             }
         }
         skips
@@ -527,6 +535,8 @@ mod tests {
         assert_eq!(two, (Skips { specialize: false, ..Skips::default() }, false));
         let shadows = parse(&["--no-skip=shadows"]).unwrap();
         assert_eq!(shadows, (Skips { shadow_maps: false, ..Skips::default() }, true));
+        let front = parse(&["--no-skip=exact-front"]).unwrap();
+        assert_eq!(front, (Skips { exact_front: false, ..Skips::default() }, true));
         let order = parse(&["--no-skip=order"]).unwrap();
         assert_eq!(order, (Skips { hidden: Hidden::Unsorted, ..Skips::default() }, true));
         let err: String = parse(&["--no-skip=cull,fast"]).unwrap_err();

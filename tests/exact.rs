@@ -296,3 +296,94 @@ fn an_exact_sphere_is_drawn_as_its_screen_quad_and_as_its_box_where_it_must_with
     assert_eq!(renderer.sphere_quads(), 0);
     assert!(image.pixels.iter().all(covered), "from inside, the sphere fills the view");
 }
+
+/// Rows of overlapping exact spheres and a cylinder among them, lit by `lights` point lights:
+/// enough overlap, for that many lights, for the exact front pre-pass to be drawn.
+fn overlapping_rows(lights: usize) -> String {
+    let mut s = String::from(
+        "settings(#{ width: 96, height: 64, background: rgb(0.0, 0.0, 0.0) });\n\
+         camera(#{ position: vec3(0.0, 0.6, 6.0), target: vec3(0.0, 0.3, 0.0), fov: 45.0 });\n",
+    );
+    for row in 0..4 {
+        for k in 0..5 {
+            let (x, z) = (-2.0 + k as f64, -1.2 * row as f64);
+            if (row, k) == (1, 2) {
+                s += &format!(
+                    "cylinder(#{{ radius: 0.4, height: 1.4, position: vec3({x}, 0.3, {z}) }});\n"
+                );
+            } else {
+                s += &format!("sphere(#{{ radius: 0.6, position: vec3({x}, 0.3, {z}) }});\n");
+            }
+        }
+    }
+    for k in 0..lights {
+        let x = -3.0 + k as f64 * 0.25;
+        s += &format!(
+            "point_light(#{{ position: vec3({x}, 2.0, 1.0), diffuse: rgb(0.2, 0.2, 0.2) }});\n"
+        );
+    }
+    s
+}
+
+#[test]
+fn the_exact_front_pre_pass_shades_only_the_nearest_exact_fragment_of_each_pixel() {
+    let Some(ctx) = common::gpu("the_exact_front_pre_pass_shades_only") else { return };
+    use footlight::render::gpu::Skips;
+    let project = TestProject::new();
+    let scene = project.load("rows.rhai", &overlapping_rows(24)).unwrap();
+    let frame = scene.frame(0).unwrap();
+    let render = |shader: &ShaderSource, skips: Skips| {
+        let mut r = GpuRenderer::with_skips(ctx.clone(), &scene, shader, skips).unwrap();
+        let image = r.render(&scene, &frame).unwrap();
+        (image, r.drew_exact_front())
+    };
+    let builtin = ShaderSource::builtin();
+    let without = Skips { exact_front: false, ..Skips::default() };
+    let (truth, drawn) = render(&builtin, without);
+    assert!(!drawn, "--no-skip=exact-front draws no pre-pass");
+    let (with_pre_pass, drawn) = render(&builtin, Skips::default());
+    assert!(drawn, "overlapping rows under 24 lights get the pre-pass");
+    assert_eq!(with_pre_pass.pixels, truth.pixels, "the pre-pass changes no pixel");
+    // A copy of the shader whose exact shading writes depth backwards (the farthest wins
+    // the test): without the pre-pass, every shaded fragment takes part in the depth test
+    // and the farthest exact surfaces show; with it, no fragment but the nearest of its
+    // pixel is shaded, so the picture is the true one whatever depth the shading writes.
+    let text = footlight::shader::BUILTIN_SHADER
+        .replace("vec4<f32>(e.color, 1.0)), e.depth)", "vec4<f32>(e.color, 1.0)), 1.0 - e.depth)")
+        .replace("vec4<f32>(e.color, 1.0), e.depth)", "vec4<f32>(e.color, 1.0), 1.0 - e.depth)");
+    assert_eq!(text.matches("1.0 - e.depth").count(), 2, "both exact shading stages changed");
+    let backwards = ShaderSource { path: project.write("backwards.wgsl", &text), text };
+    let (farthest, drawn) = render(&backwards, without);
+    assert!(!drawn);
+    let differ = farthest.pixels.iter().zip(&truth.pixels).filter(|(a, b)| a != b).count();
+    assert!(differ > 200, "without the pre-pass the farthest surfaces show: {differ} pixels");
+    let (nearest, drawn) = render(&backwards, Skips::default());
+    assert!(drawn);
+    assert_eq!(nearest.pixels, truth.pixels, "only the nearest exact fragments were shaded");
+}
+
+#[test]
+fn the_exact_front_pre_pass_is_left_out_where_it_would_not_pay() {
+    let Some(ctx) = common::gpu("the_exact_front_pre_pass_is_left_out") else { return };
+    let project = TestProject::new();
+    let drawn = |source: &str| {
+        let scene = project.load("s.rhai", source).unwrap();
+        let mut r = GpuRenderer::new(ctx.clone(), &scene, &ShaderSource::builtin()).unwrap();
+        r.render(&scene, &scene.frame(0).unwrap()).unwrap();
+        r.drew_exact_front()
+    };
+    assert!(drawn(&overlapping_rows(24)));
+    // The same overlap under one light: the lighting it saves costs less than the pass.
+    assert!(!drawn(&overlapping_rows(1)));
+    // 24 lights, and spheres side by side that do not overlap on screen.
+    let apart = overlapping_rows(24)
+        .lines()
+        .filter(|l| !l.starts_with("sphere") && !l.starts_with("cylinder"))
+        .chain([
+            "sphere(#{ radius: 0.3, position: vec3(-1.5, 0.3, 0.0) });",
+            "sphere(#{ radius: 0.3, position: vec3(1.5, 0.3, 0.0) });",
+        ])
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert!(!drawn(&apart));
+}

@@ -79,6 +79,8 @@ impl PipelineKey {
             has_toon: !skips.specialize || materials.iter().any(|m| m.toon().is_some()),
             shadows: shadow_masks(scene)?,
             exact: scene.meshes.iter().any(|m| m.quadric.is_some()),
+            // Indices exact in f32.
+            exact_front: skips.exact_front && samples == 1 && scene.nodes.len() < 1 << 24,
         };
         Ok(Self {
             shader: shader.clone(),

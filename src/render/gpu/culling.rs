@@ -232,10 +232,115 @@ pub fn sphere_quad(proxy: &Mesh, to_clip: &DMat4, radius: f64) -> Option<[DVec3;
     corners.iter().all(|c| c.is_finite()).then_some(corners)
 }
 
+/// The screen rectangle (normalized device coordinates, x0 y0 x1 y1, within [-1, 1]) that
+/// holds the `proxy` box's projection in the view `to_clip`: the whole screen where the
+/// box is not wholly beyond the near plane. None where it lies wholly off screen.
+pub fn screen_rect(proxy: &Mesh, to_clip: &DMat4) -> Option<[f64; 4]> {
+    let whole = [-1.0, -1.0, 1.0, 1.0];
+    if beyond_near_plane(proxy, to_clip).is_none() {
+        return Some(whole);
+    }
+    let mut rect = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+    for p in &proxy.positions {
+        let c = *to_clip * DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64).extend(1.0);
+        let (x, y) = (c.x / c.w, c.y / c.w);
+        rect = [rect[0].min(x), rect[1].min(y), rect[2].max(x), rect[3].max(y)];
+    }
+    clamp_to_screen(rect)
+}
+
+/// [`screen_rect`] for a sphere's quad (`sphere_quad`'s corners, beyond the near plane).
+pub fn quad_rect(corners: &[DVec3; 4], to_clip: &DMat4) -> Option<[f64; 4]> {
+    let mut rect = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+    for p in corners {
+        let c = *to_clip * p.extend(1.0);
+        let (x, y) = (c.x / c.w, c.y / c.w);
+        rect = [rect[0].min(x), rect[1].min(y), rect[2].max(x), rect[3].max(y)];
+    }
+    clamp_to_screen(rect)
+}
+
+/// `rect` within the screen; None where it lies outside it (or is not finite).
+fn clamp_to_screen(rect: [f64; 4]) -> Option<[f64; 4]> {
+    let clamped = [0, 1, 2, 3].map(|i| rect[i].clamp(-1.0, 1.0));
+    let on_screen =
+        rect.iter().all(|v| v.is_finite()) && clamped[0] < clamped[2] && clamped[1] < clamped[3];
+    on_screen.then_some(clamped)
+}
+
+/// Cells a side of the grid [`overlap_share`] counts coverage on (2.5 pixels at 640).
+const OVERLAP_GRID: usize = 256;
+
+/// How much of what the rectangles `rects` cover (normalized device coordinates) is
+/// covered more than once, as a share of their summed area: 0 where no two overlap,
+/// towards 1 where many lie over each other. Counted on a 256x256 grid of the screen, each
+/// rectangle taking the cells its area reaches into.
+pub fn overlap_share(rects: &[[f64; 4]]) -> f64 {
+    let n = OVERLAP_GRID;
+    // The cells from the one holding the low edge to the one before the high edge's
+    // boundary: a rectangle ending on a cell's boundary does not reach into it.
+    let at = |v: f64| (v + 1.0) * 0.5 * n as f64;
+    let low = |v: f64| (at(v).floor().max(0.0) as usize).min(n - 1);
+    let high = |lo: usize, v: f64| ((at(v).ceil() - 1.0).max(0.0) as usize).clamp(lo, n - 1);
+    let mut counts = vec![0u32; n * n];
+    let mut total = 0u64;
+    for r in rects {
+        let (x0, y0) = (low(r[0]), low(r[1]));
+        let (x1, y1) = (high(x0, r[2]), high(y0, r[3]));
+        for y in y0..=y1 {
+            for c in &mut counts[y * n + x0..=y * n + x1] {
+                *c += 1;
+            }
+        }
+        total += ((x1 - x0 + 1) * (y1 - y0 + 1)) as u64;
+    }
+    let covered = counts.iter().filter(|&&c| c > 0).count() as u64;
+    if total == 0 {
+        0.0
+    } else {
+        (total - covered) as f64 / total as f64
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::scene::frame::LightType;
+
+    #[test]
+    fn overlap_share_counts_area_covered_more_than_once() {
+        let left = [-1.0, -1.0, 0.0, 1.0];
+        // Meeting on a cell's boundary, the left and right halves of the screen.
+        let right = [0.0, -1.0, 1.0, 1.0];
+        assert_eq!(overlap_share(&[]), 0.0);
+        assert_eq!(overlap_share(&[left]), 0.0);
+        assert_eq!(overlap_share(&[left, right]), 0.0, "side by side");
+        // Two the same: half the summed area is covered a second time; three, two thirds.
+        assert_eq!(overlap_share(&[left, left]), 0.5);
+        assert!((overlap_share(&[left, left, left]) - 2.0 / 3.0).abs() < 1e-12);
+        // A quarter of the screen within its left half: a quarter of the summed 3/4.
+        let quarter = [-1.0, -1.0, 0.0, 0.0];
+        assert!((overlap_share(&[left, quarter]) - 1.0 / 3.0).abs() < 1e-12);
+        // Off the grid's cells: a sliver reaches into the one cell it touches.
+        let sliver = [0.1, 0.1, 0.1 + 1e-9, 0.1 + 1e-9];
+        assert_eq!(overlap_share(&[sliver, sliver]), 0.5);
+    }
+
+    #[test]
+    fn a_screen_rect_holds_the_projected_box_and_is_the_screen_from_inside() {
+        use crate::scene::quadric::Quadric;
+        let proxy = Quadric::Sphere { radius: 1.0 }.proxy();
+        let view = camera_at_origin_looking_down_z();
+        // A unit sphere 5 ahead: its box's nearest face (z = -4) spans x in -1/4..1/4.
+        let ahead = view * DMat4::from_translation(DVec3::new(0.0, 0.0, -5.0));
+        let rect = screen_rect(&proxy, &ahead).unwrap();
+        for (v, want) in rect.iter().zip([-0.25, -0.25, 0.25, 0.25]) {
+            assert!((v - want).abs() < 1e-9, "{rect:?}");
+        }
+        assert_eq!(screen_rect(&proxy, &view), Some([-1.0, -1.0, 1.0, 1.0]), "the eye inside");
+        let aside = view * DMat4::from_translation(DVec3::new(50.0, 0.0, -5.0));
+        assert_eq!(screen_rect(&proxy, &aside), None, "off screen");
+    }
 
     /// At the origin, looking down -Z, 90 degrees vertically.
     fn camera_at_origin() -> CameraState {

@@ -18,7 +18,10 @@ use glam::DMat4;
 
 use cache::{PipelineKey, PipelineSet};
 pub use context::{BackendChoice, GpuContext};
-use culling::{facing_runs, frustum_planes, sphere_in_frustum, sphere_quad};
+use culling::{
+    facing_runs, frustum_planes, overlap_share, quad_rect, screen_rect, sphere_in_frustum,
+    sphere_quad,
+};
 pub use culling::{light_reach, tile_lists};
 use gpu_types::{camera_relative, in_shader_order, FrameRaw, LightRaw, ObjectRaw};
 use pipeline::ColorTarget;
@@ -32,6 +35,25 @@ use crate::scene::Scene;
 use crate::{Error, Result};
 
 pub use crate::shader::ShaderSource;
+
+/// The least [`culling::overlap_share`] of the exact objects' screen rectangles, times
+/// the scene's light count, at which a frame draws the exact front pre-pass: what it saves
+/// is the lighting of hidden exact fragments, what it costs is a second draw of every
+/// exact proxy with the ray alone. Chosen by measurement (docs/performance.md, "Exact
+/// spheres and cylinders": the break-even measured near 5.6).
+const EXACT_FRONT_WORTH: f64 = 8.0;
+
+/// `FOOTLIGHT_EXACT_FRONT=always` or `never`, read once: the exact front pre-pass
+/// wherever exact objects overlap at all, or nowhere, instead of where it pays (how
+/// docs/performance.md measures it).
+fn exact_front_override() -> Option<bool> {
+    static CHOICE: std::sync::OnceLock<Option<bool>> = std::sync::OnceLock::new();
+    *CHOICE.get_or_init(|| match std::env::var("FOOTLIGHT_EXACT_FRONT").as_deref() {
+        Ok("always") => Some(true),
+        Ok("never") => Some(false),
+        _ => None,
+    })
+}
 
 /// How fragments that end up hidden behind others are kept from being shaded.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -65,6 +87,9 @@ pub struct Skips {
     /// Draw the shadow maps again only when their views or a caster changed (otherwise
     /// every frame).
     pub shadow_maps: bool,
+    /// The exact front pre-pass, where exact objects are drawn at one sample a pixel: an
+    /// exact fragment hidden by another exact object is not shaded.
+    pub exact_front: bool,
 }
 
 impl Default for Skips {
@@ -75,6 +100,7 @@ impl Default for Skips {
             hidden: Hidden::FrontToBack,
             light_cutoff: None,
             shadow_maps: true,
+            exact_front: true,
         }
     }
 }
@@ -88,6 +114,7 @@ impl Skips {
             hidden: Hidden::Unsorted,
             light_cutoff: None,
             shadow_maps: false,
+            exact_front: false,
         }
     }
 }
@@ -126,6 +153,11 @@ pub struct GpuRenderer {
     /// For each object of the frame that is an exact quadric, the runs of its proxy's
     /// indices that face the eye (`culling::facing_runs`); None: the whole mesh.
     proxy_runs: Vec<Option<Vec<std::ops::Range<u32>>>>,
+    /// For each exact object of the frame, the screen rectangle around its proxy (None:
+    /// off screen, or not exact).
+    exact_rects: Vec<Option<[f64; 4]>>,
+    /// Whether this frame draws the exact front pre-pass (`exact_front_pays`).
+    exact_front_now: bool,
     shadows: shadows::ShadowMaps,
     /// The frame's shadow views in the atlas, and each one's resolution (set by
     /// `upload_frame`, read when recording).
@@ -220,6 +252,8 @@ impl GpuRenderer {
             targets: None,
             uploaded_objects: Vec::new(),
             proxy_runs: Vec::new(),
+            exact_rects: Vec::new(),
+            exact_front_now: false,
             sphere_quads: 0,
             uploaded_lights: Vec::new(),
             shadows,
@@ -235,6 +269,12 @@ impl GpuRenderer {
     /// How many objects the last frame drew: those the frustum culling kept.
     pub fn drawn_objects(&self) -> usize {
         self.drawn
+    }
+
+    /// Whether the last frame drew the exact front pre-pass (docs/performance.md, "Exact
+    /// spheres and cylinders").
+    pub fn drew_exact_front(&self) -> bool {
+        self.exact_front_now
     }
 
     /// How many exact spheres of the last frame were to be drawn as their screen-space
@@ -268,9 +308,15 @@ impl GpuRenderer {
     /// pending when the next is submitted.
     pub fn submit(&mut self, scene: &Scene, frame: &FrameState) -> Result<PendingFrame> {
         let size = (scene.settings.width, scene.settings.height);
-        if self.targets.as_ref().is_none_or(|t| (t.width, t.height) != size) {
-            let key = &self.pipelines.key;
-            self.targets = Some(Targets::new(&self.ctx.device, size, key.target, key.samples));
+        let front = self.pipelines.main.exact_front.is_some();
+        if self
+            .targets
+            .as_ref()
+            .is_none_or(|t| (t.width, t.height) != size || t.exact_front.is_some() != front)
+        {
+            let (key, layouts) = (&self.pipelines.key, &self.pipelines.layouts);
+            self.targets =
+                Some(Targets::new(&self.ctx.device, layouts, size, key.target, key.samples, front));
         }
         // The view without its translation: positions are already camera-relative.
         let view = DMat4::from_quat(frame.camera.rotation.inverse());
@@ -280,6 +326,7 @@ impl GpuRenderer {
         let gizmo_vertices = self.upload_gizmos(frame, &view_proj);
         let draws = self.draw_list(frame, &view_proj);
         self.drawn = draws.len();
+        self.exact_front_now = self.exact_front_pays(&draws);
         let slot = self.next_slot;
         let encoder = self.record(frame, &draws, gizmo_vertices, slot)?;
         let submission = self.ctx.queue.submit(Some(encoder.finish()));
@@ -340,11 +387,15 @@ impl GpuRenderer {
         let stride = self.buffers.object_stride as usize;
         let mut object_bytes = vec![0u8; stride * frame.objects.len()];
         self.proxy_runs.clear();
+        self.exact_rects.clear();
         self.sphere_quads = 0;
         for (i, object) in frame.objects.iter().enumerate() {
             let source = &self.meshes[object.mesh].source;
             let quadric = source.quadric;
             let mut raw = ObjectRaw::from_object(&object.model, eye, quadric);
+            // Its index, which the exact front pre-pass writes (exact in f32 to 2^24;
+            // the pre-pass is off for more objects).
+            raw.quadric[3] = i as f32;
             // An exact object's proxy: its sphere's quad, or its box's faces facing the eye.
             let runs = match quadric {
                 None => None,
@@ -356,6 +407,14 @@ impl GpuRenderer {
                         }
                         _ => None,
                     };
+                    if self.pipelines.main.exact_front.is_some() {
+                        // The quad's rectangle where there is one, else the box's.
+                        let rect = match &quad {
+                            Some(corners) => quad_rect(corners, &to_clip),
+                            None => screen_rect(source, &to_clip),
+                        };
+                        self.exact_rects.push(rect);
+                    }
                     if let Some(corners) = quad {
                         raw.quad = corners.map(|c| c.as_vec3().extend(1.0).to_array());
                         raw.quadric[2] = 1.0;
@@ -367,6 +426,9 @@ impl GpuRenderer {
                 }
             };
             self.proxy_runs.push(runs);
+            if self.exact_rects.len() < self.proxy_runs.len() {
+                self.exact_rects.push(None);
+            }
             object_bytes[i * stride..i * stride + size_of::<ObjectRaw>()]
                 .copy_from_slice(bytemuck::bytes_of(&raw));
         }
@@ -485,6 +547,22 @@ impl GpuRenderer {
             self.ctx.queue.write_buffer(buffer, 0, bytes);
         }
         raw.len() as u32
+    }
+
+    /// Whether the exact front pre-pass pays this frame: its pipelines are built, and the
+    /// exact objects drawn overlap each other on screen enough, for the scene's number of
+    /// lights, for the shading it saves to outweigh drawing them twice ([`EXACT_FRONT_WORTH`]).
+    fn exact_front_pays(&self, draws: &[usize]) -> bool {
+        if self.pipelines.main.exact_front.is_none() {
+            return false;
+        }
+        let rects: Vec<[f64; 4]> = draws.iter().filter_map(|&i| self.exact_rects[i]).collect();
+        let share = overlap_share(&rects);
+        let lights = self.pipelines.key.light_counts.total() as f64;
+        match exact_front_override() {
+            Some(always) => always && share > 0.0,
+            None => share * lights >= EXACT_FRONT_WORTH,
+        }
     }
 
     /// The objects to draw, in the order to draw them: all, in the scene's order, without

@@ -27,6 +27,10 @@ impl GpuRenderer {
         }
         let targets = self.targets.as_ref().ok_or_else(|| Error::Gpu("no render target".into()))?;
         let main = &self.pipelines.main;
+        let front = main.exact_front.as_ref().filter(|_| self.exact_front_now);
+        if let (Some(front), Some(view)) = (front, &targets.exact_front) {
+            self.exact_front_pass(&mut encoder, targets, view, &front.prepass, frame, draws);
+        }
         if let Some(prepass) = &main.prepass {
             let mut pass = depth_only_pass(&mut encoder, &targets.depth, "depth pre-pass");
             self.draw_objects(&mut pass, frame, draws, prepass, false);
@@ -94,6 +98,69 @@ impl GpuRenderer {
         self.shadow_views = (raws, resolutions);
     }
 
+    /// The exact front pre-pass: the exact objects of `draws` (in that order) with the ray
+    /// alone, each pixel's nearest hit writing its object's index into `view` (cleared to
+    /// `u32::MAX`, no object) and its depth into the depth target, which the shading
+    /// pass clears again.
+    fn exact_front_pass(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        targets: &Targets,
+        view: &wgpu::TextureView,
+        pipelines: &[wgpu::RenderPipeline; 2],
+        frame: &FrameState,
+        draws: &[usize],
+    ) {
+        let none = u32::MAX as f64;
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("exact front pre-pass"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color { r: none, g: none, b: none, a: none }),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &targets.depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(0.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_bind_group(0, &self.buffers.frame_bind_group, &[]);
+        let mut current = None;
+        for &i in draws {
+            let object = &frame.objects[i];
+            let mesh = &self.meshes[object.mesh];
+            let (Some(kind), Some(runs)) =
+                (mesh.source.quadric.map(is_cylinder), &self.proxy_runs[i])
+            else {
+                continue;
+            };
+            if current != Some(kind) {
+                pass.set_pipeline(&pipelines[kind as usize]);
+                current = Some(kind);
+            }
+            let material_offset = (object.material as u64 * self.buffers.material_stride) as u32;
+            let object_offset = (i as u64 * self.buffers.object_stride) as u32;
+            let group =
+                &self.buffers.material_bind_groups[self.buffers.material_group[object.material]];
+            pass.set_bind_group(1, group, &[material_offset]);
+            pass.set_bind_group(2, &self.buffers.object_bind_group, &[object_offset]);
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            runs.iter().for_each(|r| pass.draw_indexed(r.clone(), 0, 0..1));
+        }
+    }
+
     /// The shading pass: cleared to the background (kept depth after a pre-pass), every
     /// object with its material's pipeline, then the light gizmos.
     fn shading_pass(
@@ -136,6 +203,8 @@ impl GpuRenderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
+        // The exact stages' group 3: the pre-pass's indices (read only with it on).
+        pass.set_bind_group(3, &targets.exact_front_group, &[]);
         self.draw_objects(&mut pass, frame, draws, &main.shade, true);
         if let (Some(gizmos), Some(buffer)) = (&self.pipelines.gizmos, &self.gizmo_buffer) {
             if gizmo_vertices > 0 {
@@ -176,7 +245,10 @@ impl GpuRenderer {
                 if own != current {
                     let set =
                         own.0.map_or(&self.pipelines.main, |k| &self.pipelines.materials[k].1);
-                    pass.set_pipeline(match (exact, &set.exact) {
+                    // After the exact front pre-pass, the exact stages that read it.
+                    let front = set.exact_front.as_ref().filter(|_| self.exact_front_now);
+                    let exact_set = front.map(|f| &f.shade).or(set.exact.as_ref());
+                    pass.set_pipeline(match (exact, exact_set) {
                         (Some(cylinder), Some(exact)) => &exact[cylinder as usize],
                         _ if own.0.is_some() => &set.shade,
                         _ => pipeline,

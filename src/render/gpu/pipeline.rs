@@ -91,6 +91,8 @@ impl ColorTarget {
 }
 
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// The exact front pre-pass's target: an exact object's index per pixel.
+pub const EXACT_FRONT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
 
 /// Which vertex and fragment entry points a pipeline uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -155,6 +157,10 @@ pub struct ShaderFeatures {
     /// Some object is an exact sphere or cylinder: the exact pipelines are built, with the
     /// intersection code (shaders/quadric.wgsl) appended to the shader.
     pub exact: bool,
+    /// The exact front pre-pass: before the shading, the exact objects' proxies are drawn
+    /// with the ray alone, writing the nearest exact object's index per pixel, and the
+    /// shading pass shades only that object's exact fragments (one sample a pixel only).
+    pub exact_front: bool,
 }
 
 /// The lights that cast shadows, by type in [`super::gpu_types::LIGHT_ORDER`]: bit `k` of
@@ -262,6 +268,8 @@ pub struct Layouts {
     pub frame: wgpu::BindGroupLayout,
     pub material: wgpu::BindGroupLayout,
     pub object: wgpu::BindGroupLayout,
+    /// Group 3 of the exact shading pipelines: the exact front pre-pass's indices.
+    pub exact_front: wgpu::BindGroupLayout,
 }
 
 fn uniform_entry(binding: u32, size: usize, dynamic: bool) -> wgpu::BindGroupLayoutEntry {
@@ -355,7 +363,20 @@ impl Layouts {
             label: Some("object layout"),
             entries: &[uniform_entry(0, size_of::<ObjectRaw>(), true)],
         });
-        Self { frame, material, object }
+        let exact_front = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("exact front layout"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Uint,
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
+            }],
+        });
+        Self { frame, material, object, exact_front }
     }
 }
 
@@ -367,10 +388,31 @@ pub(super) struct Pipelines {
     pub prepass: Option<wgpu::RenderPipeline>,
     /// The exact spheres' and cylinders' pipelines, in that order, when the scene has any.
     pub exact: Option<[wgpu::RenderPipeline; 2]>,
+    /// The exact front pre-pass's pipelines, when it can be drawn.
+    pub exact_front: Option<ExactFront>,
     /// Whether the shader's `Object` has the `quad` an exact sphere can be drawn as, and its
     /// `vs_exact` the vertex index it picks a corner by (a user's copy of an older
     /// phong.wgsl has neither: its spheres are drawn as their box).
     pub sphere_quads: bool,
+}
+
+/// The exact front pre-pass's pipelines (spheres', cylinders'): the pre-pass itself, and
+/// the exact shading that reads what it wrote.
+#[derive(Clone)]
+pub(super) struct ExactFront {
+    pub prepass: [wgpu::RenderPipeline; 2],
+    pub shade: [wgpu::RenderPipeline; 2],
+}
+
+/// What an exact pipeline draws.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum ExactRole {
+    /// The shading.
+    Shade,
+    /// The shading after the exact front pre-pass (`EXACT_FRONT`).
+    ShadeFront,
+    /// The pre-pass: the nearest hit's object index and depth.
+    Front,
 }
 
 /// Builds the pipelines from the key's WGSL (named by its path in errors).
@@ -394,6 +436,11 @@ pub(super) fn create_pipeline(
     // Only the constants the shader declares: a user's shader need not have them all.
     let declared: Vec<String> =
         module.overrides.iter().filter_map(|(_, o)| o.name.clone()).collect();
+    // The pre-pass only with the main shader's own entry for it, one sample a pixel.
+    let exact_front = key.features.exact_front
+        && key.samples == 1
+        && key.material_shader.is_none()
+        && has("fs_exact_front");
     let constants: Vec<(&str, f64)> = constants(key.light_counts, key.features)
         .into_iter()
         .chain([("EXACT_SAMPLES", key.samples as f64)])
@@ -449,20 +496,36 @@ pub(super) fn create_pipeline(
         bind_group_layouts: &[Some(&layouts.frame), Some(&layouts.material), Some(&layouts.object)],
         immediate_size: 0,
     });
+    // The exact stages read the pre-pass's indices (group 3); the pre-pass writes them.
+    let exact_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("exact pipeline layout"),
+        bind_group_layouts: &[
+            Some(&layouts.frame),
+            Some(&layouts.material),
+            Some(&layouts.object),
+            Some(&layouts.exact_front),
+        ],
+        immediate_size: 0,
+    });
     let build = |depth_only| {
         let shader = Compiled { module: &module, layout: &layout, stages, constants: &constants };
         render_pipeline(device, key, &shader, depth_only)
     };
     // The pre-pass only writes depth, the same for every material: only the main key's.
     let prepass = key.hidden == super::Hidden::DepthPrepass && key.material_shader.is_none();
-    let exact_pipeline = |cylinder| {
-        let shader = Compiled { module: &module, layout: &layout, stages, constants: &constants };
-        exact_pipeline(device, key, &shader, cylinder)
+    let exact_pipelines = |role| {
+        let layout = if role == ExactRole::Front { &layout } else { &exact_layout };
+        let shader = Compiled { module: &module, layout, stages, constants: &constants };
+        [false, true].map(|cylinder| exact_pipeline(device, key, &shader, cylinder, role))
     };
     let pipelines = Pipelines {
         shade: build(false),
         prepass: prepass.then(|| build(true)),
-        exact: exact.then(|| [exact_pipeline(false), exact_pipeline(true)]),
+        exact: exact.then(|| exact_pipelines(ExactRole::Shade)),
+        exact_front: (exact && exact_front).then(|| ExactFront {
+            prepass: exact_pipelines(ExactRole::Front),
+            shade: exact_pipelines(ExactRole::ShadeFront),
+        }),
         sphere_quads,
     };
     if let Some(e) = pollster::block_on(scope.pop()) {
@@ -553,23 +616,39 @@ fn render_pipeline(
 /// its fragments test Greater and write depth in the shading pass, so where an exact
 /// surface is nearer than the pre-pass's depth it replaces it, and a mesh behind it then
 /// fails its Equal test (docs/performance.md, "Exact spheres and cylinders").
+///
+/// `role`: the shading, that after the exact front pre-pass, or the pre-pass, which
+/// writes the object's index and the hit's depth (`fs_exact_front`).
 fn exact_pipeline(
     device: &wgpu::Device,
     key: &super::cache::PipelineKey,
     shader: &Compiled<'_>,
     cylinder: bool,
+    role: ExactRole,
 ) -> wgpu::RenderPipeline {
     let mut constants = shader.constants.to_vec();
     constants.push(("EXACT_CYLINDER", if cylinder { 1.0 } else { 0.0 }));
+    if role == ExactRole::ShadeFront {
+        constants.push(("EXACT_FRONT", 1.0));
+    }
+    let front = role == ExactRole::Front;
 
     let targets = [Some(wgpu::ColorTargetState {
-        format: key.target.format(),
+        format: if front { EXACT_FRONT_FORMAT } else { key.target.format() },
         blend: None,
         write_mask: wgpu::ColorWrites::ALL,
     })];
     let bits = key.target == ColorTarget::Float32Bits;
+    let label = match (role, cylinder) {
+        (ExactRole::Shade, false) => "exact sphere pipeline",
+        (ExactRole::Shade, true) => "exact cylinder pipeline",
+        (ExactRole::ShadeFront, false) => "exact sphere pipeline after the front pre-pass",
+        (ExactRole::ShadeFront, true) => "exact cylinder pipeline after the front pre-pass",
+        (ExactRole::Front, false) => "exact front pre-pass sphere pipeline",
+        (ExactRole::Front, true) => "exact front pre-pass cylinder pipeline",
+    };
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some(if cylinder { "exact cylinder pipeline" } else { "exact sphere pipeline" }),
+        label: Some(label),
         layout: Some(shader.layout),
         vertex: wgpu::VertexState {
             module: shader.module,
@@ -588,6 +667,7 @@ fn exact_pipeline(
         fragment: Some(wgpu::FragmentState {
             module: shader.module,
             entry_point: Some(match (key.material_shader.is_some(), bits) {
+                _ if front => "fs_exact_front",
                 (false, false) => "fs_exact",
                 (false, true) => "fs_exact_bits",
                 (true, false) => "fs_exact_material",

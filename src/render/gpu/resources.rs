@@ -8,7 +8,7 @@ use wgpu::util::DeviceExt;
 
 use super::culling::{bounding_sphere, TILE};
 use super::gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexExtraRaw, VertexRaw};
-use super::pipeline::{ColorTarget, Layouts, LightBinding, DEPTH_FORMAT};
+use super::pipeline::{ColorTarget, Layouts, LightBinding, DEPTH_FORMAT, EXACT_FRONT_FORMAT};
 use super::{readback, GpuContext};
 use crate::scene::mesh::Mesh;
 use crate::scene::{NodeKind, Scene, Texture, Wrap};
@@ -417,14 +417,21 @@ pub struct Targets {
     /// Two, so one frame can be read back while the next renders into the other.
     pub readback: [wgpu::Buffer; 2],
     pub bytes_per_pixel: u32,
+    /// The exact front pre-pass's target (`exact_front`: it is on), and the bind group
+    /// the exact shading stages read it through (with the pre-pass off, a 1x1 texture
+    /// they do not read).
+    pub exact_front: Option<wgpu::TextureView>,
+    pub exact_front_group: wgpu::BindGroup,
 }
 
 impl Targets {
     pub fn new(
         device: &wgpu::Device,
+        layouts: &Layouts,
         (width, height): (u32, u32),
         target: ColorTarget,
         samples: u32,
+        exact_front: bool,
     ) -> Self {
         let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
         let texture = |label, samples, format, usage| {
@@ -457,7 +464,40 @@ impl Targets {
             })
         });
         let color_view = color.create_view(&Default::default());
-        Self { width, height, msaa, color, color_view, depth, readback, bytes_per_pixel }
+        let front_size =
+            if exact_front { size } else { wgpu::Extent3d { width: 1, height: 1, ..size } };
+        let front = device
+            .create_texture(&wgpu::TextureDescriptor {
+                label: Some("exact front target"),
+                size: front_size,
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: EXACT_FRONT_FORMAT,
+                usage: attachment | wgpu::TextureUsages::TEXTURE_BINDING,
+                view_formats: &[],
+            })
+            .create_view(&Default::default());
+        let exact_front_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("exact front bind group"),
+            layout: &layouts.exact_front,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::TextureView(&front),
+            }],
+        });
+        Self {
+            width,
+            height,
+            msaa,
+            color,
+            color_view,
+            depth,
+            readback,
+            bytes_per_pixel,
+            exact_front: exact_front.then_some(front),
+            exact_front_group,
+        }
     }
 }
 
