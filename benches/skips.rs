@@ -4,7 +4,7 @@
 //!
 //! Each case is a whole `footlight render` process (the release binary), timed wall to
 //! wall with its peak memory (`wait4`): the defaults, `--no-skip` (none), and each skip
-//! turned off alone (`--no-skip=specialize`, `cull`, `order`, `copy`). The runs of one
+//! turned off alone (`--no-skip=specialize`, `cull`, `order`, `copy`, `exact-front`). The runs of one
 //! scene and backend alternate, three rounds, each round starting at the next
 //! configuration; the median is printed. Every run's frames
 //! are compared byte for byte with the defaults' (the skips are exact). A skip gains on a
@@ -16,13 +16,14 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
-const CONFIGS: [(&str, Option<&str>); 6] = [
+const CONFIGS: [(&str, Option<&str>); 7] = [
     ("defaults", None),
     ("--no-skip", Some("--no-skip")),
     ("specialize off", Some("--no-skip=specialize")),
     ("cull off", Some("--no-skip=cull")),
     ("order off", Some("--no-skip=order")),
     ("copy off", Some("--no-skip=copy")),
+    ("exact-front off", Some("--no-skip=exact-front")),
 ];
 
 /// Wall seconds and peak resident KiB of one render into `out`.
@@ -69,7 +70,15 @@ fn main() {
     let scenes: &[&str] = if quick {
         &["bench_scene", "bench_geometry"]
     } else {
-        &["bench_scene", "bench_one_light", "bench_overdraw", "bench_geometry", "demo"]
+        &[
+            "bench_scene",
+            "bench_one_light",
+            "bench_overdraw",
+            "bench_geometry",
+            "demo",
+            "bench_exact",
+            "bench_overdraw_exact",
+        ]
     };
     println!("machine: {}", common::machine());
     let dir = tempfile::tempdir().unwrap();

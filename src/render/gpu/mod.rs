@@ -308,15 +308,10 @@ impl GpuRenderer {
     /// pending when the next is submitted.
     pub fn submit(&mut self, scene: &Scene, frame: &FrameState) -> Result<PendingFrame> {
         let size = (scene.settings.width, scene.settings.height);
-        let front = self.pipelines.main.exact_front.is_some();
-        if self
-            .targets
-            .as_ref()
-            .is_none_or(|t| (t.width, t.height) != size || t.exact_front.is_some() != front)
-        {
+        if self.targets.as_ref().is_none_or(|t| (t.width, t.height) != size) {
             let (key, layouts) = (&self.pipelines.key, &self.pipelines.layouts);
             self.targets =
-                Some(Targets::new(&self.ctx.device, layouts, size, key.target, key.samples, front));
+                Some(Targets::new(&self.ctx.device, layouts, size, key.target, key.samples));
         }
         // The view without its translation: positions are already camera-relative.
         let view = DMat4::from_quat(frame.camera.rotation.inverse());
@@ -327,6 +322,12 @@ impl GpuRenderer {
         let draws = self.draw_list(frame, &view_proj);
         self.drawn = draws.len();
         self.exact_front_now = self.exact_front_pays(&draws);
+        if self.exact_front_now {
+            let (device, layouts) = (&self.ctx.device, &self.pipelines.layouts);
+            if let Some(targets) = self.targets.as_mut() {
+                targets.ensure_exact_front(device, layouts);
+            }
+        }
         let slot = self.next_slot;
         let encoder = self.record(frame, &draws, gizmo_vertices, slot)?;
         let submission = self.ctx.queue.submit(Some(encoder.finish()));
@@ -407,7 +408,7 @@ impl GpuRenderer {
                         }
                         _ => None,
                     };
-                    if self.pipelines.main.exact_front.is_some() {
+                    if self.exact_front_possible() {
                         // The quad's rectangle where there is one, else the box's.
                         let rect = match &quad {
                             Some(corners) => quad_rect(corners, &to_clip),
@@ -549,20 +550,35 @@ impl GpuRenderer {
         raw.len() as u32
     }
 
+    /// Whether a frame of this scene could draw the exact front pre-pass: its pipelines
+    /// can be built, and the scene has enough lights (the overlap share is at most 1).
+    fn exact_front_possible(&self) -> bool {
+        let lights = self.pipelines.key.light_counts.total() as f64;
+        self.pipelines.main.exact_front.is_some()
+            && (lights >= EXACT_FRONT_WORTH || exact_front_override().is_some())
+    }
+
     /// Whether the exact front pre-pass pays this frame: its pipelines are built, and the
     /// exact objects drawn overlap each other on screen enough, for the scene's number of
     /// lights, for the shading it saves to outweigh drawing them twice ([`EXACT_FRONT_WORTH`]).
     fn exact_front_pays(&self, draws: &[usize]) -> bool {
-        if self.pipelines.main.exact_front.is_none() {
+        if !self.exact_front_possible() {
             return false;
         }
+        let lights = self.pipelines.key.light_counts.total() as f64;
         let rects: Vec<[f64; 4]> = draws.iter().filter_map(|&i| self.exact_rects[i]).collect();
         let share = overlap_share(&rects);
-        let lights = self.pipelines.key.light_counts.total() as f64;
-        match exact_front_override() {
+        let pays = match exact_front_override() {
             Some(always) => always && share > 0.0,
             None => share * lights >= EXACT_FRONT_WORTH,
-        }
+        };
+        // Built the first time it pays.
+        pays && self
+            .pipelines
+            .main
+            .exact_front
+            .as_ref()
+            .is_some_and(|f| f.get(&self.ctx.device).is_some())
     }
 
     /// The objects to draw, in the order to draw them: all, in the scene's order, without

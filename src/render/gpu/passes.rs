@@ -27,7 +27,8 @@ impl GpuRenderer {
         }
         let targets = self.targets.as_ref().ok_or_else(|| Error::Gpu("no render target".into()))?;
         let main = &self.pipelines.main;
-        let front = main.exact_front.as_ref().filter(|_| self.exact_front_now);
+        let front =
+            main.exact_front.as_ref().and_then(|f| f.built()).filter(|_| self.exact_front_now);
         if let (Some(front), Some(view)) = (front, &targets.exact_front) {
             self.exact_front_pass(&mut encoder, targets, view, &front.prepass, frame, draws);
         }
@@ -246,7 +247,11 @@ impl GpuRenderer {
                     let set =
                         own.0.map_or(&self.pipelines.main, |k| &self.pipelines.materials[k].1);
                     // After the exact front pre-pass, the exact stages that read it.
-                    let front = set.exact_front.as_ref().filter(|_| self.exact_front_now);
+                    let front = set
+                        .exact_front
+                        .as_ref()
+                        .and_then(|f| f.built())
+                        .filter(|_| self.exact_front_now);
                     let exact_set = front.map(|f| &f.shade).or(set.exact.as_ref());
                     pass.set_pipeline(match (exact, exact_set) {
                         (Some(cylinder), Some(exact)) => &exact[cylinder as usize],

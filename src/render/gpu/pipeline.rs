@@ -3,6 +3,7 @@
 //! convention and the pipelines.
 
 use std::num::NonZeroU64;
+use std::sync::{Arc, OnceLock};
 
 use super::gpu_types::{
     FrameRaw, LightRaw, MaterialRaw, ObjectRaw, ShadowViewRaw, VertexExtraRaw, VertexRaw,
@@ -388,8 +389,9 @@ pub(super) struct Pipelines {
     pub prepass: Option<wgpu::RenderPipeline>,
     /// The exact spheres' and cylinders' pipelines, in that order, when the scene has any.
     pub exact: Option<[wgpu::RenderPipeline; 2]>,
-    /// The exact front pre-pass's pipelines, when it can be drawn.
-    pub exact_front: Option<ExactFront>,
+    /// The exact front pre-pass's pipelines, when it can be drawn (built when a frame
+    /// first draws it).
+    pub exact_front: Option<LazyExactFront>,
     /// Whether the shader's `Object` has the `quad` an exact sphere can be drawn as, and its
     /// `vs_exact` the vertex index it picks a corner by (a user's copy of an older
     /// phong.wgsl has neither: its spheres are drawn as their box).
@@ -402,6 +404,58 @@ pub(super) struct Pipelines {
 pub(super) struct ExactFront {
     pub prepass: [wgpu::RenderPipeline; 2],
     pub shade: [wgpu::RenderPipeline; 2],
+}
+
+/// [`ExactFront`], built the first time a frame draws the pre-pass: most scenes never do,
+/// and lavapipe compiles a pipeline when it is made (the four of it measured 60 ms and 13
+/// MiB on the demo, where the rule never draws it).
+#[derive(Clone)]
+pub(super) struct LazyExactFront {
+    recipe: Arc<ExactFrontRecipe>,
+    /// None inside: the device refused them (the pre-pass is then not drawn).
+    built: Arc<OnceLock<Option<ExactFront>>>,
+}
+
+/// What [`LazyExactFront`] builds its pipelines from.
+struct ExactFrontRecipe {
+    module: wgpu::ShaderModule,
+    layout: wgpu::PipelineLayout,
+    exact_layout: wgpu::PipelineLayout,
+    stages: Stages,
+    constants: Vec<(&'static str, f64)>,
+    key: super::cache::PipelineKey,
+}
+
+impl LazyExactFront {
+    /// The pipelines, built now if they are not yet; None where the device refused them.
+    pub fn get(&self, device: &wgpu::Device) -> Option<&ExactFront> {
+        let built = self.built.get_or_init(|| {
+            let r = &*self.recipe;
+            let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+            let pipelines = |role| {
+                let layout = if role == ExactRole::Front { &r.layout } else { &r.exact_layout };
+                let shader = Compiled {
+                    module: &r.module,
+                    layout,
+                    stages: r.stages,
+                    constants: &r.constants,
+                };
+                [false, true]
+                    .map(|cylinder| exact_pipeline(device, &r.key, &shader, cylinder, role))
+            };
+            let front = ExactFront {
+                prepass: pipelines(ExactRole::Front),
+                shade: pipelines(ExactRole::ShadeFront),
+            };
+            pollster::block_on(scope.pop()).is_none().then_some(front)
+        });
+        built.as_ref()
+    }
+
+    /// The pipelines, if they were built.
+    pub fn built(&self) -> Option<&ExactFront> {
+        self.built.get().and_then(Option::as_ref)
+    }
 }
 
 /// What an exact pipeline draws.
@@ -441,7 +495,7 @@ pub(super) fn create_pipeline(
         && key.samples == 1
         && key.material_shader.is_none()
         && has("fs_exact_front");
-    let constants: Vec<(&str, f64)> = constants(key.light_counts, key.features)
+    let constants: Vec<(&'static str, f64)> = constants(key.light_counts, key.features)
         .into_iter()
         .chain([("EXACT_SAMPLES", key.samples as f64)])
         .filter(|(name, _)| declared.iter().any(|d| d == name))
@@ -522,9 +576,16 @@ pub(super) fn create_pipeline(
         shade: build(false),
         prepass: prepass.then(|| build(true)),
         exact: exact.then(|| exact_pipelines(ExactRole::Shade)),
-        exact_front: (exact && exact_front).then(|| ExactFront {
-            prepass: exact_pipelines(ExactRole::Front),
-            shade: exact_pipelines(ExactRole::ShadeFront),
+        exact_front: (exact && exact_front).then(|| LazyExactFront {
+            recipe: Arc::new(ExactFrontRecipe {
+                module: module.clone(),
+                layout: layout.clone(),
+                exact_layout: exact_layout.clone(),
+                stages,
+                constants: constants.clone(),
+                key: key.clone(),
+            }),
+            built: Arc::new(OnceLock::new()),
         }),
         sphere_quads,
     };

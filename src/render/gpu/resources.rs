@@ -417,11 +417,40 @@ pub struct Targets {
     /// Two, so one frame can be read back while the next renders into the other.
     pub readback: [wgpu::Buffer; 2],
     pub bytes_per_pixel: u32,
-    /// The exact front pre-pass's target (`exact_front`: it is on), and the bind group
-    /// the exact shading stages read it through (with the pre-pass off, a 1x1 texture
-    /// they do not read).
+    /// The exact front pre-pass's target, made the first time a frame draws the pre-pass
+    /// ([`Targets::ensure_exact_front`]), and the bind group the exact shading stages read
+    /// it through (until then a 1x1 texture they do not read).
     pub exact_front: Option<wgpu::TextureView>,
     pub exact_front_group: wgpu::BindGroup,
+}
+
+/// An `R32Uint` texture of `size` for the exact front pre-pass, and its bind group.
+fn exact_front_target(
+    device: &wgpu::Device,
+    layouts: &Layouts,
+    (width, height): (u32, u32),
+) -> (wgpu::TextureView, wgpu::BindGroup) {
+    let view = device
+        .create_texture(&wgpu::TextureDescriptor {
+            label: Some("exact front target"),
+            size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: EXACT_FRONT_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        })
+        .create_view(&Default::default());
+    let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("exact front bind group"),
+        layout: &layouts.exact_front,
+        entries: &[wgpu::BindGroupEntry {
+            binding: 0,
+            resource: wgpu::BindingResource::TextureView(&view),
+        }],
+    });
+    (view, group)
 }
 
 impl Targets {
@@ -431,7 +460,6 @@ impl Targets {
         (width, height): (u32, u32),
         target: ColorTarget,
         samples: u32,
-        exact_front: bool,
     ) -> Self {
         let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
         let texture = |label, samples, format, usage| {
@@ -464,28 +492,7 @@ impl Targets {
             })
         });
         let color_view = color.create_view(&Default::default());
-        let front_size =
-            if exact_front { size } else { wgpu::Extent3d { width: 1, height: 1, ..size } };
-        let front = device
-            .create_texture(&wgpu::TextureDescriptor {
-                label: Some("exact front target"),
-                size: front_size,
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: EXACT_FRONT_FORMAT,
-                usage: attachment | wgpu::TextureUsages::TEXTURE_BINDING,
-                view_formats: &[],
-            })
-            .create_view(&Default::default());
-        let exact_front_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("exact front bind group"),
-            layout: &layouts.exact_front,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::TextureView(&front),
-            }],
-        });
+        let (_, exact_front_group) = exact_front_target(device, layouts, (1, 1));
         Self {
             width,
             height,
@@ -495,8 +502,17 @@ impl Targets {
             depth,
             readback,
             bytes_per_pixel,
-            exact_front: exact_front.then_some(front),
+            exact_front: None,
             exact_front_group,
+        }
+    }
+
+    /// Makes the exact front pre-pass's target, unless it is made already.
+    pub fn ensure_exact_front(&mut self, device: &wgpu::Device, layouts: &Layouts) {
+        if self.exact_front.is_none() {
+            let (view, group) = exact_front_target(device, layouts, (self.width, self.height));
+            self.exact_front = Some(view);
+            self.exact_front_group = group;
         }
     }
 }
