@@ -812,11 +812,12 @@ fn fs_exact(in: ExactOut, @builtin(sample_index) sample: u32) -> ExactFragment {
 }
 
 // The exact front pre-pass (docs/performance.md, "Exact spheres and cylinders"): where
-// exact objects overlap each other, a pass before the shading draws their proxies with the
-// ray alone and writes, for each pixel, the index of the exact object whose hit won the
-// depth test (fs_exact_front). The shading pass's exact stage (EXACT_FRONT) then discards,
-// before any lighting, a fragment of any other exact object: it would lose the depth test
-// to that one. Meshes are not in it; they and the depth test decide the rest as before.
+// exact objects overlap each other enough, a pass before the shading draws their proxies
+// with the ray alone and writes, for each pixel, the index of the exact object whose hit
+// won the depth test (fs_exact_front). The shading pass's exact stage (EXACT_FRONT) then
+// leaves unshaded, and discards, a fragment of any other exact object: it would lose the
+// depth test to that one. Meshes are not in it; they and the depth test decide the rest as
+// before. A copy of this shader without fs_exact_front is drawn without the pre-pass.
 override EXACT_FRONT: bool = false;
 @group(3) @binding(0) var exact_front: texture_2d<u32>;
 
