@@ -48,6 +48,10 @@ fn verify(script: &Path) -> Option<Figures> {
         assert_eq!(reference.to_f32().non_finite_count(), 0, "{name}: reference NaN");
         total.add(&against_reference(&image, &reference, &scene, &frame));
     }
+    // The scene made for the exact front pre-pass is checked with it drawn.
+    if name == "exact_overlap.rhai" {
+        assert!(gpu.drew_exact_front(), "{name}: the exact front pre-pass was not drawn");
+    }
     let backend = gpu.context().info.backend;
     let _ = writeln!(std::io::stderr(), "{name} ({backend:?}): {total}");
     if let Err(why) = total.check(&tolerances(script)) {
@@ -94,6 +98,7 @@ fn the_scene_list_is_what_this_file_expects() {
             "exact_inside",
             "exact_intersecting",
             "exact_msaa",
+            "exact_overlap",
             "exact_rows",
             "exact_scaled",
             "exact_terminator",
@@ -153,6 +158,7 @@ conformance!(
     exact_inside,
     exact_intersecting,
     exact_msaa,
+    exact_overlap,
     exact_rows,
     exact_scaled,
     exact_terminator,

@@ -141,8 +141,7 @@ impl GpuRenderer {
         for &i in draws {
             let object = &frame.objects[i];
             let mesh = &self.meshes[object.mesh];
-            let (Some(kind), Some(runs)) =
-                (mesh.source.quadric.map(is_cylinder), &self.proxy_runs[i])
+            let (Some(kind), Some(_)) = (mesh.source.quadric.map(is_cylinder), &self.proxy_runs[i])
             else {
                 continue;
             };
@@ -150,15 +149,7 @@ impl GpuRenderer {
                 pass.set_pipeline(&pipelines[kind as usize]);
                 current = Some(kind);
             }
-            let material_offset = (object.material as u64 * self.buffers.material_stride) as u32;
-            let object_offset = (i as u64 * self.buffers.object_stride) as u32;
-            let group =
-                &self.buffers.material_bind_groups[self.buffers.material_group[object.material]];
-            pass.set_bind_group(1, group, &[material_offset]);
-            pass.set_bind_group(2, &self.buffers.object_bind_group, &[object_offset]);
-            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-            runs.iter().for_each(|r| pass.draw_indexed(r.clone(), 0, 0..1));
+            self.draw_object(&mut pass, frame, i);
         }
     }
 
@@ -261,23 +252,31 @@ impl GpuRenderer {
                     current = own;
                 }
             }
-            let material_offset = (object.material as u64 * self.buffers.material_stride) as u32;
-            let object_offset = (i as u64 * self.buffers.object_stride) as u32;
-            let group =
-                &self.buffers.material_bind_groups[self.buffers.material_group[object.material]];
-            pass.set_bind_group(1, group, &[material_offset]);
-            pass.set_bind_group(2, &self.buffers.object_bind_group, &[object_offset]);
-            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-            if let Some(extras) = &mesh.extras {
-                pass.set_vertex_buffer(1, extras.slice(..));
-            }
-            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-            // An exact object's proxy: the triangles that face the eye, so each of its
-            // pixels is ray-cast once.
-            match &self.proxy_runs[i] {
-                Some(runs) => runs.iter().for_each(|r| pass.draw_indexed(r.clone(), 0, 0..1)),
-                None => pass.draw_indexed(0..mesh.index_count, 0, 0..1),
-            }
+            self.draw_object(pass, frame, i);
+        }
+    }
+
+    /// Draws object `i` of `frame` with the pipeline set: its material's and its own
+    /// uniforms, its mesh, and for an exact object its proxy's runs.
+    fn draw_object(&self, pass: &mut wgpu::RenderPass<'_>, frame: &FrameState, i: usize) {
+        let object = &frame.objects[i];
+        let mesh = &self.meshes[object.mesh];
+        let material_offset = (object.material as u64 * self.buffers.material_stride) as u32;
+        let object_offset = (i as u64 * self.buffers.object_stride) as u32;
+        let group =
+            &self.buffers.material_bind_groups[self.buffers.material_group[object.material]];
+        pass.set_bind_group(1, group, &[material_offset]);
+        pass.set_bind_group(2, &self.buffers.object_bind_group, &[object_offset]);
+        pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+        if let Some(extras) = &mesh.extras {
+            pass.set_vertex_buffer(1, extras.slice(..));
+        }
+        pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+        // An exact object's proxy: the triangles that face the eye (or its sphere's quad),
+        // so each of its pixels is ray-cast once.
+        match &self.proxy_runs[i] {
+            Some(runs) => runs.iter().for_each(|r| pass.draw_indexed(r.clone(), 0, 0..1)),
+            None => pass.draw_indexed(0..mesh.index_count, 0, 0..1),
         }
     }
 }
