@@ -389,18 +389,19 @@ impl GpuRenderer {
         let mut object_bytes = vec![0u8; stride * frame.objects.len()];
         self.proxy_runs.clear();
         self.exact_rects.clear();
+        let front_possible = self.exact_front_possible();
         self.sphere_quads = 0;
         for (i, object) in frame.objects.iter().enumerate() {
             let source = &self.meshes[object.mesh].source;
             let quadric = source.quadric;
             let mut raw = ObjectRaw::from_object(&object.model, eye, quadric);
-            // Its index, which the exact front pre-pass writes (exact in f32 to 2^24;
-            // the pre-pass is off for more objects).
-            raw.quadric[3] = i as f32;
-            // An exact object's proxy: its sphere's quad, or its box's faces facing the eye.
-            let runs = match quadric {
-                None => None,
+            // An exact object's proxy: its sphere's quad, or its box's faces facing the eye;
+            // and for the exact front pre-pass, its screen rectangle and its index (exact
+            // in f32 to 2^24; the pre-pass is off for more objects).
+            let (runs, rect) = match quadric {
+                None => (None, None),
                 Some(q) => {
+                    raw.quadric[3] = i as f32;
                     let to_clip = *view_proj * camera_relative(&object.model, eye);
                     let quad = match q {
                         Quadric::Sphere { radius } if self.quads_for_spheres() => {
@@ -408,28 +409,25 @@ impl GpuRenderer {
                         }
                         _ => None,
                     };
-                    if self.exact_front_possible() {
-                        // The quad's rectangle where there is one, else the box's.
-                        let rect = match &quad {
-                            Some(corners) => quad_rect(corners, &to_clip),
-                            None => screen_rect(source, &to_clip),
-                        };
-                        self.exact_rects.push(rect);
-                    }
-                    if let Some(corners) = quad {
+                    // The quad's rectangle where there is one, else the box's.
+                    let rect = match &quad {
+                        _ if !front_possible => None,
+                        Some(corners) => quad_rect(corners, &to_clip),
+                        None => screen_rect(source, &to_clip),
+                    };
+                    let runs = if let Some(corners) = quad {
                         raw.quad = corners.map(|c| c.as_vec3().extend(1.0).to_array());
                         raw.quadric[2] = 1.0;
                         self.sphere_quads += 1;
-                        Some(std::iter::once(0..6).collect())
+                        std::iter::once(0..6).collect()
                     } else {
-                        Some(facing_runs(source, &to_clip))
-                    }
+                        facing_runs(source, &to_clip)
+                    };
+                    (Some(runs), rect)
                 }
             };
             self.proxy_runs.push(runs);
-            if self.exact_rects.len() < self.proxy_runs.len() {
-                self.exact_rects.push(None);
-            }
+            self.exact_rects.push(rect);
             object_bytes[i * stride..i * stride + size_of::<ObjectRaw>()]
                 .copy_from_slice(bytemuck::bytes_of(&raw));
         }
@@ -555,7 +553,7 @@ impl GpuRenderer {
     fn exact_front_possible(&self) -> bool {
         let lights = self.pipelines.key.light_counts.total() as f64;
         self.pipelines.main.exact_front.is_some()
-            && (lights >= EXACT_FRONT_WORTH || exact_front_override().is_some())
+            && exact_front_override().unwrap_or(lights >= EXACT_FRONT_WORTH)
     }
 
     /// Whether the exact front pre-pass pays this frame: its pipelines are built, and the

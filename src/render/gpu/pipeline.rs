@@ -407,8 +407,8 @@ pub(super) struct ExactFront {
 }
 
 /// [`ExactFront`], built the first time a frame draws the pre-pass: most scenes never do,
-/// and lavapipe compiles a pipeline when it is made (the four of it measured 60 ms and 13
-/// MiB on the demo, where the rule never draws it).
+/// and lavapipe compiles a pipeline when it is made (made with the renderer and never
+/// used, the four cost the demo and bench_exact 60-80 ms and 13 MiB on Vulkan).
 #[derive(Clone)]
 pub(super) struct LazyExactFront {
     recipe: Arc<ExactFrontRecipe>,
