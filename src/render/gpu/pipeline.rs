@@ -447,7 +447,17 @@ impl LazyExactFront {
                 prepass: pipelines(ExactRole::Front),
                 shade: pipelines(ExactRole::ShadeFront),
             };
-            pollster::block_on(scope.pop()).is_none().then_some(front)
+            match pollster::block_on(scope.pop()) {
+                None => Some(front),
+                Some(e) => {
+                    // Frames stay right without it; say why they are slower.
+                    eprintln!(
+                        "warning: {}: the GPU refused the exact front pre-pass's pipelines                          ({e}); exact objects are drawn without it (check fs_exact_front                          against footlight's shaders/phong.wgsl)",
+                        r.key.shader.path.display()
+                    );
+                    None
+                }
+            }
         });
         built.as_ref()
     }
