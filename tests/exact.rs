@@ -297,6 +297,44 @@ fn an_exact_sphere_is_drawn_as_its_screen_quad_and_as_its_box_where_it_must_with
     assert!(image.pixels.iter().all(covered), "from inside, the sphere fills the view");
 }
 
+/// A pipeline is built for each kind of exact quadric the scene has and for no other
+/// (lavapipe compiles a pipeline when it is made), and a scene rebuilt with a new kind
+/// (what `watch` does after an edit) gets that kind's pipeline and draws it.
+#[test]
+fn exact_pipelines_are_built_for_the_kinds_the_scene_has() {
+    let Some(ctx) = common::gpu("exact_pipelines_are_built_for_the_kinds_the_scene_has") else {
+        return;
+    };
+    let project = TestProject::new();
+    let sphere = "sphere(#{ radius: 0.8, position: vec3(-0.9, 0.0, 0.0) });\n";
+    let cylinder = "cylinder(#{ radius: 0.6, height: 1.2, position: vec3(0.9, 0.0, 0.0) });\n";
+    let tessellated = "cylinder(#{ radius: 0.6, height: 1.2, segments: 12 });\n";
+    let built = |source: String| {
+        let scene = project.load("kinds.rhai", &source).unwrap();
+        let renderer = GpuRenderer::new(ctx.clone(), &scene, &ShaderSource::builtin()).unwrap();
+        renderer.exact_pipelines_built()
+    };
+    assert_eq!(built(format!("{HEADER}{sphere}")), [true, false], "spheres alone");
+    assert_eq!(built(format!("{HEADER}{cylinder}")), [false, true], "cylinders alone");
+    assert_eq!(built(format!("{HEADER}{sphere}{cylinder}")), [true, true], "both");
+    assert_eq!(built(format!("{HEADER}{tessellated}")), [false, false], "a mesh only");
+    // Spheres first, then the script edited to add a cylinder: the rebuilt renderer draws
+    // it, with the pixels of a renderer made for the new scene at once.
+    let before = project.load("edit.rhai", &format!("{HEADER}{sphere}")).unwrap();
+    let renderer = GpuRenderer::new(ctx.clone(), &before, &ShaderSource::builtin()).unwrap();
+    let after = project.load("edit.rhai", &format!("{HEADER}{sphere}{cylinder}")).unwrap();
+    let mut rebuilt = renderer.rebuild(&after, &ShaderSource::builtin()).unwrap();
+    assert_eq!(rebuilt.exact_pipelines_built(), [true, true]);
+    let image = rebuilt.render(&after, &after.frame(0).unwrap()).unwrap();
+    let fresh = common::render_frame(ctx, &after, 0);
+    assert_eq!(image.pixels, fresh.pixels);
+    // The cylinder's half of the image is drawn.
+    let width = image.width as usize;
+    let right =
+        image.pixels.iter().enumerate().filter(|(i, p)| i % width > width / 2 && p[0] > 0.0);
+    assert!(right.count() > 200, "the cylinder is drawn after the rebuild");
+}
+
 /// Rows of overlapping exact spheres and a cylinder among them, lit by `lights` point lights:
 /// enough overlap, for that many lights, for the exact front pre-pass to be drawn.
 fn overlapping_rows(lights: usize) -> String {

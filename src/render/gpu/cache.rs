@@ -78,7 +78,7 @@ impl PipelineKey {
                 || materials.iter().any(|m| m.specular != glam::DVec3::ZERO),
             has_toon: !skips.specialize || materials.iter().any(|m| m.toon().is_some()),
             shadows: shadow_masks(scene)?,
-            exact: scene.meshes.iter().any(|m| m.quadric.is_some()),
+            exact: pipeline::ExactKinds::of(scene.meshes.iter().filter_map(|m| m.quadric)),
             // Indices exact in f32.
             exact_front: skips.exact_front && samples == 1 && scene.nodes.len() < 1 << 24,
         };

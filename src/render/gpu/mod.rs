@@ -271,6 +271,12 @@ impl GpuRenderer {
         self.drawn
     }
 
+    /// Which exact shading pipelines the renderer built: the spheres', the cylinders'
+    /// (one for each kind the scene has, and none for the others).
+    pub fn exact_pipelines_built(&self) -> [bool; 2] {
+        [false, true].map(|cylinder| self.pipelines.main.exact.get(cylinder).is_some())
+    }
+
     /// Whether the last frame drew the exact front pre-pass (docs/performance.md, "Exact
     /// spheres and cylinders").
     pub fn drew_exact_front(&self) -> bool {

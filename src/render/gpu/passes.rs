@@ -3,7 +3,7 @@
 
 use super::culling::facing_runs;
 use super::gpu_types::camera_relative;
-use super::pipeline::{ColorTarget, Pipelines};
+use super::pipeline::{ByKind, ColorTarget, Pipelines};
 use super::resources::Targets;
 use super::{readback, GpuRenderer};
 use crate::scene::FrameState;
@@ -74,9 +74,9 @@ impl GpuRenderer {
                     let mesh = &meshes[object.mesh];
                     let kind = mesh.source.quadric.map(is_cylinder);
                     if kind != current {
-                        pass.set_pipeline(match (kind, &pipelines.exact) {
-                            (Some(cylinder), Some(exact)) => &exact[cylinder as usize],
-                            _ => &pipelines.mesh,
+                        pass.set_pipeline(match kind.and_then(|c| pipelines.exact.get(c)) {
+                            Some(exact) => exact,
+                            None => &pipelines.mesh,
                         });
                         current = kind;
                     }
@@ -108,7 +108,7 @@ impl GpuRenderer {
         encoder: &mut wgpu::CommandEncoder,
         targets: &Targets,
         view: &wgpu::TextureView,
-        pipelines: &[wgpu::RenderPipeline; 2],
+        pipelines: &ByKind,
         frame: &FrameState,
         draws: &[usize],
     ) {
@@ -146,7 +146,8 @@ impl GpuRenderer {
                 continue;
             };
             if current != Some(kind) {
-                pass.set_pipeline(&pipelines[kind as usize]);
+                let Some(pipeline) = pipelines.get(kind) else { continue };
+                pass.set_pipeline(pipeline);
                 current = Some(kind);
             }
             self.draw_object(&mut pass, frame, i);
@@ -243,11 +244,11 @@ impl GpuRenderer {
                         .as_ref()
                         .and_then(|f| f.built())
                         .filter(|_| self.exact_front_now);
-                    let exact_set = front.map(|f| &f.shade).or(set.exact.as_ref());
-                    pass.set_pipeline(match (exact, exact_set) {
-                        (Some(cylinder), Some(exact)) => &exact[cylinder as usize],
-                        _ if own.0.is_some() => &set.shade,
-                        _ => pipeline,
+                    let exact_set = front.map_or(&set.exact, |f| &f.shade);
+                    pass.set_pipeline(match exact.and_then(|c| exact_set.get(c)) {
+                        Some(exact) => exact,
+                        None if own.0.is_some() => &set.shade,
+                        None => pipeline,
                     });
                     current = own;
                 }

@@ -155,13 +155,60 @@ pub struct ShaderFeatures {
     pub specular_maps: bool,
     /// Which lights cast shadows, and with which filter.
     pub shadows: ShadowMasks,
-    /// Some object is an exact sphere or cylinder: the exact pipelines are built, with the
-    /// intersection code (shaders/quadric.wgsl) appended to the shader.
-    pub exact: bool,
+    /// Which exact quadrics the scene has: the exact pipelines of each kind it has are
+    /// built, with the intersection code (shaders/quadric.wgsl) appended to the shader.
+    pub exact: ExactKinds,
     /// The exact front pre-pass: before the shading, the exact objects' proxies are drawn
     /// with the ray alone, writing the nearest exact object's index per pixel, and the
     /// shading pass shades only that object's exact fragments (one sample a pixel only).
     pub exact_front: bool,
+}
+
+/// Which kinds of exact quadric a scene has. A pipeline is built for each kind the scene
+/// has and for no other: lavapipe compiles a pipeline when it is made, and the shading
+/// pipeline of an unused kind cost `bench_exact.rhai`'s first frame 30 ms on Vulkan
+/// (docs/performance.md, "Exact spheres and cylinders").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ExactKinds {
+    pub spheres: bool,
+    pub cylinders: bool,
+}
+
+impl ExactKinds {
+    /// The kinds among `quadrics`.
+    pub fn of(quadrics: impl IntoIterator<Item = crate::scene::Quadric>) -> Self {
+        let mut kinds = Self::default();
+        for q in quadrics {
+            match q {
+                crate::scene::Quadric::Sphere { .. } => kinds.spheres = true,
+                crate::scene::Quadric::Cylinder { .. } => kinds.cylinders = true,
+            }
+        }
+        kinds
+    }
+
+    pub fn any(self) -> bool {
+        self.spheres || self.cylinders
+    }
+}
+
+/// One pipeline for each kind of exact quadric the scene has (spheres', cylinders').
+#[derive(Clone, Default)]
+pub(super) struct ByKind([Option<wgpu::RenderPipeline>; 2]);
+
+impl ByKind {
+    /// `make(cylinder)` for each kind in `kinds`.
+    fn build(kinds: ExactKinds, mut make: impl FnMut(bool) -> wgpu::RenderPipeline) -> Self {
+        let sphere = kinds.spheres.then(|| make(false));
+        let cylinder = kinds.cylinders.then(|| make(true));
+        Self([sphere, cylinder])
+    }
+
+    /// The cylinders' pipeline, or the spheres' (None where the scene has none of that
+    /// kind, which the scene's own objects never are).
+    pub fn get(&self, cylinder: bool) -> Option<&wgpu::RenderPipeline> {
+        self.0[usize::from(cylinder)].as_ref()
+    }
 }
 
 /// The lights that cast shadows, by type in [`super::gpu_types::LIGHT_ORDER`]: bit `k` of
@@ -387,8 +434,8 @@ impl Layouts {
 pub(super) struct Pipelines {
     pub shade: wgpu::RenderPipeline,
     pub prepass: Option<wgpu::RenderPipeline>,
-    /// The exact spheres' and cylinders' pipelines, in that order, when the scene has any.
-    pub exact: Option<[wgpu::RenderPipeline; 2]>,
+    /// The exact spheres' and cylinders' pipelines, for the kinds the scene has.
+    pub exact: ByKind,
     /// The exact front pre-pass's pipelines, when it can be drawn (built when a frame
     /// first draws it).
     pub exact_front: Option<LazyExactFront>,
@@ -402,8 +449,8 @@ pub(super) struct Pipelines {
 /// the exact shading that reads what it wrote.
 #[derive(Clone)]
 pub(super) struct ExactFront {
-    pub prepass: [wgpu::RenderPipeline; 2],
-    pub shade: [wgpu::RenderPipeline; 2],
+    pub prepass: ByKind,
+    pub shade: ByKind,
 }
 
 /// [`ExactFront`], built the first time a frame draws the pre-pass: most scenes never do,
@@ -440,8 +487,9 @@ impl LazyExactFront {
                     stages: r.stages,
                     constants: &r.constants,
                 };
-                [false, true]
-                    .map(|cylinder| exact_pipeline(device, &r.key, &shader, cylinder, role))
+                ByKind::build(r.key.features.exact, |cylinder| {
+                    exact_pipeline(device, &r.key, &shader, cylinder, role)
+                })
             };
             let front = ExactFront {
                 prepass: pipelines(ExactRole::Front),
@@ -487,7 +535,7 @@ pub(super) fn create_pipeline(
 ) -> Result<Pipelines> {
     let path = &key.shader.path;
     let main = key.light_binding.specialize(&key.shader.text);
-    let exact = key.features.exact;
+    let exact = key.features.exact.any();
     // Parsed and validated once, here (for errors with file, line and column); wgpu gets
     // naga's module rather than the text, so it does not parse it again. Both get
     // footlight's own functions appended (`with_library`; `parse_material` appends them).
@@ -580,12 +628,14 @@ pub(super) fn create_pipeline(
     let exact_pipelines = |role| {
         let layout = if role == ExactRole::Front { &layout } else { &exact_layout };
         let shader = Compiled { module: &module, layout, stages, constants: &constants };
-        [false, true].map(|cylinder| exact_pipeline(device, key, &shader, cylinder, role))
+        ByKind::build(key.features.exact, |cylinder| {
+            exact_pipeline(device, key, &shader, cylinder, role)
+        })
     };
     let pipelines = Pipelines {
         shade: build(false),
         prepass: prepass.then(|| build(true)),
-        exact: exact.then(|| exact_pipelines(ExactRole::Shade)),
+        exact: exact_pipelines(ExactRole::Shade),
         exact_front: (exact && exact_front).then(|| LazyExactFront {
             recipe: Arc::new(ExactFrontRecipe {
                 module: module.clone(),
@@ -786,7 +836,7 @@ pub(super) fn create_shadow_pipeline(
     device: &wgpu::Device,
     pass_layout: &wgpu::BindGroupLayout,
     object_layout: &wgpu::BindGroupLayout,
-    exact: bool,
+    exact: ExactKinds,
 ) -> ShadowPipelines {
     let source = with_library(SHADOW_SHADER);
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -833,15 +883,15 @@ pub(super) fn create_shadow_pipeline(
     };
     ShadowPipelines {
         mesh: build(None),
-        exact: exact.then(|| [build(Some(false)), build(Some(true))]),
+        exact: ByKind::build(exact, |cylinder| build(Some(cylinder))),
     }
 }
 
 /// The shadow pass's pipelines: meshes', and exact spheres' and cylinders'.
 pub(super) struct ShadowPipelines {
     pub mesh: wgpu::RenderPipeline,
-    /// Built when the scene has exact objects.
-    pub exact: Option<[wgpu::RenderPipeline; 2]>,
+    /// For the kinds of exact quadric the scene has.
+    pub exact: ByKind,
 }
 
 /// The light gizmos' shader (shaders/gizmo.wgsl); not user-editable.

@@ -155,7 +155,7 @@ impl ShadowMaps {
             compare: Some(wgpu::CompareFunction::GreaterEqual),
             ..Default::default()
         });
-        let exact = scene.meshes.iter().any(|m| m.quadric.is_some());
+        let exact = super::pipeline::ExactKinds::of(scene.meshes.iter().filter_map(|m| m.quadric));
         let pipeline = (needed > 0)
             .then(|| create_shadow_pipeline(device, &pass_layout, object_layout, exact));
         Ok(Self {
