@@ -237,6 +237,32 @@ fn a_main_shader_without_the_exact_stages_is_an_error_naming_it() {
     assert!(message.contains("old.wgsl") && message.contains("fs_exact"), "{message}");
 }
 
+/// A main shader that naga accepts but whose exact stage the GPU refuses (an input no
+/// vertex buffer gives) is an error naming the file, the same as for the shading stage,
+/// though the exact pipelines are compiled on a thread of their own.
+#[test]
+fn a_main_shader_whose_exact_stage_the_gpu_refuses_is_an_error_naming_it() {
+    let Some(ctx) = common::gpu("a_main_shader_whose_exact_stage_the_gpu_refuses") else {
+        return;
+    };
+    let project = TestProject::new();
+    let scene = project.load("s.rhai", &format!("{HEADER}sphere(#{{ radius: 1.0 }});\n")).unwrap();
+    let text = footlight::shader::BUILTIN_SHADER.replace(
+        "fn vs_exact(v: VertexIn, @builtin(vertex_index) index: u32)",
+        "fn vs_exact(v: VertexIn, @location(7) stray: vec4<f32>, @builtin(vertex_index) index: u32)",
+    );
+    assert_ne!(text, footlight::shader::BUILTIN_SHADER);
+    let path = project.write("refused.wgsl", &text);
+    let Err(e) = GpuRenderer::new(ctx, &scene, &ShaderSource { text, path }) else {
+        panic!("the GPU cannot build vs_exact with an input no vertex buffer gives");
+    };
+    let message = e.to_string();
+    assert!(
+        message.contains("refused.wgsl") && message.contains("refused the pipeline"),
+        "{message}"
+    );
+}
+
 #[test]
 fn an_exact_sphere_is_drawn_as_its_screen_quad_and_as_its_box_where_it_must_with_the_same_pixels() {
     let Some(ctx) = common::gpu("an_exact_sphere_is_drawn_as_its_screen_quad") else { return };

@@ -632,10 +632,31 @@ pub(super) fn create_pipeline(
             exact_pipeline(device, key, &shader, cylinder, role)
         })
     };
+    // The exact pipelines are compiled beside the shading one, on a thread of their own:
+    // lavapipe compiles a pipeline when it is made, on the thread that makes it, and the
+    // two side by side put the demo's first frame on disk ~20 ms sooner on Vulkan
+    // (docs/performance.md, "Exact spheres and cylinders"). Error scopes are per thread,
+    // so that thread has its own.
+    let (shade, exact_shade, exact_error) = std::thread::scope(|threads| {
+        let exact_thread = key.features.exact.any().then(|| {
+            threads.spawn(|| {
+                let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+                let pipelines = exact_pipelines(ExactRole::Shade);
+                (pipelines, pollster::block_on(scope.pop()))
+            })
+        });
+        let shade = build(false);
+        let (exact, error) = match exact_thread {
+            // A panic there is a bug: it goes on up.
+            Some(t) => t.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)),
+            None => (ByKind::default(), None),
+        };
+        (shade, exact, error)
+    });
     let pipelines = Pipelines {
-        shade: build(false),
+        shade,
         prepass: prepass.then(|| build(true)),
-        exact: exact_pipelines(ExactRole::Shade),
+        exact: exact_shade,
         exact_front: (exact && exact_front).then(|| LazyExactFront {
             recipe: Arc::new(ExactFrontRecipe {
                 module: module.clone(),
@@ -649,7 +670,7 @@ pub(super) fn create_pipeline(
         }),
         sphere_quads,
     };
-    if let Some(e) = pollster::block_on(scope.pop()) {
+    if let Some(e) = pollster::block_on(scope.pop()).or(exact_error) {
         // naga accepted the file, wgpu did not (a binding or entry point that does not
         // match footlight's layout): still the shader file's error.
         return Err(Error::located(
