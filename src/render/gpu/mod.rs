@@ -225,7 +225,12 @@ impl GpuRenderer {
         let tiled_lights = pipelines.key.features.tiled.then(|| pipelines.key.light_counts.local());
         let textures =
             resources::upload_textures(&ctx, scene, previous.map_or(&[][..], |p| &p.textures.0));
-        let shadows = shadows::ShadowMaps::new(device, scene, &pipelines.layouts.object)?;
+        let shadows = shadows::ShadowMaps::new(
+            device,
+            scene,
+            &pipelines.layouts.object,
+            pipelines.key.features.exact,
+        )?;
         let buffers = SceneBuffers::new(
             &ctx,
             scene,

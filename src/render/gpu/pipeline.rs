@@ -204,8 +204,8 @@ impl ByKind {
         Self([sphere, cylinder])
     }
 
-    /// The cylinders' pipeline, or the spheres' (None where the scene has none of that
-    /// kind, which the scene's own objects never are).
+    /// The cylinders' pipeline, or the spheres'; None for a kind the scene has none of
+    /// (so never for one of its own objects).
     pub fn get(&self, cylinder: bool) -> Option<&wgpu::RenderPipeline> {
         self.0[usize::from(cylinder)].as_ref()
     }
@@ -638,7 +638,7 @@ pub(super) fn create_pipeline(
     // (docs/performance.md, "Exact spheres and cylinders"). Error scopes are per thread,
     // so that thread has its own.
     let (shade, exact_shade, exact_error) = std::thread::scope(|threads| {
-        let exact_thread = key.features.exact.any().then(|| {
+        let exact_thread = exact.then(|| {
             threads.spawn(|| {
                 let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
                 let pipelines = exact_pipelines(ExactRole::Shade);

@@ -61,10 +61,13 @@ fn layers_needed(scene: &Scene) -> (u32, u32) {
 }
 
 impl ShadowMaps {
+    /// The maps of `scene`'s shadowing lights, and pipelines for meshes and for the
+    /// `exact` quadric kinds it has.
     pub fn new(
         device: &wgpu::Device,
         scene: &Scene,
         object_layout: &wgpu::BindGroupLayout,
+        exact: super::pipeline::ExactKinds,
     ) -> Result<Self> {
         let (needed, side) = layers_needed(scene);
         // wgpu's GL backend picks a texture's kind from its size: one layer makes a plain
@@ -155,7 +158,6 @@ impl ShadowMaps {
             compare: Some(wgpu::CompareFunction::GreaterEqual),
             ..Default::default()
         });
-        let exact = super::pipeline::ExactKinds::of(scene.meshes.iter().filter_map(|m| m.quadric));
         let pipeline = (needed > 0)
             .then(|| create_shadow_pipeline(device, &pass_layout, object_layout, exact));
         Ok(Self {
