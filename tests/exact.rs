@@ -361,6 +361,54 @@ fn exact_pipelines_are_built_for_the_kinds_the_scene_has() {
     assert!(right.count() > 200, "the cylinder is drawn after the rebuild");
 }
 
+/// A main shader whose exact front pre-pass the GPU refuses (its index written as a float
+/// into the integer target) is drawn without the pre-pass, with the same frame, and one
+/// warning names the file and says, on its first line, what to check (wgpu's own report,
+/// over several lines, follows it).
+#[test]
+fn a_refused_exact_front_pre_pass_is_a_warning_naming_the_shader_and_the_frame_stays_right() {
+    let test = "a_refused_exact_front_pre_pass_is_a_warning";
+    let Some(_) = common::gpu(test) else { return };
+    let project = TestProject::new();
+    project.write("rows.rhai", &overlapping_rows(24));
+    let text = footlight::shader::BUILTIN_SHADER
+        .replace("    @location(0) index: u32,", "    @location(0) index: f32,")
+        .replace(
+            "ExactFrontFragment(u32(object.quadric.w), e.depth)",
+            "ExactFrontFragment(object.quadric.w, e.depth)",
+        );
+    assert_eq!(text.matches("index: f32").count(), 1);
+    assert!(text.contains("ExactFrontFragment(object.quadric.w, e.depth)"));
+    project.write("front_as_float.wgsl", &text);
+    let backend = common::test_backend().name();
+    let render = |out: &str, extra: &[&str]| {
+        let mut args =
+            vec!["render", "rows.rhai", "--frame", "0", "--backend", backend, "--out", out];
+        args.extend_from_slice(extra);
+        common::run_footlight(&args, project.root(), &[])
+    };
+    let refused = render("refused", &["--shader", "front_as_float.wgsl"]);
+    let message = common::stderr_of(&refused);
+    assert!(refused.status.success(), "{message}");
+    let warnings: Vec<&str> = message.lines().filter(|l| l.starts_with("warning:")).collect();
+    assert_eq!(warnings.len(), 1, "{message}");
+    let line = warnings[0];
+    assert!(
+        line.contains("front_as_float.wgsl: the GPU refused the exact front pre-pass"),
+        "{line}"
+    );
+    assert!(
+        line.contains("exact objects are drawn without it") && line.contains("fs_exact_front"),
+        "{line}"
+    );
+    assert!(!line.contains("  "), "no run of spaces: {line}");
+    // Without the pre-pass the picture is the same: the built-in shader with it switched off.
+    let reference = render("reference", &["--no-skip=exact-front"]);
+    assert!(reference.status.success(), "{}", common::stderr_of(&reference));
+    let frame = |dir: &str| std::fs::read(project.path(&format!("{dir}/frame_0000.png"))).unwrap();
+    assert_eq!(frame("refused"), frame("reference"));
+}
+
 /// Rows of overlapping exact spheres and a cylinder among them, lit by `lights` point lights:
 /// enough overlap, for that many lights, for the exact front pre-pass to be drawn.
 fn overlapping_rows(lights: usize) -> String {

@@ -498,9 +498,12 @@ impl LazyExactFront {
             match pollster::block_on(scope.pop()) {
                 None => Some(front),
                 Some(e) => {
-                    // Frames stay right without it; say why they are slower.
+                    // Frames stay right without it; say why they are slower. What to do
+                    // on the first line; wgpu's report, over several lines, after it.
                     eprintln!(
-                        "warning: {}: the GPU refused the exact front pre-pass's pipelines                          ({e}); exact objects are drawn without it (check fs_exact_front                          against footlight's shaders/phong.wgsl)",
+                        "warning: {}: the GPU refused the exact front pre-pass's pipelines, so \
+                         exact objects are drawn without it (check fs_exact_front against \
+                         footlight's shaders/phong.wgsl); the GPU said: {e}",
                         r.key.shader.path.display()
                     );
                     None
