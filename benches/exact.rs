@@ -13,7 +13,7 @@ mod common;
 
 use std::path::Path;
 
-use footlight::render::gpu::{BackendChoice, Skips};
+use footlight::render::{BackendChoice, Skips};
 
 use common::timing::{compare, script, Variant};
 

@@ -7,7 +7,7 @@ mod common;
 use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use footlight::render::reference::ReferenceRenderer;
+use footlight::render::ReferenceRenderer;
 use footlight::script::{load_scene, ScriptLimits};
 
 fn reference(c: &mut Criterion) {

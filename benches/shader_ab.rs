@@ -11,7 +11,7 @@ mod common;
 
 use std::path::PathBuf;
 
-use footlight::render::gpu::{BackendChoice, GpuContext, GpuRenderer, ShaderSource};
+use footlight::render::{BackendChoice, GpuContext, GpuRenderer, ShaderSource};
 use footlight::script::{load_scene, ScriptLimits};
 
 use common::timing::{median, render_all};

@@ -1,4 +1,5 @@
-//! Throughput of `footlight render` against two baselines.
+//! Throughput of `footlight render` against an independent baseline, and how its time
+//! grows with size, triangles, lights and frames.
 //!
 //!     cargo bench --bench throughput            (FOOTLIGHT_BENCH_QUICK=1: fewer cases;
 //!                                                FOOTLIGHT_BENCH_INDEPENDENT_ONLY=1: only
@@ -10,34 +11,23 @@
 //! 1280x720; and in the same rounds footlight rendering the scene with its spheres exact
 //! (scripts/bench_exact.rhai), against the baseline's 64x32 meshes.
 //!
-//! Then the cases, on Vulkan, against the mirror baseline: it is the least a program can do to produce the same files: it opens the
-//! device, builds one pipeline from footlight's own shader specialized for the scene (the
-//! same triangles, the same Phong code, the same light counts), uploads the meshes, and
-//! per frame writes the uniforms, draws every object in the script's order, reads the
-//! float target back, and encodes and writes the PNG on a second thread while the next
-//! frame renders. It gets the frames' evaluated states for free (they are computed before
-//! its clock starts); footlight's time is the whole `render` job: running the script,
-//! evaluating the frames, opening the device, building its pipeline, rendering, writing.
-//! Each case runs three times; the median is printed, as ms per frame and as the ratio
-//! footlight / baseline.
+//! Then footlight alone, on Vulkan, over cases that grow one thing at a time (image size,
+//! triangles, lights, frames): each case's whole `render` job (running the script,
+//! evaluating the frames, opening the device, building its pipeline, rendering, writing),
+//! three times, the median printed as ms per frame. (A "mirror" baseline built from
+//! footlight's own shader and structs was timed here before; it shared footlight's
+//! choices, so it could not show their cost, and was dropped.)
 
 mod common;
 mod independent;
 
 use std::path::{Path, PathBuf};
-use std::sync::mpsc::sync_channel;
 use std::time::Instant;
 
 use footlight::image::ImageF32;
 use footlight::job::{render, RenderJob};
-use footlight::output::{encode, Compression, Format};
-use footlight::render::gpu::gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexRaw};
-use footlight::render::gpu::pipeline::LightBinding;
-use footlight::render::gpu::{BackendChoice, GpuContext, Skips};
-use footlight::scene::frame::{FrameState, LightType};
-use footlight::scene::Scene;
+use footlight::render::{BackendChoice, GpuContext, Skips};
 use footlight::script::{load_scene, ScriptLimits};
-use wgpu::util::DeviceExt;
 
 const REPEATS: usize = 3;
 /// Rounds of the independent comparison: more than the cases, because its ratio is read
@@ -47,359 +37,6 @@ const INDEPENDENT_ROUNDS: usize = 7;
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
-}
-
-/// The bare program, from device to files; returns seconds.
-fn baseline(scene: &Scene, states: &[FrameState], out: &Path) -> f64 {
-    let started = Instant::now();
-    let ctx = GpuContext::new(BackendChoice::Vulkan).expect("a Vulkan adapter");
-    let (device, queue) = (&ctx.device, &ctx.queue);
-    let (w, h) = (scene.settings.width, scene.settings.height);
-    let first = &states[0];
-    let count = |t: LightType| first.lights.iter().filter(|l| l.kind == t).count() as u32;
-    let counts = [count(LightType::Directional), count(LightType::Point), count(LightType::Spot)];
-    let lights_total = first.lights.len().max(1);
-    let binding = LightBinding::Uniform(lights_total as u32);
-    let source = binding.specialize(footlight::shader::BUILTIN_SHADER);
-    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: None,
-        source: wgpu::ShaderSource::Wgsl(source.into()),
-    });
-    let uniform = |dynamic: bool| wgpu::BindGroupLayoutEntry {
-        binding: 0,
-        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Uniform,
-            has_dynamic_offset: dynamic,
-            min_binding_size: None,
-        },
-        count: None,
-    };
-    let layout = |entries: &[wgpu::BindGroupLayoutEntry]| {
-        device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: None, entries })
-    };
-    // The shader declares the light-culling tile lists; unused here (TILED is off).
-    let tiles_entry = wgpu::BindGroupLayoutEntry {
-        binding: 2,
-        visibility: wgpu::ShaderStages::FRAGMENT,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Storage { read_only: true },
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    };
-    let frame_layout = layout(&[
-        uniform(false),
-        wgpu::BindGroupLayoutEntry { binding: 1, ..uniform(false) },
-        tiles_entry,
-    ]);
-    // And the material's maps; unread here (HAS_DIFFUSE_MAPS and HAS_SPECULAR_MAPS are off), but bound: a 1x1 texture.
-    let map_entry = |binding| wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::FRAGMENT,
-        ty: wgpu::BindingType::Texture {
-            sample_type: wgpu::TextureSampleType::Float { filterable: true },
-            view_dimension: wgpu::TextureViewDimension::D2,
-            multisampled: false,
-        },
-        count: None,
-    };
-    let sampler_entry = wgpu::BindGroupLayoutEntry {
-        binding: 3,
-        visibility: wgpu::ShaderStages::FRAGMENT,
-        ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-        count: None,
-    };
-    let material_layout = layout(&[uniform(true), map_entry(1), map_entry(2), sampler_entry]);
-    let object_layout = layout(&[uniform(true)]);
-    let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-        label: None,
-        bind_group_layouts: &[Some(&frame_layout), Some(&material_layout), Some(&object_layout)],
-        immediate_size: 0,
-    });
-    let constants = [
-        ("DIRECTIONAL_COUNT", counts[0] as f64),
-        ("POINT_COUNT", counts[1] as f64),
-        ("SPOT_COUNT", counts[2] as f64),
-        ("HAS_TOON", if scene.materials.iter().any(|m| m.toon().is_some()) { 1.0 } else { 0.0 }),
-    ];
-    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: None,
-        layout: Some(&pipeline_layout),
-        vertex: wgpu::VertexState {
-            module: &module,
-            entry_point: Some("vs_plain"),
-            compilation_options: Default::default(),
-            buffers: &[Some(wgpu::VertexBufferLayout {
-                array_stride: size_of::<VertexRaw>() as u64,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &VertexRaw::ATTRIBUTES,
-            })],
-        },
-        primitive: Default::default(),
-        depth_stencil: Some(wgpu::DepthStencilState {
-            format: wgpu::TextureFormat::Depth32Float,
-            depth_write_enabled: Some(true),
-            depth_compare: Some(wgpu::CompareFunction::Greater),
-            stencil: Default::default(),
-            bias: Default::default(),
-        }),
-        multisample: Default::default(),
-        fragment: Some(wgpu::FragmentState {
-            module: &module,
-            entry_point: Some("fs_plain"),
-            compilation_options: wgpu::PipelineCompilationOptions {
-                constants: &constants,
-                ..Default::default()
-            },
-            targets: &[Some(wgpu::TextureFormat::Rgba32Float.into())],
-        }),
-        multiview_mask: None,
-        cache: None,
-    });
-    let meshes: Vec<(wgpu::Buffer, wgpu::Buffer, u32)> = scene
-        .meshes
-        .iter()
-        .map(|m| {
-            let vertices = VertexRaw::of_mesh(m);
-            let init = |contents: &[u8], usage| {
-                device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: None,
-                    contents,
-                    usage,
-                })
-            };
-            (
-                init(bytemuck::cast_slice(&vertices), wgpu::BufferUsages::VERTEX),
-                init(bytemuck::cast_slice(&m.indices), wgpu::BufferUsages::INDEX),
-                m.indices.len() as u32,
-            )
-        })
-        .collect();
-    let align = device.limits().min_uniform_buffer_offset_alignment as usize;
-    let stride = |size: usize| size.div_ceil(align) * align;
-    let (material_stride, object_stride) =
-        (stride(size_of::<MaterialRaw>()), stride(size_of::<ObjectRaw>()));
-    let mut material_bytes = vec![0u8; material_stride * scene.materials.len().max(1)];
-    for (i, m) in scene.materials.iter().enumerate() {
-        material_bytes[i * material_stride..][..size_of::<MaterialRaw>()]
-            .copy_from_slice(bytemuck::bytes_of(&MaterialRaw::from_material(m)));
-    }
-    let materials = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: None,
-        contents: &material_bytes,
-        usage: wgpu::BufferUsages::UNIFORM,
-    });
-    let buffer = |size: usize, usage| {
-        device.create_buffer(&wgpu::BufferDescriptor {
-            label: None,
-            size: size as u64,
-            usage: usage | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        })
-    };
-    let objects = buffer(object_stride * first.objects.len().max(1), wgpu::BufferUsages::UNIFORM);
-    let frame_buffer = buffer(size_of::<FrameRaw>(), wgpu::BufferUsages::UNIFORM);
-    let light_buffer = buffer(size_of::<LightRaw>() * lights_total, wgpu::BufferUsages::UNIFORM);
-    let tiles = buffer(8, wgpu::BufferUsages::STORAGE);
-    fn sized(buffer: &wgpu::Buffer, size: usize) -> wgpu::BindingResource<'_> {
-        wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-            buffer,
-            offset: 0,
-            size: wgpu::BufferSize::new(size as u64),
-        })
-    }
-    let group = |layout: &wgpu::BindGroupLayout, entries: &[wgpu::BindGroupEntry]| {
-        device.create_bind_group(&wgpu::BindGroupDescriptor { label: None, layout, entries })
-    };
-    let frame_group = group(
-        &frame_layout,
-        &[
-            wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 1, resource: light_buffer.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 2, resource: tiles.as_entire_binding() },
-        ],
-    );
-    let map = device
-        .create_texture(&wgpu::TextureDescriptor {
-            label: None,
-            size: wgpu::Extent3d { width: 1, height: 1, depth_or_array_layers: 1 },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::Rgba16Float,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[],
-        })
-        .create_view(&Default::default());
-    let sampler = device.create_sampler(&Default::default());
-    let material_group = group(
-        &material_layout,
-        &[
-            wgpu::BindGroupEntry {
-                binding: 0,
-                resource: sized(&materials, size_of::<MaterialRaw>()),
-            },
-            wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&map) },
-            wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::TextureView(&map) },
-            wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::Sampler(&sampler) },
-        ],
-    );
-    let object_group = group(
-        &object_layout,
-        &[wgpu::BindGroupEntry { binding: 0, resource: sized(&objects, size_of::<ObjectRaw>()) }],
-    );
-    let size = wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 };
-    let texture = |format, usage| {
-        device.create_texture(&wgpu::TextureDescriptor {
-            label: None,
-            size,
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format,
-            usage,
-            view_formats: &[],
-        })
-    };
-    let color = texture(
-        wgpu::TextureFormat::Rgba32Float,
-        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-    );
-    let color_view = color.create_view(&Default::default());
-    let depth = texture(wgpu::TextureFormat::Depth32Float, wgpu::TextureUsages::RENDER_ATTACHMENT)
-        .create_view(&Default::default());
-    let row = footlight::render::gpu::readback::padded_bytes_per_row(w, 16);
-    let readback = device.create_buffer(&wgpu::BufferDescriptor {
-        label: None,
-        size: (row * h) as u64,
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-
-    let (send, receive) = sync_channel::<(u32, ImageF32)>(2);
-    std::thread::scope(|scope| {
-        let encoding = scene.settings.encoding;
-        scope.spawn(move || {
-            for (index, image) in receive {
-                let bytes = encode(&image, encoding, Format::Png, Compression::Fast).unwrap();
-                std::fs::write(out.join(format!("frame_{index:04}.png")), bytes).unwrap();
-            }
-        });
-        for state in states {
-            let eye = state.camera.position;
-            let view = glam::DMat4::from_quat(state.camera.rotation.inverse());
-            let view_proj = state.camera.projection_reverse_z(w as f64 / h as f64) * view;
-            let mut lights = Vec::new();
-            for t in [LightType::Directional, LightType::Point, LightType::Spot] {
-                lights.extend(
-                    state
-                        .lights
-                        .iter()
-                        .filter(|l| l.kind == t)
-                        .map(|l| LightRaw::from_state(l, eye)),
-                );
-            }
-            let frame = FrameRaw {
-                view_proj: view_proj.as_mat4().to_cols_array_2d(),
-                _reserved: [0.0; 3],
-                directional_count: counts[0],
-                scene_ambient: state.ambient.as_vec3().to_array(),
-                point_count: counts[1],
-                spot_count: counts[2],
-                time: state.time as f32,
-                tiles_x: 0,
-                _pad: 0,
-            };
-            let mut object_bytes = vec![0u8; object_stride * state.objects.len()];
-            for (i, o) in state.objects.iter().enumerate() {
-                object_bytes[i * object_stride..][..size_of::<ObjectRaw>()]
-                    .copy_from_slice(bytemuck::bytes_of(&ObjectRaw::from_model(&o.model, eye)));
-            }
-            queue.write_buffer(&frame_buffer, 0, bytemuck::bytes_of(&frame));
-            if !lights.is_empty() {
-                queue.write_buffer(&light_buffer, 0, bytemuck::cast_slice(&lights));
-            }
-            queue.write_buffer(&objects, 0, &object_bytes);
-            let mut encoder = device.create_command_encoder(&Default::default());
-            {
-                let b = state.background;
-                let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: None,
-                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                        view: &color_view,
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(wgpu::Color {
-                                r: b.x,
-                                g: b.y,
-                                b: b.z,
-                                a: 1.0,
-                            }),
-                            store: wgpu::StoreOp::Store,
-                        },
-                    })],
-                    depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                        view: &depth,
-                        depth_ops: Some(wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(0.0),
-                            store: wgpu::StoreOp::Discard,
-                        }),
-                        stencil_ops: None,
-                    }),
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                });
-                pass.set_pipeline(&pipeline);
-                pass.set_bind_group(0, &frame_group, &[]);
-                for (i, o) in state.objects.iter().enumerate() {
-                    let (vertices, indices, n) = &meshes[o.mesh];
-                    pass.set_bind_group(
-                        1,
-                        &material_group,
-                        &[(o.material * material_stride) as u32],
-                    );
-                    pass.set_bind_group(2, &object_group, &[(i * object_stride) as u32]);
-                    pass.set_vertex_buffer(0, vertices.slice(..));
-                    pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
-                    pass.draw_indexed(0..*n, 0, 0..1);
-                }
-            }
-            encoder.copy_texture_to_buffer(
-                color.as_image_copy(),
-                wgpu::TexelCopyBufferInfo {
-                    buffer: &readback,
-                    layout: wgpu::TexelCopyBufferLayout {
-                        offset: 0,
-                        bytes_per_row: Some(row),
-                        rows_per_image: Some(h),
-                    },
-                },
-                size,
-            );
-            queue.submit(Some(encoder.finish()));
-            let slice = readback.slice(..);
-            slice.map_async(wgpu::MapMode::Read, |_| {});
-            device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
-            let pixels: Vec<[f32; 3]> = {
-                let data = slice.get_mapped_range().unwrap();
-                (0..h as usize)
-                    .flat_map(|y| {
-                        let line: &[f32] =
-                            bytemuck::cast_slice(&data[y * row as usize..][..w as usize * 16]);
-                        line.chunks_exact(4).map(|p| [p[0], p[1], p[2]]).collect::<Vec<_>>()
-                    })
-                    .collect()
-            };
-            readback.unmap();
-            send.send((state.index, ImageF32 { width: w, height: h, pixels })).unwrap();
-        }
-        drop(send);
-    });
-    started.elapsed().as_secs_f64()
 }
 
 struct Case {
@@ -424,39 +61,27 @@ fn footlight(case: &Case, skips: Skips, out: &Path) -> f64 {
     started.elapsed().as_secs_f64()
 }
 
+/// One case: footlight's whole render job, as ms a frame (median of [`REPEATS`]).
 fn run(case: &Case, dir: &Path) {
     let mut scene = load_scene(&case.script, &ScriptLimits::default()).unwrap().scene;
     scene.settings.width = case.width;
     scene.settings.height = case.height;
-    let states: Vec<FrameState> = (0..case.frames).map(|i| scene.frame(i).unwrap()).collect();
-    let (out, base_out) = (dir.join("out"), dir.join("baseline"));
-    for d in [&out, &base_out] {
-        let _ = std::fs::remove_dir_all(d);
-        std::fs::create_dir_all(d).unwrap();
-    }
+    let first = scene.frame(0).unwrap();
+    let out = dir.join("out");
+    let _ = std::fs::remove_dir_all(&out);
+    std::fs::create_dir_all(&out).unwrap();
     let triangles: usize =
-        states[0].objects.iter().map(|o| scene.meshes[o.mesh].triangle_count()).sum();
+        first.objects.iter().map(|o| scene.meshes[o.mesh].triangle_count()).sum();
     let fl = median((0..REPEATS).map(|_| footlight(case, Skips::default(), &out)).collect());
-    let base = median((0..REPEATS).map(|_| baseline(&scene, &states, &base_out)).collect());
-    let per = |s: f64| s * 1e3 / case.frames as f64;
-    // The baseline draws the same picture: its last frame against footlight's.
-    let last = format!("frame_{:04}.png", case.frames - 1);
-    let decode = |d: &Path| image::open(d.join(&last)).unwrap().to_rgb8().into_raw();
-    let worst =
-        decode(&out).iter().zip(decode(&base_out)).map(|(a, b)| a.abs_diff(b)).max().unwrap_or(0);
-    // A baseline that draws something else times nothing: the pictures must agree.
-    assert!(worst <= 1, "{}: the mirror baseline's frame differs by {worst} codes", case.name);
     println!(
-        "{:<46} {:>5}x{:<5} {:>3} fr {:>9} tris {:>3} lights | footlight {:>8.1} ms/fr | baseline {:>8.1} ms/fr | ratio {:.2} | max code diff {worst}",
+        "{:<46} {:>5}x{:<5} {:>3} fr {:>9} tris {:>3} lights | footlight {:>8.1} ms/fr",
         case.name,
         case.width,
         case.height,
         case.frames,
         triangles,
-        states[0].lights.len(),
-        per(fl),
-        per(base),
-        fl / base
+        first.lights.len(),
+        fl * 1e3 / case.frames as f64,
     );
 }
 
@@ -660,7 +285,7 @@ fn encoding_speed() {
 /// Whether the GPU's 8-bit target gives the PNG the same codes as footlight's float target
 /// and exact encoder: every frame of every conformance scene, rendered both ways.
 fn eight_bit_target_codes(root: &Path) {
-    use footlight::render::gpu::{GpuRenderer, Precision, ShaderSource};
+    use footlight::render::{GpuRenderer, Precision, ShaderSource};
     for backend in [BackendChoice::Vulkan, BackendChoice::Gl] {
         let (mut differ, mut total, mut worst) = (0usize, 0usize, 0u8);
         let mut scenes = 0;

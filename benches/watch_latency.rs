@@ -271,9 +271,9 @@ fn unique_constant() -> f64 {
 /// (`set_shader`: footlight's parse, wgpu, the driver), the first frame drawn with the new
 /// pipeline and the one after it, against a script run. Each edit is a shader the driver
 /// has not seen.
-fn shader_path(backend: footlight::render::gpu::BackendChoice, name: &str) {
-    use footlight::render::frames::FrameRenderer;
-    use footlight::render::gpu::ShaderSource;
+fn shader_path(backend: footlight::render::BackendChoice, name: &str) {
+    use footlight::render::FrameRenderer;
+    use footlight::render::ShaderSource;
     let ms = |t: Instant| t.elapsed().as_secs_f64() * 1e3;
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let script = root.join("scripts/demo.rhai");
@@ -382,7 +382,7 @@ fn main() {
     };
 
     println!("machine: {}", common::machine());
-    use footlight::render::gpu::BackendChoice;
+    use footlight::render::BackendChoice;
     shader_path(BackendChoice::Vulkan, "Vulkan");
     shader_path(BackendChoice::Gl, "GL");
     let free = std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap();

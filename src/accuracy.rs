@@ -8,7 +8,7 @@ use glam::DVec3;
 
 use crate::image::Encoding;
 use crate::image::{encode_channel, ImageF32};
-use crate::render::reference::{Coverage, ReferenceImage};
+use crate::render::{Coverage, ReferenceImage};
 use crate::scene::{FrameState, Scene};
 
 /// Thresholds a comparison must meet.

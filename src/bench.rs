@@ -20,8 +20,8 @@ use std::time::Instant;
 
 use crate::image::Encoding;
 use crate::image::ImageF32;
-use crate::render::gpu::{BackendChoice, GpuContext, GpuRenderer, Precision, ShaderSource, Skips};
-use crate::render::reference::ReferenceRenderer;
+use crate::render::ReferenceRenderer;
+use crate::render::{BackendChoice, GpuContext, GpuRenderer, Precision, ShaderSource, Skips};
 use crate::scene::{NodeKind, Scene, ShadowFilter};
 use crate::script::{load_scene, ScriptLimits};
 use crate::{Error, Result};

@@ -10,8 +10,29 @@ use crate::accuracy::Tolerances;
 use crate::image::Encoding;
 use crate::numbers::{self, Decimal, Whole, MAX_IMAGE_SIDE};
 use crate::output::{Compression, Format};
-use crate::render::gpu::{BackendChoice, Hidden, Skips};
+use crate::render::{BackendChoice, Hidden, Skips};
 use crate::script::ScriptLimits;
+
+/// The names `--backend` takes, with their help.
+impl clap::ValueEnum for BackendChoice {
+    fn value_variants<'a>() -> &'a [Self] {
+        &BackendChoice::ALL
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        let help = match self {
+            BackendChoice::Auto => {
+                "The best adapter found on Vulkan or GL (`WGPU_BACKEND` narrows the search)"
+            }
+            BackendChoice::Vulkan => "Vulkan only (lavapipe on a machine without a GPU)",
+            BackendChoice::Gl => {
+                "OpenGL / GLES through EGL only (llvmpipe on a machine without a GPU)"
+            }
+            BackendChoice::Cpu => "The CPU reference renderer (f64, slow): no GPU at all",
+        };
+        Some(clap::builder::PossibleValue::new(self.name()).help(help))
+    }
+}
 
 /// Render lit, animated Rhai scenes offscreen through a wgpu Phong pipeline.
 #[derive(Debug, Parser)]

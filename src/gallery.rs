@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use crate::job::{render, RenderJob};
 use crate::output::FrameRecord;
-use crate::render::gpu::BackendChoice;
+use crate::render::BackendChoice;
 use crate::script::{load_scene, ScriptLimits};
 use crate::{Error, Result};
 

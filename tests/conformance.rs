@@ -12,8 +12,8 @@ use std::path::{Path, PathBuf};
 
 use footlight::accuracy::{against_reference, Figures, Tolerances};
 use footlight::check::SceneHeader;
-use footlight::render::gpu::{GpuRenderer, ShaderSource};
-use footlight::render::reference::ReferenceRenderer;
+use footlight::render::ReferenceRenderer;
+use footlight::render::{GpuRenderer, ShaderSource};
 use footlight::script::{load_scene, ScriptLimits};
 
 fn scenes() -> Vec<PathBuf> {

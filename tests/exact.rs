@@ -5,8 +5,8 @@
 mod common;
 
 use common::TestProject;
-use footlight::render::gpu::{GpuRenderer, ShaderSource};
-use footlight::render::reference::{Coverage, ReferenceRenderer};
+use footlight::render::{Coverage, ReferenceRenderer};
+use footlight::render::{GpuRenderer, ShaderSource};
 use footlight::scene::{NodeKind, Quadric, Scene};
 use footlight::script::ScriptLimits;
 use glam::{DVec2, DVec3};
@@ -440,7 +440,7 @@ fn overlapping_rows(lights: usize) -> String {
 #[test]
 fn the_exact_front_pre_pass_shades_only_the_nearest_exact_fragment_of_each_pixel() {
     let Some(ctx) = common::gpu("the_exact_front_pre_pass_shades_only") else { return };
-    use footlight::render::gpu::Skips;
+    use footlight::render::Skips;
     let project = TestProject::new();
     let scene = project.load("rows.rhai", &overlapping_rows(24)).unwrap();
     let frame = scene.frame(0).unwrap();

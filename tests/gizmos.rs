@@ -60,7 +60,7 @@ fn gizmos_are_drawn_at_the_lights_and_change_nothing_else() {
     }
 }
 
-fn gizmos_over(ctx: footlight::render::gpu::GpuContext, exact: bool) {
+fn gizmos_over(ctx: footlight::render::GpuContext, exact: bool) {
     let project_dir = TestProject::new();
     let with = project_dir.load("with.rhai", &scene(true, exact)).unwrap();
     let without = project_dir.load("without.rhai", &scene(false, exact)).unwrap();

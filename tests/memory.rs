@@ -11,7 +11,7 @@ mod common;
 use std::path::Path;
 use std::process::Command;
 
-use footlight::render::gpu::{BackendChoice, GpuContext};
+use footlight::render::{BackendChoice, GpuContext};
 
 /// Peak resident memory of `footlight render SCRIPT ...`, in KiB.
 fn peak_rss_kib(script: &Path, backend: &str, frames: u32, out: &Path) -> i64 {

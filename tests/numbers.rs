@@ -12,7 +12,7 @@ use std::path::PathBuf;
 use clap::{CommandFactory, Parser};
 use footlight::cli::{Cli, SkipList};
 use footlight::numbers::MAX_FRAMES;
-use footlight::render::gpu::{GpuRenderer, ShaderSource};
+use footlight::render::{GpuRenderer, ShaderSource};
 use footlight::script::{load_scene_from_source, ScriptLimits};
 use proptest::prelude::*;
 
@@ -671,7 +671,7 @@ fn script() -> impl Strategy<Value = Vec<(String, Vec<String>)>> {
 
 fn check_script(
     lines: &[(String, Vec<String>)],
-    gpu: Option<&footlight::render::gpu::GpuContext>,
+    gpu: Option<&footlight::render::GpuContext>,
 ) -> Result<(), TestCaseError> {
     let project = TestProject::new();
     let source: String = lines.iter().map(|(l, _)| format!("{{ {l} }}\n")).collect();
@@ -702,8 +702,7 @@ fn check_script(
     small.settings.width = 16;
     small.settings.height = 12;
     for state in &states[..2] {
-        let reference =
-            footlight::render::reference::ReferenceRenderer::render(&small, state).to_f32();
+        let reference = footlight::render::ReferenceRenderer::render(&small, state).to_f32();
         prop_assert!(reference.pixels.iter().flatten().all(|c| c.is_finite()), "reference pixel");
         if let Some(ctx) = gpu {
             let mut renderer = GpuRenderer::new(ctx.clone(), &small, &ShaderSource::builtin())
@@ -754,7 +753,7 @@ proptest! {
 
     #[test]
     fn random_option_maps_for_every_function_never_panic_and_errors_are_located(lines in script()) {
-        static GPU: std::sync::OnceLock<Option<footlight::render::gpu::GpuContext>> = std::sync::OnceLock::new();
+        static GPU: std::sync::OnceLock<Option<footlight::render::GpuContext>> = std::sync::OnceLock::new();
         let gpu = GPU.get_or_init(|| common::gpu("script corpus"));
         let source: String = lines.iter().map(|(l, _)| format!("{l}\n")).collect();
         check_script(&lines, gpu.as_ref()).map_err(|e| TestCaseError::fail(format!("{e}\nscript:\n{source}")))?;

@@ -4,7 +4,7 @@
 mod common;
 
 use common::TestProject;
-use footlight::scene::frame::LightType;
+use footlight::scene::LightType;
 use footlight::scene::{NodeKind, Scene};
 use footlight::script::ScriptLimits;
 use glam::{DQuat, DVec3};

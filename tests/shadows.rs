@@ -5,7 +5,7 @@ mod common;
 
 use common::TestProject;
 use footlight::accuracy::against_reference;
-use footlight::render::reference::ReferenceRenderer;
+use footlight::render::ReferenceRenderer;
 use footlight::scene::{NodeKind, ShadowFilter};
 use footlight::script::ScriptLimits;
 

@@ -4,7 +4,7 @@
 
 mod common;
 
-use footlight::render::gpu::{GpuRenderer, Hidden, ShaderSource, Skips};
+use footlight::render::{GpuRenderer, Hidden, ShaderSource, Skips};
 
 const SCENE: &str = r#"
 settings(#{ width: 96, height: 64, frames: 3, ambient: rgb(0.05, 0.05, 0.05) });

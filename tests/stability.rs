@@ -15,8 +15,8 @@ mod common;
 use std::fmt::Write as _;
 
 use footlight::accuracy::interior_mask;
-use footlight::render::gpu::{GpuContext, GpuRenderer, ShaderSource};
-use footlight::render::reference::ReferenceRenderer;
+use footlight::render::ReferenceRenderer;
+use footlight::render::{GpuContext, GpuRenderer, ShaderSource};
 use proptest::prelude::*;
 
 /// A number spread over many orders of magnitude: 10^[lo, hi].

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
-use footlight::render::gpu::GpuRenderer;
+use footlight::render::GpuRenderer;
 use footlight::scene::Scene;
 
 pub fn median(mut v: Vec<f64>) -> f64 {
@@ -63,22 +63,18 @@ pub struct Variant<'a> {
     pub label: &'a str,
     pub script: &'a Path,
     pub extra: &'a [&'a str],
-    pub skips: footlight::render::gpu::Skips,
+    pub skips: footlight::render::Skips,
 }
 
 /// Renders every variant's scene on `backend` for `rounds` rounds (each round starting with
 /// the next variant, so none always goes first), each in this process and as a whole
 /// `footlight render`, and prints the medians against the first variant: the renderer
 /// alone (ms a frame), its CPU time, and the whole process.
-pub fn compare(
-    variants: &[Variant],
-    backend: footlight::render::gpu::BackendChoice,
-    rounds: usize,
-) {
-    use footlight::render::gpu::{GpuContext, ShaderSource};
+pub fn compare(variants: &[Variant], backend: footlight::render::BackendChoice, rounds: usize) {
+    use footlight::render::{GpuContext, ShaderSource};
     use footlight::script::{load_scene, ScriptLimits};
     let name = match backend {
-        footlight::render::gpu::BackendChoice::Gl => "gl",
+        footlight::render::BackendChoice::Gl => "gl",
         _ => "vulkan",
     };
     let scenes: Vec<Scene> = variants

@@ -9,8 +9,8 @@ use std::path::{Path, PathBuf};
 
 use crate::numbers::{self, Decimal, Whole, MAX_IMAGE_SIDE};
 use crate::output::{encode_png, frame_file_name, write_atomic};
-use crate::render::frames::FrameRenderer;
-use crate::render::gpu::{BackendChoice, ShaderSource};
+use crate::render::FrameRenderer;
+use crate::render::{BackendChoice, ShaderSource};
 use crate::script::{load_scene, ScriptLimits};
 use crate::{Error, Result};
 

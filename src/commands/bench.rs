@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use crate::bench::{self, BenchJob};
 use crate::builtin::{Extracted, DEMO_SCRIPT};
 use crate::cli::BenchArgs;
-use crate::render::gpu::BackendChoice;
+use crate::render::BackendChoice;
 
 pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     if args.backend == BackendChoice::Cpu {

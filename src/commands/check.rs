@@ -2,7 +2,7 @@
 
 use crate::check::{self, CheckJob, Thresholds};
 use crate::cli::CheckArgs;
-use crate::render::gpu::ShaderSource;
+use crate::render::ShaderSource;
 
 pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
     let job = CheckJob {

@@ -1,8 +1,8 @@
 //! `footlight info`: adapters and backends, the one that would be used and why.
 
 use crate::cli::InfoArgs;
-use crate::render::gpu::context::{describe_adapter, enumerate_adapters};
-use crate::render::gpu::{BackendChoice, GpuContext};
+use crate::render::{describe_adapter, enumerate_adapters};
+use crate::render::{BackendChoice, GpuContext};
 use crate::Error;
 
 pub fn run(args: &InfoArgs) -> anyhow::Result<()> {

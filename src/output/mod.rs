@@ -9,7 +9,7 @@ use image::ImageEncoder;
 
 use crate::image::Encoding;
 use crate::image::ImageF32;
-pub use crate::render::frames::AdapterRecord;
+pub use crate::render::AdapterRecord;
 use crate::{Error, Result};
 
 /// How frames are written.

@@ -12,7 +12,7 @@ use super::{
     content_hash, encode, frame_file_name_as, write_atomic, Compression, Format, FrameRecord,
 };
 use crate::image::ImageF32;
-use crate::render::frames::{FrameRenderer, Submitted};
+use crate::render::{FrameRenderer, Submitted};
 use crate::scene::{FrameState, Scene};
 use crate::Result;
 

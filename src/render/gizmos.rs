@@ -8,7 +8,8 @@
 
 use glam::DVec3;
 
-use crate::scene::frame::{FrameState, LightState, LightType};
+use crate::scene::frame::{FrameState, LightState};
+use crate::scene::LightType;
 
 /// A marker's radius as a fraction of the half-height of the view at its distance.
 const MARKER: f64 = 0.04;

@@ -7,7 +7,8 @@ use std::f64::consts::FRAC_PI_2;
 use glam::{DMat4, DQuat, DVec3};
 
 use super::{
-    LightParams, MaterialId, MeshId, Node, NodeId, NodeKind, Scene, ShadowSettings, MAX_WORLD,
+    LightParams, LightType, MaterialId, MeshId, Node, NodeId, NodeKind, Scene, ShadowSettings,
+    MAX_WORLD,
 };
 use crate::{Error, Result};
 
@@ -50,14 +51,6 @@ pub struct ObjectState {
     pub model: DMat4,
     /// Whether it casts shadows: neither it nor an ancestor has `shadows: false`.
     pub casts_shadows: bool,
-}
-
-/// A light's type: directional, point or spot (with its parameters: [`super::LightParams`]).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LightType {
-    Directional,
-    Point,
-    Spot,
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -3,8 +3,15 @@
 
 use glam::DVec3;
 
-use super::frame::LightType;
 use super::keys::Animated;
+
+/// A light's type: directional, point or spot (with its parameters: [`LightParams`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LightType {
+    Directional,
+    Point,
+    Spot,
+}
 
 /// A light's type with the parameters only that type has, as the script set and keyed
 /// them. The type alone is [`LightType`] (what a frame and the shader need);

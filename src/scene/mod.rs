@@ -17,7 +17,7 @@ use glam::DVec3;
 
 pub use frame::{CameraState, FrameState, LightState, ObjectState};
 pub use keys::{Animated, Interpolation, Track};
-pub use light::{Light, LightParams, ShadowFilter, ShadowSettings};
+pub use light::{Light, LightParams, LightType, ShadowFilter, ShadowSettings};
 pub use material::{Material, Shading};
 pub use mesh::Mesh;
 pub use quadric::Quadric;

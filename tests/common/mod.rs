@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use footlight::image::ImageF32;
-use footlight::render::gpu::{BackendChoice, GpuContext, GpuRenderer, ShaderSource};
+use footlight::render::{BackendChoice, GpuContext, GpuRenderer, ShaderSource};
 use footlight::scene::Scene;
 use footlight::script::{load_scene_from_source, ScriptLimits};
 

@@ -1,45 +1,13 @@
-//! Finding an adapter and opening a device. GPU errors are collected instead of panicking
-//! (wgpu's default handler panics), so every failure reaches the user as an error.
+//! Finding an adapter and opening a device, and what the device's limits allow. GPU errors
+//! are collected instead of panicking (wgpu's default handler panics), so every failure
+//! reaches the user as an error.
 
 use std::sync::{Arc, Mutex};
 
+use super::readback;
+use crate::render::BackendChoice;
+use crate::scene::Scene;
 use crate::{Error, Result};
-
-/// Which graphics API to render through.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum)]
-pub enum BackendChoice {
-    /// The best adapter found on Vulkan or GL (`WGPU_BACKEND` narrows the search).
-    #[default]
-    Auto,
-    /// Vulkan only (lavapipe on a machine without a GPU).
-    Vulkan,
-    /// OpenGL / GLES through EGL only (llvmpipe on a machine without a GPU).
-    Gl,
-    /// The CPU reference renderer (f64; exact, slow): no GPU at all.
-    Cpu,
-}
-
-impl BackendChoice {
-    pub fn name(self) -> &'static str {
-        match self {
-            BackendChoice::Auto => "auto",
-            BackendChoice::Vulkan => "vulkan",
-            BackendChoice::Gl => "gl",
-            BackendChoice::Cpu => "cpu",
-        }
-    }
-
-    pub fn backends(self) -> wgpu::Backends {
-        match self {
-            BackendChoice::Auto => {
-                wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN | wgpu::Backends::GL)
-            }
-            BackendChoice::Vulkan => wgpu::Backends::VULKAN,
-            BackendChoice::Gl => wgpu::Backends::GL,
-            BackendChoice::Cpu => wgpu::Backends::empty(),
-        }
-    }
-}
 
 fn instance(backends: wgpu::Backends) -> wgpu::Instance {
     let mut desc = wgpu::InstanceDescriptor::new_without_display_handle().with_env();
@@ -147,4 +115,48 @@ impl GpuContext {
     pub fn describe(&self) -> String {
         describe_adapter(&self.info)
     }
+}
+
+/// An error about the scene's size, at the `settings` call when there is one.
+pub fn size_error(scene: &Scene, message: String) -> Error {
+    match &scene.settings.loc {
+        Some(loc) => Error::located(loc.clone(), message),
+        None => Error::User(format!("{}: {message}", scene.script.display())),
+    }
+}
+
+/// Whether the scene's image fits the device: its side and its readback buffer.
+pub fn check_image_size(ctx: &GpuContext, scene: &Scene) -> Result<()> {
+    let limits = ctx.device.limits();
+    let s = &scene.settings;
+    let max = limits.max_texture_dimension_2d;
+    if s.width > max || s.height > max {
+        return Err(size_error(
+            scene,
+            format!(
+                "settings: {}x{} is larger than {} allows ({max} pixels a side); use a smaller \
+                 width and height",
+                s.width,
+                s.height,
+                ctx.describe()
+            ),
+        ));
+    }
+    let bytes_per_pixel = if s.samples > 1 { 8 } else { 16 };
+    let readback =
+        readback::padded_bytes_per_row(s.width, bytes_per_pixel) as u64 * s.height as u64;
+    if readback > limits.max_buffer_size {
+        return Err(size_error(
+            scene,
+            format!(
+                "settings: a {}x{} frame needs a {readback}-byte readback buffer, more than {} \
+                 allows ({} bytes)",
+                s.width,
+                s.height,
+                ctx.describe(),
+                limits.max_buffer_size
+            ),
+        ));
+    }
+    Ok(())
 }

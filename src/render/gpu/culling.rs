@@ -305,7 +305,7 @@ pub fn overlap_share(rects: &[[f64; 4]]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::frame::LightType;
+    use crate::scene::LightType;
 
     #[test]
     fn overlap_share_counts_area_covered_more_than_once() {

@@ -5,8 +5,9 @@
 use bytemuck::{Pod, Zeroable};
 use glam::{DMat3, DMat4, DVec3};
 
-use crate::scene::frame::{LightState, LightType};
+use crate::scene::frame::LightState;
 use crate::scene::transform::normal_matrix;
+use crate::scene::LightType;
 use crate::scene::{Material, Quadric};
 
 fn v3(v: DVec3) -> [f32; 3] {
@@ -157,14 +158,9 @@ pub struct ObjectRaw {
 
 impl ObjectRaw {
     /// `model` made camera-relative: the eye's translation is removed in f64, so large world
-    /// coordinates never meet the GPU's f32.
-    pub fn from_model(model: &DMat4, eye: DVec3) -> Self {
-        Self::from_object(model, eye, None)
-    }
-
-    /// [`ObjectRaw::from_model`] for an object that may be an exact quadric, whose inverse
-    /// is taken in f64 from the camera-relative model, so the ray's origin (the eye) is
-    /// exact; left zero (the quadric draws nothing) where the model cannot be inverted.
+    /// coordinates never meet the GPU's f32. For an exact quadric, its inverse too, taken in
+    /// f64 from the camera-relative model, so the ray's origin (the eye) is exact; left zero
+    /// (the quadric draws nothing) where the model cannot be inverted.
     pub fn from_object(model: &DMat4, eye: DVec3, quadric: Option<Quadric>) -> Self {
         let relative = camera_relative(model, eye);
         let n = normal_matrix(model);
@@ -241,6 +237,15 @@ impl VertexExtraRaw {
             .map(|i| VertexExtraRaw { uv: mesh.uv(i), color: mesh.color(i) })
             .collect()
     }
+}
+
+/// One gizmo vertex: clip position (computed on the host, camera-relative, reverse Z like
+/// the scene) and colour.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct GizmoVertexRaw {
+    pub clip: [f32; 4],
+    pub color: [f32; 3],
 }
 
 #[cfg(test)]
@@ -396,7 +401,7 @@ mod tests {
     #[test]
     fn camera_relative_models_keep_precision_far_from_the_origin() {
         let model = DMat4::from_translation(DVec3::new(1e7 + 0.25, 0.0, 0.0));
-        let raw = ObjectRaw::from_model(&model, DVec3::new(1e7, 0.0, 0.0));
+        let raw = ObjectRaw::from_object(&model, DVec3::new(1e7, 0.0, 0.0), None);
         // 1e7 + 0.25 is not representable in f32 (spacing 1.0); the relative offset is.
         assert_eq!(raw.model[3][0], 0.25);
     }

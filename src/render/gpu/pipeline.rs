@@ -1,99 +1,16 @@
-//! The Phong render pipeline: the shader, checked by naga first (`crate::shader`, for
-//! diagnostics with file, line and column), then the bind group layouts of the fixed
-//! convention and the pipelines.
+//! The render pipelines: the Phong shader, checked by naga first (`crate::shader`, for
+//! diagnostics with file, line and column), built for a [`PipelineKey`]; the exact
+//! quadrics', the shadow pass's and the light gizmos'.
 
-use std::num::NonZeroU64;
 use std::sync::{Arc, OnceLock};
 
-use super::gpu_types::{
-    FrameRaw, LightRaw, MaterialRaw, ObjectRaw, ShadowViewRaw, VertexExtraRaw, VertexRaw,
-};
+use super::formats::{ColorTarget, DEPTH_FORMAT, EXACT_FRONT_FORMAT};
+use super::gpu_types::{GizmoVertexRaw, VertexExtraRaw, VertexRaw};
+use super::key::{override_constants, ExactKinds, PipelineKey};
+use super::layouts::Layouts;
+use crate::render::Hidden;
 use crate::shader::{parse_material, parse_wgsl, with_library};
 use crate::{Error, Result, SourceLoc};
-
-/// What the colour target holds: float (the default, exact), or the 8-bit codes of the
-/// file, encoded on the GPU.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Precision {
-    #[default]
-    Float,
-    Unorm8 {
-        srgb: bool,
-    },
-}
-
-/// The colour target a frame is rendered into.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ColorTarget {
-    /// `Rgba32Float`: one sample, exact f32 (what accuracy is measured on).
-    Float32,
-    /// `Rgba32Uint` holding the bits of the f32 colour, where the adapter cannot render to
-    /// `Rgba32Float` (wgpu's GL backend): one sample, the same exact values.
-    Float32Bits,
-    /// `Rgba16Float`, multisampled and resolved (multisampled `Rgba32Float` is optional in
-    /// WebGPU; `Rgba16Float` is not).
-    Float16Msaa,
-    /// 8 bits a channel, encoded by the GPU as the PNG will be (`Rgba8UnormSrgb` for sRGB,
-    /// `Rgba8Unorm` for linear): a quarter of the readback, at the cost of the float
-    /// values (`footlight bench` measures the trade; `--verify` and EXR need float).
-    Unorm8 { srgb: bool },
-}
-
-impl ColorTarget {
-    /// The target for `samples` samples on `adapter`.
-    pub fn choose(adapter: &wgpu::Adapter, samples: u32, precision: Precision) -> Self {
-        if let Precision::Unorm8 { srgb } = precision {
-            return ColorTarget::Unorm8 { srgb };
-        }
-        if samples > 1 {
-            return ColorTarget::Float16Msaa;
-        }
-        let features = adapter.get_texture_format_features(wgpu::TextureFormat::Rgba32Float);
-        if features.allowed_usages.contains(wgpu::TextureUsages::RENDER_ATTACHMENT) {
-            ColorTarget::Float32
-        } else {
-            ColorTarget::Float32Bits
-        }
-    }
-
-    pub fn format(self) -> wgpu::TextureFormat {
-        match self {
-            ColorTarget::Float32 => wgpu::TextureFormat::Rgba32Float,
-            ColorTarget::Float32Bits => wgpu::TextureFormat::Rgba32Uint,
-            ColorTarget::Float16Msaa => wgpu::TextureFormat::Rgba16Float,
-            ColorTarget::Unorm8 { srgb: true } => wgpu::TextureFormat::Rgba8UnormSrgb,
-            ColorTarget::Unorm8 { srgb: false } => wgpu::TextureFormat::Rgba8Unorm,
-        }
-    }
-
-    /// The fragment entry point: footlight's shading after `vs_main` or after `vs_plain`,
-    /// or a material's own.
-    fn fragment_entry(self, stages: Stages) -> &'static str {
-        let bits = self == ColorTarget::Float32Bits;
-        match (stages, bits) {
-            (Stages::Full, false) => "fs_main",
-            (Stages::Full, true) => "fs_main_bits",
-            (Stages::Plain, false) => "fs_plain",
-            (Stages::Plain, true) => "fs_plain_bits",
-            (Stages::Textured, false) => "fs_textured",
-            (Stages::Textured, true) => "fs_textured_bits",
-            (Stages::Material, false) => "fs_material",
-            (Stages::Material, true) => "fs_material_bits",
-        }
-    }
-
-    pub fn bytes_per_pixel(self) -> u32 {
-        match self {
-            ColorTarget::Float16Msaa => 8,
-            ColorTarget::Unorm8 { .. } => 4,
-            _ => 16,
-        }
-    }
-}
-
-pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-/// The exact front pre-pass's target: an exact object's index per pixel.
-pub const EXACT_FRONT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::R32Uint;
 
 /// Which vertex and fragment entry points a pipeline uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -110,86 +27,37 @@ enum Stages {
     Material,
 }
 
-/// How many lights of each type a scene has: the shader's override constants.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct LightCounts {
-    pub directional: u32,
-    pub point: u32,
-    pub spot: u32,
-}
-
-impl LightCounts {
-    pub fn total(&self) -> usize {
-        (self.directional + self.point + self.spot) as usize
-    }
-
-    /// Point and spot lights: those with a position, which light culling can leave out.
-    pub fn local(&self) -> usize {
-        (self.point + self.spot) as usize
+/// The fragment entry point: footlight's shading after `vs_main` or after `vs_plain`,
+/// or a material's own.
+fn fragment_entry(target: ColorTarget, stages: Stages) -> &'static str {
+    let bits = target == ColorTarget::Float32Bits;
+    match (stages, bits) {
+        (Stages::Full, false) => "fs_main",
+        (Stages::Full, true) => "fs_main_bits",
+        (Stages::Plain, false) => "fs_plain",
+        (Stages::Plain, true) => "fs_plain_bits",
+        (Stages::Textured, false) => "fs_textured",
+        (Stages::Textured, true) => "fs_textured_bits",
+        (Stages::Material, false) => "fs_material",
+        (Stages::Material, true) => "fs_material_bits",
     }
 }
 
-/// What the pipeline is specialized for besides the light counts.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct ShaderFeatures {
-    /// Loop over exactly the scene's light counts (false: the generic pipeline, which
-    /// loops to the counts in the frame uniform; `--no-skip`).
-    pub specialized: bool,
-    /// The specular term is compiled in: some material has a specular colour, or the
-    /// pipeline is not specialized.
-    pub has_specular: bool,
-    /// Toon shading is compiled in: some material is toon-shaded, or the pipeline is not
-    /// specialized.
-    pub has_toon: bool,
-    /// Point and spot lights come from per-tile light lists (light culling).
-    pub tiled: bool,
-    /// The main pipeline reads the second vertex buffer (uv, colour): some material uses
-    /// vertex colours or a texture. Materials' own shaders always read it.
-    pub vertex_extras: bool,
-    /// Some material uses vertex colours (which only the full stages pass on).
-    pub vertex_colors: bool,
-    /// Diffuse maps are sampled: some material has one. Without, no sampling is compiled
-    /// in (the white placeholder would give 1 anyway, at the cost of a sample).
-    pub diffuse_maps: bool,
-    /// Specular maps are sampled: some material has one.
-    pub specular_maps: bool,
-    /// Which lights cast shadows, and with which filter.
-    pub shadows: ShadowMasks,
-    /// Which exact quadrics the scene has: the exact pipelines of each kind it has are
-    /// built, with the intersection code (shaders/quadric.wgsl) appended to the shader.
-    pub exact: ExactKinds,
-    /// The exact front pre-pass: before the shading, the exact objects' proxies are drawn
-    /// with the ray alone, writing the nearest exact object's index per pixel, and the
-    /// shading pass shades only that object's exact fragments (one sample a pixel only).
-    pub exact_front: bool,
-}
-
-/// Which kinds of exact quadric a scene has. A pipeline is built for each kind the scene
-/// has and for no other: lavapipe compiles a pipeline when it is made, and the shading
-/// pipeline of an unused kind cost `bench_exact.rhai`'s first frame 30 ms on Vulkan
-/// (docs/performance.md, "Exact spheres and cylinders").
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct ExactKinds {
-    pub spheres: bool,
-    pub cylinders: bool,
-}
-
-impl ExactKinds {
-    /// The kinds among `quadrics`.
-    pub fn of(quadrics: impl IntoIterator<Item = crate::scene::Quadric>) -> Self {
-        let mut kinds = Self::default();
-        for q in quadrics {
-            match q {
-                crate::scene::Quadric::Sphere { .. } => kinds.spheres = true,
-                crate::scene::Quadric::Cylinder { .. } => kinds.cylinders = true,
-            }
-        }
-        kinds
-    }
-
-    pub fn any(self) -> bool {
-        self.spheres || self.cylinders
-    }
+/// The pipelines of one key: the shading pipeline, and the depth-only pipeline of the
+/// pre-pass when hidden fragments are kept from shading that way.
+#[derive(Clone)]
+pub(super) struct Pipelines {
+    pub shade: wgpu::RenderPipeline,
+    pub prepass: Option<wgpu::RenderPipeline>,
+    /// The exact spheres' and cylinders' pipelines, for the kinds the scene has.
+    pub exact: ByKind,
+    /// The exact front pre-pass's pipelines, when it can be drawn (built when a frame
+    /// first draws it).
+    pub exact_front: Option<LazyExactFront>,
+    /// Whether the shader's `Object` has the `quad` an exact sphere can be drawn as, and its
+    /// `vs_exact` the vertex index it picks a corner by (a user's copy of an older
+    /// phong.wgsl has neither: its spheres are drawn as their box).
+    pub sphere_quads: bool,
 }
 
 /// One pipeline for each kind of exact quadric the scene has (spheres', cylinders').
@@ -209,240 +77,6 @@ impl ByKind {
     pub fn get(&self, cylinder: bool) -> Option<&wgpu::RenderPipeline> {
         self.0[usize::from(cylinder)].as_ref()
     }
-}
-
-/// The lights that cast shadows, by type in [`super::gpu_types::LIGHT_ORDER`]: bit `k` of
-/// `shadowed[t]` is the `k`-th light of type `t`; `soft` marks those filtered with PCF.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct ShadowMasks {
-    pub shadowed: [u32; 3],
-    pub soft: [u32; 3],
-}
-
-impl ShadowMasks {
-    pub fn any(&self) -> bool {
-        self.shadowed.iter().any(|&m| m != 0)
-    }
-}
-
-/// The override constants of a pipeline: the light counts and the features.
-fn constants(counts: LightCounts, features: ShaderFeatures) -> [(&'static str, f64); 16] {
-    let flag = |b: bool| if b { 1.0 } else { 0.0 };
-    let masks = features.shadows;
-    [
-        ("HAS_SHADOWS", flag(masks.any())),
-        ("SHADOWED_DIRECTIONAL", masks.shadowed[0] as f64),
-        ("SHADOWED_POINT", masks.shadowed[1] as f64),
-        ("SHADOWED_SPOT", masks.shadowed[2] as f64),
-        ("SOFT_DIRECTIONAL", masks.soft[0] as f64),
-        ("SOFT_POINT", masks.soft[1] as f64),
-        ("SOFT_SPOT", masks.soft[2] as f64),
-        ("DIRECTIONAL_COUNT", counts.directional as f64),
-        ("POINT_COUNT", counts.point as f64),
-        ("SPOT_COUNT", counts.spot as f64),
-        ("SPECIALIZED", flag(features.specialized)),
-        ("HAS_SPECULAR", flag(features.has_specular)),
-        ("HAS_TOON", flag(features.has_toon)),
-        ("TILED", flag(features.tiled)),
-        ("HAS_DIFFUSE_MAPS", flag(features.diffuse_maps)),
-        ("HAS_SPECULAR_MAPS", flag(features.specular_maps)),
-    ]
-}
-
-/// The declaration of the light array in the shader source, which footlight specializes.
-pub const STORAGE_LIGHTS: &str = "@group(0) @binding(1) var<storage, read> lights: array<Light>;";
-
-/// Where the lights live on the GPU. A uniform array is read much faster than a storage
-/// buffer by the software rasterizers (lavapipe: 72 against 108 ms a frame on the bench
-/// scene), but it has a fixed size and a 64 KiB-ish limit; more lights use the storage
-/// buffer, which has no practical limit.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LightBinding {
-    /// `var<uniform> lights: array<Light, N>`.
-    Uniform(u32),
-    /// `var<storage, read> lights: array<Light>`.
-    Storage,
-}
-
-impl LightBinding {
-    /// The binding for `count` lights within `limits`, for `source` (a shader without the
-    /// standard declaration keeps its storage buffer).
-    pub fn choose(count: usize, limits: &wgpu::Limits, source: &str) -> Self {
-        let size = size_of::<LightRaw>() as u64 * count.max(1) as u64;
-        if source.contains(STORAGE_LIGHTS) && size <= limits.max_uniform_buffer_binding_size {
-            LightBinding::Uniform(count.max(1) as u32)
-        } else {
-            LightBinding::Storage
-        }
-    }
-
-    /// The shader source with its light array declared for this binding. One line is
-    /// replaced by one line, so error positions stay those of the file.
-    pub fn specialize(self, source: &str) -> String {
-        match self {
-            LightBinding::Uniform(n) => source.replace(
-                STORAGE_LIGHTS,
-                &format!("@group(0) @binding(1) var<uniform> lights: array<Light, {n}>;"),
-            ),
-            LightBinding::Storage => source.to_string(),
-        }
-    }
-
-    pub fn buffer_usage(self) -> wgpu::BufferUsages {
-        match self {
-            LightBinding::Uniform(_) => wgpu::BufferUsages::UNIFORM,
-            LightBinding::Storage => wgpu::BufferUsages::STORAGE,
-        }
-    }
-
-    fn binding_type(self) -> wgpu::BindingType {
-        let (ty, size) = match self {
-            LightBinding::Uniform(n) => (wgpu::BufferBindingType::Uniform, n as u64),
-            LightBinding::Storage => (wgpu::BufferBindingType::Storage { read_only: true }, 1),
-        };
-        wgpu::BindingType::Buffer {
-            ty,
-            has_dynamic_offset: false,
-            min_binding_size: NonZeroU64::new(size_of::<LightRaw>() as u64 * size),
-        }
-    }
-}
-
-/// Bind group layouts: 0 frame + lights (+ light tiles, shadow views, shadow maps and
-/// their comparison sampler), 1 material (its uniform with a dynamic offset, its
-/// diffuse and specular maps, their sampler), 2 object (dynamic offsets).
-#[derive(Clone)]
-pub struct Layouts {
-    pub frame: wgpu::BindGroupLayout,
-    pub material: wgpu::BindGroupLayout,
-    pub object: wgpu::BindGroupLayout,
-    /// Group 3 of the exact shading pipelines: the exact front pre-pass's indices.
-    pub exact_front: wgpu::BindGroupLayout,
-}
-
-fn uniform_entry(binding: u32, size: usize, dynamic: bool) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Uniform,
-            has_dynamic_offset: dynamic,
-            min_binding_size: NonZeroU64::new(size as u64),
-        },
-        count: None,
-    }
-}
-
-impl Layouts {
-    pub fn new(device: &wgpu::Device, lights: LightBinding) -> Self {
-        let frame = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("frame + lights layout"),
-            entries: &[
-                uniform_entry(0, size_of::<FrameRaw>(), false),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: lights.binding_type(),
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 2,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Storage { read_only: true },
-                        has_dynamic_offset: false,
-                        min_binding_size: NonZeroU64::new(8),
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 3,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Storage { read_only: true },
-                        has_dynamic_offset: false,
-                        min_binding_size: NonZeroU64::new(size_of::<ShadowViewRaw>() as u64),
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 4,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Depth,
-                        view_dimension: wgpu::TextureViewDimension::D2Array,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 5,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
-                    count: None,
-                },
-            ],
-        });
-        let map = |binding| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::FRAGMENT,
-            ty: wgpu::BindingType::Texture {
-                sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                view_dimension: wgpu::TextureViewDimension::D2,
-                multisampled: false,
-            },
-            count: None,
-        };
-        let material = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("material layout"),
-            entries: &[
-                uniform_entry(0, size_of::<MaterialRaw>(), true),
-                map(1),
-                map(2),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 3,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-            ],
-        });
-        let object = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("object layout"),
-            entries: &[uniform_entry(0, size_of::<ObjectRaw>(), true)],
-        });
-        let exact_front = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("exact front layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Uint,
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
-                count: None,
-            }],
-        });
-        Self { frame, material, object, exact_front }
-    }
-}
-
-/// The pipelines of one key: the shading pipeline, and the depth-only pipeline of the
-/// pre-pass when hidden fragments are kept from shading that way.
-#[derive(Clone)]
-pub(super) struct Pipelines {
-    pub shade: wgpu::RenderPipeline,
-    pub prepass: Option<wgpu::RenderPipeline>,
-    /// The exact spheres' and cylinders' pipelines, for the kinds the scene has.
-    pub exact: ByKind,
-    /// The exact front pre-pass's pipelines, when it can be drawn (built when a frame
-    /// first draws it).
-    pub exact_front: Option<LazyExactFront>,
-    /// Whether the shader's `Object` has the `quad` an exact sphere can be drawn as, and its
-    /// `vs_exact` the vertex index it picks a corner by (a user's copy of an older
-    /// phong.wgsl has neither: its spheres are drawn as their box).
-    pub sphere_quads: bool,
 }
 
 /// The exact front pre-pass's pipelines (spheres', cylinders'): the pre-pass itself, and
@@ -470,7 +104,7 @@ struct ExactFrontRecipe {
     exact_layout: wgpu::PipelineLayout,
     stages: Stages,
     constants: Vec<(&'static str, f64)>,
-    key: super::cache::PipelineKey,
+    key: PipelineKey,
 }
 
 impl LazyExactFront {
@@ -534,7 +168,7 @@ enum ExactRole {
 pub(super) fn create_pipeline(
     device: &wgpu::Device,
     layouts: &Layouts,
-    key: &super::cache::PipelineKey,
+    key: &PipelineKey,
 ) -> Result<Pipelines> {
     let path = &key.shader.path;
     let main = key.light_binding.specialize(&key.shader.text);
@@ -556,7 +190,7 @@ pub(super) fn create_pipeline(
         && key.samples == 1
         && key.material_shader.is_none()
         && has("fs_exact_front");
-    let constants: Vec<(&'static str, f64)> = constants(key.light_counts, key.features)
+    let constants: Vec<(&'static str, f64)> = override_constants(key.light_counts, key.features)
         .into_iter()
         .chain([("EXACT_SAMPLES", key.samples as f64)])
         .filter(|(name, _)| declared.iter().any(|d| d == name))
@@ -627,7 +261,7 @@ pub(super) fn create_pipeline(
         render_pipeline(device, key, &shader, depth_only)
     };
     // The pre-pass only writes depth, the same for every material: only the main key's.
-    let prepass = key.hidden == super::Hidden::DepthPrepass && key.material_shader.is_none();
+    let prepass = key.hidden == Hidden::DepthPrepass && key.material_shader.is_none();
     let exact_pipelines = |role| {
         let layout = if role == ExactRole::Front { &layout } else { &exact_layout };
         let shader = Compiled { module: &module, layout, stages, constants: &constants };
@@ -695,7 +329,7 @@ struct Compiled<'a> {
 /// One render pipeline of `key`: the shading one, or (`depth_only`) the pre-pass's.
 fn render_pipeline(
     device: &wgpu::Device,
-    key: &super::cache::PipelineKey,
+    key: &PipelineKey,
     shader: &Compiled<'_>,
     depth_only: bool,
 ) -> wgpu::RenderPipeline {
@@ -720,7 +354,7 @@ fn render_pipeline(
     // Reverse Z: depth 1 at the near plane, 0 at the far plane, cleared to 0 and tested
     // with Greater, which spreads f32 depth precision evenly over distance. After a
     // pre-pass, the shading pass shades only the fragment that won it (Equal).
-    let prepass = key.hidden == super::Hidden::DepthPrepass;
+    let prepass = key.hidden == Hidden::DepthPrepass;
     let (depth_write, compare) = match (prepass, depth_only) {
         (true, false) => (false, wgpu::CompareFunction::Equal),
         _ => (true, wgpu::CompareFunction::Greater),
@@ -744,7 +378,7 @@ fn render_pipeline(
         multisample: wgpu::MultisampleState { count: key.samples, ..Default::default() },
         fragment: (!depth_only).then(|| wgpu::FragmentState {
             module: shader.module,
-            entry_point: Some(key.target.fragment_entry(shader.stages)),
+            entry_point: Some(fragment_entry(key.target, shader.stages)),
             compilation_options: wgpu::PipelineCompilationOptions {
                 constants: shader.constants,
                 ..Default::default()
@@ -766,7 +400,7 @@ fn render_pipeline(
 /// writes the object's index and the hit's depth (`fs_exact_front`).
 fn exact_pipeline(
     device: &wgpu::Device,
-    key: &super::cache::PipelineKey,
+    key: &PipelineKey,
     shader: &Compiled<'_>,
     cylinder: bool,
     role: ExactRole,
@@ -921,15 +555,6 @@ pub(super) struct ShadowPipelines {
 /// The light gizmos' shader (shaders/gizmo.wgsl); not user-editable.
 const GIZMO_SHADER: &str = include_str!("../../../shaders/gizmo.wgsl");
 
-/// One gizmo vertex: clip position (computed on the host, camera-relative, reverse Z like
-/// the scene) and colour.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct GizmoVertexRaw {
-    pub clip: [f32; 4],
-    pub color: [f32; 3],
-}
-
 /// The gizmo pipelines: lines where the scene's depth leaves them visible, and dimmed
 /// where it hides them. Neither writes depth, so gizmos change no other pixel.
 pub(super) struct GizmoPipelines {
@@ -1010,29 +635,8 @@ pub(super) fn create_gizmo_pipelines(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::shader::{check_wgsl, BUILTIN_SHADER, BUILTIN_SHADER_PATH};
+    use crate::shader::check_wgsl;
     use std::path::Path;
-
-    #[test]
-    fn lights_use_a_uniform_array_while_it_fits_and_storage_beyond() {
-        let limits = wgpu::Limits { max_uniform_buffer_binding_size: 9600, ..Default::default() };
-        // 100 lights of 96 bytes fill 9600 bytes exactly.
-        assert_eq!(LightBinding::choose(100, &limits, BUILTIN_SHADER), LightBinding::Uniform(100));
-        assert_eq!(LightBinding::choose(101, &limits, BUILTIN_SHADER), LightBinding::Storage);
-        assert_eq!(LightBinding::choose(0, &limits, BUILTIN_SHADER), LightBinding::Uniform(1));
-        // A shader without the standard declaration keeps its storage buffer.
-        assert_eq!(LightBinding::choose(3, &limits, "fn f() {}"), LightBinding::Storage);
-    }
-
-    #[test]
-    fn both_specializations_of_the_builtin_shader_are_valid_wgsl() {
-        for binding in [LightBinding::Uniform(7), LightBinding::Storage] {
-            let source = binding.specialize(BUILTIN_SHADER);
-            assert_eq!(source.lines().count(), BUILTIN_SHADER.lines().count());
-            check_wgsl(&with_library(&source), Path::new(BUILTIN_SHADER_PATH)).unwrap();
-        }
-        assert!(LightBinding::Uniform(7).specialize(BUILTIN_SHADER).contains("array<Light, 7>"));
-    }
 
     #[test]
     fn the_gizmo_shader_is_valid_wgsl() {

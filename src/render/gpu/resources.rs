@@ -1,18 +1,18 @@
-//! The GPU resources of a scene: its meshes' buffers, the buffers and bind groups every
-//! frame writes (materials, objects, lights, light tiles, the frame uniform), and the render
-//! targets of one image size. All are made once, when the renderer is built, and reused.
+//! What a scene uploads once: its meshes, textures, materials, and the buffers its frames
+//! write (objects, lights, light tiles).
 
 use std::sync::Arc;
 
 use wgpu::util::DeviceExt;
 
+use super::context::{size_error, GpuContext};
 use super::culling::{bounding_sphere, TILE};
 use super::gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexExtraRaw, VertexRaw};
-use super::pipeline::{ColorTarget, Layouts, LightBinding, DEPTH_FORMAT, EXACT_FRONT_FORMAT};
-use super::{readback, GpuContext};
+use super::key::LightBinding;
+use super::layouts::Layouts;
 use crate::scene::mesh::Mesh;
 use crate::scene::{NodeKind, Scene, Texture, Wrap};
-use crate::{Error, Result};
+use crate::Result;
 
 /// One mesh's buffers.
 #[derive(Clone)]
@@ -161,6 +161,14 @@ struct MapSet {
     wrap: Wrap,
 }
 
+/// What the frame bind group reads of the shadow maps: the views, the atlas, its
+/// comparison sampler.
+pub struct ShadowBindings<'a> {
+    pub views: &'a wgpu::Buffer,
+    pub maps: &'a wgpu::TextureView,
+    pub sampler: &'a wgpu::Sampler,
+}
+
 /// The buffers and bind groups the frames of one scene write and read.
 pub struct SceneBuffers {
     /// One per distinct set of maps (all untextured materials share the first).
@@ -189,7 +197,7 @@ impl SceneBuffers {
         light_binding: LightBinding,
         tiled_lights: Option<usize>,
         textures: &(Vec<GpuTexture>, wgpu::TextureView),
-        shadows: &super::shadows::ShadowMaps,
+        shadows: ShadowBindings<'_>,
     ) -> Result<Self> {
         let device = &ctx.device;
         let align = device.limits().min_uniform_buffer_offset_alignment as u64;
@@ -212,17 +220,14 @@ impl SceneBuffers {
                 wgpu::BindGroupEntry { binding: 0, resource: frame_buffer.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 1, resource: light_buffer.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 2, resource: tile_buffer.as_entire_binding() },
-                wgpu::BindGroupEntry {
-                    binding: 3,
-                    resource: shadows.views_buffer.as_entire_binding(),
-                },
+                wgpu::BindGroupEntry { binding: 3, resource: shadows.views.as_entire_binding() },
                 wgpu::BindGroupEntry {
                     binding: 4,
-                    resource: wgpu::BindingResource::TextureView(&shadows.array_view),
+                    resource: wgpu::BindingResource::TextureView(shadows.maps),
                 },
                 wgpu::BindGroupEntry {
                     binding: 5,
-                    resource: wgpu::BindingResource::Sampler(&shadows.sampler),
+                    resource: wgpu::BindingResource::Sampler(shadows.sampler),
                 },
             ],
         });
@@ -404,119 +409,6 @@ fn tiles(ctx: &GpuContext, scene: &Scene, tiled_lights: Option<usize>) -> Result
     }))
 }
 
-/// The render targets of one image size.
-pub struct Targets {
-    pub width: u32,
-    pub height: u32,
-    /// Multisampled colour, when `samples > 1`.
-    pub msaa: Option<wgpu::TextureView>,
-    /// Single-sampled colour: rendered into, or resolved into. Read back from.
-    pub color: wgpu::Texture,
-    pub color_view: wgpu::TextureView,
-    pub depth: wgpu::TextureView,
-    /// Two, so one frame can be read back while the next renders into the other.
-    pub readback: [wgpu::Buffer; 2],
-    pub bytes_per_pixel: u32,
-    /// The exact front pre-pass's target, made the first time a frame draws the pre-pass
-    /// ([`Targets::ensure_exact_front`]), and the bind group the exact shading stages read
-    /// it through (until then a 1x1 texture they do not read).
-    pub exact_front: Option<wgpu::TextureView>,
-    pub exact_front_group: wgpu::BindGroup,
-}
-
-/// An `R32Uint` texture of `size` for the exact front pre-pass, and its bind group.
-fn exact_front_target(
-    device: &wgpu::Device,
-    layouts: &Layouts,
-    (width, height): (u32, u32),
-) -> (wgpu::TextureView, wgpu::BindGroup) {
-    let view = device
-        .create_texture(&wgpu::TextureDescriptor {
-            label: Some("exact front target"),
-            size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: EXACT_FRONT_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[],
-        })
-        .create_view(&Default::default());
-    let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("exact front bind group"),
-        layout: &layouts.exact_front,
-        entries: &[wgpu::BindGroupEntry {
-            binding: 0,
-            resource: wgpu::BindingResource::TextureView(&view),
-        }],
-    });
-    (view, group)
-}
-
-impl Targets {
-    pub fn new(
-        device: &wgpu::Device,
-        layouts: &Layouts,
-        (width, height): (u32, u32),
-        target: ColorTarget,
-        samples: u32,
-    ) -> Self {
-        let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
-        let texture = |label, samples, format, usage| {
-            device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size,
-                mip_level_count: 1,
-                sample_count: samples,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage,
-                view_formats: &[],
-            })
-        };
-        let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT;
-        let format = target.format();
-        let color = texture("colour target", 1, format, attachment | wgpu::TextureUsages::COPY_SRC);
-        let msaa = (samples > 1)
-            .then(|| texture("msaa colour target", samples, format, attachment))
-            .map(|t| t.create_view(&Default::default()));
-        let depth = texture("depth target", samples, DEPTH_FORMAT, attachment)
-            .create_view(&Default::default());
-        let bytes_per_pixel = target.bytes_per_pixel();
-        let readback = [0, 1].map(|_| {
-            device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("readback"),
-                size: readback::padded_bytes_per_row(width, bytes_per_pixel) as u64 * height as u64,
-                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            })
-        });
-        let color_view = color.create_view(&Default::default());
-        let (_, exact_front_group) = exact_front_target(device, layouts, (1, 1));
-        Self {
-            width,
-            height,
-            msaa,
-            color,
-            color_view,
-            depth,
-            readback,
-            bytes_per_pixel,
-            exact_front: None,
-            exact_front_group,
-        }
-    }
-
-    /// Makes the exact front pre-pass's target, unless it is made already.
-    pub fn ensure_exact_front(&mut self, device: &wgpu::Device, layouts: &Layouts) {
-        if self.exact_front.is_none() {
-            let (view, group) = exact_front_target(device, layouts, (self.width, self.height));
-            self.exact_front = Some(view);
-            self.exact_front_group = group;
-        }
-    }
-}
-
 fn align_to(size: u64, alignment: u64) -> u64 {
     size.div_ceil(alignment) * alignment
 }
@@ -530,48 +422,4 @@ fn buffer_entry(binding: u32, buffer: &wgpu::Buffer, size: usize) -> wgpu::BindG
             size: wgpu::BufferSize::new(size as u64),
         }),
     }
-}
-
-/// An error about the scene's size, at the `settings` call when there is one.
-pub fn size_error(scene: &Scene, message: String) -> Error {
-    match &scene.settings.loc {
-        Some(loc) => Error::located(loc.clone(), message),
-        None => Error::User(format!("{}: {message}", scene.script.display())),
-    }
-}
-
-/// Whether the scene's image fits the device: its side and its readback buffer.
-pub fn check_image_size(ctx: &GpuContext, scene: &Scene) -> Result<()> {
-    let limits = ctx.device.limits();
-    let s = &scene.settings;
-    let max = limits.max_texture_dimension_2d;
-    if s.width > max || s.height > max {
-        return Err(size_error(
-            scene,
-            format!(
-                "settings: {}x{} is larger than {} allows ({max} pixels a side); use a smaller \
-                 width and height",
-                s.width,
-                s.height,
-                ctx.describe()
-            ),
-        ));
-    }
-    let bytes_per_pixel = if s.samples > 1 { 8 } else { 16 };
-    let readback =
-        readback::padded_bytes_per_row(s.width, bytes_per_pixel) as u64 * s.height as u64;
-    if readback > limits.max_buffer_size {
-        return Err(size_error(
-            scene,
-            format!(
-                "settings: a {}x{} frame needs a {readback}-byte readback buffer, more than {} \
-                 allows ({} bytes)",
-                s.width,
-                s.height,
-                ctx.describe(),
-                limits.max_buffer_size
-            ),
-        ));
-    }
-    Ok(())
 }

@@ -5,11 +5,16 @@
 
 use glam::DMat4;
 
-use super::gpu_types::{ShadowViewRaw, LIGHT_ORDER};
+use super::culling::facing_runs;
+use super::formats::DEPTH_FORMAT;
+use super::gpu_types::{camera_relative, ShadowViewRaw, LIGHT_ORDER};
+use super::key::{is_cylinder, ExactKinds, ShadowMasks};
 use super::passes::depth_only_pass;
-use super::pipeline::{create_shadow_pipeline, ShadowPipelines, DEPTH_FORMAT};
-use crate::render::shadow::{LightShadow, MAX_SPOT_CONE};
-use crate::scene::frame::{FrameState, LightType};
+use super::pipeline::{create_shadow_pipeline, ShadowPipelines};
+use super::resources::{GpuMesh, SceneBuffers, ShadowBindings};
+use crate::render::shadow_views::{LightShadow, MAX_SPOT_CONE};
+use crate::scene::frame::FrameState;
+use crate::scene::LightType;
 use crate::scene::{LightParams, NodeKind, Scene};
 use crate::{Error, Result};
 
@@ -67,7 +72,7 @@ impl ShadowMaps {
         device: &wgpu::Device,
         scene: &Scene,
         object_layout: &wgpu::BindGroupLayout,
-        exact: super::pipeline::ExactKinds,
+        exact: ExactKinds,
     ) -> Result<Self> {
         let (needed, side) = layers_needed(scene);
         // wgpu's GL backend picks a texture's kind from its size: one layer makes a plain
@@ -173,11 +178,16 @@ impl ShadowMaps {
         })
     }
 
+    /// What the frame bind group reads of the maps.
+    pub fn bindings(&self) -> ShadowBindings<'_> {
+        ShadowBindings { views: &self.views_buffer, maps: &self.array_view, sampler: &self.sampler }
+    }
+
     pub fn active(&self) -> bool {
         self.pipeline.is_some()
     }
 
-    /// Lays out `shadows` (the frame's, from [`crate::render::shadow::shadow_views`]) in the
+    /// Lays out `shadows` (the frame's, from [`crate::render::shadow_views::shadow_views`]) in the
     /// atlas: each light's first view and view count (indexed like `frame.lights`), and the
     /// views as the shader reads them, camera-relative.
     pub fn layout(&self, frame: &FrameState, shadows: &[LightShadow]) -> Result<AtlasLayout> {
@@ -257,6 +267,55 @@ impl ShadowMaps {
     }
 }
 
+/// The objects of a frame that cast shadows, and what they are drawn with.
+pub struct Casters<'a> {
+    pub frame: &'a FrameState,
+    /// Their indices in `frame.objects`: every object that casts, culled by nothing (a
+    /// caster outside the view still casts into it).
+    pub objects: &'a [usize],
+    pub meshes: &'a [GpuMesh],
+    pub buffers: &'a SceneBuffers,
+}
+
+impl Casters<'_> {
+    /// Draws every caster into a shadow view's pass (whose pipeline is the meshes'), given
+    /// the view's camera-relative view-projection.
+    pub fn draw(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        pipelines: &ShadowPipelines,
+        view_proj: &DMat4,
+    ) {
+        let mut current = None;
+        let eye = self.frame.camera.position;
+        for &i in self.objects {
+            let object = &self.frame.objects[i];
+            let mesh = &self.meshes[object.mesh];
+            let kind = mesh.source.quadric.map(is_cylinder);
+            if kind != current {
+                pass.set_pipeline(match kind.and_then(|c| pipelines.exact.get(c)) {
+                    Some(exact) => exact,
+                    None => &pipelines.mesh,
+                });
+                current = kind;
+            }
+            let offset = (i as u64 * self.buffers.object_stride) as u32;
+            pass.set_bind_group(1, &self.buffers.object_bind_group, &[offset]);
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            // An exact caster's proxy: the triangles facing the light.
+            if mesh.source.quadric.is_some() {
+                let to_clip = *view_proj * camera_relative(&object.model, eye);
+                for run in facing_runs(&mesh.source, &to_clip) {
+                    pass.draw_indexed(run, 0, 0..1);
+                }
+            } else {
+                pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+            }
+        }
+    }
+}
+
 /// Where a view looks from, camera-relative, for the rays of exact quadrics: its centre of
 /// projection (w = 1), or for an orthographic view the unit direction its depth falls
 /// along, away from the light (w = 0). Taken from the inverse of the matrix the GPU uses:
@@ -279,7 +338,7 @@ pub fn shader_order_indices(frame: &FrameState) -> Vec<usize> {
 }
 
 /// Whether the frame's shadow-casting lights are the ones the pipeline was built for.
-pub fn check_casters(frame: &FrameState, masks: &super::pipeline::ShadowMasks) -> Result<()> {
+pub fn check_casters(frame: &FrameState, masks: &ShadowMasks) -> Result<()> {
     let mut seen = [0u32; 3];
     for light in &frame.lights {
         let t = LIGHT_ORDER.iter().position(|&k| k == light.kind).unwrap_or(0);

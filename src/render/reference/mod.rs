@@ -382,7 +382,7 @@ struct Shadows {
     /// The exact objects that cast shadows.
     exact: Vec<exact::Exact>,
     /// For each light of the frame, its shadow maps' views when it casts.
-    views: Vec<Option<crate::render::shadow::LightShadow>>,
+    views: Vec<Option<crate::render::shadow_views::LightShadow>>,
 }
 
 /// How far from a point whose exact shadow differs a pixel counts as a shadow edge: the
@@ -404,7 +404,7 @@ impl Shadows {
         (world, first_triangle): (&[WorldTriangle], &[u32]),
         exact: &[exact::Exact],
     ) -> Self {
-        let casting = crate::render::shadow::shadow_views(scene, frame, aspect);
+        let casting = crate::render::shadow_views::shadow_views(scene, frame, aspect);
         let mut views = vec![None; frame.lights.len()];
         let mut items = Vec::new();
         if !casting.is_empty() {

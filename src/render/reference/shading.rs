@@ -4,7 +4,8 @@
 
 use glam::DVec3;
 
-use crate::scene::frame::{LightState, LightType};
+use crate::scene::frame::LightState;
+use crate::scene::LightType;
 use crate::scene::Material;
 
 /// Squared lengths below this count as zero (normalize is undefined there).

@@ -2,10 +2,8 @@
 //! when `auto` finds no adapter. Both give linear float images of the same frame states.
 
 use crate::image::ImageF32;
-use crate::render::gpu::{
-    BackendChoice, GpuContext, GpuRenderer, PendingFrame, ShaderSource, Skips,
-};
-use crate::render::reference::ReferenceRenderer;
+use crate::render::ReferenceRenderer;
+use crate::render::{BackendChoice, GpuContext, GpuRenderer, PendingFrame, ShaderSource, Skips};
 use crate::scene::{FrameState, Scene};
 use crate::shader;
 use crate::{Error, Result};

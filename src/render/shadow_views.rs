@@ -14,7 +14,8 @@
 
 use glam::{DMat4, DVec3, DVec4};
 
-use crate::scene::frame::{FrameState, LightType};
+use crate::scene::frame::FrameState;
+use crate::scene::LightType;
 use crate::scene::{Scene, ShadowSettings};
 
 /// Texels each view reaches beyond what it must cover (the PCF kernel's reach and more).
