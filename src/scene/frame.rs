@@ -6,11 +6,14 @@ use std::f64::consts::FRAC_PI_2;
 
 use glam::{DMat4, DQuat, DVec3};
 
-use super::{
-    LightParams, LightType, MaterialId, MeshId, Node, NodeId, NodeKind, Scene, ShadowSettings,
-    MAX_WORLD,
-};
+use super::light::{Light, LightParams, LightType, ShadowSettings};
+use super::node::{MaterialId, MeshId, Node, NodeId, NodeKind};
+use super::transform::look_at_rotation;
 use crate::{Error, Result};
+
+/// The largest magnitude of an element of a node's world matrix, where parent scales and
+/// offsets multiply: it keeps every distance, and its square, finite in 32-bit floats.
+pub const MAX_WORLD: f64 = 1e12;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct CameraState {
@@ -113,149 +116,126 @@ fn casts_shadows(nodes: &[Node], id: NodeId) -> bool {
     true
 }
 
-impl Scene {
-    /// Evaluates the scene at frame `index` (time `index / fps`).
-    /// With an `update` function, the nodes it gives for the frame are evaluated instead of
-    /// the script's.
-    pub fn frame(&self, index: u32) -> Result<FrameState> {
-        let time = self.frame_time(index);
-        let updated;
-        let nodes = match &self.update {
-            Some(update) => {
-                updated = update.nodes_at(index, time)?;
-                &updated
-            }
-            None => &self.nodes,
-        };
-        let world = world_matrices(nodes, time);
-        check_world(nodes, &world, time)?;
-        let camera = self.camera_state(nodes, time, &world)?;
-        let mut objects = Vec::new();
-        let mut lights = Vec::new();
-        for (id, node) in nodes.iter().enumerate() {
-            match &node.kind {
-                NodeKind::Object { mesh, material } => objects.push(ObjectState {
-                    node: id,
-                    mesh: *mesh,
-                    material: *material,
-                    model: world[id],
-                    casts_shadows: casts_shadows(nodes, id),
-                }),
-                NodeKind::Light(light) => {
-                    let position = world[id].w_axis.truncate();
-                    // The world direction is the world matrix applied to local -Z; with a
-                    // scaled parent the rotation alone would be wrong, so transform a vector.
-                    // When its length underflows (a scale of 1e-300) it is rescaled first; a
-                    // zero scale falls back to the rotations alone.
-                    let along = world[id].transform_vector3(DVec3::NEG_Z);
-                    let largest = along.abs().max_element();
-                    let direction = along
-                        .try_normalize()
-                        .or_else(|| (largest > 0.0).then(|| (along / largest).try_normalize())?)
-                        .unwrap_or_else(|| world_rotation(nodes, id, time) * DVec3::NEG_Z);
-                    let (kind, attenuation, inner, outer) = match &light.kind {
-                        LightParams::Directional => (
-                            LightType::Directional,
-                            DVec3::new(1.0, 0.0, 0.0),
-                            FRAC_PI_2,
-                            FRAC_PI_2,
-                        ),
-                        LightParams::Point { attenuation } => {
-                            (LightType::Point, attenuation.at(time), FRAC_PI_2, FRAC_PI_2)
-                        }
-                        LightParams::Spot { attenuation, inner, outer } => {
-                            let (inner, outer) = (inner.at(time), outer.at(time));
-                            if inner > outer {
-                                return Err(Error::located(
-                                    node.loc.clone(),
-                                    format!(
-                                        "spot_light: at t = {time} s its keys give inner \
-                                         ({inner}) larger than outer ({outer}); key them so \
-                                         inner <= outer at every time"
-                                    ),
-                                ));
-                            }
-                            (
-                                LightType::Spot,
-                                attenuation.at(time),
-                                inner.to_radians(),
-                                outer.to_radians(),
-                            )
-                        }
-                    };
-                    lights.push(LightState {
-                        node: id,
-                        kind,
-                        position,
-                        direction,
-                        ambient: light.ambient.at(time),
-                        diffuse: light.diffuse.at(time),
-                        specular: light.specular.at(time),
-                        attenuation,
-                        inner,
-                        outer,
-                        shadow: light.cast_shadows.then_some(light.shadow),
-                    });
-                }
-                NodeKind::Group | NodeKind::Camera(_) => {}
-            }
+/// The camera, objects and lights of a frame at `time`, from its nodes (the script's, or
+/// those `update` gave for the frame) and the camera node's index.
+pub fn evaluate(
+    nodes: &[Node],
+    camera: NodeId,
+    time: f64,
+) -> Result<(CameraState, Vec<ObjectState>, Vec<LightState>)> {
+    let world = world_matrices(nodes, time);
+    check_world(nodes, &world, time)?;
+    let camera = camera_state(nodes, camera, time, &world)?;
+    let mut objects = Vec::new();
+    let mut lights = Vec::new();
+    for (id, node) in nodes.iter().enumerate() {
+        match &node.kind {
+            NodeKind::Object { mesh, material } => objects.push(ObjectState {
+                node: id,
+                mesh: *mesh,
+                material: *material,
+                model: world[id],
+                casts_shadows: casts_shadows(nodes, id),
+            }),
+            NodeKind::Light(light) => lights.push(light_state(nodes, id, light, &world, time)?),
+            NodeKind::Group | NodeKind::Camera(_) => {}
         }
-        Ok(FrameState {
-            index,
-            time,
-            camera,
-            objects,
-            lights,
-            ambient: self.settings.ambient,
-            background: self.settings.background,
-            time_matters: self.shaders.iter().any(|s| s.reads_time()),
-        })
     }
+    Ok((camera, objects, lights))
+}
 
-    /// World matrix of every node at `time`: parent world * local. Parent links never form
-    /// a cycle (the script layer refuses those).
-    pub fn world_matrices(&self, time: f64) -> Vec<DMat4> {
-        world_matrices(&self.nodes, time)
-    }
-
-    fn camera_state(&self, nodes: &[Node], time: f64, world: &[DMat4]) -> Result<CameraState> {
-        let node = &nodes[self.camera];
-        let NodeKind::Camera(camera) = &node.kind else {
-            return Err(Error::Internal("the camera node is not a camera".into()));
-        };
-        let (_, rotation, position) = world[self.camera].to_scale_rotation_translation();
-        // A zero or vanishing scale on the camera or a parent leaves no rotation to read
-        // from the matrix: then the rotations alone decide.
-        let node_rotation = if rotation.is_finite() && rotation.is_normalized() {
-            rotation
-        } else {
-            world_rotation(nodes, self.camera, time)
-        };
-        let rotation = match &camera.target {
-            Some(target) => {
-                let target = target.at(time);
-                super::transform::look_at_rotation(position, target, camera.up).ok_or_else(
-                    || {
-                        Error::located(
-                            node.loc.clone(),
-                            format!(
-                                "camera: at t = {time} s the camera is at its target \
-                                 {target}, so it looks nowhere; move it or the target"
-                            ),
-                        )
-                    },
-                )?
+/// Light node `id` at `time`, in world space; its angles in radians.
+fn light_state(
+    nodes: &[Node],
+    id: NodeId,
+    light: &Light,
+    world: &[DMat4],
+    time: f64,
+) -> Result<LightState> {
+    let position = world[id].w_axis.truncate();
+    // The world direction is the world matrix applied to local -Z; with a scaled parent
+    // the rotation alone would be wrong, so transform a vector. When its length underflows
+    // (a scale of 1e-300) it is rescaled first; a zero scale falls back to the rotations
+    // alone.
+    let along = world[id].transform_vector3(DVec3::NEG_Z);
+    let largest = along.abs().max_element();
+    let direction = along
+        .try_normalize()
+        .or_else(|| (largest > 0.0).then(|| (along / largest).try_normalize())?)
+        .unwrap_or_else(|| world_rotation(nodes, id, time) * DVec3::NEG_Z);
+    let (kind, attenuation, inner, outer) = match &light.kind {
+        LightParams::Directional => {
+            (LightType::Directional, DVec3::new(1.0, 0.0, 0.0), FRAC_PI_2, FRAC_PI_2)
+        }
+        LightParams::Point { attenuation } => {
+            (LightType::Point, attenuation.at(time), FRAC_PI_2, FRAC_PI_2)
+        }
+        LightParams::Spot { attenuation, inner, outer } => {
+            let (inner, outer) = (inner.at(time), outer.at(time));
+            if inner > outer {
+                return Err(Error::located(
+                    nodes[id].loc.clone(),
+                    format!(
+                        "spot_light: at t = {time} s its keys give inner ({inner}) larger than \
+                         outer ({outer}); key them so inner <= outer at every time"
+                    ),
+                ));
             }
-            None => node_rotation,
-        };
-        Ok(CameraState {
-            position,
-            rotation,
-            fov_y: camera.fov.at(time).to_radians(),
-            near: camera.near,
-            far: camera.far,
-        })
-    }
+            (LightType::Spot, attenuation.at(time), inner.to_radians(), outer.to_radians())
+        }
+    };
+    Ok(LightState {
+        node: id,
+        kind,
+        position,
+        direction,
+        ambient: light.ambient.at(time),
+        diffuse: light.diffuse.at(time),
+        specular: light.specular.at(time),
+        attenuation,
+        inner,
+        outer,
+        shadow: light.cast_shadows.then_some(light.shadow),
+    })
+}
+
+/// The camera node `id` at `time`: where it is, where it looks (its target, else its
+/// rotation), its field of view in radians.
+fn camera_state(nodes: &[Node], id: NodeId, time: f64, world: &[DMat4]) -> Result<CameraState> {
+    let node = &nodes[id];
+    let NodeKind::Camera(camera) = &node.kind else {
+        return Err(Error::Internal("the camera node is not a camera".into()));
+    };
+    let (_, rotation, position) = world[id].to_scale_rotation_translation();
+    // A zero or vanishing scale on the camera or a parent leaves no rotation to read from
+    // the matrix: then the rotations alone decide.
+    let node_rotation = if rotation.is_finite() && rotation.is_normalized() {
+        rotation
+    } else {
+        world_rotation(nodes, id, time)
+    };
+    let rotation = match &camera.target {
+        Some(target) => {
+            let target = target.at(time);
+            look_at_rotation(position, target, camera.up).ok_or_else(|| {
+                Error::located(
+                    node.loc.clone(),
+                    format!(
+                        "camera: at t = {time} s the camera is at its target {target}, so it \
+                         looks nowhere; move it or the target"
+                    ),
+                )
+            })?
+        }
+        None => node_rotation,
+    };
+    Ok(CameraState {
+        position,
+        rotation,
+        fov_y: camera.fov.at(time).to_radians(),
+        near: camera.near,
+        far: camera.far,
+    })
 }
 
 /// Each node's world matrix within [`MAX_WORLD`]: every script value is bounded, but a
@@ -292,7 +272,9 @@ fn world_rotation(nodes: &[Node], id: NodeId, time: f64) -> DQuat {
     rotation.normalize()
 }
 
-fn world_matrices(nodes: &[Node], time: f64) -> Vec<DMat4> {
+/// World matrix of every node at `time`: parent world * local. Parent links never form
+/// a cycle (the script layer refuses those).
+pub fn world_matrices(nodes: &[Node], time: f64) -> Vec<DMat4> {
     let mut world: Vec<Option<DMat4>> = vec![None; nodes.len()];
     for id in 0..nodes.len() {
         world_of(nodes, id, time, &mut world);

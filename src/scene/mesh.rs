@@ -6,6 +6,7 @@ use std::path::Path;
 use glam::DVec3;
 
 use super::material::Material;
+use super::quadric::Quadric;
 
 /// An indexed triangle mesh in object space. Normals are unit length or zero (a zero normal
 /// makes the renderers fall back to the face normal, docs/shading-notes.md, "Geometry").
@@ -23,7 +24,7 @@ pub struct Mesh {
     /// Set on an exact sphere's or cylinder's proxy: the box the rasterizer draws, whose
     /// fragments ray-cast this quadric (docs/shading-notes.md, "Exact spheres and
     /// cylinders"). The triangles are then the box's, not the surface's.
-    pub quadric: Option<super::quadric::Quadric>,
+    pub quadric: Option<Quadric>,
 }
 
 impl Mesh {
@@ -159,6 +160,31 @@ impl Mesh {
             }
         }
         m
+    }
+
+    /// The proxy the rasterizer draws for an exact quadric: the box around it (so every pixel the
+    /// quadric covers is covered by the box), marked with the quadric it stands for.
+    pub fn proxy(quadric: Quadric) -> Mesh {
+        let h = quadric.half_extent();
+        let mut m = Self::cube(2.0);
+        for p in &mut m.positions {
+            *p = [p[0] * h.x as f32, p[1] * h.y as f32, p[2] * h.z as f32];
+        }
+        m.name = match quadric {
+            Quadric::Sphere { .. } => "exact sphere".into(),
+            Quadric::Cylinder { .. } => "exact cylinder".into(),
+        };
+        m.quadric = Some(quadric);
+        m
+    }
+
+    /// The faceted mesh of an exact quadric's surface at the default tessellation (what `paint`
+    /// colours: it needs vertices).
+    pub fn faceted(quadric: Quadric) -> Mesh {
+        match quadric {
+            Quadric::Sphere { radius } => Self::sphere(radius, 32, 16),
+            Quadric::Cylinder { radius, height } => Self::cylinder(radius, height, 32),
+        }
     }
 }
 
@@ -431,6 +457,8 @@ fn obj_error_message(e: &tobj::LoadError) -> String {
 
 #[cfg(test)]
 mod tests {
+    use glam::DVec2;
+
     use super::*;
 
     /// Every triangle's winding agrees with its vertex normals (counter-clockwise seen
@@ -542,5 +570,49 @@ mod tests {
         assert_outward_winding(&Mesh::cube(1.0));
         assert_outward_winding(&Mesh::cylinder(0.5, 2.0, 12));
         assert_eq!(Mesh::cube(1.0).triangle_count(), 12);
+    }
+
+    #[test]
+    fn the_sphere_uv_is_that_of_the_mesh_vertices() {
+        let m = Mesh::sphere(1.0, 8, 4);
+        for (p, uv) in m.positions.iter().zip(&m.uvs) {
+            let n = DVec3::from(p.map(f64::from)).normalize();
+            // Off the poles and the seam (u = 0 and u = 1 are the same point).
+            if n.y.abs() > 0.99 || uv[0] == 1.0 {
+                continue;
+            }
+            let got = crate::scene::quadric::sphere_uv(n);
+            assert!((got.x - uv[0] as f64).abs() < 1e-6, "{n} {got} {uv:?}");
+            assert!((got.y - uv[1] as f64).abs() < 1e-6, "{n} {got} {uv:?}");
+        }
+    }
+
+    #[test]
+    fn the_cylinder_uv_is_that_of_the_mesh_vertices() {
+        let c = Quadric::Cylinder { radius: 0.5, height: 2.0 };
+        // Off the seam, where u = 1 is u = 0.
+        let m = Mesh::cylinder(0.5, 2.0, 8);
+        for ((p, n), uv) in m.positions.iter().zip(&m.normals).zip(&m.uvs) {
+            let (p, n) = (DVec3::from(p.map(f64::from)), DVec3::from(n.map(f64::from)));
+            if uv[0] == 1.0 {
+                continue;
+            }
+            let got = c.uv_at(p, n);
+            assert!((got - DVec2::new(uv[0] as f64, uv[1] as f64)).length() < 1e-6, "{p} {got}");
+        }
+    }
+
+    #[test]
+    fn the_proxy_box_holds_the_surface() {
+        for q in [Quadric::Sphere { radius: 0.7 }, Quadric::Cylinder { radius: 0.3, height: 2.0 }] {
+            let proxy = Mesh::proxy(q);
+            let h = q.half_extent();
+            let max = proxy
+                .positions
+                .iter()
+                .fold(DVec3::ZERO, |m, p| m.max(DVec3::from(p.map(f64::from)).abs()));
+            assert!(max.abs_diff_eq(h, 1e-6), "{max} {h}");
+            assert_eq!(proxy.quadric, Some(q));
+        }
     }
 }

@@ -6,6 +6,7 @@ pub mod keys;
 pub mod light;
 pub mod material;
 pub mod mesh;
+pub mod node;
 pub mod quadric;
 pub mod texture;
 pub mod transform;
@@ -20,6 +21,7 @@ pub use keys::{Animated, Interpolation, Track};
 pub use light::{Light, LightParams, LightType, ShadowFilter, ShadowSettings};
 pub use material::{Material, Shading};
 pub use mesh::Mesh;
+pub use node::{Camera, MaterialId, MeshId, Node, NodeId, NodeKind};
 pub use quadric::Quadric;
 pub use texture::{Texture, Wrap};
 pub use transform::Transform;
@@ -64,35 +66,6 @@ impl Default for Settings {
     }
 }
 
-pub type NodeId = usize;
-pub type MeshId = usize;
-pub type MaterialId = usize;
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct Camera {
-    /// Vertical field of view, degrees.
-    pub fov: Animated<f64>,
-    pub near: f64,
-    pub far: f64,
-    /// A world-space point to look at; when set it decides the camera's orientation.
-    pub target: Option<Animated<DVec3>>,
-    pub up: DVec3,
-}
-
-impl Default for Camera {
-    fn default() -> Self {
-        Self { fov: Animated::new(45.0), near: 0.1, far: 100.0, target: None, up: DVec3::Y }
-    }
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub enum NodeKind {
-    Group,
-    Object { mesh: MeshId, material: MaterialId },
-    Light(Light),
-    Camera(Camera),
-}
-
 /// The frame rates a script may set: from one frame in 1000 s to 1000 frames a second.
 pub const FPS: Decimal = Decimal::new(0.001, 1000.0);
 /// The durations a script may set, in seconds (the frame cap bounds them further).
@@ -103,9 +76,7 @@ pub const SIZE: Decimal = Decimal::new(1e-6, 1e6);
 /// The largest magnitude of a coordinate a script may give (positions, targets,
 /// directions, scales, each component).
 pub const MAX_COORDINATE: f64 = 1e9;
-/// The largest magnitude of an element of a node's world matrix, where parent scales and
-/// offsets multiply: it keeps every distance, and its square, finite in 32-bit floats.
-pub const MAX_WORLD: f64 = 1e12;
+
 /// The camera's clip planes.
 pub const CLIP: Decimal = Decimal::new(1e-6, MAX_COORDINATE);
 /// Each attenuation term, kc, kl and kq.
@@ -119,39 +90,6 @@ pub fn frames_to_reach(time: f64, fps: f64, rounded: bool) -> Option<u32> {
     let frames = frames.max(1.0);
     // NaN fails the comparison and gives None too.
     (frames <= MAX_FRAMES as f64).then_some(frames as u32)
-}
-
-/// A node of the hierarchy: every object, group, light and the camera is one.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Node {
-    /// What made it, for messages: "sphere", "spot_light", ...
-    pub name: String,
-    /// Where the script made it.
-    pub loc: SourceLoc,
-    pub parent: Option<NodeId>,
-    pub transform: Transform,
-    pub kind: NodeKind,
-    /// `shadows: false` on an object or group: neither it nor anything under it casts a
-    /// shadow (it still receives them).
-    pub casts_shadows: bool,
-}
-
-impl Node {
-    /// The earliest and the latest key time over all the node's keyed properties.
-    pub fn key_span(&self) -> Option<(f64, f64)> {
-        let t = &self.transform;
-        let mut spans =
-            vec![t.position.track.span(), t.scale.track.span(), t.rotation.track.span()];
-        match &self.kind {
-            NodeKind::Light(l) => spans.extend(l.key_spans()),
-            NodeKind::Camera(c) => {
-                spans.push(c.fov.track.span());
-                spans.extend(c.target.as_ref().map(|target| target.track.span()));
-            }
-            NodeKind::Group | NodeKind::Object { .. } => {}
-        }
-        spans.into_iter().flatten().reduce(|a, b| (a.0.min(b.0), a.1.max(b.1)))
-    }
 }
 
 /// A scene as a script built it.
@@ -273,10 +211,7 @@ impl Scene {
     pub fn is_animated(&self) -> bool {
         self.update.is_some()
             || self.shaders.iter().any(|s| s.reads_time())
-            || self
-                .nodes
-                .iter()
-                .any(|n| n.transform.is_animated() || node_kind_is_animated(&n.kind))
+            || self.nodes.iter().any(|n| n.transform.is_animated() || n.kind.is_animated())
     }
 
     /// The time of the last key anywhere in the scene (0 without keys, or when every key
@@ -339,7 +274,7 @@ impl Scene {
                 Curved::Sphere { radius, .. } => Quadric::Sphere { radius },
                 Curved::Cylinder { radius, height, .. } => Quadric::Cylinder { radius, height },
             };
-            self.meshes[*id] = Arc::new(quadric.proxy());
+            self.meshes[*id] = Arc::new(Mesh::proxy(quadric));
         }
     }
 
@@ -405,19 +340,40 @@ impl Scene {
         Ok(true)
     }
 
+    /// Evaluates the scene at frame `index` (time `index / fps`): camera, objects and
+    /// lights in world space (`frame.rs`). With an `update` function, the nodes it gives
+    /// for the frame are evaluated instead of the script's.
+    pub fn frame(&self, index: u32) -> crate::Result<FrameState> {
+        let time = self.frame_time(index);
+        let updated;
+        let nodes = match &self.update {
+            Some(update) => {
+                updated = update.nodes_at(index, time)?;
+                &updated
+            }
+            None => &self.nodes,
+        };
+        let (camera, objects, lights) = frame::evaluate(nodes, self.camera, time)?;
+        Ok(FrameState {
+            index,
+            time,
+            camera,
+            objects,
+            lights,
+            ambient: self.settings.ambient,
+            background: self.settings.background,
+            time_matters: self.shaders.iter().any(|s| s.reads_time()),
+        })
+    }
+
+    /// World matrix of every node at `time` (the script's nodes).
+    pub fn world_matrices(&self, time: f64) -> Vec<glam::DMat4> {
+        frame::world_matrices(&self.nodes, time)
+    }
+
     /// The time of frame `index`, in seconds: `index / fps`.
     pub fn frame_time(&self, index: u32) -> f64 {
         index as f64 / self.settings.fps
-    }
-}
-
-fn node_kind_is_animated(kind: &NodeKind) -> bool {
-    match kind {
-        NodeKind::Light(l) => l.is_animated(),
-        NodeKind::Camera(c) => {
-            c.fov.is_animated() || c.target.as_ref().is_some_and(|t| t.is_animated())
-        }
-        _ => false,
     }
 }
 

@@ -7,8 +7,6 @@ use std::f64::consts::PI;
 
 use glam::{DVec2, DVec3};
 
-use super::mesh::Mesh;
-
 /// A quadric in its object's own coordinates, centred on the origin.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Quadric {
@@ -37,31 +35,6 @@ impl Quadric {
         match *self {
             Quadric::Sphere { radius } => DVec3::splat(radius),
             Quadric::Cylinder { radius, height } => DVec3::new(radius, height / 2.0, radius),
-        }
-    }
-
-    /// The proxy the rasterizer draws: the box around the quadric (so every pixel the
-    /// quadric covers is covered by the box), marked with the quadric it stands for.
-    pub fn proxy(&self) -> Mesh {
-        let h = self.half_extent();
-        let mut m = Mesh::cube(2.0);
-        for p in &mut m.positions {
-            *p = [p[0] * h.x as f32, p[1] * h.y as f32, p[2] * h.z as f32];
-        }
-        m.name = match self {
-            Quadric::Sphere { .. } => "exact sphere".into(),
-            Quadric::Cylinder { .. } => "exact cylinder".into(),
-        };
-        m.quadric = Some(*self);
-        m
-    }
-
-    /// The faceted mesh of the same surface at the default tessellation (what `paint`
-    /// colours: it needs vertices).
-    pub fn faceted(&self) -> Mesh {
-        match *self {
-            Quadric::Sphere { radius } => Mesh::sphere(radius, 32, 16),
-            Quadric::Cylinder { radius, height } => Mesh::cylinder(radius, height, 32),
         }
     }
 
@@ -206,21 +179,6 @@ mod tests {
     }
 
     #[test]
-    fn the_sphere_uv_is_that_of_the_mesh_vertices() {
-        let m = Mesh::sphere(1.0, 8, 4);
-        for (p, uv) in m.positions.iter().zip(&m.uvs) {
-            let n = DVec3::from(p.map(f64::from)).normalize();
-            // Off the poles and the seam (u = 0 and u = 1 are the same point).
-            if n.y.abs() > 0.99 || uv[0] == 1.0 {
-                continue;
-            }
-            let got = sphere_uv(n);
-            assert!((got.x - uv[0] as f64).abs() < 1e-6, "{n} {got} {uv:?}");
-            assert!((got.y - uv[1] as f64).abs() < 1e-6, "{n} {got} {uv:?}");
-        }
-    }
-
-    #[test]
     fn a_cylinder_is_hit_on_its_side_and_on_its_caps() {
         let c = Quadric::Cylinder { radius: 1.0, height: 2.0 };
         // Edge-on through the middle: the side twice.
@@ -258,29 +216,5 @@ mod tests {
         assert!(close(c.uv_at(DVec3::new(0.25, 1.0, 0.0), DVec3::Y), (0.75, 0.5)));
         assert!(close(c.uv_at(DVec3::new(0.0, -1.0, 0.25), DVec3::NEG_Y), (0.5, 0.75)));
         assert!(close(c.uv_at(DVec3::new(0.0, 1.0, 0.25), DVec3::Y), (0.5, 0.25)));
-        // And the cylinder mesh's vertices (off the seam, where u = 1 is u = 0).
-        let m = Mesh::cylinder(0.5, 2.0, 8);
-        for ((p, n), uv) in m.positions.iter().zip(&m.normals).zip(&m.uvs) {
-            let (p, n) = (DVec3::from(p.map(f64::from)), DVec3::from(n.map(f64::from)));
-            if uv[0] == 1.0 {
-                continue;
-            }
-            let got = c.uv_at(p, n);
-            assert!((got - DVec2::new(uv[0] as f64, uv[1] as f64)).length() < 1e-6, "{p} {got}");
-        }
-    }
-
-    #[test]
-    fn the_proxy_box_holds_the_surface() {
-        for q in [Quadric::Sphere { radius: 0.7 }, Quadric::Cylinder { radius: 0.3, height: 2.0 }] {
-            let proxy = q.proxy();
-            let h = q.half_extent();
-            let max = proxy
-                .positions
-                .iter()
-                .fold(DVec3::ZERO, |m, p| m.max(DVec3::from(p.map(f64::from)).abs()));
-            assert!(max.abs_diff_eq(h, 1e-6), "{max} {h}");
-            assert_eq!(proxy.quadric, Some(q));
-        }
     }
 }

@@ -2,9 +2,9 @@
 
 use rhai::{Dynamic, Engine, NativeCallContext};
 
-use super::options::{number_arg, runtime_error, Fallible};
+use super::builder::{NodeHandle, Shared};
 use super::properties;
-use super::{NodeHandle, Shared};
+use super::values::{number_arg, runtime_error, Fallible};
 use crate::scene::keys::Interpolation;
 
 pub fn register(engine: &mut Engine, builder: &Shared) {

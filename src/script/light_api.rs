@@ -3,10 +3,11 @@
 use glam::DVec3;
 use rhai::{Engine, Map, NativeCallContext, Position};
 
-use super::options::{Fallible, Options};
+use super::builder::{Builder, NodeHandle, Shared};
+use super::options::Options;
 use super::properties::{SHADOW, TRANSFORM};
 use super::scene_api::apply_remaining;
-use super::{Builder, NodeHandle, Shared};
+use super::values::Fallible;
 use crate::scene::keys::Animated;
 use crate::scene::transform::quat_from_direction;
 use crate::scene::{Light, LightParams, NodeKind};

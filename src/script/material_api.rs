@@ -2,10 +2,9 @@
 
 use rhai::{Dynamic, Engine, Map, NativeCallContext, Position};
 
-use super::options::{
-    in_range, runtime_error, value_to_color, value_to_number, Fallible, Options, MAX_SHININESS,
-};
-use super::{Builder, MaterialHandle, Shared};
+use super::builder::{Builder, MaterialHandle, Shared};
+use super::options::{in_range, value_to_color, value_to_number, Options, MAX_SHININESS};
+use super::values::{runtime_error, Fallible};
 use crate::numbers::Decimal;
 use crate::scene::material::TextureId;
 use crate::scene::{Material, MaterialShader, Shading, Wrap};

@@ -2,9 +2,9 @@
 //! value must pass. Errors name the function, the key and what to change.
 
 use glam::DVec3;
-use rhai::{Dynamic, EvalAltResult, Map, NativeCallContext, Position};
+use rhai::{Dynamic, EvalAltResult, Map, Position};
 
-use super::values::{Rgb, Vec3};
+use super::values::{as_number, describe, runtime_error, Fallible, Rgb, Vec3};
 use crate::numbers::{Decimal, Whole};
 use crate::scene::MAX_COORDINATE;
 
@@ -13,41 +13,6 @@ use crate::scene::MAX_COORDINATE;
 pub const MAX_COLOR: f64 = 1e6;
 /// Largest accepted specular exponent.
 pub const MAX_SHININESS: f64 = 1e6;
-
-pub fn runtime_error(pos: Position, message: impl Into<String>) -> Box<EvalAltResult> {
-    EvalAltResult::ErrorRuntime(Dynamic::from(message.into()), pos).into()
-}
-
-pub type Fallible<T> = Result<T, Box<EvalAltResult>>;
-
-/// A number argument: a Rhai integer or float.
-pub fn number_arg(ctx: &NativeCallContext, what: &str, value: &Dynamic) -> Fallible<f64> {
-    as_number(value).ok_or_else(|| {
-        runtime_error(
-            ctx.call_position(),
-            format!("{what}: expected a number, found {}", describe(value)),
-        )
-    })
-}
-
-pub fn as_number(value: &Dynamic) -> Option<f64> {
-    value.as_float().ok().or_else(|| value.as_int().ok().map(|i| i as f64))
-}
-
-/// The type of a value in words, for messages.
-pub fn describe(value: &Dynamic) -> String {
-    if value.is::<Vec3>() {
-        "a vec3".into()
-    } else if value.is::<Rgb>() {
-        "an rgb colour".into()
-    } else if value.is_string() {
-        format!("the string {value:?}")
-    } else if value.is_unit() {
-        "nothing (unit)".into()
-    } else {
-        format!("a value of type {}", value.type_name())
-    }
-}
 
 /// The edit distance between two short strings (for "did you mean").
 fn distance(a: &str, b: &str) -> usize {

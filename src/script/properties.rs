@@ -4,11 +4,9 @@
 use glam::{DQuat, DVec3};
 use rhai::{Dynamic, Engine, NativeCallContext};
 
-use super::options::{
-    describe, in_range, runtime_error, value_to_color, value_to_number, value_to_scale,
-    value_to_vec3, Fallible,
-};
-use super::{Builder, MaterialHandle, NodeHandle, Shared};
+use super::builder::{Builder, MaterialHandle, NodeHandle, Shared};
+use super::options::{in_range, value_to_color, value_to_number, value_to_scale, value_to_vec3};
+use super::values::{describe, runtime_error, Fallible};
 use crate::numbers::{Decimal, MAX_FRAMES};
 use crate::scene::keys::{Animated, Interpolation};
 use crate::scene::transform::{

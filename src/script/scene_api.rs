@@ -6,10 +6,11 @@ use std::sync::Arc;
 use glam::DVec3;
 use rhai::{Dynamic, Engine, FnPtr, Map, NativeCallContext, Position};
 
-use super::options::{runtime_error, value_to_color, Fallible, Options};
+use super::builder::{Builder, MaterialHandle, NodeHandle, Shared};
+use super::options::{value_to_color, Options};
 use super::properties::{self, TRANSFORM};
 use super::values::Vec3;
-use super::{Builder, MaterialHandle, NodeHandle, Shared};
+use super::values::{runtime_error, Fallible};
 use crate::image::Encoding;
 use crate::numbers::{MAX_FRAMES, MAX_IMAGE_SIDE};
 use crate::scene::mesh::{load_obj, Mesh};
@@ -295,7 +296,7 @@ fn paint(ctx: &NativeCallContext, b: &Shared, id: NodeId, f: &FnPtr) -> Fallible
         match &b.scene.nodes[id].kind {
             // An exact surface has no vertices: painted, it becomes its faceted mesh.
             NodeKind::Object { mesh, .. } => match b.scene.meshes[*mesh].quadric {
-                Some(q) => Arc::new(q.faceted()),
+                Some(q) => Arc::new(Mesh::faceted(q)),
                 None => b.scene.meshes[*mesh].clone(),
             },
             _ => return Err(error(format!("{} has no vertices to paint", b.describe(id)))),
@@ -407,7 +408,7 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
                 o,
                 format!("exact sphere:{radius}"),
                 None,
-                || quadric.proxy(),
+                || Mesh::proxy(quadric),
             );
         }
         let segments = o.count("segments", 3, MAX_TESSELLATION)?.unwrap_or(32);
@@ -428,7 +429,7 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
         if exact(&mut o, &["segments"])? {
             let quadric = Quadric::Cylinder { radius, height };
             let key = format!("exact cylinder:{radius}:{height}");
-            return primitive(&mut b.borrow_mut(), o, key, None, || quadric.proxy());
+            return primitive(&mut b.borrow_mut(), o, key, None, || Mesh::proxy(quadric));
         }
         let segments = o.count("segments", 3, MAX_TESSELLATION)?.unwrap_or(32);
         let key = format!("cylinder:{radius}:{height}:{segments}");

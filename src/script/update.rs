@@ -16,7 +16,8 @@ use std::time::Instant;
 
 use rhai::{CallFnOptions, Dynamic, Engine};
 
-use super::{locate, run_script, runtime_message, LoadedScene, Ran, ScriptLimits};
+use super::limits::ScriptLimits;
+use super::run::{locate, run_script, runtime_message, LoadedScene, Ran};
 use crate::error::panic_text;
 use crate::scene::{FrameUpdate, Node};
 use crate::{Error, Result};

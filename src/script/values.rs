@@ -1,9 +1,43 @@
-//! `vec3` and `rgb`: the script's vector and colour types, with their operators.
+//! The script's values: `vec3` and `rgb` with their operators, numbers, and how a value is
+//! named in messages.
 
 use glam::DVec3;
-use rhai::{Dynamic, Engine, EvalAltResult, NativeCallContext, FLOAT, INT};
+use rhai::{Dynamic, Engine, EvalAltResult, NativeCallContext, Position, FLOAT, INT};
 
-use super::options::{number_arg, runtime_error};
+pub fn runtime_error(pos: Position, message: impl Into<String>) -> Box<EvalAltResult> {
+    EvalAltResult::ErrorRuntime(Dynamic::from(message.into()), pos).into()
+}
+
+pub type Fallible<T> = Result<T, Box<EvalAltResult>>;
+
+/// A number argument: a Rhai integer or float.
+pub fn number_arg(ctx: &NativeCallContext, what: &str, value: &Dynamic) -> Fallible<f64> {
+    as_number(value).ok_or_else(|| {
+        runtime_error(
+            ctx.call_position(),
+            format!("{what}: expected a number, found {}", describe(value)),
+        )
+    })
+}
+
+pub fn as_number(value: &Dynamic) -> Option<f64> {
+    value.as_float().ok().or_else(|| value.as_int().ok().map(|i| i as f64))
+}
+
+/// The type of a value in words, for messages.
+pub fn describe(value: &Dynamic) -> String {
+    if value.is::<Vec3>() {
+        "a vec3".into()
+    } else if value.is::<Rgb>() {
+        "an rgb colour".into()
+    } else if value.is_string() {
+        format!("the string {value:?}")
+    } else if value.is_unit() {
+        "nothing (unit)".into()
+    } else {
+        format!("a value of type {}", value.type_name())
+    }
+}
 
 /// A script vector (positions, directions, Euler angles, attenuation terms).
 #[derive(Clone, Copy, Debug, PartialEq)]

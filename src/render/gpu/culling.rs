@@ -329,7 +329,7 @@ mod tests {
     #[test]
     fn a_screen_rect_holds_the_projected_box_and_is_the_screen_from_inside() {
         use crate::scene::quadric::Quadric;
-        let proxy = Quadric::Sphere { radius: 1.0 }.proxy();
+        let proxy = Mesh::proxy(Quadric::Sphere { radius: 1.0 });
         let view = camera_at_origin_looking_down_z();
         // A unit sphere 5 ahead: its box's nearest face (z = -4) spans x in -1/4..1/4.
         let ahead = view * DMat4::from_translation(DVec3::new(0.0, 0.0, -5.0));
@@ -485,7 +485,7 @@ mod tests {
             } else {
                 Quadric::Sphere { radius: 1.0 }
             };
-            let proxy = quadric.proxy();
+            let proxy = Mesh::proxy(quadric);
             // The camera looks down -Z from the origin; an orthographic one sees along
             // parallel rays, from +Z. A mirroring view flips x on screen.
             let projection = if orthographic {
@@ -526,7 +526,7 @@ mod tests {
         ) {
             use crate::scene::quadric::Quadric;
             let radius = 0.8;
-            let proxy = Quadric::Sphere { radius }.proxy();
+            let proxy = Mesh::proxy(Quadric::Sphere { radius });
             let to_clip = camera_at_origin_looking_down_z() * model;
             let corners = sphere_quad(&proxy, &to_clip, radius).expect("in front of the eye");
             let ndc = |p: DVec3| {
@@ -567,7 +567,7 @@ mod tests {
     #[test]
     fn no_sphere_quad_where_the_near_plane_cuts_the_box() {
         use crate::scene::quadric::Quadric;
-        let proxy = Quadric::Sphere { radius: 1.0 }.proxy();
+        let proxy = Mesh::proxy(Quadric::Sphere { radius: 1.0 });
         let view = camera_at_origin_looking_down_z();
         let at = |z: f64| view * DMat4::from_translation(DVec3::new(0.0, 0.0, z));
         assert!(sphere_quad(&proxy, &at(0.0), 1.0).is_none(), "the eye at the centre");
@@ -578,7 +578,7 @@ mod tests {
     #[test]
     fn the_whole_proxy_is_drawn_from_inside_it_and_where_the_near_plane_cuts_it() {
         use crate::scene::quadric::Quadric;
-        let proxy = Quadric::Sphere { radius: 1.0 }.proxy();
+        let proxy = Mesh::proxy(Quadric::Sphere { radius: 1.0 });
         let all: Vec<Range<u32>> = std::iter::once(0..36).collect();
         let view = camera_at_origin_looking_down_z();
         let at = |z: f64| DMat4::from_translation(DVec3::new(0.0, 0.0, z));
