@@ -3,6 +3,7 @@
 they name, depend on each other. Exit status 1 when there is one.
 
     python3 tools/import_cycles.py [--graph] [SRC_DIR]     (default: src)
+    python3 tools/import_cycles.py --self-test             (the checks on known answers)
 
 An edge goes from a file to the file that defines what one of its paths names: a `use`
 item, or a path written in the code (`crate::scene::Scene`, `super::encode`,
@@ -12,8 +13,9 @@ a facade (`render/mod.rs`) is not itself a cycle. `mod x;` declares a child and 
 an edge. Paths into other crates (std, wgpu) are not followed. Inline modules
 (`mod tests { .. }`) count as their file. `--graph` prints every edge.
 
-It reads paths, not types: a method called on a value of another file's type is not seen,
-which is why an `impl` of one type is kept in one file (docs/architecture.md).
+It reads paths, not types: a method called on a value of another file's type is not seen.
+So it also lists every inherent `impl` of a type outside the file that defines it: a type
+is implemented in one file, and a call to its methods is an edge to that file.
 """
 import os
 import re
@@ -87,6 +89,7 @@ class Module:
         self.globs = []  # (segments as written, line)
         self.refs = []  # (segments as written, line)
         self.children = set()
+        self.impls = []  # (type name as written, line) of inherent impls
 
 
 def use_items(tree):
@@ -182,6 +185,10 @@ def parse(file, path, modules):
                 module.imports[alias or segs[-1]] = (segs, line_of(m.start()))
     for m in DEFINITION.finditer(text):
         module_at(m.start()).defs.add(m.group(1) or m.group(2))
+    for m in re.finditer(r"\bimpl\b(?:\s*<[^{;]*?>)?\s+([A-Za-z_][A-Za-z0-9_:]*)[^{;]*\{", text):
+        if re.search(r"\bfor\b", m.group(0)):
+            continue
+        module_at(m.start()).impls.append((m.group(1).split("::"), line_of(m.start())))
     for m in PATH.finditer(text):
         if any(s <= m.start() < e for s, e in uses):
             continue
@@ -265,6 +272,30 @@ def graph(src):
     return edges
 
 
+def split_impls(src):
+    """Inherent `impl` blocks in a file other than the one that defines their type."""
+    modules = {}
+    for directory, _, files in os.walk(src):
+        for name in sorted(files):
+            if not name.endswith(".rs") or (directory == src and name == "main.rs"):
+                continue
+            file = os.path.join(directory, name)
+            rel = os.path.relpath(file, src)[:-3].split(os.sep)
+            if rel[-1] in ("mod", "lib"):
+                rel = rel[:-1]
+            parse(file, rel, modules)
+    found = []
+    for module in modules.values():
+        for segs, line in module.impls:
+            if len(segs) == 1 and segs[0] in module.defs:
+                continue
+            target = absolute(module, segs, modules) if segs[0] in module.imports or segs[0] in KEYWORDS else None
+            owner = resolve(target, modules) if target else None
+            if owner is not None and owner.file != module.file:
+                found.append(f"{module.file}:{line}: impl {'::'.join(segs)} (defined in {owner.file})")
+    return found
+
+
 def cycles(edges):
     """Strongly connected components of more than one file (Tarjan)."""
     index, low, stack, on, out = {}, {}, [], set(), []
@@ -299,8 +330,56 @@ def cycles(edges):
     return out
 
 
+SELF_TEST = {
+    # A facade re-exporting its children, whose children use each other one way: clean.
+    "clean": {
+        "lib.rs": "mod a;\npub mod b;\n",
+        "a/mod.rs": "mod x;\nmod y;\npub use x::X;\npub use y::Y;\n",
+        "a/x.rs": "pub struct X;\nimpl X { fn f() {} }\n",
+        "a/y.rs": "use super::X;\npub struct Y(X);\n",
+        "b.rs": "use crate::a::Y;\nfn g(_: Y) { let _ = std::mem::size_of::<u8>(); }\n",
+    },
+    # Two files naming each other: one by `use`, one by a path in the code.
+    "cycle": {
+        "lib.rs": "mod a;\nmod b;\n",
+        "a.rs": "use crate::b::B;\npub struct A(B);\n",
+        "b.rs": "pub struct B;\nfn f() -> usize { std::mem::size_of::<crate::a::A>() }\n",
+    },
+    # A child that names its parent's own item, while the parent uses the child.
+    "parent": {
+        "lib.rs": "mod p;\n",
+        "p/mod.rs": "mod c;\npub struct P;\nfn f() { c::g() }\n",
+        "p/c.rs": "pub fn g() { let _ = super::P; }\n",
+    },
+    # A type implemented in a second file.
+    "split": {
+        "lib.rs": "mod t;\nmod u;\n",
+        "t.rs": "pub struct T;\n",
+        "u.rs": "use crate::t::T;\nimpl T { fn f(&self) {} }\n",
+    },
+}
+
+
+def self_test():
+    """Runs the checks on small trees of known answers; exit 1 if one is wrong."""
+    import tempfile
+    wrong = []
+    for name, files in SELF_TEST.items():
+        with tempfile.TemporaryDirectory() as root:
+            for rel, text in files.items():
+                os.makedirs(os.path.dirname(os.path.join(root, rel)) or root, exist_ok=True)
+                open(os.path.join(root, rel), "w").write(text)
+            found = len(cycles(graph(root))) + len(split_impls(root))
+        if (found > 0) != (name != "clean"):
+            wrong.append(f"{name}: {found} finding(s)")
+    print("self-test: " + ("; ".join(wrong) if wrong else "every known answer found"))
+    return 1 if wrong else 0
+
+
 def main():
     args = sys.argv[1:]
+    if args == ["--self-test"]:
+        return self_test()
     show = "--graph" in args
     args = [a for a in args if a != "--graph"]
     src = args[0] if args else "src"
@@ -318,7 +397,10 @@ def main():
                     print(f"  {a}:{line} uses {what} from {b}")
     if not found:
         print(f"no import cycle between the files of {src}")
-    return 1 if found else 0
+    split = split_impls(src)
+    for line in split:
+        print("a type implemented outside its own file: " + line)
+    return 1 if found or split else 0
 
 
 if __name__ == "__main__":
