@@ -50,7 +50,7 @@ struct Case {
 /// footlight's whole render job; returns seconds.
 fn footlight(case: &Case, skips: Skips, out: &Path) -> f64 {
     let mut job = RenderJob::new(&case.script, out);
-    job.frames = Some(0..case.frames);
+    job.frames = footlight::frames::FrameSet::Range(0..case.frames);
     job.width = Some(case.width);
     job.height = Some(case.height);
     job.backend = BackendChoice::Vulkan;

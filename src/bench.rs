@@ -18,6 +18,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use crate::frames::FrameSet;
 use crate::image::Encoding;
 use crate::image::ImageF32;
 use crate::render::ReferenceRenderer;
@@ -217,12 +218,6 @@ pub fn mark_pareto(points: &mut [Point]) {
     }
 }
 
-fn frame_indices(scene: &Scene, frames: u32) -> Vec<u32> {
-    let count = scene.frame_count();
-    let n = frames.clamp(1, count);
-    (0..n).map(|k| k * count / n).collect()
-}
-
 /// Runs the sweep; returns every point, Pareto front marked.
 pub fn run(job: &BenchJob) -> Result<Vec<Point>> {
     let ctx = GpuContext::new(job.backend)?;
@@ -235,7 +230,7 @@ pub fn run(job: &BenchJob) -> Result<Vec<Point>> {
         scene.settings.width = job.width;
         scene.settings.height = job.height;
         let name = path.file_stem().map_or("scene".into(), |s| s.to_string_lossy().into_owned());
-        let indices = frame_indices(&scene, job.frames);
+        let indices = FrameSet::Spread(job.frames).indices(scene.frame_count());
         let encoding = Encoding::Srgb;
 
         let started = Instant::now();

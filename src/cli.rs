@@ -7,6 +7,7 @@ use std::time::Duration;
 use clap::{Args, Parser, Subcommand};
 
 use crate::accuracy::Tolerances;
+use crate::frames::{FrameSet, Shard};
 use crate::image::Encoding;
 use crate::numbers::{self, Decimal, Whole, MAX_IMAGE_SIDE};
 use crate::output::{Compression, Format};
@@ -103,10 +104,13 @@ pub struct SceneArgs {
 }
 
 impl SceneArgs {
-    /// The frames asked for by `--frames` or `--frame`; `None`: all of them.
-    pub fn frame_range(&self) -> Option<Range<u32>> {
+    /// The frames asked for by `--frames` or `--frame`, else all of them.
+    pub fn frame_set(&self) -> FrameSet {
         // `--frame` is below MAX_FRAMES, so `n + 1` cannot overflow.
-        self.frames.clone().or(self.frame.map(|n| n..n + 1))
+        match self.frames.clone().or(self.frame.map(|n| n..n + 1)) {
+            Some(range) => FrameSet::Range(range),
+            None => FrameSet::All,
+        }
     }
 }
 
@@ -117,7 +121,7 @@ pub struct RenderArgs {
     /// Render only the frames whose index is I mod N (N from 1 to 10000000, 0 <= I < N),
     /// to split an animation across machines; frames are identical however they are split.
     #[arg(long, value_name = "I/N", value_parser = numbers::shard)]
-    pub shard: Option<(u32, u32)>,
+    pub shard: Option<Shard>,
     #[command(flatten)]
     pub backend: BackendArgs,
     /// File format: 8-bit PNG, 16-bit PNG, or linear float EXR.
@@ -456,10 +460,10 @@ pub struct CheckArgs {
     /// Write the goldens from the current output (only those that changed).
     #[arg(long)]
     pub update: bool,
-    /// Check only every N-th (scene, frame) pair, starting at the I-th (N from 1 to
-    /// 10000000, 0 <= I < N).
+    /// Check only the frames numbered I mod N, numbering every scene's frames in order, one
+    /// scene after another (N from 1 to 10000000, 0 <= I < N).
     #[arg(long, value_name = "I/N", value_parser = numbers::shard)]
-    pub shard: Option<(u32, u32)>,
+    pub shard: Option<Shard>,
     /// Per-pixel tolerance: the largest channel difference, in 8-bit code values from 0 to
     /// 255, that still counts as equal (a scene's `// check: tolerance=N` overrides it).
     #[arg(long, value_name = "CODES", default_value_t = 1, value_parser = crate::check::TOLERANCE.parser::<u8>())]

@@ -6,6 +6,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use crate::frames::FrameSet;
 use crate::job::{render, RenderJob};
 use crate::output::FrameRecord;
 use crate::render::BackendChoice;
@@ -131,7 +132,7 @@ fn render_entry(
     render_job.compression = crate::output::Compression::Best;
     let step = sheet_step(frame_count);
     if let Some(step) = step {
-        render_job.shard = Some((0, step));
+        render_job.frames = FrameSet::List((0..frame_count).step_by(step as usize).collect());
     }
     let report = render(&render_job)?;
     let mut frames = report.manifest.frames.clone();

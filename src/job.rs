@@ -3,12 +3,12 @@
 //! so `render`, `watch`, `check`, `gallery`, the tests and the benchmarks all run frames
 //! the same way; the command files only turn arguments into a [`RenderJob`].
 
-use std::ops::Range;
 use std::path::PathBuf;
 use std::time::Instant;
 
 use crate::accuracy::{against_reference, Figures, Tolerances};
-use crate::output::pass::{FramePass, Progress};
+use crate::frames::{render_indices, FrameSet, Shard};
+use crate::output::frame_loop::{FrameLoop, Progress};
 use crate::output::{Compression, Format, Manifest, SettingsRecord};
 use crate::render::FrameRenderer;
 use crate::render::ReferenceRenderer;
@@ -22,9 +22,10 @@ use crate::{Error, Result};
 pub struct RenderJob {
     pub script: PathBuf,
     pub out: PathBuf,
-    /// Frames asked for; `None`: every frame of the scene.
-    pub frames: Option<Range<u32>>,
-    pub shard: Option<(u32, u32)>,
+    /// The frames asked for.
+    pub frames: FrameSet,
+    /// This machine's share of them, when a render is split.
+    pub shard: Option<Shard>,
     pub width: Option<u32>,
     pub height: Option<u32>,
     /// Draw the light gizmos whatever the script says.
@@ -54,7 +55,7 @@ impl RenderJob {
         Self {
             script: script.into(),
             out: out.into(),
-            frames: None,
+            frames: FrameSet::All,
             shard: None,
             width: None,
             height: None,
@@ -111,29 +112,6 @@ pub struct RenderReport {
     pub verified: Vec<(u32, Figures)>,
 }
 
-/// The frame indices a job renders: the range asked for (or all the scene's frames), then
-/// the shard's share of them. Nothing to render is an error that says why: a render that
-/// writes no frame must not look like a success.
-pub fn frame_indices(scene: &Scene, job: &RenderJob) -> Result<Vec<u32>> {
-    let range = job.frames.clone().unwrap_or(0..scene.frame_count());
-    let indices: Vec<u32> = match job.shard {
-        Some((i, n)) => range.clone().filter(|f| f % n == i).collect(),
-        None => range.clone().collect(),
-    };
-    if indices.is_empty() {
-        let what = match &job.frames {
-            Some(r) => format!("frames {}..{}", r.start, r.end),
-            None => format!("the scene's {} frame(s), {}..{}", range.end, range.start, range.end),
-        };
-        let (i, n) = job.shard.unwrap_or((0, 1));
-        return Err(Error::User(format!(
-            "nothing to render: --shard {i}/{n} takes the frames whose index is {i} mod {n}, \
-             and none of {what} is; use fewer shards or more frames"
-        )));
-    }
-    Ok(indices)
-}
-
 /// Loads the script and renders the job's frames on the GPU.
 pub fn render(job: &RenderJob) -> Result<RenderReport> {
     let started = Instant::now();
@@ -143,7 +121,7 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
     }
     let mut scene = loaded.scene;
     job.override_settings(&mut scene);
-    let indices = frame_indices(&scene, job)?;
+    let indices = render_indices(&job.frames, job.shard, scene.frame_count())?;
     // Evaluate every frame first: a bad key shows before any GPU work or file is written.
     // The states are made again as the frames render, so memory does not grow with the
     // length of the animation.
@@ -181,7 +159,7 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
 
     let progress = Progress::new(job.quiet, indices.len());
     let mut verified = Vec::new();
-    let pass = FramePass {
+    let frames = FrameLoop {
         out: &job.out,
         format: job.format,
         compression: job.compression,
@@ -192,7 +170,7 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
         stop: &|| false,
     };
     let states = indices.iter().map(|&i| scene.frame(i));
-    let done = pass.run(&mut renderer, &scene, states, &progress, |state, image| {
+    let done = frames.run(&mut renderer, &scene, states, &progress, |state, image| {
         if job.verify.is_some() {
             let reference = ReferenceRenderer::render(&scene, state);
             let figures = against_reference(image, &reference, &scene, state);

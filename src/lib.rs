@@ -29,6 +29,9 @@ pub mod script;
 /// Plain data; `scene::frame` evaluates it at one time.
 pub mod scene;
 
+/// Which frames a job renders: the frames asked for, and a shard's share.
+pub mod frames;
+
 /// The wgpu pipeline, the f64 CPU reference, and the choice between them.
 pub mod render;
 

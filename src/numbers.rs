@@ -181,7 +181,7 @@ pub fn frame_range(text: &str) -> Result<Range<u32>, String> {
 }
 
 /// `I/N`: a shard index below a shard count from 1 to `MAX_FRAMES`.
-pub fn shard(text: &str) -> Result<(u32, u32), String> {
+pub fn shard(text: &str) -> Result<crate::frames::Shard, String> {
     let rule = format!("N is a whole number from 1 to {MAX_FRAMES} and I one from 0 to N - 1");
     let (i, n) = text
         .split_once('/')
@@ -192,7 +192,7 @@ pub fn shard(text: &str) -> Result<(u32, u32), String> {
     let i = Whole::new(0, n as u64 - 1)
         .parse(i)
         .map_err(|e| format!("the index of {text}: {e} ({rule})"))? as u32;
-    Ok((i, n))
+    Ok(crate::frames::Shard { index: i, count: n })
 }
 
 /// `IP:PORT`, a port from 0 to 65535.
@@ -252,7 +252,7 @@ mod tests {
 
     #[test]
     fn shards_need_an_index_below_the_count() {
-        assert_eq!(shard("1/3"), Ok((1, 3)));
+        assert_eq!(shard("1/3"), Ok(crate::frames::Shard { index: 1, count: 3 }));
         assert!(shard("3/3").unwrap_err().contains("from 0 to 2"));
         assert!(shard("0/0").unwrap_err().contains("from 1 to"));
         assert!(shard("-1/3").is_err());

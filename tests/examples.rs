@@ -27,7 +27,7 @@ fn renders(name: &str) {
     // Small and two frames: this checks that the script works, not how fast it renders.
     job.width = Some(160);
     job.height = Some(90);
-    job.frames = Some(0..2);
+    job.frames = footlight::frames::FrameSet::Range(0..2);
     let report = render(&job).unwrap_or_else(|e| panic!("{name}: {e}"));
     assert_eq!(report.manifest.frames.len(), 2);
     for frame in &report.manifest.frames {

@@ -157,7 +157,7 @@ fn a_render_draws_every_frame_of_a_shader_that_reads_the_time_and_copies_the_oth
         let out = project.path(&format!("out-{shader}"));
         let mut job = RenderJob::new(&script, &out);
         job.backend = common::test_backend();
-        job.frames = Some(0..2);
+        job.frames = footlight::frames::FrameSet::Range(0..2);
         let report = render(&job).unwrap();
         let bytes: Vec<Vec<u8>> = report
             .manifest

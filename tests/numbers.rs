@@ -107,11 +107,11 @@ fn convert(cli: Cli) {
     use footlight::cli::Command as C;
     match cli.command {
         C::Render(r) => {
-            let _ = (r.scene.frame_range(), r.limits.limits(), r.tolerances.tolerances());
+            let _ = (r.scene.frame_set(), r.limits.limits(), r.tolerances.tolerances());
             let _ = (r.skips.skips(), r.skips.copy_identical());
         }
         C::Watch(w) => {
-            let _ = (w.scene.frame_range(), w.limits.limits());
+            let _ = (w.scene.frame_set(), w.limits.limits());
         }
         C::Check(c) => {
             let _ = (c.limits.limits(), c.max_pixels.pixels(640 * 360));

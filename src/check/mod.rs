@@ -7,6 +7,7 @@ pub mod report;
 
 use std::path::{Path, PathBuf};
 
+use crate::frames::{FrameSet, Shard};
 use crate::numbers::{self, Decimal, Whole, MAX_IMAGE_SIDE};
 use crate::output::{encode_png, frame_file_name, write_atomic};
 use crate::render::FrameRenderer;
@@ -166,7 +167,7 @@ pub struct CheckJob {
     pub report: Option<PathBuf>,
     pub junit: Option<PathBuf>,
     pub update: bool,
-    pub shard: Option<(u32, u32)>,
+    pub shard: Option<Shard>,
     /// Command-line thresholds; a scene's header overrides them.
     pub thresholds: Thresholds,
     pub backend: BackendChoice,
@@ -314,7 +315,7 @@ pub fn scene_files(dir: &Path) -> Result<Vec<PathBuf>> {
 /// Runs the check; the results of every frame checked.
 pub fn run(job: &CheckJob) -> Result<Vec<FrameResult>> {
     let mut results = Vec::new();
-    let mut counter = 0u32;
+    let mut counter = 0u64;
     for script in scene_files(&job.scenes)? {
         let name = script.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
         let text = std::fs::read_to_string(&script).map_err(|e| Error::io(&script, e))?;
@@ -326,14 +327,18 @@ pub fn run(job: &CheckJob) -> Result<Vec<FrameResult>> {
             flip_p99: header.flip_p99.or(job.thresholds.flip_p99),
         };
         let scene = load_scene(&script, &job.limits)?.scene;
-        let frames = header.frames.clone().unwrap_or_else(|| (0..scene.frame_count()).collect());
-        // The shard's share of all (scene, frame) pairs, in order.
+        let frames = match &header.frames {
+            Some(list) => FrameSet::List(list.clone()),
+            None => FrameSet::All,
+        };
+        // The shard's share of the check's frames, numbered over every scene in order.
         let mine: Vec<u32> = frames
+            .indices(scene.frame_count())
             .into_iter()
             .filter(|_| {
-                let k = counter;
+                let number = counter;
                 counter += 1;
-                job.shard.is_none_or(|(i, n)| k % n == i)
+                job.shard.is_none_or(|s| s.takes(number))
             })
             .collect();
         if mine.is_empty() {
@@ -355,12 +360,11 @@ pub fn run(job: &CheckJob) -> Result<Vec<FrameResult>> {
     }
     if results.is_empty() {
         // Only a shard can leave nothing: every scene has at least one frame.
-        let (i, n) = job.shard.unwrap_or((0, 1));
-        return Err(Error::User(format!(
-            "nothing to check: --shard {i}/{n} takes every {n}th (scene, frame) pair from the \
-             {i}th, and {} has only {counter}; use fewer shards",
-            job.scenes.display()
-        )));
+        let what = format!("the {counter} frame(s) of the scenes in {}", job.scenes.display());
+        return Err(match job.shard {
+            Some(shard) => shard.left_nothing("check", &what),
+            None => Error::Internal(format!("{what}: no frame to check")),
+        });
     }
     Ok(results)
 }

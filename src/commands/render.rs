@@ -17,7 +17,7 @@ pub fn job_for_scene(scene: &SceneArgs) -> Result<RenderJob> {
     let script = script_or_demo(scene.script.as_ref())?;
     let out = scene.out.clone().unwrap_or_else(|| default_out_dir(&script));
     let mut job = RenderJob::new(script, out);
-    job.frames = scene.frame_range();
+    job.frames = scene.frame_set();
     job.width = scene.width;
     job.height = scene.height;
     job.show_lights = scene.show_lights;

@@ -1,6 +1,6 @@
 //! Writing frames: names, encoders, atomic writes, and the manifest.
 
-pub mod pass;
+pub mod frame_loop;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -28,9 +28,10 @@ use std::time::{Duration, Instant};
 use files::{FileWatcher, InputKind, Inputs, Looks, Message};
 use status::{LastGood, Stage, State, Status, StatusError};
 
-use crate::job::{frame_indices, RenderJob};
+use crate::frames::{render_indices, FrameSet};
+use crate::job::RenderJob;
 use crate::output::content_hash;
-use crate::output::pass::{FramePass, Progress};
+use crate::output::frame_loop::{FrameLoop, Progress};
 use crate::output::{AdapterRecord, FrameRecord, Manifest, SettingsRecord};
 use crate::render::FrameRenderer;
 use crate::render::ShaderSource;
@@ -661,7 +662,8 @@ impl Session<'_> {
             (Some(s), _) | (None, Some(s)) => s,
             (None, None) => unreachable!("the script runs when there is no scene"),
         };
-        let indices = frame_indices(scene, job).map_err(|e| (Stage::Script, e))?;
+        let indices = render_indices(&job.frames, job.shard, scene.frame_count())
+            .map_err(|e| (Stage::Script, e))?;
         let states = indices.iter().map(|&i| scene.frame(i)).collect::<Result<Vec<_>>>();
         let states = states.map_err(|e| (Stage::Script, e))?;
         // 3. The renderer.
@@ -676,7 +678,7 @@ impl Session<'_> {
         if applied.stopped {
             return Ok(applied);
         }
-        if job.frames.is_none() {
+        if job.frames == FrameSet::All {
             self.remove_frames_past(&indices, &mut applied);
         }
         let total_ms = reload_started.elapsed().as_secs_f64() * 1e3;
@@ -819,7 +821,7 @@ impl Session<'_> {
                 preview.publish_frame(reload, &record.file);
             }
         };
-        let pass = FramePass {
+        let frame_loop = FrameLoop {
             out,
             format: job.format,
             compression: job.compression,
@@ -831,7 +833,7 @@ impl Session<'_> {
         };
         let renderer = self.renderer.as_mut().expect("opened before the frames");
         let progress = Progress::new(true, to_render.len());
-        let done = pass
+        let done = frame_loop
             .run(renderer, scene, to_render.iter().cloned().map(Ok), &progress, |_, _| {})
             .map_err(|e| (Stage::Render, e))?;
         let written: Vec<_> = done.frames.iter().filter(|f| f.written).collect();

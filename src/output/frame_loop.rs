@@ -1,4 +1,4 @@
-//! One pass of frames: render -> encoder pool -> ordered atomic writer, with the progress
+//! The frame loop: render -> encoder pool -> ordered atomic writer, with the progress
 //! shown as it goes.
 
 use std::collections::HashMap;
@@ -16,10 +16,10 @@ use crate::render::{FrameRenderer, Submitted};
 use crate::scene::{FrameState, Scene};
 use crate::Result;
 
-/// One pass of frames through a renderer and a writer thread: the GPU renders frame N+1
+/// The frame loop: frames through a renderer, an encoder pool and a writer thread: the GPU renders frame N+1
 /// while frame N is encoded and written. The queue between them holds at most two frames,
 /// so memory stays flat however many frames there are.
-pub struct FramePass<'a> {
+pub struct FrameLoop<'a> {
     pub out: &'a Path,
     pub format: Format,
     pub compression: Compression,
@@ -30,7 +30,7 @@ pub struct FramePass<'a> {
     pub copy_identical: bool,
     /// Threads encoding frames in parallel.
     pub encoders: usize,
-    /// Asked before each frame; `true` ends the pass early (watch: a newer change came, or
+    /// Asked before each frame; `true` ends the loop early (watch: a newer change came, or
     /// Ctrl-C).
     pub stop: &'a (dyn Fn() -> bool + Sync),
     /// Told of each frame file written, the moment it is in place (`watch` tells the
@@ -38,8 +38,8 @@ pub struct FramePass<'a> {
     pub written: Option<&'a (dyn Fn(&FrameRecord) + Sync)>,
 }
 
-/// A frame a pass finished.
-pub struct PassFrame {
+/// A frame the loop finished.
+pub struct LoopFrame {
     pub record: FrameRecord,
     /// The hash of the file's bytes.
     pub hash: u64,
@@ -49,14 +49,14 @@ pub struct PassFrame {
     pub done: Instant,
 }
 
-pub struct PassDone {
+pub struct LoopDone {
     /// The frames finished, in order.
-    pub frames: Vec<PassFrame>,
-    /// Whether `stop` ended the pass before its last frame.
+    pub frames: Vec<LoopFrame>,
+    /// Whether `stop` ended the loop before its last frame.
     pub stopped: bool,
 }
 
-impl FramePass<'_> {
+impl FrameLoop<'_> {
     /// Renders `states` in order and writes each frame; a frame showing the same picture
     /// as the last one rendered is written from the same bytes without rendering. Each
     /// rendered image goes to `inspect` first (verification).
@@ -70,7 +70,7 @@ impl FramePass<'_> {
         states: impl Iterator<Item = Result<FrameState>>,
         progress: &Progress,
         mut inspect: impl FnMut(&FrameState, &ImageF32),
-    ) -> Result<PassDone> {
+    ) -> Result<LoopDone> {
         let encoding = scene.settings.encoding;
         let encoders = self.encoders.max(1);
         // Render thread -> encoder pool -> writer, each queue bounded: at most two frames
@@ -173,7 +173,7 @@ impl FramePass<'_> {
         });
         let frames = written?;
         let stopped = rendered?;
-        Ok(PassDone { frames, stopped })
+        Ok(LoopDone { frames, stopped })
     }
 
     /// The writer: takes encoded frames as the pool finishes them and writes them in the
@@ -182,7 +182,7 @@ impl FramePass<'_> {
         &self,
         receiver: std::sync::mpsc::Receiver<Result<Encoded>>,
         progress: &Progress,
-    ) -> Result<Vec<PassFrame>> {
+    ) -> Result<Vec<LoopFrame>> {
         let mut frames = Vec::new();
         let mut last: Vec<u8> = Vec::new();
         let mut last_hash = 0;
@@ -216,7 +216,7 @@ impl FramePass<'_> {
                 if let (false, Some(told)) = (same, self.written) {
                     told(&record);
                 }
-                frames.push(PassFrame {
+                frames.push(LoopFrame {
                     record,
                     hash: last_hash,
                     written: !same,
