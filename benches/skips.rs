@@ -1,4 +1,4 @@
-//! What each exact skip gains, alone, on every bench scene and backend.
+//! What each lossless skip gains, alone, on every bench scene and backend.
 //!
 //!     cargo bench --bench skips      (FOOTLIGHT_BENCH_QUICK=1: one round, fewer scenes)
 //!

@@ -249,7 +249,7 @@ fn against_independent(root: &Path, dir: &Path) {
     }
 }
 
-/// How long the exact 8-bit encoding (`ImageF32::to_rgb8`) takes a frame, on values spread
+/// How long the correctly rounded 8-bit encoding (`ImageF32::to_rgb8`) takes a frame, on values spread
 /// as a lit frame's are hard to predict: a tenth negative, a fifth one dark value, a twentieth
 /// above 1, the rest uniform in (0, 0.9); fixed seed.
 fn encoding_speed() {
@@ -276,14 +276,14 @@ fn encoding_speed() {
             .collect();
         times.sort_by(f64::total_cmp);
         println!(
-            "exact 8-bit encoding of a {width}x{height} frame: {:.2} ms (median of 20)",
+            "correctly rounded 8-bit encoding of a {width}x{height} frame: {:.2} ms (median of 20)",
             times[10]
         );
     }
 }
 
 /// Whether the GPU's 8-bit target gives the PNG the same codes as footlight's float target
-/// and exact encoder: every frame of every conformance scene, rendered both ways.
+/// and correctly rounded encoder: every frame of every conformance scene, rendered both ways.
 fn eight_bit_target_codes(root: &Path) {
     use footlight::render::{GpuRenderer, Precision, ShaderSource};
     for backend in [BackendChoice::Vulkan, BackendChoice::Gl] {
@@ -326,7 +326,7 @@ fn eight_bit_target_codes(root: &Path) {
             }
         }
         println!(
-            "8-bit target against the float target and exact encoder, {scenes} conformance \
+            "8-bit target against the float target and correctly rounded encoder, {scenes} conformance \
              scenes on {adapter}: {differ} of {total} channel codes differ ({:.3}%), largest \
              difference {worst}",
             100.0 * differ as f64 / total.max(1) as f64
@@ -408,7 +408,7 @@ fn main() {
         run(c, dir.path());
     }
 
-    // The exact skips against none, on the overdraw scene (footlight against itself).
+    // The lossless skips against none, on the overdraw scene (footlight against itself).
     let overdraw = case("overdraw", root.join("scripts/bench_overdraw.rhai"), (640, 360), 48);
     let out = dir.path().join("out");
     let with = median((0..REPEATS).map(|_| footlight(&overdraw, Skips::default(), &out)).collect());

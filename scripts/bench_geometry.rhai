@@ -1,4 +1,4 @@
-// bench_geometry: the geometry-heavy scene footlight's exact skips are measured on
+// bench_geometry: the geometry-heavy scene footlight's lossless skips are measured on
 // (docs/performance.md). 150 spheres of 64x32 segments (614,400 triangles in all) and one
 // light: 100 spheres stand in ten rows one behind another, drawn from the back row to
 // the front (the worst order for a depth test); 50 lie outside the view (a third of all).

@@ -1,4 +1,4 @@
-// bench_overdraw: the scene footlight's exact skips are measured on (docs/performance.md).
+// bench_overdraw: the scene footlight's lossless skips are measured on (docs/performance.md).
 // Six rows of eight dense spheres one behind another, drawn from the back row to the front
 // (the worst order for a depth test), 24 more spheres outside the view (a third of all),
 // 40 point lights that drift for the first second, then hold still: frames 24..47 show

@@ -46,11 +46,11 @@ pub struct Figures {
     /// Those with an 8-bit channel more than one code off.
     pub lod_differ: usize,
     /// Pixels near a shadow's edge, where the GPU's shadow map may put the edge elsewhere
-    /// than the exact shadow rays do (otherwise interior).
+    /// than the traced shadow rays do (otherwise interior).
     pub shadow_edge: usize,
     /// Those with an 8-bit channel more than one code off: the shadow disagreements.
     pub shadow_edge_differ: usize,
-    /// Interior pixels in an exact shadow (their colour is checked with the interior's).
+    /// Interior pixels in a traced shadow (their colour is checked with the interior's).
     pub shadowed: usize,
     /// Those more than one code off: inside a shadow, the GPU lit them (or shaded them
     /// otherwise wrong).
@@ -211,7 +211,7 @@ pub enum PixelClass {
     Lod,
     /// Interior, but near a shadow's edge.
     ShadowEdge,
-    /// Interior and in an exact shadow (counted as interior too).
+    /// Interior and in a traced shadow (counted as interior too).
     Shadowed,
 }
 

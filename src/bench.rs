@@ -9,7 +9,7 @@
 //! the script asked for, and the exact surfaces), float or 8-bit colour targets, and light
 //! culling at two cutoffs;
 //! for scenes with shadow-casting lights, the shadow maps' resolution (256 to 2048) and
-//! filter (hard, PCF), set on every casting light, against the reference's exact shadows.
+//! filter (hard, PCF), set on every casting light, against the reference's traced shadows.
 //! The reference is the CPU reference renderer (f64) with every sphere and cylinder the true
 //! surface (so tessellation error is measured against the truth) and 4x4 supersampling.
 //! Error is the RMS difference, in 8-bit sRGB code values, over every pixel of the frame
@@ -149,7 +149,7 @@ pub struct Point {
     pub max: u8,
     pub triangles: usize,
     /// On the shadow axis: the share of the surface's pixels (at 1x, against the reference
-    /// with exact shadows at the same size) more than a code off in the interior or on the
+    /// with traced shadows at the same size) more than a code off in the interior or on the
     /// other side of a shadow's edge.
     pub shadow_disagree: Option<f64>,
     pub pareto: bool,

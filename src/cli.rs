@@ -280,7 +280,7 @@ pub struct SkipArgs {
     pub light_cutoff: Option<f64>,
 }
 
-/// The exact skips `--no-skip` turns off.
+/// The lossless skips `--no-skip` turns off.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct SkipList {
     pub specialize: bool,

@@ -46,7 +46,7 @@ impl ImageF32 {
     }
 }
 
-/// The exact 8-bit encoding of an f32 by table: for each code k, the smallest f32 that
+/// The correctly rounded 8-bit encoding of an f32 by table: for each code k, the smallest f32 that
 /// [`encode_channel`] maps to k or above. The encoding is monotonic in the value, so the
 /// code of c is the number of thresholds at or below it; positive floats order like their
 /// bits, so that is a search over 255 integers instead of an f64 `powf` per channel.

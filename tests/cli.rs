@@ -538,7 +538,7 @@ fn bench_writes_a_csv_and_a_plot_and_more_quality_costs_time_and_buys_accuracy()
     // two light-culling cutoffs.
     assert_eq!(rows.len(), 42, "{csv}");
     // The scene with a shadow-casting light gets the shadow axis too: 4 resolutions x 2
-    // filters, whose disagreement with the exact shadows falls as the maps get finer.
+    // filters, whose disagreement with the traced shadows falls as the maps get finer.
     let shadow: Vec<&Vec<&str>> = all.iter().filter(|r| r[0] == "shadow").collect();
     assert_eq!(shadow.len(), 42 + 8, "{csv}");
     let disagree = |resolution: &str, filter: &str| -> f64 {

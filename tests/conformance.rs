@@ -66,7 +66,7 @@ fn verify(script: &Path) -> Option<Figures> {
     assert!(lod_share <= 0.25, "{name}: {lod_share:.3} of level-of-detail pixels differ: {total}");
     // Shadows (docs/accuracy.md, "Shadows"): no interior pixel, shadowed or lit, more than
     // a code off, and at most 0.5% of the surface's pixels (interior and shadow edge) on
-    // the other side of a shadow's edge from the exact one.
+    // the other side of a shadow's edge from the traced one.
     if name.starts_with("shadow_") {
         assert_eq!(total.codes_differ_by_more_than_one, 0, "{name}: {total}");
         assert!(total.shadow_edge > 0, "{name}: the scene shows no shadow edge: {total}");

@@ -1,5 +1,5 @@
 //! Shadows (docs/shading-notes.md, "Shadows"): the script settings and their errors, the
-//! exact shadow rays of the reference, and the GPU's shadow maps measured against them.
+//! traced shadow rays of the reference, and the GPU's shadow maps measured against them.
 
 mod common;
 
@@ -159,7 +159,7 @@ fn every_light_type_casts_on_the_gpu_where_the_reference_does() {
         let frame = scene.frame(0).unwrap();
         let image = common::render_frame(ctx.clone(), &scene, 0);
         let reference = ReferenceRenderer::render(&scene, &frame);
-        // Away from shadow edges, a pixel the exact ray shadows is dark on the GPU too: its
+        // Away from shadow edges, a pixel the traced ray shadows is dark on the GPU too: its
         // colour is within 5% of the reference's, never the lit colour.
         let (mut inside, mut agree) = (0, 0);
         for i in 0..image.pixels.len() {

@@ -1,4 +1,4 @@
-//! The exact skips (docs/performance.md) leave out work and change no pixel: a scene with
+//! The lossless skips (docs/performance.md) leave out work and change no pixel: a scene with
 //! objects outside the view, overdraw and no specular anywhere, rendered with every skip,
 //! with none, and with each way of keeping hidden fragments from being shaded.
 

@@ -510,7 +510,7 @@ pub(super) fn create_shadow_pipeline(
     let build = |exact: Option<bool>| {
         let constants = [("EXACT_CYLINDER", if exact == Some(true) { 1.0 } else { 0.0 })];
         device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some(if exact.is_some() { "exact shadow pipeline" } else { "shadow pipeline" }),
+            label: Some(if exact.is_some() { "traced shadow pipeline" } else { "shadow pipeline" }),
             layout: Some(&layout),
             vertex: wgpu::VertexState {
                 module: &module,

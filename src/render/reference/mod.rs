@@ -48,9 +48,9 @@ pub struct ReferenceImage {
     /// 2x2-pixel differences may choose otherwise (docs/accuracy.md).
     pub lod_dependent: Vec<bool>,
     /// Pixels near the edge of a shadow: within a few shadow-map texels of a point whose
-    /// exact shadow differs, where the GPU's map may decide otherwise (docs/accuracy.md).
+    /// traced shadow differs, where the GPU's map may decide otherwise (docs/accuracy.md).
     pub shadow_edge: Vec<bool>,
-    /// Pixels where some light's exact shadow falls (a sample's surfel is shadowed).
+    /// Pixels where some light's traced shadow falls (a sample's surfel is shadowed).
     pub shadowed: Vec<bool>,
 }
 
@@ -375,7 +375,7 @@ impl ReferenceRenderer {
     }
 }
 
-/// A frame's exact shadows: its shadow-casting triangles, and each casting light's views
+/// A frame's traced shadows: its shadow-casting triangles, and each casting light's views
 /// (whose texel sizes say how far from a shadow's edge the GPU may disagree).
 struct Shadows {
     occluders: occluders::Occluders,
@@ -385,7 +385,7 @@ struct Shadows {
     views: Vec<Option<crate::render::shadow_views::LightShadow>>,
 }
 
-/// How far from a point whose exact shadow differs a pixel counts as a shadow edge: the
+/// How far from a point whose traced shadow differs a pixel counts as a shadow edge: the
 /// filter's reach (2 texels for PCF: bilinear taps a texel apart; half a texel hard), plus the light's biases, in texels
 /// of its map, spread by 1 / N.L (at most 1 / [`MIN_STRETCH`]) where the map falls
 /// obliquely.
@@ -432,7 +432,7 @@ impl Shadows {
         Shadows { occluders: occluders::Occluders::new(items), exact: casting_exact, views }
     }
 
-    /// Whether the exact shadow ray from `p` (on triangle `key`) to `light` is blocked.
+    /// Whether the traced shadow ray from `p` (on triangle `key`) to `light` is blocked.
     fn blocked(&self, light: &LightState, p: DVec3, key: u32) -> bool {
         let Some((l, distance)) = shading::to_light(light, p) else { return false };
         let t_min = 1e-9 * (1.0 + p.abs().max_element());

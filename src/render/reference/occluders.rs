@@ -1,4 +1,4 @@
-//! Exact shadow rays in f64: the shadow-casting triangles of a frame in a bounding volume
+//! Shadow rays traced in f64: the shadow-casting triangles of a frame in a bounding volume
 //! hierarchy, and whether a segment from a surfel towards a light hits one of them.
 
 use glam::DVec3;
