@@ -2,11 +2,11 @@
 //! read-only HTTP server over one output folder, with the page compiled into the binary
 //! and Server-Sent Events that say when frames changed.
 //!
-//! Built on tiny_http (small, synchronous, maintained). Each request gets a thread, at most
-//! [`MAX_REQUESTS`] at once; an event stream holds its thread and a bounded queue, and a
-//! client whose queue is full (a stalled tab) is dropped, never waited for: publishing an
-//! event never blocks the reload loop. The browser's EventSource reconnects by itself and
-//! the page then reads everything again.
+//! The HTTP side is `http.rs`: one request per connection, each on a thread of its own, at
+//! most [`http::MAX_CONNECTIONS`] at once. An event stream holds its connection and a
+//! bounded queue, and a client whose queue is full (a stalled tab) is dropped, never waited
+//! for: publishing an event never blocks the reload loop. The browser's EventSource
+//! reconnects by itself and the page then reads everything again.
 //!
 //! Only these are served: `/` (the page), `/frames/<name>.png` (a PNG file directly in the
 //! folder), `/frames.json` (the frames' names), `/status.json`, `/manifest.json`,
@@ -15,10 +15,12 @@
 //! not a read is `POST /focus?frame=N`: the page says which frame it shows, and `watch`
 //! renders that frame first after a change. It changes nothing on disk.
 
-use std::io::{Read, Write};
-use std::net::SocketAddr;
+mod http;
+
+use std::io::Write;
+use std::net::{SocketAddr, TcpListener, TcpStream};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU32, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError, SyncSender, TrySendError};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, SystemTime};
@@ -26,11 +28,10 @@ use std::time::{Duration, SystemTime};
 use percent_encoding::percent_decode_str;
 
 use crate::{Error, Result};
+use http::{Answer, Request, Response};
 
 /// The page, compiled in: no CDN, no build step, works offline.
 const PAGE: &str = include_str!("page.html");
-/// Requests served at once; more get 503.
-pub const MAX_REQUESTS: usize = 64;
 /// Event streams open at once (preview tabs); more get 503.
 pub const MAX_EVENT_CLIENTS: usize = 16;
 /// Events queued for one client before it counts as stalled and is dropped.
@@ -171,14 +172,16 @@ impl Preview {
     /// Binds `addr` and serves `dir` on threads of its own until the process ends.
     pub fn start(addr: SocketAddr, dir: &Path) -> Result<Preview> {
         let dir = dir.canonicalize().map_err(|e| Error::io(dir, e))?;
-        let server = tiny_http::Server::http(addr).map_err(|e| bind_error(addr, &*e))?;
-        let addr = server.server_addr().to_ip().unwrap_or(addr);
+        let listener = TcpListener::bind(addr).map_err(|e| bind_error(addr, &e))?;
+        let addr = http::bound(&listener, addr);
         let events = Arc::new(Events::default());
         let focus: Focus = Arc::new(AtomicU32::new(NO_FOCUS));
-        let shared = (Arc::new(server), Arc::new(dir), events.clone(), focus.clone());
+        let (shared_events, shared_focus) = (events.clone(), focus.clone());
+        let handler =
+            move |request: &Request| handle(request, &dir, (&shared_events, &shared_focus), addr);
         std::thread::Builder::new()
             .name("footlight-preview".into())
-            .spawn(move || accept(shared.0, shared.1, shared.2, shared.3))
+            .spawn(move || http::serve(listener, Arc::new(handler)))
             .map_err(|e| Error::User(format!("cannot start the preview server: {e}")))?;
         Ok(Preview { addr, events, focus })
     }
@@ -234,12 +237,8 @@ impl Preview {
     }
 }
 
-fn bind_error(addr: SocketAddr, e: &(dyn std::error::Error + 'static)) -> Error {
-    let in_use = e
-        .downcast_ref::<std::io::Error>()
-        .is_some_and(|io| io.kind() == std::io::ErrorKind::AddrInUse)
-        || e.to_string().to_lowercase().contains("in use");
-    if in_use {
+fn bind_error(addr: SocketAddr, e: &std::io::Error) -> Error {
+    if e.kind() == std::io::ErrorKind::AddrInUse {
         Error::User(format!(
             "cannot serve the preview on {addr}: the address is already in use (another \
              footlight?); choose another with --serve ADDR, or 127.0.0.1:0 for a free port"
@@ -266,100 +265,58 @@ pub fn host_allowed(bound: SocketAddr, host: Option<&str>) -> bool {
         && port == Some(bound.port())
 }
 
-fn accept(server: Arc<tiny_http::Server>, dir: Arc<PathBuf>, events: Arc<Events>, focus: Focus) {
-    let bound = server.server_addr().to_ip();
-    let busy = Arc::new(AtomicUsize::new(0));
-    for request in server.incoming_requests() {
-        if busy.fetch_add(1, Ordering::SeqCst) >= MAX_REQUESTS {
-            busy.fetch_sub(1, Ordering::SeqCst);
-            let _ = request.respond(text_response(503, "busy: too many requests at once"));
-            continue;
-        }
-        let (dir, events, busy, focus) = (dir.clone(), events.clone(), busy.clone(), focus.clone());
-        let spawned =
-            std::thread::Builder::new().name("footlight-request".into()).spawn(move || {
-                handle(request, &dir, (&events, &focus), bound);
-                busy.fetch_sub(1, Ordering::SeqCst);
-            });
-        if spawned.is_err() {
-            eprintln!("warning: the preview could not start a thread for a request");
-        }
-    }
-}
-
-fn header(name: &str, value: &str) -> tiny_http::Header {
-    tiny_http::Header::from_bytes(name.as_bytes(), value.as_bytes())
-        .expect("footlight's own header names and values are valid")
-}
-
-/// Headers every response carries: nothing is cached stale, sniffed or framed elsewhere.
-fn common_headers<R: Read>(mut response: tiny_http::Response<R>) -> tiny_http::Response<R> {
-    for (name, value) in [
-        ("Cache-Control", "no-cache"),
-        ("X-Content-Type-Options", "nosniff"),
-        ("Referrer-Policy", "no-referrer"),
-        (
+/// The headers every response carries: nothing is cached stale, sniffed or framed
+/// elsewhere.
+fn common_headers(response: Response) -> Response {
+    response
+        .with_header("Cache-Control", "no-cache")
+        .with_header("X-Content-Type-Options", "nosniff")
+        .with_header("Referrer-Policy", "no-referrer")
+        .with_header(
             "Content-Security-Policy",
             "default-src 'self'; script-src 'self' 'unsafe-inline'; style-src 'unsafe-inline'; \
              img-src 'self'; frame-ancestors 'none'",
-        ),
-    ] {
-        response.add_header(header(name, value));
-    }
-    response
+        )
 }
 
-fn text_response(status: u16, text: &str) -> tiny_http::Response<std::io::Cursor<Vec<u8>>> {
-    common_headers(
-        tiny_http::Response::from_string(format!("{text}\n"))
-            .with_status_code(status)
-            .with_header(header("Content-Type", "text/plain; charset=utf-8")),
-    )
+fn text_response(status: u16, text: &str) -> Answer {
+    let body = format!("{text}\n").into_bytes();
+    Answer::Whole(common_headers(Response::new(status, "text/plain; charset=utf-8", body)))
 }
 
-fn bytes_response(
-    bytes: Vec<u8>,
-    content_type: &str,
-) -> tiny_http::Response<std::io::Cursor<Vec<u8>>> {
-    common_headers(
-        tiny_http::Response::from_data(bytes).with_header(header("Content-Type", content_type)),
-    )
+fn bytes_response(bytes: Vec<u8>, content_type: &str) -> Answer {
+    Answer::Whole(common_headers(Response::new(200, content_type, bytes)))
 }
 
+/// The answer to one request. `bound` is the address the server listens on.
 fn handle(
-    request: tiny_http::Request,
+    request: &Request,
     dir: &Path,
-    (events, focus): (&Events, &Focus),
-    bound: Option<SocketAddr>,
-) {
-    use tiny_http::Method;
-    let host = request.headers().iter().find(|h| h.field.equiv("Host")).map(|h| h.value.as_str());
-    if bound.is_some_and(|b| !host_allowed(b, host)) {
-        let _ = request.respond(text_response(
+    (events, focus): (&Arc<Events>, &Focus),
+    bound: SocketAddr,
+) -> Answer {
+    if !host_allowed(bound, request.host.as_deref()) {
+        return text_response(
             403,
             "this preview answers only to the address it listens on (127.0.0.1 or localhost)",
-        ));
-        return;
+        );
     }
-    let route = route(dir, request.url());
+    let route = route(dir, &request.url);
+    let method = request.method.as_str();
     if let Route::Focus(frame) = route {
-        let response = match (request.method(), frame) {
-            (Method::Post, Some(n)) => {
+        return match (method, frame) {
+            ("POST", Some(n)) => {
                 focus.store(n, Ordering::SeqCst);
-                let _ = request.respond(common_headers(tiny_http::Response::empty(204)));
-                return;
+                Answer::Whole(common_headers(Response::new(204, "text/plain", Vec::new())))
             }
-            (Method::Post, None) => text_response(400, "expected /focus?frame=N, N a frame number"),
+            ("POST", None) => text_response(400, "expected /focus?frame=N, N a frame number"),
             _ => text_response(405, "only POST"),
         };
-        let _ = request.respond(response);
-        return;
     }
-    if !matches!(request.method(), Method::Get | Method::Head) {
-        let _ = request.respond(text_response(405, "read-only: only GET and HEAD"));
-        return;
+    if !matches!(method, "GET" | "HEAD") {
+        return text_response(405, "read-only: only GET and HEAD");
     }
-    let response = match route {
+    match route {
         Route::Page => bytes_response(PAGE.as_bytes().to_vec(), "text/html; charset=utf-8"),
         Route::Frame(file) => match std::fs::read(&file) {
             Ok(bytes) => bytes_response(bytes, "image/png"),
@@ -373,36 +330,36 @@ fn handle(
             Ok(bytes) => bytes_response(bytes, "application/json"),
             Err(_) => text_response(404, "not found"),
         },
-        Route::Events => return stream_events(request, events),
+        Route::Events => stream_events(events),
         Route::Focus(_) | Route::NotFound => text_response(404, "not found"),
-    };
-    let _ = request.respond(response);
+    }
 }
 
-/// An event stream: the response head written by hand (tiny_http would buffer a streamed
-/// body), then each event as it comes, flushed, until the client goes or is dropped.
-fn stream_events(request: tiny_http::Request, events: &Events) {
+/// An event stream: the head, then each event as it comes, flushed, until the client goes
+/// or is dropped.
+fn stream_events(events: &Arc<Events>) -> Answer {
     let Some(queue) = events.subscribe() else {
-        let _ = request.respond(text_response(503, "too many preview tabs are open"));
-        return;
+        return text_response(503, "too many preview tabs are open");
     };
-    let mut out = request.into_writer();
-    let head = "HTTP/1.1 200 OK\r\nContent-Type: text/event-stream\r\nCache-Control: no-store\r\n\
-                Connection: close\r\nX-Content-Type-Options: nosniff\r\n\r\nretry: 1000\n\n";
-    if out.write_all(head.as_bytes()).and_then(|()| out.flush()).is_err() {
-        return;
-    }
-    loop {
-        let text: Arc<str> = match queue.recv_timeout(KEEP_ALIVE) {
-            Ok(text) => text,
-            Err(RecvTimeoutError::Timeout) => Arc::from(": keep-alive\n\n"),
-            // Dropped as stalled, or the server is going.
-            Err(RecvTimeoutError::Disconnected) => return,
-        };
-        if out.write_all(text.as_bytes()).and_then(|()| out.flush()).is_err() {
+    Answer::Stream(Box::new(move |mut out: TcpStream| {
+        let head =
+            "HTTP/1.1 200 OK\r\nContent-Type: text/event-stream\r\nCache-Control: no-store\r\n\
+                    Connection: close\r\nX-Content-Type-Options: nosniff\r\n\r\nretry: 1000\n\n";
+        if out.write_all(head.as_bytes()).and_then(|()| out.flush()).is_err() {
             return;
         }
-    }
+        loop {
+            let text: Arc<str> = match queue.recv_timeout(KEEP_ALIVE) {
+                Ok(text) => text,
+                Err(RecvTimeoutError::Timeout) => Arc::from(": keep-alive\n\n"),
+                // Dropped as stalled, or the server is going.
+                Err(RecvTimeoutError::Disconnected) => return,
+            };
+            if out.write_all(text.as_bytes()).and_then(|()| out.flush()).is_err() {
+                return;
+            }
+        }
+    }))
 }
 
 /// For `footlight serve DIR`: publishes a reload event whenever the folder's manifest.json
