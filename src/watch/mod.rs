@@ -137,103 +137,67 @@ pub fn run(
     sender: Sender<Message>,
     receiver: Receiver<Message>,
 ) -> Result<()> {
-    let out = &job.render.out;
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let preview = job.serve.map(|addr| Preview::start(addr, out)).transpose()?;
-    if let Some(preview) = &preview {
-        // Printed even with --quiet: with port 0 it is the only way to know the address.
-        eprintln!("{}", preview.announce());
-    }
-    let touched = Arc::new(AtomicBool::new(false));
-    let inputs = Inputs::default();
-    let watcher = FileWatcher::new(job.poll, sender, inputs.shared_keys(), touched.clone())?;
-    let shader = match &job.render.shader {
-        Some(path) => ShaderSource { text: String::new(), path: path.clone() },
-        None => ShaderSource::builtin(),
-    };
-    let mut session = Session {
-        job,
-        shader,
-        scene: None,
-        renderer: None,
-        adapter: None,
-        generation: 0,
-        disk: BTreeMap::new(),
-        pending: Pending {
-            script: true,
-            shader: job.render.shader.is_some(),
-            ..Default::default()
-        },
-        needs_frames: false,
-        status: Status::new(&job.render.script),
-        reload: 0,
-        inputs,
-        watcher,
-        stop: stop.clone(),
-        touched: touched.clone(),
-        preview,
-    };
-    session.watch_inputs(&[])?;
-    if !job.render.quiet {
-        let names: Vec<String> =
-            session.inputs.shown().iter().map(|p| p.display().to_string()).collect();
-        eprintln!(
-            "watching {} ({}, debounce {} ms); frames go to {}; Ctrl-C stops",
-            names.join(", "),
-            if session.watcher.is_polling() { "polling" } else { "file events" },
-            job.debounce.as_millis(),
-            out.display()
-        );
-    }
+    let mut session = Session::open(job, stop.clone(), sender)?;
     let start = session.reload("start".into(), Instant::now())?;
     session.report(start);
-
-    // When the last event taken in arrived: an event within the debounce window of it is
-    // part of the same save (an editor's second write), not a save of its own.
-    let mut last_event: Option<Instant> = None;
-    // A message taken while deciding whether a failed reload is reported.
-    let mut next: Option<Message> = None;
+    let mut events = Events { receiver: &receiver, last_event: None, next: None };
     while !stop.load(Ordering::SeqCst) {
-        let message = match next.take() {
-            Some(message) => message,
-            None => match receiver.recv() {
-                Ok(message) => message,
-                Err(_) => break,
-            },
-        };
-        let (mut keys, first, mut latest): (BTreeSet<PathBuf>, Instant, Instant) = match message {
-            Message::Stop => break,
-            Message::WatchError(text) => {
-                eprintln!("warning: the file watcher: {text}");
-                continue;
-            }
-            Message::Touched(paths, at) => (paths.into_iter().collect(), at, at),
-        };
-        touched.store(false, Ordering::SeqCst);
-        while let Ok(more) = receiver.try_recv() {
-            match more {
-                Message::Touched(paths, at) => {
-                    keys.extend(paths);
-                    latest = latest.max(at);
-                }
-                Message::Stop => stop.store(true, Ordering::SeqCst),
-                Message::WatchError(text) => eprintln!("warning: the file watcher: {text}"),
-            }
+        let Some(change) = events.next_change(&mut session) else { break };
+        if stop.load(Ordering::SeqCst) {
+            break;
         }
-        let same_save =
-            last_event.is_some_and(|t| first.saturating_duration_since(t) <= job.debounce);
+        session.take_change(change, &mut events)?;
+    }
+    if !job.render.quiet {
+        eprintln!(
+            "stopped watching; {} holds the frames of the last good reload",
+            job.render.out.display()
+        );
+    }
+    Ok(())
+}
+
+/// The file events of a watch, taken in as changes.
+struct Events<'r> {
+    receiver: &'r Receiver<Message>,
+    /// When the last event taken in arrived: an event within the debounce window of it is
+    /// part of the same save (an editor's second write), not a save of its own.
+    last_event: Option<Instant>,
+    /// A message taken while deciding whether a failed reload is reported.
+    next: Option<Message>,
+}
+
+/// One change: the inputs its events named, what they held before, and when it came.
+struct Change {
+    keys: BTreeSet<PathBuf>,
+    before: BTreeMap<PathBuf, Option<u64>>,
+    /// When the change was seen, and its latest event.
+    seen: Instant,
+    latest: Instant,
+    /// Part of the save taken in before (within the debounce window of its last event).
+    same_save: bool,
+}
+
+impl Events<'_> {
+    /// The next change: every event that has arrived, then the files it names given
+    /// [`SETTLE`] to come back when they look half-written. `None`: the watch ends.
+    fn next_change(&mut self, session: &mut Session<'_>) -> Option<Change> {
+        let (mut keys, first, mut latest) = self.take_events(session)?;
+        let same_save = self
+            .last_event
+            .is_some_and(|t| first.saturating_duration_since(t) <= session.job.debounce);
         let seen = Instant::now();
         let mut before = session.inputs.snapshot(&keys);
         let mut looks = session.inputs.reread(&keys);
         let deadline = seen + SETTLE;
-        while looks.iter().any(|(_, l)| *l != Looks::Present) && !stop.load(Ordering::SeqCst) {
+        while looks.iter().any(|(_, l)| *l != Looks::Present) && !session.stopped() {
             let now = Instant::now();
             if now >= deadline {
                 break;
             }
-            match receiver.recv_timeout(deadline - now) {
+            match self.receiver.recv_timeout(deadline - now) {
                 Ok(Message::Touched(paths, at)) => {
-                    touched.store(false, Ordering::SeqCst);
+                    session.touched.store(false, Ordering::SeqCst);
                     latest = latest.max(at);
                     let new: BTreeSet<PathBuf> =
                         paths.into_iter().filter(|p| !keys.contains(p)).collect();
@@ -241,62 +205,53 @@ pub fn run(
                     keys.extend(new);
                     looks = session.inputs.reread(&keys);
                 }
-                Ok(Message::Stop) => stop.store(true, Ordering::SeqCst),
+                Ok(Message::Stop) => session.stop.store(true, Ordering::SeqCst),
                 Ok(Message::WatchError(text)) => eprintln!("warning: the file watcher: {text}"),
                 Err(RecvTimeoutError::Timeout) => break,
                 Err(RecvTimeoutError::Disconnected) => break,
             }
         }
-        last_event = Some(latest);
-        if stop.load(Ordering::SeqCst) {
-            break;
-        }
-        let changed = session.inputs.changed_since(&before);
-        if changed.is_empty() {
-            // The rest of a save already reloaded says nothing; a save of its own does.
-            if !job.render.quiet && !same_save {
-                eprintln!("{}: saved with the same content; nothing to redo", names(&keys));
-            }
-            if session.needs_frames {
-                let resumed = session.reload("resume".into(), seen)?;
-                session.report(resumed);
-            }
-            continue;
-        }
-        for (key, kind, _) in &changed {
-            match kind {
-                InputKind::Script | InputKind::Other => session.pending.script = true,
-                InputKind::Shader => session.pending.shader = true,
-                InputKind::Obj => {
-                    session.pending.objs.insert(key.clone());
-                }
-                InputKind::MaterialShader => {
-                    session.pending.material_shaders.insert(key.clone());
-                }
-                InputKind::Texture => {
-                    session.pending.textures.insert(key.clone());
-                }
-            }
-        }
-        let shown: BTreeSet<PathBuf> = changed.into_iter().map(|(_, _, p)| p).collect();
-        let outcome = session.reload(format!("{} changed", names(&shown)), seen)?;
-        if outcome.failed() {
-            // A file read while its editor was still writing it can fail to parse; the
-            // editor's next write comes within the window. Then that state never was the
-            // file as saved, and is not reported: the change stays pending, and the next
-            // iteration reloads the new content.
-            let (overtaken, message) = overtaken(&receiver, &session.inputs, latest, job.debounce);
-            next = message;
-            if overtaken {
-                continue;
-            }
-        }
-        session.report(outcome);
+        self.last_event = Some(latest);
+        Some(Change { keys, before, seen, latest, same_save })
     }
-    if !job.render.quiet {
-        eprintln!("stopped watching; {} holds the frames of the last good reload", out.display());
+
+    /// The next touched files, with those of every event already waiting: the paths, the
+    /// first event's time and the latest's. `None`: stopped, or the watcher is gone.
+    fn take_events(
+        &mut self,
+        session: &Session<'_>,
+    ) -> Option<(BTreeSet<PathBuf>, Instant, Instant)> {
+        let (mut keys, first, mut latest) = loop {
+            let message = match self.next.take() {
+                Some(message) => message,
+                None => self.receiver.recv().ok()?,
+            };
+            match message {
+                Message::Stop => return None,
+                Message::WatchError(text) => {
+                    eprintln!("warning: the file watcher: {text}");
+                    if session.stopped() {
+                        return None;
+                    }
+                }
+                Message::Touched(paths, at) => {
+                    break (paths.into_iter().collect::<BTreeSet<_>>(), at, at)
+                }
+            }
+        };
+        session.touched.store(false, Ordering::SeqCst);
+        while let Ok(more) = self.receiver.try_recv() {
+            match more {
+                Message::Touched(paths, at) => {
+                    keys.extend(paths);
+                    latest = latest.max(at);
+                }
+                Message::Stop => session.stop.store(true, Ordering::SeqCst),
+                Message::WatchError(text) => eprintln!("warning: the file watcher: {text}"),
+            }
+        }
+        Some((keys, first, latest))
     }
-    Ok(())
 }
 
 /// Waits out the debounce window after the event at `latest` for one that changes an
@@ -486,6 +441,117 @@ fn input_kind(scene: &Scene, asset: &Path) -> InputKind {
 }
 
 impl Session<'_> {
+    /// Opens a watch: the output folder, the preview, the file watcher; says what it
+    /// watches.
+    fn open<'a>(
+        job: &'a WatchJob,
+        stop: Arc<AtomicBool>,
+        sender: Sender<Message>,
+    ) -> Result<Session<'a>> {
+        let out = &job.render.out;
+        std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+        let preview = job.serve.map(|addr| Preview::start(addr, out)).transpose()?;
+        if let Some(preview) = &preview {
+            // Printed even with --quiet: with port 0 it is the only way to know the address.
+            eprintln!("{}", preview.announce());
+        }
+        let touched = Arc::new(AtomicBool::new(false));
+        let inputs = Inputs::default();
+        let watcher = FileWatcher::new(job.poll, sender, inputs.shared_keys(), touched.clone())?;
+        let shader = match &job.render.shader {
+            Some(path) => ShaderSource { text: String::new(), path: path.clone() },
+            None => ShaderSource::builtin(),
+        };
+        let mut session = Session {
+            job,
+            shader,
+            scene: None,
+            renderer: None,
+            adapter: None,
+            generation: 0,
+            disk: BTreeMap::new(),
+            pending: Pending {
+                script: true,
+                shader: job.render.shader.is_some(),
+                ..Default::default()
+            },
+            needs_frames: false,
+            status: Status::new(&job.render.script),
+            reload: 0,
+            inputs,
+            watcher,
+            stop,
+            touched,
+            preview,
+        };
+        session.watch_inputs(&[])?;
+        if !job.render.quiet {
+            let names: Vec<String> =
+                session.inputs.shown().iter().map(|p| p.display().to_string()).collect();
+            eprintln!(
+                "watching {} ({}, debounce {} ms); frames go to {}; Ctrl-C stops",
+                names.join(", "),
+                if session.watcher.is_polling() { "polling" } else { "file events" },
+                job.debounce.as_millis(),
+                out.display()
+            );
+        }
+        Ok(session)
+    }
+
+    fn stopped(&self) -> bool {
+        self.stop.load(Ordering::SeqCst)
+    }
+
+    /// Takes in a change: reloads what it changed and reports it, unless the files hold
+    /// what they held (a save with the same content), or a reload that failed is overtaken
+    /// by the rest of its save.
+    fn take_change(&mut self, change: Change, events: &mut Events<'_>) -> Result<()> {
+        let Change { keys, before, seen, latest, same_save } = change;
+        let changed = self.inputs.changed_since(&before);
+        if changed.is_empty() {
+            // The rest of a save already reloaded says nothing; a save of its own does.
+            if !self.job.render.quiet && !same_save {
+                eprintln!("{}: saved with the same content; nothing to redo", names(&keys));
+            }
+            if self.needs_frames {
+                let resumed = self.reload("resume".into(), seen)?;
+                self.report(resumed);
+            }
+            return Ok(());
+        }
+        for (key, kind, _) in &changed {
+            match kind {
+                InputKind::Script | InputKind::Other => self.pending.script = true,
+                InputKind::Shader => self.pending.shader = true,
+                InputKind::Obj => {
+                    self.pending.objs.insert(key.clone());
+                }
+                InputKind::MaterialShader => {
+                    self.pending.material_shaders.insert(key.clone());
+                }
+                InputKind::Texture => {
+                    self.pending.textures.insert(key.clone());
+                }
+            }
+        }
+        let shown: BTreeSet<PathBuf> = changed.into_iter().map(|(_, _, p)| p).collect();
+        let outcome = self.reload(format!("{} changed", names(&shown)), seen)?;
+        if outcome.failed() {
+            // A file read while its editor was still writing it can fail to parse; the
+            // editor's next write comes within the window. Then that state never was the
+            // file as saved, and is not reported: the change stays pending, and the next
+            // change reloads the new content.
+            let (overtaken, message) =
+                overtaken(events.receiver, &self.inputs, latest, self.job.debounce);
+            events.next = message;
+            if overtaken {
+                return Ok(());
+            }
+        }
+        self.report(outcome);
+        Ok(())
+    }
     /// Sets the inputs from the last good scene (or the script and shader alone) and
     /// watches their folders.
     fn watch_inputs(&mut self, assets: &[(PathBuf, InputKind)]) -> Result<()> {
