@@ -170,56 +170,125 @@ pub(super) fn create_pipeline(
     layouts: &Layouts,
     key: &PipelineKey,
 ) -> Result<Pipelines> {
-    let path = &key.shader.path;
-    let main = key.light_binding.specialize(&key.shader.text);
-    let exact = key.features.exact.any();
-    // Parsed and validated once, here (for errors with file, line and column); wgpu gets
-    // naga's module rather than the text, so it does not parse it again. Both get
-    // footlight's own functions appended (`with_library`; `parse_material` appends them).
-    let module = match &key.material_shader {
-        None => parse_wgsl(&with_library(&main), path)?,
-        Some(material) => parse_material(material, &main, path)?,
+    let plan = ShaderPlan::of(key)?;
+    let (stages, constants) = (plan.stages, plan.constants);
+    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("phong shader"),
+        source: wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(plan.module)),
+    });
+    let (layout, exact_layout) = pipeline_layouts(device, layouts);
+    let shader = Compiled { module: &module, layout: &layout, stages, constants: &constants };
+    let exact_shader = Compiled { layout: &exact_layout, ..shader };
+    let (shade, exact, exact_error) = shading_beside_exact(device, key, &shader, &exact_shader);
+    // The pre-pass only writes depth, the same for every material: only the main key's.
+    let prepass = key.hidden == Hidden::DepthPrepass && key.material_shader.is_none();
+    let pipelines = Pipelines {
+        shade,
+        prepass: prepass.then(|| render_pipeline(device, key, &shader, true)),
+        exact,
+        exact_front: (key.features.exact.any() && plan.exact_front).then(|| LazyExactFront {
+            recipe: Arc::new(ExactFrontRecipe {
+                module: module.clone(),
+                layout: layout.clone(),
+                exact_layout: exact_layout.clone(),
+                stages,
+                constants: constants.clone(),
+                key: key.clone(),
+            }),
+            built: Arc::new(OnceLock::new()),
+        }),
+        sphere_quads: plan.sphere_quads,
     };
-    let error_file = key.material_shader.as_ref().map_or(path.as_path(), |m| m.path.as_path());
-    let has = |name: &str| module.entry_points.iter().any(|e| e.name == name);
-    // Only the constants the shader declares: a user's shader need not have them all.
-    let declared: Vec<String> =
-        module.overrides.iter().filter_map(|(_, o)| o.name.clone()).collect();
-    // The pre-pass only with the main shader's own entry for it, one sample a pixel.
-    let exact_front = key.features.exact_front
-        && key.samples == 1
-        && key.material_shader.is_none()
-        && has("fs_exact_front");
-    let constants: Vec<(&'static str, f64)> = override_constants(key.light_counts, key.features)
-        .into_iter()
-        .chain([("EXACT_SAMPLES", key.samples as f64)])
-        .filter(|(name, _)| declared.iter().any(|d| d == name))
-        .collect();
-    // The second vertex buffer, when this pipeline reads it; a main shader without the
-    // plain stages (a user's copy of an older phong.wgsl) always reads it.
-    let stages = if key.material_shader.is_some() {
-        Stages::Material
-    } else if !key.features.vertex_extras && has("vs_plain") && has("fs_plain") {
-        Stages::Plain
-    } else if !key.features.vertex_colors && has("vs_textured") && has("fs_textured") {
-        Stages::Textured
-    } else {
-        Stages::Full
-    };
-    let exact_entries = match key.material_shader {
-        None => has("fs_exact") && has("fs_exact_bits"),
-        Some(_) => has("fs_exact_material") && has("fs_exact_material_bits"),
-    };
-    if exact && !(has("vs_exact") && exact_entries) {
+    if let Some(e) = pollster::block_on(scope.pop()).or(exact_error) {
+        // naga accepted the file, wgpu did not (a binding or entry point that does not
+        // match footlight's layout): still the shader file's error.
+        let file = key.material_shader.as_ref().map_or(&key.shader.path, |m| &m.path);
         return Err(Error::located(
-            SourceLoc::file_only(path.as_path()),
-            "the scene has exact spheres or cylinders, and this shader has no vs_exact, \
-             fs_exact and fs_exact_bits (nor exact_surface, for materials' own shaders) to \
-             draw them: copy them (and the Object fields to_local and quadric) from \
-             footlight's shaders/phong.wgsl, or give the spheres and cylinders `exact: false`",
+            SourceLoc::file_only(file.as_path()),
+            format!("the GPU refused the pipeline built from this shader: {e}"),
         ));
     }
-    // The quad needs both the field and a vs_exact that reads it by vertex index.
+    Ok(pipelines)
+}
+
+/// What a key's shader offers, read off naga's module before wgpu sees it.
+struct ShaderPlan {
+    module: naga::Module,
+    stages: Stages,
+    /// The override constants the shader declares, with the key's values.
+    constants: Vec<(&'static str, f64)>,
+    /// The exact front pre-pass can be drawn: the main shader has its entry point, at one
+    /// sample a pixel.
+    exact_front: bool,
+    /// Exact spheres can be drawn as their screen-space quad.
+    sphere_quads: bool,
+}
+
+impl ShaderPlan {
+    /// Parses and validates the key's shader once (for errors with file, line and column);
+    /// wgpu then gets naga's module rather than the text, so it does not parse it again.
+    /// Both get footlight's own functions appended (`with_library`; `parse_material`
+    /// appends them).
+    fn of(key: &PipelineKey) -> Result<Self> {
+        let path = &key.shader.path;
+        let main = key.light_binding.specialize(&key.shader.text);
+        let module = match &key.material_shader {
+            None => parse_wgsl(&with_library(&main), path)?,
+            Some(material) => parse_material(material, &main, path)?,
+        };
+        let has = |name: &str| module.entry_points.iter().any(|e| e.name == name);
+        let exact_entries = match key.material_shader {
+            None => has("fs_exact") && has("fs_exact_bits"),
+            Some(_) => has("fs_exact_material") && has("fs_exact_material_bits"),
+        };
+        if key.features.exact.any() && !(has("vs_exact") && exact_entries) {
+            return Err(Error::located(
+                SourceLoc::file_only(path.as_path()),
+                "the scene has exact spheres or cylinders, and this shader has no vs_exact, \
+                 fs_exact and fs_exact_bits (nor exact_surface, for materials' own shaders) to \
+                 draw them: copy them (and the Object fields to_local and quadric) from \
+                 footlight's shaders/phong.wgsl, or give the spheres and cylinders `exact: false`",
+            ));
+        }
+        // Only the constants the shader declares: a user's shader need not have them all.
+        let declared: Vec<String> =
+            module.overrides.iter().filter_map(|(_, o)| o.name.clone()).collect();
+        let constants = override_constants(key.light_counts, key.features)
+            .into_iter()
+            .chain([("EXACT_SAMPLES", key.samples as f64)])
+            .filter(|(name, _)| declared.iter().any(|d| d == name))
+            .collect();
+        let exact_front = key.features.exact_front
+            && key.samples == 1
+            && key.material_shader.is_none()
+            && has("fs_exact_front");
+        let stages = Stages::of(key, has);
+        let sphere_quads = has_sphere_quads(&module);
+        Ok(Self { module, stages, constants, exact_front, sphere_quads })
+    }
+}
+
+impl Stages {
+    /// The stages a key's pipeline uses: the second vertex buffer only when it reads it;
+    /// a main shader without the plain stages (a user's copy of an older phong.wgsl)
+    /// always reads it. `has` says whether the shader has an entry point.
+    fn of(key: &PipelineKey, has: impl Fn(&str) -> bool) -> Self {
+        if key.material_shader.is_some() {
+            Stages::Material
+        } else if !key.features.vertex_extras && has("vs_plain") && has("fs_plain") {
+            Stages::Plain
+        } else if !key.features.vertex_colors && has("vs_textured") && has("fs_textured") {
+            Stages::Textured
+        } else {
+            Stages::Full
+        }
+    }
+}
+
+/// Whether the shader can draw exact spheres as their quad: its `Object` has the `quad`
+/// field, and its `vs_exact` reads the vertex index it picks a corner by.
+fn has_sphere_quads(module: &naga::Module) -> bool {
     let has_quad = module.types.iter().any(|(_, t)| match &t.inner {
         naga::TypeInner::Struct { members, .. } => {
             t.name.as_deref() == Some("Object")
@@ -234,18 +303,20 @@ pub(super) fn create_pipeline(
                 .iter()
                 .any(|a| a.binding == Some(naga::Binding::BuiltIn(naga::BuiltIn::VertexIndex)))
     });
-    let sphere_quads = has_quad && reads_vertex_index;
-    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some("phong shader"),
-        source: wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(module)),
-    });
+    has_quad && reads_vertex_index
+}
+
+/// The pipeline layouts: the shading's (groups 0 to 2), and the exact stages', which also
+/// read the exact front pre-pass's indices (group 3; the pre-pass itself writes them).
+fn pipeline_layouts(
+    device: &wgpu::Device,
+    layouts: &Layouts,
+) -> (wgpu::PipelineLayout, wgpu::PipelineLayout) {
     let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some("phong pipeline layout"),
         bind_group_layouts: &[Some(&layouts.frame), Some(&layouts.material), Some(&layouts.object)],
         immediate_size: 0,
     });
-    // The exact stages read the pre-pass's indices (group 3); the pre-pass writes them.
     let exact_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some("exact pipeline layout"),
         bind_group_layouts: &[
@@ -256,69 +327,43 @@ pub(super) fn create_pipeline(
         ],
         immediate_size: 0,
     });
-    let build = |depth_only| {
-        let shader = Compiled { module: &module, layout: &layout, stages, constants: &constants };
-        render_pipeline(device, key, &shader, depth_only)
-    };
-    // The pre-pass only writes depth, the same for every material: only the main key's.
-    let prepass = key.hidden == Hidden::DepthPrepass && key.material_shader.is_none();
-    let exact_pipelines = |role| {
-        let layout = if role == ExactRole::Front { &layout } else { &exact_layout };
-        let shader = Compiled { module: &module, layout, stages, constants: &constants };
-        ByKind::build(key.features.exact, |cylinder| {
-            exact_pipeline(device, key, &shader, cylinder, role)
-        })
-    };
-    // The exact pipelines are compiled beside the shading one, on a thread of their own:
-    // lavapipe compiles a pipeline when it is made, on the thread that makes it, and the
-    // two side by side put the demo's first frame on disk ~20 ms sooner on Vulkan
-    // (docs/performance.md, "Exact spheres and cylinders"). Error scopes are per thread,
-    // so that thread has its own.
-    let (shade, exact_shade, exact_error) = std::thread::scope(|threads| {
-        let exact_thread = exact.then(|| {
+    (layout, exact_layout)
+}
+
+/// The shading pipeline, and the exact shading pipelines of the kinds the key has with
+/// the error their thread's scope caught. The exact pipelines are compiled beside the
+/// shading one, on a thread of their own: lavapipe compiles a pipeline when it is made,
+/// on the thread that makes it, and the two side by side put the demo's first frame on
+/// disk ~20 ms sooner on Vulkan (docs/performance.md). Error scopes are per thread, so
+/// that thread has its own.
+fn shading_beside_exact(
+    device: &wgpu::Device,
+    key: &PipelineKey,
+    shader: &Compiled<'_>,
+    exact_shader: &Compiled<'_>,
+) -> (wgpu::RenderPipeline, ByKind, Option<wgpu::Error>) {
+    std::thread::scope(|threads| {
+        let exact_thread = key.features.exact.any().then(|| {
             threads.spawn(|| {
                 let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-                let pipelines = exact_pipelines(ExactRole::Shade);
+                let pipelines = ByKind::build(key.features.exact, |cylinder| {
+                    exact_pipeline(device, key, exact_shader, cylinder, ExactRole::Shade)
+                });
                 (pipelines, pollster::block_on(scope.pop()))
             })
         });
-        let shade = build(false);
+        let shade = render_pipeline(device, key, shader, false);
         let (exact, error) = match exact_thread {
             // A panic there is a bug: it goes on up.
             Some(t) => t.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)),
             None => (ByKind::default(), None),
         };
         (shade, exact, error)
-    });
-    let pipelines = Pipelines {
-        shade,
-        prepass: prepass.then(|| build(true)),
-        exact: exact_shade,
-        exact_front: (exact && exact_front).then(|| LazyExactFront {
-            recipe: Arc::new(ExactFrontRecipe {
-                module: module.clone(),
-                layout: layout.clone(),
-                exact_layout: exact_layout.clone(),
-                stages,
-                constants: constants.clone(),
-                key: key.clone(),
-            }),
-            built: Arc::new(OnceLock::new()),
-        }),
-        sphere_quads,
-    };
-    if let Some(e) = pollster::block_on(scope.pop()).or(exact_error) {
-        // naga accepted the file, wgpu did not (a binding or entry point that does not
-        // match footlight's layout): still the shader file's error.
-        return Err(Error::located(
-            SourceLoc::file_only(error_file),
-            format!("the GPU refused the pipeline built from this shader: {e}"),
-        ));
-    }
-    Ok(pipelines)
+    })
 }
 
 /// A shader module ready for pipelines: its layout, entry points and override constants.
+#[derive(Clone, Copy)]
 struct Compiled<'a> {
     module: &'a wgpu::ShaderModule,
     layout: &'a wgpu::PipelineLayout,

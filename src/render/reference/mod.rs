@@ -235,75 +235,8 @@ impl ReferenceRenderer {
         let (width, height) = (scene.settings.width, scene.settings.height);
         let aspect = width as f64 / height as f64;
         let view_proj = frame.camera.projection(aspect) * frame.camera.view();
-
-        // Vertex stage: world positions and normals, clip positions, clipping.
-        let mut world: Vec<WorldTriangle> = Vec::new();
-        let mut screen: Vec<ScreenTriangle> = Vec::new();
-        for (object_index, object) in frame.objects.iter().enumerate() {
-            let mesh = &scene.meshes[object.mesh];
-            if mesh.quadric.is_some() {
-                continue; // ray cast below, not rasterized
-            }
-            let normals = normal_matrix(&object.model);
-            let position = |i: u32| {
-                object
-                    .model
-                    .transform_point3(DVec3::from(mesh.positions[i as usize].map(f64::from)))
-            };
-            let normal = |i: u32| {
-                let n = DVec3::from(mesh.normals[i as usize].map(f64::from));
-                safe_normalize(normals * n, DVec3::ZERO)
-            };
-            let color = |i: u32| DVec3::from(mesh.color(i as usize).map(f64::from));
-            let uv = |i: u32| DVec2::from(mesh.uv(i as usize).map(f64::from));
-            for (t, tri) in mesh.indices.chunks_exact(3).enumerate() {
-                let p = [position(tri[0]), position(tri[1]), position(tri[2])];
-                world.push(WorldTriangle {
-                    position: p,
-                    normal: [normal(tri[0]), normal(tri[1]), normal(tri[2])],
-                    color: [color(tri[0]), color(tri[1]), color(tri[2])],
-                    uv: [uv(tri[0]), uv(tri[1]), uv(tri[2])],
-                });
-                let corners = [DVec3::X, DVec3::Y, DVec3::Z];
-                let polygon: Vec<ClipVertex> = (0..3)
-                    .map(|k| ClipVertex { clip: view_proj * p[k].extend(1.0), bary: corners[k] })
-                    .collect();
-                // Near: z >= 0; far: z <= w.
-                let polygon = clip_polygon(&polygon, DVec4::new(0.0, 0.0, 1.0, 0.0));
-                let polygon = clip_polygon(&polygon, DVec4::new(0.0, 0.0, -1.0, 1.0));
-                if polygon.len() < 3 {
-                    continue;
-                }
-                let to_screen = |v: &ClipVertex| {
-                    let inv_w = 1.0 / v.clip.w;
-                    let ndc = v.clip.truncate() * inv_w;
-                    let s = DVec2::new(
-                        (ndc.x + 1.0) * 0.5 * width as f64,
-                        (1.0 - ndc.y) * 0.5 * height as f64,
-                    );
-                    (s, ndc.z, inv_w)
-                };
-                let first = to_screen(&polygon[0]);
-                for k in 1..polygon.len() - 1 {
-                    let (b, c) = (to_screen(&polygon[k]), to_screen(&polygon[k + 1]));
-                    screen.push(ScreenTriangle {
-                        object: object_index as u32,
-                        triangle: t as u32,
-                        screen: [first.0, b.0, c.0],
-                        depth: [first.1, b.1, c.1],
-                        inv_w: [first.2, b.2, c.2],
-                        bary: [polygon[0].bary, polygon[k].bary, polygon[k + 1].bary],
-                    });
-                }
-            }
-        }
-        // `world` holds every object's triangles in order; this finds an object's first.
-        let mut first_triangle = Vec::with_capacity(frame.objects.len());
-        let mut count = 0u32;
-        for object in &frame.objects {
-            first_triangle.push(count);
-            count += triangles_of(&scene.meshes[object.mesh]);
-        }
+        let (world, screen) = vertex_stage(scene, frame, &view_proj, (width, height));
+        let first_triangle = first_triangles(scene, frame);
         let (w, h) = (width as usize, height as usize);
         let exact = exact::exact_objects(scene, frame, &view_proj, (w, h));
         let shadows = Shadows::new(scene, frame, aspect, (&world, &first_triangle), &exact);
@@ -313,38 +246,8 @@ impl ReferenceRenderer {
             inverse: view_proj.inverse(),
             size: DVec2::new(width as f64, height as f64),
         };
-
         let offsets = sample_offsets(scene.settings.samples);
-        let samples = offsets.len();
-        // Rasterize in bands of rows, one band per task: each band tests every triangle's
-        // bounding box against its rows.
-        let band_rows = (h / (rayon::current_num_threads() * 4)).max(1);
-        let mut fragments: Vec<Option<Fragment>> = vec![None; w * h * samples];
-        fragments.par_chunks_mut(band_rows * w * samples).enumerate().for_each(|(band, out)| {
-            let y0 = band * band_rows;
-            let rows = out.len() / (w * samples);
-            for (i, tri) in screen.iter().enumerate() {
-                rasterize(tri, i as u32, y0, rows, w, offsets, out);
-            }
-            for (k, e) in exact.iter().enumerate() {
-                let index = (screen.len() + k) as u32;
-                for y in e.y.0.max(y0)..e.y.1.min(y0 + rows) {
-                    for x in e.x.0..e.x.1 {
-                        for (s, &(ox, oy)) in offsets.iter().enumerate() {
-                            let Some(hit) = rays.hit(e, DVec2::new(x as f64 + ox, y as f64 + oy))
-                            else {
-                                continue;
-                            };
-                            let slot = &mut out[((y - y0) * w + x) * samples + s];
-                            if slot.is_none_or(|f| hit.depth < f.depth) {
-                                *slot = Some(Fragment { depth: hit.depth, index });
-                            }
-                        }
-                    }
-                }
-            }
-        });
-
+        let fragments = nearest_fragments(&screen, &exact, &rays, offsets, (w, h));
         // Shading: once per pixel and triangle seen, at the pixel centre (as MSAA does).
         let shading = PixelShading {
             scene,
@@ -357,7 +260,7 @@ impl ReferenceRenderer {
             rays: &rays,
             offsets,
             fragments: &fragments,
-            samples,
+            samples: offsets.len(),
             width: w,
         };
         let resolved: Vec<Resolved> =
@@ -373,6 +276,138 @@ impl ReferenceRenderer {
             shadowed: resolved.iter().map(|r| r.shadowed).collect(),
         }
     }
+}
+
+/// The vertex stage: every mesh triangle in world space (in object order), and its
+/// clipped pieces on screen. Exact quadrics are ray cast, not rasterized: they have none.
+fn vertex_stage(
+    scene: &Scene,
+    frame: &FrameState,
+    view_proj: &DMat4,
+    size: (u32, u32),
+) -> (Vec<WorldTriangle>, Vec<ScreenTriangle>) {
+    let mut world: Vec<WorldTriangle> = Vec::new();
+    let mut screen: Vec<ScreenTriangle> = Vec::new();
+    for (object_index, object) in frame.objects.iter().enumerate() {
+        let mesh = &scene.meshes[object.mesh];
+        if mesh.quadric.is_some() {
+            continue;
+        }
+        let normals = normal_matrix(&object.model);
+        let position = |i: u32| {
+            object.model.transform_point3(DVec3::from(mesh.positions[i as usize].map(f64::from)))
+        };
+        let normal = |i: u32| {
+            let n = DVec3::from(mesh.normals[i as usize].map(f64::from));
+            safe_normalize(normals * n, DVec3::ZERO)
+        };
+        let color = |i: u32| DVec3::from(mesh.color(i as usize).map(f64::from));
+        let uv = |i: u32| DVec2::from(mesh.uv(i as usize).map(f64::from));
+        for (t, tri) in mesh.indices.chunks_exact(3).enumerate() {
+            let p = [position(tri[0]), position(tri[1]), position(tri[2])];
+            world.push(WorldTriangle {
+                position: p,
+                normal: [normal(tri[0]), normal(tri[1]), normal(tri[2])],
+                color: [color(tri[0]), color(tri[1]), color(tri[2])],
+                uv: [uv(tri[0]), uv(tri[1]), uv(tri[2])],
+            });
+            let id = (object_index as u32, t as u32);
+            screen.extend(clipped_on_screen(p, view_proj, size, id));
+        }
+    }
+    (world, screen)
+}
+
+/// Triangle `p` (world space) clipped to the near and far planes and put on screen: the
+/// fan of screen triangles of what is left. `id` is its object and triangle index.
+fn clipped_on_screen(
+    p: [DVec3; 3],
+    view_proj: &DMat4,
+    (width, height): (u32, u32),
+    (object, triangle): (u32, u32),
+) -> Vec<ScreenTriangle> {
+    let corners = [DVec3::X, DVec3::Y, DVec3::Z];
+    let polygon: Vec<ClipVertex> = (0..3)
+        .map(|k| ClipVertex { clip: *view_proj * p[k].extend(1.0), bary: corners[k] })
+        .collect();
+    // Near: z >= 0; far: z <= w.
+    let polygon = clip_polygon(&polygon, DVec4::new(0.0, 0.0, 1.0, 0.0));
+    let polygon = clip_polygon(&polygon, DVec4::new(0.0, 0.0, -1.0, 1.0));
+    if polygon.len() < 3 {
+        return Vec::new();
+    }
+    let to_screen = |v: &ClipVertex| {
+        let inv_w = 1.0 / v.clip.w;
+        let ndc = v.clip.truncate() * inv_w;
+        let s = DVec2::new((ndc.x + 1.0) * 0.5 * width as f64, (1.0 - ndc.y) * 0.5 * height as f64);
+        (s, ndc.z, inv_w)
+    };
+    let first = to_screen(&polygon[0]);
+    (1..polygon.len() - 1)
+        .map(|k| {
+            let (b, c) = (to_screen(&polygon[k]), to_screen(&polygon[k + 1]));
+            ScreenTriangle {
+                object,
+                triangle,
+                screen: [first.0, b.0, c.0],
+                depth: [first.1, b.1, c.1],
+                inv_w: [first.2, b.2, c.2],
+                bary: [polygon[0].bary, polygon[k].bary, polygon[k + 1].bary],
+            }
+        })
+        .collect()
+}
+
+/// Each object's first triangle in the world triangles, which hold every object's
+/// triangles in order.
+fn first_triangles(scene: &Scene, frame: &FrameState) -> Vec<u32> {
+    let mut first_triangle = Vec::with_capacity(frame.objects.len());
+    let mut count = 0u32;
+    for object in &frame.objects {
+        first_triangle.push(count);
+        count += triangles_of(&scene.meshes[object.mesh]);
+    }
+    first_triangle
+}
+
+/// The nearest fragment of every sample: the screen triangles rasterized and the exact
+/// objects ray cast, in bands of rows, one band per task (each band tests every
+/// triangle's bounding box against its rows).
+fn nearest_fragments(
+    screen: &[ScreenTriangle],
+    exact: &[exact::Exact],
+    rays: &Rays,
+    offsets: &[(f64, f64)],
+    (w, h): (usize, usize),
+) -> Vec<Option<Fragment>> {
+    let samples = offsets.len();
+    let band_rows = (h / (rayon::current_num_threads() * 4)).max(1);
+    let mut fragments: Vec<Option<Fragment>> = vec![None; w * h * samples];
+    fragments.par_chunks_mut(band_rows * w * samples).enumerate().for_each(|(band, out)| {
+        let y0 = band * band_rows;
+        let rows = out.len() / (w * samples);
+        for (i, tri) in screen.iter().enumerate() {
+            rasterize(tri, i as u32, y0, rows, w, offsets, out);
+        }
+        for (k, e) in exact.iter().enumerate() {
+            let index = (screen.len() + k) as u32;
+            for y in e.y.0.max(y0)..e.y.1.min(y0 + rows) {
+                for x in e.x.0..e.x.1 {
+                    for (s, &(ox, oy)) in offsets.iter().enumerate() {
+                        let Some(hit) = rays.hit(e, DVec2::new(x as f64 + ox, y as f64 + oy))
+                        else {
+                            continue;
+                        };
+                        let slot = &mut out[((y - y0) * w + x) * samples + s];
+                        if slot.is_none_or(|f| hit.depth < f.depth) {
+                            *slot = Some(Fragment { depth: hit.depth, index });
+                        }
+                    }
+                }
+            }
+        }
+    });
+    fragments
 }
 
 /// A frame's traced shadows: its shadow-casting triangles, and each casting light's views
