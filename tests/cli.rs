@@ -568,7 +568,7 @@ fn bench_writes_a_csv_and_a_plot_and_more_quality_costs_time_and_buys_accuracy()
     assert_eq!(exact[8], "12", "{csv}");
     assert!(rmse(&exact) < rmse(&find("2", "4", "0.25", "float")), "{csv}");
     let png = image::open(project.path("b/bench.png")).expect("the plot is a PNG");
-    assert_eq!((png.width(), png.height()), (1000, 700));
+    assert_eq!((png.width(), png.height()), (1500, 800));
 }
 
 #[test]
