@@ -255,21 +255,63 @@ pub struct ObjLoad {
 }
 
 /// Loads an OBJ file with its MTL materials (Ka, Kd, Ks, Ns become the Phong material;
-/// `map_Kd` and `map_Ks` are returned as paths, for the caller to load). Faces are triangulated. A model without normals gets flat face
-/// normals (its vertices are split per face), since OBJ files without `vn` are mostly
-/// faceted models such as boxes. The error says what is wrong with the file.
+/// `map_Kd` and `map_Ks` are returned as paths, for the caller to load). Faces are
+/// triangulated. A model without normals gets flat face normals (its vertices are split
+/// per face), since OBJ files without `vn` are mostly faceted models such as boxes. The
+/// error says what is wrong with the file.
 pub fn load_obj(path: &Path) -> Result<ObjLoad, ObjError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| ObjError::file(format!("cannot read it: {e}")))?;
+    let folder = path.parent().unwrap_or(Path::new("."));
+    let read = read_obj(&text, folder)?;
+    let mut warnings = read.warnings;
+    let mut parts = Vec::new();
+    for model in read.models {
+        if model.mesh.indices.is_empty() {
+            warnings.push(format!("object `{}` has no faces; it is left out", model.name));
+            continue;
+        }
+        let mesh = mesh_of(&model, &text)?;
+        let mtl = model.mesh.material_id.and_then(|id| read.materials.get(id).map(|m| (id, m)));
+        let material = mtl.map(|(_, mat)| material_from_mtl(mat));
+        let maps = mtl.map_or_else(MtlMaps::default, |(id, mat)| {
+            let library = library_of(&read.material_counts, id);
+            let mtl_folder = library.as_deref().and_then(Path::parent).unwrap_or(folder);
+            let map = |value: &Option<String>| {
+                value.as_deref().and_then(map_file).map(|f| mtl_folder.join(f))
+            };
+            MtlMaps { diffuse: map(&mat.diffuse_texture), specular: map(&mat.specular_texture) }
+        });
+        parts.push(ObjPart { mesh, material, maps });
+    }
+    if parts.is_empty() {
+        return Err(ObjError::file("it has no triangles (no `f` lines, or only points and lines)"));
+    }
+    Ok(ObjLoad { parts, material_files: read.material_files, warnings })
+}
+
+/// What tobj read of an OBJ file and its material libraries.
+struct ObjRead {
+    models: Vec<tobj::Model>,
+    materials: Vec<tobj::Material>,
+    /// Material libraries that were read.
+    material_files: Vec<std::path::PathBuf>,
+    /// How many materials each library gave, in order: a material's index says its file.
+    material_counts: Vec<(std::path::PathBuf, usize)>,
+    /// The libraries that could not be read.
+    warnings: Vec<String>,
+}
+
+/// The models of the OBJ text `text` (triangulated, one index per vertex) and the
+/// materials of its libraries, which lie relative to `folder`.
+fn read_obj(text: &str, folder: &Path) -> Result<ObjRead, ObjError> {
     let options = tobj::LoadOptions {
         single_index: true,
         triangulate: true,
         ignore_points: true,
         ignore_lines: true,
     };
-    let folder = path.parent().unwrap_or(Path::new("."));
     let material_files = std::cell::RefCell::new(Vec::new());
-    // How many materials each library gave, in order: a material's index says its file.
     let material_counts = std::cell::RefCell::new(Vec::new());
     let material_errors = std::cell::RefCell::new(Vec::new());
     let (models, materials) = tobj::load_obj_buf(&mut text.as_bytes(), &options, |mtl_path| {
@@ -289,107 +331,88 @@ pub fn load_obj(path: &Path) -> Result<ObjLoad, ObjError> {
         }
     })
     .map_err(|e| ObjError::file(obj_error_message(&e)))?;
-
-    let mut warnings: Vec<String> = material_errors
+    let warnings = material_errors
         .into_inner()
         .into_iter()
         .map(|e| format!("material library not loaded ({e}); using the default material"))
         .collect();
-    let materials = materials.unwrap_or_default();
+    Ok(ObjRead {
+        models,
+        materials: materials.unwrap_or_default(),
+        material_files: material_files.into_inner(),
+        material_counts: material_counts.into_inner(),
+        warnings,
+    })
+}
 
-    let mut parts = Vec::new();
-    for model in models {
-        let m = &model.mesh;
-        if m.indices.is_empty() {
-            warnings.push(format!("object `{}` has no faces; it is left out", model.name));
-            continue;
-        }
-        if let Some(i) = m.positions.iter().position(|c| !c.is_finite()) {
-            let vertex = i / 3;
+/// A model's mesh: its vertices (checked finite; `text` is the file, for the line of a
+/// bad one), with the file's normals or flat face normals, its uvs and colours.
+fn mesh_of(model: &tobj::Model, text: &str) -> Result<Mesh, ObjError> {
+    let m = &model.mesh;
+    if let Some(i) = m.positions.iter().position(|c| !c.is_finite()) {
+        let vertex = i / 3;
+        return Err(ObjError {
+            line: vertex_line(text, vertex).unwrap_or(0),
+            message: format!("vertex {} has a coordinate that is not a finite number", vertex + 1),
+        });
+    }
+    let has_colors = m.vertex_color.len() == m.positions.len();
+    if has_colors {
+        if let Some(i) = m.vertex_color.iter().position(|c| !c.is_finite() || *c < 0.0) {
             return Err(ObjError {
-                line: vertex_line(&text, vertex).unwrap_or(0),
+                line: vertex_line(text, i / 3).unwrap_or(0),
                 message: format!(
-                    "vertex {} has a coordinate that is not a finite number",
-                    vertex + 1
+                    "vertex {} has a colour that is negative or not a finite number",
+                    i / 3 + 1
                 ),
             });
         }
-        let position = |i: u32| {
-            let i = i as usize * 3;
-            DVec3::new(m.positions[i] as f64, m.positions[i + 1] as f64, m.positions[i + 2] as f64)
-        };
-        let mut mesh = Mesh { name: model.name.clone(), ..Default::default() };
-        let vertices = m.positions.len() / 3;
-        let uv = |i: u32| {
-            let i = i as usize;
-            match m.texcoords.get(2 * i..2 * i + 2) {
-                Some(t) if t.iter().all(|c| c.is_finite()) => [t[0] as f64, t[1] as f64],
-                _ => [0.0, 0.0],
-            }
-        };
-        let has_colors = m.vertex_color.len() == m.positions.len();
-        if has_colors {
-            if let Some(i) = m.vertex_color.iter().position(|c| !c.is_finite() || *c < 0.0) {
-                return Err(ObjError {
-                    line: vertex_line(&text, i / 3).unwrap_or(0),
-                    message: format!(
-                        "vertex {} has a colour that is negative or not a finite number",
-                        i / 3 + 1
-                    ),
-                });
+    }
+    let position = |i: u32| {
+        let i = i as usize * 3;
+        DVec3::new(m.positions[i] as f64, m.positions[i + 1] as f64, m.positions[i + 2] as f64)
+    };
+    let uv = |i: u32| {
+        let i = i as usize;
+        match m.texcoords.get(2 * i..2 * i + 2) {
+            Some(t) if t.iter().all(|c| c.is_finite()) => [t[0] as f64, t[1] as f64],
+            _ => [0.0, 0.0],
+        }
+    };
+    let color = |i: u32| {
+        let i = i as usize * 3;
+        [m.vertex_color[i], m.vertex_color[i + 1], m.vertex_color[i + 2]]
+    };
+    let mut mesh = Mesh { name: model.name.clone(), ..Default::default() };
+    if m.normals.len() == m.positions.len() {
+        for i in 0..(m.positions.len() / 3) as u32 {
+            let k = 3 * i as usize;
+            let n =
+                DVec3::new(m.normals[k] as f64, m.normals[k + 1] as f64, m.normals[k + 2] as f64);
+            mesh.push(position(i), if n.is_finite() { n } else { DVec3::ZERO }, uv(i));
+            if has_colors {
+                mesh.colors.push(color(i));
             }
         }
-        let color = |i: u32| {
-            let i = i as usize * 3;
-            [m.vertex_color[i], m.vertex_color[i + 1], m.vertex_color[i + 2]]
-        };
-        if m.normals.len() == m.positions.len() {
-            for i in 0..vertices {
-                let n = DVec3::new(
-                    m.normals[3 * i] as f64,
-                    m.normals[3 * i + 1] as f64,
-                    m.normals[3 * i + 2] as f64,
-                );
-                let n = if n.is_finite() { n } else { DVec3::ZERO };
-                mesh.push(position(i as u32), n, uv(i as u32));
+        mesh.indices = m.indices.clone();
+    } else {
+        for tri in m.indices.chunks_exact(3) {
+            let [a, b, c] = [position(tri[0]), position(tri[1]), position(tri[2])];
+            let n = (b - a).cross(c - a);
+            let base = mesh.positions.len() as u32;
+            for (&i, p) in tri.iter().zip([a, b, c]) {
+                mesh.push(p, n, uv(i));
                 if has_colors {
-                    mesh.colors.push(color(i as u32));
+                    mesh.colors.push(color(i));
                 }
             }
-            mesh.indices = m.indices.clone();
-        } else {
-            for tri in m.indices.chunks_exact(3) {
-                let [a, b, c] = [position(tri[0]), position(tri[1]), position(tri[2])];
-                let n = (b - a).cross(c - a);
-                let base = mesh.positions.len() as u32;
-                for (&i, p) in tri.iter().zip([a, b, c]) {
-                    mesh.push(p, n, uv(i));
-                    if has_colors {
-                        mesh.colors.push(color(i));
-                    }
-                }
-                mesh.indices.extend([base, base + 1, base + 2]);
-            }
+            mesh.indices.extend([base, base + 1, base + 2]);
         }
-        if m.texcoords.is_empty() {
-            mesh.uvs.clear();
-        }
-        let mtl = m.material_id.and_then(|id| materials.get(id).map(|mat| (id, mat)));
-        let material = mtl.map(|(_, mat)| material_from_mtl(mat));
-        let maps = mtl.map_or_else(MtlMaps::default, |(id, mat)| {
-            let library = library_of(&material_counts.borrow(), id);
-            let mtl_folder = library.as_deref().and_then(Path::parent).unwrap_or(folder);
-            let map = |value: &Option<String>| {
-                value.as_deref().and_then(map_file).map(|f| mtl_folder.join(f))
-            };
-            MtlMaps { diffuse: map(&mat.diffuse_texture), specular: map(&mat.specular_texture) }
-        });
-        parts.push(ObjPart { mesh, material, maps });
     }
-    if parts.is_empty() {
-        return Err(ObjError::file("it has no triangles (no `f` lines, or only points and lines)"));
+    if m.texcoords.is_empty() {
+        mesh.uvs.clear();
     }
-    Ok(ObjLoad { parts, material_files: material_files.into_inner(), warnings })
+    Ok(mesh)
 }
 
 /// The library material `index` came from, given each library's material count in order.

@@ -13,7 +13,7 @@ use crate::scene::transform::{
     euler_degrees_from_quat, quat_from_direction, quat_from_euler_degrees,
 };
 use crate::scene::{
-    Light, LightParams, NodeId, NodeKind, ShadowFilter, ShadowSettings, ATTENUATION, CLIP,
+    Camera, Light, LightParams, NodeId, NodeKind, ShadowFilter, ShadowSettings, ATTENUATION, CLIP,
 };
 
 pub const TRANSFORM: &[&str] = &["position", "rotation", "scale", "parent"];
@@ -201,40 +201,8 @@ pub fn apply(b: &mut Builder, id: NodeId, prop: &str, value: &Dynamic) -> Result
             settable(kind).join(", ")
         ));
     }
-    match prop {
-        "parent" => {
-            let parent = if value.is_unit() {
-                None
-            } else {
-                let h = value.clone().try_cast::<NodeHandle>().ok_or(
-                    "`parent` must be a handle returned by an object, group, light or camera \
-                     function",
-                )?;
-                Some(h.id)
-            };
-            return b.set_parent(id, parent);
-        }
-        "shadows" => {
-            b.scene.nodes[id].casts_shadows = value
-                .as_bool()
-                .map_err(|_| format!("`shadows` must be true or false, not {}", describe(value)))?;
-            return Ok(());
-        }
-        "cast_shadows" | "shadow_resolution" | "shadow_bias" | "shadow_filter" => {
-            let light = light_mut(&mut b.scene.nodes[id].kind).ok_or("not a light")?;
-            return set_shadow(light, prop, value);
-        }
-        "material" => {
-            let m = value
-                .clone()
-                .try_cast::<MaterialHandle>()
-                .ok_or("`material` must be a handle returned by material(#{..})")?;
-            if let NodeKind::Object { material, .. } = &mut b.scene.nodes[id].kind {
-                *material = m.id;
-            }
-            return Ok(());
-        }
-        _ => {}
+    if let Some(done) = apply_unkeyed(b, id, prop, value) {
+        return done;
     }
     let parsed = parse(&b.scene.nodes[id].kind, prop, value)?;
     let in_update = b.updating.is_some();
@@ -247,27 +215,94 @@ pub fn apply(b: &mut Builder, id: NodeId, prop: &str, value: &Dynamic) -> Result
         ("position", Value::Vector(v)) => node.transform.position.base = v,
         ("scale", Value::Vector(v)) => node.transform.scale.base = v,
         ("rotation" | "direction", Value::Rotation(q)) => node.transform.rotation.base = q,
-        (color @ ("ambient" | "diffuse" | "specular" | "color"), Value::Vector(c)) => {
+        (
+            light_prop @ ("ambient" | "diffuse" | "specular" | "color" | "attenuation" | "inner"
+            | "outer"),
+            value,
+        ) => {
             let light = light_mut(&mut node.kind).ok_or("not a light")?;
-            match color {
-                "ambient" => light.ambient.base = c,
-                "diffuse" => light.diffuse.base = c,
-                "specular" => light.specular.base = c,
-                _ => {
-                    light.diffuse.base = c;
-                    light.specular.base = c;
+            set_light(light, light_prop, value)?;
+        }
+        (camera_prop, value) => {
+            let NodeKind::Camera(camera) = &mut node.kind else {
+                return Err(format!("`{camera_prop}` belongs to the camera"));
+            };
+            set_camera(camera, camera_prop, value)?;
+        }
+    }
+    Ok(())
+}
+
+/// Sets a property that has no keys (`parent`, `shadows`, a light's shadow settings,
+/// `material`); `None` for a property that has keys.
+fn apply_unkeyed(
+    b: &mut Builder,
+    id: NodeId,
+    prop: &str,
+    value: &Dynamic,
+) -> Option<Result<(), String>> {
+    let done = match prop {
+        "parent" => {
+            let parent = if value.is_unit() {
+                None
+            } else {
+                match value.clone().try_cast::<NodeHandle>() {
+                    Some(h) => Some(h.id),
+                    None => {
+                        return Some(Err(
+                            "`parent` must be a handle returned by an object, group, \
+                                         light or camera function"
+                                .into(),
+                        ))
+                    }
                 }
+            };
+            b.set_parent(id, parent)
+        }
+        "shadows" => value
+            .as_bool()
+            .map(|casts| b.scene.nodes[id].casts_shadows = casts)
+            .map_err(|_| format!("`shadows` must be true or false, not {}", describe(value))),
+        "cast_shadows" | "shadow_resolution" | "shadow_bias" | "shadow_filter" => {
+            match light_mut(&mut b.scene.nodes[id].kind) {
+                Some(light) => set_shadow(light, prop, value),
+                None => Err("not a light".into()),
             }
         }
-        ("attenuation", Value::Vector(a)) => match &mut node.kind {
-            NodeKind::Light(Light {
-                kind: LightParams::Point { attenuation } | LightParams::Spot { attenuation, .. },
-                ..
-            }) => attenuation.base = a,
-            _ => return Err("only point and spot lights have attenuation".into()),
+        "material" => match value.clone().try_cast::<MaterialHandle>() {
+            Some(m) => {
+                if let NodeKind::Object { material, .. } = &mut b.scene.nodes[id].kind {
+                    *material = m.id;
+                }
+                Ok(())
+            }
+            None => Err("`material` must be a handle returned by material(#{..})".into()),
         },
-        (angle @ ("inner" | "outer"), Value::Number(n)) => match &mut node.kind {
-            NodeKind::Light(Light { kind: LightParams::Spot { inner, outer, .. }, .. }) => {
+        _ => return None,
+    };
+    Some(done)
+}
+
+/// Sets one of a light's keyed values: a colour, the attenuation, a cone angle.
+fn set_light(light: &mut Light, prop: &str, value: Value) -> Result<(), String> {
+    match (prop, value) {
+        ("ambient", Value::Vector(c)) => light.ambient.base = c,
+        ("diffuse", Value::Vector(c)) => light.diffuse.base = c,
+        ("specular", Value::Vector(c)) => light.specular.base = c,
+        ("color", Value::Vector(c)) => {
+            light.diffuse.base = c;
+            light.specular.base = c;
+        }
+        ("attenuation", Value::Vector(a)) => match &mut light.kind {
+            LightParams::Point { attenuation } | LightParams::Spot { attenuation, .. } => {
+                attenuation.base = a
+            }
+            LightParams::Directional => {
+                return Err("only point and spot lights have attenuation".into())
+            }
+        },
+        (angle @ ("inner" | "outer"), Value::Number(n)) => match &mut light.kind {
+            LightParams::Spot { inner, outer, .. } => {
                 if angle == "inner" {
                     inner.base = n
                 } else {
@@ -276,22 +311,23 @@ pub fn apply(b: &mut Builder, id: NodeId, prop: &str, value: &Dynamic) -> Result
             }
             _ => return Err("only spot lights have a cone".into()),
         },
-        (camera_prop, value) => {
-            let NodeKind::Camera(camera) = &mut node.kind else {
-                return Err(format!("`{camera_prop}` belongs to the camera"));
-            };
-            match (camera_prop, value) {
-                ("target", Value::Vector(t)) => match &mut camera.target {
-                    Some(target) => target.base = t,
-                    None => camera.target = Some(Animated::new(t)),
-                },
-                ("up", Value::Vector(u)) => camera.up = u,
-                ("fov", Value::Number(n)) => camera.fov.base = n,
-                ("near", Value::Number(n)) => camera.near = n,
-                ("far", Value::Number(n)) => camera.far = n,
-                _ => return Err(format!("internal: unexpected value for `{camera_prop}`")),
-            }
-        }
+        _ => return Err(format!("internal: unexpected value for `{prop}`")),
+    }
+    Ok(())
+}
+
+/// Sets one of the camera's values.
+fn set_camera(camera: &mut Camera, prop: &str, value: Value) -> Result<(), String> {
+    match (prop, value) {
+        ("target", Value::Vector(t)) => match &mut camera.target {
+            Some(target) => target.base = t,
+            None => camera.target = Some(Animated::new(t)),
+        },
+        ("up", Value::Vector(u)) => camera.up = u,
+        ("fov", Value::Number(n)) => camera.fov.base = n,
+        ("near", Value::Number(n)) => camera.near = n,
+        ("far", Value::Number(n)) => camera.far = n,
+        _ => return Err(format!("internal: unexpected value for `{prop}`")),
     }
     Ok(())
 }

@@ -101,6 +101,25 @@ fn settings(b: &mut Builder, map: Map, pos: Position) -> Fallible<()> {
     if let Some(h) = o.count("height", 1, MAX_IMAGE_SIDE)? {
         s.height = h;
     }
+    frame_settings(&mut o, &mut s)?;
+    // Keys made before `settings` must still fit the frame cap at the new rate.
+    if let Some((time, loc)) = b.scene.key_beyond_cap(s.fps) {
+        return Err(o.error(format!(
+            "at {} fps the key at {time} s (made at {loc}) would be frame {}, beyond the \
+             {MAX_FRAMES} frames a scene may have; keys at this rate lie within ±{} s",
+            s.fps,
+            (time * s.fps).floor(),
+            MAX_FRAMES as f64 / s.fps
+        )));
+    }
+    picture_settings(&mut o, &mut s)?;
+    s.loc = Some(b.loc(pos));
+    b.scene.settings = s;
+    Ok(())
+}
+
+/// `fps`, and `frames` or `duration`.
+fn frame_settings(o: &mut Options, s: &mut scene_mod::Settings) -> Fallible<()> {
     if let Some(fps) = o.decimal("fps", scene_mod::FPS)? {
         s.fps = fps;
     }
@@ -121,16 +140,11 @@ fn settings(b: &mut Builder, map: Map, pos: Position) -> Fallible<()> {
             ))
         })?);
     }
-    // Keys made before `settings` must still fit the frame cap at the new rate.
-    if let Some((time, loc)) = b.scene.key_beyond_cap(s.fps) {
-        return Err(o.error(format!(
-            "at {} fps the key at {time} s (made at {loc}) would be frame {}, beyond the \
-             {MAX_FRAMES} frames a scene may have; keys at this rate lie within ±{} s",
-            s.fps,
-            (time * s.fps).floor(),
-            MAX_FRAMES as f64 / s.fps
-        )));
-    }
+    Ok(())
+}
+
+/// `background`, `ambient`, `encoding`, `samples`, `show_lights`.
+fn picture_settings(o: &mut Options, s: &mut scene_mod::Settings) -> Fallible<()> {
     if let Some(c) = o.color("background")? {
         s.background = c;
     }
@@ -157,8 +171,6 @@ fn settings(b: &mut Builder, map: Map, pos: Position) -> Fallible<()> {
     if let Some(v) = o.take("show_lights") {
         s.show_lights = v.as_bool().map_err(|_| o.error("`show_lights` must be true or false"))?;
     }
-    s.loc = Some(b.loc(pos));
-    b.scene.settings = s;
     Ok(())
 }
 
@@ -371,73 +383,23 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
     engine.register_fn("camera", move |ctx: NativeCallContext, map: Map| {
         camera(&mut b.borrow_mut(), map, ctx.call_position())
     });
+    register_objects(engine, builder);
+    register_hierarchy(engine, builder);
+}
 
-    let b = builder.clone();
-    engine.register_fn("plane", move |ctx: NativeCallContext, map: Map| {
-        let o = Options::new(
-            "plane",
-            map,
-            &with_transform(&["size", "material", "shadows"]),
-            ctx.call_position(),
-        )?;
-        let mut o = o;
-        let size = size(&mut o, "size", 10.0)?;
-        primitive(&mut b.borrow_mut(), o, format!("plane:{size}"), None, || Mesh::plane(size))
-    });
-    let b = builder.clone();
-    engine.register_fn("cube", move |ctx: NativeCallContext, map: Map| {
-        let mut o = Options::new(
-            "cube",
-            map,
-            &with_transform(&["size", "material", "shadows"]),
-            ctx.call_position(),
-        )?;
-        let size = size(&mut o, "size", 1.0)?;
-        primitive(&mut b.borrow_mut(), o, format!("cube:{size}"), None, || Mesh::cube(size))
-    });
-    let b = builder.clone();
-    engine.register_fn("sphere", move |ctx: NativeCallContext, map: Map| {
-        let allowed =
-            with_transform(&["radius", "segments", "rings", "exact", "material", "shadows"]);
-        let mut o = Options::new("sphere", map, &allowed, ctx.call_position())?;
-        let radius = size(&mut o, "radius", 0.5)?;
-        if exact(&mut o, &["segments", "rings"])? {
-            let quadric = Quadric::Sphere { radius };
-            return primitive(
-                &mut b.borrow_mut(),
-                o,
-                format!("exact sphere:{radius}"),
-                None,
-                || Mesh::proxy(quadric),
-            );
-        }
-        let segments = o.count("segments", 3, MAX_TESSELLATION)?.unwrap_or(32);
-        let rings = o.count("rings", 2, MAX_TESSELLATION)?.unwrap_or(16);
-        let key = format!("sphere:{radius}:{segments}:{rings}");
-        let curved = Curved::Sphere { radius, segments, rings };
-        primitive(&mut b.borrow_mut(), o, key, Some(curved), || {
-            Mesh::sphere(radius, segments, rings)
-        })
-    });
-    let b = builder.clone();
-    engine.register_fn("cylinder", move |ctx: NativeCallContext, map: Map| {
-        let allowed =
-            with_transform(&["radius", "height", "segments", "exact", "material", "shadows"]);
-        let mut o = Options::new("cylinder", map, &allowed, ctx.call_position())?;
-        let radius = size(&mut o, "radius", 0.5)?;
-        let height = size(&mut o, "height", 1.0)?;
-        if exact(&mut o, &["segments"])? {
-            let quadric = Quadric::Cylinder { radius, height };
-            let key = format!("exact cylinder:{radius}:{height}");
-            return primitive(&mut b.borrow_mut(), o, key, None, || Mesh::proxy(quadric));
-        }
-        let segments = o.count("segments", 3, MAX_TESSELLATION)?.unwrap_or(32);
-        let key = format!("cylinder:{radius}:{height}:{segments}");
-        let curved = Curved::Cylinder { radius, height, segments };
-        primitive(&mut b.borrow_mut(), o, key, Some(curved), || {
-            Mesh::cylinder(radius, height, segments)
-        })
-    });
+/// A function of the script API that makes a node from its option map.
+type Maker = fn(&mut Builder, Map, Position) -> Fallible<NodeHandle>;
+
+/// The objects: the primitives and meshes from files.
+fn register_objects(engine: &mut Engine, builder: &Shared) {
+    let makers: [(&str, Maker); 4] =
+        [("plane", plane), ("cube", cube), ("sphere", sphere), ("cylinder", cylinder)];
+    for (name, make) in makers {
+        let b = builder.clone();
+        engine.register_fn(name, move |ctx: NativeCallContext, map: Map| {
+            make(&mut b.borrow_mut(), map, ctx.call_position())
+        });
+    }
     let b = builder.clone();
     engine.register_fn("mesh", move |ctx: NativeCallContext, path: &str, map: Map| {
         mesh(&mut b.borrow_mut(), path, map, ctx.call_position())
@@ -446,6 +408,10 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
     engine.register_fn("mesh", move |ctx: NativeCallContext, path: &str| {
         mesh(&mut b.borrow_mut(), path, Map::new(), ctx.call_position())
     });
+}
+
+/// Groups, parenting and aiming.
+fn register_hierarchy(engine: &mut Engine, builder: &Shared) {
     let b = builder.clone();
     engine.register_fn("group", move |ctx: NativeCallContext, map: Map| -> Fallible<NodeHandle> {
         let allowed = with_transform(&["shadows"]);
@@ -460,7 +426,6 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
         let id = b.borrow_mut().add_node("group", ctx.call_position(), NodeKind::Group);
         NodeHandle { id }
     });
-
     let b = builder.clone();
     engine.register_fn(
         "add",
@@ -486,4 +451,49 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
                 .map_err(|m| runtime_error(ctx.call_position(), m))
         },
     );
+}
+
+fn plane(b: &mut Builder, map: Map, pos: Position) -> Fallible<NodeHandle> {
+    let mut o = Options::new("plane", map, &with_transform(&["size", "material", "shadows"]), pos)?;
+    let size = size(&mut o, "size", 10.0)?;
+    primitive(b, o, format!("plane:{size}"), None, || Mesh::plane(size))
+}
+
+fn cube(b: &mut Builder, map: Map, pos: Position) -> Fallible<NodeHandle> {
+    let mut o = Options::new("cube", map, &with_transform(&["size", "material", "shadows"]), pos)?;
+    let size = size(&mut o, "size", 1.0)?;
+    primitive(b, o, format!("cube:{size}"), None, || Mesh::cube(size))
+}
+
+/// An exact sphere, or one tessellated when the script gives `segments` or `rings`.
+fn sphere(b: &mut Builder, map: Map, pos: Position) -> Fallible<NodeHandle> {
+    let allowed = with_transform(&["radius", "segments", "rings", "exact", "material", "shadows"]);
+    let mut o = Options::new("sphere", map, &allowed, pos)?;
+    let radius = size(&mut o, "radius", 0.5)?;
+    if exact(&mut o, &["segments", "rings"])? {
+        let quadric = Quadric::Sphere { radius };
+        return primitive(b, o, format!("exact sphere:{radius}"), None, || Mesh::proxy(quadric));
+    }
+    let segments = o.count("segments", 3, MAX_TESSELLATION)?.unwrap_or(32);
+    let rings = o.count("rings", 2, MAX_TESSELLATION)?.unwrap_or(16);
+    let key = format!("sphere:{radius}:{segments}:{rings}");
+    let curved = Curved::Sphere { radius, segments, rings };
+    primitive(b, o, key, Some(curved), || Mesh::sphere(radius, segments, rings))
+}
+
+/// An exact cylinder, or one tessellated when the script gives `segments`.
+fn cylinder(b: &mut Builder, map: Map, pos: Position) -> Fallible<NodeHandle> {
+    let allowed = with_transform(&["radius", "height", "segments", "exact", "material", "shadows"]);
+    let mut o = Options::new("cylinder", map, &allowed, pos)?;
+    let radius = size(&mut o, "radius", 0.5)?;
+    let height = size(&mut o, "height", 1.0)?;
+    if exact(&mut o, &["segments"])? {
+        let quadric = Quadric::Cylinder { radius, height };
+        let key = format!("exact cylinder:{radius}:{height}");
+        return primitive(b, o, key, None, || Mesh::proxy(quadric));
+    }
+    let segments = o.count("segments", 3, MAX_TESSELLATION)?.unwrap_or(32);
+    let key = format!("cylinder:{radius}:{height}:{segments}");
+    let curved = Curved::Cylinder { radius, height, segments };
+    primitive(b, o, key, Some(curved), || Mesh::cylinder(radius, height, segments))
 }
