@@ -10,8 +10,8 @@ use crate::accuracy::{against_reference, Figures, Tolerances};
 use crate::frames::{render_indices, FrameSet, Shard};
 use crate::output::frame_loop::{FrameLoop, Progress};
 use crate::output::{Compression, Format, Manifest, SettingsRecord};
-use crate::render::FrameRenderer;
 use crate::render::ReferenceRenderer;
+use crate::render::{AdapterRecord, FrameRenderer};
 use crate::render::{BackendChoice, ShaderSource, Skips};
 use crate::scene::Scene;
 use crate::script::{load_scene, ScriptLimits};
@@ -128,33 +128,7 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
     for &i in &indices {
         scene.frame(i)?;
     }
-
-    if job.verify.is_some() && job.backend == BackendChoice::Cpu {
-        return Err(Error::User(
-            "--verify compares the GPU with the CPU reference; with --backend cpu there is \
-             nothing to compare (use auto, vulkan or gl)"
-                .into(),
-        ));
-    }
-    let shader = match &job.shader {
-        Some(path) => ShaderSource::from_file(path)?,
-        None => ShaderSource::builtin(),
-    };
-    let opened = FrameRenderer::open_with(job.backend, &scene, &shader, job.skips)?;
-    if !job.quiet {
-        for w in &opened.warnings {
-            eprintln!("warning: {w}");
-        }
-    }
-    let (mut renderer, adapter) = (opened.renderer, opened.adapter);
-    if job.verify.is_some() {
-        ReferenceRenderer::check_size(&scene)?;
-    }
-    if job.verify.is_some() && matches!(renderer, FrameRenderer::Cpu) {
-        return Err(Error::User(
-            "--verify needs a GPU adapter to compare with the reference, and none was found".into(),
-        ));
-    }
+    let (mut renderer, adapter) = open_renderer(job, &scene)?;
     std::fs::create_dir_all(&job.out).map_err(|e| Error::io(&job.out, e))?;
 
     let progress = Progress::new(job.quiet, indices.len());
@@ -195,14 +169,48 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
         );
     }
     if let Some(tolerances) = &job.verify {
-        let mut total = Figures::default();
-        for (_, f) in &verified {
-            total.add(f);
-        }
-        eprintln!("verify, all {} frame(s): {total}", verified.len());
-        if let Err(why) = total.check(tolerances) {
-            return Err(Error::User(format!("verification failed: {why}")));
-        }
+        check_verified(&verified, tolerances)?;
     }
     Ok(RenderReport { manifest, out: job.out.clone(), warnings: loaded.warnings, verified })
+}
+
+/// The renderer the job asks for, with what it runs on; its warnings said unless quiet.
+/// With `verify`, the GPU and a scene the reference can render too.
+fn open_renderer(job: &RenderJob, scene: &Scene) -> Result<(FrameRenderer, AdapterRecord)> {
+    if job.verify.is_some() && job.backend == BackendChoice::Cpu {
+        return Err(Error::User(
+            "--verify compares the GPU with the CPU reference; with --backend cpu there is \
+             nothing to compare (use auto, vulkan or gl)"
+                .into(),
+        ));
+    }
+    let shader = match &job.shader {
+        Some(path) => ShaderSource::from_file(path)?,
+        None => ShaderSource::builtin(),
+    };
+    let opened = FrameRenderer::open_with(job.backend, scene, &shader, job.skips)?;
+    if !job.quiet {
+        for w in &opened.warnings {
+            eprintln!("warning: {w}");
+        }
+    }
+    if job.verify.is_some() {
+        ReferenceRenderer::check_size(scene)?;
+    }
+    if job.verify.is_some() && matches!(opened.renderer, FrameRenderer::Cpu) {
+        return Err(Error::User(
+            "--verify needs a GPU adapter to compare with the reference, and none was found".into(),
+        ));
+    }
+    Ok((opened.renderer, opened.adapter))
+}
+
+/// The verified frames' figures in total, printed, and checked against the tolerances.
+fn check_verified(verified: &[(u32, Figures)], tolerances: &Tolerances) -> Result<()> {
+    let mut total = Figures::default();
+    for (_, f) in verified {
+        total.add(f);
+    }
+    eprintln!("verify, all {} frame(s): {total}", verified.len());
+    total.check(tolerances).map_err(|why| Error::User(format!("verification failed: {why}")))
 }

@@ -69,9 +69,8 @@ impl FrameLoop<'_> {
         scene: &Scene,
         states: impl Iterator<Item = Result<FrameState>>,
         progress: &Progress,
-        mut inspect: impl FnMut(&FrameState, &ImageF32),
+        inspect: impl FnMut(&FrameState, &ImageF32),
     ) -> Result<LoopDone> {
-        let encoding = scene.settings.encoding;
         let encoders = self.encoders.max(1);
         // Render thread -> encoder pool -> writer, each queue bounded: at most two frames
         // wait for an encoder, and the writer holds at most a few encoded ones to put
@@ -82,89 +81,14 @@ impl FrameLoop<'_> {
         // up on an error, or encoding failed) drops it, so the render thread's next send
         // fails and it stops too, instead of waiting forever on a full queue.
         let work_rx = std::sync::Mutex::new(Some(work_rx));
-        let close_queue = || {
-            if let Ok(mut receiver) = work_rx.lock() {
-                receiver.take();
-            }
-        };
         let (rendered, written) = std::thread::scope(|scope| {
             for _ in 0..encoders {
-                let (work_rx, done_tx, close_queue) = (&work_rx, done_tx.clone(), &close_queue);
-                scope.spawn(move || loop {
-                    let next = work_rx.lock().map_err(|_| ()).and_then(|r| match r.as_ref() {
-                        Some(r) => r.recv().map_err(|_| ()),
-                        None => Err(()),
-                    });
-                    let Ok((seq, work)) = next else {
-                        close_queue();
-                        break;
-                    };
-                    let encoded = match work {
-                        Work::Frame { index, time, image, started } => {
-                            encode(&image, encoding, self.format, self.compression).map(|bytes| {
-                                let hash = content_hash(&bytes);
-                                Encoded::Frame { seq, index, time, bytes, hash, started }
-                            })
-                        }
-                        Work::Copy { index, time, of } => {
-                            Ok(Encoded::Copy { seq, index, time, of })
-                        }
-                    };
-                    let failed = encoded.is_err();
-                    if done_tx.send(encoded).is_err() || failed {
-                        close_queue();
-                        break;
-                    }
-                });
+                let (work_rx, done_tx) = (&work_rx, done_tx.clone());
+                scope.spawn(move || self.encode_frames(work_rx, done_tx, scene.settings.encoding));
             }
             drop(done_tx);
             let writer = scope.spawn(|| self.write_frames(done_rx, progress));
-            let rendered = (|| -> Result<bool> {
-                // One frame in flight: frame N+1 is submitted before frame N is read back.
-                let mut in_flight: Option<(usize, FrameState, Instant, Submitted)> = None;
-                let mut finish = |renderer: &mut FrameRenderer,
-                                  flight: Option<(usize, FrameState, Instant, Submitted)>|
-                 -> Result<bool> {
-                    let Some((seq, state, started, pending)) = flight else { return Ok(true) };
-                    let image = renderer.finish(pending)?;
-                    inspect(&state, &image);
-                    let work = Work::Frame { index: state.index, time: state.time, image, started };
-                    // A closed queue: the writer stopped on an error, which it reports.
-                    Ok(work_tx.send((seq, work)).is_ok())
-                };
-                // The last frame rendered: a frame showing the same picture is its copy.
-                let mut previous: Option<FrameState> = None;
-                for (seq, state) in states.enumerate() {
-                    if (self.stop)() {
-                        finish(renderer, in_flight.take())?;
-                        return Ok(true);
-                    }
-                    let state = state?;
-                    let started = Instant::now();
-                    match &previous {
-                        Some(last) if self.copy_identical && last.same_picture(&state) => {
-                            if !finish(renderer, in_flight.take())? {
-                                break;
-                            }
-                            let copy =
-                                Work::Copy { index: state.index, time: state.time, of: last.index };
-                            if work_tx.send((seq, copy)).is_err() {
-                                break;
-                            }
-                        }
-                        _ => {
-                            let pending = renderer.submit(scene, &state)?;
-                            previous = Some(state.clone());
-                            if !finish(renderer, in_flight.replace((seq, state, started, pending)))?
-                            {
-                                break;
-                            }
-                        }
-                    }
-                }
-                finish(renderer, in_flight.take())?;
-                Ok(false)
-            })();
+            let rendered = self.render_frames(renderer, scene, states, inspect, &work_tx);
             drop(work_tx);
             // A panic is a bug: it goes on up (exit 101, reported once by the panic hook)
             // rather than becoming an ordinary error.
@@ -174,6 +98,98 @@ impl FrameLoop<'_> {
         let frames = written?;
         let stopped = rendered?;
         Ok(LoopDone { frames, stopped })
+    }
+
+    /// An encoder of the pool: takes work from the shared queue until it closes, and hands
+    /// each encoded frame to the writer; the first to stop closes the queue.
+    fn encode_frames(
+        &self,
+        work_rx: &std::sync::Mutex<Option<std::sync::mpsc::Receiver<(usize, Work)>>>,
+        done_tx: std::sync::mpsc::SyncSender<Result<Encoded>>,
+        encoding: crate::image::Encoding,
+    ) {
+        let close_queue = || {
+            if let Ok(mut receiver) = work_rx.lock() {
+                receiver.take();
+            }
+        };
+        loop {
+            let next = work_rx.lock().map_err(|_| ()).and_then(|r| match r.as_ref() {
+                Some(r) => r.recv().map_err(|_| ()),
+                None => Err(()),
+            });
+            let Ok((seq, work)) = next else {
+                close_queue();
+                break;
+            };
+            let encoded = match work {
+                Work::Frame { index, time, image, started } => {
+                    encode(&image, encoding, self.format, self.compression).map(|bytes| {
+                        let hash = content_hash(&bytes);
+                        Encoded::Frame { seq, index, time, bytes, hash, started }
+                    })
+                }
+                Work::Copy { index, time, of } => Ok(Encoded::Copy { seq, index, time, of }),
+            };
+            let failed = encoded.is_err();
+            if done_tx.send(encoded).is_err() || failed {
+                close_queue();
+                break;
+            }
+        }
+    }
+
+    /// The render thread: one frame in flight (frame N+1 is submitted before frame N is
+    /// read back), each finished image to `inspect` and then the encoders, a frame showing
+    /// the same picture as the last one rendered sent as its copy. Returns whether `stop`
+    /// ended it early; a closed queue (the writer stopped on an error, which it reports)
+    /// ends it too.
+    fn render_frames(
+        &self,
+        renderer: &mut FrameRenderer,
+        scene: &Scene,
+        states: impl Iterator<Item = Result<FrameState>>,
+        mut inspect: impl FnMut(&FrameState, &ImageF32),
+        work_tx: &std::sync::mpsc::SyncSender<(usize, Work)>,
+    ) -> Result<bool> {
+        let mut in_flight: Option<InFlight> = None;
+        let mut finish = |renderer: &mut FrameRenderer, flight: Option<InFlight>| -> Result<bool> {
+            let Some((seq, state, started, pending)) = flight else { return Ok(true) };
+            let image = renderer.finish(pending)?;
+            inspect(&state, &image);
+            let work = Work::Frame { index: state.index, time: state.time, image, started };
+            Ok(work_tx.send((seq, work)).is_ok())
+        };
+        // The last frame rendered: a frame showing the same picture is its copy.
+        let mut previous: Option<FrameState> = None;
+        for (seq, state) in states.enumerate() {
+            if (self.stop)() {
+                finish(renderer, in_flight.take())?;
+                return Ok(true);
+            }
+            let state = state?;
+            let started = Instant::now();
+            match &previous {
+                Some(last) if self.copy_identical && last.same_picture(&state) => {
+                    if !finish(renderer, in_flight.take())? {
+                        break;
+                    }
+                    let copy = Work::Copy { index: state.index, time: state.time, of: last.index };
+                    if work_tx.send((seq, copy)).is_err() {
+                        break;
+                    }
+                }
+                _ => {
+                    let pending = renderer.submit(scene, &state)?;
+                    previous = Some(state.clone());
+                    if !finish(renderer, in_flight.replace((seq, state, started, pending)))? {
+                        break;
+                    }
+                }
+            }
+        }
+        finish(renderer, in_flight.take())?;
+        Ok(false)
     }
 
     /// The writer: takes encoded frames as the pool finishes them and writes them in the
@@ -227,6 +243,10 @@ impl FrameLoop<'_> {
         Ok(frames)
     }
 }
+
+/// A frame submitted and not read back yet: its place in the loop, its state, when it
+/// started, the renderer's handle on it.
+type InFlight = (usize, FrameState, Instant, Submitted);
 
 /// A frame for the encoder pool.
 enum Work {

@@ -31,97 +31,72 @@ fn uniform_entry(binding: u32, size: usize, dynamic: bool) -> wgpu::BindGroupLay
     }
 }
 
+/// An entry the fragment stage alone reads.
+fn fragment_entry(binding: u32, ty: wgpu::BindingType) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty,
+        count: None,
+    }
+}
+
+/// A read-only storage buffer of at least `size` bytes.
+fn storage(size: u64) -> wgpu::BindingType {
+    wgpu::BindingType::Buffer {
+        ty: wgpu::BufferBindingType::Storage { read_only: true },
+        has_dynamic_offset: false,
+        min_binding_size: NonZeroU64::new(size),
+    }
+}
+
+/// A texture, not multisampled.
+fn texture(
+    sample_type: wgpu::TextureSampleType,
+    view_dimension: wgpu::TextureViewDimension,
+) -> wgpu::BindingType {
+    wgpu::BindingType::Texture { sample_type, view_dimension, multisampled: false }
+}
+
 impl Layouts {
     pub fn new(device: &wgpu::Device, lights: LightBinding) -> Self {
-        let frame = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("frame + lights layout"),
-            entries: &[
-                uniform_entry(0, size_of::<FrameRaw>(), false),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: lights.binding_type(),
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 2,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Storage { read_only: true },
-                        has_dynamic_offset: false,
-                        min_binding_size: NonZeroU64::new(8),
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 3,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Storage { read_only: true },
-                        has_dynamic_offset: false,
-                        min_binding_size: NonZeroU64::new(size_of::<ShadowViewRaw>() as u64),
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 4,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Depth,
-                        view_dimension: wgpu::TextureViewDimension::D2Array,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 5,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
-                    count: None,
-                },
-            ],
-        });
-        let map = |binding| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::FRAGMENT,
-            ty: wgpu::BindingType::Texture {
-                sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                view_dimension: wgpu::TextureViewDimension::D2,
-                multisampled: false,
-            },
-            count: None,
+        let layout = |label, entries: &[wgpu::BindGroupLayoutEntry]| {
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some(label),
+                entries,
+            })
         };
-        let material = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("material layout"),
-            entries: &[
-                uniform_entry(0, size_of::<MaterialRaw>(), true),
-                map(1),
-                map(2),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 3,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
+        let d2 = wgpu::TextureViewDimension::D2;
+        let frame = layout(
+            "frame + lights layout",
+            &[
+                uniform_entry(0, size_of::<FrameRaw>(), false),
+                fragment_entry(1, lights.binding_type()),
+                // The light tiles.
+                fragment_entry(2, storage(8)),
+                fragment_entry(3, storage(size_of::<ShadowViewRaw>() as u64)),
+                fragment_entry(
+                    4,
+                    texture(wgpu::TextureSampleType::Depth, wgpu::TextureViewDimension::D2Array),
+                ),
+                fragment_entry(5, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison)),
             ],
-        });
-        let object = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("object layout"),
-            entries: &[uniform_entry(0, size_of::<ObjectRaw>(), true)],
-        });
-        let exact_front = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("exact front layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Uint,
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
-                count: None,
-            }],
-        });
+        );
+        let map = texture(wgpu::TextureSampleType::Float { filterable: true }, d2);
+        let material = layout(
+            "material layout",
+            &[
+                uniform_entry(0, size_of::<MaterialRaw>(), true),
+                fragment_entry(1, map),
+                fragment_entry(2, map),
+                fragment_entry(3, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)),
+            ],
+        );
+        let object = layout("object layout", &[uniform_entry(0, size_of::<ObjectRaw>(), true)]);
+        let exact_front = layout(
+            "exact front layout",
+            &[fragment_entry(0, texture(wgpu::TextureSampleType::Uint, d2))],
+        );
         Self { frame, material, object, exact_front }
     }
 }

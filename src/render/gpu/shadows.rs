@@ -90,79 +90,14 @@ impl ShadowMaps {
                 limits.max_texture_array_layers, limits.max_texture_dimension_2d
             )));
         }
-        let texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("shadow maps"),
-            size: wgpu::Extent3d { width: side, height: side, depth_or_array_layers: layers },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: DEPTH_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[],
-        });
-        let array_view = texture.create_view(&wgpu::TextureViewDescriptor {
-            dimension: Some(wgpu::TextureViewDimension::D2Array),
-            ..Default::default()
-        });
-        let layer_views = (0..needed)
-            .map(|layer| {
-                texture.create_view(&wgpu::TextureViewDescriptor {
-                    dimension: Some(wgpu::TextureViewDimension::D2),
-                    base_array_layer: layer,
-                    array_layer_count: Some(1),
-                    ..Default::default()
-                })
-            })
-            .collect();
+        let (array_view, layer_views) = atlas(device, side, layers, needed);
         let views_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("shadow views"),
             size: (size_of::<ShadowViewRaw>() as u64) * layers as u64,
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let pass_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("shadow pass layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                // The fragment stage of exact quadrics reads the view's eye.
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: true,
-                    min_binding_size: wgpu::BufferSize::new(160),
-                },
-                count: None,
-            }],
-        });
-        let pass_buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("shadow pass views"),
-            size: PASS_STRIDE * layers as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let pass_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("shadow pass bind group"),
-            layout: &pass_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                    buffer: &pass_buffer,
-                    offset: 0,
-                    size: wgpu::BufferSize::new(160),
-                }),
-            }],
-        });
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("shadow sampler"),
-            address_mode_u: wgpu::AddressMode::ClampToEdge,
-            address_mode_v: wgpu::AddressMode::ClampToEdge,
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            // Lit where the receiver is at least as near the light as the map's depth
-            // (reverse depth: nearer is larger).
-            compare: Some(wgpu::CompareFunction::GreaterEqual),
-            ..Default::default()
-        });
+        let (pass_layout, pass_buffer, pass_group) = pass_uniform(device, layers);
         let pipeline = (needed > 0)
             .then(|| create_shadow_pipeline(device, &pass_layout, object_layout, exact));
         Ok(Self {
@@ -173,7 +108,7 @@ impl ShadowMaps {
             pass_buffer,
             pass_group,
             pipeline,
-            sampler,
+            sampler: comparison_sampler(device),
             drawn: Vec::new(),
         })
     }
@@ -265,6 +200,97 @@ impl ShadowMaps {
         }
         self.drawn = key;
     }
+}
+
+/// The atlas of `layers` layers of `side` x `side` texels: its view as an array (what the
+/// shading reads) and a view of each of the first `needed` layers (what a pass draws).
+fn atlas(
+    device: &wgpu::Device,
+    side: u32,
+    layers: u32,
+    needed: u32,
+) -> (wgpu::TextureView, Vec<wgpu::TextureView>) {
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("shadow maps"),
+        size: wgpu::Extent3d { width: side, height: side, depth_or_array_layers: layers },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: DEPTH_FORMAT,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+        view_formats: &[],
+    });
+    let array_view = texture.create_view(&wgpu::TextureViewDescriptor {
+        dimension: Some(wgpu::TextureViewDimension::D2Array),
+        ..Default::default()
+    });
+    let layer_views = (0..needed)
+        .map(|layer| {
+            texture.create_view(&wgpu::TextureViewDescriptor {
+                dimension: Some(wgpu::TextureViewDimension::D2),
+                base_array_layer: layer,
+                array_layer_count: Some(1),
+                ..Default::default()
+            })
+        })
+        .collect();
+    (array_view, layer_views)
+}
+
+/// The shadow passes' uniform, one view's matrices every [`PASS_STRIDE`] bytes read with a
+/// dynamic offset: its layout, buffer and bind group.
+fn pass_uniform(
+    device: &wgpu::Device,
+    layers: u32,
+) -> (wgpu::BindGroupLayout, wgpu::Buffer, wgpu::BindGroup) {
+    let pass_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("shadow pass layout"),
+        entries: &[wgpu::BindGroupLayoutEntry {
+            binding: 0,
+            // The fragment stage of exact quadrics reads the view's eye.
+            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: true,
+                min_binding_size: wgpu::BufferSize::new(160),
+            },
+            count: None,
+        }],
+    });
+    let pass_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("shadow pass views"),
+        size: PASS_STRIDE * layers as u64,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let pass_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("shadow pass bind group"),
+        layout: &pass_layout,
+        entries: &[wgpu::BindGroupEntry {
+            binding: 0,
+            resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                buffer: &pass_buffer,
+                offset: 0,
+                size: wgpu::BufferSize::new(160),
+            }),
+        }],
+    });
+    (pass_layout, pass_buffer, pass_group)
+}
+
+/// Bilinear depth comparisons (the hard filter reads at texel centres): lit where the
+/// receiver is at least as near the light as the map's depth (reverse depth: nearer is
+/// larger).
+fn comparison_sampler(device: &wgpu::Device) -> wgpu::Sampler {
+    device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("shadow sampler"),
+        address_mode_u: wgpu::AddressMode::ClampToEdge,
+        address_mode_v: wgpu::AddressMode::ClampToEdge,
+        mag_filter: wgpu::FilterMode::Linear,
+        min_filter: wgpu::FilterMode::Linear,
+        compare: Some(wgpu::CompareFunction::GreaterEqual),
+        ..Default::default()
+    })
 }
 
 /// The objects of a frame that cast shadows, and what they are drawn with.
