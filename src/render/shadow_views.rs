@@ -167,7 +167,7 @@ pub fn shadow_views(scene: &Scene, frame: &FrameState, aspect: f64) -> Vec<Light
             LightType::Directional => {
                 vec![directional(light.direction, &corners, frame, aspect, res)]
             }
-            LightType::Spot if light.outer.to_degrees() <= MAX_SPOT_CONE => {
+            LightType::Spot if light.outer <= MAX_SPOT_CONE.to_radians() => {
                 let half = (light.outer.tan() * (res / 2.0 + BORDER) / (res / 2.0)).atan();
                 vec![perspective(light.position, light.direction, 2.0 * half, &corners, res)]
             }
