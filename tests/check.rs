@@ -43,34 +43,34 @@ fn check(p: &TestProject, extra: &[&str]) -> Output {
 
 #[test]
 fn missing_goldens_fail_and_say_how_to_bless_then_update_makes_it_pass() {
-    if common::gpu("check bless").is_none() {
-        return;
-    }
-    let p = project();
-    let o = check(&p, &[]);
-    assert_eq!(o.status.code(), Some(1));
-    assert!(
-        stderr(&o).contains("no golden image at tests/golden/moving/frame_0000.png"),
-        "{}",
-        stderr(&o)
-    );
-    assert!(stderr(&o).contains("footlight check --update"), "{}", stderr(&o));
+    common::on_each_gpu("check bless", |_| {
+        let p = project();
+        let o = check(&p, &[]);
+        assert_eq!(o.status.code(), Some(1));
+        assert!(
+            stderr(&o).contains("no golden image at tests/golden/moving/frame_0000.png"),
+            "{}",
+            stderr(&o)
+        );
+        assert!(stderr(&o).contains("footlight check --update"), "{}", stderr(&o));
 
-    let o = check(&p, &["--update"]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let err = stderr(&o);
-    assert!(
-        err.contains("wrote moving/frame_0000.png") && err.contains("wrote still/frame_0000.png"),
-        "{err}"
-    );
-    assert!(p.path("tests/golden/moving/frame_0001.png").is_file());
+        let o = check(&p, &["--update"]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let err = stderr(&o);
+        assert!(
+            err.contains("wrote moving/frame_0000.png")
+                && err.contains("wrote still/frame_0000.png"),
+            "{err}"
+        );
+        assert!(p.path("tests/golden/moving/frame_0001.png").is_file());
 
-    // Unchanged output passes; a second --update writes nothing.
-    let o = check(&p, &[]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    assert!(stderr(&o).contains("all 3 frame(s) match their goldens"), "{}", stderr(&o));
-    let o = check(&p, &["--update"]);
-    assert!(!stderr(&o).contains("wrote"), "{}", stderr(&o));
+        // Unchanged output passes; a second --update writes nothing.
+        let o = check(&p, &[]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        assert!(stderr(&o).contains("all 3 frame(s) match their goldens"), "{}", stderr(&o));
+        let o = check(&p, &["--update"]);
+        assert!(!stderr(&o).contains("wrote"), "{}", stderr(&o));
+    });
 }
 
 fn bless(p: &TestProject) {
@@ -89,151 +89,148 @@ fn nudge_golden(p: &TestProject, name: &str, delta: i16) {
 
 #[test]
 fn a_one_code_change_passes_under_the_default_threshold_and_a_bigger_one_fails() {
-    if common::gpu("check thresholds").is_none() {
-        return;
-    }
-    let p = project();
-    bless(&p);
-    nudge_golden(&p, "tests/golden/moving/frame_0001.png", 1);
-    assert_eq!(check(&p, &[]).status.code(), Some(0));
-    nudge_golden(&p, "tests/golden/moving/frame_0001.png", 5);
-    let o = check(&p, &[]);
-    assert_eq!(o.status.code(), Some(1));
-    let err = stderr(&o);
-    assert!(err.contains("FAIL  moving/frame_0001.png: 1 of 768 px beyond the tolerance (allowed 0); worst at (10, 10)"), "{err}");
-    // Thresholds on the command line and in the scene's header let it through.
-    assert_eq!(check(&p, &["--max-pixels", "1"]).status.code(), Some(0));
-    assert_eq!(check(&p, &["--tolerance", "8"]).status.code(), Some(0));
-    p.write("tests/scenes/moving.rhai", &format!("// check: max_pixels=0.5%\n{SCENE}"));
-    assert_eq!(check(&p, &[]).status.code(), Some(0), "768 * 0.5% = 3 pixels allowed");
+    common::on_each_gpu("check thresholds", |_| {
+        let p = project();
+        bless(&p);
+        nudge_golden(&p, "tests/golden/moving/frame_0001.png", 1);
+        assert_eq!(check(&p, &[]).status.code(), Some(0));
+        nudge_golden(&p, "tests/golden/moving/frame_0001.png", 5);
+        let o = check(&p, &[]);
+        assert_eq!(o.status.code(), Some(1));
+        let err = stderr(&o);
+        assert!(err.contains("FAIL  moving/frame_0001.png: 1 of 768 px beyond the tolerance (allowed 0); worst at (10, 10)"), "{err}");
+        // Thresholds on the command line and in the scene's header let it through.
+        assert_eq!(check(&p, &["--max-pixels", "1"]).status.code(), Some(0));
+        assert_eq!(check(&p, &["--tolerance", "8"]).status.code(), Some(0));
+        p.write("tests/scenes/moving.rhai", &format!("// check: max_pixels=0.5%\n{SCENE}"));
+        assert_eq!(check(&p, &[]).status.code(), Some(0), "768 * 0.5% = 3 pixels allowed");
+    });
 }
 
 #[test]
 fn a_changed_shader_constant_fails_and_writes_a_report_and_junit() {
-    if common::gpu("check shader change").is_none() {
-        return;
-    }
-    let p = project();
-    bless(&p);
-    let shader =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders/phong.wgsl"))
-            .unwrap()
-            .replace(
-                "let r = 2.0 * n_dot_l * s.normal - l;",
-                "let r = 2.2 * n_dot_l * s.normal - l;",
-            );
-    p.write("changed.wgsl", &shader);
-    let o = check(&p, &["--shader", "changed.wgsl", "--report", "report", "--junit", "junit.xml"]);
-    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    assert!(stderr(&o).contains("FAIL  moving/frame_0000.png"), "{}", stderr(&o));
-    for f in [
-        "moving_frame_0000.actual.png",
-        "moving_frame_0000.golden.png",
-        "moving_frame_0000.diff.png",
-    ] {
-        assert!(p.path("report").join(f).is_file(), "{f}");
-    }
-    let html = std::fs::read_to_string(p.path("report/index.html")).unwrap();
-    assert!(
-        html.contains("moving_frame_0000.diff.png") && html.contains("failing frame"),
-        "{html}"
-    );
-    let junit = std::fs::read_to_string(p.path("junit.xml")).unwrap();
-    assert!(junit.contains("<testcase classname=\"moving\" name=\"frame_0000.png\">"), "{junit}");
-    assert!(junit.contains("<failure message=\"FAIL  moving/frame_0000.png"), "{junit}");
-    assert!(junit.contains("tests=\"3\""), "{junit}");
+    common::on_each_gpu("check shader change", |_| {
+        let p = project();
+        bless(&p);
+        let shader = std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders/phong.wgsl"),
+        )
+        .unwrap()
+        .replace("let r = 2.0 * n_dot_l * s.normal - l;", "let r = 2.2 * n_dot_l * s.normal - l;");
+        p.write("changed.wgsl", &shader);
+        let o =
+            check(&p, &["--shader", "changed.wgsl", "--report", "report", "--junit", "junit.xml"]);
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        assert!(stderr(&o).contains("FAIL  moving/frame_0000.png"), "{}", stderr(&o));
+        for f in [
+            "moving_frame_0000.actual.png",
+            "moving_frame_0000.golden.png",
+            "moving_frame_0000.diff.png",
+        ] {
+            assert!(p.path("report").join(f).is_file(), "{f}");
+        }
+        let html = std::fs::read_to_string(p.path("report/index.html")).unwrap();
+        assert!(
+            html.contains("moving_frame_0000.diff.png") && html.contains("failing frame"),
+            "{html}"
+        );
+        let junit = std::fs::read_to_string(p.path("junit.xml")).unwrap();
+        assert!(
+            junit.contains("<testcase classname=\"moving\" name=\"frame_0000.png\">"),
+            "{junit}"
+        );
+        assert!(junit.contains("<failure message=\"FAIL  moving/frame_0000.png"), "{junit}");
+        assert!(junit.contains("tests=\"3\""), "{junit}");
+    });
 }
 
 #[test]
 fn shards_split_the_frames_and_cover_them_all_once() {
-    if common::gpu("check shards").is_none() {
-        return;
-    }
-    let p = project();
-    bless(&p);
-    let mut seen = 0;
-    for i in 0..3 {
-        let shard = format!("{i}/3");
-        let o = check(&p, &["--shard", &shard, "--junit", "j.xml"]);
-        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-        let junit = std::fs::read_to_string(p.path("j.xml")).unwrap();
-        seen += junit.matches("<testcase").count();
-    }
-    assert_eq!(seen, 3);
+    common::on_each_gpu("check shards", |_| {
+        let p = project();
+        bless(&p);
+        let mut seen = 0;
+        for i in 0..3 {
+            let shard = format!("{i}/3");
+            let o = check(&p, &["--shard", &shard, "--junit", "j.xml"]);
+            assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+            let junit = std::fs::read_to_string(p.path("j.xml")).unwrap();
+            seen += junit.matches("<testcase").count();
+        }
+        assert_eq!(seen, 3);
+    });
 }
 
 #[test]
 fn frames_render_byte_identical_whole_and_in_three_shards() {
-    if common::gpu("shard bytes").is_none() {
-        return;
-    }
-    let p = project();
-    let backend = common::test_backend().name();
-    let s = "tests/scenes/moving.rhai";
-    let o = footlight(
-        &["render", s, "--frames", "0..6", "--out", "whole", "--backend", backend],
-        p.root(),
-    );
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    for i in 0..3 {
-        let shard = format!("{i}/3");
+    common::on_each_gpu("shard bytes", |_| {
+        let p = project();
+        let backend = common::test_backend().name();
+        let s = "tests/scenes/moving.rhai";
         let o = footlight(
-            &[
-                "render",
-                s,
-                "--frames",
-                "0..6",
-                "--shard",
-                &shard,
-                "--out",
-                "parts",
-                "--backend",
-                backend,
-            ],
+            &["render", s, "--frames", "0..6", "--out", "whole", "--backend", backend],
             p.root(),
         );
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    }
-    for f in 0..6 {
-        let name = format!("frame_{f:04}.png");
-        let whole = std::fs::read(p.path("whole").join(&name)).unwrap();
-        let part = std::fs::read(p.path("parts").join(&name)).unwrap();
-        assert_eq!(whole, part, "{name}");
-    }
+        for i in 0..3 {
+            let shard = format!("{i}/3");
+            let o = footlight(
+                &[
+                    "render",
+                    s,
+                    "--frames",
+                    "0..6",
+                    "--shard",
+                    &shard,
+                    "--out",
+                    "parts",
+                    "--backend",
+                    backend,
+                ],
+                p.root(),
+            );
+            assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        }
+        for f in 0..6 {
+            let name = format!("frame_{f:04}.png");
+            let whole = std::fs::read(p.path("whole").join(&name)).unwrap();
+            let part = std::fs::read(p.path("parts").join(&name)).unwrap();
+            assert_eq!(whole, part, "{name}");
+        }
+    });
 }
 
 #[test]
 fn the_html_report_opens_in_a_browser_and_shows_three_images_per_failing_frame() {
-    if common::gpu("report in chromium").is_none() {
-        return;
-    }
-    let Some(browser) = common::chromium("report in chromium") else { return };
-    let p = project();
-    bless(&p);
-    for golden in ["tests/golden/moving/frame_0000.png", "tests/golden/still/frame_0000.png"] {
-        // Invert one pixel: a difference of at least one code value, whatever it was.
-        let path = p.path(golden);
-        let mut img = image::open(&path).unwrap().to_rgb8();
-        let px = img.get_pixel_mut(3, 3);
-        px.0 = px.0.map(|c| 255 - c);
-        img.save(&path).unwrap();
-    }
-    let o = check(&p, &["--report", "report"]);
-    assert_eq!(o.status.code(), Some(1));
-    let page = format!("file://{}", p.path("report/index.html").display());
-    let profile = tempfile::tempdir().unwrap();
-    let out = common::headless_chromium(browser, profile.path())
-        .args(["--allow-file-access-from-files", "--virtual-time-budget=5000"])
-        .arg("--dump-dom")
-        .arg(&page)
-        .output()
-        .unwrap();
-    let dom = String::from_utf8_lossy(&out.stdout);
-    // Two failing frames, three pictures each, all decoded by the browser.
-    assert!(
-        dom.contains("data-images-loaded=\"6\""),
-        "{dom}\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert_eq!(dom.matches("<section class=\"frame\">").count(), 2);
+    common::on_each_gpu("report in chromium", |_| {
+        let Some(browser) = common::chromium("report in chromium") else { return };
+        let p = project();
+        bless(&p);
+        for golden in ["tests/golden/moving/frame_0000.png", "tests/golden/still/frame_0000.png"] {
+            // Invert one pixel: a difference of at least one code value, whatever it was.
+            let path = p.path(golden);
+            let mut img = image::open(&path).unwrap().to_rgb8();
+            let px = img.get_pixel_mut(3, 3);
+            px.0 = px.0.map(|c| 255 - c);
+            img.save(&path).unwrap();
+        }
+        let o = check(&p, &["--report", "report"]);
+        assert_eq!(o.status.code(), Some(1));
+        let page = format!("file://{}", p.path("report/index.html").display());
+        let profile = tempfile::tempdir().unwrap();
+        let out = common::headless_chromium(browser, profile.path())
+            .args(["--allow-file-access-from-files", "--virtual-time-budget=5000"])
+            .arg("--dump-dom")
+            .arg(&page)
+            .output()
+            .unwrap();
+        let dom = String::from_utf8_lossy(&out.stdout);
+        // Two failing frames, three pictures each, all decoded by the browser.
+        assert!(
+            dom.contains("data-images-loaded=\"6\""),
+            "{dom}\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert_eq!(dom.matches("<section class=\"frame\">").count(), 2);
+    });
 }

@@ -35,18 +35,40 @@ fn tolerances(script: &Path) -> Tolerances {
     Tolerances { max_error: header.max_error.unwrap_or(default.max_error), ..default }
 }
 
-fn verify(script: &Path) -> Option<Figures> {
+/// The scene's frames on each GPU backend against the reference, which renders each
+/// frame once for all of them.
+fn verify(script: &Path) {
     let name = script.file_name().unwrap().to_string_lossy().into_owned();
-    let ctx = common::gpu(&format!("conformance {name}"))?;
     let scene = load_scene(script, &ScriptLimits::default()).unwrap().scene;
-    let mut gpu = GpuRenderer::new(ctx, &scene, &ShaderSource::builtin()).unwrap();
+    let references = std::cell::OnceCell::new();
+    common::on_each_gpu(&format!("conformance {name}"), |ctx| {
+        let references = references.get_or_init(|| {
+            let frames = (0..scene.frame_count()).map(|index| scene.frame(index).unwrap());
+            frames
+                .map(|frame| {
+                    let reference = ReferenceRenderer::render(&scene, &frame);
+                    assert_eq!(reference.to_f32().non_finite_count(), 0, "{name}: reference NaN");
+                    (frame, reference)
+                })
+                .collect::<Vec<_>>()
+        });
+        check_against(&name, script, &scene, ctx, references);
+    });
+}
+
+/// The GPU's frames of `scene` against their references, held to the scene's tolerances.
+fn check_against(
+    name: &str,
+    script: &Path,
+    scene: &footlight::scene::Scene,
+    ctx: footlight::render::GpuContext,
+    references: &[(footlight::scene::FrameState, footlight::render::ReferenceImage)],
+) {
+    let mut gpu = GpuRenderer::new(ctx, scene, &ShaderSource::builtin()).unwrap();
     let mut total = Figures::default();
-    for index in 0..scene.frame_count() {
-        let frame = scene.frame(index).unwrap();
-        let image = gpu.render(&scene, &frame).unwrap();
-        let reference = ReferenceRenderer::render(&scene, &frame);
-        assert_eq!(reference.to_f32().non_finite_count(), 0, "{name}: reference NaN");
-        total.add(&against_reference(&image, &reference, &scene, &frame));
+    for (frame, reference) in references {
+        let image = gpu.render(scene, frame).unwrap();
+        total.add(&against_reference(&image, reference, scene, frame));
     }
     // The scene made for the exact front pre-pass is checked with it drawn.
     if name == "exact_overlap.rhai" {
@@ -78,7 +100,6 @@ fn verify(script: &Path) -> Option<Figures> {
             share * 100.0
         );
     }
-    Some(total)
 }
 
 #[test]
@@ -196,20 +217,19 @@ conformance!(
 #[test]
 fn the_reference_detects_a_wrong_gpu_image() {
     // The comparison must be able to fail: a frame one 8-bit step too bright fails it.
-    let Some(ctx) = common::gpu("conformance self-check") else {
-        return;
-    };
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/point.rhai");
     let scene = load_scene(&script, &ScriptLimits::default()).unwrap().scene;
     let frame = scene.frame(0).unwrap();
-    let mut image = GpuRenderer::new(ctx, &scene, &ShaderSource::builtin())
-        .unwrap()
-        .render(&scene, &frame)
-        .unwrap();
-    for p in &mut image.pixels {
-        p[1] += 0.01;
-    }
     let reference = ReferenceRenderer::render(&scene, &frame);
-    let figures = against_reference(&image, &reference, &scene, &frame);
-    assert!(figures.check(&Tolerances::default()).is_err(), "{figures}");
+    common::on_each_gpu("conformance self-check", |ctx| {
+        let mut image = GpuRenderer::new(ctx, &scene, &ShaderSource::builtin())
+            .unwrap()
+            .render(&scene, &frame)
+            .unwrap();
+        for p in &mut image.pixels {
+            p[1] += 0.01;
+        }
+        let figures = against_reference(&image, &reference, &scene, &frame);
+        assert!(figures.check(&Tolerances::default()).is_err(), "{figures}");
+    });
 }

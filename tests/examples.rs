@@ -18,26 +18,27 @@ fn example_scripts() -> Vec<std::path::PathBuf> {
 }
 
 fn renders(name: &str) {
-    let Some(ctx) = common::gpu(name) else { return };
-    drop(ctx);
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts").join(format!("{name}.rhai"));
-    let out = tempfile::tempdir().unwrap();
-    let mut job = RenderJob::new(&script, out.path());
-    job.backend = common::test_backend();
-    // Small and two frames: this checks that the script works, not how fast it renders.
-    job.width = Some(160);
-    job.height = Some(90);
-    job.frames = footlight::frames::FrameSet::Range(0..2);
-    let report = render(&job).unwrap_or_else(|e| panic!("{name}: {e}"));
-    assert_eq!(report.manifest.frames.len(), 2);
-    for frame in &report.manifest.frames {
-        let png = image::open(out.path().join(&frame.file)).unwrap().to_rgb8();
-        assert_eq!(png.dimensions(), (160, 90));
-        // Something is lit: not every pixel is the background.
-        let first = *png.get_pixel(0, 0);
-        assert!(png.pixels().any(|p| *p != first), "{name}: {} is one flat colour", frame.file);
-    }
-    assert!(out.path().join("manifest.json").is_file());
+    common::on_each_gpu(name, |_| {
+        let script =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts").join(format!("{name}.rhai"));
+        let out = tempfile::tempdir().unwrap();
+        let mut job = RenderJob::new(&script, out.path());
+        job.backend = common::test_backend();
+        // Small and two frames: this checks that the script works, not how fast it renders.
+        job.width = Some(160);
+        job.height = Some(90);
+        job.frames = footlight::frames::FrameSet::Range(0..2);
+        let report = render(&job).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(report.manifest.frames.len(), 2);
+        for frame in &report.manifest.frames {
+            let png = image::open(out.path().join(&frame.file)).unwrap().to_rgb8();
+            assert_eq!(png.dimensions(), (160, 90));
+            // Something is lit: not every pixel is the background.
+            let first = *png.get_pixel(0, 0);
+            assert!(png.pixels().any(|p| *p != first), "{name}: {} is one flat colour", frame.file);
+        }
+        assert!(out.path().join("manifest.json").is_file());
+    });
 }
 
 #[test]
@@ -110,32 +111,33 @@ fn bench_textured_renders() {
 /// one lit colour.
 #[test]
 fn the_textured_cow_comes_out_patched() {
-    let Some(ctx) = common::gpu("textured cow") else { return };
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/textured.rhai");
-    let scene = footlight::script::load_scene(&script, &Default::default()).unwrap().scene;
-    let image = common::render_frame(ctx.clone(), &scene, 12);
-    let luminance = |p: &[f32; 3]| 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
-    // The middle of the frame, where the cow stands (640x360: x 250..390, y 120..300).
-    let region: Vec<f32> = (120..300)
-        .flat_map(|y| (250..390).map(move |x| (x, y)))
-        .map(|(x, y)| luminance(&image.pixels[y * 640 + x]))
-        .collect();
-    let dark = region.iter().filter(|&&l| l < 0.03).count();
-    let white = region.iter().filter(|&&l| l > 0.5).count();
-    assert!(dark > 200 && white > 2000, "dark {dark}, white {white}: not patched");
-    // The same scene with the cow's map taken away: no such patches.
-    let mut plain = scene.clone();
-    for m in &mut plain.materials {
-        if m.diffuse_map.is_some_and(|t| scene.textures[t].path.ends_with("spot_texture.png")) {
-            m.diffuse_map = None;
+    common::on_each_gpu("textured cow", |ctx| {
+        let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/textured.rhai");
+        let scene = footlight::script::load_scene(&script, &Default::default()).unwrap().scene;
+        let image = common::render_frame(ctx.clone(), &scene, 12);
+        let luminance = |p: &[f32; 3]| 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+        // The middle of the frame, where the cow stands (640x360: x 250..390, y 120..300).
+        let region: Vec<f32> = (120..300)
+            .flat_map(|y| (250..390).map(move |x| (x, y)))
+            .map(|(x, y)| luminance(&image.pixels[y * 640 + x]))
+            .collect();
+        let dark = region.iter().filter(|&&l| l < 0.03).count();
+        let white = region.iter().filter(|&&l| l > 0.5).count();
+        assert!(dark > 200 && white > 2000, "dark {dark}, white {white}: not patched");
+        // The same scene with the cow's map taken away: no such patches.
+        let mut plain = scene.clone();
+        for m in &mut plain.materials {
+            if m.diffuse_map.is_some_and(|t| scene.textures[t].path.ends_with("spot_texture.png")) {
+                m.diffuse_map = None;
+            }
         }
-    }
-    let image = common::render_frame(ctx, &plain, 12);
-    let dark_plain = (120..300)
-        .flat_map(|y| (250..390).map(move |x| (x, y)))
-        .filter(|&(x, y)| luminance(&image.pixels[y * 640 + x]) < 0.03)
-        .count();
-    assert!(dark_plain < dark / 4, "untextured: {dark_plain} dark pixels, textured {dark}");
+        let image = common::render_frame(ctx, &plain, 12);
+        let dark_plain = (120..300)
+            .flat_map(|y| (250..390).map(move |x| (x, y)))
+            .filter(|&(x, y)| luminance(&image.pixels[y * 640 + x]) < 0.03)
+            .count();
+        assert!(dark_plain < dark / 4, "untextured: {dark_plain} dark pixels, textured {dark}");
+    });
 }
 
 #[test]

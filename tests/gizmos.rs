@@ -54,10 +54,11 @@ fn has_color_near(image: &ImageF32, centre: DVec2, radius: f64, color: [f32; 3])
 
 #[test]
 fn gizmos_are_drawn_at_the_lights_and_change_nothing_else() {
-    let Some(ctx) = common::gpu("light gizmos") else { return };
-    for exact in [true, false] {
-        gizmos_over(ctx.clone(), exact);
-    }
+    common::on_each_gpu("light gizmos", |ctx| {
+        for exact in [true, false] {
+            gizmos_over(ctx.clone(), exact);
+        }
+    });
 }
 
 fn gizmos_over(ctx: footlight::render::GpuContext, exact: bool) {
@@ -103,20 +104,21 @@ fn gizmos_over(ctx: footlight::render::GpuContext, exact: bool) {
 
 #[test]
 fn gizmos_follow_a_moving_light() {
-    let Some(ctx) = common::gpu("light gizmos, moving") else { return };
-    let project_dir = TestProject::new();
-    let source = format!(
-        "settings(#{{ width: {W}, height: {H}, fps: 10, frames: 11, show_lights: true }});
-         camera(#{{ position: vec3(0, 0, 8), target: vec3(0, 0, 0), fov: 50 }});
-         let l = point_light(#{{ diffuse: rgb(1, 1, 0) }});
-         l.key(\"position\", 0, vec3(-2, 0, 0)); l.key(\"position\", 1, vec3(2, 0, 0));"
-    );
-    let scene = project_dir.load("moving.rhai", &source).unwrap();
-    for (index, x) in [(0, -2.0), (10, 2.0)] {
-        let image = common::render_frame(ctx.clone(), &scene, index);
-        let at = project(&scene, DVec3::new(x, 0.0, 0.0));
-        assert!(has_color_near(&image, at, 3.0, [1.0, 1.0, 0.0]), "frame {index} at {at}");
-        let other = project(&scene, DVec3::new(-x, 0.0, 0.0));
-        assert!(!has_color_near(&image, other, 6.0, [1.0, 1.0, 0.0]), "frame {index}");
-    }
+    common::on_each_gpu("light gizmos, moving", |ctx| {
+        let project_dir = TestProject::new();
+        let source = format!(
+            "settings(#{{ width: {W}, height: {H}, fps: 10, frames: 11, show_lights: true }});
+             camera(#{{ position: vec3(0, 0, 8), target: vec3(0, 0, 0), fov: 50 }});
+             let l = point_light(#{{ diffuse: rgb(1, 1, 0) }});
+             l.key(\"position\", 0, vec3(-2, 0, 0)); l.key(\"position\", 1, vec3(2, 0, 0));"
+        );
+        let scene = project_dir.load("moving.rhai", &source).unwrap();
+        for (index, x) in [(0, -2.0), (10, 2.0)] {
+            let image = common::render_frame(ctx.clone(), &scene, index);
+            let at = project(&scene, DVec3::new(x, 0.0, 0.0));
+            assert!(has_color_near(&image, at, 3.0, [1.0, 1.0, 0.0]), "frame {index} at {at}");
+            let other = project(&scene, DVec3::new(-x, 0.0, 0.0));
+            assert!(!has_color_near(&image, other, 6.0, [1.0, 1.0, 0.0]), "frame {index}");
+        }
+    });
 }

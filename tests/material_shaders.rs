@@ -5,6 +5,7 @@ mod common;
 
 use common::TestProject;
 use footlight::image::ImageF32;
+use footlight::render::GpuContext;
 use footlight::script::ScriptLimits;
 
 /// A lit sphere filling the middle of a small image, with material `m` (a Rhai expression).
@@ -20,10 +21,10 @@ fn scene_with(material: &str) -> String {
     )
 }
 
-fn render(project: &TestProject, source: &str, frame: u32, test: &str) -> Option<ImageF32> {
-    let ctx = common::gpu(test)?;
+/// Frame `frame` of the scene `source` (a script of `project`) on the GPU of `ctx`.
+fn render(ctx: &GpuContext, project: &TestProject, source: &str, frame: u32) -> ImageF32 {
     let scene = project.load("scene.rhai", source).unwrap_or_else(|e| panic!("{e}"));
-    Some(common::render_frame(ctx, &scene, frame))
+    common::render_frame(ctx.clone(), &scene, frame)
 }
 
 const PHONG: &str =
@@ -36,14 +37,15 @@ fn a_shader_returning_light_surface_draws_what_the_builtin_shading_draws() {
         "lit.wgsl",
         "fn shade_material(s: Surface) -> vec3<f32> {\n  return light_surface(s);\n}\n",
     );
-    let test = "material shader: light_surface";
-    let Some(builtin) = render(&project, &scene_with(PHONG), 0, test) else { return };
     let custom = PHONG.replace("shininess: 30", "shininess: 30, shader: \"lit.wgsl\"");
-    let Some(own) = render(&project, &scene_with(&custom), 0, test) else { return };
-    let largest = common::largest_difference(&builtin, &own);
-    assert!(largest < 1e-6, "largest difference {largest}");
-    // The sphere is lit: the comparison is not between two empty images.
-    assert!(builtin.pixels[24 * 64 + 32][0] > 0.2);
+    common::on_each_gpu("material shader: light_surface", |ctx| {
+        let builtin = render(&ctx, &project, &scene_with(PHONG), 0);
+        let own = render(&ctx, &project, &scene_with(&custom), 0);
+        let largest = common::largest_difference(&builtin, &own);
+        assert!(largest < 1e-6, "largest difference {largest}");
+        // The sphere is lit: the comparison is not between two empty images.
+        assert!(builtin.pixels[24 * 64 + 32][0] > 0.2);
+    });
 }
 
 #[test]
@@ -55,26 +57,24 @@ fn shade_material_gets_the_uv_the_time_and_its_color_reaches_the_pixel() {
         "fn shade_material(s: Surface) -> vec3<f32> {\n  return vec3<f32>(s.uv.x, s.time, 0.25);\n}\n",
     );
     let source = scene_with("material(#{ shader: \"probe.wgsl\" })");
-    let test = "material shader: inputs";
     let scene = project.load("scene.rhai", &source).unwrap();
     assert!(scene.is_animated(), "a shader that reads the time animates the scene");
     assert_eq!(scene.frame_count(), 25);
     assert!(!scene.frame(0).unwrap().same_picture(&scene.frame(12).unwrap()));
-    let (Some(first), Some(middle)) =
-        (render(&project, &source, 0, test), render(&project, &source, 12, test))
-    else {
-        return;
-    };
-    let centre = 24 * 64 + 32;
-    assert_eq!(first.pixels[centre][1], 0.0);
-    assert_eq!(middle.pixels[centre][1], 0.5, "frame 12 at 24 fps is t = 0.5 s");
-    assert_eq!(middle.pixels[centre][2], 0.25);
-    // The sphere's u is phi / 2 pi with the vertex at r (-cos phi sin theta, cos theta,
-    // sin phi sin theta): the point facing the camera (+Z) has phi = pi / 2, u = 0.25.
-    let u = middle.pixels[centre][0];
-    assert!((u - 0.25).abs() < 0.02, "u at the centre {u}");
-    // Outside the sphere, the background.
-    assert_eq!(&middle.pixels[0][..3], &[0.1, 0.2, 0.3]);
+    common::on_each_gpu("material shader: inputs", |ctx| {
+        let (first, middle) =
+            (render(&ctx, &project, &source, 0), render(&ctx, &project, &source, 12));
+        let centre = 24 * 64 + 32;
+        assert_eq!(first.pixels[centre][1], 0.0);
+        assert_eq!(middle.pixels[centre][1], 0.5, "frame 12 at 24 fps is t = 0.5 s");
+        assert_eq!(middle.pixels[centre][2], 0.25);
+        // The sphere's u is phi / 2 pi with the vertex at r (-cos phi sin theta, cos theta,
+        // sin phi sin theta): the point facing the camera (+Z) has phi = pi / 2, u = 0.25.
+        let u = middle.pixels[centre][0];
+        assert!((u - 0.25).abs() < 0.02, "u at the centre {u}");
+        // Outside the sphere, the background.
+        assert_eq!(&middle.pixels[0][..3], &[0.1, 0.2, 0.3]);
+    });
 }
 
 #[test]
@@ -96,13 +96,11 @@ fn nan_and_infinity_from_a_material_shader_never_reach_a_pixel() {
         "nan.wgsl",
         "fn shade_material(s: Surface) -> vec3<f32> {\n  let z = s.time * 0.0;\n  return vec3<f32>(z / z, 1.0 / z, 0.5);\n}\n",
     );
-    let test = "material shader: NaN";
-    let Some(image) = render(&project, &scene_with("material(#{ shader: \"nan.wgsl\" })"), 0, test)
-    else {
-        return;
-    };
-    assert_eq!(image.non_finite_count(), 0);
-    assert_eq!(&image.pixels[24 * 64 + 32][..3], &[0.0, 0.0, 0.5]);
+    common::on_each_gpu("material shader: NaN", |ctx| {
+        let image = render(&ctx, &project, &scene_with("material(#{ shader: \"nan.wgsl\" })"), 0);
+        assert_eq!(image.non_finite_count(), 0);
+        assert_eq!(&image.pixels[24 * 64 + 32][..3], &[0.0, 0.0, 0.5]);
+    });
 }
 
 /// The error loading a scene whose material uses `shader` (the file's text).
@@ -142,29 +140,33 @@ fn a_shader_without_shade_material_or_of_the_wrong_type_is_an_error_that_says_so
 #[test]
 fn a_render_draws_every_frame_of_a_shader_that_reads_the_time_and_copies_the_others() {
     use footlight::job::{render, RenderJob};
-    let Some(ctx) = common::gpu("material shader: frames") else { return };
-    drop(ctx);
-    let project = TestProject::new();
-    project.write(
-        "timed.wgsl",
-        "fn shade_material(s: Surface) -> vec3<f32> { return vec3<f32>(s.time); }\n",
-    );
-    project
-        .write("still.wgsl", "fn shade_material(s: Surface) -> vec3<f32> { return s.diffuse; }\n");
-    for (shader, frames_differ) in [("timed.wgsl", true), ("still.wgsl", false)] {
-        let script = project
-            .write("scene.rhai", &scene_with(&format!("material(#{{ shader: \"{shader}\" }})")));
-        let out = project.path(&format!("out-{shader}"));
-        let mut job = RenderJob::new(&script, &out);
-        job.backend = common::test_backend();
-        job.frames = footlight::frames::FrameSet::Range(0..2);
-        let report = render(&job).unwrap();
-        let bytes: Vec<Vec<u8>> = report
-            .manifest
-            .frames
-            .iter()
-            .map(|f| std::fs::read(out.join(&f.file)).unwrap())
-            .collect();
-        assert_eq!(bytes[0] != bytes[1], frames_differ, "{shader}");
-    }
+    common::on_each_gpu("material shader: frames", |_| {
+        let project = TestProject::new();
+        project.write(
+            "timed.wgsl",
+            "fn shade_material(s: Surface) -> vec3<f32> { return vec3<f32>(s.time); }\n",
+        );
+        project.write(
+            "still.wgsl",
+            "fn shade_material(s: Surface) -> vec3<f32> { return s.diffuse; }\n",
+        );
+        for (shader, frames_differ) in [("timed.wgsl", true), ("still.wgsl", false)] {
+            let script = project.write(
+                "scene.rhai",
+                &scene_with(&format!("material(#{{ shader: \"{shader}\" }})")),
+            );
+            let out = project.path(&format!("out-{shader}"));
+            let mut job = RenderJob::new(&script, &out);
+            job.backend = common::test_backend();
+            job.frames = footlight::frames::FrameSet::Range(0..2);
+            let report = render(&job).unwrap();
+            let bytes: Vec<Vec<u8>> = report
+                .manifest
+                .frames
+                .iter()
+                .map(|f| std::fs::read(out.join(&f.file)).unwrap())
+                .collect();
+            assert_eq!(bytes[0] != bytes[1], frames_differ, "{shader}");
+        }
+    });
 }

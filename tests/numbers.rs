@@ -671,7 +671,7 @@ fn script() -> impl Strategy<Value = Vec<(String, Vec<String>)>> {
 
 fn check_script(
     lines: &[(String, Vec<String>)],
-    gpu: Option<&footlight::render::GpuContext>,
+    gpus: &[footlight::render::GpuContext],
 ) -> Result<(), TestCaseError> {
     let project = TestProject::new();
     let source: String = lines.iter().map(|(l, _)| format!("{{ {l} }}\n")).collect();
@@ -704,13 +704,14 @@ fn check_script(
     for state in &states[..2] {
         let reference = footlight::render::ReferenceRenderer::render(&small, state).to_f32();
         prop_assert!(reference.pixels.iter().flatten().all(|c| c.is_finite()), "reference pixel");
-        if let Some(ctx) = gpu {
+        for ctx in gpus {
+            let on = ctx.describe();
             let mut renderer = GpuRenderer::new(ctx.clone(), &small, &ShaderSource::builtin())
-                .map_err(|e| TestCaseError::fail(format!("GPU: {e}")))?;
+                .map_err(|e| TestCaseError::fail(format!("GPU ({on}): {e}")))?;
             let image = renderer
                 .render(&small, state)
-                .map_err(|e| TestCaseError::fail(format!("GPU: {e}")))?;
-            prop_assert!(image.pixels.iter().flatten().all(|c| c.is_finite()), "GPU pixel");
+                .map_err(|e| TestCaseError::fail(format!("GPU ({on}): {e}")))?;
+            prop_assert!(image.pixels.iter().flatten().all(|c| c.is_finite()), "GPU pixel ({on})");
         }
     }
     Ok(())
@@ -753,9 +754,9 @@ proptest! {
 
     #[test]
     fn random_option_maps_for_every_function_never_panic_and_errors_are_located(lines in script()) {
-        static GPU: std::sync::OnceLock<Option<footlight::render::GpuContext>> = std::sync::OnceLock::new();
-        let gpu = GPU.get_or_init(|| common::gpu("script corpus"));
+        static GPUS: std::sync::OnceLock<Vec<footlight::render::GpuContext>> = std::sync::OnceLock::new();
+        let gpus = GPUS.get_or_init(|| common::gpus("script corpus"));
         let source: String = lines.iter().map(|(l, _)| format!("{l}\n")).collect();
-        check_script(&lines, gpu.as_ref()).map_err(|e| TestCaseError::fail(format!("{e}\nscript:\n{source}")))?;
+        check_script(&lines, gpus).map_err(|e| TestCaseError::fail(format!("{e}\nscript:\n{source}")))?;
     }
 }

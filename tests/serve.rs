@@ -99,68 +99,68 @@ fn rendered_project() -> TestProject {
 
 #[test]
 fn serve_shows_a_rendered_folder_and_nothing_outside_it() {
-    if common::gpu("serve a folder").is_none() {
-        return;
-    }
-    let project = rendered_project();
-    project.write("secret.png", "not for the browser");
-    #[cfg(unix)]
-    std::os::unix::fs::symlink(project.path("secret.png"), project.path("out/link.png")).unwrap();
-    let served = Served::start(project.root(), &["serve", "out", "--addr", "127.0.0.1:0"]);
-    let addr = &served.addr;
+    common::on_each_gpu("serve a folder", |_| {
+        let project = rendered_project();
+        project.write("secret.png", "not for the browser");
+        #[cfg(unix)]
+        std::os::unix::fs::symlink(project.path("secret.png"), project.path("out/link.png"))
+            .unwrap();
+        let served = Served::start(project.root(), &["serve", "out", "--addr", "127.0.0.1:0"]);
+        let addr = &served.addr;
 
-    let (status, head, page) = get(addr, "/");
-    assert_eq!(status, 200);
-    assert!(head.contains("content-type: text/html"), "{head}");
-    assert!(String::from_utf8_lossy(&page).contains("footlight preview"));
-    let (status, head, png) = get(addr, "/frames/frame_0000.png?v=1");
-    assert_eq!(status, 200);
-    assert!(head.contains("content-type: image/png"), "{head}");
-    assert_eq!(png, std::fs::read(project.path("out/frame_0000.png")).unwrap());
-    let (status, _, manifest) = get(addr, "/manifest.json");
-    assert_eq!(status, 200);
-    let manifest: serde_json::Value = serde_json::from_slice(&manifest).unwrap();
-    assert_eq!(manifest["frames"][0]["file"], "frame_0000.png");
-    let (status, _, list) = get(addr, "/frames.json");
-    assert_eq!(status, 200);
-    assert_eq!(
-        serde_json::from_slice::<serde_json::Value>(&list).unwrap()["frames"][0],
-        "frame_0000.png"
-    );
-    assert_eq!(get(addr, "/status.json").0, 404, "a render writes no status.json");
+        let (status, head, page) = get(addr, "/");
+        assert_eq!(status, 200);
+        assert!(head.contains("content-type: text/html"), "{head}");
+        assert!(String::from_utf8_lossy(&page).contains("footlight preview"));
+        let (status, head, png) = get(addr, "/frames/frame_0000.png?v=1");
+        assert_eq!(status, 200);
+        assert!(head.contains("content-type: image/png"), "{head}");
+        assert_eq!(png, std::fs::read(project.path("out/frame_0000.png")).unwrap());
+        let (status, _, manifest) = get(addr, "/manifest.json");
+        assert_eq!(status, 200);
+        let manifest: serde_json::Value = serde_json::from_slice(&manifest).unwrap();
+        assert_eq!(manifest["frames"][0]["file"], "frame_0000.png");
+        let (status, _, list) = get(addr, "/frames.json");
+        assert_eq!(status, 200);
+        assert_eq!(
+            serde_json::from_slice::<serde_json::Value>(&list).unwrap()["frames"][0],
+            "frame_0000.png"
+        );
+        assert_eq!(get(addr, "/status.json").0, 404, "a render writes no status.json");
 
-    for outside in [
-        "/frames/../secret.png",
-        "/frames/..%2fsecret.png",
-        "/frames/%2e%2e%2fsecret.png",
-        "/frames/%2E%2E%2Fsecret.png",
-        "/frames/%2fetc%2fpasswd",
-        "/frames//etc/passwd",
-        "/../secret.png",
-        "/%2e%2e/secret.png",
-        "/secret.png",
-        "/frames/link.png",
-        "/frames/",
-        "/out/",
-        "/scene.rhai",
-    ] {
-        let (status, _, body) = get(addr, outside);
-        assert_eq!(status, 404, "{outside}");
-        assert!(!String::from_utf8_lossy(&body).contains("not for the browser"), "{outside}");
-    }
-    assert_eq!(request(addr, "POST", "/").0, 405, "read-only");
-    // A page elsewhere pointing its own name at 127.0.0.1 (DNS rebinding) gets nothing.
-    let mut stream = TcpStream::connect(addr.as_str()).unwrap();
-    write!(
-        stream,
-        "GET /manifest.json HTTP/1.1\r\nHost: evil.example:80\r\nConnection: close\r\n\r\n"
-    )
-    .unwrap();
-    let mut reply = String::new();
-    stream.read_to_string(&mut reply).unwrap();
-    assert!(reply.starts_with("HTTP/1.1 403"), "{reply}");
-    assert_eq!(request(addr, "DELETE", "/frames/frame_0000.png").0, 405, "read-only");
-    assert!(project.path("out/frame_0000.png").exists());
+        for outside in [
+            "/frames/../secret.png",
+            "/frames/..%2fsecret.png",
+            "/frames/%2e%2e%2fsecret.png",
+            "/frames/%2E%2E%2Fsecret.png",
+            "/frames/%2fetc%2fpasswd",
+            "/frames//etc/passwd",
+            "/../secret.png",
+            "/%2e%2e/secret.png",
+            "/secret.png",
+            "/frames/link.png",
+            "/frames/",
+            "/out/",
+            "/scene.rhai",
+        ] {
+            let (status, _, body) = get(addr, outside);
+            assert_eq!(status, 404, "{outside}");
+            assert!(!String::from_utf8_lossy(&body).contains("not for the browser"), "{outside}");
+        }
+        assert_eq!(request(addr, "POST", "/").0, 405, "read-only");
+        // A page elsewhere pointing its own name at 127.0.0.1 (DNS rebinding) gets nothing.
+        let mut stream = TcpStream::connect(addr.as_str()).unwrap();
+        write!(
+            stream,
+            "GET /manifest.json HTTP/1.1\r\nHost: evil.example:80\r\nConnection: close\r\n\r\n"
+        )
+        .unwrap();
+        let mut reply = String::new();
+        stream.read_to_string(&mut reply).unwrap();
+        assert!(reply.starts_with("HTTP/1.1 403"), "{reply}");
+        assert_eq!(request(addr, "DELETE", "/frames/frame_0000.png").0, 405, "read-only");
+        assert!(project.path("out/frame_0000.png").exists());
+    });
 }
 
 #[test]
@@ -234,80 +234,90 @@ fn open_events(addr: &str) -> BufReader<TcpStream> {
 
 #[test]
 fn watch_serve_sends_an_event_once_the_new_frames_are_on_disk() {
-    if common::gpu("watch --serve events").is_none() {
-        return;
-    }
-    let project = TestProject::new();
-    let served = watch_serving(&project);
-    let before = std::fs::read(project.path("out/frame_0000.png")).unwrap();
-    let mut events = open_events(&served.addr);
+    common::on_each_gpu("watch --serve events", |_| {
+        let project = TestProject::new();
+        let served = watch_serving(&project);
+        let before = std::fs::read(project.path("out/frame_0000.png")).unwrap();
+        let mut events = open_events(&served.addr);
 
-    project.write("scene.rhai", &SCENE.replace("rgb(0.8, 0.3, 0.2)", "rgb(0.2, 0.3, 0.8)"));
-    // First the frame, the moment its file is in place, then the end of the reload.
-    let (name, data) = next_event(&mut events);
-    let after = std::fs::read(project.path("out/frame_0000.png")).unwrap();
-    assert_eq!(name, "frame", "{data}");
-    assert_eq!(data["frame"], "frame_0000.png", "{data}");
-    assert_eq!(data["reload"], 1, "{data}");
-    assert_ne!(after, before, "the frame named is already the new one on disk");
-    let (name, data) = next_event(&mut events);
-    assert_eq!(name, "reload");
-    assert_eq!(data["state"], "ok", "{data}");
-    assert_eq!(data["reload"], 1, "{data}");
-    assert_eq!(data["frames"], serde_json::json!(["frame_0000.png"]), "{data}");
-    assert_ne!(after, before);
+        project.write("scene.rhai", &SCENE.replace("rgb(0.8, 0.3, 0.2)", "rgb(0.2, 0.3, 0.8)"));
+        // First the frame, the moment its file is in place, then the end of the reload.
+        let (name, data) = next_event(&mut events);
+        let after = std::fs::read(project.path("out/frame_0000.png")).unwrap();
+        assert_eq!(name, "frame", "{data}");
+        assert_eq!(data["frame"], "frame_0000.png", "{data}");
+        assert_eq!(data["reload"], 1, "{data}");
+        assert_ne!(after, before, "the frame named is already the new one on disk");
+        let (name, data) = next_event(&mut events);
+        assert_eq!(name, "reload");
+        assert_eq!(data["state"], "ok", "{data}");
+        assert_eq!(data["reload"], 1, "{data}");
+        assert_eq!(data["frames"], serde_json::json!(["frame_0000.png"]), "{data}");
+        assert_ne!(after, before);
 
-    project.write("scene.rhai", &SCENE.replace("point_light(", "point_light(#{ oops"));
-    let (_, data) = next_event(&mut events);
-    assert_eq!(data["state"], "error", "{data}");
-    assert_eq!(data["frames"], serde_json::json!([]), "{data}");
-    let (_, _, status) = get(&served.addr, "/status.json");
-    let status: serde_json::Value = serde_json::from_slice(&status).unwrap();
-    assert_eq!(status["state"], "error");
-    assert_eq!(std::fs::read(project.path("out/frame_0000.png")).unwrap(), after, "kept");
+        project.write("scene.rhai", &SCENE.replace("point_light(", "point_light(#{ oops"));
+        let (_, data) = next_event(&mut events);
+        assert_eq!(data["state"], "error", "{data}");
+        assert_eq!(data["frames"], serde_json::json!([]), "{data}");
+        let (_, _, status) = get(&served.addr, "/status.json");
+        let status: serde_json::Value = serde_json::from_slice(&status).unwrap();
+        assert_eq!(status["state"], "error");
+        assert_eq!(std::fs::read(project.path("out/frame_0000.png")).unwrap(), after, "kept");
+    });
 }
 
 /// The page says which frame it shows (`POST /focus?frame=N`); after an edit, watch renders
 /// that frame first and tells the page as soon as its file is in place, then the others.
 #[test]
 fn watch_serve_renders_the_frame_the_page_shows_first() {
-    if common::gpu("watch --serve focus").is_none() {
-        return;
-    }
-    let project = TestProject::new();
-    // Six frames (an `update` makes the scene an animation; they look alike, so all but
-    // the first rendered are copies).
-    let scene = SCENE.replace("settings(#{ ", "settings(#{ frames: 6, fps: 1, ")
-        + "fn update(t, frame) { }\n";
-    assert!(scene.contains("frames: 6"));
-    project.write("scene.rhai", &scene);
-    let backend = common::test_backend().name();
-    let mut served = Served::start(
-        project.root(),
-        &["watch", "scene.rhai", "--serve", "127.0.0.1:0", "--out", "out", "--backend", backend],
-    );
-    served.wait_for("the first render", |t| t.contains("start: "));
-    assert_eq!(request(&served.addr, "POST", "/focus?frame=x").0, 400);
-    assert_eq!(request(&served.addr, "GET", "/focus?frame=4").0, 405);
-    assert_eq!(request(&served.addr, "POST", "/focus?frame=4").0, 204);
-    let mut events = open_events(&served.addr);
+    common::on_each_gpu("watch --serve focus", |_| {
+        let project = TestProject::new();
+        // Six frames (an `update` makes the scene an animation; they look alike, so all but
+        // the first rendered are copies).
+        let scene = SCENE.replace("settings(#{ ", "settings(#{ frames: 6, fps: 1, ")
+            + "fn update(t, frame) { }\n";
+        assert!(scene.contains("frames: 6"));
+        project.write("scene.rhai", &scene);
+        let backend = common::test_backend().name();
+        let mut served = Served::start(
+            project.root(),
+            &[
+                "watch",
+                "scene.rhai",
+                "--serve",
+                "127.0.0.1:0",
+                "--out",
+                "out",
+                "--backend",
+                backend,
+            ],
+        );
+        served.wait_for("the first render", |t| t.contains("start: "));
+        assert_eq!(request(&served.addr, "POST", "/focus?frame=x").0, 400);
+        assert_eq!(request(&served.addr, "GET", "/focus?frame=4").0, 405);
+        assert_eq!(request(&served.addr, "POST", "/focus?frame=4").0, 204);
+        let mut events = open_events(&served.addr);
 
-    project.write("scene.rhai", &scene.replace("rgb(0.8, 0.3, 0.2)", "rgb(0.2, 0.3, 0.8)"));
-    let (name, data) = next_event(&mut events);
-    assert_eq!((name.as_str(), &data["frame"]), ("frame", &serde_json::json!("frame_0004.png")));
-    let mut told = vec![data["frame"].as_str().unwrap().to_string()];
-    let reload = loop {
+        project.write("scene.rhai", &scene.replace("rgb(0.8, 0.3, 0.2)", "rgb(0.2, 0.3, 0.8)"));
         let (name, data) = next_event(&mut events);
-        match name.as_str() {
-            "frame" => told.push(data["frame"].as_str().unwrap().to_string()),
-            _ => break data,
-        }
-    };
-    assert_eq!(reload["state"], "ok", "{reload}");
-    let expected: Vec<String> =
-        [4, 0, 1, 2, 3, 5].iter().map(|i| format!("frame_{i:04}.png")).collect();
-    assert_eq!(told, expected, "the frame on screen first, then the rest in order");
-    assert_eq!(reload["frames"], serde_json::json!(expected), "{reload}");
+        assert_eq!(
+            (name.as_str(), &data["frame"]),
+            ("frame", &serde_json::json!("frame_0004.png"))
+        );
+        let mut told = vec![data["frame"].as_str().unwrap().to_string()];
+        let reload = loop {
+            let (name, data) = next_event(&mut events);
+            match name.as_str() {
+                "frame" => told.push(data["frame"].as_str().unwrap().to_string()),
+                _ => break data,
+            }
+        };
+        assert_eq!(reload["state"], "ok", "{reload}");
+        let expected: Vec<String> =
+            [4, 0, 1, 2, 3, 5].iter().map(|i| format!("frame_{i:04}.png")).collect();
+        assert_eq!(told, expected, "the frame on screen first, then the rest in order");
+        assert_eq!(reload["frames"], serde_json::json!(expected), "{reload}");
+    });
 }
 
 /// A child process killed when dropped, so a test that fails half-way leaves none behind.
@@ -433,51 +443,55 @@ const PAGE_STATE: &str = r#"(() => {
 #[test]
 fn the_preview_page_updates_itself_after_an_edit_and_shows_an_error_over_the_last_frame() {
     let test = "preview in chromium";
-    if common::gpu(test).is_none() {
-        return;
-    }
-    let Some(path) = common::chromium(test) else { return };
-    let project = TestProject::new();
-    let served = watch_serving(&project);
-    let mut browser = Browser::start(path);
-    browser.call("Page.navigate", serde_json::json!({ "url": format!("http://{}/", served.addr) }));
-    let first = browser.wait_until(
-        "the first frame",
-        &format!("(() => {{ const s = {PAGE_STATE}; return s.loaded >= 1 && s.width === 64; }})()"),
-    );
-    assert!(first["hash"].is_u64(), "{first}");
+    common::on_each_gpu(test, |_| {
+        let Some(path) = common::chromium(test) else { return };
+        let project = TestProject::new();
+        let served = watch_serving(&project);
+        let mut browser = Browser::start(path);
+        browser.call(
+            "Page.navigate",
+            serde_json::json!({ "url": format!("http://{}/", served.addr) }),
+        );
+        let first = browser.wait_until(
+            "the first frame",
+            &format!(
+                "(() => {{ const s = {PAGE_STATE}; return s.loaded >= 1 && s.width === 64; }})()"
+            ),
+        );
+        assert!(first["hash"].is_u64(), "{first}");
 
-    // A script edit: the image changes, with no page reload (same loadId).
-    project.write("scene.rhai", &SCENE.replace("rgb(0.8, 0.3, 0.2)", "rgb(0.2, 0.3, 0.8)"));
-    let hash = first["hash"].clone();
-    let updated = browser.wait_until(
-        "the new frame",
-        &format!(
-            "(() => {{ const s = {PAGE_STATE}; return s.updates >= 1 && s.hash !== null && s.hash !== {hash}; }})()"
-        ),
-    );
-    assert_eq!(updated["loadId"], first["loadId"], "the page was not reloaded: {updated}");
-    assert_ne!(updated["hash"], first["hash"], "{updated}");
-    // It told watch the frame it shows, and heard of the new frame before the reload's end.
-    assert_eq!(updated["focus"], 0, "{updated}");
-    assert!(updated["frameEvents"].as_u64() >= Some(1), "{updated}");
+        // A script edit: the image changes, with no page reload (same loadId).
+        project.write("scene.rhai", &SCENE.replace("rgb(0.8, 0.3, 0.2)", "rgb(0.2, 0.3, 0.8)"));
+        let hash = first["hash"].clone();
+        let updated = browser.wait_until(
+            "the new frame",
+            &format!(
+                "(() => {{ const s = {PAGE_STATE}; return s.updates >= 1 && s.hash !== null && s.hash !== {hash}; }})()"
+            ),
+        );
+        assert_eq!(updated["loadId"], first["loadId"], "the page was not reloaded: {updated}");
+        assert_ne!(updated["hash"], first["hash"], "{updated}");
+        // It told watch the frame it shows, and heard of the new frame before the reload's end.
+        assert_eq!(updated["focus"], 0, "{updated}");
+        assert!(updated["frameEvents"].as_u64() >= Some(1), "{updated}");
 
-    // A broken script: the error text over the last good frame, dimmed.
-    project.write("scene.rhai", &SCENE.replace("point_light(", "point_light(#{ oops"));
-    let broken = browser.wait_until(
-        "the error",
-        "window.footlight.error.includes('scene.rhai:') && document.getElementById('frame').classList.contains('dimmed')",
-    );
-    let error = broken["error"].as_str().unwrap_or_default().to_string();
-    assert!(error.contains("script error at"), "{error}");
-    assert!(error.contains("point_light(#{ oops"), "the offending line: {error}");
-    assert_eq!(broken["loadId"], first["loadId"]);
-    assert_eq!(broken["hash"], updated["hash"], "the last good frame stays shown");
+        // A broken script: the error text over the last good frame, dimmed.
+        project.write("scene.rhai", &SCENE.replace("point_light(", "point_light(#{ oops"));
+        let broken = browser.wait_until(
+            "the error",
+            "window.footlight.error.includes('scene.rhai:') && document.getElementById('frame').classList.contains('dimmed')",
+        );
+        let error = broken["error"].as_str().unwrap_or_default().to_string();
+        assert!(error.contains("script error at"), "{error}");
+        assert!(error.contains("point_light(#{ oops"), "the offending line: {error}");
+        assert_eq!(broken["loadId"], first["loadId"]);
+        assert_eq!(broken["hash"], updated["hash"], "the last good frame stays shown");
 
-    // Fixed: the error goes.
-    project.write("scene.rhai", SCENE);
-    browser.wait_until(
-        "the error cleared",
-        "window.footlight.error === '' && !document.getElementById('frame').classList.contains('dimmed')",
-    );
+        // Fixed: the error goes.
+        project.write("scene.rhai", SCENE);
+        browser.wait_until(
+            "the error cleared",
+            "window.footlight.error === '' && !document.getElementById('frame').classList.contains('dimmed')",
+        );
+    });
 }

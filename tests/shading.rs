@@ -125,11 +125,11 @@ fn max_error(image: &ImageF32, m: &Mat, lights: &[Lit], skip: impl Fn(DVec3) -> 
     worst
 }
 
-fn render(source: &str, test: &str) -> Option<ImageF32> {
-    let ctx = common::gpu(test)?;
+/// The scene's first frame on each GPU backend the tests run on, each given to `check`.
+fn render(source: &str, test: &str, mut check: impl FnMut(ImageF32)) {
     let project = common::TestProject::new();
     let scene = project.load("scene.rhai", source).expect("scene loads");
-    Some(common::render_frame(ctx, &scene, 0))
+    common::on_each_gpu(test, |ctx| check(common::render_frame(ctx, &scene, 0)));
 }
 
 const GREY: &str = "ambient: rgb(0.2, 0.2, 0.2), diffuse: rgb(0.6, 0.5, 0.4), \
@@ -148,17 +148,16 @@ fn grey() -> Mat {
 fn plane_under_one_directional_light_matches_the_formula() {
     let lights = "directional_light(#{ direction: vec3(1, -2, 0.5), ambient: rgb(0.1, 0.1, 0.1), \
                   diffuse: rgb(0.9, 0.8, 0.7), specular: rgb(1, 1, 1) });";
-    let Some(image) = render(&scene(GREY, lights, ""), "directional") else {
-        return;
-    };
-    let lit = [Lit {
-        light: Light::Directional { direction: DVec3::new(1.0, -2.0, 0.5) },
-        la: DVec3::splat(0.1),
-        ld: DVec3::new(0.9, 0.8, 0.7),
-        ls: DVec3::ONE,
-    }];
-    let err = max_error(&image, &grey(), &lit, |_| false);
-    assert!(err < 1e-4, "max error {err}");
+    render(&scene(GREY, lights, ""), "directional", |image| {
+        let lit = [Lit {
+            light: Light::Directional { direction: DVec3::new(1.0, -2.0, 0.5) },
+            la: DVec3::splat(0.1),
+            ld: DVec3::new(0.9, 0.8, 0.7),
+            ls: DVec3::ONE,
+        }];
+        let err = max_error(&image, &grey(), &lit, |_| false);
+        assert!(err < 1e-4, "max error {err}");
+    });
 }
 
 #[test]
@@ -166,28 +165,27 @@ fn point_light_attenuation_at_known_distances() {
     // Light 3 above the origin: d = 3 under it, d = 5 at 4 units away on the plane.
     let lights = "point_light(#{ position: vec3(0, 3, 0), attenuation: vec3(1, 0.2, 0.05), \
                   ambient: rgb(0.2, 0.2, 0.2), diffuse: rgb(1, 1, 1), specular: rgb(0, 0, 0) });";
-    let Some(image) = render(&scene(GREY, lights, ""), "point attenuation") else {
-        return;
-    };
-    let lit = [Lit {
-        light: Light::Point {
-            position: DVec3::new(0.0, 3.0, 0.0),
-            att: DVec3::new(1.0, 0.2, 0.05),
-        },
-        la: DVec3::splat(0.2),
-        ld: DVec3::ONE,
-        ls: DVec3::ZERO,
-    }];
-    let err = max_error(&image, &grey(), &lit, |_| false);
-    assert!(err < 1e-4, "max error {err}");
-    // By hand, under the light: d = 3, a = 1 / (1 + 0.6 + 0.45) = 1 / 2.05, N.L = 1:
-    // red = a * (0.2 * 0.2 + 0.6) = 0.64 / 2.05.
-    let centre = surfel(SIZE / 2, SIZE / 2);
-    let l = DVec3::new(0.0, 3.0, 0.0) - centre;
-    let d = l.length();
-    let by_hand = (0.04 + 0.6 * l.y / d) / (1.0 + 0.2 * d + 0.05 * d * d);
-    assert!((pixel(&image, SIZE / 2, SIZE / 2).x - by_hand).abs() < 1e-4);
-    assert!((by_hand - 0.64 / 2.05).abs() < 2e-3, "the centre pixel is almost under the light");
+    render(&scene(GREY, lights, ""), "point attenuation", |image| {
+        let lit = [Lit {
+            light: Light::Point {
+                position: DVec3::new(0.0, 3.0, 0.0),
+                att: DVec3::new(1.0, 0.2, 0.05),
+            },
+            la: DVec3::splat(0.2),
+            ld: DVec3::ONE,
+            ls: DVec3::ZERO,
+        }];
+        let err = max_error(&image, &grey(), &lit, |_| false);
+        assert!(err < 1e-4, "max error {err}");
+        // By hand, under the light: d = 3, a = 1 / (1 + 0.6 + 0.45) = 1 / 2.05, N.L = 1:
+        // red = a * (0.2 * 0.2 + 0.6) = 0.64 / 2.05.
+        let centre = surfel(SIZE / 2, SIZE / 2);
+        let l = DVec3::new(0.0, 3.0, 0.0) - centre;
+        let d = l.length();
+        let by_hand = (0.04 + 0.6 * l.y / d) / (1.0 + 0.2 * d + 0.05 * d * d);
+        assert!((pixel(&image, SIZE / 2, SIZE / 2).x - by_hand).abs() < 1e-4);
+        assert!((by_hand - 0.64 / 2.05).abs() < 2e-3, "the centre pixel is almost under the light");
+    });
 }
 
 fn spot_scene(inner: f64, outer: f64) -> (String, [Lit; 1]) {
@@ -219,46 +217,44 @@ fn spot_angle(p: DVec3) -> f64 {
 #[test]
 fn smooth_spot_cone_inside_penumbra_and_outside() {
     let (source, lit) = spot_scene(15.0, 30.0);
-    let Some(image) = render(&source, "smooth spot") else {
-        return;
-    };
-    let err = max_error(&image, &grey(), &lit, |_| false);
-    assert!(err < 1e-4, "max error {err}");
-    // The image must show all three regions (so the test covers them).
-    let angles: Vec<f64> =
-        (0..SIZE).flat_map(|y| (0..SIZE).map(move |x| spot_angle(surfel(x, y)))).collect();
-    assert!(angles.iter().any(|&a| a < 15.0));
-    assert!(angles.iter().any(|&a| a > 15.0 && a < 30.0));
-    assert!(angles.iter().any(|&a| a > 30.0));
-    // Outside the cone only the ambient term remains: a * La * Ka = 0.5 * 0.2.
-    let corner = pixel(&image, 0, 0);
-    assert!((corner.x - 0.1).abs() < 1e-6, "{corner}");
+    render(&source, "smooth spot", |image| {
+        let err = max_error(&image, &grey(), &lit, |_| false);
+        assert!(err < 1e-4, "max error {err}");
+        // The image must show all three regions (so the test covers them).
+        let angles: Vec<f64> =
+            (0..SIZE).flat_map(|y| (0..SIZE).map(move |x| spot_angle(surfel(x, y)))).collect();
+        assert!(angles.iter().any(|&a| a < 15.0));
+        assert!(angles.iter().any(|&a| a > 15.0 && a < 30.0));
+        assert!(angles.iter().any(|&a| a > 30.0));
+        // Outside the cone only the ambient term remains: a * La * Ka = 0.5 * 0.2.
+        let corner = pixel(&image, 0, 0);
+        assert!((corner.x - 0.1).abs() < 1e-6, "{corner}");
+    });
 }
 
 #[test]
 fn hard_spot_cone_is_a_step_at_the_outer_angle() {
     let (source, lit) = spot_scene(25.0, 25.0);
-    let Some(image) = render(&source, "hard spot") else {
-        return;
-    };
-    // Pixels whose angle is within 0.05 degrees of the edge may fall either side in f32.
-    let err = max_error(&image, &grey(), &lit, |p| (spot_angle(p) - 25.0).abs() < 0.05);
-    assert!(err < 1e-4, "max error {err}");
-    let (mut inside, mut outside) = (0, 0);
-    for y in 0..SIZE {
-        for x in 0..SIZE {
-            let angle = spot_angle(surfel(x, y));
-            let red = pixel(&image, x, y).x;
-            if angle < 24.9 {
-                inside += 1;
-                assert!(red > 0.5, "lit inside the cone at {x},{y}: {red}");
-            } else if angle > 25.1 {
-                outside += 1;
-                assert!((red - 0.1).abs() < 1e-6, "only ambient outside at {x},{y}: {red}");
+    render(&source, "hard spot", |image| {
+        // Pixels whose angle is within 0.05 degrees of the edge may fall either side in f32.
+        let err = max_error(&image, &grey(), &lit, |p| (spot_angle(p) - 25.0).abs() < 0.05);
+        assert!(err < 1e-4, "max error {err}");
+        let (mut inside, mut outside) = (0, 0);
+        for y in 0..SIZE {
+            for x in 0..SIZE {
+                let angle = spot_angle(surfel(x, y));
+                let red = pixel(&image, x, y).x;
+                if angle < 24.9 {
+                    inside += 1;
+                    assert!(red > 0.5, "lit inside the cone at {x},{y}: {red}");
+                } else if angle > 25.1 {
+                    outside += 1;
+                    assert!((red - 0.1).abs() < 1e-6, "only ambient outside at {x},{y}: {red}");
+                }
             }
         }
-    }
-    assert!(inside > 100 && outside > 100, "{inside} inside, {outside} outside");
+        assert!(inside > 100 && outside > 100, "{inside} inside, {outside} outside");
+    });
 }
 
 #[test]
@@ -267,28 +263,27 @@ fn two_lights_add_up() {
                   specular: rgb(0, 0, 0) });
                   point_light(#{ position: vec3(2, 2, 1), attenuation: vec3(1, 0, 0.1), \
                   diffuse: rgb(0.5, 0.2, 0.1), specular: rgb(0.4, 0.4, 0.4) });";
-    let Some(image) = render(&scene(GREY, lights, ""), "two lights") else {
-        return;
-    };
-    let lit = [
-        Lit {
-            light: Light::Directional { direction: DVec3::NEG_Y },
-            la: DVec3::ZERO,
-            ld: DVec3::splat(0.3),
-            ls: DVec3::ZERO,
-        },
-        Lit {
-            light: Light::Point {
-                position: DVec3::new(2.0, 2.0, 1.0),
-                att: DVec3::new(1.0, 0.0, 0.1),
+    render(&scene(GREY, lights, ""), "two lights", |image| {
+        let lit = [
+            Lit {
+                light: Light::Directional { direction: DVec3::NEG_Y },
+                la: DVec3::ZERO,
+                ld: DVec3::splat(0.3),
+                ls: DVec3::ZERO,
             },
-            la: DVec3::ZERO,
-            ld: DVec3::new(0.5, 0.2, 0.1),
-            ls: DVec3::splat(0.4),
-        },
-    ];
-    let err = max_error(&image, &grey(), &lit, |_| false);
-    assert!(err < 1e-4, "max error {err}");
+            Lit {
+                light: Light::Point {
+                    position: DVec3::new(2.0, 2.0, 1.0),
+                    att: DVec3::new(1.0, 0.0, 0.1),
+                },
+                la: DVec3::ZERO,
+                ld: DVec3::new(0.5, 0.2, 0.1),
+                ls: DVec3::splat(0.4),
+            },
+        ];
+        let err = max_error(&image, &grey(), &lit, |_| false);
+        assert!(err < 1e-4, "max error {err}");
+    });
 }
 
 #[test]
@@ -298,57 +293,57 @@ fn scene_ambient_and_background() {
          camera(#{{ position: vec3(0, 10, 0), target: vec3(0, 0, 0), up: vec3(0, 0, -1), fov: {FOV} }});
          plane(#{{ size: 4, material: material(#{{ ambient: rgb(0.4, 0.4, 0.4) }}) }});"
     );
-    let Some(image) = render(&source, "scene ambient") else {
-        return;
-    };
-    // No lights: the plane is Ka * scene_ambient; outside it, the background.
-    let centre = pixel(&image, SIZE / 2, SIZE / 2);
-    assert!((centre - DVec3::new(0.2, 0.1, 0.4)).abs().max_element() < 1e-6, "{centre}");
-    let corner = pixel(&image, 0, 0);
-    assert!((corner - DVec3::new(0.1, 0.2, 0.3)).abs().max_element() < 1e-6, "{corner}");
+    render(&source, "scene ambient", |image| {
+        // No lights: the plane is Ka * scene_ambient; outside it, the background.
+        let centre = pixel(&image, SIZE / 2, SIZE / 2);
+        assert!((centre - DVec3::new(0.2, 0.1, 0.4)).abs().max_element() < 1e-6, "{centre}");
+        let corner = pixel(&image, 0, 0);
+        assert!((corner - DVec3::new(0.1, 0.2, 0.3)).abs().max_element() < 1e-6, "{corner}");
+    });
 }
 
 #[test]
 fn srgb_and_linear_encodings_of_the_same_pixels() {
     let lights = "directional_light(#{ direction: vec3(1, -2, 0.5), ambient: rgb(0.1, 0.1, 0.1), \
                   diffuse: rgb(0.9, 0.8, 0.7), specular: rgb(1, 1, 1) });";
-    let Some(ctx) = common::gpu("encodings") else {
-        return;
-    };
-    drop(ctx);
-    let project = common::TestProject::new();
-    let mut decoded = Vec::new();
-    for encoding in ["srgb", "linear"] {
-        let source = scene(GREY, lights, &format!(", encoding: \"{encoding}\""));
-        let script = project.write(&format!("{encoding}.rhai"), &source);
-        let mut job = footlight::job::RenderJob::new(&script, project.path(encoding));
-        job.backend = common::test_backend();
-        footlight::job::render(&job).expect("render");
-        let png = image::open(project.path(encoding).join("frame_0000.png")).unwrap().to_rgb8();
-        decoded.push(png);
-    }
-    let lit = [Lit {
-        light: Light::Directional { direction: DVec3::new(1.0, -2.0, 0.5) },
-        la: DVec3::splat(0.1),
-        ld: DVec3::new(0.9, 0.8, 0.7),
-        ls: DVec3::ONE,
-    }];
-    for y in (0..SIZE).step_by(7) {
-        for x in (0..SIZE).step_by(5) {
-            let expected = phong(surfel(x, y), &grey(), &lit);
-            for (png, encoding) in decoded.iter().zip([Encoding::Srgb, Encoding::Linear]) {
-                let got = png.get_pixel(x, y).0;
-                for c in 0..3 {
-                    let want = encode_channel(expected[c] as f32, encoding) as i32;
-                    // One code value of slack: f32 shading may round the other way.
-                    assert!((got[c] as i32 - want).abs() <= 1, "{encoding:?} at {x},{y}: {got:?}");
+    common::on_each_gpu("encodings", |_| {
+        let project = common::TestProject::new();
+        let mut decoded = Vec::new();
+        for encoding in ["srgb", "linear"] {
+            let source = scene(GREY, lights, &format!(", encoding: \"{encoding}\""));
+            let script = project.write(&format!("{encoding}.rhai"), &source);
+            let mut job = footlight::job::RenderJob::new(&script, project.path(encoding));
+            job.backend = common::test_backend();
+            footlight::job::render(&job).expect("render");
+            let png = image::open(project.path(encoding).join("frame_0000.png")).unwrap().to_rgb8();
+            decoded.push(png);
+        }
+        let lit = [Lit {
+            light: Light::Directional { direction: DVec3::new(1.0, -2.0, 0.5) },
+            la: DVec3::splat(0.1),
+            ld: DVec3::new(0.9, 0.8, 0.7),
+            ls: DVec3::ONE,
+        }];
+        for y in (0..SIZE).step_by(7) {
+            for x in (0..SIZE).step_by(5) {
+                let expected = phong(surfel(x, y), &grey(), &lit);
+                for (png, encoding) in decoded.iter().zip([Encoding::Srgb, Encoding::Linear]) {
+                    let got = png.get_pixel(x, y).0;
+                    for c in 0..3 {
+                        let want = encode_channel(expected[c] as f32, encoding) as i32;
+                        // One code value of slack: f32 shading may round the other way.
+                        assert!(
+                            (got[c] as i32 - want).abs() <= 1,
+                            "{encoding:?} at {x},{y}: {got:?}"
+                        );
+                    }
                 }
             }
         }
-    }
-    // The two encodings differ where it matters: sRGB brightens mid-tones.
-    let (s, l) = (decoded[0].get_pixel(32, 32).0, decoded[1].get_pixel(32, 32).0);
-    assert!(s[0] > l[0] + 20, "srgb {s:?} vs linear {l:?}");
+        // The two encodings differ where it matters: sRGB brightens mid-tones.
+        let (s, l) = (decoded[0].get_pixel(32, 32).0, decoded[1].get_pixel(32, 32).0);
+        assert!(s[0] > l[0] + 20, "srgb {s:?} vs linear {l:?}");
+    });
 }
 
 /// Toon bands by hand (docs/shading-notes.md, "Toon shading"): with N.L = 0.6 everywhere on the plane,
@@ -362,17 +357,18 @@ fn toon_bands_quantize_the_diffuse_factor_as_the_spec_says() {
             "shading: \"toon\", bands: {bands}, ambient: rgb(0, 0, 0), \
              diffuse: rgb(0.9, 0.6, 0.3), specular: rgb(0, 0, 0)"
         );
-        let Some(image) = render(&scene(&material, light, ""), "toon bands") else { return };
-        let want = DVec3::new(0.9, 0.6, 0.3) * factor;
-        for y in 0..SIZE {
-            for x in 0..SIZE {
-                let got = pixel(&image, x, y);
-                assert!(
-                    (got - want).abs().max_element() < 1e-5,
-                    "{bands} bands at ({x}, {y}): {got}"
-                );
+        render(&scene(&material, light, ""), "toon bands", |image| {
+            let want = DVec3::new(0.9, 0.6, 0.3) * factor;
+            for y in 0..SIZE {
+                for x in 0..SIZE {
+                    let got = pixel(&image, x, y);
+                    assert!(
+                        (got - want).abs().max_element() < 1e-5,
+                        "{bands} bands at ({x}, {y}): {got}"
+                    );
+                }
             }
-        }
+        });
     }
 }
 
@@ -384,11 +380,12 @@ fn toon_edges_multiply_the_color_where_n_dot_v_is_below_the_edge() {
                  diffuse: rgb(1, 1, 1), specular: rgb(0, 0, 0) });";
     let material = "shading: \"toon\", bands: 2, edge: 0.99, edge_color: rgb(0.5, 0.25, 1), \
                     ambient: rgb(0, 0, 0), diffuse: rgb(0.8, 0.8, 0.8), specular: rgb(0, 0, 0)";
-    let Some(image) = render(&scene(material, light, ""), "toon edges") else { return };
-    let lit = DVec3::splat(0.8);
-    let centre = pixel(&image, SIZE / 2, SIZE / 2);
-    assert!((centre - lit).abs().max_element() < 1e-5, "centre {centre}");
-    let corner = pixel(&image, 0, 0);
-    let edged = lit * DVec3::new(0.5, 0.25, 1.0);
-    assert!((corner - edged).abs().max_element() < 1e-5, "corner {corner}");
+    render(&scene(material, light, ""), "toon edges", |image| {
+        let lit = DVec3::splat(0.8);
+        let centre = pixel(&image, SIZE / 2, SIZE / 2);
+        assert!((centre - lit).abs().max_element() < 1e-5, "centre {centre}");
+        let corner = pixel(&image, 0, 0);
+        let edged = lit * DVec3::new(0.5, 0.25, 1.0);
+        assert!((corner - edged).abs().max_element() < 1e-5, "corner {corner}");
+    });
 }

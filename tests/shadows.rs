@@ -120,90 +120,86 @@ fn exact_shadows_darken_what_the_light_cannot_reach() {
 
 #[test]
 fn spot_light_shadow_maps_match_the_exact_shadows_in_the_interior() {
-    let Some(ctx) = common::gpu("spot_light_shadow_maps_match_the_exact_shadows_in_the_interior")
-    else {
-        return;
-    };
-    let project = TestProject::new();
-    for filter in ["hard", "pcf"] {
-        let options = format!(", cast_shadows: true, shadow_filter: \"{filter}\"");
-        let scene = project.load("scene.rhai", &spot(&options)).unwrap();
-        let frame = scene.frame(0).unwrap();
-        let image = common::render_frame(ctx.clone(), &scene, 0);
-        let reference = ReferenceRenderer::render(&scene, &frame);
-        let f = against_reference(&image, &reference, &scene, &frame);
-        println!("{filter}: {f}");
-        assert!(f.shadowed > 100, "{filter}: {f}");
-        // Interior pixels, lit and shadowed, are exact with either filter at its default bias.
-        assert_eq!(f.codes_differ_by_more_than_one, 0, "{filter}: {f}");
-        assert!(f.max_error < 1e-3, "{filter}: {f}");
-        // At most half the edge pixels disagree (a guard taken from the measured 11-28%, not
-        // a derived bound).
-        assert!(f.shadow_edge_differ * 2 <= f.shadow_edge, "{filter}: {f}");
-    }
+    common::on_each_gpu("spot_light_shadow_maps_match_the_exact_shadows_in_the_interior", |ctx| {
+        let project = TestProject::new();
+        for filter in ["hard", "pcf"] {
+            let options = format!(", cast_shadows: true, shadow_filter: \"{filter}\"");
+            let scene = project.load("scene.rhai", &spot(&options)).unwrap();
+            let frame = scene.frame(0).unwrap();
+            let image = common::render_frame(ctx.clone(), &scene, 0);
+            let reference = ReferenceRenderer::render(&scene, &frame);
+            let f = against_reference(&image, &reference, &scene, &frame);
+            println!("{filter}: {f}");
+            assert!(f.shadowed > 100, "{filter}: {f}");
+            // Interior pixels, lit and shadowed, are exact with either filter at its default bias.
+            assert_eq!(f.codes_differ_by_more_than_one, 0, "{filter}: {f}");
+            assert!(f.max_error < 1e-3, "{filter}: {f}");
+            // At most half the edge pixels disagree (a guard taken from the measured 11-28%, not
+            // a derived bound).
+            assert!(f.shadow_edge_differ * 2 <= f.shadow_edge, "{filter}: {f}");
+        }
+    });
 }
 
 #[test]
 fn every_light_type_casts_on_the_gpu_where_the_reference_does() {
-    let Some(ctx) = common::gpu("every_light_type_casts_on_the_gpu_where_the_reference_does")
-    else {
-        return;
-    };
-    let project = TestProject::new();
-    for light in [
-        "directional_light(#{ direction: vec3(-1.0, -2.0, -0.5), specular: rgb(0.0, 0.0, 0.0), cast_shadows: true });",
-        "point_light(#{ position: vec3(1.0, 2.5, 1.0), specular: rgb(0.0, 0.0, 0.0), cast_shadows: true });",
-        &SPOT.replace("OPTIONS", ", cast_shadows: true"),
-    ] {
-        let scene = project.load("scene.rhai", &scene_with(light)).unwrap();
-        let frame = scene.frame(0).unwrap();
-        let image = common::render_frame(ctx.clone(), &scene, 0);
-        let reference = ReferenceRenderer::render(&scene, &frame);
-        // Away from shadow edges, a pixel the traced ray shadows is dark on the GPU too: its
-        // colour is within 5% of the reference's, never the lit colour.
-        let (mut inside, mut agree) = (0, 0);
-        for i in 0..image.pixels.len() {
-            if reference.shadowed[i] && !reference.shadow_edge[i] {
-                inside += 1;
-                let want = reference.pixels[i];
-                let got = glam::DVec3::from(image.pixels[i].map(f64::from));
-                agree += usize::from((got - want).abs().max_element() < 0.05 * want.max_element().max(0.02));
+    common::on_each_gpu("every_light_type_casts_on_the_gpu_where_the_reference_does", |ctx| {
+        let project = TestProject::new();
+        for light in [
+            "directional_light(#{ direction: vec3(-1.0, -2.0, -0.5), specular: rgb(0.0, 0.0, 0.0), cast_shadows: true });",
+            "point_light(#{ position: vec3(1.0, 2.5, 1.0), specular: rgb(0.0, 0.0, 0.0), cast_shadows: true });",
+            &SPOT.replace("OPTIONS", ", cast_shadows: true"),
+        ] {
+            let scene = project.load("scene.rhai", &scene_with(light)).unwrap();
+            let frame = scene.frame(0).unwrap();
+            let image = common::render_frame(ctx.clone(), &scene, 0);
+            let reference = ReferenceRenderer::render(&scene, &frame);
+            // Away from shadow edges, a pixel the traced ray shadows is dark on the GPU too: its
+            // colour is within 5% of the reference's, never the lit colour.
+            let (mut inside, mut agree) = (0, 0);
+            for i in 0..image.pixels.len() {
+                if reference.shadowed[i] && !reference.shadow_edge[i] {
+                    inside += 1;
+                    let want = reference.pixels[i];
+                    let got = glam::DVec3::from(image.pixels[i].map(f64::from));
+                    agree += usize::from((got - want).abs().max_element() < 0.05 * want.max_element().max(0.02));
+                }
             }
+            assert!(inside > 50, "{light}: {inside}");
+            assert!(agree * 100 >= inside * 99, "{light}: {agree} of {inside} shadowed pixels agree");
         }
-        assert!(inside > 50, "{light}: {inside}");
-        assert!(agree * 100 >= inside * 99, "{light}: {agree} of {inside} shadowed pixels agree");
-    }
+    });
 }
 
 #[test]
 fn textured_and_toon_receivers_shadow_like_the_reference() {
-    let Some(ctx) = common::gpu("textured_and_toon_receivers_shadow_like_the_reference") else {
-        return;
-    };
-    let project = TestProject::new();
-    let wood = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/textures/wood.png");
-    std::fs::copy(wood, project.path("wood.png")).unwrap();
-    let source = scene_with(
-        "directional_light(#{ direction: vec3(-1.0, -2.0, -0.5), ambient: rgb(0.1, 0.1, 0.1), \
-         cast_shadows: true });",
-    )
-    .replace(
-        "ambient: rgb(0.2, 0.2, 0.2), diffuse: rgb(0.8, 0.8, 0.8),",
-        "diffuse_map: \"wood.png\", uv_scale: 0.1, ambient: rgb(0.2, 0.2, 0.2), \
-         diffuse: rgb(0.8, 0.8, 0.8),",
-    )
-    .replace(
-        "material: material(#{ diffuse: rgb(0.8, 0.3, 0.2), specular: rgb(0.0, 0.0, 0.0) })",
-        "material: material(#{ diffuse: rgb(0.8, 0.3, 0.2), specular: rgb(0.0, 0.0, 0.0), \
-         shading: \"toon\", bands: 3 })",
-    );
-    assert!(source.contains("wood.png") && source.contains("toon"), "{source}");
-    let scene = project.load("scene.rhai", &source).unwrap();
-    let frame = scene.frame(0).unwrap();
-    let image = common::render_frame(ctx, &scene, 0);
-    let reference = ReferenceRenderer::render(&scene, &frame);
-    let f = against_reference(&image, &reference, &scene, &frame);
-    println!("{f}");
-    assert!(f.shadowed > 50, "{f}");
-    assert_eq!(f.codes_differ_by_more_than_one, 0, "{f}");
+    common::on_each_gpu("textured_and_toon_receivers_shadow_like_the_reference", |ctx| {
+        let project = TestProject::new();
+        let wood =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/textures/wood.png");
+        std::fs::copy(wood, project.path("wood.png")).unwrap();
+        let source = scene_with(
+            "directional_light(#{ direction: vec3(-1.0, -2.0, -0.5), ambient: rgb(0.1, 0.1, 0.1), \
+             cast_shadows: true });",
+        )
+        .replace(
+            "ambient: rgb(0.2, 0.2, 0.2), diffuse: rgb(0.8, 0.8, 0.8),",
+            "diffuse_map: \"wood.png\", uv_scale: 0.1, ambient: rgb(0.2, 0.2, 0.2), \
+             diffuse: rgb(0.8, 0.8, 0.8),",
+        )
+        .replace(
+            "material: material(#{ diffuse: rgb(0.8, 0.3, 0.2), specular: rgb(0.0, 0.0, 0.0) })",
+            "material: material(#{ diffuse: rgb(0.8, 0.3, 0.2), specular: rgb(0.0, 0.0, 0.0), \
+             shading: \"toon\", bands: 3 })",
+        );
+        assert!(source.contains("wood.png") && source.contains("toon"), "{source}");
+        let scene = project.load("scene.rhai", &source).unwrap();
+        let frame = scene.frame(0).unwrap();
+        let image = common::render_frame(ctx, &scene, 0);
+        let reference = ReferenceRenderer::render(&scene, &frame);
+        let f = against_reference(&image, &reference, &scene, &frame);
+        println!("{f}");
+        assert!(f.shadowed > 50, "{f}");
+        assert_eq!(f.codes_differ_by_more_than_one, 0, "{f}");
+    });
 }

@@ -205,7 +205,11 @@ proptest! {
 
     #[test]
     fn random_valid_scenes_stay_finite_and_match_the_reference(source in scene()) {
-        let Some(ctx) = common::gpu("stability") else { return Ok(()) };
-        check(&source, ctx).map_err(|e| TestCaseError::fail(format!("{e}\nscene:\n{source}")))?;
+        static GPUS: std::sync::OnceLock<Vec<GpuContext>> = std::sync::OnceLock::new();
+        for ctx in GPUS.get_or_init(|| common::gpus("stability")) {
+            check(&source, ctx.clone()).map_err(|e| {
+                TestCaseError::fail(format!("{e}\nscene (on {}):\n{source}", ctx.describe()))
+            })?;
+        }
     }
 }

@@ -43,10 +43,9 @@ struct Watch {
 }
 
 impl Watch {
-    /// Starts `footlight watch <args>` in `project` and waits for its first render. `None`
-    /// when there is no GPU adapter here (in CI that fails the test).
-    fn start(test: &str, project: TestProject, args: &[&str]) -> Option<Self> {
-        common::gpu(test)?;
+    /// Starts `footlight watch <args>` in `project` on the backend of the test (inside
+    /// [`common::on_each_gpu`]) and waits for its first render.
+    fn start(project: TestProject, args: &[&str]) -> Self {
         let backend = common::test_backend().name();
         let args: Vec<&str> = ["watch"]
             .into_iter()
@@ -57,7 +56,7 @@ impl Watch {
         let out = project.path("out");
         let mut watch = Watch { log, project, out };
         watch.wait_for("the first render", |text| text.lines().any(|l| l.starts_with("start")));
-        Some(watch)
+        watch
     }
 
     fn text(&self) -> String {
@@ -131,194 +130,196 @@ fn project_with_shader() -> TestProject {
 #[test]
 fn a_shader_edit_in_place_rebuilds_the_pipeline_without_running_the_script() {
     let test = "a_shader_edit_in_place_rebuilds_the_pipeline_without_running_the_script";
-    let Some(mut watch) =
-        Watch::start(test, project_with_shader(), &["scene.rhai", "--shader", "phong.wgsl"])
-    else {
-        return;
-    };
-    let before = watch.frame(0);
-    let status = watch.status();
-    assert_eq!(status["state"], "ok", "{status}");
+    common::on_each_gpu(test, |_| {
+        let mut watch =
+            Watch::start(project_with_shader(), &["scene.rhai", "--shader", "phong.wgsl"]);
+        let before = watch.frame(0);
+        let status = watch.status();
+        assert_eq!(status["state"], "ok", "{status}");
 
-    // std::fs::write truncates the file and writes it again: an in-place save.
-    watch.project.write("phong.wgsl", &darker_shader());
-    let line = watch.reload(1);
-    assert!(line.contains("phong.wgsl changed"), "{line}");
-    assert!(line.contains("built the pipeline"), "{line}");
-    assert!(!line.contains("ran the script"), "a shader edit must not run the script: {line}");
-    assert!(line.contains("1 written"), "{line}");
-    assert_ne!(watch.frame(0), before, "the darker shader changes the frame");
+        // std::fs::write truncates the file and writes it again: an in-place save.
+        watch.project.write("phong.wgsl", &darker_shader());
+        let line = watch.reload(1);
+        assert!(line.contains("phong.wgsl changed"), "{line}");
+        assert!(line.contains("built the pipeline"), "{line}");
+        assert!(!line.contains("ran the script"), "a shader edit must not run the script: {line}");
+        assert!(line.contains("1 written"), "{line}");
+        assert_ne!(watch.frame(0), before, "the darker shader changes the frame");
 
-    let status = watch.status();
-    assert_eq!(status["state"], "ok", "{status}");
-    assert_eq!(status["reload"], 1, "{status}");
-    assert_eq!(status["last_good"]["reload"], 1, "{status}");
-    assert!(status["last_good"]["total_ms"].as_f64().unwrap() > 0.0, "{status}");
-    watch.assert_alive();
+        let status = watch.status();
+        assert_eq!(status["state"], "ok", "{status}");
+        assert_eq!(status["reload"], 1, "{status}");
+        assert_eq!(status["last_good"]["reload"], 1, "{status}");
+        assert!(status["last_good"]["total_ms"].as_f64().unwrap() > 0.0, "{status}");
+        watch.assert_alive();
+    });
 }
 
 #[test]
 fn a_shader_saved_by_rename_is_picked_up_on_every_save() {
     let test = "a_shader_saved_by_rename_is_picked_up_on_every_save";
-    let Some(mut watch) =
-        Watch::start(test, project_with_shader(), &["scene.rhai", "--shader", "phong.wgsl"])
-    else {
-        return;
-    };
-    let original = watch.frame(0);
-    watch.save_by_rename("phong.wgsl", &darker_shader());
-    let line = watch.reload(1);
-    assert!(line.contains("built the pipeline") && line.contains("1 written"), "{line}");
-    let darker = watch.frame(0);
-    assert_ne!(darker, original);
-    // A watch that followed the first file's inode would go silent now.
-    watch.save_by_rename("phong.wgsl", &builtin_shader());
-    let line = watch.reload(2);
-    assert!(line.contains("1 written"), "{line}");
-    assert_eq!(watch.frame(0), original, "back to the original shader, back to its frame");
-    watch.assert_alive();
+    common::on_each_gpu(test, |_| {
+        let mut watch =
+            Watch::start(project_with_shader(), &["scene.rhai", "--shader", "phong.wgsl"]);
+        let original = watch.frame(0);
+        watch.save_by_rename("phong.wgsl", &darker_shader());
+        let line = watch.reload(1);
+        assert!(line.contains("built the pipeline") && line.contains("1 written"), "{line}");
+        let darker = watch.frame(0);
+        assert_ne!(darker, original);
+        // A watch that followed the first file's inode would go silent now.
+        watch.save_by_rename("phong.wgsl", &builtin_shader());
+        let line = watch.reload(2);
+        assert!(line.contains("1 written"), "{line}");
+        assert_eq!(watch.frame(0), original, "back to the original shader, back to its frame");
+        watch.assert_alive();
+    });
 }
 
 #[test]
 fn a_broken_shader_keeps_the_last_good_frames_and_pipeline_and_resumes_when_fixed() {
     let test = "a_broken_shader_keeps_the_last_good_frames_and_pipeline_and_resumes_when_fixed";
-    let Some(mut watch) =
-        Watch::start(test, project_with_shader(), &["scene.rhai", "--shader", "phong.wgsl"])
-    else {
-        return;
-    };
-    let good = watch.frame(0);
-    let good_time = watch.modified(0);
-    let broken = edit_shade_return(&builtin_shader(), "return color +;");
-    let line_number = broken.lines().position(|l| l.contains("return color +;")).unwrap() + 1;
-    watch.project.write("phong.wgsl", &broken);
+    common::on_each_gpu(test, |_| {
+        let mut watch =
+            Watch::start(project_with_shader(), &["scene.rhai", "--shader", "phong.wgsl"]);
+        let good = watch.frame(0);
+        let good_time = watch.modified(0);
+        let broken = edit_shade_return(&builtin_shader(), "return color +;");
+        let line_number = broken.lines().position(|l| l.contains("return color +;")).unwrap() + 1;
+        watch.project.write("phong.wgsl", &broken);
 
-    let line = watch.reload(1);
-    assert!(line.contains("shader error"), "{line}");
-    let text = watch.wait_for("naga's report", |t| t.contains("return color +;"));
-    assert!(text.contains(&format!("phong.wgsl:{line_number}:")), "{text}");
-    let status = watch.status();
-    assert_eq!(status["state"], "error", "{status}");
-    assert_eq!(status["error"]["stage"], "shader", "{status}");
-    assert!(status["error"]["file"].as_str().unwrap().ends_with("phong.wgsl"), "{status}");
-    assert_eq!(status["error"]["line"], line_number, "{status}");
-    assert!(status["error"]["column"].as_u64().unwrap() > 0, "{status}");
-    assert_eq!(status["error"]["source_line"].as_str().unwrap().trim(), "return color +;");
-    assert_eq!(status["last_good"]["reload"], 0, "{status}");
-    assert_eq!(watch.frame(0), good, "the last good frame stays");
-    assert_eq!(watch.modified(0), good_time, "the last good frame is not even rewritten");
-    watch.assert_alive();
+        let line = watch.reload(1);
+        assert!(line.contains("shader error"), "{line}");
+        let text = watch.wait_for("naga's report", |t| t.contains("return color +;"));
+        assert!(text.contains(&format!("phong.wgsl:{line_number}:")), "{text}");
+        let status = watch.status();
+        assert_eq!(status["state"], "error", "{status}");
+        assert_eq!(status["error"]["stage"], "shader", "{status}");
+        assert!(status["error"]["file"].as_str().unwrap().ends_with("phong.wgsl"), "{status}");
+        assert_eq!(status["error"]["line"], line_number, "{status}");
+        assert!(status["error"]["column"].as_u64().unwrap() > 0, "{status}");
+        assert_eq!(status["error"]["source_line"].as_str().unwrap().trim(), "return color +;");
+        assert_eq!(status["last_good"]["reload"], 0, "{status}");
+        assert_eq!(watch.frame(0), good, "the last good frame stays");
+        assert_eq!(watch.modified(0), good_time, "the last good frame is not even rewritten");
+        watch.assert_alive();
 
-    // A script edit while the shader is broken still reports the shader, and the frame
-    // stays; fixing the shader applies both.
-    watch.project.write("scene.rhai", &SCENE.replace("rgb(0.8, 0.3, 0.2)", "rgb(0.2, 0.3, 0.8)"));
-    let line = watch.reload(2);
-    assert!(line.contains("shader error"), "{line}");
-    assert_eq!(watch.modified(0), good_time);
-    watch.project.write("phong.wgsl", &darker_shader());
-    let line = watch.reload(3);
-    assert!(line.contains("ran the script") && line.contains("built the pipeline"), "{line}");
-    assert!(line.contains("1 written"), "{line}");
-    assert_ne!(watch.frame(0), good);
-    assert_eq!(watch.status()["state"], "ok");
-    watch.assert_alive();
+        // A script edit while the shader is broken still reports the shader, and the frame
+        // stays; fixing the shader applies both.
+        watch
+            .project
+            .write("scene.rhai", &SCENE.replace("rgb(0.8, 0.3, 0.2)", "rgb(0.2, 0.3, 0.8)"));
+        let line = watch.reload(2);
+        assert!(line.contains("shader error"), "{line}");
+        assert_eq!(watch.modified(0), good_time);
+        watch.project.write("phong.wgsl", &darker_shader());
+        let line = watch.reload(3);
+        assert!(line.contains("ran the script") && line.contains("built the pipeline"), "{line}");
+        assert!(line.contains("1 written"), "{line}");
+        assert_ne!(watch.frame(0), good);
+        assert_eq!(watch.status()["state"], "ok");
+        watch.assert_alive();
+    });
 }
 
 #[test]
 fn script_errors_and_runaway_scripts_keep_the_last_good_frames() {
     let test = "script_errors_and_runaway_scripts_keep_the_last_good_frames";
-    let project = TestProject::new();
-    project.write("scene.rhai", SCENE);
-    let Some(mut watch) =
-        Watch::start(test, project, &["scene.rhai", "--script-max-operations", "100000"])
-    else {
-        return;
-    };
-    let good = watch.frame(0);
+    common::on_each_gpu(test, |_| {
+        let project = TestProject::new();
+        project.write("scene.rhai", SCENE);
+        let mut watch = Watch::start(project, &["scene.rhai", "--script-max-operations", "100000"]);
+        let good = watch.frame(0);
 
-    watch.project.write("scene.rhai", &format!("{SCENE}\nlet x = ;\n"));
-    let line = watch.reload(1);
-    assert!(line.contains("script error"), "{line}");
-    let status = watch.status();
-    assert_eq!(status["state"], "error", "{status}");
-    assert_eq!(status["error"]["stage"], "script", "{status}");
-    assert_eq!(status["error"]["line"], SCENE.lines().count() + 2, "{status}");
-    assert_eq!(watch.frame(0), good);
-    watch.assert_alive();
+        watch.project.write("scene.rhai", &format!("{SCENE}\nlet x = ;\n"));
+        let line = watch.reload(1);
+        assert!(line.contains("script error"), "{line}");
+        let status = watch.status();
+        assert_eq!(status["state"], "error", "{status}");
+        assert_eq!(status["error"]["stage"], "script", "{status}");
+        assert_eq!(status["error"]["line"], SCENE.lines().count() + 2, "{status}");
+        assert_eq!(watch.frame(0), good);
+        watch.assert_alive();
 
-    watch.project.write("scene.rhai", &format!("{SCENE}\nloop {{ }}\n"));
-    let line = watch.reload(2);
-    assert!(line.contains("script error"), "{line}");
-    let status = watch.status();
-    assert!(status["error"]["message"].as_str().unwrap().contains("operations"), "{status}");
-    assert_eq!(watch.frame(0), good);
-    watch.assert_alive();
+        watch.project.write("scene.rhai", &format!("{SCENE}\nloop {{ }}\n"));
+        let line = watch.reload(2);
+        assert!(line.contains("script error"), "{line}");
+        let status = watch.status();
+        assert!(status["error"]["message"].as_str().unwrap().contains("operations"), "{status}");
+        assert_eq!(watch.frame(0), good);
+        watch.assert_alive();
 
-    watch.project.write("scene.rhai", &SCENE.replace("rgb(0.8, 0.3, 0.2)", "rgb(0.2, 0.3, 0.8)"));
-    let line = watch.reload(3);
-    assert!(line.contains("ran the script") && line.contains("1 written"), "{line}");
-    assert_ne!(watch.frame(0), good);
-    assert_eq!(watch.status()["state"], "ok");
+        watch
+            .project
+            .write("scene.rhai", &SCENE.replace("rgb(0.8, 0.3, 0.2)", "rgb(0.2, 0.3, 0.8)"));
+        let line = watch.reload(3);
+        assert!(line.contains("ran the script") && line.contains("1 written"), "{line}");
+        assert_ne!(watch.frame(0), good);
+        assert_eq!(watch.status()["state"], "ok");
+    });
 }
 
 #[test]
 fn a_script_broken_at_start_is_reported_and_rendered_once_fixed() {
     let test = "a_script_broken_at_start_is_reported_and_rendered_once_fixed";
-    let project = TestProject::new();
-    project.write("scene.rhai", "sphere(#{ radius: -1 });\n");
-    let Some(mut watch) = Watch::start(test, project, &["scene.rhai"]) else { return };
-    let text = watch.text();
-    assert!(text.contains("start: script error (no good frames yet"), "{text}");
-    assert!(text.contains("scene.rhai:1:"), "{text}");
-    let status = watch.status();
-    assert_eq!(status["state"], "error", "{status}");
-    assert!(status["last_good"].is_null(), "{status}");
-    assert!(!watch.frame_path(0).exists());
-    watch.assert_alive();
+    common::on_each_gpu(test, |_| {
+        let project = TestProject::new();
+        project.write("scene.rhai", "sphere(#{ radius: -1 });\n");
+        let mut watch = Watch::start(project, &["scene.rhai"]);
+        let text = watch.text();
+        assert!(text.contains("start: script error (no good frames yet"), "{text}");
+        assert!(text.contains("scene.rhai:1:"), "{text}");
+        let status = watch.status();
+        assert_eq!(status["state"], "error", "{status}");
+        assert!(status["last_good"].is_null(), "{status}");
+        assert!(!watch.frame_path(0).exists());
+        watch.assert_alive();
 
-    watch.project.write("scene.rhai", SCENE);
-    let line = watch.reload(1);
-    assert!(line.contains("ran the script") && line.contains("opened"), "{line}");
-    assert!(line.contains("1 written"), "{line}");
-    assert!(watch.frame_path(0).exists());
-    assert_eq!(watch.status()["state"], "ok");
+        watch.project.write("scene.rhai", SCENE);
+        let line = watch.reload(1);
+        assert!(line.contains("ran the script") && line.contains("opened"), "{line}");
+        assert!(line.contains("1 written"), "{line}");
+        assert!(watch.frame_path(0).exists());
+        assert_eq!(watch.status()["state"], "ok");
+    });
 }
 
 #[test]
 fn polling_picks_up_saves_where_file_events_do_not_arrive() {
     let test = "polling_picks_up_saves_where_file_events_do_not_arrive";
-    let Some(mut watch) = Watch::start(
-        test,
-        project_with_shader(),
-        &["scene.rhai", "--shader", "phong.wgsl", "--poll"],
-    ) else {
-        return;
-    };
-    assert!(watch.text().contains("(polling, debounce"), "{}", watch.text());
-    let before = watch.frame(0);
-    watch.save_by_rename("phong.wgsl", &darker_shader());
-    let line = watch.reload(1);
-    assert!(line.contains("built the pipeline") && line.contains("1 written"), "{line}");
-    assert_ne!(watch.frame(0), before);
+    common::on_each_gpu(test, |_| {
+        let mut watch = Watch::start(
+            project_with_shader(),
+            &["scene.rhai", "--shader", "phong.wgsl", "--poll"],
+        );
+        assert!(watch.text().contains("(polling, debounce"), "{}", watch.text());
+        let before = watch.frame(0);
+        watch.save_by_rename("phong.wgsl", &darker_shader());
+        let line = watch.reload(1);
+        assert!(line.contains("built the pipeline") && line.contains("1 written"), "{line}");
+        assert_ne!(watch.frame(0), before);
+    });
 }
 
 #[test]
 fn a_save_that_empties_the_file_first_is_not_reported_as_an_error() {
     let test = "a_save_that_empties_the_file_first_is_not_reported_as_an_error";
-    let project = TestProject::new();
-    project.write("scene.rhai", SCENE);
-    let Some(mut watch) = Watch::start(test, project, &["scene.rhai"]) else { return };
-    // Some editors truncate the file, then write the content a moment later.
-    watch.project.write("scene.rhai", "");
-    std::thread::sleep(Duration::from_millis(60));
-    watch.project.write("scene.rhai", &SCENE.replace("rgb(0.1, 0.1, 0.1)", "rgb(0, 0, 0.3)"));
-    let line = watch.reload(1);
-    assert!(line.contains("ran the script") && line.contains("1 written"), "{line}");
-    // One reload, of the whole file: the empty moment was neither rendered (an empty
-    // script is a valid, empty scene) nor reported.
-    std::thread::sleep(Duration::from_millis(500));
-    assert_eq!(watch.reload_lines().len(), 1, "{}", watch.text());
-    assert!(!watch.text().contains("script error"), "{}", watch.text());
+    common::on_each_gpu(test, |_| {
+        let project = TestProject::new();
+        project.write("scene.rhai", SCENE);
+        let mut watch = Watch::start(project, &["scene.rhai"]);
+        // Some editors truncate the file, then write the content a moment later.
+        watch.project.write("scene.rhai", "");
+        std::thread::sleep(Duration::from_millis(60));
+        watch.project.write("scene.rhai", &SCENE.replace("rgb(0.1, 0.1, 0.1)", "rgb(0, 0, 0.3)"));
+        let line = watch.reload(1);
+        assert!(line.contains("ran the script") && line.contains("1 written"), "{line}");
+        // One reload, of the whole file: the empty moment was neither rendered (an empty
+        // script is a valid, empty scene) nor reported.
+        std::thread::sleep(Duration::from_millis(500));
+        assert_eq!(watch.reload_lines().len(), 1, "{}", watch.text());
+        assert!(!watch.text().contains("script error"), "{}", watch.text());
+    });
 }
 
 /// An editor that writes a file in two parts (truncate and the first half, then the rest a
@@ -328,69 +329,73 @@ fn a_save_that_empties_the_file_first_is_not_reported_as_an_error() {
 #[test]
 fn a_save_written_in_two_halves_is_one_reload_and_no_error() {
     let test = "a_save_written_in_two_halves_is_one_reload_and_no_error";
-    let project = TestProject::new();
-    project.write("scene.rhai", SCENE);
-    // A window with room for a loaded machine: the halves come 5 ms apart.
-    let args = ["scene.rhai", "--debounce", "200"];
-    let Some(mut watch) = Watch::start(test, project, &args) else { return };
-    let path = watch.project.path("scene.rhai");
-    const SAVES: usize = 12;
-    for n in 1..=SAVES {
-        let text =
-            SCENE.replace("rgb(0.1, 0.1, 0.1)", &format!("rgb(0.1, 0.1, {})", n as f64 / 20.0));
-        // Cut inside `sphere(#{ ... })`: the first half never parses.
-        let cut = text.find("radius: 1").expect("the scene has a sphere");
-        {
-            use std::io::Write;
-            let mut file = std::fs::File::create(&path).unwrap();
-            file.write_all(&text.as_bytes()[..cut]).unwrap();
-            if n % 2 == 0 {
-                // Closed between the halves: the first close shows the half file.
-                drop(file);
-                std::thread::sleep(Duration::from_millis(5));
-                file = std::fs::OpenOptions::new().append(true).open(&path).unwrap();
-            } else {
-                std::thread::sleep(Duration::from_millis(5));
+    common::on_each_gpu(test, |_| {
+        let project = TestProject::new();
+        project.write("scene.rhai", SCENE);
+        // A window with room for a loaded machine: the halves come 5 ms apart.
+        let args = ["scene.rhai", "--debounce", "200"];
+        let mut watch = Watch::start(project, &args);
+        let path = watch.project.path("scene.rhai");
+        const SAVES: usize = 12;
+        for n in 1..=SAVES {
+            let text =
+                SCENE.replace("rgb(0.1, 0.1, 0.1)", &format!("rgb(0.1, 0.1, {})", n as f64 / 20.0));
+            // Cut inside `sphere(#{ ... })`: the first half never parses.
+            let cut = text.find("radius: 1").expect("the scene has a sphere");
+            {
+                use std::io::Write;
+                let mut file = std::fs::File::create(&path).unwrap();
+                file.write_all(&text.as_bytes()[..cut]).unwrap();
+                if n % 2 == 0 {
+                    // Closed between the halves: the first close shows the half file.
+                    drop(file);
+                    std::thread::sleep(Duration::from_millis(5));
+                    file = std::fs::OpenOptions::new().append(true).open(&path).unwrap();
+                } else {
+                    std::thread::sleep(Duration::from_millis(5));
+                }
+                file.write_all(&text.as_bytes()[cut..]).unwrap();
             }
-            file.write_all(&text.as_bytes()[cut..]).unwrap();
+            let line = watch.reload(n);
+            assert!(line.contains("ran the script") && line.contains("1 written"), "{line}");
+            assert_eq!(watch.status()["state"], "ok", "{}", watch.text());
         }
-        let line = watch.reload(n);
-        assert!(line.contains("ran the script") && line.contains("1 written"), "{line}");
-        assert_eq!(watch.status()["state"], "ok", "{}", watch.text());
-    }
-    // Time for a late, wrong report to show.
-    std::thread::sleep(Duration::from_millis(600));
-    let text = watch.text();
-    assert_eq!(watch.reload_lines().len(), SAVES, "one reload a save:\n{text}");
-    assert!(!text.contains("error"), "a half-written file was reported:\n{text}");
-    assert!(!text.contains("saved with the same content"), "{text}");
-    watch.assert_alive();
+        // Time for a late, wrong report to show.
+        std::thread::sleep(Duration::from_millis(600));
+        let text = watch.text();
+        assert_eq!(watch.reload_lines().len(), SAVES, "one reload a save:\n{text}");
+        assert!(!text.contains("error"), "a half-written file was reported:\n{text}");
+        assert!(!text.contains("saved with the same content"), "{text}");
+        watch.assert_alive();
+    });
 }
 
 #[test]
 fn a_deleted_and_recreated_script_is_picked_up_again() {
     let test = "a_deleted_and_recreated_script_is_picked_up_again";
-    let project = TestProject::new();
-    project.write("scene.rhai", SCENE);
-    let Some(mut watch) = Watch::start(test, project, &["scene.rhai"]) else { return };
-    let good = watch.frame(0);
-    std::fs::remove_file(watch.project.path("scene.rhai")).unwrap();
-    // Gone for longer than an editor's delete-then-create: reported, frames kept.
-    let line = watch.reload(1);
-    assert!(line.contains("script error"), "{line}");
-    assert_eq!(watch.status()["state"], "error");
-    assert_eq!(watch.frame(0), good);
-    watch.assert_alive();
+    common::on_each_gpu(test, |_| {
+        let project = TestProject::new();
+        project.write("scene.rhai", SCENE);
+        let mut watch = Watch::start(project, &["scene.rhai"]);
+        let good = watch.frame(0);
+        std::fs::remove_file(watch.project.path("scene.rhai")).unwrap();
+        // Gone for longer than an editor's delete-then-create: reported, frames kept.
+        let line = watch.reload(1);
+        assert!(line.contains("script error"), "{line}");
+        assert_eq!(watch.status()["state"], "error");
+        assert_eq!(watch.frame(0), good);
+        watch.assert_alive();
 
-    watch.project.write("scene.rhai", &SCENE.replace("rgb(0.1, 0.1, 0.1)", "rgb(0.3, 0, 0)"));
-    let line = watch.reload(2);
-    assert!(line.contains("1 written"), "{line}");
-    assert_ne!(watch.frame(0), good);
-    // And it keeps watching the new file.
-    watch.project.write("scene.rhai", SCENE);
-    let line = watch.reload(3);
-    assert!(line.contains("1 written"), "{line}");
-    assert_eq!(watch.frame(0), good);
+        watch.project.write("scene.rhai", &SCENE.replace("rgb(0.1, 0.1, 0.1)", "rgb(0.3, 0, 0)"));
+        let line = watch.reload(2);
+        assert!(line.contains("1 written"), "{line}");
+        assert_ne!(watch.frame(0), good);
+        // And it keeps watching the new file.
+        watch.project.write("scene.rhai", SCENE);
+        let line = watch.reload(3);
+        assert!(line.contains("1 written"), "{line}");
+        assert_eq!(watch.frame(0), good);
+    });
 }
 
 const TRIANGLE_OBJ: &str = "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\n";
@@ -398,36 +403,40 @@ const TRIANGLE_OBJ: &str = "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 
 #[test]
 fn an_obj_edit_reloads_that_asset_without_running_the_script() {
     let test = "an_obj_edit_reloads_that_asset_without_running_the_script";
-    let project = TestProject::new();
-    project.write("models/tri.obj", TRIANGLE_OBJ);
-    let scene = SCENE
-        .replace("sphere(#{ radius: 1,", "mesh(\"models/tri.obj\", #{ position: vec3(0, 0, 0),");
-    project.write("scene.rhai", &scene);
-    let Some(mut watch) = Watch::start(test, project, &["scene.rhai"]) else { return };
-    let good = watch.frame(0);
+    common::on_each_gpu(test, |_| {
+        let project = TestProject::new();
+        project.write("models/tri.obj", TRIANGLE_OBJ);
+        let scene = SCENE.replace(
+            "sphere(#{ radius: 1,",
+            "mesh(\"models/tri.obj\", #{ position: vec3(0, 0, 0),",
+        );
+        project.write("scene.rhai", &scene);
+        let mut watch = Watch::start(project, &["scene.rhai"]);
+        let good = watch.frame(0);
 
-    watch.project.write("models/tri.obj", &TRIANGLE_OBJ.replace("v 0 1 0", "v 0 1.5 0"));
-    let line = watch.reload(1);
-    assert!(line.contains("tri.obj changed") && line.contains("reloaded tri.obj"), "{line}");
-    assert!(!line.contains("ran the script"), "an OBJ edit must not run the script: {line}");
-    assert!(line.contains("1 written"), "{line}");
-    let taller = watch.frame(0);
-    assert_ne!(taller, good);
+        watch.project.write("models/tri.obj", &TRIANGLE_OBJ.replace("v 0 1 0", "v 0 1.5 0"));
+        let line = watch.reload(1);
+        assert!(line.contains("tri.obj changed") && line.contains("reloaded tri.obj"), "{line}");
+        assert!(!line.contains("ran the script"), "an OBJ edit must not run the script: {line}");
+        assert!(line.contains("1 written"), "{line}");
+        let taller = watch.frame(0);
+        assert_ne!(taller, good);
 
-    watch.project.write("models/tri.obj", "v -1 -1 0\nv 1 -1\nf 1 2 7\n");
-    let line = watch.reload(2);
-    assert!(line.contains("asset error"), "{line}");
-    let status = watch.status();
-    assert_eq!(status["error"]["stage"], "asset", "{status}");
-    assert!(status["error"]["file"].as_str().unwrap().ends_with("tri.obj"), "{status}");
-    assert_eq!(watch.frame(0), taller);
-    watch.assert_alive();
+        watch.project.write("models/tri.obj", "v -1 -1 0\nv 1 -1\nf 1 2 7\n");
+        let line = watch.reload(2);
+        assert!(line.contains("asset error"), "{line}");
+        let status = watch.status();
+        assert_eq!(status["error"]["stage"], "asset", "{status}");
+        assert!(status["error"]["file"].as_str().unwrap().ends_with("tri.obj"), "{status}");
+        assert_eq!(watch.frame(0), taller);
+        watch.assert_alive();
 
-    watch.project.write("models/tri.obj", TRIANGLE_OBJ);
-    let line = watch.reload(3);
-    assert!(line.contains("reloaded tri.obj") && line.contains("1 written"), "{line}");
-    assert_eq!(watch.frame(0), good);
-    assert_eq!(watch.status()["state"], "ok");
+        watch.project.write("models/tri.obj", TRIANGLE_OBJ);
+        let line = watch.reload(3);
+        assert!(line.contains("reloaded tri.obj") && line.contains("1 written"), "{line}");
+        assert_eq!(watch.frame(0), good);
+        assert_eq!(watch.status()["state"], "ok");
+    });
 }
 
 /// A 2x2 PNG of one colour.
@@ -442,193 +451,210 @@ fn flat_png(rgb: [u8; 3]) -> Vec<u8> {
 #[test]
 fn a_texture_edit_reloads_that_image_without_running_the_script() {
     let test = "a_texture_edit_reloads_that_image_without_running_the_script";
-    let project = TestProject::new();
-    std::fs::write(project.path("paint.png"), flat_png([200, 40, 40])).unwrap();
-    let scene = SCENE.replace("diffuse: rgb(0.8, 0.3, 0.2)", "diffuse_map: \"paint.png\"");
-    project.write("scene.rhai", &scene);
-    let Some(mut watch) = Watch::start(test, project, &["scene.rhai"]) else { return };
-    let red = watch.frame(0);
+    common::on_each_gpu(test, |_| {
+        let project = TestProject::new();
+        std::fs::write(project.path("paint.png"), flat_png([200, 40, 40])).unwrap();
+        let scene = SCENE.replace("diffuse: rgb(0.8, 0.3, 0.2)", "diffuse_map: \"paint.png\"");
+        project.write("scene.rhai", &scene);
+        let mut watch = Watch::start(project, &["scene.rhai"]);
+        let red = watch.frame(0);
 
-    std::fs::write(watch.project.path("paint.png"), flat_png([40, 40, 200])).unwrap();
-    let line = watch.reload(1);
-    assert!(line.contains("paint.png changed") && line.contains("reloaded the texture"), "{line}");
-    assert!(!line.contains("ran the script"), "a texture edit must not run the script: {line}");
-    assert!(line.contains("1 written"), "{line}");
-    let blue = watch.frame(0);
-    assert_ne!(blue, red);
+        std::fs::write(watch.project.path("paint.png"), flat_png([40, 40, 200])).unwrap();
+        let line = watch.reload(1);
+        assert!(
+            line.contains("paint.png changed") && line.contains("reloaded the texture"),
+            "{line}"
+        );
+        assert!(!line.contains("ran the script"), "a texture edit must not run the script: {line}");
+        assert!(line.contains("1 written"), "{line}");
+        let blue = watch.frame(0);
+        assert_ne!(blue, red);
 
-    // A broken image keeps the last good frame, and says where the error is.
-    std::fs::write(watch.project.path("paint.png"), b"not a png").unwrap();
-    let line = watch.reload(2);
-    assert!(line.contains("asset error"), "{line}");
-    let status = watch.status();
-    assert_eq!(status["error"]["stage"], "asset", "{status}");
-    assert!(status["error"]["file"].as_str().unwrap().ends_with("paint.png"), "{status}");
-    assert_eq!(watch.frame(0), blue);
-    watch.assert_alive();
+        // A broken image keeps the last good frame, and says where the error is.
+        std::fs::write(watch.project.path("paint.png"), b"not a png").unwrap();
+        let line = watch.reload(2);
+        assert!(line.contains("asset error"), "{line}");
+        let status = watch.status();
+        assert_eq!(status["error"]["stage"], "asset", "{status}");
+        assert!(status["error"]["file"].as_str().unwrap().ends_with("paint.png"), "{status}");
+        assert_eq!(watch.frame(0), blue);
+        watch.assert_alive();
 
-    std::fs::write(watch.project.path("paint.png"), flat_png([200, 40, 40])).unwrap();
-    let line = watch.reload(3);
-    assert!(line.contains("reloaded the texture") && line.contains("1 written"), "{line}");
-    assert_eq!(watch.frame(0), red);
-    assert_eq!(watch.status()["state"], "ok");
+        std::fs::write(watch.project.path("paint.png"), flat_png([200, 40, 40])).unwrap();
+        let line = watch.reload(3);
+        assert!(line.contains("reloaded the texture") && line.contains("1 written"), "{line}");
+        assert_eq!(watch.frame(0), red);
+        assert_eq!(watch.status()["state"], "ok");
+    });
 }
 
 #[test]
 fn a_material_shader_edit_rebuilds_its_pipeline_without_running_the_script() {
     let test = "a_material_shader_edit_rebuilds_its_pipeline_without_running_the_script";
-    let project = TestProject::new();
-    let red =
-        "fn shade_material(s: Surface) -> vec3<f32> {\n  return vec3<f32>(1.0, 0.0, 0.0);\n}\n";
-    project.write("shaders/own.wgsl", red);
-    let scene = SCENE.replace("diffuse: rgb(0.8, 0.3, 0.2)", "shader: \"shaders/own.wgsl\"");
-    project.write("scene.rhai", &scene);
-    let Some(mut watch) = Watch::start(test, project, &["scene.rhai"]) else { return };
-    let good = watch.frame(0);
+    common::on_each_gpu(test, |_| {
+        let project = TestProject::new();
+        let red =
+            "fn shade_material(s: Surface) -> vec3<f32> {\n  return vec3<f32>(1.0, 0.0, 0.0);\n}\n";
+        project.write("shaders/own.wgsl", red);
+        let scene = SCENE.replace("diffuse: rgb(0.8, 0.3, 0.2)", "shader: \"shaders/own.wgsl\"");
+        project.write("scene.rhai", &scene);
+        let mut watch = Watch::start(project, &["scene.rhai"]);
+        let good = watch.frame(0);
 
-    watch.project.write("shaders/own.wgsl", &red.replace("1.0, 0.0, 0.0", "0.0, 1.0, 0.0"));
-    let line = watch.reload(1);
-    assert!(line.contains("own.wgsl changed") && line.contains("read own.wgsl again"), "{line}");
-    assert!(!line.contains("ran the script"), "a shader edit must not run the script: {line}");
-    assert!(line.contains("built the pipeline") && line.contains("1 written"), "{line}");
-    let green = watch.frame(0);
-    assert_ne!(green, good);
+        watch.project.write("shaders/own.wgsl", &red.replace("1.0, 0.0, 0.0", "0.0, 1.0, 0.0"));
+        let line = watch.reload(1);
+        assert!(
+            line.contains("own.wgsl changed") && line.contains("read own.wgsl again"),
+            "{line}"
+        );
+        assert!(!line.contains("ran the script"), "a shader edit must not run the script: {line}");
+        assert!(line.contains("built the pipeline") && line.contains("1 written"), "{line}");
+        let green = watch.frame(0);
+        assert_ne!(green, good);
 
-    let broken = red.replace("return vec3<f32>(1.0, 0.0, 0.0);", "return vec3<f32>(1.0 +);");
-    watch.project.write("shaders/own.wgsl", &broken);
-    let line = watch.reload(2);
-    assert!(line.contains("shader error"), "{line}");
-    let status = watch.status();
-    assert_eq!(status["error"]["stage"], "shader", "{status}");
-    assert!(status["error"]["file"].as_str().unwrap().ends_with("own.wgsl"), "{status}");
-    assert_eq!(status["error"]["line"], 2, "{status}");
-    assert_eq!(watch.frame(0), green, "the last good frame stays");
-    watch.assert_alive();
+        let broken = red.replace("return vec3<f32>(1.0, 0.0, 0.0);", "return vec3<f32>(1.0 +);");
+        watch.project.write("shaders/own.wgsl", &broken);
+        let line = watch.reload(2);
+        assert!(line.contains("shader error"), "{line}");
+        let status = watch.status();
+        assert_eq!(status["error"]["stage"], "shader", "{status}");
+        assert!(status["error"]["file"].as_str().unwrap().ends_with("own.wgsl"), "{status}");
+        assert_eq!(status["error"]["line"], 2, "{status}");
+        assert_eq!(watch.frame(0), green, "the last good frame stays");
+        watch.assert_alive();
 
-    watch.project.write("shaders/own.wgsl", red);
-    let line = watch.reload(3);
-    assert!(line.contains("read own.wgsl again") && line.contains("1 written"), "{line}");
-    assert_eq!(watch.frame(0), good);
-    assert_eq!(watch.status()["state"], "ok");
+        watch.project.write("shaders/own.wgsl", red);
+        let line = watch.reload(3);
+        assert!(line.contains("read own.wgsl again") && line.contains("1 written"), "{line}");
+        assert_eq!(watch.frame(0), good);
+        assert_eq!(watch.status()["state"], "ok");
+    });
 }
 
 #[test]
 fn a_save_with_the_same_content_renders_nothing() {
     let test = "a_save_with_the_same_content_renders_nothing";
-    let Some(mut watch) =
-        Watch::start(test, project_with_shader(), &["scene.rhai", "--shader", "phong.wgsl"])
-    else {
-        return;
-    };
-    let written = watch.modified(0);
-    watch.project.write("scene.rhai", SCENE);
-    watch.save_by_rename("phong.wgsl", &builtin_shader());
-    watch.wait_for("the no-op save", |t| t.matches("saved with the same content").count() >= 1);
-    // Give a wrongly triggered reload the time to show.
-    std::thread::sleep(Duration::from_millis(500));
-    assert!(watch.reload_lines().is_empty(), "{}", watch.text());
-    assert_eq!(watch.modified(0), written);
-    assert_eq!(watch.status()["reload"], 0);
+    common::on_each_gpu(test, |_| {
+        let mut watch =
+            Watch::start(project_with_shader(), &["scene.rhai", "--shader", "phong.wgsl"]);
+        let written = watch.modified(0);
+        watch.project.write("scene.rhai", SCENE);
+        watch.save_by_rename("phong.wgsl", &builtin_shader());
+        watch.wait_for("the no-op save", |t| t.matches("saved with the same content").count() >= 1);
+        // Give a wrongly triggered reload the time to show.
+        std::thread::sleep(Duration::from_millis(500));
+        assert!(watch.reload_lines().is_empty(), "{}", watch.text());
+        assert_eq!(watch.modified(0), written);
+        assert_eq!(watch.status()["reload"], 0);
+    });
 }
 
 #[test]
 fn a_script_edit_rewrites_only_the_frames_it_changes() {
     let test = "a_script_edit_rewrites_only_the_frames_it_changes";
-    let project = TestProject::new();
-    // Three frames; the light moves only between frames 1 and 2.
-    let scene = format!(
-        "{SCENE}\nlet moving = point_light(#{{ position: vec3(-2, 0, 3) }});\n\
-         moving.key(\"position\", 0.0, vec3(-2, 0, 3));\n\
-         moving.key(\"position\", 1.0, vec3(-2, 0, 3));\n\
-         moving.key(\"position\", 2.0, vec3(-2, 1, 3));\n\
-         settings(#{{ fps: 1 }});\n"
-    );
-    project.write("scene.rhai", &scene);
-    let Some(mut watch) = Watch::start(test, project, &["scene.rhai"]) else { return };
-    assert!(watch.text().contains("3 frames: 3 rendered, 3 written"), "{}", watch.text());
-    let times: Vec<_> = (0..3).map(|i| watch.modified(i)).collect();
-    let frames: Vec<_> = (0..3).map(|i| watch.frame(i)).collect();
+    common::on_each_gpu(test, |_| {
+        let project = TestProject::new();
+        // Three frames; the light moves only between frames 1 and 2.
+        let scene = format!(
+            "{SCENE}\nlet moving = point_light(#{{ position: vec3(-2, 0, 3) }});\n\
+             moving.key(\"position\", 0.0, vec3(-2, 0, 3));\n\
+             moving.key(\"position\", 1.0, vec3(-2, 0, 3));\n\
+             moving.key(\"position\", 2.0, vec3(-2, 1, 3));\n\
+             settings(#{{ fps: 1 }});\n"
+        );
+        project.write("scene.rhai", &scene);
+        let mut watch = Watch::start(project, &["scene.rhai"]);
+        assert!(watch.text().contains("3 frames: 3 rendered, 3 written"), "{}", watch.text());
+        let times: Vec<_> = (0..3).map(|i| watch.modified(i)).collect();
+        let frames: Vec<_> = (0..3).map(|i| watch.frame(i)).collect();
 
-    // Only the last key changes: frames 0 and 1 are not even rendered again.
-    watch.project.write("scene.rhai", &scene.replace("vec3(-2, 1, 3)", "vec3(-2, -1, 3)"));
-    let line = watch.reload(1);
-    assert!(line.contains("3 frames: 1 rendered, 1 written, 2 unchanged"), "{line}");
-    assert_eq!(watch.modified(0), times[0]);
-    assert_eq!(watch.modified(1), times[1]);
-    assert_ne!(watch.frame(2), frames[2]);
+        // Only the last key changes: frames 0 and 1 are not even rendered again.
+        watch.project.write("scene.rhai", &scene.replace("vec3(-2, 1, 3)", "vec3(-2, -1, 3)"));
+        let line = watch.reload(1);
+        assert!(line.contains("3 frames: 1 rendered, 1 written, 2 unchanged"), "{line}");
+        assert_eq!(watch.modified(0), times[0]);
+        assert_eq!(watch.modified(1), times[1]);
+        assert_ne!(watch.frame(2), frames[2]);
 
-    // A comment changes no picture: the script runs, nothing is rendered or written.
-    let commented = format!("// a comment\n{}", scene.replace("vec3(-2, 1, 3)", "vec3(-2, -1, 3)"));
-    watch.project.write("scene.rhai", &commented);
-    let line = watch.reload(2);
-    assert!(line.contains("ran the script"), "{line}");
-    assert!(line.contains("0 rendered, 0 written, 3 unchanged"), "{line}");
+        // A comment changes no picture: the script runs, nothing is rendered or written.
+        let commented =
+            format!("// a comment\n{}", scene.replace("vec3(-2, 1, 3)", "vec3(-2, -1, 3)"));
+        watch.project.write("scene.rhai", &commented);
+        let line = watch.reload(2);
+        assert!(line.contains("ran the script"), "{line}");
+        assert!(line.contains("0 rendered, 0 written, 3 unchanged"), "{line}");
 
-    // A shorter animation: the frames past its new end go, the others stay.
-    watch.project.write("scene.rhai", &commented.replace("fps: 1", "fps: 1, frames: 2"));
-    let line = watch.reload(3);
-    assert!(line.contains("2 frames: 0 rendered, 0 written, 2 unchanged, 1 removed"), "{line}");
-    assert!(!watch.frame_path(2).exists());
-    assert_eq!(watch.modified(1), times[1]);
-    let manifest: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(watch.out.join("manifest.json")).unwrap())
-            .unwrap();
-    assert_eq!(manifest["frames"].as_array().unwrap().len(), 2, "{manifest}");
+        // A shorter animation: the frames past its new end go, the others stay.
+        watch.project.write("scene.rhai", &commented.replace("fps: 1", "fps: 1, frames: 2"));
+        let line = watch.reload(3);
+        assert!(line.contains("2 frames: 0 rendered, 0 written, 2 unchanged, 1 removed"), "{line}");
+        assert!(!watch.frame_path(2).exists());
+        assert_eq!(watch.modified(1), times[1]);
+        let manifest: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(watch.out.join("manifest.json")).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(manifest["frames"].as_array().unwrap().len(), 2, "{manifest}");
+    });
 }
 
 #[test]
 fn an_edit_of_update_rerenders_the_frames_it_moves_and_an_update_error_keeps_them() {
     let test = "an_edit_of_update_rerenders_the_frames_it_moves_and_an_update_error_keeps_them";
-    let project = TestProject::new();
-    // Three frames; update() moves a light from frame 1 on.
-    let scene = format!(
-        "{SCENE}\nsettings(#{{ fps: 1, frames: 3 }});\n\
-         let moving = point_light(#{{ position: vec3(-2, 0, 3) }});\n\
-         fn update(t, frame) {{\n  if frame >= 1 {{ moving.position = vec3(-2, t, 3); }}\n}}\n"
-    );
-    project.write("scene.rhai", &scene);
-    let Some(mut watch) = Watch::start(test, project, &["scene.rhai"]) else { return };
-    assert!(watch.text().contains("3 frames: 3 rendered, 3 written"), "{}", watch.text());
-    let frames: Vec<_> = (0..3).map(|i| watch.frame(i)).collect();
-    assert_ne!(frames[1], frames[2], "update moved the light between frames 1 and 2");
+    common::on_each_gpu(test, |_| {
+        let project = TestProject::new();
+        // Three frames; update() moves a light from frame 1 on.
+        let scene = format!(
+            "{SCENE}\nsettings(#{{ fps: 1, frames: 3 }});\n\
+             let moving = point_light(#{{ position: vec3(-2, 0, 3) }});\n\
+             fn update(t, frame) {{\n  if frame >= 1 {{ moving.position = vec3(-2, t, 3); }}\n}}\n"
+        );
+        project.write("scene.rhai", &scene);
+        let mut watch = Watch::start(project, &["scene.rhai"]);
+        assert!(watch.text().contains("3 frames: 3 rendered, 3 written"), "{}", watch.text());
+        let frames: Vec<_> = (0..3).map(|i| watch.frame(i)).collect();
+        assert_ne!(frames[1], frames[2], "update moved the light between frames 1 and 2");
 
-    // Now only frame 2 moves: frame 1 changes back, frame 0 is untouched.
-    watch.project.write("scene.rhai", &scene.replace("frame >= 1", "frame >= 2"));
-    let line = watch.reload(1);
-    assert!(line.contains("3 frames: 1 rendered, 1 written, 2 unchanged"), "{line}");
-    assert_ne!(watch.frame(1), frames[1]);
-    assert_eq!(watch.frame(2), frames[2]);
+        // Now only frame 2 moves: frame 1 changes back, frame 0 is untouched.
+        watch.project.write("scene.rhai", &scene.replace("frame >= 1", "frame >= 2"));
+        let line = watch.reload(1);
+        assert!(line.contains("3 frames: 1 rendered, 1 written, 2 unchanged"), "{line}");
+        assert_ne!(watch.frame(1), frames[1]);
+        assert_eq!(watch.frame(2), frames[2]);
 
-    // An error inside update at frame 2: a script error naming the frame; frames kept.
-    let kept: Vec<_> = (0..3).map(|i| watch.frame(i)).collect();
-    watch.project.write("scene.rhai", &scene.replace("vec3(-2, t, 3)", "vec3(-2, t, 1 / 0)"));
-    let line = watch.reload(2);
-    assert!(line.contains("script error"), "{line}");
-    let text = watch.wait_for("the update error", |t| t.contains("in update(t = 1, frame 1)"));
-    assert!(text.contains("scene.rhai:"), "{text}");
-    assert_eq!(watch.status()["error"]["stage"], "script");
-    assert_eq!((0..3).map(|i| watch.frame(i)).collect::<Vec<_>>(), kept);
-    watch.assert_alive();
+        // An error inside update at frame 2: a script error naming the frame; frames kept.
+        let kept: Vec<_> = (0..3).map(|i| watch.frame(i)).collect();
+        watch.project.write("scene.rhai", &scene.replace("vec3(-2, t, 3)", "vec3(-2, t, 1 / 0)"));
+        let line = watch.reload(2);
+        assert!(line.contains("script error"), "{line}");
+        let text = watch.wait_for("the update error", |t| t.contains("in update(t = 1, frame 1)"));
+        assert!(text.contains("scene.rhai:"), "{text}");
+        assert_eq!(watch.status()["error"]["stage"], "script");
+        assert_eq!((0..3).map(|i| watch.frame(i)).collect::<Vec<_>>(), kept);
+        watch.assert_alive();
+    });
 }
 
 #[test]
 fn ctrl_c_ends_the_watch_cleanly() {
     let test = "ctrl_c_ends_the_watch_cleanly";
-    let project = TestProject::new();
-    project.write("scene.rhai", SCENE);
-    let Some(mut watch) = Watch::start(test, project, &["scene.rhai"]) else { return };
-    let pid = watch.log.child.id().to_string();
-    let sent = Command::new("kill").args(["-INT", &pid]).status().expect("kill runs");
-    assert!(sent.success());
-    let start = Instant::now();
-    let status = loop {
-        if let Some(status) = watch.log.child.try_wait().unwrap() {
-            break status;
-        }
-        assert!(start.elapsed() < DEADLINE, "still running after Ctrl-C");
-        std::thread::sleep(Duration::from_millis(20));
-    };
-    assert!(status.success(), "{status:?}\n{}", watch.text());
-    watch.wait_for("the goodbye line", |t| t.contains("stopped watching"));
-    assert!(watch.frame_path(0).exists(), "the frames stay");
+    common::on_each_gpu(test, |_| {
+        let project = TestProject::new();
+        project.write("scene.rhai", SCENE);
+        let mut watch = Watch::start(project, &["scene.rhai"]);
+        let pid = watch.log.child.id().to_string();
+        let sent = Command::new("kill").args(["-INT", &pid]).status().expect("kill runs");
+        assert!(sent.success());
+        let start = Instant::now();
+        let status = loop {
+            if let Some(status) = watch.log.child.try_wait().unwrap() {
+                break status;
+            }
+            assert!(start.elapsed() < DEADLINE, "still running after Ctrl-C");
+            std::thread::sleep(Duration::from_millis(20));
+        };
+        assert!(status.success(), "{status:?}\n{}", watch.text());
+        watch.wait_for("the goodbye line", |t| t.contains("stopped watching"));
+        assert!(watch.frame_path(0).exists(), "the frames stay");
+    });
 }

@@ -87,22 +87,78 @@ pub fn proptest_seed() -> proptest::test_runner::RngSeed {
     }
 }
 
-/// The backend GPU tests use: `FOOTLIGHT_TEST_BACKEND` = vulkan | gl | auto (default).
-pub fn test_backend() -> BackendChoice {
-    match std::env::var("FOOTLIGHT_TEST_BACKEND").as_deref() {
-        Ok("vulkan") => BackendChoice::Vulkan,
-        Ok("gl") => BackendChoice::Gl,
-        _ => BackendChoice::Auto,
+/// The backends the GPU tests run on: `FOOTLIGHT_TEST_BACKEND`, a comma-separated list of
+/// vulkan, gl and auto (default auto: the one `--backend auto` picks). CI gives
+/// `vulkan,gl`: every GPU test runs on both in one run, sharing the build, the tests that
+/// need no GPU, and each test's own work that does not depend on the backend.
+pub fn test_backends() -> Vec<BackendChoice> {
+    let list = std::env::var("FOOTLIGHT_TEST_BACKEND").unwrap_or_default();
+    let backends: Vec<BackendChoice> = list
+        .split(',')
+        .filter_map(|name| match name.trim() {
+            "vulkan" => Some(BackendChoice::Vulkan),
+            "gl" => Some(BackendChoice::Gl),
+            "auto" => Some(BackendChoice::Auto),
+            "" => None,
+            other => panic!("FOOTLIGHT_TEST_BACKEND: `{other}` is not vulkan, gl or auto"),
+        })
+        .collect();
+    if backends.is_empty() {
+        vec![BackendChoice::Auto]
+    } else {
+        backends
     }
 }
 
-/// A GPU context for a test. Without an adapter: in CI (`CI` set) the test fails; on a
-/// developer's machine it says loudly that it was not run and returns `None`.
-pub fn gpu(test: &str) -> Option<GpuContext> {
-    match GpuContext::new(test_backend()) {
-        Ok(ctx) => Some(ctx),
-        Err(e) => not_run(test, &format!("no GPU adapter ({e})")),
+thread_local! {
+    /// The backend the test on this thread is running on ([`on_each_gpu`]).
+    static CURRENT: std::cell::Cell<Option<BackendChoice>> = const { std::cell::Cell::new(None) };
+}
+
+/// The backend of the GPU test running on this thread (inside [`on_each_gpu`]), else the
+/// first of [`test_backends`]: what `--backend` is given when a test runs the binary.
+pub fn test_backend() -> BackendChoice {
+    CURRENT.with(|c| c.get()).unwrap_or_else(|| test_backends()[0])
+}
+
+/// Runs `body` once on each backend of [`test_backends`], with a GPU context of it (and
+/// [`test_backend`] saying which). Without an adapter for one: in CI (`CI` set) the test
+/// fails; on a developer's machine it says loudly that it was not run there.
+pub fn on_each_gpu(test: &str, mut body: impl FnMut(GpuContext)) {
+    for backend in test_backends() {
+        let ctx = match GpuContext::new(backend) {
+            Ok(ctx) => ctx,
+            Err(e) => {
+                not_run::<()>(test, &format!("no GPU adapter for {} ({e})", backend.name()));
+                continue;
+            }
+        };
+        // Shown with the test's output when it fails: which backend it failed on.
+        eprintln!("{test}: on {} ({})", backend.name(), ctx.describe());
+        CURRENT.with(|c| c.set(Some(backend)));
+        let _reset = ResetCurrent;
+        body(ctx);
     }
+}
+
+/// Clears the thread's current backend when [`on_each_gpu`]'s body ends, or panics.
+struct ResetCurrent;
+
+impl Drop for ResetCurrent {
+    fn drop(&mut self) {
+        CURRENT.with(|c| c.set(None));
+    }
+}
+
+/// A GPU context on each backend of [`test_backends`] that has an adapter, for a test
+/// that keeps them (property tests, which would otherwise open devices case by case).
+/// Without an adapter for one: a failure in CI, else a loud note.
+pub fn gpus(test: &str) -> Vec<GpuContext> {
+    let open = |backend: BackendChoice| match GpuContext::new(backend) {
+        Ok(ctx) => Some(ctx),
+        Err(e) => not_run(test, &format!("no GPU adapter for {} ({e})", backend.name())),
+    };
+    test_backends().into_iter().filter_map(open).collect()
 }
 
 /// Renders frame `index` of a scene on the GPU, in linear float.
