@@ -1,6 +1,6 @@
 // bench_shadows: bench-scene (version 1, scripts/bench_scene.rhai) with its directional and
 // spot lights casting shadows (default settings: 1024-texel maps, the hard filter), to measure
-// what shadows cost (docs/performance.md, "Shadows"). Lights and objects do not move but the
+// what shadows cost (docs/performance.md, "Textures and shadows"). Lights and objects do not move but the
 // two point lights, which cast none, so the maps are drawn once.
 settings(#{ width: 640, height: 360, fps: 24, frames: 48, background: rgb(0.0, 0.0, 0.0),
             ambient: rgb(0.0, 0.0, 0.0), encoding: "srgb", samples: 1 });

@@ -1,5 +1,5 @@
 // bench_textured: bench-scene (version 1, scripts/bench_scene.rhai) with every material
-// textured, to measure what textures cost (docs/performance.md, "Textures"): the ground
+// textured, to measure what textures cost (docs/performance.md, "Textures and shadows"): the ground
 // gets footlight's wood grain repeated 4 times across (minified towards the back, so the
 // mip levels are read), each sphere the snow texture (magnified: 256 texels around a
 // sphere of ~100 pixels). Otherwise the same scene, lights and orbit. `cargo bench --bench

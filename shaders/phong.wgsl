@@ -146,7 +146,7 @@ const TILE_SIZE: f32 = 16.0;
 // shader, it compiles a new fragment shader for every draw whose uniform buffers changed
 // and never frees the old ones. A toon test on `material.bands` did that once the light
 // loops were unrolled: ~26 LLVM compiles and ~30 MB a frame on the bench scene
-// (docs/performance.md, "The Vulkan leak"). Loops with a count from the frame uniform are
+// (docs/performance.md, "Memory"). Loops with a count from the frame uniform are
 // the generic pipeline's (`--no-skip specialize`), where inlining does not pay and stops.
 
 // Squared lengths below this count as zero: normalize() of such a vector is undefined.

@@ -1,7 +1,7 @@
 //! Shaders as text: the WGSL a pipeline is built from, parsed and validated with naga, and
 //! a material's own shader spliced into the main one (docs/shaders.md). Nothing here needs a
 //! device, so the script layer and the CPU path check shaders without one; the GPU
-//! pipeline (`render::gpu::pipeline`) builds from what this module checked.
+//! pipeline (`render/gpu/pipeline.rs`) builds from what this module checked.
 
 use std::path::{Path, PathBuf};
 

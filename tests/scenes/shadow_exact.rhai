@@ -1,6 +1,6 @@
 // Conformance: shadows of exact spheres and cylinders. They cast into the shadow maps as
 // the true surface (each shadow-map fragment casts the light's ray), and the reference
-// traces exact shadow rays against the true quadrics: a sphere's shadow on the plane is an
+// traces its shadow rays against the true quadrics: a sphere's shadow on the plane is an
 // exact ellipse, the cylinder's a true round-ended band, and the sphere shadows the cylinder.
 settings(#{ width: 160, height: 90, background: rgb(0.05, 0.05, 0.08) });
 camera(#{ position: vec3(0, 3, 6), target: vec3(0, 0.5, 0), fov: 45 });

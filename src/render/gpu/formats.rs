@@ -15,10 +15,10 @@ pub enum Precision {
 /// The colour target a frame is rendered into.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ColorTarget {
-    /// `Rgba32Float`: one sample, exact f32 (what accuracy is measured on).
+    /// `Rgba32Float`: one sample, full f32 (what accuracy is measured on).
     Float32,
     /// `Rgba32Uint` holding the bits of the f32 colour, where the adapter cannot render to
-    /// `Rgba32Float` (wgpu's GL backend): one sample, the same exact values.
+    /// `Rgba32Float` (wgpu's GL backend): one sample, the same f32 values.
     Float32Bits,
     /// `Rgba16Float`, multisampled and resolved (multisampled `Rgba32Float` is optional in
     /// WebGPU; `Rgba16Float` is not).

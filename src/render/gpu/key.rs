@@ -77,7 +77,7 @@ impl PipelineKey {
             has_toon: !skips.specialize || materials.iter().any(|m| m.toon().is_some()),
             shadows: shadow_masks(scene)?,
             exact: ExactKinds::of(scene.meshes.iter().filter_map(|m| m.quadric)),
-            // Indices exact in f32.
+            // Object indices held in f32 without rounding (below 2^24).
             exact_front: skips.exact_front && samples == 1 && scene.nodes.len() < 1 << 24,
         };
         Ok(Self {
