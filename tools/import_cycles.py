@@ -246,7 +246,8 @@ def resolve(segs, modules, seen=()):
     return current
 
 
-def graph(src):
+def read_modules(src):
+    """Every module of the crate under `src` (the library's: main.rs is another crate)."""
     modules = {}
     for directory, _, files in os.walk(src):
         for name in sorted(files):
@@ -257,6 +258,11 @@ def graph(src):
             if rel[-1] in ("mod", "lib"):
                 rel = rel[:-1]
             parse(file, rel, modules)
+    return modules
+
+
+def graph(src):
+    modules = read_modules(src)
     edges = {}
     for module in list(modules.values()):
         written = [(s, line) for s, line in module.imports.values()]
@@ -274,16 +280,7 @@ def graph(src):
 
 def split_impls(src):
     """Inherent `impl` blocks in a file other than the one that defines their type."""
-    modules = {}
-    for directory, _, files in os.walk(src):
-        for name in sorted(files):
-            if not name.endswith(".rs") or (directory == src and name == "main.rs"):
-                continue
-            file = os.path.join(directory, name)
-            rel = os.path.relpath(file, src)[:-3].split(os.sep)
-            if rel[-1] in ("mod", "lib"):
-                rel = rel[:-1]
-            parse(file, rel, modules)
+    modules = read_modules(src)
     found = []
     for module in modules.values():
         for segs, line in module.impls:
