@@ -12,6 +12,7 @@ mod light_api;
 mod limits;
 mod load;
 mod material_api;
+mod names;
 mod options;
 mod properties;
 mod run;

@@ -4,6 +4,7 @@
 use glam::DVec3;
 use rhai::{Dynamic, EvalAltResult, Map, Position};
 
+use super::names::did_you_mean;
 use super::values::{as_number, describe, runtime_error, Fallible, Rgb, Vec3};
 use crate::numbers::{Decimal, Whole};
 use crate::scene::MAX_COORDINATE;
@@ -13,32 +14,6 @@ use crate::scene::MAX_COORDINATE;
 pub const MAX_COLOR: f64 = 1e6;
 /// Largest accepted specular exponent.
 pub const MAX_SHININESS: f64 = 1e6;
-
-/// The edit distance between two short strings (for "did you mean").
-fn distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut prev = row[0];
-        row[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let next = (prev + usize::from(ca != *cb)).min(row[j] + 1).min(row[j + 1] + 1);
-            prev = row[j + 1];
-            row[j + 1] = next;
-        }
-    }
-    row[b.len()]
-}
-
-/// The allowed name closest to `name`, if it is close enough to be a typo.
-pub fn suggestion<'a>(name: &str, allowed: &[&'a str]) -> Option<&'a str> {
-    allowed
-        .iter()
-        .map(|a| (distance(name, a), *a))
-        .filter(|(d, a)| *d <= 2.max(a.len() / 3))
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, a)| a)
-}
 
 /// An option map being read. Unknown keys are refused when it is made.
 pub struct Options {
@@ -51,9 +26,7 @@ impl Options {
     pub fn new(func: &'static str, map: Map, allowed: &[&str], pos: Position) -> Fallible<Self> {
         for key in map.keys() {
             if !allowed.contains(&key.as_str()) {
-                let hint = suggestion(key, allowed)
-                    .map(|s| format!(" (did you mean `{s}`?)"))
-                    .unwrap_or_default();
+                let hint = did_you_mean(key, allowed);
                 return Err(runtime_error(
                     pos,
                     format!(
@@ -250,7 +223,7 @@ pub fn value_to_number(value: &Dynamic) -> Result<f64, String> {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use super::super::names::suggestion;
 
     #[test]
     fn suggestions_catch_typos_but_not_unrelated_words() {

@@ -5,6 +5,7 @@ use glam::{DQuat, DVec3};
 use rhai::{Dynamic, Engine, NativeCallContext};
 
 use super::builder::{Builder, MaterialHandle, NodeHandle, Shared};
+use super::names::did_you_mean;
 use super::options::{in_range, value_to_color, value_to_number, value_to_scale, value_to_vec3};
 use super::values::{describe, runtime_error, Fallible};
 use crate::numbers::{Decimal, MAX_FRAMES};
@@ -94,6 +95,23 @@ fn kind_name(kind: &NodeKind) -> &'static str {
     }
 }
 
+/// "an object", "a spot_light".
+fn with_article(name: &str) -> String {
+    let vowel = name.starts_with(['a', 'e', 'i', 'o', 'u']);
+    format!("{} {name}", if vowel { "an" } else { "a" })
+}
+
+/// The error for a property node kind `kind` does not have: the closest one it does, and
+/// all of them.
+fn no_property(kind: &NodeKind, prop: &str) -> String {
+    format!(
+        "{} has no property `{prop}`{}; its properties are: {}",
+        with_article(kind_name(kind)),
+        did_you_mean(prop, &settable(kind)),
+        settable(kind).join(", ")
+    )
+}
+
 /// A property value, checked.
 enum Value {
     Vector(DVec3),
@@ -149,13 +167,7 @@ fn parse(kind: &NodeKind, prop: &str, value: &Dynamic) -> Result<Value, String> 
             in_range(prop, n, CLIP)?;
             Value::Number(n)
         }
-        other => {
-            return Err(format!(
-                "a {} has no property `{other}`; its properties are: {}",
-                kind_name(kind),
-                settable(kind).join(", ")
-            ))
-        }
+        other => return Err(no_property(kind, other)),
     })
 }
 
@@ -195,11 +207,7 @@ fn light_mut(kind: &mut NodeKind) -> Option<&mut Light> {
 pub fn apply(b: &mut Builder, id: NodeId, prop: &str, value: &Dynamic) -> Result<(), String> {
     let kind = &b.scene.nodes[id].kind;
     if !settable(kind).contains(&prop) {
-        return Err(format!(
-            "a {} has no property `{prop}`; its properties are: {}",
-            kind_name(kind),
-            settable(kind).join(", ")
-        ));
+        return Err(no_property(kind, prop));
     }
     if let Some(done) = apply_unkeyed(b, id, prop, value) {
         return done;
@@ -521,13 +529,7 @@ pub fn get(b: &Builder, id: NodeId, prop: &str) -> Result<Dynamic, String> {
             }
             _ => return Err(format!("the camera has no property `{prop}`")),
         },
-        _ => {
-            return Err(format!(
-                "a {} has no property `{prop}`; its properties are: {}",
-                kind_name(&node.kind),
-                settable(&node.kind).join(", ")
-            ))
-        }
+        _ => return Err(no_property(&node.kind, prop)),
     })
 }
 
@@ -553,8 +555,9 @@ pub fn key(
     let kind = &b.scene.nodes[id].kind;
     if !keyable(kind).contains(&prop) {
         return Err(format!(
-            "`{prop}` of a {} cannot be keyed; its keyable properties are: {}",
-            kind_name(kind),
+            "`{prop}` of {} cannot be keyed{}; its keyable properties are: {}",
+            with_article(kind_name(kind)),
+            did_you_mean(prop, &keyable(kind)),
             keyable(kind).join(", ")
         ));
     }

@@ -11,6 +11,7 @@ use rhai::{Engine, EvalAltResult, Position};
 use super::builder::{Builder, Shared};
 use super::engine::build_engine;
 use super::limits::ScriptLimits;
+use super::names;
 use crate::error::{panic_text, LocatedError};
 use crate::scene::Scene;
 use crate::{Error, Result, SourceLoc};
@@ -59,7 +60,9 @@ pub fn run_script(path: &Path, source: &str, limits: &ScriptLimits, strict: bool
     let builder = Rc::new(RefCell::new(Builder::new(path)));
     let mut engine = build_engine(limits, builder.clone());
     engine.set_strict_variables(strict);
-    let ast = engine.compile(source).map_err(|e| locate(path, source, e.1, parse_message(&e.0)))?;
+    let ast = engine
+        .compile(source)
+        .map_err(|e| locate(path, source, e.1, parse_message(&e.0, source)))?;
     let mut scope = rhai::Scope::new();
     builder.borrow().clock.set(Instant::now());
     // Defence in depth: a panic inside Rhai or a host function is a bug, but it must reach
@@ -75,15 +78,20 @@ pub fn run_script(path: &Path, source: &str, limits: &ScriptLimits, strict: bool
         ))
     })?;
     result.map_err(|e| {
-        let (pos, message) = runtime_message(&e, limits);
+        let (pos, message) = runtime_message(&e, limits, &engine);
         locate(path, source, pos, message)
     })?;
     Ok(Ran { engine, ast, scope, builder })
 }
 
-fn parse_message(e: &rhai::ParseErrorType) -> String {
+fn parse_message(e: &rhai::ParseErrorType, source: &str) -> String {
     use rhai::ParseErrorType as P;
     match e {
+        P::VariableUndefined(name) => format!(
+            "there is no variable `{name}`{}; a variable is made with `let {name} = ..` before \
+             it is used",
+            names::did_you_mean(name, &names::declared_names(source))
+        ),
         P::Reserved(word) if word == "import" || word == "export" => {
             format!("`{word}` is not available: scripts cannot load other script files")
         }
@@ -94,8 +102,13 @@ fn parse_message(e: &rhai::ParseErrorType) -> String {
     }
 }
 
-/// The innermost error's position and a message for it.
-pub fn runtime_message(e: &EvalAltResult, limits: &ScriptLimits) -> (Position, String) {
+/// The innermost error's position and a message for it; a name the engine does not know is
+/// answered with the closest one it does (`names`).
+pub fn runtime_message(
+    e: &EvalAltResult,
+    limits: &ScriptLimits,
+    engine: &Engine,
+) -> (Position, String) {
     let inner = e.unwrap_inner();
     let pos = if inner.position().is_none() { e.position() } else { inner.position() };
     let message = match inner {
@@ -122,14 +135,24 @@ pub fn runtime_message(e: &EvalAltResult, limits: &ScriptLimits) -> (Position, S
         EvalAltResult::ErrorFunctionNotFound(sig, _) if sig.starts_with("eval") => {
             "`eval` is not available: scripts cannot run code from strings".into()
         }
-        other => {
-            // Rhai appends " (line L, position C)"; the location is printed separately.
-            let text = other.to_string();
-            match text.rfind(" (line ") {
-                Some(i) if text.ends_with(')') => text[..i].to_string(),
-                _ => text,
-            }
+        EvalAltResult::ErrorFunctionNotFound(sig, _) => {
+            names::unknown_call(sig, &names::Catalogue::of(engine))
         }
+        EvalAltResult::ErrorDotExpr(text, _) => {
+            names::unknown_property(text, &names::Catalogue::of(engine))
+                .unwrap_or_else(|| rhai_words(inner))
+        }
+        other => rhai_words(other),
     };
     (pos, message)
+}
+
+/// Rhai's own message for an error, without the " (line L, position C)" it appends (the
+/// location is printed separately).
+fn rhai_words(e: &EvalAltResult) -> String {
+    let text = e.to_string();
+    match text.rfind(" (line ") {
+        Some(i) if text.ends_with(')') => text[..i].to_string(),
+        _ => text,
+    }
 }

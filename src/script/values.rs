@@ -89,8 +89,11 @@ pub fn register(engine: &mut Engine) {
 
     // Vectors.
     engine.register_get_set("x", |v: &mut Vec3| v.0.x, |v: &mut Vec3, x: FLOAT| v.0.x = x);
+    engine.register_set("x", |v: &mut Vec3, x: INT| v.0.x = x as FLOAT);
     engine.register_get_set("y", |v: &mut Vec3| v.0.y, |v: &mut Vec3, y: FLOAT| v.0.y = y);
+    engine.register_set("y", |v: &mut Vec3, y: INT| v.0.y = y as FLOAT);
     engine.register_get_set("z", |v: &mut Vec3| v.0.z, |v: &mut Vec3, z: FLOAT| v.0.z = z);
+    engine.register_set("z", |v: &mut Vec3, z: INT| v.0.z = z as FLOAT);
     engine.register_fn("+", |a: Vec3, b: Vec3| Vec3(a.0 + b.0));
     engine.register_fn("-", |a: Vec3, b: Vec3| Vec3(a.0 - b.0));
     engine.register_fn("-", |a: Vec3| Vec3(-a.0));
@@ -115,8 +118,11 @@ pub fn register(engine: &mut Engine) {
 
     // Colours.
     engine.register_get_set("r", |c: &mut Rgb| c.0.x, |c: &mut Rgb, v: FLOAT| c.0.x = v);
+    engine.register_set("r", |c: &mut Rgb, v: INT| c.0.x = v as FLOAT);
     engine.register_get_set("g", |c: &mut Rgb| c.0.y, |c: &mut Rgb, v: FLOAT| c.0.y = v);
+    engine.register_set("g", |c: &mut Rgb, v: INT| c.0.y = v as FLOAT);
     engine.register_get_set("b", |c: &mut Rgb| c.0.z, |c: &mut Rgb, v: FLOAT| c.0.z = v);
+    engine.register_set("b", |c: &mut Rgb, v: INT| c.0.z = v as FLOAT);
     engine.register_fn("+", |a: Rgb, b: Rgb| Rgb(a.0 + b.0));
     engine.register_fn("-", |a: Rgb, b: Rgb| Rgb(a.0 - b.0));
     engine.register_fn("*", |a: Rgb, b: Rgb| Rgb(a.0 * b.0));
