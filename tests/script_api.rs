@@ -76,6 +76,109 @@ fn rotation_keys_slerp_along_the_shortest_arc() {
     assert!(rotation.dot(expected).abs() > 1.0 - 1e-12, "{rotation:?}");
 }
 
+/// The warnings a script's loading gives.
+fn warnings_of(source: &str) -> Vec<String> {
+    let project = TestProject::new();
+    let path = project.write("scene.rhai", source);
+    footlight::script::load_scene_from_source(&path, source, &ScriptLimits::default())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .warnings
+}
+
+#[test]
+fn turns_keys_follow_the_written_angles_through_whole_turns() {
+    // 0 to 720 degrees in 2 s: two turns, 36 degrees per tenth of a second.
+    let scene = load(&format!(
+        "{TEN_FPS} let c = cube(#{{}});
+         c.key(\"rotation\", 0, vec3(0, 0, 0), \"turns\");
+         c.key(\"rotation\", 2, vec3(0, 720, 0));"
+    ));
+    for (frame, degrees) in [(1, 36.0), (5, 180.0), (7, 252.0), (12, 72.0), (15, 180.0)] {
+        let (_, rotation, _) =
+            scene.frame(frame).unwrap().objects[0].model.to_scale_rotation_translation();
+        let expected = DQuat::from_rotation_y(f64::to_radians(degrees));
+        assert!(rotation.dot(expected).abs() > 1.0 - 1e-12, "frame {frame}: {rotation:?}");
+    }
+}
+
+#[test]
+fn a_rotation_segment_that_loses_its_written_turns_is_warned_about_at_its_key() {
+    let warnings = warnings_of(
+        "let arm = group(#{});\narm.key(\"rotation\", 0, vec3(0, 0, 0));\n\
+         arm.key(\"rotation\", 4, vec3(0, 360, 0));\n",
+    );
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(
+        warnings[0].contains("scene.rhai:3:5: `group`: rotation keys at 0 s and 4 s"),
+        "{warnings:?}"
+    );
+    assert!(warnings[0].contains("same orientation, so it does not move"), "{warnings:?}");
+    assert!(warnings[0].contains("\"turns\""), "{warnings:?}");
+
+    let warnings = warnings_of(
+        "let c = cube(#{});\nc.key(\"rotation\", 0, vec3(0, 0, 0), \"smooth\");\n\
+         c.key(\"rotation\", 1, vec3(0, -270, 0), \"smooth\");\n",
+    );
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(warnings[0].contains("turns 90 degrees, the shortest way"), "{warnings:?}");
+
+    for fine in [
+        "let c = cube(#{}); c.key(\"rotation\", 0, vec3(0, 0, 0), \"turns\"); c.key(\"rotation\", 4, vec3(0, 360, 0));",
+        "let c = cube(#{}); c.key(\"rotation\", 0, vec3(0, 0, 0)); c.key(\"rotation\", 4, vec3(0, 170, 0));",
+        "let c = cube(#{}); c.key(\"rotation\", 0, vec3(0, 0, 0), \"step\"); c.key(\"rotation\", 4, vec3(0, 360, 0));",
+    ] {
+        assert_eq!(warnings_of(fine), Vec::<String>::new(), "{fine}");
+    }
+}
+
+#[test]
+fn turns_is_for_rotation_keys_only() {
+    let (line, column, message) =
+        error_of("let c = cube(#{});\nc.key(\"position\", 0, vec3(0, 0, 0), \"turns\");");
+    assert_eq!((line, column), (2, 3));
+    assert!(message.contains("\"turns\" follows the Euler angles of `rotation` keys"), "{message}");
+}
+
+#[test]
+fn keys_that_change_nothing_are_warned_about() {
+    // One key replaces the value the node was made with at every time.
+    let warnings = warnings_of(
+        "let cam = camera(#{ position: vec3(0, 3, 8) });\ncam.key(\"position\", 4, vec3(6, 3, 6));\n",
+    );
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(
+        warnings[0].contains("scene.rhai:2:5: `camera`: position has one key (at 4 s)"),
+        "{warnings:?}"
+    );
+    // An interpolation given to the last key alone governs no segment.
+    let warnings = warnings_of(
+        "let b = sphere(#{});\nb.key(\"position\", 0, vec3(0, 0, 0));\n\
+         b.key(\"position\", 2, vec3(1, 0, 0), \"smooth\");\n",
+    );
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(
+        warnings[0].contains(
+            "scene.rhai:3:3: `sphere`: position is keyed \"smooth\" at 2 s, its last key"
+        ),
+        "{warnings:?}"
+    );
+    assert!(warnings[0].contains("give \"smooth\" to the key at 0 s"), "{warnings:?}");
+    // A colour key writes two tracks and is reported once, by the name the script used.
+    let warnings = warnings_of(
+        "let l = point_light(#{});\nl.key(\"color\", 0, rgb(1, 0, 0));\nl.key(\"color\", 1, rgb(0, 0, 1), \"step\");\n",
+    );
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(warnings[0].contains("color is keyed \"step\""), "{warnings:?}");
+    // Keys in any order make the same track, and every key of a loop "smooth" is fine.
+    for fine in [
+        "let b = sphere(#{}); b.key(\"position\", 2, vec3(1, 0, 0)); b.key(\"position\", 0, vec3(0, 0, 0), \"smooth\");",
+        "let b = sphere(#{}); for i in 0..4 { b.key(\"position\", i, vec3(i, 0, 0), \"smooth\"); }",
+        "let b = sphere(#{ position: vec3(1, 0, 0) }); b.key(\"position\", 3, vec3(1, 0, 0));",
+    ] {
+        assert_eq!(warnings_of(fine), Vec::<String>::new(), "{fine}");
+    }
+}
+
 #[test]
 fn numbers_may_be_integers_or_floats_everywhere() {
     let scene = load(

@@ -11,6 +11,9 @@
 //!   holding, and it never overshoots the keyed values, so a smooth track of valid values
 //!   (non-negative colours, angles in range) stays valid. Rotations ease in and out of each
 //!   key (slerp with a smoothstep parameter), which is also C1.
+//! - `Turns` is for rotations only: the segment follows the Euler angles as written, linear
+//!   in each angle, so keys at 0 and 360 degrees about Y make one whole turn (the shortest
+//!   arc between them is no motion at all).
 
 use glam::{DQuat, DVec3};
 
@@ -20,16 +23,28 @@ pub enum Interpolation {
     Linear,
     Step,
     Smooth,
+    Turns,
 }
 
 impl Interpolation {
-    pub const NAMES: &'static [&'static str] = &["linear", "step", "smooth"];
+    pub const NAMES: &'static [&'static str] = &["linear", "step", "smooth", "turns"];
+
+    /// The name a script gives it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Linear => "linear",
+            Self::Step => "step",
+            Self::Smooth => "smooth",
+            Self::Turns => "turns",
+        }
+    }
 
     pub fn parse(name: &str) -> Option<Self> {
         match name {
             "linear" => Some(Self::Linear),
             "step" => Some(Self::Step),
             "smooth" => Some(Self::Smooth),
+            "turns" => Some(Self::Turns),
             _ => None,
         }
     }
@@ -47,6 +62,11 @@ pub trait Keyable: Copy + PartialEq + std::fmt::Debug {
     fn lerp(a: Self, b: Self, s: f64) -> Self;
     /// The smooth curve through `keys` inside segment `i .. i + 1`, at `s` in [0, 1].
     fn smooth(keys: &[Key<Self>], i: usize, s: f64) -> Self;
+    /// The `Turns` interpolation; only rotations are keyed with it (the script refuses it
+    /// elsewhere), so other values interpolate linearly.
+    fn turns(a: Self, b: Self, s: f64) -> Self {
+        Self::lerp(a, b, s)
+    }
 }
 
 /// Components of values interpolated per component.
@@ -185,6 +205,7 @@ impl<T: Keyable> Track<T> {
             Interpolation::Step => a.value,
             Interpolation::Linear => T::lerp(a.value, b.value, s),
             Interpolation::Smooth => T::smooth(keys, i, s),
+            Interpolation::Turns => T::turns(a.value, b.value, s),
         })
     }
 

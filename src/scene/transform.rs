@@ -2,7 +2,7 @@
 
 use glam::{DMat3, DMat4, DQuat, DVec3};
 
-use super::keys::Animated;
+use super::keys::{Animated, Interpolation, Key, Keyable, Track};
 
 /// Rotation from Euler angles in degrees, applied X first, then Y, then Z
 /// (scripting.md): `q = Rz * Ry * Rx`.
@@ -62,10 +62,85 @@ pub fn normal_matrix(model: &DMat4) -> DMat3 {
     }
 }
 
+/// An orientation, with the Euler angles (degrees) it was written as, when it was: a
+/// `"turns"` key interpolates those angles, so a written whole turn is not lost to the
+/// quaternion, for which 0 and 360 degrees are the same.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rotation {
+    pub quat: DQuat,
+    pub degrees: Option<DVec3>,
+}
+
+impl Rotation {
+    pub const IDENTITY: Self = Self { quat: DQuat::IDENTITY, degrees: None };
+
+    pub fn from_quat(quat: DQuat) -> Self {
+        Self { quat, degrees: None }
+    }
+
+    pub fn from_euler_degrees(degrees: DVec3) -> Self {
+        Self { quat: quat_from_euler_degrees(degrees), degrees: Some(degrees) }
+    }
+}
+
+impl Keyable for Rotation {
+    fn lerp(a: Self, b: Self, s: f64) -> Self {
+        Self::from_quat(<DQuat as Keyable>::lerp(a.quat, b.quat, s))
+    }
+    fn smooth(keys: &[Key<Self>], i: usize, s: f64) -> Self {
+        let eased = s * s * (3.0 - 2.0 * s);
+        Self::lerp(keys[i].value, keys[i + 1].value, eased)
+    }
+    /// The written angles, linear in each; the shortest arc when either end was not written
+    /// as angles (a `direction` key).
+    fn turns(a: Self, b: Self, s: f64) -> Self {
+        match (a.degrees, b.degrees) {
+            (Some(da), Some(db)) => Self::from_quat(quat_from_euler_degrees(da + (db - da) * s)),
+            _ => Self::lerp(a, b, s),
+        }
+    }
+}
+
+/// A rotation segment that does not turn as its keys were written: the written Euler angles
+/// change by more than half a turn about some axis, but a `linear` or `smooth` segment
+/// takes the shortest arc between the two orientations.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LostTurn {
+    /// The times of the segment's two keys (seconds).
+    pub from: f64,
+    pub to: f64,
+    /// The written change of the Euler angles (degrees).
+    pub written: DVec3,
+    /// The angle the segment does turn (degrees): 0 when the ends are the same orientation.
+    pub arc: f64,
+}
+
+/// The segments of `track` that lose turns the script wrote (see [`LostTurn`]).
+pub fn lost_turns(track: &Track<Rotation>) -> Vec<LostTurn> {
+    track
+        .keys()
+        .windows(2)
+        .filter(|pair| {
+            matches!(pair[0].interpolation, Interpolation::Linear | Interpolation::Smooth)
+        })
+        .filter_map(|pair| {
+            let (a, b) = (&pair[0], &pair[1]);
+            let written = b.value.degrees? - a.value.degrees?;
+            // A tolerance for angles computed in the script (a half turn is ambiguous anyway).
+            if written.abs().max_element() <= 180.0 + 1e-6 {
+                return None;
+            }
+            let cos_half = a.value.quat.dot(b.value.quat).abs().min(1.0);
+            let arc = 2.0 * cos_half.acos().to_degrees();
+            Some(LostTurn { from: a.time, to: b.time, written, arc })
+        })
+        .collect()
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Transform {
     pub position: Animated<DVec3>,
-    pub rotation: Animated<DQuat>,
+    pub rotation: Animated<Rotation>,
     pub scale: Animated<DVec3>,
 }
 
@@ -73,7 +148,7 @@ impl Default for Transform {
     fn default() -> Self {
         Self {
             position: Animated::new(DVec3::ZERO),
-            rotation: Animated::new(DQuat::IDENTITY),
+            rotation: Animated::new(Rotation::IDENTITY),
             scale: Animated::new(DVec3::ONE),
         }
     }
@@ -84,7 +159,7 @@ impl Transform {
     pub fn matrix_at(&self, time: f64) -> DMat4 {
         DMat4::from_scale_rotation_translation(
             self.scale.at(time),
-            self.rotation.at(time),
+            self.rotation.at(time).quat,
             self.position.at(time),
         )
     }
@@ -100,6 +175,87 @@ mod tests {
 
     fn close(a: DVec3, b: DVec3) -> bool {
         (a - b).length() < 1e-9
+    }
+
+    fn rotation_track(keys: &[(f64, f64, Interpolation)]) -> Track<Rotation> {
+        let mut track = Track::default();
+        for &(time, y, interpolation) in keys {
+            track.insert(
+                time,
+                Rotation::from_euler_degrees(DVec3::new(0.0, y, 0.0)),
+                interpolation,
+            );
+        }
+        track
+    }
+
+    #[test]
+    fn a_turns_segment_follows_the_written_angles_through_a_whole_turn() {
+        let track = rotation_track(&[
+            (0.0, 0.0, Interpolation::Turns),
+            (4.0, 360.0, Interpolation::Linear),
+        ]);
+        for (time, y) in [(1.0, 90.0), (2.0, 180.0), (3.0, 270.0)] {
+            let q = track.sample(time).unwrap().quat;
+            let want = DQuat::from_rotation_y(f64::to_radians(y));
+            assert!(q.dot(want).abs() > 1.0 - 1e-12, "at {time} s: {q:?}, want {y} degrees");
+        }
+    }
+
+    #[test]
+    fn a_linear_segment_takes_the_shortest_arc_and_is_reported_when_that_loses_turns() {
+        let whole = rotation_track(&[
+            (0.0, 0.0, Interpolation::Linear),
+            (4.0, 360.0, Interpolation::Linear),
+        ]);
+        let q = whole.sample(2.0).unwrap().quat;
+        assert!(q.dot(DQuat::IDENTITY).abs() > 1.0 - 1e-12, "0 to 360 slerps to no motion");
+        let lost = lost_turns(&whole);
+        assert_eq!(lost.len(), 1);
+        assert_eq!((lost[0].from, lost[0].to, lost[0].written.y), (0.0, 4.0, 360.0));
+        assert!(lost[0].arc.abs() < 1e-6, "arc {}", lost[0].arc);
+
+        let three_quarters = rotation_track(&[
+            (0.0, 0.0, Interpolation::Smooth),
+            (1.0, 270.0, Interpolation::Linear),
+        ]);
+        let lost = lost_turns(&three_quarters);
+        assert_eq!(lost.len(), 1);
+        assert!((lost[0].arc - 90.0).abs() < 1e-6, "arc {}", lost[0].arc);
+    }
+
+    #[test]
+    fn segments_that_turn_as_written_are_not_reported() {
+        let cases = [
+            rotation_track(&[
+                (0.0, 0.0, Interpolation::Linear),
+                (1.0, 180.0, Interpolation::Linear),
+            ]),
+            rotation_track(&[
+                (0.0, 0.0, Interpolation::Linear),
+                (1.0, -90.0, Interpolation::Linear),
+            ]),
+            rotation_track(&[
+                (0.0, 0.0, Interpolation::Turns),
+                (1.0, 720.0, Interpolation::Linear),
+            ]),
+            rotation_track(&[(0.0, 0.0, Interpolation::Step), (1.0, 360.0, Interpolation::Linear)]),
+        ];
+        for track in cases {
+            assert_eq!(lost_turns(&track), vec![], "{track:?}");
+        }
+        let mut direction = Track::default();
+        direction.insert(
+            0.0,
+            Rotation::from_quat(quat_from_direction(DVec3::X)),
+            Interpolation::Linear,
+        );
+        direction.insert(
+            1.0,
+            Rotation::from_euler_degrees(DVec3::new(0.0, 400.0, 0.0)),
+            Interpolation::Linear,
+        );
+        assert_eq!(lost_turns(&direction), vec![], "a direction key has no written angles");
     }
 
     #[test]

@@ -30,7 +30,10 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
             let mut b = b.borrow_mut();
             let name = b.scene.nodes[h.id].name.clone();
             properties::key(&mut b, h.id, prop, time, &value, interpolation)
-                .map_err(|m| runtime_error(ctx.call_position(), format!("{name}: key: {m}")))
+                .map_err(|m| runtime_error(ctx.call_position(), format!("{name}: key: {m}")))?;
+            let site = b.loc(ctx.call_position());
+            b.key_sites.add(h.id, prop, time, site);
+            Ok(())
         }
     };
     let f = add_key.clone();

@@ -10,6 +10,7 @@ use std::time::Instant;
 
 use rhai::Position;
 
+use super::traps::KeySites;
 use crate::scene::{MaterialId, MeshId, Node, NodeId, NodeKind, Scene, Transform};
 use crate::SourceLoc;
 
@@ -37,6 +38,8 @@ pub struct Builder {
     primitive_meshes: HashMap<String, MeshId>,
     pub obj_files: HashMap<PathBuf, Vec<(MeshId, Option<MaterialId>)>>,
     pub warnings: Vec<String>,
+    /// Where each key was added, for the warnings of [`Builder::warnings_at_end`].
+    pub key_sites: KeySites,
     /// The frame's time while `update` runs; `None` while the script itself runs.
     pub updating: Option<f64>,
     /// When the current run (the script, or one frame's `update`) started, for the timeout.
@@ -62,9 +65,18 @@ impl Builder {
             primitive_meshes: HashMap::new(),
             obj_files: HashMap::new(),
             warnings: Vec::new(),
+            key_sites: KeySites::default(),
             updating: None,
             clock: Rc::new(Cell::new(Instant::now())),
         }
+    }
+
+    /// What the script's run noticed, with what only the whole script shows: keys that
+    /// do not do what they look like they do ([`traps`](super::traps)).
+    pub fn warnings_at_end(&self) -> Vec<String> {
+        let mut warnings = self.warnings.clone();
+        warnings.extend(super::traps::key_warnings(&self.scene, &self.key_sites));
+        warnings
     }
 
     pub fn loc(&self, pos: Position) -> SourceLoc {

@@ -9,7 +9,7 @@ use super::properties::{SHADOW, TRANSFORM};
 use super::scene_api::apply_remaining;
 use super::values::Fallible;
 use crate::scene::keys::Animated;
-use crate::scene::transform::quat_from_direction;
+use crate::scene::transform::{quat_from_direction, Rotation};
 use crate::scene::{Light, LightParams, NodeKind};
 
 /// Defaults: white diffuse and specular, no ambient, pointing straight down, attenuation
@@ -47,7 +47,8 @@ fn light(b: &mut Builder, func: &'static str, map: Map, pos: Position) -> Fallib
     let directed = !matches!(kind, LightParams::Point { .. });
     let id = b.add_node(func, pos, NodeKind::Light(Light::new(kind)));
     if directed {
-        b.scene.nodes[id].transform.rotation.base = quat_from_direction(DVec3::NEG_Y);
+        b.scene.nodes[id].transform.rotation.base =
+            Rotation::from_quat(quat_from_direction(DVec3::NEG_Y));
     }
     apply_remaining(b, id, o)?;
     Ok(NodeHandle { id })

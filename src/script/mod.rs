@@ -1,6 +1,6 @@
 //! The Rhai side: [`load_scene`] runs a script in a sandboxed engine and returns the scene
 //! it built. Each file is one layer, using only those before it: the sandbox's `limits`,
-//! the script's `values` and `options`, the `builder` the API functions share, one file
+//! the script's `values` and `options`, the `traps` its keys can fall into, the `builder` the API functions share, one file
 //! per API domain (`scene_api`, `light_api`, `material_api`, `animation_api`,
 //! `properties`), the `engine` that registers them, `run` (a script in it), and `update`
 //! (a script whose `update` function runs per frame).
@@ -17,9 +17,11 @@ mod options;
 mod properties;
 mod run;
 mod scene_api;
+mod traps;
 mod update;
 mod values;
 
 pub use limits::ScriptLimits;
 pub use load::{load_scene, load_scene_from_source};
-pub use run::LoadedScene;
+pub use names::Signature;
+pub use run::{registered_api, LoadedScene};

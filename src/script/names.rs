@@ -29,15 +29,34 @@ pub fn distance(a: &str, b: &str) -> usize {
     rows[a.len()][b.len()]
 }
 
-/// The known name closest to `name`, if it is close enough to be a typo: at most two
-/// edits, or a third of the name's length for long names.
+/// Words other tools use for what footlight names otherwise, with footlight's name.
+const OTHER_WORDS: &[(&str, &str)] =
+    &[("box", "cube"), ("ball", "sphere"), ("quad", "plane"), ("color", "rgb"), ("vec", "vec3")];
+
+/// The known name closest to `name`, if it is close enough to be a typo: one edit for a
+/// name of three letters, two up to eight letters, a third of the length beyond; else the
+/// one known name that begins with it (`len`, `length`); else footlight's name for another
+/// tool's word (`box` is `cube`).
 pub fn suggestion<'a>(name: &str, known: &[&'a str]) -> Option<&'a str> {
-    known
+    let closest = known
         .iter()
         .map(|k| (distance(name, k), *k))
-        .filter(|(d, k)| *d <= 2.max(k.len() / 3) && *d < k.chars().count().max(2))
+        .filter(|(d, k)| {
+            let letters = k.chars().count();
+            let allowed = if letters <= 3 { 1 } else { 2.max(letters / 3) };
+            *d <= allowed && *d < letters.max(2)
+        })
         .min_by_key(|(d, _)| *d)
-        .map(|(_, k)| k)
+        .map(|(_, k)| k);
+    // `len` for `length`: the one known name the name begins.
+    let begun = || {
+        let mut longer = known.iter().copied().filter(|k| name.len() >= 3 && k.starts_with(name));
+        longer.next().filter(|_| longer.next().is_none())
+    };
+    closest.or_else(begun).or_else(|| {
+        let (_, ours) = OTHER_WORDS.iter().find(|(other, _)| *other == name)?;
+        known.iter().copied().find(|k| k == ours)
+    })
 }
 
 /// " (did you mean `x`?)", or nothing.
@@ -47,7 +66,7 @@ pub fn did_you_mean(name: &str, known: &[&str]) -> String {
 
 /// One registered function: its name and its parameters' types, as Rhai names them
 /// (`Node`, `Vec3`, `map`, `string`...; a method's first is its receiver's).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Signature {
     pub name: String,
     pub params: Vec<String>,
@@ -56,32 +75,49 @@ pub struct Signature {
 /// What the engine has registered: functions (and methods), and properties by type.
 pub struct Catalogue {
     pub functions: Vec<Signature>,
+    /// How many of `functions` are footlight's (they come first; Rhai's follow).
+    ours: usize,
 }
 
 impl Catalogue {
     /// footlight's API as registered in `engine`, and Rhai's standard functions after it.
     pub fn of(engine: &Engine) -> Self {
-        let mut functions: Vec<Signature> =
-            engine.gen_fn_signatures(false).iter().filter_map(|s| parse_signature(s)).collect();
+        let sorted = |include_packages: bool| {
+            let mut list: Vec<Signature> = engine
+                .gen_fn_signatures(include_packages)
+                .iter()
+                .filter_map(|s| parse_signature(s))
+                .collect();
+            // The engine's order is its hash maps'; sorted, the answers do not vary by run.
+            list.sort();
+            list.dedup();
+            list
+        };
+        let mut functions = sorted(false);
         let ours = functions.len();
-        functions.extend(engine.gen_fn_signatures(true).iter().filter_map(|s| parse_signature(s)));
         // Ours first, so a name ours and Rhai's share is described as ours.
-        let mut seen = Vec::new();
-        let mut unique = Vec::new();
-        for (i, f) in functions.into_iter().enumerate() {
-            if i >= ours && seen.contains(&f) {
-                continue;
-            }
-            seen.push(f.clone());
-            unique.push(f);
-        }
-        Self { functions: unique }
+        let own: std::collections::HashSet<Signature> = functions.iter().cloned().collect();
+        functions.extend(sorted(true).into_iter().filter(|f| !own.contains(f)));
+        Self { functions, ours }
+    }
+
+    /// footlight's own functions (and methods and property accessors).
+    pub fn ours(&self) -> &[Signature] {
+        &self.functions[..self.ours]
     }
 
     /// The names a call can use: every function that is not an operator or a property.
     pub fn function_names(&self) -> Vec<&str> {
-        let mut names: Vec<&str> = self
-            .functions
+        Self::callable(&self.functions)
+    }
+
+    /// footlight's own names a call can use.
+    pub fn our_function_names(&self) -> Vec<&str> {
+        Self::callable(self.ours())
+    }
+
+    fn callable(functions: &[Signature]) -> Vec<&str> {
+        let mut names: Vec<&str> = functions
             .iter()
             .map(|f| f.name.as_str())
             .filter(|n| n.chars().next().is_some_and(|c| c.is_alphabetic() || c == '_'))
@@ -89,6 +125,20 @@ impl Catalogue {
             .collect();
         names.dedup();
         names
+    }
+
+    /// The names of the methods of type `ty` (functions whose first parameter it is).
+    pub fn methods_of(&self, ty: &str) -> Vec<&str> {
+        let mut methods: Vec<&str> = self
+            .functions
+            .iter()
+            .filter(|f| f.params.first().is_some_and(|p| p == ty) && !f.name.contains('$'))
+            .map(|f| f.name.as_str())
+            .filter(|n| n.chars().next().is_some_and(|c| c.is_alphabetic() || c == '_'))
+            .collect();
+        methods.sort();
+        methods.dedup();
+        methods
     }
 
     /// The forms of function `name`.
@@ -132,9 +182,24 @@ fn parse_signature(text: &str) -> Option<Signature> {
     Some(Signature { name, params })
 }
 
+/// One name for each of the ways Rhai names a type in its signatures and errors
+/// (`&str | ImmutableString | String` is a string, `INT` an `i64`...).
+fn plain(ty: &str) -> &str {
+    match ty.trim() {
+        t if t.contains("ImmutableString") || t == "&str" || t == "String" => "string",
+        "INT" => "i64",
+        "FLOAT" => "f64",
+        "Map" => "map",
+        "Array" => "array",
+        "FnPtr" => "Fn",
+        "char" => "char",
+        t => t,
+    }
+}
+
 /// A parameter's type in words, as a script writes such a value.
 pub fn written(ty: &str) -> &str {
-    match ty {
+    match plain(ty) {
         "map" => "#{ .. }",
         "string" => "\"..\"",
         "Fn" => "|..| ..",
@@ -153,7 +218,7 @@ pub fn written(ty: &str) -> &str {
 
 /// A value's type in words, for "it was given ...".
 pub fn given(ty: &str) -> String {
-    match ty {
+    match plain(ty) {
         "map" => "a map".into(),
         "string" => "a string".into(),
         "f64" => "a number (a float, like 1.0)".into(),
@@ -162,6 +227,11 @@ pub fn given(ty: &str) -> String {
         "()" => "nothing".into(),
         "Fn" => "a function".into(),
         "array" => "an array".into(),
+        "char" => "a character".into(),
+        "Node" => "a node".into(),
+        "Material" => "a material".into(),
+        "Vec3" => "a vector (vec3)".into(),
+        "Rgb" => "a colour (rgb)".into(),
         other => format!("a {other}"),
     }
 }
@@ -170,7 +240,10 @@ pub fn given(ty: &str) -> String {
 /// `node.look_at(vec3(..))`.
 pub fn calls(forms: &[&Signature]) -> String {
     let show = |f: &Signature| {
-        let method = f.params.first().is_some_and(|p| matches!(p.as_str(), "Node" | "Material"));
+        let method = f
+            .params
+            .first()
+            .is_some_and(|p| matches!(p.as_str(), "Node" | "Material" | "Vec3" | "Rgb"));
         let (receiver, args) = match method {
             true => (format!("{}.", written(&f.params[0])), &f.params[1..]),
             false => (String::new(), &f.params[..]),
@@ -183,7 +256,7 @@ pub fn calls(forms: &[&Signature]) -> String {
     if shown.len() > 3 {
         let more = shown.len() - 3;
         shown.truncate(3);
-        shown.push(format!("{more} more forms"));
+        shown.push(format!("{more} more form{}", if more == 1 { "" } else { "s" }));
     }
     shown.join(" or ")
 }
@@ -198,34 +271,37 @@ pub fn unknown_call(signature: &str, catalogue: &Catalogue) -> String {
     };
     let args: Vec<&str> = args.split(", ").filter(|a| !a.is_empty()).collect();
     let given_args: Vec<String> = args.iter().map(|a| given(a)).collect();
+    let receiver = args
+        .first()
+        .map(|a| plain(a))
+        .filter(|a| matches!(*a, "Node" | "Material" | "Vec3" | "Rgb"));
+    // A method call's receiver is its first argument: look among that type's methods first.
+    let methods = receiver.map_or_else(Vec::new, |ty| catalogue.methods_of(ty));
+    let closest = suggestion(name, &methods).filter(|m| *m != name);
     let forms = catalogue.forms(name);
     if !forms.is_empty() {
+        let method = closest.map_or_else(String::new, |known| {
+            format!("; did you mean `{known}`? it is called {}", calls(&catalogue.forms(known)))
+        });
         return format!(
-            "`{name}` cannot take ({}): it is called {}",
+            "`{name}` cannot take ({}): it is called {}{method}",
             given_args.join(", "),
             calls(&forms)
         );
     }
-    let names = catalogue.function_names();
-    let receiver =
-        args.first().copied().filter(|a| matches!(*a, "Node" | "Material" | "Vec3" | "Rgb"));
-    // A method call's receiver is its first argument: look among that type's methods first.
-    let methods: Vec<&str> = match receiver {
-        Some(ty) => {
-            let mut m: Vec<&str> = catalogue
-                .functions
-                .iter()
-                .filter(|f| f.params.first().is_some_and(|p| p == ty) && !f.name.contains('$'))
-                .map(|f| f.name.as_str())
-                .collect();
-            m.dedup();
-            m
-        }
-        None => Vec::new(),
-    };
-    let closest = suggestion(name, &methods).or_else(|| suggestion(name, &names));
+    let closest = closest
+        .or_else(|| suggestion(name, &catalogue.our_function_names()))
+        .or_else(|| suggestion(name, &catalogue.function_names()));
+    // `light(..)` for `point_light(..)`: the known names that have the name as a part.
+    let containing: Vec<&str> = catalogue
+        .our_function_names()
+        .into_iter()
+        .filter(|known| name.len() >= 3 && known.split('_').any(|part| part == name))
+        .collect();
     let what = match receiver {
-        Some(ty) => format!("a {ty} has no method `{name}`, and there is no function `{name}`"),
+        Some(ty) => {
+            format!("{} has no method `{name}`, and there is no function `{name}`", given(ty))
+        }
         None => format!("there is no function `{name}`"),
     };
     match closest {
@@ -235,6 +311,10 @@ pub fn unknown_call(signature: &str, catalogue: &Catalogue) -> String {
                 calls(&catalogue.forms(known))
             )
         }
+        None if !containing.is_empty() && containing.len() <= 4 => format!(
+            "{what} (did you mean {}?)",
+            containing.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>().join(" or ")
+        ),
         None => format!(
             "{what} taking ({}); footlight's functions are in docs/scripting.md",
             given_args.join(", ")
@@ -260,12 +340,19 @@ pub fn unknown_property(text: &str, catalogue: &Catalogue) -> Option<String> {
     if let Some((_, takes)) = props.iter().find(|(p, _)| *p == prop) {
         // The property exists: the value was of a type its setter does not take.
         let value = quoted("to handle '").unwrap_or_default();
-        return Some(format!("`{prop}` of a {ty} takes {}, not {}", given(takes), given(&value)));
+        return Some(format!(
+            "`{prop}` of {} takes {}, not {}",
+            given(&ty),
+            given(takes),
+            given(&value)
+        ));
     }
-    let names: Vec<&str> = props.iter().map(|(p, _)| *p).collect();
+    let mut names: Vec<&str> = props.iter().map(|(p, _)| *p).collect();
+    names.dedup();
     let verb = if set { "set" } else { "read" };
     Some(format!(
-        "a {ty} has no property `{prop}` to {verb}{}; its properties are: {}",
+        "{} has no property `{prop}` to {verb}{}; its properties are: {}",
+        given(&ty),
         did_you_mean(&prop, &names),
         names.join(", ")
     ))

@@ -1,7 +1,7 @@
 //! Node properties: what `h.prop = value`, `h.prop`, constructor options and `h.key(..)`
 //! all go through, so a value is checked the same way wherever it is given.
 
-use glam::{DQuat, DVec3};
+use glam::DVec3;
 use rhai::{Dynamic, Engine, NativeCallContext};
 
 use super::builder::{Builder, MaterialHandle, NodeHandle, Shared};
@@ -10,9 +10,7 @@ use super::options::{in_range, value_to_color, value_to_number, value_to_scale, 
 use super::values::{describe, runtime_error, Fallible};
 use crate::numbers::{Decimal, MAX_FRAMES};
 use crate::scene::keys::{Animated, Interpolation};
-use crate::scene::transform::{
-    euler_degrees_from_quat, quat_from_direction, quat_from_euler_degrees,
-};
+use crate::scene::transform::{euler_degrees_from_quat, quat_from_direction, Rotation};
 use crate::scene::{
     Camera, Light, LightParams, NodeId, NodeKind, ShadowFilter, ShadowSettings, ATTENUATION, CLIP,
 };
@@ -115,7 +113,7 @@ fn no_property(kind: &NodeKind, prop: &str) -> String {
 /// A property value, checked.
 enum Value {
     Vector(DVec3),
-    Rotation(DQuat),
+    Rotation(Rotation),
     Number(f64),
 }
 
@@ -124,7 +122,9 @@ fn parse(kind: &NodeKind, prop: &str, value: &Dynamic) -> Result<Value, String> 
     let what = |m: String| format!("`{prop}` {m}");
     Ok(match prop {
         "position" => Value::Vector(value_to_vec3(value).map_err(what)?),
-        "rotation" => Value::Rotation(quat_from_euler_degrees(value_to_vec3(value).map_err(what)?)),
+        "rotation" => {
+            Value::Rotation(Rotation::from_euler_degrees(value_to_vec3(value).map_err(what)?))
+        }
         "scale" => Value::Vector(value_to_scale(value).map_err(what)?),
         "ambient" | "diffuse" | "specular" | "color" => {
             Value::Vector(value_to_color(value).map_err(what)?)
@@ -134,7 +134,7 @@ fn parse(kind: &NodeKind, prop: &str, value: &Dynamic) -> Result<Value, String> 
             if d.length_squared() == 0.0 || !d.normalize().is_finite() {
                 return Err("`direction` is the zero vector; a light must point somewhere".into());
             }
-            Value::Rotation(quat_from_direction(d))
+            Value::Rotation(Rotation::from_quat(quat_from_direction(d)))
         }
         "up" => {
             let d = value_to_vec3(value).map_err(what)?;
@@ -479,7 +479,9 @@ pub fn get(b: &Builder, id: NodeId, prop: &str) -> Result<Dynamic, String> {
     let time = b.updating;
     Ok(match (prop, light, &node.kind) {
         ("position", ..) => Dynamic::from(Vec3(now(&t.position, time))),
-        ("rotation", ..) => Dynamic::from(Vec3(euler_degrees_from_quat(now(&t.rotation, time)))),
+        ("rotation", ..) => {
+            Dynamic::from(Vec3(euler_degrees_from_quat(now(&t.rotation, time).quat)))
+        }
         ("scale", ..) => Dynamic::from(Vec3(now(&t.scale, time))),
         ("parent", ..) => match node.parent {
             Some(p) => Dynamic::from(NodeHandle { id: p }),
@@ -506,7 +508,9 @@ pub fn get(b: &Builder, id: NodeId, prop: &str) -> Result<Dynamic, String> {
         ("ambient", Some(l), _) => Dynamic::from(Rgb(now(&l.ambient, time))),
         ("diffuse" | "color", Some(l), _) => Dynamic::from(Rgb(now(&l.diffuse, time))),
         ("specular", Some(l), _) => Dynamic::from(Rgb(now(&l.specular, time))),
-        ("direction", Some(_), _) => Dynamic::from(Vec3(now(&t.rotation, time) * DVec3::NEG_Z)),
+        ("direction", Some(_), _) => {
+            Dynamic::from(Vec3(now(&t.rotation, time).quat * DVec3::NEG_Z))
+        }
         ("attenuation", Some(l), _) => match &l.kind {
             LightParams::Point { attenuation } | LightParams::Spot { attenuation, .. } => {
                 Dynamic::from(Vec3(now(attenuation, time)))
@@ -538,13 +542,12 @@ fn now<T: crate::scene::keys::Keyable>(a: &Animated<T>, time: Option<f64>) -> T 
     time.map_or(a.base, |t| a.at(t))
 }
 
-/// Adds a key: property `prop` takes `value` at `time` (seconds).
-pub fn key(
-    b: &mut Builder,
+/// Whether property `prop` of node `id` may be keyed at `time` with `interpolation`.
+fn check_key(
+    b: &Builder,
     id: NodeId,
     prop: &str,
     time: f64,
-    value: &Dynamic,
     interpolation: Interpolation,
 ) -> Result<(), String> {
     if b.updating.is_some() {
@@ -561,6 +564,12 @@ pub fn key(
             keyable(kind).join(", ")
         ));
     }
+    if interpolation == Interpolation::Turns && prop != "rotation" {
+        return Err(format!(
+            "\"turns\" follows the Euler angles of `rotation` keys; `{prop}` keys take \
+             \"linear\", \"step\" or \"smooth\""
+        ));
+    }
     if !time.is_finite() {
         return Err(format!("the key time ({time}) must be a finite number of seconds"));
     }
@@ -573,6 +582,20 @@ pub fn key(
             (time * fps).floor()
         ));
     }
+    Ok(())
+}
+
+/// Adds a key: property `prop` takes `value` at `time` (seconds).
+pub fn key(
+    b: &mut Builder,
+    id: NodeId,
+    prop: &str,
+    time: f64,
+    value: &Dynamic,
+    interpolation: Interpolation,
+) -> Result<(), String> {
+    check_key(b, id, prop, time, interpolation)?;
+    let kind = &b.scene.nodes[id].kind;
     let parsed = parse(kind, prop, value)?;
     let node = &mut b.scene.nodes[id];
     let t = &mut node.transform;

@@ -43,8 +43,17 @@ impl Ran {
                 ))
             })?
             .into_inner();
-        Ok(LoadedScene { scene: builder.scene, warnings: builder.warnings })
+        let warnings = builder.warnings_at_end();
+        Ok(LoadedScene { scene: builder.scene, warnings })
     }
+}
+
+/// footlight's own functions, methods and property accessors (`get$name`, `set$name`) as
+/// the engine registers them, each with its parameters' types: what a script can call.
+pub fn registered_api() -> Vec<names::Signature> {
+    let builder = Rc::new(RefCell::new(Builder::new(Path::new("api.rhai"))));
+    let engine = build_engine(&ScriptLimits::default(), builder);
+    names::Catalogue::of(&engine).ours().to_vec()
 }
 
 /// An error of the script at `pos`, with its source line.

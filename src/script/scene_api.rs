@@ -14,7 +14,7 @@ use super::values::{runtime_error, Fallible};
 use crate::image::Encoding;
 use crate::numbers::{MAX_FRAMES, MAX_IMAGE_SIDE};
 use crate::scene::mesh::{load_obj, Mesh};
-use crate::scene::transform::look_at_rotation;
+use crate::scene::transform::{look_at_rotation, Rotation};
 use crate::scene::{self as scene_mod, Curved, MaterialId, NodeId, NodeKind, ObjAsset, Quadric};
 
 /// Most segments or rings of a tessellated primitive.
@@ -363,7 +363,7 @@ fn look_at(b: &mut Builder, id: NodeId, target: DVec3, up: DVec3) -> Result<(), 
         None => glam::DQuat::IDENTITY,
     };
     b.scene.nodes[id].transform.rotation.base =
-        (parent_rotation.inverse() * world_rotation).normalize();
+        Rotation::from_quat((parent_rotation.inverse() * world_rotation).normalize());
     Ok(())
 }
 

@@ -118,7 +118,7 @@ fn serve(
     };
     let (scene, warnings) = {
         let b = ran.builder.borrow();
-        (b.scene.clone(), b.warnings.clone())
+        (b.scene.clone(), b.warnings_at_end())
     };
     let base = Base {
         nodes: scene.nodes.clone(),
