@@ -55,7 +55,7 @@ pub enum Command {
     Render(RenderArgs),
     /// Render, then watch the script, the shader and every asset the scene loads, and
     /// render again on each change, redoing only what the change touches. A broken file
-    /// keeps the last good frames; fixing it resumes. Ctrl-C stops.
+    /// keeps the last good frames; fixing it resumes. Ctrl-C (or SIGTERM) stops.
     Watch(WatchArgs),
     /// Render every scene of a folder and compare each frame with its golden image.
     Check(CheckArgs),
@@ -75,20 +75,18 @@ pub enum Command {
     Info(InfoArgs),
 }
 
-/// What to render: the script, where frames go, which frames, at what size.
+/// What to render of a script: where frames go, which frames, at what size. (Each command
+/// names its own SCRIPT, since what it does without one differs.)
 #[derive(Clone, Debug, Args)]
 pub struct SceneArgs {
-    /// The scene script; without one, the demo (scripts/demo.rhai in the current folder, or
-    /// footlight's built-in copy of it; `render` only).
-    pub script: Option<PathBuf>,
-    /// Where frames go [default: out/<script name>/] (and, for watch, status.json).
+    /// Where frames go [default: out/<script name>/].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Frames to render, half-open like a Rust range: 0..48, 10..12 (frame numbers from 0
     /// to 10000000).
     #[arg(long, value_name = "A..B", value_parser = numbers::frame_range, conflicts_with = "frame")]
     pub frames: Option<Range<u32>>,
-    /// Render only frame N, from 0 to 9999999 (for watch, the fastest loop while editing).
+    /// Render only frame N, from 0 to 9999999.
     #[arg(long, value_name = "N", value_parser = numbers::FRAME.parser::<u32>())]
     pub frame: Option<u32>,
     /// Image width, from 1 to 16384, overriding the script's settings.
@@ -116,6 +114,9 @@ impl SceneArgs {
 
 #[derive(Debug, Args)]
 pub struct RenderArgs {
+    /// The scene script; without one, the demo: scripts/demo.rhai in the current folder, or
+    /// footlight's built-in copy of it.
+    pub script: Option<PathBuf>,
     #[command(flatten)]
     pub scene: SceneArgs,
     /// Render only the frames whose index is I mod N (N from 1 to 10000000, 0 <= I < N),
@@ -155,7 +156,14 @@ pub struct RenderArgs {
 }
 
 #[derive(Debug, Args)]
+#[command(after_help = "The output folder also holds status.json, the watch's state for \
+                        editors and CI (docs/watch.md). `--frame N` is the fastest loop while \
+                        editing. Ctrl-C, SIGTERM or SIGHUP stop after the frame being \
+                        rendered, leaving status.json \"stopped\"; a second one stops at once.")]
 pub struct WatchArgs {
+    /// The scene script to watch; without one, scripts/demo.rhai in the current folder
+    /// (write it out to edit with `footlight render --demo-to .`).
+    pub script: Option<PathBuf>,
     #[command(flatten)]
     pub scene: SceneArgs,
     #[command(flatten)]

@@ -1,8 +1,8 @@
 //! Every ```rhai example of the README and of docs/scripting.md runs: it loads without an
 //! error or a warning, renders on the GPU, and an example that animates gives frames that
 //! differ from its first.
-//! The examples are written into a project folder of their own (with a copy of assets/,
-//! which some of them read as `../assets/..`, as a script in scripts/ would).
+//! The examples are written into a project folder of their own (with copies of assets/ and
+//! shaders/, which some of them read as `../assets/..`, as a script in scripts/ would).
 
 mod common;
 
@@ -52,11 +52,13 @@ fn copy_tree(from: &Path, to: &Path) {
     }
 }
 
-/// A project folder (`footlight.toml`, assets/) with each example as scripts/example_N.rhai.
+/// A project folder (`footlight.toml`, assets/, shaders/) with each example as scripts/example_N.rhai.
 fn project(examples: &[(String, String)]) -> (tempfile::TempDir, Vec<(String, PathBuf)>) {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("footlight.toml"), "").unwrap();
-    copy_tree(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets"), &dir.path().join("assets"));
+    for folder in ["assets", "shaders"] {
+        copy_tree(&Path::new(env!("CARGO_MANIFEST_DIR")).join(folder), &dir.path().join(folder));
+    }
     std::fs::create_dir(dir.path().join("scripts")).unwrap();
     let scripts = examples
         .iter()

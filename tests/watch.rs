@@ -635,26 +635,55 @@ fn an_edit_of_update_rerenders_the_frames_it_moves_and_an_update_error_keeps_the
     });
 }
 
+/// A project whose script lies in scripts/ and loads a model from assets/, as a user's does.
+fn project_with_folders() -> TestProject {
+    let project = TestProject::new();
+    project.write("assets/tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    project.write("scripts/scene.rhai", &format!("{SCENE}\nmesh(\"../assets/tri.obj\");\n"));
+    project
+}
+
 #[test]
-fn ctrl_c_ends_the_watch_cleanly() {
-    let test = "ctrl_c_ends_the_watch_cleanly";
+fn ctrl_c_sigterm_and_sighup_end_the_watch_alike_and_leave_status_json_stopped() {
+    let test = "ctrl_c_sigterm_and_sighup_end_the_watch_alike";
     common::on_each_gpu(test, |_| {
-        let project = TestProject::new();
-        project.write("scene.rhai", SCENE);
-        let mut watch = Watch::start(project, &["scene.rhai"]);
-        let pid = watch.log.child.id().to_string();
-        let sent = Command::new("kill").args(["-INT", &pid]).status().expect("kill runs");
-        assert!(sent.success());
-        let start = Instant::now();
-        let status = loop {
-            if let Some(status) = watch.log.child.try_wait().unwrap() {
-                break status;
-            }
-            assert!(start.elapsed() < DEADLINE, "still running after Ctrl-C");
-            std::thread::sleep(Duration::from_millis(20));
-        };
-        assert!(status.success(), "{status:?}\n{}", watch.text());
-        watch.wait_for("the goodbye line", |t| t.contains("stopped watching"));
-        assert!(watch.frame_path(0).exists(), "the frames stay");
+        for signal in ["INT", "TERM", "HUP"] {
+            let mut watch = Watch::start(project_with_folders(), &["scripts/scene.rhai"]);
+            assert_eq!(watch.status()["state"], "ok");
+            let pid = watch.log.child.id().to_string();
+            let sent = Command::new("kill").args([&format!("-{signal}"), &pid]).status();
+            assert!(sent.expect("kill runs").success());
+            let start = Instant::now();
+            let status = loop {
+                if let Some(status) = watch.log.child.try_wait().unwrap() {
+                    break status;
+                }
+                assert!(start.elapsed() < DEADLINE, "still running after SIG{signal}");
+                std::thread::sleep(Duration::from_millis(20));
+            };
+            assert!(status.success(), "SIG{signal}: {status:?}\n{}", watch.text());
+            watch.wait_for("the goodbye line", |t| t.contains("stopped watching"));
+            assert!(watch.frame_path(0).exists(), "SIG{signal}: the frames stay");
+            let json = watch.status();
+            assert_eq!(json["state"], "stopped", "SIG{signal}: {json}");
+            assert_eq!(json["pid"].as_u64(), Some(pid.parse().unwrap()));
+        }
+    });
+}
+
+#[test]
+fn status_json_shows_every_path_relative_to_the_folder_the_watch_started_in() {
+    common::on_each_gpu("status_json_shows_every_path_relative", |_| {
+        let mut watch = Watch::start(project_with_folders(), &["scripts/scene.rhai"]);
+        let json = watch.status();
+        let folder = watch.project.root().canonicalize().unwrap();
+        assert_eq!(Path::new(json["folder"].as_str().unwrap()).canonicalize().unwrap(), folder);
+        assert_eq!(json["script"], "scripts/scene.rhai");
+        assert_eq!(json["watching"], serde_json::json!(["assets/tri.obj", "scripts/scene.rhai"]));
+        watch.project.write("scripts/scene.rhai", &format!("{SCENE}\nlet x = ;\n"));
+        watch.wait_for("the error", |t| t.contains("error: "));
+        let json = watch.status();
+        assert_eq!(json["state"], "error");
+        assert_eq!(json["error"]["file"], "scripts/scene.rhai", "{json}");
     });
 }

@@ -11,10 +11,10 @@ use crate::{Error, Result};
 /// (the repository), else footlight's built-in copy ([`crate::builtin`]).
 pub const DEMO_SCRIPT: &str = crate::builtin::DEMO_SCRIPT;
 
-/// A job for the script, output folder, frames and size of `scene`, with the defaults of
-/// [`RenderJob::new`] for the rest.
-pub fn job_for_scene(scene: &SceneArgs) -> Result<RenderJob> {
-    let script = script_or_demo(scene.script.as_ref())?;
+/// A job for `script` (or the demo) and the output folder, frames and size of `scene`, with
+/// the defaults of [`RenderJob::new`] for the rest.
+pub fn job_for_scene(script: Option<&PathBuf>, scene: &SceneArgs) -> Result<RenderJob> {
+    let script = script_or_demo(script)?;
     let out = scene.out.clone().unwrap_or_else(|| default_out_dir(&script));
     let mut job = RenderJob::new(script, out);
     job.frames = scene.frame_set();
@@ -26,7 +26,7 @@ pub fn job_for_scene(scene: &SceneArgs) -> Result<RenderJob> {
 
 /// The job `footlight render` runs.
 fn job_from_args(args: &RenderArgs) -> Result<RenderJob> {
-    let mut job = job_for_scene_or_builtin(&args.scene)?;
+    let mut job = job_for_scene_or_builtin(args.script.as_ref(), &args.scene)?;
     job.shard = args.shard;
     job.backend = args.backend.backend;
     job.shader = args.backend.shader.clone();
@@ -43,13 +43,13 @@ fn job_from_args(args: &RenderArgs) -> Result<RenderJob> {
 
 /// [`job_for_scene`], rendering footlight's built-in demo when no script is given and the
 /// demo is not in the current folder.
-fn job_for_scene_or_builtin(scene: &SceneArgs) -> Result<RenderJob> {
-    if scene.script.is_some() || Path::new(DEMO_SCRIPT).exists() {
-        return job_for_scene(scene);
+fn job_for_scene_or_builtin(script: Option<&PathBuf>, scene: &SceneArgs) -> Result<RenderJob> {
+    if script.is_some() || Path::new(DEMO_SCRIPT).exists() {
+        return job_for_scene(script, scene);
     }
     let extracted = crate::builtin::Extracted::new(crate::builtin::DEMO)?;
     let script = extracted.path(DEMO_SCRIPT);
-    let mut job = job_for_scene(&SceneArgs { script: Some(script), ..scene.clone() })?;
+    let mut job = job_for_scene(Some(&script), scene)?;
     job.out = scene.out.clone().unwrap_or_else(|| default_out_dir(Path::new(DEMO_SCRIPT)));
     job.builtin = Some(std::sync::Arc::new(extracted));
     Ok(job)

@@ -50,6 +50,8 @@ pub struct WatchJob {
     pub poll: bool,
     /// Serve the preview page at this address (`--serve`).
     pub serve: Option<std::net::SocketAddr>,
+    /// The folder the watch was started in: status.json's paths are relative to it.
+    pub started_in: PathBuf,
 }
 
 /// How long a file that became empty or disappeared is given to come back before that
@@ -138,23 +140,17 @@ pub fn run(
     receiver: Receiver<Message>,
 ) -> Result<()> {
     let mut session = Session::open(job, stop.clone(), sender)?;
-    let start = session.reload("start".into(), Instant::now())?;
-    session.report(start);
-    let mut events = Events { receiver: &receiver, last_event: None, next: None };
-    while !stop.load(Ordering::SeqCst) {
-        let Some(change) = events.next_change(&mut session) else { break };
-        if stop.load(Ordering::SeqCst) {
-            break;
-        }
-        session.take_change(change, &mut events)?;
-    }
+    let watched = session.watch_until_stopped(&receiver);
+    // Whatever ended it, status.json no longer says a live process is watching.
+    session.status.state = State::Stopped;
+    session.write_status();
     if !job.render.quiet {
         eprintln!(
             "stopped watching; {} holds the frames of the last good reload",
             job.render.out.display()
         );
     }
-    Ok(())
+    watched
 }
 
 /// The file events of a watch, taken in as changes.
@@ -476,7 +472,7 @@ impl Session<'_> {
                 ..Default::default()
             },
             needs_frames: false,
-            status: Status::new(&job.render.script),
+            status: Status::new(&job.render.script, &job.started_in),
             reload: 0,
             inputs,
             watcher,
@@ -562,8 +558,23 @@ impl Session<'_> {
         wanted.extend_from_slice(assets);
         self.inputs.set(&wanted);
         self.watcher.watch(&self.inputs.folders())?;
-        self.status.watching =
-            self.inputs.shown().iter().map(|p| p.display().to_string()).collect();
+        self.status.set_watching(&self.inputs.shown());
+        Ok(())
+    }
+
+    /// The first render, then a reload for each change, until `stop` is set or a
+    /// [`Message::Stop`] arrives.
+    fn watch_until_stopped(&mut self, receiver: &Receiver<Message>) -> Result<()> {
+        let start = self.reload("start".into(), Instant::now())?;
+        self.report(start);
+        let mut events = Events { receiver, last_event: None, next: None };
+        while !self.stop.load(Ordering::SeqCst) {
+            let Some(change) = events.next_change(self) else { break };
+            if self.stop.load(Ordering::SeqCst) {
+                break;
+            }
+            self.take_change(change, &mut events)?;
+        }
         Ok(())
     }
 
@@ -620,7 +631,7 @@ impl Session<'_> {
                 let line =
                     format!("{heading}: {} error ({kept}; fix the file to go on):", stage.name());
                 self.status.state = State::Error;
-                self.status.error = Some(StatusError::new(stage, &error));
+                self.status.error = Some(StatusError::new(stage, &error, self.status.base()));
                 vec![line, error.to_string()]
             }
         };
@@ -673,12 +684,7 @@ impl Session<'_> {
     /// are on disk: a page that reads them on this event sees this reload whole.
     fn publish(&self, written: &[String], removed: &[String]) {
         if let Some(preview) = &self.preview {
-            let state = match self.status.state {
-                State::Ok => "ok",
-                State::Error => "error",
-                State::Rendering => "rendering",
-            };
-            preview.publish_reload(self.reload, state, written, removed);
+            preview.publish_reload(self.reload, self.status.state.name(), written, removed);
         }
     }
 
