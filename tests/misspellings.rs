@@ -330,3 +330,16 @@ fn rhai_words_do_not_reach_the_user_for_wrong_names() {
         assert!(!message.contains("(map)") && !message.contains("ImmutableString"), "{message}");
     }
 }
+
+#[test]
+fn a_misspelt_variable_inside_update_gets_the_closest_top_level_name() {
+    let project = TestProject::new();
+    let source = "settings(#{ fps: 4, duration: 1 });\nlet ball = sphere(#{});\n\
+                  fn update(t, frame) {\n    bal.position = vec3(0, t, 0);\n}\n";
+    let scene = project.load("scene.rhai", source).unwrap_or_else(|e| panic!("{e}"));
+    let message = scene.frame(0).expect_err("update reads a variable never made").to_string();
+    assert!(message.contains("scene.rhai:4:5: in update(t = 0, frame 0): there is no variable `bal` (did you mean `ball`?)"), "{message}");
+    // A one-letter name is not guessed at: any other one-letter name is one edit away.
+    let message = error_of(&project, "let b = sphere(#{});\nb.position = vec3(0, y, 0);\n");
+    assert!(message.contains("there is no variable `y`;"), "{message}");
+}

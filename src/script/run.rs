@@ -87,7 +87,7 @@ pub fn run_script(path: &Path, source: &str, limits: &ScriptLimits, strict: bool
         ))
     })?;
     result.map_err(|e| {
-        let (pos, message) = runtime_message(&e, limits, &engine);
+        let (pos, message) = runtime_message(&e, limits, &engine, source);
         locate(path, source, pos, message)
     })?;
     Ok(Ran { engine, ast, scope, builder })
@@ -96,11 +96,7 @@ pub fn run_script(path: &Path, source: &str, limits: &ScriptLimits, strict: bool
 fn parse_message(e: &rhai::ParseErrorType, source: &str) -> String {
     use rhai::ParseErrorType as P;
     match e {
-        P::VariableUndefined(name) => format!(
-            "there is no variable `{name}`{}; a variable is made with `let {name} = ..` before \
-             it is used",
-            names::did_you_mean(name, &names::declared_names(source))
-        ),
+        P::VariableUndefined(name) => unknown_variable(name, source),
         P::Reserved(word) if word == "import" || word == "export" => {
             format!("`{word}` is not available: scripts cannot load other script files")
         }
@@ -111,12 +107,27 @@ fn parse_message(e: &rhai::ParseErrorType, source: &str) -> String {
     }
 }
 
+/// A variable the script never made, with the closest name it did make (a one-letter name
+/// is not guessed at: any other letter is one edit away).
+fn unknown_variable(name: &str, source: &str) -> String {
+    let guess = match name.chars().count() {
+        1 => String::new(),
+        _ => names::did_you_mean(name, &names::declared_names(source)),
+    };
+    format!(
+        "there is no variable `{name}`{guess}; a variable is made with `let {name} = ..` \
+         before it is used"
+    )
+}
+
 /// The innermost error's position and a message for it; a name the engine does not know is
-/// answered with the closest one it does (`names`).
+/// answered with the closest one it does (`names`), a variable with the closest one the
+/// script (`source`) makes.
 pub fn runtime_message(
     e: &EvalAltResult,
     limits: &ScriptLimits,
     engine: &Engine,
+    source: &str,
 ) -> (Position, String) {
     let inner = e.unwrap_inner();
     let pos = if inner.position().is_none() { e.position() } else { inner.position() };
@@ -141,6 +152,7 @@ pub fn runtime_message(
              maps {} entries; raise it with --script-max-size)",
             limits.max_string_size, limits.max_array_size, limits.max_map_size
         ),
+        EvalAltResult::ErrorVariableNotFound(name, _) => unknown_variable(name, source),
         EvalAltResult::ErrorFunctionNotFound(sig, _) if sig.starts_with("eval") => {
             "`eval` is not available: scripts cannot run code from strings".into()
         }

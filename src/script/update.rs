@@ -176,7 +176,7 @@ fn call_update(
         Error::Internal(format!("{}: a panic {in_frame}: {}", path.display(), panic_text(&*panic)))
     })?;
     let _returned = result.map_err(|e| {
-        let (pos, message) = runtime_message(&e, limits, &ran.engine);
+        let (pos, message) = runtime_message(&e, limits, &ran.engine, source);
         // A limit stops the call with no position: point at `fn update` itself.
         let pos = if pos.is_none() { update_position(source) } else { pos };
         locate(path, source, pos, format!("{in_frame}: {message}"))
