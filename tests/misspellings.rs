@@ -275,8 +275,9 @@ fn every_misspelt_function_method_and_property_gets_a_suggestion() {
     }
     assert!(tried > 300, "only {tried} misspellings");
     assert_eq!(without, Vec::<String>::new(), "answered without a suggestion");
-    // Another close name is fair only where two names are that close (x, y, z; r, g, b).
-    assert!(right * 10 >= tried * 9, "{right} of {tried} suggested the name meant");
+    // Another close name is fair only where two known names are that close to each other
+    // (today none are: all 518 of 518 get the name meant).
+    assert!(right * 100 >= tried * 98, "{right} of {tried} suggested the name meant");
 }
 
 #[test]

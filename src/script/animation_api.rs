@@ -3,6 +3,7 @@
 use rhai::{Dynamic, Engine, NativeCallContext};
 
 use super::builder::{NodeHandle, Shared};
+use super::names::did_you_mean;
 use super::properties;
 use super::values::{number_arg, runtime_error, Fallible};
 use crate::scene::keys::Interpolation;
@@ -22,8 +23,9 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
                 runtime_error(
                     ctx.call_position(),
                     format!(
-                        "key: interpolation \"{interpolation}\" is not one of: {}",
-                        Interpolation::NAMES.join(", ")
+                        "key: interpolation \"{interpolation}\" is not one of: {}{}",
+                        Interpolation::NAMES.join(", "),
+                        did_you_mean(interpolation, Interpolation::NAMES)
                     ),
                 )
             })?;

@@ -44,7 +44,9 @@ pub fn suggestion<'a>(name: &str, known: &[&'a str]) -> Option<&'a str> {
         .filter(|(d, k)| {
             let letters = k.chars().count();
             let allowed = if letters <= 3 { 1 } else { 2.max(letters / 3) };
-            *d <= allowed && *d < letters.max(2)
+            // One letter for another is a different name, not a typo (`w` is not `b`).
+            let other_letter = letters == 1 && name.chars().count() == 1;
+            *d <= allowed && *d < letters.max(2) && !other_letter
         })
         .min_by_key(|(d, _)| *d)
         .map(|(_, k)| k);
@@ -350,12 +352,14 @@ pub fn unknown_property(text: &str, catalogue: &Catalogue) -> Option<String> {
     let mut names: Vec<&str> = props.iter().map(|(p, _)| *p).collect();
     names.dedup();
     let verb = if set { "set" } else { "read" };
-    Some(format!(
-        "{} has no property `{prop}` to {verb}{}; its properties are: {}",
-        given(&ty),
-        did_you_mean(&prop, &names),
-        names.join(", ")
-    ))
+    let what = format!("{} has no property `{prop}` to {verb}", given(&ty));
+    if suggestion(&prop, &names).is_none() && names.len() <= 4 {
+        // A vector's or a colour's few: name them all as the answer.
+        let quoted: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
+        let (last, rest) = quoted.split_last()?;
+        return Some(format!("{what} (did you mean one of {} or {last}?)", rest.join(", ")));
+    }
+    Some(format!("{what}{}; its properties are: {}", did_you_mean(&prop, &names), names.join(", ")))
 }
 
 /// The names a script declares (`let`, `const`, `fn` and its parameters), for a variable
