@@ -266,7 +266,7 @@ pub fn load_obj(path: &Path) -> Result<ObjLoad, ObjError> {
     let read = read_obj(&text, folder)?;
     let mut warnings = read.warnings;
     let mut parts = Vec::new();
-    for model in read.models {
+    for model in merge_models(read.models) {
         if model.mesh.indices.is_empty() {
             warnings.push(format!("object `{}` has no faces; it is left out", model.name));
             continue;
@@ -288,6 +288,42 @@ pub fn load_obj(path: &Path) -> Result<ObjLoad, ObjError> {
         return Err(ObjError::file("it has no triangles (no `f` lines, or only points and lines)"));
     }
     Ok(ObjLoad { parts, material_files: read.material_files, warnings })
+}
+
+/// The models of one object and one material as one: tobj starts a model at every
+/// `usemtl`, so a file that switches material per face (as exporters write per-face
+/// materials) would be a part, a node and a draw per face. Each merged model is where its
+/// (object, material) first appears. Only models with the same attributes merge (a model
+/// without normals gets flat ones, one without uvs none).
+fn merge_models(models: Vec<tobj::Model>) -> Vec<tobj::Model> {
+    type Key = (String, Option<usize>, [bool; 3]);
+    let mut merged: Vec<tobj::Model> = Vec::new();
+    let mut place: std::collections::HashMap<Key, usize> = std::collections::HashMap::new();
+    for model in models {
+        let m = &model.mesh;
+        let has = [!m.normals.is_empty(), !m.texcoords.is_empty(), !m.vertex_color.is_empty()];
+        match place.entry((model.name.clone(), m.material_id, has)) {
+            std::collections::hash_map::Entry::Occupied(at) => {
+                append_mesh(&mut merged[*at.get()].mesh, model.mesh)
+            }
+            std::collections::hash_map::Entry::Vacant(at) => {
+                at.insert(merged.len());
+                merged.push(model);
+            }
+        }
+    }
+    merged
+}
+
+/// Appends `from`'s vertices and triangles to `to` (both single-indexed by tobj).
+fn append_mesh(to: &mut tobj::Mesh, from: tobj::Mesh) {
+    let base = (to.positions.len() / 3) as u32;
+    to.positions.extend(from.positions);
+    to.normals.extend(from.normals);
+    to.texcoords.extend(from.texcoords);
+    to.vertex_color.extend(from.vertex_color);
+    to.indices.extend(from.indices.iter().map(|i| i + base));
+    to.face_arities.extend(from.face_arities);
 }
 
 /// What tobj read of an OBJ file and its material libraries.
@@ -505,6 +541,37 @@ mod tests {
         for p in &m.positions {
             assert!((DVec3::from(p.map(f64::from)).length() - 0.4).abs() < 1e-6);
         }
+    }
+
+    #[test]
+    fn faces_of_one_object_and_one_material_are_one_part_whatever_their_order() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("m.mtl"), "newmtl a\nKd 1 0 0\nnewmtl b\nKd 0 0 1\n")
+            .unwrap();
+        // Four triangles, the material switching at every face (as exporters write
+        // per-face materials), then a second object with material a again.
+        let mut obj = String::from("mtllib m.mtl\nvn 0 0 1\n");
+        for k in 0..4 {
+            obj += &format!("v {k} 0 0\nv {k} 1 0\nv {k}.5 0 0\n");
+        }
+        for k in 0..4 {
+            let v = 3 * k + 1;
+            let material = if k % 2 == 0 { "a" } else { "b" };
+            obj += &format!("usemtl {material}\nf {v}//1 {}//1 {}//1\n", v + 1, v + 2);
+        }
+        obj += "o other\nusemtl a\nf 1//1 2//1 3//1\n";
+        let path = dir.path().join("faces.obj");
+        std::fs::write(&path, obj).unwrap();
+        let parts = load_obj(&path).unwrap().parts;
+        let summary: Vec<(usize, [f64; 3])> = parts
+            .iter()
+            .map(|p| (p.mesh.indices.len() / 3, p.material.as_ref().unwrap().diffuse.to_array()))
+            .collect();
+        assert_eq!(summary, [(2, [1.0, 0.0, 0.0]), (2, [0.0, 0.0, 1.0]), (1, [1.0, 0.0, 0.0])]);
+        // Each triangle keeps its own vertices: the faces of material b start at x = 1 and 3.
+        let b = &parts[1].mesh;
+        let starts: Vec<f32> = b.indices.chunks(3).map(|t| b.positions[t[0] as usize][0]).collect();
+        assert_eq!(starts, [1.0, 3.0]);
     }
 
     #[test]
