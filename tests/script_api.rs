@@ -179,6 +179,90 @@ fn keys_that_change_nothing_are_warned_about() {
     }
 }
 
+/// Where the corners of the box (lo, hi) land in normalized device coordinates, seen by
+/// the scene's camera at frame 0 (x, y in -1..1 inside the view; depth in front).
+fn corners_on_screen(scene: &Scene, lo: DVec3, hi: DVec3) -> Vec<(f64, f64, f64)> {
+    let frame = scene.frame(0).unwrap();
+    let c = &frame.camera;
+    let aspect = scene.settings.width as f64 / scene.settings.height as f64;
+    let tan = (c.fov_y / 2.0).tan();
+    (0..8)
+        .map(|k| {
+            let p = DVec3::new(
+                if k & 1 == 0 { lo.x } else { hi.x },
+                if k & 2 == 0 { lo.y } else { hi.y },
+                if k & 4 == 0 { lo.z } else { hi.z },
+            );
+            let v = c.rotation.inverse() * (p - c.position);
+            let depth = -v.z;
+            (v.x / (depth * tan * aspect), v.y / (depth * tan), depth)
+        })
+        .collect()
+}
+
+#[test]
+fn a_camera_framing_a_handle_shows_all_of_it_and_fills_the_view() {
+    for (size, position, fov, width) in [
+        (2.0, "vec3(10, 0, 0)", 90, 100),
+        (0.01, "vec3(0, 5, -3)", 30, 320),
+        (500.0, "vec3(0, 0, 0)", 60, 90),
+    ] {
+        let scene = load(&format!(
+            "settings(#{{ width: {width}, height: 100 }});
+             let c = cube(#{{ size: {size}, position: {position} }});
+             camera(#{{ frame: c, fov: {fov} }});"
+        ));
+        let centre = scene.nodes.iter().find(|n| n.name == "cube").unwrap().transform.position.base;
+        let half = DVec3::splat(size / 2.0);
+        let corners = corners_on_screen(&scene, centre - half, centre + half);
+        let camera = match &scene.nodes[scene.camera].kind {
+            NodeKind::Camera(camera) => camera.clone(),
+            _ => unreachable!(),
+        };
+        let widest = corners.iter().map(|&(x, y, _)| x.abs().max(y.abs())).fold(0.0, f64::max);
+        assert!(widest <= 1.0 && widest > 0.85, "size {size}: widest {widest}, {corners:?}");
+        for &(_, _, depth) in &corners {
+            assert!(depth > camera.near && depth < camera.far, "size {size}: {depth} {camera:?}");
+        }
+    }
+}
+
+#[test]
+fn a_camera_frames_a_group_along_its_own_view_direction() {
+    let scene = load(
+        "let g = group(#{ position: vec3(0, 0, -20) });
+         g.add(cube(#{ position: vec3(-3, 0, 0) }));
+         g.add(sphere(#{ radius: 1, position: vec3(3, 1, 0) }));
+         camera(#{ position: vec3(0, 10, 0), target: vec3(0, 0, -0.001), frame: g });",
+    );
+    let corners =
+        corners_on_screen(&scene, DVec3::new(-3.5, -0.5, -20.5), DVec3::new(4.0, 2.0, -19.5));
+    assert!(
+        corners.iter().all(|&(x, y, d)| x.abs() <= 1.0 && y.abs() <= 1.0 && d > 0.0),
+        "{corners:?}"
+    );
+    // Looking down, as position and target said: the camera is straight above the group.
+    let frame = scene.frame(0).unwrap();
+    let forward = frame.camera.rotation * DVec3::NEG_Z;
+    assert!(forward.dot(DVec3::NEG_Y) > 0.999, "{forward:?}");
+    assert!((frame.camera.position.x - 0.25).abs() < 1e-9 && frame.camera.position.y > 2.0);
+}
+
+#[test]
+fn framing_nothing_or_not_a_handle_is_an_error() {
+    let (line, _, message) = error_of("let g = group();\ncamera(#{ frame: g });");
+    assert_eq!(line, 2);
+    assert!(
+        message.contains("`frame`: the group made on line 1 holds no object to frame"),
+        "{message}"
+    );
+    let (_, _, message) = error_of("camera(#{ frame: 3 });");
+    assert!(
+        message.contains("`frame`") && message.contains("a handle of an object, group or mesh"),
+        "{message}"
+    );
+}
+
 #[test]
 fn numbers_may_be_integers_or_floats_everywhere() {
     let scene = load(

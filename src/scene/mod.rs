@@ -2,6 +2,7 @@
 //! time into the state a renderer draws.
 
 pub mod frame;
+pub mod framing;
 pub mod keys;
 pub mod light;
 pub mod material;

@@ -175,8 +175,9 @@ fn picture_settings(o: &mut Options, s: &mut scene_mod::Settings) -> Fallible<()
 }
 
 fn camera(b: &mut Builder, map: Map, pos: Position) -> Fallible<NodeHandle> {
-    let allowed = with_transform(&["target", "up", "fov", "near", "far"]);
-    let o = Options::new("camera", map, &allowed, pos)?;
+    let allowed = with_transform(&["target", "up", "fov", "near", "far", "frame"]);
+    let mut o = Options::new("camera", map, &allowed, pos)?;
+    let frame = o.custom::<NodeHandle>("frame", "a handle of an object, group or mesh")?;
     if let Some(first) = &b.camera_made_at {
         return Err(o.error(format!(
             "the scene already has a camera (made at {first}); set its properties on that \
@@ -188,7 +189,44 @@ fn camera(b: &mut Builder, map: Map, pos: Position) -> Fallible<NodeHandle> {
     b.scene.nodes[id].loc = loc.clone();
     b.camera_made_at = Some(loc);
     apply_remaining(b, id, o)?;
+    if let Some(shown) = frame {
+        frame_camera(b, id, shown.id).map_err(|m| runtime_error(pos, format!("camera: {m}")))?;
+    }
     Ok(NodeHandle { id })
+}
+
+/// `camera(#{ frame: h })`: moves camera `id` so that everything `shown` holds fills the
+/// view as the scene stands now, looking along the camera's direction (from `position` to
+/// `target` when the script gave a target, else from the front and a little above), with
+/// near and far fitted to it.
+fn frame_camera(b: &mut Builder, id: NodeId, shown: NodeId) -> Result<(), String> {
+    let scene = &b.scene;
+    if scene.nodes[id].parent.is_some() {
+        return Err("`frame` places the camera in the world; give the camera no parent".into());
+    }
+    let bounds = scene_mod::framing::world_bounds(&scene.nodes, &scene.meshes, shown, 0.0)
+        .ok_or_else(|| format!("`frame`: {} holds no object to frame", b.describe(shown)))?;
+    let NodeKind::Camera(camera) = &scene.nodes[id].kind else {
+        return Err("internal: the camera node is not a camera".into());
+    };
+    let position = scene.nodes[id].transform.position.base;
+    let given = camera.target.as_ref().map(|t| t.base - position);
+    let direction = given
+        .and_then(|d| d.try_normalize())
+        .unwrap_or_else(|| DVec3::new(0.0, -0.3, -1.0).normalize());
+    let rotation = look_at_rotation(DVec3::ZERO, direction, camera.up)
+        .ok_or_else(|| "internal: no view direction".to_string())?;
+    let basis = (direction, rotation * DVec3::X, rotation * DVec3::Y);
+    let aspect = scene.settings.width as f64 / scene.settings.height as f64;
+    let fit = scene_mod::framing::frame_box(bounds, basis, camera.fov.base, aspect, 0.05);
+    let node = &mut b.scene.nodes[id];
+    node.transform.position = scene_mod::Animated::new(fit.position);
+    if let NodeKind::Camera(camera) = &mut node.kind {
+        camera.target = Some(scene_mod::Animated::new(fit.target));
+        camera.near = fit.near;
+        camera.far = fit.far;
+    }
+    Ok(())
 }
 
 /// The texture an MTL map names (`what`: `map_Kd` or `map_Ks`), for the OBJ `obj`: none,
