@@ -70,6 +70,8 @@ struct Material {
     // The maps are read at uv * uv_scale + uv_offset.
     uv_scale: vec2<f32>,
     uv_offset: vec2<f32>,
+    // Light the surface gives off, added last, whatever the lights.
+    emissive: vec3<f32>,
 };
 const VERTEX_COLORS: u32 = 1u;
 
@@ -496,13 +498,13 @@ fn spot_at(i: u32, k: u32, s: Surface) -> vec3<f32> {
 }
 
 // The linear colour of a fragment: the lights, then toon shading's edge darkening where
-// N.V < edge.
+// N.V < edge, then the material's emission.
 fn shade(in: VertexOut, front_facing: bool) -> vec3<f32> {
     let s = surface_of(in, front_facing);
     let color = light_surface(s);
     // `&`, not `&&`: both sides evaluated, no branch on the material alone.
     let edge = HAS_TOON & (material.bands > 0.0) & (dot(s.normal, s.view) < material.edge);
-    return select(color, color * material.edge_color, edge);
+    return select(color, color * material.edge_color, edge) + material.emissive;
 }
 
 // The surface point a fragment shows.
@@ -767,11 +769,11 @@ fn exact_surface(in: ExactOut, sample: u32) -> ExactSurface {
     return out;
 }
 
-// The shaded hit (with toon shading's edge, as `shade`).
+// The shaded hit (with toon shading's edge and the emission, as `shade`).
 fn exact_color(s: Surface) -> vec3<f32> {
     let color = light_surface(s);
     let edge = HAS_TOON & (material.bands > 0.0) & (dot(s.normal, s.view) < material.edge);
-    return select(color, color * material.edge_color, edge);
+    return select(color, color * material.edge_color, edge) + material.emissive;
 }
 
 struct ExactFragment {

@@ -49,34 +49,6 @@ fn a_shader_returning_light_surface_draws_what_the_builtin_shading_draws() {
 }
 
 #[test]
-fn the_self_lit_recipe_shows_its_colour_whatever_the_lights() {
-    // shaders/self_lit.wgsl, as docs/scripting.md gives it for a sun or a bulb.
-    let recipe = concat!(env!("CARGO_MANIFEST_DIR"), "/shaders/self_lit.wgsl");
-    let project = TestProject::new();
-    project.write("self_lit.wgsl", &std::fs::read_to_string(recipe).unwrap());
-    let glow = "material(#{ shader: \"self_lit.wgsl\", diffuse: rgb(0.9, 0.6, 0.2) })";
-    let lit = scene_with(glow);
-    let dark = format!(
-        "settings(#{{ width: 64, height: 48 }});
-         camera(#{{ position: vec3(0, 0, 4), target: vec3(0, 0, 0), fov: 40 }});
-         sphere(#{{ radius: 1, segments: 48, rings: 24, material: {glow} }});"
-    );
-    common::on_each_gpu("material shader: the self-lit recipe", |ctx| {
-        for (what, source) in [("lit", &lit), ("without a light", &dark)] {
-            let image = render(&ctx, &project, source, 0);
-            // The middle and a point near the rim: the same colour, unshaded.
-            for (x, y) in [(32, 24), (32, 10), (20, 30)] {
-                let p = image.pixels[y * 64 + x];
-                let want = [0.9, 0.6, 0.2];
-                for c in 0..3 {
-                    assert!((p[c] - want[c]).abs() < 1e-6, "{what}: ({x}, {y}) is {p:?}");
-                }
-            }
-        }
-    });
-}
-
-#[test]
 fn shade_material_gets_the_uv_the_time_and_its_color_reaches_the_pixel() {
     // Red = u, green = the frame's time, blue a constant: read back exactly.
     let project = TestProject::new();

@@ -161,6 +161,59 @@ fn plane_under_one_directional_light_matches_the_formula() {
 }
 
 #[test]
+fn emission_adds_to_the_lit_colour_whatever_the_lights() {
+    let lights = "directional_light(#{ direction: vec3(1, -2, 0.5), ambient: rgb(0.1, 0.1, 0.1), \
+                  diffuse: rgb(0.9, 0.8, 0.7), specular: rgb(1, 1, 1) });";
+    let emissive = DVec3::new(0.3, 0.1, 0.05);
+    let material = format!("{GREY}, emissive: rgb(0.3, 0.1, 0.05)");
+    render(&scene(&material, lights, ""), "emission, lit", |image| {
+        let lit = [Lit {
+            light: Light::Directional { direction: DVec3::new(1.0, -2.0, 0.5) },
+            la: DVec3::splat(0.1),
+            ld: DVec3::new(0.9, 0.8, 0.7),
+            ls: DVec3::ONE,
+        }];
+        for (x, y) in [(0, 0), (32, 32), (63, 17)] {
+            let expected = phong(surfel(x, y), &grey(), &lit) + emissive;
+            let got = pixel(&image, x, y);
+            assert!(
+                (expected - got).abs().max_element() < 1e-4,
+                "({x}, {y}): {got} for {expected}"
+            );
+        }
+    });
+    // With no light at all, the emission alone (the ambient term has no light to take).
+    render(&scene(&material, "", ""), "emission, no light", |image| {
+        let got = pixel(&image, 32, 32);
+        assert!((got - emissive).abs().max_element() < 1e-6, "{got}");
+    });
+}
+
+#[test]
+fn a_bulb_of_emission_alone_shows_its_colour_lit_or_not() {
+    // An exact sphere whose other colours are black, under two lights and under none.
+    let bulb = "material(#{ ambient: rgb(0, 0, 0), diffuse: rgb(0, 0, 0), specular: rgb(0, 0, 0), \
+                emissive: rgb(0.9, 0.6, 0.2) })";
+    let lights = "directional_light(#{ direction: vec3(-1, -1, -1), ambient: rgb(0.2, 0.2, 0.2) });
+                  point_light(#{ position: vec3(1, 1, 2), attenuation: vec3(1, 0.1, 0.05) });";
+    for (what, lights) in [("lit", lights), ("without a light", "")] {
+        let source = format!(
+            "settings(#{{ width: 64, height: 48, ambient: rgb(0.3, 0.3, 0.3) }});
+             camera(#{{ position: vec3(0, 0, 4), target: vec3(0, 0, 0), fov: 40 }});
+             sphere(#{{ radius: 1, material: {bulb} }});
+             {lights}"
+        );
+        render(&source, &format!("bulb, {what}"), |image| {
+            for (x, y) in [(32, 24), (32, 10), (20, 30)] {
+                let got = pixel(&image, x, y);
+                let want = DVec3::new(0.9, 0.6, 0.2);
+                assert!((got - want).abs().max_element() < 1e-6, "{what}: ({x}, {y}) is {got}");
+            }
+        });
+    }
+}
+
+#[test]
 fn point_light_attenuation_at_known_distances() {
     // Light 3 above the origin: d = 3 under it, d = 5 at 4 units away on the plane.
     let lights = "point_light(#{ position: vec3(0, 3, 0), attenuation: vec3(1, 0.2, 0.05), \

@@ -43,6 +43,9 @@ pub struct Material {
     pub uv_scale: DVec2,
     pub uv_offset: DVec2,
     pub wrap: Wrap,
+    /// Light the surface gives off (linear RGB), added to its shaded colour whatever the
+    /// lights (docs/shading-notes.md, "Lighting"): a sun, a lamp's bulb, a screen.
+    pub emissive: DVec3,
 }
 
 impl Material {
@@ -76,6 +79,7 @@ impl Default for Material {
             uv_scale: DVec2::ONE,
             uv_offset: DVec2::ZERO,
             wrap: Wrap::Repeat,
+            emissive: DVec3::ZERO,
         }
     }
 }

@@ -479,6 +479,7 @@ fn material_from_mtl(m: &tobj::Material) -> Material {
             .map(f64::from)
             .filter(|s| s.is_finite() && *s >= 0.0)
             .unwrap_or(default.shininess),
+        emissive: color(m.emissive, default.emissive),
         ..default
     }
 }
@@ -541,6 +542,20 @@ mod tests {
         for p in &m.positions {
             assert!((DVec3::from(p.map(f64::from)).length() - 0.4).abs() < 1e-6);
         }
+    }
+
+    #[test]
+    fn an_mtl_ke_is_the_material_emission() {
+        let dir = tempfile::tempdir().unwrap();
+        let mtl = "newmtl lamp\nKd 0 0 0\nKe 1 0.5 0.25\nnewmtl plain\nKd 1 1 1\n";
+        std::fs::write(dir.path().join("m.mtl"), mtl).unwrap();
+        let obj = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl lamp\nf 1 2 3\n\
+                   o other\nusemtl plain\nf 1 2 3\n";
+        std::fs::write(dir.path().join("lamp.obj"), obj).unwrap();
+        let parts = load_obj(&dir.path().join("lamp.obj")).unwrap().parts;
+        let emissive: Vec<[f64; 3]> =
+            parts.iter().map(|p| p.material.as_ref().unwrap().emissive.to_array()).collect();
+        assert_eq!(emissive, [[1.0, 0.5, 0.25], [0.0, 0.0, 0.0]]);
     }
 
     #[test]

@@ -27,6 +27,7 @@ const OPTIONS: &[&str] = &[
     "uv_scale",
     "uv_offset",
     "wrap",
+    "emissive",
 ];
 
 /// The options that read a file (registered apart from the others).
@@ -70,6 +71,7 @@ fn set(m: &mut Material, prop: &str, value: &Dynamic) -> Result<(), String> {
             m.edge = e;
         }
         "edge_color" => m.edge_color = value_to_color(value).map_err(what)?,
+        "emissive" => m.emissive = value_to_color(value).map_err(what)?,
         "vertex_colors" => {
             m.vertex_colors =
                 value.as_bool().map_err(|_| "`vertex_colors` must be true or false".to_string())?
@@ -242,5 +244,9 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
     let b = builder.clone();
     engine.register_get("shininess", move |h: &mut MaterialHandle| {
         b.borrow().scene.materials[h.id].shininess
+    });
+    let b = builder.clone();
+    engine.register_get("emissive", move |h: &mut MaterialHandle| {
+        super::values::Rgb(b.borrow().scene.materials[h.id].emissive)
     });
 }

@@ -119,6 +119,9 @@ pub struct MaterialRaw {
     /// The maps' texture coordinate: `uv * uv_scale + uv_offset`.
     pub uv_scale: [f32; 2],
     pub uv_offset: [f32; 2],
+    /// Added to the shaded colour, after toon shading's edge.
+    pub emissive: [f32; 3],
+    pub _pad: f32,
 }
 
 impl MaterialRaw {
@@ -135,6 +138,8 @@ impl MaterialRaw {
             flags: u32::from(m.vertex_colors),
             uv_scale: m.uv_scale.as_vec2().to_array(),
             uv_offset: m.uv_offset.as_vec2().to_array(),
+            emissive: v3(m.emissive),
+            _pad: 0.0,
         }
     }
 }
@@ -363,6 +368,7 @@ mod tests {
                 ("flags", offset_of!(MaterialRaw, flags)),
                 ("uv_scale", offset_of!(MaterialRaw, uv_scale)),
                 ("uv_offset", offset_of!(MaterialRaw, uv_offset)),
+                ("emissive", offset_of!(MaterialRaw, emissive)),
             ],
         );
     }

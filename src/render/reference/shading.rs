@@ -188,10 +188,11 @@ pub fn shade(
     for (light, &v) in lights.iter().zip(visible) {
         color += light_contribution(light, m, s, v);
     }
-    match m.toon() {
+    let color = match m.toon() {
         Some((_, edge, edge_color)) if s.normal.dot(s.view) < edge => color * edge_color,
         _ => color,
-    }
+    };
+    color + m.emissive
 }
 
 /// Whether the surfel lies within [`DISCONTINUITY`] of toon shading's edge threshold,
