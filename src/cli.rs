@@ -1,6 +1,5 @@
 //! The command line (../shared/spec/cli.md). Doc comments are the `--help` text.
 
-use std::ops::Range;
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -82,10 +81,11 @@ pub struct SceneArgs {
     /// Where frames go [default: out/<script name>/].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Frames to render, half-open like a Rust range: 0..48, 10..12 (frame numbers from 0
-    /// to 10000000).
-    #[arg(long, value_name = "A..B", value_parser = numbers::frame_range, conflicts_with = "frame")]
-    pub frames: Option<Range<u32>>,
+    /// Frames to render: half-open like a Rust range, 0..48 (frame numbers from 0 to
+    /// 10000000); or a render farm's list, rendered in order: 7, 1-30 (inclusive),
+    /// 3,5-10,47-327, 1-20:2 (every second). A list's frames must lie in the scene.
+    #[arg(long, value_name = "FRAMES", value_parser = numbers::frames, conflicts_with = "frame")]
+    pub frames: Option<FrameSet>,
     /// Render only frame N, from 0 to 9999999.
     #[arg(long, value_name = "N", value_parser = numbers::FRAME.parser::<u32>())]
     pub frame: Option<u32>,
@@ -105,9 +105,10 @@ impl SceneArgs {
     /// The frames asked for by `--frames` or `--frame`, else all of them.
     pub fn frame_set(&self) -> FrameSet {
         // `--frame` is below MAX_FRAMES, so `n + 1` cannot overflow.
-        match self.frames.clone().or(self.frame.map(|n| n..n + 1)) {
-            Some(range) => FrameSet::Range(range),
-            None => FrameSet::All,
+        match (&self.frames, self.frame) {
+            (Some(set), _) => set.clone(),
+            (None, Some(n)) => FrameSet::Range(n..n + 1),
+            (None, None) => FrameSet::All,
         }
     }
 }
@@ -121,6 +122,8 @@ pub struct RenderArgs {
     pub scene: SceneArgs,
     /// Render only the frames whose index is I mod N (N from 1 to 10000000, 0 <= I < N),
     /// to split an animation across machines; frames are identical however they are split.
+    /// `auto`: I and N of a Slurm array task (SLURM_ARRAY_TASK_ID, _MIN, _STEP, _COUNT);
+    /// `auto/N`: I from JOB_COMPLETION_INDEX (a Kubernetes Indexed Job).
     #[arg(long, value_name = "I/N", value_parser = numbers::shard)]
     pub shard: Option<Shard>,
     #[command(flatten)]
@@ -469,7 +472,8 @@ pub struct CheckArgs {
     #[arg(long)]
     pub update: bool,
     /// Check only the frames numbered I mod N, numbering every scene's frames in order, one
-    /// scene after another (N from 1 to 10000000, 0 <= I < N).
+    /// scene after another (N from 1 to 10000000, 0 <= I < N); `auto` and `auto/N` as for
+    /// render (Slurm's and Kubernetes' array variables).
     #[arg(long, value_name = "I/N", value_parser = numbers::shard)]
     pub shard: Option<Shard>,
     /// Per-pixel tolerance: the largest channel difference, in 8-bit code values from 0 to

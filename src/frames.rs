@@ -38,6 +38,23 @@ impl FrameSet {
         }
     }
 
+    /// Whether every frame a list names is a frame of a scene of `count` frames (a range
+    /// may run past the end: its frames there show the last picture).
+    pub fn within(&self, count: u32) -> std::result::Result<(), String> {
+        match self {
+            FrameSet::List(list) => match list.iter().find(|&&f| f >= count) {
+                Some(f) => Err(format!(
+                    "frame {f} is past the scene's last frame: it has {count} frame(s), 0-{}; \
+                     list frames from 0 to {}",
+                    count - 1,
+                    count - 1
+                )),
+                None => Ok(()),
+            },
+            _ => Ok(()),
+        }
+    }
+
     /// The frames in words, for messages: "frames 10..12", "the scene's 48 frames".
     pub fn describe(&self, count: u32) -> String {
         match self {
@@ -80,8 +97,18 @@ impl Shard {
 }
 
 /// The frames a render of a scene of `count` frames writes: the set asked for, then the
-/// shard's share of them (by frame index). Nothing to render is an error that says why.
-pub fn render_indices(set: &FrameSet, shard: Option<Shard>, count: u32) -> Result<Vec<u32>> {
+/// shard's share of them (by frame index). Nothing to render is an error that says why, as
+/// is a listed frame past the last of an `animated` scene (a still's frames are all its
+/// one picture, however many are asked for).
+pub fn render_indices(
+    set: &FrameSet,
+    shard: Option<Shard>,
+    count: u32,
+    animated: bool,
+) -> Result<Vec<u32>> {
+    if animated {
+        set.within(count).map_err(Error::User)?;
+    }
     let indices: Vec<u32> = set
         .indices(count)
         .into_iter()
@@ -113,19 +140,19 @@ mod tests {
     fn shards_split_a_render_by_frame_index_without_overlap_or_gap() {
         let set = FrameSet::Range(5..12);
         let shards: Vec<Vec<u32>> = (0..3)
-            .map(|index| render_indices(&set, Some(Shard { index, count: 3 }), 48).unwrap())
+            .map(|index| render_indices(&set, Some(Shard { index, count: 3 }), 48, true).unwrap())
             .collect();
         assert_eq!(shards[0], [6, 9]);
         assert_eq!(shards[1], [7, 10]);
         assert_eq!(shards[2], [5, 8, 11]);
         let mut all: Vec<u32> = shards.concat();
         all.sort();
-        assert_eq!(all, render_indices(&set, None, 48).unwrap());
+        assert_eq!(all, render_indices(&set, None, 48, true).unwrap());
     }
 
     #[test]
     fn a_shard_that_leaves_nothing_says_so() {
-        let err = render_indices(&FrameSet::All, Some(Shard { index: 2, count: 3 }), 2);
+        let err = render_indices(&FrameSet::All, Some(Shard { index: 2, count: 3 }), 2, true);
         let text = err.unwrap_err().to_string();
         assert!(text.contains("--shard 2/3") && text.contains("0..2"), "{text}");
     }

@@ -121,7 +121,7 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
     }
     let mut scene = loaded.scene;
     job.override_settings(&mut scene);
-    let indices = render_indices(&job.frames, job.shard, scene.frame_count())?;
+    let indices = render_indices(&job.frames, job.shard, scene.frame_count(), scene.is_animated())?;
     // Evaluate every frame first: a bad key shows before any GPU work or file is written.
     // The states are made again as the frames render, so memory does not grow with the
     // length of the animation.

@@ -180,19 +180,153 @@ pub fn frame_range(text: &str) -> Result<Range<u32>, String> {
     Ok(a..b)
 }
 
-/// `I/N`: a shard index below a shard count from 1 to `MAX_FRAMES`.
+/// `--frames`: a half-open range `A..B` as in Rust, or a render farm's frame list: items
+/// separated by commas, each a frame `7`, an inclusive range `1-30`, or one with a step
+/// `7-20:2` (Flamenco's `3, 5-10, 47-327`, OpenJD's `1-3,5,7-20:2`). A list is rendered
+/// in ascending order; a frame given twice, a range that runs backwards and a step of 0
+/// are errors.
+pub fn frames(text: &str) -> Result<crate::frames::FrameSet, String> {
+    if text.contains("..") {
+        return frame_range(text).map(crate::frames::FrameSet::Range);
+    }
+    let mut frames: Vec<(u32, &str)> = Vec::new();
+    for item in text.split(',').map(str::trim) {
+        for frame in frame_item(item)? {
+            frames.push((frame, item));
+        }
+        if frames.len() > MAX_FRAMES as usize {
+            return Err(format!(
+                "`{text}` names more than the {MAX_FRAMES} frames a scene may have"
+            ));
+        }
+    }
+    frames.sort();
+    if let Some(pair) = frames.windows(2).find(|w| w[0].0 == w[1].0) {
+        let (frame, a, b) = (pair[0].0, pair[0].1, pair[1].1);
+        return Err(format!(
+            "frame {frame} is given twice, in `{a}` and in `{b}`; give each frame once"
+        ));
+    }
+    Ok(crate::frames::FrameSet::List(frames.into_iter().map(|(f, _)| f).collect()))
+}
+
+/// One item of a frame list: `N`, `A-B` or `A-B:S`, its frames in order.
+fn frame_item(item: &str) -> Result<Vec<u32>, String> {
+    let rule = format!(
+        "a frame list's items are N, A-B (inclusive) or A-B:S (every S-th), frame numbers from \
+         0 to {}, like 1-30 or 3,5-10,47-327 (or a half-open range A..B)",
+        MAX_FRAMES - 1
+    );
+    let number = |t: &str, what: &str| -> Result<u32, String> {
+        FRAME
+            .parse(t.trim())
+            .map(|n| n as u32)
+            .map_err(|e| format!("{what} of `{item}`: {e} ({rule})"))
+    };
+    if item.is_empty() {
+        return Err(format!("an empty item in the frame list ({rule})"));
+    }
+    let (range, step) = match item.split_once(':') {
+        Some((range, step)) => (range, Some(step)),
+        None => (item, None),
+    };
+    let Some((a, b)) = range.split_once('-') else {
+        return match step {
+            Some(_) => Err(format!(
+                "`{item}`: a step needs a range, like 1-20:{} ({rule})",
+                step.unwrap_or("2")
+            )),
+            None => Ok(vec![number(item, "the frame")?]),
+        };
+    };
+    let (a, b) = (number(a, "the start")?, number(b, "the end")?);
+    if a > b {
+        return Err(format!("`{item}` runs backwards; write {b}-{a}"));
+    }
+    let step = match step {
+        Some(s) => Whole::new(1, MAX_FRAMES as u64)
+            .parse(s.trim())
+            .map_err(|e| format!("the step of `{item}`: {e}; 1 is every frame"))?
+            as usize,
+        None => 1,
+    };
+    Ok((a..=b).step_by(step).collect())
+}
+
+/// `I/N`: a shard index below a shard count from 1 to `MAX_FRAMES`; or `auto`, the index
+/// and count of a Slurm array task (`SLURM_ARRAY_TASK_ID`, `_MIN`, `_STEP`, `_COUNT`); or
+/// `auto/N`, the index of a Kubernetes Indexed Job (`JOB_COMPLETION_INDEX`) and N.
 pub fn shard(text: &str) -> Result<crate::frames::Shard, String> {
+    shard_from(text, |name| std::env::var(name).ok())
+}
+
+/// [`shard`], with the environment read through `env`.
+pub fn shard_from(
+    text: &str,
+    env: impl Fn(&str) -> Option<String>,
+) -> Result<crate::frames::Shard, String> {
     let rule = format!("N is a whole number from 1 to {MAX_FRAMES} and I one from 0 to N - 1");
-    let (i, n) = text
-        .split_once('/')
-        .ok_or_else(|| format!("`{text}` is not a shard; write I/N, like 0/3 ({rule})"))?;
-    let n = Whole::new(1, MAX_FRAMES as u64)
-        .parse(n)
-        .map_err(|e| format!("the count of {text}: {e}"))? as u32;
-    let i = Whole::new(0, n as u64 - 1)
-        .parse(i)
-        .map_err(|e| format!("the index of {text}: {e} ({rule})"))? as u32;
-    Ok(crate::frames::Shard { index: i, count: n })
+    let (i, n) = text.split_once('/').unwrap_or((text, ""));
+    if text == "auto" {
+        return slurm_shard(&env);
+    }
+    let n = Whole::new(1, MAX_FRAMES as u64).parse(n).map_err(|e| match text.split_once('/') {
+        Some(_) => format!("the count of {text}: {e}"),
+        None => format!("`{text}` is not a shard; write I/N, like 0/3, or auto ({rule})"),
+    })? as u32;
+    let i = match i {
+        "auto" => {
+            let index = env("JOB_COMPLETION_INDEX").ok_or_else(|| {
+                format!(
+                    "--shard auto/{n} reads the index from JOB_COMPLETION_INDEX (a Kubernetes \
+                     Indexed Job), which is not set; give --shard I/{n}, or --shard auto in a \
+                     Slurm array job"
+                )
+            })?;
+            Whole::new(0, n as u64 - 1)
+                .parse(index.trim())
+                .map_err(|e| format!("JOB_COMPLETION_INDEX for --shard auto/{n}: {e}"))?
+        }
+        i => Whole::new(0, n as u64 - 1)
+            .parse(i)
+            .map_err(|e| format!("the index of {text}: {e} ({rule})"))?,
+    };
+    Ok(crate::frames::Shard { index: i as u32, count: n })
+}
+
+/// The shard of a Slurm array task: index `(ID - MIN) / STEP` of `COUNT`.
+fn slurm_shard(env: &impl Fn(&str) -> Option<String>) -> Result<crate::frames::Shard, String> {
+    let names = "SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_MIN and SLURM_ARRAY_TASK_COUNT";
+    let read = |name: &str| -> Result<u64, String> {
+        let value = env(name).ok_or_else(|| {
+            format!(
+                "--shard auto reads {names} (a Slurm array job, sbatch --array=0-3), and \
+                 {name} is not set; give --shard I/N, or --shard auto/N in a Kubernetes \
+                 Indexed Job (JOB_COMPLETION_INDEX)"
+            )
+        })?;
+        Whole::new(0, u32::MAX as u64).parse(value.trim()).map_err(|e| format!("{name}: {e}"))
+    };
+    let (id, min, count) = (
+        read("SLURM_ARRAY_TASK_ID")?,
+        read("SLURM_ARRAY_TASK_MIN")?,
+        read("SLURM_ARRAY_TASK_COUNT")?,
+    );
+    let step = match env("SLURM_ARRAY_TASK_STEP") {
+        Some(_) => read("SLURM_ARRAY_TASK_STEP")?.max(1),
+        None => 1,
+    };
+    let offset = id.checked_sub(min).filter(|o| o % step == 0);
+    match offset.map(|o| o / step) {
+        Some(index) if index < count && count <= MAX_FRAMES as u64 => {
+            Ok(crate::frames::Shard { index: index as u32, count: count as u32 })
+        }
+        _ => Err(format!(
+            "--shard auto: task {id} of an array from {min} with step {step} and {count} tasks \
+             is not one of a range of tasks; give the array as a range, like --array=0-15 or \
+             1-31:2, or use --shard I/N"
+        )),
+    }
 }
 
 /// `IP:PORT`, a port from 0 to 65535.
@@ -208,6 +342,77 @@ pub fn address(text: &str) -> Result<SocketAddr, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::frames::Shard;
+
+    #[test]
+    fn frame_lists_in_the_farms_syntax_give_their_frames_in_order() {
+        use crate::frames::FrameSet;
+        let list = |text: &str| match frames(text) {
+            Ok(FrameSet::List(list)) => list,
+            other => panic!("{text}: {other:?}"),
+        };
+        assert_eq!(frames("0..48"), Ok(FrameSet::Range(0..48)));
+        assert_eq!(list("7"), [7]);
+        assert_eq!(list("1-4"), [1, 2, 3, 4]);
+        assert_eq!(list("3, 5-7, 47-49"), [3, 5, 6, 7, 47, 48, 49]);
+        assert_eq!(list("1-3,5,7-13:2"), [1, 2, 3, 5, 7, 9, 11, 13]);
+        assert_eq!(list("10,2-3"), [2, 3, 10], "rendered in ascending order");
+        assert_eq!(list("0-9999999:5000000"), [0, 5_000_000]);
+    }
+
+    #[test]
+    fn a_bad_frame_list_says_what_is_wrong() {
+        for (text, says) in [
+            ("5-10,7", "frame 7 is given twice, in `5-10` and in `7`"),
+            ("1,1", "frame 1 is given twice, in `1` and in `1`"),
+            ("10-5", "`10-5` runs backwards; write 5-10"),
+            ("1-20:0", "the step of `1-20:0`"),
+            ("7:2", "a step needs a range"),
+            ("1,,2", "an empty item"),
+            ("1-x", "the end of `1-x`"),
+            ("10000000", "from 0 to 9999999"),
+            ("0-9999999,0-9999999", "more than the 10000000 frames"),
+        ] {
+            let e = frames(text).unwrap_err();
+            assert!(e.contains(says), "{text}: {e}");
+        }
+    }
+
+    #[test]
+    fn shard_auto_reads_slurm_and_kubernetes_array_variables() {
+        fn env<'a>(vars: &'a [(&'a str, &'a str)]) -> impl Fn(&str) -> Option<String> + 'a {
+            move |name| vars.iter().find(|(k, _)| *k == name).map(|(_, v)| v.to_string())
+        }
+        let slurm = [
+            ("SLURM_ARRAY_TASK_ID", "5"),
+            ("SLURM_ARRAY_TASK_MIN", "3"),
+            ("SLURM_ARRAY_TASK_COUNT", "4"),
+        ];
+        assert_eq!(shard_from("auto", env(&slurm)), Ok(Shard { index: 2, count: 4 }));
+        let stepped = [
+            ("SLURM_ARRAY_TASK_ID", "7"),
+            ("SLURM_ARRAY_TASK_MIN", "1"),
+            ("SLURM_ARRAY_TASK_STEP", "2"),
+            ("SLURM_ARRAY_TASK_COUNT", "8"),
+        ];
+        assert_eq!(shard_from("auto", env(&stepped)), Ok(Shard { index: 3, count: 8 }));
+        let k8s = [("JOB_COMPLETION_INDEX", "3")];
+        assert_eq!(shard_from("auto/4", env(&k8s)), Ok(Shard { index: 3, count: 4 }));
+        assert_eq!(shard_from("1/4", env(&[])), Ok(Shard { index: 1, count: 4 }));
+        let e = shard_from("auto", env(&[])).unwrap_err();
+        assert!(e.contains("SLURM_ARRAY_TASK_ID") && e.contains("JOB_COMPLETION_INDEX"), "{e}");
+        let e = shard_from("auto/4", env(&[])).unwrap_err();
+        assert!(e.contains("JOB_COMPLETION_INDEX") && e.contains("not set"), "{e}");
+        let e = shard_from("auto/4", env(&[("JOB_COMPLETION_INDEX", "4")])).unwrap_err();
+        assert!(e.contains("JOB_COMPLETION_INDEX"), "{e}");
+        let uneven = [
+            ("SLURM_ARRAY_TASK_ID", "4"),
+            ("SLURM_ARRAY_TASK_MIN", "1"),
+            ("SLURM_ARRAY_TASK_COUNT", "3"),
+        ];
+        let e = shard_from("auto", env(&uneven)).unwrap_err();
+        assert!(e.contains("--array=0-15"), "{e}");
+    }
 
     #[test]
     fn whole_numbers_refuse_every_non_decimal_form_and_say_the_range() {

@@ -272,13 +272,78 @@ fn frames_frame_and_shard_choose_what_is_rendered() {
         assert_eq!(names("b"), ["frame_0007.png"]);
         run(&["render", "s.rhai", "--shard", "1/3", "--out", "c", "--backend", b]);
         assert_eq!(names("c"), ["frame_0001.png", "frame_0004.png", "frame_0007.png"]);
+        // A render farm's frame list, inclusive, with a step, in any order.
+        run(&["render", "s.rhai", "--frames", "8,1-5:2", "--out", "d", "--backend", b]);
+        assert_eq!(
+            names("d"),
+            ["frame_0001.png", "frame_0003.png", "frame_0005.png", "frame_0008.png"]
+        );
+        // A Slurm array task (--array=2-8:2, this the third of four) and a Kubernetes index.
+        let slurm = [
+            ("SLURM_ARRAY_TASK_ID", "6"),
+            ("SLURM_ARRAY_TASK_MIN", "2"),
+            ("SLURM_ARRAY_TASK_STEP", "2"),
+            ("SLURM_ARRAY_TASK_COUNT", "4"),
+        ];
+        let o = footlight_with(
+            &["render", "s.rhai", "--shard", "auto", "--out", "e", "--backend", b],
+            project.root(),
+            &slurm,
+        );
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        assert_eq!(names("e"), ["frame_0002.png", "frame_0006.png"]);
+        let k8s = [("JOB_COMPLETION_INDEX", "1")];
+        let o = footlight_with(
+            &["render", "s.rhai", "--shard", "auto/3", "--out", "f", "--backend", b],
+            project.root(),
+            &k8s,
+        );
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        assert_eq!(names("f"), names("c"));
         // A shard's frames are the same bytes as the whole render's.
         run(&["render", "s.rhai", "--out", "all", "--backend", b]);
-        for name in names("c") {
-            let shard = std::fs::read(project.path("c").join(&name)).unwrap();
-            assert_eq!(shard, std::fs::read(project.path("all").join(&name)).unwrap(), "{name}");
+        for dir in ["c", "d", "e"] {
+            for name in names(dir) {
+                let shard = std::fs::read(project.path(dir).join(&name)).unwrap();
+                let whole = std::fs::read(project.path("all").join(&name)).unwrap();
+                assert_eq!(shard, whole, "{dir}/{name}");
+            }
         }
     });
+}
+
+#[test]
+fn a_frame_list_past_the_scene_or_a_shard_auto_outside_an_array_job_is_refused() {
+    let project = TestProject::new();
+    project.write(
+        "s.rhai",
+        "settings(#{ frames: 10 }); let c = cube(#{}); c.key(\"position\", 1, vec3(1, 0, 0));",
+    );
+    let o = footlight(
+        &["render", "s.rhai", "--frames", "5-12", "--backend", backend()],
+        project.root(),
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("frame 10 is past the scene's last frame: it has 10 frame(s), 0-9"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!project.path("out").exists(), "nothing written");
+    // Outside an array job (whatever this test runs in): exit 2, naming the variables.
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_footlight"))
+        .args(["render", "s.rhai", "--shard", "auto"])
+        .current_dir(project.root())
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .env_remove("JOB_COMPLETION_INDEX")
+        .output()
+        .expect("footlight runs");
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("SLURM_ARRAY_TASK_ID") && stderr(&o).contains("JOB_COMPLETION_INDEX"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]

@@ -105,7 +105,7 @@ impl Default for Thresholds {
 pub struct SceneHeader {
     pub tolerance: Option<u8>,
     pub allowed: Option<Allowance>,
-    pub frames: Option<Vec<u32>>,
+    pub frames: Option<FrameSet>,
     pub flip_mean: Option<f32>,
     pub flip_p99: Option<f32>,
     /// The GPU-against-reference bound on interior pixels (linear float) for this scene,
@@ -137,15 +137,7 @@ impl SceneHeader {
                     }
                     "flip_p99" => h.flip_p99 = Some(FLIP.parse(value).map_err(|e| bad(&e))? as f32),
                     "max_error" => h.max_error = Some(MAX_ERROR.parse(value).map_err(|e| bad(&e))?),
-                    "frames" => {
-                        let frames: std::result::Result<Vec<u32>, String> = value
-                            .split(',')
-                            .map(|f| numbers::FRAME.parse(f).map(|n| n as u32))
-                            .collect();
-                        h.frames = Some(
-                            frames.map_err(|e| bad(&format!("frame numbers, like 0,3,7: {e}")))?,
-                        )
-                    }
+                    "frames" => h.frames = Some(numbers::frames(value).map_err(|e| bad(&e))?),
                     _ => {
                         return Err(bad(
                             "unknown key; the keys are tolerance, max_pixels, frames, flip_mean, \
@@ -327,10 +319,12 @@ pub fn run(job: &CheckJob) -> Result<Vec<FrameResult>> {
             flip_p99: header.flip_p99.or(job.thresholds.flip_p99),
         };
         let scene = load_scene(&script, &job.limits)?.scene;
-        let frames = match &header.frames {
-            Some(list) => FrameSet::List(list.clone()),
-            None => FrameSet::All,
-        };
+        let frames = header.frames.clone().unwrap_or(FrameSet::All);
+        if scene.is_animated() {
+            frames
+                .within(scene.frame_count())
+                .map_err(|e| Error::User(format!("{}: {e}", script.display())))?;
+        }
         // The shard's share of the check's frames, numbered over every scene in order.
         let mine: Vec<u32> = frames
             .indices(scene.frame_count())
@@ -416,7 +410,7 @@ mod tests {
         .unwrap();
         assert_eq!(h.tolerance, Some(2));
         assert_eq!(h.allowed, Some(Allowance::Share(0.005)));
-        assert_eq!(h.frames, Some(vec![0, 3]));
+        assert_eq!(h.frames, Some(FrameSet::List(vec![0, 3])));
         assert_eq!(h.max_error, Some(5e-3));
         let e = SceneHeader::parse(Path::new("s.rhai"), "\n// check: tolerence=2").unwrap_err();
         assert!(e.to_string().starts_with("s.rhai:2:1: check header: `tolerence=2`"), "{e}");

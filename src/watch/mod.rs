@@ -734,8 +734,9 @@ impl Session<'_> {
             (Some(s), _) | (None, Some(s)) => s,
             (None, None) => unreachable!("the script runs when there is no scene"),
         };
-        let indices = render_indices(&job.frames, job.shard, scene.frame_count())
-            .map_err(|e| (Stage::Script, e))?;
+        let indices =
+            render_indices(&job.frames, job.shard, scene.frame_count(), scene.is_animated())
+                .map_err(|e| (Stage::Script, e))?;
         let states = indices.iter().map(|&i| scene.frame(i)).collect::<Result<Vec<_>>>();
         let states = states.map_err(|e| (Stage::Script, e))?;
         // 3. The renderer.
