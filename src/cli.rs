@@ -83,7 +83,8 @@ pub struct SceneArgs {
     pub out: Option<PathBuf>,
     /// Frames to render: half-open like a Rust range, 0..48 (frame numbers from 0 to
     /// 10000000); or a render farm's list, rendered in order: 7, 1-30 (inclusive),
-    /// 3,5-10,47-327, 1-20:2 (every second). A list's frames must lie in the scene.
+    /// 3,5-10,47-327, 1-20:2 (every second), frame numbers from 0 to 9999999. A list's
+    /// frames must lie in the scene.
     #[arg(long, value_name = "FRAMES", value_parser = numbers::frames, conflicts_with = "frame")]
     pub frames: Option<FrameSet>,
     /// Render only frame N, from 0 to 9999999.
