@@ -130,7 +130,33 @@ pub fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
         .unwrap_or_else(|| "(no message)".into())
 }
 
+/// The exit status of a failure of the machine rather than of the job (no adapter, the GPU
+/// failing, a full or read-only disk, a network file system gone): a scheduler may run the
+/// same job again elsewhere. A job's own failure exits 1.
+pub const EXIT_MACHINE: u8 = 3;
+
 impl Error {
+    /// Whether the failure is the machine's, not the job's ([`EXIT_MACHINE`]).
+    pub fn is_the_machines(&self) -> bool {
+        use std::io::ErrorKind as K;
+        match self {
+            Error::NoAdapter(_) | Error::Gpu(_) => true,
+            Error::Io { source, .. } => matches!(
+                source.kind(),
+                K::StorageFull
+                    | K::QuotaExceeded
+                    | K::ReadOnlyFilesystem
+                    | K::StaleNetworkFileHandle
+                    | K::TimedOut
+                    | K::ResourceBusy
+                    | K::NetworkDown
+                    | K::NetworkUnreachable
+                    | K::HostUnreachable
+            ),
+            _ => false,
+        }
+    }
+
     pub fn located(loc: SourceLoc, message: impl Into<String>) -> Self {
         Error::Located(LocatedError::new(loc, message))
     }
@@ -157,6 +183,19 @@ impl From<LocatedError> for Error {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_machines_failures_are_told_apart_from_the_jobs() {
+        use std::io::{Error as IoError, ErrorKind};
+        let io = |kind| Error::io("out/frame_0000.png", IoError::from(kind));
+        assert!(io(ErrorKind::StorageFull).is_the_machines());
+        assert!(io(ErrorKind::ReadOnlyFilesystem).is_the_machines());
+        assert!(Error::NoAdapter("none".into()).is_the_machines());
+        assert!(!io(ErrorKind::NotFound).is_the_machines(), "a wrong path is the job's");
+        assert!(!io(ErrorKind::PermissionDenied).is_the_machines());
+        assert!(!Error::User("bad script".into()).is_the_machines());
+        assert!(!Error::Internal("a bug".into()).is_the_machines());
+    }
 
     #[test]
     fn located_error_prints_position_source_line_and_caret() {

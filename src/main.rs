@@ -17,7 +17,17 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
             eprintln!("error: {err:#}");
-            ExitCode::FAILURE
+            // The machine's failure (no adapter, a full disk) apart from the job's, so that
+            // a scheduler can retry the one and not the other.
+            let machine = err
+                .chain()
+                .filter_map(|e| e.downcast_ref::<footlight::Error>())
+                .any(footlight::Error::is_the_machines);
+            if machine {
+                ExitCode::from(footlight::error::EXIT_MACHINE)
+            } else {
+                ExitCode::FAILURE
+            }
         }
     }
 }

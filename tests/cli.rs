@@ -410,7 +410,8 @@ fn a_missing_adapter_lists_what_was_found_and_how_to_get_one() {
     let o =
         footlight_with(&["render", "s.rhai", "--backend", "vulkan"], project.root(), &NO_VULKAN);
     let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(1), "{err}");
+    // The machine's failure, not the job's: a scheduler may retry it elsewhere.
+    assert_eq!(o.status.code(), Some(3), "{err}");
     assert!(err.contains("no GPU adapter found for --backend vulkan"), "{err}");
     assert!(err.contains("Adapters found on any backend:"), "{err}");
     assert!(err.contains("apt-get install mesa-vulkan-drivers"), "{err}");
