@@ -454,13 +454,20 @@ pub struct BackendArgs {
     pub shader: Option<PathBuf>,
 }
 
+/// A CI system whose annotations `check --annotate` writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Annotate {
+    /// GitHub Actions workflow commands.
+    Github,
+}
+
 #[derive(Debug, Args)]
 pub struct CheckArgs {
     /// The scenes to render.
-    #[arg(long, value_name = "DIR", default_value = "tests/scenes")]
+    #[arg(long, value_name = "DIR", default_value = crate::check::DEFAULT_SCENES)]
     pub scenes: PathBuf,
     /// The golden images, as <DIR>/<scene>/frame_NNNN.png.
-    #[arg(long, value_name = "DIR", default_value = "tests/golden")]
+    #[arg(long, value_name = "DIR", default_value = crate::check::DEFAULT_GOLDEN)]
     pub golden: PathBuf,
     /// Write the rendered frame, the golden, a difference picture and an index.html for
     /// every failing frame here.
@@ -469,9 +476,14 @@ pub struct CheckArgs {
     /// Write the results as JUnit XML, for CI systems that show test results.
     #[arg(long, value_name = "FILE")]
     pub junit: Option<PathBuf>,
-    /// Write the goldens from the current output (only those that changed).
+    /// Write the goldens from the current output (only those that changed); a scene that
+    /// does not load or render blesses nothing.
     #[arg(long)]
     pub update: bool,
+    /// Also print each failure as a CI annotation on stdout: `github` writes GitHub
+    /// Actions' `::error file=...,title=...::...` lines.
+    #[arg(long, value_enum, value_name = "FORMAT")]
+    pub annotate: Option<Annotate>,
     /// Check only the frames numbered I mod N, numbering every scene's frames in order, one
     /// scene after another (N from 1 to 10000000, 0 <= I < N); `auto` and `auto/N` as for
     /// render (Slurm's and Kubernetes' array variables).

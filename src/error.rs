@@ -101,12 +101,14 @@ pub enum Error {
     #[error("{0}")]
     NoAdapter(String),
     /// A file could not be read or written.
-    #[error("{path}: {source}")]
-    Io {
-        path: PathBuf,
-        #[source]
-        source: std::io::Error,
-    },
+    // Not a `#[source]`: the message already says it, and the `{:#}` that prints an error
+    // chain would say it twice ("No such file or directory (os error 2): No such ...").
+    #[error("{path}: {error}")]
+    Io { path: PathBuf, error: std::io::Error },
+    /// `footlight check` could not check some scenes (they do not load or render): the
+    /// setup is broken, which is not a regression ([`EXIT_UNCHECKED`]).
+    #[error("{0}")]
+    Unchecked(String),
     /// Anything else the user can fix, with the message saying how.
     #[error("{0}")]
     User(String),
@@ -135,14 +137,27 @@ pub fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
 /// same job again elsewhere. A job's own failure exits 1.
 pub const EXIT_MACHINE: u8 = 3;
 
+/// The exit status of a `footlight check` that could not check every scene (a scene does
+/// not load or render): a broken setup, apart from a regression (1).
+pub const EXIT_UNCHECKED: u8 = 4;
+
 impl Error {
+    /// The exit status for this error: [`EXIT_MACHINE`], [`EXIT_UNCHECKED`] or 1.
+    pub fn exit_status(&self) -> u8 {
+        match self {
+            _ if self.is_the_machines() => EXIT_MACHINE,
+            Error::Unchecked(_) => EXIT_UNCHECKED,
+            _ => 1,
+        }
+    }
+
     /// Whether the failure is the machine's, not the job's ([`EXIT_MACHINE`]).
     pub fn is_the_machines(&self) -> bool {
         use std::io::ErrorKind as K;
         match self {
             Error::NoAdapter(_) | Error::Gpu(_) => true,
-            Error::Io { source, .. } => matches!(
-                source.kind(),
+            Error::Io { error, .. } => matches!(
+                error.kind(),
                 K::StorageFull
                     | K::QuotaExceeded
                     | K::ReadOnlyFilesystem
@@ -162,7 +177,7 @@ impl Error {
     }
 
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
-        Error::Io { path: path.into(), source }
+        Error::Io { path: path.into(), error: source }
     }
 
     /// The position of the error in a source file, if it has one.

@@ -17,17 +17,15 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
             eprintln!("error: {err:#}");
-            // The machine's failure (no adapter, a full disk) apart from the job's, so that
-            // a scheduler can retry the one and not the other.
-            let machine = err
+            // The machine's failure (no adapter, a full disk) and a check that could not
+            // check apart from the job's, so that a scheduler or CI can tell them apart.
+            let status = err
                 .chain()
                 .filter_map(|e| e.downcast_ref::<footlight::Error>())
-                .any(footlight::Error::is_the_machines);
-            if machine {
-                ExitCode::from(footlight::error::EXIT_MACHINE)
-            } else {
-                ExitCode::FAILURE
-            }
+                .map(footlight::Error::exit_status)
+                .max()
+                .unwrap_or(1);
+            ExitCode::from(status)
         }
     }
 }

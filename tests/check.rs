@@ -234,3 +234,73 @@ fn the_html_report_opens_in_a_browser_and_shows_three_images_per_failing_frame()
         assert_eq!(dom.matches("<section class=\"frame\">").count(), 2);
     });
 }
+
+#[test]
+fn a_scene_that_does_not_load_is_reported_the_others_are_checked_and_the_exit_says_so() {
+    common::on_each_gpu("check broken scene", |_| {
+        let p = project();
+        bless(&p);
+        p.write("tests/scenes/broken.rhai", "cube(#{ sise: 1 });");
+        let o = check(&p, &["--update"]);
+        let err = stderr(&o);
+        // 4: the setup is broken, which is not a regression (1).
+        assert_eq!(o.status.code(), Some(4), "{err}");
+        assert!(
+            err.contains("ERROR broken: not checked: ") && err.contains("unknown option `sise`"),
+            "{err}"
+        );
+        assert!(err.contains("same  moving/frame_0001.png"), "the other scenes are checked: {err}");
+        assert!(!p.path("tests/golden/broken").exists(), "nothing of the broken scene is blessed");
+        assert!(
+            err.contains(
+                "check: 3 passed, 1 failed (0 differ, 0 without a golden, 1 scene(s) not checked)"
+            ),
+            "{err}"
+        );
+    });
+}
+
+#[test]
+fn missing_goldens_give_the_bless_command_with_the_folders_used_and_blessing_says_new() {
+    common::on_each_gpu("check missing", |_| {
+        let p = TestProject::new();
+        p.write("my-scenes/moving.rhai", SCENE);
+        let folders = ["--scenes", "my-scenes", "--golden", "my-goldens"];
+        let o = check(&p, &folders);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        let bless = "footlight check --scenes my-scenes --golden my-goldens --update";
+        assert!(err.contains(&format!("MISSING moving/frame_0000.png: no golden image at my-goldens/moving/frame_0000.png; bless the current output with `{bless}`")), "{err}");
+        assert!(err.contains("2 frame(s) have no golden yet"), "not 'differ': {err}");
+        // The command as printed blesses them, and says they are new.
+        let mut args: Vec<&str> = bless.split(' ').skip(2).collect();
+        args.extend(["--backend", common::test_backend().name()]);
+        let o = footlight(&[&["check"], &args[..]].concat(), p.root());
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        assert!(stderr(&o).contains("wrote moving/frame_0000.png (new)"), "{}", stderr(&o));
+    });
+}
+
+#[test]
+fn the_report_and_junit_go_into_new_folders_and_every_output_and_the_summary_is_written() {
+    common::on_each_gpu("check outputs", |_| {
+        let p = project();
+        let o = check(
+            &p,
+            &["--report", "report", "--junit", "report/deep/junit.xml", "--annotate", "github"],
+        );
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        assert!(!err.contains("No such file or directory"), "{err}");
+        assert!(p.path("report/index.html").is_file() && p.path("report/deep/junit.xml").is_file());
+        assert!(err.contains("check: 0 passed, 3 failed"), "{err}");
+        // One GitHub annotation a failing frame, on stdout, its properties escaped.
+        let out = String::from_utf8_lossy(&o.stdout).into_owned();
+        let lines: Vec<&str> = out.lines().filter(|l| l.starts_with("::error ")).collect();
+        assert_eq!(lines.len(), 3, "{out}");
+        assert!(
+            lines[0].starts_with("::error file=tests/scenes/moving.rhai,title=footlight check%3A moving/frame_0000.png::MISSING "),
+            "{out}"
+        );
+    });
+}

@@ -37,5 +37,8 @@ pub fn to_xml(results: &[FrameResult], golden: &Path) -> String {
 }
 
 pub fn write(path: &Path, results: &[FrameResult], golden: &Path) -> Result<()> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| crate::Error::io(dir, e))?;
+    }
     write_atomic(path, to_xml(results, golden).as_bytes())
 }

@@ -152,6 +152,10 @@ impl SceneHeader {
 }
 
 /// What to check and how.
+/// Where `footlight check` looks when not told.
+pub const DEFAULT_SCENES: &str = "tests/scenes";
+pub const DEFAULT_GOLDEN: &str = "tests/golden";
+
 #[derive(Clone, Debug)]
 pub struct CheckJob {
     pub scenes: PathBuf,
@@ -167,6 +171,21 @@ pub struct CheckJob {
     pub limits: ScriptLimits,
 }
 
+impl CheckJob {
+    /// The command that blesses this run's goldens: `footlight check --update`, with the
+    /// folders this run used when they are not the defaults.
+    pub fn bless_command(&self) -> String {
+        let mut command = String::from("footlight check");
+        if self.scenes != Path::new(DEFAULT_SCENES) {
+            command += &format!(" --scenes {}", self.scenes.display());
+        }
+        if self.golden != Path::new(DEFAULT_GOLDEN) {
+            command += &format!(" --golden {}", self.golden.display());
+        }
+        command + " --update"
+    }
+}
+
 /// The comparison of one frame with its golden.
 #[derive(Clone, Debug)]
 pub struct FrameResult {
@@ -179,12 +198,33 @@ pub struct FrameResult {
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Outcome {
-    Pass { beyond: usize, flip: Option<FlipFigures> },
-    Fail { beyond: usize, allowed: usize, worst: Worst, total: usize, flip: Option<FlipFigures> },
-    MissingGolden,
-    SizeMismatch { golden: (u32, u32), actual: (u32, u32) },
-    Updated,
+    Pass {
+        beyond: usize,
+        flip: Option<FlipFigures>,
+    },
+    Fail {
+        beyond: usize,
+        allowed: usize,
+        worst: Worst,
+        total: usize,
+        flip: Option<FlipFigures>,
+    },
+    /// No golden yet; `bless` is the command that writes it, with the folders of the run.
+    MissingGolden {
+        bless: String,
+    },
+    SizeMismatch {
+        golden: (u32, u32),
+        actual: (u32, u32),
+    },
+    /// `--update` wrote the golden: a `new` one, or one whose bytes changed.
+    Blessed {
+        new: bool,
+    },
     Unchanged,
+    /// The scene could not be checked (it does not load, or a frame does not render): the
+    /// error. Nothing of the scene is blessed.
+    NotChecked(String),
 }
 
 /// The pixel that differs most.
@@ -200,7 +240,10 @@ impl FrameResult {
     pub fn failed(&self) -> bool {
         matches!(
             self.outcome,
-            Outcome::Fail { .. } | Outcome::MissingGolden | Outcome::SizeMismatch { .. }
+            Outcome::Fail { .. }
+                | Outcome::MissingGolden { .. }
+                | Outcome::SizeMismatch { .. }
+                | Outcome::NotChecked(_)
         )
     }
 
@@ -220,17 +263,19 @@ impl FrameResult {
                 worst.golden,
                 flip_text(flip)
             ),
-            Outcome::MissingGolden => format!(
-                "FAIL  {name}: no golden image at {}; bless the current output with \
-                 `footlight check --update`",
+            Outcome::MissingGolden { bless } => format!(
+                "MISSING {name}: no golden image at {}; bless the current output with \
+                 `{bless}`",
                 golden.join(&self.scene).join(frame_file_name(self.frame)).display()
             ),
             Outcome::SizeMismatch { golden, actual } => format!(
                 "FAIL  {name}: the frame is {}x{} but its golden is {}x{}",
                 actual.0, actual.1, golden.0, golden.1
             ),
-            Outcome::Updated => format!("wrote {name} (it changed)"),
+            Outcome::Blessed { new: true } => format!("wrote {name} (new)"),
+            Outcome::Blessed { new: false } => format!("wrote {name} (it changed)"),
             Outcome::Unchanged => format!("same  {name}"),
+            Outcome::NotChecked(error) => format!("ERROR {}: not checked: {error}", self.scene),
         }
     }
 }
@@ -304,52 +349,23 @@ pub fn scene_files(dir: &Path) -> Result<Vec<PathBuf>> {
     Ok(scenes)
 }
 
-/// Runs the check; the results of every frame checked.
+/// Runs the check; the results of every frame checked. A scene that does not load or
+/// render is one `NotChecked` result, and the others are still checked; a failure of the
+/// machine (no adapter) ends the check.
 pub fn run(job: &CheckJob) -> Result<Vec<FrameResult>> {
     let mut results = Vec::new();
     let mut counter = 0u64;
     for script in scene_files(&job.scenes)? {
         let name = script.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-        let text = std::fs::read_to_string(&script).map_err(|e| Error::io(&script, e))?;
-        let header = SceneHeader::parse(&script, &text)?;
-        let thresholds = Thresholds {
-            tolerance: header.tolerance.unwrap_or(job.thresholds.tolerance),
-            allowed: header.allowed.unwrap_or(job.thresholds.allowed),
-            flip_mean: header.flip_mean.or(job.thresholds.flip_mean),
-            flip_p99: header.flip_p99.or(job.thresholds.flip_p99),
-        };
-        let scene = load_scene(&script, &job.limits)?.scene;
-        let frames = header.frames.clone().unwrap_or(FrameSet::All);
-        if scene.is_animated() {
-            frames
-                .within(scene.frame_count())
-                .map_err(|e| Error::User(format!("{}: {e}", script.display())))?;
-        }
-        // The shard's share of the check's frames, numbered over every scene in order.
-        let mine: Vec<u32> = frames
-            .indices(scene.frame_count())
-            .into_iter()
-            .filter(|_| {
-                let number = counter;
-                counter += 1;
-                job.shard.is_none_or(|s| s.takes(number))
-            })
-            .collect();
-        if mine.is_empty() {
-            continue;
-        }
-        let opened = FrameRenderer::open(job.backend, &scene, &job.shader)?;
-        for w in &opened.warnings {
-            eprintln!("warning: {w}");
-        }
-        let mut renderer = opened.renderer;
-        for index in mine {
-            let state = scene.frame(index)?;
-            let image = renderer.render(&scene, &state)?;
-            let actual = encode_png(&image, scene.settings.encoding)?;
-            let golden_path = job.golden.join(&name).join(frame_file_name(index));
-            let outcome = check_frame(&actual, &golden_path, &thresholds, job.update)?;
-            results.push(FrameResult { scene: name.clone(), frame: index, outcome, actual });
+        match check_scene(job, &script, &name, &mut counter) {
+            Ok(frames) => results.extend(frames),
+            Err(e) if e.is_the_machines() => return Err(e),
+            Err(e) => results.push(FrameResult {
+                scene: name,
+                frame: 0,
+                outcome: Outcome::NotChecked(e.to_string()),
+                actual: Vec::new(),
+            }),
         }
     }
     if results.is_empty() {
@@ -363,9 +379,71 @@ pub fn run(job: &CheckJob) -> Result<Vec<FrameResult>> {
     Ok(results)
 }
 
-fn check_frame(actual: &[u8], golden_path: &Path, t: &Thresholds, update: bool) -> Result<Outcome> {
+/// One scene's share of the check: every frame is rendered before any is compared or
+/// blessed, so a scene that fails part way blesses nothing. `counter` numbers the check's
+/// frames over every scene, for the shard.
+fn check_scene(
+    job: &CheckJob,
+    script: &Path,
+    name: &str,
+    counter: &mut u64,
+) -> Result<Vec<FrameResult>> {
+    let text = std::fs::read_to_string(script).map_err(|e| Error::io(script, e))?;
+    let header = SceneHeader::parse(script, &text)?;
+    let thresholds = Thresholds {
+        tolerance: header.tolerance.unwrap_or(job.thresholds.tolerance),
+        allowed: header.allowed.unwrap_or(job.thresholds.allowed),
+        flip_mean: header.flip_mean.or(job.thresholds.flip_mean),
+        flip_p99: header.flip_p99.or(job.thresholds.flip_p99),
+    };
+    let scene = load_scene(script, &job.limits)?.scene;
+    let frames = header.frames.clone().unwrap_or(FrameSet::All);
+    if scene.is_animated() {
+        frames
+            .within(scene.frame_count())
+            .map_err(|e| Error::User(format!("{}: {e}", script.display())))?;
+    }
+    // The shard's share of the check's frames, numbered over every scene in order.
+    let mine: Vec<u32> = frames
+        .indices(scene.frame_count())
+        .into_iter()
+        .filter(|_| {
+            let number = *counter;
+            *counter += 1;
+            job.shard.is_none_or(|s| s.takes(number))
+        })
+        .collect();
+    if mine.is_empty() {
+        return Ok(Vec::new());
+    }
+    let opened = FrameRenderer::open(job.backend, &scene, &job.shader)?;
+    for w in &opened.warnings {
+        eprintln!("warning: {w}");
+    }
+    let mut renderer = opened.renderer;
+    let mut rendered = Vec::with_capacity(mine.len());
+    for index in mine {
+        let state = scene.frame(index)?;
+        let image = renderer.render(&scene, &state)?;
+        rendered.push((index, encode_png(&image, scene.settings.encoding)?));
+    }
+    let mut results = Vec::with_capacity(rendered.len());
+    for (index, actual) in rendered {
+        let golden_path = job.golden.join(name).join(frame_file_name(index));
+        let outcome = check_frame(&actual, &golden_path, &thresholds, job)?;
+        results.push(FrameResult { scene: name.to_string(), frame: index, outcome, actual });
+    }
+    Ok(results)
+}
+
+fn check_frame(
+    actual: &[u8],
+    golden_path: &Path,
+    t: &Thresholds,
+    job: &CheckJob,
+) -> Result<Outcome> {
     let existing = std::fs::read(golden_path).ok();
-    if update {
+    if job.update {
         if existing.as_deref() == Some(actual) {
             return Ok(Outcome::Unchanged);
         }
@@ -373,10 +451,10 @@ fn check_frame(actual: &[u8], golden_path: &Path, t: &Thresholds, update: bool) 
             std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
         }
         write_atomic(golden_path, actual)?;
-        return Ok(Outcome::Updated);
+        return Ok(Outcome::Blessed { new: existing.is_none() });
     }
     let Some(golden) = existing else {
-        return Ok(Outcome::MissingGolden);
+        return Ok(Outcome::MissingGolden { bless: job.bless_command() });
     };
     let decode = |bytes: &[u8], what: &Path| {
         image::load_from_memory(bytes)

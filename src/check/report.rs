@@ -61,12 +61,16 @@ pub fn write(dir: &Path, results: &[FrameResult], golden_dir: &Path, gain: f64) 
         failures += 1;
         let stem = format!("{}_{}", r.scene, frame_file_name(r.frame).trim_end_matches(".png"));
         let actual_name = format!("{stem}.actual.png");
-        write_atomic(&dir.join(&actual_name), &r.actual)?;
+        let mut cells = String::new();
+        if !r.actual.is_empty() {
+            write_atomic(&dir.join(&actual_name), &r.actual)?;
+            let _ = write!(
+                cells,
+                "<figure><img src=\"{}\" alt=\"rendered\"><figcaption>rendered</figcaption></figure>",
+                escape(&actual_name)
+            );
+        }
         let golden_path = golden_dir.join(&r.scene).join(frame_file_name(r.frame));
-        let mut cells = format!(
-            "<figure><img src=\"{}\" alt=\"rendered\"><figcaption>rendered</figcaption></figure>",
-            escape(&actual_name)
-        );
         if let (Ok(golden), Ok(actual)) =
             (image::open(&golden_path), image::load_from_memory(&r.actual))
         {
