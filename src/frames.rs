@@ -72,7 +72,7 @@ impl FrameSet {
 /// whatever `--frames` says), and its place in the whole list for `check` (every scene's
 /// frames, one scene after another). The bytes of each frame are the same however the job
 /// is split.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 pub struct Shard {
     pub index: u32,
     pub count: u32,

@@ -157,7 +157,8 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
 
     let total_ms = started.elapsed().as_secs_f64() * 1e3;
     let settings = SettingsRecord::new(&scene.settings, scene.frame_count(), job.format);
-    let manifest = Manifest::new(&job.script, adapter, settings, records, total_ms);
+    let mut manifest = Manifest::new(&job.script, adapter, settings, records, total_ms);
+    manifest.shard = job.shard;
     manifest.write(&job.out)?;
     if !job.quiet {
         eprintln!(

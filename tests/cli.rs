@@ -272,6 +272,24 @@ fn frames_frame_and_shard_choose_what_is_rendered() {
         assert_eq!(names("b"), ["frame_0007.png"]);
         run(&["render", "s.rhai", "--shard", "1/3", "--out", "c", "--backend", b]);
         assert_eq!(names("c"), ["frame_0001.png", "frame_0004.png", "frame_0007.png"]);
+        // Shards writing into one folder keep each other's records: a manifest each.
+        run(&["render", "s.rhai", "--shard", "0/2", "--out", "farm", "--backend", b]);
+        run(&["render", "s.rhai", "--shard", "1/2", "--out", "farm", "--backend", b]);
+        assert_eq!(names("farm").len(), 10);
+        assert!(!project.path("farm/manifest.json").exists());
+        for (i, frames) in [(0, [0, 2, 4, 6, 8]), (1, [1, 3, 5, 7, 9])] {
+            let path = project.path(&format!("farm/manifest.shard-{i}-of-2.json"));
+            let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{e}"));
+            let manifest: serde_json::Value = serde_json::from_str(&text).unwrap();
+            let listed: Vec<u64> = manifest["frames"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|f| f["index"].as_u64().unwrap())
+                .collect();
+            assert_eq!(listed, frames, "{text}");
+            assert_eq!(manifest["shard"], serde_json::json!({ "index": i, "count": 2 }));
+        }
         // A render farm's frame list, inclusive, with a step, in any order.
         run(&["render", "s.rhai", "--frames", "8,1-5:2", "--out", "d", "--backend", b]);
         assert_eq!(

@@ -278,6 +278,9 @@ pub struct Manifest {
     pub settings: SettingsRecord,
     pub frames: Vec<FrameRecord>,
     pub total_ms: f64,
+    /// The shard that rendered these frames, if the render was one (`--shard I/N`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shard: Option<crate::frames::Shard>,
 }
 
 impl SettingsRecord {
@@ -314,13 +317,25 @@ impl Manifest {
             settings,
             frames,
             total_ms,
+            shard: None,
         }
     }
 
+    /// The manifest's file: `manifest.json`, or for a shard `manifest.shard-I-of-N.json`,
+    /// so that shards writing into one folder keep each other's records.
+    pub fn file_name(shard: Option<crate::frames::Shard>) -> String {
+        match shard {
+            None => "manifest.json".into(),
+            Some(s) => format!("manifest.shard-{}-of-{}.json", s.index, s.count),
+        }
+    }
+
+    /// Writes the manifest into `dir`, under [`Manifest::file_name`].
     pub fn write(&self, dir: &Path) -> Result<()> {
         let text = serde_json::to_string_pretty(self)
             .map_err(|e| Error::Internal(format!("serializing the manifest: {e}")))?;
-        write_atomic(&dir.join("manifest.json"), format!("{text}\n").as_bytes())
+        let path = dir.join(Self::file_name(self.shard));
+        write_atomic(&path, format!("{text}\n").as_bytes())
     }
 }
 
