@@ -189,20 +189,21 @@ pub fn frames(text: &str) -> Result<crate::frames::FrameSet, String> {
     if text.contains("..") {
         return frame_range(text).map(crate::frames::FrameSet::Range);
     }
-    let mut frames: Vec<(u32, &str)> = Vec::new();
-    for item in text.split(',').map(str::trim) {
-        for frame in frame_item(item)? {
-            frames.push((frame, item));
-        }
-        if frames.len() > MAX_FRAMES as usize {
+    let items: Vec<&str> = text.split(',').map(str::trim).collect();
+    // Each frame with the index of its item (8 bytes a frame: 80 MB at the frame cap).
+    let mut frames: Vec<(u32, u32)> = Vec::new();
+    for (k, item) in items.iter().enumerate() {
+        let listed = frame_item(item)?;
+        if frames.len() + listed.len() > MAX_FRAMES as usize {
             return Err(format!(
                 "`{text}` names more than the {MAX_FRAMES} frames a scene may have"
             ));
         }
+        frames.extend(listed.into_iter().map(|f| (f, k as u32)));
     }
-    frames.sort();
+    frames.sort_unstable();
     if let Some(pair) = frames.windows(2).find(|w| w[0].0 == w[1].0) {
-        let (frame, a, b) = (pair[0].0, pair[0].1, pair[1].1);
+        let (frame, a, b) = (pair[0].0, items[pair[0].1 as usize], items[pair[1].1 as usize]);
         return Err(format!(
             "frame {frame} is given twice, in `{a}` and in `{b}`; give each frame once"
         ));

@@ -117,7 +117,7 @@ pub fn key_warnings(scene: &Scene, sites: &KeySites) -> Vec<String> {
             say(at("rotation", lost.to), lost_turn_text(&lost));
         }
         for keys in tracks(&node.kind, &node.transform) {
-            let &(last, interpolation) = keys.keys.last().expect("tracks keeps keyed ones");
+            let Some(&(last, interpolation)) = keys.keys.last() else { continue };
             if keys.replaces_base {
                 say(at(keys.track, last), one_key_text(last));
             } else if given_to_the_last_key_alone(&keys.keys) {
