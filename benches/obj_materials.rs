@@ -73,26 +73,16 @@ fn write_grid(dir: &Path, side: usize, per_face: bool) -> PathBuf {
 /// Seconds and peak resident memory (MiB) of `footlight render SCRIPT --frame 0`.
 fn render_first_frame(script: &Path, backend: &str, out: &Path) -> (f64, f64) {
     let started = Instant::now();
-    // Reaped by the wait4 below, which also gives its peak memory.
-    #[allow(clippy::zombie_processes)]
-    let child = Command::new(env!("CARGO_BIN_EXE_footlight"))
-        .arg("render")
-        .arg(script)
-        .args(["--backend", backend, "-q", "--frame", "0", "--width", "320", "--height", "180"])
-        .arg("--out")
-        .arg(out)
-        .spawn()
-        .expect("footlight starts");
-    let (mut status, mut usage) = (0, unsafe { std::mem::zeroed::<libc::rusage>() });
-    // SAFETY: wait4 on our own child, with valid pointers to locals.
-    let pid = unsafe { libc::wait4(child.id() as i32, &mut status, 0, &mut usage) };
-    assert_eq!(pid, child.id() as i32, "waiting for the render");
-    assert!(
-        libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0,
-        "{} failed",
-        script.display()
+    let (exited, peak_kib) = common::peak::run_with_peak_kib(
+        Command::new(env!("CARGO_BIN_EXE_footlight"))
+            .arg("render")
+            .arg(script)
+            .args(["--backend", backend, "-q", "--frame", "0", "--width", "320", "--height", "180"])
+            .arg("--out")
+            .arg(out),
     );
-    (started.elapsed().as_secs_f64(), usage.ru_maxrss as f64 / 1024.0)
+    assert!(exited.is_ok(), "{} failed ({exited:?})", script.display());
+    (started.elapsed().as_secs_f64(), peak_kib as f64 / 1024.0)
 }
 
 fn main() {

@@ -233,10 +233,7 @@ fn frame_item(item: &str) -> Result<Vec<u32>, String> {
     };
     let Some((a, b)) = range.split_once('-') else {
         return match step {
-            Some(_) => Err(format!(
-                "`{item}`: a step needs a range, like 1-20:{} ({rule})",
-                step.unwrap_or("2")
-            )),
+            Some(step) => Err(format!("`{item}`: a step needs a range, like 1-20:{step} ({rule})")),
             None => Ok(vec![number(item, "the frame")?]),
         };
     };

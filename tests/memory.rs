@@ -16,32 +16,27 @@ use footlight::render::{BackendChoice, GpuContext};
 /// Peak resident memory of `footlight render SCRIPT ...`, in KiB.
 fn peak_rss_kib(script: &Path, backend: &str, frames: u32, out: &Path) -> i64 {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    // Reaped by the wait4 below, which also gives its peak memory.
-    #[allow(clippy::zombie_processes)]
-    let child = Command::new(env!("CARGO_BIN_EXE_footlight"))
-        .current_dir(root)
-        .arg("render")
-        .arg(script)
-        .args(["--backend", backend, "-q", "--no-skip=copy", "--frames"])
-        .arg(format!("0..{frames}"))
-        .arg("--out")
-        .arg(out)
-        .spawn()
-        .expect("footlight starts");
-    let (mut status, mut usage) = (0, unsafe { std::mem::zeroed::<libc::rusage>() });
-    // SAFETY: wait4 on our own child, with valid pointers to locals.
-    let pid = unsafe { libc::wait4(child.id() as i32, &mut status, 0, &mut usage) };
-    assert_eq!(pid, child.id() as i32, "waiting for the render");
-    assert!(
-        libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0,
-        "footlight render {} --backend {backend} --frames 0..{frames} failed ({status})",
-        script.display()
+    let (exited, peak_kib) = common::peak::run_with_peak_kib(
+        Command::new(env!("CARGO_BIN_EXE_footlight"))
+            .current_dir(root)
+            .arg("render")
+            .arg(script)
+            .args(["--backend", backend, "-q", "--no-skip=copy", "--frames"])
+            .arg(format!("0..{frames}"))
+            .arg("--out")
+            .arg(out),
     );
+    if let Err(status) = exited {
+        panic!(
+            "footlight render {} --backend {backend} --frames 0..{frames} failed ({status})",
+            script.display()
+        );
+    }
     let written = std::fs::read_dir(out)
         .unwrap()
         .filter(|e| e.as_ref().is_ok_and(|e| e.path().extension().is_some_and(|x| x == "png")));
     assert_eq!(written.count(), frames as usize, "every frame written");
-    usage.ru_maxrss
+    peak_kib
 }
 
 fn memory_stays_flat(test: &str, choice: BackendChoice, backend: &str) {

@@ -2,6 +2,11 @@
 
 pub mod timing;
 
+/// A child's peak memory, shared with the tests (only some benchmarks use it).
+#[allow(dead_code)]
+#[path = "../../tests/common/peak.rs"]
+pub mod peak;
+
 /// The CPU model and how many cores the process may use.
 pub fn machine() -> String {
     let cpu = std::fs::read_to_string("/proc/cpuinfo")

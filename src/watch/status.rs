@@ -120,7 +120,7 @@ pub struct LastGood {
 pub struct Status {
     pub state: State,
     /// The folder the watch was started in (absolute): every path here is relative to it.
-    pub folder: String,
+    folder: PathBuf,
     pub script: String,
     /// When this file was written (RFC 3339, UTC).
     pub updated: String,
@@ -131,9 +131,6 @@ pub struct Status {
     /// The files being watched.
     pub watching: Vec<String>,
     pub pid: u32,
-    /// The folder of [`Status::folder`], for making paths relative to it.
-    #[serde(skip)]
-    base: PathBuf,
 }
 
 impl Status {
@@ -141,8 +138,7 @@ impl Status {
     pub fn new(script: &Path, base: &Path) -> Self {
         Self {
             state: State::Rendering,
-            folder: base.display().to_string(),
-            base: base.to_path_buf(),
+            folder: base.to_path_buf(),
             script: shown_path(script, base),
             updated: now(),
             reload: 0,
@@ -155,12 +151,12 @@ impl Status {
 
     /// The folder paths are shown relative to.
     pub fn base(&self) -> &Path {
-        &self.base
+        &self.folder
     }
 
     /// Sets the watched files, shown relative to the folder.
     pub fn set_watching(&mut self, files: &[PathBuf]) {
-        let mut shown: Vec<String> = files.iter().map(|f| shown_path(f, &self.base)).collect();
+        let mut shown: Vec<String> = files.iter().map(|f| shown_path(f, &self.folder)).collect();
         shown.sort();
         self.watching = shown;
     }

@@ -1,6 +1,8 @@
 //! Shared fixtures for the integration tests: a temporary project folder, and the GPU.
 #![allow(dead_code)]
 
+pub mod peak;
+
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
