@@ -3,6 +3,7 @@
 
 pub mod frame;
 pub mod framing;
+pub mod gltf;
 pub mod keys;
 pub mod light;
 pub mod material;

@@ -102,34 +102,16 @@ impl Texture {
         Ok(texture)
     }
 
+    /// Decodes the bytes of a PNG or JPEG image that is not a file of its own (one inside a
+    /// glTF); `name` stands for its path.
+    pub fn from_bytes(name: PathBuf, bytes: &[u8]) -> Result<Texture, String> {
+        Texture::decode(&name, bytes)
+    }
+
     /// Decodes the bytes of the PNG or JPEG file `path`.
     fn decode(path: &Path, bytes: &[u8]) -> Result<Texture, String> {
-        let open = || {
-            image::ImageReader::new(std::io::Cursor::new(bytes))
-                .with_guessed_format()
-                .map_err(|e| format!("cannot read it: {e}"))
-        };
-        let reader = open()?;
-        match reader.format() {
-            Some(image::ImageFormat::Png | image::ImageFormat::Jpeg) => {}
-            Some(other) => {
-                return Err(format!(
-                    "it is a {other:?} image; footlight reads PNG and JPEG textures"
-                ))
-            }
-            None => return Err("it is not a PNG or JPEG image".into()),
-        }
-        // The size first, from the header, so an image too large is refused before any
-        // memory is given to its pixels.
-        let (width, height) =
-            reader.into_dimensions().map_err(|e| format!("it is not a valid image: {e}"))?;
-        check_size(width, height)?;
-        let mut reader = open()?;
-        let mut limits = image::Limits::default();
-        limits.max_image_width = Some(MAX_SIDE);
-        limits.max_image_height = Some(MAX_SIDE);
-        reader.limits(limits);
-        let image = reader.decode().map_err(|e| format!("it is not a valid image: {e}"))?;
+        let image = decode_limited(bytes)?;
+        let (width, height) = (image.width(), image.height());
         Ok(Texture::from_linear(path.to_path_buf(), width, height, linear_pixels(&image)))
     }
 
@@ -211,6 +193,33 @@ fn bilinear(level: &Level, st: DVec2, wrap: Wrap) -> DVec3 {
     let top = level.texel(xa, ya) * (1.0 - a) + level.texel(xb, ya) * a;
     let bottom = level.texel(xa, yb) * (1.0 - a) + level.texel(xb, yb) * a;
     top * (1.0 - b) + bottom * b
+}
+
+/// Decodes a PNG or JPEG image within footlight's size limits: the size is read from the
+/// header first, so an image too large is refused before any memory is given to its pixels.
+pub fn decode_limited(bytes: &[u8]) -> Result<image::DynamicImage, String> {
+    let open = || {
+        image::ImageReader::new(std::io::Cursor::new(bytes))
+            .with_guessed_format()
+            .map_err(|e| format!("cannot read it: {e}"))
+    };
+    let reader = open()?;
+    match reader.format() {
+        Some(image::ImageFormat::Png | image::ImageFormat::Jpeg) => {}
+        Some(other) => {
+            return Err(format!("it is a {other:?} image; footlight reads PNG and JPEG textures"))
+        }
+        None => return Err("it is not a PNG or JPEG image".into()),
+    }
+    let (width, height) =
+        reader.into_dimensions().map_err(|e| format!("it is not a valid image: {e}"))?;
+    check_size(width, height)?;
+    let mut reader = open()?;
+    let mut limits = image::Limits::default();
+    limits.max_image_width = Some(MAX_SIDE);
+    limits.max_image_height = Some(MAX_SIDE);
+    reader.limits(limits);
+    reader.decode().map_err(|e| format!("it is not a valid image: {e}"))
 }
 
 fn check_size(width: u32, height: u32) -> Result<(), String> {

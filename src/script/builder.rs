@@ -37,6 +37,8 @@ pub struct Builder {
     default_material: Option<MaterialId>,
     primitive_meshes: HashMap<String, MeshId>,
     pub obj_files: HashMap<PathBuf, Vec<(MeshId, Option<MaterialId>)>>,
+    /// The named nodes of the glTF files loaded, in file order, for `h.node(name)`.
+    pub gltf_names: Vec<(NodeId, String)>,
     pub warnings: Vec<String>,
     /// Where each key was added, for the warnings of [`Builder::warnings_at_end`].
     pub key_sites: KeySites,
@@ -64,6 +66,7 @@ impl Builder {
             default_material: None,
             primitive_meshes: HashMap::new(),
             obj_files: HashMap::new(),
+            gltf_names: Vec::new(),
             warnings: Vec::new(),
             key_sites: KeySites::default(),
             updating: None,

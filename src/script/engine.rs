@@ -6,7 +6,7 @@ use rhai::{Dynamic, Engine};
 
 use super::builder::Shared;
 use super::limits::ScriptLimits;
-use super::{animation_api, light_api, material_api, properties, scene_api, values};
+use super::{animation_api, gltf_api, light_api, material_api, properties, scene_api, values};
 
 /// Builds the sandboxed engine with every limit set and the scene API registered, bound to
 /// `builder`. Every engine that runs a script is made here, for the binary and the tests alike;
@@ -38,6 +38,7 @@ pub fn build_engine(limits: &ScriptLimits, builder: Shared) -> Engine {
 
     values::register(&mut engine);
     scene_api::register(&mut engine, &builder);
+    gltf_api::register(&mut engine, &builder);
     light_api::register(&mut engine, &builder);
     material_api::register(&mut engine, &builder);
     animation_api::register(&mut engine, &builder);

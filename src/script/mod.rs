@@ -8,6 +8,7 @@
 mod animation_api;
 mod builder;
 mod engine;
+mod gltf_api;
 mod light_api;
 mod limits;
 mod load;

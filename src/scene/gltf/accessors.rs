@@ -1,0 +1,336 @@
+//! glTF accessors checked before they are read, and primitives read into footlight meshes.
+//! The `gltf` crate's readers trust the file (an accessor past its view, a component type
+//! they do not expect, a count of zero can make them panic), so every accessor a primitive
+//! uses is checked here first: its type for the attribute, and every byte it reads, sparse
+//! parts included, inside its buffer view and the view inside its buffer.
+
+use gltf::accessor::{DataType, Dimensions};
+use gltf::mesh::Mode;
+
+use super::buffers::view_bytes;
+use super::GltfError;
+use crate::scene::Mesh;
+
+/// What an accessor is read as.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Use {
+    Position,
+    Normal,
+    TexCoord,
+    Color,
+    Index,
+}
+
+impl Use {
+    /// The glTF spec's allowed (type, component type, normalized) for the attribute.
+    fn allows(self, dims: Dimensions, data: DataType, normalized: bool) -> bool {
+        use DataType::{F32, U16, U32, U8};
+        match self {
+            Use::Position | Use::Normal => dims == Dimensions::Vec3 && data == F32,
+            Use::TexCoord => {
+                dims == Dimensions::Vec2
+                    && (data == F32 || (normalized && matches!(data, U8 | U16)))
+            }
+            Use::Color => {
+                matches!(dims, Dimensions::Vec3 | Dimensions::Vec4)
+                    && (data == F32 || (normalized && matches!(data, U8 | U16)))
+            }
+            Use::Index => {
+                dims == Dimensions::Scalar && !normalized && matches!(data, U8 | U16 | U32)
+            }
+        }
+    }
+
+    fn expected(self) -> &'static str {
+        match self {
+            Use::Position | Use::Normal => "VEC3 of FLOAT",
+            Use::TexCoord => "VEC2 of FLOAT, or of normalized UNSIGNED_BYTE or UNSIGNED_SHORT",
+            Use::Color => "VEC3 or VEC4 of FLOAT, or of normalized UNSIGNED_BYTE or UNSIGNED_SHORT",
+            Use::Index => "SCALAR of UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT",
+        }
+    }
+}
+
+/// Checks that `accessor` can be read as `what` without reading a byte outside its data.
+pub(super) fn check(
+    accessor: &gltf::Accessor,
+    what: Use,
+    buffers: &[Vec<u8>],
+) -> Result<(), GltfError> {
+    let place = format!("accessors[{}]", accessor.index());
+    let (dims, data) = (accessor.dimensions(), accessor.data_type());
+    if !what.allows(dims, data, accessor.normalized()) {
+        return Err(GltfError::at(
+            place,
+            format!(
+                "is {dims:?} of {data:?}{}; as {what:?} glTF allows {}",
+                if accessor.normalized() { " (normalized)" } else { "" },
+                what.expected()
+            ),
+        ));
+    }
+    if accessor.count() == 0 {
+        return Err(GltfError::at(place, "has a count of 0; glTF requires at least 1"));
+    }
+    let element = accessor.size();
+    match (accessor.view(), accessor.sparse()) {
+        (Some(view), _) => {
+            check_span(&place, &view, accessor.offset(), accessor.count(), element, buffers)?
+        }
+        (None, Some(_)) => {}
+        (None, None) => {
+            return Err(GltfError::at(place, "has no bufferView (all zeros); nothing to draw"));
+        }
+    }
+    if let Some(sparse) = accessor.sparse() {
+        if sparse.count() == 0 {
+            return Err(GltfError::at(place, "has a sparse count of 0; glTF requires at least 1"));
+        }
+        let indices = sparse.indices();
+        let size = indices.index_type().size();
+        let (view, offset) = (indices.view(), indices.offset());
+        check_span(
+            &format!("{place}.sparse.indices"),
+            &view,
+            offset,
+            sparse.count(),
+            size,
+            buffers,
+        )?;
+        let values = sparse.values();
+        let (view, offset) = (values.view(), values.offset());
+        check_span(
+            &format!("{place}.sparse.values"),
+            &view,
+            offset,
+            sparse.count(),
+            element,
+            buffers,
+        )?;
+    }
+    Ok(())
+}
+
+/// That `count` elements of `element` bytes, `offset` into `view` at its stride, lie inside
+/// the view, and the view inside its buffer.
+fn check_span(
+    place: &str,
+    view: &gltf::buffer::View,
+    offset: usize,
+    count: usize,
+    element: usize,
+    buffers: &[Vec<u8>],
+) -> Result<(), GltfError> {
+    let bytes = view_bytes(view, buffers)?;
+    let stride = view.stride().unwrap_or(element);
+    if stride < element {
+        return Err(GltfError::at(
+            format!("bufferViews[{}]", view.index()),
+            format!(
+                "has a byteStride of {stride}, less than the {element}-byte elements of {place}"
+            ),
+        ));
+    }
+    // In u128, a count near 2^64 cannot wrap.
+    let end = offset as u128 + stride as u128 * (count as u128 - 1) + element as u128;
+    if end > bytes.len() as u128 {
+        return Err(GltfError::at(
+            place,
+            format!(
+                "reads {} bytes past bufferView {} ({count} elements of {element} bytes, stride \
+                 {stride}, from byte {offset} of its {})",
+                end - bytes.len() as u128,
+                view.index(),
+                bytes.len()
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The vertex data of one primitive, as read.
+struct Attributes {
+    positions: Vec<[f32; 3]>,
+    normals: Vec<[f32; 3]>,
+    uvs: Vec<[f32; 2]>,
+    colors: Vec<[f32; 3]>,
+}
+
+/// Reads primitive `prim` (at `place`) into a triangle mesh, its uvs from `TEXCOORD_<uv_set>`
+/// and flipped to footlight's convention (v up). `None` for a mode that is not triangles.
+pub(super) fn read_primitive(
+    prim: &gltf::Primitive,
+    place: &str,
+    uv_set: u32,
+    buffers: &[Vec<u8>],
+) -> Result<Option<Mesh>, GltfError> {
+    if matches!(prim.mode(), Mode::Points | Mode::Lines | Mode::LineLoop | Mode::LineStrip) {
+        return Ok(None);
+    }
+    let attributes = read_attributes(prim, place, uv_set, buffers)?;
+    let count = attributes.positions.len();
+    let vertices: Vec<u32> = match prim.indices() {
+        Some(accessor) => {
+            check(&accessor, Use::Index, buffers)?;
+            let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
+            let indices: Vec<u32> = reader
+                .read_indices()
+                .ok_or_else(|| GltfError::at(place, "its indices cannot be read"))?
+                .into_u32()
+                .collect();
+            if let Some((k, &i)) = indices.iter().enumerate().find(|(_, &i)| i as usize >= count) {
+                return Err(GltfError::at(
+                    format!("accessors[{}]", accessor.index()),
+                    format!("index {k} is {i}, past the {count} vertices of {place}"),
+                ));
+            }
+            indices
+        }
+        None => (0..count as u32).collect(),
+    };
+    let indices = triangles(prim.mode(), &vertices);
+    if indices.is_empty() {
+        return Ok(Some(Mesh::default()));
+    }
+    Ok(Some(mesh_of(attributes, indices)))
+}
+
+/// The vertex attributes of `prim`, each checked before it is read, with equal counts.
+fn read_attributes(
+    prim: &gltf::Primitive,
+    place: &str,
+    uv_set: u32,
+    buffers: &[Vec<u8>],
+) -> Result<Attributes, GltfError> {
+    use gltf::Semantic;
+    let accessor = |semantic: Semantic, what: Use| -> Result<bool, GltfError> {
+        match prim.get(&semantic) {
+            Some(a) => check(&a, what, buffers).map(|()| true),
+            None => Ok(false),
+        }
+    };
+    if !accessor(Semantic::Positions, Use::Position)? {
+        return Err(GltfError::at(place, "has no POSITION attribute"));
+    }
+    let has_normals = accessor(Semantic::Normals, Use::Normal)?;
+    let has_uvs = accessor(Semantic::TexCoords(uv_set), Use::TexCoord)?;
+    let has_colors = accessor(Semantic::Colors(0), Use::Color)?;
+    let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
+    let missing = || GltfError::at(place, "an attribute cannot be read");
+    let positions: Vec<[f32; 3]> = reader.read_positions().ok_or_else(missing)?.collect();
+    if let Some(k) = positions.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+        return Err(GltfError::at(place, format!("POSITION {k} is not a finite number")));
+    }
+    let normals: Vec<[f32; 3]> = match has_normals {
+        true => reader.read_normals().ok_or_else(missing)?.map(unit_or_zero).collect(),
+        false => Vec::new(),
+    };
+    let uvs: Vec<[f32; 2]> = match has_uvs {
+        true => reader
+            .read_tex_coords(uv_set)
+            .ok_or_else(missing)?
+            .into_f32()
+            .map(|[u, v]| finite_or_zero([u, 1.0 - v]))
+            .collect(),
+        false => Vec::new(),
+    };
+    let colors: Vec<[f32; 3]> = match has_colors {
+        true => {
+            reader.read_colors(0).ok_or_else(missing)?.into_rgb_f32().map(finite_or_zero).collect()
+        }
+        false => Vec::new(),
+    };
+    for (name, n) in [("NORMAL", normals.len()), ("TEXCOORD", uvs.len()), ("COLOR_0", colors.len())]
+    {
+        if n != 0 && n != positions.len() {
+            return Err(GltfError::at(
+                place,
+                format!(
+                    "{name} has {n} values for {} positions; glTF needs one per vertex",
+                    positions.len()
+                ),
+            ));
+        }
+    }
+    Ok(Attributes { positions, normals, uvs, colors })
+}
+
+fn unit_or_zero(n: [f32; 3]) -> [f32; 3] {
+    let v = glam::Vec3::from_array(n);
+    if v.is_finite() {
+        v.normalize_or_zero().to_array()
+    } else {
+        [0.0; 3]
+    }
+}
+
+fn finite_or_zero<const N: usize>(v: [f32; N]) -> [f32; N] {
+    v.map(|c| if c.is_finite() { c } else { 0.0 })
+}
+
+/// The triangle list of `mode` over `vertices` (the spec's vertex order for strips and
+/// fans, which keeps every triangle's winding). A list with a count that is not a multiple
+/// of 3 drops its last one or two vertices.
+fn triangles(mode: Mode, vertices: &[u32]) -> Vec<u32> {
+    let n = vertices.len();
+    match mode {
+        Mode::TriangleStrip if n >= 3 => (0..n - 2)
+            .flat_map(|i| {
+                let odd = i % 2;
+                [vertices[i], vertices[i + 1 + odd], vertices[i + 2 - odd]]
+            })
+            .collect(),
+        Mode::TriangleFan if n >= 3 => {
+            (1..n - 1).flat_map(|i| [vertices[i], vertices[i + 1], vertices[0]]).collect()
+        }
+        Mode::Triangles => vertices[..n - n % 3].to_vec(),
+        _ => Vec::new(),
+    }
+}
+
+/// The mesh of the triangles `indices` over `a`. Without normals each triangle gets its
+/// face normal (the spec's flat shading), its vertices split from its neighbours'.
+fn mesh_of(a: Attributes, indices: Vec<u32>) -> Mesh {
+    if !a.normals.is_empty() {
+        return Mesh {
+            positions: a.positions,
+            normals: a.normals,
+            uvs: a.uvs,
+            colors: a.colors,
+            indices,
+            ..Default::default()
+        };
+    }
+    let mut mesh = Mesh::default();
+    for triangle in indices.chunks_exact(3) {
+        let p: Vec<glam::Vec3> =
+            triangle.iter().map(|&i| glam::Vec3::from_array(a.positions[i as usize])).collect();
+        let normal = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero().to_array();
+        for &i in triangle {
+            mesh.indices.push(mesh.positions.len() as u32);
+            mesh.positions.push(a.positions[i as usize]);
+            mesh.normals.push(normal);
+            if let Some(uv) = a.uvs.get(i as usize) {
+                mesh.uvs.push(*uv);
+            }
+            if let Some(color) = a.colors.get(i as usize) {
+                mesh.colors.push(*color);
+            }
+        }
+    }
+    mesh
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn strips_and_fans_become_triangles_in_the_specs_order() {
+        let v = [0, 1, 2, 3, 4];
+        assert_eq!(triangles(Mode::TriangleStrip, &v), [0, 1, 2, 1, 3, 2, 2, 3, 4]);
+        assert_eq!(triangles(Mode::TriangleFan, &v), [1, 2, 0, 2, 3, 0, 3, 4, 0]);
+        assert_eq!(triangles(Mode::Triangles, &v), [0, 1, 2]);
+        assert!(triangles(Mode::TriangleStrip, &v[..2]).is_empty());
+    }
+}

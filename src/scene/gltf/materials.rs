@@ -1,0 +1,203 @@
+//! glTF's `pbrMetallicRoughness` materials as footlight Phong materials, by the rule of
+//! docs/scripting.md, "glTF materials":
+//!
+//! - `Kd = base * (1 - metallic)`, `Ka = Kd` (the scene's `ambient` lights it as an
+//!   environment would); the base colour texture is `diffuse_map`;
+//! - `F0 = 0.04 * (1 - metallic) + base * metallic`; with `alpha = roughness^2`, the
+//!   Blinn-Phong exponent that matches that roughness is `2 / alpha^2 - 2`, and the Phong
+//!   exponent (R.V spans twice the angle of N.H) a quarter of it, at most 1000;
+//!   `Ks = F0 * (n + 2) / 2`, the normalized Phong lobe's peak in footlight's light units;
+//! - `Ke = emissiveFactor * emissive_strength`.
+//!
+//! Textures footlight has no slot for are folded in as their mean (metallic-roughness,
+//! emission), and said so.
+
+use std::collections::BTreeSet;
+use std::sync::Arc;
+
+use glam::{DVec2, DVec3};
+
+use super::buffers::{image_data, ImageData};
+use super::{GltfError, Loader};
+use crate::scene::material::{Material, TextureId};
+use crate::scene::{Texture, Wrap};
+
+/// The largest Phong exponent a glTF material becomes (a mirror's roughness 0 would be
+/// infinite).
+const MAX_EXPONENT: f64 = 1000.0;
+
+/// The texture coordinate set a material's maps read (its base colour texture's).
+pub(super) fn uv_set(material: &gltf::Material) -> u32 {
+    material.pbr_metallic_roughness().base_color_texture().map_or(0, |info| {
+        info.texture_transform().and_then(|t| t.tex_coord()).unwrap_or(info.tex_coord())
+    })
+}
+
+/// The Phong exponent and specular colour of a metallic-roughness surface.
+pub fn phong_specular(base: DVec3, metallic: f64, roughness: f64) -> (f64, DVec3) {
+    let alpha = (roughness * roughness).max(1e-3);
+    let exponent = ((2.0 / (alpha * alpha) - 2.0) / 4.0).clamp(0.0, MAX_EXPONENT);
+    let f0 = DVec3::splat(0.04 * (1.0 - metallic)) + base * metallic;
+    (exponent, f0 * (exponent + 2.0) / 2.0)
+}
+
+/// The footlight material of glTF material `source` (`None`: the spec's default material),
+/// and its diffuse colour, which a primitive's vertex colours are multiplied by.
+pub(super) fn material(
+    loader: &mut Loader,
+    source: Option<&gltf::Material>,
+) -> Result<(Material, DVec3), GltfError> {
+    let Some(m) = source else {
+        // footlight's own default material, not the spec's rough white metal, which has no
+        // diffuse colour and is black without an environment to reflect.
+        return Ok((Material::default(), DVec3::ONE));
+    };
+    let place = format!("materials[{}]", m.index().unwrap_or(0));
+    let pbr = m.pbr_metallic_roughness();
+    let [r, g, b, _] = pbr.base_color_factor().map(f64::from);
+    let base = finite_colour(DVec3::new(r, g, b));
+    let (mut metallic, mut roughness) =
+        (pbr.metallic_factor() as f64, pbr.roughness_factor() as f64);
+    if let Some(info) = pbr.metallic_roughness_texture() {
+        let mean = raw_mean(loader, &info.texture().source(), &place)?;
+        (metallic, roughness) = (metallic * mean.z, roughness * mean.y);
+        loader.unsupported.insert("metallic-roughness textures (their mean is used)".into());
+    }
+    let (metallic, roughness) = (clamp01(metallic), clamp01(roughness));
+    let diffuse = base * (1.0 - metallic);
+    let (shininess, specular) = phong_specular(base, metallic, roughness);
+    let mut out = Material { ambient: diffuse, diffuse, specular, shininess, ..Default::default() };
+    out.emissive = emission(loader, m)?;
+    if let Some(info) = pbr.base_color_texture() {
+        out.diffuse_map = Some(texture(loader, &info.texture().source())?);
+        out.wrap = wrap(&info.texture().sampler(), &mut loader.unsupported);
+        if let Some(t) = info.texture_transform() {
+            (out.uv_scale, out.uv_offset) = uv_transform(&t, &mut loader.unsupported);
+        }
+    }
+    note_unsupported(m, &mut loader.unsupported);
+    Ok((out, diffuse))
+}
+
+/// `emissiveFactor` times `KHR_materials_emissive_strength`, times the mean of the
+/// emissive texture when there is one.
+fn emission(loader: &mut Loader, m: &gltf::Material) -> Result<DVec3, GltfError> {
+    let [r, g, b] = m.emissive_factor().map(f64::from);
+    let strength = m.emissive_strength().map_or(1.0, f64::from);
+    let mut emissive = finite_colour(DVec3::new(r, g, b) * strength);
+    if let Some(info) = m.emissive_texture() {
+        let id = texture(loader, &info.texture().source())?;
+        let texture = &loader.textures[id];
+        let last = texture.levels.last().expect("a texture has at least one level");
+        emissive *= last.texel(0, 0);
+        loader.unsupported.insert("emissive textures (their mean colour is used)".into());
+    }
+    Ok(emissive)
+}
+
+fn note_unsupported(m: &gltf::Material, notes: &mut BTreeSet<String>) {
+    if m.normal_texture().is_some() {
+        notes.insert("normal maps".into());
+    }
+    if m.occlusion_texture().is_some() {
+        notes.insert("occlusion maps".into());
+    }
+    match m.alpha_mode() {
+        gltf::material::AlphaMode::Blend => notes.insert("alphaMode BLEND (drawn opaque)".into()),
+        gltf::material::AlphaMode::Mask => notes.insert("alphaMode MASK (drawn opaque)".into()),
+        gltf::material::AlphaMode::Opaque => false,
+    };
+}
+
+fn clamp01(x: f64) -> f64 {
+    if x.is_finite() {
+        x.clamp(0.0, 1.0)
+    } else {
+        0.0
+    }
+}
+
+fn finite_colour(c: DVec3) -> DVec3 {
+    if c.is_finite() {
+        c.clamp(DVec3::ZERO, DVec3::splat(1e6))
+    } else {
+        DVec3::ZERO
+    }
+}
+
+/// footlight's wrap for a sampler: REPEAT or CLAMP_TO_EDGE on both axes; any other
+/// combination repeats, and is noted.
+fn wrap(sampler: &gltf::texture::Sampler, notes: &mut BTreeSet<String>) -> Wrap {
+    use gltf::texture::WrappingMode::{ClampToEdge, Repeat};
+    match (sampler.wrap_s(), sampler.wrap_t()) {
+        (Repeat, Repeat) => Wrap::Repeat,
+        (ClampToEdge, ClampToEdge) => Wrap::Clamp,
+        _ => {
+            notes.insert("mirrored or per-axis texture wraps (drawn as REPEAT)".into());
+            Wrap::Repeat
+        }
+    }
+}
+
+/// `KHR_texture_transform`'s scale and offset in footlight's uv (v up): glTF's
+/// `uv' = offset + scale * uv` with `v_footlight = 1 - v_gltf` is
+/// `uv_scale = scale`, `uv_offset = (offset.x, 1 - offset.y - scale.y)`.
+fn uv_transform(
+    t: &gltf::texture::TextureTransform,
+    notes: &mut BTreeSet<String>,
+) -> (DVec2, DVec2) {
+    if t.rotation() != 0.0 {
+        notes.insert("KHR_texture_transform rotation".into());
+    }
+    let scale = DVec2::from_array(t.scale().map(f64::from));
+    let offset = DVec2::from_array(t.offset().map(f64::from));
+    if !scale.is_finite() || !offset.is_finite() {
+        return (DVec2::ONE, DVec2::ZERO);
+    }
+    (scale, DVec2::new(offset.x, 1.0 - offset.y - scale.y))
+}
+
+/// The texture of image `image`, decoded once per file.
+pub(super) fn texture(loader: &mut Loader, image: &gltf::Image) -> Result<TextureId, GltfError> {
+    if let Some(&id) = loader.texture_of_image.get(&image.index()) {
+        return Ok(id);
+    }
+    let at = |m: String| GltfError::at(format!("images[{}]", image.index()), m);
+    let texture: Arc<Texture> =
+        match image_data(image, &loader.buffers, &loader.folder, loader.resolve)? {
+            ImageData::File(path) => {
+                let t = Texture::load(&path).map_err(|e| at(format!("{}: {e}", path.display())))?;
+                loader.files.push(path);
+                t
+            }
+            ImageData::Bytes(bytes) => {
+                let name = format!("{}#images[{}]", loader.file.display(), image.index());
+                Arc::new(Texture::from_bytes(name.into(), &bytes).map_err(at)?)
+            }
+        };
+    loader.textures.push(texture);
+    let id = loader.textures.len() - 1;
+    loader.texture_of_image.insert(image.index(), id);
+    Ok(id)
+}
+
+/// The mean of an image's channels as stored (not sRGB-decoded: a metallic-roughness
+/// texture holds linear values), each in [0, 1].
+fn raw_mean(loader: &mut Loader, image: &gltf::Image, place: &str) -> Result<DVec3, GltfError> {
+    let at = |m: String| GltfError::at(format!("{place}: images[{}]", image.index()), m);
+    let bytes = match image_data(image, &loader.buffers, &loader.folder, loader.resolve)? {
+        ImageData::File(path) => {
+            let bytes = super::buffers::read_file(&path, "the image")?;
+            loader.files.push(path);
+            bytes
+        }
+        ImageData::Bytes(bytes) => bytes,
+    };
+    let decoded = crate::scene::texture::decode_limited(&bytes).map_err(at)?;
+    let rgb = decoded.to_rgb32f();
+    let n = (rgb.width() as f64 * rgb.height() as f64).max(1.0);
+    let sum = rgb
+        .pixels()
+        .fold(DVec3::ZERO, |s, p| s + DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64));
+    Ok(sum / n)
+}

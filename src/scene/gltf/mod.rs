@@ -1,0 +1,269 @@
+//! glTF 2.0 files (`.gltf` with its `.bin` files and images, or `.glb`), read through the
+//! `gltf` crate into footlight's own scene data: triangle meshes, Phong materials, lights,
+//! cameras and the node tree of one of the file's scenes. What is read and how it maps onto
+//! footlight is documented in docs/scripting.md, "glTF"; the rest of footlight never sees
+//! a glTF type.
+
+mod accessors;
+mod buffers;
+mod materials;
+mod nodes;
+
+use std::collections::{BTreeSet, HashMap};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+pub use materials::phong_specular;
+pub use nodes::{GltfCamera, GltfNode};
+
+use super::material::Material;
+use super::{Mesh, Texture};
+
+/// Checks a file a glTF refers to (a `.bin`, an image) and gives its canonical path: the
+/// caller's rules (it must exist, inside the project folder).
+pub type Resolve = dyn Fn(&Path) -> Result<PathBuf, String>;
+
+/// Why a glTF file cannot be loaded: where in the file (`accessors[3]`, empty for the
+/// whole file) and what is wrong there.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GltfError {
+    pub place: String,
+    pub message: String,
+}
+
+impl GltfError {
+    fn file(message: impl Into<String>) -> Self {
+        Self { place: String::new(), message: message.into() }
+    }
+
+    fn at(place: impl Into<String>, message: impl Into<String>) -> Self {
+        Self { place: place.into(), message: message.into() }
+    }
+
+    /// The same error, said of `place` when it has no place of its own.
+    fn within(self, place: &str) -> Self {
+        match self.place.is_empty() {
+            true => Self { place: place.into(), ..self },
+            false => self,
+        }
+    }
+}
+
+impl std::fmt::Display for GltfError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.place.as_str() {
+            "" => write!(f, "{}", self.message),
+            place => write!(f, "{place}: {}", self.message),
+        }
+    }
+}
+
+/// Which of the file's scenes to load.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum SceneChoice {
+    /// The file's `scene`, else its first, else every node that is no node's child.
+    #[default]
+    Default,
+    Index(usize),
+    Name(String),
+}
+
+/// A triangle mesh of the file (one glTF primitive) and its material.
+#[derive(Clone, Debug)]
+pub struct GltfPrimitive {
+    pub mesh: Arc<Mesh>,
+    /// An index into [`GltfLoad::materials`].
+    pub material: usize,
+}
+
+/// What a glTF file holds for footlight.
+#[derive(Clone, Debug, Default)]
+pub struct GltfLoad {
+    /// The chosen scene's nodes, each after its parent.
+    pub nodes: Vec<GltfNode>,
+    pub primitives: Vec<GltfPrimitive>,
+    /// Their texture ids index [`GltfLoad::textures`].
+    pub materials: Vec<Material>,
+    pub textures: Vec<Arc<Texture>>,
+    /// Every file read besides the glTF itself (`.bin` files, images).
+    pub files: Vec<PathBuf>,
+    /// What did not stop loading but is drawn otherwise than the file means.
+    pub warnings: Vec<String>,
+}
+
+/// The state of one load.
+struct Loader<'a> {
+    file: PathBuf,
+    folder: PathBuf,
+    resolve: &'a Resolve,
+    buffers: Vec<Vec<u8>>,
+    textures: Vec<Arc<Texture>>,
+    texture_of_image: HashMap<usize, usize>,
+    materials: Vec<Material>,
+    /// By (glTF material, whether the primitive has vertex colours).
+    material_of: HashMap<(Option<usize>, bool), (usize, glam::DVec3)>,
+    primitives: Vec<GltfPrimitive>,
+    /// Each glTF mesh's primitives, read once however many nodes use it.
+    primitives_of_mesh: HashMap<usize, Vec<usize>>,
+    files: Vec<PathBuf>,
+    warnings: Vec<String>,
+    /// Features the file uses that footlight draws otherwise; said once each.
+    unsupported: BTreeSet<String>,
+}
+
+/// The extensions footlight reads.
+const SUPPORTED_EXTENSIONS: &[&str] =
+    &["KHR_lights_punctual", "KHR_texture_transform", "KHR_materials_emissive_strength"];
+
+/// Loads scene `scene` of the glTF or `.glb` file `path`. Files it names are checked with
+/// `resolve`. The error is located in the file (`accessors[3]: ...`).
+pub fn load_gltf(
+    path: &Path,
+    scene: &SceneChoice,
+    resolve: &Resolve,
+) -> Result<GltfLoad, GltfError> {
+    let bytes = buffers::read_file(path, "the file")?;
+    let mut doc = buffers::parse(&bytes)?;
+    drop(bytes);
+    let mut warnings = extension_warnings(&doc.gltf)?;
+    let folder = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+    let mut files = Vec::new();
+    let buffers = buffers::load_buffers(&mut doc, &folder, resolve, &mut files)?;
+    warnings.extend(feature_warnings(&doc.gltf));
+    let mut loader = Loader {
+        file: path.to_path_buf(),
+        folder,
+        resolve,
+        buffers,
+        textures: Vec::new(),
+        texture_of_image: HashMap::new(),
+        materials: Vec::new(),
+        material_of: HashMap::new(),
+        primitives: Vec::new(),
+        primitives_of_mesh: HashMap::new(),
+        files,
+        warnings,
+        unsupported: BTreeSet::new(),
+    };
+    let roots = nodes::scene_roots(&doc.gltf, scene)?;
+    let nodes = nodes::read_tree(&mut loader, &doc.gltf, &roots)?;
+    if !loader.unsupported.is_empty() {
+        let list: Vec<&str> = loader.unsupported.iter().map(String::as_str).collect();
+        loader.warnings.push(format!("drawn without what footlight lacks: {}", list.join(", ")));
+    }
+    Ok(GltfLoad {
+        nodes,
+        primitives: loader.primitives,
+        materials: loader.materials,
+        textures: loader.textures,
+        files: loader.files,
+        warnings: loader.warnings,
+    })
+}
+
+/// An error for an extension the file requires and footlight does not read; a warning for
+/// one it only uses.
+fn extension_warnings(doc: &gltf::Document) -> Result<Vec<String>, GltfError> {
+    let unknown = |name: &&str| !SUPPORTED_EXTENSIONS.contains(name);
+    let required: Vec<&str> = doc.extensions_required().filter(unknown).collect();
+    if !required.is_empty() {
+        return Err(GltfError::at(
+            "extensionsRequired",
+            format!(
+                "the file requires {}, which footlight does not read (it reads {})",
+                required.join(", "),
+                SUPPORTED_EXTENSIONS.join(", ")
+            ),
+        ));
+    }
+    let used: Vec<&str> = doc.extensions_used().filter(unknown).collect();
+    Ok(match used.is_empty() {
+        true => Vec::new(),
+        false => {
+            vec![format!("extensions footlight does not read are left out: {}", used.join(", "))]
+        }
+    })
+}
+
+/// Warnings for what the file has that footlight does not play yet.
+fn feature_warnings(doc: &gltf::Document) -> Vec<String> {
+    let mut warnings = Vec::new();
+    let animations = doc.animations().count();
+    if animations > 0 {
+        warnings.push(format!(
+            "its {animations} animation(s) are not played; the nodes stand as at rest"
+        ));
+    }
+    if doc.skins().count() > 0 {
+        warnings
+            .push("its skins are not applied; skinned meshes are drawn in their bind pose".into());
+    }
+    if doc.meshes().any(|m| m.primitives().any(|p| p.morph_targets().next().is_some())) {
+        warnings
+            .push("its morph targets are not applied; meshes are drawn in their base shape".into());
+    }
+    warnings
+}
+
+impl Loader<'_> {
+    /// The primitives of glTF mesh `mesh`, read on its first use.
+    fn mesh_primitives(&mut self, mesh: &gltf::Mesh) -> Result<Vec<usize>, GltfError> {
+        if let Some(ids) = self.primitives_of_mesh.get(&mesh.index()) {
+            return Ok(ids.clone());
+        }
+        let mut ids = Vec::new();
+        for prim in mesh.primitives() {
+            let place = format!("meshes[{}].primitives[{}]", mesh.index(), prim.index());
+            let name =
+                mesh.name().map_or_else(|| format!("meshes[{}]", mesh.index()), str::to_owned);
+            let gltf_material = prim.material();
+            let source = gltf_material.index().map(|_| gltf_material.clone());
+            let uv_set = source.as_ref().map_or(0, materials::uv_set);
+            let Some(mut read) = accessors::read_primitive(&prim, &place, uv_set, &self.buffers)?
+            else {
+                self.warnings.push(format!(
+                    "{place} (mesh `{name}`) is {:?}; footlight draws triangles only, so it is left out",
+                    prim.mode()
+                ));
+                continue;
+            };
+            if read.indices.is_empty() {
+                self.warnings
+                    .push(format!("{place} (mesh `{name}`) has no triangles; it is left out"));
+                continue;
+            }
+            read.name = name;
+            let has_colors = !read.colors.is_empty();
+            let (material, diffuse) = self.material(source.as_ref(), has_colors)?;
+            if has_colors {
+                let d = diffuse.as_vec3();
+                for c in &mut read.colors {
+                    *c = (glam::Vec3::from_array(*c) * d).to_array();
+                }
+            }
+            self.primitives.push(GltfPrimitive { mesh: Arc::new(read), material });
+            ids.push(self.primitives.len() - 1);
+        }
+        self.primitives_of_mesh.insert(mesh.index(), ids.clone());
+        Ok(ids)
+    }
+
+    /// The footlight material for glTF material `source` on a primitive with or without
+    /// vertex colours, and the diffuse colour the colours are to be multiplied by.
+    fn material(
+        &mut self,
+        source: Option<&gltf::Material>,
+        vertex_colors: bool,
+    ) -> Result<(usize, glam::DVec3), GltfError> {
+        let key = (source.and_then(|m| m.index()), vertex_colors);
+        if let Some(&found) = self.material_of.get(&key) {
+            return Ok(found);
+        }
+        let (mut material, diffuse) = materials::material(self, source)?;
+        material.vertex_colors = vertex_colors;
+        self.materials.push(material);
+        let found = (self.materials.len() - 1, diffuse);
+        self.material_of.insert(key, found);
+        Ok(found)
+    }
+}
