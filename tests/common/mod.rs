@@ -306,3 +306,27 @@ pub fn largest_difference(a: &ImageF32, b: &ImageF32) -> f32 {
         .flat_map(|(p, q)| (0..3).map(move |c| (p[c] - q[c]).abs()))
         .fold(0.0f32, f32::max)
 }
+
+/// The Khronos glTF sample models (../shared/assets/gltf from the repository). `None`,
+/// with a loud note, when that folder is absent (a user's clone has none).
+pub fn gltf_samples(test: &str) -> Option<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/assets/gltf");
+    if dir.is_dir() {
+        return Some(dir);
+    }
+    not_run(test, "../shared/assets/gltf (the Khronos glTF sample models) is absent")
+}
+
+/// Copies folder `from` (recursively) to `to`.
+pub fn copy_folder(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let entry = entry.unwrap();
+        let target = to.join(entry.file_name());
+        if entry.file_type().unwrap().is_dir() {
+            copy_folder(&entry.path(), &target);
+        } else {
+            std::fs::copy(entry.path(), target).unwrap();
+        }
+    }
+}

@@ -39,24 +39,55 @@ pub(super) fn parse(bytes: &[u8]) -> Result<Document, GltfError> {
     if bytes.starts_with(b"glTF") {
         check_glb_header(bytes)?;
     }
-    let parsed = gltf::Gltf::from_slice(bytes).map_err(|e| match e {
+    let parsed = gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| match e {
         gltf::Error::Deserialize(e) => GltfError::file(format!(
             "it is not glTF 2.0 JSON (line {}, column {}: {e})",
             e.line(),
             e.column()
         )),
-        gltf::Error::Validation(errors) => {
-            let (path, error) = &errors[0];
-            let more = match errors.len() {
-                1 => String::new(),
-                n => format!(" (and {} more problems)", n - 1),
-            };
-            GltfError::at(path.to_string(), format!("{error}{more}"))
-        }
         gltf::Error::Binary(e) => GltfError::file(format!("the .glb is malformed: {e}")),
         other => GltfError::file(other.to_string()),
     })?;
-    Ok(Document { gltf: parsed.document, blob: parsed.blob })
+    let root = parsed.document.into_json();
+    check_positions(&root)?;
+    let mut errors = Vec::new();
+    gltf::json::validation::Validate::validate(
+        &root,
+        &root,
+        gltf::json::Path::new,
+        &mut |path, error| errors.push((path(), error)),
+    );
+    if let Some((path, error)) = errors.first() {
+        let more = match errors.len() {
+            1 => String::new(),
+            n => format!(" (and {} more problems)", n - 1),
+        };
+        return Err(GltfError::at(path.to_string(), format!("{error}{more}")));
+    }
+    Ok(Document { gltf: gltf::Document::from_json_without_validation(root), blob: parsed.blob })
+}
+
+/// Every primitive's POSITION names an accessor that exists: the crate's validation reads
+/// that accessor before it checks the index.
+fn check_positions(root: &gltf::json::Root) -> Result<(), GltfError> {
+    use gltf::json::validation::Checked;
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, prim) in mesh.primitives.iter().enumerate() {
+            let position =
+                prim.attributes.get(&Checked::Valid(gltf::json::mesh::Semantic::Positions));
+            if let Some(index) = position.filter(|i| i.value() >= root.accessors.len()) {
+                return Err(GltfError::at(
+                    format!("meshes[{m}].primitives[{p}].attributes.POSITION"),
+                    format!(
+                        "is accessor {}, but the file has {}",
+                        index.value(),
+                        root.accessors.len()
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The 12-byte header of a `.glb`: version 2, and a length the file really has. (The crate

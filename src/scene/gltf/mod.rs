@@ -147,6 +147,18 @@ pub fn load_gltf(
     };
     let roots = nodes::scene_roots(&doc.gltf, scene)?;
     let nodes = nodes::read_tree(&mut loader, &doc.gltf, &roots)?;
+    let used_meshes = nodes.iter().filter(|n| n.mesh.is_some()).count();
+    if loader.primitives.is_empty()
+        && (used_meshes > 0 || nodes.iter().all(|n| n.light.is_none() && n.camera.is_none()))
+    {
+        return Err(GltfError::file(match used_meshes {
+            0 => "its scene has nothing footlight draws: no mesh, light or camera".to_string(),
+            _ => format!(
+                "none of its meshes has triangles to draw ({})",
+                loader.warnings.last().map_or("", String::as_str)
+            ),
+        }));
+    }
     if !loader.unsupported.is_empty() {
         let list: Vec<&str> = loader.unsupported.iter().map(String::as_str).collect();
         loader.warnings.push(format!("drawn without what footlight lacks: {}", list.join(", ")));

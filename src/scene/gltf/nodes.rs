@@ -39,6 +39,8 @@ pub struct GltfNode {
     /// An index into [`super::GltfLoad::nodes`] (always before this one); `None` for a root.
     pub parent: Option<usize>,
     pub transform: Transform,
+    /// The index of its mesh in the file's `meshes`.
+    pub mesh: Option<usize>,
     /// Indices into [`super::GltfLoad::primitives`].
     pub primitives: Vec<usize>,
     /// Its light, with the light's name.
@@ -114,6 +116,7 @@ pub(super) fn read_tree(
             index,
             parent,
             transform: transform(node, &place, &mut loader.warnings)?,
+            mesh: node.mesh().map(|m| m.index()),
             primitives,
             light: node.light().map(|l| light(&l, &mut loader.warnings)).transpose()?,
             camera: node.camera().map(|c| camera(&c)).transpose()?,
@@ -144,6 +147,8 @@ fn transform(
                 ));
             }
             let (s, r, t) = m.to_scale_rotation_translation();
+            // A matrix with a zero scale has no rotation to read (it draws nothing).
+            let r = if r.is_finite() && r.is_normalized() { r } else { DQuat::IDENTITY };
             let back = DMat4::from_scale_rotation_translation(s, r, t);
             let scale = m.to_cols_array().iter().fold(1e-30f64, |a, v| a.max(v.abs()));
             let off = (back - m).to_cols_array().iter().fold(0.0f64, |a, v| a.max(v.abs()));

@@ -1,0 +1,581 @@
+//! glTF 2.0 scenes: the Khronos sample models load, render and match the reference on every
+//! backend; nodes stand where the spec's transforms put them; the script API's options and
+//! errors; and a corpus of broken files that must each give an error naming the file,
+//! never a panic or an empty scene.
+
+mod common;
+
+use std::io::Write;
+
+use base64::Engine as _;
+use footlight::accuracy::{against_reference, Figures, Tolerances};
+use footlight::render::{GpuRenderer, ReferenceRenderer, ShaderSource};
+use footlight::scene::{NodeKind, Scene};
+use footlight::script::{load_scene_from_source, ScriptLimits};
+use glam::{DMat4, DQuat, DVec3, DVec4};
+
+use common::TestProject;
+
+/// A project holding a copy of the sample models under `models/`.
+fn samples_project(test: &str) -> Option<TestProject> {
+    let samples = common::gltf_samples(test)?;
+    let project = TestProject::new();
+    common::copy_folder(&samples, &project.path("models"));
+    Some(project)
+}
+
+/// Every `.gltf` and `.glb` of the samples, relative to the project.
+fn sample_files(project: &TestProject) -> Vec<String> {
+    let mut files = Vec::new();
+    for model in std::fs::read_dir(project.path("models")).unwrap() {
+        let model = model.unwrap().path();
+        for sub in ["glTF", "glTF-Binary"] {
+            let Ok(entries) = std::fs::read_dir(model.join(sub)) else { continue };
+            for f in entries {
+                let f = f.unwrap().path();
+                if f.extension().is_some_and(|e| e == "gltf" || e == "glb") {
+                    files.push(f.strip_prefix(project.root()).unwrap().display().to_string());
+                }
+            }
+        }
+    }
+    files.sort();
+    files
+}
+
+/// A script that shows `file` lit from above, framed by the camera.
+fn viewing_script(file: &str) -> String {
+    format!(
+        r#"settings(#{{ width: 160, height: 90, ambient: rgb(0.2, 0.2, 0.2) }});
+let g = gltf("{file}");
+directional_light(#{{ direction: vec3(-1, -2, -1) }});
+camera(#{{ frame: g }});
+"#
+    )
+}
+
+/// How many pixels differ from the background by more than a code.
+fn shown_pixels(image: &footlight::image::ImageF32, background: DVec3) -> usize {
+    let bg = background.as_vec3();
+    image
+        .pixels
+        .iter()
+        .filter(|p| (p[0] - bg.x).abs() + (p[1] - bg.y).abs() + (p[2] - bg.z).abs() > 0.01)
+        .count()
+}
+
+#[test]
+fn every_sample_model_renders_as_the_reference_does_on_every_backend() {
+    let Some(project) = samples_project("gltf samples") else { return };
+    let files = sample_files(&project);
+    assert!(files.len() >= 21, "the samples hold 21 models and 2 .glb files: {files:?}");
+    let scenes: Vec<(String, Scene, Vec<_>)> = files
+        .iter()
+        .map(|file| {
+            let loaded = load_scene_from_source(
+                &project.path("view.rhai"),
+                &viewing_script(file),
+                &ScriptLimits::default(),
+            )
+            .unwrap_or_else(|e| panic!("{file}: {e}"));
+            let scene = loaded.scene;
+            let triangles: usize = scene
+                .nodes
+                .iter()
+                .filter_map(|n| match n.kind {
+                    NodeKind::Object { mesh, .. } => Some(scene.meshes[mesh].triangle_count()),
+                    _ => None,
+                })
+                .sum();
+            assert!(triangles > 0, "{file}: no triangles were loaded");
+            let frame = scene.frame(0).unwrap();
+            let reference = ReferenceRenderer::render(&scene, &frame);
+            assert_eq!(reference.to_f32().non_finite_count(), 0, "{file}: reference NaN");
+            let references = vec![(frame, reference)];
+            (file.clone(), scene, references)
+        })
+        .collect();
+    common::on_each_gpu("gltf samples", |ctx| {
+        for (file, scene, references) in &scenes {
+            let mut gpu = GpuRenderer::new(ctx.clone(), scene, &ShaderSource::builtin()).unwrap();
+            let (frame, reference) = &references[0];
+            let image = gpu.render(scene, frame).unwrap();
+            let shown = shown_pixels(&image, scene.settings.background);
+            assert!(
+                shown * 50 > image.pixels.len(),
+                "{file}: a flat frame ({shown} pixels show the model)"
+            );
+            let figures: Figures = against_reference(&image, reference, scene, frame);
+            let _ = writeln!(std::io::stderr(), "{file}: {figures}");
+            if let Err(why) = figures.check(&Tolerances::default()) {
+                panic!("{file}: {why}\n{figures}");
+            }
+            let lod_share = figures.lod_differ as f64 / figures.lod.max(1) as f64;
+            assert!(lod_share <= 0.25, "{file}: {lod_share:.3} of level-of-detail pixels differ");
+        }
+    });
+}
+
+#[test]
+fn what_footlight_does_not_draw_yet_is_named_in_a_warning() {
+    let Some(project) = samples_project("gltf warnings") else { return };
+    let cases = [
+        ("models/SimpleSkin/glTF/SimpleSkin.gltf", "skins are not applied"),
+        ("models/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf", "morph targets are not applied"),
+        ("models/BoxAnimated/glTF/BoxAnimated.gltf", "animation(s) are not played"),
+        (
+            "models/TextureSettingsTest/glTF/TextureSettingsTest.gltf",
+            "mirrored or per-axis texture wraps",
+        ),
+        (
+            "models/AlphaBlendModeTest/glTF/AlphaBlendModeTest.gltf",
+            "alphaMode BLEND (drawn opaque)",
+        ),
+        ("models/NormalTangentTest/glTF/NormalTangentTest.gltf", "normal maps"),
+        ("models/LightsPunctualLamp/glTF/LightsPunctualLamp.gltf", "KHR_materials_transmission"),
+    ];
+    for (file, said) in cases {
+        let loaded = load_scene_from_source(
+            &project.path("w.rhai"),
+            &viewing_script(file),
+            &ScriptLimits::default(),
+        )
+        .unwrap_or_else(|e| panic!("{file}: {e}"));
+        assert!(
+            loaded.warnings.iter().any(|w| w.contains(said) && w.contains(file)),
+            "{file}: {:?}",
+            loaded.warnings
+        );
+    }
+    let plain = load_scene_from_source(
+        &project.path("w.rhai"),
+        &viewing_script("models/Box/glTF/Box.gltf"),
+        &ScriptLimits::default(),
+    )
+    .unwrap();
+    assert!(plain.warnings.is_empty(), "Box has nothing footlight lacks: {:?}", plain.warnings);
+}
+
+#[test]
+fn the_lamps_lights_become_footlight_point_lights_by_the_documented_rule() {
+    let Some(project) = samples_project("gltf lights") else { return };
+    let file = "models/LightsPunctualLamp/glTF/LightsPunctualLamp.gltf";
+    let lights = |options: &str| {
+        let script = format!("let g = gltf(\"{file}\"{options});");
+        let scene = project.load("l.rhai", &script).unwrap();
+        scene
+            .nodes
+            .iter()
+            .filter_map(|n| match &n.kind {
+                NodeKind::Light(l) => Some((n.name.clone(), l.clone())),
+                _ => None,
+            })
+            .collect::<Vec<_>>()
+    };
+    let all = lights("");
+    assert_eq!(all.len(), 5, "the file has 5 point lights");
+    // Point.004: colour (1, 0.6278, 0.5012), intensity 180 candela: colour * 180 / pi.
+    let (_, brightest) =
+        all.iter().find(|(name, _)| name.contains("Point.004")).expect("Point.004");
+    let expected =
+        DVec3::new(1.0, 0.6278365254402161, 0.5012403726577759) * 180.0 / std::f64::consts::PI;
+    assert!(
+        (brightest.diffuse.base - expected).abs().max_element() < 1e-4,
+        "{:?}",
+        brightest.diffuse.base
+    );
+    match &brightest.kind {
+        footlight::scene::LightParams::Point { attenuation } => {
+            assert_eq!(attenuation.base, DVec3::new(0.0, 0.0, 1.0))
+        }
+        other => panic!("a point light, not {other:?}"),
+    }
+    assert!(lights(", #{ lights: false }").is_empty());
+}
+
+/// A glTF of unit-free test geometry: a cube of half-size `h` (8 corners, 36 indices, no
+/// normals), as one base64 buffer.
+fn cube_buffer(h: f32) -> (String, usize, usize) {
+    let mut bytes = Vec::new();
+    for i in 0..8 {
+        for axis in 0..3 {
+            let sign = if i >> axis & 1 == 1 { 1.0 } else { -1.0 };
+            bytes.extend_from_slice(&(sign * h).to_le_bytes());
+        }
+    }
+    let faces =
+        [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+    let positions = bytes.len();
+    for [a, b, c, d] in faces {
+        for i in [a, b, c, a, c, d] {
+            bytes.extend_from_slice(&(i as u16).to_le_bytes());
+        }
+    }
+    let indices = bytes.len() - positions;
+    (base64::engine::general_purpose::STANDARD.encode(&bytes), positions, indices)
+}
+
+/// Colours of the test nodes: each node's mesh glows in its own.
+const COLOURS: [[f64; 3]; 5] =
+    [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 1.0, 0.0], [0.0, 1.0, 1.0]];
+
+/// A file whose nodes are moved by translations, a rotation, a scale, a `matrix` with a
+/// negative determinant, and a hierarchy; node `k` holds mesh `k`, a cube glowing in
+/// `COLOURS[k]`.
+fn transforms_file() -> String {
+    let (data, positions, indices) = cube_buffer(0.06);
+    let meshes: Vec<String> = (0..5)
+        .map(|k| {
+            format!(
+                r#"{{"primitives":[{{"attributes":{{"POSITION":0}},"indices":1,"material":{k}}}]}}"#
+            )
+        })
+        .collect();
+    let materials: Vec<String> = COLOURS
+        .iter()
+        .map(|[r, g, b]| format!(r#"{{"pbrMetallicRoughness":{{"baseColorFactor":[0,0,0,1],"metallicFactor":0}},"emissiveFactor":[{r},{g},{b}]}}"#))
+        .collect();
+    let s = std::f64::consts::FRAC_1_SQRT_2;
+    format!(
+        r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0,1,3]}}],
+"nodes":[
+ {{"name":"a","mesh":0,"translation":[-1.0,0.5,0.0]}},
+ {{"name":"b","mesh":1,"translation":[1.0,0.0,0.0],"rotation":[0,0,{s},{s}],"scale":[2,2,2],"children":[2]}},
+ {{"name":"c","mesh":2,"translation":[0.3,0.0,0.0]}},
+ {{"name":"d","mesh":3,"matrix":[-1,0,0,0, 0,1,0,0, 0,0,1,0, 0,-0.8,0,1],"children":[4]}},
+ {{"name":"e","mesh":4,"translation":[0.5,0.0,0.0]}}],
+"meshes":[{meshes}],
+"materials":[{materials}],
+"buffers":[{{"byteLength":{len},"uri":"data:application/octet-stream;base64,{data}"}}],
+"bufferViews":[{{"buffer":0,"byteOffset":0,"byteLength":{positions}}},{{"buffer":0,"byteOffset":{positions},"byteLength":{indices}}}],
+"accessors":[
+ {{"bufferView":0,"componentType":5126,"count":8,"type":"VEC3","min":[-0.06,-0.06,-0.06],"max":[0.06,0.06,0.06]}},
+ {{"bufferView":1,"componentType":5123,"count":36,"type":"SCALAR"}}]}}"#,
+        meshes = meshes.join(","),
+        materials = materials.join(","),
+        len = positions + indices,
+    )
+}
+
+/// Where the spec puts node `k`'s origin, in pixels of a `w x h` image seen by footlight's
+/// default camera (at (0, 0, 5) looking down -Z, 45 degrees vertical): the node matrices
+/// (T * R * S, or `matrix`) multiplied down the tree, and the `perspective_rh` projection.
+fn expected_pixels(w: f64, h: f64) -> Vec<(f64, f64)> {
+    let s = std::f64::consts::FRAC_1_SQRT_2;
+    let a = DMat4::from_translation(DVec3::new(-1.0, 0.5, 0.0));
+    let b = DMat4::from_translation(DVec3::X)
+        * DMat4::from_quat(DQuat::from_xyzw(0.0, 0.0, s, s))
+        * DMat4::from_scale(DVec3::splat(2.0));
+    let c = b * DMat4::from_translation(DVec3::new(0.3, 0.0, 0.0));
+    let d = DMat4::from_cols_array(&[
+        -1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, -0.8, 0.0, 1.0,
+    ]);
+    let e = d * DMat4::from_translation(DVec3::new(0.5, 0.0, 0.0));
+    let view = DMat4::look_at_rh(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, DVec3::Y);
+    let projection = DMat4::perspective_rh(45f64.to_radians(), w / h, 0.1, 100.0);
+    [a, b, c, d, e]
+        .iter()
+        .map(|m| {
+            let clip = projection * view * *m * DVec4::new(0.0, 0.0, 0.0, 1.0);
+            let ndc = clip.truncate() / clip.w;
+            ((ndc.x + 1.0) / 2.0 * w, (1.0 - ndc.y) / 2.0 * h)
+        })
+        .collect()
+}
+
+/// The centroid (pixel centres) of the pixels nearest in colour to `colour`.
+fn centroid(image: &footlight::image::ImageF32, colour: [f64; 3]) -> Option<(f64, f64)> {
+    let (mut sx, mut sy, mut n) = (0.0, 0.0, 0.0);
+    for y in 0..image.height {
+        for x in 0..image.width {
+            let p = image.pixels[(y * image.width + x) as usize];
+            let d: f64 = (0..3).map(|i| (p[i] as f64 - colour[i]).abs()).sum();
+            if d < 0.05 {
+                (sx, sy, n) = (sx + x as f64 + 0.5, sy + y as f64 + 0.5, n + 1.0);
+            }
+        }
+    }
+    (n > 0.0).then(|| (sx / n, sy / n))
+}
+
+#[test]
+fn nodes_stand_within_a_pixel_of_where_the_spec_puts_them() {
+    let project = TestProject::new();
+    project.write("t.gltf", &transforms_file());
+    let scene = project
+        .load(
+            "t.rhai",
+            "settings(#{ width: 320, height: 240, encoding: \"linear\" });\ngltf(\"t.gltf\");",
+        )
+        .unwrap();
+    let expected = expected_pixels(320.0, 240.0);
+    let frame = scene.frame(0).unwrap();
+    let reference = ReferenceRenderer::render(&scene, &frame).to_f32();
+    let check = |image: &footlight::image::ImageF32, who: &str| {
+        for (k, colour) in COLOURS.iter().enumerate() {
+            let (x, y) = centroid(image, *colour)
+                .unwrap_or_else(|| panic!("{who}: node {k} is not in view"));
+            let (ex, ey) = expected[k];
+            let off = ((x - ex).powi(2) + (y - ey).powi(2)).sqrt();
+            assert!(
+                off <= 1.0,
+                "{who}: node {k} at ({x:.2}, {y:.2}), the spec puts it at ({ex:.2}, {ey:.2})"
+            );
+        }
+    };
+    check(&reference, "reference");
+    common::on_each_gpu("gltf node positions", |ctx| {
+        check(&common::render_frame(ctx, &scene, 0), "GPU")
+    });
+}
+
+#[test]
+fn a_node_inside_is_a_handle_the_script_moves() {
+    let project = TestProject::new();
+    project.write("t.gltf", &transforms_file());
+    let scene = project.load("n.rhai", "let g = gltf(\"t.gltf\");\nlet c = g.node(\"c\");\nc.position = vec3(0.0, 0.0, 0.0);\ng.position = vec3(0, 0, -1);").unwrap();
+    let world = scene.world_matrices(0.0);
+    let c = scene.nodes.iter().position(|n| n.name == "glTF node `c`").unwrap();
+    // c now sits at b's origin, (1, 0, 0), moved with the whole file by (0, 0, -1).
+    let at = world[c].w_axis.truncate();
+    assert!((at - DVec3::new(1.0, 0.0, -1.0)).length() < 1e-9, "{at}");
+    let (_, _, message) = project
+        .script_error("let g = gltf(\"t.gltf\");\ng.node(\"cc\");", &ScriptLimits::default());
+    assert!(message.contains("no glTF node named `cc`") && message.contains("`c`"), "{message}");
+}
+
+#[test]
+fn options_that_cannot_be_met_are_errors_that_say_why() {
+    let project = TestProject::new();
+    project.write("t.gltf", &transforms_file());
+    let cases = [
+        ("gltf(\"t.gltf\", #{ scene: 3 });", "there is no scene 3"),
+        ("gltf(\"t.gltf\", #{ scene: \"main\" });", "no scene named `main`"),
+        ("gltf(\"t.gltf\", #{ camera: true });", "has no camera"),
+        ("gltf(\"t.gltf\", #{ animation: true });", "does not play glTF animations yet"),
+        ("gltf(\"missing.gltf\");", "cannot open `missing.gltf`"),
+        ("gltf(\"t.gltf\", #{ lihgts: false });", "lights"),
+    ];
+    for (script, said) in cases {
+        let (line, _, message) = project.script_error(script, &ScriptLimits::default());
+        assert_eq!(line, 1, "{script}: {message}");
+        assert!(message.contains(said), "{script}: {message}");
+    }
+}
+
+#[test]
+fn the_files_camera_becomes_the_scenes_and_an_orthographic_one_is_refused() {
+    let Some(project) = samples_project("gltf cameras") else { return };
+    let scene =
+        project.load("c.rhai", "gltf(\"models/Duck/glTF/Duck.gltf\", #{ camera: true });").unwrap();
+    let NodeKind::Camera(camera) = &scene.nodes[scene.camera].kind else { panic!("no camera") };
+    // Duck.gltf's camera: yfov 0.6605925 rad, znear 1, zfar 10000.
+    assert!((camera.fov.base - 0.6605925f64.to_degrees()).abs() < 1e-4, "{}", camera.fov.base);
+    assert_eq!((camera.near, camera.far), (1.0, 10000.0));
+    let parent = scene.nodes[scene.camera].parent.expect("the camera rides on its node");
+    assert!(scene.nodes[parent].name.starts_with("glTF node"), "{}", scene.nodes[parent].name);
+    let file = "models/Cameras/glTF/Cameras.gltf";
+    let text = std::fs::read_to_string(project.path(file)).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let ortho = json["cameras"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .position(|c| c["type"] == "orthographic")
+        .unwrap();
+    let name = json["cameras"][ortho]["name"]
+        .as_str()
+        .map(str::to_owned)
+        .unwrap_or(format!("cameras[{ortho}]"));
+    let (_, _, message) = project.script_error(
+        &format!("gltf(\"{file}\", #{{ camera: \"{name}\" }});"),
+        &ScriptLimits::default(),
+    );
+    assert!(message.contains("orthographic") && message.contains(&name), "{message}");
+}
+
+#[test]
+fn every_file_a_gltf_reads_is_an_asset_that_watch_follows() {
+    let Some(project) = samples_project("gltf assets") else { return };
+    let scene =
+        project.load("a.rhai", "gltf(\"models/BoxTextured/glTF/BoxTextured.gltf\");").unwrap();
+    let names: Vec<String> = scene
+        .assets
+        .iter()
+        .map(|a| a.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    for wanted in ["BoxTextured.gltf", "BoxTextured0.bin", "CesiumLogoFlat.png"] {
+        assert!(names.iter().any(|n| n == wanted), "{wanted} not in {names:?}");
+    }
+    assert!(
+        scene.textures.iter().any(|t| t.path.ends_with("CesiumLogoFlat.png")),
+        "the texture is the file's, for watch to reload"
+    );
+}
+
+/// A deterministic stream of numbers (a linear congruential generator).
+struct Lcg(u64);
+
+impl Lcg {
+    fn next(&mut self, n: usize) -> usize {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((self.0 >> 33) as usize) % n.max(1)
+    }
+}
+
+/// Loads `script` in `project`: `Ok(true)` when it loads with triangles, `Ok(false)` when
+/// it loads with none (a silent empty scene), `Err(message)` for an error. A panic fails.
+fn outcome(project: &TestProject, script: &str, what: &str) -> Result<bool, String> {
+    let path = project.write("m.rhai", script);
+    let result = std::panic::catch_unwind(|| {
+        load_scene_from_source(&path, script, &ScriptLimits::default())
+    });
+    match result {
+        Err(_) => panic!("{what}: loading panicked"),
+        Ok(Err(e)) => Err(e.to_string()),
+        Ok(Ok(loaded)) => Ok(loaded.scene.nodes.iter().any(|n| match n.kind {
+            NodeKind::Object { mesh, .. } => loaded.scene.meshes[mesh].triangle_count() > 0,
+            _ => false,
+        })),
+    }
+}
+
+/// Mutations of a `.glb` and of a `.gltf` with its `.bin`: truncations, flipped bytes, and
+/// JSON edits (huge counts, offsets and lengths, wrong types, indices past the vertices).
+#[test]
+fn broken_files_are_errors_that_name_the_file_never_panics_or_empty_scenes() {
+    let Some(samples) = common::gltf_samples("gltf corpus") else { return };
+    let project = TestProject::new();
+    let glb = std::fs::read(samples.join("Box/glTF-Binary/Box.glb")).unwrap();
+    let gltf = std::fs::read_to_string(samples.join("Box/glTF/Box.gltf")).unwrap();
+    let bin = std::fs::read(samples.join("Box/glTF/Box0.bin")).unwrap();
+    let mut rng = Lcg(2026);
+    let mut cases: Vec<(String, Vec<u8>, &str)> = Vec::new();
+    for k in 0..40 {
+        let at = if k < 20 { k * glb.len() / 20 } else { rng.next(glb.len()) };
+        cases.push((format!("glb truncated at {at}"), glb[..at].to_vec(), "glb"));
+    }
+    for _ in 0..200 {
+        let mut bytes = glb.clone();
+        let at = rng.next(bytes.len());
+        bytes[at] ^= 1 << rng.next(8);
+        cases.push((format!("glb with byte {at} flipped"), bytes, "glb"));
+    }
+    for _ in 0..100 {
+        let mut bytes = bin.clone();
+        let at = rng.next(bytes.len());
+        bytes[at] = rng.next(256) as u8;
+        cases.push((format!("bin with byte {at} changed"), bytes, "bin"));
+    }
+    for (name, from, to) in json_edits() {
+        assert!(gltf.contains(from), "{name}: the edit's text `{from}` is not in Box.gltf");
+        cases.push((name.to_string(), gltf.replacen(from, to, 1).into_bytes(), "gltf"));
+    }
+    let (mut errors, mut drawn) = (0, 0);
+    for (what, bytes, kind) in &cases {
+        std::fs::write(project.path("Box0.bin"), if *kind == "bin" { bytes } else { &bin })
+            .unwrap();
+        std::fs::write(
+            project.path("Box.gltf"),
+            if *kind == "gltf" { bytes.as_slice() } else { gltf.as_bytes() },
+        )
+        .unwrap();
+        std::fs::write(
+            project.path("Box.glb"),
+            if *kind == "glb" { bytes.as_slice() } else { glb.as_slice() },
+        )
+        .unwrap();
+        let file = if *kind == "glb" { "Box.glb" } else { "Box.gltf" };
+        match outcome(&project, &format!("gltf(\"{file}\");"), what) {
+            Ok(true) => drawn += 1,
+            Ok(false) => panic!("{what}: the scene loaded with no triangles and no error"),
+            Err(message) => {
+                assert!(
+                    message.contains(file),
+                    "{what}: the error does not name {file}: {message}"
+                );
+                errors += 1;
+            }
+        }
+    }
+    let _ = writeln!(
+        std::io::stderr(),
+        "gltf corpus: {} files, {errors} errors, {drawn} drawn",
+        cases.len()
+    );
+    assert!(errors > cases.len() / 4, "most mutations break the file: {errors} of {}", cases.len());
+}
+
+/// Edits of Box.gltf's JSON: (what, text, replacement).
+fn json_edits() -> Vec<(&'static str, &'static str, &'static str)> {
+    vec![
+        ("a huge index count", "\"count\": 36", "\"count\": 4294967295"),
+        ("an index count past the view", "\"count\": 36", "\"count\": 37"),
+        ("a huge vertex count", "\"count\": 24", "\"count\": 4000000000"),
+        ("a huge byteOffset", "\"byteOffset\": 288", "\"byteOffset\": 18446744073709551000"),
+        ("an offset past the view", "\"byteOffset\": 288", "\"byteOffset\": 400"),
+        (
+            "fewer positions than the indices use",
+            "\"byteOffset\": 288,\n            \"componentType\": 5126,\n            \"count\": 24",
+            "\"byteOffset\": 288,\n            \"componentType\": 5126,\n            \"count\": 20",
+        ),
+        ("a buffer claiming 4 GB", "\"byteLength\": 648", "\"byteLength\": 4294967295"),
+        ("a view past its buffer", "\"byteLength\": 576", "\"byteLength\": 5760"),
+        ("positions as bytes", "\"componentType\": 5126", "\"componentType\": 5121"),
+        ("indices as floats", "\"componentType\": 5123", "\"componentType\": 5126"),
+        ("positions as VEC2", "\"type\": \"VEC3\"", "\"type\": \"VEC2\""),
+        ("a stride of 1", "\"byteStride\": 12", "\"byteStride\": 1"),
+        ("a missing .bin", "Box0.bin", "Nothing.bin"),
+        ("a .bin outside the project", "Box0.bin", "../../../../etc/passwd"),
+        ("a network .bin", "Box0.bin", "https://example.com/Box0.bin"),
+        ("not glTF", "\"asset\"", "\"assett\""),
+        ("a cycle of nodes", "\"children\": [\n                1\n            ]", "\"children\": [\n                0\n            ]"),
+        ("an accessor that does not exist", "\"POSITION\": 2", "\"POSITION\": 9"),
+        ("a required extension", "\"asset\": {", "\"extensionsRequired\": [\"KHR_draco_mesh_compression\"], \"extensionsUsed\": [\"KHR_draco_mesh_compression\"], \"asset\": {"),
+        ("points", "\"mode\": 4", "\"mode\": 0"),
+        ("a zero count", "\"count\": 24", "\"count\": 0"),
+    ]
+}
+
+/// A `.glb` that claims a 4 GB buffer and an accessor of 4 billion vertices: refused, with
+/// memory that stays near what an empty run takes.
+#[test]
+fn a_glb_that_claims_4_gb_is_refused_in_bounded_memory() {
+    let project = TestProject::new();
+    let json = r#"{"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
+"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],
+"buffers":[{"byteLength":4294967295}],
+"bufferViews":[{"buffer":0,"byteLength":4294967295}],
+"accessors":[{"bufferView":0,"componentType":5126,"count":357913941,"type":"VEC3","min":[0,0,0],"max":[1,1,1]}]}"#;
+    let mut chunk = json.as_bytes().to_vec();
+    while chunk.len() % 4 != 0 {
+        chunk.push(b' ');
+    }
+    let bin = vec![0u8; 64];
+    let total = 12 + 8 + chunk.len() + 8 + bin.len();
+    let mut glb = Vec::new();
+    glb.extend_from_slice(b"glTF");
+    glb.extend_from_slice(&2u32.to_le_bytes());
+    glb.extend_from_slice(&(total as u32).to_le_bytes());
+    glb.extend_from_slice(&(chunk.len() as u32).to_le_bytes());
+    glb.extend_from_slice(b"JSON");
+    glb.extend_from_slice(&chunk);
+    glb.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+    glb.extend_from_slice(b"BIN\0");
+    glb.extend_from_slice(&bin);
+    std::fs::write(project.path("huge.glb"), &glb).unwrap();
+    project.write("huge.rhai", "gltf(\"huge.glb\");");
+    let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_footlight"));
+    command
+        .args(["render", "huge.rhai", "--out", "out"])
+        .current_dir(project.root())
+        .stderr(std::process::Stdio::piped());
+    let (exited, peak_kib) = common::peak::run_with_peak_kib(&mut command);
+    assert!(exited.is_err(), "the file must be refused");
+    assert!(peak_kib < 300 * 1024, "peak memory {peak_kib} KiB for a file of {} bytes", glb.len());
+    let o = common::run_footlight(&["render", "huge.rhai", "--out", "out"], project.root(), &[]);
+    let stderr = common::stderr_of(&o);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("huge.glb: buffers[0]: declares 4294967295 bytes"), "{stderr}");
+    assert!(!project.path("out").join("frame_0000.png").exists());
+}
