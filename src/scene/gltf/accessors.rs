@@ -8,7 +8,7 @@ use gltf::accessor::{DataType, Dimensions};
 use gltf::mesh::Mode;
 
 use super::buffers::view_bytes;
-use super::GltfError;
+use super::error::GltfError;
 use crate::scene::Mesh;
 
 /// What an accessor is read as.

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use base64::Engine as _;
 
-use super::{GltfError, Resolve};
+use super::error::{GltfError, Resolve};
 
 /// The largest glTF, `.glb` or `.bin` file footlight reads (2 GiB).
 const MAX_FILE_BYTES: u64 = 2 << 30;

@@ -18,7 +18,8 @@ use std::sync::Arc;
 use glam::{DVec2, DVec3};
 
 use super::buffers::{image_data, ImageData};
-use super::{GltfError, Loader};
+use super::error::GltfError;
+use super::source::Source;
 use crate::scene::material::{Material, TextureId};
 use crate::scene::{Texture, Wrap};
 
@@ -44,7 +45,7 @@ pub fn phong_specular(base: DVec3, metallic: f64, roughness: f64) -> (f64, DVec3
 /// The footlight material of glTF material `source` (`None`: the spec's default material),
 /// and its diffuse colour, which a primitive's vertex colours are multiplied by.
 pub(super) fn material(
-    loader: &mut Loader,
+    loader: &mut Source,
     source: Option<&gltf::Material>,
 ) -> Result<(Material, DVec3), GltfError> {
     let Some(m) = source else {
@@ -81,7 +82,7 @@ pub(super) fn material(
 
 /// `emissiveFactor` times `KHR_materials_emissive_strength`, times the mean of the
 /// emissive texture when there is one.
-fn emission(loader: &mut Loader, m: &gltf::Material) -> Result<DVec3, GltfError> {
+fn emission(loader: &mut Source, m: &gltf::Material) -> Result<DVec3, GltfError> {
     let [r, g, b] = m.emissive_factor().map(f64::from);
     let strength = m.emissive_strength().map_or(1.0, f64::from);
     let mut emissive = finite_colour(DVec3::new(r, g, b) * strength);
@@ -158,7 +159,7 @@ fn uv_transform(
 }
 
 /// The texture of image `image`, decoded once per file.
-pub(super) fn texture(loader: &mut Loader, image: &gltf::Image) -> Result<TextureId, GltfError> {
+pub(super) fn texture(loader: &mut Source, image: &gltf::Image) -> Result<TextureId, GltfError> {
     if let Some(&id) = loader.texture_of_image.get(&image.index()) {
         return Ok(id);
     }
@@ -183,7 +184,7 @@ pub(super) fn texture(loader: &mut Loader, image: &gltf::Image) -> Result<Textur
 
 /// The mean of an image's channels as stored (not sRGB-decoded: a metallic-roughness
 /// texture holds linear values), each in [0, 1].
-fn raw_mean(loader: &mut Loader, image: &gltf::Image, place: &str) -> Result<DVec3, GltfError> {
+fn raw_mean(loader: &mut Source, image: &gltf::Image, place: &str) -> Result<DVec3, GltfError> {
     let at = |m: String| GltfError::at(format!("{place}: images[{}]", image.index()), m);
     let bytes = match image_data(image, &loader.buffers, &loader.folder, loader.resolve)? {
         ImageData::File(path) => {

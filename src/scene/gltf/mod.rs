@@ -6,67 +6,22 @@
 
 mod accessors;
 mod buffers;
+mod error;
 mod materials;
 mod nodes;
+mod source;
 
 use std::collections::{BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+pub use error::{GltfError, Resolve};
 pub use materials::phong_specular;
-pub use nodes::{GltfCamera, GltfNode};
+pub use nodes::{GltfCamera, GltfNode, SceneChoice};
 
 use super::material::Material;
 use super::{Mesh, Texture};
-
-/// Checks a file a glTF refers to (a `.bin`, an image) and gives its canonical path: the
-/// caller's rules (it must exist, inside the project folder).
-pub type Resolve = dyn Fn(&Path) -> Result<PathBuf, String>;
-
-/// Why a glTF file cannot be loaded: where in the file (`accessors[3]`, empty for the
-/// whole file) and what is wrong there.
-#[derive(Clone, Debug, PartialEq)]
-pub struct GltfError {
-    pub place: String,
-    pub message: String,
-}
-
-impl GltfError {
-    fn file(message: impl Into<String>) -> Self {
-        Self { place: String::new(), message: message.into() }
-    }
-
-    fn at(place: impl Into<String>, message: impl Into<String>) -> Self {
-        Self { place: place.into(), message: message.into() }
-    }
-
-    /// The same error, said of `place` when it has no place of its own.
-    fn within(self, place: &str) -> Self {
-        match self.place.is_empty() {
-            true => Self { place: place.into(), ..self },
-            false => self,
-        }
-    }
-}
-
-impl std::fmt::Display for GltfError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self.place.as_str() {
-            "" => write!(f, "{}", self.message),
-            place => write!(f, "{place}: {}", self.message),
-        }
-    }
-}
-
-/// Which of the file's scenes to load.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub enum SceneChoice {
-    /// The file's `scene`, else its first, else every node that is no node's child.
-    #[default]
-    Default,
-    Index(usize),
-    Name(String),
-}
+use source::Source;
 
 /// A triangle mesh of the file (one glTF primitive) and its material.
 #[derive(Clone, Debug)]
@@ -91,24 +46,15 @@ pub struct GltfLoad {
     pub warnings: Vec<String>,
 }
 
-/// The state of one load.
+/// The state of one load: the file, and the meshes and materials read from it so far.
 struct Loader<'a> {
-    file: PathBuf,
-    folder: PathBuf,
-    resolve: &'a Resolve,
-    buffers: Vec<Vec<u8>>,
-    textures: Vec<Arc<Texture>>,
-    texture_of_image: HashMap<usize, usize>,
+    source: Source<'a>,
     materials: Vec<Material>,
     /// By (glTF material, whether the primitive has vertex colours).
     material_of: HashMap<(Option<usize>, bool), (usize, glam::DVec3)>,
     primitives: Vec<GltfPrimitive>,
     /// Each glTF mesh's primitives, read once however many nodes use it.
     primitives_of_mesh: HashMap<usize, Vec<usize>>,
-    files: Vec<PathBuf>,
-    warnings: Vec<String>,
-    /// Features the file uses that footlight draws otherwise; said once each.
-    unsupported: BTreeSet<String>,
 }
 
 /// The extensions footlight reads.
@@ -130,23 +76,28 @@ pub fn load_gltf(
     let mut files = Vec::new();
     let buffers = buffers::load_buffers(&mut doc, &folder, resolve, &mut files)?;
     warnings.extend(feature_warnings(&doc.gltf));
-    let mut loader = Loader {
+    let source = Source {
         file: path.to_path_buf(),
         folder,
         resolve,
         buffers,
         textures: Vec::new(),
         texture_of_image: HashMap::new(),
-        materials: Vec::new(),
-        material_of: HashMap::new(),
-        primitives: Vec::new(),
-        primitives_of_mesh: HashMap::new(),
         files,
         warnings,
         unsupported: BTreeSet::new(),
     };
+    let mut loader = Loader {
+        source,
+        materials: Vec::new(),
+        material_of: HashMap::new(),
+        primitives: Vec::new(),
+        primitives_of_mesh: HashMap::new(),
+    };
     let roots = nodes::scene_roots(&doc.gltf, scene)?;
-    let nodes = nodes::read_tree(&mut loader, &doc.gltf, &roots)?;
+    let (nodes, tree_warnings) =
+        nodes::read_tree(&doc.gltf, &roots, &mut |mesh| loader.mesh_primitives(mesh))?;
+    loader.source.warnings.extend(tree_warnings);
     let used_meshes = nodes.iter().filter(|n| n.mesh.is_some()).count();
     if loader.primitives.is_empty()
         && (used_meshes > 0 || nodes.iter().all(|n| n.light.is_none() && n.camera.is_none()))
@@ -155,21 +106,24 @@ pub fn load_gltf(
             0 => "its scene has nothing footlight draws: no mesh, light or camera".to_string(),
             _ => format!(
                 "none of its meshes has triangles to draw ({})",
-                loader.warnings.last().map_or("", String::as_str)
+                loader.source.warnings.last().map_or("", String::as_str)
             ),
         }));
     }
-    if !loader.unsupported.is_empty() {
-        let list: Vec<&str> = loader.unsupported.iter().map(String::as_str).collect();
-        loader.warnings.push(format!("drawn without what footlight lacks: {}", list.join(", ")));
+    if !loader.source.unsupported.is_empty() {
+        let list: Vec<&str> = loader.source.unsupported.iter().map(String::as_str).collect();
+        loader
+            .source
+            .warnings
+            .push(format!("drawn without what footlight lacks: {}", list.join(", ")));
     }
     Ok(GltfLoad {
         nodes,
         primitives: loader.primitives,
         materials: loader.materials,
-        textures: loader.textures,
-        files: loader.files,
-        warnings: loader.warnings,
+        textures: loader.source.textures,
+        files: loader.source.files,
+        warnings: loader.source.warnings,
     })
 }
 
@@ -231,16 +185,17 @@ impl Loader<'_> {
             let gltf_material = prim.material();
             let source = gltf_material.index().map(|_| gltf_material.clone());
             let uv_set = source.as_ref().map_or(0, materials::uv_set);
-            let Some(mut read) = accessors::read_primitive(&prim, &place, uv_set, &self.buffers)?
+            let Some(mut read) =
+                accessors::read_primitive(&prim, &place, uv_set, &self.source.buffers)?
             else {
-                self.warnings.push(format!(
+                self.source.warnings.push(format!(
                     "{place} (mesh `{name}`) is {:?}; footlight draws triangles only, so it is left out",
                     prim.mode()
                 ));
                 continue;
             };
             if read.indices.is_empty() {
-                self.warnings
+                self.source.warnings
                     .push(format!("{place} (mesh `{name}`) has no triangles; it is left out"));
                 continue;
             }
@@ -271,7 +226,7 @@ impl Loader<'_> {
         if let Some(&found) = self.material_of.get(&key) {
             return Ok(found);
         }
-        let (mut material, diffuse) = materials::material(self, source)?;
+        let (mut material, diffuse) = materials::material(&mut self.source, source)?;
         material.vertex_colors = vertex_colors;
         self.materials.push(material);
         let found = (self.materials.len() - 1, diffuse);

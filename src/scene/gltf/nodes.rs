@@ -5,11 +5,21 @@ use std::f64::consts::PI;
 
 use glam::{DMat4, DQuat, DVec3};
 
-use super::{GltfError, Loader, SceneChoice};
+use super::error::GltfError;
 use crate::scene::keys::Animated;
 use crate::scene::light::{Light, LightParams};
 use crate::scene::transform::{Rotation, Transform};
 use crate::scene::{CLIP, MAX_COORDINATE};
+
+/// Which of the file's scenes to load.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum SceneChoice {
+    /// The file's `scene`, else its first, else every node that is no node's child.
+    #[default]
+    Default,
+    Index(usize),
+    Name(String),
+}
 
 /// A camera of the file, as it is placed by the node that holds it.
 #[derive(Clone, Debug, PartialEq)]
@@ -90,10 +100,11 @@ pub(super) fn scene_roots(
 /// Reads the tree under `roots`, parents before children. A node reached twice (a cycle,
 /// or a node with two parents) is an error: glTF's nodes form trees.
 pub(super) fn read_tree(
-    loader: &mut Loader,
     doc: &gltf::Document,
     roots: &[usize],
-) -> Result<Vec<super::GltfNode>, GltfError> {
+    mesh_primitives: &mut dyn FnMut(&gltf::Mesh) -> Result<Vec<usize>, GltfError>,
+) -> Result<(Vec<GltfNode>, Vec<String>), GltfError> {
+    let mut warnings = Vec::new();
     let all: Vec<gltf::Node> = doc.nodes().collect();
     let mut seen = vec![false; all.len()];
     let mut out = Vec::new();
@@ -108,17 +119,17 @@ pub(super) fn read_tree(
         }
         let node = &all[index];
         let primitives = match node.mesh() {
-            Some(mesh) => loader.mesh_primitives(&mesh)?,
+            Some(mesh) => mesh_primitives(&mesh)?,
             None => Vec::new(),
         };
         out.push(GltfNode {
             name: node.name().map(str::to_owned),
             index,
             parent,
-            transform: transform(node, &place, &mut loader.warnings)?,
+            transform: transform(node, &place, &mut warnings)?,
             mesh: node.mesh().map(|m| m.index()),
             primitives,
-            light: node.light().map(|l| light(&l, &mut loader.warnings)).transpose()?,
+            light: node.light().map(|l| light(&l, &mut warnings)).transpose()?,
             camera: node.camera().map(|c| camera(&c)).transpose()?,
         });
         let me = out.len() - 1;
@@ -126,7 +137,7 @@ pub(super) fn read_tree(
             node.children().map(|c| (c.index(), Some(me))).collect::<Vec<_>>().into_iter().rev(),
         );
     }
-    Ok(out)
+    Ok((out, warnings))
 }
 
 /// A node's `matrix` or TRS as footlight's translation, rotation and scale. A matrix is
@@ -178,11 +189,11 @@ fn transform(
             return Err(GltfError::at(place, format!("its {what} {v} is not a number within 1e9")));
         }
     }
-    let mut out = Transform::default();
-    out.position = Animated::new(t);
-    out.rotation = Animated::new(Rotation::from_quat(r));
-    out.scale = Animated::new(s);
-    Ok(out)
+    Ok(Transform {
+        position: Animated::new(t),
+        rotation: Animated::new(Rotation::from_quat(r)),
+        scale: Animated::new(s),
+    })
 }
 
 /// A `KHR_lights_punctual` light as footlight's, by docs/scripting.md's rule: colour
@@ -255,7 +266,7 @@ fn camera(c: &gltf::Camera) -> Result<GltfCamera, GltfError> {
                 ));
             }
             let far = p.zfar().map_or(near * 1e6, f64::from).min(CLIP.max);
-            if !(far > near) {
+            if far.is_nan() || far <= near {
                 return Err(GltfError::at(
                     place,
                     format!("its zfar ({far}) is not beyond znear ({near})"),
