@@ -579,3 +579,42 @@ fn a_glb_that_claims_4_gb_is_refused_in_bounded_memory() {
     assert!(stderr.contains("huge.glb: buffers[0]: declares 4294967295 bytes"), "{stderr}");
     assert!(!project.path("out").join("frame_0000.png").exists());
 }
+
+/// Six primitives over one vertex buffer, two materials in turn: two meshes (two draws),
+/// each with only the vertices its triangles use.
+#[test]
+fn primitives_that_share_a_material_become_one_mesh() {
+    let project = TestProject::new();
+    let (data, positions, indices) = cube_buffer(0.5);
+    let accessors: Vec<String> = (0..6)
+        .map(|f| format!(r#"{{"bufferView":1,"byteOffset":{},"componentType":5123,"count":6,"type":"SCALAR"}}"#, f * 12))
+        .collect();
+    let primitives: Vec<String> =
+        (0..6).map(|f| format!(r#"{{"attributes":{{"POSITION":0}},"indices":{},"material":{}}}"#, f + 1, f % 2)).collect();
+    let file = format!(
+        r#"{{"asset":{{"version":"2.0"}},"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],
+"meshes":[{{"primitives":[{}]}}],"materials":[{{}},{{"emissiveFactor":[1,0,0]}}],
+"buffers":[{{"byteLength":{},"uri":"data:application/octet-stream;base64,{data}"}}],
+"bufferViews":[{{"buffer":0,"byteLength":{positions}}},{{"buffer":0,"byteOffset":{positions},"byteLength":{indices}}}],
+"accessors":[{{"bufferView":0,"componentType":5126,"count":8,"type":"VEC3","min":[-0.5,-0.5,-0.5],"max":[0.5,0.5,0.5]}},{}]}}"#,
+        primitives.join(","),
+        positions + indices,
+        accessors.join(",")
+    );
+    project.write("m.gltf", &file);
+    let scene = project.load("m.rhai", "gltf(\"m.gltf\");").unwrap();
+    let meshes: Vec<usize> = scene
+        .nodes
+        .iter()
+        .filter_map(|n| match n.kind {
+            NodeKind::Object { mesh, .. } => Some(mesh),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(meshes.len(), 2, "one object per material");
+    for m in meshes {
+        // Three faces of the cube, flat-shaded (no normals): 6 triangles of 3 own vertices.
+        assert_eq!(scene.meshes[m].triangle_count(), 6);
+        assert_eq!(scene.meshes[m].positions.len(), 18);
+    }
+}

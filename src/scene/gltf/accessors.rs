@@ -149,26 +149,40 @@ fn check_span(
 }
 
 /// The vertex data of one primitive, as read.
-struct Attributes {
-    positions: Vec<[f32; 3]>,
-    normals: Vec<[f32; 3]>,
-    uvs: Vec<[f32; 2]>,
-    colors: Vec<[f32; 3]>,
+pub(super) struct Attributes {
+    pub positions: Vec<[f32; 3]>,
+    pub normals: Vec<[f32; 3]>,
+    pub uvs: Vec<[f32; 2]>,
+    pub colors: Vec<[f32; 3]>,
 }
 
-/// Reads primitive `prim` (at `place`) into a triangle mesh, its uvs from `TEXCOORD_<uv_set>`
-/// and flipped to footlight's convention (v up). `None` for a mode that is not triangles.
-pub(super) fn read_primitive(
+/// Which accessors a primitive's vertices come from (POSITION, NORMAL, the uv set read,
+/// COLOR_0): primitives with the same ones share what was read.
+pub(super) type AttributeKey = [Option<usize>; 4];
+
+pub(super) fn attribute_key(prim: &gltf::Primitive, uv_set: u32) -> AttributeKey {
+    use gltf::Semantic;
+    let index = |s: Semantic| prim.get(&s).map(|a| a.index());
+    [
+        index(Semantic::Positions),
+        index(Semantic::Normals),
+        index(Semantic::TexCoords(uv_set)),
+        index(Semantic::Colors(0)),
+    ]
+}
+
+/// The triangle list of primitive `prim` (at `place`) over its `count` vertices: its
+/// indices (each checked to be a vertex) or its vertices in order, strips and fans made
+/// lists. `None` for a mode that is not triangles.
+pub(super) fn read_triangles(
     prim: &gltf::Primitive,
     place: &str,
-    uv_set: u32,
+    count: usize,
     buffers: &[Vec<u8>],
-) -> Result<Option<Mesh>, GltfError> {
+) -> Result<Option<Vec<u32>>, GltfError> {
     if matches!(prim.mode(), Mode::Points | Mode::Lines | Mode::LineLoop | Mode::LineStrip) {
         return Ok(None);
     }
-    let attributes = read_attributes(prim, place, uv_set, buffers)?;
-    let count = attributes.positions.len();
     let vertices: Vec<u32> = match prim.indices() {
         Some(accessor) => {
             check(&accessor, Use::Index, buffers)?;
@@ -188,15 +202,11 @@ pub(super) fn read_primitive(
         }
         None => (0..count as u32).collect(),
     };
-    let indices = triangles(prim.mode(), &vertices);
-    if indices.is_empty() {
-        return Ok(Some(Mesh::default()));
-    }
-    Ok(Some(mesh_of(attributes, indices)))
+    Ok(Some(triangles(prim.mode(), &vertices)))
 }
 
 /// The vertex attributes of `prim`, each checked before it is read, with equal counts.
-fn read_attributes(
+pub(super) fn read_attributes(
     prim: &gltf::Primitive,
     place: &str,
     uv_set: u32,
@@ -288,19 +298,37 @@ fn triangles(mode: Mode, vertices: &[u32]) -> Vec<u32> {
     }
 }
 
-/// The mesh of the triangles `indices` over `a`. Without normals each triangle gets its
+/// The mesh of the triangles `indices` over `a`, with only the vertices they use (many
+/// primitives may share one large vertex buffer). Without normals each triangle gets its
 /// face normal (the spec's flat shading), its vertices split from its neighbours'.
-fn mesh_of(a: Attributes, indices: Vec<u32>) -> Mesh {
-    if !a.normals.is_empty() {
-        return Mesh {
-            positions: a.positions,
-            normals: a.normals,
-            uvs: a.uvs,
-            colors: a.colors,
-            indices,
-            ..Default::default()
-        };
+pub(super) fn mesh_of(a: &Attributes, indices: &[u32]) -> Mesh {
+    if a.normals.is_empty() {
+        return flat_mesh_of(a, indices);
     }
+    let mut used: Vec<u32> = indices.to_vec();
+    used.sort_unstable();
+    used.dedup();
+    let slot = |i: u32| used.binary_search(&i).expect("a used vertex") as u32;
+    let pick = |i: &u32| *i as usize;
+    Mesh {
+        positions: used.iter().map(|i| a.positions[pick(i)]).collect(),
+        normals: used.iter().map(|i| a.normals[pick(i)]).collect(),
+        uvs: if a.uvs.is_empty() {
+            Vec::new()
+        } else {
+            used.iter().map(|i| a.uvs[pick(i)]).collect()
+        },
+        colors: if a.colors.is_empty() {
+            Vec::new()
+        } else {
+            used.iter().map(|i| a.colors[pick(i)]).collect()
+        },
+        indices: indices.iter().map(|&i| slot(i)).collect(),
+        ..Default::default()
+    }
+}
+
+fn flat_mesh_of(a: &Attributes, indices: &[u32]) -> Mesh {
     let mut mesh = Mesh::default();
     for triangle in indices.chunks_exact(3) {
         let p: Vec<glam::Vec3> =

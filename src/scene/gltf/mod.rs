@@ -21,6 +21,7 @@ pub use nodes::{GltfCamera, GltfNode, SceneChoice};
 
 use super::material::Material;
 use super::{Mesh, Texture};
+use accessors::AttributeKey;
 use source::Source;
 
 /// A triangle mesh of the file (one glTF primitive) and its material.
@@ -55,6 +56,8 @@ struct Loader<'a> {
     primitives: Vec<GltfPrimitive>,
     /// Each glTF mesh's primitives, read once however many nodes use it.
     primitives_of_mesh: HashMap<usize, Vec<usize>>,
+    /// The vertices read, by the accessors they come from.
+    attributes: HashMap<AttributeKey, accessors::Attributes>,
 }
 
 /// The extensions footlight reads.
@@ -93,6 +96,7 @@ pub fn load_gltf(
         material_of: HashMap::new(),
         primitives: Vec::new(),
         primitives_of_mesh: HashMap::new(),
+        attributes: HashMap::new(),
     };
     let roots = nodes::scene_roots(&doc.gltf, scene)?;
     let (nodes, tree_warnings) =
@@ -172,47 +176,87 @@ fn feature_warnings(doc: &gltf::Document) -> Vec<String> {
 }
 
 impl Loader<'_> {
-    /// The primitives of glTF mesh `mesh`, read on its first use.
+    /// The primitives of glTF mesh `mesh`, read on its first use, those with the same
+    /// material and vertices merged into one mesh (one draw), whatever order the file
+    /// lists them in.
     fn mesh_primitives(&mut self, mesh: &gltf::Mesh) -> Result<Vec<usize>, GltfError> {
         if let Some(ids) = self.primitives_of_mesh.get(&mesh.index()) {
             return Ok(ids.clone());
         }
-        let mut ids = Vec::new();
+        let name = mesh.name().map_or_else(|| format!("meshes[{}]", mesh.index()), str::to_owned);
+        // (material, vertices, diffuse colour, triangles), by material and vertices.
+        let mut groups: Vec<(usize, AttributeKey, glam::DVec3, Vec<u32>)> = Vec::new();
+        let mut slot: HashMap<(usize, AttributeKey), usize> = HashMap::new();
+        let mut left_out: BTreeSet<String> = BTreeSet::new();
         for prim in mesh.primitives() {
-            let place = format!("meshes[{}].primitives[{}]", mesh.index(), prim.index());
-            let name =
-                mesh.name().map_or_else(|| format!("meshes[{}]", mesh.index()), str::to_owned);
-            let gltf_material = prim.material();
-            let source = gltf_material.index().map(|_| gltf_material.clone());
-            let uv_set = source.as_ref().map_or(0, materials::uv_set);
-            let Some(mut read) =
-                accessors::read_primitive(&prim, &place, uv_set, &self.source.buffers)?
+            let Some((material, key, diffuse, triangles)) =
+                self.primitive(mesh, &prim, &mut left_out)?
             else {
-                self.source.warnings.push(format!(
-                    "{place} (mesh `{name}`) is {:?}; footlight draws triangles only, so it is left out",
-                    prim.mode()
-                ));
                 continue;
             };
-            if read.indices.is_empty() {
-                self.source.warnings
-                    .push(format!("{place} (mesh `{name}`) has no triangles; it is left out"));
-                continue;
-            }
-            read.name = name;
-            let has_colors = !read.colors.is_empty();
-            let (material, diffuse) = self.material(source.as_ref(), has_colors)?;
-            if has_colors {
-                let d = diffuse.as_vec3();
-                for c in &mut read.colors {
-                    *c = (glam::Vec3::from_array(*c) * d).to_array();
+            match slot.get(&(material, key)) {
+                Some(&s) => groups[s].3.extend(triangles),
+                None => {
+                    slot.insert((material, key), groups.len());
+                    groups.push((material, key, diffuse, triangles));
                 }
+            }
+        }
+        if !left_out.is_empty() {
+            let what: Vec<&str> = left_out.iter().map(String::as_str).collect();
+            self.source.warnings.push(format!(
+                "mesh `{name}` (meshes[{}]): primitives left out, as footlight draws triangles \
+                 only: {}",
+                mesh.index(),
+                what.join(", ")
+            ));
+        }
+        let mut ids = Vec::new();
+        for (material, key, diffuse, triangles) in groups {
+            let mut read = accessors::mesh_of(&self.attributes[&key], &triangles);
+            read.name = name.clone();
+            let d = diffuse.as_vec3();
+            for c in &mut read.colors {
+                *c = (glam::Vec3::from_array(*c) * d).to_array();
             }
             self.primitives.push(GltfPrimitive { mesh: Arc::new(read), material });
             ids.push(self.primitives.len() - 1);
         }
         self.primitives_of_mesh.insert(mesh.index(), ids.clone());
         Ok(ids)
+    }
+
+    /// One primitive's material, vertices (read once for every primitive that shares
+    /// them), the material's diffuse colour (which vertex colours are multiplied by) and
+    /// its triangles; `None` (noted in `left_out`) when it has no triangles.
+    fn primitive(
+        &mut self,
+        mesh: &gltf::Mesh,
+        prim: &gltf::Primitive,
+        left_out: &mut BTreeSet<String>,
+    ) -> Result<Option<(usize, AttributeKey, glam::DVec3, Vec<u32>)>, GltfError> {
+        let place = format!("meshes[{}].primitives[{}]", mesh.index(), prim.index());
+        let gltf_material = prim.material();
+        let source = gltf_material.index().map(|_| gltf_material.clone());
+        let uv_set = source.as_ref().map_or(0, materials::uv_set);
+        let key = accessors::attribute_key(prim, uv_set);
+        if !self.attributes.contains_key(&key) {
+            let read = accessors::read_attributes(prim, &place, uv_set, &self.source.buffers)?;
+            self.attributes.insert(key, read);
+        }
+        let attributes = &self.attributes[&key];
+        let (count, has_colors) = (attributes.positions.len(), !attributes.colors.is_empty());
+        let Some(triangles) = accessors::read_triangles(prim, &place, count, &self.source.buffers)?
+        else {
+            left_out.insert(format!("{:?}", prim.mode()).to_uppercase());
+            return Ok(None);
+        };
+        if triangles.is_empty() {
+            left_out.insert("triangles with fewer than 3 vertices".into());
+            return Ok(None);
+        }
+        let (material, diffuse) = self.material(source.as_ref(), has_colors)?;
+        Ok(Some((material, key, diffuse, triangles)))
     }
 
     /// The footlight material for glTF material `source` on a primitive with or without
