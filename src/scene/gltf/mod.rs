@@ -47,6 +47,10 @@ pub struct GltfLoad {
     pub warnings: Vec<String>,
 }
 
+/// Triangles of a mesh: (material, the accessors of their vertices, the material's diffuse
+/// colour, vertex indices).
+type Triangles = (usize, AttributeKey, glam::DVec3, Vec<u32>);
+
 /// The state of one load: the file, and the meshes and materials read from it so far.
 struct Loader<'a> {
     source: Source<'a>,
@@ -184,8 +188,7 @@ impl Loader<'_> {
             return Ok(ids.clone());
         }
         let name = mesh.name().map_or_else(|| format!("meshes[{}]", mesh.index()), str::to_owned);
-        // (material, vertices, diffuse colour, triangles), by material and vertices.
-        let mut groups: Vec<(usize, AttributeKey, glam::DVec3, Vec<u32>)> = Vec::new();
+        let mut groups: Vec<Triangles> = Vec::new();
         let mut slot: HashMap<(usize, AttributeKey), usize> = HashMap::new();
         let mut left_out: BTreeSet<String> = BTreeSet::new();
         for prim in mesh.primitives() {
@@ -234,7 +237,7 @@ impl Loader<'_> {
         mesh: &gltf::Mesh,
         prim: &gltf::Primitive,
         left_out: &mut BTreeSet<String>,
-    ) -> Result<Option<(usize, AttributeKey, glam::DVec3, Vec<u32>)>, GltfError> {
+    ) -> Result<Option<Triangles>, GltfError> {
         let place = format!("meshes[{}].primitives[{}]", mesh.index(), prim.index());
         let gltf_material = prim.material();
         let source = gltf_material.index().map(|_| gltf_material.clone());
