@@ -589,8 +589,11 @@ fn primitives_that_share_a_material_become_one_mesh() {
     let accessors: Vec<String> = (0..6)
         .map(|f| format!(r#"{{"bufferView":1,"byteOffset":{},"componentType":5123,"count":6,"type":"SCALAR"}}"#, f * 12))
         .collect();
-    let primitives: Vec<String> =
-        (0..6).map(|f| format!(r#"{{"attributes":{{"POSITION":0}},"indices":{},"material":{}}}"#, f + 1, f % 2)).collect();
+    let primitives: Vec<String> = (0..6)
+        .map(|f| {
+            format!(r#"{{"attributes":{{"POSITION":0}},"indices":{},"material":{}}}"#, f + 1, f % 2)
+        })
+        .collect();
     let file = format!(
         r#"{{"asset":{{"version":"2.0"}},"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],
 "meshes":[{{"primitives":[{}]}}],"materials":[{{}},{{"emissiveFactor":[1,0,0]}}],

@@ -104,7 +104,10 @@ fn maps_can_be_set_through_a_material_handle() {
                   plane(#{ material: m });";
     let scene = project.load("scene.rhai", source).unwrap();
     assert_eq!(scene.materials[0].diffuse_map, Some(0));
-    assert_eq!(scene.materials[0].wrap, footlight::scene::Wrap::Clamp);
+    assert_eq!(
+        scene.materials[0].wrap,
+        footlight::scene::Wraps::both(footlight::scene::Wrap::Clamp)
+    );
     let (line, _, message) = project.script_error(
         "let m = material();\nm.specular_map = \"nope.png\";",
         &ScriptLimits::default(),
@@ -258,5 +261,5 @@ fn uv_options_are_checked() {
         .unwrap();
     let m = &scene.materials[0];
     assert_eq!((m.uv_scale.x, m.uv_scale.y, m.uv_offset.x, m.uv_offset.y), (2.0, 3.0, 0.5, 0.5));
-    assert_eq!(m.wrap, footlight::scene::Wrap::Clamp);
+    assert_eq!(m.wrap, footlight::scene::Wraps::both(footlight::scene::Wrap::Clamp));
 }

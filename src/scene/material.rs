@@ -2,7 +2,7 @@
 
 use glam::{DVec2, DVec3};
 
-use super::texture::Wrap;
+use super::texture::Wraps;
 
 /// A texture of the scene: an index into `Scene::textures`.
 pub type TextureId = usize;
@@ -42,7 +42,7 @@ pub struct Material {
     /// The texture coordinate the maps are read at: `uv * uv_scale + uv_offset`.
     pub uv_scale: DVec2,
     pub uv_offset: DVec2,
-    pub wrap: Wrap,
+    pub wrap: Wraps,
     /// Light the surface gives off (linear RGB), added to its shaded colour whatever the
     /// lights (docs/shading-notes.md, "Lighting"): a sun, a lamp's bulb, a screen.
     pub emissive: DVec3,
@@ -78,7 +78,7 @@ impl Default for Material {
             specular_map: None,
             uv_scale: DVec2::ONE,
             uv_offset: DVec2::ZERO,
-            wrap: Wrap::Repeat,
+            wrap: Wraps::both(super::texture::Wrap::Repeat),
             emissive: DVec3::ZERO,
         }
     }

@@ -17,12 +17,42 @@ pub const MAX_SIDE: u32 = 4096;
 /// The largest texture file read, in bytes (a PNG or JPEG of 4096x4096 is far smaller).
 pub const MAX_FILE_BYTES: u64 = 256 << 20;
 
-/// What happens outside uv [0, 1]: the image repeats, or its edge texels stretch.
+/// What happens outside uv [0, 1] along one axis: the image repeats, its edge texels
+/// stretch, or it repeats mirrored every other time (glTF's MIRRORED_REPEAT).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Wrap {
     #[default]
     Repeat,
     Clamp,
+    Mirror,
+}
+
+/// The wrap along u and along v.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct Wraps {
+    pub u: Wrap,
+    pub v: Wrap,
+}
+
+impl Wraps {
+    pub const fn both(wrap: Wrap) -> Self {
+        Self { u: wrap, v: wrap }
+    }
+}
+
+impl Wrap {
+    /// The texel of index `i` (any integer) along an axis of `n` texels.
+    fn texel(self, i: f64, n: u32) -> u32 {
+        let n_f = n as f64;
+        match self {
+            Wrap::Repeat => i.rem_euclid(n_f) as u32 % n,
+            Wrap::Clamp => i.clamp(0.0, n_f - 1.0) as u32,
+            Wrap::Mirror => {
+                let m = i.rem_euclid(2.0 * n_f);
+                (if m >= n_f { 2.0 * n_f - 1.0 - m } else { m }).clamp(0.0, n_f - 1.0) as u32
+            }
+        }
+    }
 }
 
 /// One mip level: `width x height` texels, row 0 at the top of the image, each the f16 bits
@@ -140,7 +170,7 @@ impl Texture {
     /// The texture's colour at `uv` (OBJ convention: v = 0 at the bottom row of the image)
     /// for a pixel whose uv changes by `du_dx` and `du_dy` across it: docs/shading-notes.md,
     /// "Textures". This is the CPU reference's sampler; the GPU's does the same in hardware.
-    pub fn sample(&self, uv: DVec2, du_dx: DVec2, du_dy: DVec2, wrap: Wrap) -> Sample {
+    pub fn sample(&self, uv: DVec2, du_dx: DVec2, du_dy: DVec2, wrap: Wraps) -> Sample {
         let st = DVec2::new(uv.x, 1.0 - uv.y);
         let size = DVec2::new(self.width() as f64, self.height() as f64);
         // v runs up, rows down: the flip changes the sign of the derivative's t, not its length.
@@ -178,18 +208,12 @@ pub struct Sample {
 
 /// Bilinear filtering of one level at image coordinates `st` (0..1 across, row 0 at the
 /// top): the four texels around `st * size - 0.5`, weighted by the distances.
-fn bilinear(level: &Level, st: DVec2, wrap: Wrap) -> DVec3 {
+fn bilinear(level: &Level, st: DVec2, wrap: Wraps) -> DVec3 {
     let p = st * DVec2::new(level.width as f64, level.height as f64) - 0.5;
     let (x0, y0) = (p.x.floor(), p.y.floor());
     let (a, b) = (p.x - x0, p.y - y0);
-    let index = |i: f64, n: u32| -> u32 {
-        match wrap {
-            Wrap::Repeat => i.rem_euclid(n as f64) as u32 % n,
-            Wrap::Clamp => i.clamp(0.0, (n - 1) as f64) as u32,
-        }
-    };
-    let (xa, xb) = (index(x0, level.width), index(x0 + 1.0, level.width));
-    let (ya, yb) = (index(y0, level.height), index(y0 + 1.0, level.height));
+    let (xa, xb) = (wrap.u.texel(x0, level.width), wrap.u.texel(x0 + 1.0, level.width));
+    let (ya, yb) = (wrap.v.texel(y0, level.height), wrap.v.texel(y0 + 1.0, level.height));
     let top = level.texel(xa, ya) * (1.0 - a) + level.texel(xb, ya) * a;
     let bottom = level.texel(xa, yb) * (1.0 - a) + level.texel(xb, yb) * a;
     top * (1.0 - b) + bottom * b
@@ -359,29 +383,40 @@ mod tests {
         let tiny = DVec2::splat(1e-3);
         // Texel (0, 0) is the top-left: uv (0.125, 0.875) (v up).
         let at = |u: f64, v: f64, wrap| t.sample(DVec2::new(u, v), tiny, tiny, wrap).color.x;
-        assert_eq!(at(0.125, 0.875, Wrap::Repeat), 1.0);
-        assert_eq!(at(0.375, 0.875, Wrap::Repeat), 0.0);
-        assert_eq!(at(0.25, 0.875, Wrap::Repeat), 0.5);
+        assert_eq!(at(0.125, 0.875, Wraps::both(Wrap::Repeat)), 1.0);
+        assert_eq!(at(0.375, 0.875, Wraps::both(Wrap::Repeat)), 0.0);
+        assert_eq!(at(0.25, 0.875, Wraps::both(Wrap::Repeat)), 0.5);
         // The left edge: repeat blends with the last column (0 there), clamp does not.
-        assert_eq!(at(0.0, 0.875, Wrap::Repeat), 0.5);
-        assert_eq!(at(0.0, 0.875, Wrap::Clamp), 1.0);
+        assert_eq!(at(0.0, 0.875, Wraps::both(Wrap::Repeat)), 0.5);
+        assert_eq!(at(0.0, 0.875, Wraps::both(Wrap::Clamp)), 1.0);
         // Repeat: one period over is the same.
-        assert_eq!(at(1.125, 0.875, Wrap::Repeat), 1.0);
-        assert_eq!(at(-0.875, -0.125, Wrap::Repeat), 1.0);
+        assert_eq!(at(1.125, 0.875, Wraps::both(Wrap::Repeat)), 1.0);
+        assert_eq!(at(-0.875, -0.125, Wraps::both(Wrap::Repeat)), 1.0);
+        // Mirror: the texel past the right edge is the last column (0), not the first (1);
+        // at the edge the texel blends with itself, as clamp's does.
+        let mirror = Wraps::both(Wrap::Mirror);
+        assert_eq!(at(1.125, 0.875, mirror), 0.0);
+        assert_eq!(at(0.0, 0.875, mirror), 1.0);
+        assert_eq!(at(-0.125, 0.875, mirror), 1.0);
+        // Each axis its own: u mirrored, v repeated.
+        let mixed = Wraps { u: Wrap::Mirror, v: Wrap::Repeat };
+        assert_eq!(at(1.125, 1.875, mixed), 0.0);
+        assert_eq!(at(0.125, 0.0, mixed), 0.5);
     }
 
     #[test]
     fn minification_blends_the_levels_its_footprint_chooses() {
         let t = checker(8);
         // 4 texels a pixel: lod 2, the 2x2 level, grey.
-        let s = t.sample(DVec2::new(0.3, 0.3), DVec2::new(0.5, 0.0), DVec2::ZERO, Wrap::Repeat);
+        let s = t.sample(DVec2::new(0.3, 0.3), DVec2::new(0.5, 0.0), DVec2::ZERO, Wraps::default());
         assert_eq!(s.lod, 2.0);
         assert_eq!(s.color, DVec3::splat(0.5));
         // Beyond the last level it stays there.
-        let s = t.sample(DVec2::new(0.3, 0.3), DVec2::new(100.0, 0.0), DVec2::ZERO, Wrap::Repeat);
+        let s =
+            t.sample(DVec2::new(0.3, 0.3), DVec2::new(100.0, 0.0), DVec2::ZERO, Wraps::default());
         assert_eq!(s.color, DVec3::splat(0.5));
         // A zero footprint is magnification, never NaN.
-        let s = t.sample(DVec2::new(0.3, 0.3), DVec2::ZERO, DVec2::ZERO, Wrap::Repeat);
+        let s = t.sample(DVec2::new(0.3, 0.3), DVec2::ZERO, DVec2::ZERO, Wraps::default());
         assert!(s.color.is_finite());
     }
 

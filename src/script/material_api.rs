@@ -7,7 +7,7 @@ use super::options::{in_range, value_to_color, value_to_number, Options, MAX_SHI
 use super::values::{runtime_error, Fallible};
 use crate::numbers::Decimal;
 use crate::scene::material::TextureId;
-use crate::scene::{Material, MaterialShader, Shading, Wrap};
+use crate::scene::{Material, MaterialShader, Shading, Wrap, Wraps};
 use crate::shader::{self, ShaderSource};
 use glam::DVec2;
 
@@ -78,11 +78,7 @@ fn set(m: &mut Material, prop: &str, value: &Dynamic) -> Result<(), String> {
         }
         "uv_scale" => m.uv_scale = value_to_uv(value, true).map_err(what)?,
         "uv_offset" => m.uv_offset = value_to_uv(value, false).map_err(what)?,
-        "wrap" => match value.clone().into_string().as_deref() {
-            Ok("repeat") => m.wrap = Wrap::Repeat,
-            Ok("clamp") => m.wrap = Wrap::Clamp,
-            _ => return Err("`wrap` must be \"repeat\" or \"clamp\"".into()),
-        },
+        "wrap" => m.wrap = value_to_wraps(value)?,
         other => {
             return Err(format!(
                 "a material has no property `{other}`; its properties are: {}",
@@ -249,4 +245,23 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
     engine.register_get("emissive", move |h: &mut MaterialHandle| {
         super::values::Rgb(b.borrow().scene.materials[h.id].emissive)
     });
+}
+
+/// `wrap`: one of "repeat", "clamp", "mirror" for both axes, or `[u, v]`, one for each.
+fn value_to_wraps(value: &Dynamic) -> Result<Wraps, String> {
+    let wrong =
+        || "`wrap` must be \"repeat\", \"clamp\" or \"mirror\", or two of them, [u, v]".to_string();
+    let one = |v: &Dynamic| match v.clone().into_string().as_deref() {
+        Ok("repeat") => Ok(Wrap::Repeat),
+        Ok("clamp") => Ok(Wrap::Clamp),
+        Ok("mirror") => Ok(Wrap::Mirror),
+        _ => Err(wrong()),
+    };
+    if let Some(pair) = value.clone().try_cast::<rhai::Array>() {
+        return match pair.as_slice() {
+            [u, v] => Ok(Wraps { u: one(u)?, v: one(v)? }),
+            _ => Err(wrong()),
+        };
+    }
+    one(value).map(Wraps::both)
 }

@@ -11,7 +11,7 @@ use super::gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexExtraRa
 use super::key::LightBinding;
 use super::layouts::Layouts;
 use crate::scene::mesh::Mesh;
-use crate::scene::{NodeKind, Scene, Texture, Wrap};
+use crate::scene::{NodeKind, Scene, Texture, Wrap, Wraps};
 use crate::Result;
 
 /// One mesh's buffers.
@@ -158,7 +158,7 @@ fn upload_texture(ctx: &GpuContext, texture: &Texture) -> wgpu::TextureView {
 struct MapSet {
     diffuse: Option<usize>,
     specular: Option<usize>,
-    wrap: Wrap,
+    wrap: Wraps,
 }
 
 /// What the frame bind group reads of the shadow maps: the views, the atlas, its
@@ -267,7 +267,7 @@ fn materials(
         contents: &bytes,
         usage: wgpu::BufferUsages::UNIFORM,
     });
-    let untextured = MapSet { diffuse: None, specular: None, wrap: Wrap::Repeat };
+    let untextured = MapSet { diffuse: None, specular: None, wrap: Wraps::default() };
     let mut sets = vec![untextured];
     let material_group: Vec<usize> = scene
         .materials
@@ -283,27 +283,34 @@ fn materials(
             })
         })
         .collect();
-    let sampler = |wrap: Wrap| {
-        let mode = match wrap {
-            Wrap::Repeat => wgpu::AddressMode::Repeat,
-            Wrap::Clamp => wgpu::AddressMode::ClampToEdge,
-        };
+    let mode = |wrap: Wrap| match wrap {
+        Wrap::Repeat => wgpu::AddressMode::Repeat,
+        Wrap::Clamp => wgpu::AddressMode::ClampToEdge,
+        Wrap::Mirror => wgpu::AddressMode::MirrorRepeat,
+    };
+    let sampler = |wrap: Wraps| {
         device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("texture sampler"),
-            address_mode_u: mode,
-            address_mode_v: mode,
+            address_mode_u: mode(wrap.u),
+            address_mode_v: mode(wrap.v),
             mag_filter: wgpu::FilterMode::Linear,
             min_filter: wgpu::FilterMode::Linear,
             mipmap_filter: wgpu::MipmapFilterMode::Linear,
             ..Default::default()
         })
     };
-    let samplers = [sampler(Wrap::Repeat), sampler(Wrap::Clamp)];
+    // One sampler for each pair of wraps the materials use.
+    let mut samplers: Vec<(Wraps, wgpu::Sampler)> = Vec::new();
+    for set in &sets {
+        if !samplers.iter().any(|(w, _)| *w == set.wrap) {
+            samplers.push((set.wrap, sampler(set.wrap)));
+        }
+    }
     let view = |map: Option<usize>| map.map_or(white, |i| &textures[i].view);
     let groups = sets
         .iter()
         .map(|set| {
-            let sampler = &samplers[usize::from(set.wrap == Wrap::Clamp)];
+            let (_, sampler) = samplers.iter().find(|(w, _)| *w == set.wrap).expect("made above");
             device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("material bind group"),
                 layout: &layouts.material,

@@ -21,7 +21,7 @@ use super::buffers::{image_data, ImageData};
 use super::error::GltfError;
 use super::source::Source;
 use crate::scene::material::{Material, TextureId};
-use crate::scene::{Texture, Wrap};
+use crate::scene::{Texture, Wrap, Wraps};
 
 /// The largest Phong exponent a glTF material becomes (a mirror's roughness 0 would be
 /// infinite).
@@ -71,7 +71,7 @@ pub(super) fn material(
     out.emissive = emission(loader, m)?;
     if let Some(info) = pbr.base_color_texture() {
         out.diffuse_map = Some(texture(loader, &info.texture().source())?);
-        out.wrap = wrap(&info.texture().sampler(), &mut loader.unsupported);
+        out.wrap = wraps(&info.texture().sampler());
         if let Some(t) = info.texture_transform() {
             (out.uv_scale, out.uv_offset) = uv_transform(&t, &mut loader.unsupported);
         }
@@ -126,18 +126,15 @@ fn finite_colour(c: DVec3) -> DVec3 {
     }
 }
 
-/// footlight's wrap for a sampler: REPEAT or CLAMP_TO_EDGE on both axes; any other
-/// combination repeats, and is noted.
-fn wrap(sampler: &gltf::texture::Sampler, notes: &mut BTreeSet<String>) -> Wrap {
-    use gltf::texture::WrappingMode::{ClampToEdge, Repeat};
-    match (sampler.wrap_s(), sampler.wrap_t()) {
-        (Repeat, Repeat) => Wrap::Repeat,
-        (ClampToEdge, ClampToEdge) => Wrap::Clamp,
-        _ => {
-            notes.insert("mirrored or per-axis texture wraps (drawn as REPEAT)".into());
-            Wrap::Repeat
-        }
-    }
+/// footlight's wraps for a sampler, axis by axis.
+fn wraps(sampler: &gltf::texture::Sampler) -> Wraps {
+    use gltf::texture::WrappingMode::{ClampToEdge, MirroredRepeat, Repeat};
+    let wrap = |mode| match mode {
+        Repeat => Wrap::Repeat,
+        ClampToEdge => Wrap::Clamp,
+        MirroredRepeat => Wrap::Mirror,
+    };
+    Wraps { u: wrap(sampler.wrap_s()), v: wrap(sampler.wrap_t()) }
 }
 
 /// `KHR_texture_transform`'s scale and offset in footlight's uv (v up): glTF's
