@@ -63,6 +63,9 @@ fn every_example_script_has_a_test_here() {
             "bench_textured",
             "demo",
             "directional",
+            "gltf_duck",
+            "gltf_lamp",
+            "gltf_milk_truck",
             "moving_lights",
             "north_pole",
             "shadows",
@@ -143,6 +146,21 @@ fn the_textured_cow_comes_out_patched() {
 #[test]
 fn demo_renders() {
     renders("demo");
+}
+
+#[test]
+fn gltf_duck_renders() {
+    renders("gltf_duck");
+}
+
+#[test]
+fn gltf_lamp_renders() {
+    renders("gltf_lamp");
+}
+
+#[test]
+fn gltf_milk_truck_renders() {
+    renders("gltf_milk_truck");
 }
 
 #[test]
