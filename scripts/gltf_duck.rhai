@@ -1,7 +1,7 @@
 // glTF: the Khronos sample Duck (assets/gltf/Duck, © 2006 Sony, SCEA Shared Source License
 // 1.0), loaded as it comes: its node `matrix`, its texture, its material mapped onto Phong
 // (docs/scripting.md, "glTF"). The camera frames it from the front and a little above,
-// and it turns once in 4 s on a floor of footlight's own.
+// and it turns once in 2 s on a floor of footlight's own.
 
 settings(#{ width: 640, height: 360, frames: 48, background: rgb(0.55, 0.7, 0.85),
             ambient: rgb(0.25, 0.25, 0.3) });

@@ -439,6 +439,59 @@ fn an_obj_edit_reloads_that_asset_without_running_the_script() {
     });
 }
 
+/// A triangle as a `.gltf` whose vertices are in `tri.bin` beside it.
+const TRIANGLE_GLTF: &str = r#"{"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
+"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],
+"buffers":[{"byteLength":36,"uri":"tri.bin"}],"bufferViews":[{"buffer":0,"byteLength":36}],
+"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[-1,-1,0],"max":[1,1.5,0]}]}"#;
+
+/// The triangle's vertices, the top one at height `top`.
+fn triangle_bin(top: f32) -> Vec<u8> {
+    [-1.0f32, -1.0, 0.0, 1.0, -1.0, 0.0, 0.0, top, 0.0]
+        .iter()
+        .flat_map(|c| c.to_le_bytes())
+        .collect()
+}
+
+#[test]
+fn a_gltf_buffer_edit_renders_again_and_a_broken_one_keeps_the_frames() {
+    let test = "a_gltf_buffer_edit_renders_again_and_a_broken_one_keeps_the_frames";
+    common::on_each_gpu(test, |_| {
+        let project = TestProject::new();
+        project.write("models/tri.gltf", TRIANGLE_GLTF);
+        std::fs::write(project.path("models/tri.bin"), triangle_bin(1.0)).unwrap();
+        let scene = SCENE
+            .replace("sphere(#{ radius: 1,", "gltf(\"models/tri.gltf\", #{")
+            .replace("material: material(#{ diffuse: rgb(0.8, 0.3, 0.2) }) });", "});");
+        project.write("scene.rhai", &scene);
+        let mut watch = Watch::start(project, &["scene.rhai"]);
+        let good = watch.frame(0);
+        assert!(watch.status()["watching"].to_string().contains("tri.bin"), "{}", watch.status());
+
+        std::fs::write(watch.project.path("models/tri.bin"), triangle_bin(1.5)).unwrap();
+        let line = watch.reload(1);
+        assert!(line.contains("tri.bin changed") && line.contains("1 written"), "{line}");
+        let taller = watch.frame(0);
+        assert_ne!(taller, good);
+
+        std::fs::write(watch.project.path("models/tri.bin"), &triangle_bin(1.0)[..20]).unwrap();
+        let line = watch.reload(2);
+        assert!(line.contains("error"), "{line}");
+        let text = watch.text();
+        assert!(
+            text.contains("tri.gltf: buffers[0]: declares 36 bytes, but only 20 are there"),
+            "{text}"
+        );
+        assert_eq!(watch.frame(0), taller, "a broken buffer keeps the last good frames");
+        watch.assert_alive();
+
+        std::fs::write(watch.project.path("models/tri.bin"), triangle_bin(1.0)).unwrap();
+        let line = watch.reload(3);
+        assert!(line.contains("1 written"), "{line}");
+        assert_eq!(watch.frame(0), good);
+    });
+}
+
 /// A 2x2 PNG of one colour.
 fn flat_png(rgb: [u8; 3]) -> Vec<u8> {
     let mut bytes = std::io::Cursor::new(Vec::new());
