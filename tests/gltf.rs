@@ -7,6 +7,8 @@ mod common;
 
 use std::io::Write;
 
+use std::path::Path;
+
 use base64::Engine as _;
 use footlight::accuracy::{against_reference, Figures, Tolerances};
 use footlight::render::{GpuRenderer, ReferenceRenderer, ShaderSource};
@@ -123,10 +125,6 @@ fn what_footlight_does_not_draw_yet_is_named_in_a_warning() {
         ("models/SimpleSkin/glTF/SimpleSkin.gltf", "skins are not applied"),
         ("models/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf", "morph targets are not applied"),
         ("models/BoxAnimated/glTF/BoxAnimated.gltf", "animation(s) are not played"),
-        (
-            "models/TextureSettingsTest/glTF/TextureSettingsTest.gltf",
-            "mirrored or per-axis texture wraps",
-        ),
         (
             "models/AlphaBlendModeTest/glTF/AlphaBlendModeTest.gltf",
             "alphaMode BLEND (drawn opaque)",
@@ -620,4 +618,155 @@ fn primitives_that_share_a_material_become_one_mesh() {
         assert_eq!(scene.meshes[m].triangle_count(), 6);
         assert_eq!(scene.meshes[m].positions.len(), 18);
     }
+}
+
+/// The bytes as a base64 `data:` URI.
+fn data_uri(bytes: &[u8], mime: &str) -> String {
+    format!("data:{mime};base64,{}", base64::engine::general_purpose::STANDARD.encode(bytes))
+}
+
+/// A fan of one triangle whose third position comes from a sparse accessor, with
+/// normalized u16 texture coordinates and normalized u8 RGBA colours: each value as the spec
+/// defines it (normalized: `c / 255`, `c / 65535`; a fan of 3 is the triangle 1, 2, 0).
+#[test]
+fn sparse_normalized_and_fan_primitives_read_as_the_spec_defines_them() {
+    let mut bin = Vec::new();
+    for c in [0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0] {
+        bin.extend_from_slice(&c.to_le_bytes());
+    }
+    bin.extend_from_slice(&[2, 0, 0, 0]); // sparse index 2 (u8), padded
+    for c in [0f32, 2.0, 0.0] {
+        bin.extend_from_slice(&c.to_le_bytes());
+    }
+    for c in [0u16, 0, 65535, 0, 0, 65535] {
+        bin.extend_from_slice(&c.to_le_bytes());
+    }
+    bin.extend_from_slice(&[255, 0, 0, 255, 0, 255, 0, 128, 0, 0, 255, 0]);
+    assert_eq!(bin.len(), 76);
+    let file = format!(
+        r#"{{"asset":{{"version":"2.0"}},"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],
+"meshes":[{{"primitives":[{{"attributes":{{"POSITION":0,"TEXCOORD_0":1,"COLOR_0":2}},"mode":6,"material":0}}]}}],
+"materials":[{{"pbrMetallicRoughness":{{"baseColorFactor":[0.5,1,1,1],"metallicFactor":0}}}}],
+"buffers":[{{"byteLength":76,"uri":"{}"}}],
+"bufferViews":[{{"buffer":0,"byteLength":36}},{{"buffer":0,"byteOffset":36,"byteLength":4}},{{"buffer":0,"byteOffset":40,"byteLength":12}},
+ {{"buffer":0,"byteOffset":52,"byteLength":12}},{{"buffer":0,"byteOffset":64,"byteLength":12}}],
+"accessors":[
+ {{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,2,0],
+   "sparse":{{"count":1,"indices":{{"bufferView":1,"componentType":5121}},"values":{{"bufferView":2}}}}}},
+ {{"bufferView":3,"componentType":5123,"normalized":true,"count":3,"type":"VEC2"}},
+ {{"bufferView":4,"componentType":5121,"normalized":true,"count":3,"type":"VEC4"}}]}}"#,
+        data_uri(&bin, "application/octet-stream")
+    );
+    let project = TestProject::new();
+    project.write("f.gltf", &file);
+    let scene = project.load("f.rhai", "gltf(\"f.gltf\");").unwrap();
+    let mesh = scene.nodes.iter().find_map(|n| match n.kind {
+        NodeKind::Object { mesh, .. } => Some(&scene.meshes[mesh]),
+        _ => None,
+    });
+    let mesh = mesh.expect("one object");
+    // Flat (no normals): the fan's triangle (1, 2, 0), vertex 2 replaced by the sparse (0, 2, 0).
+    assert_eq!(mesh.positions, [[1.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 0.0]]);
+    assert_eq!(mesh.normals, [[0.0, 0.0, 1.0]; 3]);
+    // glTF's v runs down the image, footlight's up: (u, 1 - v).
+    assert_eq!(mesh.uvs, [[1.0, 1.0], [0.0, 0.0], [0.0, 1.0]]);
+    // COLOR_0 (alpha dropped) times the diffuse colour, base * (1 - metallic) = (0.5, 1, 1).
+    assert_eq!(mesh.colors, [[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.5, 0.0, 0.0]]);
+    let NodeKind::Object { material, .. } =
+        scene.nodes.iter().find(|n| matches!(n.kind, NodeKind::Object { .. })).unwrap().kind
+    else {
+        unreachable!()
+    };
+    assert!(scene.materials[material].vertex_colors);
+}
+
+/// A base colour texture on TEXCOORD_1 with `KHR_texture_transform`, and a material's factors:
+/// the mapping docs/scripting.md states, computed here from its formulas.
+#[test]
+fn materials_map_onto_phong_by_the_documented_formulas() {
+    let mut png = Vec::new();
+    image::RgbImage::from_pixel(2, 2, image::Rgb([255, 255, 255]))
+        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .unwrap();
+    let mut bin = Vec::new();
+    for c in
+        [0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0]
+    {
+        bin.extend_from_slice(&c.to_le_bytes());
+    }
+    for c in [0f32, 0.0, 1.0, 0.0, 0.0, 1.0, 0.25, 0.25, 0.75, 0.25, 0.25, 0.5] {
+        bin.extend_from_slice(&c.to_le_bytes());
+    }
+    let file = format!(
+        r#"{{"asset":{{"version":"2.0"}},"extensionsUsed":["KHR_texture_transform"],"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],
+"meshes":[{{"primitives":[{{"attributes":{{"POSITION":0,"NORMAL":1,"TEXCOORD_0":2,"TEXCOORD_1":3}},"material":0}}]}}],
+"materials":[{{"pbrMetallicRoughness":{{"baseColorFactor":[0.8,0.6,0.4,1],"metallicFactor":0.25,"roughnessFactor":0.5,
+  "baseColorTexture":{{"index":0,"texCoord":1,"extensions":{{"KHR_texture_transform":{{"offset":[0.25,0.5],"scale":[2,3]}}}}}}}},
+  "emissiveFactor":[0.1,0.2,0.3]}}],
+"textures":[{{"source":0,"sampler":0}}],"samplers":[{{"wrapS":33648,"wrapT":33071}}],"images":[{{"uri":"{}"}}],
+"buffers":[{{"byteLength":{},"uri":"{}"}}],
+"bufferViews":[{{"buffer":0,"byteLength":36}},{{"buffer":0,"byteOffset":36,"byteLength":36}},{{"buffer":0,"byteOffset":72,"byteLength":24}},{{"buffer":0,"byteOffset":96,"byteLength":24}}],
+"accessors":[{{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}},
+ {{"bufferView":1,"componentType":5126,"count":3,"type":"VEC3"}},
+ {{"bufferView":2,"componentType":5126,"count":3,"type":"VEC2"}},{{"bufferView":3,"componentType":5126,"count":3,"type":"VEC2"}}]}}"#,
+        data_uri(&png, "image/png"),
+        bin.len(),
+        data_uri(&bin, "application/octet-stream")
+    );
+    let project = TestProject::new();
+    project.write("m.gltf", &file);
+    let scene = project.load("m.rhai", "gltf(\"m.gltf\");").unwrap();
+    let (mesh, material) = scene
+        .nodes
+        .iter()
+        .find_map(|n| match n.kind {
+            NodeKind::Object { mesh, material } => {
+                Some((&scene.meshes[mesh], &scene.materials[material]))
+            }
+            _ => None,
+        })
+        .unwrap();
+    // TEXCOORD_1, v flipped.
+    assert_eq!(mesh.uvs, [[0.25, 0.75], [0.75, 0.75], [0.25, 0.5]]);
+    let base = DVec3::new(0.8, 0.6, 0.4).as_vec3().as_dvec3();
+    let close = |a: DVec3, b: DVec3| (a - b).abs().max_element() < 1e-6;
+    assert!(close(material.diffuse, base * 0.75), "{}", material.diffuse);
+    assert!(close(material.ambient, material.diffuse));
+    // alpha = 0.25, n = (2 / 0.0625 - 2) / 4 = 7.5, Ks = F0 (n + 2) / 2, F0 = 0.04 * 0.75 + base * 0.25.
+    assert!((material.shininess - 7.5).abs() < 1e-9, "{}", material.shininess);
+    let f0 = DVec3::splat(0.04 * 0.75) + base * 0.25;
+    assert!(close(material.specular, f0 * 4.75), "{}", material.specular);
+    assert!(close(material.emissive, DVec3::new(0.1, 0.2, 0.3).as_vec3().as_dvec3()));
+    // uv' = offset + scale * uv in glTF's v-down terms: uv_scale (2, 3), uv_offset (0.25, 1 - 0.5 - 3).
+    assert_eq!(material.uv_scale.to_array(), [2.0, 3.0]);
+    assert_eq!(material.uv_offset.to_array(), [0.25, -2.5]);
+    // wrapS MIRRORED_REPEAT (33648), wrapT CLAMP_TO_EDGE (33071).
+    use footlight::scene::{Wrap, Wraps};
+    assert_eq!(material.wrap, Wraps { u: Wrap::Mirror, v: Wrap::Clamp });
+    assert!(material.diffuse_map.is_some());
+}
+
+/// The lamp post's spot light: its angles in degrees, its colour by the rule, pointing down
+/// its node's -Z, which the file turns to -Y.
+#[test]
+fn a_spot_light_keeps_its_cone_and_shines_along_its_nodes_minus_z() {
+    let project = TestProject::new();
+    let from = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/gltf/lamp_post.gltf");
+    std::fs::copy(from, project.path("lamp.gltf")).unwrap();
+    let scene = project.load("s.rhai", "gltf(\"lamp.gltf\");").unwrap();
+    let frame = scene.frame(0).unwrap();
+    let spots: Vec<_> =
+        frame.lights.iter().filter(|l| l.kind == footlight::scene::LightType::Spot).collect();
+    assert_eq!(spots.len(), 1);
+    let spot = spots[0];
+    assert!((spot.direction - DVec3::NEG_Y).length() < 1e-6, "{}", spot.direction);
+    assert!(
+        (spot.inner - 0.35).abs() < 1e-6 && (spot.outer - 0.6).abs() < 1e-6,
+        "{} {}",
+        spot.inner,
+        spot.outer
+    );
+    let colour = DVec3::new(1.0, 0.9, 0.7) * 25.0 / std::f64::consts::PI;
+    assert!((spot.diffuse - colour).abs().max_element() < 1e-4, "{}", spot.diffuse);
+    assert_eq!(frame.lights.len(), 2, "the bulb and the spot");
 }
