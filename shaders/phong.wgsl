@@ -72,6 +72,9 @@ struct Material {
     uv_offset: vec2<f32>,
     // Light the surface gives off, added last, whatever the lights.
     emissive: vec3<f32>,
+    // Fragments whose diffuse map's alpha is below this are discarded (a cut-out: glTF's
+    // alphaMode MASK); -1 for none.
+    alpha_cutoff: f32,
 };
 const VERTEX_COLORS: u32 = 1u;
 
@@ -128,6 +131,9 @@ override TILED: bool = false;
 // sampled (each sample costs a software rasterizer as much as a light).
 override HAS_DIFFUSE_MAPS: bool = false;
 override HAS_SPECULAR_MAPS: bool = false;
+// Whether any material cuts out where its diffuse map's alpha is below its alpha_cutoff:
+// only then is the discard compiled in (a discard costs the early depth test).
+override HAS_ALPHA_MASK: bool = false;
 // Whether any light casts shadows; which do, by their index among the lights of their
 // type (bit i: the i-th), and which of those filter with PCF (the others: hard). Fixed
 // per pipeline, so lights without shadows cost nothing.
@@ -510,15 +516,19 @@ fn shade(in: VertexOut, front_facing: bool) -> vec3<f32> {
 // The surface point a fragment shows.
 fn surface_of(in: VertexOut, front_facing: bool) -> Surface {
     let at = map_coordinates(in.uv);
-    var diffuse_texel = vec3<f32>(1.0);
+    var diffuse_texel = vec4<f32>(1.0);
     var specular_texel = vec3<f32>(1.0);
     if (HAS_DIFFUSE_MAPS) {
-        diffuse_texel = textureSample(diffuse_map, map_sampler, at).rgb;
+        diffuse_texel = textureSample(diffuse_map, map_sampler, at);
     }
     if (HAS_SPECULAR_MAPS) {
         specular_texel = textureSample(specular_map, map_sampler, at).rgb;
     }
-    return with_maps(unmapped_surface(in, front_facing), diffuse_texel, specular_texel);
+    // After every sample, so the samples' derivatives stay those of whole quads.
+    if (HAS_ALPHA_MASK && diffuse_texel.a < material.alpha_cutoff) {
+        discard;
+    }
+    return with_maps(unmapped_surface(in, front_facing), diffuse_texel.rgb, specular_texel);
 }
 
 // The surface with its maps' colours applied (docs/shading-notes.md, "Textures"): the

@@ -245,7 +245,9 @@ fn uv_options_are_checked() {
         ("material(#{ uv_scale: 0 });", "must be above 0"),
         ("material(#{ uv_scale: [1, 2, 3] });", "[u, v]"),
         ("material(#{ uv_offset: [1e9, 0] });", "within"),
-        ("material(#{ wrap: \"mirror\" });", "\"repeat\" or \"clamp\""),
+        ("material(#{ wrap: \"mirrored\" });", "\"repeat\", \"clamp\" or \"mirror\""),
+        ("material(#{ wrap: [\"repeat\"] });", "two of them, [u, v]"),
+        ("material(#{ alpha_cutoff: 1.5 });", "alpha_cutoff"),
         ("material(#{ diffuse_map: 3 });", "path of a PNG or JPEG"),
     ];
     for (source, expected) in bad {

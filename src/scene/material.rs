@@ -46,6 +46,9 @@ pub struct Material {
     /// Light the surface gives off (linear RGB), added to its shaded colour whatever the
     /// lights (docs/shading-notes.md, "Lighting"): a sun, a lamp's bulb, a screen.
     pub emissive: DVec3,
+    /// A cut-out: where the diffuse map's alpha is below this, the surface is not there
+    /// (docs/shading-notes.md, "Textures"; glTF's alphaMode MASK). Above 1, nowhere.
+    pub alpha_cutoff: Option<f64>,
 }
 
 impl Material {
@@ -80,6 +83,7 @@ impl Default for Material {
             uv_offset: DVec2::ZERO,
             wrap: Wraps::both(super::texture::Wrap::Repeat),
             emissive: DVec3::ZERO,
+            alpha_cutoff: None,
         }
     }
 }

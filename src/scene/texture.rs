@@ -8,7 +8,7 @@ use std::hash::{Hash, Hasher};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, Weak};
 
-use glam::{DVec2, DVec3};
+use glam::{DVec2, DVec3, DVec4};
 use half::f16;
 
 /// The largest side of a texture, in pixels. A 4096x4096 texture takes about 180 MB with
@@ -56,7 +56,7 @@ impl Wrap {
 }
 
 /// One mip level: `width x height` texels, row 0 at the top of the image, each the f16 bits
-/// of linear R, G, B and 1.
+/// of linear R, G, B and the image's alpha (1 for an image without).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Level {
     pub width: u32,
@@ -69,6 +69,11 @@ impl Level {
     pub fn texel(&self, x: u32, y: u32) -> DVec3 {
         let t = self.texels[(y * self.width + x) as usize];
         DVec3::new(to_f64(t[0]), to_f64(t[1]), to_f64(t[2]))
+    }
+
+    /// The alpha of texel (x, y), which must be inside the level.
+    pub fn alpha(&self, x: u32, y: u32) -> f64 {
+        to_f64(self.texels[(y * self.width + x) as usize][3])
     }
 }
 
@@ -142,11 +147,23 @@ impl Texture {
     fn decode(path: &Path, bytes: &[u8]) -> Result<Texture, String> {
         let image = decode_limited(bytes)?;
         let (width, height) = (image.width(), image.height());
-        Ok(Texture::from_linear(path.to_path_buf(), width, height, linear_pixels(&image)))
+        Ok(Texture::from_linear_rgba(path.to_path_buf(), width, height, linear_pixels(&image)))
     }
 
-    /// A texture made from linear RGB pixels, row 0 at the top; builds the mip chain.
+    /// A texture made from linear RGB pixels (alpha 1), row 0 at the top; builds the mip chain.
     pub fn from_linear(path: PathBuf, width: u32, height: u32, pixels: Vec<[f32; 3]>) -> Texture {
+        let rgba = pixels.into_iter().map(|[r, g, b]| [r, g, b, 1.0]).collect();
+        Texture::from_linear_rgba(path, width, height, rgba)
+    }
+
+    /// A texture made from linear RGB pixels with alpha, row 0 at the top; builds the mip
+    /// chain (alpha filtered like the colour channels, not premultiplied).
+    pub fn from_linear_rgba(
+        path: PathBuf,
+        width: u32,
+        height: u32,
+        pixels: Vec<[f32; 4]>,
+    ) -> Texture {
         assert_eq!(pixels.len(), (width * height) as usize, "pixels of a {width}x{height} image");
         let mut levels = vec![level_of(width, height, &pixels)];
         let (mut w, mut h, mut current) = (width, height, pixels);
@@ -180,7 +197,7 @@ impl Texture {
         // Magnified (or a texture of one level): bilinear on level 0. A footprint of zero
         // (log2(0) = -inf) or NaN lands here too.
         let magnified = lod.is_nan() || lod <= 0.0;
-        let color = if magnified || last == 0.0 {
+        let rgba = if magnified || last == 0.0 {
             bilinear(&self.levels[0], st, wrap)
         } else {
             let lod = lod.min(last);
@@ -194,7 +211,7 @@ impl Texture {
                 lower * (1.0 - f) + upper * f
             }
         };
-        Sample { color, lod }
+        Sample { color: rgba.truncate(), alpha: rgba.w, lod }
     }
 }
 
@@ -203,19 +220,22 @@ impl Texture {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sample {
     pub color: DVec3,
+    /// The image's alpha, filtered as the colour is (1 for an image without).
+    pub alpha: f64,
     pub lod: f64,
 }
 
 /// Bilinear filtering of one level at image coordinates `st` (0..1 across, row 0 at the
 /// top): the four texels around `st * size - 0.5`, weighted by the distances.
-fn bilinear(level: &Level, st: DVec2, wrap: Wraps) -> DVec3 {
+fn bilinear(level: &Level, st: DVec2, wrap: Wraps) -> DVec4 {
     let p = st * DVec2::new(level.width as f64, level.height as f64) - 0.5;
     let (x0, y0) = (p.x.floor(), p.y.floor());
     let (a, b) = (p.x - x0, p.y - y0);
     let (xa, xb) = (wrap.u.texel(x0, level.width), wrap.u.texel(x0 + 1.0, level.width));
     let (ya, yb) = (wrap.v.texel(y0, level.height), wrap.v.texel(y0 + 1.0, level.height));
-    let top = level.texel(xa, ya) * (1.0 - a) + level.texel(xb, ya) * a;
-    let bottom = level.texel(xa, yb) * (1.0 - a) + level.texel(xb, yb) * a;
+    let t = |x: u32, y: u32| level.texel(x, y).extend(level.alpha(x, y));
+    let top = t(xa, ya) * (1.0 - a) + t(xb, ya) * a;
+    let bottom = t(xa, yb) * (1.0 - a) + t(xb, yb) * a;
     top * (1.0 - b) + bottom * b
 }
 
@@ -259,53 +279,57 @@ fn check_size(width: u32, height: u32) -> Result<(), String> {
     Ok(())
 }
 
-/// The image's RGB in linear light, row 0 at the top; alpha is ignored (footlight has no
-/// transparency). 8-bit channels go through a table of the exact decoding, others (16-bit,
-/// float) through the formula.
-fn linear_pixels(image: &image::DynamicImage) -> Vec<[f32; 3]> {
+/// The image's RGB in linear light and its alpha (linear, as stored; 1 without), row 0 at
+/// the top. 8-bit channels go through a table of the exact decoding, others (16-bit, float)
+/// through the formula.
+fn linear_pixels(image: &image::DynamicImage) -> Vec<[f32; 4]> {
     use image::DynamicImage::*;
     match image {
         ImageLuma8(_) | ImageLumaA8(_) | ImageRgb8(_) | ImageRgba8(_) => {
             let table: Vec<f32> =
                 (0..256).map(|c| srgb_to_linear(c as f64 / 255.0) as f32).collect();
-            let rgb = image.to_rgb8();
-            rgb.pixels().map(|p| p.0.map(|c| table[c as usize])).collect()
+            let rgba = image.to_rgba8();
+            rgba.pixels()
+                .map(|p| {
+                    let [r, g, b, a] = p.0;
+                    [table[r as usize], table[g as usize], table[b as usize], a as f32 / 255.0]
+                })
+                .collect()
         }
         _ => {
-            let rgb = image.to_rgb32f();
-            rgb.pixels()
-                .map(|p| p.0.map(|c| srgb_to_linear(c.clamp(0.0, 1.0) as f64) as f32))
+            let rgba = image.to_rgba32f();
+            rgba.pixels()
+                .map(|p| {
+                    let [r, g, b, a] = p.0.map(|c| c.clamp(0.0, 1.0));
+                    let l = |c: f32| srgb_to_linear(c as f64) as f32;
+                    [l(r), l(g), l(b), a]
+                })
                 .collect()
         }
     }
 }
 
-fn level_of(width: u32, height: u32, pixels: &[[f32; 3]]) -> Level {
+fn level_of(width: u32, height: u32, pixels: &[[f32; 4]]) -> Level {
     let bits = |c: f32| f16::from_f32(c).to_bits();
-    let one = f16::ONE.to_bits();
-    Level {
-        width,
-        height,
-        texels: pixels.iter().map(|p| [bits(p[0]), bits(p[1]), bits(p[2]), one]).collect(),
-    }
+    Level { width, height, texels: pixels.iter().map(|p| p.map(bits)).collect() }
 }
 
 /// A box filter from `from` to `to` texels: each new texel is the mean of the old texels
 /// under its footprint, weighted by how much of each it covers (so odd sizes lose nothing).
 /// Separable: rows first, then columns; in f64, stored as f32.
-fn downsample(pixels: &[[f32; 3]], from: (u32, u32), to: (u32, u32)) -> Vec<[f32; 3]> {
+fn downsample(pixels: &[[f32; 4]], from: (u32, u32), to: (u32, u32)) -> Vec<[f32; 4]> {
     let rows = resample_axis(pixels, from.0, from.1, to.0, true);
     resample_axis(&rows, to.0, from.1, to.1, false)
 }
 
 /// Box-resamples `pixels` (`width x height`) along x (`along_x`) or y to `n` texels there.
 fn resample_axis(
-    pixels: &[[f32; 3]],
+    pixels: &[[f32; 4]],
     width: u32,
     height: u32,
     n: u32,
     along_x: bool,
-) -> Vec<[f32; 3]> {
+) -> Vec<[f32; 4]> {
     let old = if along_x { width } else { height };
     let (out_w, out_h) = if along_x { (n, height) } else { (width, n) };
     let scale = old as f64 / n as f64;
@@ -319,15 +343,15 @@ fn resample_axis(
                 .collect()
         })
         .collect();
-    let mut out = vec![[0.0f32; 3]; (out_w * out_h) as usize];
+    let mut out = vec![[0.0f32; 4]; (out_w * out_h) as usize];
     for y in 0..out_h {
         for x in 0..out_w {
             let (i, fixed) = if along_x { (x, y) } else { (y, x) };
-            let mut sum = [0.0f64; 3];
+            let mut sum = [0.0f64; 4];
             for &(k, w) in &weights[i as usize] {
                 let (sx, sy) = if along_x { (k, fixed) } else { (fixed, k) };
                 let p = pixels[(sy * width + sx) as usize];
-                for c in 0..3 {
+                for c in 0..4 {
                     sum[c] += p[c] as f64 * w;
                 }
             }

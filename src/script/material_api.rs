@@ -28,6 +28,7 @@ const OPTIONS: &[&str] = &[
     "uv_offset",
     "wrap",
     "emissive",
+    "alpha_cutoff",
 ];
 
 /// The options that read a file (registered apart from the others).
@@ -79,6 +80,11 @@ fn set(m: &mut Material, prop: &str, value: &Dynamic) -> Result<(), String> {
         "uv_scale" => m.uv_scale = value_to_uv(value, true).map_err(what)?,
         "uv_offset" => m.uv_offset = value_to_uv(value, false).map_err(what)?,
         "wrap" => m.wrap = value_to_wraps(value)?,
+        "alpha_cutoff" => {
+            let c = value_to_number(value).map_err(what)?;
+            in_range("alpha_cutoff", c, Decimal::new(0.0, 1.0))?;
+            m.alpha_cutoff = Some(c);
+        }
         other => {
             return Err(format!(
                 "a material has no property `{other}`; its properties are: {}",
@@ -244,6 +250,10 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
     let b = builder.clone();
     engine.register_get("emissive", move |h: &mut MaterialHandle| {
         super::values::Rgb(b.borrow().scene.materials[h.id].emissive)
+    });
+    let b = builder.clone();
+    engine.register_get("alpha_cutoff", move |h: &mut MaterialHandle| {
+        b.borrow().scene.materials[h.id].alpha_cutoff.map_or(Dynamic::UNIT, Dynamic::from_float)
     });
 }
 

@@ -121,7 +121,8 @@ pub struct MaterialRaw {
     pub uv_offset: [f32; 2],
     /// Added to the shaded colour, after toon shading's edge.
     pub emissive: [f32; 3],
-    pub _pad: f32,
+    /// Fragments whose diffuse map's alpha is below this are discarded; -1: none are.
+    pub alpha_cutoff: f32,
 }
 
 impl MaterialRaw {
@@ -139,7 +140,7 @@ impl MaterialRaw {
             uv_scale: m.uv_scale.as_vec2().to_array(),
             uv_offset: m.uv_offset.as_vec2().to_array(),
             emissive: v3(m.emissive),
-            _pad: 0.0,
+            alpha_cutoff: m.alpha_cutoff.map_or(-1.0, |c| c as f32),
         }
     }
 }
@@ -369,6 +370,7 @@ mod tests {
                 ("uv_scale", offset_of!(MaterialRaw, uv_scale)),
                 ("uv_offset", offset_of!(MaterialRaw, uv_offset)),
                 ("emissive", offset_of!(MaterialRaw, emissive)),
+                ("alpha_cutoff", offset_of!(MaterialRaw, alpha_cutoff)),
             ],
         );
     }

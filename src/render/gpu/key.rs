@@ -70,6 +70,7 @@ impl PipelineKey {
             vertex_extras: materials.iter().any(|m| m.vertex_colors || m.is_textured()),
             vertex_colors: materials.iter().any(|m| m.vertex_colors),
             diffuse_maps: materials.iter().any(|m| m.diffuse_map.is_some()),
+            alpha_mask: materials.iter().any(|m| m.alpha_cutoff.is_some()),
             specular_maps: materials.iter().any(|m| m.specular_map.is_some()),
             specialized: skips.specialize,
             has_specular: !skips.specialize
@@ -188,6 +189,9 @@ pub struct ShaderFeatures {
     pub diffuse_maps: bool,
     /// Specular maps are sampled: some material has one.
     pub specular_maps: bool,
+    /// Some material discards fragments whose diffuse map's alpha is below its
+    /// `alpha_cutoff`; without, no discard is compiled in (it costs early depth tests).
+    pub alpha_mask: bool,
     /// Which lights cast shadows, and with which filter.
     pub shadows: ShadowMasks,
     /// Which exact quadrics the scene has: the exact pipelines of each kind it has are
@@ -250,7 +254,7 @@ impl ShadowMasks {
 pub fn override_constants(
     counts: LightCounts,
     features: ShaderFeatures,
-) -> [(&'static str, f64); 16] {
+) -> [(&'static str, f64); 17] {
     let flag = |b: bool| if b { 1.0 } else { 0.0 };
     let masks = features.shadows;
     [
@@ -270,6 +274,7 @@ pub fn override_constants(
         ("TILED", flag(features.tiled)),
         ("HAS_DIFFUSE_MAPS", flag(features.diffuse_maps)),
         ("HAS_SPECULAR_MAPS", flag(features.specular_maps)),
+        ("HAS_ALPHA_MASK", flag(features.alpha_mask)),
     ]
 }
 

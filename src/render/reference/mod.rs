@@ -247,7 +247,9 @@ impl ReferenceRenderer {
             size: DVec2::new(width as f64, height as f64),
         };
         let offsets = sample_offsets(scene.settings.samples);
-        let fragments = nearest_fragments(&screen, &exact, &rays, offsets, (w, h));
+        let cutouts = Cutouts { scene, frame, world: &world, first_triangle: &first_triangle };
+        let (fragments, near_cutoff) =
+            nearest_fragments(&screen, (&exact, &cutouts), &rays, offsets, (w, h));
         // Shading: once per pixel and triangle seen, at the pixel centre (as MSAA does).
         let shading = PixelShading {
             scene,
@@ -260,6 +262,7 @@ impl ReferenceRenderer {
             rays: &rays,
             offsets,
             fragments: &fragments,
+            near_cutoff: &near_cutoff,
             samples: offsets.len(),
             width: w,
         };
@@ -375,19 +378,25 @@ fn first_triangles(scene: &Scene, frame: &FrameState) -> Vec<u32> {
 /// triangle's bounding box against its rows).
 fn nearest_fragments(
     screen: &[ScreenTriangle],
-    exact: &[exact::Exact],
+    (exact, cutouts): (&[exact::Exact], &Cutouts),
     rays: &Rays,
     offsets: &[(f64, f64)],
     (w, h): (usize, usize),
-) -> Vec<Option<Fragment>> {
+) -> (Vec<Option<Fragment>>, Vec<bool>) {
     let samples = offsets.len();
     let band_rows = (h / (rayon::current_num_threads() * 4)).max(1);
     let mut fragments: Vec<Option<Fragment>> = vec![None; w * h * samples];
-    fragments.par_chunks_mut(band_rows * w * samples).enumerate().for_each(|(band, out)| {
+    let mut near_cutoff = vec![false; w * h];
+    let bands = fragments
+        .par_chunks_mut(band_rows * w * samples)
+        .zip(near_cutoff.par_chunks_mut(band_rows * w));
+    bands.enumerate().for_each(|(band, (out, near))| {
         let y0 = band * band_rows;
         let rows = out.len() / (w * samples);
         for (i, tri) in screen.iter().enumerate() {
-            rasterize(tri, i as u32, y0, rows, w, offsets, out);
+            let target =
+                Target { y0, rows, width: w, offsets, out: &mut *out, near_cutoff: &mut *near };
+            rasterize(tri, i as u32, cutouts, target);
         }
         for (k, e) in exact.iter().enumerate() {
             let index = (screen.len() + k) as u32;
@@ -407,7 +416,54 @@ fn nearest_fragments(
             }
         }
     });
-    fragments
+    (fragments, near_cutoff)
+}
+
+/// How near its cutoff a cut-out's alpha counts as on its edge, where the GPU's f16 texels
+/// and its own level of detail may decide otherwise.
+const CUTOFF_MARGIN: f64 = 0.02;
+
+/// Materials with `alpha_cutoff`: whether a triangle is there at a pixel, decided as the
+/// GPU's discard decides, once per pixel at its centre, from the diffuse map's alpha.
+struct Cutouts<'a> {
+    scene: &'a Scene,
+    frame: &'a FrameState,
+    world: &'a [WorldTriangle],
+    first_triangle: &'a [u32],
+}
+
+impl Cutouts<'_> {
+    /// `None` when the triangle's material cuts nothing out; else whether the triangle is
+    /// there at screen point `centre`, and whether its alpha is within a hair of the cutoff.
+    fn test(&self, tri: &ScreenTriangle, centre: DVec2) -> Option<(bool, bool)> {
+        let object = &self.frame.objects[tri.object as usize];
+        let m = &self.scene.materials[object.material];
+        let cutoff = m.alpha_cutoff?;
+        let alpha = match m.diffuse_map {
+            None => 1.0,
+            Some(t) => {
+                let world =
+                    &self.world[(self.first_triangle[tri.object as usize] + tri.triangle) as usize];
+                let (b, bx, by) = barycentrics(tri, centre);
+                let uv_of = |b: DVec3| world.uv[0] * b.x + world.uv[1] * b.y + world.uv[2] * b.z;
+                let st = uv_of(b) * m.uv_scale + m.uv_offset;
+                let (dx, dy) = (uv_of(bx) * m.uv_scale, uv_of(by) * m.uv_scale);
+                self.scene.textures[t].sample(st, dx, dy, m.wrap).alpha
+            }
+        };
+        Some((alpha >= cutoff, (alpha - cutoff).abs() < CUTOFF_MARGIN))
+    }
+}
+
+/// Where [`rasterize`] writes: the samples of rows `y0 .. y0 + rows`, and which of their
+/// pixels are on a cut-out's edge.
+struct Target<'a> {
+    y0: usize,
+    rows: usize,
+    width: usize,
+    offsets: &'a [(f64, f64)],
+    out: &'a mut [Option<Fragment>],
+    near_cutoff: &'a mut [bool],
 }
 
 /// A frame's traced shadows: its shadow-casting triangles, and each casting light's views
@@ -555,6 +611,8 @@ struct PixelShading<'a> {
     rays: &'a Rays,
     offsets: &'a [(f64, f64)],
     fragments: &'a [Option<Fragment>],
+    /// Pixels where a cut-out's alpha is within a hair of its cutoff.
+    near_cutoff: &'a [bool],
     samples: usize,
     width: usize,
 }
@@ -569,7 +627,7 @@ impl PixelShading<'_> {
         let mut shaded: Vec<(u32, DVec3)> = Vec::new();
         let mut first: Option<Coverage> = None;
         let mut mixed = false;
-        let mut near = false;
+        let mut near = self.near_cutoff[p];
         let mut lod = false;
         let (mut shadow_edge, mut shadowed) = (false, false);
         let corner = centre - DVec2::splat(0.5);
@@ -678,16 +736,10 @@ impl PixelShading<'_> {
     }
 }
 
-/// Rasterizes one triangle into the samples of rows `y0 .. y0 + rows`.
-fn rasterize(
-    tri: &ScreenTriangle,
-    index: u32,
-    y0: usize,
-    rows: usize,
-    width: usize,
-    offsets: &[(f64, f64)],
-    out: &mut [Option<Fragment>],
-) {
+/// Rasterizes one triangle into the samples of `target`'s rows, where its cut-out (if its
+/// material has one) leaves it.
+fn rasterize(tri: &ScreenTriangle, index: u32, cutouts: &Cutouts, target: Target) {
+    let Target { y0, rows, width, offsets, out, near_cutoff } = target;
     let [a, b, c] = tri.screen;
     let area = edge(a, b, c);
     if area == 0.0 || !area.is_finite() {
@@ -710,12 +762,21 @@ fn rasterize(
     let samples = offsets.len();
     for y in y_start..y_end {
         for x in x_start..x_end {
+            // The cut-out's test, made at the pixel's first covered sample.
+            let mut cut: Option<Option<(bool, bool)>> = None;
             for (s, &(ox, oy)) in offsets.iter().enumerate() {
                 let p = DVec2::new(x as f64 + ox, y as f64 + oy);
                 // e0 is opposite corner a, e1 opposite b, e2 opposite c.
                 let e = [edge(b, c, p), edge(c, a, p), edge(a, b, p)];
                 if e.iter().zip(owns).any(|(&e, own)| e < 0.0 || (e == 0.0 && !own)) {
                     continue;
+                }
+                let centre = DVec2::new(x as f64 + 0.5, y as f64 + 0.5);
+                if let Some((there, near)) = *cut.get_or_insert_with(|| cutouts.test(tri, centre)) {
+                    near_cutoff[(y - y0) * width + x] |= near;
+                    if !there {
+                        continue;
+                    }
                 }
                 let l = [e[0] / area, e[1] / area, e[2] / area];
                 // Back to the triangle's own corner order for its per-vertex data.
@@ -862,8 +923,30 @@ mod tests {
     }
 
     fn coverage(t: &ScreenTriangle, w: usize, h: usize) -> Vec<bool> {
-        let mut out = vec![None; w * h];
-        rasterize(t, 0, 0, h, w, &[(0.5, 0.5)], &mut out);
+        // One object of an opaque material: no cut-out.
+        let mut scene = Scene::new("t.rhai".into());
+        scene.meshes.push(std::sync::Arc::new(crate::scene::Mesh::cube(1.0)));
+        scene.materials.push(crate::scene::Material::default());
+        scene.nodes.push(crate::scene::Node {
+            name: "cube".into(),
+            loc: crate::SourceLoc::file_only(std::path::Path::new("t.rhai")),
+            parent: None,
+            transform: Default::default(),
+            kind: crate::scene::NodeKind::Object { mesh: 0, material: 0 },
+            casts_shadows: true,
+        });
+        let frame = scene.frame(0).unwrap();
+        let cutouts = Cutouts { scene: &scene, frame: &frame, world: &[], first_triangle: &[0] };
+        let (mut out, mut near) = (vec![None; w * h], vec![false; w * h]);
+        let target = Target {
+            y0: 0,
+            rows: h,
+            width: w,
+            offsets: &[(0.5, 0.5)],
+            out: &mut out,
+            near_cutoff: &mut near,
+        };
+        rasterize(t, 0, &cutouts, target);
         out.iter().map(Option::is_some).collect()
     }
 

@@ -7,7 +7,8 @@
 //!   Blinn-Phong exponent that matches that roughness is `2 / alpha^2 - 2`, and the Phong
 //!   exponent (R.V spans twice the angle of N.H) a quarter of it, at most 1000;
 //!   `Ks = F0 * (n + 2) / 2`, the normalized Phong lobe's peak in footlight's light units;
-//! - `Ke = emissiveFactor * emissive_strength`.
+//! - `Ke = emissiveFactor * emissive_strength`;
+//! - alphaMode MASK: `alpha_cutoff = alphaCutoff / baseColorFactor.a` on the texture's alpha.
 //!
 //! Textures footlight has no slot for are folded in as their mean (metallic-roughness,
 //! emission), and said so.
@@ -55,7 +56,7 @@ pub(super) fn material(
     };
     let place = format!("materials[{}]", m.index().unwrap_or(0));
     let pbr = m.pbr_metallic_roughness();
-    let [r, g, b, _] = pbr.base_color_factor().map(f64::from);
+    let [r, g, b, alpha] = pbr.base_color_factor().map(f64::from);
     let base = finite_colour(DVec3::new(r, g, b));
     let (mut metallic, mut roughness) =
         (pbr.metallic_factor() as f64, pbr.roughness_factor() as f64);
@@ -75,6 +76,11 @@ pub(super) fn material(
         if let Some(t) = info.texture_transform() {
             (out.uv_scale, out.uv_offset) = uv_transform(&t, &mut loader.unsupported);
         }
+    }
+    if m.alpha_mode() == gltf::material::AlphaMode::Mask {
+        // alpha = factor * texel < cutoff, as footlight's test on the texel alone.
+        let cutoff = m.alpha_cutoff().map_or(0.5, f64::from);
+        out.alpha_cutoff = Some(if alpha > 0.0 { (cutoff / alpha).min(2.0) } else { 2.0 });
     }
     note_unsupported(m, &mut loader.unsupported);
     Ok((out, diffuse))
@@ -105,8 +111,7 @@ fn note_unsupported(m: &gltf::Material, notes: &mut BTreeSet<String>) {
     }
     match m.alpha_mode() {
         gltf::material::AlphaMode::Blend => notes.insert("alphaMode BLEND (drawn opaque)".into()),
-        gltf::material::AlphaMode::Mask => notes.insert("alphaMode MASK (drawn opaque)".into()),
-        gltf::material::AlphaMode::Opaque => false,
+        gltf::material::AlphaMode::Mask | gltf::material::AlphaMode::Opaque => false,
     };
 }
 
