@@ -283,29 +283,7 @@ fn materials(
             })
         })
         .collect();
-    let mode = |wrap: Wrap| match wrap {
-        Wrap::Repeat => wgpu::AddressMode::Repeat,
-        Wrap::Clamp => wgpu::AddressMode::ClampToEdge,
-        Wrap::Mirror => wgpu::AddressMode::MirrorRepeat,
-    };
-    let sampler = |wrap: Wraps| {
-        device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("texture sampler"),
-            address_mode_u: mode(wrap.u),
-            address_mode_v: mode(wrap.v),
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            mipmap_filter: wgpu::MipmapFilterMode::Linear,
-            ..Default::default()
-        })
-    };
-    // One sampler for each pair of wraps the materials use.
-    let mut samplers: Vec<(Wraps, wgpu::Sampler)> = Vec::new();
-    for set in &sets {
-        if !samplers.iter().any(|(w, _)| *w == set.wrap) {
-            samplers.push((set.wrap, sampler(set.wrap)));
-        }
-    }
+    let samplers = samplers(device, &sets);
     let view = |map: Option<usize>| map.map_or(white, |i| &textures[i].view);
     let groups = sets
         .iter()
@@ -333,6 +311,33 @@ fn materials(
         })
         .collect();
     (groups, material_group, stride)
+}
+
+/// One trilinear sampler for each pair of wraps the map sets use.
+fn samplers(device: &wgpu::Device, sets: &[MapSet]) -> Vec<(Wraps, wgpu::Sampler)> {
+    let mode = |wrap: Wrap| match wrap {
+        Wrap::Repeat => wgpu::AddressMode::Repeat,
+        Wrap::Clamp => wgpu::AddressMode::ClampToEdge,
+        Wrap::Mirror => wgpu::AddressMode::MirrorRepeat,
+    };
+    let sampler = |wrap: Wraps| {
+        device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("texture sampler"),
+            address_mode_u: mode(wrap.u),
+            address_mode_v: mode(wrap.v),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            mipmap_filter: wgpu::MipmapFilterMode::Linear,
+            ..Default::default()
+        })
+    };
+    let mut samplers: Vec<(Wraps, wgpu::Sampler)> = Vec::new();
+    for set in sets {
+        if !samplers.iter().any(|(w, _)| *w == set.wrap) {
+            samplers.push((set.wrap, sampler(set.wrap)));
+        }
+    }
+    samplers
 }
 
 /// A slot per object, written each frame.
