@@ -124,7 +124,7 @@ fn what_footlight_does_not_draw_yet_is_named_in_a_warning() {
     let cases = [
         ("models/SimpleSkin/glTF/SimpleSkin.gltf", "skins are not applied"),
         ("models/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf", "morph targets are not applied"),
-        ("models/BoxAnimated/glTF/BoxAnimated.gltf", "animation(s) are not played"),
+        ("models/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf", "morph weights are not played"),
         (
             "models/AlphaBlendModeTest/glTF/AlphaBlendModeTest.gltf",
             "alphaMode BLEND (drawn opaque)",
@@ -350,7 +350,9 @@ fn options_that_cannot_be_met_are_errors_that_say_why() {
         ("gltf(\"t.gltf\", #{ scene: 3 });", "there is no scene 3"),
         ("gltf(\"t.gltf\", #{ scene: \"main\" });", "no scene named `main`"),
         ("gltf(\"t.gltf\", #{ camera: true });", "has no camera"),
-        ("gltf(\"t.gltf\", #{ animation: true });", "does not play glTF animations yet"),
+        ("gltf(\"t.gltf\", #{ animation: \"walk\" });", "no animation named `walk`"),
+        ("gltf(\"t.gltf\", #{ animation: 2 });", "there is no animation 2"),
+        ("gltf(\"t.gltf\", #{ speed: 0 });", "speed"),
         ("gltf(\"missing.gltf\");", "cannot open `missing.gltf`"),
         ("gltf(\"t.gltf\", #{ lihgts: false });", "lights"),
     ];

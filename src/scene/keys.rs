@@ -14,6 +14,11 @@
 //! - `Turns` is for rotations only: the segment follows the Euler angles as written, linear
 //!   in each angle, so keys at 0 and 360 degrees about Y make one whole turn (the shortest
 //!   arc between them is no motion at all).
+//! - `Cubic` is glTF's CUBICSPLINE, for keys that come from a file: the Hermite curve of
+//!   each key's own in and out tangents (per second), scaled by the segment's length; a
+//!   rotation's four components so, then normalized.
+//! - A looping track (a glTF clip played with `loop: true`) repeats a period from a start
+//!   time (the clip's length from where it starts) for ever after.
 
 use glam::{DQuat, DVec3};
 
@@ -24,6 +29,8 @@ pub enum Interpolation {
     Step,
     Smooth,
     Turns,
+    /// glTF's CUBICSPLINE: the keys carry their tangents. Not a name scripts give.
+    Cubic,
 }
 
 impl Interpolation {
@@ -36,6 +43,7 @@ impl Interpolation {
             Self::Step => "step",
             Self::Smooth => "smooth",
             Self::Turns => "turns",
+            Self::Cubic => "cubic",
         }
     }
 
@@ -55,6 +63,8 @@ pub struct Key<T> {
     pub time: f64,
     pub value: T,
     pub interpolation: Interpolation,
+    /// A `Cubic` key's in and out tangents (value per second).
+    pub tangents: Option<(T, T)>,
 }
 
 /// A value that can be keyed.
@@ -67,6 +77,20 @@ pub trait Keyable: Copy + PartialEq + std::fmt::Debug {
     fn turns(a: Self, b: Self, s: f64) -> Self {
         Self::lerp(a, b, s)
     }
+    /// glTF's cubic Hermite spline at `s` between `a` and `b` over a segment of `h`
+    /// seconds, with `a`'s out tangent and `b`'s in tangent (per second).
+    fn cubic(a: Self, out_tangent: Self, b: Self, in_tangent: Self, h: f64, s: f64) -> Self;
+}
+
+/// The cubic Hermite basis at `s`: the weights of (a, a's out tangent, b, b's in tangent).
+fn hermite_basis(s: f64) -> [f64; 4] {
+    let (s2, s3) = (s * s, s * s * s);
+    [2.0 * s3 - 3.0 * s2 + 1.0, s3 - 2.0 * s2 + s, -2.0 * s3 + 3.0 * s2, s3 - s2]
+}
+
+fn cubic_components<T: Components>(a: T, ma: T, b: T, mb: T, h: f64, s: f64) -> T {
+    let [h00, h10, h01, h11] = hermite_basis(s);
+    T::from_fn(|c| h00 * a.get(c) + h10 * h * ma.get(c) + h01 * b.get(c) + h11 * h * mb.get(c))
 }
 
 /// Components of values interpolated per component.
@@ -81,6 +105,15 @@ impl Components for f64 {
     }
     fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {
         f(0)
+    }
+}
+
+impl Components for DQuat {
+    fn get(&self, c: usize) -> f64 {
+        self.to_array()[c]
+    }
+    fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {
+        DQuat::from_xyzw(f(0), f(1), f(2), f(3))
     }
 }
 
@@ -132,6 +165,9 @@ impl Keyable for f64 {
     fn smooth(keys: &[Key<Self>], i: usize, s: f64) -> Self {
         hermite_components(keys, i, s)
     }
+    fn cubic(a: Self, ma: Self, b: Self, mb: Self, h: f64, s: f64) -> Self {
+        cubic_components(a, ma, b, mb, h, s)
+    }
 }
 
 impl Keyable for DVec3 {
@@ -140,6 +176,9 @@ impl Keyable for DVec3 {
     }
     fn smooth(keys: &[Key<Self>], i: usize, s: f64) -> Self {
         hermite_components(keys, i, s)
+    }
+    fn cubic(a: Self, ma: Self, b: Self, mb: Self, h: f64, s: f64) -> Self {
+        cubic_components(a, ma, b, mb, h, s)
     }
 }
 
@@ -154,24 +193,43 @@ impl Keyable for DQuat {
         let eased = s * s * (3.0 - 2.0 * s);
         Self::lerp(keys[i].value, keys[i + 1].value, eased)
     }
+    /// The components' spline, normalized (glTF's rule; a zero result holds `a`).
+    fn cubic(a: Self, ma: Self, b: Self, mb: Self, h: f64, s: f64) -> Self {
+        let q = cubic_components(a, ma, b, mb, h, s);
+        let length = q.length();
+        if length.is_finite() && length > 1e-12 {
+            q / length
+        } else {
+            a
+        }
+    }
 }
 
 /// Keys sorted by time, at most one per time.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Track<T> {
     keys: Vec<Key<T>>,
+    /// `(start, period)`: after `start + period` the track repeats its values from
+    /// `start` on, with that period. Boxed: most tracks never loop, and a light holds many.
+    looping: Option<Box<(f64, f64)>>,
 }
 
 impl<T> Default for Track<T> {
     fn default() -> Self {
-        Self { keys: Vec::new() }
+        Self { keys: Vec::new(), looping: None }
     }
 }
 
 impl<T: Keyable> Track<T> {
     /// Adds a key; a key already at exactly `time` is replaced (the later-added one wins).
     pub fn insert(&mut self, time: f64, value: T, interpolation: Interpolation) {
-        let key = Key { time, value, interpolation };
+        self.insert_key(Key { time, value, interpolation, tangents: None });
+    }
+
+    /// Adds a key with its own interpolation and tangents (a glTF key); one already at
+    /// its time is replaced.
+    pub fn insert_key(&mut self, key: Key<T>) {
+        let time = key.time;
         match self.keys.binary_search_by(|k| k.time.total_cmp(&time)) {
             Ok(i) => self.keys[i] = key,
             Err(i) => self.keys.insert(i, key),
@@ -186,11 +244,27 @@ impl<T: Keyable> Track<T> {
         &self.keys
     }
 
+    /// Makes the track repeat `period` seconds from `start` after `start + period` (a
+    /// period of 0 or less repeats nothing).
+    pub fn set_looping(&mut self, start: f64, period: f64) {
+        self.looping = (period > 0.0 && period.is_finite()).then(|| Box::new((start, period)));
+    }
+
+    pub fn looping(&self) -> Option<(f64, f64)> {
+        self.looping.as_deref().copied()
+    }
+
     /// The value at `time`, or `None` for an empty track.
     pub fn sample(&self, time: f64) -> Option<T> {
         let keys = &self.keys;
         let first = keys.first()?;
         let last = keys.last()?;
+        let time = match self.looping() {
+            Some((start, period)) if time > start + period => {
+                start + (time - start).rem_euclid(period)
+            }
+            _ => time,
+        };
         if time <= first.time {
             return Some(first.value);
         }
@@ -206,6 +280,12 @@ impl<T: Keyable> Track<T> {
             Interpolation::Linear => T::lerp(a.value, b.value, s),
             Interpolation::Smooth => T::smooth(keys, i, s),
             Interpolation::Turns => T::turns(a.value, b.value, s),
+            Interpolation::Cubic => match (a.tangents, b.tangents) {
+                (Some((_, out_a)), Some((in_b, _))) => {
+                    T::cubic(a.value, out_a, b.value, in_b, b.time - a.time, s)
+                }
+                _ => T::lerp(a.value, b.value, s),
+            },
         })
     }
 

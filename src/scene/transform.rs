@@ -93,6 +93,9 @@ impl Keyable for Rotation {
     }
     /// The written angles, linear in each; the shortest arc when either end was not written
     /// as angles (a `direction` key).
+    fn cubic(a: Self, ma: Self, b: Self, mb: Self, h: f64, s: f64) -> Self {
+        Self::from_quat(<DQuat as Keyable>::cubic(a.quat, ma.quat, b.quat, mb.quat, h, s))
+    }
     fn turns(a: Self, b: Self, s: f64) -> Self {
         match (a.degrees, b.degrees) {
             (Some(da), Some(db)) => Self::from_quat(quat_from_euler_degrees(da + (db - da) * s)),

@@ -39,6 +39,8 @@ pub struct Builder {
     pub obj_files: HashMap<PathBuf, Vec<(MeshId, Option<MaterialId>)>>,
     /// The named nodes of the glTF files loaded, in file order, for `h.node(name)`.
     pub gltf_names: Vec<(NodeId, String)>,
+    /// The node properties glTF clips play, and the clip of each.
+    pub clip_driven: Vec<(NodeId, &'static str, String)>,
     pub warnings: Vec<String>,
     /// Where each key was added, for the warnings of [`Builder::warnings_at_end`].
     pub key_sites: KeySites,
@@ -67,6 +69,7 @@ impl Builder {
             primitive_meshes: HashMap::new(),
             obj_files: HashMap::new(),
             gltf_names: Vec::new(),
+            clip_driven: Vec::new(),
             warnings: Vec::new(),
             key_sites: KeySites::default(),
             updating: None,
@@ -115,6 +118,19 @@ impl Builder {
         }
         self.scene.nodes[child].parent = parent;
         Ok(())
+    }
+
+    /// An error when a glTF clip plays property `prop` of node `id`: the clip's keys and a
+    /// script's would fight, so the script is told whose the property is.
+    pub fn check_not_played(&self, id: NodeId, prop: &str) -> Result<(), String> {
+        let prop = if prop == "direction" { "rotation" } else { prop };
+        match self.clip_driven.iter().find(|(n, p, _)| *n == id && *p == prop) {
+            Some((_, _, clip)) => Err(format!(
+                "its `{prop}` is played by the file's animation `{clip}`; load the file with \
+                 `animation: false` to key or set it yourself, or move a group around it"
+            )),
+            None => Ok(()),
+        }
     }
 
     /// "sphere (line 4)": a node as the user wrote it.

@@ -28,6 +28,7 @@ struct Wanted {
     scene: SceneChoice,
     lights: bool,
     camera: CameraChoice,
+    clips: super::gltf_clips::ClipOptions,
 }
 
 fn wanted(o: &mut Options) -> Fallible<Wanted> {
@@ -53,15 +54,8 @@ fn wanted(o: &mut Options) -> Fallible<Wanted> {
         Some(v) if v.is_string() => CameraChoice::Named(v.into_string().unwrap_or_default()),
         Some(_) => return Err(o.error("`camera` must be true, false or a camera's name")),
     };
-    if let Some(v) = o.take("animation") {
-        if v.as_bool() != Ok(false) {
-            return Err(o.error(
-                "footlight does not play glTF animations yet; leave `animation` out or set it \
-                 to false (the nodes stand as at rest)",
-            ));
-        }
-    }
-    Ok(Wanted { scene, lights, camera })
+    let clips = super::gltf_clips::clip_options(o)?;
+    Ok(Wanted { scene, lights, camera, clips })
 }
 
 /// The check every file a glTF names must pass: it exists, inside the project folder.
@@ -87,18 +81,22 @@ fn gltf(b: &mut Builder, path: &str, map: Map, pos: Position) -> Fallible<NodeHa
         "lights",
         "camera",
         "animation",
+        "speed",
+        "offset",
+        "repeat",
         "shadows",
     ]);
     let mut o = Options::new("gltf", map, &allowed.collect::<Vec<_>>(), pos)?;
     let file = b.resolve_path(path).map_err(|m| o.error(m))?;
     let want = wanted(&mut o)?;
-    let loaded =
-        load_gltf(&file, &want.scene, &resolver(b)).map_err(|e| o.error(format!("{path}: {e}")))?;
+    let loaded = load_gltf(&file, (&want.scene, &want.clips.choice), &resolver(b))
+        .map_err(|e| o.error(format!("{path}: {e}")))?;
     for w in &loaded.warnings {
         b.warnings.push(format!("{path}: {w}"));
     }
     let root = b.add_node("gltf", pos, NodeKind::Group);
     let ids = add_nodes(b, &loaded, root, want.lights, pos);
+    super::gltf_clips::play(b, &loaded, &ids, &want.clips);
     if !matches!(want.camera, CameraChoice::None) {
         use_camera(b, &loaded, &ids, &want.camera, pos)
             .map_err(|m| o.error(format!("{path}: {m}")))?;

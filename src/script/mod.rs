@@ -9,6 +9,7 @@ mod animation_api;
 mod builder;
 mod engine;
 mod gltf_api;
+mod gltf_clips;
 mod light_api;
 mod limits;
 mod load;

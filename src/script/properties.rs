@@ -212,6 +212,7 @@ pub fn apply(b: &mut Builder, id: NodeId, prop: &str, value: &Dynamic) -> Result
     if let Some(done) = apply_unkeyed(b, id, prop, value) {
         return done;
     }
+    b.check_not_played(id, prop)?;
     let parsed = parse(&b.scene.nodes[id].kind, prop, value)?;
     let in_update = b.updating.is_some();
     let node = &mut b.scene.nodes[id];
@@ -595,6 +596,7 @@ pub fn key(
     interpolation: Interpolation,
 ) -> Result<(), String> {
     check_key(b, id, prop, time, interpolation)?;
+    b.check_not_played(id, prop)?;
     let kind = &b.scene.nodes[id].kind;
     let parsed = parse(kind, prop, value)?;
     let node = &mut b.scene.nodes[id];

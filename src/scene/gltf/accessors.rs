@@ -19,6 +19,10 @@ pub(super) enum Use {
     TexCoord,
     Color,
     Index,
+    /// An animation sampler's key times.
+    Time,
+    /// An animation's rotation values.
+    Rotation,
 }
 
 impl Use {
@@ -38,6 +42,12 @@ impl Use {
             Use::Index => {
                 dims == Dimensions::Scalar && !normalized && matches!(data, U8 | U16 | U32)
             }
+            Use::Time => dims == Dimensions::Scalar && data == F32,
+            Use::Rotation => {
+                use DataType::{I16, I8};
+                dims == Dimensions::Vec4
+                    && (data == F32 || (normalized && matches!(data, I8 | U8 | I16 | U16)))
+            }
         }
     }
 
@@ -47,6 +57,10 @@ impl Use {
             Use::TexCoord => "VEC2 of FLOAT, or of normalized UNSIGNED_BYTE or UNSIGNED_SHORT",
             Use::Color => "VEC3 or VEC4 of FLOAT, or of normalized UNSIGNED_BYTE or UNSIGNED_SHORT",
             Use::Index => "SCALAR of UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT",
+            Use::Time => "SCALAR of FLOAT",
+            Use::Rotation => {
+                "VEC4 of FLOAT, or of normalized BYTE, UNSIGNED_BYTE, SHORT or UNSIGNED_SHORT"
+            }
         }
     }
 }

@@ -5,6 +5,7 @@
 //! a glTF type.
 
 mod accessors;
+mod animation;
 mod buffers;
 mod error;
 mod materials;
@@ -15,6 +16,7 @@ use std::collections::{BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+pub use animation::{Channel, ChannelKeys, Clip, ClipChoice};
 pub use error::{GltfError, Resolve};
 pub use materials::phong_specular;
 pub use nodes::{GltfCamera, GltfNode, SceneChoice};
@@ -41,6 +43,8 @@ pub struct GltfLoad {
     /// Their texture ids index [`GltfLoad::textures`].
     pub materials: Vec<Material>,
     pub textures: Vec<Arc<Texture>>,
+    /// The animation clips chosen, to be played.
+    pub clips: Vec<Clip>,
     /// Every file read besides the glTF itself (`.bin` files, images).
     pub files: Vec<PathBuf>,
     /// What did not stop loading but is drawn otherwise than the file means.
@@ -72,7 +76,7 @@ const SUPPORTED_EXTENSIONS: &[&str] =
 /// `resolve`. The error is located in the file (`accessors[3]: ...`).
 pub fn load_gltf(
     path: &Path,
-    scene: &SceneChoice,
+    (scene, clips): (&SceneChoice, &ClipChoice),
     resolve: &Resolve,
 ) -> Result<GltfLoad, GltfError> {
     let bytes = buffers::read_file(path, "the file")?;
@@ -83,6 +87,7 @@ pub fn load_gltf(
     let mut files = Vec::new();
     let buffers = buffers::load_buffers(&mut doc, &folder, resolve, &mut files)?;
     warnings.extend(feature_warnings(&doc.gltf));
+    let clips = animation::read_clips(&doc.gltf, clips, &buffers, &mut warnings)?;
     let source = Source {
         file: path.to_path_buf(),
         folder,
@@ -130,6 +135,7 @@ pub fn load_gltf(
         primitives: loader.primitives,
         materials: loader.materials,
         textures: loader.source.textures,
+        clips,
         files: loader.source.files,
         warnings: loader.source.warnings,
     })
@@ -159,15 +165,9 @@ fn extension_warnings(doc: &gltf::Document) -> Result<Vec<String>, GltfError> {
     })
 }
 
-/// Warnings for what the file has that footlight does not play yet.
+/// Warnings for what the file has that footlight does not apply yet.
 fn feature_warnings(doc: &gltf::Document) -> Vec<String> {
     let mut warnings = Vec::new();
-    let animations = doc.animations().count();
-    if animations > 0 {
-        warnings.push(format!(
-            "its {animations} animation(s) are not played; the nodes stand as at rest"
-        ));
-    }
     if doc.skins().count() > 0 {
         warnings
             .push("its skins are not applied; skinned meshes are drawn in their bind pose".into());
