@@ -142,7 +142,7 @@ fn nodes_follow_the_specs_step_linear_cubic_and_slerp_between_keys() {
         close(world_position(&scene, "cubic", t), expected, &format!("CUBICSPLINE at {t} s"));
     }
     // 120 degrees about +Y in 1 s, slerped along the shorter arc: at t, 120 t degrees.
-    for t in [0.25, 0.5, 0.75] {
+    for t in [0.25f64, 0.5, 0.75] {
         let angle = (120.0 * t).to_radians();
         let expected = DQuat::from_rotation_y(angle) * DVec3::X;
         close(world_position(&scene, "arm", t), expected, &format!("rotation at {t} s"));

@@ -266,7 +266,8 @@ fn world_rotation(nodes: &[Node], id: NodeId, time: f64) -> DQuat {
     let mut rotation = DQuat::IDENTITY;
     let mut at = Some(id);
     while let Some(n) = at {
-        rotation = nodes[n].transform.rotation.at(time).quat * rotation;
+        let t = &nodes[n].transform;
+        rotation = t.rotation.at(t.key_time(time)).quat * rotation;
         at = nodes[n].parent;
     }
     rotation.normalize()

@@ -17,8 +17,8 @@
 //! - `Cubic` is glTF's CUBICSPLINE, for keys that come from a file: the Hermite curve of
 //!   each key's own in and out tangents (per second), scaled by the segment's length; a
 //!   rotation's four components so, then normalized.
-//! - A looping track (a glTF clip played with `loop: true`) repeats a period from a start
-//!   time (the clip's length from where it starts) for ever after.
+//! - A glTF clip played with `repeat: true` loops its node's whole transform
+//!   (`Transform::looping`), not a track.
 
 use glam::{DQuat, DVec3};
 
@@ -209,14 +209,11 @@ impl Keyable for DQuat {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Track<T> {
     keys: Vec<Key<T>>,
-    /// `(start, period)`: after `start + period` the track repeats its values from
-    /// `start` on, with that period. Boxed: most tracks never loop, and a light holds many.
-    looping: Option<Box<(f64, f64)>>,
 }
 
 impl<T> Default for Track<T> {
     fn default() -> Self {
-        Self { keys: Vec::new(), looping: None }
+        Self { keys: Vec::new() }
     }
 }
 
@@ -244,27 +241,11 @@ impl<T: Keyable> Track<T> {
         &self.keys
     }
 
-    /// Makes the track repeat `period` seconds from `start` after `start + period` (a
-    /// period of 0 or less repeats nothing).
-    pub fn set_looping(&mut self, start: f64, period: f64) {
-        self.looping = (period > 0.0 && period.is_finite()).then(|| Box::new((start, period)));
-    }
-
-    pub fn looping(&self) -> Option<(f64, f64)> {
-        self.looping.as_deref().copied()
-    }
-
     /// The value at `time`, or `None` for an empty track.
     pub fn sample(&self, time: f64) -> Option<T> {
         let keys = &self.keys;
         let first = keys.first()?;
         let last = keys.last()?;
-        let time = match self.looping() {
-            Some((start, period)) if time > start + period => {
-                start + (time - start).rem_euclid(period)
-            }
-            _ => time,
-        };
         if time <= first.time {
             return Some(first.value);
         }

@@ -145,6 +145,9 @@ pub struct Transform {
     pub position: Animated<DVec3>,
     pub rotation: Animated<Rotation>,
     pub scale: Animated<DVec3>,
+    /// `(start, period)`: after `start + period` the keys repeat from `start` on with that
+    /// period (a glTF clip played with `repeat: true`).
+    pub looping: Option<(f64, f64)>,
 }
 
 impl Default for Transform {
@@ -153,13 +156,26 @@ impl Default for Transform {
             position: Animated::new(DVec3::ZERO),
             rotation: Animated::new(Rotation::IDENTITY),
             scale: Animated::new(DVec3::ONE),
+            looping: None,
         }
     }
 }
 
 impl Transform {
+    /// The time the keys are read at for scene time `time`: the same, or inside the
+    /// looping period once it has passed.
+    pub fn key_time(&self, time: f64) -> f64 {
+        match self.looping {
+            Some((start, period)) if period > 0.0 && time > start + period => {
+                start + (time - start).rem_euclid(period)
+            }
+            _ => time,
+        }
+    }
+
     /// `T * R * S` at `time`.
     pub fn matrix_at(&self, time: f64) -> DMat4 {
+        let time = self.key_time(time);
         DMat4::from_scale_rotation_translation(
             self.scale.at(time),
             self.rotation.at(time).quat,

@@ -81,13 +81,10 @@ pub fn play(b: &mut Builder, loaded: &GltfLoad, ids: &[NodeId], options: &ClipOp
                     options.speed,
                 ),
             }
-            if options.looping {
+            if options.looping && period > 0.0 {
                 let t = &mut b.scene.nodes[id].transform;
-                match channel.property() {
-                    "position" => t.position.track.set_looping(options.offset, period),
-                    "scale" => t.scale.track.set_looping(options.offset, period),
-                    _ => t.rotation.track.set_looping(options.offset, period),
-                }
+                let longest = t.looping.map_or(period, |(_, p)| p.max(period));
+                t.looping = Some((options.offset, longest));
             }
             b.clip_driven.push((id, channel.property(), clip.name.clone()));
         }

@@ -193,6 +193,7 @@ fn transform(
         position: Animated::new(t),
         rotation: Animated::new(Rotation::from_quat(r)),
         scale: Animated::new(s),
+        looping: None,
     })
 }
 
