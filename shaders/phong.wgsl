@@ -77,6 +77,10 @@ struct Material {
     alpha_cutoff: f32,
 };
 const VERTEX_COLORS: u32 = 1u;
+// Material flags: back faces are not drawn (glTF single-sided); back faces are lit with the
+// flipped normal (glTF double-sided). Neither: both sides, the normal as it is.
+const CULL_BACK: u32 = 2u;
+const TWO_SIDED: u32 = 4u;
 
 struct Object {
     model: mat4x4<f32>,
@@ -134,6 +138,8 @@ override HAS_SPECULAR_MAPS: bool = false;
 // Whether any material cuts out where its diffuse map's alpha is below its alpha_cutoff:
 // only then is the discard compiled in (a discard costs the early depth test).
 override HAS_ALPHA_MASK: bool = false;
+// Whether any material shows one side or flips back faces' normals (glTF's doubleSided).
+override HAS_SIDES: bool = false;
 // Whether any light casts shadows; which do, by their index among the lights of their
 // type (bit i: the i-th), and which of those filter with PCF (the others: hard). Fixed
 // per pipeline, so lights without shadows cost nothing.
@@ -528,7 +534,17 @@ fn surface_of(in: VertexOut, front_facing: bool) -> Surface {
     if (HAS_ALPHA_MASK && diffuse_texel.a < material.alpha_cutoff) {
         discard;
     }
-    return with_maps(unmapped_surface(in, front_facing), diffuse_texel.rgb, specular_texel);
+    // A front face winds counter-clockwise, clockwise where the model mirrors (a mesh's
+    // quadric.w is -1 then).
+    let front = front_facing != (object.quadric.w < 0.0);
+    if (HAS_SIDES && (material.flags & CULL_BACK) != 0u && !front) {
+        discard;
+    }
+    var s = with_maps(unmapped_surface(in, front_facing), diffuse_texel.rgb, specular_texel);
+    if (HAS_SIDES && (material.flags & TWO_SIDED) != 0u && !front) {
+        s.normal = -s.normal;
+    }
+    return s;
 }
 
 // The surface with its maps' colours applied (docs/shading-notes.md, "Textures"): the

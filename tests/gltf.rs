@@ -772,3 +772,76 @@ fn a_spot_light_keeps_its_cone_and_shines_along_its_nodes_minus_z() {
     assert!((spot.diffuse - colour).abs().max_element() < 1e-4, "{}", spot.diffuse);
     assert_eq!(frame.lights.len(), 2, "the bulb and the spot");
 }
+
+/// Three squares in front of the camera: a single-sided one seen from behind (not drawn), a
+/// double-sided one seen from behind (lit as if from the front: its normal flipped), and a
+/// single-sided one facing the camera under a mirroring node (drawn: glTF's front faces
+/// wind clockwise under a negative determinant). The reference and both GPUs agree.
+#[test]
+fn single_sided_back_faces_are_not_drawn_and_double_sided_ones_are_lit_flipped() {
+    let mut bin = floats_of(&[-0.4, -0.4, 0.0, 0.4, -0.4, 0.0, 0.4, 0.4, 0.0, -0.4, 0.4, 0.0]);
+    for i in [0u16, 1, 2, 0, 2, 3, 0, 2, 1, 0, 3, 2] {
+        bin.extend_from_slice(&i.to_le_bytes());
+    }
+    let file = format!(
+        r#"{{"asset":{{"version":"2.0"}},"scenes":[{{"nodes":[0,1,2]}}],
+"nodes":[{{"mesh":1,"translation":[-1.2,0,0]}},{{"mesh":2,"translation":[0,0,0]}},{{"mesh":3,"translation":[1.2,0,0],"scale":[-1,1,1]}}],
+"meshes":[{{"primitives":[{{"attributes":{{"POSITION":0}},"indices":1,"material":2}}]}},
+ {{"primitives":[{{"attributes":{{"POSITION":0}},"indices":2,"material":0}}]}},
+ {{"primitives":[{{"attributes":{{"POSITION":0}},"indices":2,"material":1}}]}},
+ {{"primitives":[{{"attributes":{{"POSITION":0}},"indices":1,"material":2}}]}}],
+"materials":[{{"pbrMetallicRoughness":{{"baseColorFactor":[0,0,0,1]}},"emissiveFactor":[1,0,0]}},
+ {{"doubleSided":true,"pbrMetallicRoughness":{{"baseColorFactor":[1,1,1,1],"metallicFactor":0,"roughnessFactor":1}}}},
+ {{"pbrMetallicRoughness":{{"baseColorFactor":[0,0,0,1]}},"emissiveFactor":[0,1,0]}}],
+"buffers":[{{"byteLength":72,"uri":"{}"}}],
+"bufferViews":[{{"buffer":0,"byteLength":48}},{{"buffer":0,"byteOffset":48,"byteLength":12}},{{"buffer":0,"byteOffset":60,"byteLength":12}}],
+"accessors":[{{"bufferView":0,"componentType":5126,"count":4,"type":"VEC3","min":[-0.4,-0.4,0],"max":[0.4,0.4,0]}},
+ {{"bufferView":1,"componentType":5123,"count":6,"type":"SCALAR"}},{{"bufferView":2,"componentType":5123,"count":6,"type":"SCALAR"}}]}}"#,
+        data_uri(&bin, "application/octet-stream")
+    );
+    let project = TestProject::new();
+    project.write("s.gltf", &file);
+    let script =
+        "settings(#{ width: 320, height: 240, encoding: \"linear\", background: rgb(0, 0, 1) });\n\
+                  gltf(\"s.gltf\");\ndirectional_light(#{ direction: vec3(0, 0, -1) });";
+    let scene = project.load("s.rhai", script).unwrap();
+    let frame = scene.frame(0).unwrap();
+    let reference = ReferenceRenderer::render(&scene, &frame);
+    // Each square's centre, projected as the node test does: x = -1.2, 0, 1.2 at z = 0.
+    let half_width = 5.0 * (22.5f64).to_radians().tan() * (320.0 / 240.0);
+    let pixel = |x: f64| ((x / half_width + 1.0) / 2.0 * 320.0) as usize + 120 * 320;
+    let check = |pixels: &[DVec3], who: &str| {
+        let (culled, flipped, mirrored) =
+            (pixels[pixel(-1.2)], pixels[pixel(0.0)], pixels[pixel(1.2)]);
+        assert!(
+            (culled - DVec3::Z).length() < 1e-3,
+            "{who}: the single-sided back face shows {culled}, not the background"
+        );
+        // A white Lambertian square facing the light head-on (flipped): Kd * 1 = 1 (Ks adds).
+        assert!(
+            flipped.x > 0.9,
+            "{who}: the double-sided back face is {flipped}, not lit as a front"
+        );
+        assert!(
+            (mirrored - DVec3::Y).length() < 1e-3,
+            "{who}: the mirrored front face shows {mirrored}"
+        );
+    };
+    check(&reference.pixels, "reference");
+    common::on_each_gpu("gltf sides", |ctx| {
+        let mut gpu = GpuRenderer::new(ctx, &scene, &ShaderSource::builtin()).unwrap();
+        let image = gpu.render(&scene, &frame).unwrap();
+        let pixels: Vec<DVec3> = image
+            .pixels
+            .iter()
+            .map(|p| DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64))
+            .collect();
+        check(&pixels, "GPU");
+        let figures = against_reference(&image, &reference, &scene, &frame);
+        figures.check(&Tolerances::default()).unwrap_or_else(|why| panic!("{why}\n{figures}"));
+    });
+}
+
+fn floats_of(values: &[f32]) -> Vec<u8> {
+    values.iter().flat_map(|v| v.to_le_bytes()).collect()
+}

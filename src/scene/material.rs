@@ -7,6 +7,20 @@ use super::texture::Wraps;
 /// A texture of the scene: an index into `Scene::textures`.
 pub type TextureId = usize;
 
+/// Which sides of a triangle a material shows, and how (docs/shading-notes.md, "Back
+/// faces"). Front faces are counter-clockwise, or clockwise under a mirroring (negative
+/// determinant) model matrix, as glTF defines them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Sides {
+    /// footlight's own rule: both sides, each shaded with the normal as it is.
+    #[default]
+    Both,
+    /// Front faces only; back faces are not drawn (glTF's `doubleSided: false`).
+    Front,
+    /// Both sides, a back face lit with its normal flipped (glTF's `doubleSided: true`).
+    Two,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Shading {
     #[default]
@@ -49,6 +63,7 @@ pub struct Material {
     /// A cut-out: where the diffuse map's alpha is below this, the surface is not there
     /// (docs/shading-notes.md, "Textures"; glTF's alphaMode MASK). Above 1, nowhere.
     pub alpha_cutoff: Option<f64>,
+    pub sides: Sides,
 }
 
 impl Material {
@@ -84,6 +99,7 @@ impl Default for Material {
             wrap: Wraps::both(super::texture::Wrap::Repeat),
             emissive: DVec3::ZERO,
             alpha_cutoff: None,
+            sides: Sides::Both,
         }
     }
 }

@@ -21,7 +21,7 @@ use glam::DVec3;
 pub use frame::{CameraState, FrameState, LightState, ObjectState};
 pub use keys::{Animated, Interpolation, Track};
 pub use light::{Light, LightParams, LightType, ShadowFilter, ShadowSettings};
-pub use material::{Material, Shading};
+pub use material::{Material, Shading, Sides};
 pub use mesh::Mesh;
 pub use node::{Camera, MaterialId, MeshId, Node, NodeId, NodeKind};
 pub use quadric::Quadric;

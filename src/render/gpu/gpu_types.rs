@@ -8,7 +8,7 @@ use glam::{DMat3, DMat4, DVec3};
 use crate::scene::frame::LightState;
 use crate::scene::transform::normal_matrix;
 use crate::scene::LightType;
-use crate::scene::{Material, Quadric};
+use crate::scene::{Material, Quadric, Sides};
 
 fn v3(v: DVec3) -> [f32; 3] {
     v.as_vec3().to_array()
@@ -114,7 +114,7 @@ pub struct MaterialRaw {
     /// Toon: the N.V below which the colour is multiplied by `edge_color`.
     pub edge: f32,
     pub edge_color: [f32; 3],
-    /// Bit 0: vertex colours replace `diffuse`.
+    /// Bit 0: vertex colours replace `diffuse`; [`CULL_BACK`], [`TWO_SIDED`]: its sides.
     pub flags: u32,
     /// The maps' texture coordinate: `uv * uv_scale + uv_offset`.
     pub uv_scale: [f32; 2],
@@ -124,6 +124,11 @@ pub struct MaterialRaw {
     /// Fragments whose diffuse map's alpha is below this are discarded; -1: none are.
     pub alpha_cutoff: f32,
 }
+
+/// `MaterialRaw::flags`: back faces are not drawn (glTF single-sided).
+pub const CULL_BACK: u32 = 2;
+/// `MaterialRaw::flags`: back faces are lit with the flipped normal (glTF double-sided).
+pub const TWO_SIDED: u32 = 4;
 
 impl MaterialRaw {
     pub fn from_material(m: &Material) -> Self {
@@ -136,7 +141,12 @@ impl MaterialRaw {
             specular: v3(m.specular),
             edge: edge as f32,
             edge_color: v3(edge_color),
-            flags: u32::from(m.vertex_colors),
+            flags: u32::from(m.vertex_colors)
+                | match m.sides {
+                    Sides::Both => 0,
+                    Sides::Front => CULL_BACK,
+                    Sides::Two => TWO_SIDED,
+                },
             uv_scale: m.uv_scale.as_vec2().to_array(),
             uv_offset: m.uv_offset.as_vec2().to_array(),
             emissive: v3(m.emissive),
@@ -182,6 +192,11 @@ impl ObjectRaw {
             quadric: [0.0; 4],
             quad: [[0.0; 4]; 4],
         };
+        if quadric.is_none() && model.determinant() < 0.0 {
+            // A mesh's `quadric.w`: -1 where the model mirrors, so its front faces wind
+            // clockwise (an exact object's holds its index instead).
+            raw.quadric[3] = -1.0;
+        }
         if let Some(q) = quadric {
             let inverse = relative.inverse();
             if relative.determinant() != 0.0 && inverse.is_finite() {

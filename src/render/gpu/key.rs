@@ -71,6 +71,7 @@ impl PipelineKey {
             vertex_colors: materials.iter().any(|m| m.vertex_colors),
             diffuse_maps: materials.iter().any(|m| m.diffuse_map.is_some()),
             alpha_mask: materials.iter().any(|m| m.alpha_cutoff.is_some()),
+            sides: materials.iter().any(|m| m.sides != crate::scene::Sides::Both),
             specular_maps: materials.iter().any(|m| m.specular_map.is_some()),
             specialized: skips.specialize,
             has_specular: !skips.specialize
@@ -192,6 +193,9 @@ pub struct ShaderFeatures {
     /// Some material discards fragments whose diffuse map's alpha is below its
     /// `alpha_cutoff`; without, no discard is compiled in (it costs early depth tests).
     pub alpha_mask: bool,
+    /// Some material shows one side, or lights back faces flipped (glTF materials): the
+    /// facing test is compiled in.
+    pub sides: bool,
     /// Which lights cast shadows, and with which filter.
     pub shadows: ShadowMasks,
     /// Which exact quadrics the scene has: the exact pipelines of each kind it has are
@@ -254,7 +258,7 @@ impl ShadowMasks {
 pub fn override_constants(
     counts: LightCounts,
     features: ShaderFeatures,
-) -> [(&'static str, f64); 17] {
+) -> [(&'static str, f64); 18] {
     let flag = |b: bool| if b { 1.0 } else { 0.0 };
     let masks = features.shadows;
     [
@@ -275,6 +279,7 @@ pub fn override_constants(
         ("HAS_DIFFUSE_MAPS", flag(features.diffuse_maps)),
         ("HAS_SPECULAR_MAPS", flag(features.specular_maps)),
         ("HAS_ALPHA_MASK", flag(features.alpha_mask)),
+        ("HAS_SIDES", flag(features.sides)),
     ]
 }
 

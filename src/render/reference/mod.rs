@@ -106,6 +106,15 @@ struct WorldTriangle {
     uv: [DVec2; 3],
 }
 
+/// Whether a world-space triangle of an object with model matrix `model` shows its front
+/// to the eye: counter-clockwise seen from the eye, or clockwise where the model mirrors
+/// (glTF's rule; the GPU's `front_facing` the same way, docs/shading-notes.md).
+fn faces_eye(world: &WorldTriangle, eye: DVec3, model: &DMat4) -> bool {
+    let [p0, p1, p2] = world.position;
+    let ccw = (p1 - p0).cross(p2 - p0).dot(eye - p0) > 0.0;
+    ccw != (model.determinant() < 0.0)
+}
+
 /// The fragment that won a sample: which triangle and where in it.
 #[derive(Clone, Copy, Debug)]
 struct Fragment {
@@ -433,6 +442,16 @@ struct Cutouts<'a> {
 }
 
 impl Cutouts<'_> {
+    /// Whether the triangle is not drawn at all: a back face of a single-sided material.
+    fn culled(&self, tri: &ScreenTriangle) -> bool {
+        let object = &self.frame.objects[tri.object as usize];
+        if self.scene.materials[object.material].sides != crate::scene::Sides::Front {
+            return false;
+        }
+        let world = &self.world[(self.first_triangle[tri.object as usize] + tri.triangle) as usize];
+        !faces_eye(world, self.frame.camera.position, &object.model)
+    }
+
     /// `None` when the triangle's material cuts nothing out; else whether the triangle is
     /// there at screen point `centre`, and whether its alpha is within a hair of the cutoff.
     fn test(&self, tri: &ScreenTriangle, centre: DVec2) -> Option<(bool, bool)> {
@@ -742,7 +761,7 @@ fn rasterize(tri: &ScreenTriangle, index: u32, cutouts: &Cutouts, target: Target
     let Target { y0, rows, width, offsets, out, near_cutoff } = target;
     let [a, b, c] = tri.screen;
     let area = edge(a, b, c);
-    if area == 0.0 || !area.is_finite() {
+    if area == 0.0 || !area.is_finite() || cutouts.culled(tri) {
         return;
     }
     // Order the corners so the interior has positive edge functions.
@@ -873,6 +892,10 @@ fn shade_at(
     let [p0, p1, p2] = world.position;
     let face = safe_normalize((p1 - p0).cross(p2 - p0), DVec3::Y);
     let normal = safe_normalize(interpolate(&world.normal), face);
+    // A double-sided material lights a back face with the flipped normal.
+    let model = &frame.objects[tri.object as usize].model;
+    let flip = material.sides == crate::scene::Sides::Two && !faces_eye(world, eye, model);
+    let normal = if flip { -normal } else { normal };
     let view = safe_normalize(eye - position, normal);
     let surfel = Surfel { position, normal, view };
     // Vertex colours replace the diffuse colour, interpolated like the normal.

@@ -21,7 +21,7 @@ use glam::{DVec2, DVec3};
 use super::buffers::{image_data, ImageData};
 use super::error::GltfError;
 use super::source::Source;
-use crate::scene::material::{Material, TextureId};
+use crate::scene::material::{Material, Sides, TextureId};
 use crate::scene::{Texture, Wrap, Wraps};
 
 /// The largest Phong exponent a glTF material becomes (a mirror's roughness 0 would be
@@ -82,6 +82,7 @@ pub(super) fn material(
         let cutoff = m.alpha_cutoff().map_or(0.5, f64::from);
         out.alpha_cutoff = Some(if alpha > 0.0 { (cutoff / alpha).min(2.0) } else { 2.0 });
     }
+    out.sides = if m.double_sided() { Sides::Two } else { Sides::Front };
     note_unsupported(m, &mut loader.unsupported);
     Ok((out, diffuse))
 }
