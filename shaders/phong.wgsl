@@ -111,6 +111,9 @@ struct Object {
 @group(1) @binding(1) var diffuse_map: texture_2d<f32>;
 @group(1) @binding(2) var specular_map: texture_2d<f32>;
 @group(1) @binding(3) var map_sampler: sampler;
+// A map whose colour multiplies the emission (a glTF's emissiveTexture), white where the
+// material has none; read only when HAS_EMISSIVE_MAPS.
+@group(1) @binding(4) var emissive_map: texture_2d<f32>;
 @group(2) @binding(0) var<uniform> object: Object;
 
 // How many lights of each type the scene has, fixed when the pipeline is built for it, so
@@ -140,6 +143,8 @@ override HAS_SPECULAR_MAPS: bool = false;
 override HAS_ALPHA_MASK: bool = false;
 // Whether any material shows one side or flips back faces' normals (glTF's doubleSided).
 override HAS_SIDES: bool = false;
+// Whether any material has an emissive map (meshes only).
+override HAS_EMISSIVE_MAPS: bool = false;
 // Whether any light casts shadows; which do, by their index among the lights of their
 // type (bit i: the i-th), and which of those filter with PCF (the others: hard). Fixed
 // per pipeline, so lights without shadows cost nothing.
@@ -512,11 +517,15 @@ fn spot_at(i: u32, k: u32, s: Surface) -> vec3<f32> {
 // The linear colour of a fragment: the lights, then toon shading's edge darkening where
 // N.V < edge, then the material's emission.
 fn shade(in: VertexOut, front_facing: bool) -> vec3<f32> {
+    var emissive_texel = vec3<f32>(1.0);
+    if (HAS_EMISSIVE_MAPS) {
+        emissive_texel = textureSample(emissive_map, map_sampler, map_coordinates(in.uv)).rgb;
+    }
     let s = surface_of(in, front_facing);
     let color = light_surface(s);
     // `&`, not `&&`: both sides evaluated, no branch on the material alone.
     let edge = HAS_TOON & (material.bands > 0.0) & (dot(s.normal, s.view) < material.edge);
-    return select(color, color * material.edge_color, edge) + material.emissive;
+    return select(color, color * material.edge_color, edge) + material.emissive * emissive_texel;
 }
 
 // The surface point a fragment shows.

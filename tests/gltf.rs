@@ -704,7 +704,7 @@ fn materials_map_onto_phong_by_the_documented_formulas() {
 "meshes":[{{"primitives":[{{"attributes":{{"POSITION":0,"NORMAL":1,"TEXCOORD_0":2,"TEXCOORD_1":3}},"material":0}}]}}],
 "materials":[{{"pbrMetallicRoughness":{{"baseColorFactor":[0.8,0.6,0.4,1],"metallicFactor":0.25,"roughnessFactor":0.5,
   "baseColorTexture":{{"index":0,"texCoord":1,"extensions":{{"KHR_texture_transform":{{"offset":[0.25,0.5],"scale":[2,3]}}}}}}}},
-  "emissiveFactor":[0.1,0.2,0.3]}}],
+  "emissiveFactor":[0.1,0.2,0.3],"emissiveTexture":{{"index":0,"texCoord":1}}}}],
 "textures":[{{"source":0,"sampler":0}}],"samplers":[{{"wrapS":33648,"wrapT":33071}}],"images":[{{"uri":"{}"}}],
 "buffers":[{{"byteLength":{},"uri":"{}"}}],
 "bufferViews":[{{"buffer":0,"byteLength":36}},{{"buffer":0,"byteOffset":36,"byteLength":36}},{{"buffer":0,"byteOffset":72,"byteLength":24}},{{"buffer":0,"byteOffset":96,"byteLength":24}}],
@@ -746,6 +746,8 @@ fn materials_map_onto_phong_by_the_documented_formulas() {
     use footlight::scene::{Wrap, Wraps};
     assert_eq!(material.wrap, Wraps { u: Wrap::Mirror, v: Wrap::Clamp });
     assert!(material.diffuse_map.is_some());
+    // The emissive texture is the material's emissive map (the same image: one texture).
+    assert_eq!(material.emissive_map, material.diffuse_map);
 }
 
 /// The lamp post's spot light: its angles in degrees, its colour by the rule, pointing down

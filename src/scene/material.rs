@@ -53,6 +53,8 @@ pub struct Material {
     pub diffuse_map: Option<TextureId>,
     /// A texture whose colour multiplies `specular`.
     pub specular_map: Option<TextureId>,
+    /// A texture whose colour multiplies `emissive` (a glTF's emissiveTexture).
+    pub emissive_map: Option<TextureId>,
     /// The texture coordinate the maps are read at: `uv * uv_scale + uv_offset`.
     pub uv_scale: DVec2,
     pub uv_offset: DVec2,
@@ -74,7 +76,7 @@ impl Material {
 
     /// Whether a texture is read: the surface needs its uv.
     pub fn is_textured(&self) -> bool {
-        self.diffuse_map.is_some() || self.specular_map.is_some()
+        self.diffuse_map.is_some() || self.specular_map.is_some() || self.emissive_map.is_some()
     }
 }
 
@@ -94,6 +96,7 @@ impl Default for Material {
             shader: None,
             diffuse_map: None,
             specular_map: None,
+            emissive_map: None,
             uv_scale: DVec2::ONE,
             uv_offset: DVec2::ZERO,
             wrap: Wraps::both(super::texture::Wrap::Repeat),

@@ -128,6 +128,7 @@ fn add_nodes(
             let mut m = m.clone();
             m.diffuse_map = m.diffuse_map.map(|t| textures[t]);
             m.specular_map = m.specular_map.map(|t| textures[t]);
+            m.emissive_map = m.emissive_map.map(|t| textures[t]);
             b.scene.materials.push(m);
             b.scene.materials.len() - 1
         })

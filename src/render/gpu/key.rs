@@ -73,6 +73,7 @@ impl PipelineKey {
             alpha_mask: materials.iter().any(|m| m.alpha_cutoff.is_some()),
             sides: materials.iter().any(|m| m.sides != crate::scene::Sides::Both),
             specular_maps: materials.iter().any(|m| m.specular_map.is_some()),
+            emissive_maps: materials.iter().any(|m| m.emissive_map.is_some()),
             specialized: skips.specialize,
             has_specular: !skips.specialize
                 || materials.iter().any(|m| m.specular != glam::DVec3::ZERO),
@@ -190,6 +191,8 @@ pub struct ShaderFeatures {
     pub diffuse_maps: bool,
     /// Specular maps are sampled: some material has one.
     pub specular_maps: bool,
+    /// Emissive maps are sampled: some material (a glTF's) has one.
+    pub emissive_maps: bool,
     /// Some material discards fragments whose diffuse map's alpha is below its
     /// `alpha_cutoff`; without, no discard is compiled in (it costs early depth tests).
     pub alpha_mask: bool,
@@ -258,7 +261,7 @@ impl ShadowMasks {
 pub fn override_constants(
     counts: LightCounts,
     features: ShaderFeatures,
-) -> [(&'static str, f64); 18] {
+) -> [(&'static str, f64); 19] {
     let flag = |b: bool| if b { 1.0 } else { 0.0 };
     let masks = features.shadows;
     [
@@ -280,6 +283,7 @@ pub fn override_constants(
         ("HAS_SPECULAR_MAPS", flag(features.specular_maps)),
         ("HAS_ALPHA_MASK", flag(features.alpha_mask)),
         ("HAS_SIDES", flag(features.sides)),
+        ("HAS_EMISSIVE_MAPS", flag(features.emissive_maps)),
     ]
 }
 

@@ -90,6 +90,7 @@ impl Layouts {
                 fragment_entry(1, map),
                 fragment_entry(2, map),
                 fragment_entry(3, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)),
+                fragment_entry(4, map),
             ],
         );
         let object = layout("object layout", &[uniform_entry(0, size_of::<ObjectRaw>(), true)]);

@@ -158,6 +158,7 @@ fn upload_texture(ctx: &GpuContext, texture: &Texture) -> wgpu::TextureView {
 struct MapSet {
     diffuse: Option<usize>,
     specular: Option<usize>,
+    emissive: Option<usize>,
     wrap: Wraps,
 }
 
@@ -267,14 +268,20 @@ fn materials(
         contents: &bytes,
         usage: wgpu::BufferUsages::UNIFORM,
     });
-    let untextured = MapSet { diffuse: None, specular: None, wrap: Wraps::default() };
+    let untextured =
+        MapSet { diffuse: None, specular: None, emissive: None, wrap: Wraps::default() };
     let mut sets = vec![untextured];
     let material_group: Vec<usize> = scene
         .materials
         .iter()
         .map(|m| {
             let set = match m.is_textured() {
-                true => MapSet { diffuse: m.diffuse_map, specular: m.specular_map, wrap: m.wrap },
+                true => MapSet {
+                    diffuse: m.diffuse_map,
+                    specular: m.specular_map,
+                    emissive: m.emissive_map,
+                    wrap: m.wrap,
+                },
                 false => untextured,
             };
             sets.iter().position(|s| *s == set).unwrap_or_else(|| {
@@ -305,6 +312,10 @@ fn materials(
                     wgpu::BindGroupEntry {
                         binding: 3,
                         resource: wgpu::BindingResource::Sampler(sampler),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 4,
+                        resource: wgpu::BindingResource::TextureView(view(set.emissive)),
                     },
                 ],
             })

@@ -864,6 +864,9 @@ fn textured(
         })
     };
     let (diffuse, specular) = (sample(material.diffuse_map), sample(material.specular_map));
+    if let Some(t) = sample(material.emissive_map) {
+        m.emissive *= t;
+    }
     if let Some(t) = diffuse {
         m.ambient *= t;
         m.diffuse *= t;

@@ -10,8 +10,8 @@
 //! - `Ke = emissiveFactor * emissive_strength`;
 //! - alphaMode MASK: `alpha_cutoff = alphaCutoff / baseColorFactor.a` on the texture's alpha.
 //!
-//! Textures footlight has no slot for are folded in as their mean (metallic-roughness,
-//! emission), and said so.
+//! The base colour and emissive textures are the material's maps; the metallic-roughness
+//! texture, which footlight has no slot for, is folded in as its mean, and said so.
 
 use std::collections::BTreeSet;
 use std::sync::Arc;
@@ -69,7 +69,15 @@ pub(super) fn material(
     let diffuse = base * (1.0 - metallic);
     let (shininess, specular) = phong_specular(base, metallic, roughness);
     let mut out = Material { ambient: diffuse, diffuse, specular, shininess, ..Default::default() };
-    out.emissive = emission(loader, m)?;
+    out.emissive = emission(m);
+    if let Some(info) = m.emissive_texture() {
+        out.emissive_map = Some(texture(loader, &info.texture().source())?);
+        if info.tex_coord() != uv_set(m) {
+            loader
+                .unsupported
+                .insert("an emissive texture on another uv set (read on the base colour's)".into());
+        }
+    }
     if let Some(info) = pbr.base_color_texture() {
         out.diffuse_map = Some(texture(loader, &info.texture().source())?);
         out.wrap = wraps(&info.texture().sampler());
@@ -87,20 +95,11 @@ pub(super) fn material(
     Ok((out, diffuse))
 }
 
-/// `emissiveFactor` times `KHR_materials_emissive_strength`, times the mean of the
-/// emissive texture when there is one.
-fn emission(loader: &mut Source, m: &gltf::Material) -> Result<DVec3, GltfError> {
+/// `emissiveFactor` times `KHR_materials_emissive_strength`.
+fn emission(m: &gltf::Material) -> DVec3 {
     let [r, g, b] = m.emissive_factor().map(f64::from);
     let strength = m.emissive_strength().map_or(1.0, f64::from);
-    let mut emissive = finite_colour(DVec3::new(r, g, b) * strength);
-    if let Some(info) = m.emissive_texture() {
-        let id = texture(loader, &info.texture().source())?;
-        let texture = &loader.textures[id];
-        let last = texture.levels.last().expect("a texture has at least one level");
-        emissive *= last.texel(0, 0);
-        loader.unsupported.insert("emissive textures (their mean colour is used)".into());
-    }
-    Ok(emissive)
+    finite_colour(DVec3::new(r, g, b) * strength)
 }
 
 fn note_unsupported(m: &gltf::Material, notes: &mut BTreeSet<String>) {
