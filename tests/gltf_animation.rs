@@ -285,3 +285,124 @@ fn the_animated_samples_play_as_the_reference_renders_them() {
         }
     });
 }
+
+/// A deterministic stream of numbers (a linear congruential generator).
+struct Lcg(u64);
+
+impl Lcg {
+    fn next(&mut self, n: usize) -> usize {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((self.0 >> 33) as usize) % n.max(1)
+    }
+}
+
+/// Mutations of sample files: every number of the JSON replaced in turn by a value chosen
+/// to break it (0, -1, a huge count, a fraction, 3), and bytes of the first `.bin` (key times
+/// and values among them) changed. Animated (BoxAnimated, AnimatedMorphCube), skinned
+/// (SimpleSkin), textured with a camera (Duck), cameras (Cameras), samplers (TextureSettingsTest).
+/// Loading never panics, an error names the file, and a scene that loads evaluates its
+/// first, middle and last frames without a panic.
+#[test]
+fn broken_sample_files_are_errors_never_panics() {
+    let Some(samples) = common::gltf_samples("gltf number corpus") else { return };
+    let mut total = (0, 0, 0);
+    for model in
+        ["BoxAnimated", "AnimatedMorphCube", "SimpleSkin", "Duck", "Cameras", "TextureSettingsTest"]
+    {
+        let (files, errors, loaded) = number_corpus(&samples.join(model).join("glTF"), model);
+        total = (total.0 + files, total.1 + errors, total.2 + loaded);
+    }
+    let _ = writeln!(
+        std::io::stderr(),
+        "number corpus: {} files, {} errors, {} loaded",
+        total.0,
+        total.1,
+        total.2
+    );
+    assert!(total.1 > 0 && total.2 > 0, "{total:?}");
+}
+
+/// The spans of the numbers in `json` (digits and dots, not inside a name).
+fn number_spans(json: &str) -> Vec<(usize, usize)> {
+    let bytes = json.as_bytes();
+    let mut spans = Vec::new();
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i].is_ascii_digit() && (i == 0 || !bytes[i - 1].is_ascii_alphanumeric()) {
+            let start = i;
+            while i < bytes.len() && (bytes[i].is_ascii_digit() || bytes[i] == b'.') {
+                i += 1;
+            }
+            spans.push((start, i));
+        }
+        i += 1;
+    }
+    spans
+}
+
+/// Runs the mutations of `dir`'s `<model>.gltf` in a project of its own: (files, errors,
+/// loaded).
+fn number_corpus(dir: &std::path::Path, model: &str) -> (usize, usize, usize) {
+    let project = TestProject::new();
+    common::copy_folder(dir, project.root());
+    let name = format!("{model}.gltf");
+    let json = std::fs::read_to_string(dir.join(&name)).unwrap();
+    let bin_name = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .find(|n| n.ends_with(".bin"))
+        .expect("a .bin");
+    let bin = std::fs::read(dir.join(&bin_name)).unwrap();
+    let replacements = ["0", "-1", "4294967295", "0.5", "3"];
+    let mut cases: Vec<(String, String, Vec<u8>)> = Vec::new();
+    for (k, &(start, end)) in
+        number_spans(&json).iter().enumerate().step_by(if json.len() > 20_000 { 7 } else { 1 })
+    {
+        let with = replacements[k % replacements.len()];
+        let text = format!("{}{with}{}", &json[..start], &json[end..]);
+        cases.push((
+            format!("{model}: number {k} ({}) made {with}", &json[start..end]),
+            text,
+            bin.clone(),
+        ));
+    }
+    let mut rng = Lcg(34);
+    for _ in 0..60 {
+        let mut bytes = bin.clone();
+        let at = rng.next(bytes.len());
+        bytes[at] = rng.next(256) as u8;
+        cases.push((format!("{model}: bin byte {at} changed"), json.clone(), bytes));
+    }
+    let (mut errors, mut loaded) = (0, 0);
+    for (what, text, bytes) in &cases {
+        std::fs::write(project.path(&name), text).unwrap();
+        std::fs::write(project.path(&bin_name), bytes).unwrap();
+        let script = format!("gltf(\"{name}\");");
+        let path = project.write("m.rhai", &script);
+        let result = std::panic::catch_unwind(|| {
+            footlight::script::load_scene_from_source(&path, &script, &ScriptLimits::default())
+        });
+        match result {
+            Err(_) => panic!("{what}: loading panicked"),
+            Ok(Err(e)) => {
+                let message = e.to_string();
+                assert!(message.contains(&name), "{what}: {message}");
+                errors += 1;
+            }
+            Ok(Ok(done)) => {
+                let scene = done.scene;
+                let last = scene.frame_count() - 1;
+                for index in [0, last / 2, last] {
+                    let frame = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                        scene.frame(index)
+                    }));
+                    // A key far away may put a node beyond the world's bounds: an error is
+                    // fine, a panic is not.
+                    assert!(frame.is_ok(), "{what}: frame {index} panicked");
+                }
+                loaded += 1;
+            }
+        }
+    }
+    (cases.len(), errors, loaded)
+}

@@ -49,7 +49,7 @@ pub(super) fn parse(bytes: &[u8]) -> Result<Document, GltfError> {
         other => GltfError::file(other.to_string()),
     })?;
     let root = parsed.document.into_json();
-    check_positions(&root)?;
+    check_unvalidated_indices(&root)?;
     let mut errors = Vec::new();
     gltf::json::validation::Validate::validate(
         &root,
@@ -67,9 +67,10 @@ pub(super) fn parse(bytes: &[u8]) -> Result<Document, GltfError> {
     Ok(Document { gltf: gltf::Document::from_json_without_validation(root), blob: parsed.blob })
 }
 
-/// Every primitive's POSITION names an accessor that exists: the crate's validation reads
-/// that accessor before it checks the index.
-fn check_positions(root: &gltf::json::Root) -> Result<(), GltfError> {
+/// The indices the crate's validation reads before it checks them, or never checks: every
+/// primitive's POSITION accessor (validation reads it first) and every animation channel's
+/// target node (validation skips it; the crate unwraps it).
+fn check_unvalidated_indices(root: &gltf::json::Root) -> Result<(), GltfError> {
     use gltf::json::validation::Checked;
     for (m, mesh) in root.meshes.iter().enumerate() {
         for (p, prim) in mesh.primitives.iter().enumerate() {
@@ -83,6 +84,17 @@ fn check_positions(root: &gltf::json::Root) -> Result<(), GltfError> {
                         index.value(),
                         root.accessors.len()
                     ),
+                ));
+            }
+        }
+    }
+    for (a, animation) in root.animations.iter().enumerate() {
+        for (c, channel) in animation.channels.iter().enumerate() {
+            let node = channel.target.node.value();
+            if node >= root.nodes.len() {
+                return Err(GltfError::at(
+                    format!("animations[{a}].channels[{c}].target.node"),
+                    format!("is node {node}, but the file has {}", root.nodes.len()),
                 ));
             }
         }
