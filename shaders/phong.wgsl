@@ -67,7 +67,8 @@ struct Material {
     edge_color: vec3<f32>,
     // Bit 0: the vertex colour replaces `diffuse` (vertex_colors).
     flags: u32,
-    // The maps are read at uv * uv_scale + uv_offset.
+    // The maps are read at rotate(uv * uv_scale) + uv_offset, the rotation's cosine and
+    // sine in uv_rotation.
     uv_scale: vec2<f32>,
     uv_offset: vec2<f32>,
     // Light the surface gives off, added last, whatever the lights.
@@ -75,6 +76,7 @@ struct Material {
     // Fragments whose diffuse map's alpha is below this are discarded (a cut-out: glTF's
     // alphaMode MASK); -1 for none.
     alpha_cutoff: f32,
+    uv_rotation: vec2<f32>,
 };
 const VERTEX_COLORS: u32 = 1u;
 // Material flags: back faces are not drawn (glTF single-sided); back faces are lit with the
@@ -589,10 +591,16 @@ fn unmapped_surface(in: VertexOut, front_facing: bool) -> Surface {
     return s;
 }
 
+// A uv difference turned by the material's uv rotation (counter-clockwise, v up).
+fn uv_rotated(d: vec2<f32>) -> vec2<f32> {
+    let r = material.uv_rotation;
+    return vec2<f32>(r.x * d.x - r.y * d.y, r.y * d.x + r.x * d.y);
+}
+
 // Where the maps are read for uv: the material's uv transform, and v flipped (uv has v up,
 // as OBJ; texture rows run down from the top of the image).
 fn map_coordinates(uv: vec2<f32>) -> vec2<f32> {
-    let st = uv * material.uv_scale + material.uv_offset;
+    let st = uv_rotated(uv * material.uv_scale) + material.uv_offset;
     return vec2<f32>(st.x, 1.0 - st.y);
 }
 
@@ -785,9 +793,9 @@ fn exact_surface(in: ExactOut, sample: u32) -> ExactSurface {
         let gradient = quadric_uv_gradient(EXACT_CYLINDER, object.quadric.xy, local, hit.normal,
                                            direction, 1.0 + hit.t, point.dx, point.dy);
         let at = map_coordinates(hit.uv);
-        let scale = material.uv_scale * vec2<f32>(1.0, -1.0);
-        let dx = gradient.xy * scale;
-        let dy = gradient.zw * scale;
+        let flip = vec2<f32>(1.0, -1.0);
+        let dx = uv_rotated(gradient.xy * material.uv_scale) * flip;
+        let dy = uv_rotated(gradient.zw * material.uv_scale) * flip;
         if (HAS_DIFFUSE_MAPS) {
             diffuse_texel = textureSampleGrad(diffuse_map, map_sampler, at, dx, dy).rgb;
         }

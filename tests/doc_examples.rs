@@ -39,25 +39,15 @@ fn examples() -> Vec<(String, String)> {
     blocks
 }
 
-fn copy_tree(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for entry in std::fs::read_dir(from).unwrap() {
-        let entry = entry.unwrap();
-        let target = to.join(entry.file_name());
-        if entry.file_type().unwrap().is_dir() {
-            copy_tree(&entry.path(), &target);
-        } else {
-            std::fs::copy(entry.path(), target).unwrap();
-        }
-    }
-}
-
 /// A project folder (`footlight.toml`, assets/, shaders/) with each example as scripts/example_N.rhai.
 fn project(examples: &[(String, String)]) -> (tempfile::TempDir, Vec<(String, PathBuf)>) {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("footlight.toml"), "").unwrap();
     for folder in ["assets", "shaders"] {
-        copy_tree(&Path::new(env!("CARGO_MANIFEST_DIR")).join(folder), &dir.path().join(folder));
+        common::copy_folder(
+            &Path::new(env!("CARGO_MANIFEST_DIR")).join(folder),
+            &dir.path().join(folder),
+        );
     }
     std::fs::create_dir(dir.path().join("scripts")).unwrap();
     let scripts = examples

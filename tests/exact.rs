@@ -7,7 +7,7 @@ mod common;
 use common::TestProject;
 use footlight::render::{Coverage, ReferenceRenderer};
 use footlight::render::{GpuRenderer, ShaderSource};
-use footlight::scene::{NodeKind, Quadric, Scene};
+use footlight::scene::{Quadric, Scene};
 use footlight::script::ScriptLimits;
 use glam::{DVec2, DVec3};
 
@@ -17,15 +17,7 @@ directional_light(#{ direction: vec3(-0.3, -0.4, -1.0) });
 "#;
 
 fn mesh_of(scene: &Scene, index: usize) -> &footlight::scene::Mesh {
-    let objects: Vec<usize> = scene
-        .nodes
-        .iter()
-        .filter_map(|n| match n.kind {
-            NodeKind::Object { mesh, .. } => Some(mesh),
-            _ => None,
-        })
-        .collect();
-    &scene.meshes[objects[index]]
+    &scene.meshes[common::object_meshes(scene)[index]]
 }
 
 #[test]

@@ -81,13 +81,9 @@ fn every_sample_model_renders_as_the_reference_does_on_every_backend() {
             )
             .unwrap_or_else(|e| panic!("{file}: {e}"));
             let scene = loaded.scene;
-            let triangles: usize = scene
-                .nodes
+            let triangles: usize = common::object_meshes(&scene)
                 .iter()
-                .filter_map(|n| match n.kind {
-                    NodeKind::Object { mesh, .. } => Some(scene.meshes[mesh].triangle_count()),
-                    _ => None,
-                })
+                .map(|&m| scene.meshes[m].triangle_count())
                 .sum();
             assert!(triangles > 0, "{file}: no triangles were loaded");
             let frame = scene.frame(0).unwrap();
@@ -606,14 +602,7 @@ fn primitives_that_share_a_material_become_one_mesh() {
     );
     project.write("m.gltf", &file);
     let scene = project.load("m.rhai", "gltf(\"m.gltf\");").unwrap();
-    let meshes: Vec<usize> = scene
-        .nodes
-        .iter()
-        .filter_map(|n| match n.kind {
-            NodeKind::Object { mesh, .. } => Some(mesh),
-            _ => None,
-        })
-        .collect();
+    let meshes = common::object_meshes(&scene);
     assert_eq!(meshes.len(), 2, "one object per material");
     for m in meshes {
         // Three faces of the cube, flat-shaded (no normals): 6 triangles of 3 own vertices.
@@ -662,11 +651,7 @@ fn sparse_normalized_and_fan_primitives_read_as_the_spec_defines_them() {
     let project = TestProject::new();
     project.write("f.gltf", &file);
     let scene = project.load("f.rhai", "gltf(\"f.gltf\");").unwrap();
-    let mesh = scene.nodes.iter().find_map(|n| match n.kind {
-        NodeKind::Object { mesh, .. } => Some(&scene.meshes[mesh]),
-        _ => None,
-    });
-    let mesh = mesh.expect("one object");
+    let mesh = &scene.meshes[*common::object_meshes(&scene).first().expect("one object")];
     // Flat (no normals): the fan's triangle (1, 2, 0), vertex 2 replaced by the sparse (0, 2, 0).
     assert_eq!(mesh.positions, [[1.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 0.0]]);
     assert_eq!(mesh.normals, [[0.0, 0.0, 1.0]; 3]);
@@ -846,4 +831,52 @@ fn single_sided_back_faces_are_not_drawn_and_double_sided_ones_are_lit_flipped()
 
 fn floats_of(values: &[f32]) -> Vec<u8> {
     values.iter().flat_map(|v| v.to_le_bytes()).collect()
+}
+
+/// KHR_texture_transform with a rotation: where footlight reads the image for a few uvs is
+/// where the extension's own formula (`t = T * R * S * uv` on glTF's v-down uv, R the
+/// README's column-major `mat3(cos, sin, 0, -sin, cos, 0, 0, 0, 1)`) puts them.
+#[test]
+fn a_texture_transforms_rotation_reads_the_image_where_the_extension_says() {
+    let (offset, rotation, scale) = ([0.3f64, -0.2], 0.5f64, [1.5f64, 0.75]);
+    let file = transforms_file().replace(
+        r#""pbrMetallicRoughness":{"baseColorFactor":[0,0,0,1],"metallicFactor":0},"emissiveFactor":[1,0,0]"#,
+        &format!(
+            r#""pbrMetallicRoughness":{{"baseColorFactor":[0,0,0,1],"metallicFactor":0,"baseColorTexture":{{"index":0,
+"extensions":{{"KHR_texture_transform":{{"offset":[{},{}],"rotation":{rotation},"scale":[{},{}]}}}}}}}},"emissiveFactor":[1,0,0]"#,
+            offset[0], offset[1], scale[0], scale[1]
+        ),
+    );
+    let mut png = Vec::new();
+    image::RgbImage::from_pixel(2, 2, image::Rgb([255, 255, 255]))
+        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .unwrap();
+    let file = file.replacen(
+        r#""buffers":"#,
+        &format!(
+            r#""textures":[{{"source":0}}],"images":[{{"uri":"{}"}}],"buffers":"#,
+            data_uri(&png, "image/png")
+        ),
+        1,
+    );
+    let project = TestProject::new();
+    project.write("r.gltf", &file);
+    let scene = project.load("r.rhai", "gltf(\"r.gltf\");").unwrap();
+    let material =
+        scene.materials.iter().find(|m| m.diffuse_map.is_some()).expect("the textured material");
+    let (c, s) = (rotation.cos(), rotation.sin());
+    for f in [[0.0, 0.0], [1.0, 0.0], [0.25, 0.75], [-0.5, 2.0]] {
+        // The extension on glTF's uv g = (u, 1 - v): t = O + R (S g), R = [[c, -s], [s, c]].
+        let g = [f[0], 1.0 - f[1]];
+        let sg = [scale[0] * g[0], scale[1] * g[1]];
+        let spec = [offset[0] + c * sg[0] - s * sg[1], offset[1] + s * sg[0] + c * sg[1]];
+        // footlight reads the image at (st.x, 1 - st.y) for its st (the file's values are
+        // f32: agreement to 1e-6, where a wrong sign or order is off by tenths).
+        let st = material.map_uv(glam::DVec2::from_array(f));
+        let read = [st.x, 1.0 - st.y];
+        assert!(
+            (read[0] - spec[0]).abs() < 1e-6 && (read[1] - spec[1]).abs() < 1e-6,
+            "uv {f:?}: {read:?}, the extension {spec:?}"
+        );
+    }
 }

@@ -55,9 +55,11 @@ pub struct Material {
     pub specular_map: Option<TextureId>,
     /// A texture whose colour multiplies `emissive` (a glTF's emissiveTexture).
     pub emissive_map: Option<TextureId>,
-    /// The texture coordinate the maps are read at: `uv * uv_scale + uv_offset`.
+    /// The texture coordinate the maps are read at: `rotate(uv * uv_scale) + uv_offset`,
+    /// the rotation `uv_rotation` radians counter-clockwise (v up); see [`Material::map_uv`].
     pub uv_scale: DVec2,
     pub uv_offset: DVec2,
+    pub uv_rotation: f64,
     pub wrap: Wraps,
     /// Light the surface gives off (linear RGB), added to its shaded colour whatever the
     /// lights (docs/shading-notes.md, "Lighting"): a sun, a lamp's bulb, a screen.
@@ -72,6 +74,23 @@ impl Material {
     /// The toon parameters when the material is toon-shaded: (bands, edge, edge colour).
     pub fn toon(&self) -> Option<(u32, f64, DVec3)> {
         (self.shading == Shading::Toon).then_some((self.bands, self.edge, self.edge_color))
+    }
+
+    /// Where the maps are read for texture coordinate `uv`: `R(uv_rotation) * (uv *
+    /// uv_scale) + uv_offset` (docs/shading-notes.md, "Textures").
+    pub fn map_uv(&self, uv: DVec2) -> DVec2 {
+        self.map_uv_vector(uv) + self.uv_offset
+    }
+
+    /// [`Material::map_uv`]'s linear part, for a difference of texture coordinates (a
+    /// derivative).
+    pub fn map_uv_vector(&self, d: DVec2) -> DVec2 {
+        let scaled = d * self.uv_scale;
+        if self.uv_rotation == 0.0 {
+            return scaled;
+        }
+        let (s, c) = self.uv_rotation.sin_cos();
+        DVec2::new(c * scaled.x - s * scaled.y, s * scaled.x + c * scaled.y)
     }
 
     /// Whether a texture is read: the surface needs its uv.
@@ -99,6 +118,7 @@ impl Default for Material {
             emissive_map: None,
             uv_scale: DVec2::ONE,
             uv_offset: DVec2::ZERO,
+            uv_rotation: 0.0,
             wrap: Wraps::both(super::texture::Wrap::Repeat),
             emissive: DVec3::ZERO,
             alpha_cutoff: None,

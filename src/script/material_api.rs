@@ -26,6 +26,7 @@ const OPTIONS: &[&str] = &[
     "specular_map",
     "uv_scale",
     "uv_offset",
+    "uv_rotation",
     "wrap",
     "emissive",
     "alpha_cutoff",
@@ -79,6 +80,11 @@ fn set(m: &mut Material, prop: &str, value: &Dynamic) -> Result<(), String> {
         }
         "uv_scale" => m.uv_scale = value_to_uv(value, true).map_err(what)?,
         "uv_offset" => m.uv_offset = value_to_uv(value, false).map_err(what)?,
+        "uv_rotation" => {
+            let degrees = value_to_number(value).map_err(what)?;
+            in_range("uv_rotation", degrees, Decimal::new(-1e6, 1e6))?;
+            m.uv_rotation = degrees.to_radians();
+        }
         "wrap" => m.wrap = value_to_wraps(value)?,
         "alpha_cutoff" => {
             let c = value_to_number(value).map_err(what)?;

@@ -330,3 +330,15 @@ pub fn copy_folder(from: &Path, to: &Path) {
         }
     }
 }
+
+/// The mesh of every object of `scene`, in node order.
+pub fn object_meshes(scene: &Scene) -> Vec<usize> {
+    scene
+        .nodes
+        .iter()
+        .filter_map(|n| match n.kind {
+            footlight::scene::NodeKind::Object { mesh, .. } => Some(mesh),
+            _ => None,
+        })
+        .collect()
+}

@@ -123,6 +123,9 @@ pub struct MaterialRaw {
     pub emissive: [f32; 3],
     /// Fragments whose diffuse map's alpha is below this are discarded; -1: none are.
     pub alpha_cutoff: f32,
+    /// The uv rotation's cosine and sine (applied after `uv_scale`, before `uv_offset`).
+    pub uv_rotation: [f32; 2],
+    pub _pad: [f32; 2],
 }
 
 /// `MaterialRaw::flags`: back faces are not drawn (glTF single-sided).
@@ -151,6 +154,8 @@ impl MaterialRaw {
             uv_offset: m.uv_offset.as_vec2().to_array(),
             emissive: v3(m.emissive),
             alpha_cutoff: m.alpha_cutoff.map_or(-1.0, |c| c as f32),
+            uv_rotation: [m.uv_rotation.cos() as f32, m.uv_rotation.sin() as f32],
+            _pad: [0.0; 2],
         }
     }
 }
@@ -386,6 +391,7 @@ mod tests {
                 ("uv_offset", offset_of!(MaterialRaw, uv_offset)),
                 ("emissive", offset_of!(MaterialRaw, emissive)),
                 ("alpha_cutoff", offset_of!(MaterialRaw, alpha_cutoff)),
+                ("uv_rotation", offset_of!(MaterialRaw, uv_rotation)),
             ],
         );
     }

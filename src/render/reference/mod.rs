@@ -465,8 +465,8 @@ impl Cutouts<'_> {
                     &self.world[(self.first_triangle[tri.object as usize] + tri.triangle) as usize];
                 let (b, bx, by) = barycentrics(tri, centre);
                 let uv_of = |b: DVec3| world.uv[0] * b.x + world.uv[1] * b.y + world.uv[2] * b.z;
-                let st = uv_of(b) * m.uv_scale + m.uv_offset;
-                let (dx, dy) = (uv_of(bx) * m.uv_scale, uv_of(by) * m.uv_scale);
+                let st = m.map_uv(uv_of(b));
+                let (dx, dy) = (m.map_uv_vector(uv_of(bx)), m.map_uv_vector(uv_of(by)));
                 self.scene.textures[t].sample(st, dx, dy, m.wrap).alpha
             }
         };
@@ -851,8 +851,8 @@ fn textured(
     du_dy: DVec2,
 ) -> (crate::scene::Material, bool) {
     let mut m = material.clone();
-    let st = uv * m.uv_scale + m.uv_offset;
-    let (dx, dy) = (du_dx * m.uv_scale, du_dy * m.uv_scale);
+    let st = m.map_uv(uv);
+    let (dx, dy) = (m.map_uv_vector(du_dx), m.map_uv_vector(du_dy));
     let mut lod_dependent = false;
     let mut sample = |map: Option<usize>| {
         map.map(|i| {

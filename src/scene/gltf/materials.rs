@@ -82,7 +82,7 @@ pub(super) fn material(
         out.diffuse_map = Some(texture(loader, &info.texture().source())?);
         out.wrap = wraps(&info.texture().sampler());
         if let Some(t) = info.texture_transform() {
-            (out.uv_scale, out.uv_offset) = uv_transform(&t, &mut loader.unsupported);
+            (out.uv_scale, out.uv_offset, out.uv_rotation) = uv_transform(&t);
         }
     }
     if m.alpha_mode() == gltf::material::AlphaMode::Mask {
@@ -142,22 +142,19 @@ fn wraps(sampler: &gltf::texture::Sampler) -> Wraps {
     Wraps { u: wrap(sampler.wrap_s()), v: wrap(sampler.wrap_t()) }
 }
 
-/// `KHR_texture_transform`'s scale and offset in footlight's uv (v up): glTF's
-/// `uv' = offset + scale * uv` with `v_footlight = 1 - v_gltf` is
-/// `uv_scale = scale`, `uv_offset = (offset.x, 1 - offset.y - scale.y)`.
-fn uv_transform(
-    t: &gltf::texture::TextureTransform,
-    notes: &mut BTreeSet<String>,
-) -> (DVec2, DVec2) {
-    if t.rotation() != 0.0 {
-        notes.insert("KHR_texture_transform rotation".into());
-    }
+/// `KHR_texture_transform` in footlight's uv (v up). glTF's `t = O + R(r) S g` on its v-down
+/// uv `g = F(f)`, `F(x, y) = (x, 1 - y)`, read where footlight reads `F(st)`, makes
+/// `st = F(O + R(r) S F(f))`: conjugating by the reflection turns `R(r)` into `R(-r)`, so
+/// `uv_scale = S`, `uv_rotation = -r`, `uv_offset = (O.x - S.y sin r, 1 - O.y - S.y cos r)`.
+fn uv_transform(t: &gltf::texture::TextureTransform) -> (DVec2, DVec2, f64) {
     let scale = DVec2::from_array(t.scale().map(f64::from));
     let offset = DVec2::from_array(t.offset().map(f64::from));
-    if !scale.is_finite() || !offset.is_finite() {
-        return (DVec2::ONE, DVec2::ZERO);
+    let rotation = t.rotation() as f64;
+    if !scale.is_finite() || !offset.is_finite() || !rotation.is_finite() {
+        return (DVec2::ONE, DVec2::ZERO, 0.0);
     }
-    (scale, DVec2::new(offset.x, 1.0 - offset.y - scale.y))
+    let (s, c) = rotation.sin_cos();
+    (scale, DVec2::new(offset.x - scale.y * s, 1.0 - offset.y - scale.y * c), -rotation)
 }
 
 /// The texture of image `image`, decoded once per file.
