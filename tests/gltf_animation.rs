@@ -194,6 +194,11 @@ fn a_script_keying_what_a_clip_plays_is_told_and_animation_false_frees_it() {
         &ScriptLimits::default(),
     );
     assert!(message.contains("`rotation` is played by"), "{message}");
+    let (_, _, message) = project.script_error(
+        "let g = gltf(\"c.gltf\");\nlet s = g.node(\"spin\");\ns.look_at(vec3(0, 0, 5));",
+        &ScriptLimits::default(),
+    );
+    assert!(message.contains("look_at: its `rotation` is played by"), "{message}");
     // The properties no clip plays stay the script's, and without the clip all of them are.
     project
         .load(

@@ -392,6 +392,7 @@ fn look_at(b: &mut Builder, id: NodeId, target: DVec3, up: DVec3) -> Result<(), 
         camera.up = up;
         return Ok(());
     }
+    b.check_not_played(id, "rotation").map_err(|m| format!("look_at: {m}"))?;
     let world = b.scene.world_matrices(0.0);
     let eye = world[id].w_axis.truncate();
     let world_rotation = look_at_rotation(eye, target, up)

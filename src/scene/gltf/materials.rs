@@ -36,7 +36,7 @@ pub(super) fn uv_set(material: &gltf::Material) -> u32 {
 }
 
 /// The Phong exponent and specular colour of a metallic-roughness surface.
-pub fn phong_specular(base: DVec3, metallic: f64, roughness: f64) -> (f64, DVec3) {
+fn phong_specular(base: DVec3, metallic: f64, roughness: f64) -> (f64, DVec3) {
     let alpha = (roughness * roughness).max(1e-3);
     let exponent = ((2.0 / (alpha * alpha) - 2.0) / 4.0).clamp(0.0, MAX_EXPONENT);
     let f0 = DVec3::splat(0.04 * (1.0 - metallic)) + base * metallic;

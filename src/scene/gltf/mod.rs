@@ -18,7 +18,6 @@ use std::sync::Arc;
 
 pub use animation::{Channel, ChannelKeys, Clip, ClipChoice};
 pub use error::{GltfError, Resolve};
-pub use materials::phong_specular;
 pub use nodes::{GltfCamera, GltfNode, SceneChoice};
 
 use super::material::Material;
