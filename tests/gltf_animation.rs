@@ -311,10 +311,20 @@ impl Lcg {
 fn broken_sample_files_are_errors_never_panics() {
     let Some(samples) = common::gltf_samples("gltf number corpus") else { return };
     let mut total = (0, 0, 0);
-    for model in
-        ["BoxAnimated", "AnimatedMorphCube", "SimpleSkin", "Duck", "Cameras", "TextureSettingsTest"]
-    {
-        let (files, errors, loaded) = number_corpus(&samples.join(model).join("glTF"), model);
+    for model in [
+        "BoxAnimated",
+        "AnimatedMorphCube",
+        "SimpleSkin",
+        "Duck",
+        "Cameras",
+        "TextureSettingsTest",
+        "LightsPunctualLamp",
+    ] {
+        // The lamp's textures take most of a second to decode: only the numbers near its
+        // lights' keys, and fewer byte changes.
+        let focus = (model == "LightsPunctualLamp").then_some("light");
+        let (files, errors, loaded) =
+            number_corpus(&samples.join(model).join("glTF"), model, focus);
         total = (total.0 + files, total.1 + errors, total.2 + loaded);
     }
     let _ = writeln!(
@@ -346,8 +356,8 @@ fn number_spans(json: &str) -> Vec<(usize, usize)> {
 }
 
 /// Runs the mutations of `dir`'s `<model>.gltf` in a project of its own: (files, errors,
-/// loaded).
-fn number_corpus(dir: &std::path::Path, model: &str) -> (usize, usize, usize) {
+/// loaded). With a `focus`, only the numbers within 40 characters after that text.
+fn number_corpus(dir: &std::path::Path, model: &str, focus: Option<&str>) -> (usize, usize, usize) {
     let project = TestProject::new();
     common::copy_folder(dir, project.root());
     let name = format!("{model}.gltf");
@@ -360,9 +370,12 @@ fn number_corpus(dir: &std::path::Path, model: &str) -> (usize, usize, usize) {
     let bin = std::fs::read(dir.join(&bin_name)).unwrap();
     let replacements = ["0", "-1", "4294967295", "0.5", "3"];
     let mut cases: Vec<(String, String, Vec<u8>)> = Vec::new();
-    for (k, &(start, end)) in
-        number_spans(&json).iter().enumerate().step_by(if json.len() > 20_000 { 7 } else { 1 })
-    {
+    let near_focus =
+        |start: usize| focus.is_none_or(|f| json[start.saturating_sub(40)..start].contains(f));
+    let spans: Vec<(usize, usize)> =
+        number_spans(&json).into_iter().filter(|&(start, _)| near_focus(start)).collect();
+    let step = if json.len() > 20_000 && focus.is_none() { 7 } else { 1 };
+    for (k, &(start, end)) in spans.iter().enumerate().step_by(step) {
         let with = replacements[k % replacements.len()];
         let text = format!("{}{with}{}", &json[..start], &json[end..]);
         cases.push((
@@ -372,7 +385,7 @@ fn number_corpus(dir: &std::path::Path, model: &str) -> (usize, usize, usize) {
         ));
     }
     let mut rng = Lcg(34);
-    for _ in 0..60 {
+    for _ in 0..if focus.is_some() { 5 } else { 60 } {
         let mut bytes = bin.clone();
         let at = rng.next(bytes.len());
         bytes[at] = rng.next(256) as u8;
