@@ -101,8 +101,7 @@ fn gltf(b: &mut Builder, path: &str, map: Map, pos: Position) -> Fallible<NodeHa
         use_camera(b, &loaded, &ids, &want.camera, pos)
             .map_err(|m| o.error(format!("{path}: {m}")))?;
     }
-    b.scene.assets.push(file);
-    for f in loaded.files {
+    for f in std::iter::once(file).chain(loaded.files) {
         if !b.scene.assets.contains(&f) {
             b.scene.assets.push(f);
         }

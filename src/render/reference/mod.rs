@@ -395,6 +395,8 @@ fn nearest_fragments(
     let samples = offsets.len();
     let band_rows = (h / (rayon::current_num_threads() * 4)).max(1);
     let mut fragments: Vec<Option<Fragment>> = vec![None; w * h * samples];
+    // Back faces of single-sided materials, decided once, not in every band.
+    let culled: Vec<bool> = screen.iter().map(|t| cutouts.culled(t)).collect();
     let mut near_cutoff = vec![false; w * h];
     let bands = fragments
         .par_chunks_mut(band_rows * w * samples)
@@ -403,6 +405,9 @@ fn nearest_fragments(
         let y0 = band * band_rows;
         let rows = out.len() / (w * samples);
         for (i, tri) in screen.iter().enumerate() {
+            if culled[i] {
+                continue;
+            }
             let target =
                 Target { y0, rows, width: w, offsets, out: &mut *out, near_cutoff: &mut *near };
             rasterize(tri, i as u32, cutouts, target);
@@ -761,7 +766,7 @@ fn rasterize(tri: &ScreenTriangle, index: u32, cutouts: &Cutouts, target: Target
     let Target { y0, rows, width, offsets, out, near_cutoff } = target;
     let [a, b, c] = tri.screen;
     let area = edge(a, b, c);
-    if area == 0.0 || !area.is_finite() || cutouts.culled(tri) {
+    if area == 0.0 || !area.is_finite() {
         return;
     }
     // Order the corners so the interior has positive edge functions.

@@ -184,6 +184,9 @@ pub(super) fn texture(loader: &mut Source, image: &gltf::Image) -> Result<Textur
 /// The mean of an image's channels as stored (not sRGB-decoded: a metallic-roughness
 /// texture holds linear values), each in [0, 1].
 fn raw_mean(loader: &mut Source, image: &gltf::Image, place: &str) -> Result<DVec3, GltfError> {
+    if let Some(&mean) = loader.mean_of_image.get(&image.index()) {
+        return Ok(mean);
+    }
     let at = |m: String| GltfError::at(format!("{place}: images[{}]", image.index()), m);
     let bytes = match image_data(image, &loader.buffers, &loader.folder, loader.resolve)? {
         ImageData::File(path) => {
@@ -199,5 +202,6 @@ fn raw_mean(loader: &mut Source, image: &gltf::Image, place: &str) -> Result<DVe
     let sum = rgb
         .pixels()
         .fold(DVec3::ZERO, |s, p| s + DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64));
+    loader.mean_of_image.insert(image.index(), sum / n);
     Ok(sum / n)
 }

@@ -97,6 +97,7 @@ pub fn load_gltf(
         files,
         warnings,
         unsupported: BTreeSet::new(),
+        mean_of_image: HashMap::new(),
     };
     let mut loader = Loader {
         source,

@@ -21,4 +21,6 @@ pub(super) struct Source<'a> {
     pub warnings: Vec<String>,
     /// Features the file uses that footlight draws otherwise; said once each.
     pub unsupported: BTreeSet<String>,
+    /// The mean of each image read as data (a metallic-roughness texture), by image.
+    pub mean_of_image: HashMap<usize, glam::DVec3>,
 }
