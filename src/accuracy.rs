@@ -176,7 +176,7 @@ pub fn interior_mask(reference: &ReferenceImage, scene: &Scene, frame: &FrameSta
             Coverage::Surface { object: o2, triangle: t2 },
         ) => {
             object == o2 && {
-                let mesh = &scene.meshes[frame.objects[object as usize].mesh];
+                let mesh = frame.mesh(&scene.meshes, frame.objects[object as usize].mesh);
                 triangle == t2 || share_edge(&mesh.indices, triangle, t2)
             }
         }

@@ -66,6 +66,7 @@ fn every_example_script_has_a_test_here() {
             "gltf_duck",
             "gltf_lamp",
             "gltf_milk_truck",
+            "gltf_skin_and_morph",
             "moving_lights",
             "north_pole",
             "shadows",
@@ -161,6 +162,11 @@ fn gltf_lamp_renders() {
 #[test]
 fn gltf_milk_truck_renders() {
     renders("gltf_milk_truck");
+}
+
+#[test]
+fn gltf_skin_and_morph_renders() {
+    renders("gltf_skin_and_morph");
 }
 
 #[test]

@@ -118,9 +118,6 @@ fn every_sample_model_renders_as_the_reference_does_on_every_backend() {
 fn what_footlight_does_not_draw_yet_is_named_in_a_warning() {
     let Some(project) = samples_project("gltf warnings") else { return };
     let cases = [
-        ("models/SimpleSkin/glTF/SimpleSkin.gltf", "skins are not applied"),
-        ("models/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf", "morph targets are not applied"),
-        ("models/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf", "morph weights are not played"),
         (
             "models/AlphaBlendModeTest/glTF/AlphaBlendModeTest.gltf",
             "alphaMode BLEND (drawn opaque)",
@@ -148,6 +145,17 @@ fn what_footlight_does_not_draw_yet_is_named_in_a_warning() {
     )
     .unwrap();
     assert!(plain.warnings.is_empty(), "Box has nothing footlight lacks: {:?}", plain.warnings);
+    // Skins, morph targets and their clips are drawn as the file means: no warning.
+    for file in [
+        "models/SimpleSkin/glTF/SimpleSkin.gltf",
+        "models/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf",
+    ] {
+        let script = viewing_script(file);
+        let loaded =
+            load_scene_from_source(&project.path("w.rhai"), &script, &ScriptLimits::default())
+                .unwrap();
+        assert!(loaded.warnings.is_empty(), "{file}: {:?}", loaded.warnings);
+    }
 }
 
 #[test]

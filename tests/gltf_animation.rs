@@ -239,8 +239,9 @@ fn broken_clips_are_errors_that_name_the_sampler_and_the_key() {
     }
 }
 
-/// The animated sample models, three frames each (the first, the middle, the last), on
-/// every backend against the reference; and their frames differ (the clip plays).
+/// The animated sample models (skinned and morphed ones included), three frames each (the
+/// first, a quarter and three quarters in), on every backend against the reference; and
+/// their frames differ (the clip plays).
 #[test]
 fn the_animated_samples_play_as_the_reference_renders_them() {
     let Some(samples) = common::gltf_samples("gltf animated samples") else { return };
@@ -251,6 +252,8 @@ fn the_animated_samples_play_as_the_reference_renders_them() {
         "models/AnimatedCube/glTF/AnimatedCube.gltf",
         "models/AnimatedTriangle/glTF/AnimatedTriangle.gltf",
         "models/CesiumMilkTruck/glTF/CesiumMilkTruck.gltf",
+        "models/SimpleSkin/glTF/SimpleSkin.gltf",
+        "models/AnimatedMorphCube/glTF/AnimatedMorphCube.gltf",
     ];
     let mut cases = Vec::new();
     for file in files {
@@ -261,13 +264,13 @@ fn the_animated_samples_play_as_the_reference_renders_them() {
         let scene = project.load("a.rhai", &script).unwrap_or_else(|e| panic!("{file}: {e}"));
         let n = scene.frame_count();
         assert!(n > 2, "{file}: the clip makes the scene animated ({n} frames)");
-        let frames: Vec<_> = [0, n / 2, n - 1].iter().map(|&i| scene.frame(i).unwrap()).collect();
+        // A quarter and three quarters of the way in (halfway, a wheel's half turn may
+        // look the same, and a skin's swing be back where it started).
+        let frames: Vec<_> =
+            [0, n / 4, 3 * n / 4].iter().map(|&i| scene.frame(i).unwrap()).collect();
         let references: Vec<_> =
             frames.iter().map(|f| ReferenceRenderer::render(&scene, f)).collect();
-        // A quarter of the way in the picture has changed (halfway, a wheel's half turn
-        // may look the same).
-        let quarter = ReferenceRenderer::render(&scene, &scene.frame(n / 4).unwrap());
-        let moved = quarter
+        let moved = references[1]
             .pixels
             .iter()
             .zip(&references[0].pixels)

@@ -143,6 +143,7 @@ mod tests {
             lights,
             ambient: DVec3::ZERO,
             background: DVec3::ZERO,
+            posed: Vec::new(),
             time_matters: false,
         }
     }

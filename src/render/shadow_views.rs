@@ -106,7 +106,7 @@ fn object_corners(scene: &Scene, frame: &FrameState) -> Vec<DVec3> {
     let mut corners = Vec::with_capacity(8 * frame.objects.len());
     for object in &frame.objects {
         let (lo, hi) = *boxes[object.mesh].get_or_insert_with(|| {
-            let points = scene.meshes[object.mesh].positions.iter();
+            let points = frame.mesh(&scene.meshes, object.mesh).positions.iter();
             points.fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), p| {
                 let p = DVec3::from(p.map(f64::from));
                 (lo.min(p), hi.max(p))

@@ -3,10 +3,12 @@
 //! (ignoring their index and time) are the same picture.
 
 use std::f64::consts::FRAC_PI_2;
+use std::sync::Arc;
 
 use glam::{DMat4, DQuat, DVec3};
 
 use super::light::{Light, LightParams, LightType, ShadowSettings};
+use super::mesh::Mesh;
 use super::node::{MaterialId, MeshId, Node, NodeId, NodeKind};
 use super::transform::look_at_rotation;
 use crate::{Error, Result};
@@ -89,6 +91,9 @@ pub struct FrameState {
     pub background: DVec3,
     /// Whether a shader of the scene reads the time, which then is part of the picture.
     pub time_matters: bool,
+    /// The meshes posed for this frame (skins, morph targets: `deform.rs`), each standing
+    /// for the scene's mesh of that id.
+    pub posed: Vec<(MeshId, Arc<Mesh>)>,
 }
 
 impl FrameState {
@@ -101,6 +106,19 @@ impl FrameState {
             && self.lights == other.lights
             && self.ambient == other.ambient
             && self.background == other.background
+            && self.posed.len() == other.posed.len()
+            && self.posed.iter().zip(&other.posed).all(|((a, m), (b, n))| {
+                a == b
+                    && (Arc::ptr_eq(m, n) || (m.positions == n.positions && m.normals == n.normals))
+            })
+    }
+
+    /// The mesh `id` as this frame draws it: posed, or the scene's.
+    pub fn mesh<'a>(&'a self, meshes: &'a [Arc<Mesh>], id: MeshId) -> &'a Mesh {
+        match self.posed.iter().find(|(m, _)| *m == id) {
+            Some((_, posed)) => posed,
+            None => &meshes[id],
+        }
     }
 }
 
@@ -116,13 +134,19 @@ fn casts_shadows(nodes: &[Node], id: NodeId) -> bool {
     true
 }
 
-/// The camera, objects and lights of a frame at `time`, from its nodes (the script's, or
-/// those `update` gave for the frame) and the camera node's index.
-pub fn evaluate(
-    nodes: &[Node],
-    camera: NodeId,
-    time: f64,
-) -> Result<(CameraState, Vec<ObjectState>, Vec<LightState>)> {
+/// What [`evaluate`] gives: a frame's camera, objects and lights, and every node's world
+/// matrix (which skins pose their meshes with).
+pub struct Evaluated {
+    pub camera: CameraState,
+    pub objects: Vec<ObjectState>,
+    pub lights: Vec<LightState>,
+    pub world: Vec<DMat4>,
+}
+
+/// The camera, objects and lights of a frame at `time`, and every node's world matrix,
+/// from its nodes (the script's, or those `update` gave for the frame) and the camera
+/// node's index.
+pub fn evaluate(nodes: &[Node], camera: NodeId, time: f64) -> Result<Evaluated> {
     let world = world_matrices(nodes, time);
     check_world(nodes, &world, time)?;
     let camera = camera_state(nodes, camera, time, &world)?;
@@ -141,7 +165,7 @@ pub fn evaluate(
             NodeKind::Group | NodeKind::Camera(_) => {}
         }
     }
-    Ok((camera, objects, lights))
+    Ok(Evaluated { camera, objects, lights, world })
 }
 
 /// Light node `id` at `time`, in world space; its angles in radians.

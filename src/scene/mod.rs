@@ -1,6 +1,7 @@
 //! The scene: plain data built by a script, with no GPU types. [`frame`] evaluates it at a
 //! time into the state a renderer draws.
 
+pub mod deform;
 pub mod frame;
 pub mod framing;
 pub mod gltf;
@@ -118,6 +119,8 @@ pub struct Scene {
     /// The script's `fn update(t, frame)`, when it defines one: it gives the nodes of each
     /// frame (see [`FrameUpdate`]).
     pub update: Option<Arc<dyn FrameUpdate>>,
+    /// The objects whose meshes skins or morph targets pose each frame.
+    pub deformed: Vec<deform::Deformed>,
 }
 
 /// Per-frame procedural animation: the scene's nodes as they are for frame `index` at
@@ -206,6 +209,7 @@ impl Scene {
             shaders: Vec::new(),
             textures: Vec::new(),
             update: None,
+            deformed: Vec::new(),
         }
     }
 
@@ -214,12 +218,19 @@ impl Scene {
         self.update.is_some()
             || self.shaders.iter().any(|s| s.reads_time())
             || self.nodes.iter().any(|n| n.transform.is_animated() || n.kind.is_animated())
+            || self.deformed.iter().any(deform::Deformed::is_animated)
     }
 
     /// The time of the last key anywhere in the scene (0 without keys, or when every key
     /// is at a negative time).
     pub fn last_key_time(&self) -> f64 {
-        self.nodes.iter().filter_map(Node::key_span).map(|(_, last)| last).fold(0.0, f64::max)
+        let weights = self.deformed.iter().filter_map(deform::Deformed::key_span);
+        self.nodes
+            .iter()
+            .filter_map(Node::key_span)
+            .chain(weights)
+            .map(|(_, last)| last)
+            .fold(0.0, f64::max)
     }
 
     /// A key whose time is beyond the frame cap at `fps` (frame index `floor(t * fps)` at
@@ -355,17 +366,40 @@ impl Scene {
             }
             None => &self.nodes,
         };
-        let (camera, objects, lights) = frame::evaluate(nodes, self.camera, time)?;
+        let frame::Evaluated { camera, mut objects, lights, world } =
+            frame::evaluate(nodes, self.camera, time)?;
+        let posed = self.pose(&world, time, &mut objects);
         Ok(FrameState {
             index,
             time,
             camera,
             objects,
             lights,
+            posed,
             ambient: self.settings.ambient,
             background: self.settings.background,
             time_matters: self.shaders.iter().any(|s| s.reads_time()),
         })
+    }
+
+    /// The posed mesh of each deformed object at `time` (`deform.rs`); a skinned object's
+    /// model becomes the identity, its vertices being posed in world space.
+    fn pose(
+        &self,
+        world: &[glam::DMat4],
+        time: f64,
+        objects: &mut [ObjectState],
+    ) -> Vec<(MeshId, Arc<Mesh>)> {
+        let mut posed = Vec::with_capacity(self.deformed.len());
+        for d in &self.deformed {
+            if d.skin.is_some() {
+                for o in objects.iter_mut().filter(|o| o.mesh == d.mesh) {
+                    o.model = glam::DMat4::IDENTITY;
+                }
+            }
+            posed.push((d.mesh, Arc::new(d.pose(&self.meshes[d.mesh], world, time))));
+        }
+        posed
     }
 
     /// World matrix of every node at `time` (the script's nodes).

@@ -161,16 +161,22 @@ impl Default for Transform {
     }
 }
 
+/// The time keys are read at for scene time `time` under `looping` (`(start, period)`):
+/// the same, or inside the period once `start + period` has passed.
+pub fn looped_time(looping: Option<(f64, f64)>, time: f64) -> f64 {
+    match looping {
+        Some((start, period)) if period > 0.0 && time > start + period => {
+            start + (time - start).rem_euclid(period)
+        }
+        _ => time,
+    }
+}
+
 impl Transform {
     /// The time the keys are read at for scene time `time`: the same, or inside the
     /// looping period once it has passed.
     pub fn key_time(&self, time: f64) -> f64 {
-        match self.looping {
-            Some((start, period)) if period > 0.0 && time > start + period => {
-                start + (time - start).rem_euclid(period)
-            }
-            _ => time,
-        }
+        looped_time(self.looping, time)
     }
 
     /// `T * R * S` at `time`.

@@ -12,9 +12,10 @@ use super::builder::{Builder, NodeHandle, Shared};
 use super::options::Options;
 use super::scene_api::apply_remaining;
 use super::values::{runtime_error, Fallible};
+use crate::scene::deform::{Deformed, Skin};
 use crate::scene::gltf::{load_gltf, GltfCamera, GltfLoad, SceneChoice};
 use crate::scene::transform::Transform;
-use crate::scene::{NodeId, NodeKind};
+use crate::scene::{Animated, NodeId, NodeKind};
 
 /// Which camera of the file becomes the scene's: none, the first, or the one named.
 enum CameraChoice {
@@ -141,7 +142,9 @@ fn add_nodes(
         })
         .collect();
     let mut ids = Vec::with_capacity(loaded.nodes.len());
-    for node in &loaded.nodes {
+    // (object node, its mesh slot, the glTF node, the primitive) of each posed object.
+    let mut posed = Vec::new();
+    for (n, node) in loaded.nodes.iter().enumerate() {
         let label = match &node.name {
             Some(name) => format!("glTF node `{name}`"),
             None => format!("glTF nodes[{}]", node.index),
@@ -150,12 +153,24 @@ fn add_nodes(
         b.scene.nodes[id].transform = node.transform.clone();
         b.scene.nodes[id].parent = Some(node.parent.map_or(root, |p| ids[p]));
         for &prim in &node.primitives {
-            let kind = NodeKind::Object {
-                mesh: meshes[prim],
-                material: materials[loaded.primitives[prim].material],
+            let primitive = &loaded.primitives[prim];
+            let deforms = primitive.shape.as_ref().is_some_and(|s| {
+                !s.targets.is_empty() || (s.influences > 0 && node.skin.is_some())
+            });
+            // A posed mesh is its object's own: its vertex buffer holds that object's pose.
+            let mesh = match deforms {
+                true => {
+                    b.scene.meshes.push(Arc::clone(&primitive.mesh));
+                    b.scene.meshes.len() - 1
+                }
+                false => meshes[prim],
             };
+            let kind = NodeKind::Object { mesh, material: materials[primitive.material] };
             let child = b.add_node(&format!("{label} mesh"), pos, kind);
             b.scene.nodes[child].parent = Some(id);
+            if deforms {
+                posed.push((child, mesh, n, prim));
+            }
         }
         if let (true, Some((name, light))) = (lights, &node.light) {
             let child =
@@ -167,7 +182,36 @@ fn add_nodes(
         }
         ids.push(id);
     }
+    for (node, mesh, n, prim) in posed {
+        b.scene.deformed.push(deformed(loaded, &ids, (node, mesh), n, prim));
+    }
     ids
+}
+
+/// The deformed object `node` drawing mesh slot `mesh`: primitive `prim` of glTF node `n`
+/// (indices into `loaded`), with its skin's joints as the footlight nodes `ids`.
+fn deformed(
+    loaded: &GltfLoad,
+    ids: &[NodeId],
+    (node, mesh): (NodeId, usize),
+    n: usize,
+    prim: usize,
+) -> Deformed {
+    let shape = loaded.primitives[prim].shape.clone().unwrap_or_default();
+    let holder = &loaded.nodes[n];
+    let of_file_node =
+        |j: usize| loaded.nodes.iter().position(|m| m.index == j).map(|k| ids[k]).unwrap_or(0);
+    let skin = holder.skin.filter(|_| shape.influences > 0).map(|s| {
+        let skin = &loaded.skins[s];
+        Skin {
+            joints: skin.joints.iter().map(|&j| of_file_node(j)).collect(),
+            inverse_bind: skin.inverse_bind.clone(),
+        }
+    });
+    let weights = (0..shape.targets.len())
+        .map(|k| Animated::new(holder.weights.get(k).copied().unwrap_or(0.0)))
+        .collect();
+    Deformed { node, mesh, shape, skin, weights, looping: None }
 }
 
 /// The scene's texture id of a texture the file uses: one already in the scene with the

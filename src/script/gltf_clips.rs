@@ -65,6 +65,10 @@ pub fn play(b: &mut Builder, loaded: &GltfLoad, ids: &[NodeId], options: &ClipOp
         for channel in &clip.channels {
             // A channel to a node outside the chosen scene has nothing to move.
             let Some(&id) = node_of.get(&channel.node) else { continue };
+            if let ChannelKeys::Weights(targets) = &channel.keys {
+                play_weights(b, id, targets, options, period);
+                continue;
+            }
             let transform = &mut b.scene.nodes[id].transform;
             match &channel.keys {
                 ChannelKeys::Translation(keys) => {
@@ -80,6 +84,7 @@ pub fn play(b: &mut Builder, loaded: &GltfLoad, ids: &[NodeId], options: &ClipOp
                     time,
                     options.speed,
                 ),
+                ChannelKeys::Weights(_) => {}
             }
             if options.looping && period > 0.0 {
                 let t = &mut b.scene.nodes[id].transform;
@@ -87,6 +92,28 @@ pub fn play(b: &mut Builder, loaded: &GltfLoad, ids: &[NodeId], options: &ClipOp
                 t.looping = Some((options.offset, longest));
             }
             b.clip_driven.push((id, channel.property(), clip.name.clone()));
+        }
+    }
+}
+
+/// Puts the morph weight keys of a clip (`targets`: one list a target) on the deformed
+/// objects of glTF node `id` (the objects drawing its mesh).
+fn play_weights(
+    b: &mut Builder,
+    id: NodeId,
+    targets: &[Vec<Key<f64>>],
+    options: &ClipOptions,
+    period: f64,
+) {
+    let time = |t: f64| options.offset + t / options.speed;
+    let nodes = &b.scene.nodes;
+    for d in b.scene.deformed.iter_mut().filter(|d| nodes[d.node].parent == Some(id)) {
+        for (weight, keys) in d.weights.iter_mut().zip(targets) {
+            put(&mut weight.track, keys, |v| v, time, options.speed);
+        }
+        if options.looping && period > 0.0 {
+            let longest = d.looping.map_or(period, |(_, p)| p.max(period));
+            d.looping = Some((options.offset, longest));
         }
     }
 }

@@ -5,19 +5,20 @@
 //! proxies, the exact front pre-pass), writes what changed, and records the passes.
 
 use std::ops::Range;
-use std::sync::mpsc;
+use std::sync::{mpsc, Arc};
 
 use glam::DMat4;
 
 use super::cache::PipelineSet;
 use super::context::{check_image_size, GpuContext};
 use super::culling::{
-    facing_runs, frustum_planes, overlap_share, quad_rect, screen_rect, sphere_in_frustum,
-    sphere_quad, tile_lists,
+    bounding_sphere, facing_runs, frustum_planes, overlap_share, quad_rect, screen_rect,
+    sphere_in_frustum, sphere_quad, tile_lists,
 };
 use super::formats::{decode_pixels_into, ColorTarget, Precision};
 use super::gpu_types::{
     camera_relative, in_shader_order, FrameRaw, GizmoVertexRaw, LightRaw, ObjectRaw, ShadowViewRaw,
+    VertexRaw,
 };
 use super::key::PipelineKey;
 use super::passes::{FrameDraw, Gizmos};
@@ -283,6 +284,7 @@ impl GpuRenderer {
         let view_proj = frame.camera.projection_reverse_z(aspect) * view;
         let mut choices = std::mem::take(&mut self.last);
         choices.clear();
+        self.upload_posed(frame);
         self.upload_frame(scene, frame, &view_proj, size, &mut choices)?;
         let gizmo_vertices = self.upload_gizmos(frame, &view_proj);
         choices.draws = self.draw_list(frame, &view_proj);
@@ -305,6 +307,26 @@ impl GpuRenderer {
         });
         self.next_slot = 1 - slot;
         Ok(PendingFrame { slot, width: size.0, height: size.1, submission, mapped })
+    }
+
+    /// Writes the vertices of the frame's posed meshes (skins, morph targets) whose pose
+    /// differs from what their buffer holds, and their new bounds.
+    fn upload_posed(&mut self, frame: &FrameState) {
+        for (id, posed) in &frame.posed {
+            let Some(gpu) = self.meshes.get_mut(*id) else { continue };
+            let same = gpu.posed.as_ref().is_some_and(|held| {
+                Arc::ptr_eq(held, posed)
+                    || (held.positions == posed.positions && held.normals == posed.normals)
+            });
+            if same {
+                continue;
+            }
+            let vertices = VertexRaw::of_mesh(posed);
+            self.ctx.queue.write_buffer(&gpu.vertices, 0, bytemuck::cast_slice(&vertices));
+            gpu.bounds = bounding_sphere(posed);
+            gpu.posed = Some(Arc::clone(posed));
+            gpu.pose_version += 1;
+        }
     }
 
     /// Writes what the frame's shaders read: the frame uniform, the lights (in the
@@ -674,7 +696,9 @@ impl GpuRenderer {
         }
         let stride = self.buffers.object_stride as usize;
         for &i in &casters {
-            key.extend_from_slice(&(frame.objects[i].mesh as u64).to_le_bytes());
+            let mesh = frame.objects[i].mesh;
+            key.extend_from_slice(&(mesh as u64).to_le_bytes());
+            key.extend_from_slice(&self.meshes[mesh].pose_version.to_le_bytes());
             key.extend_from_slice(&self.uploaded_objects[i * stride..(i + 1) * stride]);
         }
         let casters =

@@ -27,10 +27,16 @@ pub struct GpuMesh {
     pub extras: Option<wgpu::Buffer>,
     pub indices: wgpu::Buffer,
     pub index_count: u32,
+    /// For a mesh that skins or morph targets pose each frame: the pose its vertex buffer
+    /// holds (none yet: the base shape), and how many poses were written, so the shadow
+    /// maps know when their casters moved.
+    pub posed: Option<Arc<Mesh>>,
+    pub pose_version: u64,
 }
 
 /// The buffers of every mesh of `scene`, reusing those of `previous` whose mesh is the
-/// same (and has the same vertex streams).
+/// same (and has the same vertex streams). The vertex buffers of posed meshes (skins,
+/// morph targets) are the renderer's own, written each frame a pose changes.
 pub fn upload_meshes(
     device: &wgpu::Device,
     scene: &Scene,
@@ -41,8 +47,11 @@ pub fn upload_meshes(
         previous.iter().find(|m| {
             (Arc::ptr_eq(&m.source, mesh) || m.source == *mesh)
                 && m.extras.is_some() == needs_extras
+                && m.posed.is_none()
         })
     };
+    let posed: Vec<bool> =
+        (0..scene.meshes.len()).map(|id| scene.deformed.iter().any(|d| d.mesh == id)).collect();
     let buffer = |label: String, contents: &[u8], usage| {
         device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some(&label),
@@ -54,10 +63,15 @@ pub fn upload_meshes(
     scene
         .meshes
         .iter()
-        .map(|mesh| {
-            if let Some(kept) = kept(mesh) {
+        .enumerate()
+        .map(|(id, mesh)| {
+            if let Some(kept) = kept(mesh).filter(|_| !posed[id]) {
                 return kept.clone();
             }
+            let vertex_usage = match posed[id] {
+                true => vertex | wgpu::BufferUsages::COPY_DST,
+                false => vertex,
+            };
             let extras = needs_extras.then(|| {
                 let extras = VertexExtraRaw::of_mesh(mesh);
                 buffer(
@@ -73,7 +87,7 @@ pub fn upload_meshes(
                 vertices: buffer(
                     format!("{} vertices", mesh.name),
                     bytemuck::cast_slice(&vertices),
-                    vertex,
+                    vertex_usage,
                 ),
                 extras,
                 indices: buffer(
@@ -82,6 +96,8 @@ pub fn upload_meshes(
                     wgpu::BufferUsages::INDEX,
                 ),
                 index_count: mesh.indices.len() as u32,
+                posed: posed[id].then(|| mesh.clone()),
+                pose_version: 0,
             }
         })
         .collect()

@@ -301,7 +301,7 @@ fn vertex_stage(
     let mut world: Vec<WorldTriangle> = Vec::new();
     let mut screen: Vec<ScreenTriangle> = Vec::new();
     for (object_index, object) in frame.objects.iter().enumerate() {
-        let mesh = &scene.meshes[object.mesh];
+        let mesh = frame.mesh(&scene.meshes, object.mesh);
         if mesh.quadric.is_some() {
             continue;
         }
@@ -377,7 +377,7 @@ fn first_triangles(scene: &Scene, frame: &FrameState) -> Vec<u32> {
     let mut count = 0u32;
     for object in &frame.objects {
         first_triangle.push(count);
-        count += triangles_of(&scene.meshes[object.mesh]);
+        count += triangles_of(frame.mesh(&scene.meshes, object.mesh));
     }
     first_triangle
 }
@@ -528,7 +528,7 @@ impl Shadows {
                     continue;
                 }
                 let first = first_triangle[i];
-                let count = triangles_of(&scene.meshes[object.mesh]);
+                let count = triangles_of(frame.mesh(&scene.meshes, object.mesh));
                 for key in first..first + count {
                     items.push((key, world[key as usize].position));
                 }

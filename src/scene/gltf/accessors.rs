@@ -9,6 +9,7 @@ use gltf::mesh::Mode;
 
 use super::buffers::view_bytes;
 use super::error::GltfError;
+use crate::scene::deform::{MorphTarget, Shape};
 use crate::scene::Mesh;
 
 /// What an accessor is read as.
@@ -23,6 +24,12 @@ pub(super) enum Use {
     Time,
     /// An animation's rotation values.
     Rotation,
+    /// A skinned vertex's joints (JOINTS_n).
+    Joints,
+    /// A skinned vertex's joint weights (WEIGHTS_n), and morph weights keyed by a clip.
+    Weights,
+    /// A skin's inverse bind matrices.
+    Matrix,
 }
 
 impl Use {
@@ -48,6 +55,12 @@ impl Use {
                 dims == Dimensions::Vec4
                     && (data == F32 || (normalized && matches!(data, I8 | U8 | I16 | U16)))
             }
+            Use::Joints => dims == Dimensions::Vec4 && !normalized && matches!(data, U8 | U16),
+            Use::Weights => {
+                matches!(dims, Dimensions::Vec4 | Dimensions::Scalar)
+                    && (data == F32 || (normalized && matches!(data, U8 | U16)))
+            }
+            Use::Matrix => dims == Dimensions::Mat4 && data == F32,
         }
     }
 
@@ -61,6 +74,12 @@ impl Use {
             Use::Rotation => {
                 "VEC4 of FLOAT, or of normalized BYTE, UNSIGNED_BYTE, SHORT or UNSIGNED_SHORT"
             }
+            Use::Joints => "VEC4 of UNSIGNED_BYTE or UNSIGNED_SHORT",
+            Use::Weights => {
+                "VEC4 (SCALAR for morph weights) of FLOAT, or of normalized \
+                             UNSIGNED_BYTE or UNSIGNED_SHORT"
+            }
+            Use::Matrix => "MAT4 of FLOAT",
         }
     }
 }
@@ -168,21 +187,33 @@ pub(super) struct Attributes {
     pub normals: Vec<[f32; 3]>,
     pub uvs: Vec<[f32; 2]>,
     pub colors: Vec<[f32; 3]>,
+    /// Joints and weights (influences 0 without), and morph targets.
+    pub shape: Shape,
 }
 
 /// Which accessors a primitive's vertices come from (POSITION, NORMAL, the uv set read,
-/// COLOR_0): primitives with the same ones share what was read.
-pub(super) type AttributeKey = [Option<usize>; 4];
+/// COLOR_0, JOINTS_0/WEIGHTS_0 and _1, each morph target's POSITION and NORMAL):
+/// primitives with the same ones share what was read.
+pub(super) type AttributeKey = Vec<Option<usize>>;
 
 pub(super) fn attribute_key(prim: &gltf::Primitive, uv_set: u32) -> AttributeKey {
     use gltf::Semantic;
     let index = |s: Semantic| prim.get(&s).map(|a| a.index());
-    [
+    let mut key = vec![
         index(Semantic::Positions),
         index(Semantic::Normals),
         index(Semantic::TexCoords(uv_set)),
         index(Semantic::Colors(0)),
-    ]
+        index(Semantic::Joints(0)),
+        index(Semantic::Weights(0)),
+        index(Semantic::Joints(1)),
+        index(Semantic::Weights(1)),
+    ];
+    for target in prim.morph_targets() {
+        key.push(target.positions().map(|a| a.index()));
+        key.push(target.normals().map(|a| a.index()));
+    }
+    key
 }
 
 /// The triangle list of primitive `prim` (at `place`) over its `count` vertices: its
@@ -276,7 +307,113 @@ pub(super) fn read_attributes(
             ));
         }
     }
-    Ok(Attributes { positions, normals, uvs, colors })
+    let shape = Shape {
+        targets: read_targets(prim, place, positions.len(), buffers)?,
+        ..read_skin_weights(prim, place, positions.len(), buffers)?
+    };
+    Ok(Attributes { positions, normals, uvs, colors, shape })
+}
+
+type JointSet = (Vec<[u16; 4]>, Vec<[f32; 4]>);
+
+/// JOINTS_0/WEIGHTS_0 (and _1, making 8 influences), checked and read, each vertex's
+/// weights made to sum to 1 (all 0 stays 0: the vertex is not skinned).
+fn read_skin_weights(
+    prim: &gltf::Primitive,
+    place: &str,
+    count: usize,
+    buffers: &[Vec<u8>],
+) -> Result<Shape, GltfError> {
+    use gltf::Semantic;
+    let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
+    // Each set's joints and weights.
+    let mut sets: Vec<JointSet> = Vec::new();
+    for set in 0..2 {
+        let (Some(joints), Some(weights)) =
+            (prim.get(&Semantic::Joints(set)), prim.get(&Semantic::Weights(set)))
+        else {
+            break;
+        };
+        check(&joints, Use::Joints, buffers)?;
+        check(&weights, Use::Weights, buffers)?;
+        let missing =
+            || GltfError::at(place, format!("JOINTS_{set} or WEIGHTS_{set} cannot be read"));
+        let j: Vec<[u16; 4]> = reader.read_joints(set).ok_or_else(missing)?.into_u16().collect();
+        let w: Vec<[f32; 4]> = reader
+            .read_weights(set)
+            .ok_or_else(missing)?
+            .into_f32()
+            .map(|w| w.map(|x| if x.is_finite() && x > 0.0 { x } else { 0.0 }))
+            .collect();
+        if j.len() != count || w.len() != count {
+            return Err(GltfError::at(
+                place,
+                format!(
+                    "JOINTS_{set} has {} and WEIGHTS_{set} {} values for {count} positions; \
+                     glTF needs one per vertex",
+                    j.len(),
+                    w.len()
+                ),
+            ));
+        }
+        sets.push((j, w));
+    }
+    let influences = 4 * sets.len();
+    let mut shape = Shape { influences, ..Default::default() };
+    for v in 0..if influences == 0 { 0 } else { count } {
+        let sum: f32 = sets.iter().map(|(_, w)| w[v].iter().sum::<f32>()).sum();
+        for (j, w) in &sets {
+            shape.joints.extend_from_slice(&j[v]);
+            shape.weights.extend(w[v].iter().map(|x| if sum > 0.0 { x / sum } else { 0.0 }));
+        }
+    }
+    Ok(shape)
+}
+
+/// Each morph target's POSITION and NORMAL offsets (zeros for a target without one of
+/// them when another target has it), checked and read.
+fn read_targets(
+    prim: &gltf::Primitive,
+    place: &str,
+    count: usize,
+    buffers: &[Vec<u8>],
+) -> Result<Vec<MorphTarget>, GltfError> {
+    let mut targets = Vec::new();
+    for (k, target) in prim.morph_targets().enumerate() {
+        for accessor in [target.positions(), target.normals()].into_iter().flatten() {
+            check(&accessor, Use::Position, buffers)
+                .map_err(|e| e.within(&format!("{place}.targets[{k}]")))?;
+        }
+    }
+    let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
+    for (k, (positions, normals, _)) in reader.read_morph_targets().enumerate() {
+        let offsets = |v: Option<_>| -> Vec<[f32; 3]> {
+            v.map_or_else(Vec::new, |v: gltf::accessor::Iter<[f32; 3]>| {
+                v.map(finite_or_zero).collect()
+            })
+        };
+        let mut t = MorphTarget { positions: offsets(positions), normals: offsets(normals) };
+        if t.positions.is_empty() {
+            t.positions = vec![[0.0; 3]; count];
+        }
+        for (name, n) in [("POSITION", t.positions.len()), ("NORMAL", t.normals.len())] {
+            if n != 0 && n != count {
+                return Err(GltfError::at(
+                    format!("{place}.targets[{k}]"),
+                    format!(
+                        "{name} has {n} offsets for {count} positions; glTF needs one per vertex"
+                    ),
+                ));
+            }
+        }
+        targets.push(t);
+    }
+    if targets.iter().any(|t| !t.normals.is_empty()) {
+        for t in targets.iter_mut().filter(|t| t.normals.is_empty()) {
+            t.normals = vec![[0.0; 3]; count];
+        }
+    }
+    Ok(targets)
 }
 
 fn unit_or_zero(n: [f32; 3]) -> [f32; 3] {
@@ -315,16 +452,48 @@ fn triangles(mode: Mode, vertices: &[u32]) -> Vec<u32> {
 /// The mesh of the triangles `indices` over `a`, with only the vertices they use (many
 /// primitives may share one large vertex buffer). Without normals each triangle gets its
 /// face normal (the spec's flat shading), its vertices split from its neighbours'.
-pub(super) fn mesh_of(a: &Attributes, indices: &[u32]) -> Mesh {
-    if a.normals.is_empty() {
-        return flat_mesh_of(a, indices);
+pub(super) fn mesh_of(a: &Attributes, indices: &[u32]) -> (Mesh, Option<Shape>) {
+    let (mesh, origin) = match a.normals.is_empty() {
+        true => flat_mesh_of(a, indices),
+        false => shared_mesh_of(a, indices),
+    };
+    let moves = a.shape.influences > 0 || !a.shape.targets.is_empty();
+    let shape = moves.then(|| pick_shape(&a.shape, &origin, a.normals.is_empty()));
+    (mesh, shape)
+}
+
+/// The shape of the vertices `origin` (each made vertex's vertex in `shape`).
+fn pick_shape(shape: &Shape, origin: &[u32], flat: bool) -> Shape {
+    let k = shape.influences;
+    let pick = |v: &[[f32; 3]]| -> Vec<[f32; 3]> {
+        if v.is_empty() {
+            Vec::new()
+        } else {
+            origin.iter().map(|&i| v[i as usize]).collect()
+        }
+    };
+    let per = |i: &u32| (*i as usize * k)..(*i as usize * k + k);
+    Shape {
+        influences: k,
+        joints: origin.iter().flat_map(|i| shape.joints[per(i)].iter().copied()).collect(),
+        weights: origin.iter().flat_map(|i| shape.weights[per(i)].iter().copied()).collect(),
+        targets: shape
+            .targets
+            .iter()
+            .map(|t| MorphTarget { positions: pick(&t.positions), normals: pick(&t.normals) })
+            .collect(),
+        flat,
     }
+}
+
+/// The mesh of triangles that share vertices, with each made vertex's origin.
+fn shared_mesh_of(a: &Attributes, indices: &[u32]) -> (Mesh, Vec<u32>) {
     let mut used: Vec<u32> = indices.to_vec();
     used.sort_unstable();
     used.dedup();
     let slot = |i: u32| used.binary_search(&i).expect("a used vertex") as u32;
     let pick = |i: &u32| *i as usize;
-    Mesh {
+    let mesh = Mesh {
         positions: used.iter().map(|i| a.positions[pick(i)]).collect(),
         normals: used.iter().map(|i| a.normals[pick(i)]).collect(),
         uvs: if a.uvs.is_empty() {
@@ -339,16 +508,21 @@ pub(super) fn mesh_of(a: &Attributes, indices: &[u32]) -> Mesh {
         },
         indices: indices.iter().map(|&i| slot(i)).collect(),
         ..Default::default()
-    }
+    };
+    (mesh, used)
 }
 
-fn flat_mesh_of(a: &Attributes, indices: &[u32]) -> Mesh {
+/// Each triangle with vertices of its own and its face normal, with each made vertex's
+/// origin.
+fn flat_mesh_of(a: &Attributes, indices: &[u32]) -> (Mesh, Vec<u32>) {
     let mut mesh = Mesh::default();
+    let mut origin = Vec::with_capacity(indices.len());
     for triangle in indices.chunks_exact(3) {
         let p: Vec<glam::Vec3> =
             triangle.iter().map(|&i| glam::Vec3::from_array(a.positions[i as usize])).collect();
         let normal = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero().to_array();
         for &i in triangle {
+            origin.push(i);
             mesh.indices.push(mesh.positions.len() as u32);
             mesh.positions.push(a.positions[i as usize]);
             mesh.normals.push(normal);
@@ -360,7 +534,7 @@ fn flat_mesh_of(a: &Attributes, indices: &[u32]) -> Mesh {
             }
         }
     }
-    mesh
+    (mesh, origin)
 }
 
 #[cfg(test)]

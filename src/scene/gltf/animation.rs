@@ -28,6 +28,8 @@ pub enum ChannelKeys {
     Translation(Vec<Key<DVec3>>),
     Rotation(Vec<Key<DQuat>>),
     Scale(Vec<Key<DVec3>>),
+    /// The keys of each morph target's weight.
+    Weights(Vec<Vec<Key<f64>>>),
 }
 
 /// One animated property of one node (`node`: its index in the file's `nodes`).
@@ -44,6 +46,7 @@ impl Channel {
             ChannelKeys::Translation(_) => "position",
             ChannelKeys::Rotation(_) => "rotation",
             ChannelKeys::Scale(_) => "scale",
+            ChannelKeys::Weights(_) => "morph weights",
         }
     }
 }
@@ -56,13 +59,11 @@ pub struct Clip {
     pub duration: f64,
 }
 
-/// The clips `choice` names, read and checked. Morph-weight channels are left out with a
-/// warning (morph targets are not applied).
+/// The clips `choice` names, read and checked.
 pub(super) fn read_clips(
     doc: &gltf::Document,
     choice: &ClipChoice,
     buffers: &[Vec<u8>],
-    warnings: &mut Vec<String>,
 ) -> Result<Vec<Clip>, GltfError> {
     let all: Vec<gltf::Animation> = doc.animations().collect();
     let name_of = |a: &gltf::Animation| {
@@ -87,20 +88,10 @@ pub(super) fn read_clips(
     };
     let mut clips = Vec::new();
     for animation in chosen {
-        let mut channels = Vec::new();
-        let mut weights = false;
-        for channel in animation.channels() {
-            match read_channel(&channel, buffers)? {
-                Some(c) => channels.push(c),
-                None => weights = true,
-            }
-        }
-        if weights {
-            warnings.push(format!(
-                "animation `{}`: its morph weights are not played",
-                name_of(animation)
-            ));
-        }
+        let channels: Vec<Channel> = animation
+            .channels()
+            .map(|channel| read_channel(&channel, buffers))
+            .collect::<Result<_, _>>()?;
         let duration = channels.iter().map(last_time).fold(0.0, f64::max);
         clips.push(Clip { name: name_of(animation), channels, duration });
     }
@@ -112,24 +103,26 @@ fn last_time(c: &Channel) -> f64 {
     match &c.keys {
         ChannelKeys::Translation(k) | ChannelKeys::Scale(k) => last(&mut k.iter().map(|k| k.time)),
         ChannelKeys::Rotation(k) => last(&mut k.iter().map(|k| k.time)),
+        ChannelKeys::Weights(targets) => last(&mut targets.iter().flatten().map(|k| k.time)),
     }
 }
 
-/// One channel's keys; `None` for a morph-weights channel.
+/// One channel's keys.
 fn read_channel(
     channel: &gltf::animation::Channel,
     buffers: &[Vec<u8>],
-) -> Result<Option<Channel>, GltfError> {
+) -> Result<Channel, GltfError> {
     use gltf::animation::Property;
     let sampler = channel.sampler();
     let place =
         format!("animations[{}].samplers[{}]", channel.animation().index(), sampler.index());
     let property = channel.target().property();
-    if property == Property::MorphTargetWeights {
-        return Ok(None);
-    }
     check(&sampler.input(), Use::Time, buffers).map_err(|e| e.within(&format!("{place}.input")))?;
-    let what = if property == Property::Rotation { Use::Rotation } else { Use::Position };
+    let what = match property {
+        Property::Rotation => Use::Rotation,
+        Property::MorphTargetWeights => Use::Weights,
+        _ => Use::Position,
+    };
     check(&sampler.output(), what, buffers).map_err(|e| e.within(&format!("{place}.output")))?;
     let reader = channel.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
     let times: Vec<f64> = reader
@@ -161,9 +154,43 @@ fn read_channel(
                 .collect();
             ChannelKeys::Rotation(rotation_keys(&times, quats, interpolation, &output_place)?)
         }
-        gltf::animation::util::ReadOutputs::MorphTargetWeights(_) => return Ok(None),
+        gltf::animation::util::ReadOutputs::MorphTargetWeights(w) => {
+            let values: Vec<f64> = w.into_f32().map(f64::from).collect();
+            ChannelKeys::Weights(weight_keys(&times, &values, interpolation, &output_place)?)
+        }
     };
-    Ok(Some(Channel { node, keys }))
+    Ok(Channel { node, keys })
+}
+
+/// Morph weight keys, one list for each target: the output holds, for each key, one
+/// weight for each target (for CUBICSPLINE: the in tangents, the weights, the out
+/// tangents, each one for each target).
+fn weight_keys(
+    times: &[f64],
+    values: &[f64],
+    interpolation: Interpolation,
+    place: &str,
+) -> Result<Vec<Vec<Key<f64>>>, GltfError> {
+    let per_key = if interpolation == Interpolation::Cubic { 3 } else { 1 };
+    let slots = times.len() * per_key;
+    if values.is_empty() || values.len() % slots != 0 {
+        return Err(GltfError::at(
+            place,
+            format!(
+                "{} weights for {} keys; morph weights need the same number of targets at each \
+                 key ({per_key} values a key and target)",
+                values.len(),
+                times.len()
+            ),
+        ));
+    }
+    let targets = values.len() / slots;
+    (0..targets)
+        .map(|t| {
+            let of_target: Vec<f64> = (0..slots).map(|k| values[k * targets + t]).collect();
+            keys(times, of_target, interpolation, place)
+        })
+        .collect()
 }
 
 fn vectors(v: impl Iterator<Item = [f32; 3]>) -> Vec<DVec3> {
@@ -245,6 +272,12 @@ trait IsFinite {
 }
 
 impl IsFinite for DVec3 {
+    fn finite(&self) -> bool {
+        self.is_finite()
+    }
+}
+
+impl IsFinite for f64 {
     fn finite(&self) -> bool {
         self.is_finite()
     }

@@ -10,6 +10,7 @@ mod buffers;
 mod error;
 mod materials;
 mod nodes;
+mod skins;
 mod source;
 
 use std::collections::{BTreeSet, HashMap};
@@ -19,7 +20,9 @@ use std::sync::Arc;
 pub use animation::{Channel, ChannelKeys, Clip, ClipChoice};
 pub use error::{GltfError, Resolve};
 pub use nodes::{GltfCamera, GltfNode, SceneChoice};
+pub use skins::GltfSkin;
 
+use super::deform::Shape;
 use super::material::Material;
 use super::{Mesh, Texture};
 use accessors::AttributeKey;
@@ -31,6 +34,8 @@ pub struct GltfPrimitive {
     pub mesh: Arc<Mesh>,
     /// An index into [`GltfLoad::materials`].
     pub material: usize,
+    /// Its joints and weights, and morph targets, when it has either.
+    pub shape: Option<Arc<Shape>>,
 }
 
 /// What a glTF file holds for footlight.
@@ -39,6 +44,8 @@ pub struct GltfLoad {
     /// The chosen scene's nodes, each after its parent.
     pub nodes: Vec<GltfNode>,
     pub primitives: Vec<GltfPrimitive>,
+    /// The file's skins, indexed as in the file.
+    pub skins: Vec<GltfSkin>,
     /// Their texture ids index [`GltfLoad::textures`].
     pub materials: Vec<Material>,
     pub textures: Vec<Arc<Texture>>,
@@ -81,12 +88,12 @@ pub fn load_gltf(
     let bytes = buffers::read_file(path, "the file")?;
     let mut doc = buffers::parse(&bytes)?;
     drop(bytes);
-    let mut warnings = extension_warnings(&doc.gltf)?;
+    let warnings = extension_warnings(&doc.gltf)?;
     let folder = path.parent().unwrap_or(Path::new(".")).to_path_buf();
     let mut files = Vec::new();
     let buffers = buffers::load_buffers(&mut doc, &folder, resolve, &mut files)?;
-    warnings.extend(feature_warnings(&doc.gltf));
-    let clips = animation::read_clips(&doc.gltf, clips, &buffers, &mut warnings)?;
+    let skins = skins::read_skins(&doc.gltf, &buffers)?;
+    let clips = animation::read_clips(&doc.gltf, clips, &buffers)?;
     let source = Source {
         file: path.to_path_buf(),
         folder,
@@ -111,6 +118,7 @@ pub fn load_gltf(
     let (nodes, tree_warnings) =
         nodes::read_tree(&doc.gltf, &roots, &mut |mesh| loader.mesh_primitives(mesh))?;
     loader.source.warnings.extend(tree_warnings);
+    skins::check_joints(&nodes, &|p| loader.primitives[p].shape.as_deref(), &skins)?;
     let used_meshes = nodes.iter().filter(|n| n.mesh.is_some()).count();
     if loader.primitives.is_empty()
         && (used_meshes > 0 || nodes.iter().all(|n| n.light.is_none() && n.camera.is_none()))
@@ -133,6 +141,7 @@ pub fn load_gltf(
     Ok(GltfLoad {
         nodes,
         primitives: loader.primitives,
+        skins,
         materials: loader.materials,
         textures: loader.source.textures,
         clips,
@@ -165,20 +174,6 @@ fn extension_warnings(doc: &gltf::Document) -> Result<Vec<String>, GltfError> {
     })
 }
 
-/// Warnings for what the file has that footlight does not apply yet.
-fn feature_warnings(doc: &gltf::Document) -> Vec<String> {
-    let mut warnings = Vec::new();
-    if doc.skins().count() > 0 {
-        warnings
-            .push("its skins are not applied; skinned meshes are drawn in their bind pose".into());
-    }
-    if doc.meshes().any(|m| m.primitives().any(|p| p.morph_targets().next().is_some())) {
-        warnings
-            .push("its morph targets are not applied; meshes are drawn in their base shape".into());
-    }
-    warnings
-}
-
 impl Loader<'_> {
     /// The primitives of glTF mesh `mesh`, read on its first use, those with the same
     /// material and vertices merged into one mesh (one draw), whatever order the file
@@ -197,10 +192,10 @@ impl Loader<'_> {
             else {
                 continue;
             };
-            match slot.get(&(material, key)) {
+            match slot.get(&(material, key.clone())) {
                 Some(&s) => groups[s].3.extend(triangles),
                 None => {
-                    slot.insert((material, key), groups.len());
+                    slot.insert((material, key.clone()), groups.len());
                     groups.push((material, key, diffuse, triangles));
                 }
             }
@@ -216,13 +211,14 @@ impl Loader<'_> {
         }
         let mut ids = Vec::new();
         for (material, key, diffuse, triangles) in groups {
-            let mut read = accessors::mesh_of(&self.attributes[&key], &triangles);
+            let (mut read, shape) = accessors::mesh_of(&self.attributes[&key], &triangles);
             read.name = name.clone();
             let d = diffuse.as_vec3();
             for c in &mut read.colors {
                 *c = (glam::Vec3::from_array(*c) * d).to_array();
             }
-            self.primitives.push(GltfPrimitive { mesh: Arc::new(read), material });
+            let shape = shape.map(Arc::new);
+            self.primitives.push(GltfPrimitive { mesh: Arc::new(read), material, shape });
             ids.push(self.primitives.len() - 1);
         }
         self.primitives_of_mesh.insert(mesh.index(), ids.clone());
@@ -245,7 +241,7 @@ impl Loader<'_> {
         let key = accessors::attribute_key(prim, uv_set);
         if !self.attributes.contains_key(&key) {
             let read = accessors::read_attributes(prim, &place, uv_set, &self.source.buffers)?;
-            self.attributes.insert(key, read);
+            self.attributes.insert(key.clone(), read);
         }
         let attributes = &self.attributes[&key];
         let (count, has_colors) = (attributes.positions.len(), !attributes.colors.is_empty());

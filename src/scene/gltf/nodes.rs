@@ -56,6 +56,17 @@ pub struct GltfNode {
     /// Its light, with the light's name.
     pub light: Option<(String, Light)>,
     pub camera: Option<GltfCamera>,
+    /// Its skin: an index into [`super::GltfLoad::skins`].
+    pub skin: Option<usize>,
+    /// Its mesh's morph weights: the node's `weights`, else the mesh's, else none (zeros).
+    pub weights: Vec<f64>,
+}
+
+/// A node's morph weights: its own, else its mesh's, each finite (else 0).
+fn morph_weights(node: &gltf::Node) -> Vec<f64> {
+    let weights = node.weights().or_else(|| node.mesh().and_then(|m| m.weights()));
+    let finite = |w: &f32| if w.is_finite() { f64::from(*w) } else { 0.0 };
+    weights.map_or_else(Vec::new, |w| w.iter().map(finite).collect())
 }
 
 /// The root nodes of the scene `choice` names.
@@ -131,6 +142,8 @@ pub(super) fn read_tree(
             primitives,
             light: node.light().map(|l| light(&l, &mut warnings)).transpose()?,
             camera: node.camera().map(|c| camera(&c)).transpose()?,
+            skin: node.skin().map(|s| s.index()),
+            weights: morph_weights(node),
         });
         let me = out.len() - 1;
         stack.extend(
