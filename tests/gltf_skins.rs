@@ -311,3 +311,26 @@ fn broken_skins_and_weights_are_errors_that_name_the_place() {
         assert!(message.contains("b.gltf: ") && message.contains(said), "{message}");
     }
 }
+
+#[test]
+fn a_camera_framing_a_skinned_model_frames_its_pose_not_the_mesh_nodes_place() {
+    let project = TestProject::new();
+    project.write("skin.gltf", &skin_file([0, 0, 0, 1, 1, 0], 2));
+    let scene =
+        project.load("f.rhai", "let g = gltf(\"skin.gltf\");\ncamera(#{ frame: g });").unwrap();
+    let camera = scene.frame(0).unwrap().camera;
+    // The bind pose's box is (0, 0, 0) to (1, 2, 0); the mesh node's (7, 7, 7) is ignored.
+    let centre = DVec3::new(0.5, 1.0, 0.0);
+    let forward = camera.rotation * DVec3::NEG_Z;
+    let towards = (centre - camera.position).normalize();
+    assert!(
+        forward.dot(towards) > 1.0 - 1e-9,
+        "the camera at {} looks along {forward}, not at {centre}",
+        camera.position
+    );
+    assert!(
+        (centre - camera.position).length() < 10.0,
+        "the camera stands near the model: {}",
+        camera.position
+    );
+}

@@ -6,15 +6,16 @@ use std::sync::Arc;
 
 use glam::{DMat4, DVec3};
 
+use super::deform::Deformed;
 use super::frame::world_matrices;
 use super::node::{Node, NodeId, NodeKind};
 use super::Mesh;
 
-/// The world-space box (min, max) of the objects of `root` and its descendants at `time`,
-/// or `None` when they hold no object with vertices.
+/// The world-space box (min, max) of the objects of `root` and its descendants at `time`
+/// (a skinned or morphed mesh as it is posed then), or `None` when they hold no object
+/// with vertices.
 pub fn world_bounds(
-    nodes: &[Node],
-    meshes: &[Arc<Mesh>],
+    (nodes, meshes, deformed): (&[Node], &[Arc<Mesh>], &[Deformed]),
     root: NodeId,
     time: f64,
 ) -> Option<(DVec3, DVec3)> {
@@ -34,7 +35,14 @@ pub fn world_bounds(
         if !under_root(id) {
             continue;
         }
-        for corner in mesh_corners(&meshes[mesh], &world[id]).into_iter().flatten() {
+        let corners = match deformed.iter().find(|d| d.mesh == mesh) {
+            Some(d) => {
+                let model = if d.skin.is_some() { DMat4::IDENTITY } else { world[id] };
+                mesh_corners(&d.pose(&meshes[mesh], &world, time), &model)
+            }
+            None => mesh_corners(&meshes[mesh], &world[id]),
+        };
+        for corner in corners.into_iter().flatten() {
             bounds = Some(match bounds {
                 Some((lo, hi)) => (lo.min(corner), hi.max(corner)),
                 None => (corner, corner),

@@ -204,8 +204,12 @@ fn frame_camera(b: &mut Builder, id: NodeId, shown: NodeId) -> Result<(), String
     if scene.nodes[id].parent.is_some() {
         return Err("`frame` places the camera in the world; give the camera no parent".into());
     }
-    let bounds = scene_mod::framing::world_bounds(&scene.nodes, &scene.meshes, shown, 0.0)
-        .ok_or_else(|| format!("`frame`: {} holds no object to frame", b.describe(shown)))?;
+    let bounds = scene_mod::framing::world_bounds(
+        (&scene.nodes, &scene.meshes, &scene.deformed),
+        shown,
+        0.0,
+    )
+    .ok_or_else(|| format!("`frame`: {} holds no object to frame", b.describe(shown)))?;
     let NodeKind::Camera(camera) = &scene.nodes[id].kind else {
         return Err("internal: the camera node is not a camera".into());
     };
