@@ -114,6 +114,39 @@ impl SceneArgs {
     }
 }
 
+/// One file for the whole animation (`render`, `encode`).
+#[derive(Clone, Debug, Args)]
+pub struct VideoArgs {
+    /// Also write the animation as one file, the kind chosen by its extension: .apng (or
+    /// .png: animated PNG) and .gif written by footlight; .mp4, .mov, .mkv (H.264) and
+    /// .webm (VP9) by ffmpeg. With --video the frames are written as files only when --out
+    /// is given.
+    #[arg(long, value_name = "FILE")]
+    pub video: Option<PathBuf>,
+    /// ffmpeg's CRF for .mp4, .mov, .mkv and .webm, from 0 (lossless) to 63: lower is
+    /// better and larger [default: 18 for H.264, 31 for VP9].
+    #[arg(long, value_name = "CRF", value_parser = Whole::new(0, 63).parser::<u32>())]
+    pub video_quality: Option<u32>,
+    /// How many times an animated PNG or GIF plays, from 0 to 65536: 0 for ever.
+    #[arg(long, value_name = "N", default_value_t = 0, value_parser = Whole::new(0, 65536).parser::<u32>())]
+    pub video_loop: u32,
+    /// The ffmpeg to run [default: ffmpeg on PATH].
+    #[arg(long, value_name = "PATH")]
+    pub ffmpeg: Option<PathBuf>,
+}
+
+impl VideoArgs {
+    /// The video asked for, if any.
+    pub fn options(&self) -> Option<crate::video::VideoOptions> {
+        self.video.as_ref().map(|path| crate::video::VideoOptions {
+            path: path.clone(),
+            quality: self.video_quality,
+            plays: self.video_loop,
+            ffmpeg: self.ffmpeg.clone(),
+        })
+    }
+}
+
 #[derive(Debug, Args)]
 pub struct RenderArgs {
     /// The scene script; without one, the demo: scripts/demo.rhai in the current folder, or
@@ -152,6 +185,8 @@ pub struct RenderArgs {
     pub quiet: bool,
     #[command(flatten)]
     pub limits: LimitArgs,
+    #[command(flatten)]
+    pub video: VideoArgs,
     /// Write the demo's script and assets under DIR (DIR/scripts/demo.rhai, DIR/assets/...)
     /// to start from, and render nothing. An existing file that differs is never
     /// overwritten.

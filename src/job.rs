@@ -15,6 +15,7 @@ use crate::render::{AdapterRecord, FrameRenderer};
 use crate::render::{BackendChoice, ShaderSource, Skips};
 use crate::scene::Scene;
 use crate::script::{load_scene, ScriptLimits};
+use crate::video::{Clip, Video, VideoOptions};
 use crate::{Error, Result};
 
 /// Everything a render needs, from the command line or from a test.
@@ -48,6 +49,10 @@ pub struct RenderJob {
     pub quiet: bool,
     /// The built-in scene `script` is in, kept until the job is dropped.
     pub builtin: Option<std::sync::Arc<crate::builtin::Extracted>>,
+    /// Also (or only) write the frames as one video file (`--video`).
+    pub video: Option<VideoOptions>,
+    /// Write the frames as files into `out` (false: `--video` without `--out`).
+    pub write_files: bool,
 }
 
 impl RenderJob {
@@ -71,6 +76,8 @@ impl RenderJob {
             limits: ScriptLimits::default(),
             quiet: true,
             builtin: None,
+            video: None,
+            write_files: true,
         }
     }
 
@@ -110,11 +117,18 @@ pub struct RenderReport {
     pub warnings: Vec<String>,
     /// With `verify`: the figures of every rendered frame (copies are not compared again).
     pub verified: Vec<(u32, Figures)>,
+    /// The video written, with `video`.
+    pub video: Option<PathBuf>,
 }
 
 /// Loads the script and renders the job's frames on the GPU.
 pub fn render(job: &RenderJob) -> Result<RenderReport> {
     let started = Instant::now();
+    // A video that cannot be written (no ffmpeg, an unknown extension) fails before any
+    // work.
+    if let Some(video) = &job.video {
+        video.check()?;
+    }
     let loaded = load_scene(&job.script, &job.limits)?;
     for w in &loaded.warnings {
         eprintln!("warning: {w}");
@@ -129,7 +143,10 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
         scene.frame(i)?;
     }
     let (mut renderer, adapter) = open_renderer(job, &scene)?;
-    std::fs::create_dir_all(&job.out).map_err(|e| Error::io(&job.out, e))?;
+    if job.write_files {
+        std::fs::create_dir_all(&job.out).map_err(|e| Error::io(&job.out, e))?;
+    }
+    let video = open_video(job, &scene, indices.len())?;
 
     let progress = Progress::new(job.quiet, indices.len());
     let mut verified = Vec::new();
@@ -142,6 +159,8 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
         encoders: job.encoders,
         written: None,
         stop: &|| false,
+        write_files: job.write_files,
+        video: video.as_ref(),
     };
     let states = indices.iter().map(|&i| scene.frame(i));
     let done = frames.run(&mut renderer, &scene, states, &progress, |state, image| {
@@ -154,17 +173,24 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
     })?;
     let records = done.frames.into_iter().map(|f| f.record).collect();
     progress.finish();
+    let video = finish_video(video)?;
 
     let total_ms = started.elapsed().as_secs_f64() * 1e3;
     let settings = SettingsRecord::new(&scene.settings, scene.frame_count(), job.format);
     let mut manifest = Manifest::new(&job.script, adapter, settings, records, total_ms);
     manifest.shard = job.shard;
-    manifest.write(&job.out)?;
+    if job.write_files {
+        manifest.write(&job.out)?;
+    }
     if !job.quiet {
+        let to = match (&video, job.write_files) {
+            (Some(v), false) => v.display().to_string(),
+            (Some(v), true) => format!("{} and {}", job.out.display(), v.display()),
+            (None, _) => job.out.display().to_string(),
+        };
         eprintln!(
-            "wrote {} frame(s) to {} in {:.2} s on {}",
+            "wrote {} frame(s) to {to} in {:.2} s on {}",
             manifest.frames.len(),
-            job.out.display(),
             manifest.total_ms / 1e3,
             renderer.describe()
         );
@@ -172,7 +198,26 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
     if let Some(tolerances) = &job.verify {
         check_verified(&verified, tolerances)?;
     }
-    Ok(RenderReport { manifest, out: job.out.clone(), warnings: loaded.warnings, verified })
+    Ok(RenderReport { manifest, out: job.out.clone(), warnings: loaded.warnings, verified, video })
+}
+
+/// The job's video, started for `frames` frames of `scene`.
+fn open_video(job: &RenderJob, scene: &Scene, frames: usize) -> Result<Option<std::sync::Mutex<Video>>> {
+    let Some(options) = &job.video else { return Ok(None) };
+    let clip = Clip {
+        width: scene.settings.width,
+        height: scene.settings.height,
+        fps: scene.settings.fps,
+        frames: frames as u32,
+    };
+    Ok(Some(std::sync::Mutex::new(Video::create(options, clip)?)))
+}
+
+/// Puts the video in place once every frame is in it.
+fn finish_video(video: Option<std::sync::Mutex<Video>>) -> Result<Option<PathBuf>> {
+    let Some(video) = video else { return Ok(None) };
+    let video = video.into_inner().map_err(|_| Error::Internal("the video's lock".into()))?;
+    video.finish().map(Some)
 }
 
 /// The renderer the job asks for, with what it runs on; its warnings said unless quiet.

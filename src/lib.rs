@@ -38,6 +38,9 @@ pub mod render;
 /// Frame files (atomic), the encoder pool and writer, the manifest.
 pub mod output;
 
+/// Animations as one file: animated PNG, GIF, and ffmpeg's MP4 and WebM.
+pub mod video;
+
 // What ties the layers together.
 /// A render job: script -> frames on disk, for every command and test.
 pub mod job;

@@ -38,6 +38,8 @@ fn job_from_args(args: &RenderArgs) -> Result<RenderJob> {
     job.verify = args.verify.then(|| args.tolerances.tolerances());
     job.limits = args.limits.limits();
     job.quiet = args.quiet;
+    job.video = args.video.options();
+    job.write_files = job.video.is_none() || args.scene.out.is_some();
     Ok(job)
 }
 

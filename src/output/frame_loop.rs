@@ -14,7 +14,8 @@ use super::{
 use crate::image::ImageF32;
 use crate::render::{FrameRenderer, Submitted};
 use crate::scene::{FrameState, Scene};
-use crate::Result;
+use crate::video::Video;
+use crate::{Error, Result};
 
 /// The frame loop: frames through a renderer, an encoder pool and a writer thread: the GPU renders frame N+1
 /// while frame N is encoded and written. The queue between them holds at most two frames,
@@ -36,6 +37,10 @@ pub struct FrameLoop<'a> {
     /// Told of each frame file written, the moment it is in place (`watch` tells the
     /// preview, so the first frame of a reload shows before the others are done).
     pub written: Option<&'a (dyn Fn(&FrameRecord) + Sync)>,
+    /// Whether frames are written as files (`render --video` without `--out`: not).
+    pub write_files: bool,
+    /// The video the frames also go to, in order (`render --video`).
+    pub video: Option<&'a std::sync::Mutex<Video>>,
 }
 
 /// A frame the loop finished.
@@ -124,9 +129,9 @@ impl FrameLoop<'_> {
             };
             let encoded = match work {
                 Work::Frame { index, time, image, started } => {
-                    encode(&image, encoding, self.format, self.compression).map(|bytes| {
+                    self.encode_frame(&image, encoding).map(|(bytes, rgb)| {
                         let hash = content_hash(&bytes);
-                        Encoded::Frame { seq, index, time, bytes, hash, started }
+                        Encoded::Frame { seq, index, time, bytes, rgb, hash, started }
                     })
                 }
                 Work::Copy { index, time, of } => Ok(Encoded::Copy { seq, index, time, of }),
@@ -137,6 +142,24 @@ impl FrameLoop<'_> {
                 break;
             }
         }
+    }
+
+    /// A frame's file bytes (none when no file is written) and, for the video, its 8-bit
+    /// codes (made once, when the file is an 8-bit PNG of the same codes).
+    fn encode_frame(
+        &self,
+        image: &ImageF32,
+        encoding: crate::image::Encoding,
+    ) -> Result<(Vec<u8>, Option<Vec<u8>>)> {
+        let rgb = self.video.is_some().then(|| image.to_rgb8(encoding));
+        let bytes = match (&rgb, self.format) {
+            _ if !self.write_files => Vec::new(),
+            (Some(rgb), Format::Png) => {
+                super::encode_png_rgb(rgb, (image.width, image.height), self.compression)?
+            }
+            _ => encode(image, encoding, self.format, self.compression)?,
+        };
+        Ok((bytes, rgb))
     }
 
     /// The render thread: one frame in flight (frame N+1 is submitted before frame N is
@@ -201,6 +224,7 @@ impl FrameLoop<'_> {
     ) -> Result<Vec<LoopFrame>> {
         let mut frames = Vec::new();
         let mut last: Vec<u8> = Vec::new();
+        let mut last_rgb: Vec<u8> = Vec::new();
         let mut last_hash = 0;
         let mut waiting = std::collections::BTreeMap::new();
         let mut next = 0;
@@ -213,8 +237,9 @@ impl FrameLoop<'_> {
             while let Some(encoded) = waiting.remove(&next) {
                 next += 1;
                 let (index, time, copy_of, render_ms) = match encoded {
-                    Encoded::Frame { index, time, bytes, hash, started, .. } => {
+                    Encoded::Frame { index, time, bytes, rgb, hash, started, .. } => {
                         last = bytes;
+                        last_rgb = rgb.unwrap_or_default();
                         last_hash = hash;
                         (index, time, None, Some(started))
                     }
@@ -222,12 +247,22 @@ impl FrameLoop<'_> {
                 };
                 let file = frame_file_name_as(index, self.format);
                 let path = self.out.join(&file);
-                let same = self.on_disk.and_then(|d| d.get(&index)) == Some(&last_hash);
+                let same = !self.write_files
+                    || self.on_disk.and_then(|d| d.get(&index)) == Some(&last_hash);
                 if !same {
                     write_atomic(&path, &last)?;
                 }
+                if let Some(video) = self.video {
+                    let mut video =
+                        video.lock().map_err(|_| Error::Internal("the video's lock".into()))?;
+                    video.frame(&last_rgb)?;
+                }
                 let render_ms = render_ms.map_or(0.0, |s| s.elapsed().as_secs_f64() * 1e3);
-                progress.frame(&path, index, time, render_ms, copy_of);
+                let shown = match (self.write_files, self.video) {
+                    (false, Some(video)) => video.lock().map(|v| v.path().to_path_buf()).unwrap_or(path),
+                    _ => path,
+                };
+                progress.frame(&shown, index, time, render_ms, copy_of);
                 let record = FrameRecord { index, time, file, render_ms, copy_of };
                 if let (false, Some(told)) = (same, self.written) {
                     told(&record);
@@ -258,7 +293,16 @@ enum Work {
 
 /// A frame the encoder pool is done with, numbered in render order.
 enum Encoded {
-    Frame { seq: usize, index: u32, time: f64, bytes: Vec<u8>, hash: u64, started: Instant },
+    Frame {
+        seq: usize,
+        index: u32,
+        time: f64,
+        bytes: Vec<u8>,
+        /// The 8-bit codes, when a video takes them.
+        rgb: Option<Vec<u8>>,
+        hash: u64,
+        started: Instant,
+    },
     Copy { seq: usize, index: u32, time: f64, of: u32 },
 }
 

@@ -232,10 +232,14 @@ fn encode_png_as(
     encoding: Encoding,
     compression: Compression,
 ) -> Result<Vec<u8>> {
-    let rgb = image.to_rgb8(encoding);
+    encode_png_rgb(&image.to_rgb8(encoding), (image.width, image.height), compression)
+}
+
+/// An 8-bit RGB PNG of codes `rgb` (`width * height * 3` bytes).
+pub fn encode_png_rgb(rgb: &[u8], (width, height): (u32, u32), compression: Compression) -> Result<Vec<u8>> {
     let mut out = Vec::new();
     png_encoder(&mut out, compression)
-        .write_image(&rgb, image.width, image.height, image::ExtendedColorType::Rgb8)
+        .write_image(rgb, width, height, image::ExtendedColorType::Rgb8)
         .map_err(|e| Error::User(format!("encoding a PNG failed: {e}")))?;
     Ok(out)
 }

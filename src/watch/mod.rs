@@ -903,6 +903,8 @@ impl Session<'_> {
             encoders: job.encoders,
             stop: &stop_now,
             written: Some(&tell),
+            write_files: true,
+            video: None,
         };
         let renderer = self.renderer.as_mut().expect("opened before the frames");
         let progress = Progress::new(true, to_render.len());
