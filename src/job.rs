@@ -202,7 +202,11 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
 }
 
 /// The job's video, started for `frames` frames of `scene`.
-fn open_video(job: &RenderJob, scene: &Scene, frames: usize) -> Result<Option<std::sync::Mutex<Video>>> {
+fn open_video(
+    job: &RenderJob,
+    scene: &Scene,
+    frames: usize,
+) -> Result<Option<std::sync::Mutex<Video>>> {
     let Some(options) = &job.video else { return Ok(None) };
     let clip = Clip {
         width: scene.settings.width,

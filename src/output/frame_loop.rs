@@ -259,7 +259,9 @@ impl FrameLoop<'_> {
                 }
                 let render_ms = render_ms.map_or(0.0, |s| s.elapsed().as_secs_f64() * 1e3);
                 let shown = match (self.write_files, self.video) {
-                    (false, Some(video)) => video.lock().map(|v| v.path().to_path_buf()).unwrap_or(path),
+                    (false, Some(video)) => {
+                        video.lock().map(|v| v.path().to_path_buf()).unwrap_or(path)
+                    }
                     _ => path,
                 };
                 progress.frame(&shown, index, time, render_ms, copy_of);
@@ -303,7 +305,12 @@ enum Encoded {
         hash: u64,
         started: Instant,
     },
-    Copy { seq: usize, index: u32, time: f64, of: u32 },
+    Copy {
+        seq: usize,
+        index: u32,
+        time: f64,
+        of: u32,
+    },
 }
 
 /// A progress bar on a terminal, one line per frame otherwise, nothing when quiet.

@@ -236,7 +236,11 @@ fn encode_png_as(
 }
 
 /// An 8-bit RGB PNG of codes `rgb` (`width * height * 3` bytes).
-pub fn encode_png_rgb(rgb: &[u8], (width, height): (u32, u32), compression: Compression) -> Result<Vec<u8>> {
+pub fn encode_png_rgb(
+    rgb: &[u8],
+    (width, height): (u32, u32),
+    compression: Compression,
+) -> Result<Vec<u8>> {
     let mut out = Vec::new();
     png_encoder(&mut out, compression)
         .write_image(rgb, width, height, image::ExtendedColorType::Rgb8)

@@ -70,7 +70,10 @@ impl FfmpegWriter {
             .args(["-hide_banner", "-loglevel", "error", "-y"])
             .args(["-f", "rawvideo", "-pix_fmt", "rgb24", "-video_size", &size])
             .args(["-framerate", &rate(clip.fps), "-i", "pipe:0"])
-            .args(["-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2,scale=out_color_matrix=bt709:out_range=tv"])
+            .args([
+                "-vf",
+                "pad=ceil(iw/2)*2:ceil(ih/2)*2,scale=out_color_matrix=bt709:out_range=tv",
+            ])
             .args(["-pix_fmt", "yuv420p", "-colorspace", "bt709", "-color_primaries", "bt709"])
             .args(["-color_trc", "iec61966-2-1", "-color_range", "tv"])
             .args(codec)
@@ -97,7 +100,10 @@ impl FfmpegWriter {
     }
 
     pub fn frame(&mut self, rgb: &[u8]) -> Result<()> {
-        let stdin = self.stdin.as_mut().ok_or_else(|| Error::Internal("ffmpeg's input is closed".into()))?;
+        let stdin = self
+            .stdin
+            .as_mut()
+            .ok_or_else(|| Error::Internal("ffmpeg's input is closed".into()))?;
         if stdin.write_all(rgb).is_err() {
             // ffmpeg stopped: what it said is the error.
             self.stdin = None;

@@ -82,7 +82,9 @@ impl GifWriter {
         match self.plays {
             0 => encoder.set_repeat(gif::Repeat::Infinite).map_err(failed)?,
             1 => {}
-            n => encoder.set_repeat(gif::Repeat::Finite((n - 1).min(65535) as u16)).map_err(failed)?,
+            n => encoder
+                .set_repeat(gif::Repeat::Finite((n - 1).min(65535) as u16))
+                .map_err(failed)?,
         }
         let mut reader = BufReader::new(raw);
         let mut rgb = vec![0u8; self.clip.width as usize * self.clip.height as usize * 3];

@@ -134,10 +134,10 @@ impl Video {
     /// Starts writing `options.path` (checked with [`VideoOptions::check`]).
     pub fn create(options: &VideoOptions, clip: Clip) -> Result<Self> {
         let kind = options.check()?;
-        let name = options.path.file_name().map_or_else(
-            || "video".into(),
-            |n| n.to_string_lossy().into_owned(),
-        );
+        let name = options
+            .path
+            .file_name()
+            .map_or_else(|| "video".into(), |n| n.to_string_lossy().into_owned());
         let temp = folder_of(&options.path).join(format!(".{name}.partial"));
         let writer = match kind {
             VideoKind::Apng => Writer::Apng(apng::ApngWriter::create(&temp, clip, options.plays)?),

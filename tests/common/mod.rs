@@ -342,3 +342,20 @@ pub fn object_meshes(scene: &Scene) -> Vec<usize> {
         })
         .collect()
 }
+
+/// ffmpeg and ffprobe for the video tests (Debian package ffmpeg). `None`, loudly (a
+/// failure in CI), when either is absent.
+pub fn ffmpeg(test: &str) -> Option<()> {
+    let runs = |p: &str| {
+        std::process::Command::new(p)
+            .arg("-version")
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .status()
+            .is_ok_and(|s| s.success())
+    };
+    if runs("ffmpeg") && runs("ffprobe") {
+        return Some(());
+    }
+    not_run(test, "ffmpeg or ffprobe (Debian package ffmpeg) is absent")
+}
