@@ -68,6 +68,10 @@ pub enum Command {
     /// Serve the live preview page over a folder of frames already on disk (updates when
     /// its manifest.json or status.json changes).
     Serve(ServeArgs),
+    /// Make one video file of frames already on disk (a render's --out, or the folder a
+    /// render farm's shards filled), in frame order.
+    #[command(mut_arg("video", |a| a.required(true)))]
+    Encode(EncodeArgs),
     /// Error figures between two images (PNG or EXR), and a difference picture.
     Compare(CompareArgs),
     /// List the adapters and backends found, the one that would be used and why.
@@ -117,10 +121,10 @@ impl SceneArgs {
 /// One file for the whole animation (`render`, `encode`).
 #[derive(Clone, Debug, Args)]
 pub struct VideoArgs {
-    /// Also write the animation as one file, the kind chosen by its extension: .apng (or
-    /// .png: animated PNG) and .gif written by footlight; .mp4, .mov, .mkv (H.264) and
-    /// .webm (VP9) by ffmpeg. With --video the frames are written as files only when --out
-    /// is given.
+    /// The animation as one file, the kind chosen by its extension: .apng (or .png:
+    /// animated PNG) and .gif written by footlight; .mp4, .mov, .mkv (H.264) and .webm
+    /// (VP9) by ffmpeg. `render --video` writes the frames as files too only when --out is
+    /// given.
     #[arg(long, value_name = "FILE")]
     pub video: Option<PathBuf>,
     /// ffmpeg's CRF for .mp4, .mov, .mkv and .webm, from 0 (lossless) to 63: lower is
@@ -441,6 +445,24 @@ impl ToleranceArgs {
     pub fn tolerances(&self) -> Tolerances {
         Tolerances { max_error: self.max_error, max_code_share: self.max_code_share }
     }
+}
+
+#[derive(Debug, Args)]
+pub struct EncodeArgs {
+    /// The folder of frames: frame_0000.png, frame_0001.png, ... (or .exr).
+    pub dir: PathBuf,
+    #[command(flatten)]
+    pub video: VideoArgs,
+    /// Frames a second, from 0.001 to 1000 [default: what the folder's manifest.json says].
+    #[arg(long, value_parser = Decimal::new(0.001, 1000.0).parser())]
+    pub fps: Option<f64>,
+    /// Encode the frames that are there when their numbers have gaps (a render farm's
+    /// shard still running), instead of refusing.
+    #[arg(long)]
+    pub allow_gaps: bool,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 #[derive(Debug, Args)]

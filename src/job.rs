@@ -127,7 +127,7 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
     // A video that cannot be written (no ffmpeg, an unknown extension) fails before any
     // work.
     if let Some(video) = &job.video {
-        video.check()?;
+        crate::video::check(video)?;
     }
     let loaded = load_scene(&job.script, &job.limits)?;
     for w in &loaded.warnings {

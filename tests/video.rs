@@ -221,3 +221,41 @@ fn a_missing_or_failing_ffmpeg_stops_before_or_leaves_nothing_behind() {
         assert!(left.is_empty(), "left behind: {left:?}");
     });
 }
+
+#[test]
+fn encode_makes_the_same_video_from_frames_on_disk_and_refuses_gaps() {
+    let project = TestProject::new();
+    project.write("s.rhai", &moving_scene(32, 18));
+    common::on_each_gpu("encode", |_| {
+        let _ = std::fs::remove_file(project.path("gap.gif"));
+        render(&project, &["--video", "direct.apng", "--out", "frames"]);
+        let encode = |args: &[&str]| {
+            let mut all = vec!["encode", "frames"];
+            all.extend_from_slice(args);
+            run_footlight(&all, project.root(), &[])
+        };
+        let done = encode(&["--video", "again.apng", "-q"]);
+        assert!(done.status.success(), "{}", stderr_of(&done));
+        assert_eq!(
+            std::fs::read(project.path("again.apng")).unwrap(),
+            std::fs::read(project.path("direct.apng")).unwrap(),
+            "the frames on disk make the same file, at the manifest's rate"
+        );
+        std::fs::remove_file(project.path("frames/frame_0005.png")).unwrap();
+        let refused = encode(&["--video", "gap.gif"]);
+        let said = stderr_of(&refused);
+        assert_eq!(refused.status.code(), Some(1), "{said}");
+        assert!(said.contains("frame 5") && said.contains("--allow-gaps"), "{said}");
+        assert!(!project.path("gap.gif").exists());
+        let allowed = encode(&["--video", "gap.gif", "--allow-gaps", "--fps", "12"]);
+        assert!(allowed.status.success(), "{}", stderr_of(&allowed));
+        let file = std::fs::File::open(project.path("gap.gif")).unwrap();
+        let mut decoder = gif::DecodeOptions::new().read_info(file).unwrap();
+        let mut delays = Vec::new();
+        while let Some(frame) = decoder.read_next_frame().unwrap() {
+            delays.push(frame.delay);
+        }
+        assert_eq!(delays.len(), 11, "the 11 frames there");
+        assert_eq!(delays.iter().map(|&d| d as u32).sum::<u32>(), 92, "11 frames at 12 fps");
+    });
+}

@@ -6,7 +6,7 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::path::Path;
 
-use super::Clip;
+use super::kinds::Clip;
 use crate::{Error, Result};
 
 pub struct ApngWriter {
@@ -30,7 +30,7 @@ impl ApngWriter {
         encoder.set_depth(png::BitDepth::Eight);
         encoder.set_compression(png::Compression::Balanced);
         encoder.set_animated(clip.frames.max(1), plays).map_err(failed)?;
-        let (num, den) = super::frame_delay(clip.fps);
+        let (num, den) = super::kinds::frame_delay(clip.fps);
         encoder.set_frame_delay(num, den).map_err(failed)?;
         let writer = encoder.write_header().map_err(failed)?;
         Ok(Self { writer: Some(writer) })

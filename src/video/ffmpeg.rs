@@ -7,7 +7,7 @@ use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, Command, Stdio};
 
-use super::{Clip, Container, VideoKind, VideoOptions};
+use super::kinds::{frame_delay, Clip, Container, VideoKind, VideoOptions};
 use crate::{Error, Result};
 
 /// The ffmpeg to run.
@@ -37,7 +37,7 @@ pub fn check(ffmpeg: Option<&Path>) -> Result<()> {
 
 /// The frame rate as ffmpeg reads it: a fraction.
 fn rate(fps: f64) -> String {
-    let (num, den) = super::frame_delay(fps);
+    let (num, den) = frame_delay(fps);
     format!("{den}/{num}")
 }
 

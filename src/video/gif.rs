@@ -10,7 +10,7 @@ use std::fs::File;
 use std::io::{BufReader, BufWriter, Read, Seek, Write};
 use std::path::{Path, PathBuf};
 
-use super::Clip;
+use super::kinds::Clip;
 use crate::{Error, Result};
 
 /// The pixels sampled for the palette, at most (spread evenly over the frames).
@@ -94,7 +94,7 @@ impl GifWriter {
             let frame = gif::Frame {
                 width: w,
                 height: h,
-                delay: super::gif_delay(k, self.clip.fps),
+                delay: super::kinds::gif_delay(k, self.clip.fps),
                 buffer: std::borrow::Cow::Owned(indices),
                 ..gif::Frame::default()
             };

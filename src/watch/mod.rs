@@ -849,6 +849,26 @@ impl Session<'_> {
         }
     }
 
+    /// The frames of `states` not on disk as they are now; the frame the preview shows
+    /// first (without a preview the first is frame 0, or the start of --frames), the rest
+    /// in order.
+    fn frames_to_render(&self, states: &[FrameState]) -> Vec<FrameState> {
+        let out = &self.job.render.out;
+        let current = |d: &DiskFrame, s: &FrameState| {
+            d.generation == self.generation && d.state == *s && out.join(&d.record.file).exists()
+        };
+        let mut to_render: Vec<FrameState> = states
+            .iter()
+            .filter(|s| !self.disk.get(&s.index).is_some_and(|d| current(d, s)))
+            .cloned()
+            .collect();
+        let focus = self.preview.as_ref().and_then(Preview::focus);
+        if let Some(at) = focus.and_then(|f| to_render.iter().position(|s| s.index == f)) {
+            to_render[..=at].rotate_right(1);
+        }
+        to_render
+    }
+
     /// Renders the frames of `states` that are not on disk as they are now, and records
     /// what it wrote.
     fn render_frames(
@@ -859,20 +879,7 @@ impl Session<'_> {
         let job = &self.job.render;
         let scene = self.scene.as_ref().expect("committed before the frames");
         let out = &job.out;
-        let current = |d: &DiskFrame, s: &FrameState| {
-            d.generation == self.generation && d.state == *s && out.join(&d.record.file).exists()
-        };
-        let mut to_render: Vec<FrameState> = states
-            .iter()
-            .filter(|s| !self.disk.get(&s.index).is_some_and(|d| current(d, s)))
-            .cloned()
-            .collect();
-        // The frame the preview shows comes first (without a preview the first is frame 0,
-        // or the start of --frames); the rest follow in order.
-        let focus = self.preview.as_ref().and_then(Preview::focus);
-        if let Some(at) = focus.and_then(|f| to_render.iter().position(|s| s.index == f)) {
-            to_render[..=at].rotate_right(1);
-        }
+        let to_render = self.frames_to_render(states);
         let on_disk: HashMap<u32, u64> = self.disk.iter().map(|(i, d)| (*i, d.hash)).collect();
         let (stop, touched, inputs) = (&self.stop, &self.touched, &self.inputs);
         // A newer change stops the render after the frame in progress; an event that
