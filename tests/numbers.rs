@@ -108,7 +108,10 @@ fn convert(cli: Cli) {
     match cli.command {
         C::Render(r) => {
             let _ = (r.scene.frame_set(), r.limits.limits(), r.tolerances.tolerances());
-            let _ = (r.skips.skips(), r.skips.copy_identical());
+            let _ = (r.skips.skips(), r.skips.copy_identical(), r.video.options());
+        }
+        C::Encode(e) => {
+            let _ = e.video.options();
         }
         C::Watch(w) => {
             let _ = (w.scene.frame_set(), w.limits.limits());

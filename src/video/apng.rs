@@ -28,7 +28,7 @@ impl ApngWriter {
         let mut encoder = png::Encoder::new(BufWriter::new(file), clip.width, clip.height);
         encoder.set_color(png::ColorType::Rgb);
         encoder.set_depth(png::BitDepth::Eight);
-        encoder.set_compression(png::Compression::Balanced);
+        encoder.set_compression(png::Compression::Fast);
         encoder.set_animated(clip.frames.max(1), plays).map_err(failed)?;
         let (num, den) = super::kinds::frame_delay(clip.fps);
         encoder.set_frame_delay(num, den).map_err(failed)?;

@@ -53,7 +53,7 @@ impl FfmpegWriter {
         let (codec, format, quality): (&[&str], &str, u32) = match kind {
             VideoKind::Vp9 => (&["-c:v", "libvpx-vp9", "-b:v", "0", "-row-mt", "1"], "webm", 31),
             VideoKind::H264(c) => (
-                &["-c:v", "libx264", "-preset", "medium"],
+                &["-c:v", "libx264", "-preset", "veryfast"],
                 match c {
                     Container::Mp4 => "mp4",
                     Container::Mov => "mov",

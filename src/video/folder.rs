@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use super::kinds::{Clip, VideoOptions};
-use super::Video;
+use super::writer::{check, Video};
 use crate::{Error, Result};
 
 /// What to encode.
@@ -54,9 +54,23 @@ fn frame_files(dir: &Path) -> Result<Vec<(u32, PathBuf)>> {
     Ok(frames)
 }
 
-/// The folder's frame rate from its manifest.json.
+/// The folder's frame rate from its manifest.json, else from a shard's manifest
+/// (`manifest.shard-I-of-N.json`: every shard of a render has the same settings).
 fn manifest_fps(dir: &Path) -> Option<f64> {
-    let text = std::fs::read_to_string(dir.join("manifest.json")).ok()?;
+    let shard = || {
+        let entries = std::fs::read_dir(dir).ok()?;
+        let mut shards: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| {
+                let name = p.file_name().and_then(|n| n.to_str()).unwrap_or_default();
+                name.starts_with("manifest.shard-") && name.ends_with(".json")
+            })
+            .collect();
+        shards.sort();
+        shards.into_iter().next()
+    };
+    let path = Some(dir.join("manifest.json")).filter(|p| p.is_file()).or_else(shard)?;
+    let text = std::fs::read_to_string(path).ok()?;
     let json: serde_json::Value = serde_json::from_str(&text).ok()?;
     json["settings"]["fps"].as_f64().filter(|f| f.is_finite() && *f > 0.0)
 }
@@ -77,7 +91,7 @@ fn frame_rgb(path: &Path) -> Result<(u32, u32, Vec<u8>)> {
 
 /// Encodes the frames of `job.dir` into `job.video`.
 pub fn encode_folder(job: &EncodeJob) -> Result<Encoded> {
-    super::check(&job.video)?;
+    check(&job.video)?;
     let frames = frame_files(&job.dir)?;
     let Some(&(first, ref first_path)) = frames.first() else {
         return Err(Error::User(format!(

@@ -3,7 +3,7 @@
 //! while a sample of their pixels is gathered; at the end NeuQuant (`color_quant`, the
 //! image crates' quantizer) picks 256 colours from the sample, and each frame is mapped
 //! onto them with Floyd-Steinberg error diffusion, in serpentine order, so gradients do not
-//! band. Delays are in hundredths of a second, rounded so the whole lasts `frames / fps`
+//! band (the nearest colour looked up by cells of 4 x 4 x 4 codes, [`Nearest`]). Delays are in hundredths of a second, rounded so the whole lasts `frames / fps`
 //! ([`super::gif_delay`]).
 
 use std::fs::File;
@@ -86,11 +86,12 @@ impl GifWriter {
                 .set_repeat(gif::Repeat::Finite((n - 1).min(65535) as u16))
                 .map_err(failed)?,
         }
+        let mut nearest = Nearest::new(&quant);
         let mut reader = BufReader::new(raw);
         let mut rgb = vec![0u8; self.clip.width as usize * self.clip.height as usize * 3];
         for k in 0..self.clip.frames {
             reader.read_exact(&mut rgb).map_err(|e| Error::io(&self.raw_path, e))?;
-            let indices = dither(&rgb, self.clip.width as usize, &quant, &palette);
+            let indices = dither(&rgb, self.clip.width as usize, &mut nearest, &palette);
             let frame = gif::Frame {
                 width: w,
                 height: h,
@@ -104,10 +105,36 @@ impl GifWriter {
     }
 }
 
+/// The palette index nearest each colour, by cells of 4 x 4 x 4 codes (each cell's centre
+/// looked up in NeuQuant's network the first time a colour in it is asked for): the
+/// network's search, per pixel, was most of a GIF's time. Error diffusion makes up for the
+/// cell's width, as it does for the palette's.
+struct Nearest<'a> {
+    quant: &'a color_quant::NeuQuant,
+    table: Vec<u16>,
+}
+
+impl<'a> Nearest<'a> {
+    const UNKNOWN: u16 = u16::MAX;
+
+    fn new(quant: &'a color_quant::NeuQuant) -> Self {
+        Self { quant, table: vec![Self::UNKNOWN; 1 << 18] }
+    }
+
+    fn index(&mut self, [r, g, b]: [u8; 3]) -> usize {
+        let cell = (r as usize >> 2) << 12 | (g as usize >> 2) << 6 | b as usize >> 2;
+        if self.table[cell] == Self::UNKNOWN {
+            let centre = [r & !3 | 2, g & !3 | 2, b & !3 | 2, 255];
+            self.table[cell] = self.quant.index_of(&centre) as u16;
+        }
+        self.table[cell] as usize
+    }
+}
+
 /// Each pixel's palette index, the error of each choice spread to the pixels not yet
 /// chosen (Floyd-Steinberg: 7/16 ahead, 3/16, 5/16 and 1/16 on the next row), the rows
 /// taken in turn left to right and right to left.
-fn dither(rgb: &[u8], width: usize, quant: &color_quant::NeuQuant, palette: &[u8]) -> Vec<u8> {
+fn dither(rgb: &[u8], width: usize, nearest: &mut Nearest, palette: &[u8]) -> Vec<u8> {
     let height = rgb.len() / 3 / width.max(1);
     let mut error = vec![[0f32; 3]; 2 * (width + 2)];
     let mut out = vec![0u8; width * height];
@@ -121,8 +148,7 @@ fn dither(rgb: &[u8], width: usize, quant: &color_quant::NeuQuant, palette: &[u8
             let want: [f32; 3] =
                 std::array::from_fn(|c| (rgb[at + c] as f32 + this[x + 1][c]).clamp(0.0, 255.0));
             let code = |c: f32| (c + 0.5) as u8;
-            let pixel = [code(want[0]), code(want[1]), code(want[2]), 255];
-            let index = quant.index_of(&pixel);
+            let index = nearest.index([code(want[0]), code(want[1]), code(want[2])]);
             out[y * width + x] = index as u8;
             let got = &palette[index * 3..index * 3 + 3];
             let e: [f32; 3] = std::array::from_fn(|c| want[c] - got[c] as f32);

@@ -1,4 +1,4 @@
-//! Animations as one file people can watch (docs/cli.md, "Video"): animated PNG and GIF
+//! Animations as one file people can watch (docs/video.md): animated PNG and GIF
 //! written by footlight itself (the `png` and `gif` crates), MP4, WebM, Matroska and
 //! QuickTime through an installed ffmpeg fed raw RGB on a pipe. Every kind takes 8-bit
 //! sRGB frames in order and writes to a temporary name in the video's folder, renamed into
@@ -9,130 +9,9 @@ mod ffmpeg;
 mod folder;
 mod gif;
 mod kinds;
+mod writer;
 
 pub use folder::{encode_folder, EncodeJob, Encoded};
 
-use kinds::folder_of;
 pub use kinds::{frame_delay, gif_delay, Clip, Container, VideoKind, VideoOptions};
-
-use std::path::{Path, PathBuf};
-
-use crate::{Error, Result};
-
-/// Checks what can be checked before any frame renders: the extension, the folder, and
-/// for ffmpeg's kinds that ffmpeg runs. Returns the kind.
-pub fn check(options: &VideoOptions) -> Result<VideoKind> {
-    let kind = VideoKind::of(&options.path)?;
-    let folder = folder_of(&options.path);
-    if !folder.is_dir() {
-        return Err(Error::User(format!(
-            "--video {}: the folder {} does not exist; make it first",
-            options.path.display(),
-            folder.display()
-        )));
-    }
-    if kind.needs_ffmpeg() {
-        ffmpeg::check(options.ffmpeg.as_deref())?;
-    }
-    Ok(kind)
-}
-
-/// A video being written: 8-bit sRGB frames (`width * height * 3` bytes each) in order,
-/// then [`Video::finish`] puts the file in place. Dropped unfinished, it removes what it
-/// wrote.
-pub struct Video {
-    writer: Writer,
-    path: PathBuf,
-    temp: PathBuf,
-    clip: Clip,
-    written: u32,
-    done: bool,
-}
-
-enum Writer {
-    Apng(apng::ApngWriter),
-    Gif(gif::GifWriter),
-    Ffmpeg(ffmpeg::FfmpegWriter),
-}
-
-impl Video {
-    /// Starts writing `options.path` (checked with [`check`]).
-    pub fn create(options: &VideoOptions, clip: Clip) -> Result<Self> {
-        let kind = check(options)?;
-        let name = options
-            .path
-            .file_name()
-            .map_or_else(|| "video".into(), |n| n.to_string_lossy().into_owned());
-        let temp = folder_of(&options.path).join(format!(".{name}.partial"));
-        let writer = match kind {
-            VideoKind::Apng => Writer::Apng(apng::ApngWriter::create(&temp, clip, options.plays)?),
-            VideoKind::Gif => Writer::Gif(gif::GifWriter::create(&temp, clip, options.plays)?),
-            _ => Writer::Ffmpeg(ffmpeg::FfmpegWriter::start(&temp, clip, kind, options)?),
-        };
-        Ok(Self { writer, path: options.path.clone(), temp, clip, written: 0, done: false })
-    }
-
-    /// The file it writes.
-    pub fn path(&self) -> &Path {
-        &self.path
-    }
-
-    /// Adds the next frame.
-    pub fn frame(&mut self, rgb: &[u8]) -> Result<()> {
-        let expected = self.clip.width as usize * self.clip.height as usize * 3;
-        if rgb.len() != expected {
-            return Err(Error::Internal(format!(
-                "a video frame of {} bytes for {}x{} ({expected})",
-                rgb.len(),
-                self.clip.width,
-                self.clip.height
-            )));
-        }
-        match &mut self.writer {
-            Writer::Apng(w) => w.frame(rgb),
-            Writer::Gif(w) => w.frame(rgb),
-            Writer::Ffmpeg(w) => w.frame(rgb),
-        }
-        .map_err(|e| self.located(e))?;
-        self.written += 1;
-        Ok(())
-    }
-
-    /// Finishes the file and renames it into place.
-    pub fn finish(mut self) -> Result<PathBuf> {
-        if self.written != self.clip.frames {
-            return Err(Error::Internal(format!(
-                "the video got {} of its {} frames",
-                self.written, self.clip.frames
-            )));
-        }
-        let writer = std::mem::replace(&mut self.writer, Writer::Apng(apng::ApngWriter::none()));
-        match writer {
-            Writer::Apng(w) => w.finish(),
-            Writer::Gif(w) => w.finish(),
-            Writer::Ffmpeg(w) => w.finish(),
-        }
-        .map_err(|e| self.located(e))?;
-        std::fs::rename(&self.temp, &self.path).map_err(|e| Error::io(&self.path, e))?;
-        self.done = true;
-        Ok(self.path.clone())
-    }
-
-    fn located(&self, e: Error) -> Error {
-        match e {
-            Error::User(m) => Error::User(format!("--video {}: {m}", self.path.display())),
-            other => other,
-        }
-    }
-}
-
-impl Drop for Video {
-    fn drop(&mut self) {
-        if !self.done {
-            if let Writer::Ffmpeg(w) = &mut self.writer {
-                w.kill();
-            }
-            let _ = std::fs::remove_file(&self.temp);
-        }
-    }
-}
+pub use writer::{check, Video};
