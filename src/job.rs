@@ -127,6 +127,14 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
     // A video that cannot be written (no ffmpeg, an unknown extension) fails before any
     // work.
     if let Some(video) = &job.video {
+        if job.shard.is_some() {
+            return Err(Error::User(
+                "--video with --shard: each shard has only its share of the frames; write the \
+                 frames (--out) and make the video of the shared folder with `footlight encode \
+                 DIR --video FILE` once every shard is done"
+                    .into(),
+            ));
+        }
         crate::video::check(video)?;
     }
     let loaded = load_scene(&job.script, &job.limits)?;

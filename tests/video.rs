@@ -192,6 +192,13 @@ fn a_missing_or_failing_ffmpeg_stops_before_or_leaves_nothing_behind() {
         "{said}"
     );
     assert!(!project.path("out").exists() && !project.path("a.mp4").exists(), "nothing rendered");
+    let sharded = run_footlight(
+        &["render", "s.rhai", "--video", "a.gif", "--shard", "0/2"],
+        project.root(),
+        &[],
+    );
+    assert_eq!(sharded.status.code(), Some(1));
+    assert!(stderr_of(&sharded).contains("footlight encode"), "{}", stderr_of(&sharded));
     let unknown = run_footlight(&["render", "s.rhai", "--video", "a.avi"], project.root(), &[]);
     assert_eq!(unknown.status.code(), Some(1));
     assert!(stderr_of(&unknown).contains(".webm"), "{}", stderr_of(&unknown));
