@@ -127,7 +127,7 @@ pub struct VideoArgs {
     /// given.
     #[arg(long, value_name = "FILE")]
     pub video: Option<PathBuf>,
-    /// ffmpeg's CRF for .mp4, .mov, .mkv and .webm, from 0 (lossless) to 63: lower is
+    /// ffmpeg's CRF for .mp4, .mov, .mkv and .webm, from 0 to 63 (0: lossless): lower is
     /// better and larger [default: 18 for H.264, 31 for VP9].
     #[arg(long, value_name = "CRF", value_parser = Whole::new(0, 63).parser::<u32>())]
     pub video_quality: Option<u32>,

@@ -84,6 +84,10 @@ fn base_args(sub: &clap::Command) -> Vec<String> {
             args.push("x.rhai".into());
         }
     }
+    // Required options that take words (encode's --video), so the numbers are what fails.
+    for a in sub.get_arguments().filter(|a| a.is_required_set() && a.get_long().is_some()) {
+        args.push(format!("--{}=x.gif", a.get_long().unwrap_or_default()));
+    }
     args
 }
 

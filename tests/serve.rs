@@ -495,3 +495,65 @@ fn the_preview_page_updates_itself_after_an_edit_and_shows_an_error_over_the_las
         );
     });
 }
+
+/// 24 frames of a sphere crossing the view, at 12 fps.
+const MOVING: &str = r#"
+settings(#{ width: 64, height: 48, frames: 24, fps: 12, background: rgb(0.1, 0.1, 0.1) });
+camera(#{ position: vec3(0, 0, 4), target: vec3(0, 0, 0), fov: 50 });
+let s = sphere(#{ radius: 0.5, material: material(#{ diffuse: rgb(0.8, 0.3, 0.2) }) });
+s.key("position", 0, vec3(-1.5, 0, 0));
+s.key("position", 2, vec3(1.5, 0, 0));
+point_light(#{ position: vec3(2, 2, 3) });
+"#;
+
+#[test]
+fn the_preview_plays_an_animation_and_pause_stops_it_on_a_frame() {
+    let test = "preview plays in chromium";
+    common::on_each_gpu(test, |_| {
+        let Some(path) = common::chromium(test) else { return };
+        let project = TestProject::new();
+        project.write("moving.rhai", MOVING);
+        let backend = common::test_backend().name();
+        let o = Command::new(env!("CARGO_BIN_EXE_footlight"))
+            .args(["render", "moving.rhai", "--out", "out", "-q", "--backend", backend])
+            .current_dir(project.root())
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let served = Served::start(project.root(), &["serve", "out", "--addr", "127.0.0.1:0"]);
+        let mut browser = Browser::start(path);
+        browser.call(
+            "Page.navigate",
+            serde_json::json!({ "url": format!("http://{}/", served.addr) }),
+        );
+        let label = "document.getElementById('label').textContent";
+        browser.wait_until(
+            "the first frame",
+            &format!("{label}.startsWith('frame_0000.png (1 / 24)')"),
+        );
+        let shown =
+            |b: &mut Browser| b.eval("window.footlight.shown").as_str().unwrap_or("").to_string();
+        let first = shown(&mut browser);
+        browser.eval("document.getElementById('play').click()");
+        browser.wait_until(
+            "a later frame while playing",
+            &format!("window.footlight.shown !== '{first}'"),
+        );
+        // Still playing: it goes on advancing.
+        let playing = shown(&mut browser);
+        browser.wait_until("the frame after", &format!("window.footlight.shown !== '{playing}'"));
+        browser.eval("document.getElementById('play').click()");
+        let paused = shown(&mut browser);
+        std::thread::sleep(Duration::from_millis(600));
+        assert_eq!(
+            shown(&mut browser),
+            paused,
+            "paused, the frame stays (12 fps would have moved it 7 frames)"
+        );
+        let text = browser.eval(label);
+        assert!(
+            text.as_str().is_some_and(|t| t.contains(" / 24)") && t.contains("t = ")),
+            "{text}"
+        );
+    });
+}

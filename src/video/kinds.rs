@@ -92,7 +92,7 @@ pub struct Clip {
 pub fn frame_delay(fps: f64) -> (u16, u16) {
     let mut best = (1u16, fps.round().clamp(1.0, 65535.0) as u16);
     let mut error = f64::INFINITY;
-    for num in 1..=1000u32 {
+    for num in 1..=65535u32 {
         let den = (fps * num as f64).round();
         if !(1.0..=65535.0).contains(&den) {
             continue;
