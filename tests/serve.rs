@@ -8,10 +8,11 @@ mod common;
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::{TcpListener, TcpStream};
 use std::path::Path;
-use std::process::{Child, Command, Stdio};
+use std::process::Command;
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
+use common::browser::Browser;
 use common::{ChildLog, TestProject};
 
 const DEADLINE: Duration = Duration::from_secs(60);
@@ -41,35 +42,7 @@ impl Served {
 
 /// A raw HTTP/1.1 request: (status, headers in lower case, body).
 fn request(addr: &str, method: &str, path: &str) -> (u16, String, Vec<u8>) {
-    let mut stream = TcpStream::connect(addr).expect("connects");
-    stream.set_read_timeout(Some(DEADLINE)).unwrap();
-    write!(stream, "{method} {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n")
-        .unwrap();
-    // Read to the end of the body: Content-Length when given (a server may keep the
-    // connection open despite `Connection: close`), else to the end of the stream.
-    let mut bytes = Vec::new();
-    let mut chunk = [0u8; 8192];
-    loop {
-        if let Some(split) = bytes.windows(4).position(|w| w == b"\r\n\r\n") {
-            let head = String::from_utf8_lossy(&bytes[..split]).to_lowercase();
-            let length = head
-                .lines()
-                .find_map(|l| l.strip_prefix("content-length:"))
-                .and_then(|v| v.trim().parse::<usize>().ok());
-            if length.is_some_and(|n| bytes.len() >= split + 4 + n) {
-                break;
-            }
-        }
-        let n = stream.read(&mut chunk).unwrap();
-        if n == 0 {
-            break;
-        }
-        bytes.extend_from_slice(&chunk[..n]);
-    }
-    let split = bytes.windows(4).position(|w| w == b"\r\n\r\n").expect("a response head");
-    let head = String::from_utf8_lossy(&bytes[..split]).to_lowercase();
-    let status = head.split(' ').nth(1).and_then(|s| s.parse().ok()).expect("a status");
-    (status, head, bytes[split + 4..].to_vec())
+    common::http(addr, method, path, DEADLINE)
 }
 
 fn get(addr: &str, path: &str) -> (u16, String, Vec<u8>) {
@@ -321,105 +294,6 @@ fn watch_serve_renders_the_frame_the_page_shows_first() {
 }
 
 /// A child process killed when dropped, so a test that fails half-way leaves none behind.
-struct KillOnDrop(Child);
-
-impl Drop for KillOnDrop {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
-
-/// Headless Chromium with one page, driven through the DevTools protocol.
-struct Browser {
-    _child: KillOnDrop,
-    socket: tungstenite::WebSocket<tungstenite::stream::MaybeTlsStream<TcpStream>>,
-    next_id: u64,
-    _profile: tempfile::TempDir,
-}
-
-impl Browser {
-    fn start(path: &str) -> Browser {
-        let profile = tempfile::tempdir().unwrap();
-        let child = common::headless_chromium(path, profile.path())
-            .args(["--remote-debugging-port=0", "about:blank"])
-            .stdin(Stdio::null())
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("chromium starts");
-        let child = KillOnDrop(child);
-        // Chromium writes the port it chose into the profile.
-        let port_file = profile.path().join("DevToolsActivePort");
-        let start = Instant::now();
-        let port = loop {
-            if let Some(port) = std::fs::read_to_string(&port_file)
-                .ok()
-                .and_then(|t| t.lines().next().map(String::from))
-                .filter(|p| !p.is_empty())
-            {
-                break port;
-            }
-            assert!(start.elapsed() < DEADLINE, "chromium wrote no DevToolsActivePort");
-            std::thread::sleep(Duration::from_millis(50));
-        };
-        let (_, _, list) = get(&format!("127.0.0.1:{port}"), "/json/list");
-        let targets: serde_json::Value = serde_json::from_slice(&list).unwrap();
-        let page = targets
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|t| t["type"] == "page")
-            .expect("a page target");
-        let url = page["webSocketDebuggerUrl"].as_str().unwrap();
-        let (socket, _) = tungstenite::connect(url).expect("DevTools connects");
-        if let tungstenite::stream::MaybeTlsStream::Plain(s) = socket.get_ref() {
-            s.set_read_timeout(Some(DEADLINE)).unwrap();
-        }
-        Browser { _child: child, socket, next_id: 0, _profile: profile }
-    }
-
-    /// Sends a DevTools command and returns its result.
-    fn call(&mut self, method: &str, params: serde_json::Value) -> serde_json::Value {
-        self.next_id += 1;
-        let id = self.next_id;
-        let message = serde_json::json!({ "id": id, "method": method, "params": params });
-        self.socket.send(tungstenite::Message::Text(message.to_string().into())).unwrap();
-        loop {
-            let reply = self.socket.read().expect("a DevTools reply");
-            let Ok(text) = reply.into_text() else { continue };
-            let value: serde_json::Value = serde_json::from_str(text.as_str()).unwrap();
-            if value["id"] == id {
-                assert!(value.get("error").is_none(), "{method}: {value}");
-                return value["result"].clone();
-            }
-        }
-    }
-
-    /// Evaluates a JavaScript expression in the page and returns its (JSON) value.
-    fn eval(&mut self, expression: &str) -> serde_json::Value {
-        let result = self.call(
-            "Runtime.evaluate",
-            serde_json::json!({ "expression": expression, "returnByValue": true, "awaitPromise": true }),
-        );
-        result["result"]["value"].clone()
-    }
-
-    /// Waits until `expression` is true in the page; returns the page's state then.
-    fn wait_until(&mut self, what: &str, expression: &str) -> serde_json::Value {
-        let start = Instant::now();
-        loop {
-            if self.eval(expression) == serde_json::Value::Bool(true) {
-                return self.eval(PAGE_STATE);
-            }
-            if start.elapsed() > DEADLINE {
-                panic!("the page never showed {what}: {}", self.eval(PAGE_STATE));
-            }
-            std::thread::sleep(Duration::from_millis(50));
-        }
-    }
-}
-
 /// What the page shows: its identity, updates, image and a hash of the image's pixels as
 /// the browser decoded them.
 const PAGE_STATE: &str = r#"(() => {
@@ -457,6 +331,7 @@ fn the_preview_page_updates_itself_after_an_edit_and_shows_an_error_over_the_las
             &format!(
                 "(() => {{ const s = {PAGE_STATE}; return s.loaded >= 1 && s.width === 64; }})()"
             ),
+            PAGE_STATE,
         );
         assert!(first["hash"].is_u64(), "{first}");
 
@@ -467,7 +342,7 @@ fn the_preview_page_updates_itself_after_an_edit_and_shows_an_error_over_the_las
             "the new frame",
             &format!(
                 "(() => {{ const s = {PAGE_STATE}; return s.updates >= 1 && s.hash !== null && s.hash !== {hash}; }})()"
-            ),
+            ), PAGE_STATE
         );
         assert_eq!(updated["loadId"], first["loadId"], "the page was not reloaded: {updated}");
         assert_ne!(updated["hash"], first["hash"], "{updated}");
@@ -479,7 +354,7 @@ fn the_preview_page_updates_itself_after_an_edit_and_shows_an_error_over_the_las
         project.write("scene.rhai", &SCENE.replace("point_light(", "point_light(#{ oops"));
         let broken = browser.wait_until(
             "the error",
-            "window.footlight.error.includes('scene.rhai:') && document.getElementById('frame').classList.contains('dimmed')",
+            "window.footlight.error.includes('scene.rhai:') && document.getElementById('frame').classList.contains('dimmed')", PAGE_STATE
         );
         let error = broken["error"].as_str().unwrap_or_default().to_string();
         assert!(error.contains("script error at"), "{error}");
@@ -491,7 +366,7 @@ fn the_preview_page_updates_itself_after_an_edit_and_shows_an_error_over_the_las
         project.write("scene.rhai", SCENE);
         browser.wait_until(
             "the error cleared",
-            "window.footlight.error === '' && !document.getElementById('frame').classList.contains('dimmed')",
+            "window.footlight.error === '' && !document.getElementById('frame').classList.contains('dimmed')", PAGE_STATE
         );
     });
 }
@@ -530,6 +405,7 @@ fn the_preview_plays_an_animation_and_pause_stops_it_on_a_frame() {
         browser.wait_until(
             "the first frame",
             &format!("{label}.startsWith('frame_0000.png (1 / 24)')"),
+            PAGE_STATE,
         );
         let shown =
             |b: &mut Browser| b.eval("window.footlight.shown").as_str().unwrap_or("").to_string();
@@ -538,10 +414,15 @@ fn the_preview_plays_an_animation_and_pause_stops_it_on_a_frame() {
         browser.wait_until(
             "a later frame while playing",
             &format!("window.footlight.shown !== '{first}'"),
+            PAGE_STATE,
         );
         // Still playing: it goes on advancing.
         let playing = shown(&mut browser);
-        browser.wait_until("the frame after", &format!("window.footlight.shown !== '{playing}'"));
+        browser.wait_until(
+            "the frame after",
+            &format!("window.footlight.shown !== '{playing}'"),
+            PAGE_STATE,
+        );
         browser.eval("document.getElementById('play').click()");
         let paused = shown(&mut browser);
         std::thread::sleep(Duration::from_millis(600));

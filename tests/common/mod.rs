@@ -1,6 +1,7 @@
 //! Shared fixtures for the integration tests: a temporary project folder, and the GPU.
 #![allow(dead_code)]
 
+pub mod browser;
 pub mod peak;
 
 use std::io::Write;
@@ -358,4 +359,43 @@ pub fn ffmpeg(test: &str) -> Option<()> {
         return Some(());
     }
     not_run(test, "ffmpeg or ffprobe (Debian package ffmpeg) is absent")
+}
+
+/// A raw HTTP/1.1 request: (status, headers in lower case, body).
+pub fn http(
+    addr: &str,
+    method: &str,
+    path: &str,
+    deadline: std::time::Duration,
+) -> (u16, String, Vec<u8>) {
+    use std::io::Read;
+    let mut stream = std::net::TcpStream::connect(addr).expect("connects");
+    stream.set_read_timeout(Some(deadline)).unwrap();
+    write!(stream, "{method} {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\r\n")
+        .unwrap();
+    // Read to the end of the body: Content-Length when given (a server may keep the
+    // connection open despite `Connection: close`), else to the end of the stream.
+    let mut bytes = Vec::new();
+    let mut chunk = [0u8; 8192];
+    loop {
+        if let Some(split) = bytes.windows(4).position(|w| w == b"\r\n\r\n") {
+            let head = String::from_utf8_lossy(&bytes[..split]).to_lowercase();
+            let length = head
+                .lines()
+                .find_map(|l| l.strip_prefix("content-length:"))
+                .and_then(|v| v.trim().parse::<usize>().ok());
+            if length.is_some_and(|n| bytes.len() >= split + 4 + n) {
+                break;
+            }
+        }
+        let n = stream.read(&mut chunk).unwrap();
+        if n == 0 {
+            break;
+        }
+        bytes.extend_from_slice(&chunk[..n]);
+    }
+    let split = bytes.windows(4).position(|w| w == b"\r\n\r\n").expect("a response head");
+    let head = String::from_utf8_lossy(&bytes[..split]).to_lowercase();
+    let status = head.split(' ').nth(1).and_then(|s| s.parse().ok()).expect("a status");
+    (status, head, bytes[split + 4..].to_vec())
 }
