@@ -304,3 +304,59 @@ fn the_report_and_junit_go_into_new_folders_and_every_output_and_the_summary_is_
         );
     });
 }
+
+#[test]
+fn the_report_shows_an_animated_scenes_failing_frames_as_a_flip_book_to_step_through() {
+    let test = "report flip-book in chromium";
+    common::on_each_gpu(test, |_| {
+        let Some(path) = common::chromium(test) else { return };
+        let p = project();
+        bless(&p);
+        for k in 0..2 {
+            let golden = p.path(&format!("tests/golden/moving/frame_{k:04}.png"));
+            let mut img = image::open(&golden).unwrap().to_rgb8();
+            let px = img.get_pixel_mut(3, 3);
+            px.0 = px.0.map(|c| 255 - c);
+            img.save(&golden).unwrap();
+        }
+        assert_eq!(check(&p, &["--report", "report"]).status.code(), Some(1));
+        let mut browser = common::browser::Browser::start(path);
+        let page = format!("file://{}", p.path("report/index.html").display());
+        browser.call("Page.navigate", serde_json::json!({ "url": page }));
+        const STATE: &str = r#"(() => {
+  const book = document.querySelector("section.flipbook");
+  if (!book) return null;
+  const imgs = [...book.querySelectorAll("img.fb")];
+  return { scene: book.dataset.scene, label: book.querySelector(".fb-label").textContent,
+           sources: imgs.map((i) => i.getAttribute("src")),
+           loaded: imgs.every((i) => i.complete && i.naturalWidth > 0) };
+})()"#;
+        let ready = format!("(() => {{ const s = {STATE}; return s !== null && s.loaded; }})()");
+        let first = browser.wait_until("the flip-book", &ready, STATE);
+        assert_eq!(first["scene"], "moving", "{first}");
+        assert_eq!(first["label"], "frame 0 (1 / 2)", "{first}");
+        let sources = |s: &serde_json::Value| s["sources"].to_string();
+        assert!(sources(&first).contains("moving_frame_0000.actual.png"), "{first}");
+        assert!(sources(&first).contains("moving_frame_0000.golden.png"), "{first}");
+        browser.eval("document.querySelector('section.flipbook .fb-next').click()");
+        let next = browser.wait_until(
+            "the next frame",
+            &format!("(() => {{ const s = {STATE}; return s.label.startsWith('frame 1') && s.loaded; }})()"),
+            STATE,
+        );
+        for name in [
+            "moving_frame_0001.actual.png",
+            "moving_frame_0001.golden.png",
+            "moving_frame_0001.diff.png",
+        ] {
+            assert!(sources(&next).contains(name), "{name} in {next}");
+        }
+        // Stepping past the last frame comes back to the first.
+        browser.eval("document.querySelector('section.flipbook .fb-next').click()");
+        let wrapped = browser.eval(STATE);
+        assert_eq!(wrapped["label"], "frame 0 (1 / 2)", "{wrapped}");
+        // The still scene has one failing frame at most: no flip-book of its own.
+        let books = browser.eval("document.querySelectorAll('section.flipbook').length");
+        assert_eq!(books, 1);
+    });
+}

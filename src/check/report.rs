@@ -57,6 +57,7 @@ pub fn write(dir: &Path, results: &[FrameResult], golden_dir: &Path, gain: f64) 
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let mut rows = String::new();
     let mut failures = 0;
+    let mut pictures: Vec<Pictures> = Vec::new();
     for r in results.iter().filter(|r| r.failed()) {
         failures += 1;
         let stem = format!("{}_{}", r.scene, frame_file_name(r.frame).trim_end_matches(".png"));
@@ -85,6 +86,8 @@ pub fn write(dir: &Path, results: &[FrameResult], golden_dir: &Path, gain: f64) 
             if golden.dimensions() == actual.dimensions() {
                 let diff_name = format!("{stem}.diff.png");
                 save(&difference_picture(&actual, &golden, gain), &dir.join(&diff_name))?;
+                let names = [actual_name.clone(), golden_name.clone(), diff_name.clone()];
+                pictures.push(Pictures { scene: r.scene.clone(), frame: r.frame, names });
                 let _ = write!(
                     cells,
                     "<figure><img src=\"{}\" alt=\"difference\"><figcaption>difference \
@@ -93,19 +96,7 @@ pub fn write(dir: &Path, results: &[FrameResult], golden_dir: &Path, gain: f64) 
                 );
             }
         }
-        let figures = match &r.outcome {
-            Outcome::Fail { beyond, allowed, worst, total, flip } => format!(
-                "{beyond} of {total} px beyond the tolerance (allowed {allowed}); worst at \
-                 ({}, {}): {:?} against {:?}{}",
-                worst.x,
-                worst.y,
-                worst.actual,
-                worst.golden,
-                flip.map(|f| format!("; FLIP mean {:.4}, 99th percentile {:.4}", f.mean, f.p99))
-                    .unwrap_or_default()
-            ),
-            _ => r.line(golden_dir),
-        };
+        let figures = figures_text(r, golden_dir);
         let _ = writeln!(
             rows,
             "<section class=\"frame\"><h2>{} frame {}</h2><p>{}</p><div class=\"images\">{cells}</div></section>",
@@ -114,6 +105,7 @@ pub fn write(dir: &Path, results: &[FrameResult], golden_dir: &Path, gain: f64) 
             escape(&figures)
         );
     }
+    let flipbooks = flipbooks(&pictures, gain);
     let html = format!(
         r#"<!doctype html>
 <html lang="en"><head><meta charset="utf-8"><title>footlight check: {failures} failing frame(s)</title>
@@ -126,7 +118,7 @@ figcaption {{ text-align: center; font-size: 0.9em; }}
 </style></head>
 <body data-images-loaded="0">
 <h1>footlight check: {failures} failing frame(s)</h1>
-{rows}<script>
+{flipbooks}{rows}<script>
 // Marks how many pictures loaded, for tools that read the page (tests use it).
 window.addEventListener("load", () => {{
   const loaded = [...document.images].filter((i) => i.complete && i.naturalWidth > 0).length;
@@ -138,6 +130,109 @@ window.addEventListener("load", () => {{
     );
     write_atomic(&dir.join("index.html"), html.as_bytes())
 }
+
+/// What the report says of failing frame `r`: how many pixels are beyond the tolerance and
+/// the worst one, or the line the console prints.
+fn figures_text(r: &FrameResult, golden_dir: &Path) -> String {
+    match &r.outcome {
+        Outcome::Fail { beyond, allowed, worst, total, flip } => format!(
+            "{beyond} of {total} px beyond the tolerance (allowed {allowed}); worst at \
+             ({}, {}): {:?} against {:?}{}",
+            worst.x,
+            worst.y,
+            worst.actual,
+            worst.golden,
+            flip.map(|f| format!("; FLIP mean {:.4}, 99th percentile {:.4}", f.mean, f.p99))
+                .unwrap_or_default()
+        ),
+        _ => r.line(golden_dir),
+    }
+}
+
+/// One failing frame's three pictures in the report: rendered, golden, difference.
+struct Pictures {
+    scene: String,
+    frame: u32,
+    names: [String; 3],
+}
+
+/// A flip-book for each scene with more than one failing frame: its rendered, golden and
+/// difference pictures side by side, one frame at a time, stepped with the buttons, the
+/// slider or the arrow keys (after a click on it), or played. The page stays
+/// self-contained: the frames' names are in the section, the pictures beside the page.
+fn flipbooks(pictures: &[Pictures], gain: f64) -> String {
+    let mut out = String::new();
+    let mut scenes: Vec<&str> = pictures.iter().map(|p| p.scene.as_str()).collect();
+    scenes.dedup();
+    for scene in scenes {
+        let frames: Vec<&Pictures> = pictures.iter().filter(|p| p.scene == scene).collect();
+        if frames.len() < 2 {
+            continue;
+        }
+        let list: Vec<serde_json::Value> = frames
+            .iter()
+            .map(|p| serde_json::json!({ "frame": p.frame, "pictures": p.names }))
+            .collect();
+        let data = escape(&serde_json::Value::Array(list).to_string());
+        let figure = |k: usize, caption: &str| {
+            format!(
+                "<figure><img class=\"fb\" data-k=\"{k}\" src=\"{}\" alt=\"{caption}\"><figcaption>{caption}</figcaption></figure>",
+                escape(&frames[0].names[k])
+            )
+        };
+        let _ = writeln!(
+            out,
+            "<section class=\"flipbook\" tabindex=\"0\" data-scene=\"{}\" data-frames=\"{data}\"><h2>{} flip-book: its {} failing frames</h2>\
+             <p><button class=\"fb-prev\">previous</button> <input class=\"fb-scrub\" type=\"range\" min=\"0\" max=\"{}\" value=\"0\" aria-label=\"frame\"> \
+             <button class=\"fb-next\">next</button> <button class=\"fb-play\">play</button> <span class=\"fb-label\">frame {} (1 / {})</span></p>\
+             <div class=\"images\">{}{}{}</div></section>",
+            escape(scene),
+            escape(scene),
+            frames.len(),
+            frames.len() - 1,
+            frames[0].frame,
+            frames.len(),
+            figure(0, "rendered"),
+            figure(1, "golden"),
+            figure(2, &format!("difference (x{gain}, heat scale)")),
+        );
+    }
+    if !out.is_empty() {
+        out.push_str(FLIPBOOK_SCRIPT);
+    }
+    out
+}
+
+/// What makes the flip-books step and play (4 frames a second).
+const FLIPBOOK_SCRIPT: &str = r#"<script>
+for (const book of document.querySelectorAll("section.flipbook")) {
+  const frames = JSON.parse(book.dataset.frames);
+  const scrub = book.querySelector(".fb-scrub"), label = book.querySelector(".fb-label");
+  const play = book.querySelector(".fb-play");
+  let at = 0, timer = null;
+  const show = (i) => {
+    at = (i + frames.length) % frames.length;
+    for (const img of book.querySelectorAll("img.fb")) img.src = frames[at].pictures[Number(img.dataset.k)];
+    scrub.value = at;
+    label.textContent = "frame " + frames[at].frame + " (" + (at + 1) + " / " + frames.length + ")";
+    book.dataset.shown = String(frames[at].frame);
+  };
+  const stop = () => { clearInterval(timer); timer = null; play.textContent = "play"; };
+  book.querySelector(".fb-prev").addEventListener("click", () => { stop(); show(at - 1); });
+  book.querySelector(".fb-next").addEventListener("click", () => { stop(); show(at + 1); });
+  scrub.addEventListener("input", () => { stop(); show(Number(scrub.value)); });
+  play.addEventListener("click", () => {
+    if (timer) { stop(); return; }
+    timer = setInterval(() => show(at + 1), 250); play.textContent = "pause";
+  });
+  book.addEventListener("keydown", (e) => {
+    if (e.key === "ArrowLeft") { stop(); show(at - 1); e.preventDefault(); }
+    else if (e.key === "ArrowRight") { stop(); show(at + 1); e.preventDefault(); }
+  });
+  show(0);
+}
+</script>
+"#;
 
 #[cfg(test)]
 mod tests {
