@@ -124,19 +124,7 @@ pub struct RenderReport {
 /// Loads the script and renders the job's frames on the GPU.
 pub fn render(job: &RenderJob) -> Result<RenderReport> {
     let started = Instant::now();
-    // A video that cannot be written (no ffmpeg, an unknown extension) fails before any
-    // work.
-    if let Some(video) = &job.video {
-        if job.shard.is_some() {
-            return Err(Error::User(
-                "--video with --shard: each shard has only its share of the frames; write the \
-                 frames (--out) and make the video of the shared folder with `footlight encode \
-                 DIR --video FILE` once every shard is done"
-                    .into(),
-            ));
-        }
-        crate::video::check(video)?;
-    }
+    check_video(job)?;
     let loaded = load_scene(&job.script, &job.limits)?;
     for w in &loaded.warnings {
         eprintln!("warning: {w}");
@@ -196,17 +184,28 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
             (Some(v), true) => format!("{} and {}", job.out.display(), v.display()),
             (None, _) => job.out.display().to_string(),
         };
-        eprintln!(
-            "wrote {} frame(s) to {to} in {:.2} s on {}",
-            manifest.frames.len(),
-            manifest.total_ms / 1e3,
-            renderer.describe()
-        );
+        let (frames, seconds) = (manifest.frames.len(), manifest.total_ms / 1e3);
+        eprintln!("wrote {frames} frame(s) to {to} in {seconds:.2} s on {}", renderer.describe());
     }
     if let Some(tolerances) = &job.verify {
         check_verified(&verified, tolerances)?;
     }
     Ok(RenderReport { manifest, out: job.out.clone(), warnings: loaded.warnings, verified, video })
+}
+
+/// A video that cannot be written (with `--shard`, no ffmpeg, an unknown extension) fails
+/// before any work.
+fn check_video(job: &RenderJob) -> Result<()> {
+    let Some(video) = &job.video else { return Ok(()) };
+    if job.shard.is_some() {
+        return Err(Error::User(
+            "--video with --shard: each shard has only its share of the frames; write the \
+             frames (--out) and make the video of the shared folder with `footlight encode DIR \
+             --video FILE` once every shard is done"
+                .into(),
+        ));
+    }
+    crate::video::check(video).map(|_| ())
 }
 
 /// The job's video, started for `frames` frames of `scene`.
