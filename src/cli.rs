@@ -297,9 +297,29 @@ pub struct GalleryArgs {
     pub height: u32,
     #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
     pub backend: BackendChoice,
+    /// Also write every frame of each animated example as an animated PNG or a GIF beside
+    /// its contact sheet, and show it on the page [default: none].
+    #[arg(long, value_enum, value_name = "KIND")]
+    pub animations: Option<AnimationKind>,
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+/// The animated files `gallery --animations` writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum AnimationKind {
+    Apng,
+    Gif,
+}
+
+impl AnimationKind {
+    pub fn extension(self) -> &'static str {
+        match self {
+            Self::Apng => "apng",
+            Self::Gif => "gif",
+        }
+    }
 }
 
 /// The work the renderer leaves out (docs/performance.md).

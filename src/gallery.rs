@@ -28,6 +28,10 @@ pub struct GalleryJob {
     pub height: u32,
     pub backend: BackendChoice,
     pub quiet: bool,
+    /// Also write each animated example as an animated file beside its contact sheet:
+    /// `"apng"` or `"gif"` (`--animations`); none by default, as the committed gallery
+    /// keeps to stills and sheets.
+    pub animations: Option<&'static str>,
 }
 
 /// What the gallery shows of one script.
@@ -41,6 +45,8 @@ pub struct Entry {
     pub frame_count: u32,
     /// The frames on the contact sheet (empty for a still scene).
     pub sheet: Vec<FrameRecord>,
+    /// The animated file of every frame, in the image folder (with `animations`).
+    pub animation: Option<String>,
     pub render_ms: f64,
 }
 
@@ -147,6 +153,10 @@ fn render_entry(
         let paths: Vec<PathBuf> = sheet.iter().map(|f| out.join(&f.file)).collect();
         contact_sheet(&paths, &images.join(format!("{name}_sheet.png")))?;
     }
+    let animation = match (job.animations, sheet.is_empty()) {
+        (Some(kind), false) => Some(animated_file(&render_job, &name, kind, images)?),
+        _ => None,
+    };
     let entry = Entry {
         name,
         script: script.to_path_buf(),
@@ -154,12 +164,25 @@ fn render_entry(
         shown,
         frame_count,
         sheet,
+        animation,
         render_ms: report.manifest.total_ms,
     };
     Ok((entry, report.manifest.adapter.name.clone()))
 }
 
 /// The frames at half size, [`SHEET_COLUMNS`] to a row, in order.
+/// Every frame of the example `job` renders, as `images/NAME.KIND` (an animated PNG or a
+/// GIF): the file's name.
+fn animated_file(job: &RenderJob, name: &str, kind: &str, images: &Path) -> Result<String> {
+    let file = format!("{name}.{kind}");
+    let mut job = job.clone();
+    job.frames = FrameSet::All;
+    job.write_files = false;
+    job.video = Some(crate::video::VideoOptions::new(images.join(&file)));
+    render(&job)?;
+    Ok(file)
+}
+
 fn contact_sheet(frames: &[PathBuf], to: &Path) -> Result<()> {
     let mut tiles = Vec::new();
     for path in frames {
@@ -230,6 +253,13 @@ fn page(job: &GalleryJob, entries: &[Entry], adapter: &str) -> String {
                 e.sheet[e.sheet.len() - 1].time
             );
             let _ = writeln!(md, "![{}, contact sheet]({folder}/{}_sheet.png)\n", e.name, e.name);
+            if let Some(file) = &e.animation {
+                let _ = writeln!(
+                    md,
+                    "Every frame, playing: ![{}, animated]({folder}/{file})\n",
+                    e.name
+                );
+            }
         }
     }
     md

@@ -694,6 +694,37 @@ fn gallery_writes_a_page_a_picture_per_script_and_a_contact_sheet_per_animation(
         let sheet = image::open(project.path("site/gallery/moving_sheet.png")).unwrap();
         assert_eq!((sheet.width(), sheet.height()), (4 * 32, 2 * 18));
         assert!(!project.path("site/gallery/still_sheet.png").exists());
+        assert!(!project.path("site/gallery/moving.gif").exists(), "no animations unless asked");
+        // With --animations gif: every frame of the animated example, playing on the page.
+        let o = footlight(
+            &[
+                "gallery",
+                "--scripts",
+                "examples",
+                "--page",
+                "site/gallery.md",
+                "--width",
+                "64",
+                "--height",
+                "36",
+                "--backend",
+                backend(),
+                "--animations",
+                "gif",
+            ],
+            project.root(),
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        let page = std::fs::read_to_string(project.path("site/gallery.md")).unwrap();
+        assert!(page.contains("![moving, animated](gallery/moving.gif)"), "{page}");
+        assert!(!project.path("site/gallery/still.gif").exists(), "a still has no animation");
+        let file = std::fs::File::open(project.path("site/gallery/moving.gif")).unwrap();
+        let mut decoder = gif::DecodeOptions::new().read_info(file).unwrap();
+        let mut frames = 0;
+        while decoder.read_next_frame().unwrap().is_some() {
+            frames += 1;
+        }
+        assert_eq!((decoder.width(), decoder.height(), frames), (64, 36, 20), "all 20 frames");
     });
 }
 

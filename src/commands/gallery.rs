@@ -11,6 +11,7 @@ pub fn run(args: &GalleryArgs) -> anyhow::Result<()> {
         height: args.height,
         backend: args.backend,
         quiet: args.quiet,
+        animations: args.animations.map(|k| k.extension()),
     };
     let entries = gallery::run(&job)?;
     if !args.quiet {
