@@ -169,7 +169,7 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
     })?;
     let records = done.frames.into_iter().map(|f| f.record).collect();
     progress.finish();
-    let video = finish_video(video)?;
+    let video = finish_video(video, job.quiet)?;
 
     let total_ms = started.elapsed().as_secs_f64() * 1e3;
     let settings = SettingsRecord::new(&scene.settings, scene.frame_count(), job.format);
@@ -225,10 +225,30 @@ fn open_video(
 }
 
 /// Puts the video in place once every frame is in it.
-fn finish_video(video: Option<std::sync::Mutex<Video>>) -> Result<Option<PathBuf>> {
+fn finish_video(video: Option<std::sync::Mutex<Video>>, quiet: bool) -> Result<Option<PathBuf>> {
     let Some(video) = video else { return Ok(None) };
     let video = video.into_inner().map_err(|_| Error::Internal("the video's lock".into()))?;
-    video.finish().map(Some)
+    // A GIF's palette needs every frame, so its frames are written after the render: a bar
+    // of its own shows that pass (on a terminal, unless quiet).
+    let gif = video.path().extension().is_some_and(|e| e.eq_ignore_ascii_case("gif"));
+    let bar = (gif && !quiet && std::io::IsTerminal::is_terminal(&std::io::stderr())).then(|| {
+        let bar = indicatif::ProgressBar::new(video.frames() as u64);
+        if let Ok(style) = indicatif::ProgressStyle::with_template(
+            "{spinner} [{bar:30}] {pos}/{len} GIF frames (palette and dithering), eta {eta}",
+        ) {
+            bar.set_style(style.progress_chars("=> "));
+        }
+        bar
+    });
+    let done = video.finish_telling(&|k| {
+        if let Some(bar) = &bar {
+            bar.set_position(k as u64);
+        }
+    });
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    done.map(Some)
 }
 
 /// The renderer the job asks for, with what it runs on; its warnings said unless quiet.

@@ -62,14 +62,15 @@ impl GifWriter {
         Ok(())
     }
 
-    pub fn finish(self) -> Result<()> {
+    /// Picks the palette and writes the frames, telling `done` after each.
+    pub fn finish(self, done: &dyn Fn(u32)) -> Result<()> {
         let raw_path = self.raw_path.clone();
-        let result = self.encode();
+        let result = self.encode(done);
         let _ = std::fs::remove_file(raw_path);
         result
     }
 
-    fn encode(mut self) -> Result<()> {
+    fn encode(mut self, done: &dyn Fn(u32)) -> Result<()> {
         self.raw.flush().map_err(|e| Error::io(&self.raw_path, e))?;
         let mut raw = self.raw.into_inner().map_err(|e| failed(e.error()))?;
         raw.rewind().map_err(|e| Error::io(&self.raw_path, e))?;
@@ -100,6 +101,7 @@ impl GifWriter {
                 ..gif::Frame::default()
             };
             encoder.write_frame(&frame).map_err(failed)?;
+            done(k + 1);
         }
         encoder.into_inner().map_err(failed)?.flush().map_err(|e| Error::io(&self.path, e))
     }

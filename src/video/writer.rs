@@ -66,6 +66,11 @@ impl Video {
         &self.path
     }
 
+    /// How many frames it holds when finished.
+    pub fn frames(&self) -> u32 {
+        self.clip.frames
+    }
+
     /// Adds the next frame.
     pub fn frame(&mut self, rgb: &[u8]) -> Result<()> {
         let expected = self.clip.width as usize * self.clip.height as usize * 3;
@@ -88,7 +93,13 @@ impl Video {
     }
 
     /// Finishes the file and renames it into place.
-    pub fn finish(mut self) -> Result<PathBuf> {
+    pub fn finish(self) -> Result<PathBuf> {
+        self.finish_telling(&|_| {})
+    }
+
+    /// [`Video::finish`], telling `done` how many frames of a GIF's last pass (its palette
+    /// mapping, which can only start once every frame is in) are written.
+    pub fn finish_telling(mut self, done: &dyn Fn(u32)) -> Result<PathBuf> {
         if self.written != self.clip.frames {
             return Err(Error::Internal(format!(
                 "the video got {} of its {} frames",
@@ -98,7 +109,7 @@ impl Video {
         let writer = std::mem::replace(&mut self.writer, Writer::Apng(apng::ApngWriter::none()));
         match writer {
             Writer::Apng(w) => w.finish(),
-            Writer::Gif(w) => w.finish(),
+            Writer::Gif(w) => w.finish(done),
             Writer::Ffmpeg(w) => w.finish(),
         }
         .map_err(|e| self.located(e))?;
