@@ -663,22 +663,13 @@ fn gallery_writes_a_page_a_picture_per_script_and_a_contact_sheet_per_animation(
              b.key(\"position\", 0, vec3(-1, 0, 0)); b.key(\"position\", 1.9, vec3(1, 0, 0));\n\
              point_light(#{ position: vec3(1, 2, 3) });\n",
         );
-        let o = footlight(
-            &[
-                "gallery",
-                "--scripts",
-                "examples",
-                "--page",
-                "site/gallery.md",
-                "--width",
-                "64",
-                "--height",
-                "36",
-                "--backend",
-                backend(),
-            ],
-            project.root(),
-        );
+        let gallery = |extra: &[&str]| {
+            let mut args = vec!["gallery", "--scripts", "examples", "--page", "site/gallery.md"];
+            args.extend_from_slice(&["--width", "64", "--height", "36", "--backend", backend()]);
+            args.extend_from_slice(extra);
+            footlight(&args, project.root())
+        };
+        let o = gallery(&[]);
         assert!(o.status.success(), "{}", stderr(&o));
         let page = std::fs::read_to_string(project.path("site/gallery.md")).unwrap();
         assert!(page.contains("## moving") && page.contains("## still"), "{page}");
@@ -696,24 +687,7 @@ fn gallery_writes_a_page_a_picture_per_script_and_a_contact_sheet_per_animation(
         assert!(!project.path("site/gallery/still_sheet.png").exists());
         assert!(!project.path("site/gallery/moving.gif").exists(), "no animations unless asked");
         // With --animations gif: every frame of the animated example, playing on the page.
-        let o = footlight(
-            &[
-                "gallery",
-                "--scripts",
-                "examples",
-                "--page",
-                "site/gallery.md",
-                "--width",
-                "64",
-                "--height",
-                "36",
-                "--backend",
-                backend(),
-                "--animations",
-                "gif",
-            ],
-            project.root(),
-        );
+        let o = gallery(&["--animations", "gif"]);
         assert!(o.status.success(), "{}", stderr(&o));
         let page = std::fs::read_to_string(project.path("site/gallery.md")).unwrap();
         assert!(page.contains("![moving, animated](gallery/moving.gif)"), "{page}");

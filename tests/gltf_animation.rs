@@ -230,13 +230,7 @@ fn broken_clips_are_errors_that_name_the_sampler_and_the_key() {
         ),
         (clip_file([-1.0, 1.0, 2.0], 2), "time 0 (-1) is not a number of seconds >= 0"),
     ];
-    for (file, said) in cases {
-        project.write("b.gltf", &file);
-        let (line, _, message) =
-            project.script_error("gltf(\"b.gltf\");", &ScriptLimits::default());
-        assert_eq!(line, 1);
-        assert!(message.contains("b.gltf: ") && message.contains(said), "{message}");
-    }
+    common::each_gltf_error(&project, &cases);
 }
 
 /// The animated sample models (skinned and morphed ones included), three frames each (the

@@ -11,7 +11,6 @@ use base64::Engine as _;
 use footlight::accuracy::{against_reference, Tolerances};
 use footlight::render::{GpuRenderer, ReferenceRenderer, ShaderSource};
 use footlight::scene::{FrameState, Scene};
-use footlight::script::ScriptLimits;
 use glam::{DMat4, DQuat, DVec3};
 
 use common::TestProject;
@@ -303,13 +302,7 @@ fn broken_skins_and_weights_are_errors_that_name_the_place() {
             "skins[0]: its joint nodes[0] is not in the scene loaded",
         ),
     ];
-    for (file, said) in cases {
-        project.write("b.gltf", &file);
-        let (line, _, message) =
-            project.script_error("gltf(\"b.gltf\");", &ScriptLimits::default());
-        assert_eq!(line, 1);
-        assert!(message.contains("b.gltf: ") && message.contains(said), "{message}");
-    }
+    common::each_gltf_error(&project, &cases);
 }
 
 #[test]

@@ -399,3 +399,15 @@ pub fn http(
     let status = head.split(' ').nth(1).and_then(|s| s.parse().ok()).expect("a status");
     (status, head, bytes[split + 4..].to_vec())
 }
+
+/// Each (file, message) of `cases`: `gltf("b.gltf")` of that file fails at line 1 with a
+/// message that names the file and says `message`.
+pub fn each_gltf_error(project: &TestProject, cases: &[(String, &str)]) {
+    for (file, said) in cases {
+        project.write("b.gltf", file);
+        let (line, _, message) =
+            project.script_error("gltf(\"b.gltf\");", &ScriptLimits::default());
+        assert_eq!(line, 1);
+        assert!(message.contains("b.gltf: ") && message.contains(said), "{message}");
+    }
+}
