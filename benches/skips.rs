@@ -4,7 +4,8 @@
 //!
 //! Each case is a whole `footlight render` process (the release binary), timed wall to
 //! wall with its peak memory (`wait4`): the defaults, `--no-skip` (none), and each skip
-//! turned off alone (`--no-skip=specialize`, `cull`, `order`, `copy`, `exact-front`). The runs of one
+//! turned off alone (`--no-skip=specialize`, `cull`, `order`, `copy`, `exact-front`,
+//! `lights`: the per-tile lists of lights with a range). The runs of one
 //! scene and backend alternate, three rounds, each round starting at the next
 //! configuration; the median is printed. Every run's frames
 //! are compared byte for byte with the defaults' (the skips are exact). A skip gains on a
@@ -16,7 +17,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
-const CONFIGS: [(&str, Option<&str>); 7] = [
+const CONFIGS: [(&str, Option<&str>); 8] = [
     ("defaults", None),
     ("--no-skip", Some("--no-skip")),
     ("specialize off", Some("--no-skip=specialize")),
@@ -24,6 +25,7 @@ const CONFIGS: [(&str, Option<&str>); 7] = [
     ("order off", Some("--no-skip=order")),
     ("copy off", Some("--no-skip=copy")),
     ("exact-front off", Some("--no-skip=exact-front")),
+    ("lights off", Some("--no-skip=lights")),
 ];
 
 /// Wall seconds and peak resident KiB of one render into `out`.
@@ -68,7 +70,7 @@ fn main() {
     let rounds = if quick { 1 } else { 3 };
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let scenes: &[&str] = if quick {
-        &["bench_scene", "bench_geometry"]
+        &["bench_scene", "bench_geometry", "bench_many_lights"]
     } else {
         &[
             "bench_scene",
@@ -78,6 +80,7 @@ fn main() {
             "demo",
             "bench_exact",
             "bench_overdraw_exact",
+            "bench_many_lights",
         ]
     };
     println!("machine: {}", common::machine());

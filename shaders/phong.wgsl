@@ -42,6 +42,8 @@ struct Light {
     shadow_faces: u32,
     shadow_constant: f32,
     shadow_slope: f32,
+    // 1 / range, 0 without a range (docs/shading-notes.md, "Light range").
+    inv_range: f32,
 };
 
 // One shadow-map view: camera-relative position to the map's clip space (reverse depth,
@@ -402,9 +404,12 @@ fn phong_terms(light: Light, s: Surface, l: vec3<f32>) -> Terms {
     return t;
 }
 
-// a = 1 / (kc + kl d + kq d^2), d in scene units.
+// a = 1 / (kc + kl d + kq d^2), d in scene units, times a ranged light's window
+// clamp(1 - (d / range)^4, 0, 1)^2 (1 without a range: inv_range = 0).
 fn attenuation(light: Light, d: f32) -> f32 {
-    return 1.0 / max(light.kc + light.kl * d + light.kq * d * d, MIN_DENOMINATOR);
+    let r = d * light.inv_range;
+    let window = clamp(1.0 - r * r * r * r, 0.0, 1.0);
+    return window * window / max(light.kc + light.kl * d + light.kq * d * d, MIN_DENOMINATOR);
 }
 
 // Directional: L = -direction, no attenuation.

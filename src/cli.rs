@@ -329,7 +329,8 @@ pub struct SkipArgs {
     /// `--no-skip=specialize,cull` those named (specialize: shader specialization; cull:
     /// frustum culling; order: front-to-back drawing; copy: identical frames rendered once;
     /// shadows: shadow maps drawn only when they change; exact-front: the pre-pass that
-    /// keeps exact spheres and cylinders hidden by others from being shaded).
+    /// keeps exact spheres and cylinders hidden by others from being shaded; lights: each
+    /// light with a range evaluated only in the tiles it reaches).
     /// The frames stay the same within one 8-bit code.
     #[arg(
         long,
@@ -360,12 +361,13 @@ pub struct SkipList {
     pub copy: bool,
     pub shadows: bool,
     pub exact_front: bool,
+    pub lights: bool,
 }
 
 impl SkipList {
     /// The names `--no-skip=` takes, with what each turns off.
-    pub const NAMES: [&'static str; 7] =
-        ["specialize", "cull", "order", "copy", "shadows", "exact-front", "all"];
+    pub const NAMES: [&'static str; 8] =
+        ["specialize", "cull", "order", "copy", "shadows", "exact-front", "lights", "all"];
 }
 
 fn parse_skip_list(text: &str) -> Result<SkipList, String> {
@@ -378,6 +380,7 @@ fn parse_skip_list(text: &str) -> Result<SkipList, String> {
             "copy" => list.copy = true,
             "shadows" => list.shadows = true,
             "exact-front" => list.exact_front = true,
+            "lights" => list.lights = true,
             "all" => {
                 list = SkipList {
                     specialize: true,
@@ -386,6 +389,7 @@ fn parse_skip_list(text: &str) -> Result<SkipList, String> {
                     copy: true,
                     shadows: true,
                     exact_front: true,
+                    lights: true,
                 }
             }
             _ => {
@@ -437,6 +441,9 @@ impl SkipArgs {
             }
             if off.exact_front {
                 skips.exact_front = none.exact_front;
+            }
+            if off.lights {
+                skips.light_ranges = none.light_ranges;
             }
         }
         skips

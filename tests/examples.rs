@@ -55,6 +55,7 @@ fn every_example_script_has_a_test_here() {
             "bench_geometry",
             "bench_heavy",
             "bench_lights",
+            "bench_many_lights",
             "bench_one_light",
             "bench_overdraw",
             "bench_overdraw_exact",
@@ -98,6 +99,11 @@ fn bench_exact_renders() {
 #[test]
 fn bench_overdraw_exact_renders() {
     renders("bench_overdraw_exact");
+}
+
+#[test]
+fn bench_many_lights_renders() {
+    renders("bench_many_lights");
 }
 
 #[test]

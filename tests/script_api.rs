@@ -468,7 +468,7 @@ fn unknown_keys_name_the_keys_allowed() {
     assert!(message.contains("unknown option `colour` (did you mean `color`?)"), "{message}");
     assert!(
         message.contains(
-            "the options are: attenuation, ambient, diffuse, specular, color, \
+            "the options are: attenuation, range, ambient, diffuse, specular, color, \
                        cast_shadows, shadow_resolution, shadow_bias, shadow_filter, position"
         ),
         "{message}"

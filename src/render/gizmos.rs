@@ -161,6 +161,7 @@ mod tests {
             inner: 20f64.to_radians(),
             outer: 30f64.to_radians(),
             shadow: None,
+            range: None,
         }
     }
 

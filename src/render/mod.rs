@@ -24,4 +24,4 @@ pub use gpu::{
     describe_adapter, enumerate_adapters, GpuContext, GpuRenderer, PendingFrame, Precision,
 };
 pub use reference::{Coverage, ReferenceImage, ReferenceRenderer};
-pub use skips::{Hidden, Skips};
+pub use skips::{Hidden, Skips, RANGED_TILES_FROM};

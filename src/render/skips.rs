@@ -37,7 +37,15 @@ pub struct Skips {
     /// The exact front pre-pass, where exact objects are drawn at one sample a pixel: an
     /// exact fragment hidden by another exact object is not shaded.
     pub exact_front: bool,
+    /// Lights with a `range` evaluated only in the 16x16-pixel tiles their range reaches
+    /// (exact: their window is 0 beyond it), once a scene has enough of them to pay
+    /// ([`RANGED_TILES_FROM`]).
+    pub light_ranges: bool,
 }
+
+/// Ranged point and spot lights a scene needs before their per-tile lists are built
+/// (fewer are cheaper evaluated everywhere; docs/performance.md, "Light range").
+pub const RANGED_TILES_FROM: usize = 32;
 
 impl Default for Skips {
     fn default() -> Self {
@@ -48,6 +56,7 @@ impl Default for Skips {
             light_cutoff: None,
             shadow_maps: true,
             exact_front: true,
+            light_ranges: true,
         }
     }
 }
@@ -62,6 +71,7 @@ impl Skips {
             light_cutoff: None,
             shadow_maps: false,
             exact_front: false,
+            light_ranges: false,
         }
     }
 }

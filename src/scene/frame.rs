@@ -78,6 +78,8 @@ pub struct LightState {
     pub outer: f64,
     /// The light's shadow settings when it casts shadows.
     pub shadow: Option<ShadowSettings>,
+    /// Point and spot lights: where their window reaches zero (none: they reach everywhere).
+    pub range: Option<f64>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -220,6 +222,7 @@ fn light_state(
         inner,
         outer,
         shadow: light.cast_shadows.then_some(light.shadow),
+        range: light.range.filter(|_| kind != LightType::Directional),
     })
 }
 

@@ -100,6 +100,10 @@ pub struct Light {
     pub cast_shadows: bool,
     /// Its shadow settings, kept when it does not cast (a script reads back what it set).
     pub shadow: ShadowSettings,
+    /// Point and spot lights: the distance where the light's window reaches zero
+    /// (`range`, glTF's `KHR_lights_punctual` rule; docs/shading-notes.md, "Light range"),
+    /// none by default.
+    pub range: Option<f64>,
 }
 
 impl Light {
@@ -111,6 +115,7 @@ impl Light {
             specular: Animated::new(DVec3::ONE),
             cast_shadows: false,
             shadow: ShadowSettings::default(),
+            range: None,
         }
     }
 

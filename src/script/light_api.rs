@@ -19,7 +19,7 @@ fn light(b: &mut Builder, func: &'static str, map: Map, pos: Position) -> Fallib
         "directional_light" => (LightParams::Directional, &["direction"]),
         "point_light" => (
             LightParams::Point { attenuation: Animated::new(DVec3::new(1.0, 0.0, 0.0)) },
-            &["attenuation"],
+            &["attenuation", "range"],
         ),
         _ => (
             LightParams::Spot {
@@ -27,7 +27,7 @@ fn light(b: &mut Builder, func: &'static str, map: Map, pos: Position) -> Fallib
                 inner: Animated::new(20.0),
                 outer: Animated::new(30.0),
             },
-            &["direction", "attenuation", "inner", "outer"],
+            &["direction", "attenuation", "inner", "outer", "range"],
         ),
     };
     let allowed: Vec<&str> = own
@@ -37,7 +37,9 @@ fn light(b: &mut Builder, func: &'static str, map: Map, pos: Position) -> Fallib
         .chain(TRANSFORM)
         .copied()
         .collect();
-    let o = Options::new(func, map, &allowed, pos)?;
+    let mut o = Options::new(func, map, &allowed, pos)?;
+    let range =
+        o.decimal("range", crate::numbers::Decimal::above(0.0, crate::scene::MAX_COORDINATE))?;
     if o.has("direction") && o.has("rotation") {
         return Err(o.error("give `direction` or `rotation`, not both (both set the orientation)"));
     }
@@ -45,7 +47,9 @@ fn light(b: &mut Builder, func: &'static str, map: Map, pos: Position) -> Fallib
         return Err(o.error("`color` sets diffuse and specular; give it or them, not both"));
     }
     let directed = !matches!(kind, LightParams::Point { .. });
-    let id = b.add_node(func, pos, NodeKind::Light(Light::new(kind)));
+    let mut light = Light::new(kind);
+    light.range = range;
+    let id = b.add_node(func, pos, NodeKind::Light(light));
     if directed {
         b.scene.nodes[id].transform.rotation.base =
             Rotation::from_quat(quat_from_direction(DVec3::NEG_Y));

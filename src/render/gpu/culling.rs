@@ -13,10 +13,19 @@ use crate::scene::mesh::Mesh;
 /// Side of a light-culling tile, in pixels (the shader's TILE_SIZE).
 pub const TILE: u32 = 16;
 
+/// The distance beyond which `light` adds nothing: its range (widened by a part in ten
+/// thousand, so f32 distances at the edge cannot reach past it), or with a `cutoff`, where
+/// it adds less than that ([`cutoff_reach`]), whichever is nearer. Infinite for a light
+/// without a range when no cutoff is given.
+pub fn light_reach(light: &LightState, cutoff: Option<f64>) -> f64 {
+    let range = light.range.map_or(f64::INFINITY, |r| r * (1.0 + 1e-4));
+    range.min(cutoff.map_or(f64::INFINITY, |c| cutoff_reach(light, c)))
+}
+
 /// The distance beyond which `light` adds less than `cutoff` to any channel of a surface
 /// whose material colours are at most 1: where `max(La + Ld + Ls) / (kc + kl d + kq d^2)`
 /// falls to `cutoff`. Zero when it never reaches the cutoff; infinite without attenuation.
-pub fn light_reach(light: &LightState, cutoff: f64) -> f64 {
+pub fn cutoff_reach(light: &LightState, cutoff: f64) -> f64 {
     let intensity = (light.ambient + light.diffuse + light.specular).max_element();
     let (kc, kl, kq) = (light.attenuation.x, light.attenuation.y, light.attenuation.z);
     let q = intensity / cutoff.max(f64::MIN_POSITIVE);
@@ -40,7 +49,7 @@ pub fn tile_lists(
     local: &[(u32, &LightState)],
     camera: &CameraState,
     (width, height): (u32, u32),
-    cutoff: f64,
+    cutoff: Option<f64>,
 ) -> (u32, Vec<u32>) {
     let (tiles_x, tiles_y) = (width.div_ceil(TILE), height.div_ceil(TILE));
     let mut lists: Vec<Vec<u32>> = vec![Vec::new(); (tiles_x * tiles_y) as usize];
@@ -384,18 +393,19 @@ mod tests {
             inner: std::f64::consts::FRAC_PI_2,
             outer: std::f64::consts::FRAC_PI_2,
             shadow: None,
+            range: None,
         }
     }
 
     #[test]
     fn a_light_reaches_as_far_as_it_adds_the_cutoff() {
         let light = point_light_at(DVec3::ZERO);
-        let reach = light_reach(&light, 0.01);
+        let reach = light_reach(&light, Some(0.01));
         // 1.0 / (1 + 4 d^2) = 0.01 at the reach.
         assert!((1.0 / (1.0 + 4.0 * reach * reach) - 0.01).abs() < 1e-12, "{reach}");
-        assert_eq!(light_reach(&light, 2.0), 0.0, "never as bright as the cutoff");
+        assert_eq!(light_reach(&light, Some(2.0)), 0.0, "never as bright as the cutoff");
         let no_fade = LightState { attenuation: DVec3::new(1.0, 0.0, 0.0), ..light.clone() };
-        assert_eq!(light_reach(&no_fade, 0.01), f64::INFINITY);
+        assert_eq!(light_reach(&no_fade, Some(0.01)), f64::INFINITY);
     }
 
     #[test]
@@ -403,7 +413,8 @@ mod tests {
         let camera = camera_at_origin();
         let ahead = point_light_at(DVec3::new(0.0, 0.0, -30.0));
         let behind = point_light_at(DVec3::new(0.0, 0.0, 10.0));
-        let (tiles_x, lists) = tile_lists(&[(3, &ahead), (4, &behind)], &camera, (64, 64), 0.01);
+        let (tiles_x, lists) =
+            tile_lists(&[(3, &ahead), (4, &behind)], &camera, (64, 64), Some(0.01));
         assert_eq!(tiles_x, 4);
         let count = |tx: u32, ty: u32| lists[2 * (ty * 4 + tx) as usize + 1];
         let entries = |tx: u32, ty: u32| {

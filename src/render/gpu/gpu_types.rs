@@ -59,6 +59,9 @@ pub struct LightRaw {
     /// Its shadow biases, texels (docs/shading-notes.md, "Shadows").
     pub shadow_constant: f32,
     pub shadow_slope: f32,
+    /// `1 / range`, 0 without a range (the window is then 1).
+    pub inv_range: f32,
+    pub _pad: [f32; 3],
 }
 
 impl LightRaw {
@@ -83,6 +86,8 @@ impl LightRaw {
             shadow_faces: 0,
             shadow_constant: 0.0,
             shadow_slope: 0.0,
+            inv_range: light.range.map_or(0.0, |r| (1.0 / r) as f32),
+            _pad: [0.0; 3],
         }
     }
 }
@@ -354,6 +359,7 @@ mod tests {
                 ("shadow_faces", offset_of!(LightRaw, shadow_faces)),
                 ("shadow_constant", offset_of!(LightRaw, shadow_constant)),
                 ("shadow_slope", offset_of!(LightRaw, shadow_slope)),
+                ("inv_range", offset_of!(LightRaw, inv_range)),
             ],
         );
     }

@@ -7,7 +7,7 @@ use std::num::NonZeroU64;
 use super::context::{size_error, GpuContext};
 use super::formats::{ColorTarget, Precision};
 use super::gpu_types::{LightRaw, LIGHT_ORDER};
-use crate::render::{Hidden, Skips};
+use crate::render::{Hidden, Skips, RANGED_TILES_FROM};
 use crate::scene::LightType;
 use crate::scene::{MaterialShader, NodeKind, Quadric, Scene};
 use crate::shader::ShaderSource;
@@ -66,7 +66,9 @@ impl PipelineKey {
             LightBinding::choose(light_counts.total(), &ctx.device.limits(), &shader.text);
         let materials = &scene.materials;
         let features = ShaderFeatures {
-            tiled: skips.light_cutoff.is_some() && light_counts.local() > 0,
+            tiled: light_counts.local() > 0
+                && (skips.light_cutoff.is_some()
+                    || (skips.light_ranges && ranged_lights(scene) >= RANGED_TILES_FROM)),
             vertex_extras: materials.iter().any(|m| m.vertex_colors || m.is_textured()),
             vertex_colors: materials.iter().any(|m| m.vertex_colors),
             diffuse_maps: materials.iter().any(|m| m.diffuse_map.is_some()),
@@ -346,6 +348,20 @@ impl LightBinding {
     }
 }
 
+/// How many point and spot lights of `scene` have a range.
+fn ranged_lights(scene: &Scene) -> usize {
+    scene
+        .nodes
+        .iter()
+        .filter(|n| match &n.kind {
+            crate::scene::NodeKind::Light(l) => {
+                l.range.is_some() && !matches!(l.kind, crate::scene::LightParams::Directional)
+            }
+            _ => false,
+        })
+        .count()
+}
+
 #[cfg(test)]
 mod tests {
     use std::path::Path;
@@ -355,8 +371,8 @@ mod tests {
 
     #[test]
     fn lights_use_a_uniform_array_while_it_fits_and_storage_beyond() {
-        let limits = wgpu::Limits { max_uniform_buffer_binding_size: 9600, ..Default::default() };
-        // 100 lights of 96 bytes fill 9600 bytes exactly.
+        let limits = wgpu::Limits { max_uniform_buffer_binding_size: 11200, ..Default::default() };
+        // 100 lights of 112 bytes fill 11200 bytes exactly.
         assert_eq!(LightBinding::choose(100, &limits, BUILTIN_SHADER), LightBinding::Uniform(100));
         assert_eq!(LightBinding::choose(101, &limits, BUILTIN_SHADER), LightBinding::Storage);
         assert_eq!(LightBinding::choose(0, &limits, BUILTIN_SHADER), LightBinding::Uniform(1));

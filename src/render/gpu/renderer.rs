@@ -225,6 +225,12 @@ impl GpuRenderer {
         &self.ctx
     }
 
+    /// Whether frames evaluate point and spot lights per 16x16-pixel tile (light culling:
+    /// lights with a range, or `--light-cutoff`).
+    pub fn culls_lights(&self) -> bool {
+        self.pipelines.key.features.tiled
+    }
+
     /// How many objects the last frame drew: those the frustum culling kept.
     pub fn drawn_objects(&self) -> usize {
         self.last.draws.len()
@@ -409,8 +415,8 @@ impl GpuRenderer {
             tiles_x: 0,
             _pad: 0,
         };
-        if let (true, Some(cutoff)) = (self.pipelines.key.features.tiled, self.skips.light_cutoff) {
-            frame_raw.tiles_x = self.upload_tiles(frame, size, cutoff)?;
+        if self.pipelines.key.features.tiled {
+            frame_raw.tiles_x = self.upload_tiles(frame, size, self.skips.light_cutoff)?;
         }
         Ok(frame_raw)
     }
@@ -492,7 +498,12 @@ impl GpuRenderer {
 
     /// Writes the per-tile light lists of the frame's point and spot lights; returns the
     /// number of tiles in a row.
-    fn upload_tiles(&self, frame: &FrameState, size: (u32, u32), cutoff: f64) -> Result<u32> {
+    fn upload_tiles(
+        &self,
+        frame: &FrameState,
+        size: (u32, u32),
+        cutoff: Option<f64>,
+    ) -> Result<u32> {
         // The local lights follow the directional ones in the light array.
         let first_local = self.pipelines.key.light_counts.directional;
         let local: Vec<_> = in_shader_order(&frame.lights)

@@ -77,6 +77,18 @@ fn attenuation(k: DVec3, d: f64) -> f64 {
     1.0 / (k.x + k.y * d + k.z * d * d).max(MIN_DENOMINATOR)
 }
 
+/// A ranged light's window at distance `d`: `clamp(1 - (d / range)^4, 0, 1)^2`, glTF's
+/// `KHR_lights_punctual` rule (1 without a range; docs/shading-notes.md, "Light range").
+pub fn range_window(range: Option<f64>, d: f64) -> f64 {
+    match range {
+        Some(r) => {
+            let q = (d / r).powi(4);
+            (1.0 - q).clamp(0.0, 1.0).powi(2)
+        }
+        None => 1.0,
+    }
+}
+
 /// The spot cone factor for a light whose direction is `direction` (unit).
 fn spot_factor(light: &LightState, l: DVec3) -> f64 {
     let cos_phi = l.dot(-light.direction);
@@ -170,7 +182,8 @@ pub fn light_contribution(light: &LightState, m: &Material, s: &Surfel, visible:
             let l = to_light / d;
             let (ambient, direct) = terms(light, m, s, l);
             let cone = if light.kind == LightType::Spot { spot_factor(light, l) } else { 1.0 };
-            attenuation(light.attenuation, d) * (ambient + visible * cone * direct)
+            let falloff = attenuation(light.attenuation, d) * range_window(light.range, d);
+            falloff * (ambient + visible * cone * direct)
         }
     }
 }
@@ -206,6 +219,17 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_ranged_lights_window_is_gltfs_and_reaches_zero_at_its_range() {
+        // KHR_lights_punctual's recommended window, clamp(1 - (d / r)^4, 0, 1)^2, worked
+        // out by hand at r = 2: (1 - 1/16)^2 = 225/256 halfway, 0 at and beyond r.
+        assert_eq!(range_window(Some(2.0), 0.0), 1.0);
+        assert_eq!(range_window(Some(2.0), 1.0), 225.0 / 256.0);
+        assert_eq!(range_window(Some(2.0), 2.0), 0.0);
+        assert_eq!(range_window(Some(2.0), 5.0), 0.0);
+        assert_eq!(range_window(None, 1e9), 1.0, "no range: no window");
+    }
+
+    #[test]
     fn pow_of_zero_follows_the_spec() {
         assert_eq!(phong_pow(0.0, 0.0), 1.0);
         assert_eq!(phong_pow(0.0, 8.0), 0.0);
@@ -227,6 +251,7 @@ mod tests {
             inner: std::f64::consts::FRAC_PI_2,
             outer: std::f64::consts::FRAC_PI_2,
             shadow: None,
+            range: None,
         };
         let m = Material::default();
         let s = Surfel { position: DVec3::ZERO, normal: DVec3::Y, view: DVec3::Y };

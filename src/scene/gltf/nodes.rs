@@ -140,7 +140,7 @@ pub(super) fn read_tree(
             transform: transform(node, &place, &mut warnings)?,
             mesh: node.mesh().map(|m| m.index()),
             primitives,
-            light: node.light().map(|l| light(&l, &mut warnings)).transpose()?,
+            light: node.light().map(|l| light(&l)).transpose()?,
             camera: node.camera().map(|c| camera(&c)).transpose()?,
             skin: node.skin().map(|s| s.index()),
             weights: morph_weights(node),
@@ -214,10 +214,7 @@ fn transform(
 /// `color * intensity / pi` (candela for point and spot lights, lux for directional ones,
 /// so that a white Lambertian surface shows what a physically based viewer shows), the
 /// inverse-square falloff `kq = 1`, the cone's angles as the smooth cone's.
-fn light(
-    l: &gltf::khr_lights_punctual::Light,
-    warnings: &mut Vec<String>,
-) -> Result<(String, Light), GltfError> {
+fn light(l: &gltf::khr_lights_punctual::Light) -> Result<(String, Light), GltfError> {
     use gltf::khr_lights_punctual::Kind;
     let place = format!("KHR_lights_punctual.lights[{}]", l.index());
     let name = l.name().map_or_else(|| place.clone(), str::to_owned);
@@ -247,15 +244,14 @@ fn light(
             }
         }
     };
-    if let Some(range) = l.range() {
-        warnings.push(format!(
-            "light `{name}` has a range of {range}; footlight does not cut lights off at a range yet, \
-             so it lights beyond it with the same inverse-square falloff"
-        ));
+    let range = l.range().map(f64::from);
+    if range.is_some_and(|r| !(r > 0.0 && r <= crate::scene::MAX_COORDINATE)) {
+        return Err(GltfError::at(place, format!("its range ({:?}) is not above 0", l.range())));
     }
     let mut light = Light::new(params);
     light.diffuse = Animated::new(colour);
     light.specular = Animated::new(colour);
+    light.range = range.filter(|_| !matches!(l.kind(), Kind::Directional));
     Ok((name, light))
 }
 
