@@ -8,7 +8,6 @@
 mod common;
 
 use base64::Engine as _;
-use footlight::accuracy::{against_reference, Tolerances};
 use footlight::render::{GpuRenderer, ReferenceRenderer, ShaderSource};
 use footlight::scene::{FrameState, Scene};
 use glam::{DMat4, DQuat, DVec3};
@@ -273,10 +272,7 @@ fn a_renderer_draws_each_pose_and_its_shadow_as_a_fresh_one_and_the_reference_do
             0.0,
             "the pose and the shadow maps drawn after another pose are a fresh renderer's"
         );
-        let figures = against_reference(&after, &reference, &scene, &later);
-        if let Err(why) = figures.check(&Tolerances::default()) {
-            panic!("the posed frame against the reference: {why}\n{figures}");
-        }
+        common::assert_matches_reference("the posed frame", &after, &reference, (&scene, &later));
     });
 }
 

@@ -4,7 +4,6 @@
 
 mod common;
 
-use footlight::accuracy::{against_reference, Tolerances};
 use footlight::render::{GpuRenderer, ReferenceRenderer, ShaderSource, Skips};
 use footlight::script::ScriptLimits;
 
@@ -61,10 +60,7 @@ fn ranged_lights_culled_per_tile_give_the_unculled_pixels_and_the_references() {
             "the cull changes no pixel's bytes ({differ} of {} differ)",
             a8.len()
         );
-        let figures = against_reference(&a, &reference, &scene, &frame);
-        if let Err(why) = figures.check(&Tolerances::default()) {
-            panic!("ranged lights against the reference: {why}\n{figures}");
-        }
+        common::assert_matches_reference("ranged lights", &a, &reference, (&scene, &frame));
     });
 }
 
@@ -76,10 +72,12 @@ fn a_thousand_ranged_lights_pass_the_reference() {
     let reference = ReferenceRenderer::render(&scene, &frame);
     common::on_each_gpu("a thousand ranged lights", |ctx| {
         let image = common::render_frame(ctx, &scene, 0);
-        let figures = against_reference(&image, &reference, &scene, &frame);
-        if let Err(why) = figures.check(&Tolerances::default()) {
-            panic!("1,000 ranged lights: {why}\n{figures}");
-        }
+        common::assert_matches_reference(
+            "1,000 ranged lights",
+            &image,
+            &reference,
+            (&scene, &frame),
+        );
     });
 }
 

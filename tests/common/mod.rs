@@ -411,3 +411,17 @@ pub fn each_gltf_error(project: &TestProject, cases: &[(String, &str)]) {
         assert!(message.contains("b.gltf: ") && message.contains(said), "{message}");
     }
 }
+
+/// That a GPU `image` of `frame` matches the reference's within the default tolerances;
+/// the figures in the failure, named `what`.
+pub fn assert_matches_reference(
+    what: &str,
+    image: &ImageF32,
+    reference: &footlight::render::ReferenceImage,
+    (scene, frame): (&Scene, &footlight::scene::FrameState),
+) {
+    let figures = footlight::accuracy::against_reference(image, reference, scene, frame);
+    if let Err(why) = figures.check(&footlight::accuracy::Tolerances::default()) {
+        panic!("{what} against the reference: {why}\n{figures}");
+    }
+}

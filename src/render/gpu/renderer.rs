@@ -515,9 +515,10 @@ impl GpuRenderer {
         let bytes: &[u8] = bytemuck::cast_slice(&lists);
         let buffer = &self.buffers.tile_buffer;
         if bytes.len() as u64 > buffer.size() {
-            return Err(Error::Gpu(format!(
-                "light culling: {} bytes of light lists do not fit the {}-byte buffer made for \
-                 {}x{}",
+            return Err(Error::User(format!(
+                "light culling: this frame's light lists take {} bytes, more than the {} bytes \
+                 the device binds at {}x{}; give the lights shorter ranges, render smaller, or \
+                 turn the cull off (--no-skip=lights, no --light-cutoff)",
                 bytes.len(),
                 buffer.size(),
                 size.0,

@@ -423,19 +423,22 @@ fn lights(ctx: &GpuContext, scene: &Scene, binding: LightBinding) -> Result<wgpu
 }
 
 /// The tile lists at their largest: every one of `tiled_lights` local lights in every tile
-/// (a two-word placeholder without light culling).
+/// (a two-word placeholder without light culling), or as much as the device binds when that
+/// is more: each light reaches a few tiles, so a frame's lists are far shorter, and a frame
+/// whose lists do not fit is an error that says so (`GpuRenderer::upload_tiles`).
 fn tiles(ctx: &GpuContext, scene: &Scene, tiled_lights: Option<usize>) -> Result<wgpu::Buffer> {
     let settings = &scene.settings;
     let tiles = (settings.width.div_ceil(TILE) * settings.height.div_ceil(TILE)) as u64;
     let words = tiled_lights.map_or(2, |n| tiles * (2 + n as u64));
-    let size = words * 4;
-    if size > ctx.device.limits().max_storage_buffer_binding_size {
+    let bindable = ctx.device.limits().max_storage_buffer_binding_size / 4 * 4;
+    let size = (words * 4).min(bindable);
+    if tiled_lights.is_some() && size < tiles * 8 {
         return Err(size_error(
             scene,
             format!(
-                "light culling: {} lights over {tiles} tiles need {size} bytes of light lists, \
-                 more than {} allows; use fewer lights or no --light-cutoff",
-                tiled_lights.unwrap_or(0),
+                "light culling: {tiles} tiles need more than the {bindable} bytes of light \
+                 lists {} binds; render smaller, or turn the cull off (--no-skip=lights, no \
+                 --light-cutoff)",
                 ctx.describe()
             ),
         ));
