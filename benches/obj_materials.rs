@@ -17,8 +17,6 @@ mod common;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::Command;
-use std::time::Instant;
 
 use common::timing::median;
 
@@ -149,17 +147,10 @@ fn write_gltf_grid(dir: &Path, side: usize, per_face: bool) -> PathBuf {
 
 /// Seconds and peak resident memory (MiB) of `footlight render SCRIPT --frame 0`.
 fn render_first_frame(script: &Path, backend: &str, out: &Path) -> (f64, f64) {
-    let started = Instant::now();
-    let (exited, peak_kib) = common::peak::run_with_peak_kib(
-        Command::new(env!("CARGO_BIN_EXE_footlight"))
-            .arg("render")
-            .arg(script)
-            .args(["--backend", backend, "-q", "--frame", "0", "--width", "320", "--height", "180"])
-            .arg("--out")
-            .arg(out),
-    );
-    assert!(exited.is_ok(), "{} failed ({exited:?})", script.display());
-    (started.elapsed().as_secs_f64(), peak_kib as f64 / 1024.0)
+    let args = ["--frame", "0", "--width", "320", "--height", "180", "--out"];
+    let mut args: Vec<&std::ffi::OsStr> = args.iter().map(std::ffi::OsStr::new).collect();
+    args.push(out.as_os_str());
+    common::timing::render_with_peak(script, backend, &args)
 }
 
 fn main() {

@@ -15,7 +15,6 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use std::time::Instant;
 
 use common::timing::median;
@@ -151,16 +150,8 @@ fn in_process(renderer: &mut GpuRenderer, scene: &Scene) -> f64 {
 fn whole_render(script: &Path, backend: &str) -> (f64, f64) {
     let out = std::env::temp_dir().join("footlight-bench-skinning");
     let _ = std::fs::remove_dir_all(&out);
-    let started = Instant::now();
-    let (exited, peak_kib) = common::peak::run_with_peak_kib(
-        Command::new(env!("CARGO_BIN_EXE_footlight"))
-            .arg("render")
-            .arg(script)
-            .args(["--backend", backend, "-q", "--out"])
-            .arg(&out),
-    );
-    assert!(exited.is_ok(), "{} failed ({exited:?})", script.display());
-    (started.elapsed().as_secs_f64(), peak_kib as f64 / 1024.0)
+    let args = [std::ffi::OsStr::new("--out"), out.as_os_str()];
+    common::timing::render_with_peak(script, backend, &args)
 }
 
 fn main() {

@@ -149,6 +149,8 @@ override HAS_ALPHA_MASK: bool = false;
 override HAS_SIDES: bool = false;
 // Whether any material has an emissive map (meshes only).
 override HAS_EMISSIVE_MAPS: bool = false;
+// Whether any point or spot light has a range: only then is its window computed.
+override HAS_RANGES: bool = false;
 // Whether any light casts shadows; which do, by their index among the lights of their
 // type (bit i: the i-th), and which of those filter with PCF (the others: hard). Fixed
 // per pipeline, so lights without shadows cost nothing.
@@ -407,9 +409,13 @@ fn phong_terms(light: Light, s: Surface, l: vec3<f32>) -> Terms {
 // a = 1 / (kc + kl d + kq d^2), d in scene units, times a ranged light's window
 // clamp(1 - (d / range)^4, 0, 1)^2 (1 without a range: inv_range = 0).
 fn attenuation(light: Light, d: f32) -> f32 {
+    let a = 1.0 / max(light.kc + light.kl * d + light.kq * d * d, MIN_DENOMINATOR);
+    if (!HAS_RANGES) {
+        return a;
+    }
     let r = d * light.inv_range;
     let window = clamp(1.0 - r * r * r * r, 0.0, 1.0);
-    return window * window / max(light.kc + light.kl * d + light.kq * d * d, MIN_DENOMINATOR);
+    return window * window * a;
 }
 
 // Directional: L = -direction, no attenuation.

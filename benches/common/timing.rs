@@ -124,3 +124,18 @@ pub fn compare(variants: &[Variant], backend: footlight::render::BackendChoice, 
         );
     }
 }
+
+/// Seconds and peak resident memory (MiB, `wait4`'s `ru_maxrss`) of a whole
+/// `footlight render SCRIPT --backend BACKEND -q` with `args` added (the release binary).
+pub fn render_with_peak(script: &Path, backend: &str, args: &[&std::ffi::OsStr]) -> (f64, f64) {
+    let started = Instant::now();
+    let (exited, peak_kib) = super::peak::run_with_peak_kib(
+        Command::new(env!("CARGO_BIN_EXE_footlight"))
+            .arg("render")
+            .arg(script)
+            .args(["--backend", backend, "-q"])
+            .args(args),
+    );
+    assert!(exited.is_ok(), "{} {args:?} failed ({exited:?})", script.display());
+    (started.elapsed().as_secs_f64(), peak_kib as f64 / 1024.0)
+}

@@ -226,6 +226,11 @@ impl FrameLoop<'_> {
         let mut last: Vec<u8> = Vec::new();
         let mut last_rgb: Vec<u8> = Vec::new();
         let mut last_hash = 0;
+        // Without frame files, the progress names the video the frames go to.
+        let video_path = match (self.write_files, self.video) {
+            (false, Some(video)) => video.lock().ok().map(|v| v.path().to_path_buf()),
+            _ => None,
+        };
         let mut waiting = std::collections::BTreeMap::new();
         let mut next = 0;
         for encoded in receiver {
@@ -258,13 +263,13 @@ impl FrameLoop<'_> {
                     video.frame(&last_rgb)?;
                 }
                 let render_ms = render_ms.map_or(0.0, |s| s.elapsed().as_secs_f64() * 1e3);
-                let shown = match (self.write_files, self.video) {
-                    (false, Some(video)) => {
-                        video.lock().map(|v| v.path().to_path_buf()).unwrap_or(path)
-                    }
-                    _ => path,
-                };
-                progress.frame(&shown, index, time, render_ms, copy_of);
+                progress.frame(
+                    video_path.as_deref().unwrap_or(&path),
+                    index,
+                    time,
+                    render_ms,
+                    copy_of,
+                );
                 let record = FrameRecord { index, time, file, render_ms, copy_of };
                 if let (false, Some(told)) = (same, self.written) {
                     told(&record);

@@ -3,7 +3,8 @@
 //! while a sample of their pixels is gathered; at the end NeuQuant (`color_quant`, the
 //! image crates' quantizer) picks 256 colours from the sample, and each frame is mapped
 //! onto them with Floyd-Steinberg error diffusion, in serpentine order, so gradients do not
-//! band (the nearest colour looked up by cells of 4 x 4 x 4 codes, [`Nearest`]). Delays are in hundredths of a second, rounded so the whole lasts `frames / fps`
+//! band (the nearest colour looked up by cells of 4 x 4 x 4 codes, [`Nearest`]). Delays
+//! are in hundredths of a second, rounded so the whole lasts `frames / fps`
 //! ([`super::gif_delay`]).
 
 use std::fs::File;

@@ -45,9 +45,11 @@ enum Writer {
 }
 
 impl Video {
-    /// Starts writing `options.path` (checked with [`check`]).
+    /// Starts writing `options.path`, which [`check`] has passed.
     pub fn create(options: &VideoOptions, clip: Clip) -> Result<Self> {
-        let kind = check(options)?;
+        // The callers [`check`] before any work (ffmpeg found, the folder there); a missing
+        // ffmpeg here is still an error, from its start.
+        let kind = VideoKind::of(&options.path)?;
         let name = options
             .path
             .file_name()

@@ -74,6 +74,7 @@ impl PipelineKey {
             diffuse_maps: materials.iter().any(|m| m.diffuse_map.is_some()),
             alpha_mask: materials.iter().any(|m| m.alpha_cutoff.is_some()),
             sides: materials.iter().any(|m| m.sides != crate::scene::Sides::Both),
+            ranges: ranged_lights(scene) > 0,
             specular_maps: materials.iter().any(|m| m.specular_map.is_some()),
             emissive_maps: materials.iter().any(|m| m.emissive_map.is_some()),
             specialized: skips.specialize,
@@ -201,6 +202,8 @@ pub struct ShaderFeatures {
     /// Some material shows one side, or lights back faces flipped (glTF materials): the
     /// facing test is compiled in.
     pub sides: bool,
+    /// Some point or spot light has a range: its window is compiled in.
+    pub ranges: bool,
     /// Which lights cast shadows, and with which filter.
     pub shadows: ShadowMasks,
     /// Which exact quadrics the scene has: the exact pipelines of each kind it has are
@@ -263,7 +266,7 @@ impl ShadowMasks {
 pub fn override_constants(
     counts: LightCounts,
     features: ShaderFeatures,
-) -> [(&'static str, f64); 19] {
+) -> [(&'static str, f64); 20] {
     let flag = |b: bool| if b { 1.0 } else { 0.0 };
     let masks = features.shadows;
     [
@@ -286,6 +289,7 @@ pub fn override_constants(
         ("HAS_ALPHA_MASK", flag(features.alpha_mask)),
         ("HAS_SIDES", flag(features.sides)),
         ("HAS_EMISSIVE_MAPS", flag(features.emissive_maps)),
+        ("HAS_RANGES", flag(features.ranges)),
     ]
 }
 
