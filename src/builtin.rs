@@ -34,8 +34,10 @@ pub const DEMO: &[BuiltinFile] = &[
 /// The demo's script, in the repository and in a copy.
 pub const DEMO_SCRIPT: &str = "scripts/demo.rhai";
 
-/// The bench scene (docs/performance.md); `footlight bench` also renders the demo.
-pub const BENCH_SCENE: &[BuiltinFile] = &[builtin!("scripts/bench_scene.rhai")];
+/// The bench scenes (docs/performance.md): the timed scene and the many-lights one;
+/// `footlight bench` also renders the demo.
+pub const BENCH_SCENE: &[BuiltinFile] =
+    &[builtin!("scripts/bench_scene.rhai"), builtin!("scripts/bench_many_lights.rhai")];
 
 /// The marker of a project folder (paths in scripts stay inside it).
 const PROJECT_MARKER: &str = "footlight.toml";

@@ -257,7 +257,8 @@ pub struct ServeArgs {
 
 #[derive(Debug, Args)]
 pub struct BenchArgs {
-    /// The scenes [default: scripts/bench_scene.rhai scripts/demo.rhai].
+    /// The scenes [default: scripts/bench_scene.rhai scripts/demo.rhai
+    /// scripts/bench_many_lights.rhai].
     #[arg(long, value_name = "SCRIPT", num_args = 1..)]
     pub scenes: Vec<PathBuf>,
     /// Where bench.csv and bench.png go.

@@ -120,9 +120,32 @@ fn bench_runs_its_default_scenes_from_any_folder() {
         );
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
         let csv = std::fs::read_to_string(dir.path().join("b/bench.csv")).unwrap();
-        for scene in ["bench_scene", "demo"] {
+        for scene in ["bench_scene", "demo", "bench_many_lights"] {
             assert!(csv.contains(scene), "bench.csv has no {scene} rows:\n{csv}");
         }
+        // The many-lights scene gets a point without its lights' per-tile lists, which
+        // are exact: the same error as with them.
+        let rows: Vec<Vec<&str>> = csv
+            .lines()
+            .map(|l| l.split(',').collect::<Vec<_>>())
+            .filter(|r| r[0] == "bench_many_lights")
+            .collect();
+        let plain = |lists: &str| {
+            rows.iter()
+                .find(|r| {
+                    r[1] == "1"
+                        && r[2] == "1"
+                        && r[3] == "1"
+                        && r[4].is_empty()
+                        && r[5] == "float"
+                        && r[6].is_empty()
+                        && r[14] == lists
+                })
+                .unwrap_or_else(|| panic!("no plain point with lists {lists}:\n{csv}"))
+        };
+        assert_eq!(plain("off")[10], plain("on")[10], "the same RMSE with and without the lists");
+        assert_eq!(rows.iter().filter(|r| r[14] == "off").count(), 1, "{csv}");
+        assert!(!csv.lines().any(|l| l.starts_with("demo,") && l.ends_with(",off")), "{csv}");
         let left: Vec<_> =
             std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
         assert_eq!(left, ["b"], "only the output folder is left: {left:?}");

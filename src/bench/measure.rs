@@ -150,7 +150,11 @@ pub fn measure(
     references: &References,
 ) -> Result<Point> {
     let s = scene_at(scene, quality);
-    let skips = Skips { light_cutoff: quality.light_cutoff, ..Skips::default() };
+    let skips = Skips {
+        light_cutoff: quality.light_cutoff,
+        light_ranges: quality.light_lists,
+        ..Skips::default()
+    };
     let precision = match quality.eight_bit {
         true => Precision::Unorm8 { srgb: true },
         false => Precision::Float,

@@ -67,6 +67,7 @@ fn bench_scene(ctx: &GpuContext, job: &BenchJob, path: &std::path::Path) -> Resu
     let name = path.file_stem().map_or("scene".into(), |s| s.to_string_lossy().into_owned());
     let indices = FrameSet::Spread(job.frames).indices(scene.frame_count());
     let casts = scene.nodes.iter().any(|n| matches!(&n.kind, NodeKind::Light(l) if l.cast_shadows));
+    let ranged = crate::render::ranged_lights(&scene) >= crate::render::RANGED_TILES_FROM;
     let started = std::time::Instant::now();
     let references = References::of(&scene, &indices, casts)?;
     if !job.quiet {
@@ -79,7 +80,7 @@ fn bench_scene(ctx: &GpuContext, job: &BenchJob, path: &std::path::Path) -> Resu
         );
     }
     let mut points = Vec::new();
-    for quality in sweep(casts) {
+    for quality in sweep(casts, ranged) {
         let point = measure::measure(ctx, &scene, &name, quality, &indices, &references)?;
         if !job.quiet {
             eprintln!(
@@ -110,6 +111,7 @@ mod tests {
                 light_cutoff: None,
                 eight_bit: false,
                 shadows: None,
+                light_lists: true,
             },
             ms_per_frame: ms,
             rmse,
@@ -133,6 +135,14 @@ mod tests {
         mark_pareto(&mut points);
         let front: Vec<bool> = points.iter().map(|p| p.pareto).collect();
         assert_eq!(front, [true, true, false, true, false, true]);
+    }
+
+    #[test]
+    fn a_scene_of_ranged_lights_gets_one_point_without_its_lists() {
+        let off = |all: Vec<Quality>| all.iter().filter(|q| !q.light_lists).count();
+        assert_eq!(off(sweep(false, true)), 1);
+        assert_eq!(off(sweep(true, false)), 0);
+        assert_eq!(sweep(false, true).len(), sweep(false, false).len() + 1);
     }
 
     #[test]

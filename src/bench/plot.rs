@@ -10,7 +10,7 @@ use crate::{Error, Result};
 
 pub fn write_csv(points: &[Point], path: &Path) -> Result<()> {
     let mut text = String::from(
-        "scene,supersample,msaa,tessellation,light_cutoff,target,shadow_resolution,shadow_filter,triangles,ms_per_frame,rmse_codes,max_codes,shadow_disagree,pareto\n",
+        "scene,supersample,msaa,tessellation,light_cutoff,target,shadow_resolution,shadow_filter,triangles,ms_per_frame,rmse_codes,max_codes,shadow_disagree,pareto,light_lists\n",
     );
     for p in points {
         let (resolution, filter) = match p.quality.shadows {
@@ -19,7 +19,7 @@ pub fn write_csv(points: &[Point], path: &Path) -> Result<()> {
             None => (String::new(), ""),
         };
         text += &format!(
-            "{},{},{},{},{},{},{},{},{},{:.3},{:.4},{},{},{}\n",
+            "{},{},{},{},{},{},{},{},{},{:.3},{:.4},{},{},{},{}\n",
             p.scene,
             p.quality.supersample,
             p.quality.msaa,
@@ -33,7 +33,8 @@ pub fn write_csv(points: &[Point], path: &Path) -> Result<()> {
             p.rmse,
             p.max,
             p.shadow_disagree.map_or(String::new(), |d| format!("{d:.5}")),
-            p.pareto
+            p.pareto,
+            if p.quality.light_lists { "on" } else { "off" }
         );
     }
     crate::output::write_atomic(path, text.as_bytes())
@@ -68,7 +69,7 @@ type Chart<'a> = plotters::chart::ChartContext<
 
 /// Time per frame (log) against error (log), one colour per scene: meshes as dots, exact
 /// spheres and cylinders as triangles, each scene's Pareto front ringed, joined by a line
-/// and numbered (`b1`, `b2`, ... for `bench_scene`); a legend says what the colours and
+/// and numbered ([`front_name`]); a legend says what the colours and
 /// the shapes are, and a panel beside the plot gives each numbered point's settings.
 pub fn plot(points: &[Point], path: &Path, adapter: &str) -> Result<()> {
     use plotters::prelude::*;
@@ -161,10 +162,13 @@ fn chart<'a>(
     Ok(chart)
 }
 
-/// The name of a scene's `n`-th front point (from 0) on the plot: the scene's initial and
-/// its place along the front from the fastest, `b1`.
+/// The name of a scene's `n`-th front point (from 0) on the plot: the initials of the
+/// scene's words and its place along the front from the fastest (`bs1` for bench_scene,
+/// `bml1` for bench_many_lights, `d1` for demo).
 fn front_name(scene: &str, n: usize) -> String {
-    format!("{}{}", scene.chars().next().unwrap_or('?'), n + 1)
+    let initials: String =
+        scene.split(['_', '-', ' ']).filter_map(|word| word.chars().next()).collect();
+    format!("{}{}", if initials.is_empty() { "?".into() } else { initials }, n + 1)
 }
 
 /// One scene's points in its colour, its front ringed, joined and numbered; returns the
@@ -252,7 +256,9 @@ fn draw_front_panel(
         .map_err(e)?;
     line("ray cast), 8-bit: an 8-bit target, cutoffC:".into(), y + 38, &BLACK.to_rgba())
         .map_err(e)?;
-    line("light culling, shadowsN: map resolution".into(), y + 54, &BLACK.to_rgba()).map_err(e)?;
+    line("light culling, shadowsN: map resolution,".into(), y + 54, &BLACK.to_rgba()).map_err(e)?;
+    line("lists-off: no per-tile lists of ranged lights".into(), y + 70, &BLACK.to_rgba())
+        .map_err(e)?;
     Ok(())
 }
 
@@ -277,4 +283,17 @@ fn draw_marker_legend(chart: &mut Chart<'_>) -> std::result::Result<(), String> 
         .label("ring, line, name: the Pareto front")
         .legend(|(x, y)| Circle::new((x, y), 8, BLACK.stroke_width(2)));
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::front_name;
+
+    #[test]
+    fn scenes_sharing_an_initial_get_front_names_apart() {
+        assert_eq!(front_name("bench_scene", 0), "bs1");
+        assert_eq!(front_name("bench_many_lights", 2), "bml3");
+        assert_eq!(front_name("demo", 8), "d9");
+        assert_eq!(front_name("", 0), "?1");
+    }
 }

@@ -16,6 +16,8 @@ pub struct Quality {
     pub eight_bit: bool,
     /// Every shadow-casting light's map resolution and filter, or the script's own.
     pub shadows: Option<(u32, ShadowFilter)>,
+    /// The per-tile lists of lights with a range (exact; off is `--no-skip=lights`).
+    pub light_lists: bool,
 }
 
 /// How the curved primitives (spheres and cylinders a script tessellated) are drawn.
@@ -40,13 +42,14 @@ impl Quality {
     pub fn label(&self) -> String {
         let cutoff = self.light_cutoff.map_or(String::new(), |c| format!(" cutoff{c}"));
         let target = if self.eight_bit { " 8-bit" } else { "" };
+        let lists = if self.light_lists { "" } else { " lists-off" };
         let shadows = match self.shadows {
             Some((resolution, ShadowFilter::Hard)) => format!(" shadows{resolution} hard"),
             Some((resolution, ShadowFilter::Pcf)) => format!(" shadows{resolution} pcf"),
             None => String::new(),
         };
         format!(
-            "ss{}x msaa{} tess{}{cutoff}{target}{shadows}",
+            "ss{}x msaa{} tess{}{cutoff}{target}{shadows}{lists}",
             self.supersample, self.msaa, self.tessellation
         )
     }
@@ -54,49 +57,41 @@ impl Quality {
 
 /// The sweep: every combination of supersampling, MSAA and tessellation, and light
 /// culling at two cutoffs on the script's own quality; with `shadows` (the scene has
-/// shadow-casting lights), every shadow resolution and filter too.
-pub fn sweep(shadows: bool) -> Vec<Quality> {
+/// shadow-casting lights), every shadow resolution and filter too; with `ranged` (enough
+/// lights with a range to list them per tile), the script's own quality without the lists.
+pub fn sweep(shadows: bool, ranged: bool) -> Vec<Quality> {
+    let base = Quality {
+        supersample: 1,
+        msaa: 1,
+        tessellation: Tessellation::Times(1.0),
+        light_cutoff: None,
+        eight_bit: false,
+        shadows: None,
+        light_lists: true,
+    };
     let mut all = Vec::new();
     for supersample in [1, 2] {
         for msaa in [1, 4] {
             let tessellations = [0.25, 0.5, 1.0, 2.0].map(Tessellation::Times);
             for tessellation in tessellations.into_iter().chain([Tessellation::Exact]) {
                 for eight_bit in [false, true] {
-                    all.push(Quality {
-                        supersample,
-                        msaa,
-                        tessellation,
-                        light_cutoff: None,
-                        eight_bit,
-                        shadows: None,
-                    });
+                    all.push(Quality { supersample, msaa, tessellation, eight_bit, ..base });
                 }
             }
         }
     }
     for cutoff in [0.001, 0.01] {
-        all.push(Quality {
-            supersample: 1,
-            msaa: 1,
-            tessellation: Tessellation::Times(1.0),
-            light_cutoff: Some(cutoff),
-            eight_bit: false,
-            shadows: None,
-        });
+        all.push(Quality { light_cutoff: Some(cutoff), ..base });
     }
     if shadows {
         for resolution in [256, 512, 1024, 2048] {
             for filter in [ShadowFilter::Hard, ShadowFilter::Pcf] {
-                all.push(Quality {
-                    supersample: 1,
-                    msaa: 1,
-                    tessellation: Tessellation::Times(1.0),
-                    light_cutoff: None,
-                    eight_bit: false,
-                    shadows: Some((resolution, filter)),
-                });
+                all.push(Quality { shadows: Some((resolution, filter)), ..base });
             }
         }
+    }
+    if ranged {
+        all.push(Quality { light_lists: false, ..base });
     }
     all
 }

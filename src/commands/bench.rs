@@ -18,7 +18,11 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     // footlight's built-in copies (kept until the bench ends).
     let mut builtin = None;
     let scenes = if args.scenes.is_empty() {
-        let defaults = [PathBuf::from("scripts/bench_scene.rhai"), PathBuf::from(DEMO_SCRIPT)];
+        let defaults = [
+            PathBuf::from("scripts/bench_scene.rhai"),
+            PathBuf::from(DEMO_SCRIPT),
+            PathBuf::from("scripts/bench_many_lights.rhai"),
+        ];
         if defaults.iter().all(|p| p.exists()) {
             defaults.to_vec()
         } else {

@@ -21,7 +21,8 @@ pub use crate::shader::ShaderSource;
 pub use backend::BackendChoice;
 pub use frame_renderer::{AdapterRecord, FrameRenderer, Opened, Submitted};
 pub use gpu::{
-    describe_adapter, enumerate_adapters, GpuContext, GpuRenderer, PendingFrame, Precision,
+    describe_adapter, enumerate_adapters, tile_lists, GpuContext, GpuRenderer, PendingFrame,
+    Precision,
 };
 pub use reference::{Coverage, ReferenceImage, ReferenceRenderer};
-pub use skips::{Hidden, Skips, RANGED_TILES_FROM};
+pub use skips::{ranged_lights, Hidden, Skips, RANGED_TILES_FROM};

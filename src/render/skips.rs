@@ -47,6 +47,20 @@ pub struct Skips {
 /// (fewer are cheaper evaluated everywhere; docs/performance.md, "Light range").
 pub const RANGED_TILES_FROM: usize = 32;
 
+/// How many point and spot lights of `scene` have a range.
+pub fn ranged_lights(scene: &crate::scene::Scene) -> usize {
+    scene
+        .nodes
+        .iter()
+        .filter(|n| match &n.kind {
+            crate::scene::NodeKind::Light(l) => {
+                l.range.is_some() && !matches!(l.kind, crate::scene::LightParams::Directional)
+            }
+            _ => false,
+        })
+        .count()
+}
+
 impl Default for Skips {
     fn default() -> Self {
         Self {

@@ -7,7 +7,7 @@ use std::num::NonZeroU64;
 use super::context::{size_error, GpuContext};
 use super::formats::{ColorTarget, Precision};
 use super::gpu_types::{LightRaw, LIGHT_ORDER};
-use crate::render::{Hidden, Skips, RANGED_TILES_FROM};
+use crate::render::{ranged_lights, Hidden, Skips, RANGED_TILES_FROM};
 use crate::scene::LightType;
 use crate::scene::{MaterialShader, NodeKind, Quadric, Scene};
 use crate::shader::ShaderSource;
@@ -350,20 +350,6 @@ impl LightBinding {
             min_binding_size: NonZeroU64::new(size_of::<LightRaw>() as u64 * size),
         }
     }
-}
-
-/// How many point and spot lights of `scene` have a range.
-fn ranged_lights(scene: &Scene) -> usize {
-    scene
-        .nodes
-        .iter()
-        .filter(|n| match &n.kind {
-            crate::scene::NodeKind::Light(l) => {
-                l.range.is_some() && !matches!(l.kind, crate::scene::LightParams::Directional)
-            }
-            _ => false,
-        })
-        .count()
 }
 
 #[cfg(test)]

@@ -26,5 +26,6 @@ mod shadows;
 mod targets;
 
 pub use context::{describe_adapter, enumerate_adapters, GpuContext};
+pub use culling::tile_lists;
 pub use formats::Precision;
 pub use renderer::{GpuRenderer, PendingFrame};

@@ -11,6 +11,7 @@
 
 mod exact;
 mod occluders;
+mod reach;
 pub mod shading;
 
 use glam::{DMat4, DVec2, DVec3, DVec4};
@@ -498,6 +499,8 @@ struct Shadows {
     exact: Vec<exact::Exact>,
     /// For each light of the frame, its shadow maps' views when it casts.
     views: Vec<Option<crate::render::shadow_views::LightShadow>>,
+    /// The lights that can reach each point (all of them but where many have a range).
+    reach: reach::Reach,
 }
 
 /// How far from a point whose traced shadow differs a pixel counts as a shadow edge: the
@@ -544,7 +547,8 @@ impl Shadows {
             .filter(|e| any_casting && frame.objects[e.object as usize].casts_shadows)
             .cloned()
             .collect();
-        Shadows { occluders: occluders::Occluders::new(items), exact: casting_exact, views }
+        let occluders = occluders::Occluders::new(items);
+        Shadows { occluders, exact: casting_exact, views, reach: reach::Reach::new(&frame.lights) }
     }
 
     /// Whether the traced shadow ray from `p` (on triangle `key`) to `light` is blocked.
@@ -571,7 +575,8 @@ impl Shadows {
     ) -> (Vec<f64>, bool) {
         let mut visible = vec![1.0; lights.len()];
         let mut edge = false;
-        for (i, light) in lights.iter().enumerate() {
+        for &i in self.reach.at(s.position) {
+            let (i, light) = (i as usize, &lights[i as usize]);
             let Some(shadow) = &self.views[i] else { continue };
             let Some((l, _)) = shading::to_light(light, s.position) else { continue };
             let n_dot_l = s.normal.dot(l);
@@ -733,18 +738,9 @@ impl PixelShading<'_> {
         } else {
             material
         };
-        let lights = &self.frame.lights;
-        let near = shading::near_edge(material, &surfel)
-            || lights.iter().any(|l| shading::near_discontinuity(l, material, &surfel));
         // The true surface is its own face: a shadow terminator only where N.L is 0.
-        let (visible, shadow_edge) = self.shadows.visibility(lights, &surfel, normal, u32::MAX);
-        Shaded {
-            color: shading::shade(lights, &visible, self.frame.ambient, material, &surfel),
-            near_discontinuity: near,
-            lod_dependent,
-            shadow_edge,
-            shadowed: visible.iter().any(|&v| v < 1.0),
-        }
+        let lit = (&self.frame.lights[..], self.frame.ambient, self.shadows);
+        Shaded { lod_dependent, ..lighting(lit, material, &surfel, (normal, u32::MAX)) }
     }
 
     fn shade(&self, tri: &ScreenTriangle, key: u32, centre: DVec2) -> Shaded {
@@ -926,13 +922,31 @@ fn shade_at(
     } else {
         material
     };
-    let near = shading::near_edge(material, &surfel)
-        || lights.iter().any(|l| shading::near_discontinuity(l, material, &surfel));
-    let (visible, shadow_edge) = shadows.visibility(lights, &surfel, face, key);
     Shaded {
-        color: shading::shade(lights, &visible, scene_ambient, material, &surfel),
-        near_discontinuity: near,
         lod_dependent,
+        ..lighting((lights, scene_ambient, shadows), material, &surfel, (face, key))
+    }
+}
+
+/// The light at a surfel (of triangle `key`, whose unit normal is `face`): its colour,
+/// whether it is near a discontinuity of the lighting or a shadow's edge, and whether
+/// it is in a shadow. Only the lights that can reach the surfel are visited.
+fn lighting(
+    (lights, scene_ambient, shadows): (&[LightState], DVec3, &Shadows),
+    material: &crate::scene::Material,
+    surfel: &Surfel,
+    (face, key): (DVec3, u32),
+) -> Shaded {
+    let reaching = shadows.reach.at(surfel.position);
+    let near = shading::near_edge(material, surfel)
+        || reaching
+            .iter()
+            .any(|&i| shading::near_discontinuity(&lights[i as usize], material, surfel));
+    let (visible, shadow_edge) = shadows.visibility(lights, surfel, face, key);
+    Shaded {
+        color: shading::shade(lights, reaching, &visible, scene_ambient, material, surfel),
+        near_discontinuity: near,
+        lod_dependent: false,
         shadow_edge,
         shadowed: visible.iter().any(|&v| v < 1.0),
     }

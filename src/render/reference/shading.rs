@@ -188,18 +188,21 @@ pub fn light_contribution(light: &LightState, m: &Material, s: &Surfel, visible:
     }
 }
 
-/// The colour of a surfel: scene ambient plus every light (`visible[i]` of light `i`
-/// reaching it), then toon shading's edge darkening where `N.V < edge`.
+/// The colour of a surfel: scene ambient plus the lights `reaching` it (indices into
+/// `lights`, ascending; `visible[i]` of light `i` reaching it), then toon shading's edge
+/// darkening where `N.V < edge`. A light left out of `reaching` must add nothing there
+/// (a ranged light beyond its range), so the sum is the one over every light.
 pub fn shade(
     lights: &[LightState],
+    reaching: &[u32],
     visible: &[f64],
     scene_ambient: DVec3,
     m: &Material,
     s: &Surfel,
 ) -> DVec3 {
     let mut color = m.ambient * scene_ambient;
-    for (light, &v) in lights.iter().zip(visible) {
-        color += light_contribution(light, m, s, v);
+    for &i in reaching {
+        color += light_contribution(&lights[i as usize], m, s, visible[i as usize]);
     }
     let color = match m.toon() {
         Some((_, edge, edge_color)) if s.normal.dot(s.view) < edge => color * edge_color,
