@@ -74,6 +74,10 @@ pub enum Command {
     Encode(EncodeArgs),
     /// Error figures between two images (PNG or EXR), and a difference picture.
     Compare(CompareArgs),
+    /// Check a folder of frames gathered from a render farm's shards: every frame of the
+    /// job there, each with the bytes its manifest records, all made from the same inputs
+    /// and settings; exit 1 naming what is missing or wrong.
+    Verify(VerifyArgs),
     /// List the adapters and backends found, the one that would be used and why.
     Info(InfoArgs),
 }
@@ -191,6 +195,12 @@ pub struct RenderArgs {
     pub limits: LimitArgs,
     #[command(flatten)]
     pub video: VideoArgs,
+    /// Leave the frames already in the output folder as its manifests record them (made
+    /// from the same script, assets, shader and settings; each file's SHA-256 as recorded)
+    /// and render the rest, so a requeued or preempted task goes on where it stopped. A
+    /// missing, truncated or altered frame is rendered again.
+    #[arg(long)]
+    pub skip_existing: bool,
     /// Write the demo's script and assets under DIR (DIR/scripts/demo.rhai, DIR/assets/...)
     /// to start from, and render nothing. An existing file that differs is never
     /// overwritten.
@@ -489,6 +499,15 @@ pub struct EncodeArgs {
     #[arg(long)]
     pub allow_gaps: bool,
     /// Print nothing but errors.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct VerifyArgs {
+    /// The folder: frames and the manifests the render (or each shard) wrote.
+    pub dir: PathBuf,
+    /// Print nothing but what is wrong.
     #[arg(long, short)]
     pub quiet: bool,
 }

@@ -112,6 +112,10 @@ pub enum Error {
     /// Anything else the user can fix, with the message saying how.
     #[error("{0}")]
     User(String),
+    /// Stopped by a signal (Ctrl-C, SIGTERM, SIGHUP) before the job was done; what was
+    /// written is kept and true ([`EXIT_STOPPED`]).
+    #[error("{0}")]
+    Stopped(String),
     /// A bug in footlight: a state the code should never reach. Its message says so, and
     /// how to report it.
     #[error(
@@ -141,12 +145,17 @@ pub const EXIT_MACHINE: u8 = 3;
 /// not load or render): a broken setup, apart from a regression (1).
 pub const EXIT_UNCHECKED: u8 = 4;
 
+/// The exit status of a job stopped by a signal (the shell's 128 + SIGINT): its frames on
+/// disk and its manifest are kept, so `render --skip-existing` goes on from there.
+pub const EXIT_STOPPED: u8 = 130;
+
 impl Error {
     /// The exit status for this error: [`EXIT_MACHINE`], [`EXIT_UNCHECKED`] or 1.
     pub fn exit_status(&self) -> u8 {
         match self {
             _ if self.is_the_machines() => EXIT_MACHINE,
             Error::Unchecked(_) => EXIT_UNCHECKED,
+            Error::Stopped(_) => EXIT_STOPPED,
             _ => 1,
         }
     }

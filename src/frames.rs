@@ -72,7 +72,7 @@ impl FrameSet {
 /// whatever `--frames` says), and its place in the whole list for `check` (every scene's
 /// frames, one scene after another). The bytes of each frame are the same however the job
 /// is split.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct Shard {
     pub index: u32,
     pub count: u32,
@@ -120,6 +120,33 @@ pub fn render_indices(
         }
         _ => Ok(indices),
     }
+}
+
+/// Ascending frame indices in the farms' list syntax, as `--frames` reads them back: runs
+/// of consecutive frames as `A-B`, of three or more a step apart as `A-B:S`, the rest one
+/// by one (`0-47`, `1-99:2`, `3,5-10`).
+pub fn list_text(indices: &[u32]) -> String {
+    let mut items = Vec::new();
+    let mut k = 0;
+    while k < indices.len() {
+        let first = indices[k];
+        let step = indices.get(k + 1).map_or(0, |&next| next - first);
+        let mut end = k;
+        while step > 0 && indices.get(end + 1) == Some(&(indices[end] + step)) {
+            end += 1;
+        }
+        let run = end - k + 1;
+        if step == 1 && run >= 2 {
+            items.push(format!("{first}-{}", indices[end]));
+        } else if run >= 3 {
+            items.push(format!("{first}-{}:{step}", indices[end]));
+        } else {
+            items.push(first.to_string());
+            end = k;
+        }
+        k = end + 1;
+    }
+    items.join(",")
 }
 
 #[cfg(test)]

@@ -2,7 +2,7 @@
 
 /// How linear colours become 8-bit values (docs/shading-notes.md, "Images"). A scene's
 /// settings choose one; it belongs here, with the images it encodes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Encoding {
     /// IEC 61966-2-1 transfer function, then quantization.

@@ -7,9 +7,12 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use crate::accuracy::{against_reference, Figures, Tolerances};
-use crate::frames::{render_indices, FrameSet, Shard};
+use crate::frames::{list_text, render_indices, FrameSet, Shard};
 use crate::output::frame_loop::{FrameLoop, Progress};
-use crate::output::{Compression, Format, Manifest, SettingsRecord};
+use crate::output::resume::Kept;
+use crate::output::{
+    Compression, Format, Inputs, JobRecord, LiveManifest, Manifest, SettingsRecord,
+};
 use crate::render::ReferenceRenderer;
 use crate::render::{AdapterRecord, FrameRenderer};
 use crate::render::{BackendChoice, ShaderSource, Skips};
@@ -53,6 +56,12 @@ pub struct RenderJob {
     pub video: Option<VideoOptions>,
     /// Write the frames as files into `out` (false: `--video` without `--out`).
     pub write_files: bool,
+    /// Leave the frames already in `out` as a manifest there records them
+    /// (`--skip-existing`: [`crate::output::resume`]).
+    pub skip_existing: bool,
+    /// Set to stop after the frames in flight (a signal): the job ends with
+    /// [`Error::Stopped`], its frames and manifest on disk.
+    pub stop: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 impl RenderJob {
@@ -78,6 +87,8 @@ impl RenderJob {
             builtin: None,
             video: None,
             write_files: true,
+            skip_existing: false,
+            stop: None,
         }
     }
 
@@ -131,21 +142,65 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
     }
     let mut scene = loaded.scene;
     job.override_settings(&mut scene);
-    let indices = render_indices(&job.frames, job.shard, scene.frame_count(), scene.is_animated())?;
+    let mut indices =
+        render_indices(&job.frames, job.shard, scene.frame_count(), scene.is_animated())?;
     // Evaluate every frame first: a bad key shows before any GPU work or file is written.
     // The states are made again as the frames render, so memory does not grow with the
     // length of the animation.
     for &i in &indices {
         scene.frame(i)?;
     }
-    let (mut renderer, adapter) = open_renderer(job, &scene)?;
+    let mut manifest = job_manifest(job, &scene)?;
+    let kept = match job.skip_existing {
+        true => kept_frames(job, &manifest, &mut indices)?,
+        false => Kept::default(),
+    };
+    // Nothing left to render: no adapter is opened (the manifest names the earlier one).
+    let (mut renderer, adapter) = match kept.adapter.clone() {
+        Some(adapter) if indices.is_empty() => (None, adapter),
+        _ => open_renderer(job, &scene).map(|(r, a)| (Some(r), a))?,
+    };
+    manifest.adapter = adapter;
     if job.write_files {
         std::fs::create_dir_all(&job.out).map_err(|e| Error::io(&job.out, e))?;
     }
+    let live = LiveManifest::new(job.write_files.then_some(&*job.out), manifest, kept.frames);
     let video = open_video(job, &scene, indices.len())?;
+    let (verified, stopped) = match renderer.as_mut() {
+        Some(renderer) => run_frames(job, &scene, renderer, &indices, (video.as_ref(), &live))?,
+        None => (Vec::new(), false),
+    };
+    // A stopped job's video would lack frames: it is not put in place.
+    let video = if stopped { None } else { finish_video(video, job.quiet)? };
+    let manifest = live.finish(started.elapsed().as_secs_f64() * 1e3)?;
+    if stopped {
+        return Err(stopped_error(job, &manifest, indices.len()));
+    }
+    if !job.quiet {
+        let on =
+            renderer.as_ref().map_or("no adapter (nothing to render)".into(), |r| r.describe());
+        say_written(job, &manifest, video.as_deref(), (indices.len(), &on));
+    }
+    if let Some(tolerances) = &job.verify {
+        check_verified(&verified, tolerances)?;
+    }
+    Ok(RenderReport { manifest, out: job.out.clone(), warnings: loaded.warnings, verified, video })
+}
 
+/// The job's frames through the frame loop: `indices` rendered on `renderer`, each frame
+/// file joining the live manifest as it lands; with `verify`, each compared with the
+/// reference. Returns the figures, and whether a signal stopped it.
+fn run_frames(
+    job: &RenderJob,
+    scene: &Scene,
+    renderer: &mut FrameRenderer,
+    indices: &[u32],
+    (video, live): (Option<&std::sync::Mutex<Video>>, &LiveManifest),
+) -> Result<(Vec<(u32, Figures)>, bool)> {
     let progress = Progress::new(job.quiet, indices.len());
     let mut verified = Vec::new();
+    let stop = || job.stop.as_ref().is_some_and(|s| s.load(std::sync::atomic::Ordering::SeqCst));
+    let landed = |record: &crate::output::FrameRecord| live.add(record);
     let frames = FrameLoop {
         out: &job.out,
         format: job.format,
@@ -153,44 +208,98 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
         on_disk: None,
         copy_identical: job.copy_identical,
         encoders: job.encoders,
-        written: None,
-        stop: &|| false,
+        written: job
+            .write_files
+            .then_some(&landed as &(dyn Fn(&crate::output::FrameRecord) + Sync)),
+        stop: &stop,
         write_files: job.write_files,
-        video: video.as_ref(),
+        video,
     };
     let states = indices.iter().map(|&i| scene.frame(i));
-    let done = frames.run(&mut renderer, &scene, states, &progress, |state, image| {
+    let done = frames.run(renderer, scene, states, &progress, |state, image| {
         if job.verify.is_some() {
-            let reference = ReferenceRenderer::render(&scene, state);
-            let figures = against_reference(image, &reference, &scene, state);
+            let reference = ReferenceRenderer::render(scene, state);
+            let figures = against_reference(image, &reference, scene, state);
             progress.line(&format!("verify frame {}: {figures}", state.index));
             verified.push((state.index, figures));
         }
     })?;
-    let records = done.frames.into_iter().map(|f| f.record).collect();
     progress.finish();
-    let video = finish_video(video, job.quiet)?;
+    // Without files, the loop tells of none landing: the manifest (not written) lists
+    // the frames the video holds.
+    if !job.write_files {
+        done.frames.iter().for_each(|f| live.add(&f.record));
+    }
+    Ok((verified, done.stopped))
+}
 
-    let total_ms = started.elapsed().as_secs_f64() * 1e3;
-    let settings = SettingsRecord::new(&scene.settings, scene.frame_count(), job.format);
-    let mut manifest = Manifest::new(&job.script, adapter, settings, records, total_ms);
+/// The manifest of the job before any frame: footlight's version, the script, the
+/// settings, the inputs' hashes, the whole job's frames (before `--shard`), the shard.
+fn job_manifest(job: &RenderJob, scene: &Scene) -> Result<Manifest> {
+    let (count, animated) = (scene.frame_count(), scene.is_animated());
+    let settings = SettingsRecord::new(&scene.settings, count, (job.format, job.compression));
+    let all = render_indices(&job.frames, None, count, animated)?;
+    let mut manifest =
+        Manifest::new(&job.script, AdapterRecord::default(), settings, Vec::new(), 0.0);
     manifest.shard = job.shard;
-    if job.write_files {
-        manifest.write(&job.out)?;
+    manifest.inputs = Some(Inputs::of(&job.script, job.shader.as_deref(), &scene.assets)?);
+    manifest.job = Some(JobRecord { frames: list_text(&all), count: all.len() });
+    Ok(manifest)
+}
+
+/// `--skip-existing`: the frames of `indices` already in the job's folder as recorded,
+/// taken out of `indices`; what was kept and why other manifests were not used, said.
+fn kept_frames(job: &RenderJob, manifest: &Manifest, indices: &mut Vec<u32>) -> Result<Kept> {
+    if job.video.is_some() {
+        return Err(Error::User(
+            "--skip-existing with --video: the video needs every frame rendered in one run; \
+             render the frames with --skip-existing, then make the video of the folder with \
+             `footlight encode DIR --video FILE`"
+                .into(),
+        ));
     }
+    let kept = crate::output::resume::kept(&job.out, manifest, indices)?;
+    let on_disk: std::collections::HashSet<u32> = kept.frames.iter().map(|f| f.index).collect();
+    let asked = indices.len();
+    indices.retain(|i| !on_disk.contains(i));
     if !job.quiet {
-        let to = match (&video, job.write_files) {
-            (Some(v), false) => v.display().to_string(),
-            (Some(v), true) => format!("{} and {}", job.out.display(), v.display()),
-            (None, _) => job.out.display().to_string(),
-        };
-        let (frames, seconds) = (manifest.frames.len(), manifest.total_ms / 1e3);
-        eprintln!("wrote {frames} frame(s) to {to} in {seconds:.2} s on {}", renderer.describe());
+        for (name, why) in &kept.other_jobs {
+            eprintln!("--skip-existing: not using {name}: its frames are another job's ({why})");
+        }
+        eprintln!(
+            "--skip-existing: {} of {asked} frame(s) already in {} as recorded; rendering {}",
+            asked - indices.len(),
+            job.out.display(),
+            indices.len()
+        );
     }
-    if let Some(tolerances) = &job.verify {
-        check_verified(&verified, tolerances)?;
-    }
-    Ok(RenderReport { manifest, out: job.out.clone(), warnings: loaded.warnings, verified, video })
+    Ok(kept)
+}
+
+/// The error of a job a signal stopped, saying what is on disk and how to go on.
+fn stopped_error(job: &RenderJob, manifest: &Manifest, asked: usize) -> Error {
+    Error::Stopped(format!(
+        "stopped by a signal; {} frame(s) of this run's {asked} and the manifest are in {}: \
+         the same command with --skip-existing renders the rest",
+        manifest.frames.len(),
+        job.out.display()
+    ))
+}
+
+/// The line a render ends with: how many frames went where, in how long, on what.
+fn say_written(
+    job: &RenderJob,
+    manifest: &Manifest,
+    video: Option<&std::path::Path>,
+    (rendered, on): (usize, &str),
+) {
+    let to = match (video, job.write_files) {
+        (Some(v), false) => v.display().to_string(),
+        (Some(v), true) => format!("{} and {}", job.out.display(), v.display()),
+        (None, _) => job.out.display().to_string(),
+    };
+    let seconds = manifest.total_ms / 1e3;
+    eprintln!("wrote {rendered} frame(s) to {to} in {seconds:.2} s on {on}");
 }
 
 /// A video that cannot be written (with `--shard`, no ffmpeg, an unknown extension) fails

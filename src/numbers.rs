@@ -359,6 +359,28 @@ mod tests {
     }
 
     #[test]
+    fn a_list_of_frames_reads_back_as_the_same_frames() {
+        use crate::frames::list_text;
+        let back = |indices: &[u32]| match frames(&list_text(indices)) {
+            Ok(crate::frames::FrameSet::List(list)) => list,
+            other => panic!("{indices:?} as {}: {other:?}", list_text(indices)),
+        };
+        assert_eq!(list_text(&(0..48).collect::<Vec<_>>()), "0-47");
+        assert_eq!(list_text(&[1, 3, 5, 7]), "1-7:2");
+        assert_eq!(list_text(&[3, 5, 6, 7, 8, 10]), "3,5-8,10");
+        assert_eq!(list_text(&[7]), "7");
+        for indices in [
+            vec![0, 1],
+            vec![0, 2],
+            vec![0, 2, 3, 4, 9, 14, 19, 20],
+            vec![5, 9, 13, 14, 15, 100, 1000, 1001],
+            (0..1000).filter(|i| i % 3 != 0).collect(),
+        ] {
+            assert_eq!(back(&indices), indices);
+        }
+    }
+
+    #[test]
     fn a_bad_frame_list_says_what_is_wrong() {
         for (text, says) in [
             ("5-10,7", "frame 7 is given twice, in `5-10` and in `7`"),

@@ -8,6 +8,7 @@ pub mod gallery;
 pub mod info;
 pub mod render;
 pub mod serve;
+pub mod verify;
 pub mod watch;
 
 use crate::cli::{Cli, Command};
@@ -22,6 +23,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Serve(args) => serve::run(&args),
         Command::Encode(args) => encode::run(&args),
         Command::Compare(args) => compare::run(&args),
+        Command::Verify(args) => verify::run(&args),
         Command::Info(args) => info::run(&args),
     }
 }

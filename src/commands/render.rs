@@ -1,6 +1,8 @@
 //! `footlight render`: the command line's render job, or the demo written out to edit.
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 use crate::cli::{RenderArgs, SceneArgs};
 use crate::job::{default_encoders, render, RenderJob};
@@ -40,6 +42,7 @@ fn job_from_args(args: &RenderArgs) -> Result<RenderJob> {
     job.quiet = args.quiet;
     job.video = args.video.options();
     job.write_files = job.video.is_none() || args.scene.out.is_some();
+    job.skip_existing = args.skip_existing;
     Ok(job)
 }
 
@@ -92,13 +95,29 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<()> {
         }
         return Ok(());
     }
-    let job = job_from_args(args)?;
+    let mut job = job_from_args(args)?;
     if job.builtin.is_some() && !job.quiet {
         eprintln!(
             "no {DEMO_SCRIPT} here: rendering footlight's built-in demo (footlight render \
              --demo-to DIR writes it out to edit)"
         );
     }
+    job.stop = Some(stop_on_signal()?);
     render(&job)?;
     Ok(())
+}
+
+/// A flag the first Ctrl-C, SIGTERM or SIGHUP sets: the render stops after the frames in
+/// flight, its manifest true for the frames on disk (a scheduler's cancel or preemption
+/// sends SIGTERM first). A second signal ends the process at once.
+fn stop_on_signal() -> anyhow::Result<Arc<AtomicBool>> {
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = stop.clone();
+    ctrlc::set_handler(move || {
+        if flag.swap(true, Ordering::SeqCst) {
+            std::process::exit(crate::error::EXIT_STOPPED.into());
+        }
+    })
+    .map_err(|e| anyhow::anyhow!("cannot handle Ctrl-C and SIGTERM: {e}"))?;
+    Ok(stop)
 }

@@ -8,6 +8,7 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
+use super::manifest::sha256_hex;
 use super::{
     content_hash, encode, frame_file_name_as, write_atomic, Compression, Format, FrameRecord,
 };
@@ -131,7 +132,8 @@ impl FrameLoop<'_> {
                 Work::Frame { index, time, image, started } => {
                     self.encode_frame(&image, encoding).map(|(bytes, rgb)| {
                         let hash = content_hash(&bytes);
-                        Encoded::Frame { seq, index, time, bytes, rgb, hash, started }
+                        let sha256 = self.write_files.then(|| sha256_hex(&bytes));
+                        Encoded::Frame { seq, index, time, bytes, rgb, hash, sha256, started }
                     })
                 }
                 Work::Copy { index, time, of } => Ok(Encoded::Copy { seq, index, time, of }),
@@ -226,6 +228,7 @@ impl FrameLoop<'_> {
         let mut last: Vec<u8> = Vec::new();
         let mut last_rgb: Vec<u8> = Vec::new();
         let mut last_hash = 0;
+        let mut last_sha256 = None;
         // Without frame files, the progress names the video the frames go to.
         let video_path = match (self.write_files, self.video) {
             (false, Some(video)) => video.lock().ok().map(|v| v.path().to_path_buf()),
@@ -242,10 +245,11 @@ impl FrameLoop<'_> {
             while let Some(encoded) = waiting.remove(&next) {
                 next += 1;
                 let (index, time, copy_of, render_ms) = match encoded {
-                    Encoded::Frame { index, time, bytes, rgb, hash, started, .. } => {
+                    Encoded::Frame { index, time, bytes, rgb, hash, sha256, started, .. } => {
                         last = bytes;
                         last_rgb = rgb.unwrap_or_default();
                         last_hash = hash;
+                        last_sha256 = sha256;
                         (index, time, None, Some(started))
                     }
                     Encoded::Copy { index, time, of, .. } => (index, time, Some(of), None),
@@ -270,7 +274,8 @@ impl FrameLoop<'_> {
                     render_ms,
                     copy_of,
                 );
-                let record = FrameRecord { index, time, file, render_ms, copy_of };
+                let sha256 = last_sha256.clone();
+                let record = FrameRecord { index, time, file, render_ms, copy_of, sha256 };
                 if let (false, Some(told)) = (same, self.written) {
                     told(&record);
                 }
@@ -308,6 +313,8 @@ enum Encoded {
         /// The 8-bit codes, when a video takes them.
         rgb: Option<Vec<u8>>,
         hash: u64,
+        /// Of the file's bytes, when a file is written (the manifest's record).
+        sha256: Option<String>,
         started: Instant,
     },
     Copy {

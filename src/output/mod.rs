@@ -1,8 +1,12 @@
 //! Writing frames: names, encoders, atomic writes, and the manifest.
 
+mod atomic;
+mod format;
 pub mod frame_loop;
+mod manifest;
+pub mod resume;
+pub mod verify;
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use image::ImageEncoder;
@@ -11,55 +15,11 @@ use crate::image::Encoding;
 use crate::image::ImageF32;
 pub use crate::render::AdapterRecord;
 use crate::{Error, Result};
-
-/// How frames are written.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Format {
-    /// 8-bit RGB PNG in the scene's encoding.
-    #[default]
-    Png,
-    /// 16-bit RGB PNG in the scene's encoding.
-    Png16,
-    /// OpenEXR, 32-bit float RGB, linear and unclamped (what accuracy is measured on).
-    Exr,
-}
-
-impl Format {
-    pub fn extension(self) -> &'static str {
-        match self {
-            Format::Png | Format::Png16 => "png",
-            Format::Exr => "exr",
-        }
-    }
-}
-
-/// How hard the PNG encoder works: a trade of encoding time against file size. The pixels
-/// are the same whatever the level.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, clap::ValueEnum, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Compression {
-    /// Fastest encoding, larger files: the default of `render` and `watch` (on the bench
-    /// scene a quarter less time than `default` for a quarter larger files;
-    /// docs/performance.md).
-    #[default]
-    Fast,
-    /// The encoder's default level.
-    Default,
-    /// Smallest files, slowest.
-    Best,
-}
-
-impl Compression {
-    fn png(self) -> image::codecs::png::CompressionType {
-        use image::codecs::png::CompressionType;
-        match self {
-            Compression::Fast => CompressionType::Fast,
-            Compression::Default => CompressionType::Default,
-            Compression::Best => CompressionType::Best,
-        }
-    }
-}
+pub use atomic::write_atomic;
+pub use format::{Compression, Format};
+pub use manifest::{
+    file_sha256, sha256_hex, FrameRecord, Inputs, JobRecord, LiveManifest, Manifest, SettingsRecord,
+};
 
 /// `frame_0000.png`, ...: the pattern ffmpeg reads as `frame_%04d.png`.
 pub fn frame_file_name(index: u32) -> String {
@@ -181,46 +141,6 @@ pub fn content_hash(bytes: &[u8]) -> u64 {
     hasher.finish()
 }
 
-/// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so a
-/// reader sees the old file or the new one, never half of one. On error the temporary file
-/// is removed and `path` is untouched.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let temp = Unfinished(dir.join(format!(".{name}.{}.tmp", std::process::id())));
-    let result = (|| {
-        let mut file = std::fs::File::create(&temp.0)?;
-        if injected_panic(&name) {
-            file.write_all(&bytes[..bytes.len() / 2])?;
-            panic!("FOOTLIGHT_INJECT_PANIC: writing {name}");
-        }
-        file.write_all(bytes)?;
-        file.flush()?;
-        drop(file);
-        std::fs::rename(&temp.0, path)
-    })();
-    result.map_err(|e| Error::io(path, e))
-}
-
-/// A temporary file not yet renamed into place; removed when dropped, so neither an error
-/// nor a panic (its unwinding drops this) leaves half a file behind. After the rename the
-/// removal finds nothing.
-struct Unfinished(PathBuf);
-
-impl Drop for Unfinished {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_file(&self.0);
-    }
-}
-
-/// Fault injection for the tests of what a panic leaves on disk: with
-/// `FOOTLIGHT_INJECT_PANIC=frame_0002.png` in the environment, writing that file panics
-/// half-way. Unset, this is one look at an environment variable read once.
-fn injected_panic(name: &str) -> bool {
-    static TARGET: std::sync::OnceLock<Option<String>> = std::sync::OnceLock::new();
-    TARGET.get_or_init(|| std::env::var("FOOTLIGHT_INJECT_PANIC").ok()).as_deref() == Some(name)
-}
-
 /// An 8-bit RGB PNG of `image` in `encoding`. The encoder settings are fixed, so the same
 /// pixels always give the same bytes.
 pub fn encode_png(image: &ImageF32, encoding: Encoding) -> Result<Vec<u8>> {
@@ -246,105 +166,6 @@ pub fn encode_png_rgb(
         .write_image(rgb, width, height, image::ExtendedColorType::Rgb8)
         .map_err(|e| Error::User(format!("encoding a PNG failed: {e}")))?;
     Ok(out)
-}
-
-/// One frame in the manifest.
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct FrameRecord {
-    pub index: u32,
-    /// Seconds.
-    pub time: f64,
-    pub file: String,
-    /// Wall time from the start of its render to its file on disk, in ms; 0 for a copy.
-    /// Frames overlap (the next one renders while this one is encoded), so these add up to
-    /// more than the total.
-    pub render_ms: f64,
-    /// The frame it is a byte-for-byte copy of, when the scene did not change between them.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub copy_of: Option<u32>,
-}
-
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct SettingsRecord {
-    pub width: u32,
-    pub height: u32,
-    pub fps: f64,
-    pub frame_count: u32,
-    pub background: [f64; 3],
-    pub ambient: [f64; 3],
-    pub encoding: Encoding,
-    pub samples: u32,
-    pub format: Format,
-}
-
-/// `manifest.json`: what was rendered, how, and how long it took.
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct Manifest {
-    pub footlight_version: String,
-    pub script: String,
-    pub adapter: AdapterRecord,
-    pub settings: SettingsRecord,
-    pub frames: Vec<FrameRecord>,
-    pub total_ms: f64,
-    /// The shard that rendered these frames, if the render was one (`--shard I/N`).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub shard: Option<crate::frames::Shard>,
-}
-
-impl SettingsRecord {
-    /// The settings a render used: the scene's (after command-line overrides), its frame
-    /// count, and the file format.
-    pub fn new(s: &crate::scene::Settings, frame_count: u32, format: Format) -> Self {
-        SettingsRecord {
-            width: s.width,
-            height: s.height,
-            fps: s.fps,
-            frame_count,
-            background: s.background.to_array(),
-            ambient: s.ambient.to_array(),
-            encoding: s.encoding,
-            samples: s.samples,
-            format,
-        }
-    }
-}
-
-impl Manifest {
-    /// The manifest of `frames`, rendered from `script` on `adapter` with `settings`.
-    pub fn new(
-        script: &Path,
-        adapter: AdapterRecord,
-        settings: SettingsRecord,
-        frames: Vec<FrameRecord>,
-        total_ms: f64,
-    ) -> Self {
-        Manifest {
-            footlight_version: env!("CARGO_PKG_VERSION").into(),
-            script: script.display().to_string(),
-            adapter,
-            settings,
-            frames,
-            total_ms,
-            shard: None,
-        }
-    }
-
-    /// The manifest's file: `manifest.json`, or for a shard `manifest.shard-I-of-N.json`,
-    /// so that shards writing into one folder keep each other's records.
-    pub fn file_name(shard: Option<crate::frames::Shard>) -> String {
-        match shard {
-            None => "manifest.json".into(),
-            Some(s) => format!("manifest.shard-{}-of-{}.json", s.index, s.count),
-        }
-    }
-
-    /// Writes the manifest into `dir`, under [`Manifest::file_name`].
-    pub fn write(&self, dir: &Path) -> Result<()> {
-        let text = serde_json::to_string_pretty(self)
-            .map_err(|e| Error::Internal(format!("serializing the manifest: {e}")))?;
-        let path = dir.join(Self::file_name(self.shard));
-        write_atomic(&path, format!("{text}\n").as_bytes())
-    }
 }
 
 #[cfg(test)]

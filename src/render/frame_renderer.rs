@@ -9,7 +9,7 @@ use crate::shader;
 use crate::{Error, Result};
 
 /// The adapter a render ran on, as the manifest records it.
-#[derive(Clone, Debug, serde::Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct AdapterRecord {
     pub name: String,
     pub backend: String,

@@ -962,7 +962,11 @@ impl Session<'_> {
         let Some(adapter) = self.adapter.clone() else { return Ok(()) };
         let frames =
             indices.iter().filter_map(|i| Some(self.disk.get(i)?.record.clone())).collect();
-        let settings = SettingsRecord::new(&scene.settings, scene.frame_count(), job.format);
+        let settings = SettingsRecord::new(
+            &scene.settings,
+            scene.frame_count(),
+            (job.format, job.compression),
+        );
         let manifest = Manifest::new(&job.script, adapter, settings, frames, total_ms);
         manifest.write(&job.out)
     }
