@@ -284,13 +284,26 @@ fn settings_difference(a: &SettingsRecord, b: &SettingsRecord) -> String {
     })
 }
 
-/// The manifest of a render in progress: rewritten each time a frame lands, so that what
-/// it lists is on disk with those bytes whenever the job stops. The first error writing it
+/// The manifest of a render in progress: rewritten as frames land (at most every
+/// [`REWRITE_EVERY`], so a long job does not spend its time rewriting a growing file), and
+/// once more at the end or when a signal stops it. What it lists is on disk with those
+/// bytes whenever the job stops; a job killed outright leaves the frames of its last
+/// moments unlisted, and `--skip-existing` renders those again. The first error writing it
 /// is kept for [`LiveManifest::finish`]; the frames go on.
 pub struct LiveManifest {
     /// Where it is written; none when the job writes no files (a video alone).
     dir: Option<PathBuf>,
-    state: Mutex<(Manifest, Option<Error>)>,
+    state: Mutex<LiveState>,
+}
+
+/// How often at most a render's manifest is rewritten while frames land.
+pub const REWRITE_EVERY: std::time::Duration = std::time::Duration::from_millis(250);
+
+struct LiveState {
+    manifest: Manifest,
+    error: Option<Error>,
+    /// When the manifest was last written (none: not yet).
+    written: Option<std::time::Instant>,
 }
 
 impl LiveManifest {
@@ -299,25 +312,29 @@ impl LiveManifest {
     pub fn new(dir: Option<&Path>, mut base: Manifest, kept: Vec<FrameRecord>) -> Self {
         base.frames = kept;
         base.frames.sort_by_key(|f| f.index);
-        Self { dir: dir.map(Path::to_path_buf), state: Mutex::new((base, None)) }
+        let state = LiveState { manifest: base, error: None, written: None };
+        Self { dir: dir.map(Path::to_path_buf), state: Mutex::new(state) }
     }
 
-    /// Adds a frame now on disk (replacing an older record of it), and writes the manifest.
+    /// Adds a frame now on disk (replacing an older record of it), and writes the manifest
+    /// unless it was written less than [`REWRITE_EVERY`] ago.
     pub fn add(&self, record: &FrameRecord) {
         let Ok(mut state) = self.state.lock() else { return };
-        let (manifest, error) = &mut *state;
-        match manifest.frames.binary_search_by_key(&record.index, |f| f.index) {
-            Ok(k) => manifest.frames[k] = record.clone(),
-            Err(k) => manifest.frames.insert(k, record.clone()),
+        let frames = &mut state.manifest.frames;
+        match frames.binary_search_by_key(&record.index, |f| f.index) {
+            Ok(k) => frames[k] = record.clone(),
+            Err(k) => frames.insert(k, record.clone()),
         }
-        if let (None, Some(dir)) = (&error, &self.dir) {
-            *error = manifest.write(dir).err();
+        let due = state.written.is_none_or(|t| t.elapsed() >= REWRITE_EVERY);
+        if let (None, Some(dir), true) = (&state.error, &self.dir, due) {
+            state.error = state.manifest.write(dir).err();
+            state.written = Some(std::time::Instant::now());
         }
     }
 
     /// The manifest as it stands, with the job's total time, written once more.
     pub fn finish(self, total_ms: f64) -> Result<Manifest> {
-        let (mut manifest, error) =
+        let LiveState { mut manifest, error, .. } =
             self.state.into_inner().map_err(|_| Error::Internal("the manifest's lock".into()))?;
         if let Some(error) = error {
             return Err(error);
