@@ -505,8 +505,14 @@ pub struct EncodeArgs {
 
 #[derive(Debug, Args)]
 pub struct VerifyArgs {
-    /// The folder: frames and the manifests the render (or each shard) wrote.
+    /// The folder: frames and the manifests the render (or each shard or chunk) wrote.
     pub dir: PathBuf,
+    /// The job's frames, in `--frames`' syntax (frame numbers from 0 to 9999999): needed
+    /// where a farm handed out chunks (`--frames 1-30` per task), whose manifests know
+    /// only their own frames [default: the frames the manifests name; a split job's
+    /// shards each name them all].
+    #[arg(long, value_name = "FRAMES", value_parser = numbers::frames)]
+    pub frames: Option<FrameSet>,
     /// Print nothing but what is wrong.
     #[arg(long, short)]
     pub quiet: bool,

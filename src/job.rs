@@ -244,6 +244,10 @@ fn job_manifest(job: &RenderJob, scene: &Scene) -> Result<Manifest> {
     manifest.shard = job.shard;
     manifest.inputs = Some(Inputs::of(&job.script, job.shader.as_deref(), &scene.assets)?);
     manifest.job = Some(JobRecord { frames: list_text(&all), count: all.len() });
+    // A farm's chunk: its manifest is its own, beside the other chunks'.
+    if let (FrameSet::List(_), None) = (&job.frames, job.shard) {
+        manifest.part = Some(list_text(&all));
+    }
     Ok(manifest)
 }
 

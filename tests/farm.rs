@@ -163,12 +163,46 @@ fn verify_accepts_a_gathered_folder_and_names_what_is_missing_or_wrong() {
         assert!(render(&project, "farm", &["-q", "--shard", "2/3"]).status.success());
         let o = verify();
         let text = stderr_of(&o);
-        assert!(text.contains("manifest.shard-2-of-3.json: not from the same job"), "{text}");
+        let other =
+            "manifest.shard-2-of-3.json: not from the same inputs as manifest.shard-0-of-3.json: \
+                     the script anim.rhai was another";
+        assert!(text.contains(other), "{text}");
 
         std::fs::create_dir(project.path("empty")).unwrap();
         let o = run_footlight(&["verify", "empty"], project.root(), &[]);
         assert_eq!(o.status.code(), Some(1));
         assert!(stderr_of(&o).contains("no manifest"), "{}", stderr_of(&o));
+    });
+}
+
+#[test]
+fn a_farms_chunks_keep_manifests_of_their_own_and_verify_against_the_whole_job() {
+    common::on_each_gpu("chunks", |_| {
+        let project = TestProject::new();
+        project.write("anim.rhai", ANIMATION);
+        for chunk in ["0-5", "6-9"] {
+            assert!(render(&project, "farm", &["-q", "--frames", chunk]).status.success());
+        }
+        for name in ["manifest.frames-0-5.json", "manifest.frames-6-9.json"] {
+            assert!(project.path("farm").join(name).is_file(), "{name}");
+        }
+        let verify = |extra: &[&str]| {
+            let mut args = vec!["verify", "farm"];
+            args.extend_from_slice(extra);
+            run_footlight(&args, project.root(), &[])
+        };
+        let o = verify(&[]);
+        assert!(o.status.success(), "the chunks rendered are whole: {}", stderr_of(&o));
+        assert!(stderr_of(&o).contains("10 of the job's 10 frame(s) (0-9)"), "{}", stderr_of(&o));
+        let o = verify(&["--frames", "0-11"]);
+        let text = stderr_of(&o);
+        assert_eq!(o.status.code(), Some(1), "{text}");
+        assert!(
+            text.contains("2 frame(s) of the job are not recorded") && text.contains(": 10-11")
+        );
+        assert!(render(&project, "farm", &["-q", "--frames", "10-11"]).status.success());
+        let o = verify(&["--frames", "0-11"]);
+        assert!(o.status.success(), "{}", stderr_of(&o));
     });
 }
 
@@ -187,7 +221,7 @@ fn a_signal_stops_a_render_leaving_a_manifest_true_for_the_frames_on_disk() {
         let project = TestProject::new();
         project.write("anim.rhai", SLOW);
         let dir = project.path("out");
-        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_footlight"))
+        let child = std::process::Command::new(env!("CARGO_BIN_EXE_footlight"))
             .args(["render", "anim.rhai", "--out", "out", "-q", "--backend", backend()])
             .current_dir(project.root())
             .stderr(std::process::Stdio::piped())

@@ -126,7 +126,7 @@ fn convert(cli: Cli) {
         C::Compare(c) => {
             let _ = c.tolerances.tolerances();
         }
-        C::Bench(_) | C::Gallery(_) | C::Serve(_) | C::Info(_) => {}
+        C::Bench(_) | C::Gallery(_) | C::Serve(_) | C::Info(_) | C::Verify(_) => {}
     }
 }
 

@@ -96,6 +96,10 @@ pub struct Manifest {
     /// The shard that rendered these frames, if the render was one (`--shard I/N`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shard: Option<Shard>,
+    /// The frames of a render given a farm's frame list (`--frames 1-30`, one chunk of a
+    /// job a render farm split), in that syntax; its manifest is then named after them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub part: Option<String>,
 }
 
 impl SettingsRecord {
@@ -159,10 +163,11 @@ impl Inputs {
     /// machines of a farm); none when they are the same.
     fn differ(&self, other: &Inputs) -> Option<String> {
         if self.script.sha256 != other.script.sha256 {
-            return Some(format!(
-                "the script's bytes differ ({} against {})",
-                self.script.path, other.script.path
-            ));
+            let (a, b) = (&self.script.path, &other.script.path);
+            return Some(match a == b {
+                true => format!("the script {a} was another when they were rendered"),
+                false => format!("the scripts' bytes differ ({a} against {b})"),
+            });
         }
         let shader = |s: &Inputs| s.shader.as_ref().map(|h| h.sha256.clone());
         if shader(self) != shader(other) {
@@ -200,35 +205,54 @@ impl Manifest {
             frames,
             total_ms,
             shard: None,
+            part: None,
         }
     }
 
-    /// The manifest's file: `manifest.json`, or for a shard `manifest.shard-I-of-N.json`,
-    /// so that shards writing into one folder keep each other's records.
-    pub fn file_name(shard: Option<Shard>) -> String {
-        match shard {
-            None => "manifest.json".into(),
-            Some(s) => format!("manifest.shard-{}-of-{}.json", s.index, s.count),
+    /// The manifest's file: `manifest.json`; for a shard `manifest.shard-I-of-N.json`;
+    /// for a farm's chunk of frames `manifest.frames-1-30.json` (its list, `,` as `+` and
+    /// `:` as `_`; a long one as its first frame and a hash of the list). Renders
+    /// of parts of one job writing into one folder thus never share a manifest: none can
+    /// lose another's records, and nothing needs a lock.
+    pub fn file_name(&self) -> String {
+        match (self.shard, &self.part) {
+            (Some(s), _) => Self::shard_file_name(s),
+            (None, Some(part)) => {
+                let name = part.replace(',', "+").replace(':', "_");
+                if name.len() <= 96 {
+                    format!("manifest.frames-{name}.json")
+                } else {
+                    let first = part.split(|c: char| !c.is_ascii_digit()).next().unwrap_or("");
+                    let hash = &sha256_hex(part.as_bytes())[..12];
+                    format!("manifest.frames-{first}-and-more-{hash}.json")
+                }
+            }
+            (None, None) => "manifest.json".into(),
         }
+    }
+
+    /// The manifest file of shard `shard`.
+    pub fn shard_file_name(shard: Shard) -> String {
+        format!("manifest.shard-{}-of-{}.json", shard.index, shard.count)
     }
 
     /// Writes the manifest into `dir`, under [`Manifest::file_name`].
     pub fn write(&self, dir: &Path) -> Result<()> {
         let text = serde_json::to_string_pretty(self)
             .map_err(|e| Error::Internal(format!("serializing the manifest: {e}")))?;
-        let path = dir.join(Self::file_name(self.shard));
+        let path = dir.join(self.file_name());
         write_atomic(&path, format!("{text}\n").as_bytes())
     }
 
-    /// Every manifest in `dir` (`manifest.json`, `manifest.shard-I-of-N.json`), by file
-    /// name, in name order. A manifest that cannot be read is an error naming it.
+    /// Every manifest in `dir` ([`Manifest::file_name`]), by file name, in name order. A manifest that cannot be read is an error naming it.
     pub fn read_all(dir: &Path) -> Result<Vec<(String, Manifest)>> {
         let entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
         let mut names: Vec<String> = entries
             .filter_map(|e| e.ok())
             .map(|e| e.file_name().to_string_lossy().into_owned())
             .filter(|n| {
-                n == "manifest.json" || (n.starts_with("manifest.shard-") && n.ends_with(".json"))
+                let part = n.starts_with("manifest.shard-") || n.starts_with("manifest.frames-");
+                n == "manifest.json" || (part && n.ends_with(".json"))
             })
             .collect();
         names.sort();
@@ -350,6 +374,25 @@ impl LiveManifest {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn each_part_of_a_job_has_a_manifest_of_its_own() {
+        let settings = SettingsRecord::new(
+            &crate::scene::Settings::default(),
+            1,
+            (Format::Png, Compression::Fast),
+        );
+        let mut m =
+            Manifest::new(Path::new("s.rhai"), AdapterRecord::default(), settings, vec![], 0.0);
+        assert_eq!(m.file_name(), "manifest.json");
+        m.part = Some("1-3,5,7-20:2".into());
+        assert_eq!(m.file_name(), "manifest.frames-1-3+5+7-20_2.json");
+        m.part = Some((0..200).map(|i| (i * 2).to_string()).collect::<Vec<_>>().join(","));
+        let long = m.file_name();
+        assert!(long.starts_with("manifest.frames-0-and-more-") && long.len() < 64, "{long}");
+        m.shard = Some(Shard { index: 2, count: 4 });
+        assert_eq!(m.file_name(), "manifest.shard-2-of-4.json");
+    }
 
     #[test]
     fn sha256_is_the_standard_one() {
