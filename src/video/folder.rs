@@ -54,25 +54,12 @@ fn frame_files(dir: &Path) -> Result<Vec<(u32, PathBuf)>> {
     Ok(frames)
 }
 
-/// The folder's frame rate from its manifest.json, else from a shard's manifest
-/// (`manifest.shard-I-of-N.json`: every shard of a render has the same settings).
+/// The folder's frame rate from its manifests (`manifest.json`, a shard's or a chunk's:
+/// every part of a render has the same settings), the first in name order that gives one.
 fn manifest_fps(dir: &Path) -> Option<f64> {
-    let shard = || {
-        let entries = std::fs::read_dir(dir).ok()?;
-        let mut shards: Vec<PathBuf> = entries
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| {
-                let name = p.file_name().and_then(|n| n.to_str()).unwrap_or_default();
-                name.starts_with("manifest.shard-") && name.ends_with(".json")
-            })
-            .collect();
-        shards.sort();
-        shards.into_iter().next()
-    };
-    let path = Some(dir.join("manifest.json")).filter(|p| p.is_file()).or_else(shard)?;
-    let text = std::fs::read_to_string(path).ok()?;
-    let json: serde_json::Value = serde_json::from_str(&text).ok()?;
-    json["settings"]["fps"].as_f64().filter(|f| f.is_finite() && *f > 0.0)
+    let manifests = crate::output::Manifest::read_all(dir).ok()?;
+    let fps = manifests.into_iter().map(|(_, m)| m.settings.fps);
+    fps.into_iter().find(|f| f.is_finite() && *f > 0.0)
 }
 
 /// A frame file as 8-bit sRGB codes: a PNG's own (16-bit ones rounded), an EXR's linear
