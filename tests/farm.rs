@@ -5,7 +5,6 @@
 mod common;
 
 use std::collections::BTreeMap;
-use std::os::unix::fs::MetadataExt;
 use std::path::Path;
 
 use common::{run_footlight, stderr_of, TestProject};
@@ -30,17 +29,8 @@ fn render(project: &TestProject, out: &str, extra: &[&str]) -> std::process::Out
     run_footlight(&args, project.root(), &[])
 }
 
-/// The frame files of a folder: name -> (inode, bytes).
 fn frames(dir: &Path) -> BTreeMap<String, (u64, Vec<u8>)> {
-    std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "png"))
-        .map(|p| {
-            let name = p.file_name().unwrap().to_string_lossy().into_owned();
-            (name, (std::fs::metadata(&p).unwrap().ino(), std::fs::read(&p).unwrap()))
-        })
-        .collect()
+    common::frame_files(dir)
 }
 
 fn manifest(dir: &Path, name: &str) -> serde_json::Value {

@@ -9,7 +9,7 @@
 mod common;
 
 use std::collections::BTreeMap;
-use std::os::unix::fs::{MetadataExt, PermissionsExt};
+use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -160,17 +160,8 @@ fn wait_until(what: &str, mut done: impl FnMut() -> bool) {
     }
 }
 
-/// The frame files of a folder: name -> (inode, bytes).
 fn frames(dir: &Path) -> BTreeMap<String, (u64, Vec<u8>)> {
-    std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "png"))
-        .map(|p| {
-            let name = p.file_name().unwrap().to_string_lossy().into_owned();
-            (name, (std::fs::metadata(&p).unwrap().ino(), std::fs::read(&p).unwrap()))
-        })
-        .collect()
+    common::frame_files(dir)
 }
 
 fn bytes(frames: &BTreeMap<String, (u64, Vec<u8>)>) -> BTreeMap<&String, &Vec<u8>> {

@@ -104,15 +104,7 @@ mod tests {
     fn point(scene: &str, ms: f64, rmse: f64) -> Point {
         Point {
             scene: scene.into(),
-            quality: Quality {
-                supersample: 1,
-                msaa: 1,
-                tessellation: Tessellation::Times(1.0),
-                light_cutoff: None,
-                eight_bit: false,
-                shadows: None,
-                light_lists: true,
-            },
+            quality: Quality::SCRIPTS_OWN,
             ms_per_frame: ms,
             rmse,
             max: 0,

@@ -39,6 +39,18 @@ impl std::fmt::Display for Tessellation {
 }
 
 impl Quality {
+    /// The script's own quality: one sample, its segments, a float target, no cutoff,
+    /// its shadow maps, the per-tile light lists.
+    pub const SCRIPTS_OWN: Quality = Quality {
+        supersample: 1,
+        msaa: 1,
+        tessellation: Tessellation::Times(1.0),
+        light_cutoff: None,
+        eight_bit: false,
+        shadows: None,
+        light_lists: true,
+    };
+
     pub fn label(&self) -> String {
         let cutoff = self.light_cutoff.map_or(String::new(), |c| format!(" cutoff{c}"));
         let target = if self.eight_bit { " 8-bit" } else { "" };
@@ -60,15 +72,7 @@ impl Quality {
 /// shadow-casting lights), every shadow resolution and filter too; with `ranged` (enough
 /// lights with a range to list them per tile), the script's own quality without the lists.
 pub fn sweep(shadows: bool, ranged: bool) -> Vec<Quality> {
-    let base = Quality {
-        supersample: 1,
-        msaa: 1,
-        tessellation: Tessellation::Times(1.0),
-        light_cutoff: None,
-        eight_bit: false,
-        shadows: None,
-        light_lists: true,
-    };
+    let base = Quality::SCRIPTS_OWN;
     let mut all = Vec::new();
     for supersample in [1, 2] {
         for msaa in [1, 4] {

@@ -82,6 +82,27 @@ pub struct LightState {
     pub range: Option<f64>,
 }
 
+impl LightState {
+    /// A white point light at `position` (kc 1, kq 4, no range): the tests' light.
+    #[cfg(test)]
+    pub fn test_point(position: DVec3) -> Self {
+        LightState {
+            node: 0,
+            kind: LightType::Point,
+            position,
+            direction: DVec3::NEG_Y,
+            ambient: DVec3::ZERO,
+            diffuse: DVec3::splat(0.8),
+            specular: DVec3::splat(0.2),
+            attenuation: DVec3::new(1.0, 0.0, 4.0),
+            inner: std::f64::consts::FRAC_PI_2,
+            outer: std::f64::consts::FRAC_PI_2,
+            shadow: None,
+            range: None,
+        }
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct FrameState {
     pub index: u32,

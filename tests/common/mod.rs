@@ -425,3 +425,18 @@ pub fn assert_matches_reference(
         panic!("{what} against the reference: {why}\n{figures}");
     }
 }
+
+/// The PNG frames of a folder: file name -> (inode, bytes), to tell a frame rewritten from
+/// one left alone.
+pub fn frame_files(dir: &Path) -> std::collections::BTreeMap<String, (u64, Vec<u8>)> {
+    use std::os::unix::fs::MetadataExt;
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "png"))
+        .map(|p| {
+            let name = p.file_name().unwrap().to_string_lossy().into_owned();
+            (name, (std::fs::metadata(&p).unwrap().ino(), std::fs::read(&p).unwrap()))
+        })
+        .collect()
+}

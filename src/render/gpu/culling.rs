@@ -314,7 +314,6 @@ pub fn overlap_share(rects: &[[f64; 4]]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::LightType;
 
     #[test]
     fn overlap_share_counts_area_covered_more_than_once() {
@@ -381,20 +380,7 @@ mod tests {
     }
 
     fn point_light_at(position: DVec3) -> LightState {
-        LightState {
-            node: 0,
-            kind: LightType::Point,
-            position,
-            direction: DVec3::NEG_Y,
-            ambient: DVec3::ZERO,
-            diffuse: DVec3::splat(0.8),
-            specular: DVec3::splat(0.2),
-            attenuation: DVec3::new(1.0, 0.0, 4.0),
-            inner: std::f64::consts::FRAC_PI_2,
-            outer: std::f64::consts::FRAC_PI_2,
-            shadow: None,
-            range: None,
-        }
+        LightState::test_point(position)
     }
 
     #[test]

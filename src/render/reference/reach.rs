@@ -148,20 +148,7 @@ mod tests {
     use crate::scene::Material;
 
     fn lamp(position: DVec3, range: Option<f64>) -> LightState {
-        LightState {
-            node: 0,
-            kind: LightType::Point,
-            position,
-            direction: DVec3::NEG_Y,
-            ambient: DVec3::ZERO,
-            diffuse: DVec3::ONE,
-            specular: DVec3::ONE,
-            attenuation: DVec3::new(1.0, 0.0, 1.0),
-            inner: std::f64::consts::FRAC_PI_2,
-            outer: std::f64::consts::FRAC_PI_2,
-            shadow: None,
-            range,
-        }
+        LightState { range, ..LightState::test_point(position) }
     }
 
     #[test]
