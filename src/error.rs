@@ -112,6 +112,10 @@ pub enum Error {
     /// Anything else the user can fix, with the message saying how.
     #[error("{0}")]
     User(String),
+    /// The machine failed the job, not the job itself (a helper process killed by a
+    /// signal): another machine, or a later try, may succeed ([`EXIT_MACHINE`]).
+    #[error("{0}")]
+    Machine(String),
     /// Stopped by a signal (Ctrl-C, SIGTERM, SIGHUP) before the job was done; what was
     /// written is kept and true ([`EXIT_STOPPED`]).
     #[error("{0}")]
@@ -164,7 +168,7 @@ impl Error {
     pub fn is_the_machines(&self) -> bool {
         use std::io::ErrorKind as K;
         match self {
-            Error::NoAdapter(_) | Error::Gpu(_) => true,
+            Error::NoAdapter(_) | Error::Gpu(_) | Error::Machine(_) => true,
             Error::Io { error, .. } => matches!(
                 error.kind(),
                 K::StorageFull

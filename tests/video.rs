@@ -227,6 +227,24 @@ fn a_missing_or_failing_ffmpeg_stops_before_or_leaves_nothing_behind() {
             .collect();
         assert!(left.is_empty(), "left behind: {left:?}");
     });
+    // An ffmpeg killed by a signal (out of memory, the node going down): the machine's
+    // failure, exit 3, so a scheduler retries it.
+    let killed = project.write(
+        "killed-ffmpeg",
+        "#!/bin/sh\nfor a in \"$@\"; do [ \"$a\" = -version ] && exit 0; done\nkill -9 $$\n",
+    );
+    std::fs::set_permissions(&killed, std::fs::Permissions::from_mode(0o755)).unwrap();
+    common::on_each_gpu("video killed ffmpeg", |_| {
+        let backend = common::test_backend().name();
+        let killed = killed.to_string_lossy().into_owned();
+        let args =
+            ["render", "s.rhai", "--backend", backend, "--video", "c.mp4", "--ffmpeg", &killed];
+        let failed = run_footlight(&args, project.root(), &[]);
+        let said = stderr_of(&failed);
+        assert_eq!(failed.status.code(), Some(3), "{said}");
+        assert!(said.contains("ffmpeg was killed by signal 9"), "{said}");
+        assert!(!project.path("c.mp4").exists());
+    });
 }
 
 #[test]

@@ -107,8 +107,8 @@ impl FfmpegWriter {
         if stdin.write_all(rgb).is_err() {
             // ffmpeg stopped: what it said is the error.
             self.stdin = None;
-            let _ = self.child.wait();
-            return Err(Error::User(format!("ffmpeg stopped: {}", self.said())));
+            let status = self.child.wait().ok();
+            return Err(self.stopped("ffmpeg stopped", status));
         }
         Ok(())
     }
@@ -117,9 +117,23 @@ impl FfmpegWriter {
         drop(self.stdin.take());
         let status = self.child.wait().map_err(|e| Error::User(format!("ffmpeg: {e}")))?;
         if !status.success() {
-            return Err(Error::User(format!("ffmpeg failed ({status}): {}", self.said())));
+            return Err(self.stopped(&format!("ffmpeg failed ({status})"), Some(status)));
         }
         Ok(())
+    }
+
+    /// The error of an ffmpeg that stopped: the machine's when a signal killed it (out of
+    /// memory, a node going down), else the job's, with what ffmpeg said.
+    fn stopped(&mut self, what: &str, status: Option<std::process::ExitStatus>) -> Error {
+        use std::os::unix::process::ExitStatusExt;
+        let said = self.said();
+        match status.and_then(|s| s.signal()) {
+            Some(signal) => Error::Machine(format!(
+                "ffmpeg was killed by signal {signal}, not by anything in the job; run it again \
+                 (on another machine if it happens again): {said}"
+            )),
+            None => Error::User(format!("{what}: {said}")),
+        }
     }
 
     /// Stops ffmpeg (the video is abandoned).
