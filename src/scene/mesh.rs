@@ -263,7 +263,7 @@ pub fn load_obj(path: &Path) -> Result<ObjLoad, ObjError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| ObjError::file(format!("cannot read it: {e}")))?;
     let folder = path.parent().unwrap_or(Path::new("."));
-    let read = read_obj(&text, folder)?;
+    let read = read_per_face(&text, folder).map_or_else(|| read_obj(&text, folder), Ok)?;
     let mut warnings = read.warnings;
     let mut parts = Vec::new();
     for model in merge_models(read.models) {
@@ -324,6 +324,20 @@ fn append_mesh(to: &mut tobj::Mesh, from: tobj::Mesh) {
     to.vertex_color.extend(from.vertex_color);
     to.indices.extend(from.indices.iter().map(|i| i + base));
     to.face_arities.extend(from.face_arities);
+}
+
+/// A file that switches material face by face, read without its `usemtl` lines and split
+/// by material afterwards ([`super::obj_order`]); None when it does not switch so, or the
+/// split does not find the triangles it counted (then the file is read as it is).
+fn read_per_face(text: &str, folder: &Path) -> Option<ObjRead> {
+    let per_face = super::obj_order::per_face(text)?;
+    let mut read = read_obj(&per_face.text, folder).ok()?;
+    // tobj's own rule: a name's last definition among the libraries.
+    let ids: std::collections::HashMap<&str, usize> =
+        read.materials.iter().enumerate().map(|(i, m)| (m.name.as_str(), i)).collect();
+    let models = std::mem::take(&mut read.models);
+    read.models = super::obj_order::split(models, &per_face, |name| ids.get(name).copied())?;
+    Some(read)
 }
 
 /// What tobj read of an OBJ file and its material libraries.
@@ -587,6 +601,66 @@ mod tests {
         let b = &parts[1].mesh;
         let starts: Vec<f32> = b.indices.chunks(3).map(|t| b.positions[t[0] as usize][0]).collect();
         assert_eq!(starts, [1.0, 3.0]);
+    }
+
+    #[test]
+    fn a_file_switching_material_at_every_face_loads_as_its_faces_grouped_by_hand() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("m.mtl"), "newmtl a\nKd 1 0 0\nnewmtl b\nKd 0 0 1\n")
+            .unwrap();
+        // 300 triangles of a strip, materials a, b, b in turn, the second half in another
+        // object, every face with relative indices: regrouped (300 runs).
+        let mut vertices = String::from("mtllib m.mtl\nvn 0 0 1\n");
+        let mut faces = Vec::new();
+        for k in 0..302 {
+            vertices += &format!("v {} {} 0\n", k / 2, k % 2);
+        }
+        for k in 0..300 {
+            let (object, material) = (if k < 150 { "one" } else { "two" }, ["a", "b", "b"][k % 3]);
+            faces.push((object, material, format!("f {}//1 {}//1 {}//1", k + 1, k + 2, k + 3)));
+        }
+        let mut per_face = vertices.clone();
+        for (k, (object, material, face)) in faces.iter().enumerate() {
+            if k % 150 == 0 {
+                per_face += &format!("o {object}\n");
+            }
+            // Relative: -1 is the last vertex, 302.
+            let relative = face
+                .split(' ')
+                .skip(1)
+                .map(|w| {
+                    let v: i64 = w.split('/').next().unwrap().parse().unwrap();
+                    format!("{}//1", v - 303)
+                })
+                .collect::<Vec<_>>()
+                .join(" ");
+            per_face += &format!("usemtl {material}\nf {relative}\n");
+        }
+        let mut by_hand = vertices;
+        for object in ["one", "two"] {
+            by_hand += &format!("o {object}\n");
+            for material in ["a", "b"] {
+                by_hand += &format!("usemtl {material}\n");
+                for (_, _, face) in faces.iter().filter(|f| f.0 == object && f.1 == material) {
+                    by_hand += &format!("{face}\n");
+                }
+            }
+        }
+        let load = |name: &str, text: &str| {
+            let path = dir.path().join(name);
+            std::fs::write(&path, text).unwrap();
+            load_obj(&path).unwrap().parts
+        };
+        let (regrouped, grouped) = (load("per_face.obj", &per_face), load("by_hand.obj", &by_hand));
+        assert_eq!(regrouped.len(), 4, "one part per object and material");
+        for (a, b) in regrouped.iter().zip(&grouped) {
+            assert_eq!(a.mesh.positions, b.mesh.positions);
+            assert_eq!(a.mesh.normals, b.mesh.normals);
+            assert_eq!(a.mesh.indices, b.mesh.indices);
+            assert_eq!(a.material, b.material);
+        }
+        assert_eq!(regrouped[0].mesh.indices.len() / 3, 50, "object one, material a");
+        assert!(regrouped[1].mesh.positions.len() < 3 * 100, "shared vertices are shared");
     }
 
     #[test]

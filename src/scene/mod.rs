@@ -10,6 +10,7 @@ pub mod light;
 pub mod material;
 pub mod mesh;
 pub mod node;
+mod obj_order;
 pub mod quadric;
 pub mod texture;
 pub mod transform;
