@@ -88,10 +88,9 @@ impl Cluster {
     /// slurm.conf: this host as controller and its one node (by 127.0.0.1, so no name
     /// lookup), every path and port the cluster's own, no accounting, no cgroups.
     fn write_conf(&self) -> String {
-        let host = String::from_utf8(Command::new("hostname").arg("-s").output().unwrap().stdout)
-            .unwrap()
-            .trim()
-            .to_string();
+        // The short host name (`hostname -s`), which slurmctld checks itself against.
+        let host = std::fs::read_to_string("/proc/sys/kernel/hostname").unwrap();
+        let host = host.trim().split('.').next().unwrap_or_default().to_string();
         let d = self.dir.path().display();
         let cpus = std::thread::available_parallelism().map_or(1, |n| n.get());
         for sub in ["state", "spool"] {
