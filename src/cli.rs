@@ -607,6 +607,13 @@ pub struct CheckArgs {
     /// share (0.1%), from 0 to 100% (a scene's `// check: max_pixels=...` overrides it).
     #[arg(long, value_name = "N|P%", default_value = "0", value_parser = crate::check::Allowance::parse)]
     pub max_pixels: crate::check::Allowance,
+    /// Count the pixels beyond the tolerance on the golden's edges (a Sobel filter: a
+    /// silhouette, an MSAA edge, a shadow's edge, where renderers disagree by design) apart,
+    /// with this budget: a count from 0 to 268435456, or a share from 0 to 100%; then
+    /// --max-pixels is the budget of the flat regions alone (a scene's `// check:
+    /// max_edge_pixels=...` overrides it) [default: edges count with the rest].
+    #[arg(long, value_name = "N|P%", value_parser = crate::check::Allowance::parse)]
+    pub max_edge_pixels: Option<crate::check::Allowance>,
     /// Optional perceptual gate: fail a frame whose NVIDIA FLIP mean error is above this,
     /// a number from 0 to 1 (0 = identical, 1 = maximal; a scene's `// check:
     /// flip_mean=...` overrides it).

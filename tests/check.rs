@@ -360,3 +360,50 @@ fn the_report_shows_an_animated_scenes_failing_frames_as_a_flip_book_to_step_thr
         assert_eq!(books, 1);
     });
 }
+
+/// A lit sphere over a plane at 96x64, its x as given.
+fn sphere_at(x: f64) -> String {
+    format!(
+        "settings(#{{ width: 96, height: 64 }});
+camera(#{{ position: vec3(0, 1, 4), target: vec3(0, 0.5, 0) }});
+plane(#{{ size: 6, material: material(#{{ diffuse: rgb(0.3, 0.3, 0.35) }}) }});
+sphere(#{{ radius: 0.6, position: vec3({x}, 0.6, 0), material: material(#{{ diffuse: rgb(0.9, 0.6, 0.2) }}) }});
+directional_light(#{{ direction: vec3(-1, -2, -1) }});
+"
+    )
+}
+
+#[test]
+fn edge_pixels_have_a_budget_of_their_own_and_a_flat_change_still_fails() {
+    common::on_each_gpu("check edges", |_| {
+        let p = TestProject::new();
+        p.write("tests/scenes/ball.rhai", &sphere_at(0.0));
+        assert_eq!(check(&p, &["--update"]).status.code(), Some(0));
+        // The sphere moved by about a third of a pixel: only its silhouette changes.
+        p.write("tests/scenes/ball.rhai", &sphere_at(0.01));
+        let o = check(&p, &[]);
+        assert_eq!(o.status.code(), Some(1), "edges count with the rest by default");
+        let o = check(&p, &["--max-edge-pixels", "1%"]);
+        let said = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "1% of the pixels is too few: {said}");
+        assert!(
+            said.contains("0 of 6144 px beyond the tolerance (allowed 0) in flat regions"),
+            "{said}"
+        );
+        assert!(said.contains("on edges (allowed 61)"), "{said}");
+        let o = check(&p, &["--max-edge-pixels", "5%"]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        // The sphere's green by a tenth: its whole face, a flat region, fails.
+        p.write(
+            "tests/scenes/ball.rhai",
+            &sphere_at(0.0).replace("0.9, 0.6, 0.2", "0.9, 0.66, 0.2"),
+        );
+        let o = check(&p, &["--max-edge-pixels", "100%"]);
+        let said = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{said}");
+        assert!(
+            said.contains("FAIL  ball/frame_0000.png") && said.contains("in flat regions"),
+            "{said}"
+        );
+    });
+}

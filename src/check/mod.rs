@@ -2,6 +2,7 @@
 //! each frame compared with its golden image; mismatches are reported (one line each, and
 //! with `--report` an HTML page with the frame, the golden and a difference picture).
 
+pub mod edges;
 pub mod junit;
 pub mod report;
 
@@ -27,6 +28,18 @@ pub struct Thresholds {
     pub flip_mean: Option<f32>,
     /// ... and FLIP's 99th percentile at most this.
     pub flip_p99: Option<f32>,
+    /// With a budget here, the pixels beyond the tolerance on an edge of the golden
+    /// ([`edges::edge_mask`]) count against it, apart from those in flat regions, which
+    /// count against `allowed` (`--max-edge-pixels`); without, every pixel counts against
+    /// `allowed`.
+    pub edge_allowed: Option<Allowance>,
+}
+
+/// Pixels beyond the tolerance on the golden's edges, and how many were allowed there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EdgeFigures {
+    pub beyond: usize,
+    pub allowed: usize,
 }
 
 /// NVIDIA FLIP figures of a frame against its golden (0 = identical, 1 = maximal).
@@ -96,7 +109,13 @@ impl Default for Thresholds {
     /// One code value (software rasterizers of different versions round differently) and
     /// no pixel beyond it.
     fn default() -> Self {
-        Self { tolerance: 1, allowed: Allowance::Pixels(0), flip_mean: None, flip_p99: None }
+        Self {
+            tolerance: 1,
+            allowed: Allowance::Pixels(0),
+            flip_mean: None,
+            flip_p99: None,
+            edge_allowed: None,
+        }
     }
 }
 
@@ -108,6 +127,7 @@ pub struct SceneHeader {
     pub frames: Option<FrameSet>,
     pub flip_mean: Option<f32>,
     pub flip_p99: Option<f32>,
+    pub edge_allowed: Option<Allowance>,
     /// The GPU-against-reference bound on interior pixels (linear float) for this scene,
     /// when the default of `--verify` does not fit it (the conformance test reads it).
     pub max_error: Option<f64>,
@@ -132,6 +152,9 @@ impl SceneHeader {
                         h.tolerance = Some(TOLERANCE.parse(value).map_err(|e| bad(&e))? as u8)
                     }
                     "max_pixels" => h.allowed = Some(Allowance::parse(value).map_err(|e| bad(&e))?),
+                    "max_edge_pixels" => {
+                        h.edge_allowed = Some(Allowance::parse(value).map_err(|e| bad(&e))?)
+                    }
                     "flip_mean" => {
                         h.flip_mean = Some(FLIP.parse(value).map_err(|e| bad(&e))? as f32)
                     }
@@ -140,8 +163,8 @@ impl SceneHeader {
                     "frames" => h.frames = Some(numbers::frames(value).map_err(|e| bad(&e))?),
                     _ => {
                         return Err(bad(
-                            "unknown key; the keys are tolerance, max_pixels, frames, flip_mean, \
-                             flip_p99, max_error",
+                            "unknown key; the keys are tolerance, max_pixels, max_edge_pixels, \
+                             frames, flip_mean, flip_p99, max_error",
                         ))
                     }
                 }
@@ -198,9 +221,11 @@ pub struct FrameResult {
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Outcome {
+    /// `beyond`: pixels beyond the tolerance (in flat regions only, with `edges`).
     Pass {
         beyond: usize,
         flip: Option<FlipFigures>,
+        edges: Option<EdgeFigures>,
     },
     Fail {
         beyond: usize,
@@ -208,6 +233,7 @@ pub enum Outcome {
         worst: Worst,
         total: usize,
         flip: Option<FlipFigures>,
+        edges: Option<EdgeFigures>,
     },
     /// No golden yet; `bless` is the command that writes it, with the folders of the run.
     MissingGolden {
@@ -251,12 +277,15 @@ impl FrameResult {
     pub fn line(&self, golden: &Path) -> String {
         let name = format!("{}/{}", self.scene, frame_file_name(self.frame));
         match &self.outcome {
-            Outcome::Pass { beyond, flip } => {
-                format!("ok    {name} ({beyond} px beyond the tolerance{})", flip_text(flip))
-            }
-            Outcome::Fail { beyond, allowed, worst, total, flip } => format!(
-                "FAIL  {name}: {beyond} of {total} px beyond the tolerance (allowed {allowed}); \
+            Outcome::Pass { beyond, flip, edges } => format!(
+                "ok    {name} ({beyond} px beyond the tolerance{}{})",
+                edge_text(edges),
+                flip_text(flip)
+            ),
+            Outcome::Fail { beyond, allowed, worst, total, flip, edges } => format!(
+                "FAIL  {name}: {beyond} of {total} px beyond the tolerance (allowed {allowed}){}; \
                  worst at ({}, {}): {:?} against golden {:?}{}",
+                edge_text(edges),
                 worst.x,
                 worst.y,
                 worst.actual,
@@ -280,6 +309,14 @@ impl FrameResult {
     }
 }
 
+/// The edge figures, as `, and 14 on the golden's edges (allowed 20)`, in flat regions
+/// being what the count before says.
+pub fn edge_text(edges: &Option<EdgeFigures>) -> String {
+    edges
+        .map(|e| format!(" in flat regions, {} on edges (allowed {})", e.beyond, e.allowed))
+        .unwrap_or_default()
+}
+
 fn flip_text(flip: &Option<FlipFigures>) -> String {
     flip.map(|f| format!("; FLIP mean {:.4}, 99th percentile {:.4}", f.mean, f.p99))
         .unwrap_or_default()
@@ -295,13 +332,17 @@ pub fn compare_frames(
     if actual.dimensions() != golden.dimensions() {
         return Outcome::SizeMismatch { golden: golden.dimensions(), actual: actual.dimensions() };
     }
-    let mut beyond = 0;
+    let (mut beyond, mut on_edges) = (0, 0);
     let mut worst: Option<(u8, Worst)> = None;
+    let edges = t.edge_allowed.map(|_| edges::edge_mask(golden));
     for (x, y, a) in actual.enumerate_pixels() {
         let g = golden.get_pixel(x, y);
         let d = (0..3).map(|c| a.0[c].abs_diff(g.0[c])).max().unwrap_or(0);
-        if d > t.tolerance {
-            beyond += 1;
+        let on_edge = edges.as_ref().is_some_and(|m| m[(y * actual.width() + x) as usize]);
+        match (d > t.tolerance, on_edge) {
+            (true, true) => on_edges += 1,
+            (true, false) => beyond += 1,
+            _ => {}
         }
         if worst.is_none_or(|(w, _)| d > w) {
             worst = Some((d, Worst { x, y, actual: a.0, golden: g.0 }));
@@ -309,14 +350,16 @@ pub fn compare_frames(
     }
     let total = (actual.width() * actual.height()) as usize;
     let allowed = t.allowed.pixels(total);
+    let edges = t.edge_allowed.map(|a| EdgeFigures { beyond: on_edges, allowed: a.pixels(total) });
     let flip =
         (t.flip_mean.is_some() || t.flip_p99.is_some()).then(|| FlipFigures::of(actual, golden));
     let flip_fails = flip.is_some_and(|f| f.exceeds(t));
+    let edges_fail = edges.is_some_and(|e| e.beyond > e.allowed);
     match worst {
-        Some((_, worst)) if beyond > allowed || flip_fails => {
-            Outcome::Fail { beyond, allowed, worst, total, flip }
+        Some((_, worst)) if beyond > allowed || edges_fail || flip_fails => {
+            Outcome::Fail { beyond, allowed, worst, total, flip, edges }
         }
-        _ => Outcome::Pass { beyond, flip },
+        _ => Outcome::Pass { beyond, flip, edges },
     }
 }
 
@@ -395,6 +438,7 @@ fn check_scene(
         allowed: header.allowed.unwrap_or(job.thresholds.allowed),
         flip_mean: header.flip_mean.or(job.thresholds.flip_mean),
         flip_p99: header.flip_p99.or(job.thresholds.flip_p99),
+        edge_allowed: header.edge_allowed.or(job.thresholds.edge_allowed),
     };
     let scene = load_scene(script, &job.limits)?.scene;
     let frames = header.frames.clone().unwrap_or(FrameSet::All);
@@ -514,15 +558,47 @@ mod tests {
     }
 
     #[test]
+    fn a_silhouette_moved_a_pixel_counts_on_edges_and_a_flat_change_does_not() {
+        // A bright disk of radius 10 on a dark ground, and the same disk a pixel right.
+        let disk = |cx: f64| {
+            image::RgbImage::from_fn(48, 32, |x, y| {
+                let inside = (x as f64 - cx).hypot(y as f64 - 16.0) < 10.0;
+                image::Rgb(if inside { [220, 180, 90] } else { [30, 30, 40] })
+            })
+        };
+        let (golden, moved) = (disk(24.0), disk(25.0));
+        let strict = Thresholds::default();
+        let edge_aware = Thresholds { edge_allowed: Some(Allowance::Share(0.05)), ..strict };
+        assert!(matches!(compare_frames(&moved, &golden, &strict), Outcome::Fail { .. }));
+        match compare_frames(&moved, &golden, &edge_aware) {
+            Outcome::Pass { beyond: 0, edges: Some(e), .. } => assert!(e.beyond > 10, "{e:?}"),
+            other => panic!("the shift is all on the edges: {other:?}"),
+        }
+        // A colour changed inside the disk, away from its edge: a flat region's pixels.
+        let mut recoloured = golden.clone();
+        for (x, y) in [(22, 15), (23, 15), (24, 16), (25, 17)] {
+            recoloured.put_pixel(x, y, image::Rgb([220, 180, 120]));
+        }
+        let generous = Thresholds { edge_allowed: Some(Allowance::Share(1.0)), ..strict };
+        match compare_frames(&recoloured, &golden, &generous) {
+            Outcome::Fail { beyond: 4, .. } => {}
+            other => panic!("a flat change fails whatever the edge budget: {other:?}"),
+        }
+        let text = SceneHeader::parse(Path::new("s.rhai"), "// check: max_edge_pixels=0.2%");
+        assert_eq!(text.unwrap().edge_allowed, Some(Allowance::Share(0.002)));
+    }
+
+    #[test]
     fn a_difference_within_the_tolerance_passes_and_beyond_it_fails() {
         let golden = image::RgbImage::from_pixel(4, 4, image::Rgb([100, 100, 100]));
         let mut actual = golden.clone();
         actual.put_pixel(1, 2, image::Rgb([101, 100, 100]));
         let t = Thresholds::default();
-        assert_eq!(compare_frames(&actual, &golden, &t), Outcome::Pass { beyond: 0, flip: None });
+        let pass = Outcome::Pass { beyond: 0, flip: None, edges: None };
+        assert_eq!(compare_frames(&actual, &golden, &t), pass);
         actual.put_pixel(3, 0, image::Rgb([100, 97, 100]));
         match compare_frames(&actual, &golden, &t) {
-            Outcome::Fail { beyond: 1, allowed: 0, worst, total: 16, flip: None } => {
+            Outcome::Fail { beyond: 1, allowed: 0, worst, total: 16, flip: None, edges: None } => {
                 assert_eq!((worst.x, worst.y), (3, 0));
             }
             other => panic!("{other:?}"),
@@ -530,7 +606,7 @@ mod tests {
         let lenient = Thresholds { allowed: Allowance::Pixels(1), ..Thresholds::default() };
         assert_eq!(
             compare_frames(&actual, &golden, &lenient),
-            Outcome::Pass { beyond: 1, flip: None }
+            Outcome::Pass { beyond: 1, flip: None, edges: None }
         );
     }
 

@@ -135,9 +135,10 @@ window.addEventListener("load", () => {{
 /// the worst one, or the line the console prints.
 fn figures_text(r: &FrameResult, golden_dir: &Path) -> String {
     match &r.outcome {
-        Outcome::Fail { beyond, allowed, worst, total, flip } => format!(
-            "{beyond} of {total} px beyond the tolerance (allowed {allowed}); worst at \
+        Outcome::Fail { beyond, allowed, worst, total, flip, edges } => format!(
+            "{beyond} of {total} px beyond the tolerance (allowed {allowed}){}; worst at \
              ({}, {}): {:?} against {:?}{}",
+            crate::check::edge_text(edges),
             worst.x,
             worst.y,
             worst.actual,

@@ -19,6 +19,7 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
             allowed: args.max_pixels,
             flip_mean: args.flip_mean,
             flip_p99: args.flip_p99,
+            edge_allowed: args.max_edge_pixels,
         },
         backend: args.backend.backend,
         shader: match &args.backend.shader {
