@@ -136,6 +136,7 @@ pub struct RenderReport {
 pub fn render(job: &RenderJob) -> Result<RenderReport> {
     let started = Instant::now();
     check_video(job)?;
+    check_skip_existing(job)?;
     let loaded = load_scene(&job.script, &job.limits)?;
     for w in &loaded.warnings {
         eprintln!("warning: {w}");
@@ -166,9 +167,17 @@ pub fn render(job: &RenderJob) -> Result<RenderReport> {
     }
     let live = LiveManifest::new(job.write_files.then_some(&*job.out), manifest, kept.frames);
     let video = open_video(job, &scene, indices.len())?;
-    let (verified, stopped) = match renderer.as_mut() {
-        Some(renderer) => run_frames(job, &scene, renderer, &indices, (video.as_ref(), &live))?,
-        None => (Vec::new(), false),
+    let ran = match renderer.as_mut() {
+        Some(renderer) => run_frames(job, &scene, renderer, &indices, (video.as_ref(), &live)),
+        None => Ok((Vec::new(), false)),
+    };
+    // A job that fails part-way still records every frame that landed before the error.
+    let (verified, stopped) = match ran {
+        Ok(ran) => ran,
+        Err(error) => {
+            let _ = live.finish(started.elapsed().as_secs_f64() * 1e3);
+            return Err(error);
+        }
     };
     // A stopped job's video would lack frames: it is not put in place.
     let video = if stopped { None } else { finish_video(video, job.quiet)? };
@@ -254,14 +263,6 @@ fn job_manifest(job: &RenderJob, scene: &Scene) -> Result<Manifest> {
 /// `--skip-existing`: the frames of `indices` already in the job's folder as recorded,
 /// taken out of `indices`; what was kept and why other manifests were not used, said.
 fn kept_frames(job: &RenderJob, manifest: &Manifest, indices: &mut Vec<u32>) -> Result<Kept> {
-    if job.video.is_some() {
-        return Err(Error::User(
-            "--skip-existing with --video: the video needs every frame rendered in one run; \
-             render the frames with --skip-existing, then make the video of the folder with \
-             `footlight encode DIR --video FILE`"
-                .into(),
-        ));
-    }
     let kept = crate::output::resume::kept(&job.out, manifest, indices)?;
     let on_disk: std::collections::HashSet<u32> = kept.frames.iter().map(|f| f.index).collect();
     let asked = indices.len();
@@ -304,6 +305,20 @@ fn say_written(
     };
     let seconds = manifest.total_ms / 1e3;
     eprintln!("wrote {rendered} frame(s) to {to} in {seconds:.2} s on {on}");
+}
+
+/// `--skip-existing` with `--video` fails before any work: the video needs every frame
+/// rendered in one run.
+fn check_skip_existing(job: &RenderJob) -> Result<()> {
+    if job.skip_existing && job.video.is_some() {
+        return Err(Error::User(
+            "--skip-existing with --video: the video needs every frame rendered in one run; \
+             render the frames with --skip-existing, then make the video of the folder with \
+             `footlight encode DIR --video FILE`"
+                .into(),
+        ));
+    }
+    Ok(())
 }
 
 /// A video that cannot be written (with `--shard`, no ffmpeg, an unknown extension) fails

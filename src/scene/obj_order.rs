@@ -9,7 +9,7 @@
 //! a hash. The triangles, their order within a material and their vertices' values are
 //! those of the file read as it is.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// Fewest material runs a file must have before it is read this way: below it tobj's
 /// models cost little, and the text is read as it is.
@@ -37,7 +37,7 @@ pub fn per_face(text: &str) -> Option<PerFace<'_>> {
     let mut models: Vec<Vec<(Option<&str>, u32)>> = vec![Vec::new()];
     let (mut name, mut material): (Option<&str>, Option<&str>) = (None, None);
     let mut faces_in_model = false;
-    let mut keys: HashMap<(Option<&str>, Option<&str>), ()> = HashMap::new();
+    let mut keys: HashSet<(Option<&str>, Option<&str>)> = HashSet::new();
     let mut runs = 0;
     for line in text.lines() {
         let mut words = line.split_whitespace();
@@ -70,7 +70,7 @@ pub fn per_face(text: &str) -> Option<PerFace<'_>> {
                     _ => {
                         model.push((material, triangles));
                         runs += 1;
-                        keys.insert((name, material), ());
+                        keys.insert((name, material));
                     }
                 }
             }
