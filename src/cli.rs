@@ -590,6 +590,11 @@ pub struct CheckArgs {
     /// does not load or render blesses nothing.
     #[arg(long)]
     pub update: bool,
+    /// What --update blesses: the CPU reference's frames with the bounds a correct GPU
+    /// frame keeps (reference goldens, which pass on every GPU), or the frames of --backend
+    /// as they are (plain goldens, compared code by code).
+    #[arg(long, value_enum, value_name = "WHAT", default_value_t = crate::check::BlessWith::Reference)]
+    pub bless_with: crate::check::BlessWith,
     /// Also print each failure as a CI annotation on stdout: `github` writes GitHub
     /// Actions' `::error file=...,title=...::...` lines.
     #[arg(long, value_enum, value_name = "FORMAT")]

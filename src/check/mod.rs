@@ -2,19 +2,23 @@
 //! each frame compared with its golden image; mismatches are reported (one line each, and
 //! with `--report` an HTML page with the frame, the golden and a difference picture).
 
+pub mod bounds;
 pub mod edges;
 pub mod junit;
 pub mod report;
 
 use std::path::{Path, PathBuf};
 
+use crate::accuracy::{pixel_classes, Tolerances};
 use crate::frames::{FrameSet, Shard};
 use crate::numbers::{self, Decimal, Whole, MAX_IMAGE_SIDE};
 use crate::output::{encode_png, frame_file_name, write_atomic};
-use crate::render::FrameRenderer;
 use crate::render::{BackendChoice, ShaderSource};
+use crate::render::{FrameRenderer, ReferenceRenderer};
+use crate::scene::Scene;
 use crate::script::{load_scene, ScriptLimits};
 use crate::{Error, Result};
+use bounds::Bounds;
 
 /// How far a frame may be from its golden.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -179,6 +183,17 @@ impl SceneHeader {
 pub const DEFAULT_SCENES: &str = "tests/scenes";
 pub const DEFAULT_GOLDEN: &str = "tests/golden";
 
+/// What `--update` blesses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum BlessWith {
+    /// The CPU reference's frames, with the bounds a GPU frame must keep (a reference
+    /// golden: it passes on every GPU that renders correctly); a scene the reference
+    /// cannot render (a WGSL material, a frame too large) is blessed on --backend.
+    Reference,
+    /// The frames of --backend, as they are (a plain golden: compared code by code).
+    Backend,
+}
+
 #[derive(Clone, Debug)]
 pub struct CheckJob {
     pub scenes: PathBuf,
@@ -186,6 +201,7 @@ pub struct CheckJob {
     pub report: Option<PathBuf>,
     pub junit: Option<PathBuf>,
     pub update: bool,
+    pub bless_with: BlessWith,
     pub shard: Option<Shard>,
     /// Command-line thresholds; a scene's header overrides them.
     pub thresholds: Thresholds,
@@ -204,6 +220,9 @@ impl CheckJob {
         }
         if self.golden != Path::new(DEFAULT_GOLDEN) {
             command += &format!(" --golden {}", self.golden.display());
+        }
+        if self.bless_with == BlessWith::Backend {
+            command += " --bless-with backend";
         }
         command + " --update"
     }
@@ -260,6 +279,8 @@ pub struct Worst {
     pub y: u32,
     pub actual: [u8; 3],
     pub golden: [u8; 3],
+    /// A reference golden's bounds there, low and high.
+    pub bounds: Option<([u8; 3], [u8; 3])>,
 }
 
 impl FrameResult {
@@ -284,12 +305,16 @@ impl FrameResult {
             ),
             Outcome::Fail { beyond, allowed, worst, total, flip, edges } => format!(
                 "FAIL  {name}: {beyond} of {total} px beyond the tolerance (allowed {allowed}){}; \
-                 worst at ({}, {}): {:?} against golden {:?}{}",
+                 worst at ({}, {}): {:?} against golden {:?}{}{}",
                 edge_text(edges),
                 worst.x,
                 worst.y,
                 worst.actual,
                 worst.golden,
+                worst
+                    .bounds
+                    .map(|(l, h)| format!(" (its bounds {l:?} to {h:?})"))
+                    .unwrap_or_default(),
                 flip_text(flip)
             ),
             Outcome::MissingGolden { bless } => format!(
@@ -323,10 +348,12 @@ fn flip_text(flip: &Option<FlipFigures>) -> String {
 }
 
 /// Compares a rendered frame with its golden, both 8-bit RGB: the pixel gate, then FLIP
-/// when the thresholds ask for it.
+/// when the thresholds ask for it. With a reference golden's `bounds`, a pixel's
+/// difference is how far it lies beyond them; otherwise, from the golden.
 pub fn compare_frames(
     actual: &image::RgbImage,
     golden: &image::RgbImage,
+    bounds: Option<&Bounds>,
     t: &Thresholds,
 ) -> Outcome {
     if actual.dimensions() != golden.dimensions() {
@@ -337,7 +364,13 @@ pub fn compare_frames(
     let edges = t.edge_allowed.map(|_| edges::edge_mask(golden));
     for (x, y, a) in actual.enumerate_pixels() {
         let g = golden.get_pixel(x, y);
-        let d = (0..3).map(|c| a.0[c].abs_diff(g.0[c])).max().unwrap_or(0);
+        let d = (0..3)
+            .map(|c| match bounds {
+                Some(b) => b.beyond(x, y, c, a.0[c]),
+                None => a.0[c].abs_diff(g.0[c]),
+            })
+            .max()
+            .unwrap_or(0);
         let on_edge = edges.as_ref().is_some_and(|m| m[(y * actual.width() + x) as usize]);
         match (d > t.tolerance, on_edge) {
             (true, true) => on_edges += 1,
@@ -345,7 +378,8 @@ pub fn compare_frames(
             _ => {}
         }
         if worst.is_none_or(|(w, _)| d > w) {
-            worst = Some((d, Worst { x, y, actual: a.0, golden: g.0 }));
+            let bounds = bounds.map(|b| (b.low.get_pixel(x, y).0, b.high.get_pixel(x, y).0));
+            worst = Some((d, Worst { x, y, actual: a.0, golden: g.0, bounds }));
         }
     }
     let total = (actual.width() * actual.height()) as usize;
@@ -460,24 +494,101 @@ fn check_scene(
     if mine.is_empty() {
         return Ok(Vec::new());
     }
-    let opened = FrameRenderer::open(job.backend, &scene, &job.shader)?;
+    let max_error = header.max_error.unwrap_or(Tolerances::default().max_error);
+    let rendered = render_frames(job, &scene, &mine, max_error)?;
+    let mut results = Vec::with_capacity(rendered.len());
+    for (index, frame) in rendered {
+        let golden_path = job.golden.join(name).join(frame_file_name(index));
+        let outcome = match job.update {
+            true => bless_frame(&frame, &golden_path)?,
+            false => check_frame(&frame.png, &golden_path, &thresholds, job)?,
+        };
+        let actual = frame.png;
+        results.push(FrameResult { scene: name.to_string(), frame: index, outcome, actual });
+    }
+    Ok(results)
+}
+
+/// A frame rendered for the check: its PNG, and when it is to be blessed as a reference
+/// golden, its bounds' PNGs (low, high).
+struct Rendered {
+    png: Vec<u8>,
+    bounds: Option<[Vec<u8>; 2]>,
+}
+
+/// Frames `indices` of `scene`: by the CPU reference, with their bounds, where `--update`
+/// blesses with it and it can render the scene; otherwise on the job's backend.
+fn render_frames(
+    job: &CheckJob,
+    scene: &Scene,
+    indices: &[u32],
+    max_error: f64,
+) -> Result<Vec<(u32, Rendered)>> {
+    let encoding = scene.settings.encoding;
+    if job.update && job.bless_with == BlessWith::Reference {
+        match ReferenceRenderer::check_size(scene) {
+            Ok(()) => {
+                let mut frames = Vec::with_capacity(indices.len());
+                for &index in indices {
+                    let state = scene.frame(index)?;
+                    let reference = ReferenceRenderer::render(scene, &state);
+                    let classes = pixel_classes(&reference, scene, &state);
+                    let b = Bounds::of_reference(&reference, &classes, max_error, encoding);
+                    let bounds = [encode_rgb(&b.low)?, encode_rgb(&b.high)?];
+                    let png = encode_png(&reference.to_f32(), encoding)?;
+                    frames.push((index, Rendered { png, bounds: Some(bounds) }));
+                }
+                return Ok(frames);
+            }
+            Err(e) => eprintln!("note: blessing on --backend, not the CPU reference: {e}"),
+        }
+    }
+    let opened = FrameRenderer::open(job.backend, scene, &job.shader)?;
     for w in &opened.warnings {
         eprintln!("warning: {w}");
     }
     let mut renderer = opened.renderer;
-    let mut rendered = Vec::with_capacity(mine.len());
-    for index in mine {
+    let mut frames = Vec::with_capacity(indices.len());
+    for &index in indices {
         let state = scene.frame(index)?;
-        let image = renderer.render(&scene, &state)?;
-        rendered.push((index, encode_png(&image, scene.settings.encoding)?));
+        let image = renderer.render(scene, &state)?;
+        frames.push((index, Rendered { png: encode_png(&image, encoding)?, bounds: None }));
     }
-    let mut results = Vec::with_capacity(rendered.len());
-    for (index, actual) in rendered {
-        let golden_path = job.golden.join(name).join(frame_file_name(index));
-        let outcome = check_frame(&actual, &golden_path, &thresholds, job)?;
-        results.push(FrameResult { scene: name.to_string(), frame: index, outcome, actual });
+    Ok(frames)
+}
+
+fn encode_rgb(image: &image::RgbImage) -> Result<Vec<u8>> {
+    crate::output::encode_png_rgb(
+        image.as_raw(),
+        image.dimensions(),
+        crate::output::Compression::Default,
+    )
+}
+
+/// Writes `frame` as the golden at `golden_path` (with its bounds beside it, or removing
+/// old ones when it has none); the bounds first, so that a golden is never newer than
+/// them.
+fn bless_frame(frame: &Rendered, golden_path: &Path) -> Result<Outcome> {
+    let existing = std::fs::read(golden_path).ok();
+    let bound_files = bounds::files(golden_path);
+    let old_bounds = bound_files.each_ref().map(|f| std::fs::read(f).ok());
+    let new_bounds = frame.bounds.as_ref().map(|b| b.each_ref().map(|b| Some(b.clone())));
+    let new_bounds = new_bounds.unwrap_or([None, None]);
+    if existing.as_deref() == Some(frame.png.as_slice()) && old_bounds == new_bounds {
+        return Ok(Outcome::Unchanged);
     }
-    Ok(results)
+    if let Some(dir) = golden_path.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    }
+    for (file, bytes) in bound_files.iter().zip(&new_bounds) {
+        match bytes {
+            Some(bytes) => write_atomic(file, bytes)?,
+            None if file.exists() => std::fs::remove_file(file).map_err(|e| Error::io(file, e))?,
+            None => {}
+        }
+    }
+    write_atomic(golden_path, &frame.png)?;
+    Ok(Outcome::Blessed { new: existing.is_none() })
 }
 
 fn check_frame(
@@ -486,28 +597,47 @@ fn check_frame(
     t: &Thresholds,
     job: &CheckJob,
 ) -> Result<Outcome> {
-    let existing = std::fs::read(golden_path).ok();
-    if job.update {
-        if existing.as_deref() == Some(actual) {
-            return Ok(Outcome::Unchanged);
-        }
-        if let Some(dir) = golden_path.parent() {
-            std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-        }
-        write_atomic(golden_path, actual)?;
-        return Ok(Outcome::Blessed { new: existing.is_none() });
-    }
-    let Some(golden) = existing else {
+    let Some(golden) = std::fs::read(golden_path).ok() else {
         return Ok(Outcome::MissingGolden { bless: job.bless_command() });
     };
-    let decode = |bytes: &[u8], what: &Path| {
-        image::load_from_memory(bytes)
-            .map(|i| i.to_rgb8())
-            .map_err(|e| Error::User(format!("{}: cannot read the PNG: {e}", what.display())))
-    };
     let golden = decode(&golden, golden_path)?;
+    let bounds = read_bounds(golden_path, golden.dimensions())?;
     let actual = decode(actual, Path::new("the rendered frame"))?;
-    Ok(compare_frames(&actual, &golden, t))
+    Ok(compare_frames(&actual, &golden, bounds.as_ref(), t))
+}
+
+fn decode(bytes: &[u8], what: &Path) -> Result<image::RgbImage> {
+    image::load_from_memory(bytes)
+        .map(|i| i.to_rgb8())
+        .map_err(|e| Error::User(format!("{}: cannot read the PNG: {e}", what.display())))
+}
+
+/// A reference golden's bounds, when `golden_path` has them; an error when only one of
+/// the two is there or they do not fit the golden.
+fn read_bounds(golden_path: &Path, size: (u32, u32)) -> Result<Option<Bounds>> {
+    let files = bounds::files(golden_path);
+    let bytes = files.each_ref().map(|f| std::fs::read(f).ok());
+    let [Some(low), Some(high)] = bytes else {
+        return match files.iter().find(|f| f.exists()) {
+            None => Ok(None),
+            Some(_) => Err(Error::User(format!(
+                "{}: a reference golden needs both {} and {}; bless it again",
+                golden_path.display(),
+                files[0].display(),
+                files[1].display()
+            ))),
+        };
+    };
+    let (low, high) = (decode(&low, &files[0])?, decode(&high, &files[1])?);
+    if low.dimensions() != size || high.dimensions() != size {
+        return Err(Error::User(format!(
+            "{}: its bounds are not the golden's size ({}x{}); bless it again",
+            golden_path.display(),
+            size.0,
+            size.1
+        )));
+    }
+    Ok(Some(Bounds { low, high }))
 }
 
 #[cfg(test)]
@@ -569,8 +699,8 @@ mod tests {
         let (golden, moved) = (disk(24.0), disk(25.0));
         let strict = Thresholds::default();
         let edge_aware = Thresholds { edge_allowed: Some(Allowance::Share(0.05)), ..strict };
-        assert!(matches!(compare_frames(&moved, &golden, &strict), Outcome::Fail { .. }));
-        match compare_frames(&moved, &golden, &edge_aware) {
+        assert!(matches!(compare_frames(&moved, &golden, None, &strict), Outcome::Fail { .. }));
+        match compare_frames(&moved, &golden, None, &edge_aware) {
             Outcome::Pass { beyond: 0, edges: Some(e), .. } => assert!(e.beyond > 10, "{e:?}"),
             other => panic!("the shift is all on the edges: {other:?}"),
         }
@@ -580,7 +710,7 @@ mod tests {
             recoloured.put_pixel(x, y, image::Rgb([220, 180, 120]));
         }
         let generous = Thresholds { edge_allowed: Some(Allowance::Share(1.0)), ..strict };
-        match compare_frames(&recoloured, &golden, &generous) {
+        match compare_frames(&recoloured, &golden, None, &generous) {
             Outcome::Fail { beyond: 4, .. } => {}
             other => panic!("a flat change fails whatever the edge budget: {other:?}"),
         }
@@ -595,9 +725,9 @@ mod tests {
         actual.put_pixel(1, 2, image::Rgb([101, 100, 100]));
         let t = Thresholds::default();
         let pass = Outcome::Pass { beyond: 0, flip: None, edges: None };
-        assert_eq!(compare_frames(&actual, &golden, &t), pass);
+        assert_eq!(compare_frames(&actual, &golden, None, &t), pass);
         actual.put_pixel(3, 0, image::Rgb([100, 97, 100]));
-        match compare_frames(&actual, &golden, &t) {
+        match compare_frames(&actual, &golden, None, &t) {
             Outcome::Fail { beyond: 1, allowed: 0, worst, total: 16, flip: None, edges: None } => {
                 assert_eq!((worst.x, worst.y), (3, 0));
             }
@@ -605,7 +735,7 @@ mod tests {
         }
         let lenient = Thresholds { allowed: Allowance::Pixels(1), ..Thresholds::default() };
         assert_eq!(
-            compare_frames(&actual, &golden, &lenient),
+            compare_frames(&actual, &golden, None, &lenient),
             Outcome::Pass { beyond: 1, flip: None, edges: None }
         );
     }
@@ -618,9 +748,12 @@ mod tests {
         // A uniform shift of 6 codes: within a tolerance of 8, but FLIP sees it.
         let shifted = image::RgbImage::from_fn(32, 32, |x, _| image::Rgb([(x * 8) as u8, 86, 80]));
         let pixels_only = Thresholds { tolerance: 8, ..Thresholds::default() };
-        assert!(matches!(compare_frames(&shifted, &golden, &pixels_only), Outcome::Pass { .. }));
+        assert!(matches!(
+            compare_frames(&shifted, &golden, None, &pixels_only),
+            Outcome::Pass { .. }
+        ));
         let with_flip = Thresholds { flip_mean: Some(1e-4), ..pixels_only };
-        match compare_frames(&shifted, &golden, &with_flip) {
+        match compare_frames(&shifted, &golden, None, &with_flip) {
             Outcome::Fail { beyond: 0, flip: Some(f), .. } => assert!(f.mean > 1e-4, "{f:?}"),
             other => panic!("{other:?}"),
         }

@@ -13,6 +13,7 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<()> {
         report: args.report.clone(),
         junit: args.junit.clone(),
         update: args.update,
+        bless_with: args.bless_with,
         shard: args.shard,
         thresholds: Thresholds {
             tolerance: args.tolerance,

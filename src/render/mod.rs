@@ -24,5 +24,5 @@ pub use gpu::{
     describe_adapter, enumerate_adapters, tile_lists, GpuContext, GpuRenderer, PendingFrame,
     Precision,
 };
-pub use reference::{Coverage, ReferenceImage, ReferenceRenderer};
+pub use reference::{ColorRange, Coverage, ReferenceImage, ReferenceRenderer};
 pub use skips::{ranged_lights, Hidden, Skips, RANGED_TILES_FROM};

@@ -53,6 +53,26 @@ pub struct ReferenceImage {
     pub shadow_edge: Vec<bool>,
     /// Pixels where some light's traced shadow falls (a sample's surfel is shadowed).
     pub shadowed: Vec<bool>,
+    /// For each pixel another correct renderer may colour otherwise (by index, ascending),
+    /// the colours between which it may: near a shadow's edge, with the lights whose edge
+    /// it is off, and on, in each sample near one; where a sample's coverage is contested
+    /// (a triangle within [`COVERAGE_MARGIN`] of it, or within a hair of its depth), with
+    /// that triangle's colour instead.
+    pub ranges: Vec<(usize, ColorRange)>,
+}
+
+/// Two colours, per channel low and high (the low one is no brighter in any channel).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ColorRange {
+    pub low: DVec3,
+    pub high: DVec3,
+}
+
+impl ColorRange {
+    /// The range widened to hold `c`.
+    pub fn with(self, c: DVec3) -> Self {
+        ColorRange { low: self.low.min(c), high: self.high.max(c) }
+    }
 }
 
 impl ReferenceImage {
@@ -258,8 +278,7 @@ impl ReferenceRenderer {
         };
         let offsets = sample_offsets(scene.settings.samples);
         let cutouts = Cutouts { scene, frame, world: &world, first_triangle: &first_triangle };
-        let (fragments, near_cutoff) =
-            nearest_fragments(&screen, (&exact, &cutouts), &rays, offsets, (w, h));
+        let rasterized = nearest_fragments(&screen, (&exact, &cutouts), &rays, offsets, (w, h));
         // Shading: once per pixel and triangle seen, at the pixel centre (as MSAA does).
         let shading = PixelShading {
             scene,
@@ -271,8 +290,7 @@ impl ReferenceRenderer {
             exact: &exact,
             rays: &rays,
             offsets,
-            fragments: &fragments,
-            near_cutoff: &near_cutoff,
+            rasterized: &rasterized,
             samples: offsets.len(),
             width: w,
         };
@@ -287,6 +305,11 @@ impl ReferenceRenderer {
             lod_dependent: resolved.iter().map(|r| r.lod_dependent).collect(),
             shadow_edge: resolved.iter().map(|r| r.shadow_edge).collect(),
             shadowed: resolved.iter().map(|r| r.shadowed).collect(),
+            ranges: resolved
+                .iter()
+                .enumerate()
+                .filter_map(|(i, r)| r.range.map(|range| (i, range)))
+                .collect(),
         }
     }
 }
@@ -392,7 +415,7 @@ fn nearest_fragments(
     rays: &Rays,
     offsets: &[(f64, f64)],
     (w, h): (usize, usize),
-) -> (Vec<Option<Fragment>>, Vec<bool>) {
+) -> Rasterized {
     let samples = offsets.len();
     let band_rows = (h / (rayon::current_num_threads() * 4)).max(1);
     let mut fragments: Vec<Option<Fragment>> = vec![None; w * h * samples];
@@ -402,15 +425,23 @@ fn nearest_fragments(
     let bands = fragments
         .par_chunks_mut(band_rows * w * samples)
         .zip(near_cutoff.par_chunks_mut(band_rows * w));
-    bands.enumerate().for_each(|(band, (out, near))| {
+    let contested = bands.enumerate().map(|(band, (out, near))| {
         let y0 = band * band_rows;
         let rows = out.len() / (w * samples);
+        let mut contested = Vec::new();
         for (i, tri) in screen.iter().enumerate() {
             if culled[i] {
                 continue;
             }
-            let target =
-                Target { y0, rows, width: w, offsets, out: &mut *out, near_cutoff: &mut *near };
+            let target = Target {
+                y0,
+                rows,
+                width: w,
+                offsets,
+                out: &mut *out,
+                near_cutoff: &mut *near,
+                contested: &mut contested,
+            };
             rasterize(tri, i as u32, cutouts, target);
         }
         for (k, e) in exact.iter().enumerate() {
@@ -430,8 +461,23 @@ fn nearest_fragments(
                 }
             }
         }
+        let start = y0 * w * samples;
+        contested.into_iter().map(|(at, f)| (start + at, f)).collect::<Vec<_>>()
     });
-    (fragments, near_cutoff)
+    let mut contested: Vec<(usize, Fragment)> = contested.flatten().collect();
+    contested.sort_unstable_by_key(|&(at, f)| (at, f.index));
+    Rasterized { fragments, near_cutoff, contested }
+}
+
+/// The samples' nearest fragments, and what else another rasterizer may let win them.
+struct Rasterized {
+    fragments: Vec<Option<Fragment>>,
+    /// Pixels where a cut-out's alpha is within a hair of its cutoff.
+    near_cutoff: Vec<bool>,
+    /// By sample (ascending): fragments just outside their triangle, or within a hair of
+    /// the nearest one's depth, and not behind it by more (see [`COVERAGE_MARGIN`]); some
+    /// may be behind the nearest by the time it is known.
+    contested: Vec<(usize, Fragment)>,
 }
 
 /// How near its cutoff a cut-out's alpha counts as on its edge, where the GPU's f16 texels
@@ -489,7 +535,19 @@ struct Target<'a> {
     offsets: &'a [(f64, f64)],
     out: &'a mut [Option<Fragment>],
     near_cutoff: &'a mut [bool],
+    /// Fragments another rasterizer may let win their sample (by index in `out`): see
+    /// [`COVERAGE_MARGIN`] and [`DEPTH_MARGIN`].
+    contested: &'a mut Vec<(usize, Fragment)>,
 }
+
+/// How near (in pixels) a sample may lie outside a triangle for another rasterizer to
+/// count it in: Vulkan lets a GPU snap vertices to 1/16 of a pixel (4 bits of subpixel
+/// precision), which moves an edge by up to 1/32; twice that, for the GPU's f32
+/// transform besides.
+const COVERAGE_MARGIN: f64 = 1.0 / 16.0;
+/// How near in depth (of [0, 1]) two fragments of a sample may be for another renderer's
+/// f32 depth to order them otherwise.
+const DEPTH_MARGIN: f64 = 2e-6;
 
 /// A frame's traced shadows: its shadow-casting triangles, and each casting light's views
 /// (whose texel sizes say how far from a shadow's edge the GPU may disagree).
@@ -560,8 +618,8 @@ impl Shadows {
             || self.exact.iter().any(|e| e.blocks(p, l, t_min, t_max))
     }
 
-    /// For each light, how much of it reaches the surfel (1 or 0), and whether the surfel
-    /// is near a shadow's edge.
+    /// For each light, how much of it reaches the surfel (1 or 0), and the lights whose
+    /// shadow's edge the surfel is near (ascending).
     /// `face` is the unit normal of the surfel's triangle: where it faces away from a light
     /// that the interpolated normal faces, the triangle shadows its own surfel (the
     /// "shadow terminator" of a faceted surface), which no shadow map resolves, so that is an
@@ -572,9 +630,9 @@ impl Shadows {
         s: &Surfel,
         face: DVec3,
         key: u32,
-    ) -> (Vec<f64>, bool) {
+    ) -> (Vec<f64>, Vec<u32>) {
         let mut visible = vec![1.0; lights.len()];
-        let mut edge = false;
+        let mut edges = Vec::new();
         for &i in self.reach.at(s.position) {
             let (i, light) = (i as usize, &lights[i as usize]);
             let Some(shadow) = &self.views[i] else { continue };
@@ -586,7 +644,7 @@ impl Shadows {
             let here = self.blocked(light, s.position, key);
             visible[i] = if here { 0.0 } else { 1.0 };
             if face.dot(l).abs() < TERMINATOR || face.dot(l) * n_dot_l < 0.0 {
-                edge = true;
+                edges.push(i as u32);
                 continue;
             }
             // The ring of points around the surfel, in its tangent plane, at the distance
@@ -597,13 +655,16 @@ impl Shadows {
             let radius = texels * view.texel_at(s.position) / n_dot_l.max(MIN_STRETCH);
             let u = s.normal.any_orthonormal_vector();
             let v = s.normal.cross(u);
-            edge |= (0..8).any(|k| {
+            let near_edge = (0..8).any(|k| {
                 let angle = k as f64 * std::f64::consts::FRAC_PI_4;
                 let q = s.position + radius * (angle.cos() * u + angle.sin() * v);
                 self.blocked(light, q, key) != here
             });
+            if near_edge {
+                edges.push(i as u32);
+            }
         }
-        (visible, edge)
+        (visible, edges)
     }
 }
 
@@ -615,6 +676,7 @@ struct Resolved {
     lod_dependent: bool,
     shadow_edge: bool,
     shadowed: bool,
+    range: Option<ColorRange>,
 }
 
 /// What one surfel's shading found besides its colour.
@@ -625,6 +687,10 @@ struct Shaded {
     lod_dependent: bool,
     shadow_edge: bool,
     shadowed: bool,
+    /// The colours another correct renderer may give the surfel, where it may give
+    /// another: near a shadow's edge, from the lights whose edge it is taken off to them
+    /// on; where a texture's level decides, at the other levels it may sample.
+    range: Option<ColorRange>,
 }
 
 /// What shading a pixel needs: the rasterized fragments and the triangles they came from.
@@ -639,11 +705,69 @@ struct PixelShading<'a> {
     exact: &'a [exact::Exact],
     rays: &'a Rays,
     offsets: &'a [(f64, f64)],
-    fragments: &'a [Option<Fragment>],
-    /// Pixels where a cut-out's alpha is within a hair of its cutoff.
-    near_cutoff: &'a [bool],
+    rasterized: &'a Rasterized,
     samples: usize,
     width: usize,
+}
+
+/// What a pixel's samples found: their colours summed (and the sums of their shadow
+/// ranges, a colour standing for its own range where it has none), and the flags of
+/// every surfel shaded.
+#[derive(Default)]
+struct Samples {
+    /// The last sample's colour.
+    last: DVec3,
+    sum: DVec3,
+    low: DVec3,
+    high: DVec3,
+    ranged: bool,
+    near: bool,
+    lod: bool,
+    shadow_edge: bool,
+    shadowed: bool,
+}
+
+impl Samples {
+    /// A sample of a newly shaded surfel.
+    fn add(&mut self, s: &Shaded) {
+        self.near |= s.near_discontinuity;
+        self.lod |= s.lod_dependent;
+        self.shadow_edge |= s.shadow_edge;
+        self.shadowed |= s.shadowed;
+        self.add_color(s.color, s.range);
+    }
+
+    /// A sample's colour (of a surfel already counted, or of the background).
+    fn add_color(&mut self, color: DVec3, range: Option<ColorRange>) {
+        let r = range.unwrap_or(ColorRange { low: color, high: color });
+        self.last = color;
+        self.sum += color;
+        self.low += r.low;
+        self.high += r.high;
+        self.ranged |= range.is_some();
+    }
+
+    /// The last sample may be `low` below its colour and `high` above (per channel).
+    fn widen(&mut self, low: DVec3, high: DVec3) {
+        if low != DVec3::ZERO || high != DVec3::ZERO {
+            self.low += low;
+            self.high += high;
+            self.ranged = true;
+        }
+    }
+
+    fn resolve(self, coverage: Coverage, samples: usize) -> Resolved {
+        let n = samples as f64;
+        Resolved {
+            color: self.sum / n,
+            coverage,
+            near_discontinuity: self.near,
+            lod_dependent: self.lod,
+            shadow_edge: self.shadow_edge,
+            shadowed: self.shadowed,
+            range: self.ranged.then(|| ColorRange { low: self.low / n, high: self.high / n }),
+        }
+    }
 }
 
 impl PixelShading<'_> {
@@ -652,61 +776,86 @@ impl PixelShading<'_> {
     /// detail decides it.
     fn pixel(&self, p: usize) -> Resolved {
         let centre = DVec2::new((p % self.width) as f64 + 0.5, (p / self.width) as f64 + 0.5);
-        let mut sum = DVec3::ZERO;
-        let mut shaded: Vec<(u32, DVec3)> = Vec::new();
+        let mut shaded: Vec<(u32, Shaded)> = Vec::new();
         let mut first: Option<Coverage> = None;
         let mut mixed = false;
-        let mut near = self.near_cutoff[p];
-        let mut lod = false;
-        let (mut shadow_edge, mut shadowed) = (false, false);
+        let mut found = Samples { near: self.rasterized.near_cutoff[p], ..Default::default() };
         let corner = centre - DVec2::splat(0.5);
         let range = p * self.samples..(p + 1) * self.samples;
-        for (fragment, &(ox, oy)) in self.fragments[range].iter().zip(self.offsets) {
-            let (seen, color) = match fragment {
-                None => (Coverage::Background, self.frame.background),
+        let fragments = self.rasterized.fragments[range.clone()].iter();
+        for ((fragment, &(ox, oy)), at) in fragments.zip(self.offsets).zip(range) {
+            let seen = match fragment {
+                None => {
+                    found.add_color(self.frame.background, None);
+                    Coverage::Background
+                }
                 // An exact surface is shaded at each sample (as the GPU's sample-rate
                 // shading of it does).
                 Some(f) if f.index as usize >= self.screen.len() => {
                     let e = &self.exact[f.index as usize - self.screen.len()];
                     let point = corner + DVec2::new(ox, oy);
-                    let s = self.shade_exact(e, point);
-                    near |= s.near_discontinuity || self.rays.grazing(e, point);
-                    lod |= s.lod_dependent;
-                    shadow_edge |= s.shadow_edge;
-                    shadowed |= s.shadowed;
-                    (Coverage::Surface { object: e.object, triangle: 0 }, s.color)
+                    found.near |= self.rays.grazing(e, point);
+                    found.add(&self.shade_exact(e, point));
+                    Coverage::Surface { object: e.object, triangle: 0 }
                 }
                 Some(f) => {
                     let tri = &self.screen[f.index as usize];
                     let key = self.first_triangle[tri.object as usize] + tri.triangle;
-                    let color = match shaded.iter().find(|(k, _)| *k == key) {
-                        Some((_, c)) => *c,
+                    match shaded.iter().find(|(k, _)| *k == key) {
+                        Some((_, s)) => found.add_color(s.color, s.range),
                         None => {
                             let s = self.shade(tri, key, centre);
-                            near |= s.near_discontinuity;
-                            lod |= s.lod_dependent;
-                            shadow_edge |= s.shadow_edge;
-                            shadowed |= s.shadowed;
-                            shaded.push((key, s.color));
-                            s.color
+                            found.add(&s);
+                            shaded.push((key, s));
                         }
-                    };
-                    (Coverage::Surface { object: tri.object, triangle: tri.triangle }, color)
+                    }
+                    Coverage::Surface { object: tri.object, triangle: tri.triangle }
                 }
             };
+            let color = found.last;
+            let (low, high) = self.contested(at, fragment, color, centre, &mut shaded);
+            found.widen(low, high);
             mixed |= first.is_some_and(|f| f != seen);
             first.get_or_insert(seen);
-            sum += color;
         }
         let coverage = if mixed { Coverage::Mixed } else { first.unwrap_or(Coverage::Background) };
-        Resolved {
-            color: sum / self.samples as f64,
-            coverage,
-            near_discontinuity: near,
-            lod_dependent: lod,
-            shadow_edge,
-            shadowed,
+        found.resolve(coverage, self.samples)
+    }
+
+    /// How far below and above `color` (per channel, at most 0 and at least 0) sample `at`
+    /// may be on another rasterizer, which may let a contested triangle win it (shaded at
+    /// the pixel's `centre`, as the winner is); `shaded` caches the surfels shaded.
+    fn contested(
+        &self,
+        at: usize,
+        winner: &Option<Fragment>,
+        color: DVec3,
+        centre: DVec2,
+        shaded: &mut Vec<(u32, Shaded)>,
+    ) -> (DVec3, DVec3) {
+        let all = &self.rasterized.contested;
+        let first = all.partition_point(|&(i, _)| i < at);
+        let (mut low, mut high) = (DVec3::ZERO, DVec3::ZERO);
+        for &(_, f) in all[first..].iter().take_while(|&&(i, _)| i == at) {
+            let beaten =
+                winner.is_some_and(|w| w.index == f.index || f.depth >= w.depth + DEPTH_MARGIN);
+            if beaten || f.index as usize >= self.screen.len() {
+                continue;
+            }
+            let tri = &self.screen[f.index as usize];
+            let key = self.first_triangle[tri.object as usize] + tri.triangle;
+            let other = match shaded.iter().find(|(k, _)| *k == key) {
+                Some((_, s)) => s.color,
+                None => {
+                    let s = self.shade(tri, key, centre);
+                    shaded.push((key, s));
+                    s.color
+                }
+            };
+            low = low.min(other - color);
+            high = high.max(other - color);
         }
+        (low, high)
     }
 
     /// Shades exact object `e` where the ray through screen point `p` meets it.
@@ -729,18 +878,17 @@ impl PixelShading<'_> {
         };
         // The maps, over the pixel's footprint on the true surface.
         let mapped;
-        let mut lod_dependent = false;
+        let mut levels = Vec::new();
         let material = if material.is_textured() {
             let (dx, dy) = e.uv_footprint(self.rays.eye, |q| self.rays.through(q), p, &hit);
-            let (m, lod) = textured(material, &self.scene.textures, hit.hit.uv, dx, dy);
-            (mapped, lod_dependent) = (m, lod);
+            (mapped, levels) = textured(material, &self.scene.textures, hit.hit.uv, dx, dy);
             &mapped
         } else {
             material
         };
         // The true surface is its own face: a shadow terminator only where N.L is 0.
         let lit = (&self.frame.lights[..], self.frame.ambient, self.shadows);
-        Shaded { lod_dependent, ..lighting(lit, material, &surfel, (normal, u32::MAX)) }
+        lighting(lit, (material, &levels), &surfel, (normal, u32::MAX))
     }
 
     fn shade(&self, tri: &ScreenTriangle, key: u32, centre: DVec2) -> Shaded {
@@ -759,7 +907,7 @@ impl PixelShading<'_> {
 /// Rasterizes one triangle into the samples of `target`'s rows, where its cut-out (if its
 /// material has one) leaves it.
 fn rasterize(tri: &ScreenTriangle, index: u32, cutouts: &Cutouts, target: Target) {
-    let Target { y0, rows, width, offsets, out, near_cutoff } = target;
+    let Target { y0, rows, width, offsets, out, near_cutoff, contested } = target;
     let [a, b, c] = tri.screen;
     let area = edge(a, b, c);
     if area == 0.0 || !area.is_finite() {
@@ -779,6 +927,9 @@ fn rasterize(tri: &ScreenTriangle, index: u32, cutouts: &Cutouts, target: Target
     }
     let inward = |p: DVec2, q: DVec2| DVec2::new(-(q.y - p.y), q.x - p.x);
     let owns = [owns_edge(inward(b, c)), owns_edge(inward(c, a)), owns_edge(inward(a, b))];
+    // An edge function is the distance from the edge times the edge's length.
+    let margin =
+        [(c - b).length(), (a - c).length(), (b - a).length()].map(|l| -COVERAGE_MARGIN * l);
     let samples = offsets.len();
     for y in y_start..y_end {
         for x in x_start..x_end {
@@ -788,12 +939,13 @@ fn rasterize(tri: &ScreenTriangle, index: u32, cutouts: &Cutouts, target: Target
                 let p = DVec2::new(x as f64 + ox, y as f64 + oy);
                 // e0 is opposite corner a, e1 opposite b, e2 opposite c.
                 let e = [edge(b, c, p), edge(c, a, p), edge(a, b, p)];
-                if e.iter().zip(owns).any(|(&e, own)| e < 0.0 || (e == 0.0 && !own)) {
+                if e.iter().zip(margin).any(|(&e, m)| e < m) {
                     continue;
                 }
+                let inside = !e.iter().zip(owns).any(|(&e, own)| e < 0.0 || (e == 0.0 && !own));
                 let centre = DVec2::new(x as f64 + 0.5, y as f64 + 0.5);
                 if let Some((there, near)) = *cut.get_or_insert_with(|| cutouts.test(tri, centre)) {
-                    near_cutoff[(y - y0) * width + x] |= near;
+                    near_cutoff[(y - y0) * width + x] |= near && inside;
                     if !there {
                         continue;
                     }
@@ -805,9 +957,23 @@ fn rasterize(tri: &ScreenTriangle, index: u32, cutouts: &Cutouts, target: Target
                     lambda[order[k]] = l[k];
                 }
                 let depth: f64 = (0..3).map(|k| lambda[k] * tri.depth[k]).sum();
-                let slot = &mut out[((y - y0) * width + x) * samples + s];
-                if slot.is_none_or(|f| depth < f.depth) {
-                    *slot = Some(Fragment { depth, index });
+                let (at, fragment) =
+                    (((y - y0) * width + x) * samples + s, Fragment { depth, index });
+                let slot = &mut out[at];
+                match *slot {
+                    // Just outside: another rasterizer may count it in, if nothing nearer is.
+                    _ if !inside => contested.push((at, fragment)),
+                    Some(f) if depth >= f.depth => {
+                        if depth - f.depth < DEPTH_MARGIN {
+                            contested.push((at, fragment));
+                        }
+                    }
+                    previous => {
+                        if let Some(f) = previous.filter(|f| f.depth - depth < DEPTH_MARGIN) {
+                            contested.push((at, f));
+                        }
+                        *slot = Some(fragment);
+                    }
                 }
             }
         }
@@ -841,26 +1007,59 @@ fn barycentrics(tri: &ScreenTriangle, p: DVec2) -> (DVec3, DVec3, DVec3) {
     (n / d, derivative(0), derivative(1))
 }
 
-/// The material with its maps applied at the surfel (docs/shading-notes.md, "Textures"):
-/// the diffuse map's colour multiplies ambient and diffuse, the specular map's the
-/// specular. Also whether the level of detail decides the colour.
+/// `material` with its maps sampled at `uv` over the footprint `du_dx`, `du_dy`; and where a
+/// texture's level of detail decides the colour (another renderer may choose another
+/// level), the material at the levels it may choose instead ([`lod_shifts`]).
 fn textured(
     material: &crate::scene::Material,
     textures: &[std::sync::Arc<crate::scene::Texture>],
     uv: DVec2,
     du_dx: DVec2,
     du_dy: DVec2,
-) -> (crate::scene::Material, bool) {
+) -> (crate::scene::Material, Vec<crate::scene::Material>) {
+    let (m, lod) = mapped(material, textures, uv, (du_dx, du_dy), 0.0);
+    let others = match lod {
+        Some(lod) => lod_shifts(lod)
+            .into_iter()
+            .map(|shift| mapped(material, textures, uv, (du_dx, du_dy), shift).0)
+            .collect(),
+        None => Vec::new(),
+    };
+    (m, others)
+}
+
+/// The shifts of level of detail from the reference's `lod` that another renderer may
+/// sample at: a level either way (a GPU estimates the footprint from 2x2-pixel
+/// differences), and the whole levels between, where trilinear filtering's colour turns.
+fn lod_shifts(lod: f64) -> Vec<f64> {
+    let whole = ((lod - 1.0).ceil() as i64..=(lod + 1.0).floor() as i64).map(|k| k as f64 - lod);
+    [-1.0, 1.0].into_iter().chain(whole).filter(|&s| s != 0.0).collect()
+}
+
+/// `material` with its maps applied at the surfel (docs/shading-notes.md, "Textures": the
+/// diffuse map's colour multiplies ambient and diffuse, the specular map's the specular),
+/// sampled over the footprint scaled by `2^shift` (`shift` levels of detail up); and the
+/// level of detail of its first map whose level decides the colour.
+fn mapped(
+    material: &crate::scene::Material,
+    textures: &[std::sync::Arc<crate::scene::Texture>],
+    uv: DVec2,
+    (du_dx, du_dy): (DVec2, DVec2),
+    shift: f64,
+) -> (crate::scene::Material, Option<f64>) {
     let mut m = material.clone();
     let st = m.map_uv(uv);
-    let (dx, dy) = (m.map_uv_vector(du_dx), m.map_uv_vector(du_dy));
-    let mut lod_dependent = false;
+    let scale = shift.exp2();
+    let (dx, dy) = (m.map_uv_vector(du_dx) * scale, m.map_uv_vector(du_dy) * scale);
+    let mut deciding: Option<f64> = None;
     let mut sample = |map: Option<usize>| {
         map.map(|i| {
             let texture = &textures[i];
             let s = texture.sample(st, dx, dy, m.wrap);
             let last = (texture.levels.len() - 1) as f64;
-            lod_dependent |= s.lod > -LOD_MARGIN && s.lod < last + LOD_MARGIN && last > 0.0;
+            if s.lod > -LOD_MARGIN && s.lod < last + LOD_MARGIN && last > 0.0 {
+                deciding.get_or_insert(s.lod);
+            }
             s.color
         })
     };
@@ -875,7 +1074,7 @@ fn textured(
     if let Some(t) = specular {
         m.specular *= t;
     }
-    (m, lod_dependent)
+    (m, deciding)
 }
 
 /// Shades triangle `tri` at screen point `p` (perspective-correct attributes); also says
@@ -912,28 +1111,26 @@ fn shade_at(
         material
     };
     let mapped;
-    let mut lod_dependent = false;
+    let mut levels = Vec::new();
     let material = if material.is_textured() {
         let uv_of = |b: DVec3| world.uv[0] * b.x + world.uv[1] * b.y + world.uv[2] * b.z;
-        let (m, lod) =
+        (mapped, levels) =
             textured(material, &scene.textures, uv_of(bary), uv_of(bary_dx), uv_of(bary_dy));
-        (mapped, lod_dependent) = (m, lod);
         &mapped
     } else {
         material
     };
-    Shaded {
-        lod_dependent,
-        ..lighting((lights, scene_ambient, shadows), material, &surfel, (face, key))
-    }
+    lighting((lights, scene_ambient, shadows), (material, &levels), &surfel, (face, key))
 }
 
 /// The light at a surfel (of triangle `key`, whose unit normal is `face`): its colour,
 /// whether it is near a discontinuity of the lighting or a shadow's edge, and whether
-/// it is in a shadow. Only the lights that can reach the surfel are visited.
+/// it is in a shadow. Only the lights that can reach the surfel are visited. `levels` is
+/// the material at the other levels of detail of its textures another renderer may
+/// sample (none where the level does not decide the colour).
 fn lighting(
     (lights, scene_ambient, shadows): (&[LightState], DVec3, &Shadows),
-    material: &crate::scene::Material,
+    (material, levels): (&crate::scene::Material, &[crate::scene::Material]),
     surfel: &Surfel,
     (face, key): (DVec3, u32),
 ) -> Shaded {
@@ -942,13 +1139,29 @@ fn lighting(
         || reaching
             .iter()
             .any(|&i| shading::near_discontinuity(&lights[i as usize], material, surfel));
-    let (visible, shadow_edge) = shadows.visibility(lights, surfel, face, key);
+    let (visible, edges) = shadows.visibility(lights, surfel, face, key);
+    let shade = |v: &[f64], m| shading::shade(lights, reaching, v, scene_ambient, m, surfel);
+    let color = shade(&visible, material);
+    let mut range = ColorRange { low: color, high: color };
+    // The colour is linear in each light's visibility, so whatever share of those lights a
+    // GPU's (filtered) map lets through, its colour lies between these two.
+    if !edges.is_empty() {
+        let (mut off, mut on) = (visible.clone(), visible.clone());
+        for &i in &edges {
+            (off[i as usize], on[i as usize]) = (0.0, 1.0);
+        }
+        range = range.with(shade(&off, material)).with(shade(&on, material));
+    }
+    for other in levels {
+        range = range.with(shade(&visible, other));
+    }
     Shaded {
-        color: shading::shade(lights, reaching, &visible, scene_ambient, material, surfel),
+        color,
         near_discontinuity: near,
-        lod_dependent: false,
-        shadow_edge,
+        lod_dependent: !levels.is_empty(),
+        shadow_edge: !edges.is_empty(),
         shadowed: visible.iter().any(|&v| v < 1.0),
+        range: (range.low != color || range.high != color).then_some(range),
     }
 }
 
@@ -968,6 +1181,11 @@ mod tests {
     }
 
     fn coverage(t: &ScreenTriangle, w: usize, h: usize) -> Vec<bool> {
+        rasterized(t, w, h).0
+    }
+
+    /// Which pixels `t` covers, and which it contests.
+    fn rasterized(t: &ScreenTriangle, w: usize, h: usize) -> (Vec<bool>, Vec<usize>) {
         // One object of an opaque material: no cut-out.
         let mut scene = Scene::new("t.rhai".into());
         scene.meshes.push(std::sync::Arc::new(crate::scene::Mesh::cube(1.0)));
@@ -983,6 +1201,7 @@ mod tests {
         let frame = scene.frame(0).unwrap();
         let cutouts = Cutouts { scene: &scene, frame: &frame, world: &[], first_triangle: &[0] };
         let (mut out, mut near) = (vec![None; w * h], vec![false; w * h]);
+        let mut contested = Vec::new();
         let target = Target {
             y0: 0,
             rows: h,
@@ -990,9 +1209,23 @@ mod tests {
             offsets: &[(0.5, 0.5)],
             out: &mut out,
             near_cutoff: &mut near,
+            contested: &mut contested,
         };
         rasterize(t, 0, &cutouts, target);
-        out.iter().map(Option::is_some).collect()
+        (out.iter().map(Option::is_some).collect(), contested.iter().map(|c| c.0).collect())
+    }
+
+    #[test]
+    fn a_sample_within_the_margin_outside_a_triangle_is_contested() {
+        // The right edge of the triangle at x = 2.5 - d: the centre of pixel (2, 1) is d
+        // outside it.
+        for (d, contested) in [(1.0 / 32.0, true), (1.0 / 8.0, false)] {
+            let t = tri([(0.0, 0.0), (2.5 - d, 0.0), (2.5 - d, 4.0)]);
+            let (covered, others) = rasterized(&t, 4, 4);
+            assert!(!covered[4 + 2], "the centre is outside by {d}");
+            assert_eq!(others.contains(&(4 + 2)), contested, "outside by {d}");
+            assert!(covered[4 + 1] && !others.contains(&(4 + 1)), "a pixel well inside");
+        }
     }
 
     #[test]
