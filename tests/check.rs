@@ -73,9 +73,72 @@ fn missing_goldens_fail_and_say_how_to_bless_then_update_makes_it_pass() {
     });
 }
 
+/// Blesses plain goldens, the backend's frames as they are: the tests that edit a golden's
+/// pixels need those (a reference golden's bounds, not its pixels, decide).
 fn bless(p: &TestProject) {
-    let o = check(p, &["--update"]);
+    let o = check(p, &["--update", "--bless-with", "backend"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
+#[test]
+fn reference_goldens_carry_bounds_that_decide_and_blessing_on_the_backend_drops_them() {
+    common::on_each_gpu("reference goldens", |_| {
+        let p = project();
+        let o = check(&p, &["--update"]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let golden = "tests/golden/moving/frame_0001";
+        for end in ["png", "low.png", "high.png"] {
+            assert!(p.path(&format!("{golden}.{end}")).is_file(), "{golden}.{end}");
+        }
+        // The CPU reference's frame is the golden: the same bytes as a render on it.
+        let o = footlight(
+            &["render", "tests/scenes/moving.rhai", "--backend", "cpu", "--out", "cpu"],
+            p.root(),
+        );
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let pixels = |path: &str| image::open(p.path(path)).unwrap().to_rgb8();
+        assert_eq!(pixels("cpu/frame_0001.png"), pixels(&format!("{golden}.png")));
+        let o = check(&p, &[]);
+        assert_eq!(o.status.code(), Some(0), "the GPU's frames keep the bounds: {}", stderr(&o));
+        // A bound pulled below the frame's pixel fails it, naming the bounds.
+        let rendered = {
+            let o = footlight(
+                &[
+                    "render",
+                    "tests/scenes/moving.rhai",
+                    "--backend",
+                    common::test_backend().name(),
+                    "--out",
+                    "gpu",
+                ],
+                p.root(),
+            );
+            assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+            image::open(p.path("gpu/frame_0001.png")).unwrap().to_rgb8()
+        };
+        let high = p.path(&format!("{golden}.high.png"));
+        let mut img = image::open(&high).unwrap().to_rgb8();
+        let red = rendered.get_pixel(10, 10).0[0];
+        assert!(red >= 3, "a lit pixel to pull the bound under");
+        img.get_pixel_mut(10, 10).0[0] = red - 3;
+        img.save(&high).unwrap();
+        let o = check(&p, &[]);
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        let err = stderr(&o);
+        assert!(err.contains("FAIL  moving/frame_0001.png: 1 of 768 px beyond the tolerance (allowed 0); worst at (10, 10)"), "{err}");
+        assert!(err.contains("(its bounds ["), "{err}");
+        // Half a reference golden is an error, not a plain golden.
+        std::fs::remove_file(p.path(&format!("{golden}.low.png"))).unwrap();
+        let err = stderr(&check(&p, &[]));
+        assert!(
+            err.contains("a reference golden needs both") && err.contains("bless it again"),
+            "{err}"
+        );
+        // Blessed on the backend, the golden is plain again: no bounds left beside it.
+        bless(&p);
+        assert!(!p.path(&format!("{golden}.high.png")).exists());
+        assert_eq!(check(&p, &[]).status.code(), Some(0));
+    });
 }
 
 /// Changes one pixel of a golden by `delta` code values in its red channel.
@@ -241,7 +304,7 @@ fn a_scene_that_does_not_load_is_reported_the_others_are_checked_and_the_exit_sa
         let p = project();
         bless(&p);
         p.write("tests/scenes/broken.rhai", "cube(#{ sise: 1 });");
-        let o = check(&p, &["--update"]);
+        let o = check(&p, &["--update", "--bless-with", "backend"]);
         let err = stderr(&o);
         // 4: the setup is broken, which is not a regression (1).
         assert_eq!(o.status.code(), Some(4), "{err}");
