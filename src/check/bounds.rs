@@ -17,7 +17,6 @@ use std::path::{Path, PathBuf};
 use glam::DVec3;
 use image::RgbImage;
 
-use crate::accuracy::PixelClass;
 use crate::image::{encode_channel, Encoding};
 use crate::render::{ColorRange, ReferenceImage};
 
@@ -35,44 +34,28 @@ pub fn files(golden: &Path) -> [PathBuf; 2] {
 }
 
 impl Bounds {
-    /// The bounds of `reference`, whose pixels `classes` classifies
-    /// ([`crate::accuracy::pixel_classes`]); `max_error` is the interior bound, linear.
-    pub fn of_reference(
-        reference: &ReferenceImage,
-        classes: &[PixelClass],
-        max_error: f64,
-        encoding: Encoding,
-    ) -> Self {
+    /// The bounds of `reference`; `max_error` is the bound of every pixel about its own
+    /// range, linear.
+    pub fn of_reference(reference: &ReferenceImage, max_error: f64, encoding: Encoding) -> Self {
         let mut own: Vec<ColorRange> =
             reference.pixels.iter().map(|&c| ColorRange { low: c, high: c }).collect();
         for &(i, r) in &reference.ranges {
             own[i] = union(own[i], r);
         }
-        let (w, h) = (reference.width as i64, reference.height as i64);
-        let range_at = |i: usize| match classes[i] {
-            PixelClass::Edge => {
-                let (x, y) = (i as i64 % w, i as i64 / w);
-                let mut range = own[i];
-                for ny in (y - 1).max(0)..=(y + 1).min(h - 1) {
-                    for nx in (x - 1).max(0)..=(x + 1).min(w - 1) {
-                        range = union(range, own[(ny * w + nx) as usize]);
-                    }
+        let wide = discontinuous(reference);
+        let (w, h) = (reference.width, reference.height);
+        let (mut low, mut high) = (RgbImage::new(w, h), RgbImage::new(w, h));
+        let codes = |v: DVec3| image::Rgb(v.to_array().map(|c| encode_channel(c as f32, encoding)));
+        for (i, range) in own.iter().enumerate() {
+            let (x, y) = (i as u32 % w, i as u32 / w);
+            let mut range = *range;
+            if wide[i] {
+                for (nx, ny) in neighbours(x, y, w, h) {
+                    range = union(range, own[(ny * w + nx) as usize]);
                 }
-                range
             }
-            PixelClass::Interior
-            | PixelClass::Lod
-            | PixelClass::ShadowEdge
-            | PixelClass::Shadowed => own[i],
-        };
-        let codes = |v: DVec3| v.to_array().map(|c| encode_channel(c as f32, encoding));
-        let (mut low, mut high) =
-            (RgbImage::new(w as u32, h as u32), RgbImage::new(w as u32, h as u32));
-        for i in 0..own.len() {
-            let r = range_at(i);
-            let (x, y) = ((i as i64 % w) as u32, (i as i64 / w) as u32);
-            low.put_pixel(x, y, image::Rgb(codes(r.low - DVec3::splat(max_error))));
-            high.put_pixel(x, y, image::Rgb(codes(r.high + DVec3::splat(max_error))));
+            low.put_pixel(x, y, codes(range.low - DVec3::splat(max_error)));
+            high.put_pixel(x, y, codes(range.high + DVec3::splat(max_error)));
         }
         Bounds { low, high }
     }
@@ -82,6 +65,27 @@ impl Bounds {
         let (low, high) = (self.low.get_pixel(x, y).0[c], self.high.get_pixel(x, y).0[c]);
         low.saturating_sub(value).max(value.saturating_sub(high))
     }
+}
+
+/// The in-image pixels of the 3x3 window around (x, y), itself included.
+fn neighbours(x: u32, y: u32, w: u32, h: u32) -> impl Iterator<Item = (u32, u32)> {
+    let rows = y.saturating_sub(1)..=(y + 1).min(h - 1);
+    rows.flat_map(move |ny| (x.saturating_sub(1)..=(x + 1).min(w - 1)).map(move |nx| (nx, ny)))
+}
+
+/// The pixels whose window holds a discontinuity of the lighting (the specular gate at
+/// N.L = 0, a hard cone's edge, a toon band's or edge's threshold), where another
+/// renderer's f32 may land on the other side. Coverage needs no window: the reference
+/// follows it sample by sample (its contested samples and what is behind them).
+fn discontinuous(reference: &ReferenceImage) -> Vec<bool> {
+    let (w, h) = (reference.width, reference.height);
+    (0..reference.pixels.len())
+        .map(|i| {
+            let (x, y) = (i as u32 % w, i as u32 / w);
+            neighbours(x, y, w, h)
+                .any(|(nx, ny)| reference.near_discontinuity[(ny * w + nx) as usize])
+        })
+        .collect()
 }
 
 /// The smallest range holding both, per channel.
@@ -109,19 +113,23 @@ mod tests {
         }
     }
 
+    fn bounds(r: &ReferenceImage, max_error: f64) -> Bounds {
+        Bounds::of_reference(r, max_error, Encoding::Linear)
+    }
+
     #[test]
-    fn interior_pixels_keep_the_measured_bound_and_edges_their_neighbourhood() {
-        // A row: dark, dark, bright, bright; the third pixel is an edge.
+    fn pixels_keep_the_measured_bound_and_lighting_discontinuities_their_window() {
+        // A row: dark, dark, bright, bright; the third pixel near a discontinuity of the
+        // lighting (so its neighbours see one too).
         let dark = DVec3::splat(0.1);
         let bright = DVec3::splat(0.8);
-        let r = reference(vec![dark, dark, bright, bright], 4);
-        use PixelClass::*;
-        let b =
-            Bounds::of_reference(&r, &[Interior, Interior, Edge, Interior], 1e-3, Encoding::Linear);
+        let mut r = reference(vec![dark, dark, bright, bright], 4);
+        r.near_discontinuity[2] = true;
+        let b = bounds(&r, 1e-3);
         // 0.1 linear is code 25.5: 0.099 and 0.101 round to 25 and 26.
         assert_eq!(b.low.get_pixel(0, 0).0, [25; 3]);
         assert_eq!(b.high.get_pixel(0, 0).0, [26; 3]);
-        // The edge pixel may be anything from its dark neighbour to itself.
+        // The discontinuity's pixel may be anything from its dark neighbour to itself.
         assert_eq!(b.low.get_pixel(2, 0).0, [25; 3]);
         assert_eq!(b.high.get_pixel(2, 0).0, [204; 3]);
         assert_eq!(b.beyond(2, 0, 1, 100), 0);
@@ -130,12 +138,11 @@ mod tests {
     }
 
     #[test]
-    fn a_shadow_edge_spans_its_lit_and_shadowed_colours() {
+    fn a_contested_or_shadowed_pixel_spans_its_own_range() {
         let mut r = reference(vec![DVec3::splat(0.2); 2], 2);
         let range = ColorRange { low: DVec3::splat(0.05), high: DVec3::splat(0.6) };
         r.ranges = vec![(1, range)];
-        use PixelClass::*;
-        let b = Bounds::of_reference(&r, &[Interior, ShadowEdge], 0.0, Encoding::Linear);
+        let b = bounds(&r, 0.0);
         assert_eq!((b.low.get_pixel(1, 0).0, b.high.get_pixel(1, 0).0), ([13; 3], [153; 3]));
         assert_eq!((b.low.get_pixel(0, 0).0, b.high.get_pixel(0, 0).0), ([51; 3], [51; 3]));
     }

@@ -9,7 +9,7 @@ pub mod report;
 
 use std::path::{Path, PathBuf};
 
-use crate::accuracy::{pixel_classes, Tolerances};
+use crate::accuracy::Tolerances;
 use crate::frames::{FrameSet, Shard};
 use crate::numbers::{self, Decimal, Whole, MAX_IMAGE_SIDE};
 use crate::output::{encode_png, frame_file_name, write_atomic};
@@ -532,8 +532,7 @@ fn render_frames(
                 for &index in indices {
                     let state = scene.frame(index)?;
                     let reference = ReferenceRenderer::render(scene, &state);
-                    let classes = pixel_classes(&reference, scene, &state);
-                    let b = Bounds::of_reference(&reference, &classes, max_error, encoding);
+                    let b = Bounds::of_reference(&reference, max_error, encoding);
                     let bounds = [encode_rgb(&b.low)?, encode_rgb(&b.high)?];
                     let png = encode_png(&reference.to_f32(), encoding)?;
                     frames.push((index, Rendered { png, bounds: Some(bounds) }));

@@ -141,6 +141,18 @@ fn faces_eye(world: &WorldTriangle, eye: DVec3, model: &DMat4) -> bool {
 struct Fragment {
     depth: f64,
     index: u32,
+    /// The sample lies within [`COVERAGE_MARGIN`] inside one of the triangle's edges.
+    near_edge: bool,
+    /// How fast the depth changes across the screen there, per pixel.
+    slope: f64,
+}
+
+impl Fragment {
+    /// How near in depth `other` must be for another renderer to order the two otherwise:
+    /// its f32 depth, and each one's depth over the distance its edges may move.
+    fn ties(&self, other: &Fragment) -> f64 {
+        DEPTH_MARGIN + COVERAGE_MARGIN * (self.slope + other.slope)
+    }
 }
 
 /// Clips a polygon against the plane `dot(plane, clip) >= 0`, interpolating linearly in
@@ -422,10 +434,12 @@ fn nearest_fragments(
     // Back faces of single-sided materials, decided once, not in every band.
     let culled: Vec<bool> = screen.iter().map(|t| cutouts.culled(t)).collect();
     let mut near_cutoff = vec![false; w * h];
+    let mut behind: Vec<Option<Fragment>> = vec![None; w * h * samples];
     let bands = fragments
         .par_chunks_mut(band_rows * w * samples)
+        .zip(behind.par_chunks_mut(band_rows * w * samples))
         .zip(near_cutoff.par_chunks_mut(band_rows * w));
-    let contested = bands.enumerate().map(|(band, (out, near))| {
+    let contested = bands.enumerate().map(|(band, ((out, behind), near))| {
         let y0 = band * band_rows;
         let rows = out.len() / (w * samples);
         let mut contested = Vec::new();
@@ -439,6 +453,7 @@ fn nearest_fragments(
                 width: w,
                 offsets,
                 out: &mut *out,
+                behind: &mut *behind,
                 near_cutoff: &mut *near,
                 contested: &mut contested,
             };
@@ -453,10 +468,11 @@ fn nearest_fragments(
                         else {
                             continue;
                         };
-                        let slot = &mut out[((y - y0) * w + x) * samples + s];
-                        if slot.is_none_or(|f| hit.depth < f.depth) {
-                            *slot = Some(Fragment { depth: hit.depth, index });
-                        }
+                        let at = ((y - y0) * w + x) * samples + s;
+                        let fragment =
+                            Fragment { depth: hit.depth, index, near_edge: false, slope: 0.0 };
+                        let slots = (&mut out[at], &mut behind[at]);
+                        depth_test(fragment, slots, (at, &mut contested));
                     }
                 }
             }
@@ -466,12 +482,14 @@ fn nearest_fragments(
     });
     let mut contested: Vec<(usize, Fragment)> = contested.flatten().collect();
     contested.sort_unstable_by_key(|&(at, f)| (at, f.index));
-    Rasterized { fragments, near_cutoff, contested }
+    Rasterized { fragments, behind, near_cutoff, contested }
 }
 
 /// The samples' nearest fragments, and what else another rasterizer may let win them.
 struct Rasterized {
     fragments: Vec<Option<Fragment>>,
+    /// By sample: the nearest fragment behind the nearest one that covers it beyond doubt.
+    behind: Vec<Option<Fragment>>,
     /// Pixels where a cut-out's alpha is within a hair of its cutoff.
     near_cutoff: Vec<bool>,
     /// By sample (ascending): fragments just outside their triangle, or within a hair of
@@ -534,6 +552,10 @@ struct Target<'a> {
     width: usize,
     offsets: &'a [(f64, f64)],
     out: &'a mut [Option<Fragment>],
+    /// The nearest fragment behind each sample's nearest that covers it beyond doubt (not
+    /// within [`COVERAGE_MARGIN`] of an edge): what it shows where another rasterizer
+    /// moves a surface's edge off it.
+    behind: &'a mut [Option<Fragment>],
     near_cutoff: &'a mut [bool],
     /// Fragments another rasterizer may let win their sample (by index in `out`): see
     /// [`COVERAGE_MARGIN`] and [`DEPTH_MARGIN`].
@@ -546,7 +568,8 @@ struct Target<'a> {
 /// transform besides.
 const COVERAGE_MARGIN: f64 = 1.0 / 16.0;
 /// How near in depth (of [0, 1]) two fragments of a sample may be for another renderer's
-/// f32 depth to order them otherwise.
+/// f32 depth to order them otherwise, besides their edges' movement
+/// ([`Fragment::ties`]).
 const DEPTH_MARGIN: f64 = 2e-6;
 
 /// A frame's traced shadows: its shadow-casting triangles, and each casting light's views
@@ -813,7 +836,8 @@ impl PixelShading<'_> {
                 }
             };
             let color = found.last;
-            let (low, high) = self.contested(at, fragment, color, centre, &mut shaded);
+            let point = corner + DVec2::new(ox, oy);
+            let (low, high) = self.contested((at, fragment), color, (centre, point), &mut shaded);
             found.widen(low, high);
             mixed |= first.is_some_and(|f| f != seen);
             first.get_or_insert(seen);
@@ -823,39 +847,84 @@ impl PixelShading<'_> {
     }
 
     /// How far below and above `color` (per channel, at most 0 and at least 0) sample `at`
-    /// may be on another rasterizer, which may let a contested triangle win it (shaded at
-    /// the pixel's `centre`, as the winner is); `shaded` caches the surfels shaded.
+    /// may be on another rasterizer: it may let a contested triangle win the sample, and
+    /// where the sample lies just inside its nearest triangle's edge with no triangle just
+    /// beyond it (a silhouette), show what is behind. Triangles are shaded at the pixel's
+    /// `centre` (as the nearest is), exact objects at the sample's `point`; `shaded`
+    /// caches the triangles' surfels.
     fn contested(
         &self,
-        at: usize,
-        winner: &Option<Fragment>,
+        (at, winner): (usize, &Option<Fragment>),
         color: DVec3,
-        centre: DVec2,
+        (centre, point): (DVec2, DVec2),
         shaded: &mut Vec<(u32, Shaded)>,
     ) -> (DVec3, DVec3) {
         let all = &self.rasterized.contested;
         let first = all.partition_point(|&(i, _)| i < at);
+        let mut others: Vec<Option<Fragment>> = all[first..]
+            .iter()
+            .take_while(|&&(i, _)| i == at)
+            .filter(|(_, f)| {
+                winner.is_none_or(|w| w.index != f.index && f.depth < w.depth + w.ties(f))
+            })
+            .map(|&(_, f)| Some(f))
+            .collect();
+        if winner.is_some_and(|w| w.near_edge && self.open_edge_near(w, &others, point)) {
+            others.push(self.rasterized.behind[at]);
+        }
         let (mut low, mut high) = (DVec3::ZERO, DVec3::ZERO);
-        for &(_, f) in all[first..].iter().take_while(|&&(i, _)| i == at) {
-            let beaten =
-                winner.is_some_and(|w| w.index == f.index || f.depth >= w.depth + DEPTH_MARGIN);
-            if beaten || f.index as usize >= self.screen.len() {
-                continue;
-            }
-            let tri = &self.screen[f.index as usize];
-            let key = self.first_triangle[tri.object as usize] + tri.triangle;
-            let other = match shaded.iter().find(|(k, _)| *k == key) {
-                Some((_, s)) => s.color,
-                None => {
-                    let s = self.shade(tri, key, centre);
-                    shaded.push((key, s));
-                    s.color
-                }
-            };
+        for other in others {
+            let other = self.color_of(other, (centre, point), shaded);
             low = low.min(other - color);
             high = high.max(other - color);
         }
         (low, high)
+    }
+
+    /// Whether `point` lies within [`COVERAGE_MARGIN`] of an edge that only one of the
+    /// triangles there (`winner` and the contested `others`) has: the edge of the surface
+    /// (a silhouette), beyond which lies what is behind, not another triangle of it.
+    fn open_edge_near(&self, winner: Fragment, others: &[Option<Fragment>], point: DVec2) -> bool {
+        let there: Vec<[DVec2; 3]> = std::iter::once(winner)
+            .chain(others.iter().flatten().copied())
+            .filter_map(|f| self.screen.get(f.index as usize).map(|t| t.screen))
+            .collect();
+        there.iter().enumerate().any(|(i, &[a, b, c])| {
+            [(a, b), (b, c), (c, a)].into_iter().any(|(p, q)| {
+                let near = edge(p, q, point).abs() < COVERAGE_MARGIN * (q - p).length();
+                let shared = there
+                    .iter()
+                    .enumerate()
+                    .any(|(j, t)| j != i && t.contains(&p) && t.contains(&q));
+                near && !shared
+            })
+        })
+    }
+
+    /// The colour of `fragment` at a sample: the background for none, a triangle's shaded
+    /// at `centre` (cached in `shaded`), an exact object's at the sample's `point`.
+    fn color_of(
+        &self,
+        fragment: Option<Fragment>,
+        (centre, point): (DVec2, DVec2),
+        shaded: &mut Vec<(u32, Shaded)>,
+    ) -> DVec3 {
+        let Some(f) = fragment else { return self.frame.background };
+        if f.index as usize >= self.screen.len() {
+            return self
+                .shade_exact(&self.exact[f.index as usize - self.screen.len()], point)
+                .color;
+        }
+        let tri = &self.screen[f.index as usize];
+        let key = self.first_triangle[tri.object as usize] + tri.triangle;
+        match shaded.iter().find(|(k, _)| *k == key) {
+            Some((_, s)) => s.color,
+            None => {
+                let s = self.shade(tri, key, centre);
+                shaded.push((key, s));
+                s.color
+            }
+        }
     }
 
     /// Shades exact object `e` where the ray through screen point `p` meets it.
@@ -907,7 +976,7 @@ impl PixelShading<'_> {
 /// Rasterizes one triangle into the samples of `target`'s rows, where its cut-out (if its
 /// material has one) leaves it.
 fn rasterize(tri: &ScreenTriangle, index: u32, cutouts: &Cutouts, target: Target) {
-    let Target { y0, rows, width, offsets, out, near_cutoff, contested } = target;
+    let Target { y0, rows, width, offsets, out, behind, near_cutoff, contested } = target;
     let [a, b, c] = tri.screen;
     let area = edge(a, b, c);
     if area == 0.0 || !area.is_finite() {
@@ -930,6 +999,14 @@ fn rasterize(tri: &ScreenTriangle, index: u32, cutouts: &Cutouts, target: Target
     // An edge function is the distance from the edge times the edge's length.
     let margin =
         [(c - b).length(), (a - c).length(), (b - a).length()].map(|l| -COVERAGE_MARGIN * l);
+    // Depth is affine on screen: its gradient from the edge functions' (constant) ones.
+    let depth_at = |p: DVec2| {
+        let e = [edge(b, c, p), edge(c, a, p), edge(a, b, p)];
+        (0..3).map(|k| e[k] / area * tri.depth[order[k]]).sum::<f64>()
+    };
+    let slope =
+        DVec2::new(depth_at(a + DVec2::X) - depth_at(a), depth_at(a + DVec2::Y) - depth_at(a))
+            .length();
     let samples = offsets.len();
     for y in y_start..y_end {
         for x in x_start..x_end {
@@ -943,6 +1020,7 @@ fn rasterize(tri: &ScreenTriangle, index: u32, cutouts: &Cutouts, target: Target
                     continue;
                 }
                 let inside = !e.iter().zip(owns).any(|(&e, own)| e < 0.0 || (e == 0.0 && !own));
+                let near_edge = e.iter().zip(margin).any(|(&e, m)| e < -m);
                 let centre = DVec2::new(x as f64 + 0.5, y as f64 + 0.5);
                 if let Some((there, near)) = *cut.get_or_insert_with(|| cutouts.test(tri, centre)) {
                     near_cutoff[(y - y0) * width + x] |= near && inside;
@@ -957,25 +1035,46 @@ fn rasterize(tri: &ScreenTriangle, index: u32, cutouts: &Cutouts, target: Target
                     lambda[order[k]] = l[k];
                 }
                 let depth: f64 = (0..3).map(|k| lambda[k] * tri.depth[k]).sum();
-                let (at, fragment) =
-                    (((y - y0) * width + x) * samples + s, Fragment { depth, index });
-                let slot = &mut out[at];
-                match *slot {
+                let at = ((y - y0) * width + x) * samples + s;
+                let fragment = Fragment { depth, index, near_edge, slope };
+                if inside {
+                    depth_test(fragment, (&mut out[at], &mut behind[at]), (at, contested));
+                } else {
                     // Just outside: another rasterizer may count it in, if nothing nearer is.
-                    _ if !inside => contested.push((at, fragment)),
-                    Some(f) if depth >= f.depth => {
-                        if depth - f.depth < DEPTH_MARGIN {
-                            contested.push((at, fragment));
-                        }
-                    }
-                    previous => {
-                        if let Some(f) = previous.filter(|f| f.depth - depth < DEPTH_MARGIN) {
-                            contested.push((at, f));
-                        }
-                        *slot = Some(fragment);
-                    }
+                    contested.push((at, fragment));
                 }
             }
+        }
+    }
+}
+
+/// The depth test of `fragment` against a sample's nearest and the nearest behind it that
+/// covers it beyond doubt (`slot`, `behind`); a fragment that ties with the nearest ([`Fragment::ties`]), in
+/// front or behind, is contested at sample `at`.
+fn depth_test(
+    fragment: Fragment,
+    (slot, behind): (&mut Option<Fragment>, &mut Option<Fragment>),
+    (at, contested): (usize, &mut Vec<(usize, Fragment)>),
+) {
+    match *slot {
+        Some(f) if fragment.depth >= f.depth => {
+            if fragment.depth - f.depth < f.ties(&fragment) {
+                contested.push((at, fragment));
+            }
+            if !fragment.near_edge && behind.is_none_or(|b| fragment.depth < b.depth) {
+                *behind = Some(fragment);
+            }
+        }
+        previous => {
+            if let Some(f) = previous {
+                if f.depth - fragment.depth < f.ties(&fragment) {
+                    contested.push((at, f));
+                }
+                if !f.near_edge {
+                    *behind = Some(f);
+                }
+            }
+            *slot = Some(fragment);
         }
     }
 }
@@ -1201,13 +1300,14 @@ mod tests {
         let frame = scene.frame(0).unwrap();
         let cutouts = Cutouts { scene: &scene, frame: &frame, world: &[], first_triangle: &[0] };
         let (mut out, mut near) = (vec![None; w * h], vec![false; w * h]);
-        let mut contested = Vec::new();
+        let (mut contested, mut behind) = (Vec::new(), vec![None; w * h]);
         let target = Target {
             y0: 0,
             rows: h,
             width: w,
             offsets: &[(0.5, 0.5)],
             out: &mut out,
+            behind: &mut behind,
             near_cutoff: &mut near,
             contested: &mut contested,
         };
