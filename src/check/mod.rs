@@ -531,7 +531,7 @@ fn render_frames(
                 let mut frames = Vec::with_capacity(indices.len());
                 for &index in indices {
                     let state = scene.frame(index)?;
-                    let reference = ReferenceRenderer::render(scene, &state);
+                    let reference = ReferenceRenderer::render_knowing(scene, &state);
                     let b = Bounds::of_reference(&reference, max_error, encoding);
                     let bounds = [encode_rgb(&b.low)?, encode_rgb(&b.high)?];
                     let png = encode_png(&reference.to_f32(), encoding)?;

@@ -57,7 +57,8 @@ pub struct ReferenceImage {
     /// the colours between which it may: near a shadow's edge, with the lights whose edge
     /// it is off, and on, in each sample near one; where a sample's coverage is contested
     /// (a triangle within [`COVERAGE_MARGIN`] of it, or within a hair of its depth), with
-    /// that triangle's colour instead.
+    /// that triangle's colour instead; where a texture's level decides, at the levels it
+    /// may sample. Coverage and levels only from [`ReferenceRenderer::render_knowing`].
     pub ranges: Vec<(usize, ColorRange)>,
 }
 
@@ -144,14 +145,14 @@ struct Fragment {
     /// The sample lies within [`COVERAGE_MARGIN`] inside one of the triangle's edges.
     near_edge: bool,
     /// How fast the depth changes across the screen there, per pixel.
-    slope: f64,
+    slope: f32,
 }
 
 impl Fragment {
     /// How near in depth `other` must be for another renderer to order the two otherwise:
     /// its f32 depth, and each one's depth over the distance its edges may move.
     fn ties(&self, other: &Fragment) -> f64 {
-        DEPTH_MARGIN + COVERAGE_MARGIN * (self.slope + other.slope)
+        DEPTH_MARGIN + COVERAGE_MARGIN * (self.slope + other.slope) as f64
     }
 }
 
@@ -274,6 +275,17 @@ impl ReferenceRenderer {
 
     /// Renders `frame` of `scene` at the scene's size and sample count.
     pub fn render(scene: &Scene, frame: &FrameState) -> ReferenceImage {
+        Self::render_as(scene, frame, false)
+    }
+
+    /// [`Self::render`], also saying what another correct renderer may show instead
+    /// ([`ReferenceImage::ranges`] of coverage and texture levels as well as shadows), at
+    /// some cost in time and memory: what a reference golden's bounds are made of.
+    pub fn render_knowing(scene: &Scene, frame: &FrameState) -> ReferenceImage {
+        Self::render_as(scene, frame, true)
+    }
+
+    fn render_as(scene: &Scene, frame: &FrameState, know: bool) -> ReferenceImage {
         let (width, height) = (scene.settings.width, scene.settings.height);
         let aspect = width as f64 / height as f64;
         let view_proj = frame.camera.projection(aspect) * frame.camera.view();
@@ -290,7 +302,8 @@ impl ReferenceRenderer {
         };
         let offsets = sample_offsets(scene.settings.samples);
         let cutouts = Cutouts { scene, frame, world: &world, first_triangle: &first_triangle };
-        let rasterized = nearest_fragments(&screen, (&exact, &cutouts), &rays, offsets, (w, h));
+        let rasterized =
+            nearest_fragments(&screen, (&exact, &cutouts), &rays, offsets, (w, h), know);
         // Shading: once per pixel and triangle seen, at the pixel centre (as MSAA does).
         let shading = PixelShading {
             scene,
@@ -303,6 +316,7 @@ impl ReferenceRenderer {
             rays: &rays,
             offsets,
             rasterized: &rasterized,
+            know,
             samples: offsets.len(),
             width: w,
         };
@@ -320,7 +334,7 @@ impl ReferenceRenderer {
             ranges: resolved
                 .iter()
                 .enumerate()
-                .filter_map(|(i, r)| r.range.map(|range| (i, range)))
+                .filter_map(|(i, r)| r.range.as_deref().map(|&range| (i, range)))
                 .collect(),
         }
     }
@@ -427,6 +441,7 @@ fn nearest_fragments(
     rays: &Rays,
     offsets: &[(f64, f64)],
     (w, h): (usize, usize),
+    know: bool,
 ) -> Rasterized {
     let samples = offsets.len();
     let band_rows = (h / (rayon::current_num_threads() * 4)).max(1);
@@ -434,10 +449,14 @@ fn nearest_fragments(
     // Back faces of single-sided materials, decided once, not in every band.
     let culled: Vec<bool> = screen.iter().map(|t| cutouts.culled(t)).collect();
     let mut near_cutoff = vec![false; w * h];
-    let mut behind: Vec<Option<Fragment>> = vec![None; w * h * samples];
+    // What another rasterizer may show instead: kept only when asked for (`know`).
+    let chunk = band_rows * w * samples;
+    let mut behind: Vec<Option<Fragment>> = vec![None; if know { w * h * samples } else { 0 }];
+    let mut behind_bands: Vec<&mut [Option<Fragment>]> = behind.chunks_mut(chunk).collect();
+    behind_bands.resize_with(fragments.len().div_ceil(chunk), || &mut []);
     let bands = fragments
-        .par_chunks_mut(band_rows * w * samples)
-        .zip(behind.par_chunks_mut(band_rows * w * samples))
+        .par_chunks_mut(chunk)
+        .zip(behind_bands.into_par_iter())
         .zip(near_cutoff.par_chunks_mut(band_rows * w));
     let contested = bands.enumerate().map(|(band, ((out, behind), near))| {
         let y0 = band * band_rows;
@@ -471,7 +490,7 @@ fn nearest_fragments(
                         let at = ((y - y0) * w + x) * samples + s;
                         let fragment =
                             Fragment { depth: hit.depth, index, near_edge: false, slope: 0.0 };
-                        let slots = (&mut out[at], &mut behind[at]);
+                        let slots = (&mut out[at], behind.get_mut(at));
                         depth_test(fragment, slots, (at, &mut contested));
                     }
                 }
@@ -641,8 +660,9 @@ impl Shadows {
             || self.exact.iter().any(|e| e.blocks(p, l, t_min, t_max))
     }
 
-    /// For each light, how much of it reaches the surfel (1 or 0), and the lights whose
-    /// shadow's edge the surfel is near (ascending).
+    /// For each light, how much of it reaches the surfel (1 or 0), the lights whose
+    /// shadow's edge the surfel is near (ascending), and whether any light's shadow falls
+    /// on it.
     /// `face` is the unit normal of the surfel's triangle: where it faces away from a light
     /// that the interpolated normal faces, the triangle shadows its own surfel (the
     /// "shadow terminator" of a faceted surface), which no shadow map resolves, so that is an
@@ -653,9 +673,9 @@ impl Shadows {
         s: &Surfel,
         face: DVec3,
         key: u32,
-    ) -> (Vec<f64>, Vec<u32>) {
+    ) -> (Vec<f64>, Vec<u32>, bool) {
         let mut visible = vec![1.0; lights.len()];
-        let mut edges = Vec::new();
+        let (mut edges, mut shadowed) = (Vec::new(), false);
         for &i in self.reach.at(s.position) {
             let (i, light) = (i as usize, &lights[i as usize]);
             let Some(shadow) = &self.views[i] else { continue };
@@ -666,6 +686,7 @@ impl Shadows {
             }
             let here = self.blocked(light, s.position, key);
             visible[i] = if here { 0.0 } else { 1.0 };
+            shadowed |= here;
             if face.dot(l).abs() < TERMINATOR || face.dot(l) * n_dot_l < 0.0 {
                 edges.push(i as u32);
                 continue;
@@ -687,7 +708,7 @@ impl Shadows {
                 edges.push(i as u32);
             }
         }
-        (visible, edges)
+        (visible, edges, shadowed)
     }
 }
 
@@ -699,7 +720,8 @@ struct Resolved {
     lod_dependent: bool,
     shadow_edge: bool,
     shadowed: bool,
-    range: Option<ColorRange>,
+    /// Boxed: most pixels have none, and a render holds every pixel's.
+    range: Option<Box<ColorRange>>,
 }
 
 /// What one surfel's shading found besides its colour.
@@ -729,6 +751,8 @@ struct PixelShading<'a> {
     rays: &'a Rays,
     offsets: &'a [(f64, f64)],
     rasterized: &'a Rasterized,
+    /// Whether to find what another renderer may show instead (coverage, texture levels).
+    know: bool,
     samples: usize,
     width: usize,
 }
@@ -788,7 +812,9 @@ impl Samples {
             lod_dependent: self.lod,
             shadow_edge: self.shadow_edge,
             shadowed: self.shadowed,
-            range: self.ranged.then(|| ColorRange { low: self.low / n, high: self.high / n }),
+            range: self
+                .ranged
+                .then(|| Box::new(ColorRange { low: self.low / n, high: self.high / n })),
         }
     }
 }
@@ -836,9 +862,12 @@ impl PixelShading<'_> {
                 }
             };
             let color = found.last;
-            let point = corner + DVec2::new(ox, oy);
-            let (low, high) = self.contested((at, fragment), color, (centre, point), &mut shaded);
-            found.widen(low, high);
+            if self.know {
+                let point = corner + DVec2::new(ox, oy);
+                let (low, high) =
+                    self.contested((at, fragment), color, (centre, point), &mut shaded);
+                found.widen(low, high);
+            }
             mixed |= first.is_some_and(|f| f != seen);
             first.get_or_insert(seen);
         }
@@ -947,17 +976,18 @@ impl PixelShading<'_> {
         };
         // The maps, over the pixel's footprint on the true surface.
         let mapped;
-        let mut levels = Vec::new();
+        let mut levels = None;
         let material = if material.is_textured() {
             let (dx, dy) = e.uv_footprint(self.rays.eye, |q| self.rays.through(q), p, &hit);
-            (mapped, levels) = textured(material, &self.scene.textures, hit.hit.uv, dx, dy);
+            let maps = (&self.scene.textures[..], self.know);
+            (mapped, levels) = textured(material, maps, hit.hit.uv, dx, dy);
             &mapped
         } else {
             material
         };
         // The true surface is its own face: a shadow terminator only where N.L is 0.
         let lit = (&self.frame.lights[..], self.frame.ambient, self.shadows);
-        lighting(lit, (material, &levels), &surfel, (normal, u32::MAX))
+        lighting(lit, (material, levels.as_deref()), &surfel, (normal, u32::MAX))
     }
 
     fn shade(&self, tri: &ScreenTriangle, key: u32, centre: DVec2) -> Shaded {
@@ -967,7 +997,7 @@ impl PixelShading<'_> {
             (key, &self.world[key as usize]),
             centre,
             &self.scene.materials[object.material],
-            (self.scene, self.frame),
+            (self.scene, self.frame, self.know),
             self.shadows,
         )
     }
@@ -1004,9 +1034,12 @@ fn rasterize(tri: &ScreenTriangle, index: u32, cutouts: &Cutouts, target: Target
         let e = [edge(b, c, p), edge(c, a, p), edge(a, b, p)];
         (0..3).map(|k| e[k] / area * tri.depth[order[k]]).sum::<f64>()
     };
-    let slope =
-        DVec2::new(depth_at(a + DVec2::X) - depth_at(a), depth_at(a + DVec2::Y) - depth_at(a))
-            .length();
+    // (Only for the reference's knowledge, kept with `behind`.)
+    let slope = match behind.is_empty() {
+        true => DVec2::ZERO,
+        false => DVec2::new(depth_at(a + DVec2::X), depth_at(a + DVec2::Y)) - depth_at(a),
+    };
+    let slope = slope.length() as f32;
     let samples = offsets.len();
     for y in y_start..y_end {
         for x in x_start..x_end {
@@ -1016,10 +1049,10 @@ fn rasterize(tri: &ScreenTriangle, index: u32, cutouts: &Cutouts, target: Target
                 let p = DVec2::new(x as f64 + ox, y as f64 + oy);
                 // e0 is opposite corner a, e1 opposite b, e2 opposite c.
                 let e = [edge(b, c, p), edge(c, a, p), edge(a, b, p)];
-                if e.iter().zip(margin).any(|(&e, m)| e < m) {
+                let inside = !e.iter().zip(owns).any(|(&e, own)| e < 0.0 || (e == 0.0 && !own));
+                if e.iter().zip(margin).any(|(&e, m)| e < m) || (!inside && behind.is_empty()) {
                     continue;
                 }
-                let inside = !e.iter().zip(owns).any(|(&e, own)| e < 0.0 || (e == 0.0 && !own));
                 let near_edge = e.iter().zip(margin).any(|(&e, m)| e < -m);
                 let centre = DVec2::new(x as f64 + 0.5, y as f64 + 0.5);
                 if let Some((there, near)) = *cut.get_or_insert_with(|| cutouts.test(tri, centre)) {
@@ -1038,8 +1071,8 @@ fn rasterize(tri: &ScreenTriangle, index: u32, cutouts: &Cutouts, target: Target
                 let at = ((y - y0) * width + x) * samples + s;
                 let fragment = Fragment { depth, index, near_edge, slope };
                 if inside {
-                    depth_test(fragment, (&mut out[at], &mut behind[at]), (at, contested));
-                } else {
+                    depth_test(fragment, (&mut out[at], behind.get_mut(at)), (at, contested));
+                } else if !behind.is_empty() {
                     // Just outside: another rasterizer may count it in, if nothing nearer is.
                     contested.push((at, fragment));
                 }
@@ -1049,13 +1082,20 @@ fn rasterize(tri: &ScreenTriangle, index: u32, cutouts: &Cutouts, target: Target
 }
 
 /// The depth test of `fragment` against a sample's nearest and the nearest behind it that
-/// covers it beyond doubt (`slot`, `behind`); a fragment that ties with the nearest ([`Fragment::ties`]), in
+/// covers it beyond doubt (`slot`, `behind`, none when not kept); a fragment that ties with the nearest ([`Fragment::ties`]), in
 /// front or behind, is contested at sample `at`.
 fn depth_test(
     fragment: Fragment,
-    (slot, behind): (&mut Option<Fragment>, &mut Option<Fragment>),
+    (slot, behind): (&mut Option<Fragment>, Option<&mut Option<Fragment>>),
     (at, contested): (usize, &mut Vec<(usize, Fragment)>),
 ) {
+    let Some(behind) = behind else {
+        // The reference was not asked what another rasterizer may show: the plain test.
+        if slot.is_none_or(|f| fragment.depth < f.depth) {
+            *slot = Some(fragment);
+        }
+        return;
+    };
     match *slot {
         Some(f) if fragment.depth >= f.depth => {
             if fragment.depth - f.depth < f.ties(&fragment) {
@@ -1108,22 +1148,23 @@ fn barycentrics(tri: &ScreenTriangle, p: DVec2) -> (DVec3, DVec3, DVec3) {
 
 /// `material` with its maps sampled at `uv` over the footprint `du_dx`, `du_dy`; and where a
 /// texture's level of detail decides the colour (another renderer may choose another
-/// level), the material at the levels it may choose instead ([`lod_shifts`]).
+/// level), the material at the levels it may choose instead ([`lod_shifts`]): none unless
+/// `know` asks.
 fn textured(
     material: &crate::scene::Material,
-    textures: &[std::sync::Arc<crate::scene::Texture>],
+    (textures, know): (&[std::sync::Arc<crate::scene::Texture>], bool),
     uv: DVec2,
     du_dx: DVec2,
     du_dy: DVec2,
-) -> (crate::scene::Material, Vec<crate::scene::Material>) {
+) -> (crate::scene::Material, Option<Vec<crate::scene::Material>>) {
     let (m, lod) = mapped(material, textures, uv, (du_dx, du_dy), 0.0);
-    let others = match lod {
-        Some(lod) => lod_shifts(lod)
+    let others = lod.map(|lod| match know {
+        true => lod_shifts(lod)
             .into_iter()
             .map(|shift| mapped(material, textures, uv, (du_dx, du_dy), shift).0)
             .collect(),
-        None => Vec::new(),
-    };
+        false => Vec::new(),
+    });
     (m, others)
 }
 
@@ -1184,7 +1225,7 @@ fn shade_at(
     (key, world): (u32, &WorldTriangle),
     p: DVec2,
     material: &crate::scene::Material,
-    (scene, frame): (&Scene, &FrameState),
+    (scene, frame, know): (&Scene, &FrameState, bool),
     shadows: &Shadows,
 ) -> Shaded {
     let (lights, scene_ambient, eye) = (&frame.lights, frame.ambient, frame.camera.position);
@@ -1210,26 +1251,28 @@ fn shade_at(
         material
     };
     let mapped;
-    let mut levels = Vec::new();
+    let mut levels = None;
     let material = if material.is_textured() {
         let uv_of = |b: DVec3| world.uv[0] * b.x + world.uv[1] * b.y + world.uv[2] * b.z;
-        (mapped, levels) =
-            textured(material, &scene.textures, uv_of(bary), uv_of(bary_dx), uv_of(bary_dy));
+        let maps = (&scene.textures[..], know);
+        (mapped, levels) = textured(material, maps, uv_of(bary), uv_of(bary_dx), uv_of(bary_dy));
         &mapped
     } else {
         material
     };
-    lighting((lights, scene_ambient, shadows), (material, &levels), &surfel, (face, key))
+    let lit = (&lights[..], scene_ambient, shadows);
+    lighting(lit, (material, levels.as_deref()), &surfel, (face, key))
 }
 
 /// The light at a surfel (of triangle `key`, whose unit normal is `face`): its colour,
 /// whether it is near a discontinuity of the lighting or a shadow's edge, and whether
-/// it is in a shadow. Only the lights that can reach the surfel are visited. `levels` is
-/// the material at the other levels of detail of its textures another renderer may
-/// sample (none where the level does not decide the colour).
+/// it is in a shadow. Only the lights that can reach the surfel are visited. `levels`,
+/// where a texture's level of detail decides the colour, is the material at the other
+/// levels of its textures another renderer may sample (and none, where the reference is
+/// not asked for them).
 fn lighting(
     (lights, scene_ambient, shadows): (&[LightState], DVec3, &Shadows),
-    (material, levels): (&crate::scene::Material, &[crate::scene::Material]),
+    (material, levels): (&crate::scene::Material, Option<&[crate::scene::Material]>),
     surfel: &Surfel,
     (face, key): (DVec3, u32),
 ) -> Shaded {
@@ -1238,7 +1281,7 @@ fn lighting(
         || reaching
             .iter()
             .any(|&i| shading::near_discontinuity(&lights[i as usize], material, surfel));
-    let (visible, edges) = shadows.visibility(lights, surfel, face, key);
+    let (visible, edges, shadowed) = shadows.visibility(lights, surfel, face, key);
     let shade = |v: &[f64], m| shading::shade(lights, reaching, v, scene_ambient, m, surfel);
     let color = shade(&visible, material);
     let mut range = ColorRange { low: color, high: color };
@@ -1251,15 +1294,15 @@ fn lighting(
         }
         range = range.with(shade(&off, material)).with(shade(&on, material));
     }
-    for other in levels {
+    for other in levels.into_iter().flatten() {
         range = range.with(shade(&visible, other));
     }
     Shaded {
         color,
         near_discontinuity: near,
-        lod_dependent: !levels.is_empty(),
+        lod_dependent: levels.is_some(),
         shadow_edge: !edges.is_empty(),
-        shadowed: visible.iter().any(|&v| v < 1.0),
+        shadowed,
         range: (range.low != color || range.high != color).then_some(range),
     }
 }
