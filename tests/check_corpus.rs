@@ -168,21 +168,23 @@ fn write_scenes(p: &TestProject, dir: &str, change: Option<(&str, &str)>) -> Vec
     names
 }
 
-/// `footlight check` of `scenes` against the corpus's goldens on the current backend: the
+/// `footlight check` of `scenes` on the current backend, `extra` naming the goldens: the
 /// scenes with a failing frame (a FAIL line), and the output.
 fn failing(p: &TestProject, scenes: &str, extra: &[&str]) -> (Vec<String>, String) {
     let backend = common::test_backend().name();
-    let mut args = vec!["check", "--scenes", scenes, "--golden", "golden", "--backend", backend];
+    let mut args = vec!["check", "--scenes", scenes, "--backend", backend];
     args.extend_from_slice(extra);
     let o = common::run_footlight(&args, p.root(), &[]);
     let err = common::stderr_of(&o);
-    assert!(matches!(o.status.code(), Some(0 | 1)), "a setup failure, not a result: {err}");
-    let failed = err
+    let setup_failed = err.lines().any(|l| l.starts_with("MISSING ") || l.starts_with("ERROR "));
+    assert!(matches!(o.status.code(), Some(0 | 1)) && !setup_failed, "not a result: {err}");
+    let mut failed: Vec<String> = err
         .lines()
         .filter_map(|l| l.strip_prefix("FAIL  "))
         .filter_map(|l| l.split('/').next())
         .map(str::to_string)
         .collect();
+    failed.dedup();
     (failed, err)
 }
 
@@ -199,57 +201,103 @@ fn shader_without_point_specular() -> String {
     format!("{point}fn point_light({}// The cone:{after}", body.replace(call, dark))
 }
 
+/// What one kind of golden does on the corpus, on one backend.
+#[derive(Default)]
+struct Tally {
+    false_alarms: Vec<String>,
+    misses: Vec<String>,
+    tried: usize,
+    /// (change, scene) -> "backend: caught" or "backend: MISSED".
+    table: BTreeMap<(String, String), Vec<String>>,
+}
+
+/// The corpus's changed scenes: (name, folder, the scenes changed); the last is the
+/// shader's change, on the blessed scenes.
+type Variants = Vec<(&'static str, String, Vec<&'static str>)>;
+
+/// Checks the unchanged scenes and every change against `golden` on the current backend
+/// (with `extra` arguments), adding to `tally`.
+fn tally(p: &TestProject, golden: &str, variants: &Variants, extra: &[&str], tally: &mut Tally) {
+    let backend = common::test_backend().name();
+    let mut args = vec!["--golden", golden];
+    args.extend_from_slice(extra);
+    let (failed, err) = failing(p, "scenes", &args);
+    for scene in &failed {
+        tally.false_alarms.push(format!("{backend}: {scene} unchanged fails\n{err}"));
+    }
+    for (k, (name, dir, scenes)) in variants.iter().enumerate() {
+        let shader: &[&str] =
+            if k + 1 == variants.len() { &["--shader", "dark_point_specular.wgsl"] } else { &[] };
+        let (failed, err) = failing(p, dir, &[&args[..], shader].concat());
+        for scene in scenes {
+            tally.tried += 1;
+            let caught = failed.iter().any(|f| f == scene);
+            let row = tally.table.entry((name.to_string(), scene.to_string())).or_default();
+            row.push(format!("{backend}: {}", if caught { "caught" } else { "MISSED" }));
+            if !caught {
+                tally.misses.push(format!("{backend}: {name} on {scene} passes\n{err}"));
+            }
+        }
+    }
+}
+
+/// The kinds of golden to try: `reference` (always, and asserted), and those
+/// `FOOTLIGHT_CORPUS_GOLDENS` adds for their figures (plain goldens blessed on `vulkan`,
+/// `gl` or `cpu`, optionally `:` an edge budget, as `vulkan:0.5%`), comma-separated.
+fn kinds() -> Vec<(String, Option<String>)> {
+    let extra = std::env::var("FOOTLIGHT_CORPUS_GOLDENS").unwrap_or_default();
+    let more = extra.split(',').filter(|k| !k.trim().is_empty()).map(|k| {
+        let (kind, edge) = k.trim().split_once(':').map_or((k.trim(), None), |(k, e)| (k, Some(e)));
+        assert!(["vulkan", "gl", "cpu"].contains(&kind), "FOOTLIGHT_CORPUS_GOLDENS: {kind}?");
+        (kind.to_string(), edge.map(str::to_string))
+    });
+    std::iter::once(("reference".to_string(), None)).chain(more).collect()
+}
+
 #[test]
 fn reference_goldens_pass_on_every_backend_and_every_small_change_fails() {
     let p = TestProject::new();
     let blessed = write_scenes(&p, "scenes", None);
-    let o = common::run_footlight(
-        &["check", "--scenes", "scenes", "--golden", "golden", "--update"],
-        p.root(),
-        &[],
-    );
-    assert_eq!(o.status.code(), Some(0), "{}", common::stderr_of(&o));
-    assert!(p.path("golden/quadrics/frame_0000.high.png").is_file(), "reference goldens");
-    let mut variants: Vec<(&str, String, Vec<&str>)> = Vec::new();
+    let mut variants: Variants = Vec::new();
     for (k, (name, token, value)) in MUTATIONS.iter().enumerate() {
         let dir = format!("mutation{k}");
         let scenes = write_scenes(&p, &dir, Some((token, value)));
         assert!(!scenes.is_empty(), "{name}: no scene has {{{token}}}");
         variants.push((name, dir, scenes));
     }
+    variants.push(("point specular dropped (shader)", "scenes".to_string(), blessed.clone()));
     p.write("dark_point_specular.wgsl", &shader_without_point_specular());
-    let mut table: BTreeMap<(String, String), Vec<String>> = BTreeMap::new();
-    let (mut false_alarms, mut misses, mut tried) = (Vec::new(), Vec::new(), 0);
-    common::on_each_gpu("check corpus", |_| {
-        let backend = common::test_backend().name();
-        let (failed, err) = failing(&p, "scenes", &[]);
-        for scene in &failed {
-            false_alarms.push(format!("{backend}: {scene} unchanged fails\n{err}"));
+    for (kind, edge) in kinds() {
+        let golden = format!("golden-{kind}");
+        let mut bless = vec!["check", "--scenes", "scenes", "--golden", &golden, "--update"];
+        if kind != "reference" {
+            bless.extend(["--bless-with", "backend", "--backend", &kind]);
         }
-        let shader = ("point specular dropped (shader)", "scenes".to_string(), blessed.clone());
-        for (k, (name, dir, scenes)) in variants.iter().chain([&shader]).enumerate() {
-            let extra: &[&str] =
-                if k == variants.len() { &["--shader", "dark_point_specular.wgsl"] } else { &[] };
-            let (failed, err) = failing(&p, dir, extra);
-            for scene in scenes {
-                tried += 1;
-                let caught = failed.iter().any(|f| f == scene);
-                let row = table.entry((name.to_string(), scene.to_string())).or_default();
-                row.push(format!("{backend}: {}", if caught { "caught" } else { "MISSED" }));
-                if !caught {
-                    misses.push(format!("{backend}: {name} on {scene} passes\n{err}"));
-                }
+        let o = common::run_footlight(&bless, p.root(), &[]);
+        assert_eq!(o.status.code(), Some(0), "{}", common::stderr_of(&o));
+        let bounds = p.path(&format!("{golden}/quadrics/frame_0000.high.png")).is_file();
+        assert_eq!(bounds, kind == "reference", "reference goldens have bounds, plain ones none");
+        let extra: Vec<&str> =
+            edge.iter().flat_map(|e| ["--max-edge-pixels", e.as_str()]).collect();
+        let mut t = Tally::default();
+        common::on_each_gpu("check corpus", |_| tally(&p, &golden, &variants, &extra, &mut t));
+        println!(
+            "check corpus, goldens blessed by {kind}{}: {} scenes, {} changed scenes checked",
+            edge.as_ref().map(|e| format!(", --max-edge-pixels {e}")).unwrap_or_default(),
+            blessed.len(),
+            t.tried
+        );
+        for ((mutation, scene), results) in &t.table {
+            println!("  {mutation:32} {scene:14} {}", results.join(", "));
+        }
+        println!("false alarms: {}, misses: {}", t.false_alarms.len(), t.misses.len());
+        if kind == "reference" {
+            assert!(t.false_alarms.is_empty(), "false alarms:\n{}", t.false_alarms.join("\n"));
+            assert!(t.misses.is_empty(), "misses:\n{}", t.misses.join("\n"));
+        } else {
+            for line in t.false_alarms.iter().chain(&t.misses) {
+                println!("  {}", line.lines().next().unwrap_or_default());
             }
         }
-    });
-    println!(
-        "check corpus: {} scenes blessed by the CPU reference; {tried} changed scenes checked",
-        blessed.len()
-    );
-    for ((mutation, scene), results) in &table {
-        println!("  {mutation:32} {scene:14} {}", results.join(", "));
     }
-    println!("false alarms: {}, misses: {}", false_alarms.len(), misses.len());
-    assert!(false_alarms.is_empty(), "false alarms:\n{}", false_alarms.join("\n"));
-    assert!(misses.is_empty(), "misses:\n{}", misses.join("\n"));
 }
