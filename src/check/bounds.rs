@@ -19,6 +19,7 @@ use image::RgbImage;
 
 use crate::image::{encode_channel, Encoding};
 use crate::render::{ColorRange, ReferenceImage};
+use crate::{Error, Result};
 
 /// The codes a frame may have at each pixel, low and high (per channel, low <= high).
 #[derive(Clone, Debug, PartialEq)]
@@ -58,6 +59,39 @@ impl Bounds {
             high.put_pixel(x, y, codes(range.high + DVec3::splat(max_error)));
         }
         Bounds { low, high }
+    }
+
+    /// A reference golden's bounds, when `golden_path` has them; an error when only one of
+    /// the two is there or they are not `size`, the golden's.
+    pub fn read(golden_path: &Path, size: (u32, u32)) -> Result<Option<Bounds>> {
+        let files = files(golden_path);
+        let bytes = files.each_ref().map(|f| std::fs::read(f).ok());
+        let [Some(low), Some(high)] = bytes else {
+            return match files.iter().find(|f| f.exists()) {
+                None => Ok(None),
+                Some(_) => Err(Error::User(format!(
+                    "{}: a reference golden needs both {} and {}; bless it again",
+                    golden_path.display(),
+                    files[0].display(),
+                    files[1].display()
+                ))),
+            };
+        };
+        let decode = |bytes: &[u8], what: &Path| {
+            image::load_from_memory(bytes)
+                .map(|i| i.to_rgb8())
+                .map_err(|e| Error::User(format!("{}: cannot read the PNG: {e}", what.display())))
+        };
+        let (low, high) = (decode(&low, &files[0])?, decode(&high, &files[1])?);
+        if low.dimensions() != size || high.dimensions() != size {
+            return Err(Error::User(format!(
+                "{}: its bounds are not the golden's size ({}x{}); bless it again",
+                golden_path.display(),
+                size.0,
+                size.1
+            )));
+        }
+        Ok(Some(Bounds { low, high }))
     }
 
     /// How far code `value` of channel `c` at (x, y) lies beyond the bounds (0 within).

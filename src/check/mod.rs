@@ -600,7 +600,7 @@ fn check_frame(
         return Ok(Outcome::MissingGolden { bless: job.bless_command() });
     };
     let golden = decode(&golden, golden_path)?;
-    let bounds = read_bounds(golden_path, golden.dimensions())?;
+    let bounds = Bounds::read(golden_path, golden.dimensions())?;
     let actual = decode(actual, Path::new("the rendered frame"))?;
     Ok(compare_frames(&actual, &golden, bounds.as_ref(), t))
 }
@@ -609,34 +609,6 @@ fn decode(bytes: &[u8], what: &Path) -> Result<image::RgbImage> {
     image::load_from_memory(bytes)
         .map(|i| i.to_rgb8())
         .map_err(|e| Error::User(format!("{}: cannot read the PNG: {e}", what.display())))
-}
-
-/// A reference golden's bounds, when `golden_path` has them; an error when only one of
-/// the two is there or they do not fit the golden.
-fn read_bounds(golden_path: &Path, size: (u32, u32)) -> Result<Option<Bounds>> {
-    let files = bounds::files(golden_path);
-    let bytes = files.each_ref().map(|f| std::fs::read(f).ok());
-    let [Some(low), Some(high)] = bytes else {
-        return match files.iter().find(|f| f.exists()) {
-            None => Ok(None),
-            Some(_) => Err(Error::User(format!(
-                "{}: a reference golden needs both {} and {}; bless it again",
-                golden_path.display(),
-                files[0].display(),
-                files[1].display()
-            ))),
-        };
-    };
-    let (low, high) = (decode(&low, &files[0])?, decode(&high, &files[1])?);
-    if low.dimensions() != size || high.dimensions() != size {
-        return Err(Error::User(format!(
-            "{}: its bounds are not the golden's size ({}x{}); bless it again",
-            golden_path.display(),
-            size.0,
-            size.1
-        )));
-    }
-    Ok(Some(Bounds { low, high }))
 }
 
 #[cfg(test)]

@@ -5,6 +5,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use super::bounds::Bounds;
 use super::{escape_xml as escape, FrameResult, Outcome};
 use crate::output::{frame_file_name, write_atomic};
 use crate::{Error, Result};
@@ -31,15 +32,24 @@ pub fn heat(d: f64) -> [u8; 3] {
 }
 
 /// The difference picture: each pixel's largest channel difference, times `gain`, on the
-/// heat scale (a difference of 255 / gain code values or more is white).
+/// heat scale (a difference of 255 / gain code values or more is white). With a reference
+/// golden's `bounds`, the difference is how far the pixel lies beyond them, what the check
+/// counts: black wherever the frame keeps them.
 pub fn difference_picture(
     actual: &image::RgbImage,
     golden: &image::RgbImage,
+    bounds: Option<&Bounds>,
     gain: f64,
 ) -> image::RgbImage {
     image::RgbImage::from_fn(actual.width(), actual.height(), |x, y| {
         let (a, g) = (actual.get_pixel(x, y).0, golden.get_pixel(x, y).0);
-        let d = (0..3).map(|c| a[c].abs_diff(g[c])).max().unwrap_or(0);
+        let d = (0..3)
+            .map(|c| match bounds {
+                Some(b) => b.beyond(x, y, c, a[c]),
+                None => a[c].abs_diff(g[c]),
+            })
+            .max()
+            .unwrap_or(0);
         image::Rgb(heat(d as f64 * gain / 255.0))
     })
 }
@@ -85,12 +95,16 @@ pub fn write(dir: &Path, results: &[FrameResult], golden_dir: &Path, gain: f64) 
             );
             if golden.dimensions() == actual.dimensions() {
                 let diff_name = format!("{stem}.diff.png");
-                save(&difference_picture(&actual, &golden, gain), &dir.join(&diff_name))?;
+                let bounds = Bounds::read(&golden_path, golden.dimensions()).ok().flatten();
+                let picture = difference_picture(&actual, &golden, bounds.as_ref(), gain);
+                save(&picture, &dir.join(&diff_name))?;
+                let what =
+                    if bounds.is_some() { "beyond the golden's bounds" } else { "difference" };
                 let names = [actual_name.clone(), golden_name.clone(), diff_name.clone()];
                 pictures.push(Pictures { scene: r.scene.clone(), frame: r.frame, names });
                 let _ = write!(
                     cells,
-                    "<figure><img src=\"{}\" alt=\"difference\"><figcaption>difference \
+                    "<figure><img src=\"{}\" alt=\"difference\"><figcaption>{what} \
                      (x{gain}, heat scale)</figcaption></figure>",
                     escape(&diff_name)
                 );
@@ -245,5 +259,21 @@ mod tests {
         assert_eq!(heat(1.0), [255, 255, 255]);
         assert_eq!(heat(0.5), [255, 0, 51]);
         assert_eq!(heat(7.0), [255, 255, 255]);
+    }
+
+    #[test]
+    fn with_bounds_the_difference_is_what_lies_beyond_them() {
+        let golden = image::RgbImage::from_pixel(2, 1, image::Rgb([100; 3]));
+        let actual =
+            image::RgbImage::from_fn(2, 1, |x, _| image::Rgb([[110; 3], [130; 3]][x as usize]));
+        let bounds = Bounds {
+            low: image::RgbImage::from_pixel(2, 1, image::Rgb([90; 3])),
+            high: image::RgbImage::from_pixel(2, 1, image::Rgb([120; 3])),
+        };
+        let plain = difference_picture(&actual, &golden, None, 255.0 / 30.0);
+        assert_ne!(plain.get_pixel(0, 0).0, [0; 3], "10 codes off the golden");
+        let beyond = difference_picture(&actual, &golden, Some(&bounds), 255.0 / 30.0);
+        assert_eq!(beyond.get_pixel(0, 0).0, [0; 3], "within its bounds");
+        assert_eq!(beyond.get_pixel(1, 0).0, heat(10.0 / 30.0), "10 codes beyond");
     }
 }
