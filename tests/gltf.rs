@@ -888,3 +888,70 @@ fn a_texture_transforms_rotation_reads_the_image_where_the_extension_says() {
         );
     }
 }
+
+/// A unit quad facing +Z showing a 4x4 checker through its emissive texture (black base:
+/// the pixels are the texels), with the sampler's `magFilter` `mag` and `minFilter` `min`.
+fn checker_quad(mag: u32, min: u32) -> String {
+    let checker = image::RgbImage::from_fn(4, 4, |x, y| {
+        image::Rgb(if (x + y) % 2 == 0 { [255; 3] } else { [0; 3] })
+    });
+    let mut png = Vec::new();
+    checker.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png).unwrap();
+    let mut bin = floats_of(&[-1.0, -1.0, 0.0, 1.0, -1.0, 0.0, 1.0, 1.0, 0.0, -1.0, 1.0, 0.0]);
+    bin.extend(floats_of(&[0.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0]));
+    bin.extend([0u16, 1, 2, 0, 2, 3].iter().flat_map(|i| i.to_le_bytes()));
+    format!(
+        r#"{{"asset":{{"version":"2.0"}},"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],
+"meshes":[{{"primitives":[{{"attributes":{{"POSITION":0,"TEXCOORD_0":1}},"indices":2,"material":0}}]}}],
+"materials":[{{"pbrMetallicRoughness":{{"baseColorFactor":[0,0,0,1],"metallicFactor":0}},"emissiveFactor":[1,1,1],"emissiveTexture":{{"index":0}}}}],
+"textures":[{{"source":0,"sampler":0}}],"samplers":[{{"magFilter":{mag},"minFilter":{min}}}],"images":[{{"uri":"{}"}}],
+"buffers":[{{"byteLength":{},"uri":"{}"}}],
+"bufferViews":[{{"buffer":0,"byteLength":48}},{{"buffer":0,"byteOffset":48,"byteLength":32}},{{"buffer":0,"byteOffset":80,"byteLength":12}}],
+"accessors":[{{"bufferView":0,"componentType":5126,"count":4,"type":"VEC3","min":[-1,-1,0],"max":[1,1,0]}},
+ {{"bufferView":1,"componentType":5126,"count":4,"type":"VEC2"}},{{"bufferView":2,"componentType":5123,"count":6,"type":"SCALAR"}}]}}"#,
+        data_uri(&png, "image/png"),
+        bin.len(),
+        data_uri(&bin, "application/octet-stream")
+    )
+}
+
+/// The sampler's filters are read, and the GPU filters as the reference does: magnified,
+/// NEAREST keeps the texels hard-edged where LINEAR blends them.
+#[test]
+fn sampler_filters_are_read_and_both_renderers_filter_alike() {
+    use footlight::scene::{Filter, Filters};
+    let project = TestProject::new();
+    let script = "settings(#{ width: 160, height: 90 }); gltf(\"q.gltf\");";
+    // (magFilter, minFilter, the filters, the most pixels between black and white).
+    let nearest = Filters { mag: Filter::Nearest, min: Filter::Nearest, mipmap: None };
+    let cases = [(9728, 9728, nearest, 300), (9729, 9987, Filters::default(), usize::MAX)];
+    let mut blends = Vec::new();
+    let scenes: Vec<(Scene, Vec<_>)> = cases
+        .iter()
+        .map(|&(mag, min, filters, _)| {
+            project.write("q.gltf", &checker_quad(mag, min));
+            let scene = project.load("q.rhai", script).unwrap();
+            let material = scene.materials.iter().find(|m| m.emissive_map.is_some()).unwrap();
+            assert_eq!(material.filter, filters, "magFilter {mag}, minFilter {min}");
+            let frame = scene.frame(0).unwrap();
+            let reference = ReferenceRenderer::render(&scene, &frame);
+            let grey = reference.pixels.iter().filter(|p| p.x > 0.05 && p.x < 0.95).count();
+            blends.push(grey);
+            (scene, vec![(frame, reference)])
+        })
+        .collect();
+    eprintln!("pixels between black and white: nearest {}, linear {}", blends[0], blends[1]);
+    assert!(blends[0] <= cases[0].3, "nearest blends {} pixels", blends[0]);
+    assert!(blends[1] > 4 * blends[0].max(100), "linear blends only {} pixels", blends[1]);
+    common::on_each_gpu("gltf sampler filters", |ctx| {
+        for (scene, references) in &scenes {
+            let mut gpu = GpuRenderer::new(ctx.clone(), scene, &ShaderSource::builtin()).unwrap();
+            let (frame, reference) = &references[0];
+            let image = gpu.render(scene, frame).unwrap();
+            let figures: Figures = against_reference(&image, reference, scene, frame);
+            if let Err(why) = figures.check(&Tolerances::default()) {
+                panic!("{:?}: {why}\n{figures}", scene.materials.last().map(|m| m.filter));
+            }
+        }
+    });
+}

@@ -2,7 +2,7 @@
 
 use glam::{DVec2, DVec3};
 
-use super::texture::Wraps;
+use super::texture::{Filters, Wraps};
 
 /// A texture of the scene: an index into `Scene::textures`.
 pub type TextureId = usize;
@@ -61,6 +61,8 @@ pub struct Material {
     pub uv_offset: DVec2,
     pub uv_rotation: f64,
     pub wrap: Wraps,
+    /// How the maps are filtered (glTF's sampler filters; trilinear by default).
+    pub filter: Filters,
     /// Light the surface gives off (linear RGB), added to its shaded colour whatever the
     /// lights (docs/shading-notes.md, "Lighting"): a sun, a lamp's bulb, a screen.
     pub emissive: DVec3,
@@ -120,6 +122,7 @@ impl Default for Material {
             uv_offset: DVec2::ZERO,
             uv_rotation: 0.0,
             wrap: Wraps::both(super::texture::Wrap::Repeat),
+            filter: Filters::default(),
             emissive: DVec3::ZERO,
             alpha_cutoff: None,
             sides: Sides::Both,

@@ -27,7 +27,7 @@ pub use material::{Material, Shading, Sides};
 pub use mesh::Mesh;
 pub use node::{Camera, MaterialId, MeshId, Node, NodeId, NodeKind};
 pub use quadric::Quadric;
-pub use texture::{Texture, Wrap, Wraps};
+pub use texture::{Filter, Filters, Texture, Wrap, Wraps};
 pub use transform::Transform;
 
 use crate::image::Encoding;

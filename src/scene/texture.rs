@@ -27,6 +27,36 @@ pub enum Wrap {
     Mirror,
 }
 
+/// How a level is filtered: its nearest texel, or the four around (bilinear).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Filter {
+    Nearest,
+    #[default]
+    Linear,
+}
+
+/// How a map is filtered (glTF's sampler filters): within level 0 when magnified (`mag`),
+/// within a level when minified (`min`), and between levels (`mipmap`: the nearest level,
+/// or a blend of the two around; `None`: level 0 only, as glTF's NEAREST and LINEAR
+/// minification filters have it). The default is trilinear.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Filters {
+    pub mag: Filter,
+    pub min: Filter,
+    pub mipmap: Option<Filter>,
+}
+
+impl Default for Filters {
+    fn default() -> Self {
+        Self { mag: Filter::Linear, min: Filter::Linear, mipmap: Some(Filter::Linear) }
+    }
+}
+
+/// How near (in texels) a nearest-filtered sample may lie to a texel's edge for another
+/// renderer to read the texel beside it: Vulkan lets a GPU keep 4 bits of a texel
+/// coordinate's fraction.
+pub const TEXEL_EDGE: f64 = 1.0 / 16.0;
+
 /// The wrap along u and along v.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub struct Wraps {
@@ -188,31 +218,68 @@ impl Texture {
     /// for a pixel whose uv changes by `du_dx` and `du_dy` across it: docs/shading-notes.md,
     /// "Textures". This is the CPU reference's sampler; the GPU's does the same in hardware.
     pub fn sample(&self, uv: DVec2, du_dx: DVec2, du_dy: DVec2, wrap: Wraps) -> Sample {
+        self.sample_filtered(uv, (du_dx, du_dy), wrap, Filters::default())
+    }
+
+    /// [`Texture::sample`] with `filters` (the default is trilinear).
+    pub fn sample_filtered(
+        &self,
+        uv: DVec2,
+        (du_dx, du_dy): (DVec2, DVec2),
+        wrap: Wraps,
+        filters: Filters,
+    ) -> Sample {
         let st = DVec2::new(uv.x, 1.0 - uv.y);
         let size = DVec2::new(self.width() as f64, self.height() as f64);
         // v runs up, rows down: the flip changes the sign of the derivative's t, not its length.
         let rho = (du_dx * size).length().max((du_dy * size).length());
         let lod = rho.log2();
         let last = (self.levels.len() - 1) as f64;
-        // Magnified (or a texture of one level): bilinear on level 0. A footprint of zero
-        // (log2(0) = -inf) or NaN lands here too.
-        let magnified = lod.is_nan() || lod <= 0.0;
-        let rgba = if magnified || last == 0.0 {
-            bilinear(&self.levels[0], st, wrap)
-        } else {
-            let lod = lod.min(last);
-            let d = lod.floor();
-            let f = lod - d;
-            let lower = bilinear(&self.levels[d as usize], st, wrap);
-            if f == 0.0 {
-                lower
-            } else {
-                let upper = bilinear(&self.levels[d as usize + 1], st, wrap);
-                lower * (1.0 - f) + upper * f
+        let mut near_texel_edge = false;
+        let mut at = |level: usize, filter: Filter| match filter {
+            Filter::Linear => bilinear(&self.levels[level], st, wrap),
+            Filter::Nearest => {
+                let (texel, near) = nearest(&self.levels[level], st, wrap);
+                near_texel_edge |= near;
+                texel
             }
         };
-        Sample { color: rgba.truncate(), alpha: rgba.w, lod }
+        // Magnified: level 0 (a footprint of zero, log2(0) = -inf, or NaN lands here too).
+        let rgba = if lod.is_nan() || lod <= 0.0 {
+            at(0, filters.mag)
+        } else {
+            let lod = lod.min(last);
+            match filters.mipmap {
+                _ if last == 0.0 => at(0, filters.min),
+                None => at(0, filters.min),
+                // Vulkan's nearest level: ceil(lod + 1/2) - 1 (a tie goes down).
+                Some(Filter::Nearest) => {
+                    at(((lod + 0.5).ceil() - 1.0).max(0.0) as usize, filters.min)
+                }
+                Some(Filter::Linear) => {
+                    let d = lod.floor();
+                    let f = lod - d;
+                    let lower = at(d as usize, filters.min);
+                    if f == 0.0 {
+                        lower
+                    } else {
+                        lower * (1.0 - f) + at(d as usize + 1, filters.min) * f
+                    }
+                }
+            }
+        };
+        Sample { color: rgba.truncate(), alpha: rgba.w, lod, near_texel_edge }
     }
+}
+
+/// The texel of `level` that image coordinates `st` fall in, and whether they lie within
+/// [`TEXEL_EDGE`] of its edge (where another renderer may read the next one).
+fn nearest(level: &Level, st: DVec2, wrap: Wraps) -> (DVec4, bool) {
+    let p = st * DVec2::new(level.width as f64, level.height as f64);
+    let (fx, fy) = (p.x - p.x.floor(), p.y - p.y.floor());
+    let near = [fx, fy].iter().any(|f| !(TEXEL_EDGE..=1.0 - TEXEL_EDGE).contains(f));
+    let (x, y) = (wrap.u.texel(p.x.floor(), level.width), wrap.v.texel(p.y.floor(), level.height));
+    (level.texel(x, y).extend(level.alpha(x, y)), near)
 }
 
 /// A texture sample: the colour, and the level of detail the footprint chose (log2 of
@@ -223,6 +290,8 @@ pub struct Sample {
     /// The image's alpha, filtered as the colour is (1 for an image without).
     pub alpha: f64,
     pub lod: f64,
+    /// A nearest-filtered level was read within [`TEXEL_EDGE`] of a texel's edge.
+    pub near_texel_edge: bool,
 }
 
 /// Bilinear filtering of one level at image coordinates `st` (0..1 across, row 0 at the
@@ -442,6 +511,36 @@ mod tests {
         // A zero footprint is magnification, never NaN.
         let s = t.sample(DVec2::new(0.3, 0.3), DVec2::ZERO, DVec2::ZERO, Wraps::default());
         assert!(s.color.is_finite());
+    }
+
+    #[test]
+    fn filters_choose_texels_and_levels_as_vulkan_does() {
+        // 8x8: the left half white, the right half black; level 2 (2x2) keeps the halves,
+        // level 3 (1x1) is grey.
+        let pixels = (0..64).map(|i| if i % 8 < 4 { [1.0; 3] } else { [0.0; 3] }).collect();
+        let t = Texture::from_linear("halves".into(), 8, 8, pixels);
+        let at = |u: f64, lod: f64, filters| {
+            let footprint = (DVec2::new(lod.exp2() / 8.0, 0.0), DVec2::ZERO);
+            t.sample_filtered(DVec2::new(u, 0.45), footprint, Wraps::default(), filters)
+        };
+        use Filter::{Linear, Nearest};
+        let trilinear = Filters::default();
+        // Level 2 bilinear at u = 0.3 is 0.9 (texel coordinate 0.1), level 3 is 0.5.
+        assert!((at(0.3, 2.5, trilinear).color.x - 0.7).abs() < 1e-12);
+        let nearest_level = Filters { mipmap: Some(Nearest), ..trilinear };
+        assert!((at(0.3, 2.4, nearest_level).color.x - 0.9).abs() < 1e-12);
+        assert_eq!(at(0.3, 2.6, nearest_level).color.x, 0.5, "ceil(2.6 + 0.5) - 1 = 3");
+        // No mipmapping: level 0 with the minification filter.
+        let level_0 = Filters { min: Nearest, mipmap: None, ..trilinear };
+        assert_eq!(at(0.3, 2.5, level_0).color.x, 1.0);
+        // Magnified, near the halves' edge: nearest keeps the texel and says it is at an
+        // edge; bilinear blends.
+        let nearest = Filters { mag: Nearest, ..trilinear };
+        let s = at(0.495, -2.0, nearest);
+        assert_eq!((s.color.x, s.near_texel_edge), (1.0, true));
+        assert!(!at(0.47, -2.0, nearest).near_texel_edge);
+        assert!((at(0.495, -2.0, trilinear).color.x - 0.54).abs() < 1e-12);
+        assert_eq!(Filters { mag: Linear, ..nearest }, trilinear);
     }
 
     #[test]

@@ -11,7 +11,7 @@ use super::gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexExtraRa
 use super::key::LightBinding;
 use super::layouts::Layouts;
 use crate::scene::mesh::Mesh;
-use crate::scene::{NodeKind, Scene, Texture, Wrap, Wraps};
+use crate::scene::{Filter, Filters, NodeKind, Scene, Texture, Wrap, Wraps};
 use crate::Result;
 
 /// One mesh's buffers.
@@ -175,7 +175,8 @@ struct MapSet {
     diffuse: Option<usize>,
     specular: Option<usize>,
     emissive: Option<usize>,
-    wrap: Wraps,
+    /// How it is sampled: the wraps and filters.
+    sampling: (Wraps, Filters),
 }
 
 /// What the frame bind group reads of the shadow maps: the views, the atlas, its
@@ -264,7 +265,7 @@ impl SceneBuffers {
 }
 
 /// Every material of the scene, one per `align`ed slot, read with a dynamic offset, and a
-/// bind group for each distinct set of maps (with the sampler of its wrap mode).
+/// bind group for each distinct set of maps (with the sampler of its wraps and filters).
 fn materials(
     device: &wgpu::Device,
     scene: &Scene,
@@ -284,8 +285,12 @@ fn materials(
         contents: &bytes,
         usage: wgpu::BufferUsages::UNIFORM,
     });
-    let untextured =
-        MapSet { diffuse: None, specular: None, emissive: None, wrap: Wraps::default() };
+    let untextured = MapSet {
+        diffuse: None,
+        specular: None,
+        emissive: None,
+        sampling: (Wraps::default(), Filters::default()),
+    };
     let mut sets = vec![untextured];
     let material_group: Vec<usize> = scene
         .materials
@@ -296,7 +301,7 @@ fn materials(
                     diffuse: m.diffuse_map,
                     specular: m.specular_map,
                     emissive: m.emissive_map,
-                    wrap: m.wrap,
+                    sampling: (m.wrap, m.filter),
                 },
                 false => untextured,
             };
@@ -311,7 +316,8 @@ fn materials(
     let groups = sets
         .iter()
         .map(|set| {
-            let (_, sampler) = samplers.iter().find(|(w, _)| *w == set.wrap).expect("made above");
+            let (_, sampler) =
+                samplers.iter().find(|(w, _)| *w == set.sampling).expect("made above");
             device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("material bind group"),
                 layout: &layouts.material,
@@ -340,28 +346,41 @@ fn materials(
     (groups, material_group, stride)
 }
 
-/// One trilinear sampler for each pair of wraps the map sets use.
-fn samplers(device: &wgpu::Device, sets: &[MapSet]) -> Vec<(Wraps, wgpu::Sampler)> {
+/// One sampler for each pair of wraps and filters the map sets use.
+fn samplers(device: &wgpu::Device, sets: &[MapSet]) -> Vec<((Wraps, Filters), wgpu::Sampler)> {
     let mode = |wrap: Wrap| match wrap {
         Wrap::Repeat => wgpu::AddressMode::Repeat,
         Wrap::Clamp => wgpu::AddressMode::ClampToEdge,
         Wrap::Mirror => wgpu::AddressMode::MirrorRepeat,
     };
-    let sampler = |wrap: Wraps| {
+    let filter = |f: Filter| match f {
+        Filter::Nearest => wgpu::FilterMode::Nearest,
+        Filter::Linear => wgpu::FilterMode::Linear,
+    };
+    let sampler = |(wrap, filters): (Wraps, Filters)| {
+        // No mipmapping: the nearest level with the level of detail clamped to 0.25, which
+        // is level 0 and still minification (Vulkan's way to read level 0 alone with the
+        // minification filter; a clamp to 0 would magnify everywhere).
+        let (mipmap_filter, lod_max_clamp) = match filters.mipmap {
+            None => (wgpu::MipmapFilterMode::Nearest, 0.25),
+            Some(Filter::Nearest) => (wgpu::MipmapFilterMode::Nearest, 32.0),
+            Some(Filter::Linear) => (wgpu::MipmapFilterMode::Linear, 32.0),
+        };
         device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("texture sampler"),
             address_mode_u: mode(wrap.u),
             address_mode_v: mode(wrap.v),
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            mipmap_filter: wgpu::MipmapFilterMode::Linear,
+            mag_filter: filter(filters.mag),
+            min_filter: filter(filters.min),
+            mipmap_filter,
+            lod_max_clamp,
             ..Default::default()
         })
     };
-    let mut samplers: Vec<(Wraps, wgpu::Sampler)> = Vec::new();
+    let mut samplers: Vec<((Wraps, Filters), wgpu::Sampler)> = Vec::new();
     for set in sets {
-        if !samplers.iter().any(|(w, _)| *w == set.wrap) {
-            samplers.push((set.wrap, sampler(set.wrap)));
+        if !samplers.iter().any(|(w, _)| *w == set.sampling) {
+            samplers.push((set.sampling, sampler(set.sampling)));
         }
     }
     samplers

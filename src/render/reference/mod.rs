@@ -556,7 +556,7 @@ impl Cutouts<'_> {
                 let uv_of = |b: DVec3| world.uv[0] * b.x + world.uv[1] * b.y + world.uv[2] * b.z;
                 let st = m.map_uv(uv_of(b));
                 let (dx, dy) = (m.map_uv_vector(uv_of(bx)), m.map_uv_vector(uv_of(by)));
-                self.scene.textures[t].sample(st, dx, dy, m.wrap).alpha
+                self.scene.textures[t].sample_filtered(st, (dx, dy), m.wrap, m.filter).alpha
             }
         };
         Some((alpha >= cutoff, (alpha - cutoff).abs() < CUTOFF_MARGIN))
@@ -976,18 +976,20 @@ impl PixelShading<'_> {
         };
         // The maps, over the pixel's footprint on the true surface.
         let mapped;
-        let mut levels = None;
+        let (mut levels, mut texel_edge) = (None, false);
         let material = if material.is_textured() {
             let (dx, dy) = e.uv_footprint(self.rays.eye, |q| self.rays.through(q), p, &hit);
             let maps = (&self.scene.textures[..], self.know);
-            (mapped, levels) = textured(material, maps, hit.hit.uv, dx, dy);
+            (mapped, levels, texel_edge) = textured(material, maps, hit.hit.uv, dx, dy);
             &mapped
         } else {
             material
         };
         // The true surface is its own face: a shadow terminator only where N.L is 0.
         let lit = (&self.frame.lights[..], self.frame.ambient, self.shadows);
-        lighting(lit, (material, levels.as_deref()), &surfel, (normal, u32::MAX))
+        let mut shaded = lighting(lit, (material, levels.as_deref()), &surfel, (normal, u32::MAX));
+        shaded.near_discontinuity |= texel_edge;
+        shaded
     }
 
     fn shade(&self, tri: &ScreenTriangle, key: u32, centre: DVec2) -> Shaded {
@@ -1149,15 +1151,16 @@ fn barycentrics(tri: &ScreenTriangle, p: DVec2) -> (DVec3, DVec3, DVec3) {
 /// `material` with its maps sampled at `uv` over the footprint `du_dx`, `du_dy`; and where a
 /// texture's level of detail decides the colour (another renderer may choose another
 /// level), the material at the levels it may choose instead ([`lod_shifts`]): none unless
-/// `know` asks.
+/// `know` asks; and whether a nearest-filtered map was read at a texel's edge (another
+/// renderer may read the texel beside).
 fn textured(
     material: &crate::scene::Material,
     (textures, know): (&[std::sync::Arc<crate::scene::Texture>], bool),
     uv: DVec2,
     du_dx: DVec2,
     du_dy: DVec2,
-) -> (crate::scene::Material, Option<Vec<crate::scene::Material>>) {
-    let (m, lod) = mapped(material, textures, uv, (du_dx, du_dy), 0.0);
+) -> (crate::scene::Material, Option<Vec<crate::scene::Material>>, bool) {
+    let (m, lod, texel_edge) = mapped(material, textures, uv, (du_dx, du_dy), 0.0);
     let others = lod.map(|lod| match know {
         true => lod_shifts(lod)
             .into_iter()
@@ -1165,7 +1168,7 @@ fn textured(
             .collect(),
         false => Vec::new(),
     });
-    (m, others)
+    (m, others, texel_edge)
 }
 
 /// The shifts of level of detail from the reference's `lod` that another renderer may
@@ -1179,23 +1182,26 @@ fn lod_shifts(lod: f64) -> Vec<f64> {
 /// `material` with its maps applied at the surfel (docs/shading-notes.md, "Textures": the
 /// diffuse map's colour multiplies ambient and diffuse, the specular map's the specular),
 /// sampled over the footprint scaled by `2^shift` (`shift` levels of detail up); and the
-/// level of detail of its first map whose level decides the colour.
+/// level of detail of its first map whose level decides the colour, and whether a
+/// nearest-filtered map was read at a texel's edge.
 fn mapped(
     material: &crate::scene::Material,
     textures: &[std::sync::Arc<crate::scene::Texture>],
     uv: DVec2,
     (du_dx, du_dy): (DVec2, DVec2),
     shift: f64,
-) -> (crate::scene::Material, Option<f64>) {
+) -> (crate::scene::Material, Option<f64>, bool) {
     let mut m = material.clone();
     let st = m.map_uv(uv);
     let scale = shift.exp2();
     let (dx, dy) = (m.map_uv_vector(du_dx) * scale, m.map_uv_vector(du_dy) * scale);
     let mut deciding: Option<f64> = None;
+    let mut texel_edge = false;
     let mut sample = |map: Option<usize>| {
         map.map(|i| {
             let texture = &textures[i];
-            let s = texture.sample(st, dx, dy, m.wrap);
+            let s = texture.sample_filtered(st, (dx, dy), m.wrap, m.filter);
+            texel_edge |= s.near_texel_edge;
             let last = (texture.levels.len() - 1) as f64;
             if s.lod > -LOD_MARGIN && s.lod < last + LOD_MARGIN && last > 0.0 {
                 deciding.get_or_insert(s.lod);
@@ -1214,7 +1220,7 @@ fn mapped(
     if let Some(t) = specular {
         m.specular *= t;
     }
-    (m, deciding)
+    (m, deciding, texel_edge)
 }
 
 /// Shades triangle `tri` at screen point `p` (perspective-correct attributes); also says
@@ -1251,17 +1257,20 @@ fn shade_at(
         material
     };
     let mapped;
-    let mut levels = None;
+    let (mut levels, mut texel_edge) = (None, false);
     let material = if material.is_textured() {
         let uv_of = |b: DVec3| world.uv[0] * b.x + world.uv[1] * b.y + world.uv[2] * b.z;
         let maps = (&scene.textures[..], know);
-        (mapped, levels) = textured(material, maps, uv_of(bary), uv_of(bary_dx), uv_of(bary_dy));
+        (mapped, levels, texel_edge) =
+            textured(material, maps, uv_of(bary), uv_of(bary_dx), uv_of(bary_dy));
         &mapped
     } else {
         material
     };
     let lit = (&lights[..], scene_ambient, shadows);
-    lighting(lit, (material, levels.as_deref()), &surfel, (face, key))
+    let mut shaded = lighting(lit, (material, levels.as_deref()), &surfel, (face, key));
+    shaded.near_discontinuity |= texel_edge;
+    shaded
 }
 
 /// The light at a surfel (of triangle `key`, whose unit normal is `face`): its colour,

@@ -22,7 +22,7 @@ use super::buffers::{image_data, ImageData};
 use super::error::GltfError;
 use super::source::Source;
 use crate::scene::material::{Material, Sides, TextureId};
-use crate::scene::{Texture, Wrap, Wraps};
+use crate::scene::{Filter, Filters, Texture, Wrap, Wraps};
 
 /// The largest Phong exponent a glTF material becomes (a mirror's roughness 0 would be
 /// infinite).
@@ -72,6 +72,9 @@ pub(super) fn material(
     out.emissive = emission(m);
     if let Some(info) = m.emissive_texture() {
         out.emissive_map = Some(texture(loader, &info.texture().source())?);
+        // Its sampler, unless a base colour texture's (below) is the material's.
+        (out.wrap, out.filter) =
+            (wraps(&info.texture().sampler()), filters(&info.texture().sampler()));
         if info.tex_coord() != uv_set(m) {
             loader
                 .unsupported
@@ -81,6 +84,7 @@ pub(super) fn material(
     if let Some(info) = pbr.base_color_texture() {
         out.diffuse_map = Some(texture(loader, &info.texture().source())?);
         out.wrap = wraps(&info.texture().sampler());
+        out.filter = filters(&info.texture().sampler());
         if let Some(t) = info.texture_transform() {
             (out.uv_scale, out.uv_offset, out.uv_rotation) = uv_transform(&t);
         }
@@ -140,6 +144,26 @@ fn wraps(sampler: &gltf::texture::Sampler) -> Wraps {
         MirroredRepeat => Wrap::Mirror,
     };
     Wraps { u: wrap(sampler.wrap_s()), v: wrap(sampler.wrap_t()) }
+}
+
+/// A sampler's filters (unset: footlight's trilinear, which glTF leaves to the viewer):
+/// magFilter NEAREST or LINEAR; minFilter NEAREST or LINEAR on level 0 alone, or with
+/// `_MIPMAP_NEAREST` (the nearest level) or `_MIPMAP_LINEAR` (a blend of two).
+fn filters(sampler: &gltf::texture::Sampler) -> Filters {
+    use gltf::texture::{MagFilter, MinFilter};
+    let mag = match sampler.mag_filter() {
+        Some(MagFilter::Nearest) => Filter::Nearest,
+        Some(MagFilter::Linear) | None => Filter::Linear,
+    };
+    let (min, mipmap) = match sampler.min_filter() {
+        Some(MinFilter::Nearest) => (Filter::Nearest, None),
+        Some(MinFilter::Linear) => (Filter::Linear, None),
+        Some(MinFilter::NearestMipmapNearest) => (Filter::Nearest, Some(Filter::Nearest)),
+        Some(MinFilter::LinearMipmapNearest) => (Filter::Linear, Some(Filter::Nearest)),
+        Some(MinFilter::NearestMipmapLinear) => (Filter::Nearest, Some(Filter::Linear)),
+        Some(MinFilter::LinearMipmapLinear) | None => (Filter::Linear, Some(Filter::Linear)),
+    };
+    Filters { mag, min, mipmap }
 }
 
 /// `KHR_texture_transform` in footlight's uv (v up). glTF's `t = O + R(r) S g` on its v-down
