@@ -889,10 +889,11 @@ fn a_texture_transforms_rotation_reads_the_image_where_the_extension_says() {
     }
 }
 
-/// A unit quad facing +Z showing a 4x4 checker through its emissive texture (black base:
-/// the pixels are the texels), with the sampler's `magFilter` `mag` and `minFilter` `min`.
-fn checker_quad(mag: u32, min: u32) -> String {
-    let checker = image::RgbImage::from_fn(4, 4, |x, y| {
+/// A quad facing +Z (2 units wide) showing an `n` x `n` checker through its emissive
+/// texture (black base: the pixels are the texels), with the sampler's `magFilter` `mag`
+/// and `minFilter` `min`.
+fn checker_quad(n: u32, mag: u32, min: u32) -> String {
+    let checker = image::RgbImage::from_fn(n, n, |x, y| {
         image::Rgb(if (x + y) % 2 == 0 { [255; 3] } else { [0; 3] })
     });
     let mut png = Vec::new();
@@ -916,20 +917,29 @@ fn checker_quad(mag: u32, min: u32) -> String {
 }
 
 /// The sampler's filters are read, and the GPU filters as the reference does: magnified,
-/// NEAREST keeps the texels hard-edged where LINEAR blends them.
+/// NEAREST keeps the texels hard-edged where LINEAR blends them; minified (the 2-unit quad
+/// is about 43 pixels tall), level 0 alone, the nearest level, or two blended.
 #[test]
 fn sampler_filters_are_read_and_both_renderers_filter_alike() {
     use footlight::scene::{Filter, Filters};
     let project = TestProject::new();
     let script = "settings(#{ width: 160, height: 90 }); gltf(\"q.gltf\");";
-    // (magFilter, minFilter, the filters, the most pixels between black and white).
+    // (checker size, magFilter, minFilter, the filters, the most pixels between black and
+    // white: in the first two, magnified).
     let nearest = Filters { mag: Filter::Nearest, min: Filter::Nearest, mipmap: None };
-    let cases = [(9728, 9728, nearest, 300), (9729, 9987, Filters::default(), usize::MAX)];
+    let nearest_level = Filters { mipmap: Some(Filter::Nearest), ..Filters::default() };
+    let cases = [
+        (4, 9728, 9728, nearest, 300),
+        (4, 9729, 9987, Filters::default(), usize::MAX),
+        (64, 9728, 9728, nearest, usize::MAX),
+        (128, 9729, 9985, nearest_level, usize::MAX),
+        (64, 9729, 9987, Filters::default(), usize::MAX),
+    ];
     let mut blends = Vec::new();
     let scenes: Vec<(Scene, Vec<_>)> = cases
         .iter()
-        .map(|&(mag, min, filters, _)| {
-            project.write("q.gltf", &checker_quad(mag, min));
+        .map(|&(n, mag, min, filters, _)| {
+            project.write("q.gltf", &checker_quad(n, mag, min));
             let scene = project.load("q.rhai", script).unwrap();
             let material = scene.materials.iter().find(|m| m.emissive_map.is_some()).unwrap();
             assert_eq!(material.filter, filters, "magFilter {mag}, minFilter {min}");
@@ -940,9 +950,11 @@ fn sampler_filters_are_read_and_both_renderers_filter_alike() {
             (scene, vec![(frame, reference)])
         })
         .collect();
-    eprintln!("pixels between black and white: nearest {}, linear {}", blends[0], blends[1]);
-    assert!(blends[0] <= cases[0].3, "nearest blends {} pixels", blends[0]);
+    eprintln!("pixels between black and white, by case: {blends:?}");
+    assert!(blends[0] <= cases[0].4, "nearest blends {} pixels", blends[0]);
     assert!(blends[1] > 4 * blends[0].max(100), "linear blends only {} pixels", blends[1]);
+    // Minified, level 0's nearest texels alias to black and white where trilinear greys.
+    assert!(blends[2] * 2 < blends[4], "level 0 nearest {blends:?}");
     common::on_each_gpu("gltf sampler filters", |ctx| {
         for (scene, references) in &scenes {
             let mut gpu = GpuRenderer::new(ctx.clone(), scene, &ShaderSource::builtin()).unwrap();
