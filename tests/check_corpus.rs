@@ -38,12 +38,11 @@ const SCENES: &[Corpus] = &[
         text: "settings(#{ width: 320, height: 200, background: rgb(0.05, 0.05, 0.08) });
 camera(#{ position: vec3(0, 1.5, 6), target: vec3(0, 0.6, 0), fov: 40 });
 plane(#{ size: 14, material: floor });
-let main = material(#{ ambient: rgb(0.2, 0.2, 0.2), diffuse: {colour}, specular: rgb(0.8, 0.8, 0.8), shininess: {shininess} });
+{main}
 sphere(#{ radius: 0.8, exact: true, position: {object}, material: main });
 cylinder(#{ radius: 0.45, height: 1.4, exact: true, position: vec3(1.7, 0.7, -0.3), rotation: {turn}, material: other });
 sphere(#{ radius: 0.5, exact: true, position: vec3(-1.8, 0.5, 0.4), material: other });
-point_light(#{ position: {light}, attenuation: vec3(1, 0.05, {kq}), ambient: rgb(0.05, 0.05, 0.05), diffuse: rgb(0.8, 0.8, 0.8), specular: rgb(1, 1, 1) });
-directional_light(#{ direction: vec3(-0.5, -1, -0.7), ambient: rgb(0.05, 0.05, 0.05), diffuse: rgb(0.4, 0.4, 0.4), specular: rgb(0.5, 0.5, 0.5) });
+{lights}
 ",
     },
     Corpus {
@@ -51,7 +50,7 @@ directional_light(#{ direction: vec3(-0.5, -1, -0.7), ambient: rgb(0.05, 0.05, 0
         text: "settings(#{ width: 320, height: 200, background: rgb(0.05, 0.05, 0.08) });
 camera(#{ position: vec3(0, 2.5, 6), target: vec3(0, 0.5, 0), fov: 40 });
 plane(#{ size: 14, material: floor });
-let main = material(#{ ambient: rgb(0.2, 0.2, 0.2), diffuse: {colour}, specular: rgb(0.8, 0.8, 0.8), shininess: {shininess} });
+{main}
 sphere(#{ radius: 0.8, segments: 64, rings: 32, position: {object}, material: main });
 cube(#{ size: 0.9, position: vec3(1.6, 0.45, -0.2), rotation: {turn}, material: other });
 spot_light(#{ position: vec3(-1.5, 4.5, 2), direction: vec3(0.35, -1, -0.45), inner: {inner}, outer: {cone}, attenuation: vec3(1, 0.02, {kq}),
@@ -78,13 +77,12 @@ directional_light(#{ direction: vec3(-0.5, -1, -0.7), ambient: rgb(0.05, 0.05, 0
 settings(#{ width: 320, height: 200, samples: 4, fps: 12, frames: 12, background: rgb(0.05, 0.05, 0.08) });
 camera(#{ position: vec3(0, 1.5, 6), target: vec3(0, 0.6, 0), fov: 40 });
 plane(#{ size: 14, material: floor });
-let main = material(#{ ambient: rgb(0.2, 0.2, 0.2), diffuse: {colour}, specular: rgb(0.8, 0.8, 0.8), shininess: {shininess} });
+{main}
 sphere(#{ radius: 0.8, segments: 64, rings: 32, position: {object}, material: main });
 let c = cube(#{ size: 0.9, material: other });
 c.key(\"position\", 0, vec3(-1.8, 0.45, 0.6)); c.key(\"position\", {key_time}, vec3(1.8, 0.45, 0.2));
 c.key(\"rotation\", 0, vec3(0, 0, 0)); c.key(\"rotation\", 1, vec3(0, 90, 0));
-point_light(#{ position: {light}, attenuation: vec3(1, 0.05, {kq}), ambient: rgb(0.05, 0.05, 0.05), diffuse: rgb(0.8, 0.8, 0.8), specular: rgb(1, 1, 1) });
-directional_light(#{ direction: vec3(-0.5, -1, -0.7), ambient: rgb(0.05, 0.05, 0.05), diffuse: rgb(0.4, 0.4, 0.4), specular: rgb(0.5, 0.5, 0.5) });
+{lights}
 ",
     },
     Corpus {
@@ -95,11 +93,17 @@ plane(#{ size: 14, material: material(#{ diffuse_map: \"textures/checker64.png\"
 let main = material(#{ diffuse_map: {texture}, ambient: rgb(0.2, 0.2, 0.2), diffuse: {colour}, specular: rgb(0.8, 0.8, 0.8), shininess: {shininess} });
 sphere(#{ radius: 0.8, segments: 64, rings: 32, position: {object}, rotation: vec3(0, 30, 0), material: main });
 cube(#{ size: 0.9, position: vec3(1.6, 0.45, -0.2), rotation: {turn}, material: material(#{ diffuse_map: \"textures/tiles4.png\", ambient: rgb(0.2, 0.2, 0.2), specular: rgb(0.5, 0.5, 0.5), shininess: 30 }) });
-point_light(#{ position: {light}, attenuation: vec3(1, 0.05, {kq}), ambient: rgb(0.05, 0.05, 0.05), diffuse: rgb(0.8, 0.8, 0.8), specular: rgb(1, 1, 1) });
-directional_light(#{ direction: vec3(-0.5, -1, -0.7), ambient: rgb(0.05, 0.05, 0.05), diffuse: rgb(0.4, 0.4, 0.4), specular: rgb(0.5, 0.5, 0.5) });
+{lights}
 ",
     },
 ];
+
+/// The point and directional lights most scenes share (`{lights}`).
+const LIGHTS: &str = "point_light(#{ position: {light}, attenuation: vec3(1, 0.05, {kq}), ambient: rgb(0.05, 0.05, 0.05), diffuse: rgb(0.8, 0.8, 0.8), specular: rgb(1, 1, 1) });
+directional_light(#{ direction: vec3(-0.5, -1, -0.7), ambient: rgb(0.05, 0.05, 0.05), diffuse: rgb(0.4, 0.4, 0.4), specular: rgb(0.5, 0.5, 0.5) });";
+
+/// The main object's Phong material (`{main}`).
+const MAIN: &str = "let main = material(#{ ambient: rgb(0.2, 0.2, 0.2), diffuse: {colour}, specular: rgb(0.8, 0.8, 0.8), shininess: {shininess} });";
 
 /// Each token's value as blessed.
 const BLESSED: &[(&str, &str)] = &[
@@ -132,9 +136,15 @@ const MUTATIONS: &[(&str, &str, &str)] = &[
     ("a key 0.05 s later", "key_time", "0.8"),
 ];
 
+/// The scene's whole text, its shared parts in place, with its `{token}`s.
+fn template(scene: &Corpus) -> String {
+    let text = format!("{HEADER}{}", scene.text);
+    text.replace("{lights}", LIGHTS).replace("{main}", MAIN)
+}
+
 /// The scene's text with each token given `values`' value (a mutation's first).
 fn text_of(scene: &Corpus, values: &[(&str, &str)]) -> String {
-    let mut text = format!("{HEADER}{}", scene.text);
+    let mut text = template(scene);
     for (token, value) in values.iter().chain(BLESSED) {
         text = text.replace(&format!("{{{token}}}"), value);
     }
@@ -157,7 +167,7 @@ fn write_scenes(p: &TestProject, dir: &str, change: Option<(&str, &str)>) -> Vec
     for scene in SCENES {
         let values: Vec<(&str, &str)> = change.into_iter().collect();
         if let Some((token, _)) = change {
-            if !scene.text.contains(&format!("{{{token}}}")) {
+            if !template(scene).contains(&format!("{{{token}}}")) {
                 continue;
             }
         }
