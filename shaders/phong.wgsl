@@ -79,6 +79,12 @@ struct Material {
     // alphaMode MASK); -1 for none.
     alpha_cutoff: f32,
     uv_rotation: vec2<f32>,
+    // A glTF metallic-roughness map's base colour factor, metallic and roughness factors,
+    // and 1 where the material has the map (docs/scripting.md, "glTF").
+    pbr_base: vec3<f32>,
+    metallic: f32,
+    roughness: f32,
+    pbr: f32,
 };
 const VERTEX_COLORS: u32 = 1u;
 // Material flags: back faces are not drawn (glTF single-sided); back faces are lit with the
@@ -118,6 +124,9 @@ struct Object {
 // A map whose colour multiplies the emission (a glTF's emissiveTexture), white where the
 // material has none; read only when HAS_EMISSIVE_MAPS.
 @group(1) @binding(4) var emissive_map: texture_2d<f32>;
+// A glTF metallic-roughness map (linear data: roughness in green, metallic in blue), white
+// where the material has none; read only when HAS_METAL_ROUGH_MAPS.
+@group(1) @binding(5) var metal_rough_map: texture_2d<f32>;
 @group(2) @binding(0) var<uniform> object: Object;
 
 // How many lights of each type the scene has, fixed when the pipeline is built for it, so
@@ -149,6 +158,8 @@ override HAS_ALPHA_MASK: bool = false;
 override HAS_SIDES: bool = false;
 // Whether any material has an emissive map (meshes only).
 override HAS_EMISSIVE_MAPS: bool = false;
+// Whether any material has a metallic-roughness map (meshes only: glTF's).
+override HAS_METAL_ROUGH_MAPS: bool = false;
 // Whether any point or spot light has a range: only then is its window computed.
 override HAS_RANGES: bool = false;
 // Whether any light casts shadows; which do, by their index among the lights of their
@@ -318,6 +329,8 @@ struct Surface {
     diffuse: vec3<f32>,
     ambient: vec3<f32>,
     specular: vec3<f32>,
+    // The Phong exponent: the material's shininess, or a metallic-roughness map's texel's.
+    shininess: f32,
     // Framebuffer position of the fragment, in pixels.
     pixel: vec2<f32>,
     // The frame's time, in seconds.
@@ -398,7 +411,7 @@ fn phong_terms(light: Light, s: Surface, l: vec3<f32>) -> Terms {
     // crashed drawing exact quadrics (fs_exact) in its queue thread.
     if (HAS_SPECULAR) {
         let r = 2.0 * n_dot_l * s.normal - l;
-        let specular_factor = phong_pow(clamp(dot(s.view, r), 0.0, 1.0), material.shininess);
+        let specular_factor = phong_pow(clamp(dot(s.view, r), 0.0, 1.0), s.shininess);
         let specular = select(specular_factor, step(0.5, specular_factor), toon) * light.specular
             * s.specular;
         t.direct += select(vec3<f32>(0.0), specular, n_dot_l > 0.0);
@@ -552,6 +565,10 @@ fn surface_of(in: VertexOut, front_facing: bool) -> Surface {
     if (HAS_SPECULAR_MAPS) {
         specular_texel = textureSample(specular_map, map_sampler, at).rgb;
     }
+    var metal_rough_texel = vec3<f32>(1.0);
+    if (HAS_METAL_ROUGH_MAPS) {
+        metal_rough_texel = textureSample(metal_rough_map, map_sampler, at).rgb;
+    }
     // After every sample, so the samples' derivatives stay those of whole quads.
     if (HAS_ALPHA_MASK && diffuse_texel.a < material.alpha_cutoff) {
         discard;
@@ -562,10 +579,36 @@ fn surface_of(in: VertexOut, front_facing: bool) -> Surface {
     if (HAS_SIDES && (material.flags & CULL_BACK) != 0u && !front) {
         discard;
     }
-    var s = with_maps(unmapped_surface(in, front_facing), diffuse_texel.rgb, specular_texel);
+    var s = unmapped_surface(in, front_facing);
+    if (HAS_METAL_ROUGH_MAPS) {
+        s = with_metal_rough(s, metal_rough_texel);
+    }
+    s = with_maps(s, diffuse_texel.rgb, specular_texel);
     if (HAS_SIDES && (material.flags & TWO_SIDED) != 0u && !front) {
         s.normal = -s.normal;
     }
+    return s;
+}
+
+// The surface with a glTF metallic-roughness map's texel applied, before the other maps
+// multiply (docs/scripting.md, "glTF"): metallic m = metallic * blue, roughness r =
+// roughness * green, Kd = base (1 - m) (also the ambient; the vertex colour keeps the
+// diffuse), F0 = 0.04 (1 - m) + base m, n = (2 / alpha^2 - 2) / 4 with alpha = max(r^2,
+// 0.001), at most 1000, Ks = F0 (n + 2) / 2. Selects, not branches, on the material's
+// values (see "No uniform-only branches").
+fn with_metal_rough(unmapped: Surface, texel: vec3<f32>) -> Surface {
+    var s = unmapped;
+    let m = clamp(material.metallic * texel.b, 0.0, 1.0);
+    let r = clamp(material.roughness * texel.g, 0.0, 1.0);
+    let alpha = max(r * r, 1e-3);
+    let n = clamp((2.0 / (alpha * alpha) - 2.0) / 4.0, 0.0, 1000.0);
+    let f0 = vec3<f32>(0.04 * (1.0 - m)) + material.pbr_base * m;
+    let diffuse = material.pbr_base * (1.0 - m);
+    let on = material.pbr > 0.5;
+    s.diffuse = select(s.diffuse, diffuse, on && (material.flags & VERTEX_COLORS) == 0u);
+    s.ambient = select(s.ambient, diffuse, on);
+    s.specular = select(s.specular, f0 * (n + 2.0) / 2.0, on);
+    s.shininess = select(s.shininess, n, on);
     return s;
 }
 
@@ -597,6 +640,7 @@ fn unmapped_surface(in: VertexOut, front_facing: bool) -> Surface {
     s.diffuse = select(material.diffuse, in.color, (material.flags & VERTEX_COLORS) != 0u);
     s.ambient = material.ambient;
     s.specular = material.specular;
+    s.shininess = material.shininess;
     s.pixel = in.clip.xy;
     s.time = frame.time;
     return s;

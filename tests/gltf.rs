@@ -967,3 +967,97 @@ fn sampler_filters_are_read_and_both_renderers_filter_alike() {
         }
     });
 }
+
+/// The quad of [`checker_quad`] with material `material` (JSON) and images `images`
+/// (PNG bytes, in order).
+fn quad_with(material: &str, images: &[Vec<u8>]) -> String {
+    let mut bin = floats_of(&[-1.0, -1.0, 0.0, 1.0, -1.0, 0.0, 1.0, 1.0, 0.0, -1.0, 1.0, 0.0]);
+    bin.extend(floats_of(&[0.0, 0.0, 1.0].repeat(4)));
+    bin.extend(floats_of(&[0.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0]));
+    bin.extend([0u16, 1, 2, 0, 2, 3].iter().flat_map(|i| i.to_le_bytes()));
+    let images: Vec<String> =
+        images.iter().map(|png| format!(r#"{{"uri":"{}"}}"#, data_uri(png, "image/png"))).collect();
+    let textures: Vec<String> = (0..images.len()).map(|i| format!(r#"{{"source":{i}}}"#)).collect();
+    format!(
+        r#"{{"asset":{{"version":"2.0"}},"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],
+"meshes":[{{"primitives":[{{"attributes":{{"POSITION":0,"NORMAL":1,"TEXCOORD_0":2}},"indices":3,"material":0}}]}}],
+"materials":[{material}],"textures":[{}],"images":[{}],
+"buffers":[{{"byteLength":{},"uri":"{}"}}],
+"bufferViews":[{{"buffer":0,"byteLength":48}},{{"buffer":0,"byteOffset":48,"byteLength":48}},{{"buffer":0,"byteOffset":96,"byteLength":32}},{{"buffer":0,"byteOffset":128,"byteLength":12}}],
+"accessors":[{{"bufferView":0,"componentType":5126,"count":4,"type":"VEC3","min":[-1,-1,0],"max":[1,1,0]}},
+ {{"bufferView":1,"componentType":5126,"count":4,"type":"VEC3"}},
+ {{"bufferView":2,"componentType":5126,"count":4,"type":"VEC2"}},{{"bufferView":3,"componentType":5123,"count":6,"type":"SCALAR"}}]}}"#,
+        textures.join(","),
+        images.join(","),
+        bin.len(),
+        data_uri(&bin, "application/octet-stream")
+    )
+}
+
+/// A metallic-roughness texture gives each texel its own metallic and roughness: each half
+/// of a quad whose map is rough dielectric on the left and smooth metal on the right
+/// renders as a quad with those factors and no map does, on the reference; the GPU
+/// renders it as the reference does.
+#[test]
+fn a_metallic_roughness_texture_gives_each_texel_its_own_surface() {
+    // Left: green 255 (rough), blue 0; right: green 64, blue 255 (metal).
+    // (8 texels across, so that each quarter reads its half's texels alone: bilinear
+    // filtering wraps at the quad's edges.)
+    let map = image::RgbImage::from_fn(8, 2, |x, _| {
+        image::Rgb(if x < 4 { [0, 255, 0] } else { [0, 64, 255] })
+    });
+    let mut png = Vec::new();
+    map.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png).unwrap();
+    let pbr = |extra: &str| {
+        format!(r#"{{"pbrMetallicRoughness":{{"baseColorFactor":[0.9,0.5,0.2,1],{extra}}}}}"#)
+    };
+    let mapped = quad_with(&pbr(r#""metallicRoughnessTexture":{"index":0}"#), &[png]);
+    let rough = quad_with(&pbr(r#""metallicFactor":0,"roughnessFactor":1"#), &[]);
+    let smooth = quad_with(
+        &pbr(&format!(r#""metallicFactor":1,"roughnessFactor":{}"#, 64.0f32 / 255.0)),
+        &[],
+    );
+    let project = TestProject::new();
+    let script =
+        "settings(#{ width: 160, height: 90, ambient: rgb(0.1, 0.1, 0.1) }); gltf(\"q.gltf\");
+point_light(#{ position: vec3(0, 0, 3), attenuation: vec3(1, 0, 0) });";
+    let render = |file: &str| {
+        project.write("q.gltf", file);
+        let scene = project.load("q.rhai", script).unwrap();
+        let frame = scene.frame(0).unwrap();
+        let reference = ReferenceRenderer::render(&scene, &frame);
+        (scene, frame, reference)
+    };
+    let (scene, frame, with_map) = render(&mapped);
+    let material = scene.materials.iter().find(|m| m.metal_rough.is_some()).expect("the map");
+    let mr = material.metal_rough.unwrap();
+    assert_eq!((mr.metallic, mr.roughness), (1.0, 1.0), "the spec's default factors");
+    let (_, _, rough) = render(&rough);
+    let (_, _, smooth) = render(&smooth);
+    // The quad spans about x 59..101 of 160; its left and right quarters, away from the
+    // texel seam in the middle (bilinear there).
+    let (mut left, mut right, mut apart) = (0.0f64, 0.0f64, 0.0f64);
+    for y in 30..60 {
+        for (x, near, other) in [(64, &rough, &smooth), (96, &smooth, &rough)] {
+            let i = y * 160 + x;
+            let d = (with_map.pixels[i] - near.pixels[i]).abs().max_element();
+            if x < 80 {
+                left = left.max(d)
+            } else {
+                right = right.max(d)
+            }
+            apart = apart.max((near.pixels[i] - other.pixels[i]).abs().max_element());
+        }
+    }
+    eprintln!("against the maps' surfaces: left {left:e}, right {right:e}; apart {apart}");
+    assert!(left < 1e-9 && right < 2e-3, "per texel: left {left}, right {right}");
+    assert!(apart > 0.05, "the two surfaces differ: {apart}");
+    common::on_each_gpu("gltf metallic-roughness map", |ctx| {
+        let mut gpu = GpuRenderer::new(ctx, &scene, &ShaderSource::builtin()).unwrap();
+        let image = gpu.render(&scene, &frame).unwrap();
+        let figures: Figures = against_reference(&image, &with_map, &scene, &frame);
+        if let Err(why) = figures.check(&Tolerances::default()) {
+            panic!("{why}\n{figures}");
+        }
+    });
+}

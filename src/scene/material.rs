@@ -63,6 +63,10 @@ pub struct Material {
     pub wrap: Wraps,
     /// How the maps are filtered (glTF's sampler filters; trilinear by default).
     pub filter: Filters,
+    /// A glTF metallic-roughness texture: per texel, the colours and exponent of the
+    /// metallic and roughness it gives replace `ambient`, `diffuse`, `specular` and
+    /// `shininess` before the maps multiply them (docs/scripting.md, "glTF").
+    pub metal_rough: Option<MetalRough>,
     /// Light the surface gives off (linear RGB), added to its shaded colour whatever the
     /// lights (docs/shading-notes.md, "Lighting"): a sun, a lamp's bulb, a screen.
     pub emissive: DVec3,
@@ -97,7 +101,51 @@ impl Material {
 
     /// Whether a texture is read: the surface needs its uv.
     pub fn is_textured(&self) -> bool {
-        self.diffuse_map.is_some() || self.specular_map.is_some() || self.emissive_map.is_some()
+        self.diffuse_map.is_some()
+            || self.specular_map.is_some()
+            || self.emissive_map.is_some()
+            || self.metal_rough.is_some()
+    }
+}
+
+/// A metallic-roughness map and the factors it multiplies: texel blue times `metallic`,
+/// green times `roughness`; `base` is the base colour factor.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MetalRough {
+    pub map: TextureId,
+    pub base: DVec3,
+    pub metallic: f64,
+    pub roughness: f64,
+}
+
+/// The largest Phong exponent a metallic-roughness surface becomes (a mirror's roughness 0
+/// would be infinite).
+pub const MAX_PBR_EXPONENT: f64 = 1000.0;
+
+impl MetalRough {
+    /// The Phong colours of metallic `m` and roughness `r` (each in [0, 1]) on base colour
+    /// `base`: (diffuse, also the ambient; specular; exponent), by the rule of
+    /// docs/scripting.md, "glTF": `Kd = base (1 - m)`, `F0 = 0.04 (1 - m) + base m`,
+    /// `n = (2 / alpha^2 - 2) / 4` with `alpha = max(r^2, 0.001)`, at most 1000, and
+    /// `Ks = F0 (n + 2) / 2`.
+    pub fn phong(base: DVec3, m: f64, r: f64) -> (DVec3, DVec3, f64) {
+        let alpha = (r * r).max(1e-3);
+        let exponent = ((2.0 / (alpha * alpha) - 2.0) / 4.0).clamp(0.0, MAX_PBR_EXPONENT);
+        let f0 = DVec3::splat(0.04 * (1.0 - m)) + base * m;
+        (base * (1.0 - m), f0 * (exponent + 2.0) / 2.0, exponent)
+    }
+
+    /// `material` with texel `t` (linear, as stored) of the map applied.
+    pub fn apply(&self, material: &mut Material, t: DVec3) {
+        let clamp01 = |x: f64| if x.is_finite() { x.clamp(0.0, 1.0) } else { 0.0 };
+        let (m, r) = (clamp01(self.metallic * t.z), clamp01(self.roughness * t.y));
+        let (diffuse, specular, exponent) = Self::phong(self.base, m, r);
+        if !material.vertex_colors {
+            material.diffuse = diffuse;
+        }
+        material.ambient = diffuse;
+        material.specular = specular;
+        material.shininess = exponent;
     }
 }
 
@@ -123,6 +171,7 @@ impl Default for Material {
             uv_rotation: 0.0,
             wrap: Wraps::both(super::texture::Wrap::Repeat),
             filter: Filters::default(),
+            metal_rough: None,
             emissive: DVec3::ZERO,
             alpha_cutoff: None,
             sides: Sides::Both,

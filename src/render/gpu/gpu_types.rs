@@ -131,6 +131,12 @@ pub struct MaterialRaw {
     /// The uv rotation's cosine and sine (applied after `uv_scale`, before `uv_offset`).
     pub uv_rotation: [f32; 2],
     pub _pad: [f32; 2],
+    /// A metallic-roughness map's base colour factor and factors; `pbr` 1 with a map.
+    pub pbr_base: [f32; 3],
+    pub metallic: f32,
+    pub roughness: f32,
+    pub pbr: f32,
+    pub _pad_pbr: [f32; 2],
 }
 
 /// `MaterialRaw::flags`: back faces are not drawn (glTF single-sided).
@@ -161,6 +167,11 @@ impl MaterialRaw {
             alpha_cutoff: m.alpha_cutoff.map_or(-1.0, |c| c as f32),
             uv_rotation: [m.uv_rotation.cos() as f32, m.uv_rotation.sin() as f32],
             _pad: [0.0; 2],
+            pbr_base: v3(m.metal_rough.map_or(DVec3::ZERO, |mr| mr.base)),
+            metallic: m.metal_rough.map_or(0.0, |mr| mr.metallic as f32),
+            roughness: m.metal_rough.map_or(0.0, |mr| mr.roughness as f32),
+            pbr: if m.metal_rough.is_some() { 1.0 } else { 0.0 },
+            _pad_pbr: [0.0; 2],
         }
     }
 }
@@ -398,6 +409,10 @@ mod tests {
                 ("emissive", offset_of!(MaterialRaw, emissive)),
                 ("alpha_cutoff", offset_of!(MaterialRaw, alpha_cutoff)),
                 ("uv_rotation", offset_of!(MaterialRaw, uv_rotation)),
+                ("pbr_base", offset_of!(MaterialRaw, pbr_base)),
+                ("metallic", offset_of!(MaterialRaw, metallic)),
+                ("roughness", offset_of!(MaterialRaw, roughness)),
+                ("pbr", offset_of!(MaterialRaw, pbr)),
             ],
         );
     }

@@ -77,6 +77,7 @@ impl PipelineKey {
             ranges: ranged_lights(scene) > 0,
             specular_maps: materials.iter().any(|m| m.specular_map.is_some()),
             emissive_maps: materials.iter().any(|m| m.emissive_map.is_some()),
+            metal_rough_maps: materials.iter().any(|m| m.metal_rough.is_some()),
             specialized: skips.specialize,
             has_specular: !skips.specialize
                 || materials.iter().any(|m| m.specular != glam::DVec3::ZERO),
@@ -196,6 +197,8 @@ pub struct ShaderFeatures {
     pub specular_maps: bool,
     /// Emissive maps are sampled: some material (a glTF's) has one.
     pub emissive_maps: bool,
+    /// Metallic-roughness maps are sampled: some material (a glTF's) has one.
+    pub metal_rough_maps: bool,
     /// Some material discards fragments whose diffuse map's alpha is below its
     /// `alpha_cutoff`; without, no discard is compiled in (it costs early depth tests).
     pub alpha_mask: bool,
@@ -266,7 +269,7 @@ impl ShadowMasks {
 pub fn override_constants(
     counts: LightCounts,
     features: ShaderFeatures,
-) -> [(&'static str, f64); 20] {
+) -> [(&'static str, f64); 21] {
     let flag = |b: bool| if b { 1.0 } else { 0.0 };
     let masks = features.shadows;
     [
@@ -289,6 +292,7 @@ pub fn override_constants(
         ("HAS_ALPHA_MASK", flag(features.alpha_mask)),
         ("HAS_SIDES", flag(features.sides)),
         ("HAS_EMISSIVE_MAPS", flag(features.emissive_maps)),
+        ("HAS_METAL_ROUGH_MAPS", flag(features.metal_rough_maps)),
         ("HAS_RANGES", flag(features.ranges)),
     ]
 }

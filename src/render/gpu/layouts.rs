@@ -91,6 +91,7 @@ impl Layouts {
                 fragment_entry(2, map),
                 fragment_entry(3, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering)),
                 fragment_entry(4, map),
+                fragment_entry(5, map),
             ],
         );
         let object = layout("object layout", &[uniform_entry(0, size_of::<ObjectRaw>(), true)]);

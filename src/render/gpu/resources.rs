@@ -175,6 +175,7 @@ struct MapSet {
     diffuse: Option<usize>,
     specular: Option<usize>,
     emissive: Option<usize>,
+    metal_rough: Option<usize>,
     /// How it is sampled: the wraps and filters.
     sampling: (Wraps, Filters),
 }
@@ -285,32 +286,7 @@ fn materials(
         contents: &bytes,
         usage: wgpu::BufferUsages::UNIFORM,
     });
-    let untextured = MapSet {
-        diffuse: None,
-        specular: None,
-        emissive: None,
-        sampling: (Wraps::default(), Filters::default()),
-    };
-    let mut sets = vec![untextured];
-    let material_group: Vec<usize> = scene
-        .materials
-        .iter()
-        .map(|m| {
-            let set = match m.is_textured() {
-                true => MapSet {
-                    diffuse: m.diffuse_map,
-                    specular: m.specular_map,
-                    emissive: m.emissive_map,
-                    sampling: (m.wrap, m.filter),
-                },
-                false => untextured,
-            };
-            sets.iter().position(|s| *s == set).unwrap_or_else(|| {
-                sets.push(set);
-                sets.len() - 1
-            })
-        })
-        .collect();
+    let (sets, material_group) = map_sets(scene);
     let samplers = samplers(device, &sets);
     let view = |map: Option<usize>| map.map_or(white, |i| &textures[i].view);
     let groups = sets
@@ -339,11 +315,49 @@ fn materials(
                         binding: 4,
                         resource: wgpu::BindingResource::TextureView(view(set.emissive)),
                     },
+                    wgpu::BindGroupEntry {
+                        binding: 5,
+                        resource: wgpu::BindingResource::TextureView(view(set.metal_rough)),
+                    },
                 ],
             })
         })
         .collect();
     (groups, material_group, stride)
+}
+
+/// The distinct sets of maps of the scene's materials (the first: none), and each
+/// material's set.
+fn map_sets(scene: &Scene) -> (Vec<MapSet>, Vec<usize>) {
+    let untextured = MapSet {
+        diffuse: None,
+        specular: None,
+        emissive: None,
+        metal_rough: None,
+        sampling: (Wraps::default(), Filters::default()),
+    };
+    let mut sets = vec![untextured];
+    let material_group: Vec<usize> = scene
+        .materials
+        .iter()
+        .map(|m| {
+            let set = match m.is_textured() {
+                true => MapSet {
+                    diffuse: m.diffuse_map,
+                    specular: m.specular_map,
+                    emissive: m.emissive_map,
+                    metal_rough: m.metal_rough.map(|mr| mr.map),
+                    sampling: (m.wrap, m.filter),
+                },
+                false => untextured,
+            };
+            sets.iter().position(|s| *s == set).unwrap_or_else(|| {
+                sets.push(set);
+                sets.len() - 1
+            })
+        })
+        .collect();
+    (sets, material_group)
 }
 
 /// One sampler for each pair of wraps and filters the map sets use.

@@ -1200,7 +1200,7 @@ fn mapped(
     let mut sample = |map: Option<usize>| {
         map.map(|i| {
             let texture = &textures[i];
-            let s = texture.sample_filtered(st, (dx, dy), m.wrap, m.filter);
+            let s = texture.sample_filtered(st, (dx, dy), material.wrap, material.filter);
             texel_edge |= s.near_texel_edge;
             let last = (texture.levels.len() - 1) as f64;
             if s.lod > -LOD_MARGIN && s.lod < last + LOD_MARGIN && last > 0.0 {
@@ -1209,6 +1209,12 @@ fn mapped(
             s.color
         })
     };
+    // A metallic-roughness map replaces the colours and exponent first (its texels as
+    // stored: the texture is data).
+    if let Some(mr) = material.metal_rough {
+        let texel = sample(Some(mr.map)).unwrap_or(DVec3::ONE);
+        mr.apply(&mut m, texel);
+    }
     let (diffuse, specular) = (sample(material.diffuse_map), sample(material.specular_map));
     if let Some(t) = sample(material.emissive_map) {
         m.emissive *= t;

@@ -11,7 +11,8 @@
 //! - alphaMode MASK: `alpha_cutoff = alphaCutoff / baseColorFactor.a` on the texture's alpha.
 //!
 //! The base colour and emissive textures are the material's maps; the metallic-roughness
-//! texture, which footlight has no slot for, is folded in as its mean, and said so.
+//! texture gives each texel its own metallic and roughness, by the same rule
+//! ([`MetalRough`]).
 
 use std::collections::BTreeSet;
 use std::sync::Arc;
@@ -21,26 +22,14 @@ use glam::{DVec2, DVec3};
 use super::buffers::{image_data, ImageData};
 use super::error::GltfError;
 use super::source::Source;
-use crate::scene::material::{Material, Sides, TextureId};
+use crate::scene::material::{Material, MetalRough, Sides, TextureId};
 use crate::scene::{Filter, Filters, Texture, Wrap, Wraps};
-
-/// The largest Phong exponent a glTF material becomes (a mirror's roughness 0 would be
-/// infinite).
-const MAX_EXPONENT: f64 = 1000.0;
 
 /// The texture coordinate set a material's maps read (its base colour texture's).
 pub(super) fn uv_set(material: &gltf::Material) -> u32 {
     material.pbr_metallic_roughness().base_color_texture().map_or(0, |info| {
         info.texture_transform().and_then(|t| t.tex_coord()).unwrap_or(info.tex_coord())
     })
-}
-
-/// The Phong exponent and specular colour of a metallic-roughness surface.
-fn phong_specular(base: DVec3, metallic: f64, roughness: f64) -> (f64, DVec3) {
-    let alpha = (roughness * roughness).max(1e-3);
-    let exponent = ((2.0 / (alpha * alpha) - 2.0) / 4.0).clamp(0.0, MAX_EXPONENT);
-    let f0 = DVec3::splat(0.04 * (1.0 - metallic)) + base * metallic;
-    (exponent, f0 * (exponent + 2.0) / 2.0)
 }
 
 /// The footlight material of glTF material `source` (`None`: the spec's default material),
@@ -58,17 +47,26 @@ pub(super) fn material(
     let pbr = m.pbr_metallic_roughness();
     let [r, g, b, alpha] = pbr.base_color_factor().map(f64::from);
     let base = finite_colour(DVec3::new(r, g, b));
-    let (mut metallic, mut roughness) =
-        (pbr.metallic_factor() as f64, pbr.roughness_factor() as f64);
+    let (factor_m, factor_r) = (pbr.metallic_factor() as f64, pbr.roughness_factor() as f64);
+    let (mut metallic, mut roughness) = (factor_m, factor_r);
+    let mut metal_rough = None;
     if let Some(info) = pbr.metallic_roughness_texture() {
+        // The factors' colours stand for the texture's mean where one colour is needed (the
+        // vertex colours'); the map gives each texel its own.
         let mean = raw_mean(loader, &info.texture().source(), &place)?;
         (metallic, roughness) = (metallic * mean.z, roughness * mean.y);
-        loader.unsupported.insert("metallic-roughness textures (their mean is used)".into());
+        let map = data_texture(loader, &info.texture().source(), &place)?;
+        metal_rough = Some(MetalRough { map, base, metallic: factor_m, roughness: factor_r });
+        if info.tex_coord() != uv_set(m) {
+            loader.unsupported.insert(
+                "a metallic-roughness texture on another uv set (read on the base colour's)".into(),
+            );
+        }
     }
     let (metallic, roughness) = (clamp01(metallic), clamp01(roughness));
-    let diffuse = base * (1.0 - metallic);
-    let (shininess, specular) = phong_specular(base, metallic, roughness);
+    let (diffuse, specular, shininess) = MetalRough::phong(base, metallic, roughness);
     let mut out = Material { ambient: diffuse, diffuse, specular, shininess, ..Default::default() };
+    out.metal_rough = metal_rough;
     out.emissive = emission(m);
     if let Some(info) = m.emissive_texture() {
         out.emissive_map = Some(texture(loader, &info.texture().source())?);
@@ -205,6 +203,42 @@ pub(super) fn texture(loader: &mut Source, image: &gltf::Image) -> Result<Textur
     Ok(id)
 }
 
+/// The texture of image `image` read as data (its channels as stored, not sRGB-decoded: a
+/// metallic-roughness texture holds linear values), decoded once per file.
+fn data_texture(
+    loader: &mut Source,
+    image: &gltf::Image,
+    place: &str,
+) -> Result<TextureId, GltfError> {
+    if let Some(&id) = loader.data_texture_of_image.get(&image.index()) {
+        return Ok(id);
+    }
+    let bytes = image_bytes(loader, image)?;
+    let at = |m: String| GltfError::at(format!("{place}: images[{}]", image.index()), m);
+    let rgba = crate::scene::texture::decode_limited(&bytes).map_err(at)?.to_rgba32f();
+    let (w, h) = rgba.dimensions();
+    let name = format!("{}#images[{}] (data)", loader.file.display(), image.index());
+    let pixels = rgba.pixels().map(|p| p.0).collect();
+    loader.textures.push(Arc::new(Texture::from_linear_rgba(name.into(), w, h, pixels)));
+    let id = loader.textures.len() - 1;
+    loader.data_texture_of_image.insert(image.index(), id);
+    Ok(id)
+}
+
+/// An image's bytes, from its file (then one the scene depends on) or its buffer view.
+fn image_bytes(loader: &mut Source, image: &gltf::Image) -> Result<Vec<u8>, GltfError> {
+    Ok(match image_data(image, &loader.buffers, &loader.folder, loader.resolve)? {
+        ImageData::File(path) => {
+            let bytes = super::buffers::read_file(&path, "the image")?;
+            if !loader.files.contains(&path) {
+                loader.files.push(path);
+            }
+            bytes
+        }
+        ImageData::Bytes(bytes) => bytes,
+    })
+}
+
 /// The mean of an image's channels as stored (not sRGB-decoded: a metallic-roughness
 /// texture holds linear values), each in [0, 1].
 fn raw_mean(loader: &mut Source, image: &gltf::Image, place: &str) -> Result<DVec3, GltfError> {
@@ -212,14 +246,7 @@ fn raw_mean(loader: &mut Source, image: &gltf::Image, place: &str) -> Result<DVe
         return Ok(mean);
     }
     let at = |m: String| GltfError::at(format!("{place}: images[{}]", image.index()), m);
-    let bytes = match image_data(image, &loader.buffers, &loader.folder, loader.resolve)? {
-        ImageData::File(path) => {
-            let bytes = super::buffers::read_file(&path, "the image")?;
-            loader.files.push(path);
-            bytes
-        }
-        ImageData::Bytes(bytes) => bytes,
-    };
+    let bytes = image_bytes(loader, image)?;
     let decoded = crate::scene::texture::decode_limited(&bytes).map_err(at)?;
     let rgb = decoded.to_rgb32f();
     let n = (rgb.width() as f64 * rgb.height() as f64).max(1.0);

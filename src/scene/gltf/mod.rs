@@ -105,6 +105,7 @@ pub fn load_gltf(
         warnings,
         unsupported: BTreeSet::new(),
         mean_of_image: HashMap::new(),
+        data_texture_of_image: HashMap::new(),
     };
     let mut loader = Loader {
         source,

@@ -23,4 +23,6 @@ pub(super) struct Source<'a> {
     pub unsupported: BTreeSet<String>,
     /// The mean of each image read as data (a metallic-roughness texture), by image.
     pub mean_of_image: HashMap<usize, glam::DVec3>,
+    /// The data textures made so far (read as stored, not sRGB-decoded), by image.
+    pub data_texture_of_image: HashMap<usize, usize>,
 }
