@@ -592,7 +592,8 @@ pub struct CheckArgs {
     pub update: bool,
     /// What --update blesses: the CPU reference's frames with the bounds a correct GPU
     /// frame keeps (reference goldens, which pass on every GPU), or the frames of --backend
-    /// as they are (plain goldens, compared code by code).
+    /// as they are (plain goldens, compared code by code). A scene the reference cannot
+    /// render (a WGSL material, a --shader of your own) is blessed on --backend.
     #[arg(long, value_enum, value_name = "WHAT", default_value_t = crate::check::BlessWith::Reference)]
     pub bless_with: crate::check::BlessWith,
     /// Also print each failure as a CI annotation on stdout: `github` writes GitHub

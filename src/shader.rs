@@ -38,6 +38,11 @@ impl ShaderSource {
         Self { text: BUILTIN_SHADER.into(), path: BUILTIN_SHADER_PATH.into() }
     }
 
+    /// Whether this is the built-in shader's text (what the CPU reference renders).
+    pub fn is_builtin(&self) -> bool {
+        self.text == BUILTIN_SHADER
+    }
+
     pub fn from_file(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
         Ok(Self { text, path: path.to_path_buf() })

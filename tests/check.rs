@@ -134,7 +134,22 @@ fn reference_goldens_carry_bounds_that_decide_and_blessing_on_the_backend_drops_
             err.contains("a reference golden needs both") && err.contains("bless it again"),
             "{err}"
         );
+        // With a shader of one's own, the reference cannot render the frames: they are blessed
+        // on the backend, as plain goldens, and the run says so.
+        let own = format!("{}\n// my edit\n", footlight::render::ShaderSource::builtin().text);
+        p.write("mine.wgsl", &own);
+        let o = check(&p, &["--update", "--shader", "mine.wgsl"]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        assert!(
+            stderr(&o).contains(
+                "not the CPU reference: mine.wgsl: the CPU reference renders the built-in shading"
+            ),
+            "{}",
+            stderr(&o)
+        );
+        assert!(!p.path(&format!("{golden}.high.png")).exists(), "a plain golden");
         // Blessed on the backend, the golden is plain again: no bounds left beside it.
+        check(&p, &["--update"]);
         bless(&p);
         assert!(!p.path(&format!("{golden}.high.png")).exists());
         assert_eq!(check(&p, &[]).status.code(), Some(0));

@@ -133,7 +133,8 @@ pub struct SceneHeader {
     pub flip_p99: Option<f32>,
     pub edge_allowed: Option<Allowance>,
     /// The GPU-against-reference bound on interior pixels (linear float) for this scene,
-    /// when the default of `--verify` does not fit it (the conformance test reads it).
+    /// when the default of `--verify` does not fit it (the conformance test reads it, and
+    /// blessing reference goldens).
     pub max_error: Option<f64>,
 }
 
@@ -188,7 +189,8 @@ pub const DEFAULT_GOLDEN: &str = "tests/golden";
 pub enum BlessWith {
     /// The CPU reference's frames, with the bounds a GPU frame must keep (a reference
     /// golden: it passes on every GPU that renders correctly); a scene the reference
-    /// cannot render (a WGSL material, a frame too large) is blessed on --backend.
+    /// cannot render (a WGSL material, a frame too large, a `--shader` of one's own) is
+    /// blessed on --backend.
     Reference,
     /// The frames of --backend, as they are (a plain golden: compared code by code).
     Backend,
@@ -526,7 +528,14 @@ fn render_frames(
 ) -> Result<Vec<(u32, Rendered)>> {
     let encoding = scene.settings.encoding;
     if job.update && job.bless_with == BlessWith::Reference {
-        match ReferenceRenderer::check_size(scene) {
+        let blessable = match job.shader.is_builtin() {
+            true => ReferenceRenderer::check_size(scene),
+            false => Err(Error::User(format!(
+                "{}: the CPU reference renders the built-in shading, not this --shader",
+                job.shader.path.display()
+            ))),
+        };
+        match blessable {
             Ok(()) => {
                 let mut frames = Vec::with_capacity(indices.len());
                 for &index in indices {
