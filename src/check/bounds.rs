@@ -77,11 +77,6 @@ impl Bounds {
                 ))),
             };
         };
-        let decode = |bytes: &[u8], what: &Path| {
-            image::load_from_memory(bytes)
-                .map(|i| i.to_rgb8())
-                .map_err(|e| Error::User(format!("{}: cannot read the PNG: {e}", what.display())))
-        };
         let (low, high) = (decode(&low, &files[0])?, decode(&high, &files[1])?);
         if low.dimensions() != size || high.dimensions() != size {
             return Err(Error::User(format!(
@@ -120,6 +115,14 @@ fn discontinuous(reference: &ReferenceImage) -> Vec<bool> {
                 .any(|(nx, ny)| reference.near_discontinuity[(ny * w + nx) as usize])
         })
         .collect()
+}
+
+/// A PNG's pixels as 8-bit RGB (a golden, its bounds, a rendered frame); `what` names it
+/// in the error.
+pub fn decode(bytes: &[u8], what: &Path) -> Result<RgbImage> {
+    image::load_from_memory(bytes)
+        .map(|i| i.to_rgb8())
+        .map_err(|e| Error::User(format!("{}: cannot read the PNG: {e}", what.display())))
 }
 
 /// The smallest range holding both, per channel.

@@ -580,9 +580,12 @@ fn bless_frame(frame: &Rendered, golden_path: &Path) -> Result<Outcome> {
     let existing = std::fs::read(golden_path).ok();
     let bound_files = bounds::files(golden_path);
     let old_bounds = bound_files.each_ref().map(|f| std::fs::read(f).ok());
-    let new_bounds = frame.bounds.as_ref().map(|b| b.each_ref().map(|b| Some(b.clone())));
-    let new_bounds = new_bounds.unwrap_or([None, None]);
-    if existing.as_deref() == Some(frame.png.as_slice()) && old_bounds == new_bounds {
+    let new_bounds: [Option<&[u8]>; 2] = match &frame.bounds {
+        Some([low, high]) => [Some(low), Some(high)],
+        None => [None, None],
+    };
+    let same_bounds = old_bounds.iter().zip(new_bounds).all(|(old, new)| old.as_deref() == new);
+    if existing.as_deref() == Some(frame.png.as_slice()) && same_bounds {
         return Ok(Outcome::Unchanged);
     }
     if let Some(dir) = golden_path.parent() {
@@ -608,16 +611,10 @@ fn check_frame(
     let Some(golden) = std::fs::read(golden_path).ok() else {
         return Ok(Outcome::MissingGolden { bless: job.bless_command() });
     };
-    let golden = decode(&golden, golden_path)?;
+    let golden = bounds::decode(&golden, golden_path)?;
     let bounds = Bounds::read(golden_path, golden.dimensions())?;
-    let actual = decode(actual, Path::new("the rendered frame"))?;
+    let actual = bounds::decode(actual, Path::new("the rendered frame"))?;
     Ok(compare_frames(&actual, &golden, bounds.as_ref(), t))
-}
-
-fn decode(bytes: &[u8], what: &Path) -> Result<image::RgbImage> {
-    image::load_from_memory(bytes)
-        .map(|i| i.to_rgb8())
-        .map_err(|e| Error::User(format!("{}: cannot read the PNG: {e}", what.display())))
 }
 
 #[cfg(test)]

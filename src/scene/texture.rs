@@ -215,13 +215,9 @@ impl Texture {
     }
 
     /// The texture's colour at `uv` (OBJ convention: v = 0 at the bottom row of the image)
-    /// for a pixel whose uv changes by `du_dx` and `du_dy` across it: docs/shading-notes.md,
-    /// "Textures". This is the CPU reference's sampler; the GPU's does the same in hardware.
-    pub fn sample(&self, uv: DVec2, du_dx: DVec2, du_dy: DVec2, wrap: Wraps) -> Sample {
-        self.sample_filtered(uv, (du_dx, du_dy), wrap, Filters::default())
-    }
-
-    /// [`Texture::sample`] with `filters` (the default is trilinear).
+    /// for a pixel whose uv changes by `du_dx` and `du_dy` across it, filtered by `filters`
+    /// (trilinear by default): docs/shading-notes.md, "Textures". This is the CPU
+    /// reference's sampler; the GPU's does the same in hardware.
     pub fn sample_filtered(
         &self,
         uv: DVec2,
@@ -433,6 +429,13 @@ fn resample_axis(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    impl Texture {
+        /// The default (trilinear) sampling, as most tests read a texture.
+        fn sample(&self, uv: DVec2, du_dx: DVec2, du_dy: DVec2, wrap: Wraps) -> Sample {
+            self.sample_filtered(uv, (du_dx, du_dy), wrap, Filters::default())
+        }
+    }
 
     fn checker(n: u32) -> Texture {
         let pixels = (0..n * n)

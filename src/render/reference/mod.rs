@@ -849,14 +849,9 @@ impl PixelShading<'_> {
                 }
                 Some(f) => {
                     let tri = &self.screen[f.index as usize];
-                    let key = self.first_triangle[tri.object as usize] + tri.triangle;
-                    match shaded.iter().find(|(k, _)| *k == key) {
-                        Some((_, s)) => found.add_color(s.color, s.range),
-                        None => {
-                            let s = self.shade(tri, key, centre);
-                            found.add(&s);
-                            shaded.push((key, s));
-                        }
+                    match self.surfel(f.index, centre, &mut shaded) {
+                        (s, true) => found.add(&s),
+                        (s, false) => found.add_color(s.color, s.range),
                     }
                     Coverage::Surface { object: tri.object, triangle: tri.triangle }
                 }
@@ -944,16 +939,20 @@ impl PixelShading<'_> {
                 .shade_exact(&self.exact[f.index as usize - self.screen.len()], point)
                 .color;
         }
-        let tri = &self.screen[f.index as usize];
+        self.surfel(f.index, centre, shaded).0.color
+    }
+
+    /// Screen triangle `index` shaded at the pixel's `centre`, once a pixel: from `shaded`
+    /// when it is there (false), else shaded now and kept there (true).
+    fn surfel(&self, index: u32, centre: DVec2, shaded: &mut Vec<(u32, Shaded)>) -> (Shaded, bool) {
+        let tri = &self.screen[index as usize];
         let key = self.first_triangle[tri.object as usize] + tri.triangle;
-        match shaded.iter().find(|(k, _)| *k == key) {
-            Some((_, s)) => s.color,
-            None => {
-                let s = self.shade(tri, key, centre);
-                shaded.push((key, s));
-                s.color
-            }
+        if let Some(&(_, s)) = shaded.iter().find(|(k, _)| *k == key) {
+            return (s, false);
         }
+        let s = self.shade(tri, key, centre);
+        shaded.push((key, s));
+        (s, true)
     }
 
     /// Shades exact object `e` where the ray through screen point `p` meets it.
