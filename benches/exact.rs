@@ -36,7 +36,7 @@ fn main() {
         Variant { label: "32x16 meshes", script: &coarse, extra: &[], skips },
         Variant { label: "exact spheres", script: &exact, extra: &[], skips },
     ];
-    for backend in [BackendChoice::Vulkan, BackendChoice::Gl] {
+    for backend in BackendChoice::built() {
         compare(&variants, backend, rounds);
     }
 }

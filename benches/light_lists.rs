@@ -68,11 +68,10 @@ fn main() {
         .collect();
     println!("machine: {}", common::machine());
     let dir = tempfile::tempdir().unwrap();
-    let contexts: Vec<(&str, GpuContext)> =
-        [("vulkan", BackendChoice::Vulkan), ("gl", BackendChoice::Gl)]
-            .into_iter()
-            .map(|(name, b)| (name, GpuContext::new(b).expect("an adapter")))
-            .collect();
+    let contexts: Vec<(&str, GpuContext)> = BackendChoice::built()
+        .into_iter()
+        .map(|b| (b.name(), GpuContext::new(b).expect("an adapter")))
+        .collect();
     for (name, ctx) in &contexts {
         println!("{name}: {}", ctx.describe());
     }

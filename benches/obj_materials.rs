@@ -1,8 +1,10 @@
 //! What per-face materials and the file format cost: a flat grid of triangles as OBJ with
 //! one material, against the same grid with a `usemtl` before every face (8 materials in
 //! turn, as exporters write per-face materials), and the same grid as glTF (`.gltf` + `.bin`)
-//! with one primitive, and (for grids up to 100k triangles, whose JSON stays near 15 MB)
-//! with a primitive per face, 8 materials in turn. Each is loaded and drawn as a whole
+//! with one primitive, with a primitive per material (8 materials in turn face by face, each
+//! primitive's indices every eighth face over the shared vertices), and (for grids up to
+//! 100k triangles, whose JSON stays near 15 MB) with a primitive per face, 8 materials in
+//! turn, with the time the `gltf` crate takes to parse that JSON alone. Each is loaded and drawn as a whole
 //! `footlight render --frame 0` at 320x180 (the release binary), on Vulkan and on GL.
 //!
 //!     cargo bench --bench obj_materials   (FOOTLIGHT_BENCH_ROUNDS=N, default 3;
@@ -75,10 +77,27 @@ fn framing_script(dir: &Path, name: &str, load: &str) -> PathBuf {
     script
 }
 
-/// The same grid as a `.gltf` with its `.bin`: one primitive, or one per face with 8
-/// materials in turn (each face its own indices accessor, as a per-face export would be).
-fn write_gltf_grid(dir: &Path, side: usize, per_face: bool) -> PathBuf {
-    let name = format!("gltf_{side}_{}", if per_face { "per_face" } else { "one" });
+/// How the glTF grid's triangles are given their materials.
+#[derive(Clone, Copy, PartialEq)]
+enum Layout {
+    /// One primitive, one material.
+    One,
+    /// A primitive per material, 8 materials in turn face by face: each primitive's indices
+    /// every eighth face of the grid, over the one shared vertex buffer (how an exporter
+    /// writes a mesh whose faces change material at every face).
+    PerMaterial,
+    /// A primitive per face, 8 materials in turn (each face its own indices accessor).
+    PerFace,
+}
+
+/// The same grid as a `.gltf` with its `.bin`, laid out as `layout` says.
+fn write_gltf_grid(dir: &Path, side: usize, layout: Layout) -> PathBuf {
+    let kind = match layout {
+        Layout::One => "one",
+        Layout::PerMaterial => "per_material",
+        Layout::PerFace => "per_face",
+    };
+    let name = format!("gltf_{side}_{kind}");
     let n = side + 1;
     let mut bin = Vec::with_capacity(n * n * 24 + side * side * 24);
     for j in 0..n {
@@ -91,18 +110,49 @@ fn write_gltf_grid(dir: &Path, side: usize, per_face: bool) -> PathBuf {
         [0f32, 1.0, 0.0].iter().for_each(|c| bin.extend_from_slice(&c.to_le_bytes()));
     }
     let index_start = bin.len();
+    // The faces in file order, or (a primitive per material) grouped by material.
+    let mut faces_of: Vec<Vec<[u32; 3]>> = vec![Vec::new(); 8];
+    let mut face = 0;
     for j in 0..side {
         for i in 0..side {
             let a = (j * n + i) as u32;
             let (b, c) = (a + 1, a + n as u32);
-            for v in [a, c, b, b, c, c + 1] {
-                bin.extend_from_slice(&v.to_le_bytes());
+            for f in [[a, c, b], [b, c, c + 1]] {
+                let group = if layout == Layout::PerMaterial { face % 8 } else { 0 };
+                faces_of[group].push(f);
+                face += 1;
             }
+        }
+    }
+    let mut counts = Vec::new();
+    for faces in &faces_of {
+        counts.push(faces.len());
+        for v in faces.iter().flatten() {
+            bin.extend_from_slice(&v.to_le_bytes());
         }
     }
     std::fs::write(dir.join(format!("{name}.bin")), &bin).unwrap();
     let faces = 2 * side * side;
-    let (accessors, primitives) = if per_face {
+    let (accessors, primitives) = if layout == Layout::PerMaterial {
+        let mut offset = 0;
+        let accessors: Vec<String> = counts
+            .iter()
+            .map(|&c| {
+                let a = format!(r#"{{"bufferView":1,"byteOffset":{offset},"componentType":5125,"count":{},"type":"SCALAR"}}"#, 3 * c);
+                offset += 12 * c;
+                a
+            })
+            .collect();
+        let primitives: Vec<String> = (0..8)
+            .map(|m| {
+                format!(
+                    r#"{{"attributes":{{"POSITION":0,"NORMAL":1}},"indices":{},"material":{m}}}"#,
+                    m + 2
+                )
+            })
+            .collect();
+        (accessors.join(","), primitives.join(","))
+    } else if layout == Layout::PerFace {
         let accessors: Vec<String> = (0..faces)
             .map(|f| format!(r#"{{"bufferView":1,"byteOffset":{},"componentType":5125,"count":3,"type":"SCALAR"}}"#, f * 12))
             .collect();
@@ -153,6 +203,22 @@ fn render_first_frame(script: &Path, backend: &str, out: &Path) -> (f64, f64) {
     common::timing::render_with_peak(script, backend, &args)
 }
 
+/// Seconds (median of `rounds`) the `gltf` crate takes to parse the JSON of `path` into its
+/// document, without validation: what any reader built on it pays for that file.
+fn json_parse_seconds(path: &Path, rounds: usize) -> f64 {
+    let bytes = std::fs::read(path).unwrap();
+    let times = (0..rounds)
+        .map(|_| {
+            let start = std::time::Instant::now();
+            let parsed = gltf::Gltf::from_slice_without_validation(&bytes).unwrap();
+            let seconds = start.elapsed().as_secs_f64();
+            drop(parsed);
+            seconds
+        })
+        .collect();
+    median(times)
+}
+
 fn main() {
     let rounds: usize =
         std::env::var("FOOTLIGHT_BENCH_ROUNDS").ok().and_then(|r| r.parse().ok()).unwrap_or(3);
@@ -170,12 +236,14 @@ fn main() {
         let mut variants = vec![
             ("OBJ, one material", write_grid(&dir, side, false)),
             ("OBJ, a material per face", write_grid(&dir, side, true)),
-            ("glTF, one primitive", write_gltf_grid(&dir, side, false)),
+            ("glTF, one primitive", write_gltf_grid(&dir, side, Layout::One)),
+            ("glTF, a primitive per material", write_gltf_grid(&dir, side, Layout::PerMaterial)),
         ];
         if side <= 300 {
-            variants.push(("glTF, a primitive per face", write_gltf_grid(&dir, side, true)));
+            let per_face = write_gltf_grid(&dir, side, Layout::PerFace);
+            variants.push(("glTF, a primitive per face", per_face));
         }
-        for backend in ["vulkan", "gl"] {
+        for backend in footlight::render::BackendChoice::built().iter().map(|b| b.name()) {
             let mut figures = vec![(Vec::new(), Vec::new()); variants.len()];
             for round in 0..rounds {
                 for k in 0..variants.len() {
@@ -196,9 +264,19 @@ fn main() {
                 let (t1, m1) = figures[0];
                 println!("  {what}: {t:.2} s {m:.0} MiB ({:.2}x the time, {:.2}x the memory of OBJ with one material)", t / t1, m / m1);
             }
-            if let Some(&(tp, mp)) = figures.get(3) {
-                let (tg, mg) = figures[2];
-                println!("  glTF per face against glTF one primitive: {:.2}x the time, {:.2}x the memory", tp / tg, mp / mg);
+            let (tg, mg) = figures[2];
+            for (k, what) in [(3, "a primitive per material"), (4, "a primitive per face")] {
+                if let Some(&(t, m)) = figures.get(k) {
+                    println!(
+                        "  glTF, {what}, against one primitive: {:.2}x the time, {:.2}x the memory",
+                        t / tg,
+                        m / mg
+                    );
+                }
+            }
+            if variants.len() > 4 {
+                let json = json_parse_seconds(&variants[4].1.with_extension("gltf"), rounds);
+                println!("  of which the gltf crate's JSON parse alone: {json:.3} s ({:.2}x the whole render of one primitive)", json / tg);
             }
         }
     }

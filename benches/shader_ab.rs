@@ -29,7 +29,7 @@ fn main() {
     println!("machine: {}", common::machine());
     let scene = load_scene(&script, &ScriptLimits::default()).unwrap().scene;
     let changed = ShaderSource::from_file(&shader).unwrap();
-    for backend in [BackendChoice::Vulkan, BackendChoice::Gl] {
+    for backend in BackendChoice::built() {
         let ctx = GpuContext::new(backend).expect("an adapter");
         let mut renderers = [
             GpuRenderer::new(ctx.clone(), &scene, &ShaderSource::builtin()).unwrap(),

@@ -43,7 +43,7 @@ fn main() {
             skips: Skips { shadow_maps: false, ..skips },
         },
     ];
-    for backend in [BackendChoice::Vulkan, BackendChoice::Gl] {
+    for backend in BackendChoice::built() {
         compare(&variants, backend, rounds);
     }
 }

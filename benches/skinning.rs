@@ -172,7 +172,7 @@ fn main() {
             .iter()
             .map(|s| load_scene(s, &ScriptLimits::default()).unwrap().scene)
             .collect();
-        for (backend, name) in [(BackendChoice::Vulkan, "vulkan"), (BackendChoice::Gl, "gl")] {
+        for (backend, name) in BackendChoice::built().into_iter().map(|b| (b, b.name())) {
             let ctx = GpuContext::new(backend).expect("an adapter");
             let mut renderers: Vec<GpuRenderer> = scenes
                 .iter()
@@ -205,7 +205,7 @@ fn main() {
         }
     }
     let side = *sides.last().unwrap_or(&100);
-    for backend in ["vulkan", "gl"] {
+    for backend in footlight::render::BackendChoice::built().iter().map(|b| b.name()) {
         let peaks: Vec<(u32, f64)> = [100, 1000]
             .iter()
             .map(|&frames| {

@@ -85,7 +85,7 @@ fn main() {
     };
     println!("machine: {}", common::machine());
     let dir = tempfile::tempdir().unwrap();
-    for backend in ["vulkan", "gl"] {
+    for backend in footlight::render::BackendChoice::built().iter().map(|b| b.name()) {
         println!(
             "\n{backend}: seconds (median of {rounds}), peak MiB; frames against the defaults'"
         );

@@ -45,7 +45,7 @@ fn main() {
         Variant { label: "diffuse maps", script: &textured, extra: &[], skips },
         Variant { label: "diffuse and specular maps", script: &specular, extra: &[], skips },
     ];
-    for backend in [BackendChoice::Vulkan, BackendChoice::Gl] {
+    for backend in BackendChoice::built() {
         compare(&variants, backend, rounds);
     }
 }

@@ -113,7 +113,10 @@ fn generated(dir: &Path, name: &str, segments: u32, lights: u32) -> PathBuf {
 /// `FOOTLIGHT_INDEPENDENT_CHILD=backend:width:height:out[:tuned]`. It prints its times.
 fn independent_child(spec: &str) {
     let parts: Vec<&str> = spec.split(':').collect();
-    let backends = if parts[0] == "gl" { wgpu::Backends::GL } else { wgpu::Backends::VULKAN };
+    let backends = BackendChoice::ALL
+        .into_iter()
+        .find(|b| b.name() == parts[0])
+        .map_or(wgpu::Backends::VULKAN, |b| b.backends());
     if parts.get(4) == Some(&"tuned") {
         footlight::process::keep_freed_memory();
     }
@@ -150,7 +153,7 @@ fn against_independent(root: &Path, dir: &Path) {
     // drawing the 64x32 meshes (docs/performance.md, "Exact spheres and cylinders").
     let exact_script = root.join("scripts/bench_exact.rhai");
     let exe = std::env::current_exe().unwrap();
-    for backend in ["vulkan", "gl"] {
+    for backend in footlight::render::BackendChoice::built().iter().map(|b| b.name()) {
         for (width, height) in [(640, 360), (1280, 720)] {
             let (out, base_out) = (dir.join("fl"), dir.join("independent"));
             let exact_out = dir.join("fl_exact");
@@ -286,7 +289,7 @@ fn encoding_speed() {
 /// and correctly rounded encoder: every frame of every conformance scene, rendered both ways.
 fn eight_bit_target_codes(root: &Path) {
     use footlight::render::{GpuRenderer, Precision, ShaderSource};
-    for backend in [BackendChoice::Vulkan, BackendChoice::Gl] {
+    for backend in BackendChoice::built() {
         let (mut differ, mut total, mut worst) = (0usize, 0usize, 0u8);
         let mut scenes = 0;
         let mut paths: Vec<PathBuf> = std::fs::read_dir(root.join("tests/scenes"))

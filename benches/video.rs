@@ -49,7 +49,8 @@ fn gif_of_the_demo(dir: &Path) {
     let demo = script("demo.rhai");
     let frames = dir.join("demo_frames");
     let gif = dir.join("demo.gif");
-    run(&demo, "vulkan", &["--out", frames.to_str().unwrap(), "--video", gif.to_str().unwrap()]);
+    let first = footlight::render::BackendChoice::built()[0].name();
+    run(&demo, first, &["--out", frames.to_str().unwrap(), "--video", gif.to_str().unwrap()]);
     let mut options = gif::DecodeOptions::new();
     options.set_color_output(gif::ColorOutput::RGBA);
     let mut decoder = options.read_info(std::fs::File::open(&gif).unwrap()).unwrap();
@@ -89,7 +90,7 @@ fn main() {
         (".apng only", vec!["--video".into(), out("bench.apng")]),
         (".gif only", vec!["--video".into(), out("bench.gif")]),
     ];
-    for backend in ["vulkan", "gl"] {
+    for backend in footlight::render::BackendChoice::built().iter().map(|b| b.name()) {
         let mut times = vec![Vec::new(); variants.len()];
         for round in 0..rounds {
             for k in (0..variants.len()).map(|i| (i + round) % variants.len()) {

@@ -11,7 +11,9 @@
 //! reporting the reload done. It prints p50/p95 per case, the machine and the adapter.
 //! `FOOTLIGHT_BENCH_BACKEND` picks the backend (default vulkan: lavapipe here);
 //! `FOOTLIGHT_BENCH_ROUNDS` the saves per case (default 16); `FOOTLIGHT_BENCH_SAVES` the
-//! saves of the mixed run (default 1000).
+//! saves of the mixed run (default 1000). Last, script edits beside a 999,698-triangle OBJ
+//! (a 40 MB grid), which the watch keeps loaded between runs of the script;
+//! `FOOTLIGHT_BENCH_ONLY=model` runs that case alone.
 
 mod common;
 
@@ -37,6 +39,40 @@ impl Project {
         }
         std::fs::copy(root.join("shaders/phong.wgsl"), dir.path().join("phong.wgsl")).unwrap();
         std::fs::write(dir.path().join("footlight.toml"), "").unwrap();
+        Self { dir }
+    }
+
+    /// A script that loads a grid of 707 x 707 quads (999,698 triangles, written here as a
+    /// 40 MB OBJ) under a light whose colour the edits change.
+    fn big_model() -> Self {
+        use std::io::Write;
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let dir = tempfile::tempdir().expect("temporary folder");
+        std::fs::create_dir_all(dir.path().join("scripts")).unwrap();
+        let file = std::fs::File::create(dir.path().join("scripts/grid.obj")).unwrap();
+        let mut obj = std::io::BufWriter::new(file);
+        let side = 707;
+        for j in 0..=side {
+            for i in 0..=side {
+                let (x, z) = (i as f64 / side as f64 - 0.5, j as f64 / side as f64 - 0.5);
+                writeln!(obj, "v {x:.6} 0 {z:.6}").unwrap();
+            }
+        }
+        writeln!(obj, "vn 0 1 0").unwrap();
+        for j in 0..side {
+            for i in 0..side {
+                let a = j * (side + 1) + i + 1;
+                let (b, c) = (a + 1, a + side + 1);
+                writeln!(obj, "f {a}//1 {c}//1 {b}//1\nf {b}//1 {c}//1 {}//1", c + 1).unwrap();
+            }
+        }
+        obj.flush().unwrap();
+        std::fs::write(dir.path().join("scripts/demo.rhai"), big_model_script(0)).unwrap();
+        std::fs::copy(root.join("shaders/phong.wgsl"), dir.path().join("phong.wgsl")).unwrap();
+        std::fs::write(dir.path().join("footlight.toml"), "").unwrap();
+        // A model just written is not kept by the watch (its bytes may still be changing):
+        // start with one that has settled, as a user's models have.
+        std::thread::sleep(Duration::from_millis(200));
         Self { dir }
     }
 
@@ -104,6 +140,30 @@ fn start(project: &Project, extra: &[&str], debounce: u64, log: Option<&Path>) -
         .expect("footlight starts");
     wait_reload(&out, 0);
     Watch { child, out }
+}
+
+/// The big model's script at its n-th save: the light's red alternates, so each frame
+/// differs from the one before.
+fn big_model_script(n: u32) -> String {
+    let red = if n % 2 == 1 { 0.9 } else { 1.0 };
+    format!(
+        "camera(#{{ position: vec3(0, 1.2, 1.2), target: vec3(0, 0, 0) }});\n\
+         mesh(\"grid.obj\");\n\
+         directional_light(#{{ direction: vec3(-1, -2, -1), diffuse: rgb({red}, 1, 1) }});\n"
+    )
+}
+
+/// Script edits beside the big model: the reload keeps the model loaded (the watch's
+/// cache), so the script's own run, not the 40 MB read, is what an edit costs.
+fn big_model_case(rounds: u32) {
+    let project = Project::big_model();
+    let extra = ["--frame", "0", "--width", "320", "--height", "180"];
+    let watch = start(&project, &extra, 25, None);
+    let mut reloads = 0;
+    let text = |n: u32| big_model_script(n);
+    let samples =
+        run_case(&watch, &project, "scripts/demo.rhai", &text, Save::InPlace, rounds, &mut reloads);
+    report("999,698-triangle OBJ, 320x180, frame 0: script saved in place", &samples);
 }
 
 /// The content of a file's n-th save (from 1).
@@ -353,6 +413,11 @@ fn main() {
     }
     let rounds: u32 =
         std::env::var("FOOTLIGHT_BENCH_ROUNDS").ok().and_then(|r| r.parse().ok()).unwrap_or(16);
+    if std::env::var("FOOTLIGHT_BENCH_ONLY").is_ok_and(|v| v == "model") {
+        println!("machine: {}", common::machine());
+        big_model_case(rounds);
+        return;
+    }
     let project = Project::demo();
     let shader = std::fs::read_to_string(project.path("phong.wgsl")).unwrap();
     // The end of shade(), which every pixel goes through.
@@ -434,4 +499,5 @@ fn main() {
         [("scripts/demo.rhai", &script_text), ("phong.wgsl", &shader_text)],
         saves.unwrap_or(1000),
     );
+    big_model_case(rounds);
 }

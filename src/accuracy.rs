@@ -176,8 +176,9 @@ pub fn interior_mask(reference: &ReferenceImage, scene: &Scene, frame: &FrameSta
             Coverage::Surface { object: o2, triangle: t2 },
         ) => {
             object == o2 && {
-                let mesh = frame.mesh(&scene.meshes, frame.objects[object as usize].mesh);
-                triangle == t2 || share_edge(&mesh.indices, triangle, t2)
+                let object = &frame.objects[object as usize];
+                let mesh = frame.mesh(&scene.meshes, object.mesh);
+                triangle == t2 || share_edge(&mesh.indices[object.part.indices(mesh)], triangle, t2)
             }
         }
         _ => false,

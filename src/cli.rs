@@ -22,11 +22,15 @@ impl clap::ValueEnum for BackendChoice {
     fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
         let help = match self {
             BackendChoice::Auto => {
-                "The best adapter found on Vulkan or GL (`WGPU_BACKEND` narrows the search)"
+                "The best adapter of this build's graphics APIs, the platform's own first on a \
+                 tie (`WGPU_BACKEND` narrows the search)"
             }
             BackendChoice::Vulkan => "Vulkan only (lavapipe on a machine without a GPU)",
+            BackendChoice::Metal => "Metal only (macOS builds)",
+            BackendChoice::Dx12 => "Direct3D 12 only (Windows builds)",
             BackendChoice::Gl => {
-                "OpenGL / GLES through EGL only (llvmpipe on a machine without a GPU)"
+                "OpenGL / GLES only (EGL on Linux, WGL on Windows; llvmpipe on a machine \
+                 without a GPU)"
             }
             BackendChoice::Cpu => "The CPU reference renderer (f64, slow): no GPU at all",
         };

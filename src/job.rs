@@ -385,7 +385,7 @@ fn open_renderer(job: &RenderJob, scene: &Scene) -> Result<(FrameRenderer, Adapt
     if job.verify.is_some() && job.backend == BackendChoice::Cpu {
         return Err(Error::User(
             "--verify compares the GPU with the CPU reference; with --backend cpu there is \
-             nothing to compare (use auto, vulkan or gl)"
+             nothing to compare (use auto or a GPU backend: vulkan, metal, dx12, gl)"
                 .into(),
         ));
     }

@@ -20,6 +20,23 @@ pub const BUILTIN_SHADER_PATH: &str = "shaders/phong.wgsl";
 /// `fs_exact` and the shadow pass call.
 pub const QUADRIC_SHADER: &str = include_str!("../shaders/quadric.wgsl");
 
+/// The shadow pass's depth-only shader (compiled with footlight's functions); not
+/// user-editable.
+pub const SHADOW_SHADER: &str = include_str!("../shaders/shadow.wgsl");
+/// The light gizmos' fixed shader; not user-editable.
+pub const GIZMO_SHADER: &str = include_str!("../shaders/gizmo.wgsl");
+
+/// Every module footlight builds pipelines from with its own shaders, whole, as the
+/// pipelines are built from them: (the file, its WGSL). A material's own shader is compiled
+/// in a [`material_module`] of its own.
+pub fn builtin_modules() -> [(&'static str, String); 3] {
+    [
+        (BUILTIN_SHADER_PATH, with_library(BUILTIN_SHADER)),
+        ("shaders/shadow.wgsl", with_library(SHADOW_SHADER)),
+        ("shaders/gizmo.wgsl", GIZMO_SHADER.to_string()),
+    ]
+}
+
 /// `text` with footlight's functions ([`QUADRIC_SHADER`]) appended.
 pub fn with_library(text: &str) -> String {
     format!("{text}\n{QUADRIC_SHADER}")

@@ -445,6 +445,26 @@ fn info_lists_adapters_and_the_choice() {
 }
 
 #[test]
+fn an_api_of_another_platform_is_refused_by_name_and_info_lists_the_other_builds() {
+    // This suite runs on Linux: Metal and DX12 are the macOS and Windows builds' APIs.
+    let project = TestProject::new();
+    project.write("s.rhai", "cube(#{});");
+    for (name, api, platform) in [("metal", "Metal", "macOS"), ("dx12", "DX12", "Windows")] {
+        let o = footlight(&["render", "s.rhai", "--backend", name], project.root());
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(3), "{err}");
+        assert!(err.contains(&format!("has no {api}")) && err.contains(platform), "{err}");
+        assert!(!project.path("out").exists(), "nothing rendered on another API");
+    }
+    let o = footlight(&["info", "--backend", "cpu"], project.root());
+    let text = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(text.contains("(Linux build)"), "{text}");
+    assert!(text.contains("the Windows build has DX12, Vulkan, GL"), "{text}");
+    assert!(text.contains("the macOS build has Metal"), "{text}");
+}
+
+#[test]
 fn a_missing_adapter_lists_what_was_found_and_how_to_get_one() {
     let project = TestProject::new();
     project.write("s.rhai", "cube(#{});");

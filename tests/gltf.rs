@@ -12,7 +12,7 @@ use std::path::Path;
 use base64::Engine as _;
 use footlight::accuracy::{against_reference, Figures, Tolerances};
 use footlight::render::{GpuRenderer, ReferenceRenderer, ShaderSource};
-use footlight::scene::{NodeKind, Scene};
+use footlight::scene::{NodeKind, Part, Scene};
 use footlight::script::{load_scene_from_source, ScriptLimits};
 use glam::{DMat4, DQuat, DVec3, DVec4};
 
@@ -584,8 +584,8 @@ fn a_glb_that_claims_4_gb_is_refused_in_bounded_memory() {
     assert!(!project.path("out").join("frame_0000.png").exists());
 }
 
-/// Six primitives over one vertex buffer, two materials in turn: two meshes (two draws),
-/// each with only the vertices its triangles use.
+/// Six primitives over one vertex buffer, two materials in turn: two objects (two draws),
+/// each a run of one mesh that holds the vertices once.
 #[test]
 fn primitives_that_share_a_material_become_one_mesh() {
     let project = TestProject::new();
@@ -610,13 +610,57 @@ fn primitives_that_share_a_material_become_one_mesh() {
     );
     project.write("m.gltf", &file);
     let scene = project.load("m.rhai", "gltf(\"m.gltf\");").unwrap();
-    let meshes = common::object_meshes(&scene);
-    assert_eq!(meshes.len(), 2, "one object per material");
-    for m in meshes {
-        // Three faces of the cube, flat-shaded (no normals): 6 triangles of 3 own vertices.
-        assert_eq!(scene.meshes[m].triangle_count(), 6);
-        assert_eq!(scene.meshes[m].positions.len(), 18);
+    let objects: Vec<(usize, usize, Part)> = scene
+        .nodes
+        .iter()
+        .filter_map(|n| match n.kind {
+            NodeKind::Object { mesh, material, part } => Some((mesh, material, part)),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(objects.len(), 2, "one object per material");
+    assert_eq!(objects[0].0, objects[1].0, "one mesh");
+    assert_ne!(objects[0].1, objects[1].1, "two materials");
+    // Six faces of the cube, flat-shaded (no normals): 12 triangles of 3 own vertices, the
+    // three faces of each material a run of 6.
+    let mesh = &scene.meshes[objects[0].0];
+    assert_eq!((mesh.triangle_count(), mesh.positions.len()), (12, 36));
+    let runs = [objects[0].2, objects[1].2];
+    assert_eq!(runs, [Part::Run { first: 0, count: 6 }, Part::Run { first: 6, count: 6 }]);
+    // Each run is the faces its material's primitives list, in file order: faces 0, 2, 4
+    // and 1, 3, 5 of cube_buffer, each face's first triangle its corners a, b, c.
+    let corner = |i: usize| [0, 1, 2].map(|axis| if i >> axis & 1 == 1 { 0.5 } else { -0.5 });
+    let faces =
+        [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+    for (run, parity) in runs.into_iter().zip([0, 1]) {
+        let drawn: Vec<[[f32; 3]; 3]> = mesh.indices[run.indices(mesh)]
+            .chunks(6)
+            .map(|t| [0, 1, 2].map(|k| mesh.positions[t[k] as usize]))
+            .collect();
+        let listed: Vec<[[f32; 3]; 3]> = (0..6)
+            .filter(|f| f % 2 == parity)
+            .map(|f| [0, 1, 2].map(|k| corner(faces[f][k])))
+            .collect();
+        assert_eq!(drawn, listed, "the faces of material {parity}");
     }
+    // Drawn, each run in its own material: from there the -X face (material 0, grey) and
+    // the +Y and +Z faces (material 1, glowing red) show, in the reference and on each GPU.
+    let script = "settings(#{ width: 64, height: 48 });
+        camera(#{ position: vec3(-1.4, 1.1, 1.8), target: vec3(0, 0, 0) });
+        point_light(#{ position: vec3(-2, 3, 2) });
+        gltf(\"m.gltf\");";
+    let scene = project.load("view.rhai", script).unwrap();
+    let frame = scene.frame(0).unwrap();
+    let reference = ReferenceRenderer::render(&scene, &frame);
+    let image = reference.to_f32();
+    let pixels: Vec<[f32; 3]> = (0..48)
+        .flat_map(|y| (0..64).map(move |x| (x, y)))
+        .map(|(x, y)| image.pixel(x, y))
+        .collect();
+    let red = pixels.iter().filter(|p| p[0] > 0.9 && p[0] - p[1] > 0.5).count();
+    let grey = pixels.iter().filter(|p| p[0] > 0.05 && (p[0] - p[1]).abs() < 0.02).count();
+    assert!(red > 100 && grey > 100, "red faces {red} px, grey faces {grey} px");
+    common::each_gpu_matches_reference("two materials over one mesh", &scene, &frame, &reference);
 }
 
 /// The bytes as a base64 `data:` URI.
@@ -715,7 +759,7 @@ fn materials_map_onto_phong_by_the_documented_formulas() {
         .nodes
         .iter()
         .find_map(|n| match n.kind {
-            NodeKind::Object { mesh, material } => {
+            NodeKind::Object { mesh, material, .. } => {
                 Some((&scene.meshes[mesh], &scene.materials[material]))
             }
             _ => None,

@@ -70,15 +70,7 @@ fn a_thousand_ranged_lights_pass_the_reference() {
     let scene = project.load("many.rhai", &lamps(1000, (96, 54))).unwrap();
     let frame = scene.frame(0).unwrap();
     let reference = ReferenceRenderer::render(&scene, &frame);
-    common::on_each_gpu("a thousand ranged lights", |ctx| {
-        let image = common::render_frame(ctx, &scene, 0);
-        common::assert_matches_reference(
-            "1,000 ranged lights",
-            &image,
-            &reference,
-            (&scene, &frame),
-        );
-    });
+    common::each_gpu_matches_reference("1,000 ranged lights", &scene, &frame, &reference);
 }
 
 #[test]

@@ -579,7 +579,7 @@ fn obj_with_mtl_materials_loads_every_part_with_its_material() {
         .nodes
         .iter()
         .filter_map(|n| match n.kind {
-            NodeKind::Object { mesh, material } => Some((mesh, material)),
+            NodeKind::Object { mesh, material, .. } => Some((mesh, material)),
             _ => None,
         })
         .collect();
@@ -607,7 +607,7 @@ fn obj_without_mtl_gets_the_default_material_and_keeps_its_normals() {
         return;
     }
     let scene = project.load("scene.rhai", "mesh(\"teapot.obj\");").unwrap();
-    let NodeKind::Object { mesh, material } = scene.nodes[1].kind else { panic!("one object") };
+    let NodeKind::Object { mesh, material, .. } = scene.nodes[1].kind else { panic!("one object") };
     assert_eq!(scene.meshes[mesh].triangle_count(), 15704);
     assert_eq!(scene.meshes[mesh].positions.len(), 8671);
     assert_eq!(scene.materials[material], footlight::scene::Material::default());

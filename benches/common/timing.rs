@@ -73,10 +73,7 @@ pub struct Variant<'a> {
 pub fn compare(variants: &[Variant], backend: footlight::render::BackendChoice, rounds: usize) {
     use footlight::render::{GpuContext, ShaderSource};
     use footlight::script::{load_scene, ScriptLimits};
-    let name = match backend {
-        footlight::render::BackendChoice::Gl => "gl",
-        _ => "vulkan",
-    };
+    let name = backend.name();
     let scenes: Vec<Scene> = variants
         .iter()
         .map(|v| load_scene(v.script, &ScriptLimits::default()).unwrap().scene)

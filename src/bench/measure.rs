@@ -191,7 +191,8 @@ pub fn measure(
     times.sort_by(f64::total_cmp);
     let (width, height) = (scene.settings.width as u64, scene.settings.height as u64);
     let samples = (indices.len() as u64 * width * height * 3) as f64;
-    let triangles = s.frame(0)?.objects.iter().map(|o| s.meshes[o.mesh].triangle_count()).sum();
+    let triangles =
+        s.frame(0)?.objects.iter().map(|o| o.part.triangle_count(&s.meshes[o.mesh])).sum();
     Ok(Point {
         scene: name.to_string(),
         quality,

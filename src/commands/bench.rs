@@ -11,7 +11,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     if args.backend == BackendChoice::Cpu {
         anyhow::bail!(
             "footlight bench measures the GPU renderer against the CPU reference; use --backend \
-             auto, vulkan or gl"
+             auto or a GPU backend (vulkan, metal, dx12, gl)"
         );
     }
     // The default scenes: the repository's when they are in the current folder, else

@@ -9,7 +9,7 @@
 //! - `gizmos` (the light gizmos' lines) and `shadow_views` (each casting light's views,
 //!   fitted in f64) are shared by both renderers.
 
-mod backend;
+pub mod backend;
 mod frame_renderer;
 mod gizmos;
 mod gpu;

@@ -8,7 +8,7 @@ use std::sync::Arc;
 use glam::{DMat4, DQuat, DVec3};
 
 use super::light::{Light, LightParams, LightType, ShadowSettings};
-use super::mesh::Mesh;
+use super::mesh::{Mesh, Part};
 use super::node::{MaterialId, MeshId, Node, NodeId, NodeKind};
 use super::transform::look_at_rotation;
 use crate::{Error, Result};
@@ -52,6 +52,8 @@ pub struct ObjectState {
     pub node: NodeId,
     pub mesh: MeshId,
     pub material: MaterialId,
+    /// Which of the mesh's triangles it draws.
+    pub part: Part,
     /// Object to world.
     pub model: DMat4,
     /// Whether it casts shadows: neither it nor an ancestor has `shadows: false`.
@@ -177,10 +179,11 @@ pub fn evaluate(nodes: &[Node], camera: NodeId, time: f64) -> Result<Evaluated> 
     let mut lights = Vec::new();
     for (id, node) in nodes.iter().enumerate() {
         match &node.kind {
-            NodeKind::Object { mesh, material } => objects.push(ObjectState {
+            NodeKind::Object { mesh, material, part } => objects.push(ObjectState {
                 node: id,
                 mesh: *mesh,
                 material: *material,
+                part: *part,
                 model: world[id],
                 casts_shadows: casts_shadows(nodes, id),
             }),

@@ -2,10 +2,12 @@
 
 use std::f64::consts::PI;
 use std::path::Path;
+use std::sync::Arc;
 
 use glam::DVec3;
 
 use super::material::Material;
+use super::obj_order::Sorted;
 use super::quadric::Quadric;
 
 /// An indexed triangle mesh in object space. Normals are unit length or zero (a zero normal
@@ -25,6 +27,32 @@ pub struct Mesh {
     /// fragments ray-cast this quadric (docs/shading-notes.md, "Exact spheres and
     /// cylinders"). The triangles are then the box's, not the surface's.
     pub quadric: Option<Quadric>,
+}
+
+/// Which of its mesh's triangles an object draws: all of them, or a run of them. A run is
+/// the triangles of one material in a mesh whose vertices several materials share (a glTF
+/// mesh's primitives, an OBJ's parts), so the vertices are read, kept and uploaded once.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Part {
+    #[default]
+    Whole,
+    /// `count` triangles from triangle `first`.
+    Run { first: u32, count: u32 },
+}
+
+impl Part {
+    /// The range of `mesh.indices` this part draws.
+    pub fn indices(self, mesh: &Mesh) -> std::ops::Range<usize> {
+        match self {
+            Part::Whole => 0..mesh.indices.len(),
+            Part::Run { first, count } => 3 * first as usize..3 * (first + count) as usize,
+        }
+    }
+
+    /// The number of triangles this part draws of `mesh`.
+    pub fn triangle_count(self, mesh: &Mesh) -> usize {
+        self.indices(mesh).len() / 3
+    }
 }
 
 impl Mesh {
@@ -191,7 +219,9 @@ impl Mesh {
 /// One part of an OBJ file: a model and the material its MTL gives it, if any.
 #[derive(Clone, Debug)]
 pub struct ObjPart {
-    pub mesh: Mesh,
+    /// Parts of one object share its mesh (the same `Arc`), each drawing its `part`.
+    pub mesh: Arc<Mesh>,
+    pub part: Part,
     pub material: Option<Material>,
     /// The texture files its MTL material names (`map_Kd`, `map_Ks`).
     pub maps: MtlMaps,
@@ -263,26 +293,40 @@ pub fn load_obj(path: &Path) -> Result<ObjLoad, ObjError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| ObjError::file(format!("cannot read it: {e}")))?;
     let folder = path.parent().unwrap_or(Path::new("."));
-    let read = read_per_face(&text, folder).map_or_else(|| read_obj(&text, folder), Ok)?;
-    let mut warnings = read.warnings;
+    let (mut read, sorted) = match read_per_face(&text, folder) {
+        Some(per_face) => per_face,
+        None => {
+            let mut read = read_obj(&text, folder)?;
+            let models = merge_models(std::mem::take(&mut read.models));
+            let sorted = models
+                .into_iter()
+                .map(|model| {
+                    let runs =
+                        vec![(model.mesh.material_id, (model.mesh.indices.len() / 3) as u32)];
+                    Sorted { model, runs }
+                })
+                .collect();
+            (read, sorted)
+        }
+    };
+    let mut warnings = std::mem::take(&mut read.warnings);
     let mut parts = Vec::new();
-    for model in merge_models(read.models) {
+    for Sorted { model, runs } in sorted {
         if model.mesh.indices.is_empty() {
             warnings.push(format!("object `{}` has no faces; it is left out", model.name));
             continue;
         }
-        let mesh = mesh_of(&model, &text)?;
-        let mtl = model.mesh.material_id.and_then(|id| read.materials.get(id).map(|m| (id, m)));
-        let material = mtl.map(|(_, mat)| material_from_mtl(mat));
-        let maps = mtl.map_or_else(MtlMaps::default, |(id, mat)| {
-            let library = library_of(&read.material_counts, id);
-            let mtl_folder = library.as_deref().and_then(Path::parent).unwrap_or(folder);
-            let map = |value: &Option<String>| {
-                value.as_deref().and_then(map_file).map(|f| mtl_folder.join(f))
+        let mesh = Arc::new(mesh_of(&model, &text)?);
+        let mut first = 0;
+        for &(material_id, count) in &runs {
+            let part = match runs.len() {
+                1 => Part::Whole,
+                _ => Part::Run { first, count },
             };
-            MtlMaps { diffuse: map(&mat.diffuse_texture), specular: map(&mat.specular_texture) }
-        });
-        parts.push(ObjPart { mesh, material, maps });
+            first += count;
+            let (material, maps) = obj_material(&read, material_id, folder);
+            parts.push(ObjPart { mesh: mesh.clone(), part, material, maps });
+        }
     }
     if parts.is_empty() {
         return Err(ObjError::file("it has no triangles (no `f` lines, or only points and lines)"));
@@ -326,18 +370,39 @@ fn append_mesh(to: &mut tobj::Mesh, from: tobj::Mesh) {
     to.face_arities.extend(from.face_arities);
 }
 
-/// A file that switches material face by face, read without its `usemtl` lines and split
-/// by material afterwards ([`super::obj_order`]); None when it does not switch so, or the
-/// split does not find the triangles it counted (then the file is read as it is).
-fn read_per_face(text: &str, folder: &Path) -> Option<ObjRead> {
+/// A file that switches material face by face, read without its `usemtl` lines and its
+/// triangles gathered by material afterwards ([`super::obj_order`]); None when it does not
+/// switch so, or the sort does not find the triangles it counted (then the file is read
+/// as it is).
+fn read_per_face(text: &str, folder: &Path) -> Option<(ObjRead, Vec<Sorted>)> {
     let per_face = super::obj_order::per_face(text)?;
     let mut read = read_obj(&per_face.text, folder).ok()?;
     // tobj's own rule: a name's last definition among the libraries.
     let ids: std::collections::HashMap<&str, usize> =
         read.materials.iter().enumerate().map(|(i, m)| (m.name.as_str(), i)).collect();
     let models = std::mem::take(&mut read.models);
-    read.models = super::obj_order::split(models, &per_face, |name| ids.get(name).copied())?;
-    Some(read)
+    let sorted = super::obj_order::sort(models, &per_face, |name| ids.get(name).copied())?;
+    Some((read, sorted))
+}
+
+/// The material and texture files of MTL material `material_id` (an index among the
+/// libraries' materials), or none.
+fn obj_material(
+    read: &ObjRead,
+    material_id: Option<usize>,
+    folder: &Path,
+) -> (Option<Material>, MtlMaps) {
+    let mtl = material_id.and_then(|id| read.materials.get(id).map(|m| (id, m)));
+    let material = mtl.map(|(_, mat)| material_from_mtl(mat));
+    let maps = mtl.map_or_else(MtlMaps::default, |(id, mat)| {
+        let library = library_of(&read.material_counts, id);
+        let mtl_folder = library.as_deref().and_then(Path::parent).unwrap_or(folder);
+        let map = |value: &Option<String>| {
+            value.as_deref().and_then(map_file).map(|f| mtl_folder.join(f))
+        };
+        MtlMaps { diffuse: map(&mat.diffuse_texture), specular: map(&mat.specular_texture) }
+    });
+    (material, maps)
 }
 
 /// What tobj read of an OBJ file and its material libraries.
@@ -653,14 +718,27 @@ mod tests {
         };
         let (regrouped, grouped) = (load("per_face.obj", &per_face), load("by_hand.obj", &by_hand));
         assert_eq!(regrouped.len(), 4, "one part per object and material");
+        // What each part draws: its triangles' corners (position and normal), in order.
+        let corners = |p: &ObjPart| -> Vec<([f32; 3], [f32; 3])> {
+            p.mesh.indices[p.part.indices(&p.mesh)]
+                .iter()
+                .map(|&i| (p.mesh.positions[i as usize], p.mesh.normals[i as usize]))
+                .collect()
+        };
         for (a, b) in regrouped.iter().zip(&grouped) {
-            assert_eq!(a.mesh.positions, b.mesh.positions);
-            assert_eq!(a.mesh.normals, b.mesh.normals);
-            assert_eq!(a.mesh.indices, b.mesh.indices);
+            assert_eq!(corners(a), corners(b));
             assert_eq!(a.material, b.material);
         }
-        assert_eq!(regrouped[0].mesh.indices.len() / 3, 50, "object one, material a");
-        assert!(regrouped[1].mesh.positions.len() < 3 * 100, "shared vertices are shared");
+        assert_eq!(regrouped[0].part, Part::Run { first: 0, count: 50 }, "object one, material a");
+        assert_eq!(
+            regrouped[1].part,
+            Part::Run { first: 50, count: 100 },
+            "object one, material b"
+        );
+        // An object's materials share its vertices: one mesh, read once, of its 152.
+        assert!(Arc::ptr_eq(&regrouped[0].mesh, &regrouped[1].mesh));
+        assert!(!Arc::ptr_eq(&regrouped[1].mesh, &regrouped[2].mesh), "another object");
+        assert_eq!(regrouped[0].mesh.positions.len(), 152);
     }
 
     #[test]

@@ -24,7 +24,7 @@ pub use frame::{CameraState, FrameState, LightState, ObjectState};
 pub use keys::{Animated, Interpolation, Track};
 pub use light::{Light, LightParams, LightType, ShadowFilter, ShadowSettings};
 pub use material::{Material, Shading, Sides};
-pub use mesh::Mesh;
+pub use mesh::{Mesh, Part};
 pub use node::{Camera, MaterialId, MeshId, Node, NodeId, NodeKind};
 pub use quadric::Quadric;
 pub use texture::{Filter, Filters, Texture, Wrap, Wraps};
@@ -171,6 +171,8 @@ pub struct ObjAsset {
     pub materials: Vec<Option<Material>>,
     /// The texture files each part's MTL material names.
     pub maps: Vec<mesh::MtlMaps>,
+    /// Which of its mesh's triangles each part is.
+    pub parts: Vec<Part>,
 }
 
 /// What [`Scene::reload_obj`] did.
@@ -317,11 +319,23 @@ impl Scene {
         {
             return Ok(ObjReload::NeedsScript("its parts' materials changed".into()));
         }
+        // The objects draw the parts they drew: each its run of the same triangles.
+        let same_runs = loaded.parts.iter().zip(&asset.parts).all(|(p, q)| p.part == *q);
+        let same_sharing = loaded
+            .parts
+            .windows(2)
+            .zip(asset.meshes.windows(2))
+            .all(|(p, id)| Arc::ptr_eq(&p[0].mesh, &p[1].mesh) == (id[0] == id[1]));
+        if !same_runs || !same_sharing {
+            return Ok(ObjReload::NeedsScript("its parts' triangles changed".into()));
+        }
         let ids = asset.meshes.clone();
         for (id, part) in ids.iter().zip(loaded.parts) {
-            self.meshes[*id] = Arc::new(part.mesh);
+            self.meshes[*id] = part.mesh;
         }
-        Ok(ObjReload::Replaced { meshes: ids.len() })
+        let mut meshes = ids;
+        meshes.dedup();
+        Ok(ObjReload::Replaced { meshes: meshes.len() })
     }
 
     /// Reads the material shader at `path` again; says whether its text changed. Whether

@@ -5,6 +5,7 @@ use glam::DVec3;
 
 use super::keys::Animated;
 use super::light::Light;
+use super::mesh::Part;
 use super::transform::Transform;
 use crate::SourceLoc;
 
@@ -34,7 +35,12 @@ impl Default for Camera {
 #[derive(Clone, Debug, PartialEq)]
 pub enum NodeKind {
     Group,
-    Object { mesh: MeshId, material: MaterialId },
+    /// `part`: which of the mesh's triangles (all, or one material's run of them).
+    Object {
+        mesh: MeshId,
+        material: MaterialId,
+        part: Part,
+    },
     Light(Light),
     Camera(Camera),
 }

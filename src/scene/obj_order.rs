@@ -5,9 +5,9 @@
 //! [`load_obj`](super::mesh::load_obj) then merges back by (object, material). Instead the
 //! `usemtl` lines are taken out and each face's material noted here: tobj reads one model
 //! per object, its vertices shared as in a file of one material, and the model's
-//! triangles are then split by material, each part's vertices compacted by an array, not
-//! a hash. The triangles, their order within a material and their vertices' values are
-//! those of the file read as it is.
+//! triangles are then gathered by material, one run each over the shared vertices (each
+//! run a [`Part`](super::Part) of one mesh). The triangles, their order within a material
+//! and their vertices' values are those of the file read as it is.
 
 use std::collections::{HashMap, HashSet};
 
@@ -87,21 +87,29 @@ pub fn per_face(text: &str) -> Option<PerFace<'_>> {
     Some(PerFace { text: out, models })
 }
 
-/// Splits tobj's `models` of a [`per_face`] text by their triangles' materials: for each
-/// model, one model per material in the order each first appears, its triangles in file
-/// order, its vertices those they use, in order of first use. `material_id` gives a
-/// material name's index among the libraries' materials. None when the models are not the
-/// ones `per_face` counted (then the caller reads the file as it is).
-pub fn split(
+/// A model of a [`per_face`] text with its triangles gathered by material: its vertices
+/// as tobj read them, shared by every material, and its triangles reordered so that each
+/// material's are one run, in the order the material first appears, in file order within.
+pub struct Sorted {
+    pub model: tobj::Model,
+    /// Each run's material (an index among the libraries' materials) and its triangles.
+    pub runs: Vec<(Option<usize>, u32)>,
+}
+
+/// Sorts tobj's `models` of a [`per_face`] text by their triangles' materials ([`Sorted`]).
+/// `material_id` gives a material name's index among the libraries' materials. None when
+/// the models are not the ones `per_face` counted (then the caller reads the file as it
+/// is).
+pub fn sort(
     models: Vec<tobj::Model>,
     per_face: &PerFace,
     material_id: impl Fn(&str) -> Option<usize>,
-) -> Option<Vec<tobj::Model>> {
+) -> Option<Vec<Sorted>> {
     if models.len() != per_face.models.len() {
         return None;
     }
     let mut out = Vec::new();
-    for (model, runs) in models.into_iter().zip(&per_face.models) {
+    for (mut model, runs) in models.into_iter().zip(&per_face.models) {
         let triangles: usize = runs.iter().map(|r| r.1 as usize).sum();
         if model.mesh.indices.len() != 3 * triangles {
             return None;
@@ -119,50 +127,21 @@ pub fn split(
             });
             parts[k].1.push(range);
         }
-        let mut remap = vec![u32::MAX; model.mesh.positions.len() / 3];
-        let mut used = Vec::new();
+        let mut indices = Vec::with_capacity(model.mesh.indices.len());
+        let mut sorted_runs = Vec::with_capacity(parts.len());
         for (material, ranges) in parts {
-            let mut part = tobj::Model { name: model.name.clone(), mesh: tobj::Mesh::default() };
-            part.mesh.material_id = material.and_then(&material_id);
+            let start = indices.len();
             for range in ranges {
-                let indices = &model.mesh.indices[range];
-                take(&model.mesh, indices, &mut part.mesh, (&mut remap, &mut used));
+                indices.extend_from_slice(&model.mesh.indices[range]);
             }
-            // The next part numbers its vertices afresh.
-            used.drain(..).for_each(|v: u32| remap[v as usize] = u32::MAX);
-            out.push(part);
+            sorted_runs
+                .push((material.and_then(&material_id), ((indices.len() - start) / 3) as u32));
         }
+        model.mesh.indices = indices;
+        model.mesh.material_id = None;
+        out.push(Sorted { model, runs: sorted_runs });
     }
     Some(out)
-}
-
-/// Appends the triangles `indices` of `from` to `to`, each vertex of `from` copied the
-/// first time one of them uses it (`remap`: its index in `to`, or `u32::MAX`; `used`:
-/// the vertices given one).
-fn take(
-    from: &tobj::Mesh,
-    indices: &[u32],
-    to: &mut tobj::Mesh,
-    (remap, used): (&mut [u32], &mut Vec<u32>),
-) {
-    for &i in indices {
-        let v = i as usize;
-        if remap[v] == u32::MAX {
-            remap[v] = (to.positions.len() / 3) as u32;
-            used.push(i);
-            to.positions.extend_from_slice(&from.positions[3 * v..3 * v + 3]);
-            if !from.normals.is_empty() {
-                to.normals.extend_from_slice(&from.normals[3 * v..3 * v + 3]);
-            }
-            if !from.texcoords.is_empty() {
-                to.texcoords.extend_from_slice(&from.texcoords[2 * v..2 * v + 2]);
-            }
-            if !from.vertex_color.is_empty() {
-                to.vertex_color.extend_from_slice(&from.vertex_color[3 * v..3 * v + 3]);
-            }
-        }
-        to.indices.push(remap[v]);
-    }
 }
 
 #[cfg(test)]

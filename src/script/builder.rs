@@ -10,8 +10,9 @@ use std::time::Instant;
 
 use rhai::Position;
 
+use super::cache::{AssetCache, Cached};
 use super::traps::KeySites;
-use crate::scene::{MaterialId, MeshId, Node, NodeId, NodeKind, Scene, Transform};
+use crate::scene::{MaterialId, MeshId, Node, NodeId, NodeKind, Part, Scene, Transform};
 use crate::SourceLoc;
 
 /// A handle on a node of the scene (object, group, light or camera).
@@ -36,7 +37,9 @@ pub struct Builder {
     pub camera_made_at: Option<SourceLoc>,
     default_material: Option<MaterialId>,
     primitive_meshes: HashMap<String, MeshId>,
-    pub obj_files: HashMap<PathBuf, Vec<(MeshId, Option<MaterialId>)>>,
+    pub obj_files: HashMap<PathBuf, Vec<(MeshId, Part, Option<MaterialId>)>>,
+    /// The models and images of earlier runs (`footlight watch`), when kept.
+    pub cache: Option<AssetCache>,
     /// The named nodes of the glTF files loaded, in file order, for `h.node(name)`.
     pub gltf_names: Vec<(NodeId, String)>,
     /// The node properties glTF clips play, and the clip of each.
@@ -68,6 +71,7 @@ impl Builder {
             default_material: None,
             primitive_meshes: HashMap::new(),
             obj_files: HashMap::new(),
+            cache: None,
             gltf_names: Vec::new(),
             clip_driven: Vec::new(),
             warnings: Vec::new(),
@@ -179,6 +183,26 @@ impl Builder {
         self.scene.textures.push(texture);
         self.scene.assets.push(path.to_path_buf());
         Ok(self.scene.textures.len() - 1)
+    }
+
+    /// What `load` gives, from the cache when an earlier run loaded it under `key` and none
+    /// of its files changed (`from` reads it back); else loaded, and kept. `load` returns
+    /// the value, what to keep of it, and the files it read.
+    pub fn cached<T, E>(
+        &mut self,
+        key: &str,
+        from: fn(&Cached) -> Option<T>,
+        load: impl FnOnce(&mut Self) -> Result<(T, Cached, Vec<PathBuf>), E>,
+    ) -> Result<T, E> {
+        if let Some(found) = self.cache.as_ref().and_then(|c| c.get(key)).as_ref().and_then(from) {
+            return Ok(found);
+        }
+        let started = std::time::SystemTime::now();
+        let (value, kept, files) = load(self)?;
+        if let Some(cache) = &self.cache {
+            cache.put(key.to_string(), &files, kept, started);
+        }
+        Ok(value)
     }
 
     /// Whether `path` (canonical) lies inside the project folder.

@@ -3,19 +3,21 @@
 //! [`crate::scene::gltf`]; this layer puts what it read into the scene as nodes, meshes,
 //! materials and textures, and answers for the script's options.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use rhai::{Engine, Map, NativeCallContext, Position};
 
 use super::builder::{Builder, NodeHandle, Shared};
+use super::cache::Cached;
 use super::options::Options;
 use super::scene_api::apply_remaining;
 use super::values::{runtime_error, Fallible};
 use crate::scene::deform::{Deformed, Skin};
-use crate::scene::gltf::{load_gltf, GltfCamera, GltfLoad, SceneChoice};
+use crate::scene::gltf::{load_gltf, GltfCamera, GltfError, GltfLoad, SceneChoice};
 use crate::scene::transform::Transform;
-use crate::scene::{Animated, NodeId, NodeKind};
+use crate::scene::{Animated, Mesh, NodeId, NodeKind};
 
 /// Which camera of the file becomes the scene's: none, the first, or the one named.
 enum CameraChoice {
@@ -90,8 +92,15 @@ fn gltf(b: &mut Builder, path: &str, map: Map, pos: Position) -> Fallible<NodeHa
     let mut o = Options::new("gltf", map, &allowed.collect::<Vec<_>>(), pos)?;
     let file = b.resolve_path(path).map_err(|m| o.error(m))?;
     let want = wanted(&mut o)?;
-    let loaded = load_gltf(&file, (&want.scene, &want.clips.choice), &resolver(b))
-        .map_err(|e| o.error(format!("{path}: {e}")))?;
+    let key = format!("gltf {} {:?} {:?}", file.display(), want.scene, want.clips.choice);
+    let loaded = b
+        .cached(&key, Cached::gltf, |b| {
+            let loaded =
+                Arc::new(load_gltf(&file, (&want.scene, &want.clips.choice), &resolver(b))?);
+            let files = std::iter::once(file.clone()).chain(loaded.files.clone()).collect();
+            Ok((loaded.clone(), Cached::Gltf(loaded), files))
+        })
+        .map_err(|e: GltfError| o.error(format!("{path}: {e}")))?;
     for w in &loaded.warnings {
         b.warnings.push(format!("{path}: {w}"));
     }
@@ -102,7 +111,7 @@ fn gltf(b: &mut Builder, path: &str, map: Map, pos: Position) -> Fallible<NodeHa
         use_camera(b, &loaded, &ids, &want.camera, pos)
             .map_err(|m| o.error(format!("{path}: {m}")))?;
     }
-    for f in std::iter::once(file).chain(loaded.files) {
+    for f in std::iter::once(file).chain(loaded.files.iter().cloned()) {
         if !b.scene.assets.contains(&f) {
             b.scene.assets.push(f);
         }
@@ -133,12 +142,16 @@ fn add_nodes(
             b.scene.materials.len() - 1
         })
         .collect();
+    // Each mesh once, however many primitives draw parts of it.
+    let mut slot_of: HashMap<*const Mesh, usize> = HashMap::new();
     let meshes: Vec<usize> = loaded
         .primitives
         .iter()
         .map(|p| {
-            b.scene.meshes.push(Arc::clone(&p.mesh));
-            b.scene.meshes.len() - 1
+            *slot_of.entry(Arc::as_ptr(&p.mesh)).or_insert_with(|| {
+                b.scene.meshes.push(Arc::clone(&p.mesh));
+                b.scene.meshes.len() - 1
+            })
         })
         .collect();
     let mut ids = Vec::with_capacity(loaded.nodes.len());
@@ -165,7 +178,8 @@ fn add_nodes(
                 }
                 false => meshes[prim],
             };
-            let kind = NodeKind::Object { mesh, material: materials[primitive.material] };
+            let (material, part) = (materials[primitive.material], primitive.part);
+            let kind = NodeKind::Object { mesh, material, part };
             let child = b.add_node(&format!("{label} mesh"), pos, kind);
             b.scene.nodes[child].parent = Some(id);
             if deforms {

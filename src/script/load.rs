@@ -2,6 +2,7 @@
 
 use std::path::Path;
 
+use super::cache::AssetCache;
 use super::limits::ScriptLimits;
 use super::run::{run_script, LoadedScene};
 use super::update;
@@ -24,9 +25,25 @@ pub fn load_scene_from_source(
     source: &str,
     limits: &ScriptLimits,
 ) -> Result<LoadedScene> {
+    load_scene_cached(path, source, limits, None)
+}
+
+/// [`load_scene_from_source`], finding in `cache` (when given) the models and images that
+/// earlier runs loaded and whose files did not change, and keeping there what this run
+/// loads (`footlight watch`).
+pub fn load_scene_cached(
+    path: &Path,
+    source: &str,
+    limits: &ScriptLimits,
+    cache: Option<&AssetCache>,
+) -> Result<LoadedScene> {
+    if let Some(cache) = cache {
+        cache.start_run();
+    }
+    let cache = cache.cloned();
     if !update::defines_update(source) {
-        let ran = run_script(path, source, limits, true)?;
+        let ran = run_script(path, source, limits, true, cache)?;
         return ran.finish(path);
     }
-    update::load(path, source, limits)
+    update::load(path, source, limits, cache)
 }

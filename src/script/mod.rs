@@ -7,6 +7,7 @@
 
 mod animation_api;
 mod builder;
+mod cache;
 mod engine;
 mod gltf_api;
 mod gltf_clips;
@@ -23,7 +24,8 @@ mod traps;
 mod update;
 mod values;
 
+pub use cache::AssetCache;
 pub use limits::ScriptLimits;
-pub use load::{load_scene, load_scene_from_source};
+pub use load::{load_scene, load_scene_cached, load_scene_from_source};
 pub use names::Signature;
 pub use run::{registered_api, LoadedScene};

@@ -9,6 +9,7 @@ use std::time::Instant;
 use rhai::{Engine, EvalAltResult, Position};
 
 use super::builder::{Builder, Shared};
+use super::cache::AssetCache;
 use super::engine::build_engine;
 use super::limits::ScriptLimits;
 use super::names;
@@ -65,8 +66,17 @@ pub fn locate(path: &Path, source: &str, pos: Position, message: String) -> Erro
 /// Compiles and runs the script. `strict` refuses undefined variables when compiling; a
 /// script with `update` is compiled without it, because `update` reads the script's
 /// top-level variables (its handles), which strict mode would call undefined.
-pub fn run_script(path: &Path, source: &str, limits: &ScriptLimits, strict: bool) -> Result<Ran> {
-    let builder = Rc::new(RefCell::new(Builder::new(path)));
+/// `cache`, when given, holds the models and images of earlier runs ([`AssetCache`]).
+pub fn run_script(
+    path: &Path,
+    source: &str,
+    limits: &ScriptLimits,
+    strict: bool,
+    cache: Option<AssetCache>,
+) -> Result<Ran> {
+    let mut builder = Builder::new(path);
+    builder.cache = cache;
+    let builder = Rc::new(RefCell::new(builder));
     let mut engine = build_engine(limits, builder.clone());
     engine.set_strict_variables(strict);
     let ast = engine

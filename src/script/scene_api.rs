@@ -1,21 +1,25 @@
 //! `settings`, `camera`, the primitives, `mesh`, `group`, and the hierarchy methods
 //! `add` and `look_at`.
 
+use std::path::Path;
 use std::sync::Arc;
 
 use glam::DVec3;
 use rhai::{Dynamic, Engine, FnPtr, Map, NativeCallContext, Position};
 
 use super::builder::{Builder, MaterialHandle, NodeHandle, Shared};
+use super::cache::Cached;
 use super::options::{value_to_color, Options};
 use super::properties::{self, TRANSFORM};
 use super::values::Vec3;
 use super::values::{runtime_error, Fallible};
 use crate::image::Encoding;
 use crate::numbers::{MAX_FRAMES, MAX_IMAGE_SIDE};
-use crate::scene::mesh::{load_obj, Mesh};
+use crate::scene::mesh::{load_obj, Mesh, ObjError, Part};
 use crate::scene::transform::{look_at_rotation, Rotation};
-use crate::scene::{self as scene_mod, Curved, MaterialId, NodeId, NodeKind, ObjAsset, Quadric};
+use crate::scene::{
+    self as scene_mod, Curved, MaterialId, MeshId, NodeId, NodeKind, ObjAsset, Quadric,
+};
 
 /// Most segments or rings of a tessellated primitive.
 const MAX_TESSELLATION: u32 = 4096;
@@ -53,7 +57,7 @@ fn primitive(
 ) -> Fallible<NodeHandle> {
     let material = object_material(b, &mut o)?;
     let mesh = b.primitive_mesh(key, curved, make);
-    let id = b.add_node(o.func(), o.pos(), NodeKind::Object { mesh, material });
+    let id = b.add_node(o.func(), o.pos(), NodeKind::Object { mesh, material, part: Part::Whole });
     apply_remaining(b, id, o)?;
     Ok(NodeHandle { id })
 }
@@ -271,43 +275,7 @@ fn mesh(b: &mut Builder, path: &str, map: Map, pos: Position) -> Fallible<NodeHa
     let file = b.resolve_path(path).map_err(|m| o.error(m))?;
     let parts = match b.obj_files.get(&file) {
         Some(parts) => parts.clone(),
-        None => {
-            let loaded =
-                load_obj(&file).map_err(|m| o.error(format!("{}: {m}", file.display())))?;
-            for w in &loaded.warnings {
-                b.warnings.push(format!("{}: {w}", file.display()));
-            }
-            let mut parts = Vec::new();
-            let mut asset = ObjAsset {
-                path: file.clone(),
-                meshes: Vec::new(),
-                materials: Vec::new(),
-                maps: Vec::new(),
-            };
-            for part in loaded.parts {
-                asset.materials.push(part.material.clone());
-                asset.maps.push(part.maps.clone());
-                b.scene.meshes.push(Arc::new(part.mesh));
-                asset.meshes.push(b.scene.meshes.len() - 1);
-                let material = match part.material {
-                    Some(mut m) => {
-                        m.diffuse_map = mtl_map(b, &file, part.maps.diffuse.as_deref(), "map_Kd")
-                            .map_err(|e| o.error(e))?;
-                        m.specular_map = mtl_map(b, &file, part.maps.specular.as_deref(), "map_Ks")
-                            .map_err(|e| o.error(e))?;
-                        b.scene.materials.push(m);
-                        Some(b.scene.materials.len() - 1)
-                    }
-                    None => None,
-                };
-                parts.push((b.scene.meshes.len() - 1, material));
-            }
-            b.scene.obj_assets.push(asset);
-            b.scene.assets.push(file.clone());
-            b.scene.assets.extend(loaded.material_files);
-            b.obj_files.insert(file.clone(), parts.clone());
-            parts
-        }
+        None => obj_parts(b, &file, &o)?,
     };
     let chosen = o.custom::<MaterialHandle>("material", "a handle returned by material(#{..})")?;
     let material_of = |b: &mut Builder, mtl: Option<MaterialId>| match (chosen, mtl) {
@@ -315,14 +283,14 @@ fn mesh(b: &mut Builder, path: &str, map: Map, pos: Position) -> Fallible<NodeHa
         (None, Some(m)) => m,
         (None, None) => b.default_material(),
     };
-    let id = if let [(mesh, mtl)] = parts[..] {
+    let id = if let [(mesh, part, mtl)] = parts[..] {
         let material = material_of(b, mtl);
-        b.add_node("mesh", pos, NodeKind::Object { mesh, material })
+        b.add_node("mesh", pos, NodeKind::Object { mesh, material, part })
     } else {
         let group = b.add_node("mesh", pos, NodeKind::Group);
-        for (mesh, mtl) in parts {
+        for (mesh, part, mtl) in parts {
             let material = material_of(b, mtl);
-            let child = b.add_node("mesh part", pos, NodeKind::Object { mesh, material });
+            let child = b.add_node("mesh part", pos, NodeKind::Object { mesh, material, part });
             b.scene.nodes[child].parent = Some(group);
         }
         group
@@ -330,6 +298,67 @@ fn mesh(b: &mut Builder, path: &str, map: Map, pos: Position) -> Fallible<NodeHa
     apply_remaining(b, id, o)?;
     Ok(NodeHandle { id })
 }
+
+/// The parts of the OBJ `file` (canonical, checked) as the scene's meshes and materials,
+/// loaded (or found kept from the last run) and recorded as one of the scene's assets:
+/// each part's mesh slot, run of triangles and MTL material.
+fn obj_parts(b: &mut Builder, file: &Path, o: &Options) -> Fallible<Vec<ObjPartSlot>> {
+    let key = format!("obj {}", file.display());
+    let loaded = b
+        .cached(&key, Cached::obj, |_| {
+            let loaded = Arc::new(load_obj(file)?);
+            let files = std::iter::once(file.to_path_buf()).chain(loaded.material_files.clone());
+            Ok((loaded.clone(), Cached::Obj(loaded), files.collect()))
+        })
+        .map_err(|m: ObjError| o.error(format!("{}: {m}", file.display())))?;
+    for w in &loaded.warnings {
+        b.warnings.push(format!("{}: {w}", file.display()));
+    }
+    let mut parts = Vec::new();
+    let mut asset = ObjAsset {
+        path: file.to_path_buf(),
+        meshes: Vec::new(),
+        materials: Vec::new(),
+        maps: Vec::new(),
+        parts: Vec::new(),
+    };
+    let mut last: Option<(Arc<Mesh>, MeshId)> = None;
+    for part in &loaded.parts {
+        asset.materials.push(part.material.clone());
+        asset.maps.push(part.maps.clone());
+        asset.parts.push(part.part);
+        // Parts of one object share its mesh: one slot, one upload.
+        let mesh = match &last {
+            Some((m, id)) if Arc::ptr_eq(m, &part.mesh) => *id,
+            _ => {
+                b.scene.meshes.push(part.mesh.clone());
+                b.scene.meshes.len() - 1
+            }
+        };
+        last = Some((part.mesh.clone(), mesh));
+        asset.meshes.push(mesh);
+        let material = match part.material.clone() {
+            Some(mut m) => {
+                m.diffuse_map = mtl_map(b, file, part.maps.diffuse.as_deref(), "map_Kd")
+                    .map_err(|e| o.error(e))?;
+                m.specular_map = mtl_map(b, file, part.maps.specular.as_deref(), "map_Ks")
+                    .map_err(|e| o.error(e))?;
+                b.scene.materials.push(m);
+                Some(b.scene.materials.len() - 1)
+            }
+            None => None,
+        };
+        parts.push((mesh, part.part, material));
+    }
+    b.scene.obj_assets.push(asset);
+    b.scene.assets.push(file.to_path_buf());
+    b.scene.assets.extend(loaded.material_files.iter().cloned());
+    b.obj_files.insert(file.to_path_buf(), parts.clone());
+    Ok(parts)
+}
+
+/// A part of an OBJ in the scene: its mesh slot, its run of the mesh, its MTL material.
+type ObjPartSlot = (MeshId, Part, Option<MaterialId>);
 
 /// Most vertices `paint` colours (each is one call of the script's function).
 const MAX_PAINTED_VERTICES: usize = 1 << 20;

@@ -16,6 +16,7 @@ use std::time::Instant;
 
 use rhai::{CallFnOptions, Dynamic, Engine};
 
+use super::cache::AssetCache;
 use super::limits::ScriptLimits;
 use super::run::{locate, run_script, runtime_message, LoadedScene, Ran};
 use crate::error::panic_text;
@@ -73,7 +74,12 @@ impl FrameUpdate for UpdateScript {
 
 /// Runs the script on its own thread and returns the scene, whose `update` asks that thread
 /// for each frame's nodes.
-pub fn load(path: &Path, source: &str, limits: &ScriptLimits) -> Result<LoadedScene> {
+pub fn load(
+    path: &Path,
+    source: &str,
+    limits: &ScriptLimits,
+    cache: Option<AssetCache>,
+) -> Result<LoadedScene> {
     let (loaded_tx, loaded_rx) = mpsc::channel();
     let (requests, requests_rx) = mpsc::channel::<Request>();
     let (thread_path, thread_source, thread_limits) =
@@ -82,7 +88,10 @@ pub fn load(path: &Path, source: &str, limits: &ScriptLimits) -> Result<LoadedSc
         .name("footlight-update".into())
         // Rhai evaluates recursively; give it the main thread's usual stack.
         .stack_size(8 << 20)
-        .spawn(move || serve(&thread_path, &thread_source, &thread_limits, loaded_tx, requests_rx))
+        .spawn(move || {
+            let script = (thread_path.as_path(), thread_source.as_str(), &thread_limits);
+            serve(script, cache, loaded_tx, requests_rx)
+        })
         .map_err(|e| Error::User(format!("cannot start the thread for update(): {e}")))?;
     let mut loaded = loaded_rx.recv().map_err(|_| {
         Error::Internal(format!("{}: the script's thread ended early", path.display()))
@@ -103,13 +112,12 @@ pub fn load(path: &Path, source: &str, limits: &ScriptLimits) -> Result<LoadedSc
 /// The thread's body: run the script, send back the scene, then answer frame requests
 /// until every handle is gone.
 fn serve(
-    path: &Path,
-    source: &str,
-    limits: &ScriptLimits,
+    (path, source, limits): (&Path, &str, &ScriptLimits),
+    cache: Option<AssetCache>,
     loaded: Sender<Result<LoadedScene>>,
     requests: Receiver<Request>,
 ) {
-    let ran = match run_script(path, source, limits, false) {
+    let ran = match run_script(path, source, limits, false, cache) {
         Ok(ran) => ran,
         Err(e) => {
             let _ = loaded.send(Err(e));

@@ -428,6 +428,7 @@ mod tests {
                 .unwrap();
             assert_eq!(route(&dir, "/frames/link.png"), Route::NotFound, "a symlink out");
         }
+        drop(tmp);
     }
 
     #[test]

@@ -125,9 +125,8 @@ impl FfmpegWriter {
     /// The error of an ffmpeg that stopped: the machine's when a signal killed it (out of
     /// memory, a node going down), else the job's, with what ffmpeg said.
     fn stopped(&mut self, what: &str, status: Option<std::process::ExitStatus>) -> Error {
-        use std::os::unix::process::ExitStatusExt;
         let said = self.said();
-        match status.and_then(|s| s.signal()) {
+        match status.and_then(killed_by) {
             Some(signal) => Error::Machine(format!(
                 "ffmpeg was killed by signal {signal}, not by anything in the job; run it again \
                  (on another machine if it happens again): {said}"
@@ -147,4 +146,17 @@ impl FfmpegWriter {
         let text = self.said.take().and_then(|t| t.join().ok()).unwrap_or_default();
         text.trim().lines().last().unwrap_or("(it said nothing)").to_string()
     }
+}
+
+/// The signal that killed a process, where the platform has signals.
+#[cfg(unix)]
+fn killed_by(status: std::process::ExitStatus) -> Option<i32> {
+    use std::os::unix::process::ExitStatusExt;
+    status.signal()
+}
+
+/// The signal that killed a process: none on a platform without signals (Windows).
+#[cfg(not(unix))]
+fn killed_by(_status: std::process::ExitStatus) -> Option<i32> {
+    None
 }

@@ -36,7 +36,7 @@ use crate::output::{AdapterRecord, FrameRecord, Manifest, SettingsRecord};
 use crate::render::FrameRenderer;
 use crate::render::ShaderSource;
 use crate::scene::{FrameState, ObjReload, Scene, Settings};
-use crate::script::load_scene_from_source;
+use crate::script::{load_scene_cached, AssetCache};
 use crate::serve::Preview;
 use crate::{Error, Result};
 
@@ -128,6 +128,8 @@ struct Session<'a> {
     touched: Arc<AtomicBool>,
     /// The preview server, told after each reload (frames and status are on disk first).
     preview: Option<Preview>,
+    /// The models and images the script loaded, kept for its next run.
+    assets: AssetCache,
 }
 
 /// Runs the watch until `stop` is set (Ctrl-C) or a [`Message::Stop`] arrives. Returns an
@@ -472,6 +474,7 @@ impl Session<'_> {
                 ..Default::default()
             },
             needs_frames: false,
+            assets: AssetCache::default(),
             status: Status::new(&job.render.script, &job.started_in),
             reload: 0,
             inputs,
@@ -697,7 +700,7 @@ impl Session<'_> {
         let source = std::fs::read_to_string(&job.script)
             .map_err(|e| (Stage::Script, Error::io(&job.script, e)))?;
         let hash = content_hash(source.as_bytes());
-        let loaded = load_scene_from_source(&job.script, &source, &job.limits)
+        let loaded = load_scene_cached(&job.script, &source, &job.limits, Some(&self.assets))
             .map_err(|e| (Stage::Script, e))?;
         for w in &loaded.warnings {
             eprintln!("warning: {w}");

@@ -91,7 +91,7 @@ pub fn proptest_seed() -> proptest::test_runner::RngSeed {
 }
 
 /// The backends the GPU tests run on: `FOOTLIGHT_TEST_BACKEND`, a comma-separated list of
-/// vulkan, gl and auto (default auto: the one `--backend auto` picks). CI gives
+/// vulkan, metal, dx12, gl and auto (default auto: the one `--backend auto` picks). CI gives
 /// `vulkan,gl`: every GPU test runs on both in one run, sharing the build, the tests that
 /// need no GPU, and each test's own work that does not depend on the backend.
 pub fn test_backends() -> Vec<BackendChoice> {
@@ -99,11 +99,18 @@ pub fn test_backends() -> Vec<BackendChoice> {
     let backends: Vec<BackendChoice> = list
         .split(',')
         .filter_map(|name| match name.trim() {
-            "vulkan" => Some(BackendChoice::Vulkan),
-            "gl" => Some(BackendChoice::Gl),
-            "auto" => Some(BackendChoice::Auto),
             "" => None,
-            other => panic!("FOOTLIGHT_TEST_BACKEND: `{other}` is not vulkan, gl or auto"),
+            other => Some(
+                BackendChoice::ALL
+                    .into_iter()
+                    .find(|c| c.name() == other && *c != BackendChoice::Cpu)
+                    .unwrap_or_else(|| {
+                        panic!(
+                            "FOOTLIGHT_TEST_BACKEND: `{other}` is not vulkan, metal, dx12, gl \
+                             or auto"
+                        )
+                    }),
+            ),
         })
         .collect();
     if backends.is_empty() {
@@ -410,6 +417,20 @@ pub fn each_gltf_error(project: &TestProject, cases: &[(String, &str)]) {
         assert_eq!(line, 1);
         assert!(message.contains("b.gltf: ") && message.contains(said), "{message}");
     }
+}
+
+/// That frame 0 of `scene`, rendered on each GPU of the test's backends, matches the
+/// reference's `reference` of it (`frame`) within the default tolerances; `what` names it.
+pub fn each_gpu_matches_reference(
+    what: &str,
+    scene: &Scene,
+    frame: &footlight::scene::FrameState,
+    reference: &footlight::render::ReferenceImage,
+) {
+    on_each_gpu(what, |ctx| {
+        let image = render_frame(ctx, scene, 0);
+        assert_matches_reference(what, &image, reference, (scene, frame));
+    });
 }
 
 /// That a GPU `image` of `frame` matches the reference's within the default tolerances;

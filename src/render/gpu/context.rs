@@ -5,6 +5,7 @@
 use std::sync::{Arc, Mutex};
 
 use super::readback;
+use crate::render::backend::{built_backends, pick_adapter, set_list};
 use crate::render::BackendChoice;
 use crate::scene::Scene;
 use crate::{Error, Result};
@@ -33,6 +34,30 @@ pub fn describe_adapter(info: &wgpu::AdapterInfo) -> String {
     format!("{} ({:?}, {:?}{driver})", info.name, info.backend, info.device_type)
 }
 
+/// The adapter `choice` renders on: among those its backends offer, the best device type
+/// for the power preference (`WGPU_POWER_PREF`, default high performance), the platform's
+/// native API first on a tie ([`pick_adapter`]).
+pub fn choose_adapter(choice: BackendChoice) -> Result<wgpu::Adapter> {
+    let backends = choice.backends();
+    let mut adapters = pollster::block_on(instance(backends).enumerate_adapters(backends));
+    let found: Vec<_> = adapters
+        .iter()
+        .map(|a| {
+            let info = a.get_info();
+            (info.backend, info.device_type)
+        })
+        .collect();
+    match pick_adapter(&found, power_preference(), built_backends()) {
+        Some(i) => Ok(adapters.swap_remove(i)),
+        None => Err(Error::NoAdapter(no_adapter_message(choice))),
+    }
+}
+
+/// The power preference adapters are ranked by: `WGPU_POWER_PREF`, else high performance.
+pub fn power_preference() -> wgpu::PowerPreference {
+    wgpu::PowerPreference::from_env().unwrap_or(wgpu::PowerPreference::HighPerformance)
+}
+
 /// What to tell a user whose machine offers no adapter.
 pub fn no_adapter_message(choice: BackendChoice) -> String {
     let found = enumerate_adapters(wgpu::Backends::all());
@@ -42,13 +67,25 @@ pub fn no_adapter_message(choice: BackendChoice) -> String {
         found.iter().map(|a| format!("  - {}", describe_adapter(a))).collect::<Vec<_>>().join("\n")
     };
     format!(
-        "no GPU adapter found for --backend {} (backends {:?}).\nAdapters found on any \
-         backend:\n{list}\nOn a machine without a GPU, install a software rasterizer: Mesa's \
-         lavapipe for Vulkan (Debian/Ubuntu: apt-get install mesa-vulkan-drivers) or llvmpipe \
-         for GL (libegl-mesa0); then check with `footlight info`.",
+        "no GPU adapter found for --backend {} (searched: {}).\nAdapters found on any \
+         backend:\n{list}\n{}; then check with `footlight info`.",
         choice.name(),
-        choice.backends()
+        set_list(choice.backends()),
+        install_hint(),
     )
+}
+
+/// What to install for an adapter, on the platform of this build.
+fn install_hint() -> &'static str {
+    if cfg!(target_vendor = "apple") {
+        "Metal needs macOS 10.13 or later on a Mac with a Metal GPU (every Mac since 2012)"
+    } else if cfg!(windows) {
+        "install the GPU vendor's driver (DX12 comes with Windows 10 and later; without a GPU, \
+         Windows' WARP rasterizer is a DX12 adapter)"
+    } else {
+        "on a machine without a GPU, install a software rasterizer: Mesa's lavapipe for Vulkan \
+         (Debian/Ubuntu: apt-get install mesa-vulkan-drivers) or llvmpipe for GL (libegl-mesa0)"
+    }
 }
 
 /// An open device and where errors it reports go. Clones share the device (wgpu handles
@@ -64,20 +101,13 @@ pub struct GpuContext {
 
 impl GpuContext {
     pub fn new(choice: BackendChoice) -> Result<Self> {
-        let backends = choice.backends();
-        let instance = instance(backends);
-        let options = wgpu::RequestAdapterOptions {
-            power_preference: wgpu::PowerPreference::from_env()
-                .unwrap_or(wgpu::PowerPreference::HighPerformance),
-            force_fallback_adapter: false,
-            compatible_surface: None,
-            ..Default::default()
-        };
         if choice == BackendChoice::Cpu {
             return Err(Error::NoAdapter("--backend cpu uses no GPU adapter".into()));
         }
-        let adapter = pollster::block_on(instance.request_adapter(&options))
-            .map_err(|_| Error::NoAdapter(no_adapter_message(choice)))?;
+        if let Some(why) = choice.not_built() {
+            return Err(Error::NoAdapter(why));
+        }
+        let adapter = choose_adapter(choice)?;
         let info = adapter.get_info();
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("footlight device"),

@@ -9,7 +9,7 @@ use super::formats::ColorTarget;
 use super::key::is_cylinder;
 use super::pipeline::{ByKind, ExactFront, GizmoPipelines, Pipelines};
 use super::readback;
-use super::resources::{GpuMesh, SceneBuffers};
+use super::resources::{part_range, GpuMesh, SceneBuffers};
 use super::targets::Targets;
 use crate::scene::FrameState;
 
@@ -228,7 +228,7 @@ impl FrameDraw<'_> {
         // so each of its pixels is ray-cast once.
         match &self.proxy_runs[i] {
             Some(runs) => runs.iter().for_each(|r| pass.draw_indexed(r.clone(), 0, 0..1)),
-            None => pass.draw_indexed(0..mesh.index_count, 0, 0..1),
+            None => pass.draw_indexed(part_range(object.part, mesh.index_count), 0, 0..1),
         }
     }
 }

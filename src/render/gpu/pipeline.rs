@@ -9,7 +9,7 @@ use super::gpu_types::{GizmoVertexRaw, VertexExtraRaw, VertexRaw};
 use super::key::{override_constants, ExactKinds, PipelineKey};
 use super::layouts::Layouts;
 use crate::render::Hidden;
-use crate::shader::{parse_material, parse_wgsl, with_library};
+use crate::shader::{parse_material, parse_wgsl, with_library, GIZMO_SHADER, SHADOW_SHADER};
 use crate::{Error, Result, SourceLoc};
 
 /// Which vertex and fragment entry points a pipeline uses.
@@ -530,9 +530,6 @@ fn depth_state(write: bool, compare: wgpu::CompareFunction) -> wgpu::DepthStenci
     }
 }
 
-/// The shadow-map pass's shader (shaders/shadow.wgsl); not user-editable.
-const SHADOW_SHADER: &str = include_str!("../../../shaders/shadow.wgsl");
-
 /// The shadow-map pass: depth alone from a light's view (reverse depth, tested Greater),
 /// every casting object with the object layout of the main pipeline.
 pub(super) fn create_shadow_pipeline(
@@ -596,9 +593,6 @@ pub(super) struct ShadowPipelines {
     /// For the kinds of exact quadric the scene has.
     pub exact: ByKind,
 }
-
-/// The light gizmos' shader (shaders/gizmo.wgsl); not user-editable.
-const GIZMO_SHADER: &str = include_str!("../../../shaders/gizmo.wgsl");
 
 /// The gizmo pipelines: lines where the scene's depth leaves them visible, and dimmed
 /// where it hides them. Neither writes depth, so gizmos change no other pixel.

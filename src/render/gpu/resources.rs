@@ -10,7 +10,7 @@ use super::culling::{bounding_sphere, TILE};
 use super::gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexExtraRaw, VertexRaw};
 use super::key::LightBinding;
 use super::layouts::Layouts;
-use crate::scene::mesh::Mesh;
+use crate::scene::mesh::{Mesh, Part};
 use crate::scene::{Filter, Filters, NodeKind, Scene, Texture, Wrap, Wraps};
 use crate::Result;
 
@@ -37,6 +37,14 @@ pub struct GpuMesh {
 /// The buffers of every mesh of `scene`, reusing those of `previous` whose mesh is the
 /// same (and has the same vertex streams). The vertex buffers of posed meshes (skins,
 /// morph targets) are the renderer's own, written each frame a pose changes.
+/// The indices a draw of `part` takes from a mesh of `index_count` indices.
+pub fn part_range(part: Part, index_count: u32) -> std::ops::Range<u32> {
+    match part {
+        Part::Whole => 0..index_count,
+        Part::Run { first, count } => 3 * first..3 * (first + count),
+    }
+}
+
 pub fn upload_meshes(
     device: &wgpu::Device,
     scene: &Scene,

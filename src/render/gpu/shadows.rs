@@ -11,7 +11,7 @@ use super::gpu_types::{camera_relative, ShadowViewRaw, LIGHT_ORDER};
 use super::key::{is_cylinder, ExactKinds, ShadowMasks};
 use super::passes::depth_only_pass;
 use super::pipeline::{create_shadow_pipeline, ShadowPipelines};
-use super::resources::{GpuMesh, SceneBuffers, ShadowBindings};
+use super::resources::{part_range, GpuMesh, SceneBuffers, ShadowBindings};
 use crate::render::shadow_views::{LightShadow, MAX_SPOT_CONE};
 use crate::scene::frame::FrameState;
 use crate::scene::LightType;
@@ -336,7 +336,7 @@ impl Casters<'_> {
                     pass.draw_indexed(run, 0, 0..1);
                 }
             } else {
-                pass.draw_indexed(0..mesh.index_count, 0, 0..1);
+                pass.draw_indexed(part_range(object.part, mesh.index_count), 0, 0..1);
             }
         }
     }

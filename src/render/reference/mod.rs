@@ -190,12 +190,13 @@ fn edge(a: DVec2, b: DVec2, p: DVec2) -> f64 {
     (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x)
 }
 
-/// How many triangles the reference rasterizes of `mesh`: none of an exact surface's proxy.
-fn triangles_of(mesh: &crate::scene::Mesh) -> u32 {
+/// How many triangles the reference rasterizes of `part` of `mesh`: none of an exact
+/// surface's proxy.
+fn triangles_of(mesh: &crate::scene::Mesh, part: crate::scene::Part) -> u32 {
     if mesh.quadric.is_some() {
         0
     } else {
-        (mesh.indices.len() / 3) as u32
+        part.triangle_count(mesh) as u32
     }
 }
 
@@ -365,7 +366,9 @@ fn vertex_stage(
         };
         let color = |i: u32| DVec3::from(mesh.color(i as usize).map(f64::from));
         let uv = |i: u32| DVec2::from(mesh.uv(i as usize).map(f64::from));
-        for (t, tri) in mesh.indices.chunks_exact(3).enumerate() {
+        // Triangle ids count from the object's part (the world triangles hold each
+        // object's own in order).
+        for (t, tri) in mesh.indices[object.part.indices(mesh)].chunks_exact(3).enumerate() {
             let p = [position(tri[0]), position(tri[1]), position(tri[2])];
             world.push(WorldTriangle {
                 position: p,
@@ -427,7 +430,7 @@ fn first_triangles(scene: &Scene, frame: &FrameState) -> Vec<u32> {
     let mut count = 0u32;
     for object in &frame.objects {
         first_triangle.push(count);
-        count += triangles_of(frame.mesh(&scene.meshes, object.mesh));
+        count += triangles_of(frame.mesh(&scene.meshes, object.mesh), object.part);
     }
     first_triangle
 }
@@ -631,7 +634,7 @@ impl Shadows {
                     continue;
                 }
                 let first = first_triangle[i];
-                let count = triangles_of(frame.mesh(&scene.meshes, object.mesh));
+                let count = triangles_of(frame.mesh(&scene.meshes, object.mesh), object.part);
                 for key in first..first + count {
                     items.push((key, world[key as usize].position));
                 }
@@ -1351,7 +1354,7 @@ mod tests {
             loc: crate::SourceLoc::file_only(std::path::Path::new("t.rhai")),
             parent: None,
             transform: Default::default(),
-            kind: crate::scene::NodeKind::Object { mesh: 0, material: 0 },
+            kind: crate::scene::NodeKind::Object { mesh: 0, material: 0, part: Default::default() },
             casts_shadows: true,
         });
         let frame = scene.frame(0).unwrap();

@@ -8,7 +8,7 @@ use gltf::accessor::{DataType, Dimensions};
 use gltf::mesh::Mode;
 
 use super::buffers::view_bytes;
-use super::error::GltfError;
+use super::error::{GltfError, Place};
 use crate::scene::deform::{MorphTarget, Shape};
 use crate::scene::Mesh;
 
@@ -90,7 +90,7 @@ pub(super) fn check(
     what: Use,
     buffers: &[Vec<u8>],
 ) -> Result<(), GltfError> {
-    let place = format!("accessors[{}]", accessor.index());
+    let place = Place::Accessor(accessor.index());
     let (dims, data) = (accessor.dimensions(), accessor.data_type());
     if !what.allows(dims, data, accessor.normalized()) {
         return Err(GltfError::at(
@@ -108,7 +108,7 @@ pub(super) fn check(
     let element = accessor.size();
     match (accessor.view(), accessor.sparse()) {
         (Some(view), _) => {
-            check_span(&place, &view, accessor.offset(), accessor.count(), element, buffers)?
+            check_span(place, &view, accessor.offset(), accessor.count(), element, buffers)?
         }
         (None, Some(_)) => {}
         (None, None) => {
@@ -123,7 +123,7 @@ pub(super) fn check(
         let size = indices.index_type().size();
         let (view, offset) = (indices.view(), indices.offset());
         check_span(
-            &format!("{place}.sparse.indices"),
+            Place::Text(&format!("{place}.sparse.indices")),
             &view,
             offset,
             sparse.count(),
@@ -133,7 +133,7 @@ pub(super) fn check(
         let values = sparse.values();
         let (view, offset) = (values.view(), values.offset());
         check_span(
-            &format!("{place}.sparse.values"),
+            Place::Text(&format!("{place}.sparse.values")),
             &view,
             offset,
             sparse.count(),
@@ -147,7 +147,7 @@ pub(super) fn check(
 /// That `count` elements of `element` bytes, `offset` into `view` at its stride, lie inside
 /// the view, and the view inside its buffer.
 fn check_span(
-    place: &str,
+    place: Place<'_>,
     view: &gltf::buffer::View,
     offset: usize,
     count: usize,
@@ -221,7 +221,7 @@ pub(super) fn attribute_key(prim: &gltf::Primitive, uv_set: u32) -> AttributeKey
 /// lists. `None` for a mode that is not triangles.
 pub(super) fn read_triangles(
     prim: &gltf::Primitive,
-    place: &str,
+    place: Place<'_>,
     count: usize,
     buffers: &[Vec<u8>],
 ) -> Result<Option<Vec<u32>>, GltfError> {
@@ -247,13 +247,13 @@ pub(super) fn read_triangles(
         }
         None => (0..count as u32).collect(),
     };
-    Ok(Some(triangles(prim.mode(), &vertices)))
+    Ok(Some(triangles(prim.mode(), vertices)))
 }
 
 /// The vertex attributes of `prim`, each checked before it is read, with equal counts.
 pub(super) fn read_attributes(
     prim: &gltf::Primitive,
-    place: &str,
+    place: Place<'_>,
     uv_set: u32,
     buffers: &[Vec<u8>],
 ) -> Result<Attributes, GltfError> {
@@ -320,7 +320,7 @@ type JointSet = (Vec<[u16; 4]>, Vec<[f32; 4]>);
 /// weights made to sum to 1 (all 0 stays 0: the vertex is not skinned).
 fn read_skin_weights(
     prim: &gltf::Primitive,
-    place: &str,
+    place: Place<'_>,
     count: usize,
     buffers: &[Vec<u8>],
 ) -> Result<Shape, GltfError> {
@@ -374,7 +374,7 @@ fn read_skin_weights(
 /// them when another target has it), checked and read.
 fn read_targets(
     prim: &gltf::Primitive,
-    place: &str,
+    place: Place<'_>,
     count: usize,
     buffers: &[Vec<u8>],
 ) -> Result<Vec<MorphTarget>, GltfError> {
@@ -432,7 +432,7 @@ fn finite_or_zero<const N: usize>(v: [f32; N]) -> [f32; N] {
 /// The triangle list of `mode` over `vertices` (the spec's vertex order for strips and
 /// fans, which keeps every triangle's winding). A list with a count that is not a multiple
 /// of 3 drops its last one or two vertices.
-fn triangles(mode: Mode, vertices: &[u32]) -> Vec<u32> {
+fn triangles(mode: Mode, mut vertices: Vec<u32>) -> Vec<u32> {
     let n = vertices.len();
     match mode {
         Mode::TriangleStrip if n >= 3 => (0..n - 2)
@@ -444,7 +444,10 @@ fn triangles(mode: Mode, vertices: &[u32]) -> Vec<u32> {
         Mode::TriangleFan if n >= 3 => {
             (1..n - 1).flat_map(|i| [vertices[i], vertices[i + 1], vertices[0]]).collect()
         }
-        Mode::Triangles => vertices[..n - n % 3].to_vec(),
+        Mode::Triangles => {
+            vertices.truncate(n - n % 3);
+            vertices
+        }
         _ => Vec::new(),
     }
 }
@@ -543,10 +546,10 @@ mod tests {
 
     #[test]
     fn strips_and_fans_become_triangles_in_the_specs_order() {
-        let v = [0, 1, 2, 3, 4];
-        assert_eq!(triangles(Mode::TriangleStrip, &v), [0, 1, 2, 1, 3, 2, 2, 3, 4]);
-        assert_eq!(triangles(Mode::TriangleFan, &v), [1, 2, 0, 2, 3, 0, 3, 4, 0]);
-        assert_eq!(triangles(Mode::Triangles, &v), [0, 1, 2]);
-        assert!(triangles(Mode::TriangleStrip, &v[..2]).is_empty());
+        let v = vec![0, 1, 2, 3, 4];
+        assert_eq!(triangles(Mode::TriangleStrip, v.clone()), [0, 1, 2, 1, 3, 2, 2, 3, 4]);
+        assert_eq!(triangles(Mode::TriangleFan, v.clone()), [1, 2, 0, 2, 3, 0, 3, 4, 0]);
+        assert_eq!(triangles(Mode::Triangles, v.clone()), [0, 1, 2]);
+        assert!(triangles(Mode::TriangleStrip, v[..2].to_vec()).is_empty());
     }
 }

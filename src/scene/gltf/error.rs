@@ -32,6 +32,33 @@ impl GltfError {
     }
 }
 
+/// Where in a file, written out only when an error says it (a file of a hundred thousand
+/// primitives that loads formats none).
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Place<'a> {
+    Accessor(usize),
+    Primitive { mesh: usize, primitive: usize },
+    Text(&'a str),
+}
+
+impl std::fmt::Display for Place<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Place::Accessor(a) => write!(f, "accessors[{a}]"),
+            Place::Primitive { mesh, primitive } => {
+                write!(f, "meshes[{mesh}].primitives[{primitive}]")
+            }
+            Place::Text(text) => f.write_str(text),
+        }
+    }
+}
+
+impl From<Place<'_>> for String {
+    fn from(place: Place<'_>) -> String {
+        place.to_string()
+    }
+}
+
 impl std::fmt::Display for GltfError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self.place.as_str() {

@@ -13,25 +13,31 @@ mod nodes;
 mod skins;
 mod source;
 
+use std::collections::hash_map::Entry;
 use std::collections::{BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 pub use animation::{Channel, ChannelKeys, Clip, ClipChoice};
+use error::Place;
 pub use error::{GltfError, Resolve};
 pub use nodes::{GltfCamera, GltfNode, SceneChoice};
 pub use skins::GltfSkin;
 
 use super::deform::Shape;
 use super::material::Material;
-use super::{Mesh, Texture};
+use super::{Mesh, Part, Texture};
 use accessors::AttributeKey;
 use source::Source;
 
-/// A triangle mesh of the file (one glTF primitive) and its material.
+/// A triangle mesh of the file (one glTF primitive, or those of a mesh that share a
+/// material and vertices) and its material. Primitives of one mesh over the same vertices
+/// with different materials share one `Mesh` (the same `Arc`), each drawing its `part`.
 #[derive(Clone, Debug)]
 pub struct GltfPrimitive {
     pub mesh: Arc<Mesh>,
+    /// Which of the mesh's triangles are this primitive's.
+    pub part: Part,
     /// An index into [`GltfLoad::materials`].
     pub material: usize,
     /// Its joints and weights, and morph targets, when it has either.
@@ -57,9 +63,9 @@ pub struct GltfLoad {
     pub warnings: Vec<String>,
 }
 
-/// Triangles of a mesh: (material, the accessors of their vertices, the material's diffuse
-/// colour, vertex indices).
-type Triangles = (usize, AttributeKey, glam::DVec3, Vec<u32>);
+/// Triangles of a mesh: (material, their vertices (an index into `Loader::attributes`), the
+/// material's diffuse colour, vertex indices).
+type Triangles = (usize, usize, glam::DVec3, Vec<u32>);
 
 /// The state of one load: the file, and the meshes and materials read from it so far.
 struct Loader<'a> {
@@ -70,8 +76,9 @@ struct Loader<'a> {
     primitives: Vec<GltfPrimitive>,
     /// Each glTF mesh's primitives, read once however many nodes use it.
     primitives_of_mesh: HashMap<usize, Vec<usize>>,
-    /// The vertices read, by the accessors they come from.
-    attributes: HashMap<AttributeKey, accessors::Attributes>,
+    /// The vertices read, each set once, and where each set of accessors was read to.
+    attributes: Vec<accessors::Attributes>,
+    attributes_of: HashMap<AttributeKey, usize>,
 }
 
 /// The extensions footlight reads.
@@ -113,7 +120,8 @@ pub fn load_gltf(
         material_of: HashMap::new(),
         primitives: Vec::new(),
         primitives_of_mesh: HashMap::new(),
-        attributes: HashMap::new(),
+        attributes: Vec::new(),
+        attributes_of: HashMap::new(),
     };
     let roots = nodes::scene_roots(&doc.gltf, scene)?;
     let (nodes, tree_warnings) =
@@ -185,7 +193,7 @@ impl Loader<'_> {
         }
         let name = mesh.name().map_or_else(|| format!("meshes[{}]", mesh.index()), str::to_owned);
         let mut groups: Vec<Triangles> = Vec::new();
-        let mut slot: HashMap<(usize, AttributeKey), usize> = HashMap::new();
+        let mut slot: HashMap<(usize, usize), usize> = HashMap::new();
         let mut left_out: BTreeSet<String> = BTreeSet::new();
         for prim in mesh.primitives() {
             let Some((material, key, diffuse, triangles)) =
@@ -193,10 +201,10 @@ impl Loader<'_> {
             else {
                 continue;
             };
-            match slot.get(&(material, key.clone())) {
+            match slot.get(&(material, key)) {
                 Some(&s) => groups[s].3.extend(triangles),
                 None => {
-                    slot.insert((material, key.clone()), groups.len());
+                    slot.insert((material, key), groups.len());
                     groups.push((material, key, diffuse, triangles));
                 }
             }
@@ -211,19 +219,64 @@ impl Loader<'_> {
             ));
         }
         let mut ids = Vec::new();
-        for (material, key, diffuse, triangles) in groups {
-            let (mut read, shape) = accessors::mesh_of(&self.attributes[&key], &triangles);
-            read.name = name.clone();
-            let d = diffuse.as_vec3();
-            for c in &mut read.colors {
-                *c = (glam::Vec3::from_array(*c) * d).to_array();
-            }
-            let shape = shape.map(Arc::new);
-            self.primitives.push(GltfPrimitive { mesh: Arc::new(read), material, shape });
-            ids.push(self.primitives.len() - 1);
+        for (key, groups) in self.by_vertices(groups) {
+            ids.extend(self.push_primitives(&name, key, groups));
         }
         self.primitives_of_mesh.insert(mesh.index(), ids.clone());
         Ok(ids)
+    }
+
+    /// `groups` gathered by the vertices they draw, in the order each vertex set first
+    /// appears.
+    fn by_vertices(&self, groups: Vec<Triangles>) -> Vec<(usize, Vec<Triangles>)> {
+        let mut sets: Vec<(usize, Vec<Triangles>)> = Vec::new();
+        for group in groups {
+            match sets.iter_mut().find(|(key, _)| *key == group.1) {
+                Some((_, same)) => same.push(group),
+                None => sets.push((group.1, vec![group])),
+            }
+        }
+        sets
+    }
+
+    /// The primitives of `groups` (one per material, all over vertex set `key`) of the mesh
+    /// `name`: one mesh of their vertices, each group a part of it, where the vertices are
+    /// plain (with vertex colours, each group's are multiplied by its material's diffuse;
+    /// a skinned or morphed mesh is posed per object); else a mesh per group.
+    fn push_primitives(&mut self, name: &str, key: usize, groups: Vec<Triangles>) -> Vec<usize> {
+        let a = &self.attributes[key];
+        let plain = a.colors.is_empty() && a.shape.influences == 0 && a.shape.targets.is_empty();
+        let first = self.primitives.len();
+        if plain && groups.len() > 1 {
+            let all: Vec<u32> = groups.iter().flat_map(|g| g.3.iter().copied()).collect();
+            let (mut read, _) = accessors::mesh_of(a, &all);
+            read.name = name.to_string();
+            let mesh = Arc::new(read);
+            let mut next = 0;
+            for (material, _, _, triangles) in groups {
+                let count = (triangles.len() / 3) as u32;
+                let part = Part::Run { first: next, count };
+                next += count;
+                self.primitives.push(GltfPrimitive {
+                    mesh: mesh.clone(),
+                    part,
+                    material,
+                    shape: None,
+                });
+            }
+        } else {
+            for (material, key, diffuse, triangles) in groups {
+                let (mut read, shape) = accessors::mesh_of(&self.attributes[key], &triangles);
+                read.name = name.to_string();
+                let d = diffuse.as_vec3();
+                for c in &mut read.colors {
+                    *c = (glam::Vec3::from_array(*c) * d).to_array();
+                }
+                let (mesh, shape) = (Arc::new(read), shape.map(Arc::new));
+                self.primitives.push(GltfPrimitive { mesh, part: Part::Whole, material, shape });
+            }
+        }
+        (first..self.primitives.len()).collect()
     }
 
     /// One primitive's material, vertices (read once for every primitive that shares
@@ -235,18 +288,21 @@ impl Loader<'_> {
         prim: &gltf::Primitive,
         left_out: &mut BTreeSet<String>,
     ) -> Result<Option<Triangles>, GltfError> {
-        let place = format!("meshes[{}].primitives[{}]", mesh.index(), prim.index());
+        let place = Place::Primitive { mesh: mesh.index(), primitive: prim.index() };
         let gltf_material = prim.material();
         let source = gltf_material.index().map(|_| gltf_material.clone());
         let uv_set = source.as_ref().map_or(0, materials::uv_set);
-        let key = accessors::attribute_key(prim, uv_set);
-        if !self.attributes.contains_key(&key) {
-            let read = accessors::read_attributes(prim, &place, uv_set, &self.source.buffers)?;
-            self.attributes.insert(key.clone(), read);
-        }
-        let attributes = &self.attributes[&key];
+        let key = match self.attributes_of.entry(accessors::attribute_key(prim, uv_set)) {
+            Entry::Occupied(found) => *found.get(),
+            Entry::Vacant(slot) => {
+                let read = accessors::read_attributes(prim, place, uv_set, &self.source.buffers)?;
+                self.attributes.push(read);
+                *slot.insert(self.attributes.len() - 1)
+            }
+        };
+        let attributes = &self.attributes[key];
         let (count, has_colors) = (attributes.positions.len(), !attributes.colors.is_empty());
-        let Some(triangles) = accessors::read_triangles(prim, &place, count, &self.source.buffers)?
+        let Some(triangles) = accessors::read_triangles(prim, place, count, &self.source.buffers)?
         else {
             left_out.insert(format!("{:?}", prim.mode()).to_uppercase());
             return Ok(None);

@@ -1,0 +1,115 @@
+//! Models kept from one run of a script to the next (`footlight watch`): the script run
+//! again after an edit finds each OBJ and glTF it loads already read, as long as every
+//! file that load read (the model, its MTL libraries, `.bin` files and images) has the
+//! same bytes. The bytes are read and hashed again on every run (reading is cheap beside
+//! parsing), not trusted to a modification time, which a quick editor can leave unchanged.
+//! The renderer then finds the same meshes and textures (the same `Arc`s) and keeps their
+//! GPU buffers. (An image file a script names is found decoded by `Texture::load` itself,
+//! by its bytes, while a scene holds it; a model has no such owner between runs, so the
+//! watch owns this cache.)
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, SystemTime};
+
+use crate::scene::gltf::GltfLoad;
+use crate::scene::mesh::ObjLoad;
+
+/// What a load gave.
+#[derive(Clone)]
+pub enum Cached {
+    Obj(Arc<ObjLoad>),
+    Gltf(Arc<GltfLoad>),
+}
+
+impl Cached {
+    pub fn obj(&self) -> Option<Arc<ObjLoad>> {
+        match self {
+            Cached::Obj(o) => Some(o.clone()),
+            _ => None,
+        }
+    }
+
+    pub fn gltf(&self) -> Option<Arc<GltfLoad>> {
+        match self {
+            Cached::Gltf(g) => Some(g.clone()),
+            _ => None,
+        }
+    }
+}
+
+struct Entry {
+    /// Every file the load read, with the hash of its bytes then.
+    files: Vec<(PathBuf, u64)>,
+    value: Cached,
+    /// The last run that used it.
+    run: u64,
+}
+
+#[derive(Default)]
+struct Entries {
+    by_key: HashMap<String, Entry>,
+    run: u64,
+}
+
+/// The loads of earlier runs, by what was asked for (a file and its options). Clones share
+/// one cache.
+#[derive(Clone, Default)]
+pub struct AssetCache {
+    entries: Arc<Mutex<Entries>>,
+}
+
+/// The hash of a file's bytes; None when it cannot be read (then nothing is reused).
+fn file_hash(path: &Path) -> Option<u64> {
+    std::fs::read(path).ok().map(|bytes| crate::output::content_hash(&bytes))
+}
+
+impl AssetCache {
+    /// Starts a run: what it does not use again is dropped when the next run starts.
+    pub fn start_run(&self) {
+        if let Ok(mut e) = self.entries.lock() {
+            let last = e.run;
+            e.by_key.retain(|_, entry| entry.run == last);
+            e.run += 1;
+        }
+    }
+
+    /// The load kept under `key`, if every file it read still has the bytes it had.
+    pub fn get(&self, key: &str) -> Option<Cached> {
+        let mut e = self.entries.lock().ok()?;
+        let run = e.run;
+        let entry = e.by_key.get_mut(key)?;
+        if !entry.files.iter().all(|(path, hash)| file_hash(path) == Some(*hash)) {
+            return None;
+        }
+        entry.run = run;
+        Some(entry.value.clone())
+    }
+
+    /// Keeps `value`, the load asked for as `key`, which read `files` and started at
+    /// `started`. Not kept when a file was written while the load ran (or just before: a
+    /// file's time is the kernel's coarse clock), since the bytes hashed now may not be
+    /// the bytes the load read.
+    pub fn put(&self, key: String, files: &[PathBuf], value: Cached, started: SystemTime) {
+        let settled = started - Duration::from_millis(100);
+        let written = |f: &PathBuf| std::fs::metadata(f).and_then(|m| m.modified()).ok();
+        if files.iter().any(|f| written(f).is_none_or(|t| t > settled)) {
+            return;
+        }
+        let files: Option<Vec<(PathBuf, u64)>> =
+            files.iter().map(|f| file_hash(f).map(|h| (f.clone(), h))).collect();
+        let (Some(files), Ok(mut e)) = (files, self.entries.lock()) else { return };
+        let run = e.run;
+        e.by_key.insert(key, Entry { files, value, run });
+    }
+
+    /// How many loads are kept.
+    pub fn len(&self) -> usize {
+        self.entries.lock().map_or(0, |e| e.by_key.len())
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
