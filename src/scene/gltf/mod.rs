@@ -219,24 +219,11 @@ impl Loader<'_> {
             ));
         }
         let mut ids = Vec::new();
-        for (key, groups) in self.by_vertices(groups) {
+        for (key, groups) in by_vertices(groups) {
             ids.extend(self.push_primitives(&name, key, groups));
         }
         self.primitives_of_mesh.insert(mesh.index(), ids.clone());
         Ok(ids)
-    }
-
-    /// `groups` gathered by the vertices they draw, in the order each vertex set first
-    /// appears.
-    fn by_vertices(&self, groups: Vec<Triangles>) -> Vec<(usize, Vec<Triangles>)> {
-        let mut sets: Vec<(usize, Vec<Triangles>)> = Vec::new();
-        for group in groups {
-            match sets.iter_mut().find(|(key, _)| *key == group.1) {
-                Some((_, same)) => same.push(group),
-                None => sets.push((group.1, vec![group])),
-            }
-        }
-        sets
     }
 
     /// The primitives of `groups` (one per material, all over vertex set `key`) of the mesh
@@ -333,4 +320,22 @@ impl Loader<'_> {
         self.material_of.insert(key, found);
         Ok(found)
     }
+}
+
+/// `groups` gathered by the vertices they draw, in the order each vertex set first appears
+/// (a map, not a search, so a mesh of many primitives over many vertex sets stays linear).
+fn by_vertices(groups: Vec<Triangles>) -> Vec<(usize, Vec<Triangles>)> {
+    let mut sets: Vec<(usize, Vec<Triangles>)> = Vec::new();
+    let mut slot_of: HashMap<usize, usize> = HashMap::new();
+    for group in groups {
+        let key = group.1;
+        match slot_of.get(&key) {
+            Some(&slot) => sets[slot].1.push(group),
+            None => {
+                slot_of.insert(key, sets.len());
+                sets.push((key, vec![group]));
+            }
+        }
+    }
+    sets
 }
