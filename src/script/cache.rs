@@ -75,16 +75,23 @@ impl AssetCache {
         }
     }
 
-    /// The load kept under `key`, if every file it read still has the bytes it had.
+    /// The load kept under `key`, if every file it read still has the bytes it had. The
+    /// files are read and hashed without holding the lock.
     pub fn get(&self, key: &str) -> Option<Cached> {
-        let mut e = self.entries.lock().ok()?;
-        let run = e.run;
-        let entry = e.by_key.get_mut(key)?;
-        if !entry.files.iter().all(|(path, hash)| file_hash(path) == Some(*hash)) {
+        let (files, value) = {
+            let e = self.entries.lock().ok()?;
+            let entry = e.by_key.get(key)?;
+            (entry.files.clone(), entry.value.clone())
+        };
+        if !files.iter().all(|(path, hash)| file_hash(path) == Some(*hash)) {
             return None;
         }
-        entry.run = run;
-        Some(entry.value.clone())
+        let mut e = self.entries.lock().ok()?;
+        let run = e.run;
+        if let Some(entry) = e.by_key.get_mut(key) {
+            entry.run = run;
+        }
+        Some(value)
     }
 
     /// Keeps `value`, the load asked for as `key`, which read `files` and started at
@@ -92,7 +99,8 @@ impl AssetCache {
     /// file's time is the kernel's coarse clock), since the bytes hashed now may not be
     /// the bytes the load read.
     pub fn put(&self, key: String, files: &[PathBuf], value: Cached, started: SystemTime) {
-        let settled = started - Duration::from_millis(100);
+        let settled =
+            started.checked_sub(Duration::from_millis(100)).unwrap_or(SystemTime::UNIX_EPOCH);
         let written = |f: &PathBuf| std::fs::metadata(f).and_then(|m| m.modified()).ok();
         if files.iter().any(|f| written(f).is_none_or(|t| t > settled)) {
             return;
