@@ -288,7 +288,8 @@ pub struct BenchArgs {
     /// frames gives each of its own once).
     #[arg(long, default_value_t = 3, value_parser = Whole::new(1, 1000).parser::<u32>())]
     pub frames: u32,
-    /// Renderer: auto, vulkan or gl (the CPU reference is what the GPU is compared with).
+    /// Renderer: auto, vulkan, metal, dx12 or gl (the CPU reference is what the GPU is
+    /// compared with).
     #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
     pub backend: BackendChoice,
     /// Print nothing but errors.
@@ -559,8 +560,9 @@ impl EncodingArg {
 
 #[derive(Debug, Args)]
 pub struct BackendArgs {
-    /// Renderer: the best GPU adapter found, falling back to the CPU reference with a
-    /// warning when there is none (auto); only Vulkan; only GL; or the CPU reference.
+    /// Renderer: the best GPU adapter of this platform's APIs, falling back to the CPU
+    /// reference with a warning when there is none (auto); only Vulkan, Metal, DX12 or GL
+    /// (the latter three where this build has them); or the CPU reference.
     #[arg(long, value_enum, default_value_t = BackendChoice::Auto)]
     pub backend: BackendChoice,
     /// Build the pipeline from this WGSL file instead of the built-in shaders/phong.wgsl.
