@@ -339,3 +339,21 @@ fn by_vertices(groups: Vec<Triangles>) -> Vec<(usize, Vec<Triangles>)> {
     }
     sets
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn group(material: usize, vertices: usize) -> Triangles {
+        (material, vertices, glam::DVec3::ONE, vec![material as u32])
+    }
+
+    #[test]
+    fn groups_are_gathered_by_vertex_set_in_the_order_each_set_first_appears() {
+        let groups = vec![group(0, 7), group(1, 3), group(2, 7), group(3, 9), group(4, 3)];
+        let sets = by_vertices(groups);
+        let shape: Vec<(usize, Vec<usize>)> =
+            sets.iter().map(|(key, gs)| (*key, gs.iter().map(|g| g.0).collect())).collect();
+        assert_eq!(shape, vec![(7, vec![0, 2]), (3, vec![1, 4]), (9, vec![3])]);
+    }
+}
