@@ -34,9 +34,6 @@ pub struct GpuMesh {
     pub pose_version: u64,
 }
 
-/// The buffers of every mesh of `scene`, reusing those of `previous` whose mesh is the
-/// same (and has the same vertex streams). The vertex buffers of posed meshes (skins,
-/// morph targets) are the renderer's own, written each frame a pose changes.
 /// The indices a draw of `part` takes from a mesh of `index_count` indices.
 pub fn part_range(part: Part, index_count: u32) -> std::ops::Range<u32> {
     match part {
@@ -45,6 +42,9 @@ pub fn part_range(part: Part, index_count: u32) -> std::ops::Range<u32> {
     }
 }
 
+/// The buffers of every mesh of `scene`, reusing those of `previous` whose mesh is the
+/// same (and has the same vertex streams). The vertex buffers of posed meshes (skins,
+/// morph targets) are the renderer's own, written each frame a pose changes.
 pub fn upload_meshes(
     device: &wgpu::Device,
     scene: &Scene,
