@@ -188,8 +188,8 @@ impl Inputs {
 }
 
 fn read_hash(path: &Path) -> (Option<u64>, bool) {
-    match std::fs::read(path) {
-        Ok(bytes) => (Some(content_hash(&bytes)), bytes.is_empty()),
+    match crate::output::file_hash(path) {
+        Ok((hash, len)) => (Some(hash), len == 0),
         Err(_) => (None, false),
     }
 }
