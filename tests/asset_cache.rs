@@ -69,3 +69,42 @@ fn a_run_reuses_the_models_whose_files_did_not_change_and_reads_the_others_again
     load_scene_cached(&path, only_obj, &ScriptLimits::default(), Some(&cache)).unwrap();
     assert_eq!(cache.len(), 1, "the glTF dropped");
 }
+
+/// The diffuse colour of each object's material.
+fn diffuse_colors(scene: &Scene) -> Vec<[f64; 3]> {
+    scene
+        .nodes
+        .iter()
+        .filter_map(|n| match n.kind {
+            footlight::scene::NodeKind::Object { material, .. } => {
+                Some(scene.materials[material].diffuse.to_array())
+            }
+            _ => None,
+        })
+        .collect()
+}
+
+#[test]
+fn a_material_library_that_was_missing_is_read_once_it_exists() {
+    let project = TestProject::new();
+    let script = "mesh(\"tri.obj\");";
+    project.write("s.rhai", script);
+    project.write("tri.obj", "mtllib tri.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n");
+    std::thread::sleep(Duration::from_millis(150));
+    let (path, limits, cache) =
+        (project.path("s.rhai"), ScriptLimits::default(), AssetCache::default());
+    let run = || load_scene_cached(&path, script, &limits, Some(&cache)).unwrap();
+    let first = run();
+    assert!(first.warnings.iter().any(|w| w.contains("material library not loaded")));
+    let default = diffuse_colors(&first.scene);
+    // Still missing: the load is reused, its warning again.
+    let second = run();
+    assert!(Arc::ptr_eq(&second.scene.meshes[0], &first.scene.meshes[0]), "reused");
+    assert!(second.warnings.iter().any(|w| w.contains("material library not loaded")));
+    // The library written: the next run reads the OBJ again and takes its colour.
+    project.write("tri.mtl", "newmtl red\nKd 1 0 0\n");
+    let third = run();
+    assert!(third.warnings.is_empty(), "{:?}", third.warnings);
+    assert_eq!(diffuse_colors(&third.scene), [[1.0, 0.0, 0.0]]);
+    assert_ne!(default, [[1.0, 0.0, 0.0]]);
+}

@@ -280,6 +280,9 @@ pub struct ObjLoad {
     pub parts: Vec<ObjPart>,
     /// Material libraries that were read.
     pub material_files: Vec<std::path::PathBuf>,
+    /// Material libraries the file names that could not be read (then the default
+    /// material is used): a load is as good only while they stay absent.
+    pub missing_files: Vec<std::path::PathBuf>,
     /// Things that did not stop loading but that the user should know.
     pub warnings: Vec<String>,
 }
@@ -331,7 +334,12 @@ pub fn load_obj(path: &Path) -> Result<ObjLoad, ObjError> {
     if parts.is_empty() {
         return Err(ObjError::file("it has no triangles (no `f` lines, or only points and lines)"));
     }
-    Ok(ObjLoad { parts, material_files: read.material_files, warnings })
+    Ok(ObjLoad {
+        parts,
+        material_files: read.material_files,
+        missing_files: read.missing_files,
+        warnings,
+    })
 }
 
 /// The models of one object and one material as one: tobj starts a model at every
@@ -413,7 +421,9 @@ struct ObjRead {
     material_files: Vec<std::path::PathBuf>,
     /// How many materials each library gave, in order: a material's index says its file.
     material_counts: Vec<(std::path::PathBuf, usize)>,
-    /// The libraries that could not be read.
+    /// Material libraries that could not be read.
+    missing_files: Vec<std::path::PathBuf>,
+    /// The libraries that could not be read, as warnings.
     warnings: Vec<String>,
 }
 
@@ -440,22 +450,30 @@ fn read_obj(text: &str, folder: &Path) -> Result<ObjRead, ObjError> {
                 loaded
             }
             Err(e) => {
-                material_errors.borrow_mut().push(format!("{}: {e}", full.display()));
+                material_errors.borrow_mut().push((full.clone(), e.to_string()));
                 Err(tobj::LoadError::OpenFileFailed)
             }
         }
     })
     .map_err(|e| ObjError::file(obj_error_message(&e)))?;
-    let warnings = material_errors
-        .into_inner()
-        .into_iter()
-        .map(|e| format!("material library not loaded ({e}); using the default material"))
+    let (missing_files, errors): (Vec<_>, Vec<_>) =
+        material_errors.into_inner().into_iter().unzip();
+    let warnings = missing_files
+        .iter()
+        .zip(errors)
+        .map(|(f, e)| {
+            format!(
+                "material library not loaded ({}: {e}); using the default material",
+                f.display()
+            )
+        })
         .collect();
     Ok(ObjRead {
         models,
         materials: materials.unwrap_or_default(),
         material_files: material_files.into_inner(),
         material_counts: material_counts.into_inner(),
+        missing_files,
         warnings,
     })
 }

@@ -10,7 +10,7 @@ use std::time::Instant;
 
 use rhai::Position;
 
-use super::cache::{AssetCache, Cached};
+use super::cache::{AssetCache, Cached, Inputs};
 use super::traps::KeySites;
 use crate::scene::{MaterialId, MeshId, Node, NodeId, NodeKind, Part, Scene, Transform};
 use crate::SourceLoc;
@@ -187,20 +187,20 @@ impl Builder {
 
     /// What `load` gives, from the cache when an earlier run loaded it under `key` and none
     /// of its files changed (`from` reads it back); else loaded, and kept. `load` returns
-    /// the value, what to keep of it, and the files it read.
+    /// the value, what to keep of it, and the files it read and missed.
     pub fn cached<T, E>(
         &mut self,
         key: &str,
         from: fn(&Cached) -> Option<T>,
-        load: impl FnOnce(&mut Self) -> Result<(T, Cached, Vec<PathBuf>), E>,
+        load: impl FnOnce(&mut Self) -> Result<(T, Cached, Inputs), E>,
     ) -> Result<T, E> {
         if let Some(found) = self.cache.as_ref().and_then(|c| c.get(key)).as_ref().and_then(from) {
             return Ok(found);
         }
         let started = std::time::SystemTime::now();
-        let (value, kept, files) = load(self)?;
+        let (value, kept, inputs) = load(self)?;
         if let Some(cache) = &self.cache {
-            cache.put(key.to_string(), &files, kept, started);
+            cache.put(key.to_string(), &inputs, kept, started);
         }
         Ok(value)
     }

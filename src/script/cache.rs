@@ -1,7 +1,8 @@
 //! Models kept from one run of a script to the next (`footlight watch`): the script run
 //! again after an edit finds each OBJ and glTF it loads already read, as long as every
 //! file that load read (the model, its MTL libraries, `.bin` files and images) has the
-//! same bytes. The bytes are read and hashed again on every run (reading is cheap beside
+//! same bytes (and every file it looked for and did not find, a missing MTL library, is
+//! still absent). The bytes are read and hashed again on every run (reading is cheap beside
 //! parsing), not trusted to a modification time, which a quick editor can leave unchanged.
 //! The renderer then finds the same meshes and textures (the same `Arc`s) and keeps their
 //! GPU buffers. (An image file a script names is found decoded by `Texture::load` itself,
@@ -39,9 +40,17 @@ impl Cached {
     }
 }
 
+/// The files a load read, and those it looked for and did not find.
+#[derive(Default)]
+pub struct Inputs {
+    pub read: Vec<PathBuf>,
+    pub absent: Vec<PathBuf>,
+}
+
 struct Entry {
-    /// Every file the load read, with the hash of its bytes then.
-    files: Vec<(PathBuf, u64)>,
+    /// Every file the load read, with the hash of its bytes then; None for a file it
+    /// looked for and did not find.
+    files: Vec<(PathBuf, Option<u64>)>,
     value: Cached,
     /// The last run that used it.
     run: u64,
@@ -83,7 +92,7 @@ impl AssetCache {
             let entry = e.by_key.get(key)?;
             (entry.files.clone(), entry.value.clone())
         };
-        if !files.iter().all(|(path, hash)| file_hash(path) == Some(*hash)) {
+        if !files.iter().all(|(path, hash)| file_hash(path) == *hash) {
             return None;
         }
         let mut e = self.entries.lock().ok()?;
@@ -94,20 +103,28 @@ impl AssetCache {
         Some(value)
     }
 
-    /// Keeps `value`, the load asked for as `key`, which read `files` and started at
-    /// `started`. Not kept when a file was written while the load ran (or just before: a
-    /// file's time is the kernel's coarse clock), since the bytes hashed now may not be
-    /// the bytes the load read.
-    pub fn put(&self, key: String, files: &[PathBuf], value: Cached, started: SystemTime) {
+    /// Keeps `value`, the load asked for as `key`, which read and missed the files of
+    /// `inputs` and started at `started`. Not kept when a file it read was written while
+    /// the load ran (or just before: a file's time is the kernel's coarse clock), since
+    /// the bytes hashed now may not be the bytes the load read, nor when a file it missed
+    /// exists now.
+    pub fn put(&self, key: String, inputs: &Inputs, value: Cached, started: SystemTime) {
         let settled =
             started.checked_sub(Duration::from_millis(100)).unwrap_or(SystemTime::UNIX_EPOCH);
         let written = |f: &PathBuf| std::fs::metadata(f).and_then(|m| m.modified()).ok();
-        if files.iter().any(|f| written(f).is_none_or(|t| t > settled)) {
+        if inputs.read.iter().any(|f| written(f).is_none_or(|t| t > settled)) {
             return;
         }
-        let files: Option<Vec<(PathBuf, u64)>> =
-            files.iter().map(|f| file_hash(f).map(|h| (f.clone(), h))).collect();
-        let (Some(files), Ok(mut e)) = (files, self.entries.lock()) else { return };
+        let read: Option<Vec<(PathBuf, Option<u64>)>> =
+            inputs.read.iter().map(|f| file_hash(f).map(|h| (f.clone(), Some(h)))).collect();
+        let Some(mut files) = read else { return };
+        for f in &inputs.absent {
+            if std::fs::symlink_metadata(f).is_ok() {
+                return;
+            }
+            files.push((f.clone(), None));
+        }
+        let Ok(mut e) = self.entries.lock() else { return };
         let run = e.run;
         e.by_key.insert(key, Entry { files, value, run });
     }

@@ -10,7 +10,7 @@ use std::sync::Arc;
 use rhai::{Engine, Map, NativeCallContext, Position};
 
 use super::builder::{Builder, NodeHandle, Shared};
-use super::cache::Cached;
+use super::cache::{Cached, Inputs};
 use super::options::Options;
 use super::scene_api::apply_remaining;
 use super::values::{runtime_error, Fallible};
@@ -97,8 +97,8 @@ fn gltf(b: &mut Builder, path: &str, map: Map, pos: Position) -> Fallible<NodeHa
         .cached(&key, Cached::gltf, |b| {
             let loaded =
                 Arc::new(load_gltf(&file, (&want.scene, &want.clips.choice), &resolver(b))?);
-            let files = std::iter::once(file.clone()).chain(loaded.files.clone()).collect();
-            Ok((loaded.clone(), Cached::Gltf(loaded), files))
+            let read = std::iter::once(file.clone()).chain(loaded.files.clone()).collect();
+            Ok((loaded.clone(), Cached::Gltf(loaded), Inputs { read, absent: Vec::new() }))
         })
         .map_err(|e: GltfError| o.error(format!("{path}: {e}")))?;
     for w in &loaded.warnings {

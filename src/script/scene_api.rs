@@ -8,7 +8,7 @@ use glam::DVec3;
 use rhai::{Dynamic, Engine, FnPtr, Map, NativeCallContext, Position};
 
 use super::builder::{Builder, MaterialHandle, NodeHandle, Shared};
-use super::cache::Cached;
+use super::cache::{Cached, Inputs};
 use super::options::{value_to_color, Options};
 use super::properties::{self, TRANSFORM};
 use super::values::Vec3;
@@ -307,8 +307,9 @@ fn obj_parts(b: &mut Builder, file: &Path, o: &Options) -> Fallible<Vec<ObjPartS
     let loaded = b
         .cached(&key, Cached::obj, |_| {
             let loaded = Arc::new(load_obj(file)?);
-            let files = std::iter::once(file.to_path_buf()).chain(loaded.material_files.clone());
-            Ok((loaded.clone(), Cached::Obj(loaded), files.collect()))
+            let read = std::iter::once(file.to_path_buf()).chain(loaded.material_files.clone());
+            let inputs = Inputs { read: read.collect(), absent: loaded.missing_files.clone() };
+            Ok((loaded.clone(), Cached::Obj(loaded), inputs))
         })
         .map_err(|m: ObjError| o.error(format!("{}: {m}", file.display())))?;
     for w in &loaded.warnings {
