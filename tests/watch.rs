@@ -439,6 +439,34 @@ fn an_obj_edit_reloads_that_asset_without_running_the_script() {
     });
 }
 
+#[test]
+fn a_missing_material_library_is_loaded_once_it_is_written() {
+    let test = "a_missing_material_library_is_loaded_once_it_is_written";
+    common::on_each_gpu(test, |_| {
+        let project = TestProject::new();
+        let obj = format!("mtllib tri.mtl\nusemtl red\n{TRIANGLE_OBJ}");
+        project.write("models/tri.obj", &obj);
+        // No `material:` in the script, which would stand in for the library's.
+        let scene = SCENE.replace(
+            "sphere(#{ radius: 1, material: material(#{ diffuse: rgb(0.8, 0.3, 0.2) }) });",
+            "mesh(\"models/tri.obj\");",
+        );
+        assert!(scene.contains("tri.obj"));
+        project.write("scene.rhai", &scene);
+        let mut watch = Watch::start(project, &["scene.rhai"]);
+        assert!(watch.text().contains("material library not loaded"), "{}", watch.text());
+        let plain = watch.frame(0);
+
+        // Written later: the watch sees it, runs the script, and the OBJ takes its colour.
+        watch.project.write("models/tri.mtl", "newmtl red\nKd 1 0 0\nKs 0 0 0\n");
+        let line = watch.reload(1);
+        assert!(line.contains("tri.mtl changed") && line.contains("ran the script"), "{line}");
+        assert!(line.contains("1 written"), "{line}");
+        assert_ne!(watch.frame(0), plain, "the frame in the library's red");
+        watch.assert_alive();
+    });
+}
+
 /// A triangle as a `.gltf` whose vertices are in `tri.bin` beside it.
 const TRIANGLE_GLTF: &str = r#"{"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
 "meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],

@@ -107,6 +107,10 @@ pub struct Scene {
     pub camera: NodeId,
     /// Every file the scene read besides the script (meshes, material libraries).
     pub assets: Vec<PathBuf>,
+    /// Files the scene looked for and did not find, without failing (an OBJ's missing MTL
+    /// library): `watch` watches them too, so writing one loads it; a render's manifest,
+    /// which hashes what was read, leaves them out.
+    pub absent_assets: Vec<PathBuf>,
     /// The OBJ files among them and what the script made of each, so a changed OBJ can be
     /// reloaded without running the script again.
     pub obj_assets: Vec<ObjAsset>,
@@ -207,6 +211,7 @@ impl Scene {
             materials: Vec::new(),
             camera: 0,
             assets: Vec::new(),
+            absent_assets: Vec::new(),
             obj_assets: Vec::new(),
             curved: Vec::new(),
             shaders: Vec::new(),

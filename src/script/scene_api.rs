@@ -354,6 +354,11 @@ fn obj_parts(b: &mut Builder, file: &Path, o: &Options) -> Fallible<Vec<ObjPartS
     b.scene.obj_assets.push(asset);
     b.scene.assets.push(file.to_path_buf());
     b.scene.assets.extend(loaded.material_files.iter().cloned());
+    for missing in &loaded.missing_files {
+        if !b.scene.absent_assets.contains(missing) {
+            b.scene.absent_assets.push(missing.clone());
+        }
+    }
     b.obj_files.insert(file.to_path_buf(), parts.clone());
     Ok(parts)
 }

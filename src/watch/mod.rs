@@ -843,8 +843,14 @@ impl Session<'_> {
         self.pending = Pending::default();
         if script_ran {
             let scene = self.scene.as_ref().expect("committed above");
-            let assets: Vec<(PathBuf, InputKind)> =
-                scene.assets.iter().map(|a| (a.clone(), input_kind(scene, a))).collect();
+            // A file the scene missed (an OBJ's MTL) runs the script again once written.
+            let missed = scene.absent_assets.iter().map(|a| (a.clone(), InputKind::Other));
+            let assets: Vec<(PathBuf, InputKind)> = scene
+                .assets
+                .iter()
+                .map(|a| (a.clone(), input_kind(scene, a)))
+                .chain(missed)
+                .collect();
             // A folder that cannot be watched is reported; the render still goes on.
             if let Err(e) = self.watch_inputs(&assets) {
                 eprintln!("warning: {e}");
