@@ -38,7 +38,7 @@ pub struct Builder {
     default_material: Option<MaterialId>,
     primitive_meshes: HashMap<String, MeshId>,
     pub obj_files: HashMap<PathBuf, Vec<(MeshId, Part, Option<MaterialId>)>>,
-    /// The models and images of earlier runs (`footlight watch`), when kept.
+    /// The OBJ and glTF models of earlier runs (`footlight watch`), when kept.
     pub cache: Option<AssetCache>,
     /// The named nodes of the glTF files loaded, in file order, for `h.node(name)`.
     pub gltf_names: Vec<(NodeId, String)>,

@@ -28,7 +28,7 @@ pub fn load_scene_from_source(
     load_scene_cached(path, source, limits, None)
 }
 
-/// [`load_scene_from_source`], finding in `cache` (when given) the models and images that
+/// [`load_scene_from_source`], finding in `cache` (when given) the OBJ and glTF models that
 /// earlier runs loaded and whose files did not change, and keeping there what this run
 /// loads (`footlight watch`).
 pub fn load_scene_cached(

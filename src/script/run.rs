@@ -66,7 +66,7 @@ pub fn locate(path: &Path, source: &str, pos: Position, message: String) -> Erro
 /// Compiles and runs the script. `strict` refuses undefined variables when compiling; a
 /// script with `update` is compiled without it, because `update` reads the script's
 /// top-level variables (its handles), which strict mode would call undefined.
-/// `cache`, when given, holds the models and images of earlier runs ([`AssetCache`]).
+/// `cache`, when given, holds the OBJ and glTF models of earlier runs ([`AssetCache`]).
 pub fn run_script(
     path: &Path,
     source: &str,

@@ -128,7 +128,8 @@ struct Session<'a> {
     touched: Arc<AtomicBool>,
     /// The preview server, told after each reload (frames and status are on disk first).
     preview: Option<Preview>,
-    /// The models and images the script loaded, kept for its next run.
+    /// The OBJ and glTF models the script loaded (a glTF's images with it), kept for its
+    /// next run.
     assets: AssetCache,
 }
 

@@ -78,7 +78,7 @@ pub fn no_adapter_message(choice: BackendChoice) -> String {
 /// What to install for an adapter, on the platform of this build.
 fn install_hint() -> &'static str {
     if cfg!(target_vendor = "apple") {
-        "Metal needs macOS 10.13 or later on a Mac with a Metal GPU (every Mac since 2012)"
+        "Metal comes with macOS; footlight's shaders need macOS 10.14 or later (MSL 2.1)"
     } else if cfg!(windows) {
         "install the GPU vendor's driver (DX12 comes with Windows 10 and later; without a GPU, \
          Windows' WARP rasterizer is a DX12 adapter)"
