@@ -10,7 +10,7 @@ use std::time::Instant;
 
 use rhai::Position;
 
-use super::cache::{AssetCache, Cached, Inputs};
+use super::cache::{AssetCache, Cached, LoadFiles};
 use super::traps::KeySites;
 use crate::scene::{MaterialId, MeshId, Node, NodeId, NodeKind, Part, Scene, Transform};
 use crate::SourceLoc;
@@ -192,7 +192,7 @@ impl Builder {
         &mut self,
         key: &str,
         from: fn(&Cached) -> Option<T>,
-        load: impl FnOnce(&mut Self) -> Result<(T, Cached, Inputs), E>,
+        load: impl FnOnce(&mut Self) -> Result<(T, Cached, LoadFiles), E>,
     ) -> Result<T, E> {
         if let Some(found) = self.cache.as_ref().and_then(|c| c.get(key)).as_ref().and_then(from) {
             return Ok(found);

@@ -42,7 +42,7 @@ impl Cached {
 
 /// The files a load read, and those it looked for and did not find.
 #[derive(Default)]
-pub struct Inputs {
+pub struct LoadFiles {
     pub read: Vec<PathBuf>,
     pub absent: Vec<PathBuf>,
 }
@@ -108,7 +108,7 @@ impl AssetCache {
     /// the load ran (or just before: a file's time is the kernel's coarse clock), since
     /// the bytes hashed now may not be the bytes the load read, nor when a file it missed
     /// exists now.
-    pub fn put(&self, key: String, inputs: &Inputs, value: Cached, started: SystemTime) {
+    pub fn put(&self, key: String, inputs: &LoadFiles, value: Cached, started: SystemTime) {
         let settled =
             started.checked_sub(Duration::from_millis(100)).unwrap_or(SystemTime::UNIX_EPOCH);
         let written = |f: &PathBuf| std::fs::metadata(f).and_then(|m| m.modified()).ok();

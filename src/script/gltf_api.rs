@@ -10,7 +10,7 @@ use std::sync::Arc;
 use rhai::{Engine, Map, NativeCallContext, Position};
 
 use super::builder::{Builder, NodeHandle, Shared};
-use super::cache::{Cached, Inputs};
+use super::cache::{Cached, LoadFiles};
 use super::options::Options;
 use super::scene_api::apply_remaining;
 use super::values::{runtime_error, Fallible};
@@ -98,7 +98,7 @@ fn gltf(b: &mut Builder, path: &str, map: Map, pos: Position) -> Fallible<NodeHa
             let loaded =
                 Arc::new(load_gltf(&file, (&want.scene, &want.clips.choice), &resolver(b))?);
             let read = std::iter::once(file.clone()).chain(loaded.files.clone()).collect();
-            Ok((loaded.clone(), Cached::Gltf(loaded), Inputs { read, absent: Vec::new() }))
+            Ok((loaded.clone(), Cached::Gltf(loaded), LoadFiles { read, absent: Vec::new() }))
         })
         .map_err(|e: GltfError| o.error(format!("{path}: {e}")))?;
     for w in &loaded.warnings {

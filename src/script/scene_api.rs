@@ -8,7 +8,7 @@ use glam::DVec3;
 use rhai::{Dynamic, Engine, FnPtr, Map, NativeCallContext, Position};
 
 use super::builder::{Builder, MaterialHandle, NodeHandle, Shared};
-use super::cache::{Cached, Inputs};
+use super::cache::{Cached, LoadFiles};
 use super::options::{value_to_color, Options};
 use super::properties::{self, TRANSFORM};
 use super::values::Vec3;
@@ -308,8 +308,8 @@ fn obj_parts(b: &mut Builder, file: &Path, o: &Options) -> Fallible<Vec<ObjPartS
         .cached(&key, Cached::obj, |_| {
             let loaded = Arc::new(load_obj(file)?);
             let read = std::iter::once(file.to_path_buf()).chain(loaded.material_files.clone());
-            let inputs = Inputs { read: read.collect(), absent: loaded.missing_files.clone() };
-            Ok((loaded.clone(), Cached::Obj(loaded), inputs))
+            let files = LoadFiles { read: read.collect(), absent: loaded.missing_files.clone() };
+            Ok((loaded.clone(), Cached::Obj(loaded), files))
         })
         .map_err(|m: ObjError| o.error(format!("{}: {m}", file.display())))?;
     for w in &loaded.warnings {
