@@ -68,7 +68,7 @@ pub fn write_files<'a>(
         if let Some(parent) = path.parent() {
             std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
         }
-        crate::output::write_atomic(&path, file.bytes)?;
+        crate::atomic::write_atomic(&path, file.bytes)?;
         written.push(path);
     }
     let marker = dir.join(PROJECT_MARKER);

@@ -149,8 +149,8 @@ pub struct VideoArgs {
 
 impl VideoArgs {
     /// The video asked for, if any.
-    pub fn options(&self) -> Option<crate::video::VideoOptions> {
-        self.video.as_ref().map(|path| crate::video::VideoOptions {
+    pub fn options(&self) -> Option<crate::output::video::VideoOptions> {
+        self.video.as_ref().map(|path| crate::output::video::VideoOptions {
             path: path.clone(),
             quality: self.video_quality,
             plays: self.video_loop,

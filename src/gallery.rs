@@ -110,7 +110,7 @@ pub fn run(job: &GalleryJob) -> Result<Vec<Entry>> {
         entries.push(entry);
     }
     let page = page(job, &entries, &adapter);
-    crate::output::write_atomic(&job.page, page.as_bytes())?;
+    crate::atomic::write_atomic(&job.page, page.as_bytes())?;
     Ok(entries)
 }
 
@@ -178,7 +178,7 @@ fn animated_file(job: &RenderJob, name: &str, kind: &str, images: &Path) -> Resu
     let mut job = job.clone();
     job.frames = FrameSet::All;
     job.write_files = false;
-    job.video = Some(crate::video::VideoOptions::new(images.join(&file)));
+    job.video = Some(crate::output::video::VideoOptions::new(images.join(&file)));
     render(&job)?;
     Ok(file)
 }
@@ -208,7 +208,7 @@ fn contact_sheet(frames: &[PathBuf], to: &Path) -> Result<()> {
     sheet
         .write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)
         .map_err(|e| Error::Internal(format!("encoding the contact sheet: {e}")))?;
-    crate::output::write_atomic(to, &bytes)
+    crate::atomic::write_atomic(to, &bytes)
 }
 
 fn page(job: &GalleryJob, entries: &[Entry], adapter: &str) -> String {

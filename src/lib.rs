@@ -18,6 +18,15 @@ pub mod numbers;
 /// WGSL as text: parsed and validated with naga, no device needed.
 pub mod shader;
 
+/// Digests of bytes and files: the quick hash that tells a change, the manifest's SHA-256.
+pub mod hash;
+
+/// Files written whole or not at all (a temporary name, then a rename).
+pub mod atomic;
+
+/// The record of the adapter a render ran on.
+pub mod adapter;
+
 /// Linear float images and their encodings (a scene's settings choose one; renderers
 /// produce them; output encodes them).
 pub mod image;
@@ -35,14 +44,13 @@ pub mod frames;
 /// The wgpu pipeline, the f64 CPU reference, and the choice between them.
 pub mod render;
 
-/// Frame files (atomic), the encoder pool and writer, the manifest.
+/// The sinks frames go to: frame files and their names, encoders, the manifest, resuming
+/// and verifying a job's folder, and video (animated PNG, GIF, ffmpeg's MP4 and WebM).
 pub mod output;
 
-/// Animations as one file: animated PNG, GIF, and ffmpeg's MP4 and WebM.
-pub mod video;
-
 // What ties the layers together.
-/// A render job: script -> frames on disk, for every command and test.
+/// The one orchestrator: a render job (script -> frames in the sinks) and the frame loop
+/// that drives a renderer over frames, for every command and test.
 pub mod job;
 
 /// GPU frames against the reference: the error figures.

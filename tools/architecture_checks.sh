@@ -22,6 +22,14 @@ found=$(grep -rln "crate::commands\|crate::cli" src --include=*.rs | grep -v "^s
 found=$(grep -rln "wgpu" src/scene src/script src/frames.rs src/image.rs src/output)
 [ -z "$found" ] || fail "these name wgpu, which only src/render/ may: $found"
 
+# Output is sinks only: it is given frames and drives no renderer, so it names neither the
+# renderer nor the job that drives it; and the layers a frame passes before it do not
+# reach into it for a helper (hashes and atomic writes are foundations).
+found=$(grep -rlnE "crate::(render|job)\b" src/output)
+[ -z "$found" ] || fail "output names render or job, which drive it: $found"
+found=$(grep -rln "crate::output" src/scene src/script src/render src/frames.rs src/image.rs)
+[ -z "$found" ] || fail "these name output, which comes after them: $found"
+
 # The GPU's structs (the only Pod types) are in one file, checked against the shader.
 found=$(grep -rlnE "derive\(.*Pod|impl.*Pod for" src --include=*.rs | grep -v "^src/render/gpu/gpu_types.rs$")
 [ -z "$found" ] || fail "Pod types outside render/gpu/gpu_types.rs: $found"

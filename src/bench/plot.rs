@@ -37,7 +37,7 @@ pub fn write_csv(points: &[Point], path: &Path) -> Result<()> {
             if p.quality.light_lists { "on" } else { "off" }
         );
     }
-    crate::output::write_atomic(path, text.as_bytes())
+    crate::atomic::write_atomic(path, text.as_bytes())
 }
 
 /// The font the plot's text is drawn with, from the system (Debian: fonts-dejavu-core).

@@ -5,7 +5,8 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::{escape_xml as escape, FrameResult};
-use crate::output::{frame_file_name, write_atomic};
+use crate::atomic::write_atomic;
+use crate::output::frame_file_name;
 use crate::Result;
 
 /// The JUnit XML of `results`.

@@ -10,9 +10,10 @@ pub mod report;
 use std::path::{Path, PathBuf};
 
 use crate::accuracy::Tolerances;
+use crate::atomic::write_atomic;
 use crate::frames::{FrameSet, Shard};
 use crate::numbers::{self, Decimal, Whole, MAX_IMAGE_SIDE};
-use crate::output::{encode_png, frame_file_name, write_atomic};
+use crate::output::{encode_png, frame_file_name};
 use crate::render::{BackendChoice, ShaderSource};
 use crate::render::{FrameRenderer, ReferenceRenderer};
 use crate::scene::Scene;
@@ -557,11 +558,10 @@ fn render_frames(
     }
     let mut renderer = opened.renderer;
     let mut frames = Vec::with_capacity(indices.len());
-    for &index in indices {
-        let state = scene.frame(index)?;
-        let image = renderer.render(scene, &state)?;
+    crate::job::render_each(&mut renderer, scene, indices, |index, image| {
         frames.push((index, Rendered { png: encode_png(&image, encoding)?, bounds: None }));
-    }
+        Ok(())
+    })?;
     Ok(frames)
 }
 

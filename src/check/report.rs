@@ -7,7 +7,8 @@ use std::path::Path;
 
 use super::bounds::Bounds;
 use super::{escape_xml as escape, FrameResult, Outcome};
-use crate::output::{frame_file_name, write_atomic};
+use crate::atomic::write_atomic;
+use crate::output::frame_file_name;
 use crate::{Error, Result};
 
 /// A colour for a difference of `d` in [0, 1]: black, then blue, red, yellow and white

@@ -6,9 +6,10 @@ use std::path::PathBuf;
 use glam::DVec3;
 
 use crate::accuracy::{compare, difference_image, PixelClass};
+use crate::atomic::write_atomic;
 use crate::cli::CompareArgs;
 use crate::image::Encoding;
-use crate::output::{encode_png, read_image, write_atomic};
+use crate::output::{encode_png, read_image};
 
 pub fn run(args: &CompareArgs) -> anyhow::Result<()> {
     let encoding = args.encoding.encoding();

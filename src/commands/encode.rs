@@ -1,7 +1,7 @@
 //! `footlight encode DIR --video FILE`: the frames of a folder as one video.
 
 use crate::cli::EncodeArgs;
-use crate::video::{encode_folder, EncodeJob};
+use crate::output::video::{encode_folder, EncodeJob};
 
 pub fn run(args: &EncodeArgs) -> anyhow::Result<()> {
     let Some(video) = args.video.options() else {

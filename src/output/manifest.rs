@@ -6,13 +6,12 @@
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use sha2::{Digest, Sha256};
-
-use super::atomic::write_atomic;
 use super::format::{Compression, Format};
+use crate::adapter::AdapterRecord;
+use crate::atomic::write_atomic;
 use crate::frames::Shard;
+use crate::hash::{file_sha256, sha256_hex};
 use crate::image::Encoding;
-use crate::render::AdapterRecord;
 use crate::{Error, Result};
 
 /// One frame in the manifest.
@@ -125,41 +124,14 @@ impl SettingsRecord {
     }
 }
 
-/// The SHA-256 of `bytes`, in lower-case hex.
-pub fn sha256_hex(bytes: &[u8]) -> String {
-    hex(&Sha256::digest(bytes))
-}
-
-/// A digest in lower-case hex.
-fn hex(digest: &[u8]) -> String {
-    use std::fmt::Write;
-    digest.iter().fold(String::with_capacity(2 * digest.len()), |mut text, b| {
-        let _ = write!(text, "{b:02x}");
-        text
-    })
-}
-
-/// The SHA-256 of the file at `path`, in hex.
-pub fn file_sha256(path: &Path) -> Result<String> {
-    use std::io::Read;
-    let mut file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-    let (mut hasher, mut buffer) = (Sha256::new(), vec![0u8; 1 << 16]);
-    loop {
-        match file.read(&mut buffer) {
-            Ok(0) => break,
-            Ok(n) => hasher.update(&buffer[..n]),
-            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
-            Err(e) => return Err(Error::io(path, e)),
-        }
-    }
-    Ok(hex(&hasher.finalize()))
-}
-
 impl Inputs {
     /// The inputs of a render of `script` with `shader`, which read `assets`.
     pub fn of(script: &Path, shader: Option<&Path>, assets: &[PathBuf]) -> Result<Self> {
         let hash = |path: &Path| -> Result<FileHash> {
-            Ok(FileHash { path: path.display().to_string(), sha256: file_sha256(path)? })
+            Ok(FileHash {
+                path: path.display().to_string(),
+                sha256: file_sha256(path).map_err(|e| Error::io(path, e))?,
+            })
         };
         Ok(Inputs {
             script: hash(script)?,
@@ -401,14 +373,5 @@ mod tests {
         assert!(long.starts_with("manifest.frames-0-and-more-") && long.len() < 64, "{long}");
         m.shard = Some(Shard { index: 2, count: 4 });
         assert_eq!(m.file_name(), "manifest.shard-2-of-4.json");
-    }
-
-    #[test]
-    fn sha256_is_the_standard_one() {
-        // FIPS 180-2's test vector for "abc".
-        assert_eq!(
-            sha256_hex(b"abc"),
-            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
-        );
     }
 }

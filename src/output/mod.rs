@@ -1,11 +1,12 @@
-//! Writing frames: names, encoders, atomic writes, and the manifest.
+//! The sinks a job's frames go to: frame files and their names, the encoders, the
+//! manifest, resuming a job and verifying its folder, and video. Nothing here renders or
+//! drives a renderer (that is `job`'s): a sink is given frames, in order.
 
-mod atomic;
 mod format;
-pub mod frame_loop;
 mod manifest;
 pub mod resume;
 pub mod verify;
+pub mod video;
 
 use std::path::{Path, PathBuf};
 
@@ -13,13 +14,9 @@ use image::ImageEncoder;
 
 use crate::image::Encoding;
 use crate::image::ImageF32;
-pub use crate::render::AdapterRecord;
 use crate::{Error, Result};
-pub use atomic::write_atomic;
 pub use format::{Compression, Format};
-pub use manifest::{
-    file_sha256, sha256_hex, FrameRecord, Inputs, JobRecord, LiveManifest, Manifest, SettingsRecord,
-};
+pub use manifest::{FrameRecord, Inputs, JobRecord, LiveManifest, Manifest, SettingsRecord};
 
 /// `frame_0000.png`, ...: the pattern ffmpeg reads as `frame_%04d.png`.
 pub fn frame_file_name(index: u32) -> String {
@@ -133,37 +130,6 @@ pub fn default_out_dir(script: &Path) -> PathBuf {
     Path::new("out").join(stem.unwrap_or_else(|| "scene".into()))
 }
 
-/// A hash of a file's bytes, to tell whether a file changed without keeping its bytes: the
-/// same value [`file_hash`] gives for a file holding `bytes`.
-pub fn content_hash(bytes: &[u8]) -> u64 {
-    use std::hash::Hasher;
-    let mut hasher = std::collections::hash_map::DefaultHasher::new();
-    hasher.write(bytes);
-    hasher.finish()
-}
-
-/// [`content_hash`] of the file at `path`, and its length, read a piece at a time: a
-/// 50 MB model is hashed in about a third of the time it takes to read it whole into
-/// memory first (the pages of a fresh buffer cost more than the hash).
-pub fn file_hash(path: &Path) -> std::io::Result<(u64, u64)> {
-    use std::hash::Hasher;
-    use std::io::Read;
-    let mut file = std::fs::File::open(path)?;
-    let mut hasher = std::collections::hash_map::DefaultHasher::new();
-    let (mut buffer, mut len) = (vec![0u8; 1 << 18], 0u64);
-    loop {
-        match file.read(&mut buffer) {
-            Ok(0) => return Ok((hasher.finish(), len)),
-            Ok(n) => {
-                hasher.write(&buffer[..n]);
-                len += n as u64;
-            }
-            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
-            Err(e) => return Err(e),
-        }
-    }
-}
-
 /// An 8-bit RGB PNG of `image` in `encoding`. The encoder settings are fixed, so the same
 /// pixels always give the same bytes.
 pub fn encode_png(image: &ImageF32, encoding: Encoding) -> Result<Vec<u8>> {
@@ -193,21 +159,6 @@ pub fn encode_png_rgb(
 
 #[cfg(test)]
 mod tests {
-    #[test]
-    fn a_file_hashed_piece_by_piece_has_the_hash_of_its_bytes() {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("f");
-        for len in [0, 1, (1 << 18) - 1, 1 << 18, (1 << 18) + 1, 3 * (1 << 18) + 5] {
-            let bytes: Vec<u8> = (0..len).map(|i| (i * 7 + i / 251) as u8).collect();
-            std::fs::write(&path, &bytes).unwrap();
-            assert_eq!(file_hash(&path).unwrap(), (content_hash(&bytes), len as u64), "{len}");
-        }
-        let mut other = vec![0u8; 1 << 18];
-        other[1000] = 1;
-        assert_ne!(content_hash(&other), content_hash(&vec![0u8; 1 << 18]));
-        assert!(file_hash(&dir.path().join("missing")).is_err());
-    }
-
     use super::*;
 
     #[test]
@@ -215,29 +166,6 @@ mod tests {
         assert_eq!(frame_file_name(0), "frame_0000.png");
         assert_eq!(frame_file_name(47), "frame_0047.png");
         assert_eq!(frame_file_name(12345), "frame_12345.png");
-    }
-
-    #[test]
-    fn atomic_write_replaces_the_file_and_leaves_no_temporary() {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("frame_0000.png");
-        write_atomic(&path, b"old").unwrap();
-        write_atomic(&path, b"new").unwrap();
-        assert_eq!(std::fs::read(&path).unwrap(), b"new");
-        let names: Vec<_> =
-            std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
-        assert_eq!(names.len(), 1, "{names:?}");
-    }
-
-    #[test]
-    fn failed_atomic_write_leaves_the_old_file() {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("frame_0000.png");
-        write_atomic(&path, b"old").unwrap();
-        // A folder where the temporary file should go makes the write fail.
-        let blocked = dir.path().join("missing").join("frame_0000.png");
-        assert!(write_atomic(&blocked, b"new").is_err());
-        assert_eq!(std::fs::read(&path).unwrap(), b"old");
     }
 
     #[test]

@@ -9,8 +9,9 @@ use std::path::Path;
 
 use rayon::prelude::*;
 
-use super::manifest::{file_sha256, FrameRecord, Manifest};
-use crate::render::AdapterRecord;
+use super::manifest::{FrameRecord, Manifest};
+use crate::adapter::AdapterRecord;
+use crate::hash::file_sha256;
 use crate::Result;
 
 /// The frames found on disk as recorded, and the adapter that rendered them (for a

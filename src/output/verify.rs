@@ -7,8 +7,9 @@ use std::path::Path;
 
 use rayon::prelude::*;
 
-use super::manifest::{file_sha256, FrameRecord, Manifest};
+use super::manifest::{FrameRecord, Manifest};
 use crate::frames::list_text;
+use crate::hash::file_sha256;
 use crate::{Error, Result};
 
 /// What a folder holds, as `footlight verify` reports it.

@@ -1,22 +1,13 @@
 //! What renders a job's frames: the GPU pipeline, or the CPU reference when asked for or
 //! when `auto` finds no adapter. Both give linear float images of the same frame states.
 
+use crate::adapter::AdapterRecord;
 use crate::image::ImageF32;
 use crate::render::ReferenceRenderer;
 use crate::render::{BackendChoice, GpuContext, GpuRenderer, PendingFrame, ShaderSource, Skips};
 use crate::scene::{FrameState, Scene};
 use crate::shader;
 use crate::{Error, Result};
-
-/// The adapter a render ran on, as the manifest records it.
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct AdapterRecord {
-    pub name: String,
-    pub backend: String,
-    pub device_type: String,
-    pub driver: String,
-    pub driver_info: String,
-}
 
 /// A renderer just opened: what it runs on, and what the user should be told about it.
 pub struct Opened {

@@ -19,7 +19,7 @@ mod skips;
 
 pub use crate::shader::ShaderSource;
 pub use backend::BackendChoice;
-pub use frame_renderer::{AdapterRecord, FrameRenderer, Opened, Submitted};
+pub use frame_renderer::{FrameRenderer, Opened, Submitted};
 pub use gpu::{
     describe_adapter, enumerate_adapters, tile_lists, GpuContext, GpuRenderer, PendingFrame,
     Precision,

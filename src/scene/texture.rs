@@ -4,7 +4,6 @@
 //! the CPU reference reads them in f64 with the same sampling rule.
 
 use std::collections::HashMap;
-use std::hash::{Hash, Hasher};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, Weak};
 
@@ -149,9 +148,7 @@ impl Texture {
             ));
         }
         let bytes = std::fs::read(path).map_err(|e| format!("cannot read it: {e}"))?;
-        let mut hasher = std::collections::hash_map::DefaultHasher::new();
-        bytes.hash(&mut hasher);
-        let hash = hasher.finish();
+        let hash = crate::hash::content_hash(&bytes);
         // A poisoned lock only means another thread panicked while holding it; the map
         // holds nothing that panic could leave half-written.
         let mut decoded = DECODED.lock().unwrap_or_else(|p| p.into_inner());

@@ -71,7 +71,7 @@ pub struct AssetCache {
 
 /// The hash of a file's bytes; None when it cannot be read (then nothing is reused).
 fn file_hash(path: &Path) -> Option<u64> {
-    crate::output::file_hash(path).ok().map(|(hash, _)| hash)
+    crate::hash::file_hash(path).ok().map(|(hash, _)| hash)
 }
 
 impl AssetCache {

@@ -21,7 +21,7 @@ use std::time::{Duration, Instant};
 
 use notify::{EventKind, PollWatcher, RecommendedWatcher, RecursiveMode, Watcher};
 
-use crate::output::content_hash;
+use crate::hash::content_hash;
 use crate::{Error, Result};
 
 /// What an input is to the scene, which decides what a change to it redoes.
@@ -188,7 +188,7 @@ impl Inputs {
 }
 
 fn read_hash(path: &Path) -> (Option<u64>, bool) {
-    match crate::output::file_hash(path) {
+    match crate::hash::file_hash(path) {
         Ok((hash, len)) => (Some(hash), len == 0),
         Err(_) => (None, false),
     }

@@ -28,11 +28,12 @@ use std::time::{Duration, Instant};
 use files::{FileWatcher, InputKind, Inputs, Looks, Message};
 use status::{LastGood, Stage, State, Status, StatusError};
 
+use crate::adapter::AdapterRecord;
 use crate::frames::{render_indices, FrameSet};
+use crate::hash::content_hash;
 use crate::job::RenderJob;
-use crate::output::content_hash;
-use crate::output::frame_loop::{FrameLoop, Progress};
-use crate::output::{AdapterRecord, FrameRecord, Manifest, SettingsRecord};
+use crate::job::{FrameLoop, Progress};
+use crate::output::{FrameRecord, Manifest, SettingsRecord};
 use crate::render::FrameRenderer;
 use crate::render::ShaderSource;
 use crate::scene::{FrameState, ObjReload, Scene, Settings};

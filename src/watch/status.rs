@@ -5,8 +5,8 @@
 use std::path::{Component, Path, PathBuf};
 use std::time::SystemTime;
 
+use crate::atomic::write_atomic;
 use crate::error::{read_line, Error};
-use crate::output::write_atomic;
 use crate::Result;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]

@@ -1,5 +1,6 @@
-//! The frame loop: render -> encoder pool -> ordered atomic writer, with the progress
-//! shown as it goes.
+//! The frame loop, the one place that drives a renderer over a job's frames into the
+//! sinks: render -> encoder pool -> ordered atomic writer (and the video), with the
+//! progress shown as it goes.
 
 use std::collections::HashMap;
 use std::io::IsTerminal;
@@ -8,14 +9,13 @@ use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
-use super::manifest::sha256_hex;
-use super::{
-    content_hash, encode, frame_file_name_as, write_atomic, Compression, Format, FrameRecord,
-};
+use crate::atomic::write_atomic;
+use crate::hash::{content_hash, sha256_hex};
 use crate::image::ImageF32;
+use crate::output::video::Video;
+use crate::output::{encode, encode_png_rgb, frame_file_name_as, Compression, Format, FrameRecord};
 use crate::render::{FrameRenderer, Submitted};
 use crate::scene::{FrameState, Scene};
-use crate::video::Video;
 use crate::{Error, Result};
 
 /// The frame loop: frames through a renderer, an encoder pool and a writer thread: the GPU renders frame N+1
@@ -157,7 +157,7 @@ impl FrameLoop<'_> {
         let bytes = match (&rgb, self.format) {
             _ if !self.write_files => Vec::new(),
             (Some(rgb), Format::Png) => {
-                super::encode_png_rgb(rgb, (image.width, image.height), self.compression)?
+                encode_png_rgb(rgb, (image.width, image.height), self.compression)?
             }
             _ => encode(image, encoding, self.format, self.compression)?,
         };
@@ -288,6 +288,29 @@ impl FrameLoop<'_> {
             }
         }
         Ok(frames)
+    }
+}
+
+/// Renders frames `indices` of `scene` in order and hands each image to `each`, with one
+/// frame in flight as in the frame loop (frame N+1 is submitted before frame N is read
+/// back), for a caller that keeps frames in memory instead of writing them (`check`).
+pub fn render_each(
+    renderer: &mut FrameRenderer,
+    scene: &Scene,
+    indices: &[u32],
+    mut each: impl FnMut(u32, ImageF32) -> Result<()>,
+) -> Result<()> {
+    let mut in_flight: Option<(u32, Submitted)> = None;
+    for &index in indices {
+        let state = scene.frame(index)?;
+        let submitted = renderer.submit(scene, &state)?;
+        if let Some((done, pending)) = in_flight.replace((index, submitted)) {
+            each(done, renderer.finish(pending)?)?;
+        }
+    }
+    match in_flight {
+        Some((done, pending)) => each(done, renderer.finish(pending)?),
+        None => Ok(()),
     }
 }
 

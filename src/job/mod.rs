@@ -1,24 +1,30 @@
-//! A render job: load the script, evaluate the frames, render them, write them and the
-//! manifest. It ties the layers together (script -> scene -> frame -> render -> output),
-//! so `render`, `watch`, `check`, `gallery`, the tests and the benchmarks all run frames
-//! the same way; the command files only turn arguments into a [`RenderJob`].
+//! The one orchestrator. A render job loads the script, evaluates the frames, renders them
+//! and hands them to the sinks (`output`: frame files, the manifest, a video); the frame
+//! loop ([`FrameLoop`]) and [`render_each`] are the only code that drives a renderer over
+//! frames, so `render`, `watch`, `check`, `gallery`, the tests and the benchmarks all run
+//! frames the same way. It ties the layers together (script -> scene -> frame -> render ->
+//! output); the command files only turn arguments into a [`RenderJob`].
+
+mod frame_loop;
+
+pub use frame_loop::{render_each, FrameLoop, LoopDone, LoopFrame, Progress};
 
 use std::path::PathBuf;
 use std::time::Instant;
 
 use crate::accuracy::{against_reference, Figures, Tolerances};
+use crate::adapter::AdapterRecord;
 use crate::frames::{list_text, render_indices, FrameSet, Shard};
-use crate::output::frame_loop::{FrameLoop, Progress};
 use crate::output::resume::Kept;
+use crate::output::video::{Clip, Video, VideoOptions};
 use crate::output::{
     Compression, Format, Inputs, JobRecord, LiveManifest, Manifest, SettingsRecord,
 };
+use crate::render::FrameRenderer;
 use crate::render::ReferenceRenderer;
-use crate::render::{AdapterRecord, FrameRenderer};
 use crate::render::{BackendChoice, ShaderSource, Skips};
 use crate::scene::Scene;
 use crate::script::{load_scene, ScriptLimits};
-use crate::video::{Clip, Video, VideoOptions};
 use crate::{Error, Result};
 
 /// Everything a render needs, from the command line or from a test.
@@ -333,7 +339,7 @@ fn check_video(job: &RenderJob) -> Result<()> {
                 .into(),
         ));
     }
-    crate::video::check(video).map(|_| ())
+    crate::output::video::check(video).map(|_| ())
 }
 
 /// The job's video, started for `frames` frames of `scene`.

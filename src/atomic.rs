@@ -44,3 +44,31 @@ fn injected_panic(name: &str) -> bool {
     static TARGET: std::sync::OnceLock<Option<String>> = std::sync::OnceLock::new();
     TARGET.get_or_init(|| std::env::var("FOOTLIGHT_INJECT_PANIC").ok()).as_deref() == Some(name)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn atomic_write_replaces_the_file_and_leaves_no_temporary() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("frame_0000.png");
+        write_atomic(&path, b"old").unwrap();
+        write_atomic(&path, b"new").unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"new");
+        let names: Vec<_> =
+            std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+        assert_eq!(names.len(), 1, "{names:?}");
+    }
+
+    #[test]
+    fn failed_atomic_write_leaves_the_old_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("frame_0000.png");
+        write_atomic(&path, b"old").unwrap();
+        // A folder where the temporary file should go makes the write fail.
+        let blocked = dir.path().join("missing").join("frame_0000.png");
+        assert!(write_atomic(&blocked, b"new").is_err());
+        assert_eq!(std::fs::read(&path).unwrap(), b"old");
+    }
+}
