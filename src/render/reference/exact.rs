@@ -4,6 +4,7 @@
 
 use glam::{DMat4, DVec2, DVec3, DVec4};
 
+use super::geometry::Size;
 use crate::scene::quadric::Hit;
 use crate::scene::{FrameState, Quadric, Scene};
 
@@ -29,13 +30,52 @@ pub(super) struct ExactHit {
     pub depth: f64,
 }
 
+/// The camera's rays: from the eye through a screen point (pixels, y down).
+pub(super) struct Rays {
+    pub(super) eye: DVec3,
+    pub(super) view_proj: DMat4,
+    pub(super) inverse: DMat4,
+    pub(super) size: DVec2,
+}
+
+/// How far from a sample (in pixels) the reference looks for a change in what its ray
+/// meets: far more than the GPU's f32 ray is off by, far less than a pixel.
+const GRAZING_PIXELS: f64 = 1.0 / 128.0;
+
+impl Rays {
+    /// Whether the rays a hair from screen point `p` meet `e` otherwise than the ray through
+    /// `p`: one misses where it hits (a silhouette the ray grazes), or meets it with another
+    /// normal (the rim between a cylinder's side and cap). There f32 may land on the other
+    /// side, so the sample counts as near a discontinuity (docs/accuracy.md).
+    pub(super) fn grazing(&self, e: &Exact, p: DVec2) -> bool {
+        let here = self.hit(e, p).map(|h| h.hit.normal);
+        [(1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)].iter().any(|&(dx, dy)| {
+            let there = self.hit(e, p + GRAZING_PIXELS * DVec2::new(dx, dy)).map(|h| h.hit.normal);
+            match (here, there) {
+                (Some(a), Some(b)) => a.dot(b) < 1.0 - 1e-3,
+                (a, b) => a.is_some() != b.is_some(),
+            }
+        })
+    }
+
+    pub(super) fn hit(&self, e: &Exact, p: DVec2) -> Option<ExactHit> {
+        e.hit(self.eye, self.through(p), &self.view_proj)
+    }
+
+    /// The world point on the near plane that screen point `p`'s ray passes through.
+    pub(super) fn through(&self, p: DVec2) -> DVec3 {
+        let ndc = DVec3::new(2.0 * p.x / self.size.x - 1.0, 1.0 - 2.0 * p.y / self.size.y, 0.0);
+        self.inverse.project_point3(ndc)
+    }
+}
+
 /// The frame's exact objects. One whose transform cannot be inverted (a scale of zero on
 /// some axis) is left out: it has no volume to meet a ray, the same on the GPU.
 pub(super) fn exact_objects(
     scene: &Scene,
     frame: &FrameState,
     view_proj: &DMat4,
-    size: (usize, usize),
+    size: Size,
 ) -> Vec<Exact> {
     let mut out = Vec::new();
     for (i, object) in frame.objects.iter().enumerate() {
@@ -56,8 +96,9 @@ fn screen_bounds(
     quadric: Quadric,
     model: &DMat4,
     view_proj: &DMat4,
-    (w, h): (usize, usize),
+    size: Size,
 ) -> ((usize, usize), (usize, usize)) {
+    let (w, h) = (size.width, size.height);
     let e = quadric.half_extent();
     let (mut lo, mut hi) = (DVec2::INFINITY, DVec2::NEG_INFINITY);
     for k in 0..8 {
