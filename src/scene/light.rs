@@ -54,6 +54,21 @@ pub enum ShadowFilter {
     Pcf,
 }
 
+impl ShadowFilter {
+    /// Its name in scripts and settings: `"hard"`, `"pcf"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ShadowFilter::Hard => "hard",
+            ShadowFilter::Pcf => "pcf",
+        }
+    }
+
+    /// The filter named `name`.
+    pub fn parse(name: &str) -> Option<Self> {
+        [ShadowFilter::Hard, ShadowFilter::Pcf].into_iter().find(|f| f.name() == name)
+    }
+}
+
 /// A shadow-casting light's shadow settings (docs/shading-notes.md, "Shadows").
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ShadowSettings {

@@ -11,7 +11,7 @@ use std::time::Instant;
 use rhai::Position;
 
 use super::cache::{AssetCache, Cached, LoadFiles};
-use super::traps::KeySites;
+use super::key_sites::KeySites;
 use crate::scene::{MaterialId, MeshId, Node, NodeId, NodeKind, Part, Scene, Transform};
 use crate::SourceLoc;
 
@@ -45,7 +45,7 @@ pub struct Builder {
     /// The node properties glTF clips play, and the clip of each.
     pub clip_driven: Vec<(NodeId, &'static str, String)>,
     pub warnings: Vec<String>,
-    /// Where each key was added, for the warnings of [`Builder::warnings_at_end`].
+    /// Where each key was added, for the warnings of `traps::warnings_at_end`.
     pub key_sites: KeySites,
     /// The frame's time while `update` runs; `None` while the script itself runs.
     pub updating: Option<f64>,
@@ -79,14 +79,6 @@ impl Builder {
             updating: None,
             clock: Rc::new(Cell::new(Instant::now())),
         }
-    }
-
-    /// What the script's run noticed, with what only the whole script shows: keys that
-    /// do not do what they look like they do ([`traps`](super::traps)).
-    pub fn warnings_at_end(&self) -> Vec<String> {
-        let mut warnings = self.warnings.clone();
-        warnings.extend(super::traps::key_warnings(&self.scene, &self.key_sites));
-        warnings
     }
 
     pub fn loc(&self, pos: Position) -> SourceLoc {

@@ -79,7 +79,7 @@ fn resolver(b: &Builder) -> impl Fn(&Path) -> Result<PathBuf, String> + 'static 
 }
 
 fn gltf(b: &mut Builder, path: &str, map: Map, pos: Position) -> Fallible<NodeHandle> {
-    let allowed = super::properties::TRANSFORM.iter().copied().chain([
+    let allowed = super::properties::transform_names().into_iter().chain([
         "scene",
         "lights",
         "camera",

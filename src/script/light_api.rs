@@ -5,7 +5,7 @@ use rhai::{Engine, Map, NativeCallContext, Position};
 
 use super::builder::{Builder, NodeHandle, Shared};
 use super::options::Options;
-use super::properties::{SHADOW, TRANSFORM};
+use super::properties::{names_of, Group};
 use super::scene_api::apply_remaining;
 use super::values::Fallible;
 use crate::scene::keys::Animated;
@@ -15,28 +15,27 @@ use crate::scene::{Light, LightParams, NodeKind};
 /// Defaults: white diffuse and specular, no ambient, pointing straight down, attenuation
 /// (1, 0, 0) (none), a spot cone of 20 to 30 degrees.
 fn light(b: &mut Builder, func: &'static str, map: Map, pos: Position) -> Fallible<NodeHandle> {
-    let (kind, own): (LightParams, &[&str]) = match func {
-        "directional_light" => (LightParams::Directional, &["direction"]),
-        "point_light" => (
-            LightParams::Point { attenuation: Animated::new(DVec3::new(1.0, 0.0, 0.0)) },
-            &["attenuation", "range"],
-        ),
-        _ => (
-            LightParams::Spot {
-                attenuation: Animated::new(DVec3::new(1.0, 0.0, 0.0)),
-                inner: Animated::new(20.0),
-                outer: Animated::new(30.0),
-            },
-            &["direction", "attenuation", "inner", "outer", "range"],
-        ),
+    let kind = match func {
+        "directional_light" => LightParams::Directional,
+        "point_light" => {
+            LightParams::Point { attenuation: Animated::new(DVec3::new(1.0, 0.0, 0.0)) }
+        }
+        _ => LightParams::Spot {
+            attenuation: Animated::new(DVec3::new(1.0, 0.0, 0.0)),
+            inner: Animated::new(20.0),
+            outer: Animated::new(30.0),
+        },
     };
-    let allowed: Vec<&str> = own
-        .iter()
-        .chain(&["ambient", "diffuse", "specular", "color"])
-        .chain(SHADOW)
-        .chain(TRANSFORM)
-        .copied()
-        .collect();
+    // Its own properties first, then its range (an option of point and spot lights, not a
+    // property), its colours, its shadow settings and the transform.
+    let node = NodeKind::Light(Light::new(kind.clone()));
+    let mut allowed = names_of(&node, Group::LightOwn);
+    if !matches!(kind, LightParams::Directional) {
+        allowed.push("range");
+    }
+    for group in [Group::LightColor, Group::Shadow, Group::Transform] {
+        allowed.extend(names_of(&node, group));
+    }
     let mut o = Options::new(func, map, &allowed, pos)?;
     let range =
         o.decimal("range", crate::numbers::Decimal::above(0.0, crate::scene::MAX_COORDINATE))?;

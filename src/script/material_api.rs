@@ -83,7 +83,7 @@ fn set(m: &mut Material, prop: &str, value: &Dynamic) -> Result<(), String> {
         "uv_rotation" => {
             let degrees = value_to_number(value).map_err(what)?;
             in_range("uv_rotation", degrees, Decimal::new(-1e6, 1e6))?;
-            m.uv_rotation = degrees.to_radians();
+            m.uv_rotation = degrees;
         }
         "wrap" => m.wrap = value_to_wraps(value)?,
         "alpha_cutoff" => {

@@ -1,5 +1,9 @@
 //! Node properties: what `h.prop = value`, `h.prop`, constructor options and `h.key(..)`
-//! all go through, so a value is checked the same way wherever it is given.
+//! all go through, so a value is checked the same way wherever it is given. Each property
+//! is declared once, in [`PROPERTIES`]: its name, the nodes that have it, how its value is
+//! checked, the tracks it writes (a property with tracks is keyable), and how it is read.
+//! Registering the setters and getters, the light functions' options, the key traps and
+//! the answers to misspelt names all read that table.
 
 use glam::DVec3;
 use rhai::{Dynamic, Engine, NativeCallContext};
@@ -7,81 +11,320 @@ use rhai::{Dynamic, Engine, NativeCallContext};
 use super::builder::{Builder, MaterialHandle, NodeHandle, Shared};
 use super::names::did_you_mean;
 use super::options::{in_range, value_to_color, value_to_number, value_to_scale, value_to_vec3};
-use super::values::{describe, runtime_error, Fallible};
+use super::tracks::{Track, Value};
+use super::values::{describe, runtime_error, Fallible, Rgb, Vec3};
 use crate::numbers::{Decimal, MAX_FRAMES};
-use crate::scene::keys::{Animated, Interpolation};
+use crate::scene::keys::{Animated, Interpolation, Keyable};
 use crate::scene::transform::{euler_degrees_from_quat, quat_from_direction, Rotation};
 use crate::scene::{
-    Camera, Light, LightParams, NodeId, NodeKind, ShadowFilter, ShadowSettings, ATTENUATION, CLIP,
+    Camera, Light, LightParams, Node, NodeId, NodeKind, ShadowFilter, ShadowSettings, ATTENUATION,
+    CLIP,
 };
 
-pub const TRANSFORM: &[&str] = &["position", "rotation", "scale", "parent"];
-/// Every light's shadow settings (docs/scripting.md, "Shadows"); set, never keyed.
-pub const SHADOW: &[&str] = &["cast_shadows", "shadow_resolution", "shadow_bias", "shadow_filter"];
-const LIGHT_COLORS: &[&str] = &["ambient", "diffuse", "specular", "color"];
-/// Every settable node property, for registering `h.prop = value`.
-const ALL: &[&str] = &[
-    "position",
-    "rotation",
-    "scale",
-    "parent",
-    "material",
-    "ambient",
-    "diffuse",
-    "specular",
-    "color",
-    "direction",
-    "attenuation",
-    "inner",
-    "outer",
-    "target",
-    "up",
-    "fov",
-    "near",
-    "far",
-    "cast_shadows",
-    "shadow_resolution",
-    "shadow_bias",
-    "shadow_filter",
-    "shadows",
+/// One node property.
+pub struct Property {
+    pub name: &'static str,
+    /// Which of the option lists it belongs to, in the order they are listed.
+    pub group: Group,
+    /// Whether a node of this kind has it.
+    has: fn(&NodeKind) -> bool,
+    /// How a value is checked and written.
+    write: Write,
+    /// Its value now: the value set, or at `time` inside `update` (keys included).
+    read: fn(&Node, Option<f64>) -> Dynamic,
+}
+
+/// The groups a property is listed in (a light function's options list its own first).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Group {
+    /// Position, rotation, scale, parent: every node's.
+    Transform,
+    /// An object's or a group's material and shadows.
+    Node,
+    /// A light's colours.
+    LightColor,
+    /// What a light of one type has of its own: direction, attenuation, its cone.
+    LightOwn,
+    /// A light's shadow settings (docs/scripting.md, "Shadows"); set, never keyed.
+    Shadow,
+    /// The camera's.
+    Camera,
+}
+
+/// How a property's value is checked and written.
+enum Write {
+    /// Checked into a [`Value`] (with the property's name for its errors), then written to
+    /// each of `tracks` (keyable), or where there are none, by `set`.
+    Checked { check: fn(&str, &Dynamic) -> Result<Value, String>, tracks: &'static [Track] },
+    /// Checked into a value and set on the camera (not keyed).
+    Camera { check: fn(&str, &Dynamic) -> Result<Value, String>, set: fn(&mut Camera, Value) },
+    /// Written as given (with the property's name for its errors), never keyed: a handle,
+    /// a flag, a light's shadow setting.
+    Unkeyed(fn(&mut Builder, NodeId, &str, &Dynamic) -> Result<(), String>),
+}
+
+/// The property whose keys may turn by their Euler angles (`"turns"`).
+const ROTATION: &str = "rotation";
+
+/// Every node property, in the order error messages list them.
+pub const PROPERTIES: &[Property] = &[
+    Property {
+        name: "position",
+        group: Group::Transform,
+        has: every,
+        write: Write::Checked { check: vector, tracks: &[Track::Position] },
+        read: |n, t| vec3(now(&n.transform.position, t)),
+    },
+    Property {
+        name: ROTATION,
+        group: Group::Transform,
+        has: every,
+        write: Write::Checked { check: rotation, tracks: &[Track::Rotation] },
+        read: |n, t| vec3(euler_degrees_from_quat(now(&n.transform.rotation, t).quat)),
+    },
+    Property {
+        name: "scale",
+        group: Group::Transform,
+        has: every,
+        write: Write::Checked { check: scale, tracks: &[Track::Scale] },
+        read: |n, t| vec3(now(&n.transform.scale, t)),
+    },
+    Property {
+        name: "parent",
+        group: Group::Transform,
+        has: every,
+        write: Write::Unkeyed(set_parent),
+        read: |n, _| n.parent.map_or(Dynamic::UNIT, |id| Dynamic::from(NodeHandle { id })),
+    },
+    Property {
+        name: "material",
+        group: Group::Node,
+        has: |k| matches!(k, NodeKind::Object { .. }),
+        write: Write::Unkeyed(set_material),
+        read: |n, _| match &n.kind {
+            NodeKind::Object { material, .. } => Dynamic::from(MaterialHandle { id: *material }),
+            _ => Dynamic::UNIT,
+        },
+    },
+    Property {
+        name: "shadows",
+        group: Group::Node,
+        has: |k| matches!(k, NodeKind::Object { .. } | NodeKind::Group),
+        write: Write::Unkeyed(|b, id, prop, value| {
+            b.scene.nodes[id].casts_shadows = flag(prop, value)?;
+            Ok(())
+        }),
+        read: |n, _| Dynamic::from(n.casts_shadows),
+    },
+    Property {
+        name: "ambient",
+        group: Group::LightColor,
+        has: is_light,
+        write: Write::Checked { check: color, tracks: &[Track::Ambient] },
+        read: |n, t| light_color(n, t, |l| &l.ambient),
+    },
+    Property {
+        name: "diffuse",
+        group: Group::LightColor,
+        has: is_light,
+        write: Write::Checked { check: color, tracks: &[Track::Diffuse] },
+        read: |n, t| light_color(n, t, |l| &l.diffuse),
+    },
+    Property {
+        name: "specular",
+        group: Group::LightColor,
+        has: is_light,
+        write: Write::Checked { check: color, tracks: &[Track::Specular] },
+        read: |n, t| light_color(n, t, |l| &l.specular),
+    },
+    Property {
+        name: "color",
+        group: Group::LightColor,
+        has: is_light,
+        write: Write::Checked { check: color, tracks: &[Track::Diffuse, Track::Specular] },
+        read: |n, t| light_color(n, t, |l| &l.diffuse),
+    },
+    Property {
+        name: "direction",
+        group: Group::LightOwn,
+        has: |k| light_of(k).is_some_and(|l| !matches!(l.kind, LightParams::Point { .. })),
+        write: Write::Checked { check: direction, tracks: &[Track::Rotation] },
+        read: |n, t| vec3(now(&n.transform.rotation, t).quat * DVec3::NEG_Z),
+    },
+    Property {
+        name: "attenuation",
+        group: Group::LightOwn,
+        has: |k| light_of(k).is_some_and(|l| !matches!(l.kind, LightParams::Directional)),
+        write: Write::Checked { check: attenuation, tracks: &[Track::Attenuation] },
+        read: |n, t| match light_of(&n.kind).map(|l| &l.kind) {
+            Some(LightParams::Point { attenuation } | LightParams::Spot { attenuation, .. }) => {
+                vec3(now(attenuation, t))
+            }
+            _ => Dynamic::UNIT,
+        },
+    },
+    Property {
+        name: "inner",
+        group: Group::LightOwn,
+        has: is_spot,
+        write: Write::Checked { check: cone_angle, tracks: &[Track::Inner] },
+        read: |n, t| match light_of(&n.kind).map(|l| &l.kind) {
+            Some(LightParams::Spot { inner, .. }) => Dynamic::from(now(inner, t)),
+            _ => Dynamic::UNIT,
+        },
+    },
+    Property {
+        name: "outer",
+        group: Group::LightOwn,
+        has: is_spot,
+        write: Write::Checked { check: cone_angle, tracks: &[Track::Outer] },
+        read: |n, t| match light_of(&n.kind).map(|l| &l.kind) {
+            Some(LightParams::Spot { outer, .. }) => Dynamic::from(now(outer, t)),
+            _ => Dynamic::UNIT,
+        },
+    },
+    Property {
+        name: "cast_shadows",
+        group: Group::Shadow,
+        has: is_light,
+        write: Write::Unkeyed(|b, id, prop, value| {
+            let casts = flag(prop, value)?;
+            light_mut(b, id)?.cast_shadows = casts;
+            Ok(())
+        }),
+        read: |n, _| light_of(&n.kind).map_or(Dynamic::UNIT, |l| Dynamic::from(l.cast_shadows)),
+    },
+    Property {
+        name: "shadow_resolution",
+        group: Group::Shadow,
+        has: is_light,
+        write: Write::Unkeyed(|b, id, prop, value| {
+            let resolution = shadow_resolution(prop, value)?;
+            light_mut(b, id)?.shadow.resolution = resolution;
+            Ok(())
+        }),
+        read: |n, _| {
+            light_of(&n.kind).map_or(Dynamic::UNIT, |l| Dynamic::from(l.shadow.resolution as i64))
+        },
+    },
+    Property {
+        name: "shadow_bias",
+        group: Group::Shadow,
+        has: is_light,
+        write: Write::Unkeyed(|b, id, prop, value| {
+            set_shadow_bias(prop, &mut light_mut(b, id)?.shadow, value)
+        }),
+        read: |n, _| light_of(&n.kind).map_or(Dynamic::UNIT, |l| shadow_bias(&l.shadow)),
+    },
+    Property {
+        name: "shadow_filter",
+        group: Group::Shadow,
+        has: is_light,
+        write: Write::Unkeyed(|b, id, prop, value| {
+            let filter = shadow_filter(prop, value)?;
+            light_mut(b, id)?.shadow.filter = filter;
+            Ok(())
+        }),
+        read: |n, _| {
+            light_of(&n.kind).map_or(Dynamic::UNIT, |l| Dynamic::from(l.shadow.filter.name()))
+        },
+    },
+    Property {
+        name: "target",
+        group: Group::Camera,
+        has: is_camera,
+        write: Write::Checked { check: vector, tracks: &[Track::Target] },
+        read: |n, t| match &n.kind {
+            NodeKind::Camera(c) => c.target.as_ref().map_or(Dynamic::UNIT, |a| vec3(now(a, t))),
+            _ => Dynamic::UNIT,
+        },
+    },
+    Property {
+        name: "up",
+        group: Group::Camera,
+        has: is_camera,
+        write: Write::Camera { check: up, set: |c, v| c.up = vector_of(v) },
+        read: |n, _| camera_of(n).map_or(Dynamic::UNIT, |c| vec3(c.up)),
+    },
+    Property {
+        name: "fov",
+        group: Group::Camera,
+        has: is_camera,
+        write: Write::Checked { check: fov, tracks: &[Track::Fov] },
+        read: |n, t| camera_of(n).map_or(Dynamic::UNIT, |c| Dynamic::from(now(&c.fov, t))),
+    },
+    Property {
+        name: "near",
+        group: Group::Camera,
+        has: is_camera,
+        write: Write::Camera { check: clip_plane, set: |c, v| c.near = number_of(v) },
+        read: |n, _| camera_of(n).map_or(Dynamic::UNIT, |c| Dynamic::from(c.near)),
+    },
+    Property {
+        name: "far",
+        group: Group::Camera,
+        has: is_camera,
+        write: Write::Camera { check: clip_plane, set: |c, v| c.far = number_of(v) },
+        read: |n, _| camera_of(n).map_or(Dynamic::UNIT, |c| Dynamic::from(c.far)),
+    },
 ];
 
-/// A light's own properties, every one of them settable and keyable (the shadow settings,
-/// [`SHADOW`], are settable only).
-fn light_properties(light: &Light) -> Vec<&'static str> {
-    let mut props = LIGHT_COLORS.to_vec();
-    props.extend_from_slice(match light.kind {
-        LightParams::Directional => &["direction"],
-        LightParams::Point { .. } => &["attenuation"],
-        LightParams::Spot { .. } => &["direction", "attenuation", "inner", "outer"],
-    });
-    props
+impl Property {
+    /// The tracks it writes: none where it cannot be keyed.
+    pub fn tracks(&self) -> &'static [Track] {
+        match self.write {
+            Write::Checked { tracks, .. } => tracks,
+            Write::Camera { .. } | Write::Unkeyed(_) => &[],
+        }
+    }
+
+    fn keyable(&self) -> bool {
+        !self.tracks().is_empty()
+    }
+}
+
+/// The property named `name`.
+pub fn property(name: &str) -> Option<&'static Property> {
+    PROPERTIES.iter().find(|p| p.name == name)
+}
+
+/// The names of `group` that a node of `kind` has, in the table's order.
+pub fn names_of(kind: &NodeKind, group: Group) -> Vec<&'static str> {
+    PROPERTIES.iter().filter(|p| p.group == group && (p.has)(kind)).map(|p| p.name).collect()
+}
+
+/// The transform's properties, which every node has and every constructor takes.
+pub fn transform_names() -> Vec<&'static str> {
+    names_of(&NodeKind::Group, Group::Transform)
 }
 
 /// The properties a node can be given (as options or by assignment).
 pub fn settable(kind: &NodeKind) -> Vec<&'static str> {
-    let mut props = TRANSFORM.to_vec();
-    match kind {
-        NodeKind::Group => props.push("shadows"),
-        NodeKind::Object { .. } => props.extend(["material", "shadows"]),
-        NodeKind::Light(light) => {
-            props.extend(light_properties(light));
-            props.extend(SHADOW);
-        }
-        NodeKind::Camera(_) => props.extend(["target", "up", "fov", "near", "far"]),
-    }
-    props
+    PROPERTIES.iter().filter(|p| (p.has)(kind)).map(|p| p.name).collect()
 }
 
 /// The properties of a node that can be keyed.
 pub fn keyable(kind: &NodeKind) -> Vec<&'static str> {
-    let mut props = vec!["position", "rotation", "scale"];
-    match kind {
-        NodeKind::Light(light) => props.extend(light_properties(light)),
-        NodeKind::Camera(_) => props.extend(["fov", "target"]),
-        NodeKind::Group | NodeKind::Object { .. } => {}
-    }
-    props
+    PROPERTIES.iter().filter(|p| p.keyable() && (p.has)(kind)).map(|p| p.name).collect()
+}
+
+/// The tracks a keyed property writes (`color`: two; `direction`: the rotation).
+pub fn tracks_keyed_by(name: &str) -> &'static [Track] {
+    property(name).map_or(&[], Property::tracks)
+}
+
+/// The property `name` of a node of `kind`, or the error that it has none: the closest
+/// one it does, and all of them.
+fn of_kind(kind: &NodeKind, name: &str) -> Result<&'static Property, String> {
+    property(name).filter(|p| (p.has)(kind)).ok_or_else(|| {
+        let all = settable(kind);
+        format!(
+            "{} has no property `{name}`{}; its properties are: {}",
+            with_article(kind_name(kind)),
+            did_you_mean(name, &all),
+            all.join(", ")
+        )
+    })
 }
 
 fn kind_name(kind: &NodeKind) -> &'static str {
@@ -99,351 +342,35 @@ fn with_article(name: &str) -> String {
     format!("{} {name}", if vowel { "an" } else { "a" })
 }
 
-/// The error for a property node kind `kind` does not have: the closest one it does, and
-/// all of them.
-fn no_property(kind: &NodeKind, prop: &str) -> String {
-    format!(
-        "{} has no property `{prop}`{}; its properties are: {}",
-        with_article(kind_name(kind)),
-        did_you_mean(prop, &settable(kind)),
-        settable(kind).join(", ")
-    )
-}
-
-/// A property value, checked.
-enum Value {
-    Vector(DVec3),
-    Rotation(Rotation),
-    Number(f64),
-}
-
-/// Checks `value` for property `prop` of a node of `kind`.
-fn parse(kind: &NodeKind, prop: &str, value: &Dynamic) -> Result<Value, String> {
-    let what = |m: String| format!("`{prop}` {m}");
-    Ok(match prop {
-        "position" => Value::Vector(value_to_vec3(value).map_err(what)?),
-        "rotation" => {
-            Value::Rotation(Rotation::from_euler_degrees(value_to_vec3(value).map_err(what)?))
-        }
-        "scale" => Value::Vector(value_to_scale(value).map_err(what)?),
-        "ambient" | "diffuse" | "specular" | "color" => {
-            Value::Vector(value_to_color(value).map_err(what)?)
-        }
-        "direction" => {
-            let d = value_to_vec3(value).map_err(what)?;
-            if d.length_squared() == 0.0 || !d.normalize().is_finite() {
-                return Err("`direction` is the zero vector; a light must point somewhere".into());
-            }
-            Value::Rotation(Rotation::from_quat(quat_from_direction(d)))
-        }
-        "up" => {
-            let d = value_to_vec3(value).map_err(what)?;
-            if d.length_squared() == 0.0 {
-                return Err("`up` is the zero vector".into());
-            }
-            Value::Vector(d)
-        }
-        "target" => Value::Vector(value_to_vec3(value).map_err(what)?),
-        "attenuation" => {
-            let a = value_to_vec3(value).map_err(what)?;
-            check_attenuation(a)?;
-            Value::Vector(a)
-        }
-        "inner" | "outer" => {
-            let n = value_to_number(value).map_err(what)?;
-            in_range(prop, n, Decimal::new(0.0, 90.0))
-                .map_err(|m| format!("{m} (degrees, a half-angle of the cone)"))?;
-            Value::Number(n)
-        }
-        "fov" => {
-            let n = value_to_number(value).map_err(what)?;
-            if !(n > 0.0 && n < 180.0) {
-                return Err(format!("`fov` ({n}) must be between 0 and 180 degrees"));
-            }
-            Value::Number(n)
-        }
-        "near" | "far" => {
-            let n = value_to_number(value).map_err(what)?;
-            in_range(prop, n, CLIP)?;
-            Value::Number(n)
-        }
-        other => return Err(no_property(kind, other)),
-    })
-}
-
-/// `(kc, kl, kq)`: each finite and `>= 0`, and `kc > 0` so that `a = 1 / (kc + kl d + kq d^2)`
-/// is finite everywhere, at the light's position too.
-pub fn check_attenuation(a: DVec3) -> Result<(), String> {
-    let shown = format!("vec3({}, {}, {})", a.x, a.y, a.z);
-    if a.min_element() < 0.0 {
-        return Err(format!(
-            "attenuation {shown} has a negative term; kc, kl and kq must each be >= 0"
-        ));
-    }
-    if a.max_element() > ATTENUATION.max {
-        return Err(format!(
-            "attenuation {shown} has a term above {:e}; kc, kl and kq must each be {}",
-            ATTENUATION.max,
-            ATTENUATION.range()
-        ));
-    }
-    if a.x <= 0.0 || (a.x as f32) <= 0.0 {
-        return Err(format!(
-            "attenuation {shown} has kc = 0, so the light would be infinitely bright at its \
-             position; use kc > 0 (1 is usual)"
-        ));
-    }
-    Ok(())
-}
-
-fn light_mut(kind: &mut NodeKind) -> Option<&mut Light> {
-    match kind {
-        NodeKind::Light(l) => Some(l),
-        _ => None,
-    }
-}
-
 /// Sets property `prop` of node `id` (no cross-property checks; see [`validate`]).
 pub fn apply(b: &mut Builder, id: NodeId, prop: &str, value: &Dynamic) -> Result<(), String> {
-    let kind = &b.scene.nodes[id].kind;
-    if !settable(kind).contains(&prop) {
-        return Err(no_property(kind, prop));
-    }
-    if let Some(done) = apply_unkeyed(b, id, prop, value) {
-        return done;
-    }
-    b.check_not_played(id, prop)?;
-    let parsed = parse(&b.scene.nodes[id].kind, prop, value)?;
-    let in_update = b.updating.is_some();
-    let node = &mut b.scene.nodes[id];
-    if in_update {
-        // Inside `update` a value set is the value of this frame, whatever the keys say.
-        drop_keys(node, prop);
-    }
-    match (prop, parsed) {
-        ("position", Value::Vector(v)) => node.transform.position.base = v,
-        ("scale", Value::Vector(v)) => node.transform.scale.base = v,
-        ("rotation" | "direction", Value::Rotation(q)) => node.transform.rotation.base = q,
-        (
-            light_prop @ ("ambient" | "diffuse" | "specular" | "color" | "attenuation" | "inner"
-            | "outer"),
-            value,
-        ) => {
-            let light = light_mut(&mut node.kind).ok_or("not a light")?;
-            set_light(light, light_prop, value)?;
-        }
-        (camera_prop, value) => {
-            let NodeKind::Camera(camera) = &mut node.kind else {
-                return Err(format!("`{camera_prop}` belongs to the camera"));
-            };
-            set_camera(camera, camera_prop, value)?;
-        }
-    }
-    Ok(())
-}
-
-/// Sets a property that has no keys (`parent`, `shadows`, a light's shadow settings,
-/// `material`); `None` for a property that has keys.
-fn apply_unkeyed(
-    b: &mut Builder,
-    id: NodeId,
-    prop: &str,
-    value: &Dynamic,
-) -> Option<Result<(), String>> {
-    let done = match prop {
-        "parent" => {
-            let parent = if value.is_unit() {
-                None
-            } else {
-                match value.clone().try_cast::<NodeHandle>() {
-                    Some(h) => Some(h.id),
-                    None => {
-                        return Some(Err(
-                            "`parent` must be a handle returned by an object, group, \
-                                         light or camera function"
-                                .into(),
-                        ))
-                    }
+    let property = of_kind(&b.scene.nodes[id].kind, prop)?;
+    match property.write {
+        Write::Unkeyed(set) => set(b, id, prop, value),
+        Write::Checked { check, tracks } => {
+            b.check_not_played(id, prop)?;
+            let checked = check(prop, value)?;
+            let in_update = b.updating.is_some();
+            let node = &mut b.scene.nodes[id];
+            for track in tracks {
+                if in_update {
+                    // Inside `update` a value set is the value of this frame, whatever the
+                    // keys say.
+                    track.drop_keys(node);
                 }
-            };
-            b.set_parent(id, parent)
+                track.set(node, checked)?;
+            }
+            Ok(())
         }
-        "shadows" => value
-            .as_bool()
-            .map(|casts| b.scene.nodes[id].casts_shadows = casts)
-            .map_err(|_| format!("`shadows` must be true or false, not {}", describe(value))),
-        "cast_shadows" | "shadow_resolution" | "shadow_bias" | "shadow_filter" => {
-            match light_mut(&mut b.scene.nodes[id].kind) {
-                Some(light) => set_shadow(light, prop, value),
-                None => Err("not a light".into()),
+        Write::Camera { check, set } => {
+            b.check_not_played(id, prop)?;
+            let checked = check(prop, value)?;
+            match &mut b.scene.nodes[id].kind {
+                NodeKind::Camera(camera) => set(camera, checked),
+                _ => return Err(format!("`{prop}` belongs to the camera")),
             }
+            Ok(())
         }
-        "material" => match value.clone().try_cast::<MaterialHandle>() {
-            Some(m) => {
-                if let NodeKind::Object { material, .. } = &mut b.scene.nodes[id].kind {
-                    *material = m.id;
-                }
-                Ok(())
-            }
-            None => Err("`material` must be a handle returned by material(#{..})".into()),
-        },
-        _ => return None,
-    };
-    Some(done)
-}
-
-/// Sets one of a light's keyed values: a colour, the attenuation, a cone angle.
-fn set_light(light: &mut Light, prop: &str, value: Value) -> Result<(), String> {
-    match (prop, value) {
-        ("ambient", Value::Vector(c)) => light.ambient.base = c,
-        ("diffuse", Value::Vector(c)) => light.diffuse.base = c,
-        ("specular", Value::Vector(c)) => light.specular.base = c,
-        ("color", Value::Vector(c)) => {
-            light.diffuse.base = c;
-            light.specular.base = c;
-        }
-        ("attenuation", Value::Vector(a)) => match &mut light.kind {
-            LightParams::Point { attenuation } | LightParams::Spot { attenuation, .. } => {
-                attenuation.base = a
-            }
-            LightParams::Directional => {
-                return Err("only point and spot lights have attenuation".into())
-            }
-        },
-        (angle @ ("inner" | "outer"), Value::Number(n)) => match &mut light.kind {
-            LightParams::Spot { inner, outer, .. } => {
-                if angle == "inner" {
-                    inner.base = n
-                } else {
-                    outer.base = n
-                }
-            }
-            _ => return Err("only spot lights have a cone".into()),
-        },
-        _ => return Err(format!("internal: unexpected value for `{prop}`")),
-    }
-    Ok(())
-}
-
-/// Sets one of the camera's values.
-fn set_camera(camera: &mut Camera, prop: &str, value: Value) -> Result<(), String> {
-    match (prop, value) {
-        ("target", Value::Vector(t)) => match &mut camera.target {
-            Some(target) => target.base = t,
-            None => camera.target = Some(Animated::new(t)),
-        },
-        ("up", Value::Vector(u)) => camera.up = u,
-        ("fov", Value::Number(n)) => camera.fov.base = n,
-        ("near", Value::Number(n)) => camera.near = n,
-        ("far", Value::Number(n)) => camera.far = n,
-        _ => return Err(format!("internal: unexpected value for `{prop}`")),
-    }
-    Ok(())
-}
-
-/// Sets one of a light's shadow settings ([`SHADOW`]).
-fn set_shadow(light: &mut Light, prop: &str, value: &Dynamic) -> Result<(), String> {
-    let shadow = &mut light.shadow;
-    match prop {
-        "cast_shadows" => {
-            light.cast_shadows = value.as_bool().map_err(|_| {
-                format!("`cast_shadows` must be true or false, not {}", describe(value))
-            })?
-        }
-        "shadow_resolution" => {
-            let (min, max) = (ShadowSettings::MIN_RESOLUTION, ShadowSettings::MAX_RESOLUTION);
-            let n = value_to_number(value).map_err(|m| format!("`shadow_resolution` {m}"))?;
-            if n.fract() != 0.0 || n < min as f64 || n > max as f64 {
-                return Err(format!(
-                    "`shadow_resolution` ({n}) must be a whole number of texels from {min} to \
-                     {max} (each side of the light's map)"
-                ));
-            }
-            shadow.resolution = n as u32;
-        }
-        "shadow_bias" => {
-            let bias = |key: &str, v: &Dynamic| -> Result<f64, String> {
-                let n = value_to_number(v).map_err(|m| format!("`shadow_bias` {key} {m}"))?;
-                in_range("shadow_bias", n, Decimal::new(0.0, ShadowSettings::MAX_BIAS))
-                    .map_err(|m| format!("{m} (texels of the shadow map)"))?;
-                Ok(n)
-            };
-            if let Some(map) = value.read_lock::<rhai::Map>() {
-                for (key, v) in map.iter() {
-                    match key.as_str() {
-                        "constant" => shadow.constant_bias = bias("constant", v)?,
-                        "slope" => shadow.slope_bias = Some(bias("slope", v)?),
-                        other => {
-                            return Err(format!(
-                            "`shadow_bias` has no `{other}`; give #{{ constant: .., slope: .. }} \
-                                 (texels) or one number (the constant bias)"
-                        ))
-                        }
-                    }
-                }
-            } else {
-                shadow.constant_bias = bias("", value).map_err(|m| m.replace("  ", " "))?;
-            }
-        }
-        _ => {
-            let name = value.clone().into_string().map_err(|_| {
-                format!("`shadow_filter` must be \"hard\" or \"pcf\", not {}", describe(value))
-            })?;
-            shadow.filter = match name.as_str() {
-                "hard" => ShadowFilter::Hard,
-                "pcf" => ShadowFilter::Pcf,
-                other => {
-                    return Err(format!(
-                        "`shadow_filter` \"{other}\" is not a filter; use \"hard\" or \"pcf\""
-                    ))
-                }
-            };
-        }
-    }
-    Ok(())
-}
-
-/// Removes the keys of `prop` on `node` (the node is a copy made for one frame's `update`).
-fn drop_keys(node: &mut crate::scene::Node, prop: &str) {
-    let t = &mut node.transform;
-    match prop {
-        "position" => t.position.track = Default::default(),
-        "scale" => t.scale.track = Default::default(),
-        "rotation" | "direction" => t.rotation.track = Default::default(),
-        _ => {}
-    }
-    match &mut node.kind {
-        NodeKind::Light(light) => {
-            match prop {
-                "ambient" => light.ambient.track = Default::default(),
-                "diffuse" => light.diffuse.track = Default::default(),
-                "specular" => light.specular.track = Default::default(),
-                "color" => {
-                    light.diffuse.track = Default::default();
-                    light.specular.track = Default::default();
-                }
-                _ => {}
-            }
-            match (&mut light.kind, prop) {
-                (
-                    LightParams::Point { attenuation } | LightParams::Spot { attenuation, .. },
-                    "attenuation",
-                ) => attenuation.track = Default::default(),
-                (LightParams::Spot { inner, .. }, "inner") => inner.track = Default::default(),
-                (LightParams::Spot { outer, .. }, "outer") => outer.track = Default::default(),
-                _ => {}
-            }
-        }
-        NodeKind::Camera(camera) => match prop {
-            "fov" => camera.fov.track = Default::default(),
-            "target" => {
-                if let Some(target) = &mut camera.target {
-                    target.track = Default::default()
-                }
-            }
-            _ => {}
-        },
-        NodeKind::Group | NodeKind::Object { .. } => {}
     }
 }
 
@@ -470,104 +397,57 @@ pub fn validate(b: &Builder, id: NodeId) -> Result<(), String> {
 /// The current value of a property: the value set, or inside `update` the value of the
 /// frame (keys included).
 pub fn get(b: &Builder, id: NodeId, prop: &str) -> Result<Dynamic, String> {
-    use super::values::{Rgb, Vec3};
     let node = &b.scene.nodes[id];
-    let t = &node.transform;
-    let light = match &node.kind {
-        NodeKind::Light(l) => Some(l),
-        _ => None,
+    Ok((of_kind(&node.kind, prop)?.read)(node, b.updating))
+}
+
+/// Adds a key: property `prop` takes `value` at `time` (seconds).
+pub fn key(
+    b: &mut Builder,
+    id: NodeId,
+    prop: &str,
+    time: f64,
+    value: &Dynamic,
+    interpolation: Interpolation,
+) -> Result<(), String> {
+    let property = check_key(b, id, prop, time, interpolation)?;
+    b.check_not_played(id, prop)?;
+    let Write::Checked { check, tracks } = property.write else {
+        return Err(format!("internal: `{prop}` has no tracks to key"));
     };
-    let time = b.updating;
-    Ok(match (prop, light, &node.kind) {
-        ("position", ..) => Dynamic::from(Vec3(now(&t.position, time))),
-        ("rotation", ..) => {
-            Dynamic::from(Vec3(euler_degrees_from_quat(now(&t.rotation, time).quat)))
-        }
-        ("scale", ..) => Dynamic::from(Vec3(now(&t.scale, time))),
-        ("parent", ..) => match node.parent {
-            Some(p) => Dynamic::from(NodeHandle { id: p }),
-            None => Dynamic::UNIT,
-        },
-        ("material", _, NodeKind::Object { material, .. }) => {
-            Dynamic::from(MaterialHandle { id: *material })
-        }
-        ("shadows", _, NodeKind::Object { .. } | NodeKind::Group) => {
-            Dynamic::from(node.casts_shadows)
-        }
-        ("cast_shadows", Some(l), _) => Dynamic::from(l.cast_shadows),
-        ("shadow_resolution", Some(l), _) => Dynamic::from(l.shadow.resolution as i64),
-        ("shadow_bias", Some(l), _) => {
-            let mut map = rhai::Map::new();
-            map.insert("constant".into(), Dynamic::from(l.shadow.constant_bias));
-            map.insert("slope".into(), Dynamic::from(l.shadow.slope()));
-            Dynamic::from(map)
-        }
-        ("shadow_filter", Some(l), _) => Dynamic::from(match l.shadow.filter {
-            ShadowFilter::Hard => "hard",
-            ShadowFilter::Pcf => "pcf",
-        }),
-        ("ambient", Some(l), _) => Dynamic::from(Rgb(now(&l.ambient, time))),
-        ("diffuse" | "color", Some(l), _) => Dynamic::from(Rgb(now(&l.diffuse, time))),
-        ("specular", Some(l), _) => Dynamic::from(Rgb(now(&l.specular, time))),
-        ("direction", Some(_), _) => {
-            Dynamic::from(Vec3(now(&t.rotation, time).quat * DVec3::NEG_Z))
-        }
-        ("attenuation", Some(l), _) => match &l.kind {
-            LightParams::Point { attenuation } | LightParams::Spot { attenuation, .. } => {
-                Dynamic::from(Vec3(now(attenuation, time)))
-            }
-            LightParams::Directional => return Err("a directional light has no attenuation".into()),
-        },
-        ("inner" | "outer", Some(l), _) => match &l.kind {
-            LightParams::Spot { inner, outer, .. } => {
-                Dynamic::from(now(if prop == "inner" { inner } else { outer }, time))
-            }
-            _ => return Err(format!("only spot lights have `{prop}`")),
-        },
-        (_, _, NodeKind::Camera(c)) => match prop {
-            "fov" => Dynamic::from(now(&c.fov, time)),
-            "near" => Dynamic::from(c.near),
-            "far" => Dynamic::from(c.far),
-            "up" => Dynamic::from(Vec3(c.up)),
-            "target" => {
-                c.target.as_ref().map_or(Dynamic::UNIT, |t| Dynamic::from(Vec3(now(t, time))))
-            }
-            _ => return Err(format!("the camera has no property `{prop}`")),
-        },
-        _ => return Err(no_property(&node.kind, prop)),
-    })
+    let checked = check(prop, value)?;
+    let node = &mut b.scene.nodes[id];
+    for track in tracks {
+        track.key(node, time, checked, interpolation)?;
+    }
+    Ok(())
 }
 
-/// A property's value at `time`, or the value set when there is no time.
-fn now<T: crate::scene::keys::Keyable>(a: &Animated<T>, time: Option<f64>) -> T {
-    time.map_or(a.base, |t| a.at(t))
-}
-
-/// Whether property `prop` of node `id` may be keyed at `time` with `interpolation`.
+/// Property `prop` of node `id`, when it may be keyed at `time` with `interpolation`.
 fn check_key(
     b: &Builder,
     id: NodeId,
     prop: &str,
     time: f64,
     interpolation: Interpolation,
-) -> Result<(), String> {
+) -> Result<&'static Property, String> {
     if b.updating.is_some() {
         return Err("keys cannot be added inside update(); key properties when the script \
                     runs, or set their value for the frame (`h.position = ..`)"
             .into());
     }
     let kind = &b.scene.nodes[id].kind;
-    if !keyable(kind).contains(&prop) {
+    let Some(property) = property(prop).filter(|p| p.keyable() && (p.has)(kind)) else {
         return Err(format!(
             "`{prop}` of {} cannot be keyed{}; its keyable properties are: {}",
             with_article(kind_name(kind)),
             did_you_mean(prop, &keyable(kind)),
             keyable(kind).join(", ")
         ));
-    }
-    if interpolation == Interpolation::Turns && prop != "rotation" {
+    };
+    if interpolation == Interpolation::Turns && prop != ROTATION {
         return Err(format!(
-            "\"turns\" follows the Euler angles of `rotation` keys; `{prop}` keys take \
+            "\"turns\" follows the Euler angles of `{ROTATION}` keys; `{prop}` keys take \
              \"linear\", \"step\" or \"smooth\""
         ));
     }
@@ -583,71 +463,15 @@ fn check_key(
             (time * fps).floor()
         ));
     }
-    Ok(())
-}
-
-/// Adds a key: property `prop` takes `value` at `time` (seconds).
-pub fn key(
-    b: &mut Builder,
-    id: NodeId,
-    prop: &str,
-    time: f64,
-    value: &Dynamic,
-    interpolation: Interpolation,
-) -> Result<(), String> {
-    check_key(b, id, prop, time, interpolation)?;
-    b.check_not_played(id, prop)?;
-    let kind = &b.scene.nodes[id].kind;
-    let parsed = parse(kind, prop, value)?;
-    let node = &mut b.scene.nodes[id];
-    let t = &mut node.transform;
-    match (prop, parsed) {
-        ("position", Value::Vector(v)) => t.position.track.insert(time, v, interpolation),
-        ("scale", Value::Vector(v)) => t.scale.track.insert(time, v, interpolation),
-        ("rotation" | "direction", Value::Rotation(q)) => {
-            t.rotation.track.insert(time, q, interpolation)
-        }
-        (_, value) => match (&mut node.kind, value) {
-            (NodeKind::Light(light), Value::Vector(v)) => match prop {
-                "ambient" => light.ambient.track.insert(time, v, interpolation),
-                "diffuse" => light.diffuse.track.insert(time, v, interpolation),
-                "specular" => light.specular.track.insert(time, v, interpolation),
-                "color" => {
-                    light.diffuse.track.insert(time, v, interpolation);
-                    light.specular.track.insert(time, v, interpolation);
-                }
-                _ => match &mut light.kind {
-                    LightParams::Point { attenuation } | LightParams::Spot { attenuation, .. } => {
-                        attenuation.track.insert(time, v, interpolation)
-                    }
-                    LightParams::Directional => {}
-                },
-            },
-            (NodeKind::Light(light), Value::Number(n)) => {
-                if let LightParams::Spot { inner, outer, .. } = &mut light.kind {
-                    let angle = if prop == "inner" { inner } else { outer };
-                    angle.track.insert(time, n, interpolation);
-                }
-            }
-            (NodeKind::Camera(camera), Value::Number(n)) => {
-                camera.fov.track.insert(time, n, interpolation)
-            }
-            (NodeKind::Camera(camera), Value::Vector(v)) => camera
-                .target
-                .get_or_insert_with(|| Animated::new(v))
-                .track
-                .insert(time, v, interpolation),
-            _ => return Err(format!("internal: unexpected key value for `{prop}`")),
-        },
-    }
-    Ok(())
+    Ok(property)
 }
 
 /// Registers `h.prop = value` and `h.prop` for every node property, and the same for
 /// materials (in material_api).
 pub fn register(engine: &mut Engine, builder: &Shared) {
     engine.register_type_with_name::<NodeHandle>("Node");
-    for &prop in ALL {
+    for property in PROPERTIES {
+        let prop = property.name;
         let b = builder.clone();
         engine.register_fn(
             format!("set${prop}"),
@@ -675,4 +499,243 @@ pub fn register(engine: &mut Engine, builder: &Shared) {
     let b = builder.clone();
     engine.register_fn("to_debug", move |h: &mut NodeHandle| b.borrow().describe(h.id));
     engine.register_fn("==", |a: NodeHandle, b: NodeHandle| a == b);
+}
+
+// Which nodes have a property.
+
+fn every(_: &NodeKind) -> bool {
+    true
+}
+
+fn is_light(kind: &NodeKind) -> bool {
+    matches!(kind, NodeKind::Light(_))
+}
+
+fn is_spot(kind: &NodeKind) -> bool {
+    light_of(kind).is_some_and(|l| matches!(l.kind, LightParams::Spot { .. }))
+}
+
+fn is_camera(kind: &NodeKind) -> bool {
+    matches!(kind, NodeKind::Camera(_))
+}
+
+fn light_of(kind: &NodeKind) -> Option<&Light> {
+    match kind {
+        NodeKind::Light(l) => Some(l),
+        _ => None,
+    }
+}
+
+fn camera_of(node: &Node) -> Option<&Camera> {
+    match &node.kind {
+        NodeKind::Camera(c) => Some(c),
+        _ => None,
+    }
+}
+
+fn light_mut(b: &mut Builder, id: NodeId) -> Result<&mut Light, String> {
+    match &mut b.scene.nodes[id].kind {
+        NodeKind::Light(l) => Ok(l),
+        _ => Err("not a light".into()),
+    }
+}
+
+// Reading values.
+
+/// A value's value at `time`, or the value set when there is no time.
+fn now<T: Keyable>(a: &Animated<T>, time: Option<f64>) -> T {
+    time.map_or(a.base, |t| a.at(t))
+}
+
+fn vec3(v: DVec3) -> Dynamic {
+    Dynamic::from(Vec3(v))
+}
+
+fn light_color(node: &Node, time: Option<f64>, of: fn(&Light) -> &Animated<DVec3>) -> Dynamic {
+    light_of(&node.kind).map_or(Dynamic::UNIT, |l| Dynamic::from(Rgb(now(of(l), time))))
+}
+
+fn shadow_bias(shadow: &ShadowSettings) -> Dynamic {
+    let mut map = rhai::Map::new();
+    map.insert("constant".into(), Dynamic::from(shadow.constant_bias));
+    map.insert("slope".into(), Dynamic::from(shadow.slope()));
+    Dynamic::from(map)
+}
+
+fn vector_of(value: Value) -> DVec3 {
+    match value {
+        Value::Vector(v) => v,
+        _ => DVec3::ZERO,
+    }
+}
+
+fn number_of(value: Value) -> f64 {
+    match value {
+        Value::Number(n) => n,
+        _ => 0.0,
+    }
+}
+
+// Checking values; each error names the property (`prop`).
+
+fn vector(prop: &str, value: &Dynamic) -> Result<Value, String> {
+    value_to_vec3(value).map(Value::Vector).map_err(|m| format!("`{prop}` {m}"))
+}
+
+fn rotation(prop: &str, value: &Dynamic) -> Result<Value, String> {
+    let degrees = value_to_vec3(value).map_err(|m| format!("`{prop}` {m}"))?;
+    Ok(Value::Rotation(Rotation::from_euler_degrees(degrees)))
+}
+
+fn scale(prop: &str, value: &Dynamic) -> Result<Value, String> {
+    value_to_scale(value).map(Value::Vector).map_err(|m| format!("`{prop}` {m}"))
+}
+
+fn color(prop: &str, value: &Dynamic) -> Result<Value, String> {
+    value_to_color(value).map(Value::Vector).map_err(|m| format!("`{prop}` {m}"))
+}
+
+fn direction(prop: &str, value: &Dynamic) -> Result<Value, String> {
+    let d = value_to_vec3(value).map_err(|m| format!("`{prop}` {m}"))?;
+    if d.length_squared() == 0.0 || !d.normalize().is_finite() {
+        return Err(format!("`{prop}` is the zero vector; a light must point somewhere"));
+    }
+    Ok(Value::Rotation(Rotation::from_quat(quat_from_direction(d))))
+}
+
+fn up(prop: &str, value: &Dynamic) -> Result<Value, String> {
+    let d = value_to_vec3(value).map_err(|m| format!("`{prop}` {m}"))?;
+    if d.length_squared() == 0.0 {
+        return Err(format!("`{prop}` is the zero vector"));
+    }
+    Ok(Value::Vector(d))
+}
+
+fn attenuation(prop: &str, value: &Dynamic) -> Result<Value, String> {
+    let a = value_to_vec3(value).map_err(|m| format!("`{prop}` {m}"))?;
+    check_attenuation(a)?;
+    Ok(Value::Vector(a))
+}
+
+fn cone_angle(prop: &str, value: &Dynamic) -> Result<Value, String> {
+    let n = value_to_number(value).map_err(|m| format!("`{prop}` {m}"))?;
+    in_range(prop, n, Decimal::new(0.0, 90.0))
+        .map_err(|m| format!("{m} (degrees, a half-angle of the cone)"))?;
+    Ok(Value::Number(n))
+}
+
+fn fov(prop: &str, value: &Dynamic) -> Result<Value, String> {
+    let n = value_to_number(value).map_err(|m| format!("`{prop}` {m}"))?;
+    if !(n > 0.0 && n < 180.0) {
+        return Err(format!("`{prop}` ({n}) must be between 0 and 180 degrees"));
+    }
+    Ok(Value::Number(n))
+}
+
+fn clip_plane(prop: &str, value: &Dynamic) -> Result<Value, String> {
+    let n = value_to_number(value).map_err(|m| format!("`{prop}` {m}"))?;
+    in_range(prop, n, CLIP)?;
+    Ok(Value::Number(n))
+}
+
+fn flag(prop: &str, value: &Dynamic) -> Result<bool, String> {
+    value.as_bool().map_err(|_| format!("`{prop}` must be true or false, not {}", describe(value)))
+}
+
+/// `(kc, kl, kq)`: each finite and `>= 0`, and `kc > 0` so that `a = 1 / (kc + kl d + kq d^2)`
+/// is finite everywhere, at the light's position too.
+pub fn check_attenuation(a: DVec3) -> Result<(), String> {
+    let shown = format!("vec3({}, {}, {})", a.x, a.y, a.z);
+    if a.min_element() < 0.0 {
+        return Err(format!(
+            "attenuation {shown} has a negative term; kc, kl and kq must each be >= 0"
+        ));
+    }
+    if a.max_element() > ATTENUATION.max {
+        return Err(format!(
+            "attenuation {shown} has a term above {:e}; kc, kl and kq must each be {}",
+            ATTENUATION.max,
+            ATTENUATION.range()
+        ));
+    }
+    if a.x <= 0.0 || (a.x as f32) <= 0.0 {
+        return Err(format!(
+            "attenuation {shown} has kc = 0, so the light would be infinitely bright at its \
+             position; use kc > 0 (1 is usual)"
+        ));
+    }
+    Ok(())
+}
+
+// The properties written as given.
+
+fn set_parent(b: &mut Builder, id: NodeId, prop: &str, value: &Dynamic) -> Result<(), String> {
+    let parent = match value.clone().try_cast::<NodeHandle>() {
+        Some(h) => Some(h.id),
+        None if value.is_unit() => None,
+        None => {
+            return Err(format!(
+                "`{prop}` must be a handle returned by an object, group, light or camera \
+                 function"
+            ))
+        }
+    };
+    b.set_parent(id, parent)
+}
+
+fn set_material(b: &mut Builder, id: NodeId, prop: &str, value: &Dynamic) -> Result<(), String> {
+    let Some(m) = value.clone().try_cast::<MaterialHandle>() else {
+        return Err(format!("`{prop}` must be a handle returned by material(#{{..}})"));
+    };
+    if let NodeKind::Object { material, .. } = &mut b.scene.nodes[id].kind {
+        *material = m.id;
+    }
+    Ok(())
+}
+
+fn shadow_resolution(prop: &str, value: &Dynamic) -> Result<u32, String> {
+    let (min, max) = (ShadowSettings::MIN_RESOLUTION, ShadowSettings::MAX_RESOLUTION);
+    let n = value_to_number(value).map_err(|m| format!("`{prop}` {m}"))?;
+    if n.fract() != 0.0 || n < min as f64 || n > max as f64 {
+        return Err(format!(
+            "`{prop}` ({n}) must be a whole number of texels from {min} to {max} \
+             (each side of the light's map)"
+        ));
+    }
+    Ok(n as u32)
+}
+
+fn set_shadow_bias(prop: &str, shadow: &mut ShadowSettings, value: &Dynamic) -> Result<(), String> {
+    let bias = |key: &str, v: &Dynamic| -> Result<f64, String> {
+        let n = value_to_number(v).map_err(|m| format!("`{prop}` {key} {m}"))?;
+        in_range(prop, n, Decimal::new(0.0, ShadowSettings::MAX_BIAS))
+            .map_err(|m| format!("{m} (texels of the shadow map)"))?;
+        Ok(n)
+    };
+    let Some(map) = value.read_lock::<rhai::Map>() else {
+        shadow.constant_bias = bias("", value).map_err(|m| m.replace("  ", " "))?;
+        return Ok(());
+    };
+    for (key, v) in map.iter() {
+        match key.as_str() {
+            "constant" => shadow.constant_bias = bias("constant", v)?,
+            "slope" => shadow.slope_bias = Some(bias("slope", v)?),
+            other => {
+                return Err(format!(
+                    "`{prop}` has no `{other}`; give #{{ constant: .., slope: .. }} \
+                     (texels) or one number (the constant bias)"
+                ))
+            }
+        }
+    }
+    Ok(())
+}
+
+fn shadow_filter(prop: &str, value: &Dynamic) -> Result<ShadowFilter, String> {
+    let name = value
+        .clone()
+        .into_string()
+        .map_err(|_| format!("`{prop}` must be \"hard\" or \"pcf\", not {}", describe(value)))?;
+    ShadowFilter::parse(&name)
+        .ok_or_else(|| format!("`{prop}` \"{name}\" is not a filter; use \"hard\" or \"pcf\""))
 }

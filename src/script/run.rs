@@ -44,7 +44,7 @@ impl Ran {
                 ))
             })?
             .into_inner();
-        let warnings = builder.warnings_at_end();
+        let warnings = super::traps::warnings_at_end(&builder);
         Ok(LoadedScene { scene: builder.scene, warnings })
     }
 }

@@ -10,7 +10,7 @@ use rhai::{Dynamic, Engine, FnPtr, Map, NativeCallContext, Position};
 use super::builder::{Builder, MaterialHandle, NodeHandle, Shared};
 use super::cache::{Cached, LoadFiles};
 use super::options::{value_to_color, Options};
-use super::properties::{self, TRANSFORM};
+use super::properties;
 use super::values::Vec3;
 use super::values::{runtime_error, Fallible};
 use crate::image::Encoding;
@@ -78,7 +78,7 @@ fn exact(o: &mut Options, tessellation: &[&str]) -> Fallible<bool> {
 }
 
 fn with_transform<'a>(own: &[&'a str]) -> Vec<&'a str> {
-    own.iter().copied().chain(TRANSFORM.iter().copied()).collect()
+    own.iter().copied().chain(properties::transform_names()).collect()
 }
 
 fn settings(b: &mut Builder, map: Map, pos: Position) -> Fallible<()> {

@@ -6,105 +6,47 @@
 
 use std::collections::HashMap;
 
-use crate::scene::keys::{Animated, Interpolation, Keyable};
-use crate::scene::light::LightParams;
+use super::builder::Builder;
+use super::key_sites::KeySites;
+use super::properties::tracks_keyed_by;
+use super::tracks::Track;
+use crate::scene::keys::Interpolation;
 use crate::scene::transform::{lost_turns, LostTurn};
-use crate::scene::{NodeId, NodeKind, Scene};
+use crate::scene::{NodeId, Scene};
 use crate::SourceLoc;
 
-/// Where each key was added: by node, track and time (its bits), the key's place and the
-/// property as the script wrote it (`color` keys two tracks, `direction` the rotation).
-#[derive(Default)]
-pub struct KeySites {
-    sites: HashMap<(NodeId, &'static str, u64), (SourceLoc, String)>,
+/// What the script's run noticed, with what only the whole script shows: keys that do not
+/// do what they look like they do.
+pub fn warnings_at_end(b: &Builder) -> Vec<String> {
+    let mut warnings = b.warnings.clone();
+    warnings.extend(key_warnings(&b.scene, &b.key_sites));
+    warnings
 }
 
-impl KeySites {
-    pub fn add(&mut self, node: NodeId, prop: &str, time: f64, site: SourceLoc) {
+/// Where each track's keys were added: by node, track and time (its bits), the key's place
+/// and the property as the script wrote it (`color` keys two tracks, `direction` the
+/// rotation); a later key at the same time replaces the earlier.
+type TrackSites = HashMap<(NodeId, Track, u64), (SourceLoc, String)>;
+
+fn track_sites(sites: &KeySites) -> TrackSites {
+    let mut by_track = TrackSites::new();
+    for (node, prop, time, site) in sites.iter() {
         for &track in tracks_keyed_by(prop) {
-            self.sites.insert((node, track, time.to_bits()), (site.clone(), prop.to_string()));
+            by_track.insert((node, track, time.to_bits()), (site.clone(), prop.to_string()));
         }
     }
-
-    fn get(&self, node: NodeId, track: &'static str, time: f64) -> Option<&(SourceLoc, String)> {
-        self.sites.get(&(node, track, time.to_bits()))
-    }
-}
-
-/// The tracks a keyed property writes.
-fn tracks_keyed_by(prop: &str) -> &'static [&'static str] {
-    match prop {
-        "color" => &["diffuse", "specular"],
-        "direction" | "rotation" => &["rotation"],
-        "position" => &["position"],
-        "scale" => &["scale"],
-        "ambient" => &["ambient"],
-        "diffuse" => &["diffuse"],
-        "specular" => &["specular"],
-        "attenuation" => &["attenuation"],
-        "inner" => &["inner"],
-        "outer" => &["outer"],
-        "fov" => &["fov"],
-        "target" => &["target"],
-        _ => &[],
-    }
-}
-
-/// What one track's keys look like, whatever its value type.
-struct Keys {
-    track: &'static str,
-    /// Each key's time and interpolation, in time order.
-    keys: Vec<(f64, Interpolation)>,
-    /// One key, with a value other than the one the node was made with.
-    replaces_base: bool,
-}
-
-fn keys_of<T: Keyable>(track: &'static str, a: &Animated<T>) -> Keys {
-    let keys: Vec<_> = a.track.keys().iter().map(|k| (k.time, k.interpolation)).collect();
-    let replaces_base = matches!(a.track.keys(), [only] if only.value != a.base);
-    Keys { track, keys, replaces_base }
-}
-
-/// Every keyed track of a node.
-fn tracks(kind: &NodeKind, t: &crate::scene::Transform) -> Vec<Keys> {
-    let mut all = vec![
-        keys_of("position", &t.position),
-        keys_of("rotation", &t.rotation),
-        keys_of("scale", &t.scale),
-    ];
-    match kind {
-        NodeKind::Light(light) => {
-            all.push(keys_of("ambient", &light.ambient));
-            all.push(keys_of("diffuse", &light.diffuse));
-            all.push(keys_of("specular", &light.specular));
-            match &light.kind {
-                LightParams::Point { attenuation } => all.push(keys_of("attenuation", attenuation)),
-                LightParams::Spot { attenuation, inner, outer } => {
-                    all.push(keys_of("attenuation", attenuation));
-                    all.push(keys_of("inner", inner));
-                    all.push(keys_of("outer", outer));
-                }
-                LightParams::Directional => {}
-            }
-        }
-        NodeKind::Camera(camera) => {
-            all.push(keys_of("fov", &camera.fov));
-            all.extend(camera.target.as_ref().map(|target| keys_of("target", target)));
-        }
-        _ => {}
-    }
-    all.retain(|k| !k.keys.is_empty());
-    all
+    by_track
 }
 
 /// The warnings of every node's keys, each once (a `color` key's two tracks say the same).
-pub fn key_warnings(scene: &Scene, sites: &KeySites) -> Vec<String> {
+fn key_warnings(scene: &Scene, sites: &KeySites) -> Vec<String> {
+    let sites = track_sites(sites);
     let mut warnings: Vec<String> = Vec::new();
     for (id, node) in scene.nodes.iter().enumerate() {
-        let at = |track: &'static str, time: f64| -> (String, String) {
-            match sites.get(id, track, time) {
+        let at = |track: Track, time: f64| -> (String, String) {
+            match sites.get(&(id, track, time.to_bits())) {
                 Some((site, prop)) => (site.to_string(), prop.clone()),
-                None => (node.loc.to_string(), track.to_string()),
+                None => (node.loc.to_string(), track.name().to_string()),
             }
         };
         let mut say = |(site, prop): (String, String), text: String| {
@@ -114,9 +56,9 @@ pub fn key_warnings(scene: &Scene, sites: &KeySites) -> Vec<String> {
             }
         };
         for lost in lost_turns(&node.transform.rotation.track) {
-            say(at("rotation", lost.to), lost_turn_text(&lost));
+            say(at(Track::Rotation, lost.to), lost_turn_text(&lost));
         }
-        for keys in tracks(&node.kind, &node.transform) {
+        for keys in Track::ALL.iter().filter_map(|track| track.keys(node)) {
             let Some(&(last, interpolation)) = keys.keys.last() else { continue };
             if keys.replaces_base {
                 say(at(keys.track, last), one_key_text(last));

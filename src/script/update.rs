@@ -126,7 +126,7 @@ fn serve(
     };
     let (scene, warnings) = {
         let b = ran.builder.borrow();
-        (b.scene.clone(), b.warnings_at_end())
+        (b.scene.clone(), super::traps::warnings_at_end(&b))
     };
     let base = Base {
         nodes: scene.nodes.clone(),
