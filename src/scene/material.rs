@@ -56,7 +56,9 @@ pub struct Material {
     /// A texture whose colour multiplies `emissive` (a glTF's emissiveTexture).
     pub emissive_map: Option<TextureId>,
     /// The texture coordinate the maps are read at: `rotate(uv * uv_scale) + uv_offset`,
-    /// the rotation `uv_rotation` radians counter-clockwise (v up); see [`Material::map_uv`].
+    /// the rotation `uv_rotation` degrees counter-clockwise (v up); see [`Material::map_uv`].
+    /// Degrees, as every angle of the scene (docs/architecture.md): its sine and cosine come
+    /// from [`Material::uv_turn`], the one conversion, for both renderers.
     pub uv_scale: DVec2,
     pub uv_offset: DVec2,
     pub uv_rotation: f64,
@@ -95,8 +97,14 @@ impl Material {
         if self.uv_rotation == 0.0 {
             return scaled;
         }
-        let (s, c) = self.uv_rotation.sin_cos();
+        let (s, c) = self.uv_turn();
         DVec2::new(c * scaled.x - s * scaled.y, s * scaled.x + c * scaled.y)
+    }
+
+    /// The sine and cosine of the maps' rotation, `uv_rotation` in radians: the one place
+    /// the degrees are converted.
+    pub fn uv_turn(&self) -> (f64, f64) {
+        self.uv_rotation.to_radians().sin_cos()
     }
 
     /// Whether a texture is read: the surface needs its uv.

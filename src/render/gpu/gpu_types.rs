@@ -107,6 +107,24 @@ pub struct ShadowViewRaw {
     pub layer: u32,
 }
 
+/// One shadow pass's view as shaders/shadow.wgsl reads it (`ShadowPass`): the view's
+/// matrices, where it looks from and its resolution, written once per view at a dynamic
+/// offset.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct ShadowPassRaw {
+    /// Camera-relative world position to the map's clip space (reverse depth).
+    pub view_proj: [[f32; 4]; 4],
+    /// Where the view looks from, camera-relative: a point (w = 1, perspective views) or the
+    /// direction the light travels (w = 0, orthographic ones).
+    pub eye: [f32; 4],
+    /// The inverse of `view_proj`: the exact quadrics' rays from each texel.
+    pub inverse_view_proj: [[f32; 4]; 4],
+    /// The map's side, in texels.
+    pub resolution: f32,
+    pub _pad: [f32; 3],
+}
+
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct MaterialRaw {
@@ -165,7 +183,10 @@ impl MaterialRaw {
             uv_offset: m.uv_offset.as_vec2().to_array(),
             emissive: v3(m.emissive),
             alpha_cutoff: m.alpha_cutoff.map_or(-1.0, |c| c as f32),
-            uv_rotation: [m.uv_rotation.cos() as f32, m.uv_rotation.sin() as f32],
+            uv_rotation: {
+                let (sin, cos) = m.uv_turn();
+                [cos as f32, sin as f32]
+            },
             _pad: [0.0; 2],
             pbr_base: v3(m.metal_rough.map_or(DVec3::ZERO, |mr| mr.base)),
             metallic: m.metal_rough.map_or(0.0, |mr| mr.metallic as f32),
@@ -298,10 +319,13 @@ mod tests {
     /// A struct's layout: (name, size, [(member, offset)]).
     type Layout = (String, u32, Vec<(String, u32)>);
 
-    /// naga's layout of the shader's structs.
-    fn wgsl_layouts() -> Vec<Layout> {
-        let source = crate::shader::with_library(include_str!("../../../shaders/phong.wgsl"));
-        let module = naga::front::wgsl::parse_str(&source).expect("phong.wgsl parses");
+    const PHONG: &str = include_str!("../../../shaders/phong.wgsl");
+    const SHADOW: &str = include_str!("../../../shaders/shadow.wgsl");
+
+    /// naga's layout of the structs of `shader` (with the quadric library appended).
+    fn wgsl_layouts(shader: &str) -> Vec<Layout> {
+        let source = crate::shader::with_library(shader);
+        let module = naga::front::wgsl::parse_str(&source).expect("the shader parses");
         let mut layouter = naga::proc::Layouter::default();
         layouter.update(module.to_ctx()).expect("layout");
         let mut out = Vec::new();
@@ -318,11 +342,16 @@ mod tests {
     }
 
     fn check(name: &str, size: usize, offsets: &[(&str, usize)]) {
-        let layouts = wgsl_layouts();
+        check_in(PHONG, name, size, offsets);
+    }
+
+    /// Checks struct `name` of `shader` against a Rust struct's size and offsets.
+    fn check_in(shader: &str, name: &str, size: usize, offsets: &[(&str, usize)]) {
+        let layouts = wgsl_layouts(shader);
         let (_, wgsl_size, members) = layouts
             .iter()
             .find(|(n, ..)| n == name)
-            .unwrap_or_else(|| panic!("struct {name} not in phong.wgsl"));
+            .unwrap_or_else(|| panic!("struct {name} not in the shader"));
         assert_eq!(*wgsl_size as usize, size, "size of {name}");
         assert_eq!(members.len(), offsets.len(), "member count of {name}");
         for ((wgsl_name, wgsl_offset), (rust_name, rust_offset)) in members.iter().zip(offsets) {
@@ -388,6 +417,34 @@ mod tests {
                 ("layer", offset_of!(ShadowViewRaw, layer)),
             ],
         );
+    }
+
+    #[test]
+    fn shadow_pass_layout_matches_shadow_wgsl() {
+        check_in(
+            SHADOW,
+            "ShadowPass",
+            size_of::<ShadowPassRaw>(),
+            &[
+                ("view_proj", offset_of!(ShadowPassRaw, view_proj)),
+                ("eye", offset_of!(ShadowPassRaw, eye)),
+                ("inverse_view_proj", offset_of!(ShadowPassRaw, inverse_view_proj)),
+                ("resolution", offset_of!(ShadowPassRaw, resolution)),
+            ],
+        );
+    }
+
+    /// The shadow pass reads the objects' uniform that the shading pass writes
+    /// ([`ObjectRaw`]): its `Object` must be the same struct less the members it does not
+    /// read, at the same offsets.
+    #[test]
+    fn the_shadow_pass_object_is_a_prefix_of_the_shading_pass_object() {
+        let shadow = wgsl_layouts(SHADOW);
+        let (_, _, members) = shadow.iter().find(|(n, ..)| n == "Object").expect("Object");
+        let phong = wgsl_layouts(PHONG);
+        let (_, _, full) = phong.iter().find(|(n, ..)| n == "Object").expect("Object");
+        assert!(!members.is_empty());
+        assert_eq!(members[..], full[..members.len()]);
     }
 
     #[test]

@@ -7,7 +7,7 @@ use glam::DMat4;
 
 use super::culling::facing_runs;
 use super::formats::DEPTH_FORMAT;
-use super::gpu_types::{camera_relative, ShadowViewRaw, LIGHT_ORDER};
+use super::gpu_types::{camera_relative, ShadowPassRaw, ShadowViewRaw, LIGHT_ORDER};
 use super::key::{is_cylinder, ExactKinds, ShadowMasks};
 use super::passes::depth_only_pass;
 use super::pipeline::{create_shadow_pipeline, ShadowPipelines};
@@ -20,6 +20,8 @@ use crate::{Error, Result};
 
 /// Bytes between two views' matrices in the pass uniform (the dynamic-offset alignment).
 const PASS_STRIDE: u64 = 256;
+/// One view's bytes in the pass uniform.
+const PASS_SIZE: usize = std::mem::size_of::<ShadowPassRaw>();
 
 /// Each light's first view and view count, and the views as the shader reads them.
 pub type AtlasLayout = (Vec<(u32, u32)>, Vec<ShadowViewRaw>);
@@ -175,15 +177,16 @@ impl ShadowMaps {
         queue.write_buffer(&self.views_buffer, 0, bytemuck::cast_slice(raws));
         let mut pass_bytes = vec![0u8; PASS_STRIDE as usize * raws.len()];
         for (i, raw) in raws.iter().enumerate() {
-            let at = i * PASS_STRIDE as usize;
-            pass_bytes[at..at + 64].copy_from_slice(bytemuck::bytes_of(&raw.view_proj));
             let inverse = glam::Mat4::from_cols_array_2d(&raw.view_proj).as_dmat4().inverse();
-            let eye = view_eye(&inverse, raw.perspective > 0.5);
-            pass_bytes[at + 64..at + 80].copy_from_slice(bytemuck::bytes_of(&eye));
-            let inverse = inverse.as_mat4().to_cols_array();
-            pass_bytes[at + 80..at + 144].copy_from_slice(bytemuck::cast_slice(&inverse));
-            let resolution = resolutions[i] as f32;
-            pass_bytes[at + 144..at + 148].copy_from_slice(bytemuck::bytes_of(&resolution));
+            let pass = ShadowPassRaw {
+                view_proj: raw.view_proj,
+                eye: view_eye(&inverse, raw.perspective > 0.5),
+                inverse_view_proj: inverse.as_mat4().to_cols_array_2d(),
+                resolution: resolutions[i] as f32,
+                _pad: [0.0; 3],
+            };
+            let at = i * PASS_STRIDE as usize;
+            pass_bytes[at..at + PASS_SIZE].copy_from_slice(bytemuck::bytes_of(&pass));
         }
         queue.write_buffer(&self.pass_buffer, 0, &pass_bytes);
         for (i, resolution) in resolutions.iter().enumerate() {
@@ -252,7 +255,7 @@ fn pass_uniform(
             ty: wgpu::BindingType::Buffer {
                 ty: wgpu::BufferBindingType::Uniform,
                 has_dynamic_offset: true,
-                min_binding_size: wgpu::BufferSize::new(160),
+                min_binding_size: wgpu::BufferSize::new(PASS_SIZE as u64),
             },
             count: None,
         }],
@@ -271,7 +274,7 @@ fn pass_uniform(
             resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
                 buffer: &pass_buffer,
                 offset: 0,
-                size: wgpu::BufferSize::new(160),
+                size: wgpu::BufferSize::new(PASS_SIZE as u64),
             }),
         }],
     });

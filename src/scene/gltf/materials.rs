@@ -167,7 +167,8 @@ fn filters(sampler: &gltf::texture::Sampler) -> Filters {
 /// `KHR_texture_transform` in footlight's uv (v up). glTF's `t = O + R(r) S g` on its v-down
 /// uv `g = F(f)`, `F(x, y) = (x, 1 - y)`, read where footlight reads `F(st)`, makes
 /// `st = F(O + R(r) S F(f))`: conjugating by the reflection turns `R(r)` into `R(-r)`, so
-/// `uv_scale = S`, `uv_rotation = -r`, `uv_offset = (O.x - S.y sin r, 1 - O.y - S.y cos r)`.
+/// `uv_scale = S`, `uv_rotation = -r`, `uv_offset = (O.x - S.y sin r, 1 - O.y - S.y cos r)`;
+/// glTF gives `r` in radians, the scene holds degrees.
 fn uv_transform(t: &gltf::texture::TextureTransform) -> (DVec2, DVec2, f64) {
     let scale = DVec2::from_array(t.scale().map(f64::from));
     let offset = DVec2::from_array(t.offset().map(f64::from));
@@ -176,7 +177,8 @@ fn uv_transform(t: &gltf::texture::TextureTransform) -> (DVec2, DVec2, f64) {
         return (DVec2::ONE, DVec2::ZERO, 0.0);
     }
     let (s, c) = rotation.sin_cos();
-    (scale, DVec2::new(offset.x - scale.y * s, 1.0 - offset.y - scale.y * c), -rotation)
+    let uv_offset = DVec2::new(offset.x - scale.y * s, 1.0 - offset.y - scale.y * c);
+    (scale, uv_offset, (-rotation).to_degrees())
 }
 
 /// The texture of image `image`, decoded once per file.
