@@ -202,7 +202,7 @@ fn a_material_shader_on_an_exact_sphere_gets_the_true_surface_s_uv() {
         let ndc = DVec2::new(2.0 * 48.5 / 96.0 - 1.0, 1.0 - 2.0 * 32.5 / 64.0);
         let d = DVec3::new(ndc.x * tan * 1.5, ndc.y * tan, -1.0).normalize();
         let t = -eye.dot(d) - (eye.dot(d).powi(2) - eye.dot(eye) + 1.0).sqrt();
-        let expected = footlight::scene::quadric::sphere_uv((eye + t * d).normalize());
+        let expected = footlight::scene::sphere_uv((eye + t * d).normalize());
         let got = image.pixels[32 * 96 + 48];
         assert!(
             (got[0] as f64 - expected.x).abs() < 1e-4 && (got[1] as f64 - expected.y).abs() < 1e-4,

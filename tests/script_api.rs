@@ -583,7 +583,7 @@ fn obj_with_mtl_materials_loads_every_part_with_its_material() {
             _ => None,
         })
         .collect();
-    // tobj: 8 models with faces (front_wall has none), 36 triangles in all.
+    // 8 objects with faces (front_wall has none), 36 triangles in all.
     assert_eq!(parts.len(), 8);
     let triangles: usize = parts.iter().map(|(m, _)| scene.meshes[*m].triangle_count()).sum();
     assert_eq!(triangles, 36);

@@ -7,8 +7,8 @@ mod common;
 use std::path::Path;
 
 use common::TestProject;
-use footlight::scene::texture::MAX_SIDE;
 use footlight::scene::Scene;
+use footlight::scene::MAX_SIDE;
 use footlight::script::{load_scene_from_source, ScriptLimits};
 use glam::DVec3;
 
@@ -122,7 +122,7 @@ fn texels_are_the_images_srgb_codes_decoded_to_linear() {
     let scene = textured(&project, "checker8.png").unwrap();
     let level = &scene.textures[0].levels[0];
     // tools/make_textures.py: texel (0, 0) is sRGB (230, 70, 40), (1, 0) is (30, 90, 210).
-    let decode = |c: f64| footlight::scene::texture::srgb_to_linear(c / 255.0);
+    let decode = |c: f64| footlight::scene::srgb_to_linear(c / 255.0);
     let expected = DVec3::new(decode(230.0), decode(70.0), decode(40.0));
     assert!((level.texel(0, 0) - expected).abs().max_element() < 1e-3, "{}", level.texel(0, 0));
     let expected = DVec3::new(decode(30.0), decode(90.0), decode(210.0));
@@ -148,7 +148,7 @@ fn palette_grey_alpha_16_bit_jpeg_and_1x1_images_load() {
     let scene = textured(&project, "deep.png").unwrap();
     let texel = scene.textures[0].levels[0].texel(0, 0);
     assert_eq!((texel.x, texel.y), (1.0, 0.0));
-    let half = footlight::scene::texture::srgb_to_linear(32768.0 / 65535.0);
+    let half = footlight::scene::srgb_to_linear(32768.0 / 65535.0);
     assert!((texel.z - half).abs() < 1e-3, "{texel}");
     // 1x1: one level.
     assert_eq!(scene.textures[0].levels.len(), 1);

@@ -8,8 +8,8 @@
 
 use glam::DVec3;
 
-use crate::scene::frame::{FrameState, LightState};
 use crate::scene::LightType;
+use crate::scene::{FrameState, LightState};
 
 /// A marker's radius as a fraction of the half-height of the view at its distance.
 const MARKER: f64 = 0.04;
@@ -125,7 +125,7 @@ fn basis(d: DVec3) -> (DVec3, DVec3) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::frame::CameraState;
+    use crate::scene::CameraState;
     use glam::DQuat;
 
     fn frame_with(lights: Vec<LightState>) -> FrameState {

@@ -14,7 +14,7 @@
 
 use glam::{DMat4, DVec3, DVec4};
 
-use crate::scene::frame::FrameState;
+use crate::scene::FrameState;
 use crate::scene::LightType;
 use crate::scene::{Scene, ShadowSettings};
 

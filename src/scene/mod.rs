@@ -1,34 +1,46 @@
-//! The scene: plain data built by a script, with no GPU types. [`frame`] evaluates it at a
+//! The scene: plain data built by a script, with no GPU types. `frame` evaluates it at a
 //! time into the state a renderer draws.
+//!
+//! One door, as `render` has: the submodules are private, and what the rest of footlight
+//! uses is re-exported here (docs/architecture.md lists it).
 
-pub mod deform;
-pub mod frame;
-pub mod framing;
-pub mod gltf;
-pub mod keys;
-pub mod light;
-pub mod material;
-pub mod mesh;
-pub mod node;
-mod obj_order;
-pub mod quadric;
-pub mod texture;
-pub mod transform;
+mod deform;
+mod frame;
+mod framing;
+mod gltf;
+mod keys;
+mod light;
+mod material;
+mod mesh;
+mod node;
+mod obj;
+mod quadric;
+mod texture;
+mod transform;
 
 use std::path::PathBuf;
 use std::sync::Arc;
 
 use glam::DVec3;
 
+pub use deform::{Deformed, MorphTarget, Shape, Skin};
 pub use frame::{CameraState, FrameState, LightState, ObjectState};
-pub use keys::{Animated, Interpolation, Track};
+pub use framing::{frame_box, world_bounds};
+pub use gltf::{load_gltf, ChannelKeys, ClipChoice, GltfCamera, GltfError, GltfLoad, SceneChoice};
+pub use keys::{Animated, Interpolation, Key, Keyable, Track};
 pub use light::{Light, LightParams, LightType, ShadowFilter, ShadowSettings};
-pub use material::{Material, Shading, Sides};
+pub use material::{Material, MetalRough, Shading, Sides, TextureId};
 pub use mesh::{Mesh, Part};
 pub use node::{Camera, MaterialId, MeshId, Node, NodeId, NodeKind};
-pub use quadric::Quadric;
-pub use texture::{Filter, Filters, Texture, Wrap, Wraps};
-pub use transform::Transform;
+pub use obj::{load_obj, MtlMaps, ObjError, ObjLoad, ObjPart};
+pub use quadric::{sphere_uv, Hit as QuadricHit, Quadric};
+pub use texture::{
+    decode_limited, srgb_to_linear, Filter, Filters, Texture, Wrap, Wraps, MAX_SIDE,
+};
+pub use transform::{
+    euler_degrees_from_quat, look_at_rotation, lost_turns, normal_matrix, quat_from_direction,
+    LostTurn, Rotation, Transform,
+};
 
 use crate::image::Encoding;
 use crate::numbers::{Decimal, MAX_FRAMES};
@@ -174,7 +186,7 @@ pub struct ObjAsset {
     pub meshes: Vec<MeshId>,
     pub materials: Vec<Option<Material>>,
     /// The texture files each part's MTL material names.
-    pub maps: Vec<mesh::MtlMaps>,
+    pub maps: Vec<MtlMaps>,
     /// Which of its mesh's triangles each part is.
     pub parts: Vec<Part>,
 }
@@ -309,7 +321,7 @@ impl Scene {
                 path.display()
             )));
         };
-        let loaded = mesh::load_obj(path).map_err(|e| {
+        let loaded = load_obj(path).map_err(|e| {
             crate::Error::located(crate::error::SourceLoc::new(path, e.line, 0), e.message)
         })?;
         if loaded.parts.len() != asset.meshes.len() {

@@ -6,7 +6,7 @@ use super::builder::{NodeHandle, Shared};
 use super::names::did_you_mean;
 use super::properties;
 use super::values::{number_arg, runtime_error, Fallible};
-use crate::scene::keys::Interpolation;
+use crate::scene::Interpolation;
 
 pub fn register(engine: &mut Engine, builder: &Shared) {
     let add_key = {

@@ -167,7 +167,7 @@ impl Builder {
 
     /// The texture in the file at `path` (canonical, checked), read once however many
     /// materials use it. The error says what is wrong with the image.
-    pub fn texture(&mut self, path: &Path) -> Result<crate::scene::material::TextureId, String> {
+    pub fn texture(&mut self, path: &Path) -> Result<crate::scene::TextureId, String> {
         if let Some(i) = self.scene.textures.iter().position(|t| t.path == path) {
             return Ok(i);
         }

@@ -14,8 +14,8 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, SystemTime};
 
-use crate::scene::gltf::GltfLoad;
-use crate::scene::mesh::ObjLoad;
+use crate::scene::GltfLoad;
+use crate::scene::ObjLoad;
 
 /// What a load gave.
 #[derive(Clone)]

@@ -14,10 +14,10 @@ use super::cache::{Cached, LoadFiles};
 use super::options::Options;
 use super::scene_api::apply_remaining;
 use super::values::{runtime_error, Fallible};
-use crate::scene::deform::{Deformed, Skin};
-use crate::scene::gltf::{load_gltf, GltfCamera, GltfError, GltfLoad, SceneChoice};
-use crate::scene::transform::Transform;
+use crate::scene::Transform;
+use crate::scene::{load_gltf, GltfCamera, GltfError, GltfLoad, SceneChoice};
 use crate::scene::{Animated, Mesh, NodeId, NodeKind};
+use crate::scene::{Deformed, Skin};
 
 /// Which camera of the file becomes the scene's: none, the first, or the one named.
 enum CameraChoice {

@@ -8,10 +8,10 @@ use std::collections::HashMap;
 use super::builder::Builder;
 use super::options::Options;
 use super::values::Fallible;
-use crate::scene::gltf::{ChannelKeys, ClipChoice, GltfLoad};
-use crate::scene::keys::{Key, Keyable, Track};
-use crate::scene::transform::Rotation;
 use crate::scene::NodeId;
+use crate::scene::Rotation;
+use crate::scene::{ChannelKeys, ClipChoice, GltfLoad};
+use crate::scene::{Key, Keyable, Track};
 
 /// How the chosen clips play.
 pub struct ClipOptions {

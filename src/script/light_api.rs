@@ -8,8 +8,8 @@ use super::options::Options;
 use super::properties::{names_of, Group};
 use super::scene_api::apply_remaining;
 use super::values::Fallible;
-use crate::scene::keys::Animated;
-use crate::scene::transform::{quat_from_direction, Rotation};
+use crate::scene::Animated;
+use crate::scene::{quat_from_direction, Rotation};
 use crate::scene::{Light, LightParams, NodeKind};
 
 /// Defaults: white diffuse and specular, no ambient, pointing straight down, attenuation

@@ -6,7 +6,7 @@ use super::builder::{Builder, MaterialHandle, Shared};
 use super::options::{in_range, value_to_color, value_to_number, Options, MAX_SHININESS};
 use super::values::{runtime_error, Fallible};
 use crate::numbers::Decimal;
-use crate::scene::material::TextureId;
+use crate::scene::TextureId;
 use crate::scene::{Material, MaterialShader, Shading, Wrap, Wraps};
 use crate::shader::{self, ShaderSource};
 use glam::DVec2;

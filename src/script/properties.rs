@@ -14,8 +14,8 @@ use super::options::{in_range, value_to_color, value_to_number, value_to_scale, 
 use super::tracks::{Track, Value};
 use super::values::{describe, runtime_error, Fallible, Rgb, Vec3};
 use crate::numbers::{Decimal, MAX_FRAMES};
-use crate::scene::keys::{Animated, Interpolation, Keyable};
-use crate::scene::transform::{euler_degrees_from_quat, quat_from_direction, Rotation};
+use crate::scene::{euler_degrees_from_quat, quat_from_direction, Rotation};
+use crate::scene::{Animated, Interpolation, Keyable};
 use crate::scene::{
     Camera, Light, LightParams, Node, NodeId, NodeKind, ShadowFilter, ShadowSettings, ATTENUATION,
     CLIP,

@@ -15,11 +15,11 @@ use super::values::Vec3;
 use super::values::{runtime_error, Fallible};
 use crate::image::Encoding;
 use crate::numbers::{MAX_FRAMES, MAX_IMAGE_SIDE};
-use crate::scene::mesh::{load_obj, Mesh, ObjError, Part};
-use crate::scene::transform::{look_at_rotation, Rotation};
 use crate::scene::{
     self as scene_mod, Curved, MaterialId, MeshId, NodeId, NodeKind, ObjAsset, Quadric,
 };
+use crate::scene::{load_obj, Mesh, ObjError, Part};
+use crate::scene::{look_at_rotation, Rotation};
 
 /// Most segments or rings of a tessellated primitive.
 const MAX_TESSELLATION: u32 = 4096;
@@ -208,12 +208,9 @@ fn frame_camera(b: &mut Builder, id: NodeId, shown: NodeId) -> Result<(), String
     if scene.nodes[id].parent.is_some() {
         return Err("`frame` places the camera in the world; give the camera no parent".into());
     }
-    let bounds = scene_mod::framing::world_bounds(
-        (&scene.nodes, &scene.meshes, &scene.deformed),
-        shown,
-        0.0,
-    )
-    .ok_or_else(|| format!("`frame`: {} holds no object to frame", b.describe(shown)))?;
+    let bounds =
+        scene_mod::world_bounds((&scene.nodes, &scene.meshes, &scene.deformed), shown, 0.0)
+            .ok_or_else(|| format!("`frame`: {} holds no object to frame", b.describe(shown)))?;
     let NodeKind::Camera(camera) = &scene.nodes[id].kind else {
         return Err("internal: the camera node is not a camera".into());
     };
@@ -226,7 +223,7 @@ fn frame_camera(b: &mut Builder, id: NodeId, shown: NodeId) -> Result<(), String
         .ok_or_else(|| "internal: no view direction".to_string())?;
     let basis = (direction, rotation * DVec3::X, rotation * DVec3::Y);
     let aspect = scene.settings.width as f64 / scene.settings.height as f64;
-    let fit = scene_mod::framing::frame_box(bounds, basis, camera.fov.base, aspect, 0.05);
+    let fit = scene_mod::frame_box(bounds, basis, camera.fov.base, aspect, 0.05);
     let node = &mut b.scene.nodes[id];
     node.transform.position = scene_mod::Animated::new(fit.position);
     if let NodeKind::Camera(camera) = &mut node.kind {
@@ -245,7 +242,7 @@ fn mtl_map(
     obj: &std::path::Path,
     map: Option<&std::path::Path>,
     what: &str,
-) -> Result<Option<scene_mod::material::TextureId>, String> {
+) -> Result<Option<scene_mod::TextureId>, String> {
     let Some(path) = map else { return Ok(None) };
     let Ok(canonical) = path.canonicalize() else {
         b.warnings.push(format!(

@@ -5,8 +5,8 @@
 
 use glam::DVec3;
 
-use crate::scene::keys::{Animated, Interpolation, Keyable};
-use crate::scene::transform::Rotation;
+use crate::scene::Rotation;
+use crate::scene::{Animated, Interpolation, Keyable};
 use crate::scene::{LightParams, Node, NodeKind};
 
 /// One keyed value of a node.

@@ -10,8 +10,8 @@ use super::builder::Builder;
 use super::key_sites::KeySites;
 use super::properties::tracks_keyed_by;
 use super::tracks::Track;
-use crate::scene::keys::Interpolation;
-use crate::scene::transform::{lost_turns, LostTurn};
+use crate::scene::Interpolation;
+use crate::scene::{lost_turns, LostTurn};
 use crate::scene::{NodeId, Scene};
 use crate::SourceLoc;
 

@@ -7,8 +7,8 @@ use std::ops::Range;
 
 use glam::{DMat4, DVec3, DVec4};
 
-use crate::scene::frame::{CameraState, LightState};
-use crate::scene::mesh::Mesh;
+use crate::scene::Mesh;
+use crate::scene::{CameraState, LightState};
 
 /// Side of a light-culling tile, in pixels (the shader's TILE_SIZE).
 pub const TILE: u32 = 16;
@@ -162,7 +162,7 @@ pub fn sphere_in_frustum(planes: &[DVec4; 6], centre: DVec3, radius: f64) -> boo
 /// within the box or the near plane cutting it, where its back faces show what the
 /// clipped front ones do not, and where `to_clip` cannot be inverted.
 ///
-/// [`Quadric::proxy`]: crate::scene::quadric::Quadric::proxy
+/// [`Quadric::proxy`]: crate::scene::Quadric::proxy
 pub fn facing_runs(proxy: &Mesh, to_clip: &DMat4) -> Vec<Range<u32>> {
     let whole = std::iter::once(0..proxy.indices.len() as u32).collect();
     let Some(inverse) = beyond_near_plane(proxy, to_clip) else {
@@ -336,7 +336,7 @@ mod tests {
 
     #[test]
     fn a_screen_rect_holds_the_projected_box_and_is_the_screen_from_inside() {
-        use crate::scene::quadric::Quadric;
+        use crate::scene::Quadric;
         let proxy = Mesh::proxy(Quadric::Sphere { radius: 1.0 });
         let view = camera_at_origin_looking_down_z();
         // A unit sphere 5 ahead: its box's nearest face (z = -4) spans x in -1/4..1/4.
@@ -476,7 +476,7 @@ mod tests {
             orthographic in proptest::bool::ANY,
             mirrored_view in proptest::bool::ANY,
         ) {
-            use crate::scene::quadric::Quadric;
+            use crate::scene::Quadric;
             let quadric = if cylinder {
                 Quadric::Cylinder { radius: 0.7, height: 2.5 }
             } else {
@@ -521,7 +521,7 @@ mod tests {
         fn a_sphere_quad_is_the_rectangle_around_its_projection(
             model in any_model(6.0),
         ) {
-            use crate::scene::quadric::Quadric;
+            use crate::scene::Quadric;
             let radius = 0.8;
             let proxy = Mesh::proxy(Quadric::Sphere { radius });
             let to_clip = camera_at_origin_looking_down_z() * model;
@@ -563,7 +563,7 @@ mod tests {
 
     #[test]
     fn no_sphere_quad_where_the_near_plane_cuts_the_box() {
-        use crate::scene::quadric::Quadric;
+        use crate::scene::Quadric;
         let proxy = Mesh::proxy(Quadric::Sphere { radius: 1.0 });
         let view = camera_at_origin_looking_down_z();
         let at = |z: f64| view * DMat4::from_translation(DVec3::new(0.0, 0.0, z));
@@ -574,7 +574,7 @@ mod tests {
 
     #[test]
     fn the_whole_proxy_is_drawn_from_inside_it_and_where_the_near_plane_cuts_it() {
-        use crate::scene::quadric::Quadric;
+        use crate::scene::Quadric;
         let proxy = Mesh::proxy(Quadric::Sphere { radius: 1.0 });
         let all: Vec<Range<u32>> = std::iter::once(0..36).collect();
         let view = camera_at_origin_looking_down_z();

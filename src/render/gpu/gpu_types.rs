@@ -5,8 +5,8 @@
 use bytemuck::{Pod, Zeroable};
 use glam::{DMat3, DMat4, DVec3};
 
-use crate::scene::frame::LightState;
-use crate::scene::transform::normal_matrix;
+use crate::scene::normal_matrix;
+use crate::scene::LightState;
 use crate::scene::LightType;
 use crate::scene::{Material, Quadric, Sides};
 

@@ -10,8 +10,8 @@ use super::culling::{bounding_sphere, TILE};
 use super::gpu_types::{FrameRaw, LightRaw, MaterialRaw, ObjectRaw, VertexExtraRaw, VertexRaw};
 use super::key::LightBinding;
 use super::layouts::Layouts;
-use crate::scene::mesh::{Mesh, Part};
 use crate::scene::{Filter, Filters, NodeKind, Scene, Texture, Wrap, Wraps};
+use crate::scene::{Mesh, Part};
 use crate::Result;
 
 /// One mesh's buffers.

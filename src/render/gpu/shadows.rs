@@ -13,7 +13,7 @@ use super::passes::depth_only_pass;
 use super::pipeline::{create_shadow_pipeline, ShadowPipelines};
 use super::resources::{part_range, GpuMesh, SceneBuffers, ShadowBindings};
 use crate::render::shadow_views::{LightShadow, MAX_SPOT_CONE};
-use crate::scene::frame::FrameState;
+use crate::scene::FrameState;
 use crate::scene::LightType;
 use crate::scene::{LightParams, NodeKind, Scene};
 use crate::{Error, Result};

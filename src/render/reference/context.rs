@@ -1,7 +1,7 @@
 //! What every stage of the reference reads: the scene and the frame being rendered, and
 //! what the render keeps besides its colours ([`Knowledge`]).
 
-use crate::scene::frame::FrameState;
+use crate::scene::FrameState;
 use crate::scene::Scene;
 
 /// The scene and the frame being rendered: what every stage reads.

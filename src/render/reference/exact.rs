@@ -5,7 +5,7 @@
 use glam::{DMat4, DVec2, DVec3, DVec4};
 
 use super::geometry::Size;
-use crate::scene::quadric::Hit;
+use crate::scene::QuadricHit as Hit;
 use crate::scene::{FrameState, Quadric, Scene};
 
 /// An exact object of the frame, with what ray casting it needs.

@@ -6,7 +6,7 @@ use glam::{DMat4, DVec2, DVec3, DVec4};
 
 use super::context::SceneFrame;
 use super::shading::safe_normalize;
-use crate::scene::transform::normal_matrix;
+use crate::scene::normal_matrix;
 
 /// A vertex after the vertex stage: clip position, and its barycentric coordinates in the
 /// original (unclipped) triangle.

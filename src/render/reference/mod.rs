@@ -44,7 +44,7 @@ mod surfels;
 use glam::DVec2;
 use rayon::prelude::*;
 
-use crate::scene::frame::FrameState;
+use crate::scene::FrameState;
 use crate::scene::Scene;
 use context::{Knowing, Knowledge, Plain, SceneFrame};
 use exact::Rays;

@@ -9,7 +9,7 @@
 use glam::DVec3;
 
 use crate::render::skips::RANGED_TILES_FROM;
-use crate::scene::frame::LightState;
+use crate::scene::LightState;
 use crate::scene::LightType;
 
 /// The most list entries a grid may hold before its cells are made larger.

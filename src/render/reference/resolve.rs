@@ -16,7 +16,7 @@ use super::raster::Rasterized;
 use super::shading::{safe_normalize, Surfel};
 use super::shadows::Shadows;
 use super::surfels::{shade_at, shade_surfel, Face, Shaded};
-use crate::scene::transform::normal_matrix;
+use crate::scene::normal_matrix;
 use crate::scene::Material;
 
 /// One pixel of a reference render.

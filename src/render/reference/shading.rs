@@ -4,7 +4,7 @@
 
 use glam::DVec3;
 
-use crate::scene::frame::LightState;
+use crate::scene::LightState;
 use crate::scene::LightType;
 use crate::scene::Material;
 

@@ -10,7 +10,7 @@ use super::geometry::{triangles_of, Triangles};
 use super::occluders::Occluders;
 use super::reach::Reach;
 use super::shading::{self, Surfel};
-use crate::scene::frame::LightState;
+use crate::scene::LightState;
 
 /// A frame's traced shadows: its shadow-casting triangles, and each casting light's views
 /// (whose texel sizes say how far from a shadow's edge the GPU may disagree).

@@ -10,7 +10,7 @@ use super::image::ColorRange;
 use super::lod::{textured, Footprint};
 use super::shading::{self, safe_normalize, Surfel};
 use super::shadows::Shadows;
-use crate::scene::frame::LightState;
+use crate::scene::LightState;
 use crate::scene::Material;
 
 /// What one surfel's shading found besides its colour.

@@ -18,7 +18,7 @@ use std::collections::{BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-pub use animation::{Channel, ChannelKeys, Clip, ClipChoice};
+pub use animation::{ChannelKeys, Clip, ClipChoice};
 use error::Place;
 pub use error::{GltfError, Resolve};
 pub use nodes::{GltfCamera, GltfNode, SceneChoice};
