@@ -9,7 +9,11 @@
 //!
 //!     cargo bench --bench obj_materials   (FOOTLIGHT_BENCH_ROUNDS=N, default 3;
 //!                                          FOOTLIGHT_BENCH_OBJ_SIDES=224,707: grids of
-//!                                          n x n quads, 2 n^2 triangles)
+//!                                          n x n quads, 2 n^2 triangles;
+//!                                          FOOTLIGHT_BENCH_BASELINE=BINARY: the OBJ
+//!                                          variants also rendered by another footlight
+//!                                          build, an earlier commit's release binary,
+//!                                          in the same rounds)
 //!
 //! For each grid: the median wall time and the median peak resident memory (`wait4`'s
 //! `ru_maxrss`) of each variant, the variants taking turns round by round; per-face against
@@ -196,11 +200,18 @@ fn write_gltf_grid(dir: &Path, side: usize, layout: Layout) -> PathBuf {
 }
 
 /// Seconds and peak resident memory (MiB) of `footlight render SCRIPT --frame 0`.
-fn render_first_frame(script: &Path, backend: &str, out: &Path) -> (f64, f64) {
+fn render_first_frame(variant: &Variant, backend: &str, out: &Path) -> (f64, f64) {
     let args = ["--frame", "0", "--width", "320", "--height", "180", "--out"];
     let mut args: Vec<&std::ffi::OsStr> = args.iter().map(std::ffi::OsStr::new).collect();
     args.push(out.as_os_str());
-    common::timing::render_with_peak(script, backend, &args)
+    common::timing::render_with_peak_by(&variant.binary, &variant.script, backend, &args)
+}
+
+/// One file rendered by one build of footlight.
+struct Variant {
+    what: String,
+    script: PathBuf,
+    binary: PathBuf,
 }
 
 /// Seconds (median of `rounds`) the `gltf` crate takes to parse the JSON of `path` into its
@@ -219,6 +230,11 @@ fn json_parse_seconds(path: &Path, rounds: usize) -> f64 {
     median(times)
 }
 
+const OBJ_ONE: &str = "OBJ, one material";
+const GLTF_ONE: &str = "glTF, one primitive";
+const GLTF_PER_MATERIAL: &str = "glTF, a primitive per material";
+const GLTF_PER_FACE: &str = "glTF, a primitive per face";
+
 fn main() {
     let rounds: usize =
         std::env::var("FOOTLIGHT_BENCH_ROUNDS").ok().and_then(|r| r.parse().ok()).unwrap_or(3);
@@ -233,22 +249,36 @@ fn main() {
     std::fs::write(dir.join("footlight.toml"), "").unwrap();
     let out = std::env::temp_dir().join("footlight-bench-obj");
     for side in sides {
+        let this = PathBuf::from(env!("CARGO_BIN_EXE_footlight"));
+        let variant = |what: &str, script: PathBuf| Variant {
+            what: what.to_string(),
+            script,
+            binary: this.clone(),
+        };
         let mut variants = vec![
-            ("OBJ, one material", write_grid(&dir, side, false)),
-            ("OBJ, a material per face", write_grid(&dir, side, true)),
-            ("glTF, one primitive", write_gltf_grid(&dir, side, Layout::One)),
-            ("glTF, a primitive per material", write_gltf_grid(&dir, side, Layout::PerMaterial)),
+            variant(OBJ_ONE, write_grid(&dir, side, false)),
+            variant("OBJ, a material per face", write_grid(&dir, side, true)),
+            variant(GLTF_ONE, write_gltf_grid(&dir, side, Layout::One)),
+            variant(GLTF_PER_MATERIAL, write_gltf_grid(&dir, side, Layout::PerMaterial)),
         ];
         if side <= 300 {
-            let per_face = write_gltf_grid(&dir, side, Layout::PerFace);
-            variants.push(("glTF, a primitive per face", per_face));
+            variants.push(variant(GLTF_PER_FACE, write_gltf_grid(&dir, side, Layout::PerFace)));
+        }
+        if let Some(baseline) = std::env::var_os("FOOTLIGHT_BENCH_BASELINE") {
+            for k in 0..2 {
+                variants.push(Variant {
+                    what: format!("{}, by the baseline binary", variants[k].what),
+                    script: variants[k].script.clone(),
+                    binary: PathBuf::from(&baseline),
+                });
+            }
         }
         for backend in footlight::render::BackendChoice::built().iter().map(|b| b.name()) {
             let mut figures = vec![(Vec::new(), Vec::new()); variants.len()];
             for round in 0..rounds {
                 for k in 0..variants.len() {
                     let v = (k + round) % variants.len();
-                    let (seconds, mib) = render_first_frame(&variants[v].1, backend, &out);
+                    let (seconds, mib) = render_first_frame(&variants[v], backend, &out);
                     figures[v].0.push(seconds);
                     figures[v].1.push(mib);
                 }
@@ -259,23 +289,26 @@ fn main() {
                 "{backend}: {} triangles, first frame of a whole render (median of {rounds}):",
                 2 * side * side
             );
-            for (k, (what, _)) in variants.iter().enumerate() {
-                let (t, m) = figures[k];
-                let (t1, m1) = figures[0];
-                println!("  {what}: {t:.2} s {m:.0} MiB ({:.2}x the time, {:.2}x the memory of OBJ with one material)", t / t1, m / m1);
+            let of = |what: &str| variants.iter().position(|v| v.what == what).map(|k| figures[k]);
+            let (t1, m1) = figures[0];
+            for (variant, &(t, m)) in variants.iter().zip(&figures) {
+                println!("  {}: {t:.2} s {m:.0} MiB ({:.2}x the time, {:.2}x the memory of OBJ with one material)", variant.what, t / t1, m / m1);
             }
-            let (tg, mg) = figures[2];
-            for (k, what) in [(3, "a primitive per material"), (4, "a primitive per face")] {
-                if let Some(&(t, m)) = figures.get(k) {
+            let (tg, mg) = of(GLTF_ONE).expect("one primitive");
+            for (what, name) in [
+                (GLTF_PER_MATERIAL, "a primitive per material"),
+                (GLTF_PER_FACE, "a primitive per face"),
+            ] {
+                if let Some((t, m)) = of(what) {
                     println!(
-                        "  glTF, {what}, against one primitive: {:.2}x the time, {:.2}x the memory",
+                        "  glTF, {name}, against one primitive: {:.2}x the time, {:.2}x the memory",
                         t / tg,
                         m / mg
                     );
                 }
             }
-            if variants.len() > 4 {
-                let json = json_parse_seconds(&variants[4].1.with_extension("gltf"), rounds);
+            if let Some(per_face) = variants.iter().find(|v| v.what == GLTF_PER_FACE) {
+                let json = json_parse_seconds(&per_face.script.with_extension("gltf"), rounds);
                 println!("  of which the gltf crate's JSON parse alone: {json:.3} s ({:.2}x the whole render of one primitive)", json / tg);
             }
         }

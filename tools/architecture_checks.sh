@@ -34,5 +34,10 @@ found=$(grep -rln "crate::output" src/scene src/script src/render src/frames.rs 
 found=$(grep -rlnE "derive\(.*Pod|impl.*Pod for" src --include=*.rs | grep -v "^src/render/gpu/gpu_types.rs$")
 [ -z "$found" ] || fail "Pod types outside render/gpu/gpu_types.rs: $found"
 
+# The performance page stays a page a user reads, not a notebook: its history goes to commit
+# messages (it grew from 292 to 464 lines once nothing checked it).
+lines=$(wc -l < docs/performance.md)
+[ "$lines" -le 300 ] || fail "docs/performance.md is $lines lines, more than 300: move history to commit messages"
+
 [ "$failed" = 0 ] && echo "architecture: every check holds"
 exit "$failed"

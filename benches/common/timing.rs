@@ -125,9 +125,19 @@ pub fn compare(variants: &[Variant], backend: footlight::render::BackendChoice, 
 /// Seconds and peak resident memory (MiB, `wait4`'s `ru_maxrss`) of a whole
 /// `footlight render SCRIPT --backend BACKEND -q` with `args` added (the release binary).
 pub fn render_with_peak(script: &Path, backend: &str, args: &[&std::ffi::OsStr]) -> (f64, f64) {
+    render_with_peak_by(Path::new(env!("CARGO_BIN_EXE_footlight")), script, backend, args)
+}
+
+/// [`render_with_peak`] with the footlight binary `binary` (another build's, to compare).
+pub fn render_with_peak_by(
+    binary: &Path,
+    script: &Path,
+    backend: &str,
+    args: &[&std::ffi::OsStr],
+) -> (f64, f64) {
     let started = Instant::now();
     let (exited, peak_kib) = super::peak::run_with_peak_kib(
-        Command::new(env!("CARGO_BIN_EXE_footlight"))
+        Command::new(binary)
             .arg("render")
             .arg(script)
             .args(["--backend", backend, "-q"])

@@ -15,6 +15,7 @@ mod mesh;
 mod node;
 mod obj;
 mod quadric;
+mod ranges;
 mod texture;
 mod transform;
 
@@ -34,6 +35,7 @@ pub use mesh::{Mesh, Part};
 pub use node::{Camera, MaterialId, MeshId, Node, NodeId, NodeKind};
 pub use obj::{load_obj, MtlMaps, ObjError, ObjLoad, ObjPart};
 pub use quadric::{sphere_uv, Hit as QuadricHit, Quadric};
+pub use ranges::{ATTENUATION, CLIP, DURATION, FPS, MAX_COORDINATE, SIZE};
 pub use texture::{
     decode_limited, srgb_to_linear, Filter, Filters, Texture, Wrap, Wraps, MAX_SIDE,
 };
@@ -43,7 +45,7 @@ pub use transform::{
 };
 
 use crate::image::Encoding;
-use crate::numbers::{Decimal, MAX_FRAMES};
+use crate::numbers::MAX_FRAMES;
 use crate::SourceLoc;
 
 /// Scene-wide settings, from `settings(#{..})`. Defaults are documented in docs/scripting.md.
@@ -81,22 +83,6 @@ impl Default for Settings {
         }
     }
 }
-
-/// The frame rates a script may set: from one frame in 1000 s to 1000 frames a second.
-pub const FPS: Decimal = Decimal::new(0.001, 1000.0);
-/// The durations a script may set, in seconds (the frame cap bounds them further).
-pub const DURATION: Decimal = Decimal::above(0.0, MAX_FRAMES as f64 * 1000.0);
-
-/// Sizes of primitives (`size`, `radius`, `height`), in scene units.
-pub const SIZE: Decimal = Decimal::new(1e-6, 1e6);
-/// The largest magnitude of a coordinate a script may give (positions, targets,
-/// directions, scales, each component).
-pub const MAX_COORDINATE: f64 = 1e9;
-
-/// The camera's clip planes.
-pub const CLIP: Decimal = Decimal::new(1e-6, MAX_COORDINATE);
-/// Each attenuation term, kc, kl and kq.
-pub const ATTENUATION: Decimal = Decimal::new(0.0, 1e6);
 
 /// The frame count that reaches `time` seconds at `fps`: `round(time * fps)` frames for a
 /// duration (`rounded`), or up to and including the frame of a key at `time`

@@ -14,6 +14,8 @@ use std::sync::Arc;
 use glam::DVec3;
 
 use super::{Material, Mesh, Part};
+pub use mtl::MtlMaps;
+pub use read::ObjError;
 use read::{Corner, Object, Read, MISSING};
 
 /// One material's share of an OBJ object: a run of the object's mesh.
@@ -25,37 +27,6 @@ pub struct ObjPart {
     pub material: Option<Material>,
     /// The texture files its MTL material names (`map_Kd`, `map_Ks`).
     pub maps: MtlMaps,
-}
-
-/// The texture files of an MTL material, relative paths joined to the MTL's folder with
-/// Windows `\` separators made `/`. Whether they exist is the caller's to check.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct MtlMaps {
-    pub diffuse: Option<PathBuf>,
-    pub specular: Option<PathBuf>,
-}
-
-/// Why an OBJ file could not be loaded: the message, and the 1-based line it is about
-/// (0 when it is about the whole file).
-#[derive(Clone, Debug, PartialEq)]
-pub struct ObjError {
-    pub line: usize,
-    pub message: String,
-}
-
-impl ObjError {
-    fn file(message: impl Into<String>) -> Self {
-        Self { line: 0, message: message.into() }
-    }
-}
-
-impl std::fmt::Display for ObjError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self.line {
-            0 => write!(f, "{}", self.message),
-            line => write!(f, "line {line}: {}", self.message),
-        }
-    }
 }
 
 /// What loading an OBJ found, besides its parts.

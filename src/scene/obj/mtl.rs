@@ -5,8 +5,15 @@ use std::path::{Path, PathBuf};
 
 use glam::DVec3;
 
-use super::MtlMaps;
 use crate::scene::Material;
+
+/// The texture files of an MTL material, relative paths joined to the MTL's folder with
+/// Windows `\` separators made `/`. Whether they exist is the caller's to check.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MtlMaps {
+    pub diffuse: Option<PathBuf>,
+    pub specular: Option<PathBuf>,
+}
 
 /// The materials of an OBJ's libraries, by name (a later library's definition of a name
 /// wins, as does a later one within a library), with the files read and not found.

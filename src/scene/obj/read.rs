@@ -13,7 +13,28 @@
 
 use std::collections::HashMap;
 
-use super::ObjError;
+/// Why an OBJ file could not be loaded: the message, and the 1-based line it is about
+/// (0 when it is about the whole file).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjError {
+    pub line: usize,
+    pub message: String,
+}
+
+impl ObjError {
+    pub(super) fn file(message: impl Into<String>) -> Self {
+        Self { line: 0, message: message.into() }
+    }
+}
+
+impl std::fmt::Display for ObjError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.line {
+            0 => write!(f, "{}", self.message),
+            line => write!(f, "line {line}: {}", self.message),
+        }
+    }
+}
 
 /// A corner of a face: its position, texture coordinate and normal, as indices into the
 /// file's lists (0-based; [`MISSING`] where the corner gives none).
