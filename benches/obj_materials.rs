@@ -94,6 +94,54 @@ enum Layout {
     PerFace,
 }
 
+/// The index accessors (after the two vertex ones) and the primitives of a grid of `faces`
+/// triangles laid out as `layout` says, `counts` faces in each material's group, as JSON
+/// list items.
+fn index_accessors(layout: Layout, counts: &[usize], faces: usize) -> (String, String) {
+    if layout == Layout::PerMaterial {
+        let mut offset = 0;
+        let accessors: Vec<String> = counts
+            .iter()
+            .map(|&c| {
+                let a = format!(r#"{{"bufferView":1,"byteOffset":{offset},"componentType":5125,"count":{},"type":"SCALAR"}}"#, 3 * c);
+                offset += 12 * c;
+                a
+            })
+            .collect();
+        let primitives: Vec<String> = (0..8)
+            .map(|m| {
+                format!(
+                    r#"{{"attributes":{{"POSITION":0,"NORMAL":1}},"indices":{},"material":{m}}}"#,
+                    m + 2
+                )
+            })
+            .collect();
+        (accessors.join(","), primitives.join(","))
+    } else if layout == Layout::PerFace {
+        let accessors: Vec<String> = (0..faces)
+            .map(|f| format!(r#"{{"bufferView":1,"byteOffset":{},"componentType":5125,"count":3,"type":"SCALAR"}}"#, f * 12))
+            .collect();
+        let primitives: Vec<String> = (0..faces)
+            .map(|f| {
+                format!(
+                    r#"{{"attributes":{{"POSITION":0,"NORMAL":1}},"indices":{},"material":{}}}"#,
+                    f + 2,
+                    f % 8
+                )
+            })
+            .collect();
+        (accessors.join(","), primitives.join(","))
+    } else {
+        (
+            format!(
+                r#"{{"bufferView":1,"componentType":5125,"count":{},"type":"SCALAR"}}"#,
+                faces * 3
+            ),
+            r#"{"attributes":{"POSITION":0,"NORMAL":1},"indices":2,"material":0}"#.to_string(),
+        )
+    }
+}
+
 /// The same grid as a `.gltf` with its `.bin`, laid out as `layout` says.
 fn write_gltf_grid(dir: &Path, side: usize, layout: Layout) -> PathBuf {
     let kind = match layout {
@@ -137,48 +185,7 @@ fn write_gltf_grid(dir: &Path, side: usize, layout: Layout) -> PathBuf {
     }
     std::fs::write(dir.join(format!("{name}.bin")), &bin).unwrap();
     let faces = 2 * side * side;
-    let (accessors, primitives) = if layout == Layout::PerMaterial {
-        let mut offset = 0;
-        let accessors: Vec<String> = counts
-            .iter()
-            .map(|&c| {
-                let a = format!(r#"{{"bufferView":1,"byteOffset":{offset},"componentType":5125,"count":{},"type":"SCALAR"}}"#, 3 * c);
-                offset += 12 * c;
-                a
-            })
-            .collect();
-        let primitives: Vec<String> = (0..8)
-            .map(|m| {
-                format!(
-                    r#"{{"attributes":{{"POSITION":0,"NORMAL":1}},"indices":{},"material":{m}}}"#,
-                    m + 2
-                )
-            })
-            .collect();
-        (accessors.join(","), primitives.join(","))
-    } else if layout == Layout::PerFace {
-        let accessors: Vec<String> = (0..faces)
-            .map(|f| format!(r#"{{"bufferView":1,"byteOffset":{},"componentType":5125,"count":3,"type":"SCALAR"}}"#, f * 12))
-            .collect();
-        let primitives: Vec<String> = (0..faces)
-            .map(|f| {
-                format!(
-                    r#"{{"attributes":{{"POSITION":0,"NORMAL":1}},"indices":{},"material":{}}}"#,
-                    f + 2,
-                    f % 8
-                )
-            })
-            .collect();
-        (accessors.join(","), primitives.join(","))
-    } else {
-        (
-            format!(
-                r#"{{"bufferView":1,"componentType":5125,"count":{},"type":"SCALAR"}}"#,
-                faces * 3
-            ),
-            r#"{"attributes":{"POSITION":0,"NORMAL":1},"indices":2,"material":0}"#.to_string(),
-        )
-    };
+    let (accessors, primitives) = index_accessors(layout, &counts, faces);
     let materials: Vec<String> = (0..8)
         .map(|m| format!(r#"{{"pbrMetallicRoughness":{{"baseColorFactor":[{:.2},0.5,0.5,1],"metallicFactor":0,"roughnessFactor":0.6}}}}"#, 0.1 * m as f64 + 0.1))
         .collect();

@@ -147,6 +147,44 @@ fn timed(command: &mut std::process::Command) -> (f64, String, i64) {
 /// and again with footlight's allocator setting (`process::keep_freed_memory`), which
 /// shows what of the difference is that setting. The frames of both are compared as a
 /// check that they draw the same scene.
+/// The same scene drawn two ways, over all 48 frames: the largest difference in codes, how
+/// many pixels are more than a code apart, and how many were compared.
+fn frames_apart(out: &Path, base_out: &Path) -> (u8, usize, usize) {
+    let (mut worst, mut off, mut total) = (0u8, 0usize, 0usize);
+    for f in 0..48 {
+        let name = format!("frame_{f:04}.png");
+        let a = image::open(out.join(&name)).unwrap().to_rgb8().into_raw();
+        let b = image::open(base_out.join(&name)).unwrap().to_rgb8().into_raw();
+        for (pa, pb) in a.chunks_exact(3).zip(b.chunks_exact(3)) {
+            let d = pa.iter().zip(pb).map(|(x, y)| x.abs_diff(*y)).max().unwrap_or(0);
+            worst = worst.max(d);
+            off += usize::from(d > 1);
+            total += 1;
+        }
+    }
+    (worst, off, total)
+}
+
+/// `[fastest-slowest]` of times `t`.
+fn spread(t: &[f64]) -> String {
+    let (lo, hi) = t.iter().fold((f64::MAX, 0.0f64), |(l, h), &x| (l.min(x), h.max(x)));
+    format!("[{lo:.2}-{hi:.2}]")
+}
+
+/// One run of the independent baseline as a child process (`spec`: its backend, size,
+/// folder and tuning): its seconds, its first frame's time on disk, its page faults, and
+/// the adapter it printed.
+fn run_baseline(exe: &Path, spec: String) -> (f64, f64, i64, String) {
+    let before = timed(&mut std::process::Command::new("true")).2;
+    let (s, printed, after) = timed(
+        std::process::Command::new(exe).env("FOOTLIGHT_INDEPENDENT_CHILD", spec).arg("--bench"),
+    );
+    let mut words = printed.split_whitespace();
+    let _total = words.next();
+    let first = words.next().unwrap().parse::<f64>().unwrap();
+    (s, first, after - before, words.collect::<Vec<_>>().join(" "))
+}
+
 fn against_independent(root: &Path, dir: &Path) {
     let script = root.join("scripts/bench_scene.rhai");
     // The same scene with its spheres exact, timed in the same rounds: against the baseline
@@ -185,41 +223,16 @@ fn against_independent(root: &Path, dir: &Path) {
                 exact_times.push(timed(&mut render(&exact_script, &exact_out)).0);
                 for (k, tuned) in [(1, ""), (2, ":tuned")] {
                     let spec = format!("{backend}:{width}:{height}:{}{tuned}", base_out.display());
-                    let before = timed(&mut std::process::Command::new("true")).2;
-                    let (s, printed, after) = timed(
-                        std::process::Command::new(&exe)
-                            .env("FOOTLIGHT_INDEPENDENT_CHILD", spec)
-                            .arg("--bench"),
-                    );
+                    let (s, first_frame, page_faults, on) = run_baseline(&exe, spec);
                     times[k].push(s);
-                    faults[k] += after - before;
-                    let mut words = printed.split_whitespace();
-                    let _total = words.next();
+                    faults[k] += page_faults;
                     if k == 1 {
-                        first.push(words.next().unwrap().parse::<f64>().unwrap());
-                    } else {
-                        words.next();
+                        first.push(first_frame);
                     }
-                    adapter = words.collect::<Vec<_>>().join(" ");
+                    adapter = on;
                 }
             }
-            // The same scene drawn two ways: codes apart, over all 48 frames.
-            let (mut worst, mut off, mut total) = (0u8, 0usize, 0usize);
-            for f in 0..48 {
-                let name = format!("frame_{f:04}.png");
-                let a = image::open(out.join(&name)).unwrap().to_rgb8().into_raw();
-                let b = image::open(base_out.join(&name)).unwrap().to_rgb8().into_raw();
-                for (pa, pb) in a.chunks_exact(3).zip(b.chunks_exact(3)) {
-                    let d = pa.iter().zip(pb).map(|(x, y)| x.abs_diff(*y)).max().unwrap_or(0);
-                    worst = worst.max(d);
-                    off += usize::from(d > 1);
-                    total += 1;
-                }
-            }
-            let spread = |t: &[f64]| {
-                let (lo, hi) = t.iter().fold((f64::MAX, 0.0f64), |(l, h), &x| (l.min(x), h.max(x)));
-                format!("[{lo:.2}-{hi:.2}]")
-            };
+            let (worst, off, total) = frames_apart(&out, &base_out);
             let spreads = [spread(&times[0]), spread(&times[1]), spread(&times[2])];
             let [ours, theirs, tuned] = times.map(median);
             let per_run = |f: i64| f / INDEPENDENT_ROUNDS as i64;
@@ -337,36 +350,12 @@ fn eight_bit_target_codes(root: &Path) {
     }
 }
 
-fn main() {
-    if let Ok(spec) = std::env::var("FOOTLIGHT_INDEPENDENT_CHILD") {
-        independent_child(&spec);
-        return;
-    }
-    if !std::env::args().any(|a| a == "--bench") {
-        println!("throughput: run it with `cargo bench --bench throughput`");
-        return;
-    }
-    let quick = std::env::var_os("FOOTLIGHT_BENCH_QUICK").is_some();
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let dir = tempfile::tempdir().unwrap();
-    println!("machine: {}", common::machine());
-    encoding_speed();
-    eight_bit_target_codes(root);
-    against_independent(root, dir.path());
-    if std::env::var_os("FOOTLIGHT_BENCH_INDEPENDENT_ONLY").is_some() {
-        return;
-    }
-    std::fs::write(dir.path().join("footlight.toml"), "").unwrap();
-    let ctx = GpuContext::new(BackendChoice::Vulkan).expect("a Vulkan adapter");
-    println!("adapter of the cases below: {}", ctx.describe());
-    drop(ctx);
-    let case = |name: &str, script: PathBuf, (width, height): (u32, u32), frames| Case {
-        name: name.into(),
-        script,
-        width,
-        height,
-        frames,
-    };
+fn case(name: &str, script: PathBuf, (width, height): (u32, u32), frames: u32) -> Case {
+    Case { name: name.into(), script, width, height, frames }
+}
+
+/// The cases timed after the independent baseline: sizes, triangles, lights, frames.
+fn cases(root: &Path, dir: &Path, quick: bool) -> Vec<Case> {
     let sizes: &[(u32, u32)] =
         if quick { &[(640, 360)] } else { &[(640, 360), (1280, 720), (1920, 1080)] };
     let mut cases = Vec::new();
@@ -390,12 +379,12 @@ fn main() {
     ));
     let segments: &[u32] = if quick { &[8, 64] } else { &[8, 24, 64, 200] };
     for &s in segments {
-        let script = generated(dir.path(), &format!("tris_{s}"), s, 4);
+        let script = generated(dir, &format!("tris_{s}"), s, 4);
         cases.push(case(&format!("triangles: 25 spheres of {s} segments"), script, (640, 360), 8));
     }
     let lights: &[u32] = if quick { &[1, 64] } else { &[1, 4, 16, 64, 256] };
     for &n in lights {
-        let script = generated(dir.path(), &format!("lights_{n}"), 32, n);
+        let script = generated(dir, &format!("lights_{n}"), 32, n);
         cases.push(case(&format!("lights: {n} point lights"), script, (640, 360), 8));
     }
     let frames: &[u32] = if quick { &[1, 24] } else { &[1, 8, 48] };
@@ -407,6 +396,33 @@ fn main() {
             n,
         ));
     }
+    cases
+}
+
+fn main() {
+    if let Ok(spec) = std::env::var("FOOTLIGHT_INDEPENDENT_CHILD") {
+        independent_child(&spec);
+        return;
+    }
+    if !std::env::args().any(|a| a == "--bench") {
+        println!("throughput: run it with `cargo bench --bench throughput`");
+        return;
+    }
+    let quick = std::env::var_os("FOOTLIGHT_BENCH_QUICK").is_some();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = tempfile::tempdir().unwrap();
+    println!("machine: {}", common::machine());
+    encoding_speed();
+    eight_bit_target_codes(root);
+    against_independent(root, dir.path());
+    if std::env::var_os("FOOTLIGHT_BENCH_INDEPENDENT_ONLY").is_some() {
+        return;
+    }
+    std::fs::write(dir.path().join("footlight.toml"), "").unwrap();
+    let ctx = GpuContext::new(BackendChoice::Vulkan).expect("a Vulkan adapter");
+    println!("adapter of the cases below: {}", ctx.describe());
+    drop(ctx);
+    let cases = cases(root, dir.path(), quick);
     for c in &cases {
         run(c, dir.path());
     }

@@ -404,6 +404,27 @@ fn report(case: &str, samples: &[Sample]) {
     );
 }
 
+/// The watch sessions measured: (name, watch's options, debounce in ms); `serve` is the
+/// address the preview cases serve on.
+fn cases(serve: &str) -> Vec<(String, Vec<&str>, u64)> {
+    let mut cases: Vec<(String, Vec<&str>, u64)> = Vec::new();
+    for (w, h) in [("160", "90"), ("640", "360")] {
+        for served in [false, true] {
+            let mut extra = vec!["--frame", "0", "--width", w, "--height", h];
+            if served {
+                extra.extend(["--serve", serve]);
+            }
+            let name =
+                format!("{w}x{h}, frame 0{}", if served { ", --serve + a page" } else { "" });
+            cases.push((name, extra, 25));
+        }
+    }
+    cases.push(("640x360, frame 0".into(), vec!["--frame", "0"], 5));
+    cases.push(("640x360, frame 0".into(), vec!["--frame", "0"], 100));
+    cases.push(("640x360, all 48 frames".into(), vec![], 25));
+    cases
+}
+
 fn main() {
     // `cargo bench` passes --bench; `cargo test --benches` passes nothing: only run when
     // benchmarking.
@@ -455,22 +476,7 @@ fn main() {
     let mut adapter_shown = false;
     let edits: [(&str, &str, &Text<'_>); 2] =
         [("shader", "phong.wgsl", &shader_text), ("script", "scripts/demo.rhai", &script_text)];
-    let mut cases: Vec<(String, Vec<&str>, u64)> = Vec::new();
-    for (w, h) in [("160", "90"), ("640", "360")] {
-        for served in [false, true] {
-            let mut extra = vec!["--frame", "0", "--width", w, "--height", h];
-            if served {
-                extra.extend(["--serve", &serve]);
-            }
-            let name =
-                format!("{w}x{h}, frame 0{}", if served { ", --serve + a page" } else { "" });
-            cases.push((name, extra, 25));
-        }
-    }
-    cases.push(("640x360, frame 0".into(), vec!["--frame", "0"], 5));
-    cases.push(("640x360, frame 0".into(), vec!["--frame", "0"], 100));
-    cases.push(("640x360, all 48 frames".into(), vec![], 25));
-    for (name, extra, debounce) in &cases {
+    for (name, extra, debounce) in &cases(&serve) {
         let watch = start(&project, extra, *debounce, None);
         if extra.contains(&"--serve") {
             follow_like_a_page(&serve);

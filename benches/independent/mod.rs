@@ -166,6 +166,9 @@ pub struct Timing {
 
 /// Renders the bench scene's 48 frames at `width` x `height` on `backends` into `out`
 /// (`frame_0000.png` ...), from opening the device to the last file written.
+// Written in one piece, as a graphics programmer's first program is: the baseline is an
+// outsider's code, not footlight's, and the house's function length is not its rule.
+#[allow(clippy::too_many_lines)]
 pub fn render(backends: wgpu::Backends, width: u32, height: u32, out: &Path) -> Timing {
     let started = Instant::now();
     let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();

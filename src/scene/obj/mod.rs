@@ -97,7 +97,7 @@ pub fn load_obj(path: &Path) -> Result<ObjLoad, ObjError> {
 /// each material first appears, in file order within it. With normals on every corner the
 /// vertices are the file's (one per distinct corner, in the order the file first uses
 /// it), shared by every run; else each triangle has its own three, with the face's normal.
-fn mesh_of(read: &Read, object: &Object) -> Result<(Mesh, Vec<(Option<u32>, u32)>), ObjError> {
+fn mesh_of(read: &Read, object: &Object) -> Result<(Mesh, Runs), ObjError> {
     let (order, runs) = by_material(&object.triangles);
     let mut mesh = Mesh { name: object.name.clone(), ..Default::default() };
     let corners = object.triangles.iter().flat_map(|t| t.0);
@@ -140,6 +140,10 @@ fn mesh_of(read: &Read, object: &Object) -> Result<(Mesh, Vec<(Option<u32>, u32)
     Ok((mesh, runs))
 }
 
+/// Each run of an object's mesh: its material (an index into the file's material names, or
+/// none) and its count of triangles.
+type Runs = Vec<(Option<u32>, u32)>;
+
 /// Makes a mesh's vertices of a file's corners.
 struct Vertices<'a> {
     read: &'a Read,
@@ -177,7 +181,7 @@ impl Vertices<'_> {
 /// The triangles' order gathered by material (their indices: each material's in file
 /// order, the materials in the order they first appear), and each run's material and
 /// count.
-fn by_material(triangles: &[([Corner; 3], Option<u32>)]) -> (Vec<usize>, Vec<(Option<u32>, u32)>) {
+fn by_material(triangles: &[([Corner; 3], Option<u32>)]) -> (Vec<usize>, Runs) {
     let mut materials: Vec<(Option<u32>, Vec<usize>)> = Vec::new();
     let mut place: HashMap<Option<u32>, usize> = HashMap::new();
     for (t, &(_, material)) in triangles.iter().enumerate() {
