@@ -784,3 +784,29 @@ fn paint_colors_the_vertices_of_one_object_from_position_and_normal() {
         assert_eq!(*c, [p[0] + 0.5, n[1].abs(), 0.25]);
     }
 }
+
+#[test]
+fn a_lights_range_is_a_property_set_read_and_cleared_after_it_is_made() {
+    let scene = load(
+        "let l = point_light(#{ range: 3 });
+         if l.range != 3.0 { throw \"made with range 3, read back \" + l.range; }
+         l.range = 5;
+         let s = spot_light(#{});
+         s.range = 2; s.range = ();
+         if s.range != () { throw \"cleared range read back \" + s.range; }",
+    );
+    let ranges: Vec<Option<f64>> = scene
+        .nodes
+        .iter()
+        .filter_map(|n| match &n.kind {
+            NodeKind::Light(l) => Some(l.range),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(ranges, [Some(5.0), None]);
+    let (line, _, message) = error_of("let d = directional_light(#{});\nd.range = 2;");
+    assert_eq!(line, 2, "{message}");
+    assert!(message.contains("has no property `range`"), "{message}");
+    let (_, _, message) = error_of("let l = point_light(#{});\nl.range = 0;");
+    assert!(message.contains("`range` (0) is not above 0"), "{message}");
+}

@@ -26,19 +26,13 @@ fn light(b: &mut Builder, func: &'static str, map: Map, pos: Position) -> Fallib
             outer: Animated::new(30.0),
         },
     };
-    // Its own properties first, then its range (an option of point and spot lights, not a
-    // property), its colours, its shadow settings and the transform.
+    // Its own properties first, then its colours, its shadow settings and the transform.
     let node = NodeKind::Light(Light::new(kind.clone()));
     let mut allowed = names_of(&node, Group::LightOwn);
-    if !matches!(kind, LightParams::Directional) {
-        allowed.push("range");
-    }
     for group in [Group::LightColor, Group::Shadow, Group::Transform] {
         allowed.extend(names_of(&node, group));
     }
-    let mut o = Options::new(func, map, &allowed, pos)?;
-    let range =
-        o.decimal("range", crate::numbers::Decimal::above(0.0, crate::scene::MAX_COORDINATE))?;
+    let o = Options::new(func, map, &allowed, pos)?;
     if o.has("direction") && o.has("rotation") {
         return Err(o.error("give `direction` or `rotation`, not both (both set the orientation)"));
     }
@@ -46,8 +40,7 @@ fn light(b: &mut Builder, func: &'static str, map: Map, pos: Position) -> Fallib
         return Err(o.error("`color` sets diffuse and specular; give it or them, not both"));
     }
     let directed = !matches!(kind, LightParams::Point { .. });
-    let mut light = Light::new(kind);
-    light.range = range;
+    let light = Light::new(kind);
     let id = b.add_node(func, pos, NodeKind::Light(light));
     if directed {
         b.scene.nodes[id].transform.rotation.base =

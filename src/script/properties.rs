@@ -18,7 +18,7 @@ use crate::scene::{euler_degrees_from_quat, quat_from_direction, Rotation};
 use crate::scene::{Animated, Interpolation, Keyable};
 use crate::scene::{
     Camera, Light, LightParams, Node, NodeId, NodeKind, ShadowFilter, ShadowSettings, ATTENUATION,
-    CLIP,
+    CLIP, MAX_COORDINATE,
 };
 
 /// One node property.
@@ -182,6 +182,17 @@ pub const PROPERTIES: &[Property] = &[
             Some(LightParams::Spot { outer, .. }) => Dynamic::from(now(outer, t)),
             _ => Dynamic::UNIT,
         },
+    },
+    Property {
+        name: "range",
+        group: Group::LightOwn,
+        has: |k| light_of(k).is_some_and(|l| !matches!(l.kind, LightParams::Directional)),
+        write: Write::Unkeyed(|b, id, prop, value| {
+            let range = light_range(prop, value)?;
+            light_mut(b, id)?.range = range;
+            Ok(())
+        }),
+        read: |n, _| light_of(&n.kind).and_then(|l| l.range).map_or(Dynamic::UNIT, Dynamic::from),
     },
     Property {
         name: "cast_shadows",
@@ -636,6 +647,16 @@ fn clip_plane(prop: &str, value: &Dynamic) -> Result<Value, String> {
     let n = value_to_number(value).map_err(|m| format!("`{prop}` {m}"))?;
     in_range(prop, n, CLIP)?;
     Ok(Value::Number(n))
+}
+
+/// A light's range: a distance above 0, or `()` for none (it reaches everywhere).
+fn light_range(prop: &str, value: &Dynamic) -> Result<Option<f64>, String> {
+    if value.is_unit() {
+        return Ok(None);
+    }
+    let n = value_to_number(value).map_err(|m| format!("`{prop}` {m}"))?;
+    in_range(prop, n, Decimal::above(0.0, MAX_COORDINATE))?;
+    Ok(Some(n))
 }
 
 fn flag(prop: &str, value: &Dynamic) -> Result<bool, String> {
