@@ -1,9 +1,10 @@
 //! The one orchestrator. A render job loads the script, evaluates the frames, renders them
 //! and hands them to the sinks (`output`: frame files, the manifest, a video); the frame
-//! loop ([`FrameLoop`]) and [`render_each`] are the only code that drives a renderer over
-//! frames, so `render`, `watch`, `check`, `gallery`, the tests and the benchmarks all run
-//! frames the same way. It ties the layers together (script -> scene -> frame -> render ->
-//! output); the command files only turn arguments into a [`RenderJob`].
+//! loop ([`FrameLoop`]) and [`render_each`] drive a renderer over a job's frames, so
+//! `render`, `watch`, `check`, `gallery` and the tests run frames the same way (`bench`
+//! times one frame at a time, which a frame in flight would hide, in a loop of its own).
+//! It ties the layers together (script -> scene -> frame -> render -> output); the command
+//! files only turn arguments into a [`RenderJob`].
 
 mod frame_loop;
 
