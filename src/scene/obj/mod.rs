@@ -61,7 +61,14 @@ pub fn load_obj(path: &Path) -> Result<ObjLoad, ObjError> {
     for object in &read.objects {
         if object.triangles.is_empty() {
             if object.has_faces {
-                warnings.push(format!("object `{}` has no faces; it is left out", object.name));
+                warnings.push(match object.name.as_str() {
+                    "" => "the faces before the first `o` or `g` are only points and lines, \
+                           which are not drawn"
+                        .to_string(),
+                    name => {
+                        format!("object `{name}` has only points and lines, which are not drawn")
+                    }
+                });
             }
             continue;
         }
@@ -401,6 +408,28 @@ mod tests {
         assert_eq!(load.missing_files, [dir.path().join("none.mtl")]);
         assert!(load.warnings[0].contains("none.mtl"), "{:?}", load.warnings);
         assert_eq!(load.parts[0].material, None);
+    }
+
+    #[test]
+    fn an_object_of_lines_alone_is_left_out_with_a_warning_that_names_it() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("m.obj");
+        let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2\no wire\nl 2 3\no tri\nf 1 2 3\n";
+        std::fs::write(&path, obj).unwrap();
+        let load = load_obj(&path).unwrap();
+        assert_eq!(load.parts.len(), 1);
+        assert_eq!(load.parts[0].mesh.name, "tri");
+        assert_eq!(load.warnings.len(), 2, "{:?}", load.warnings);
+        assert!(
+            load.warnings[0].starts_with("the faces before the first `o`"),
+            "{:?}",
+            load.warnings
+        );
+        assert!(
+            load.warnings[1].starts_with("object `wire` has only points"),
+            "{:?}",
+            load.warnings
+        );
     }
 
     #[test]

@@ -208,10 +208,13 @@ impl Read {
                         "normal",
                     ]) {
                         if index != MISSING && index as usize >= count {
+                            let of = match object.name.as_str() {
+                                "" => String::new(),
+                                name => format!(" of object `{name}`"),
+                            };
                             return Err(ObjError::file(format!(
-                                "a face of object `{}` refers to {what} {}, which does not \
-                                 exist (the file has {count})",
-                                object.name,
+                                "a face{of} refers to {what} {}, which does not exist (the \
+                                 file has {count})",
                                 index as u64 + 1
                             )));
                         }
@@ -364,7 +367,14 @@ mod tests {
             assert!(e.message.contains(says), "{text:?}: {e}");
         }
         let e = read("v 0 0 0\nf 1 2 3\n").unwrap_err();
-        assert!(e.message.contains("vertex 2, which does not exist"), "{e}");
+        assert!(e.message.starts_with("a face refers to vertex 2, which does not exist"), "{e}");
+        let e = read("o box\nv 0 0 0\nf 1 1 -1/-1\n").unwrap_err();
+        assert!(e.message.contains("a face's corner `-1/-1` counts back past"), "{e}");
+        let e = read("o box\nv 0 0 0\nf 1 1 1/4\n").unwrap_err();
+        assert!(
+            e.message.starts_with("a face of object `box` refers to texture coordinate 4"),
+            "{e}"
+        );
         let e = read("v 0 0 0 1 1 1\nv 1 0 0\n").unwrap_err();
         assert_eq!(e.line, 2, "{e}");
         assert!(e.message.contains("a colour or none"), "{e}");
