@@ -13,7 +13,7 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 bin=$(realpath "$1")
 shift
-backends=("${@:-vulkan gl cpu}")
+backends=("$@")
 [ $# -eq 0 ] && backends=(vulkan gl cpu)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

@@ -26,8 +26,9 @@ fn light(b: &mut Builder, func: &'static str, map: Map, pos: Position) -> Fallib
             outer: Animated::new(30.0),
         },
     };
+    let directed = !matches!(kind, LightParams::Point { .. });
     // Its own properties first, then its colours, its shadow settings and the transform.
-    let node = NodeKind::Light(Light::new(kind.clone()));
+    let node = NodeKind::Light(Light::new(kind));
     let mut allowed = names_of(&node, Group::LightOwn);
     for group in [Group::LightColor, Group::Shadow, Group::Transform] {
         allowed.extend(names_of(&node, group));
@@ -39,9 +40,7 @@ fn light(b: &mut Builder, func: &'static str, map: Map, pos: Position) -> Fallib
     if o.has("color") && (o.has("diffuse") || o.has("specular")) {
         return Err(o.error("`color` sets diffuse and specular; give it or them, not both"));
     }
-    let directed = !matches!(kind, LightParams::Point { .. });
-    let light = Light::new(kind);
-    let id = b.add_node(func, pos, NodeKind::Light(light));
+    let id = b.add_node(func, pos, node);
     if directed {
         b.scene.nodes[id].transform.rotation.base =
             Rotation::from_quat(quat_from_direction(DVec3::NEG_Y));

@@ -54,10 +54,10 @@ pub enum Group {
 /// How a property's value is checked and written.
 enum Write {
     /// Checked into a [`Value`] (with the property's name for its errors), then written to
-    /// each of `tracks` (keyable), or where there are none, by `set`.
+    /// each of `tracks`, which makes it keyable.
     Checked { check: fn(&str, &Dynamic) -> Result<Value, String>, tracks: &'static [Track] },
-    /// Checked into a value and set on the camera (not keyed).
-    Camera { check: fn(&str, &Dynamic) -> Result<Value, String>, set: fn(&mut Camera, Value) },
+    /// Checked and set on the camera (with the property's name for its errors), not keyed.
+    Camera(fn(&str, &Dynamic, &mut Camera) -> Result<(), String>),
     /// Written as given (with the property's name for its errors), never keyed: a handle,
     /// a flag, a light's shadow setting.
     Unkeyed(fn(&mut Builder, NodeId, &str, &Dynamic) -> Result<(), String>),
@@ -254,7 +254,10 @@ pub const PROPERTIES: &[Property] = &[
         name: "up",
         group: Group::Camera,
         has: is_camera,
-        write: Write::Camera { check: up, set: |c, v| c.up = vector_of(v) },
+        write: Write::Camera(|prop, v, c| {
+            c.up = up(prop, v)?;
+            Ok(())
+        }),
         read: |n, _| camera_of(n).map_or(Dynamic::UNIT, |c| vec3(c.up)),
     },
     Property {
@@ -268,14 +271,20 @@ pub const PROPERTIES: &[Property] = &[
         name: "near",
         group: Group::Camera,
         has: is_camera,
-        write: Write::Camera { check: clip_plane, set: |c, v| c.near = number_of(v) },
+        write: Write::Camera(|prop, v, c| {
+            c.near = clip_plane(prop, v)?;
+            Ok(())
+        }),
         read: |n, _| camera_of(n).map_or(Dynamic::UNIT, |c| Dynamic::from(c.near)),
     },
     Property {
         name: "far",
         group: Group::Camera,
         has: is_camera,
-        write: Write::Camera { check: clip_plane, set: |c, v| c.far = number_of(v) },
+        write: Write::Camera(|prop, v, c| {
+            c.far = clip_plane(prop, v)?;
+            Ok(())
+        }),
         read: |n, _| camera_of(n).map_or(Dynamic::UNIT, |c| Dynamic::from(c.far)),
     },
 ];
@@ -285,7 +294,7 @@ impl Property {
     pub fn tracks(&self) -> &'static [Track] {
         match self.write {
             Write::Checked { tracks, .. } => tracks,
-            Write::Camera { .. } | Write::Unkeyed(_) => &[],
+            Write::Camera(_) | Write::Unkeyed(_) => &[],
         }
     }
 
@@ -373,14 +382,12 @@ pub fn apply(b: &mut Builder, id: NodeId, prop: &str, value: &Dynamic) -> Result
             }
             Ok(())
         }
-        Write::Camera { check, set } => {
+        Write::Camera(set) => {
             b.check_not_played(id, prop)?;
-            let checked = check(prop, value)?;
             match &mut b.scene.nodes[id].kind {
-                NodeKind::Camera(camera) => set(camera, checked),
-                _ => return Err(format!("`{prop}` belongs to the camera")),
+                NodeKind::Camera(camera) => set(prop, value, camera),
+                _ => Err(format!("`{prop}` belongs to the camera")),
             }
-            Ok(())
         }
     }
 }
@@ -573,20 +580,6 @@ fn shadow_bias(shadow: &ShadowSettings) -> Dynamic {
     Dynamic::from(map)
 }
 
-fn vector_of(value: Value) -> DVec3 {
-    match value {
-        Value::Vector(v) => v,
-        _ => DVec3::ZERO,
-    }
-}
-
-fn number_of(value: Value) -> f64 {
-    match value {
-        Value::Number(n) => n,
-        _ => 0.0,
-    }
-}
-
 // Checking values; each error names the property (`prop`).
 
 fn vector(prop: &str, value: &Dynamic) -> Result<Value, String> {
@@ -614,12 +607,12 @@ fn direction(prop: &str, value: &Dynamic) -> Result<Value, String> {
     Ok(Value::Rotation(Rotation::from_quat(quat_from_direction(d))))
 }
 
-fn up(prop: &str, value: &Dynamic) -> Result<Value, String> {
+fn up(prop: &str, value: &Dynamic) -> Result<DVec3, String> {
     let d = value_to_vec3(value).map_err(|m| format!("`{prop}` {m}"))?;
     if d.length_squared() == 0.0 {
         return Err(format!("`{prop}` is the zero vector"));
     }
-    Ok(Value::Vector(d))
+    Ok(d)
 }
 
 fn attenuation(prop: &str, value: &Dynamic) -> Result<Value, String> {
@@ -643,10 +636,10 @@ fn fov(prop: &str, value: &Dynamic) -> Result<Value, String> {
     Ok(Value::Number(n))
 }
 
-fn clip_plane(prop: &str, value: &Dynamic) -> Result<Value, String> {
+fn clip_plane(prop: &str, value: &Dynamic) -> Result<f64, String> {
     let n = value_to_number(value).map_err(|m| format!("`{prop}` {m}"))?;
     in_range(prop, n, CLIP)?;
-    Ok(Value::Number(n))
+    Ok(n)
 }
 
 /// A light's range: a distance above 0, or `()` for none (it reaches everywhere).
